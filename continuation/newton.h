@@ -1,0 +1,37 @@
+/* newton.h — Newton's method on a cont_system, through KINSOL, with the
+ * system's exact Jacobian (never a difference quotient).
+ *
+ * One opaque handle per size, reused across solves: create, solve any
+ * number of times, free. */
+#ifndef CONT_NEWTON_H
+#define CONT_NEWTON_H
+
+#include "system.h"
+
+typedef struct {
+  double ftol;      /* stop when max |F_i| ≤ ftol */
+  double accept;    /* a stalled iteration with max |F_i| ≤ accept still counts */
+  double steptol;   /* scaled step below which the iteration is stalled */
+  double max_step;  /* largest Newton step (∞-norm); ≤ 0: KINSOL's default */
+  int max_iter;
+} cont_newton_opts;
+
+typedef struct {
+  int iterations;   /* Newton iterations */
+  long evals;       /* calls of fdf */
+  double residual;  /* max |F_i| at the returned u */
+  int kinsol_flag;  /* KINSOL's own return value, for diagnostics */
+} cont_newton_stats;
+
+typedef struct cont_newton cont_newton;
+
+cont_newton_opts cont_newton_defaults(void);
+cont_newton *cont_newton_create(int n);
+void cont_newton_free(cont_newton *nw);
+
+/* Solve F(u) = 0 from the guess in u; on CONT_OK u holds the solution.
+ * On failure u holds the last iterate and stats the residual there. */
+int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
+                      const cont_newton_opts *opts, cont_newton_stats *stats);
+
+#endif

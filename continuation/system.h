@@ -1,0 +1,29 @@
+/* system.h — a square nonlinear system F(u) = 0 with its exact Jacobian.
+ *
+ * The generic layer's view of any problem: it knows nothing of balloons.
+ * As in GSL's multiroots, a problem is a size, function pointers and an
+ * opaque params pointer; fdf gives F and J together because computing the
+ * Jacobian (here: integrating sensitivities) yields F for free.  The
+ * Jacobian is column-major: J[i + n*j] = ∂F_i/∂u_j. */
+#ifndef CONT_SYSTEM_H
+#define CONT_SYSTEM_H
+
+typedef enum {
+  CONT_OK = 0,
+  CONT_EFUNC,      /* the problem's f or fdf failed at a requested point */
+  CONT_ENOCONV,    /* Newton did not converge */
+  CONT_ENOMEM,
+  CONT_EINVAL
+} cont_status;
+
+typedef struct {
+  int n;
+  /* return 0 on success, non-zero if F (or J) cannot be evaluated at u */
+  int (*f)(const double *u, double *F, void *params);
+  int (*fdf)(const double *u, double *F, double *J, void *params);
+  void *params;
+} cont_system;
+
+const char *cont_strerror(int status);
+
+#endif

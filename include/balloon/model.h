@@ -1,0 +1,56 @@
+/* model.h — one balloon scene's physical parameters (MODEL.md), in one struct.
+ *
+ * A parameter travels from the command line or a scene file into this
+ * struct and from here into the right-hand side: nothing copies it.  The
+ * scene decides the model: no drag means the planar 4-state system; b = 0
+ * means the softening law is never evaluated. */
+#ifndef BALLOON_MODEL_H
+#define BALLOON_MODEL_H
+
+#include <stdbool.h>
+
+#include "balloon/material.h"
+
+typedef enum {
+  BALLOON_LAMBDA_FIXED,  /* Λ is a number */
+  BALLOON_LAMBDA_EYELET  /* Λ = λ_e: preconditioned to its own eyelet stretch */
+} balloon_lambda_mode;
+
+typedef enum {
+  BALLOON_KIND_AUTO,     /* planar when d_n = 0, drag otherwise */
+  BALLOON_KIND_PLANAR,   /* 4 states (x, z, Tx, Tz); requires d_n = 0 */
+  BALLOON_KIND_DRAG      /* 6 states (x, y, z, Tx, Ty, Tz) */
+} balloon_kind;
+
+typedef struct {
+  double gamma;                    /* γ = Y/(ρ a² Ω²), > 0 */
+  double h;                        /* eyelet height H/a, > 0 */
+  double dn;                       /* drag coefficient d_n ≥ 0 */
+  double b;                        /* softening b ≥ 0 */
+  balloon_lambda_mode lambda_mode;
+  double Lambda;                   /* Λ ≥ 1 when lambda_mode is FIXED */
+  balloon_kind kind;               /* requested; see balloon_model_planar */
+} balloon_model;
+
+/* The defaults of `balloon solve`: γ = 33, h = 10, d_n = 0, b = 0, Λ = λ_e. */
+void balloon_model_default(balloon_model *m);
+
+/* BALLOON_OK, or BALLOON_EINVAL with *why naming the parameter at fault. */
+int balloon_model_check(const balloon_model *m, const char **why);
+
+/* Whether shots use the planar system. */
+bool balloon_model_planar(const balloon_model *m);
+
+/* Number of ODE states: 4 planar, 6 with drag. */
+int balloon_model_states(const balloon_model *m);
+
+/* Number of shooting angles: 1 (α) planar, 2 (α, β) with drag. */
+int balloon_model_angles(const balloon_model *m);
+
+/* The material seen by a shot with eyelet tension pe (Λ resolved). */
+balloon_material balloon_model_material(const balloon_model *m, double pe);
+
+/* λ_e for eyelet tension pe (equals the virgin stretch when Λ = λ_e). */
+double balloon_model_eyelet_stretch(const balloon_model *m, double pe);
+
+#endif

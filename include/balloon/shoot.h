@@ -1,0 +1,93 @@
+/* shoot.h — one shot: integrate the balloon ODEs from the fixed eyelet.
+ *
+ * A shot starts at r(0) = (0, 0, h) with tension vector
+ *   T(0) = p_e (sin α cos β, sin α sin β, −cos α)
+ * (α from the downward vertical, β the azimuth; β = 0 when planar) and
+ * integrates r' = λ(|T|) T/|T|, T' = −(x, y, 0) + drag to s = l0.  On
+ * request it also integrates the forward sensitivities of the end state
+ * with respect to any of p_e, α, β, γ, h, d_n, b, Λ (each costs about one
+ * more integration, so ask only for what the task needs); ∂r(l0)/∂l0 is
+ * r'(l0) and comes free.  The shooter is one opaque handle with a life
+ * cycle: create, set tolerances, shoot any number of times, free. */
+#ifndef BALLOON_SHOOT_H
+#define BALLOON_SHOOT_H
+
+#include "balloon/model.h"
+
+typedef struct {
+  double pe;     /* eyelet tension p_e = p(0) */
+  double alpha;  /* angle of T(0) from −e_z, radians */
+  double beta;   /* azimuth of T(0), radians (0 when planar) */
+  double l0;     /* undeformed length: the shot ends at s = l0 */
+} balloon_shot;
+
+/* Quantities a shot can be differentiated by. */
+typedef enum {
+  BALLOON_D_PE, BALLOON_D_ALPHA, BALLOON_D_BETA, BALLOON_D_GAMMA,
+  BALLOON_D_H, BALLOON_D_DN, BALLOON_D_B, BALLOON_D_LAMBDA,
+  BALLOON_NSENS
+} balloon_sens;
+
+#define BALLOON_SENS_BIT(q) (1u << (q))
+
+/* How sensitivities are integrated (docs/model.md compares them). */
+typedef enum {
+  BALLOON_SENS_VARIATIONAL, /* variational equations appended to the state */
+  BALLOON_SENS_CVODES       /* CVODES's forward-sensitivity module */
+} balloon_sens_method;
+
+typedef struct {
+  double r[3], T[3];               /* state at the end of the shot */
+  double slope[3];                 /* r'(s_end) = ∂r(l0)/∂l0 */
+  double dr[BALLOON_NSENS][3];     /* ∂r(l0)/∂q for each q asked for */
+  double s_end;                    /* where the shot ended */
+  long steps;                      /* integrator steps taken */
+} balloon_shot_result;
+
+/* One point along a sampled shot. */
+typedef enum {
+  BALLOON_SAMPLE_GRID,     /* a point of the uniform s grid (first: s = 0, last: s = l0) */
+  BALLOON_SAMPLE_RHO_MIN,  /* interior minimum of ρ = √(x² + y²) */
+  BALLOON_SAMPLE_RHO_MAX,  /* interior maximum of ρ */
+  BALLOON_SAMPLE_AXIS      /* x changes sign (planar only): the string crosses the axis */
+} balloon_sample_kind;
+
+typedef struct {
+  double s, r[3], T[3], p, lambda;
+  balloon_sample_kind kind;
+} balloon_sample;
+
+typedef int (*balloon_sample_fn)(void *ctx, const balloon_sample *sample);
+
+typedef struct balloon_shooter balloon_shooter;
+
+/* The model is read at every shot, not copied: change it between shots
+ * (continuation in γ, say) and the next shot sees the change. */
+balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_method method);
+void balloon_shooter_free(balloon_shooter *sh);
+
+/* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10). */
+void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);
+
+/* Integrate to s = shot->l0, with sensitivities for each bit in sens_mask. */
+int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned sens_mask,
+                  balloon_shot_result *out);
+
+/* Integrate until z falls to 0 (no sensitivities), at most to s = shot->l0.
+ * BALLOON_ENOTFOUND when z stays positive. out->s_end is where z = 0. */
+int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,
+                            balloon_shot_result *out);
+
+/* Integrate to s = l0 and hand fn the state at n ≥ 2 uniform points and
+ * at every extremum of ρ and axis crossing, in order of s.  A non-zero
+ * return from fn stops the shot and is returned.  *l1 (if not NULL)
+ * receives the deformed length ∫ λ ds, integrated under error control. */
+int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
+                          balloon_sample_fn fn, void *ctx, double *l1);
+
+/* Counters since creation: shots and integrator steps. */
+void balloon_shooter_counts(const balloon_shooter *sh, long *shots, long *steps);
+
+const char *balloon_sens_method_name(balloon_sens_method m);
+
+#endif

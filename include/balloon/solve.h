@@ -1,0 +1,72 @@
+/* solve.h — steady balloons: Newton on the shooting residual, and the
+ * strategies that find a balloon without a guessed angle.
+ *
+ * The shooting residual is R = r(l0) − (1, 0, 0) (planar: its x and z
+ * components).  The unknowns are the four shot inputs u = (p_e, α, β, l0)
+ * less β when planar, less the one that is fixed: l0 (given Δ0 or l0) or
+ * p_e (given the eyelet tension).  Newton runs in KINSOL with the exact
+ * Jacobian from the shot's forward sensitivities.
+ *
+ * Strategies (docs/guide.md tells their limits):
+ *  - balloon_solve_l0: start from the nearly straight string at small l0
+ *    and step l0 toward the target, as a string that starts taut and is
+ *    let out would go;
+ *  - balloon_solve_pe: scan the launch angle α at the given p_e, shooting
+ *    down to the rotating eyelet's plane, and refine every root (with drag:
+ *    from the drag-free roots, stepping d_n up to its value);
+ *  - balloon_solver_newton / balloon_solver_step: from a given guess. */
+#ifndef BALLOON_SOLVE_H
+#define BALLOON_SOLVE_H
+
+#include "balloon/model.h"
+#include "balloon/shoot.h"
+
+typedef enum {
+  BALLOON_FIX_L0,   /* l0 given; unknowns p_e, α (, β) */
+  BALLOON_FIX_PE    /* p_e given; unknowns α (, β), l0 */
+} balloon_fix;
+
+typedef struct {
+  balloon_shot shot;       /* the balloon: p_e, α, β, l0 */
+  int newton_iterations;   /* of the final Newton solve */
+  double residual;         /* max |R_i| at the solution */
+  long shots, steps;       /* work spent on the whole solve */
+} balloon_solution;
+
+typedef struct balloon_solver balloon_solver;
+
+/* The solver keeps its own copy of the model (balloon_solver_model). */
+balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_method method);
+void balloon_solver_free(balloon_solver *s);
+
+balloon_model *balloon_solver_model(balloon_solver *s);
+balloon_shooter *balloon_solver_shooter(balloon_solver *s);
+
+/* Integrator tolerances and the Newton residual tolerance. */
+void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol);
+
+/* Largest undeformed length the p_e scan explores (default 4h). */
+void balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
+
+/* Newton from sol->shot, holding l0 or p_e at its value there. */
+int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *sol);
+
+/* From a solution, step the fixed quantity (l0 or p_e) to target. */
+int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, balloon_solution *sol);
+
+/* The balloon at undeformed length l0 reached from the straight string. */
+int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol);
+
+/* Every balloon found with eyelet tension pe and l0 ≤ l0_max, sorted by l0:
+ * up to max of them into list, their number into *count. */
+int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count);
+
+/* Residual and its Jacobian ∂R/∂(p_e, α, β, l0) at a shot (for tests and
+ * continuation): R has 2 (planar) or 3 components, J is row-major 3 × 4. */
+int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4]);
+
+/* Δ0 = (l0 − h)/l0 and back. */
+double balloon_delta0_of_l0(const balloon_model *m, double l0);
+double balloon_l0_of_delta0(const balloon_model *m, double delta0);
+
+#endif

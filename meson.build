@@ -1,0 +1,57 @@
+# meson.build — the balloon toolkit: library, `balloon` program, tests, benchmarks.
+project('balloon', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>= 1.0',
+  default_options: ['c_std=c17', 'warning_level=2', 'buildtype=debugoptimized'])
+
+cc = meson.get_compiler('c')
+m_dep = cc.find_library('m')
+
+# Debian's libsundials-dev ships no pkg-config files: find the libraries.
+sundials_deps = []
+foreach lib : ['sundials_cvodes', 'sundials_kinsol', 'sundials_nvecserial',
+               'sundials_sunmatrixdense', 'sundials_sunlinsoldense',
+               'sundials_sunnonlinsolfixedpoint']
+  sundials_deps += cc.find_library(lib, required: true)
+endforeach
+if not cc.has_header('cvodes/cvodes.h') or not cc.has_header('kinsol/kinsol.h')
+  error('SUNDIALS headers not found: apt-get install libsundials-dev')
+endif
+jansson_dep = dependency('jansson')
+
+inc = include_directories('include', 'continuation', 'src')
+
+continuation_src = files('continuation/newton.c')
+balloon_src = files(
+  'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
+  'src/solve.c', 'src/profile.c')
+
+libballoon = library('balloon', balloon_src + continuation_src,
+  include_directories: inc,
+  dependencies: [m_dep] + sundials_deps,
+  version: meson.project_version(),
+  install: true)
+
+balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc,
+  dependencies: [m_dep] + sundials_deps)
+
+install_headers(
+  'include/balloon/status.h', 'include/balloon/material.h', 'include/balloon/model.h',
+  'include/balloon/shoot.h', 'include/balloon/solve.h', 'include/balloon/profile.h',
+  subdir: 'balloon')
+install_headers('continuation/system.h', 'continuation/newton.h', subdir: 'continuation')
+
+pkg = import('pkgconfig')
+pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',
+  subdirs: ['.'])
+
+cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/options.c',
+  'src/cli/report.c', 'src/cli/atomic.c')
+balloon_exe = executable('balloon', cli_src,
+  c_args: ['-DBALLOON_VERSION="' + meson.project_version() + '"'],
+  dependencies: [balloon_dep, jansson_dep],
+  install: true)
+
+subdir('tests')
+subdir('bench')

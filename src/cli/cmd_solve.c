@@ -1,0 +1,361 @@
+/* cmd_solve.c — `balloon solve`: one steady balloon (or, with --all, every
+ * balloon found) as JSON on stdout; errors on stderr with a non-zero exit. */
+#define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "balloon/profile.h"
+#include "balloon/solve.h"
+#include "balloon/status.h"
+#include "commands.h"
+#include "options.h"
+#include "report.h"
+
+static const char *const CMD = "solve";
+
+static void usage(FILE *fp)
+{
+  fputs("usage: balloon solve [MODEL] (--delta0 X | --l0 X | --pe X [--delta0-guess Y] [--all])\n"
+        "                     [--guess FILE] [--rtol X] [--atol X] [--shape FILE]\n"
+        "\n"
+        "model (defaults in brackets):\n"
+        "  --gamma X         stiffness over inertia γ = Y/(ρa²Ω²) [33]\n"
+        "  --h X             eyelet height H/a [10]\n"
+        "  --dn X            drag coefficient d_n [0]; d_n > 0 selects the non-planar model\n"
+        "  --b X             softening parameter b [0 = virgin]\n"
+        "  --Lambda X|eyelet maximum previous stretch Λ [eyelet: Λ = λ_e]\n"
+        "  --model M         auto | planar | drag [auto]\n"
+        "what to find:\n"
+        "  --delta0 X        undeformed length parameter Δ0 = (l0 − h)/l0 < 1: find p_e,\n"
+        "                    on the branch reached from the straight string by letting l0 out\n"
+        "  --l0 X            the same, giving l0 itself\n"
+        "  --pe X            eyelet tension: find l0 (all balloons by an angle scan)\n"
+        "  --delta0-guess Y  with --pe: report the balloon whose Δ0 is nearest Y\n"
+        "                    [default: the shortest string]\n"
+        "  --all             with --pe: a JSON array of every balloon found\n"
+        "  --l0-max X        with --pe: longest string the scan explores [4h]\n"
+        "  --guess FILE      start Newton from a previous solve's JSON, then step to the target\n"
+        "accuracy and output:\n"
+        "  --rtol X          integrator relative tolerance [1e-8]\n"
+        "  --atol X          integrator absolute tolerance [rtol/100]\n"
+        "  --method M        sensitivities: variational | cvodes [variational]\n"
+        "  --shape FILE      write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)\n"
+        "  --shape-points N  uniform samples in the shape [201]\n", fp);
+}
+
+typedef struct {
+  balloon_model model;
+  int has_delta0, has_l0, has_pe, has_delta0_guess, all;
+  double delta0, l0, pe, delta0_guess, l0_max;
+  const char *guess_path, *shape_path;
+  double rtol, atol;
+  int has_atol;
+  long shape_points;
+  balloon_sens_method method;
+} request;
+
+enum {
+  O_GAMMA = 256, O_H, O_DN, O_B, O_LAMBDA, O_MODEL, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS,
+  O_ALL, O_GUESS, O_RTOL, O_ATOL, O_SHAPE, O_SHAPE_POINTS, O_METHOD, O_L0_MAX, O_HELP
+};
+
+static const struct option long_opts[] = {
+  {"gamma", required_argument, NULL, O_GAMMA},
+  {"h", required_argument, NULL, O_H},
+  {"dn", required_argument, NULL, O_DN},
+  {"b", required_argument, NULL, O_B},
+  {"Lambda", required_argument, NULL, O_LAMBDA},
+  {"model", required_argument, NULL, O_MODEL},
+  {"delta0", required_argument, NULL, O_DELTA0},
+  {"l0", required_argument, NULL, O_L0},
+  {"pe", required_argument, NULL, O_PE},
+  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  {"all", no_argument, NULL, O_ALL},
+  {"guess", required_argument, NULL, O_GUESS},
+  {"rtol", required_argument, NULL, O_RTOL},
+  {"atol", required_argument, NULL, O_ATOL},
+  {"shape", required_argument, NULL, O_SHAPE},
+  {"shape-points", required_argument, NULL, O_SHAPE_POINTS},
+  {"method", required_argument, NULL, O_METHOD},
+  {"l0-max", required_argument, NULL, O_L0_MAX},
+  {"help", no_argument, NULL, O_HELP},
+  {NULL, 0, NULL, 0},
+};
+
+/* 0: parsed; 1: --help shown; -1: error printed */
+static int parse(int argc, char **argv, request *rq)
+{
+  memset(rq, 0, sizeof *rq);
+  balloon_model_default(&rq->model);
+  rq->rtol = 1e-8;
+  rq->shape_points = 201;
+  rq->method = BALLOON_SENS_VARIATIONAL;
+  opterr = 0;
+  optind = 1;
+  int c, idx;
+  while ((c = getopt_long(argc, argv, ":", long_opts, &idx)) != -1) {
+    const char *name = NULL;
+    for (const struct option *o = long_opts; o->name; o++)
+      if (o->val == c) name = o->name;
+    switch (c) {
+    case O_GAMMA: case O_H: case O_DN: case O_B: case O_LAMBDA: case O_MODEL:
+      if (cli_model_option(CMD, name, optarg, &rq->model) < 0) return -1;
+      break;
+    case O_DELTA0:
+      if (!cli_number(CMD, "--delta0", optarg, &rq->delta0)) return -1;
+      if (!(rq->delta0 < 1.0)) {
+        cli_error(CMD, "--delta0: must be < 1 (Δ0 = (l0 − h)/l0), got '%s'", optarg);
+        return -1;
+      }
+      rq->has_delta0 = 1;
+      break;
+    case O_L0:
+      if (!cli_number(CMD, "--l0", optarg, &rq->l0)) return -1;
+      if (!(rq->l0 > 0.0)) {
+        cli_error(CMD, "--l0: must be a number > 0, got '%s'", optarg);
+        return -1;
+      }
+      rq->has_l0 = 1;
+      break;
+    case O_PE:
+      if (!cli_number(CMD, "--pe", optarg, &rq->pe)) return -1;
+      if (!(rq->pe > 0.0)) {
+        cli_error(CMD, "--pe: must be a number > 0, got '%s'", optarg);
+        return -1;
+      }
+      rq->has_pe = 1;
+      break;
+    case O_DELTA0_GUESS:
+      if (!cli_number(CMD, "--delta0-guess", optarg, &rq->delta0_guess)) return -1;
+      rq->has_delta0_guess = 1;
+      break;
+    case O_L0_MAX:
+      if (!cli_number(CMD, "--l0-max", optarg, &rq->l0_max)) return -1;
+      if (!(rq->l0_max > 0.0)) {
+        cli_error(CMD, "--l0-max: must be a number > 0, got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_ALL: rq->all = 1; break;
+    case O_GUESS: rq->guess_path = optarg; break;
+    case O_SHAPE: rq->shape_path = optarg; break;
+    case O_RTOL:
+      if (!cli_number(CMD, "--rtol", optarg, &rq->rtol)) return -1;
+      if (!(rq->rtol >= 1e-14 && rq->rtol <= 1e-2)) {
+        cli_error(CMD, "--rtol: must lie in [1e-14, 1e-2], got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_ATOL:
+      if (!cli_number(CMD, "--atol", optarg, &rq->atol)) return -1;
+      if (!(rq->atol > 0.0 && rq->atol <= 1e-2)) {
+        cli_error(CMD, "--atol: must lie in (0, 1e-2], got '%s'", optarg);
+        return -1;
+      }
+      rq->has_atol = 1;
+      break;
+    case O_SHAPE_POINTS:
+      if (!cli_int(CMD, "--shape-points", optarg, 2, 1000000, &rq->shape_points)) return -1;
+      break;
+    case O_METHOD:
+      if (strcmp(optarg, "variational") == 0) rq->method = BALLOON_SENS_VARIATIONAL;
+      else if (strcmp(optarg, "cvodes") == 0) rq->method = BALLOON_SENS_CVODES;
+      else {
+        cli_error(CMD, "--method: expected variational or cvodes, got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_HELP:
+      usage(stdout);
+      return 1;
+    case ':':
+      cli_error(CMD, "%s: needs a value", argv[optind - 1]);
+      return -1;
+    default:
+      cli_error(CMD, "unknown option '%s' (see 'balloon solve --help')", argv[optind - 1]);
+      return -1;
+    }
+  }
+  if (optind < argc) {
+    cli_error(CMD, "unexpected argument '%s'", argv[optind]);
+    return -1;
+  }
+  const char *why;
+  if (balloon_model_check(&rq->model, &why) != 0) {
+    cli_error(CMD, "%s", why);
+    return -1;
+  }
+  int targets = rq->has_delta0 + rq->has_l0 + rq->has_pe;
+  if (targets > 1) {
+    cli_error(CMD, "give only one of --delta0, --l0 and --pe");
+    return -1;
+  }
+  if (targets == 0 && !rq->guess_path) {
+    cli_error(CMD, "nothing to solve for: give --delta0, --l0, --pe or --guess");
+    return -1;
+  }
+  if (rq->all && !rq->has_pe) {
+    cli_error(CMD, "--all lists the balloons of one eyelet tension: it needs --pe");
+    return -1;
+  }
+  if (rq->all && rq->guess_path) {
+    cli_error(CMD, "--all scans for every balloon: it takes no --guess");
+    return -1;
+  }
+  if (rq->has_delta0_guess && !rq->has_pe) {
+    cli_error(CMD, "--delta0-guess picks among the balloons of one eyelet tension: it needs --pe");
+    return -1;
+  }
+  if (!rq->has_atol) rq->atol = 1e-2 * rq->rtol;
+  if (rq->has_delta0) {
+    rq->l0 = balloon_l0_of_delta0(&rq->model, rq->delta0);
+    rq->has_l0 = 1;
+  }
+  return 0;
+}
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Explain a failed solve on stderr: the cause, and what was reached. */
+static void explain(const request *rq, int st, const balloon_solution *sol)
+{
+  const balloon_model *m = &rq->model;
+  switch (st) {
+  case BALLOON_EFOLD:
+    cli_error(CMD, "no convergence: the branch folds back at l0 = %.6g (Δ0 = %.6g, p_e = %.6g) "
+              "before reaching the target; try --pe with --delta0-guess, or --guess",
+              sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0), sol->shot.pe);
+    break;
+  case BALLOON_EUNBOUNDED:
+    cli_error(CMD, "no balloon: the branch from the straight string runs off to unbounded tension "
+              "near l0 = %.6g (Δ0 = %.6g) before reaching the target; try --pe with --delta0-guess",
+              sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0));
+    break;
+  case BALLOON_ENOTFOUND:
+    cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->pe,
+              rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
+    break;
+  case BALLOON_ENOCONV:
+    cli_error(CMD, "no convergence: Newton's method stopped with residual %.3e after %d iterations",
+              sol->residual, sol->newton_iterations);
+    break;
+  default:
+    cli_error(CMD, "no convergence: %s", balloon_strerror(st));
+    break;
+  }
+}
+
+static int by_target(const request *rq, const balloon_solution *list, int n)
+{
+  int best = 0;
+  for (int k = 1; k < n; k++) {
+    if (!rq->has_delta0_guess) break;   /* list is sorted by l0: the shortest first */
+    double dk = fabs(balloon_delta0_of_l0(&rq->model, list[k].shot.l0) - rq->delta0_guess);
+    double db = fabs(balloon_delta0_of_l0(&rq->model, list[best].shot.l0) - rq->delta0_guess);
+    if (dk < db) best = k;
+  }
+  return best;
+}
+
+static void shape_name(const char *path, int k, char *out, size_t len)
+{
+  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+  if (dot && (!slash || dot > slash))
+    snprintf(out, len, "%.*s-%d%s", (int)(dot - path), path, k, dot);
+  else
+    snprintf(out, len, "%s-%d", path, k);
+}
+
+int cmd_solve(int argc, char **argv)
+{
+  request rq;
+  int pr = parse(argc, argv, &rq);
+  if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+
+  balloon_shot guess = {0};
+  if (rq.guess_path) {
+    char err[512];
+    if (report_read_guess(rq.guess_path, &guess, err, sizeof err) != 0) {
+      cli_error(CMD, "--guess: %s", err);
+      return EXIT_USAGE;
+    }
+  }
+
+  balloon_solver *s = balloon_solver_create(&rq.model, rq.method);
+  if (!s) {
+    cli_error(CMD, "out of memory");
+    return EXIT_NOSOLVE;
+  }
+  balloon_solver_set_tolerances(s, rq.rtol, rq.atol, 0.0);
+  if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
+  const balloon_model *m = balloon_solver_model(s);
+
+  double t0 = now();
+  enum { MAXSOL = 64 };
+  balloon_solution list[MAXSOL];
+  int nsol = 0, st;
+  memset(list, 0, sizeof list);
+  if (rq.guess_path) {
+    list[0].shot = guess;
+    balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+    st = balloon_solver_newton(s, fix, &list[0]);
+    if (st == BALLOON_OK && rq.has_l0) st = balloon_solver_step(s, fix, rq.l0, &list[0]);
+    if (st == BALLOON_OK && rq.has_pe) st = balloon_solver_step(s, fix, rq.pe, &list[0]);
+    nsol = 1;
+  } else if (rq.has_l0) {
+    st = balloon_solve_l0(s, rq.l0, &list[0]);
+    nsol = 1;
+  } else {
+    st = balloon_solve_pe(s, rq.pe, list, MAXSOL, &nsol);
+    if (st == BALLOON_OK && !rq.all) {
+      list[0] = list[by_target(&rq, list, nsol)];
+      nsol = 1;
+    }
+  }
+  double seconds = now() - t0;
+  if (st != BALLOON_OK) {
+    explain(&rq, st, &list[0]);
+    balloon_solver_free(s);
+    return EXIT_NOSOLVE;
+  }
+
+  report_meta meta = {rq.rtol, rq.atol, rq.method, seconds};
+  json_t *out = rq.all ? json_array() : NULL;
+  int rc = 0;
+  for (int k = 0; k < nsol && rc == 0; k++) {
+    balloon_profile prof;
+    char path[4200];
+    const char *shape = rq.shape_path;
+    if (shape && rq.all) {
+      shape_name(rq.shape_path, k + 1, path, sizeof path);
+      shape = path;
+    }
+    st = report_profile(balloon_solver_shooter(s), m, &list[k].shot, (int)rq.shape_points, shape, &prof);
+    if (st != BALLOON_OK) {
+      if (st == BALLOON_EIO) {
+        cli_error(CMD, "--shape: cannot write '%s'", shape);
+        rc = EXIT_IO;
+      } else {
+        cli_error(CMD, "profile of the solution failed: %s", balloon_strerror(st));
+        rc = EXIT_NOSOLVE;
+      }
+      break;
+    }
+    json_t *j = report_solution(m, &list[k], &prof, &meta);
+    if (rq.all) json_array_append_new(out, j);
+    else out = j;
+  }
+  if (rc == 0) report_print(out);
+  json_decref(out);
+  balloon_solver_free(s);
+  return rc;
+}

@@ -1,0 +1,7 @@
+/* commands.h — the subcommands of `balloon`; each takes argv from its own name. */
+#ifndef BALLOON_CLI_COMMANDS_H
+#define BALLOON_CLI_COMMANDS_H
+
+int cmd_solve(int argc, char **argv);
+
+#endif

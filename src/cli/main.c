@@ -1,0 +1,38 @@
+/* main.c — the `balloon` program: dispatch to a subcommand. */
+#include <stdio.h>
+#include <string.h>
+
+#include "commands.h"
+#include "options.h"
+
+static void usage(FILE *fp)
+{
+  fputs("usage: balloon COMMAND [OPTIONS]\n"
+        "\n"
+        "commands:\n"
+        "  solve     find a steady balloon (one JSON object on stdout)\n"
+        "  version   print the program version\n"
+        "\n"
+        "'balloon COMMAND --help' lists a command's options.\n", fp);
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 2) {
+    usage(stderr);
+    return EXIT_USAGE;
+  }
+  const char *cmd = argv[1];
+  if (strcmp(cmd, "solve") == 0) return cmd_solve(argc - 1, argv + 1);
+  if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
+    printf("balloon %s\n", BALLOON_VERSION);
+    return 0;
+  }
+  if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
+    usage(stdout);
+    return 0;
+  }
+  fprintf(stderr, "balloon: unknown command '%s'\n", cmd);
+  usage(stderr);
+  return EXIT_USAGE;
+}

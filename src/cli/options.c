@@ -1,0 +1,98 @@
+/* options.c — number parsing and error messages for the command line. */
+#include "options.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <stddef.h>
+#include <string.h>
+
+void cli_error(const char *cmd, const char *fmt, ...)
+{
+  va_list ap;
+  fprintf(stderr, "balloon %s: ", cmd);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+}
+
+bool cli_number(const char *cmd, const char *opt, const char *text, double *out)
+{
+  char *end;
+  errno = 0;
+  double v = strtod(text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+    cli_error(cmd, "%s: expected a number, got '%s'", opt, text);
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out)
+{
+  char *end;
+  errno = 0;
+  long v = strtol(text, &end, 10);
+  if (end == text || *end != '\0' || errno == ERANGE || v < lo || v > hi) {
+    cli_error(cmd, "%s: expected a whole number from %ld to %ld, got '%s'", opt, lo, hi, text);
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+int cli_model_option(const char *cmd, const char *name, const char *value, balloon_model *m)
+{
+  double v;
+  if (strcmp(name, "Lambda") == 0) {
+    if (strcmp(value, "eyelet") == 0) {
+      m->lambda_mode = BALLOON_LAMBDA_EYELET;
+      return 1;
+    }
+    if (!cli_number(cmd, "--Lambda", value, &v)) return -1;
+    if (!(v >= 1.0)) {
+      cli_error(cmd, "--Lambda: must be 'eyelet' or a number >= 1, got '%s'", value);
+      return -1;
+    }
+    m->lambda_mode = BALLOON_LAMBDA_FIXED;
+    m->Lambda = v;
+    return 1;
+  }
+  if (strcmp(name, "model") == 0) {
+    if (strcmp(value, "auto") == 0) m->kind = BALLOON_KIND_AUTO;
+    else if (strcmp(value, "planar") == 0) m->kind = BALLOON_KIND_PLANAR;
+    else if (strcmp(value, "drag") == 0) m->kind = BALLOON_KIND_DRAG;
+    else {
+      cli_error(cmd, "--model: expected auto, planar or drag, got '%s'", value);
+      return -1;
+    }
+    return 1;
+  }
+  static const struct {
+    const char *name;
+    size_t offset;
+    bool positive;   /* > 0, else ≥ 0 */
+  } table[] = {
+    {"gamma", offsetof(balloon_model, gamma), true},
+    {"h", offsetof(balloon_model, h), true},
+    {"dn", offsetof(balloon_model, dn), false},
+    {"b", offsetof(balloon_model, b), false},
+  };
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
+    if (strcmp(name, table[i].name) != 0) continue;
+    char opt[32];
+    snprintf(opt, sizeof opt, "--%s", name);
+    if (!cli_number(cmd, opt, value, &v)) return -1;
+    if (table[i].positive ? !(v > 0.0) : !(v >= 0.0)) {
+      cli_error(cmd, "%s: must be a number %s 0, got '%s'", opt, table[i].positive ? ">" : ">=", value);
+      return -1;
+    }
+    *(double *)((char *)m + table[i].offset) = v;
+    return 1;
+  }
+  return 0;
+}

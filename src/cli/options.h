@@ -1,0 +1,27 @@
+/* options.h — strict parsing of command-line values, with messages that
+ * name the option at fault. */
+#ifndef BALLOON_CLI_OPTIONS_H
+#define BALLOON_CLI_OPTIONS_H
+
+#include <stdbool.h>
+
+/* Print "balloon CMD: MESSAGE" on stderr (printf-style). */
+void cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Parse a finite number; on failure print an error naming opt and return false. */
+bool cli_number(const char *cmd, const char *opt, const char *text, double *out);
+
+/* Parse an integer in [lo, hi]. */
+bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
+
+/* Exit codes of the balloon program. */
+enum { EXIT_USAGE = 2, EXIT_NOSOLVE = 3, EXIT_IO = 4 };
+
+#endif
+
+#include "balloon/model.h"
+
+/* Model options shared by the subcommands: --gamma --h --dn --b --Lambda
+ * --model.  Returns 1 if name was a model option and value was valid, 0 if
+ * name is not a model option, -1 (message printed) if value was invalid. */
+int cli_model_option(const char *cmd, const char *name, const char *value, balloon_model *m);

@@ -1,0 +1,33 @@
+/* report.h — what `balloon` prints and writes: a solution as JSON, its
+ * shape as CSV, and a previous solution read back as a guess. */
+#ifndef BALLOON_CLI_REPORT_H
+#define BALLOON_CLI_REPORT_H
+
+#include <jansson.h>
+
+#include "balloon/profile.h"
+#include "balloon/solve.h"
+
+typedef struct {
+  double rtol, atol;
+  balloon_sens_method method;
+  double seconds;          /* wall time of the solve */
+} report_meta;
+
+/* Profile the solution (one sampled shot) and, if shape_path is not NULL,
+ * write its shape atomically as CSV s,x,y,z,r,lambda,p.  Returns a
+ * balloon_status; BALLOON_EIO when the file cannot be written. */
+int report_profile(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
+                   int points, const char *shape_path, balloon_profile *out);
+
+json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
+                        const balloon_profile *pr, const report_meta *meta);
+
+/* Read pe, alpha, beta, l0 from a JSON object (or the first of an array)
+ * written by `balloon solve`.  0 on success, else a message in err. */
+int report_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen);
+
+/* Print JSON on stdout, 17 significant digits, then a newline. */
+int report_print(json_t *j);
+
+#endif

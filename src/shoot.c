@@ -1,0 +1,561 @@
+/* shoot.c — shots from the fixed eyelet with CVODES, with forward sensitivities.
+ *
+ * Two ways to integrate S = ∂y/∂q are offered behind one interface:
+ *  - variational: the n·(1 + N_s) system (y, S_1, …, S_Ns) as one CVODE
+ *    vector, every component under error control;
+ *  - cvodes: CVODES's own forward-sensitivity module (staggered,
+ *    with error control on the sensitivities).
+ * Both use Adams with fixed-point iteration (the problem is not stiff) and
+ * the same directional derivative from rhs.c.  One CVODE memory block is
+ * kept per sensitivity count, re-initialised for every shot.
+ *
+ * With Λ a number the law has a kink at p = p_Λ; a root function stops
+ * the integrator there and it restarts, rather than stepping across. */
+#include "balloon/shoot.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "balloon/status.h"
+#include "rhs.h"
+
+enum { MAX_STATES = 6, MAX_ROOTS = 4 };
+
+typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS } root_kind;
+
+typedef struct {
+  void *cv;
+  int n, ns;               /* states and sensitivities it was built for */
+  N_Vector y;
+  N_Vector *yS;            /* cvodes method only */
+  SUNNonlinearSolver nls, nlsS;
+  int nroots;
+  N_Vector q;              /* quadrature l1 = ∫ λ ds, sampled shots only */
+  int quad_on;
+} instance;
+
+struct balloon_shooter {
+  SUNContext ctx;
+  const balloon_model *model;
+  balloon_sens_method method;
+  double rtol, atol;
+  instance inst[BALLOON_NSENS + 1];
+
+  /* the shot in progress */
+  balloon_rhs rhs;
+  int n, ns;
+  balloon_sens q_of[BALLOON_NSENS];       /* sensitivity column → quantity */
+  balloon_sens_term term[BALLOON_NSENS];
+  root_kind roots[MAX_ROOTS];
+  int nroots;
+  int rhs_status;
+  double cache_y[MAX_STATES];             /* cvodes method: f and fS share loc */
+  balloon_local cache_loc;
+  int cache_valid;
+
+  long shots, steps;
+};
+
+const char *balloon_sens_method_name(balloon_sens_method m)
+{
+  return m == BALLOON_SENS_CVODES ? "cvodes" : "variational";
+}
+
+static void quiet(int code, const char *module, const char *fn, char *msg, void *data)
+{
+  (void)code; (void)module; (void)fn; (void)msg; (void)data;
+}
+
+balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_method method)
+{
+  balloon_shooter *sh = calloc(1, sizeof *sh);
+  if (!sh) return NULL;
+  if (SUNContext_Create(NULL, &sh->ctx) != 0) {
+    free(sh);
+    return NULL;
+  }
+  sh->model = m;
+  sh->method = method;
+  sh->rtol = 1e-8;
+  sh->atol = 1e-10;
+  sh->rhs.model = m;
+  return sh;
+}
+
+static void instance_free(instance *in)
+{
+  if (in->cv) CVodeFree(&in->cv);
+  if (in->yS) N_VDestroyVectorArray(in->yS, in->ns);
+  if (in->y) N_VDestroy(in->y);
+  if (in->q) N_VDestroy(in->q);
+  if (in->nls) SUNNonlinSolFree(in->nls);
+  if (in->nlsS) SUNNonlinSolFree(in->nlsS);
+  memset(in, 0, sizeof *in);
+}
+
+void balloon_shooter_free(balloon_shooter *sh)
+{
+  if (!sh) return;
+  for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
+  SUNContext_Free(&sh->ctx);
+  free(sh);
+}
+
+void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
+{
+  sh->rtol = rtol;
+  sh->atol = atol;
+  for (int k = 0; k <= BALLOON_NSENS; k++)
+    if (sh->inst[k].cv) {
+      CVodeSStolerances(sh->inst[k].cv, rtol, atol);
+      if (sh->inst[k].yS) {
+        double abstol[BALLOON_NSENS];
+        for (int j = 0; j < sh->inst[k].ns; j++) abstol[j] = atol;
+        CVodeSensSStolerances(sh->inst[k].cv, rtol, abstol);
+      }
+    }
+}
+
+void balloon_shooter_counts(const balloon_shooter *sh, long *shots, long *steps)
+{
+  if (shots) *shots = sh->shots;
+  if (steps) *steps = sh->steps;
+}
+
+/* ---- CVODE callbacks ------------------------------------------------- */
+
+static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
+{
+  (void)s;
+  balloon_shooter *sh = data;
+  const double *y = N_VGetArrayPointer(Y);
+  double *yd = N_VGetArrayPointer(Ydot);
+  balloon_local loc;
+  int st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
+  if (st != BALLOON_OK) {
+    sh->rhs_status = st;
+    return 1;                       /* recoverable: CVODE cuts the step */
+  }
+  const int n = sh->n;
+  for (int k = 0; k < sh->ns; k++)
+    balloon_rhs_direction(&sh->rhs, &loc, y, y + n * (k + 1), &sh->term[k], yd + n * (k + 1));
+  return 0;
+}
+
+static int local_at(balloon_shooter *sh, const double *y, double *yd)
+{
+  int st = balloon_rhs_eval(&sh->rhs, y, &sh->cache_loc, yd);
+  if (st != BALLOON_OK) {
+    sh->rhs_status = st;
+    sh->cache_valid = 0;
+    return 1;
+  }
+  memcpy(sh->cache_y, y, sizeof(double) * sh->n);
+  sh->cache_valid = 1;
+  return 0;
+}
+
+static int f_state(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
+{
+  (void)s;
+  return local_at(data, N_VGetArrayPointer(Y), N_VGetArrayPointer(Ydot));
+}
+
+static int f_sens(int Ns, sunrealtype s, N_Vector Y, N_Vector Ydot, N_Vector *yS,
+                  N_Vector *ySdot, void *data, N_Vector tmp1, N_Vector tmp2)
+{
+  (void)s; (void)Ydot; (void)tmp1; (void)tmp2;
+  balloon_shooter *sh = data;
+  const double *y = N_VGetArrayPointer(Y);
+  if (!sh->cache_valid || memcmp(sh->cache_y, y, sizeof(double) * sh->n) != 0)
+    if (local_at(sh, y, NULL)) return 1;
+  for (int k = 0; k < Ns; k++)
+    balloon_rhs_direction(&sh->rhs, &sh->cache_loc, y, N_VGetArrayPointer(yS[k]),
+                          &sh->term[k], N_VGetArrayPointer(ySdot[k]));
+  return 0;
+}
+
+static int f_quad(sunrealtype s, N_Vector Y, N_Vector qdot, void *data)
+{
+  (void)s;
+  balloon_shooter *sh = data;
+  balloon_local loc;
+  int st = balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(Y), &loc, NULL);
+  if (st != BALLOON_OK) {
+    sh->rhs_status = st;
+    return 1;
+  }
+  NV_Ith_S(qdot, 0) = loc.st.lambda;
+  return 0;
+}
+
+static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
+{
+  (void)s;
+  balloon_shooter *sh = data;
+  const double *y = N_VGetArrayPointer(Y);
+  const bool planar = sh->n == 4;
+  double x = y[0], yy = planar ? 0.0 : y[1], z = planar ? y[1] : y[2];
+  const double *T = planar ? y + 2 : y + 3;
+  double Tx = T[0], Ty = planar ? 0.0 : T[1], Tz = planar ? T[1] : T[2];
+  for (int i = 0; i < sh->nroots; i++) {
+    switch (sh->roots[i]) {
+    case ROOT_KINK: g[i] = sqrt(Tx * Tx + Ty * Ty + Tz * Tz) - sh->rhs.mat.p_Lambda; break;
+    case ROOT_GROUND: g[i] = z; break;
+    case ROOT_SIGMA: g[i] = x * Tx + yy * Ty; break;
+    case ROOT_AXIS: g[i] = x; break;
+    }
+  }
+  return 0;
+}
+
+/* ---- set-up of one shot ------------------------------------------------ */
+
+static int instance_get(balloon_shooter *sh, instance **out)
+{
+  instance *in = &sh->inst[sh->ns];
+  if (in->cv && in->n == sh->n) {
+    *out = in;
+    return BALLOON_OK;
+  }
+  instance_free(in);
+  in->n = sh->n;
+  in->ns = sh->ns;
+  const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
+  long len = var ? (long)sh->n * (1 + sh->ns) : sh->n;
+  in->y = N_VNew_Serial(len, sh->ctx);
+  in->cv = CVodeCreate(CV_ADAMS, sh->ctx);
+  if (!in->y || !in->cv) goto fail;
+  N_VConst(0.0, in->y);
+  if (CVodeInit(in->cv, var ? f_variational : f_state, 0.0, in->y) != CV_SUCCESS) goto fail;
+  CVodeSetErrHandlerFn(in->cv, quiet, NULL);
+  CVodeSetUserData(in->cv, sh);
+  CVodeSStolerances(in->cv, sh->rtol, sh->atol);
+  CVodeSetMaxNumSteps(in->cv, 100000);
+  in->nls = SUNNonlinSol_FixedPoint(in->y, 0, sh->ctx);
+  if (!in->nls || CVodeSetNonlinearSolver(in->cv, in->nls) != CV_SUCCESS) goto fail;
+  if (!var && sh->ns > 0) {
+    in->yS = N_VCloneVectorArray(sh->ns, in->y);
+    if (!in->yS) goto fail;
+    for (int k = 0; k < sh->ns; k++) N_VConst(0.0, in->yS[k]);
+    if (CVodeSensInit(in->cv, sh->ns, CV_STAGGERED, f_sens, in->yS) != CV_SUCCESS) goto fail;
+    double abstol[BALLOON_NSENS];
+    for (int k = 0; k < sh->ns; k++) abstol[k] = sh->atol;
+    CVodeSensSStolerances(in->cv, sh->rtol, abstol);
+    CVodeSetSensErrCon(in->cv, SUNTRUE);
+    in->nlsS = SUNNonlinSol_FixedPointSens(sh->ns, in->y, 0, sh->ctx);
+    if (!in->nlsS || CVodeSetNonlinearSolverSensStg(in->cv, in->nlsS) != CV_SUCCESS) goto fail;
+  }
+  *out = in;
+  return BALLOON_OK;
+fail:
+  instance_free(in);
+  return BALLOON_ENOMEM;
+}
+
+/* Resolve Λ, the sensitivity columns and the initial state. */
+static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
+                    double *y0, double S0[][MAX_STATES])
+{
+  const balloon_model *m = sh->model;
+  const bool planar = balloon_model_planar(m);
+  const bool eyelet = m->lambda_mode == BALLOON_LAMBDA_EYELET;
+  sh->n = planar ? 4 : 6;
+  sh->rhs.mat = balloon_model_material(m, shot->pe);
+  sh->rhs.mat.want_db = (mask & BALLOON_SENS_BIT(BALLOON_D_B)) != 0;
+  sh->rhs.lambda_guess = 0.0;
+  sh->rhs_status = BALLOON_OK;
+  sh->cache_valid = 0;
+  balloon_eyelet_stretch es = {0};
+  if (eyelet) es = balloon_eyelet_stretch_of(m->gamma, shot->pe);
+
+  double ca = cos(shot->alpha), sa = sin(shot->alpha);
+  double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta);
+  double dir[3] = {sa * cb, sa * sb, -ca};
+  double dalpha[3] = {ca * cb, ca * sb, sa};
+  double dbeta[3] = {-sa * sb, sa * cb, 0.0};
+  double pe = shot->pe;
+
+  /* full 6-vector, then packed to the planar layout if needed */
+  double full[MAX_STATES] = {0.0, 0.0, m->h, pe * dir[0], pe * dir[1], pe * dir[2]};
+  const int pack[4] = {0, 2, 3, 5};
+
+  sh->ns = 0;
+  for (int q = 0; q < BALLOON_NSENS; q++) {
+    if (!(mask & BALLOON_SENS_BIT(q))) continue;
+    if (planar && q == BALLOON_D_BETA) continue;
+    int k = sh->ns++;
+    sh->q_of[k] = (balloon_sens)q;
+    balloon_sens_term t = {0.0, 0.0, 0.0, false};
+    double s0[MAX_STATES] = {0};
+    switch ((balloon_sens)q) {
+    case BALLOON_D_PE:
+      for (int i = 0; i < 3; i++) s0[3 + i] = dir[i];
+      if (eyelet) t.Lambda = es.dpe;
+      break;
+    case BALLOON_D_ALPHA:
+      for (int i = 0; i < 3; i++) s0[3 + i] = pe * dalpha[i];
+      break;
+    case BALLOON_D_BETA:
+      for (int i = 0; i < 3; i++) s0[3 + i] = pe * dbeta[i];
+      break;
+    case BALLOON_D_GAMMA:
+      t.gamma = 1.0;
+      if (eyelet) t.Lambda = es.dgamma;
+      break;
+    case BALLOON_D_H: s0[2] = 1.0; break;
+    case BALLOON_D_DN: t.dn = true; break;
+    case BALLOON_D_B: t.b = 1.0; break;
+    case BALLOON_D_LAMBDA:
+      if (!eyelet) t.Lambda = 1.0;   /* with Λ = λ_e, Λ is not a free parameter */
+      break;
+    case BALLOON_NSENS: break;
+    }
+    sh->term[k] = t;
+    for (int i = 0; i < sh->n; i++) S0[k][i] = planar ? s0[pack[i]] : s0[i];
+  }
+  for (int i = 0; i < sh->n; i++) y0[i] = planar ? full[pack[i]] : full[i];
+
+  sh->nroots = 0;
+  if (!eyelet && (m->b > 0.0 || sh->rhs.mat.want_db)) sh->roots[sh->nroots++] = ROOT_KINK;
+}
+
+/* Load y0 and S0 into the instance and restart CVODE at s. */
+static int restart(balloon_shooter *sh, instance *in, double s, const double *y0,
+                   double S0[][MAX_STATES], double s_stop, int quad, double q0)
+{
+  double *y = N_VGetArrayPointer(in->y);
+  const int n = sh->n;
+  if (sh->method == BALLOON_SENS_VARIATIONAL) {
+    memcpy(y, y0, sizeof(double) * n);
+    for (int k = 0; k < sh->ns; k++) memcpy(y + n * (k + 1), S0[k], sizeof(double) * n);
+  } else {
+    memcpy(y, y0, sizeof(double) * n);
+    for (int k = 0; k < sh->ns; k++) memcpy(N_VGetArrayPointer(in->yS[k]), S0[k], sizeof(double) * n);
+  }
+  if (CVodeReInit(in->cv, s, in->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
+  if (in->yS && CVodeSensReInit(in->cv, CV_STAGGERED, in->yS) != CV_SUCCESS) return BALLOON_EINTEGRATE;
+  if (quad) {
+    if (!in->q && !(in->q = N_VNew_Serial(1, sh->ctx))) return BALLOON_ENOMEM;
+    NV_Ith_S(in->q, 0) = q0;
+    int qf = in->quad_on ? CVodeQuadReInit(in->cv, in->q) : CVodeQuadInit(in->cv, f_quad, in->q);
+    if (qf != CV_SUCCESS) return BALLOON_EINTEGRATE;
+    in->quad_on = 1;
+    CVodeQuadSStolerances(in->cv, sh->rtol, sh->atol);
+    CVodeSetQuadErrCon(in->cv, SUNTRUE);
+  } else if (in->quad_on) {
+    CVodeQuadFree(in->cv);
+    in->quad_on = 0;
+  }
+  if (in->nroots != sh->nroots || sh->nroots > 0) {
+    if (CVodeRootInit(in->cv, sh->nroots, sh->nroots ? g_roots : NULL) != CV_SUCCESS)
+      return BALLOON_EINTEGRATE;
+    in->nroots = sh->nroots;
+    if (sh->nroots) {
+      int dir[MAX_ROOTS];
+      for (int i = 0; i < sh->nroots; i++) dir[i] = sh->roots[i] == ROOT_GROUND ? -1 : 0;
+      CVodeSetRootDirection(in->cv, dir);
+      CVodeSetNoInactiveRootWarn(in->cv);
+    }
+  }
+  CVodeSetStopTime(in->cv, s_stop);
+  return BALLOON_OK;
+}
+
+/* Current state and sensitivities out of the instance. */
+static void current(balloon_shooter *sh, instance *in, double *y, double S[][MAX_STATES])
+{
+  const int n = sh->n;
+  const double *v = N_VGetArrayPointer(in->y);
+  memcpy(y, v, sizeof(double) * n);
+  if (!S) return;
+  if (sh->method == BALLOON_SENS_VARIATIONAL) {
+    for (int k = 0; k < sh->ns; k++) memcpy(S[k], v + n * (k + 1), sizeof(double) * n);
+  } else if (sh->ns > 0) {
+    double s;
+    CVodeGetSens(in->cv, &s, in->yS);
+    for (int k = 0; k < sh->ns; k++) memcpy(S[k], N_VGetArrayPointer(in->yS[k]), sizeof(double) * n);
+  }
+}
+
+static void to_space(int n, const double *y, double *r, double *T)
+{
+  if (n == 4) {
+    r[0] = y[0]; r[1] = 0.0; r[2] = y[1];
+    T[0] = y[2]; T[1] = 0.0; T[2] = y[3];
+  } else {
+    for (int i = 0; i < 3; i++) { r[i] = y[i]; T[i] = y[3 + i]; }
+  }
+}
+
+typedef struct {
+  int n_grid;              /* sampled mode: grid points, else 0 */
+  balloon_sample_fn fn;
+  void *ctx;
+  int stop_at_ground;
+  double *l1;              /* sampled mode: deformed length ∫ λ ds */
+} run_opts;
+
+static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind kind,
+                const run_opts *o)
+{
+  balloon_sample smp;
+  double y[MAX_STATES];
+  current(sh, in, y, NULL);
+  to_space(sh->n, y, smp.r, smp.T);
+  smp.s = s;
+  smp.kind = kind;
+  balloon_local loc;
+  int st = balloon_rhs_eval(&sh->rhs, y, &loc, NULL);
+  if (st != BALLOON_OK) return st;
+  smp.p = loc.p;
+  smp.lambda = loc.st.lambda;
+  return o->fn(o->ctx, &smp);
+}
+
+/* The integration loop shared by every kind of shot. */
+static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
+               const run_opts *o, balloon_shot_result *out)
+{
+  double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
+  if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
+    return BALLOON_EINVAL;
+  prepare(sh, shot, mask, y0, S0);
+  if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
+  if (o->n_grid) {
+    sh->roots[sh->nroots++] = ROOT_SIGMA;
+    if (sh->n == 4) sh->roots[sh->nroots++] = ROOT_AXIS;
+  }
+  instance *in;
+  int st = instance_get(sh, &in);
+  if (st != BALLOON_OK) return st;
+  const double l0 = shot->l0;
+  const int quad = o->n_grid > 0;
+  st = restart(sh, in, 0.0, y0, S0, l0, quad, 0.0);
+  if (st != BALLOON_OK) return st;
+  sh->shots++;
+
+  long steps = 0, nst;
+  double s = 0.0, last_kink = -1.0;
+  int grid_i = 0, finished = 0;
+  if (o->n_grid) {
+    st = emit(sh, in, 0.0, BALLOON_SAMPLE_GRID, o);
+    if (st) return st;
+    grid_i = 1;
+  }
+  while (!finished) {
+    double tout = o->n_grid ? (grid_i == o->n_grid - 1 ? l0 : l0 * grid_i / (o->n_grid - 1)) : l0;
+    int flag = CVode(in->cv, tout, in->y, &s, CV_NORMAL);
+    if (flag < 0) {
+      CVodeGetNumSteps(in->cv, &nst);
+      sh->steps += steps + nst;
+      return sh->rhs_status != BALLOON_OK ? sh->rhs_status : BALLOON_EINTEGRATE;
+    }
+    if (flag == CV_ROOT_RETURN) {
+      int info[MAX_ROOTS];
+      CVodeGetRootInfo(in->cv, info);
+      for (int i = 0; i < sh->nroots; i++) {
+        if (!info[i]) continue;
+        switch (sh->roots[i]) {
+        case ROOT_GROUND: finished = 1; break;
+        case ROOT_SIGMA:
+          st = emit(sh, in, s, info[i] > 0 ? BALLOON_SAMPLE_RHO_MIN : BALLOON_SAMPLE_RHO_MAX, o);
+          if (st) return st;
+          break;
+        case ROOT_AXIS:
+          if (s > 0.0) {
+            st = emit(sh, in, s, BALLOON_SAMPLE_AXIS, o);
+            if (st) return st;
+          }
+          break;
+        case ROOT_KINK:
+          /* restart past the kink of the law; a root re-found within
+           * round-off of the last restart is the same crossing */
+          if (s - last_kink > 1e-12 * l0) {
+            double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES];
+            current(sh, in, y, S);
+            CVodeGetNumSteps(in->cv, &nst);
+            steps += nst;
+            double qv = 0.0;
+            if (quad) {
+              double sq;
+              CVodeGetQuad(in->cv, &sq, in->q);
+              qv = NV_Ith_S(in->q, 0);
+            }
+            st = restart(sh, in, s, y, S, l0, quad, qv);
+            if (st != BALLOON_OK) return st;
+            last_kink = s;
+          }
+          break;
+        }
+      }
+      continue;
+    }
+    if (o->n_grid && s >= tout) {
+      st = emit(sh, in, s, BALLOON_SAMPLE_GRID, o);
+      if (st) return st;
+      grid_i++;
+    }
+    if (s >= l0) finished = 1;
+  }
+  CVodeGetNumSteps(in->cv, &nst);
+  steps += nst;
+  sh->steps += steps;
+  if (quad && o->l1) {
+    double sq;
+    CVodeGetQuad(in->cv, &sq, in->q);
+    *o->l1 = NV_Ith_S(in->q, 0);
+  }
+
+  if (out) {
+    double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES], yd[MAX_STATES];
+    current(sh, in, y, S);
+    to_space(sh->n, y, out->r, out->T);
+    balloon_local loc;
+    st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
+    if (st != BALLOON_OK) return st;
+    for (int i = 0; i < 3; i++) out->slope[i] = loc.w[i];
+    memset(out->dr, 0, sizeof out->dr);
+    for (int k = 0; k < sh->ns; k++) {
+      double Tdummy[3];
+      to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
+    }
+    out->s_end = s;
+    out->steps = steps;
+    if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
+      return BALLOON_ENOTFOUND;
+  }
+  return BALLOON_OK;
+}
+
+int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
+                  balloon_shot_result *out)
+{
+  run_opts o = {0};
+  return run(sh, shot, mask, &o, out);
+}
+
+int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,
+                            balloon_shot_result *out)
+{
+  run_opts o = {0};
+  o.stop_at_ground = 1;
+  return run(sh, shot, 0, &o, out);
+}
+
+int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
+                          balloon_sample_fn fn, void *ctx, double *l1)
+{
+  run_opts o = {0};
+  o.l1 = l1;
+  o.n_grid = n < 2 ? 2 : n;
+  o.fn = fn;
+  o.ctx = ctx;
+  return run(sh, shot, 0, &o, NULL);
+}

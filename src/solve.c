@@ -1,0 +1,429 @@
+/* solve.c — the shooting residual as a square system for Newton, and the
+ * strategies that find balloons without a guessed angle (see solve.h). */
+#include "balloon/solve.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloon/status.h"
+#include "newton.h"
+
+enum { U_PE, U_ALPHA, U_BETA, U_L0, NU };
+
+struct balloon_solver {
+  balloon_model model;
+  balloon_shooter *sh;
+  cont_newton *newton[4];        /* by system size 2 or 3 */
+  double rtol, atol, ftol;
+  double l0_max;
+
+  /* the reduced system being solved */
+  double full[NU];
+  int active[3], nact;
+  int eq[3], neq;
+  int status;                    /* why the last residual evaluation failed */
+};
+
+double balloon_delta0_of_l0(const balloon_model *m, double l0) { return (l0 - m->h) / l0; }
+double balloon_l0_of_delta0(const balloon_model *m, double delta0) { return m->h / (1.0 - delta0); }
+
+balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_method method)
+{
+  balloon_solver *s = calloc(1, sizeof *s);
+  if (!s) return NULL;
+  s->model = *m;
+  s->sh = balloon_shooter_create(&s->model, method);
+  if (!s->sh) {
+    free(s);
+    return NULL;
+  }
+  s->l0_max = 0.0;
+  balloon_solver_set_tolerances(s, 1e-8, 1e-10, 0.0);
+  return s;
+}
+
+void balloon_solver_free(balloon_solver *s)
+{
+  if (!s) return;
+  for (int k = 0; k < 4; k++) cont_newton_free(s->newton[k]);
+  balloon_shooter_free(s->sh);
+  free(s);
+}
+
+balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }
+balloon_shooter *balloon_solver_shooter(balloon_solver *s) { return s->sh; }
+
+void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
+{
+  s->rtol = rtol;
+  s->atol = atol;
+  /* Newton need not chase the residual far below the integration error,
+   * but the computed residual is smooth enough that it costs one step */
+  s->ftol = ftol > 0.0 ? ftol : fmax(1e-3 * rtol, 1e-14);
+  balloon_shooter_set_tolerances(s->sh, rtol, atol);
+}
+
+void balloon_solver_set_l0_max(balloon_solver *s, double l0_max) { s->l0_max = l0_max; }
+
+static balloon_shot shot_of(const balloon_solver *s, const double *full)
+{
+  balloon_shot shot = {full[U_PE], full[U_ALPHA], 0.0, full[U_L0]};
+  if (!balloon_model_planar(&s->model)) shot.beta = full[U_BETA];
+  return shot;
+}
+
+int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4])
+{
+  unsigned mask = 0;
+  if (J) mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA)
+              | BALLOON_SENS_BIT(BALLOON_D_BETA);
+  balloon_shot_result res;
+  int st = balloon_shoot(s->sh, shot, mask, &res);
+  if (st != BALLOON_OK) return st;
+  const double target[3] = {1.0, 0.0, 0.0};
+  const bool planar = balloon_model_planar(&s->model);
+  const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
+  const int *eq = planar ? eq_planar : eq_drag, neq = planar ? 2 : 3;
+  for (int i = 0; i < 3; i++) {
+    R[i] = i < neq ? res.r[eq[i]] - target[eq[i]] : 0.0;
+    if (!J) continue;
+    for (int j = 0; j < 4; j++) J[i][j] = 0.0;
+    if (i >= neq) continue;
+    J[i][U_PE] = res.dr[BALLOON_D_PE][eq[i]];
+    J[i][U_ALPHA] = res.dr[BALLOON_D_ALPHA][eq[i]];
+    if (!planar) J[i][U_BETA] = res.dr[BALLOON_D_BETA][eq[i]];
+    J[i][U_L0] = res.slope[eq[i]];
+  }
+  return BALLOON_OK;
+}
+
+/* ---- the reduced square system ------------------------------------------ */
+
+static const balloon_sens sens_of_unknown[NU] = {BALLOON_D_PE, BALLOON_D_ALPHA, BALLOON_D_BETA,
+                                                 BALLOON_NSENS};
+
+static int reduced_fdf(const double *u, double *F, double *J, void *params)
+{
+  balloon_solver *s = params;
+  double full[NU];
+  memcpy(full, s->full, sizeof full);
+  unsigned mask = 0;
+  for (int j = 0; j < s->nact; j++) {
+    full[s->active[j]] = u[j];
+    if (J && s->active[j] != U_L0) mask |= BALLOON_SENS_BIT(sens_of_unknown[s->active[j]]);
+  }
+  balloon_shot shot = shot_of(s, full);
+  balloon_shot_result res;
+  int st = balloon_shoot(s->sh, &shot, mask, &res);
+  if (st != BALLOON_OK) {
+    s->status = st;
+    return 1;
+  }
+  const double target[3] = {1.0, 0.0, 0.0};
+  for (int i = 0; i < s->neq; i++) {
+    F[i] = res.r[s->eq[i]] - target[s->eq[i]];
+    if (!J) continue;
+    for (int j = 0; j < s->nact; j++) {
+      int a = s->active[j];
+      J[i + s->neq * j] = a == U_L0 ? res.slope[s->eq[i]] : res.dr[sens_of_unknown[a]][s->eq[i]];
+    }
+  }
+  return 0;
+}
+
+static int reduced_f(const double *u, double *F, void *params) { return reduced_fdf(u, F, NULL, params); }
+
+static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot *shot)
+{
+  const bool planar = balloon_model_planar(&s->model);
+  s->full[U_PE] = shot->pe;
+  s->full[U_ALPHA] = shot->alpha;
+  s->full[U_BETA] = planar ? 0.0 : shot->beta;
+  s->full[U_L0] = shot->l0;
+  s->nact = 0;
+  if (fix != BALLOON_FIX_PE) s->active[s->nact++] = U_PE;
+  s->active[s->nact++] = U_ALPHA;
+  if (!planar) s->active[s->nact++] = U_BETA;
+  if (fix != BALLOON_FIX_L0) s->active[s->nact++] = U_L0;
+  s->neq = 0;
+  s->eq[s->neq++] = 0;
+  if (!planar) s->eq[s->neq++] = 1;
+  s->eq[s->neq++] = 2;
+}
+
+int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *sol)
+{
+  setup_reduced(s, fix, &sol->shot);
+  const int n = s->nact;
+  if (!s->newton[n] && !(s->newton[n] = cont_newton_create(n))) return BALLOON_ENOMEM;
+  double u[3];
+  for (int j = 0; j < n; j++) u[j] = s->full[s->active[j]];
+  cont_system sys = {n, reduced_f, reduced_fdf, s};
+  cont_newton_opts o = cont_newton_defaults();
+  o.ftol = s->ftol;
+  o.accept = fmax(100.0 * s->ftol, 10.0 * s->rtol);
+  o.max_iter = 30;
+  cont_newton_stats stats;
+  long shots0, steps0, shots1, steps1;
+  balloon_shooter_counts(s->sh, &shots0, &steps0);
+  s->status = BALLOON_OK;
+  int st = cont_newton_solve(s->newton[n], &sys, u, &o, &stats);
+  balloon_shooter_counts(s->sh, &shots1, &steps1);
+  sol->shots += shots1 - shots0;
+  sol->steps += steps1 - steps0;
+  sol->newton_iterations = stats.iterations;
+  sol->residual = stats.residual;
+  if (st != CONT_OK)
+    return st == CONT_EFUNC && s->status != BALLOON_OK ? s->status : BALLOON_ENOCONV;
+  for (int j = 0; j < n; j++) s->full[s->active[j]] = u[j];
+  sol->shot = shot_of(s, s->full);
+  if (!(sol->shot.pe > 0.0) || !(sol->shot.l0 > 0.0)) return BALLOON_ENOCONV;
+  return BALLOON_OK;
+}
+
+/* ---- natural-parameter stepping ---------------------------------------- */
+
+static double fixed_value(const balloon_shot *x, balloon_fix fix) { return fix == BALLOON_FIX_L0 ? x->l0 : x->pe; }
+
+static void set_fixed(balloon_shot *x, balloon_fix fix, double v)
+{
+  if (fix == BALLOON_FIX_L0) x->l0 = v; else x->pe = v;
+}
+
+/* The eyelet stretch beyond which a branch is taken to run off to infinite
+ * tension (ten times the model's range). */
+static const double lambda_runaway = 30.0;
+
+int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, balloon_solution *sol)
+{
+  balloon_solution cur = *sol, prev = cur;
+  int have_prev = 0;
+  double q = fixed_value(&cur.shot, fix);
+  double span = fabs(target - q);
+  double h = fmin(span, fmax(0.05 * span, 0.02 * fabs(target)));
+  const double hmax = fmax(0.25 * span, 1e-3), hmin = 1e-7 * fmax(1.0, fabs(target));
+  const double dir = target >= q ? 1.0 : -1.0;
+  long shots = sol->shots, steps = sol->steps;
+  int st = BALLOON_OK;
+
+  while (fabs(target - q) > 0.0) {
+    double dq = fmin(h, fabs(target - q));
+    double qn = fabs(target - q) - dq <= hmin * 1e-3 ? target : q + dir * dq;
+    balloon_solution trial = cur;
+    trial.shots = trial.steps = 0;
+    if (have_prev) {
+      /* secant predictor through the last two points */
+      double qp = fixed_value(&prev.shot, fix), ratio = (qn - q) / (q - qp);
+      trial.shot.pe = cur.shot.pe + ratio * (cur.shot.pe - prev.shot.pe);
+      trial.shot.alpha = cur.shot.alpha + ratio * (cur.shot.alpha - prev.shot.alpha);
+      trial.shot.beta = cur.shot.beta + ratio * (cur.shot.beta - prev.shot.beta);
+      trial.shot.l0 = cur.shot.l0 + ratio * (cur.shot.l0 - prev.shot.l0);
+      if (!(trial.shot.pe > 0.0)) trial.shot.pe = cur.shot.pe;
+    }
+    set_fixed(&trial.shot, fix, qn);
+    balloon_shot predicted = trial.shot;
+    st = balloon_solver_newton(s, fix, &trial);
+    shots += trial.shots;
+    steps += trial.steps;
+    /* a corrector that lands far from the predictor has jumped branch */
+    int jumped = st == BALLOON_OK
+              && (fabs(trial.shot.alpha - predicted.alpha) > 0.2
+                  || fabs(trial.shot.pe - predicted.pe) > 0.3 * predicted.pe + 0.1
+                  || fabs(trial.shot.l0 - predicted.l0) > 0.3 * predicted.l0);
+    if (st == BALLOON_OK && !jumped && trial.newton_iterations <= 8) {
+      prev = cur;
+      cur = trial;
+      have_prev = 1;
+      q = qn;
+      if (trial.newton_iterations <= 3) h = fmin(1.6 * h, hmax);
+      if (balloon_model_eyelet_stretch(&s->model, cur.shot.pe) > lambda_runaway) {
+        st = BALLOON_EUNBOUNDED;
+        break;
+      }
+    } else {
+      h *= 0.4;
+      if (h < hmin) {
+        if (st == BALLOON_OK || st == BALLOON_ENOCONV) st = BALLOON_EFOLD;
+        break;
+      }
+      st = BALLOON_OK;
+    }
+  }
+  cur.shots = shots;
+  cur.steps = steps;
+  *sol = cur;
+  return st;
+}
+
+/* ---- from the straight string ------------------------------------------ */
+
+/* tension at stretch l for a string whose eyelet stretch is about l */
+static double straight_tension(const balloon_model *m, double l)
+{
+  if (m->lambda_mode == BALLOON_LAMBDA_EYELET) return m->gamma / 3.0 * (l - 1.0 / (l * l));
+  balloon_material mat;
+  balloon_material_init(&mat, m->gamma, m->b, m->Lambda);
+  return balloon_tension(&mat, l);
+}
+
+int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol)
+{
+  const balloon_model *m = &s->model;
+  if (!(l0 > 0.0) || !isfinite(l0)) return BALLOON_EINVAL;
+  memset(sol, 0, sizeof *sol);
+  const double L = hypot(m->h, 1.0);        /* distance between the eyelets */
+  /* Start where tension dominates the centrifugal load (p ≫ L²/8): the
+   * string is then nearly straight, with stretch L/l0 and angle atan(1/h). */
+  double lambda0 = balloon_virgin_stretch(m->gamma, 0.25 * L * L);
+  if (lambda0 < 1.05) lambda0 = 1.05;
+  double l0_start = fmin(l0, L / lambda0);
+  double lambda = L / l0_start;
+  sol->shot.pe = straight_tension(m, lambda);
+  sol->shot.alpha = atan2(1.0, m->h);
+  sol->shot.beta = 0.0;
+  sol->shot.l0 = l0_start;
+  int st = balloon_solver_newton(s, BALLOON_FIX_L0, sol);
+  if (st != BALLOON_OK) return st;
+  if (l0_start < l0) st = balloon_solver_step(s, BALLOON_FIX_L0, l0, sol);
+  return st;
+}
+
+/* ---- by eyelet tension: scan the launch angle --------------------------- */
+
+typedef struct {
+  double alpha, s_ground, miss;   /* miss = x − 1 where z reaches 0 */
+  int ok;
+} scan_point;
+
+static void scan_at(balloon_solver *s, double pe, double alpha, double l0_max, scan_point *pt)
+{
+  balloon_shot shot = {pe, alpha, 0.0, l0_max};
+  balloon_shot_result res;
+  pt->alpha = alpha;
+  pt->ok = balloon_shoot_to_ground(s->sh, &shot, &res) == BALLOON_OK;
+  if (pt->ok) {
+    pt->s_ground = res.s_end;
+    pt->miss = res.r[0] - 1.0;
+  }
+}
+
+static int already_found(const balloon_solution *list, int count, const balloon_solution *x)
+{
+  for (int k = 0; k < count; k++)
+    if (fabs(list[k].shot.alpha - x->shot.alpha) < 1e-6 && fabs(list[k].shot.l0 - x->shot.l0) < 1e-6
+        && fabs(list[k].shot.beta - x->shot.beta) < 1e-6)
+      return 1;
+  return 0;
+}
+
+static int by_l0(const void *a, const void *b)
+{
+  double la = ((const balloon_solution *)a)->shot.l0, lb = ((const balloon_solution *)b)->shot.l0;
+  return (la > lb) - (la < lb);
+}
+
+/* Roots of miss(α) at fixed p_e for the drag-free model, refined by Newton. */
+static int planar_roots(balloon_solver *s, double pe, balloon_solution *list, int max, int *count)
+{
+  enum { N = 241 };
+  const double amax = 1.5;
+  double l0_max = s->l0_max > 0.0 ? s->l0_max : 4.0 * s->model.h;
+  scan_point pts[N];
+  for (int i = 0; i < N; i++) scan_at(s, pe, -amax + 2.0 * amax * i / (N - 1), l0_max, &pts[i]);
+
+  int found = 0;
+  for (int i = 0; i + 1 < N; i++) {
+    scan_point a = pts[i], b = pts[i + 1];
+    if (!a.ok || !b.ok) continue;
+    int pair = (a.miss > 0.0) != (b.miss > 0.0);
+    /* a near-tangency between samples can hide two roots (near a fold in
+     * p_e): look inside the interval when |miss| has a local minimum there */
+    if (!pair && i > 0 && i + 2 < N && pts[i - 1].ok && pts[i + 2].ok) {
+      double m0 = fabs(pts[i - 1].miss), m1 = fabs(a.miss), m2 = fabs(b.miss), m3 = fabs(pts[i + 2].miss);
+      if (m1 <= m0 && m2 <= m3 && fmin(m1, m2) < 0.5) {
+        scan_point mid;
+        for (int k = 1; k < 8 && !pair; k++) {
+          scan_at(s, pe, a.alpha + (b.alpha - a.alpha) * k / 8.0, l0_max, &mid);
+          if (mid.ok && (mid.miss > 0.0) != (a.miss > 0.0)) {
+            b = mid;
+            pair = 1;
+          }
+        }
+        if (pair) {
+          /* the second root of the pair lies between mid and pts[i+1] */
+          scan_point c = pts[i + 1];
+          if ((c.miss > 0.0) != (b.miss > 0.0)) {
+            double w = b.miss / (b.miss - c.miss);
+            balloon_solution sol = {0};
+            sol.shot.pe = pe;
+            sol.shot.alpha = b.alpha + w * (c.alpha - b.alpha);
+            sol.shot.l0 = b.s_ground + w * (c.s_ground - b.s_ground);
+            if (balloon_solver_newton(s, BALLOON_FIX_PE, &sol) == BALLOON_OK && found < max
+                && !already_found(list, found, &sol))
+              list[found++] = sol;
+          }
+        }
+      }
+    }
+    if (!pair) continue;
+    double w = a.miss / (a.miss - b.miss);
+    balloon_solution sol = {0};
+    sol.shot.pe = pe;
+    sol.shot.alpha = a.alpha + w * (b.alpha - a.alpha);
+    sol.shot.l0 = a.s_ground + w * (b.s_ground - a.s_ground);
+    if (fabs(b.s_ground - a.s_ground) > 0.5 * fmax(a.s_ground, b.s_ground)) continue; /* a jump, not a root */
+    if (balloon_solver_newton(s, BALLOON_FIX_PE, &sol) == BALLOON_OK && found < max
+        && !already_found(list, found, &sol))
+      list[found++] = sol;
+  }
+  *count = found;
+  return BALLOON_OK;
+}
+
+int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count)
+{
+  if (!(pe > 0.0) || !isfinite(pe)) return BALLOON_EINVAL;
+  *count = 0;
+  balloon_model *m = &s->model;
+  if (balloon_model_planar(m)) {
+    planar_roots(s, pe, list, max, count);
+  } else {
+    /* with drag: find the drag-free balloons, then raise d_n to its value */
+    const balloon_model saved = *m;
+    m->dn = 0.0;
+    m->kind = BALLOON_KIND_PLANAR;
+    int n0 = 0;
+    planar_roots(s, pe, list, max, &n0);
+    *m = saved;
+    m->kind = BALLOON_KIND_DRAG;
+    int kept = 0;
+    for (int k = 0; k < n0; k++) {
+      balloon_solution sol = list[k];
+      double dn_target = saved.dn, dn = 0.0, h = 0.1 * dn_target;
+      int st = BALLOON_OK;
+      while (dn < dn_target && st == BALLOON_OK) {
+        double next = fmin(dn_target, dn + h);
+        balloon_solution trial = sol;
+        m->dn = next;
+        st = balloon_solver_newton(s, BALLOON_FIX_PE, &trial);
+        if (st == BALLOON_OK && fabs(trial.shot.l0 - sol.shot.l0) < 0.3 * sol.shot.l0) {
+          trial.shots += sol.shots;
+          trial.steps += sol.steps;
+          sol = trial;
+          dn = next;
+          h = fmin(1.5 * h, dn_target);
+        } else {
+          h *= 0.4;
+          st = h < 1e-6 * dn_target ? BALLOON_EFOLD : BALLOON_OK;
+        }
+      }
+      m->dn = dn_target;
+      if (st == BALLOON_OK && !already_found(list, kept, &sol)) list[kept++] = sol;
+    }
+    *m = saved;
+    *count = kept;
+  }
+  qsort(list, (size_t)*count, sizeof *list, by_l0);
+  return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;
+}
