@@ -168,7 +168,21 @@ int balloon_stretch_of(const balloon_material *m, double p, double guess,
     Q = gap_ratio(m, l, th);
     if (dl <= 2.0 * DBL_EPSILON * L || whi - wlo <= DBL_EPSILON * whi) break;
   }
-  softened_derivatives(m, l, th, w * sqrt(Q), out);
+  double u = w * sqrt(Q);
+  if (L - l > 1e-3 * L) {
+    /* Away from Λ the stretch itself is well conditioned: one Newton step
+     * in λ recovers the digits that λ = Λ − w² rounds away. */
+    double G = virgin_tension(m->gamma, l);
+    double f = log(G) - m->b * u - lnp;
+    double df = virgin_slope(m->gamma, l) / G + m->b * dtheta_of(l, th) / (2.0 * u);
+    double polished = l - f / df;
+    if (polished >= lv && polished < L) {
+      l = polished;
+      th = theta_of(l);
+      u = sqrt((L - l) * gap_ratio(m, l, th));
+    }
+  }
+  softened_derivatives(m, l, th, u, out);
   return BALLOON_OK;
 }
 

@@ -29,7 +29,11 @@ static int accumulate(void *data, const balloon_sample *smp)
   if (smp->lambda < o->lambda_min) o->lambda_min = smp->lambda;
   if (smp->lambda > o->lambda_max) o->lambda_max = smp->lambda;
   if (smp->kind == BALLOON_SAMPLE_AXIS && balloon_model_planar(a->model)) o->axis_crossings++;
-  if (smp->kind == BALLOON_SAMPLE_RHO_MIN && !balloon_model_planar(a->model)) o->axis_crossings++;
+  /* with drag the string passes by the axis rather than through it: count
+   * the interior minima of ρ that come within half an eyelet radius of it
+   * (a shallow dip near the rotating eyelet is no crossing) */
+  if (smp->kind == BALLOON_SAMPLE_RHO_MIN && !balloon_model_planar(a->model) && rho < 0.5)
+    o->axis_crossings++;
 
   double I = smp->lambda * smp->p + balloon_tension_work(&a->mat, smp->lambda, a->lambda_e)
            - a->lambda_e * a->pe + 0.5 * rho * rho;

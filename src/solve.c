@@ -152,7 +152,7 @@ static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot
   s->eq[s->neq++] = 2;
 }
 
-int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *sol)
+static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *sol, int max_iter)
 {
   setup_reduced(s, fix, &sol->shot);
   const int n = s->nact;
@@ -163,7 +163,13 @@ int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *
   cont_newton_opts o = cont_newton_defaults();
   o.ftol = s->ftol;
   o.accept = fmax(100.0 * s->ftol, 10.0 * s->rtol);
-  o.max_iter = 30;
+  o.max_iter = max_iter;
+  /* KINSOL's default cap (1000 |u|) lets one bad step throw the angles
+   * through hundreds of turns and l0 to thousands: each such shot is then
+   * hugely expensive and useless. */
+  double unorm = 0.0;
+  for (int j = 0; j < n; j++) unorm += u[j] * u[j];
+  o.max_step = 0.5 * (1.0 + sqrt(unorm));
   cont_newton_stats stats;
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
@@ -182,57 +188,76 @@ int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *
   return BALLOON_OK;
 }
 
+int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *sol)
+{
+  return newton_budget(s, fix, sol, 30);
+}
+
 /* ---- natural-parameter stepping ---------------------------------------- */
 
-static double fixed_value(const balloon_shot *x, balloon_fix fix) { return fix == BALLOON_FIX_L0 ? x->l0 : x->pe; }
+static double fixed_value(balloon_fix fix, const balloon_shot *x) { return fix == BALLOON_FIX_L0 ? x->l0 : x->pe; }
 
-static void set_fixed(balloon_shot *x, balloon_fix fix, double v)
+static void set_fixed(balloon_fix fix, balloon_shot *x, double q)
 {
-  if (fix == BALLOON_FIX_L0) x->l0 = v; else x->pe = v;
+  if (fix == BALLOON_FIX_L0) x->l0 = q; else x->pe = q;
 }
 
 /* The eyelet stretch beyond which a branch is taken to run off to infinite
  * tension (ten times the model's range). */
 static const double lambda_runaway = 30.0;
 
+/* Natural-parameter continuation of a solution in l0 or p_e, with a
+ * secant predictor, step control by Newton's count, and a guard against
+ * landing on another branch.  It cannot pass a fold in the quantity: the
+ * step then shrinks below its minimum and BALLOON_EFOLD is returned with
+ * *sol at the last point reached. */
 int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, balloon_solution *sol)
 {
   balloon_solution cur = *sol, prev = cur;
   int have_prev = 0;
-  double q = fixed_value(&cur.shot, fix);
-  double span = fabs(target - q);
+  double q = fixed_value(fix, &cur.shot), q_prev = q;
+  const double span = fabs(target - q);
   double h = fmin(span, fmax(0.05 * span, 0.02 * fabs(target)));
-  const double hmax = fmax(0.25 * span, 1e-3), hmin = 1e-7 * fmax(1.0, fabs(target));
+  /* near a fold the accepted steps shrink geometrically: stop at 1e-5 of
+   * the span rather than creep toward it for thousands of shots */
+  const double hmax = fmax(0.25 * span, 1e-3), hmin = 1e-5 * fmax(span, 1e-3);
   const double dir = target >= q ? 1.0 : -1.0;
   long shots = sol->shots, steps = sol->steps;
   int st = BALLOON_OK;
 
-  while (fabs(target - q) > 0.0) {
+  for (int count = 0; fabs(target - q) > 0.0; count++) {
+    if (count > 1000) {
+      st = BALLOON_EFOLD;
+      break;
+    }
     double dq = fmin(h, fabs(target - q));
-    double qn = fabs(target - q) - dq <= hmin * 1e-3 ? target : q + dir * dq;
+    double qn = fabs(target - q) - dq <= 1e-3 * hmin ? target : q + dir * dq;
     balloon_solution trial = cur;
     trial.shots = trial.steps = 0;
     if (have_prev) {
       /* secant predictor through the last two points */
-      double qp = fixed_value(&prev.shot, fix), ratio = (qn - q) / (q - qp);
+      double ratio = (qn - q) / (q - q_prev);
       trial.shot.pe = cur.shot.pe + ratio * (cur.shot.pe - prev.shot.pe);
       trial.shot.alpha = cur.shot.alpha + ratio * (cur.shot.alpha - prev.shot.alpha);
       trial.shot.beta = cur.shot.beta + ratio * (cur.shot.beta - prev.shot.beta);
       trial.shot.l0 = cur.shot.l0 + ratio * (cur.shot.l0 - prev.shot.l0);
       if (!(trial.shot.pe > 0.0)) trial.shot.pe = cur.shot.pe;
+      if (!(trial.shot.l0 > 0.0)) trial.shot.l0 = cur.shot.l0;
     }
-    set_fixed(&trial.shot, fix, qn);
+    set_fixed(fix, &trial.shot, qn);
     balloon_shot predicted = trial.shot;
-    st = balloon_solver_newton(s, fix, &trial);
+    st = newton_budget(s, fix, &trial, 10);
     shots += trial.shots;
     steps += trial.steps;
     /* a corrector that lands far from the predictor has jumped branch */
     int jumped = st == BALLOON_OK
               && (fabs(trial.shot.alpha - predicted.alpha) > 0.2
+                  || fabs(trial.shot.beta - predicted.beta) > 0.3
                   || fabs(trial.shot.pe - predicted.pe) > 0.3 * predicted.pe + 0.1
                   || fabs(trial.shot.l0 - predicted.l0) > 0.3 * predicted.l0);
     if (st == BALLOON_OK && !jumped && trial.newton_iterations <= 8) {
       prev = cur;
+      q_prev = q;
       cur = trial;
       have_prev = 1;
       q = qn;
@@ -286,13 +311,21 @@ int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol)
   int st = balloon_solver_newton(s, BALLOON_FIX_L0, sol);
   if (st != BALLOON_OK) return st;
   if (l0_start < l0) st = balloon_solver_step(s, BALLOON_FIX_L0, l0, sol);
+  if (st == BALLOON_OK) balloon_shot_canonical(m, &sol->shot);
   return st;
 }
 
 /* ---- by eyelet tension: scan the launch angle --------------------------- */
 
+/* The scan rests on a symmetry: the balloon equations, drag included, are
+ * invariant under rotations about the axis, so turning β turns the whole
+ * shot.  At fixed p_e the end of a shot launched at (α, 0) and stopped
+ * where z = 0 therefore decides everything: it is a balloon, after a
+ * rotation by β = −(its azimuth), exactly when its distance from the axis
+ * is 1.  That is one equation in one angle.  Planar, the sign of x stays
+ * meaningful (β is 0), so there α spans both sides and the miss is x − 1. */
 typedef struct {
-  double alpha, s_ground, miss;   /* miss = x − 1 where z reaches 0 */
+  double alpha, s_ground, miss, azimuth;
   int ok;
 } scan_point;
 
@@ -302,17 +335,36 @@ static void scan_at(balloon_solver *s, double pe, double alpha, double l0_max, s
   balloon_shot_result res;
   pt->alpha = alpha;
   pt->ok = balloon_shoot_to_ground(s->sh, &shot, &res) == BALLOON_OK;
-  if (pt->ok) {
-    pt->s_ground = res.s_end;
+  if (!pt->ok) return;
+  pt->s_ground = res.s_end;
+  if (balloon_model_planar(&s->model)) {
     pt->miss = res.r[0] - 1.0;
+    pt->azimuth = 0.0;
+  } else {
+    pt->miss = hypot(res.r[0], res.r[1]) - 1.0;
+    pt->azimuth = atan2(res.r[1], res.r[0]);
   }
+}
+
+/* (α, β) and (−α, β + π) launch the same string: with drag, report α ≥ 0
+ * and β in (−π, π]. */
+void balloon_shot_canonical(const balloon_model *m, balloon_shot *x)
+{
+  if (balloon_model_planar(m)) return;
+  const double pi = 3.14159265358979323846;
+  if (x->alpha < 0.0) {
+    x->alpha = -x->alpha;
+    x->beta += pi;
+  }
+  x->beta = remainder(x->beta, 2.0 * pi);
+  if (x->beta <= -pi) x->beta += 2.0 * pi;
 }
 
 static int already_found(const balloon_solution *list, int count, const balloon_solution *x)
 {
   for (int k = 0; k < count; k++)
     if (fabs(list[k].shot.alpha - x->shot.alpha) < 1e-6 && fabs(list[k].shot.l0 - x->shot.l0) < 1e-6
-        && fabs(list[k].shot.beta - x->shot.beta) < 1e-6)
+        && fabs(remainder(list[k].shot.beta - x->shot.beta, 2.0 * 3.14159265358979323846)) < 1e-6)
       return 1;
   return 0;
 }
@@ -323,107 +375,61 @@ static int by_l0(const void *a, const void *b)
   return (la > lb) - (la < lb);
 }
 
-/* Roots of miss(α) at fixed p_e for the drag-free model, refined by Newton. */
-static int planar_roots(balloon_solver *s, double pe, balloon_solution *list, int max, int *count)
+/* Refine the root of miss(α) between scan points a and b by Newton. */
+static void refine(balloon_solver *s, double pe, const scan_point *a, const scan_point *b,
+                   balloon_solution *list, int max, int *found)
+{
+  if (fabs(b->s_ground - a->s_ground) > 0.5 * fmax(a->s_ground, b->s_ground)) return; /* a jump */
+  double w = a->miss / (a->miss - b->miss);
+  balloon_solution sol = {0};
+  sol.shot.pe = pe;
+  sol.shot.alpha = a->alpha + w * (b->alpha - a->alpha);
+  sol.shot.beta = -(w < 0.5 ? a->azimuth : b->azimuth);
+  sol.shot.l0 = a->s_ground + w * (b->s_ground - a->s_ground);
+  if (balloon_solver_newton(s, BALLOON_FIX_PE, &sol) != BALLOON_OK) return;
+  balloon_shot_canonical(&s->model, &sol.shot);
+  if (*found < max && !already_found(list, *found, &sol)) list[(*found)++] = sol;
+}
+
+static void angle_roots(balloon_solver *s, double pe, balloon_solution *list, int max, int *count)
 {
   enum { N = 241 };
-  const double amax = 1.5;
+  const bool planar = balloon_model_planar(&s->model);
+  const double amax = 1.5, amin = planar ? -amax : 0.0;
   double l0_max = s->l0_max > 0.0 ? s->l0_max : 4.0 * s->model.h;
   scan_point pts[N];
-  for (int i = 0; i < N; i++) scan_at(s, pe, -amax + 2.0 * amax * i / (N - 1), l0_max, &pts[i]);
+  for (int i = 0; i < N; i++) scan_at(s, pe, amin + (amax - amin) * i / (N - 1), l0_max, &pts[i]);
 
   int found = 0;
   for (int i = 0; i + 1 < N; i++) {
-    scan_point a = pts[i], b = pts[i + 1];
-    if (!a.ok || !b.ok) continue;
-    int pair = (a.miss > 0.0) != (b.miss > 0.0);
-    /* a near-tangency between samples can hide two roots (near a fold in
-     * p_e): look inside the interval when |miss| has a local minimum there */
-    if (!pair && i > 0 && i + 2 < N && pts[i - 1].ok && pts[i + 2].ok) {
-      double m0 = fabs(pts[i - 1].miss), m1 = fabs(a.miss), m2 = fabs(b.miss), m3 = fabs(pts[i + 2].miss);
-      if (m1 <= m0 && m2 <= m3 && fmin(m1, m2) < 0.5) {
-        scan_point mid;
-        for (int k = 1; k < 8 && !pair; k++) {
-          scan_at(s, pe, a.alpha + (b.alpha - a.alpha) * k / 8.0, l0_max, &mid);
-          if (mid.ok && (mid.miss > 0.0) != (a.miss > 0.0)) {
-            b = mid;
-            pair = 1;
-          }
-        }
-        if (pair) {
-          /* the second root of the pair lies between mid and pts[i+1] */
-          scan_point c = pts[i + 1];
-          if ((c.miss > 0.0) != (b.miss > 0.0)) {
-            double w = b.miss / (b.miss - c.miss);
-            balloon_solution sol = {0};
-            sol.shot.pe = pe;
-            sol.shot.alpha = b.alpha + w * (c.alpha - b.alpha);
-            sol.shot.l0 = b.s_ground + w * (c.s_ground - b.s_ground);
-            if (balloon_solver_newton(s, BALLOON_FIX_PE, &sol) == BALLOON_OK && found < max
-                && !already_found(list, found, &sol))
-              list[found++] = sol;
-          }
-        }
-      }
+    const scan_point *a = &pts[i], *b = &pts[i + 1];
+    if (!a->ok || !b->ok) continue;
+    if ((a->miss > 0.0) != (b->miss > 0.0)) {
+      refine(s, pe, a, b, list, max, &found);
+      continue;
     }
-    if (!pair) continue;
-    double w = a.miss / (a.miss - b.miss);
-    balloon_solution sol = {0};
-    sol.shot.pe = pe;
-    sol.shot.alpha = a.alpha + w * (b.alpha - a.alpha);
-    sol.shot.l0 = a.s_ground + w * (b.s_ground - a.s_ground);
-    if (fabs(b.s_ground - a.s_ground) > 0.5 * fmax(a.s_ground, b.s_ground)) continue; /* a jump, not a root */
-    if (balloon_solver_newton(s, BALLOON_FIX_PE, &sol) == BALLOON_OK && found < max
-        && !already_found(list, found, &sol))
-      list[found++] = sol;
+    /* two roots can hide between samples near a fold in p_e, where |miss|
+     * has a small local minimum: look inside such an interval */
+    if (i == 0 || i + 2 >= N || !pts[i - 1].ok || !pts[i + 2].ok) continue;
+    double m0 = fabs(pts[i - 1].miss), m1 = fabs(a->miss), m2 = fabs(b->miss), m3 = fabs(pts[i + 2].miss);
+    if (!(m1 <= m0 && m2 <= m3 && fmin(m1, m2) < 0.5)) continue;
+    enum { SUB = 8 };
+    scan_point sub[SUB + 1];
+    sub[0] = *a;
+    sub[SUB] = *b;
+    for (int k = 1; k < SUB; k++) scan_at(s, pe, a->alpha + (b->alpha - a->alpha) * k / SUB, l0_max, &sub[k]);
+    for (int k = 0; k < SUB; k++)
+      if (sub[k].ok && sub[k + 1].ok && (sub[k].miss > 0.0) != (sub[k + 1].miss > 0.0))
+        refine(s, pe, &sub[k], &sub[k + 1], list, max, &found);
   }
   *count = found;
-  return BALLOON_OK;
 }
 
 int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count)
 {
   if (!(pe > 0.0) || !isfinite(pe)) return BALLOON_EINVAL;
   *count = 0;
-  balloon_model *m = &s->model;
-  if (balloon_model_planar(m)) {
-    planar_roots(s, pe, list, max, count);
-  } else {
-    /* with drag: find the drag-free balloons, then raise d_n to its value */
-    const balloon_model saved = *m;
-    m->dn = 0.0;
-    m->kind = BALLOON_KIND_PLANAR;
-    int n0 = 0;
-    planar_roots(s, pe, list, max, &n0);
-    *m = saved;
-    m->kind = BALLOON_KIND_DRAG;
-    int kept = 0;
-    for (int k = 0; k < n0; k++) {
-      balloon_solution sol = list[k];
-      double dn_target = saved.dn, dn = 0.0, h = 0.1 * dn_target;
-      int st = BALLOON_OK;
-      while (dn < dn_target && st == BALLOON_OK) {
-        double next = fmin(dn_target, dn + h);
-        balloon_solution trial = sol;
-        m->dn = next;
-        st = balloon_solver_newton(s, BALLOON_FIX_PE, &trial);
-        if (st == BALLOON_OK && fabs(trial.shot.l0 - sol.shot.l0) < 0.3 * sol.shot.l0) {
-          trial.shots += sol.shots;
-          trial.steps += sol.steps;
-          sol = trial;
-          dn = next;
-          h = fmin(1.5 * h, dn_target);
-        } else {
-          h *= 0.4;
-          st = h < 1e-6 * dn_target ? BALLOON_EFOLD : BALLOON_OK;
-        }
-      }
-      m->dn = dn_target;
-      if (st == BALLOON_OK && !already_found(list, kept, &sol)) list[kept++] = sol;
-    }
-    *m = saved;
-    *count = kept;
-  }
+  angle_roots(s, pe, list, max, count);
   qsort(list, (size_t)*count, sizeof *list, by_l0);
   return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;
 }

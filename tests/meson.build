@@ -1,1 +1,12 @@
-# tests
+# tests/meson.build — the suite is the specification: `meson test -C build`.
+cmocka_dep = dependency('cmocka', required: get_option('tests'))
+if not cmocka_dep.found()
+  subdir_done()
+endif
+
+internal_inc = include_directories('../src')
+foreach t : ['material', 'jacobian', 'solve']
+  exe = executable('test_' + t, 'test_' + t + '.c',
+    dependencies: [balloon_dep, cmocka_dep], include_directories: internal_inc)
+  test(t, exe, timeout: 300)
+endforeach

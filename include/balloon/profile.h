@@ -19,7 +19,7 @@ typedef struct {
   double l1, delta1;            /* deformed length and Δ1 = (l1 − h)/l1 */
   double r_max;                 /* largest distance from the axis */
   double lambda_min, lambda_max;
-  int axis_crossings;           /* planar: sign changes of x; drag: interior minima of ρ */
+  int axis_crossings;           /* planar: sign changes of x; drag: interior minima of ρ below 1/2 */
   double first_integral_drift;  /* max |I(s)| / (λ_e p_e) over the samples */
   bool outside_model;           /* λ_max > 3: the law is being extrapolated */
 } balloon_profile;

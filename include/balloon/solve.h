@@ -65,6 +65,10 @@ int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int m
  * continuation): R has 2 (planar) or 3 components, J is row-major 3 × 4. */
 int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4]);
 
+/* (α, β) and (−α, β + π) launch the same string: with drag, rewrite a
+ * shot with α ≥ 0 and β in (−π, π] (planar shots are left alone). */
+void balloon_shot_canonical(const balloon_model *m, balloon_shot *x);
+
 /* Δ0 = (l0 − h)/l0 and back. */
 double balloon_delta0_of_l0(const balloon_model *m, double l0);
 double balloon_l0_of_delta0(const balloon_model *m, double delta0);

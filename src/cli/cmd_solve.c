@@ -328,6 +328,7 @@ int cmd_solve(int argc, char **argv)
     return EXIT_NOSOLVE;
   }
 
+  for (int k = 0; k < nsol; k++) balloon_shot_canonical(m, &list[k].shot);
   report_meta meta = {rq.rtol, rq.atol, rq.method, seconds};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
