@@ -58,9 +58,12 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
 {
   s->rtol = rtol;
   s->atol = atol;
-  /* Newton need not chase the residual far below the integration error,
-   * but the computed residual is smooth enough that it costs one step */
-  s->ftol = ftol > 0.0 ? ftol : fmax(1e-3 * rtol, 1e-14);
+  /* The computed residual is smooth in the unknowns only down to a floor
+   * between rtol/100 and rtol (the integrator's step sequence changes with
+   * them; measured: ~1e-10 planar, ~3e-9 with drag, at rtol 1e-8).  Below
+   * that Newton would chase noise, not the balloon: stop at rtol, which is
+   * also the accuracy of the end position itself. */
+  s->ftol = ftol > 0.0 ? ftol : fmax(rtol, 1e-15);
   balloon_shooter_set_tolerances(s->sh, rtol, atol);
 }
 

@@ -8,5 +8,8 @@ internal_inc = include_directories('../src')
 foreach t : ['material', 'jacobian', 'solve']
   exe = executable('test_' + t, 'test_' + t + '.c',
     dependencies: [balloon_dep, cmocka_dep], include_directories: internal_inc)
-  test(t, exe, timeout: 300)
+  test(t, exe, timeout: 300, protocol: 'tap', env: ['CMOCKA_MESSAGE_OUTPUT=TAP'])
 endforeach
+
+test('cli', find_program('bash'), args: [files('test_cli.sh'), balloon_exe], timeout: 300,
+  protocol: 'tap')

@@ -123,7 +123,7 @@ static void self_convergence(void **state)
     } else {
       err_pe[k] = fabs(a.shot.pe - ref_pe) / ref_pe;
       err_l0[k] = fabs(b.shot.l0 - ref_l0) / ref_l0;
-      print_message("rtol %.0e: p_e error %.2e, two-loop l0 error %.2e\n", rtols[k], err_pe[k], err_l0[k]);
+      print_message("# rtol %.0e: p_e error %.2e, two-loop l0 error %.2e\n", rtols[k], err_pe[k], err_l0[k]);
       assert_true(err_pe[k] <= 50.0 * rtols[k]);
       assert_true(err_l0[k] <= 50.0 * rtols[k]);
     }
@@ -146,7 +146,7 @@ static void first_integral(void **state)
     balloon_profile pr;
     solve_pe_near(&m, 7, 0.23, rtols[k], &sol, &pr);
     drift[k] = pr.first_integral_drift;
-    print_message("rtol %.0e: first-integral drift %.2e\n", rtols[k], drift[k]);
+    print_message("# rtol %.0e: first-integral drift %.2e\n", rtols[k], drift[k]);
     assert_true(drift[k] <= 100.0 * rtols[k]);
   }
   assert_true(drift[2] < drift[0]);

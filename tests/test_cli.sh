@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# test_cli.sh — `balloon solve` end to end: a good solve prints one JSON
+# object and exits 0; bad input and failed solves print one line on
+# stderr naming the cause, nothing on stdout, and exit non-zero.
+set -u
+balloon=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+n=0
+# TAP: one line per check
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+not_ok() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; }
+
+# expect_fail CODE PATTERN ARGS...: exit CODE, empty stdout, stderr matching PATTERN
+expect_fail() {
+  local code=$1 pattern=$2
+  shift 2
+  "$balloon" solve "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -ne $code || -s $tmp/out ]] || ! grep -q -- "$pattern" "$tmp/err" \
+     || [[ $(wc -l <"$tmp/err") -ne 1 ]]; then
+    not_ok "solve $* -> exit $rc, stdout $(wc -c <"$tmp/out") bytes, stderr: $(cat "$tmp/err")"
+  else
+    ok "solve $*: exit $code, '$pattern'"
+  fi
+}
+
+expect_fail 2 '--gamma' --gamma 0 --delta0 -0.5
+expect_fail 2 '--gamma' --gamma -3 --delta0 -0.5
+expect_fail 2 '--h' --h 0 --delta0 -0.5
+expect_fail 2 '--dn' --dn -1 --delta0 -0.5
+expect_fail 2 '--b' --b -0.1 --delta0 -0.5
+expect_fail 2 '--Lambda' --Lambda 0.5 --delta0 -0.5
+expect_fail 2 '--Lambda' --Lambda sometimes --delta0 -0.5
+expect_fail 2 '--delta0' --delta0 1
+expect_fail 2 '--delta0' --delta0 1.5
+expect_fail 2 '--delta0' --delta0 abc
+expect_fail 2 '--gamma' --gamma 33x --delta0 -0.5
+expect_fail 2 '--gamma' --gamma nan --delta0 -0.5
+expect_fail 2 '--pe' --pe 0
+expect_fail 2 '--rtol' --rtol 0 --delta0 -0.5
+expect_fail 2 'unknown option' --frobnicate --delta0 -0.5
+expect_fail 2 'needs a value' --delta0
+expect_fail 2 'nothing to solve' --gamma 33
+expect_fail 2 'only one of' --delta0 -0.5 --pe 15
+expect_fail 2 '--all' --delta0 -0.5 --all
+expect_fail 2 'planar model has no drag' --model planar --dn 1 --delta0 -0.5
+expect_fail 2 '--guess' --guess "$tmp/missing.json" --delta0 -0.5
+echo '{"pe": 15, "alpha": "x"}' >"$tmp/bad.json"
+expect_fail 2 'alpha' --guess "$tmp/bad.json"
+# a target past the single-loop family's end: no number may be printed
+expect_fail 3 'unbounded tension' --delta0 0.3
+expect_fail 3 'no balloon with p_e' --pe 0.01 --l0-max 5
+expect_fail 4 '--shape' --delta0 -0.5 --shape "$tmp/no/such/dir/shape.csv"
+
+# check DESC COMMAND...: one TAP line, ok when COMMAND succeeds
+check() {
+  local desc=$1
+  shift
+  if "$@"; then ok "$desc"; else not_ok "$desc"; fi
+}
+has_keys() {
+  local f=$1 key
+  shift
+  for key in "$@"; do grep -q "\"$key\":" "$f" || { echo "# missing key $key"; return 1; }; done
+}
+
+# a good solve: JSON with the documented keys, and a shape file
+"$balloon" solve --delta0 -0.676 --shape "$tmp/shape.csv" >"$tmp/out.json" 2>"$tmp/err"
+check "solve --delta0 -0.676 --shape exits 0" test $? -eq 0
+check "the JSON has every documented key" has_keys "$tmp/out.json" pe lambda_e l0 delta0 l1 delta1 \
+  alpha beta r_max lambda_min lambda_max axis_crossings newton_iterations residual \
+  first_integral_drift model
+check "the shape CSV has its header" test "$(head -1 "$tmp/shape.csv")" = "s,x,y,z,r,lambda,p"
+check "the shape CSV has 201 rows or more" test "$(wc -l <"$tmp/shape.csv")" -ge 202
+check "no temporary file is left" bash -c "! ls '$tmp' | grep -q '\.tmp\.'"
+# the JSON round-trips as a guess: Newton starts converged
+"$balloon" solve --guess "$tmp/out.json" >"$tmp/again.json" 2>"$tmp/err"
+check "a solve's JSON is a converged guess" grep -qE '"newton_iterations": [01],' "$tmp/again.json"
+# and steps to another Δ0 from it
+"$balloon" solve --guess "$tmp/out.json" --delta0 -0.6 >"$tmp/step.json" 2>"$tmp/err"
+check "--guess then --delta0 steps to the target" grep -qE '"delta0": -0.(6|5999999)' "$tmp/step.json"
+
+# --all prints an array with one object per balloon, shapes FILE-K
+"$balloon" solve --pe 7 --all --shape "$tmp/s.csv" >"$tmp/all.json" 2>"$tmp/err"
+check "--all prints a JSON array" test "$(head -c 1 "$tmp/all.json")" = "["
+check "--all writes one shape per balloon" test -f "$tmp/s-1.csv" -a -f "$tmp/s-2.csv"
+
+# an interrupted run leaves no file behind
+# (a million-row shape takes over a second to write; SIGINT comes in the middle)
+( cd "$tmp" && timeout -s INT 0.4 "$balloon" solve --delta0 -0.5 --shape big.csv --shape-points 1000000 >/dev/null 2>&1 )
+check "an interrupted run leaves no file behind" bash -c "! ls '$tmp' | grep -q big"
+
+echo "1..$n"
+[[ $fails -eq 0 ]]
