@@ -22,7 +22,8 @@ jansson_dep = dependency('jansson')
 
 inc = include_directories('include', 'continuation', 'src')
 
-continuation_src = files('continuation/newton.c')
+continuation_src = files('continuation/newton.c', 'continuation/dense.c',
+  'continuation/tracer.c', 'continuation/locate.c')
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/solve.c', 'src/profile.c')
@@ -40,7 +41,8 @@ install_headers(
   'include/balloon/status.h', 'include/balloon/material.h', 'include/balloon/model.h',
   'include/balloon/shoot.h', 'include/balloon/solve.h', 'include/balloon/profile.h',
   subdir: 'balloon')
-install_headers('continuation/system.h', 'continuation/newton.h', subdir: 'continuation')
+install_headers('continuation/system.h', 'continuation/newton.h', 'continuation/problem.h',
+  'continuation/dense.h', 'continuation/tracer.h', 'continuation/locate.h', subdir: 'continuation')
 
 pkg = import('pkgconfig')
 pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',

@@ -185,3 +185,5 @@ int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
   return status;
 }
 
+
+const double *cont_newton_jacobian(const cont_newton *nw) { return nw->cached ? nw->J_cached : NULL; }

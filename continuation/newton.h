@@ -34,4 +34,8 @@ void cont_newton_free(cont_newton *nw);
 int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
                       const cont_newton_opts *opts, cont_newton_stats *stats);
 
+/* The Jacobian of the system at the last point evaluated (after a
+ * successful cont_newton_solve: at the solution), column-major n × n. */
+const double *cont_newton_jacobian(const cont_newton *nw);
+
 #endif

@@ -1,0 +1,57 @@
+/* locate.h — test functions on a traced curve, their zeros, and switching
+ * branches at a branch point.
+ *
+ * A test function ψ maps a curve point to a number whose sign change
+ * between two accepted points announces a special point: ψ = t_k (the
+ * tangent's k-th component) for a fold in unknown k, ψ = det [J; tᵀ] for
+ * a simple branch point, ψ = u_k − c for a user event (a target value).
+ * The caller evaluates the tests on every accepted step and calls
+ * cont_locate on a sign change.
+ *
+ * cont_locate finds the zero along the curve between the two points by
+ * Brent's method (inverse quadratic interpolation with bisection as a
+ * safeguard; order ≈ 1.8) in the chord parameter σ: each evaluation
+ * corrects onto the curve on the hyperplane through a + σ(b − a) normal
+ * to the chord, and uses the exact tangent there.  It returns the zero and
+ * the points that bracket it at the end, whose spread is the error
+ * estimate. */
+#ifndef CONT_LOCATE_H
+#define CONT_LOCATE_H
+
+#include "tracer.h"
+
+typedef double (*cont_test_fn)(const cont_point *pt, void *ctx);
+
+/* ψ = t_k, with ctx pointing at the int k */
+double cont_test_fold(const cont_point *pt, void *ctx);
+/* ψ = det [J; tᵀ] (ctx unused) */
+double cont_test_branch(const cont_point *pt, void *ctx);
+
+typedef struct {
+  int k;
+  double value;
+} cont_event;
+/* ψ = u_k − value, with ctx pointing at a cont_event */
+double cont_test_event(const cont_point *pt, void *ctx);
+
+typedef struct {
+  cont_point at;            /* the zero */
+  cont_point lo, hi;        /* the final bracket */
+  double chord[CONT_MAX_N]; /* unit chord a → b (weighted): the branch's direction
+                               through the zero, where at.t may be undefined (a
+                               branch point makes the bordered matrix singular) */
+  int evaluations;          /* corrections spent */
+} cont_located;
+
+/* Zero of psi between a and b (psi(a), psi(b) of opposite signs), to
+ * sigma_tol in the chord parameter. */
+int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
+                void *ctx, double sigma_tol, cont_located *out);
+
+/* At a located simple branch point: a point on the other branch, a
+ * distance eps along the null direction of J orthogonal to the traced
+ * branch (bp->chord), on side ±1, and the direction to trace it in. */
+int cont_switch(cont_tracer *tr, const cont_located *bp, double eps, int side, double *u_start,
+                double *direction);
+
+#endif

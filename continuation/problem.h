@@ -1,0 +1,27 @@
+/* problem.h — an underdetermined system F(u) = 0, u ∈ R^n, F ∈ R^(n−1):
+ * a curve, traced by pseudo-arclength.
+ *
+ * The generic layer's view of a continuation problem; it knows nothing of
+ * what the unknowns mean beyond their names.  fdf gives F and its exact
+ * Jacobian together (column-major (n−1) × n: J[i + (n−1) j] = ∂F_i/∂u_j;
+ * J may be NULL when only F is wanted). */
+#ifndef CONT_PROBLEM_H
+#define CONT_PROBLEM_H
+
+#include "system.h"
+
+enum { CONT_MAX_N = 8 };
+
+typedef struct {
+  int n;                       /* unknowns; the equations are n − 1 */
+  const char *const *names;    /* a name per unknown (for reports), or NULL */
+  int (*fdf)(const double *u, double *F, double *J, void *params);
+  /* optional: an integer the curve keeps between folds (for balloons the
+   * number of axis crossings); a change with no fold in between is taken
+   * as a jump to another branch */
+  int (*invariant)(const double *u, void *params);
+  const double *scale;         /* optional weights of the unknowns in arclength */
+  void *params;
+} cont_problem;
+
+#endif

@@ -1,0 +1,224 @@
+/* tracer.c — pseudo-arclength steps: predict, correct, adapt (see tracer.h). */
+#include "tracer.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dense.h"
+#include "newton.h"
+
+struct cont_tracer {
+  const cont_problem *p;
+  cont_tracer_opts o;
+  cont_newton *newton;
+  cont_point cur, prev;
+  double h;                   /* next step */
+  /* the bordered square system of a correction */
+  double pred[CONT_MAX_N], normal[CONT_MAX_N];
+  long evals;
+  int failed;                 /* the problem's fdf failed during a correction */
+};
+
+cont_tracer_opts cont_tracer_defaults(void)
+{
+  cont_tracer_opts o;
+  o.h0 = 0.05;
+  o.h_min = 1e-8;
+  o.h_max = 0.5;
+  o.max_angle = 0.15;
+  o.max_miss = 0.05;
+  o.newton_target = 3;
+  o.newton_max = 8;
+  o.ftol = 1e-10;
+  o.accept = 1e-8;
+  o.fold_mask = ~0u;
+  return o;
+}
+
+static double weight(const cont_problem *p, int j) { return p->scale ? p->scale[j] : 1.0; }
+
+/* G(v) = [F(u); normal·(v − pred)] in weighted variables v_j = u_j / scale_j */
+static int bordered_fdf(const double *v, double *G, double *JG, void *params)
+{
+  cont_tracer *tr = params;
+  const cont_problem *p = tr->p;
+  const int n = p->n, m = n - 1;
+  double u[CONT_MAX_N], F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
+  for (int j = 0; j < n; j++) u[j] = v[j] * weight(p, j);
+  tr->evals++;
+  if (p->fdf(u, F, JG ? J : NULL, p->params) != 0) {
+    tr->failed = 1;
+    return 1;
+  }
+  double c = 0.0;
+  for (int j = 0; j < n; j++) c += tr->normal[j] * (v[j] - tr->pred[j]);
+  for (int i = 0; i < m; i++) G[i] = F[i];
+  G[m] = c;
+  if (JG)
+    for (int j = 0; j < n; j++) {
+      for (int i = 0; i < m; i++) JG[i + n * j] = J[i + m * j] * weight(p, j);
+      JG[m + n * j] = tr->normal[j];
+    }
+  return 0;
+}
+
+static int bordered_f(const double *v, double *G, void *params) { return bordered_fdf(v, G, NULL, params); }
+
+cont_tracer *cont_tracer_create(const cont_problem *p, const cont_tracer_opts *o)
+{
+  if (p->n < 2 || p->n > CONT_MAX_N) return NULL;
+  cont_tracer *tr = calloc(1, sizeof *tr);
+  if (!tr) return NULL;
+  tr->p = p;
+  tr->o = o ? *o : cont_tracer_defaults();
+  tr->newton = cont_newton_create(p->n);
+  if (!tr->newton) {
+    free(tr);
+    return NULL;
+  }
+  tr->h = tr->o.h0;
+  return tr;
+}
+
+void cont_tracer_free(cont_tracer *tr)
+{
+  if (!tr) return;
+  cont_newton_free(tr->newton);
+  free(tr);
+}
+
+static void to_weighted(const cont_problem *p, const double *u, double *v)
+{
+  for (int j = 0; j < p->n; j++) v[j] = u[j] / weight(p, j);
+}
+
+int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
+                        const double *orient, cont_point *out)
+{
+  const cont_problem *p = tr->p;
+  const int n = p->n, m = n - 1;
+  double v[CONT_MAX_N];
+  to_weighted(p, u_pred, tr->pred);
+  memcpy(v, tr->pred, sizeof(double) * n);
+  memcpy(tr->normal, normal, sizeof(double) * n);
+  cont_system sys = {n, bordered_f, bordered_fdf, tr};
+  cont_newton_opts no = cont_newton_defaults();
+  no.ftol = tr->o.ftol;
+  no.accept = tr->o.accept;
+  no.max_iter = tr->o.newton_max;
+  double vnorm = 0.0;
+  for (int j = 0; j < n; j++) vnorm += v[j] * v[j];
+  no.max_step = 0.5 * (1.0 + sqrt(vnorm));   /* KINSOL's default (1000|v|) can throw angles through turns */
+  cont_newton_stats st;
+  tr->failed = 0;
+  int rc = cont_newton_solve(tr->newton, &sys, v, &no, &st);
+  if (rc != CONT_OK) return rc;
+  const double *JG = cont_newton_jacobian(tr->newton);
+  if (!JG) return CONT_EFUNC;
+
+  /* tangent: [J; orientᵀ] τ = [0; 1], normalised; then det [J; τᵀ] */
+  double A[CONT_MAX_N * CONT_MAX_N], b[CONT_MAX_N];
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < m; i++) A[i + n * j] = JG[i + n * j];
+    A[m + n * j] = orient[j];
+    b[j] = 0.0;
+  }
+  b[m] = 1.0;
+  if (cont_lu_solve(n, A, b, NULL) != 0) return CONT_ENOCONV;
+  double norm = 0.0;
+  for (int j = 0; j < n; j++) norm += b[j] * b[j];
+  norm = sqrt(norm);
+  for (int j = 0; j < n; j++) out->t[j] = b[j] / norm;
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < m; i++) A[i + n * j] = JG[i + n * j];
+    A[m + n * j] = out->t[j];
+    b[j] = 0.0;
+  }
+  cont_lu_solve(n, A, b, &out->det);
+  for (int j = 0; j < n; j++) out->u[j] = v[j] * weight(p, j);
+  out->iterations = st.iterations;
+  out->residual = st.residual;
+  out->invariant = p->invariant ? p->invariant(out->u, p->params) : 0;
+  return CONT_OK;
+}
+
+int cont_tracer_start(cont_tracer *tr, const double *u0, const double *direction)
+{
+  double dir[CONT_MAX_N];
+  to_weighted(tr->p, direction, dir);
+  cont_point pt;
+  int rc = cont_tracer_correct(tr, u0, dir, dir, &pt);
+  if (rc != CONT_OK) return rc;
+  pt.h = 0.0;
+  tr->cur = tr->prev = pt;
+  tr->h = tr->o.h0;
+  return CONT_OK;
+}
+
+/* a fold in a masked unknown between two points: its tangent changed sign */
+static int fold_between(const cont_tracer *tr, const cont_point *a, const cont_point *b)
+{
+  for (int j = 0; j < tr->p->n; j++)
+    if ((tr->o.fold_mask >> j & 1u) && (a->t[j] > 0.0) != (b->t[j] > 0.0)) return 1;
+  return 0;
+}
+
+int cont_tracer_step(cont_tracer *tr)
+{
+  const cont_problem *p = tr->p;
+  const int n = p->n;
+  const cont_point *c = &tr->cur;
+  double vc[CONT_MAX_N];
+  to_weighted(p, c->u, vc);
+  for (;;) {
+    double h = tr->h;
+    double upred[CONT_MAX_N], vpred[CONT_MAX_N];
+    for (int j = 0; j < n; j++) {
+      vpred[j] = vc[j] + h * c->t[j];
+      upred[j] = vpred[j] * weight(p, j);
+    }
+    cont_point nx;
+    int rc = cont_tracer_correct(tr, upred, c->t, c->t, &nx);
+    int ok = rc == CONT_OK;
+    double cosang = 0.0, miss = 0.0, advance = 0.0;
+    if (ok) {
+      double vn[CONT_MAX_N];
+      to_weighted(p, nx.u, vn);
+      for (int j = 0; j < n; j++) {
+        cosang += nx.t[j] * c->t[j];
+        miss += (vn[j] - vpred[j]) * (vn[j] - vpred[j]);
+        advance += (vn[j] - vc[j]) * c->t[j];
+      }
+      miss = sqrt(miss);
+      double angle = acos(fmin(1.0, cosang));
+      /* refuse: turned too far, went backwards, or changed invariant with
+       * no fold in between (unless the step cannot shrink further) */
+      if (angle > 2.0 * tr->o.max_angle || advance <= 0.0 || miss > 2.0 * tr->o.max_miss)
+        ok = 0;
+      else if (p->invariant && nx.invariant != c->invariant && !fold_between(tr, c, &nx)
+               && h > 4.0 * tr->o.h_min)
+        ok = 0;
+      if (ok) {
+        nx.h = h;
+        tr->prev = tr->cur;
+        tr->cur = nx;
+        double f = 2.0;
+        if (angle > 0.0) f = fmin(f, tr->o.max_angle / angle);
+        if (miss > 0.0) f = fmin(f, sqrt(tr->o.max_miss / miss));
+        if (nx.iterations > tr->o.newton_target) f = fmin(f, (double)tr->o.newton_target / nx.iterations);
+        f = fmax(f, 0.5);
+        tr->h = fmin(tr->o.h_max, fmax(tr->o.h_min, f * h));
+        return CONT_OK;
+      }
+    }
+    if (h <= tr->o.h_min) return CONT_ENOCONV;
+    tr->h = fmax(tr->o.h_min, 0.4 * h);
+  }
+}
+
+const cont_point *cont_tracer_point(const cont_tracer *tr) { return &tr->cur; }
+const cont_point *cont_tracer_previous(const cont_tracer *tr) { return &tr->prev; }
+double cont_tracer_next_step(const cont_tracer *tr) { return tr->h; }
+long cont_tracer_evals(const cont_tracer *tr) { return tr->evals; }
+const cont_problem *cont_tracer_problem(const cont_tracer *tr) { return tr->p; }

@@ -1,0 +1,68 @@
+/* tracer.h — pseudo-arclength continuation of a cont_problem's curve.
+ *
+ * The caller drives the loop (as with GSL's iterate): start once, then
+ * step() advances one point and the caller decides what to do with it.
+ * Each step predicts along the tangent, corrects by Newton (KINSOL, exact
+ * Jacobian) on F(u) = 0 with t·(u − u_pred) = 0, and adapts the step from
+ * the tangent's turning angle, the predictor's miss and Newton's count.
+ * A step is refused, and retried shorter, when Newton fails, when the
+ * tangent turns too far, when the corrected point lies behind the last one
+ * along the old tangent, or when the problem's invariant changes with no
+ * fold in between.  Unknowns may be weighted (problem->scale). */
+#ifndef CONT_TRACER_H
+#define CONT_TRACER_H
+
+#include "problem.h"
+
+typedef struct {
+  double u[CONT_MAX_N];   /* the point */
+  double t[CONT_MAX_N];   /* unit tangent (in weighted units), continuously oriented */
+  double det;             /* det [J; tᵀ]: changes sign at simple branch points only */
+  double h;               /* arclength step that reached it */
+  int iterations;         /* Newton iterations of its correction */
+  double residual;        /* max |F_i| there */
+  int invariant;          /* the problem's invariant (0 without one) */
+} cont_point;
+
+typedef struct {
+  double h0, h_min, h_max;    /* arclength steps, in weighted units */
+  double max_angle;           /* largest turn of the tangent per step (rad) */
+  double max_miss;            /* largest predictor miss |u − u_pred| (weighted) */
+  int newton_target;          /* iterations a step should take (steps grow below it) */
+  int newton_max;             /* iterations before a correction is given up */
+  double ftol, accept;        /* Newton: stop at max|F| ≤ ftol; accept a stall ≤ accept */
+  unsigned fold_mask;         /* unknowns whose folds excuse a change of the invariant */
+} cont_tracer_opts;
+
+cont_tracer_opts cont_tracer_defaults(void);
+
+typedef struct cont_tracer cont_tracer;
+
+cont_tracer *cont_tracer_create(const cont_problem *p, const cont_tracer_opts *o);
+void cont_tracer_free(cont_tracer *tr);
+
+/* Correct u0 onto the curve (holding direction·(u − u0) = 0) and orient
+ * the tangent along direction. */
+int cont_tracer_start(cont_tracer *tr, const double *u0, const double *direction);
+
+/* Advance one point: CONT_OK, or CONT_ENOCONV when the step fell below
+ * h_min without an acceptable point (the tracer stays where it was). */
+int cont_tracer_step(cont_tracer *tr);
+
+const cont_point *cont_tracer_point(const cont_tracer *tr);     /* current */
+const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
+double cont_tracer_next_step(const cont_tracer *tr);
+
+/* Newton onto the curve from u_pred on the hyperplane normal·(u − u_pred) = 0
+ * (normal in weighted units, need not be unit), tangent oriented along
+ * orient.  The building block of steps, locators and branch switching. */
+int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
+                        const double *orient, cont_point *out);
+
+/* The problem being traced. */
+const cont_problem *cont_tracer_problem(const cont_tracer *tr);
+
+/* Calls of the problem's fdf so far. */
+long cont_tracer_evals(const cont_tracer *tr);
+
+#endif

@@ -1,0 +1,216 @@
+/* test_continuation.c — the generic layer on problems with exact answers:
+ * the Bratu problem by shooting (fold λ_c = 3.513830719125161 where
+ * u'(0) = 4), and the algebraic system
+ *   F = (−2x₁ + x₂ + α e^{x₁}, x₁ − 2x₂ + α e^{x₂})
+ * (fold at α = 1/e, x = (1, 1); pitchfork at α = 3e⁻³, x = (3, 3)). */
+#include "check.h"
+
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "locate.h"
+#include "tracer.h"
+
+/* ---- the algebraic system ---------------------------------------------- */
+
+static int alg_fdf(const double *u, double *F, double *J, void *params)
+{
+  (void)params;
+  double x1 = u[0], x2 = u[1], a = u[2], e1 = exp(x1), e2 = exp(x2);
+  F[0] = -2 * x1 + x2 + a * e1;
+  F[1] = x1 - 2 * x2 + a * e2;
+  if (J) {
+    J[0] = -2 + a * e1; J[1] = 1;             /* column x1 */
+    J[2] = 1;           J[3] = -2 + a * e2;   /* column x2 */
+    J[4] = e1;          J[5] = e2;            /* column α */
+  }
+  return 0;
+}
+
+static const cont_problem alg = {3, NULL, alg_fdf, NULL, NULL, NULL};
+
+/* trace from x = 0, α = 0 upward in α; locate the fold in α and the branch
+ * point on the symmetric branch; switch onto the asymmetric branch */
+static void algebraic_fold_and_pitchfork(void **state)
+{
+  (void)state;
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-14;
+  o.accept = 1e-12;
+  o.h_max = 0.2;
+  cont_tracer *tr = cont_tracer_create(&alg, &o);
+  const double u0[3] = {0, 0, 0}, dir[3] = {0, 0, 1};
+  assert_ok(cont_tracer_start(tr, u0, dir));
+  int k_alpha = 2, folds = 0, bps = 0;
+  cont_located bp;
+  memset(&bp, 0, sizeof bp);
+  for (int i = 0; i < 400 && cont_tracer_point(tr)->u[0] < 4.0; i++) {
+    assert_ok(cont_tracer_step(tr));
+    const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
+    if ((a->t[2] > 0) != (b->t[2] > 0)) {
+      cont_located loc;
+      assert_ok(cont_locate(tr, a, b, cont_test_fold, &k_alpha, 1e-14, &loc));
+      assert_close(loc.at.u[2], exp(-1.0), 1e-12);
+      assert_close(loc.at.u[0], 1.0, 1e-7);    /* x is flat in α there: √ of the error */
+      folds++;
+    }
+    if ((a->det > 0) != (b->det > 0)) {
+      cont_located loc;
+      assert_ok(cont_locate(tr, a, b, cont_test_branch, NULL, 1e-14, &loc));
+      assert_close(loc.at.u[0], 3.0, 1e-9);
+      assert_close(loc.at.u[1], 3.0, 1e-9);
+      assert_close(loc.at.u[2], 3.0 * exp(-3.0), 1e-10);
+      bp = loc;
+      bps++;
+    }
+  }
+  assert_int_equal(folds, 1);
+  assert_int_equal(bps, 1);
+
+  /* both sides of the pitchfork leave the symmetric branch, x₁ − x₂ = ±… */
+  for (int side = -1; side <= 1; side += 2) {
+    double us[3], ds[3];
+    assert_ok(cont_switch(tr, &bp, 0.05, side, us, ds));
+    cont_tracer *t2 = cont_tracer_create(&alg, &o);
+    assert_ok(cont_tracer_start(t2, us, ds));
+    for (int i = 0; i < 10; i++) assert_ok(cont_tracer_step(t2));
+    const cont_point *q = cont_tracer_point(t2);
+    double F[2];
+    alg_fdf(q->u, F, NULL, NULL);
+    assert_true(fabs(F[0]) < 1e-12 && fabs(F[1]) < 1e-12);
+    assert_true(fabs(q->u[0] - q->u[1]) > 0.1);      /* off the symmetric branch */
+    cont_tracer_free(t2);
+  }
+  cont_tracer_free(tr);
+}
+
+/* ---- Bratu by shooting ---------------------------------------------------- */
+
+typedef struct {
+  SUNContext ctx;
+  void *cv;
+  N_Vector y;
+  SUNNonlinearSolver nls;
+} bratu;
+
+/* y = (u, v, u_s, v_s, u_λ, v_λ); λ rides in user data */
+static int bratu_rhs(sunrealtype x, N_Vector Y, N_Vector Yd, void *data)
+{
+  (void)x;
+  double lam = *(double *)data, *y = N_VGetArrayPointer(Y), *d = N_VGetArrayPointer(Yd);
+  double e = exp(y[0]);
+  d[0] = y[1];
+  d[1] = -lam * e;
+  d[2] = y[3];
+  d[3] = -lam * e * y[2];
+  d[4] = y[5];
+  d[5] = -e - lam * e * y[4];
+  return 0;
+}
+
+static double bratu_lambda;
+
+static int bratu_fdf(const double *u, double *F, double *J, void *params)
+{
+  bratu *b = params;
+  double *y = N_VGetArrayPointer(b->y);
+  double y0[6] = {0, u[0], 0, 1, 0, 0};
+  memcpy(y, y0, sizeof y0);
+  bratu_lambda = u[1];
+  CVodeReInit(b->cv, 0.0, b->y);
+  CVodeSetUserData(b->cv, &bratu_lambda);
+  CVodeSetStopTime(b->cv, 1.0);
+  double t;
+  if (CVode(b->cv, 1.0, b->y, &t, CV_NORMAL) < 0) return 1;
+  F[0] = y[0];
+  if (J) {
+    J[0] = y[2];   /* ∂u(1)/∂s */
+    J[1] = y[4];   /* ∂u(1)/∂λ */
+  }
+  return 0;
+}
+
+static void bratu_fold(void **state)
+{
+  (void)state;
+  bratu b;
+  SUNContext_Create(NULL, &b.ctx);
+  b.y = N_VNew_Serial(6, b.ctx);
+  N_VConst(0.0, b.y);
+  b.cv = CVodeCreate(CV_ADAMS, b.ctx);
+  CVodeInit(b.cv, bratu_rhs, 0.0, b.y);
+  CVodeSStolerances(b.cv, 1e-13, 1e-15);
+  CVodeSetMaxNumSteps(b.cv, 100000);
+  b.nls = SUNNonlinSol_FixedPoint(b.y, 0, b.ctx);
+  CVodeSetNonlinearSolver(b.cv, b.nls);
+
+  const cont_problem p = {2, NULL, bratu_fdf, NULL, NULL, &b};
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-13;
+  o.accept = 1e-11;
+  cont_tracer *tr = cont_tracer_create(&p, &o);
+  const double u0[2] = {0.5, 0.5}, dir[2] = {1, 1};
+  assert_ok(cont_tracer_start(tr, u0, dir));
+  int k_lambda = 1, found = 0;
+  for (int i = 0; i < 300 && !found; i++) {
+    assert_ok(cont_tracer_step(tr));
+    const cont_point *a = cont_tracer_previous(tr), *c = cont_tracer_point(tr);
+    if ((a->t[1] > 0) != (c->t[1] > 0)) {
+      cont_located loc;
+      assert_ok(cont_locate(tr, a, c, cont_test_fold, &k_lambda, 1e-10, &loc));
+      print_message("# Bratu fold: lambda = %.15f, u'(0) = %.12f, %d corrections, spread %.1e\n",
+                    loc.at.u[1], loc.at.u[0], loc.evaluations, fabs(loc.lo.u[1] - loc.hi.u[1]));
+      assert_close(loc.at.u[1], 3.513830719125161, 1e-9);
+      assert_close(loc.at.u[0], 4.0, 1e-6);
+      found = 1;
+    }
+  }
+  assert_true(found);
+  cont_tracer_free(tr);
+  CVodeFree(&b.cv);
+  SUNNonlinSolFree(b.nls);
+  N_VDestroy(b.y);
+  SUNContext_Free(&b.ctx);
+}
+
+/* the curve and its fold are the same traced either way */
+static void algebraic_reversible(void **state)
+{
+  (void)state;
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-14;
+  o.accept = 1e-12;
+  double fold[2];
+  const double starts[2][3] = {{0, 0, 0}, {2, 2, 2 * exp(-2.0)}};
+  const double dirs[2][3] = {{0, 0, 1}, {-1, -1, 0}};
+  for (int run = 0; run < 2; run++) {
+    cont_tracer *tr = cont_tracer_create(&alg, &o);
+    assert_ok(cont_tracer_start(tr, starts[run], dirs[run]));
+    int k = 2;
+    fold[run] = NAN;
+    for (int i = 0; i < 200 && isnan(fold[run]); i++) {
+      assert_ok(cont_tracer_step(tr));
+      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
+      if ((a->t[2] > 0) != (b->t[2] > 0)) {
+        cont_located loc;
+        assert_ok(cont_locate(tr, a, b, cont_test_fold, &k, 1e-14, &loc));
+        fold[run] = loc.at.u[2];
+      }
+    }
+    cont_tracer_free(tr);
+  }
+  assert_close(fold[0], fold[1], 1e-13);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(algebraic_fold_and_pitchfork),
+    cmocka_unit_test(algebraic_reversible),
+    cmocka_unit_test(bratu_fold),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
