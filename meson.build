@@ -26,7 +26,7 @@ continuation_src = files('continuation/newton.c', 'continuation/dense.c',
   'continuation/tracer.c', 'continuation/locate.c')
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/solve.c', 'src/profile.c')
+  'src/solve.c', 'src/profile.c', 'src/curve.c')
 
 libballoon = library('balloon', balloon_src + continuation_src,
   include_directories: inc,
@@ -40,6 +40,7 @@ balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc
 install_headers(
   'include/balloon/status.h', 'include/balloon/material.h', 'include/balloon/model.h',
   'include/balloon/shoot.h', 'include/balloon/solve.h', 'include/balloon/profile.h',
+  'include/balloon/curve.h',
   subdir: 'balloon')
 install_headers('continuation/system.h', 'continuation/newton.h', 'continuation/problem.h',
   'continuation/dense.h', 'continuation/tracer.h', 'continuation/locate.h', subdir: 'continuation')
@@ -48,7 +49,7 @@ pkg = import('pkgconfig')
 pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',
   subdirs: ['.'])
 
-cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/options.c',
+cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
 balloon_exe = executable('balloon', cli_src,
   c_args: ['-DBALLOON_VERSION="' + meson.project_version() + '"'],

@@ -139,7 +139,7 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   for (int j = 0; j < n; j++) out->u[j] = v[j] * weight(p, j);
   out->iterations = st.iterations;
   out->residual = st.residual;
-  out->invariant = p->invariant ? p->invariant(out->u, p->params) : 0;
+  out->invariant = 0;      /* evaluated by the step, and only for a point it would accept */
   return CONT_OK;
 }
 
@@ -151,6 +151,7 @@ int cont_tracer_start(cont_tracer *tr, const double *u0, const double *direction
   int rc = cont_tracer_correct(tr, u0, dir, dir, &pt);
   if (rc != CONT_OK) return rc;
   pt.h = 0.0;
+  if (tr->p->invariant) pt.invariant = tr->p->invariant(pt.u, tr->p->params);
   tr->cur = tr->prev = pt;
   tr->h = tr->o.h0;
   return CONT_OK;
@@ -196,8 +197,8 @@ int cont_tracer_step(cont_tracer *tr)
        * no fold in between (unless the step cannot shrink further) */
       if (angle > 2.0 * tr->o.max_angle || advance <= 0.0 || miss > 2.0 * tr->o.max_miss)
         ok = 0;
-      else if (p->invariant && nx.invariant != c->invariant && !fold_between(tr, c, &nx)
-               && h > 4.0 * tr->o.h_min)
+      else if (p->invariant && (nx.invariant = p->invariant(nx.u, p->params)) != c->invariant
+               && !fold_between(tr, c, &nx) && h > 4.0 * tr->o.h_min)
         ok = 0;
       if (ok) {
         nx.h = h;

@@ -21,7 +21,7 @@ typedef struct {
   double h;               /* arclength step that reached it */
   int iterations;         /* Newton iterations of its correction */
   double residual;        /* max |F_i| there */
-  int invariant;          /* the problem's invariant (0 without one) */
+  int invariant;          /* the problem's invariant at accepted points (0 without one) */
 } cont_point;
 
 typedef struct {

@@ -14,6 +14,7 @@ void balloon_model_default(balloon_model *m)
   m->lambda_mode = BALLOON_LAMBDA_EYELET;
   m->Lambda = 1.0;
   m->kind = BALLOON_KIND_AUTO;
+  m->eyelet_radius = 1.0;
 }
 
 int balloon_model_check(const balloon_model *m, const char **why)
@@ -25,6 +26,8 @@ int balloon_model_check(const balloon_model *m, const char **why)
   else if (!(m->b >= 0.0) || !isfinite(m->b)) w = "b must be a number >= 0";
   else if (m->lambda_mode == BALLOON_LAMBDA_FIXED && (!(m->Lambda >= 1.0) || !isfinite(m->Lambda)))
     w = "Lambda must be a number >= 1 or 'eyelet'";
+  else if (!(m->eyelet_radius >= 0.0) || !isfinite(m->eyelet_radius))
+    w = "eyelet-radius must be a number >= 0";
   else if (m->kind == BALLOON_KIND_PLANAR && m->dn != 0.0)
     w = "the planar model has no drag: dn must be 0";
   if (why) *why = w;

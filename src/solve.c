@@ -84,7 +84,7 @@ int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], d
   balloon_shot_result res;
   int st = balloon_shoot(s->sh, shot, mask, &res);
   if (st != BALLOON_OK) return st;
-  const double target[3] = {1.0, 0.0, 0.0};
+  const double target[3] = {s->model.eyelet_radius, 0.0, 0.0};
   const bool planar = balloon_model_planar(&s->model);
   const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
   const int *eq = planar ? eq_planar : eq_drag, neq = planar ? 2 : 3;
@@ -123,7 +123,7 @@ static int reduced_fdf(const double *u, double *F, double *J, void *params)
     s->status = st;
     return 1;
   }
-  const double target[3] = {1.0, 0.0, 0.0};
+  const double target[3] = {s->model.eyelet_radius, 0.0, 0.0};
   for (int i = 0; i < s->neq; i++) {
     F[i] = res.r[s->eq[i]] - target[s->eq[i]];
     if (!J) continue;
@@ -300,7 +300,7 @@ int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol)
   const balloon_model *m = &s->model;
   if (!(l0 > 0.0) || !isfinite(l0)) return BALLOON_EINVAL;
   memset(sol, 0, sizeof *sol);
-  const double L = hypot(m->h, 1.0);        /* distance between the eyelets */
+  const double L = hypot(m->h, m->eyelet_radius);   /* distance between the eyelets */
   /* Start where tension dominates the centrifugal load (p ≫ L²/8): the
    * string is then nearly straight, with stretch L/l0 and angle atan(1/h). */
   double lambda0 = balloon_virgin_stretch(m->gamma, 0.25 * L * L);
@@ -308,7 +308,7 @@ int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol)
   double l0_start = fmin(l0, L / lambda0);
   double lambda = L / l0_start;
   sol->shot.pe = straight_tension(m, lambda);
-  sol->shot.alpha = atan2(1.0, m->h);
+  sol->shot.alpha = atan2(m->eyelet_radius, m->h);
   sol->shot.beta = 0.0;
   sol->shot.l0 = l0_start;
   int st = balloon_solver_newton(s, BALLOON_FIX_L0, sol);
@@ -341,10 +341,10 @@ static void scan_at(balloon_solver *s, double pe, double alpha, double l0_max, s
   if (!pt->ok) return;
   pt->s_ground = res.s_end;
   if (balloon_model_planar(&s->model)) {
-    pt->miss = res.r[0] - 1.0;
+    pt->miss = res.r[0] - s->model.eyelet_radius;
     pt->azimuth = 0.0;
   } else {
-    pt->miss = hypot(res.r[0], res.r[1]) - 1.0;
+    pt->miss = hypot(res.r[0], res.r[1]) - s->model.eyelet_radius;
     pt->azimuth = atan2(res.r[1], res.r[0]);
   }
 }

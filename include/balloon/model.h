@@ -30,9 +30,11 @@ typedef struct {
   balloon_lambda_mode lambda_mode;
   double Lambda;                   /* Λ ≥ 1 when lambda_mode is FIXED */
   balloon_kind kind;               /* requested; see balloon_model_planar */
+  double eyelet_radius;            /* radius of the rotating eyelet, units of a (1; ≥ 0) */
 } balloon_model;
 
-/* The defaults of `balloon solve`: γ = 33, h = 10, d_n = 0, b = 0, Λ = λ_e. */
+/* The defaults of `balloon solve`: γ = 33, h = 10, d_n = 0, b = 0, Λ = λ_e,
+ * eyelet radius 1. */
 void balloon_model_default(balloon_model *m);
 
 /* BALLOON_OK, or BALLOON_EINVAL with *why naming the parameter at fault. */

@@ -1,7 +1,8 @@
 /* solve.h — steady balloons: Newton on the shooting residual, and the
  * strategies that find a balloon without a guessed angle.
  *
- * The shooting residual is R = r(l0) − (1, 0, 0) (planar: its x and z
+ * The shooting residual is R = r(l0) − (ρ_e, 0, 0), ρ_e the rotating eyelet's
+ * radius (1 unless the scene says otherwise; planar: its x and z
  * components).  The unknowns are the four shot inputs u = (p_e, α, β, l0)
  * less β when planar, less the one that is fixed: l0 (given Δ0 or l0) or
  * p_e (given the eyelet tension).  Newton runs in KINSOL with the exact

@@ -12,6 +12,7 @@
 #include "balloon/solve.h"
 #include "balloon/status.h"
 #include "commands.h"
+#include "common.h"
 #include "options.h"
 #include "report.h"
 
@@ -21,15 +22,9 @@ static void usage(FILE *fp)
 {
   fputs("usage: balloon solve [MODEL] (--delta0 X | --l0 X | --pe X [--delta0-guess Y] [--all])\n"
         "                     [--guess FILE] [--rtol X] [--atol X] [--shape FILE]\n"
-        "\n"
-        "model (defaults in brackets):\n"
-        "  --gamma X         stiffness over inertia γ = Y/(ρa²Ω²) [33]\n"
-        "  --h X             eyelet height H/a [10]\n"
-        "  --dn X            drag coefficient d_n [0]; d_n > 0 selects the non-planar model\n"
-        "  --b X             softening parameter b [0 = virgin]\n"
-        "  --Lambda X|eyelet maximum previous stretch Λ [eyelet: Λ = λ_e]\n"
-        "  --model M         auto | planar | drag [auto]\n"
-        "what to find:\n"
+        "\n", fp);
+  fputs(cli_common_usage, fp);
+  fputs("what to find:\n"
         "  --delta0 X        undeformed length parameter Δ0 = (l0 − h)/l0 < 1: find p_e,\n"
         "                    on the branch reached from the straight string by letting l0 out\n"
         "  --l0 X            the same, giving l0 itself\n"
@@ -39,48 +34,34 @@ static void usage(FILE *fp)
         "  --all             with --pe: a JSON array of every balloon found\n"
         "  --l0-max X        with --pe: longest string the scan explores [4h]\n"
         "  --guess FILE      start Newton from a previous solve's JSON, then step to the target\n"
-        "accuracy and output:\n"
-        "  --rtol X          integrator relative tolerance [1e-8]\n"
-        "  --atol X          integrator absolute tolerance [rtol/100]\n"
-        "  --method M        sensitivities: variational | cvodes [variational]\n"
+        "output:\n"
         "  --shape FILE      write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)\n"
         "  --shape-points N  uniform samples in the shape [201]\n", fp);
 }
 
 typedef struct {
-  balloon_model model;
+  cli_common c;
   int has_delta0, has_l0, has_pe, has_delta0_guess, all;
   double delta0, l0, pe, delta0_guess, l0_max;
   const char *guess_path, *shape_path;
-  double rtol, atol;
-  int has_atol;
   long shape_points;
-  balloon_sens_method method;
 } request;
 
 enum {
-  O_GAMMA = 256, O_H, O_DN, O_B, O_LAMBDA, O_MODEL, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS,
-  O_ALL, O_GUESS, O_RTOL, O_ATOL, O_SHAPE, O_SHAPE_POINTS, O_METHOD, O_L0_MAX, O_HELP
+  O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_ALL, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
+  O_L0_MAX, O_HELP
 };
 
 static const struct option long_opts[] = {
-  {"gamma", required_argument, NULL, O_GAMMA},
-  {"h", required_argument, NULL, O_H},
-  {"dn", required_argument, NULL, O_DN},
-  {"b", required_argument, NULL, O_B},
-  {"Lambda", required_argument, NULL, O_LAMBDA},
-  {"model", required_argument, NULL, O_MODEL},
+  CLI_COMMON_OPTIONS,
   {"delta0", required_argument, NULL, O_DELTA0},
   {"l0", required_argument, NULL, O_L0},
   {"pe", required_argument, NULL, O_PE},
   {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
   {"all", no_argument, NULL, O_ALL},
   {"guess", required_argument, NULL, O_GUESS},
-  {"rtol", required_argument, NULL, O_RTOL},
-  {"atol", required_argument, NULL, O_ATOL},
   {"shape", required_argument, NULL, O_SHAPE},
   {"shape-points", required_argument, NULL, O_SHAPE_POINTS},
-  {"method", required_argument, NULL, O_METHOD},
   {"l0-max", required_argument, NULL, O_L0_MAX},
   {"help", no_argument, NULL, O_HELP},
   {NULL, 0, NULL, 0},
@@ -90,20 +71,15 @@ static const struct option long_opts[] = {
 static int parse(int argc, char **argv, request *rq)
 {
   memset(rq, 0, sizeof *rq);
-  balloon_model_default(&rq->model);
-  rq->rtol = 1e-8;
+  cli_common_init(&rq->c);
   rq->shape_points = 201;
-  rq->method = BALLOON_SENS_VARIATIONAL;
   opterr = 0;
   optind = 1;
   int c, idx;
   while ((c = getopt_long(argc, argv, ":", long_opts, &idx)) != -1) {
-    const char *name = NULL;
-    for (const struct option *o = long_opts; o->name; o++)
-      if (o->val == c) name = o->name;
     switch (c) {
-    case O_GAMMA: case O_H: case O_DN: case O_B: case O_LAMBDA: case O_MODEL:
-      if (cli_model_option(CMD, name, optarg, &rq->model) < 0) return -1;
+    case CLI_COMMON:
+      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
       break;
     case O_DELTA0:
       if (!cli_number(CMD, "--delta0", optarg, &rq->delta0)) return -1;
@@ -143,31 +119,8 @@ static int parse(int argc, char **argv, request *rq)
     case O_ALL: rq->all = 1; break;
     case O_GUESS: rq->guess_path = optarg; break;
     case O_SHAPE: rq->shape_path = optarg; break;
-    case O_RTOL:
-      if (!cli_number(CMD, "--rtol", optarg, &rq->rtol)) return -1;
-      if (!(rq->rtol >= 1e-14 && rq->rtol <= 1e-2)) {
-        cli_error(CMD, "--rtol: must lie in [1e-14, 1e-2], got '%s'", optarg);
-        return -1;
-      }
-      break;
-    case O_ATOL:
-      if (!cli_number(CMD, "--atol", optarg, &rq->atol)) return -1;
-      if (!(rq->atol > 0.0 && rq->atol <= 1e-2)) {
-        cli_error(CMD, "--atol: must lie in (0, 1e-2], got '%s'", optarg);
-        return -1;
-      }
-      rq->has_atol = 1;
-      break;
     case O_SHAPE_POINTS:
       if (!cli_int(CMD, "--shape-points", optarg, 2, 1000000, &rq->shape_points)) return -1;
-      break;
-    case O_METHOD:
-      if (strcmp(optarg, "variational") == 0) rq->method = BALLOON_SENS_VARIATIONAL;
-      else if (strcmp(optarg, "cvodes") == 0) rq->method = BALLOON_SENS_CVODES;
-      else {
-        cli_error(CMD, "--method: expected variational or cvodes, got '%s'", optarg);
-        return -1;
-      }
       break;
     case O_HELP:
       usage(stdout);
@@ -184,11 +137,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "unexpected argument '%s'", argv[optind]);
     return -1;
   }
-  const char *why;
-  if (balloon_model_check(&rq->model, &why) != 0) {
-    cli_error(CMD, "%s", why);
-    return -1;
-  }
+  if (cli_common_finish(CMD, &rq->c) != 0) return -1;
   int targets = rq->has_delta0 + rq->has_l0 + rq->has_pe;
   if (targets > 1) {
     cli_error(CMD, "give only one of --delta0, --l0 and --pe");
@@ -210,9 +159,8 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--delta0-guess picks among the balloons of one eyelet tension: it needs --pe");
     return -1;
   }
-  if (!rq->has_atol) rq->atol = 1e-2 * rq->rtol;
   if (rq->has_delta0) {
-    rq->l0 = balloon_l0_of_delta0(&rq->model, rq->delta0);
+    rq->l0 = balloon_l0_of_delta0(&rq->c.model, rq->delta0);
     rq->has_l0 = 1;
   }
   return 0;
@@ -228,7 +176,7 @@ static double now(void)
 /* Explain a failed solve on stderr: the cause, and what was reached. */
 static void explain(const request *rq, int st, const balloon_solution *sol)
 {
-  const balloon_model *m = &rq->model;
+  const balloon_model *m = &rq->c.model;
   switch (st) {
   case BALLOON_EFOLD:
     cli_error(CMD, "no convergence: the branch folds back at l0 = %.6g (Δ0 = %.6g, p_e = %.6g) "
@@ -259,8 +207,8 @@ static int by_target(const request *rq, const balloon_solution *list, int n)
   int best = 0;
   for (int k = 1; k < n; k++) {
     if (!rq->has_delta0_guess) break;   /* list is sorted by l0: the shortest first */
-    double dk = fabs(balloon_delta0_of_l0(&rq->model, list[k].shot.l0) - rq->delta0_guess);
-    double db = fabs(balloon_delta0_of_l0(&rq->model, list[best].shot.l0) - rq->delta0_guess);
+    double dk = fabs(balloon_delta0_of_l0(&rq->c.model, list[k].shot.l0) - rq->delta0_guess);
+    double db = fabs(balloon_delta0_of_l0(&rq->c.model, list[best].shot.l0) - rq->delta0_guess);
     if (dk < db) best = k;
   }
   return best;
@@ -290,12 +238,12 @@ int cmd_solve(int argc, char **argv)
     }
   }
 
-  balloon_solver *s = balloon_solver_create(&rq.model, rq.method);
+  balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
   if (!s) {
     cli_error(CMD, "out of memory");
     return EXIT_NOSOLVE;
   }
-  balloon_solver_set_tolerances(s, rq.rtol, rq.atol, 0.0);
+  balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
   if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
   const balloon_model *m = balloon_solver_model(s);
 
@@ -329,7 +277,7 @@ int cmd_solve(int argc, char **argv)
   }
 
   for (int k = 0; k < nsol; k++) balloon_shot_canonical(m, &list[k].shot);
-  report_meta meta = {rq.rtol, rq.atol, rq.method, seconds};
+  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, seconds};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
   for (int k = 0; k < nsol && rc == 0; k++) {

@@ -3,5 +3,6 @@
 #define BALLOON_CLI_COMMANDS_H
 
 int cmd_solve(int argc, char **argv);
+int cmd_trace(int argc, char **argv);
 
 #endif

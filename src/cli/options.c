@@ -81,10 +81,11 @@ int cli_model_option(const char *cmd, const char *name, const char *value, ballo
     {"h", offsetof(balloon_model, h), true},
     {"dn", offsetof(balloon_model, dn), false},
     {"b", offsetof(balloon_model, b), false},
+    {"eyelet-radius", offsetof(balloon_model, eyelet_radius), false},
   };
   for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
     if (strcmp(name, table[i].name) != 0) continue;
-    char opt[32];
+    char opt[40];
     snprintf(opt, sizeof opt, "--%s", name);
     if (!cli_number(cmd, opt, value, &v)) return -1;
     if (table[i].positive ? !(v > 0.0) : !(v >= 0.0)) {

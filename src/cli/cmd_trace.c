@@ -1,0 +1,657 @@
+/* cmd_trace.c — `balloon trace`: a whole solution curve by pseudo-arclength,
+ * every fold (in Δ0, p_e and the continued parameter) and branch point
+ * located, written to DIR/branch.csv and DIR/special.json. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <jansson.h>
+
+#include "atomic.h"
+#include "balloon/curve.h"
+#include "balloon/status.h"
+#include "commands.h"
+#include "common.h"
+#include "locate.h"
+#include "options.h"
+#include "report.h"
+
+static const char *const CMD = "trace";
+
+static void usage(FILE *fp)
+{
+  fputs("usage: balloon trace [MODEL] --param NAME --from X --to Y [--out DIR] [OPTIONS]\n"
+        "\n", fp);
+  fputs(cli_common_usage, fp);
+  fputs("what to trace:\n"
+        "  --param NAME      delta0 | l0 | pe, or a model parameter gamma | h | dn | b |\n"
+        "                    Lambda | eyelet-radius (then hold --delta0, --l0 or --pe fixed)\n"
+        "  --from X --to Y   start where NAME = X; stop where it reaches Y, however often\n"
+        "                    it turns back on the way\n"
+        "  --delta0 X | --l0 X | --pe X   with a model parameter: the quantity held fixed\n"
+        "  --delta0-guess Y  starting at a tension: the balloon with Δ0 nearest Y\n"
+        "  --guess FILE      start from a previous solve's JSON\n"
+        "  --switch          also trace the branches leaving every branch point\n"
+        "steps and output:\n"
+        "  --max-points N    point budget per branch [2000]\n"
+        "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 0.5]\n"
+        "  --out DIR         write DIR/branch.csv and DIR/special.json [trace]\n"
+        "  --progress        progress on stderr (default: when stderr is a terminal)\n", fp);
+}
+
+enum {
+  O_PARAM = 256, O_FROM, O_TO, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_SWITCH,
+  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_HELP
+};
+
+static const struct option long_opts[] = {
+  CLI_COMMON_OPTIONS,
+  {"param", required_argument, NULL, O_PARAM},
+  {"from", required_argument, NULL, O_FROM},
+  {"to", required_argument, NULL, O_TO},
+  {"delta0", required_argument, NULL, O_DELTA0},
+  {"l0", required_argument, NULL, O_L0},
+  {"pe", required_argument, NULL, O_PE},
+  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  {"guess", required_argument, NULL, O_GUESS},
+  {"switch", no_argument, NULL, O_SWITCH},
+  {"max-points", required_argument, NULL, O_MAX_POINTS},
+  {"h0", required_argument, NULL, O_H0},
+  {"h-min", required_argument, NULL, O_HMIN},
+  {"h-max", required_argument, NULL, O_HMAX},
+  {"out", required_argument, NULL, O_OUT},
+  {"progress", no_argument, NULL, O_PROGRESS},
+  {"help", no_argument, NULL, O_HELP},
+  {NULL, 0, NULL, 0},
+};
+
+typedef enum { P_DELTA0, P_L0, P_PE, P_MODEL } param_kind;
+
+typedef struct {
+  cli_common c;
+  param_kind kind;
+  balloon_param q;
+  const char *param_name;
+  double from, to;
+  int has_from, has_to;
+  int has_delta0, has_l0, has_pe, has_delta0_guess;
+  double delta0, l0, pe, delta0_guess;
+  const char *guess_path, *out_dir;
+  int switch_branches, progress;
+  long max_points;
+  double h0, h_min, h_max;
+} request;
+
+static int positive(const char *opt, const char *text, double *out)
+{
+  if (!cli_number(CMD, opt, text, out)) return 0;
+  if (!(*out > 0.0)) {
+    cli_error(CMD, "%s: must be a number > 0, got '%s'", opt, text);
+    return 0;
+  }
+  return 1;
+}
+
+static int parse(int argc, char **argv, request *rq)
+{
+  memset(rq, 0, sizeof *rq);
+  cli_common_init(&rq->c);
+  rq->max_points = 2000;
+  rq->h0 = 0.05;
+  rq->h_min = 1e-7;
+  rq->h_max = 0.5;
+  rq->out_dir = "trace";
+  rq->progress = isatty(2);
+  opterr = 0;
+  optind = 1;
+  int c, idx;
+  while ((c = getopt_long(argc, argv, ":", long_opts, &idx)) != -1) {
+    switch (c) {
+    case CLI_COMMON:
+      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
+      break;
+    case O_PARAM:
+      rq->param_name = optarg;
+      if (strcmp(optarg, "delta0") == 0) rq->kind = P_DELTA0;
+      else if (strcmp(optarg, "l0") == 0) rq->kind = P_L0;
+      else if (strcmp(optarg, "pe") == 0) rq->kind = P_PE;
+      else {
+        int q = balloon_param_of(optarg);
+        if (q < 0) {
+          cli_error(CMD, "--param: expected delta0, l0, pe, gamma, h, dn, b, Lambda or "
+                    "eyelet-radius, got '%s'", optarg);
+          return -1;
+        }
+        rq->kind = P_MODEL;
+        rq->q = (balloon_param)q;
+      }
+      break;
+    case O_FROM:
+      if (!cli_number(CMD, "--from", optarg, &rq->from)) return -1;
+      rq->has_from = 1;
+      break;
+    case O_TO:
+      if (!cli_number(CMD, "--to", optarg, &rq->to)) return -1;
+      rq->has_to = 1;
+      break;
+    case O_DELTA0:
+      if (!cli_number(CMD, "--delta0", optarg, &rq->delta0)) return -1;
+      if (!(rq->delta0 < 1.0)) {
+        cli_error(CMD, "--delta0: must be < 1, got '%s'", optarg);
+        return -1;
+      }
+      rq->has_delta0 = 1;
+      break;
+    case O_L0:
+      if (!positive("--l0", optarg, &rq->l0)) return -1;
+      rq->has_l0 = 1;
+      break;
+    case O_PE:
+      if (!positive("--pe", optarg, &rq->pe)) return -1;
+      rq->has_pe = 1;
+      break;
+    case O_DELTA0_GUESS:
+      if (!cli_number(CMD, "--delta0-guess", optarg, &rq->delta0_guess)) return -1;
+      rq->has_delta0_guess = 1;
+      break;
+    case O_GUESS: rq->guess_path = optarg; break;
+    case O_SWITCH: rq->switch_branches = 1; break;
+    case O_PROGRESS: rq->progress = 1; break;
+    case O_OUT: rq->out_dir = optarg; break;
+    case O_MAX_POINTS:
+      if (!cli_int(CMD, "--max-points", optarg, 2, 10000000, &rq->max_points)) return -1;
+      break;
+    case O_H0: if (!positive("--h0", optarg, &rq->h0)) return -1; break;
+    case O_HMIN: if (!positive("--h-min", optarg, &rq->h_min)) return -1; break;
+    case O_HMAX: if (!positive("--h-max", optarg, &rq->h_max)) return -1; break;
+    case O_HELP:
+      usage(stdout);
+      return 1;
+    case ':':
+      cli_error(CMD, "%s: needs a value", argv[optind - 1]);
+      return -1;
+    default:
+      cli_error(CMD, "unknown option '%s' (see 'balloon trace --help')", argv[optind - 1]);
+      return -1;
+    }
+  }
+  if (optind < argc) {
+    cli_error(CMD, "unexpected argument '%s'", argv[optind]);
+    return -1;
+  }
+  if (!rq->param_name) { cli_error(CMD, "--param is required"); return -1; }
+  if (!rq->has_from || !rq->has_to) { cli_error(CMD, "--from and --to are required"); return -1; }
+  if (rq->from == rq->to) { cli_error(CMD, "--from and --to must differ"); return -1; }
+  if (rq->h_min > rq->h0 || rq->h0 > rq->h_max) {
+    cli_error(CMD, "steps: need --h-min <= --h0 <= --h-max");
+    return -1;
+  }
+  if (rq->kind == P_DELTA0 && (rq->from >= 1.0 || rq->to >= 1.0)) {
+    cli_error(CMD, "--from/--to: Δ0 must be < 1");
+    return -1;
+  }
+  if ((rq->kind == P_L0 || rq->kind == P_PE) && (rq->from <= 0.0 || rq->to <= 0.0)) {
+    cli_error(CMD, "--from/--to: %s must be > 0", rq->param_name);
+    return -1;
+  }
+  int fixed = rq->has_delta0 + rq->has_l0 + rq->has_pe;
+  if (rq->kind == P_MODEL) {
+    if (fixed != 1) {
+      cli_error(CMD, "--param %s: hold exactly one of --delta0, --l0, --pe fixed", rq->param_name);
+      return -1;
+    }
+    if (rq->q == BALLOON_Q_LAMBDA && rq->c.model.lambda_mode != BALLOON_LAMBDA_FIXED) {
+      cli_error(CMD, "--param Lambda: give a numeric --Lambda (with Λ = λ_e, Λ is not free)");
+      return -1;
+    }
+    if (rq->q == BALLOON_Q_DN) {
+      if (rq->c.model.kind == BALLOON_KIND_PLANAR) {
+        cli_error(CMD, "--param dn: the planar model has no drag");
+        return -1;
+      }
+      rq->c.model.kind = BALLOON_KIND_DRAG;   /* the 6-state model all along, even at d_n = 0 */
+    }
+    /* the model starts at --from */
+    char v[64];
+    snprintf(v, sizeof v, "%.17g", rq->from);
+    if (cli_common_option(CMD, rq->param_name, v, &rq->c) < 0) return -1;
+    snprintf(v, sizeof v, "%.17g", rq->to);
+    balloon_model probe = rq->c.model;
+    cli_common tmp = rq->c;
+    if (cli_common_option(CMD, rq->param_name, v, &tmp) < 0) return -1;
+    (void)probe;
+  } else if (fixed) {
+    cli_error(CMD, "--delta0/--l0/--pe hold a quantity fixed while a model parameter moves; "
+              "with --param %s use --from", rq->param_name);
+    return -1;
+  }
+  if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  if (rq->has_delta0) {
+    rq->l0 = balloon_l0_of_delta0(&rq->c.model, rq->delta0);
+    rq->has_l0 = 1;
+  }
+  return 0;
+}
+
+/* ---- the starting balloon ------------------------------------------------- */
+
+static int start_balloon(const request *rq, balloon_solver *s, balloon_solution *sol)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  memset(sol, 0, sizeof *sol);
+  int st;
+  double l0_from = rq->kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq->from) : rq->from;
+  if (rq->guess_path) {
+    char err[512];
+    if (report_read_guess(rq->guess_path, &sol->shot, err, sizeof err) != 0) {
+      cli_error(CMD, "--guess: %s", err);
+      return -2;
+    }
+    balloon_fix fix = (rq->kind == P_PE || (rq->kind == P_MODEL && rq->has_pe)) ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+    st = balloon_solver_newton(s, fix, sol);
+    double target = rq->kind == P_PE ? rq->from : rq->kind == P_MODEL ? (rq->has_pe ? rq->pe : rq->l0) : l0_from;
+    if (st == BALLOON_OK) st = balloon_solver_step(s, fix, target, sol);
+    return st;
+  }
+  if (rq->kind == P_DELTA0 || rq->kind == P_L0) return balloon_solve_l0(s, l0_from, sol);
+  if (rq->kind == P_MODEL && rq->has_l0) return balloon_solve_l0(s, rq->l0, sol);
+  double pe = rq->kind == P_PE ? rq->from : rq->pe;
+  enum { MAXSOL = 64 };
+  balloon_solution list[MAXSOL];
+  int n = 0;
+  st = balloon_solve_pe(s, pe, list, MAXSOL, &n);
+  if (st != BALLOON_OK) return st;
+  int best = 0;
+  for (int k = 1; rq->has_delta0_guess && k < n; k++)
+    if (fabs(balloon_delta0_of_l0(m, list[k].shot.l0) - rq->delta0_guess)
+        < fabs(balloon_delta0_of_l0(m, list[best].shot.l0) - rq->delta0_guess))
+      best = k;
+  *sol = list[best];
+  return BALLOON_OK;
+}
+
+/* ---- rows and special points ---------------------------------------------- */
+
+typedef struct {
+  int branch;
+  double u[CONT_MAX_N];
+  balloon_profile prof;
+  int iterations;
+} row;
+
+typedef struct {
+  row *rows;
+  size_t n, cap;
+  json_t *special;
+} trace_log;
+
+static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int branch)
+{
+  if (log->n == log->cap) {
+    size_t cap = log->cap ? 2 * log->cap : 256;
+    row *r = realloc(log->rows, cap * sizeof *r);
+    if (!r) return BALLOON_ENOMEM;
+    log->rows = r;
+    log->cap = cap;
+  }
+  row *r = &log->rows[log->n];
+  r->branch = branch;
+  memcpy(r->u, pt->u, sizeof r->u);
+  r->iterations = pt->iterations;
+  int st = balloon_curve_profile(c, pt->u, &r->prof);
+  if (st != BALLOON_OK) return st;
+  log->n++;
+  return BALLOON_OK;
+}
+
+static void add_special(trace_log *log, balloon_curve *c, const request *rq, const char *type,
+                        const char *parameter, const cont_located *loc, int component, int branch)
+{
+  const balloon_curve_layout at = balloon_curve_layout_of(c);
+  balloon_shot shot;
+  balloon_curve_unpack(c, loc->at.u, &shot);
+  balloon_profile pr;
+  balloon_curve_profile(c, loc->at.u, &pr);
+  json_t *j = json_object();
+  json_object_set_new(j, "type", json_string(type));
+  json_object_set_new(j, "parameter", json_string(parameter));
+  double h = balloon_curve_model(c)->h;
+  json_object_set_new(j, "delta0", json_real((shot.l0 - h) / shot.l0));
+  json_object_set_new(j, "pe", json_real(shot.pe));
+  json_object_set_new(j, "lambda_e", json_real(pr.lambda_e));
+  json_object_set_new(j, "l0", json_real(shot.l0));
+  json_object_set_new(j, "alpha", json_real(shot.alpha));
+  json_object_set_new(j, "beta", json_real(shot.beta));
+  if (at.q >= 0) json_object_set_new(j, rq->param_name, json_real(loc->at.u[at.q]));
+  /* error: the spread of the located value across the final bracket, plus
+   * the integration's share, rtol times the value */
+  double spread, value;
+  if (component >= 0) {
+    spread = fabs(loc->lo.u[component] - loc->hi.u[component]);
+    value = loc->at.u[component];
+    if (component == at.l0 && strcmp(parameter, "delta0") == 0) {
+      spread *= h / (value * value);
+      value = (value - h) / value;
+    }
+  } else {
+    spread = 0.0;
+    value = 0.0;
+    for (int k = 0; k < balloon_curve_problem(c)->n; k++) {
+      spread = fmax(spread, fabs(loc->lo.u[k] - loc->hi.u[k]));
+      value = fmax(value, fabs(loc->at.u[k]));
+    }
+  }
+  json_object_set_new(j, "value", json_real(value));
+  json_object_set_new(j, "error", json_real(spread + rq->c.rtol * fabs(value)));
+  /* the nearer of the last two rows */
+  size_t nearest = log->n ? log->n - 1 : 0;
+  if (log->n >= 2) {
+    double d1 = 0.0, d2 = 0.0;
+    for (int k = 0; k < balloon_curve_problem(c)->n; k++) {
+      d1 += pow(log->rows[log->n - 1].u[k] - loc->at.u[k], 2);
+      d2 += pow(log->rows[log->n - 2].u[k] - loc->at.u[k], 2);
+    }
+    if (d2 < d1) nearest = log->n - 2;
+  }
+  json_object_set_new(j, "row", json_integer((json_int_t)nearest));
+  json_object_set_new(j, "branch", json_integer(branch));
+  json_object_set_new(j, "axis_crossings", json_integer(pr.axis_crossings));
+  json_object_set_new(j, "evaluations", json_integer(loc->evaluations));
+  json_array_append_new(log->special, j);
+}
+
+/* ---- tracing one branch ---------------------------------------------------- */
+
+typedef enum { END_TARGET, END_POINTS, END_RUNAWAY, END_STUCK, END_LEFT } trace_end;
+
+typedef struct {
+  const request *rq;
+  balloon_curve *curve;
+  cont_tracer *tr;
+  trace_log *log;
+  int k_param;              /* component of the traced parameter */
+  double target;            /* its value at the end (l0 for delta0) */
+  double lo, hi;            /* the interval a switched branch must stay in */
+  long points;
+} tracing;
+
+static const char *component_name(const tracing *t, int k)
+{
+  const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
+  if (k == at.l0) return "delta0";
+  if (k == at.pe) return "pe";
+  return t->rq->param_name;
+}
+
+static void progress(const tracing *t, const cont_point *pt, int done)
+{
+  if (!t->rq->progress) return;
+  if (!done && t->points % 10) return;
+  const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
+  double h = balloon_curve_model(t->curve)->h;
+  fprintf(stderr, "\rtrace: %6ld points, delta0 = %9.5f, pe = %10.5f", t->points,
+          (pt->u[at.l0] - h) / pt->u[at.l0], pt->u[at.pe]);
+  if (done) fputc('\n', stderr);
+}
+
+/* The tests on one step a → b: folds in p_e, l0 and q, branch points, and
+ * the target.  Returns 1 when the target was reached (its point in *end). */
+static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, int branch,
+                         int *bp_count, cont_located *bps, int max_bps, cont_point *end)
+{
+  const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
+  int folds[3] = {at.pe, at.l0, at.q}, nf = at.q >= 0 ? 3 : 2;
+  const double tol = 1e-12;
+  for (int f = 0; f < nf; f++) {
+    int k = folds[f];
+    if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
+    cont_located loc;
+    if (cont_locate(t->tr, a, b, cont_test_fold, &k, tol, &loc) == CONT_OK)
+      add_special(t->log, t->curve, t->rq, "fold", component_name(t, k), &loc, k, branch);
+  }
+  if ((a->det > 0.0) != (b->det > 0.0)) {
+    cont_located loc;
+    if (cont_locate(t->tr, a, b, cont_test_branch, NULL, tol, &loc) == CONT_OK) {
+      add_special(t->log, t->curve, t->rq, "branch_point", "", &loc, -1, branch);
+      if (bps && *bp_count < max_bps) bps[(*bp_count)++] = loc;
+    }
+  }
+  cont_event ev = {t->k_param, t->target};
+  if ((a->u[t->k_param] - t->target > 0.0) != (b->u[t->k_param] - t->target > 0.0)) {
+    cont_located loc;
+    if (cont_locate(t->tr, a, b, cont_test_event, &ev, tol, &loc) == CONT_OK) *end = loc.at;
+    else *end = *b;
+    return 1;
+  }
+  return 0;
+}
+
+static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_located *bps, int max_bps)
+{
+  const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
+  const balloon_model *m = balloon_curve_model(t->curve);
+  if (add_row(t->log, t->curve, cont_tracer_point(t->tr), branch) != BALLOON_OK) return END_STUCK;
+  t->points = 1;
+  for (;;) {
+    if (t->points >= t->rq->max_points) return END_POINTS;
+    if (cont_tracer_step(t->tr) != CONT_OK) return END_STUCK;
+    cont_point a = *cont_tracer_previous(t->tr), b = *cont_tracer_point(t->tr), end;
+    t->points++;
+    int done = tests_on_step(t, &a, &b, branch, bp_count, bps, max_bps, &end);
+    if (add_row(t->log, t->curve, done ? &end : &b, branch) != BALLOON_OK) return END_STUCK;
+    progress(t, &b, done);
+    if (done) return END_TARGET;
+    if (balloon_model_eyelet_stretch(m, b.u[at.pe]) > 30.0) return END_RUNAWAY;
+    if (branch > 0 && (b.u[t->k_param] < t->lo || b.u[t->k_param] > t->hi)) return END_LEFT;
+  }
+}
+
+/* ---- output ------------------------------------------------------------------ */
+
+static int write_csv(const char *path, const trace_log *log, balloon_curve *c, const request *rq)
+{
+  atomic_file af;
+  if (atomic_open(&af, path) != 0) return -1;
+  const balloon_curve_layout at = balloon_curve_layout_of(c);
+  FILE *fp = af.fp;
+  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations");
+  if (at.q >= 0) fprintf(fp, ",%s", rq->param_name);
+  fputc('\n', fp);
+  for (size_t i = 0; i < log->n; i++) {
+    const row *r = &log->rows[i];
+    double l0 = r->u[at.l0], h = at.q >= 0 && rq->q == BALLOON_Q_H ? r->u[at.q] : rq->c.model.h;
+    fprintf(fp, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d", r->branch,
+            (l0 - h) / l0, r->u[at.pe], r->prof.lambda_e, l0, r->prof.l1, r->u[at.alpha],
+            at.beta >= 0 ? r->u[at.beta] : 0.0, r->prof.r_max, r->prof.lambda_max,
+            r->prof.axis_crossings, r->iterations);
+    if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
+    fputc('\n', fp);
+  }
+  return atomic_commit(&af) == 0 ? 0 : -1;
+}
+
+static int write_json(const char *path, json_t *j)
+{
+  atomic_file af;
+  if (atomic_open(&af, path) != 0) return -1;
+  if (json_dumpf(j, af.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER) != 0) {
+    atomic_abort(&af);
+    return -1;
+  }
+  fputc('\n', af.fp);
+  return atomic_commit(&af) == 0 ? 0 : -1;
+}
+
+static int make_dir(const char *dir)
+{
+  char buf[4096];
+  if (strlen(dir) >= sizeof buf) return -1;
+  strcpy(buf, dir);
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int cmd_trace(int argc, char **argv)
+{
+  request rq;
+  int pr = parse(argc, argv, &rq);
+  if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+  if (make_dir(rq.out_dir) != 0) {
+    cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
+    return EXIT_IO;
+  }
+  balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
+  if (!s) return EXIT_NOSOLVE;
+  balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
+  double t0 = now();
+
+  balloon_solution sol;
+  int st = start_balloon(&rq, s, &sol);
+  if (st != BALLOON_OK) {
+    if (st != -2) cli_error(CMD, "no starting balloon: %s", balloon_strerror(st));
+    balloon_solver_free(s);
+    return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
+  }
+
+  balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+  balloon_curve *curve = balloon_curve_create(s, rq.kind == P_MODEL ? rq.q : BALLOON_Q_NONE, fix,
+                                              rq.has_pe ? rq.pe : rq.l0);
+  const cont_problem *prob = balloon_curve_problem(curve);
+  const balloon_curve_layout at = balloon_curve_layout_of(curve);
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.h0 = rq.h0;
+  o.h_min = rq.h_min;
+  o.h_max = rq.h_max;
+  o.ftol = rq.c.rtol;
+  o.accept = 10.0 * rq.c.rtol;
+  o.fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
+  cont_tracer *tr = cont_tracer_create(prob, &o);
+
+  tracing t = {&rq, curve, tr, NULL, 0, 0.0, 0.0, 0.0, 0};
+  t.k_param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
+  const balloon_model *m = balloon_curve_model(curve);
+  t.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
+  double from = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.from) : rq.from;
+  t.lo = fmin(from, t.target);
+  t.hi = fmax(from, t.target);
+
+  trace_log log = {NULL, 0, 0, json_array()};
+  t.log = &log;
+  double u0[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+  balloon_curve_pack(curve, &sol.shot, u0);
+  dir[t.k_param] = t.target > u0[t.k_param] ? 1.0 : -1.0;
+  trace_end end = END_STUCK;
+  enum { MAX_BPS = 16 };
+  cont_located bps[MAX_BPS];
+  int nbp = 0;
+  if (cont_tracer_start(tr, u0, dir) == CONT_OK)
+    end = trace_branch(&t, 0, &nbp, rq.switch_branches ? bps : NULL, MAX_BPS);
+  const cont_point last = *cont_tracer_point(tr);
+
+  int branch = 0;
+  for (int k = 0; k < nbp; k++)
+    for (int side = -1; side <= 1; side += 2) {
+      double us[CONT_MAX_N], ds[CONT_MAX_N];
+      if (cont_switch(tr, &bps[k], 10.0 * rq.h0, side, us, ds) != CONT_OK) continue;
+      cont_tracer *t2 = cont_tracer_create(prob, &o);
+      if (t2 && cont_tracer_start(t2, us, ds) == CONT_OK) {
+        tracing tb = t;
+        tb.tr = t2;
+        trace_branch(&tb, ++branch, NULL, NULL, 0);
+      }
+      cont_tracer_free(t2);
+    }
+
+  json_t *meta = json_object();
+  json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
+  json_object_set_new(meta, "param", json_string(rq.param_name));
+  json_object_set_new(meta, "from", json_real(rq.from));
+  json_object_set_new(meta, "to", json_real(rq.to));
+  json_object_set_new(meta, "points", json_integer((json_int_t)log.n));
+  json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
+  json_object_set_new(meta, "seconds", json_real(now() - t0));
+  long shots, steps;
+  balloon_shooter_counts(balloon_solver_shooter(s), &shots, &steps);
+  json_object_set_new(meta, "shots", json_integer(shots));
+  json_object_set_new(meta, "steps", json_integer(steps));
+  json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
+  json_object_set_new(meta, "atol", json_real(rq.c.atol));
+  json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq.c.method)));
+  json_t *par = json_object();
+  json_object_set_new(par, "gamma", json_real(rq.c.model.gamma));
+  json_object_set_new(par, "h", json_real(rq.c.model.h));
+  json_object_set_new(par, "dn", json_real(rq.c.model.dn));
+  json_object_set_new(par, "b", json_real(rq.c.model.b));
+  if (rq.c.model.lambda_mode == BALLOON_LAMBDA_EYELET)
+    json_object_set_new(par, "Lambda", json_string("eyelet"));
+  else
+    json_object_set_new(par, "Lambda", json_real(rq.c.model.Lambda));
+  json_object_set_new(par, "eyelet_radius", json_real(rq.c.model.eyelet_radius));
+  json_object_set_new(meta, "parameters", par);
+
+  char path[4200];
+  int rc = 0;
+  snprintf(path, sizeof path, "%s/branch.csv", rq.out_dir);
+  if (write_csv(path, &log, curve, &rq) != 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    rc = EXIT_IO;
+  }
+  snprintf(path, sizeof path, "%s/special.json", rq.out_dir);
+  if (rc == 0 && write_json(path, log.special) != 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    rc = EXIT_IO;
+  }
+  snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
+  if (rc == 0 && write_json(path, meta) != 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    rc = EXIT_IO;
+  }
+  json_decref(meta);
+
+  double h = m->h;
+  double reached = last.u[t.k_param];
+  if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
+  if (rc == 0) switch (end) {
+  case END_TARGET: case END_LEFT: break;
+  case END_POINTS:
+    cli_error(CMD, "stopped after --max-points %ld at %s = %.6g, before %s = %.6g", rq.max_points,
+              rq.param_name, reached, rq.param_name, rq.to);
+    break;
+  case END_RUNAWAY:
+    cli_error(CMD, "stopped: the branch runs off to unbounded tension at %s = %.6g (p_e = %.6g), "
+              "before %s = %.6g", rq.param_name, reached, last.u[at.pe], rq.param_name, rq.to);
+    rc = EXIT_NOSOLVE;
+    break;
+  case END_STUCK:
+    cli_error(CMD, "no convergence: the step fell below --h-min at %s = %.6g (p_e = %.6g), "
+              "residual %.3e; written so far: %zu points", rq.param_name, reached, last.u[at.pe],
+              last.residual, log.n);
+    rc = EXIT_NOSOLVE;
+    break;
+  }
+  json_decref(log.special);
+  free(log.rows);
+  cont_tracer_free(tr);
+  balloon_curve_free(curve);
+  balloon_solver_free(s);
+  return rc;
+}

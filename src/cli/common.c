@@ -1,0 +1,70 @@
+/* common.c — the shared model and accuracy options (see common.h). */
+#include "common.h"
+
+#include <string.h>
+
+#include "options.h"
+
+const char cli_common_usage[] =
+  "model (defaults in brackets):\n"
+  "  --gamma X         stiffness over inertia γ = Y/(ρa²Ω²) [33]\n"
+  "  --h X             eyelet height H/a [10]\n"
+  "  --dn X            drag coefficient d_n [0]; d_n > 0 selects the non-planar model\n"
+  "  --b X             softening parameter b [0 = virgin]\n"
+  "  --Lambda X|eyelet maximum previous stretch Λ [eyelet: Λ = λ_e]\n"
+  "  --eyelet-radius X radius of the rotating eyelet, units of a [1]\n"
+  "  --model M         auto | planar | drag [auto]\n"
+  "accuracy:\n"
+  "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
+  "  --atol X          integrator absolute tolerance [rtol/100]\n"
+  "  --method M        sensitivities: variational | cvodes [variational]\n";
+
+void cli_common_init(cli_common *c)
+{
+  memset(c, 0, sizeof *c);
+  balloon_model_default(&c->model);
+  c->rtol = 1e-8;
+  c->method = BALLOON_SENS_VARIATIONAL;
+}
+
+int cli_common_option(const char *cmd, const char *name, const char *value, cli_common *c)
+{
+  if (strcmp(name, "rtol") == 0) {
+    if (!cli_number(cmd, "--rtol", value, &c->rtol)) return -1;
+    if (!(c->rtol >= 1e-14 && c->rtol <= 1e-2)) {
+      cli_error(cmd, "--rtol: must lie in [1e-14, 1e-2], got '%s'", value);
+      return -1;
+    }
+    return 1;
+  }
+  if (strcmp(name, "atol") == 0) {
+    if (!cli_number(cmd, "--atol", value, &c->atol)) return -1;
+    if (!(c->atol > 0.0 && c->atol <= 1e-2)) {
+      cli_error(cmd, "--atol: must lie in (0, 1e-2], got '%s'", value);
+      return -1;
+    }
+    c->has_atol = 1;
+    return 1;
+  }
+  if (strcmp(name, "method") == 0) {
+    if (strcmp(value, "variational") == 0) c->method = BALLOON_SENS_VARIATIONAL;
+    else if (strcmp(value, "cvodes") == 0) c->method = BALLOON_SENS_CVODES;
+    else {
+      cli_error(cmd, "--method: expected variational or cvodes, got '%s'", value);
+      return -1;
+    }
+    return 1;
+  }
+  return cli_model_option(cmd, name, value, &c->model) == 1 ? 1 : -1;
+}
+
+int cli_common_finish(const char *cmd, cli_common *c)
+{
+  const char *why;
+  if (balloon_model_check(&c->model, &why) != 0) {
+    cli_error(cmd, "%s", why);
+    return -1;
+  }
+  if (!c->has_atol) c->atol = 1e-2 * c->rtol;
+  return 0;
+}

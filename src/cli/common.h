@@ -1,0 +1,44 @@
+/* common.h — the options every subcommand shares: the model (--gamma --h
+ * --dn --b --Lambda --model --eyelet-radius) and the accuracy (--rtol
+ * --atol --method), parsed into one struct. */
+#ifndef BALLOON_CLI_COMMON_H
+#define BALLOON_CLI_COMMON_H
+
+#include <getopt.h>
+
+#include "balloon/model.h"
+#include "balloon/shoot.h"
+
+typedef struct {
+  balloon_model model;
+  double rtol, atol;
+  int has_atol;
+  balloon_sens_method method;
+} cli_common;
+
+/* getopt_long entries for the shared options, all with val = CLI_COMMON */
+enum { CLI_COMMON = 200 };
+#define CLI_COMMON_OPTIONS                                                       \
+  {"gamma", required_argument, NULL, CLI_COMMON},                                \
+  {"h", required_argument, NULL, CLI_COMMON},                                    \
+  {"dn", required_argument, NULL, CLI_COMMON},                                   \
+  {"b", required_argument, NULL, CLI_COMMON},                                    \
+  {"Lambda", required_argument, NULL, CLI_COMMON},                               \
+  {"model", required_argument, NULL, CLI_COMMON},                                \
+  {"eyelet-radius", required_argument, NULL, CLI_COMMON},                        \
+  {"rtol", required_argument, NULL, CLI_COMMON},                                 \
+  {"atol", required_argument, NULL, CLI_COMMON},                                 \
+  {"method", required_argument, NULL, CLI_COMMON}
+
+/* usage text for them */
+extern const char cli_common_usage[];
+
+void cli_common_init(cli_common *c);
+
+/* Parse one shared option: 1 if valid, −1 (message printed) if not. */
+int cli_common_option(const char *cmd, const char *name, const char *value, cli_common *c);
+
+/* After all options: check the model as a whole, default atol. 0 or −1. */
+int cli_common_finish(const char *cmd, cli_common *c);
+
+#endif

@@ -1,0 +1,178 @@
+/* curve.c — balloons as a cont_problem (see curve.h). */
+#include "balloon/curve.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloon/status.h"
+
+struct balloon_curve {
+  balloon_solver *s;
+  balloon_param q;
+  balloon_fix fix;
+  double fixed_value;
+  balloon_curve_layout at;
+  cont_problem problem;
+  const char *names[CONT_MAX_N];
+  /* the last profile, keyed by u */
+  double prof_u[CONT_MAX_N];
+  balloon_profile prof;
+  int prof_valid;
+};
+
+static const char *const param_names[] = {"", "gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
+
+int balloon_param_of(const char *name)
+{
+  for (int q = 1; q < (int)(sizeof param_names / sizeof *param_names); q++)
+    if (strcmp(name, param_names[q]) == 0) return q;
+  return -1;
+}
+
+const char *balloon_param_name(balloon_param q) { return param_names[q]; }
+
+static double *param_slot(balloon_model *m, balloon_param q)
+{
+  switch (q) {
+  case BALLOON_Q_GAMMA: return &m->gamma;
+  case BALLOON_Q_H: return &m->h;
+  case BALLOON_Q_DN: return &m->dn;
+  case BALLOON_Q_B: return &m->b;
+  case BALLOON_Q_LAMBDA: return &m->Lambda;
+  case BALLOON_Q_EYELET_RADIUS: return &m->eyelet_radius;
+  case BALLOON_Q_NONE: break;
+  }
+  return NULL;
+}
+
+static int sens_of_param(balloon_param q)
+{
+  switch (q) {
+  case BALLOON_Q_GAMMA: return BALLOON_D_GAMMA;
+  case BALLOON_Q_H: return BALLOON_D_H;
+  case BALLOON_Q_DN: return BALLOON_D_DN;
+  case BALLOON_Q_B: return BALLOON_D_B;
+  case BALLOON_Q_LAMBDA: return BALLOON_D_LAMBDA;
+  default: return -1;
+  }
+}
+
+void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot)
+{
+  shot->pe = u[c->at.pe];
+  shot->alpha = u[c->at.alpha];
+  shot->beta = c->at.beta >= 0 ? u[c->at.beta] : 0.0;
+  shot->l0 = u[c->at.l0];
+  if (c->at.q >= 0) *param_slot(balloon_solver_model(c->s), c->q) = u[c->at.q];
+}
+
+void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u)
+{
+  u[c->at.pe] = shot->pe;
+  u[c->at.alpha] = shot->alpha;
+  if (c->at.beta >= 0) u[c->at.beta] = shot->beta;
+  u[c->at.l0] = shot->l0;
+  if (c->at.q >= 0) u[c->at.q] = *param_slot(balloon_solver_model(c->s), c->q);
+}
+
+static int curve_fdf(const double *u, double *F, double *J, void *params)
+{
+  balloon_curve *c = params;
+  const int n = c->problem.n, m = n - 1;
+  balloon_shot shot;
+  balloon_curve_unpack(c, u, &shot);
+  const balloon_model *model = balloon_solver_model(c->s);
+  if (!(shot.pe > 0.0) || !(shot.l0 > 0.0) || balloon_model_check(model, NULL) != BALLOON_OK) return 1;
+  unsigned mask = 0;
+  int qs = sens_of_param(c->q);
+  if (J) {
+    mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA);
+    if (c->at.beta >= 0) mask |= BALLOON_SENS_BIT(BALLOON_D_BETA);
+    if (qs >= 0) mask |= BALLOON_SENS_BIT(qs);
+  }
+  balloon_shot_result res;
+  if (balloon_shoot(balloon_solver_shooter(c->s), &shot, mask, &res) != BALLOON_OK) return 1;
+  const double target[3] = {model->eyelet_radius, 0.0, 0.0};
+  const bool planar = c->at.beta < 0;
+  const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
+  const int *eq = planar ? eq_planar : eq_drag, neq = planar ? 2 : 3;
+  for (int i = 0; i < neq; i++) F[i] = res.r[eq[i]] - target[eq[i]];
+  if (c->at.q >= 0) F[neq] = (c->fix == BALLOON_FIX_L0 ? shot.l0 : shot.pe) - c->fixed_value;
+  if (!J) return 0;
+  memset(J, 0, sizeof(double) * m * n);
+  for (int i = 0; i < neq; i++) {
+    int k = eq[i];
+    J[i + m * c->at.pe] = res.dr[BALLOON_D_PE][k];
+    J[i + m * c->at.alpha] = res.dr[BALLOON_D_ALPHA][k];
+    if (!planar) J[i + m * c->at.beta] = res.dr[BALLOON_D_BETA][k];
+    J[i + m * c->at.l0] = res.slope[k];
+    if (c->at.q >= 0)
+      J[i + m * c->at.q] = qs >= 0 ? res.dr[qs][k] : (k == 0 ? -1.0 : 0.0); /* eyelet radius */
+  }
+  if (c->at.q >= 0) J[neq + m * (c->fix == BALLOON_FIX_L0 ? c->at.l0 : c->at.pe)] = 1.0;
+  return 0;
+}
+
+int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *out)
+{
+  const int n = c->problem.n;
+  if (c->prof_valid && memcmp(u, c->prof_u, sizeof(double) * n) == 0) {
+    *out = c->prof;
+    return BALLOON_OK;
+  }
+  balloon_shot shot;
+  balloon_curve_unpack(c, u, &shot);
+  int st = balloon_profile_of(balloon_solver_shooter(c->s), balloon_solver_model(c->s), &shot, 2,
+                              &c->prof, NULL, NULL);
+  c->prof_valid = st == BALLOON_OK;
+  if (st != BALLOON_OK) return st;
+  memcpy(c->prof_u, u, sizeof(double) * n);
+  *out = c->prof;
+  return BALLOON_OK;
+}
+
+static int curve_invariant(const double *u, void *params)
+{
+  balloon_profile pr;
+  if (balloon_curve_profile(params, u, &pr) != BALLOON_OK) return -1;
+  return pr.axis_crossings;
+}
+
+balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_fix fix,
+                                    double fixed_value)
+{
+  balloon_curve *c = calloc(1, sizeof *c);
+  if (!c) return NULL;
+  c->s = s;
+  c->q = q;
+  c->fix = fix;
+  c->fixed_value = fixed_value;
+  const bool planar = balloon_model_planar(balloon_solver_model(s));
+  int n = 0;
+  c->at.pe = n++;
+  c->at.alpha = n++;
+  c->at.beta = planar ? -1 : n++;
+  c->at.l0 = n++;
+  c->at.q = q != BALLOON_Q_NONE ? n++ : -1;
+  c->names[c->at.pe] = "pe";
+  c->names[c->at.alpha] = "alpha";
+  if (c->at.beta >= 0) c->names[c->at.beta] = "beta";
+  c->names[c->at.l0] = "l0";
+  if (c->at.q >= 0) c->names[c->at.q] = param_names[q];
+  c->problem.n = n;
+  c->problem.names = c->names;
+  c->problem.fdf = curve_fdf;
+  c->problem.invariant = curve_invariant;
+  c->problem.scale = NULL;
+  c->problem.params = c;
+  return c;
+}
+
+void balloon_curve_free(balloon_curve *c) { free(c); }
+
+const cont_problem *balloon_curve_problem(const balloon_curve *c) { return &c->problem; }
+
+balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c) { return c->at; }
+
+const balloon_model *balloon_curve_model(const balloon_curve *c) { return balloon_solver_model(c->s); }
