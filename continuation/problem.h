@@ -21,6 +21,10 @@ typedef struct {
    * as a jump to another branch */
   int (*invariant)(const double *u, void *params);
   const double *scale;         /* optional weights of the unknowns in arclength */
+  /* optional: the size of F's evaluation error near u, in units of the
+   * tolerance (for shooting: the length of the string); Newton's
+   * tolerances are multiplied by it */
+  double (*residual_scale)(const double *u, void *params);
   void *params;
 } cont_problem;
 

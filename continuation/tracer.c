@@ -104,12 +104,16 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   memcpy(tr->normal, normal, sizeof(double) * n);
   cont_system sys = {n, bordered_f, bordered_fdf, tr};
   cont_newton_opts no = cont_newton_defaults();
-  no.ftol = tr->o.ftol;
-  no.accept = tr->o.accept;
+  double rs = p->residual_scale ? p->residual_scale(u_pred, p->params) : 1.0;
+  no.ftol = rs * tr->o.ftol;
+  no.accept = rs * tr->o.accept;
   no.max_iter = tr->o.newton_max;
   double vnorm = 0.0;
   for (int j = 0; j < n; j++) vnorm += v[j] * v[j];
   no.max_step = 0.5 * (1.0 + sqrt(vnorm));   /* KINSOL's default (1000|v|) can throw angles through turns */
+  /* a Newton step far below the accuracy asked for only chases the
+   * problem's evaluation noise: stop there (and accept if F is small) */
+  no.steptol = 1e-2 * no.ftol * (1.0 + sqrt(vnorm));
   cont_newton_stats st;
   tr->failed = 0;
   int rc = cont_newton_solve(tr->newton, &sys, v, &no, &st);

@@ -132,6 +132,17 @@ int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *ou
   return BALLOON_OK;
 }
 
+/* Positions carry an integration error of about rtol times the deformed
+ * length λ_e l0 of the string, which reaches hundreds at high stretch. */
+static double curve_residual_scale(const double *u, void *params)
+{
+  balloon_curve *c = params;
+  double pe = u[c->at.pe], l0 = u[c->at.l0];
+  if (!(pe > 0.0) || !(l0 > 0.0)) return 1.0;
+  double le = balloon_model_eyelet_stretch(balloon_solver_model(c->s), pe);
+  return isfinite(le) ? fmax(1.0, le * l0 / 10.0) : 1.0;
+}
+
 static int curve_invariant(const double *u, void *params)
 {
   balloon_profile pr;
@@ -165,6 +176,7 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   c->problem.fdf = curve_fdf;
   c->problem.invariant = curve_invariant;
   c->problem.scale = NULL;
+  c->problem.residual_scale = curve_residual_scale;
   c->problem.params = c;
   return c;
 }

@@ -164,8 +164,15 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   for (int j = 0; j < n; j++) u[j] = s->full[s->active[j]];
   cont_system sys = {n, reduced_f, reduced_fdf, s};
   cont_newton_opts o = cont_newton_defaults();
-  o.ftol = s->ftol;
-  o.accept = fmax(100.0 * s->ftol, 10.0 * s->rtol);
+  /* positions carry an integration error of about rtol times the deformed
+   * length of the string (λ_e l0, hundreds at high stretch) */
+  double size = 1.0;
+  if (sol->shot.pe > 0.0 && sol->shot.l0 > 0.0) {
+    double le = balloon_model_eyelet_stretch(&s->model, sol->shot.pe);
+    if (isfinite(le)) size = fmax(1.0, le * sol->shot.l0 / 10.0);
+  }
+  o.ftol = size * s->ftol;
+  o.accept = size * fmax(100.0 * s->ftol, 10.0 * s->rtol);
   o.max_iter = max_iter;
   /* KINSOL's default cap (1000 |u|) lets one bad step throw the angles
    * through hundreds of turns and l0 to thousands: each such shot is then
@@ -173,6 +180,7 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   double unorm = 0.0;
   for (int j = 0; j < n; j++) unorm += u[j] * u[j];
   o.max_step = 0.5 * (1.0 + sqrt(unorm));
+  o.steptol = 1e-2 * s->ftol * (1.0 + sqrt(unorm));
   cont_newton_stats stats;
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);

@@ -13,3 +13,6 @@ endforeach
 
 test('cli', find_program('bash'), args: [files('test_cli.sh'), balloon_exe], timeout: 300,
   protocol: 'tap')
+
+python = find_program('python3')
+test('trace', python, args: [files('test_trace.py'), balloon_exe], timeout: 900, protocol: 'tap')

@@ -30,7 +30,7 @@ static int alg_fdf(const double *u, double *F, double *J, void *params)
   return 0;
 }
 
-static const cont_problem alg = {3, NULL, alg_fdf, NULL, NULL, NULL};
+static const cont_problem alg = {3, NULL, alg_fdf, NULL, NULL, NULL, NULL};
 
 /* trace from x = 0, α = 0 upward in α; locate the fold in α and the branch
  * point on the symmetric branch; switch onto the asymmetric branch */
@@ -147,7 +147,7 @@ static void bratu_fold(void **state)
   b.nls = SUNNonlinSol_FixedPoint(b.y, 0, b.ctx);
   CVodeSetNonlinearSolver(b.cv, b.nls);
 
-  const cont_problem p = {2, NULL, bratu_fdf, NULL, NULL, &b};
+  const cont_problem p = {2, NULL, bratu_fdf, NULL, NULL, NULL, &b};
   cont_tracer_opts o = cont_tracer_defaults();
   o.ftol = 1e-13;
   o.accept = 1e-11;

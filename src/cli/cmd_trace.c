@@ -331,7 +331,9 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   json_object_set_new(j, "beta", json_real(shot.beta));
   if (at.q >= 0) json_object_set_new(j, rq->param_name, json_real(loc->at.u[at.q]));
   /* error: the spread of the located value across the final bracket, plus
-   * the integration's share, rtol times the value */
+   * the integration's share, 20 rtol times the value (measured against
+   * runs at rtol/1000: 0–2.4 rtol on the drag curve's folds, 9 rtol on the
+   * planar single-loop fold) */
   double spread, value;
   if (component >= 0) {
     spread = fabs(loc->lo.u[component] - loc->hi.u[component]);
@@ -349,7 +351,7 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
     }
   }
   json_object_set_new(j, "value", json_real(value));
-  json_object_set_new(j, "error", json_real(spread + rq->c.rtol * fabs(value)));
+  json_object_set_new(j, "error", json_real(spread + 20.0 * rq->c.rtol * fabs(value)));
   /* the nearer of the last two rows */
   size_t nearest = log->n ? log->n - 1 : 0;
   if (log->n >= 2) {
@@ -571,7 +573,7 @@ int cmd_trace(int argc, char **argv)
   for (int k = 0; k < nbp; k++)
     for (int side = -1; side <= 1; side += 2) {
       double us[CONT_MAX_N], ds[CONT_MAX_N];
-      if (cont_switch(tr, &bps[k], 10.0 * rq.h0, side, us, ds) != CONT_OK) continue;
+      if (cont_switch(tr, &bps[k], rq.h0, side, us, ds) != CONT_OK) continue;
       cont_tracer *t2 = cont_tracer_create(prob, &o);
       if (t2 && cont_tracer_start(t2, us, ds) == CONT_OK) {
         tracing tb = t;
@@ -637,9 +639,11 @@ int cmd_trace(int argc, char **argv)
               rq.param_name, reached, rq.param_name, rq.to);
     break;
   case END_RUNAWAY:
-    cli_error(CMD, "stopped: the branch runs off to unbounded tension at %s = %.6g (p_e = %.6g), "
-              "before %s = %.6g", rq.param_name, reached, last.u[at.pe], rq.param_name, rq.to);
-    rc = EXIT_NOSOLVE;
+    /* a real end of the branch (its tension grows without bound), not a
+     * failure: the curve up to there is written and is an answer */
+    cli_error(CMD, "stopped: the branch runs off to unbounded tension (lambda_e > 30) at %s = %.6g "
+              "(p_e = %.6g), before %s = %.6g", rq.param_name, reached, last.u[at.pe],
+              rq.param_name, rq.to);
     break;
   case END_STUCK:
     cli_error(CMD, "no convergence: the step fell below --h-min at %s = %.6g (p_e = %.6g), "

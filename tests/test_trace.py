@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""test_trace.py — `balloon trace` end to end, against answers it did not compute
+itself: the fold of the single-loop family against the p_e scan of `solve`,
+branch points against their scalar equation, forward against backward, and the
+fold counts of the drag curves. Prints TAP."""
+import csv, json, math, os, subprocess, sys, tempfile
+
+balloon = sys.argv[1]
+tmp = tempfile.mkdtemp()
+n = 0
+failed = 0
+
+
+def check(ok, desc):
+    global n, failed
+    n += 1
+    if not ok:
+        failed += 1
+    print(("ok" if ok else "not ok") + f" {n} - {desc}", flush=True)
+
+
+def run(args, expect=0):
+    r = subprocess.run([balloon] + args, capture_output=True, text=True)
+    if r.returncode != expect:
+        print(f"# {' '.join(args)} -> exit {r.returncode}: {r.stderr.strip()}")
+    return r
+
+
+def trace(name, args, expect=0):
+    out = os.path.join(tmp, name)
+    r = run(["trace"] + args + ["--out", out], expect)
+    special = json.load(open(os.path.join(out, "special.json"))) if r.returncode in (0, 3) else []
+    rows = list(csv.DictReader(open(os.path.join(out, "branch.csv")))) if r.returncode in (0, 3) else []
+    return r, special, rows
+
+
+def solve(args):
+    r = run(["solve"] + args)
+    return json.loads(r.stdout) if r.returncode == 0 else None
+
+
+# -- planar virgin single-loop branch: one fold, the minimum of p_e -------------
+r, sp, rows = trace("single", ["--param", "l0", "--from", "5.9", "--to", "10.3"])
+check(r.returncode == 0 and abs(float(rows[-1]["l0"]) - 10.3) < 1e-9, "single-loop branch reaches l0 = 10.3")
+folds = [s for s in sp if s["type"] == "fold"]
+check(len(folds) == 1 and folds[0]["parameter"] == "pe", "exactly one fold on it, in p_e")
+pmin = folds[0]["pe"] if folds else float("nan")
+# independent: the angle scan of solve finds no 0-crossing balloon just below the
+# minimum and two just above it, near the fold's length
+def single_loops(pe):
+    res = solve(["--pe", repr(pe), "--all", "--l0-max", "10.4"]) or []
+    return [b for b in res if b["axis_crossings"] == 0]
+check(len(single_loops(pmin * (1 - 1e-4))) == 0, "no single-loop balloon just below the fold's p_e")
+above = single_loops(pmin * (1 + 1e-4))
+check(len(above) == 2 and all(abs(b["l0"] - folds[0]["l0"]) < 0.1 for b in above),
+      "two single-loop balloons just above it, either side of the fold")
+# self-convergence: the fold at rtol 1e-10 agrees within the error estimate of 1e-8
+r2, sp2, _ = trace("single-tight", ["--param", "l0", "--from", "5.9", "--to", "10.3", "--rtol", "1e-10"])
+f2 = [s for s in sp2 if s["type"] == "fold"]
+check(len(f2) == 1 and abs(f2[0]["pe"] - pmin) <= folds[0]["error"] + f2[0]["error"],
+      f"fold p_e at rtol 1e-8 and 1e-10 agree within their error estimates ({pmin!r})")
+
+# -- the two-loop family: its minimum and the turn back near its left end ---------
+two = solve(["--pe", "7", "--delta0-guess", "0.238"])
+with open(os.path.join(tmp, "two.json"), "w") as f:
+    json.dump(two, f)
+r, sp, rows = trace("two", ["--param", "delta0", "--from", "0.238", "--to", "-0.2",
+                            "--guess", os.path.join(tmp, "two.json")])
+kinds = [(s["parameter"], s["axis_crossings"]) for s in sp]
+check(kinds[:2] == [("pe", 1), ("delta0", 1)], f"two-loop family: fold in p_e, then Δ0 turns back ({kinds})")
+check(all(int(x["axis_crossings"]) == 1 for x in rows), "the two-loop family keeps one axis crossing")
+
+# -- the drag curve, forward and backward ---------------------------------------
+drag = ["--dn", "1", "--Lambda", "2", "--b", "0.527"]
+r, fw, rows = trace("fw", ["--param", "delta0", "--from", "-0.8", "--to", "0.45"] + drag)
+check(r.returncode == 0 and abs(float(rows[-1]["delta0"]) - 0.45) < 1e-9, "drag curve traced from Δ0 = -0.8 to 0.45")
+check(len(fw) == 11 and all(s["type"] == "fold" for s in fw), f"11 folds on it (found {len(fw)})")
+jumps = max(abs(float(a["pe"]) - float(b["pe"])) + abs(float(a["l0"]) - float(b["l0"]))
+            for a, b in zip(rows, rows[1:]))
+check(jumps < 1.0, f"no jump between consecutive points (largest move {jumps:.3f})")
+last = rows[-1]
+guess = {"pe": float(last["pe"]), "alpha": float(last["alpha"]), "beta": float(last["beta"]), "l0": float(last["l0"])}
+with open(os.path.join(tmp, "end.json"), "w") as f:
+    json.dump(guess, f)
+r, bw, _ = trace("bw", ["--param", "delta0", "--from", "0.45", "--to", "-0.8", "--guess",
+                        os.path.join(tmp, "end.json")] + drag)
+bw = list(reversed(bw))
+same = len(bw) == len(fw) and all(a["parameter"] == b["parameter"] and abs(a["pe"] - b["pe"]) < 1e-6
+                                  and abs(a["delta0"] - b["delta0"]) < 1e-6 for a, b in zip(fw, bw))
+check(same, "traced backward: the same folds, in reverse order, to 1e-6")
+winding = max(abs(float(x["beta"])) for x in rows)
+check(winding > 2 * math.pi, f"the azimuth of T(0) winds through more than a turn ({winding:.2f} rad)")
+
+# -- gamma = 50: thirteen folds, an S-pair less than 1e-3 apart in Δ0 ----------------
+r, g50, _ = trace("g50", ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--gamma", "50"] + drag)
+d0 = sorted(s["delta0"] for s in g50 if s["parameter"] == "delta0")
+gap = min(b - a for a, b in zip(d0, d0[1:])) if len(d0) > 1 else 1
+check(len(g50) == 13, f"gamma = 50: 13 folds (found {len(g50)})")
+check(gap < 1e-3, f"including a pair of Δ0 folds {gap:.2e} apart")
+
+# -- both eyelets on the axis: pitchforks off the straight string ----------------------
+r, sp, rows = trace("axis", ["--eyelet-radius", "0", "--param", "l0", "--from", "3", "--to", "9.9",
+                             "--rtol", "1e-10", "--switch"])
+bps = [s for s in sp if s["type"] == "branch_point" and s["branch"] == 0]
+def bp_l0(k, g=33.0, h=10.0):
+    f = lambda l0: g / 3 * (h / l0 - (l0 / h) ** 2) / (h / l0) - (l0 / (k * math.pi)) ** 2
+    a, b = 1.0, h * (1 - 1e-12)
+    for _ in range(200):
+        m = 0.5 * (a + b)
+        a, b = (a, m) if f(a) * f(m) <= 0 else (m, b)
+    return 0.5 * (a + b)
+exact = [bp_l0(k) for k in (1, 2, 3)]
+check(len(bps) == 3 and all(abs(s["l0"] - e) < 1e-7 * e for s, e in zip(bps, exact)),
+      "branch points where p(λ)/λ = (l0/kπ)², k = 1, 2, 3, to 1e-7: "
+      + ", ".join(f"{s['l0']:.10f}/{e:.10f}" for s, e in zip(bps, exact)))
+switched = {int(x["branch"]) for x in rows if abs(float(x["alpha"])) > 0.05}
+check(len(switched) >= 2, f"switched onto the bent branches on both sides ({sorted(switched)})")
+
+# -- bad input ------------------------------------------------------------------
+for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
+                      (["--param", "nonsense", "--from", "0", "--to", "1"], "--param"),
+                      (["--param", "delta0", "--from", "-0.5", "--to", "-0.5"], "differ"),
+                      (["--param", "delta0", "--from", "-0.5", "--to", "1.5"], "< 1"),
+                      (["--param", "gamma", "--from", "33", "--to", "40"], "fixed"),
+                      (["--param", "Lambda", "--from", "2", "--to", "3", "--delta0", "-0.5"], "numeric"),
+                      (["--param", "delta0", "--from", "-0.5", "--to", "0", "--max-points", "x"], "--max-points")]:
+    r = run(["trace"] + args + ["--out", os.path.join(tmp, "bad")], 2)
+    check(r.returncode == 2 and pattern in r.stderr and not r.stdout, f"trace {' '.join(args)}: exit 2, '{pattern}'")
+
+print(f"1..{n}")
+sys.exit(1 if failed else 0)
