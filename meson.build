@@ -49,7 +49,7 @@ pkg = import('pkgconfig')
 pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',
   subdirs: ['.'])
 
-cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/options.c', 'src/cli/common.c',
+cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
 balloon_exe = executable('balloon', cli_src,
   c_args: ['-DBALLOON_VERSION="' + meson.project_version() + '"'],

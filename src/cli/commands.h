@@ -4,5 +4,6 @@
 
 int cmd_solve(int argc, char **argv);
 int cmd_trace(int argc, char **argv);
+int cmd_folds(int argc, char **argv);
 
 #endif

@@ -12,6 +12,7 @@ static void usage(FILE *fp)
         "commands:\n"
         "  solve     find a steady balloon (one JSON object on stdout)\n"
         "  trace     follow a solution curve through its folds (CSV + JSON in a folder)\n"
+        "  folds     continue a fold in a second parameter (CSV in a folder)\n"
         "  version   print the program version\n"
         "\n"
         "'balloon COMMAND --help' lists a command's options.\n", fp);
@@ -26,6 +27,7 @@ int main(int argc, char **argv)
   const char *cmd = argv[1];
   if (strcmp(cmd, "solve") == 0) return cmd_solve(argc - 1, argv + 1);
   if (strcmp(cmd, "trace") == 0) return cmd_trace(argc - 1, argv + 1);
+  if (strcmp(cmd, "folds") == 0) return cmd_folds(argc - 1, argv + 1);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("balloon %s\n", BALLOON_VERSION);
     return 0;
