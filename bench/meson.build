@@ -2,3 +2,5 @@
 # They print figures and never fail on timing.
 bench_solve = executable('bench_solve', 'bench_solve.c', dependencies: [balloon_dep])
 benchmark('solve', bench_solve, timeout: 600, verbose: true)
+benchmark('trace', find_program('python3'), args: [files('bench_trace.py'), balloon_exe],
+  timeout: 1200, verbose: true)

@@ -116,6 +116,21 @@ check(len(bps) == 3 and all(abs(s["l0"] - e) < 1e-7 * e for s, e in zip(bps, exa
 switched = {int(x["branch"]) for x in rows if abs(float(x["alpha"])) > 0.05}
 check(len(switched) >= 2, f"switched onto the bent branches on both sides ({sorted(switched)})")
 
+# -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
+r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
+fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []
+check(len(fc) > 5 and float(fc[0]["gamma"]) == 33 and float(fc[-1]["gamma"]) == 50, "fold continued from gamma 33 to 50")
+check(fc and abs(float(fc[0]["pe"]) - pmin) < 1e-7 * pmin, "it starts at the traced fold")
+r, s50, _ = trace("g50-planar", ["--gamma", "50", "--param", "delta0", "--from", "-0.7", "--to", "0"])
+f50 = [s for s in s50 if s["parameter"] == "pe"]
+check(fc and f50 and abs(float(fc[-1]["pe"]) - f50[0]["pe"]) < 1e-7 * f50[0]["pe"],
+      "its end agrees with a trace at gamma = 50")
+check(all(float(a["pe"]) < float(b["pe"]) for a, b in zip(fc, fc[1:])), "the minimum tension rises with gamma")
+# a cusp: the S-pair of Δ0 folds at gamma = 50 merges as gamma falls, and the tool says so
+r = run(["folds", "--fold", "delta0", "--param", "gamma", "--from", "50", "--to", "33", "--dn", "1", "--Lambda", "2",
+         "--b", "0.527", "--start-delta0", "-0.4", "--out", os.path.join(tmp, "fd")], 3)
+check(r.returncode == 3 and "turn back" in r.stderr, "a fold curve that turns back in gamma is reported, exit 3")
+
 # -- bad input ------------------------------------------------------------------
 for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
                       (["--param", "nonsense", "--from", "0", "--to", "1"], "--param"),

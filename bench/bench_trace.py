@@ -1,0 +1,31 @@
+#!/usr/bin/env python3
+"""bench_trace.py — what a whole curve costs: `balloon trace` on the benchmark
+curves of issue 3, median wall time of 3 runs, points, points per second, and
+the folds found. Run: meson test -C build --benchmark -v (or directly, with the
+balloon binary as argument). Prints figures; never fails on timing."""
+import json, os, statistics, subprocess, sys, tempfile, time
+
+balloon = sys.argv[1]
+cases = [
+    ("planar virgin single-loop, l0 5.9 -> 10.3", ["--param", "l0", "--from", "5.9", "--to", "10.3"]),
+    ("drag g=33 b=0.527 L=2, delta0 -0.8 -> 0.45",
+     ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--dn", "1", "--Lambda", "2", "--b", "0.527"]),
+    ("drag g=50 b=0.527 L=2, delta0 -0.8 -> 0.45",
+     ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--dn", "1", "--Lambda", "2", "--b", "0.527",
+      "--gamma", "50"]),
+]
+tols = sys.argv[2:] or ["1e-8"]
+print(f"{'curve':46s} {'rtol':>6s} {'median s':>9s} {'points':>7s} {'pts/s':>7s} {'folds':>5s} {'shots':>6s}")
+for name, args in cases:
+    for rtol in tols:
+        out = tempfile.mkdtemp()
+        times = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            r = subprocess.run([balloon, "trace", *args, "--rtol", rtol, "--out", out], capture_output=True, text=True)
+            times.append(time.perf_counter() - t0)
+        run = json.load(open(os.path.join(out, "run.json")))
+        folds = sum(1 for s in json.load(open(os.path.join(out, "special.json"))) if s["type"] == "fold")
+        med = statistics.median(times)
+        print(f"{name:46s} {rtol:>6s} {med:9.3f} {run['points']:7d} {run['points'] / med:7.0f} {folds:5d} {run['shots']:6d}"
+              + ("" if r.returncode == 0 else f"  (exit {r.returncode}: {r.stderr.strip()})"))
