@@ -32,7 +32,7 @@ int balloon_param_of(const char *name)
 
 const char *balloon_param_name(balloon_param q) { return param_names[q]; }
 
-static double *param_slot(balloon_model *m, balloon_param q)
+double *balloon_param_slot(balloon_model *m, balloon_param q)
 {
   switch (q) {
   case BALLOON_Q_GAMMA: return &m->gamma;
@@ -64,7 +64,7 @@ void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot)
   shot->alpha = u[c->at.alpha];
   shot->beta = c->at.beta >= 0 ? u[c->at.beta] : 0.0;
   shot->l0 = u[c->at.l0];
-  if (c->at.q >= 0) *param_slot(balloon_solver_model(c->s), c->q) = u[c->at.q];
+  if (c->at.q >= 0) *balloon_param_slot(balloon_solver_model(c->s), c->q) = u[c->at.q];
 }
 
 void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u)
@@ -73,7 +73,7 @@ void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double
   u[c->at.alpha] = shot->alpha;
   if (c->at.beta >= 0) u[c->at.beta] = shot->beta;
   u[c->at.l0] = shot->l0;
-  if (c->at.q >= 0) u[c->at.q] = *param_slot(balloon_solver_model(c->s), c->q);
+  if (c->at.q >= 0) u[c->at.q] = *balloon_param_slot(balloon_solver_model(c->s), c->q);
 }
 
 static int curve_fdf(const double *u, double *F, double *J, void *params)

@@ -24,6 +24,9 @@ typedef enum {
 int balloon_param_of(const char *name);
 const char *balloon_param_name(balloon_param q);
 
+/* Where q lives in the model (NULL for BALLOON_Q_NONE). */
+double *balloon_param_slot(balloon_model *m, balloon_param q);
+
 typedef struct balloon_curve balloon_curve;
 
 /* fix says which of l0, p_e the extra equation holds (only with a q). */

@@ -24,6 +24,7 @@
 #include "common.h"
 #include "locate.h"
 #include "options.h"
+#include "report.h"
 
 static const char *const CMD = "folds";
 
@@ -122,13 +123,12 @@ static int parse(int argc, char **argv, request *rq)
       break;
     case O_OUT: rq->out_dir = optarg; break;
     case O_HELP: usage(stdout); return 1;
-    case ':': cli_error(CMD, "%s: needs a value", argv[optind - 1]); return -1;
     default:
-      cli_error(CMD, "unknown option '%s' (see 'balloon folds --help')", argv[optind - 1]);
+      cli_bad_option(CMD, c, argv);
       return -1;
     }
   }
-  if (optind < argc) { cli_error(CMD, "unexpected argument '%s'", argv[optind]); return -1; }
+  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
   if (!rq->has_fold || !rq->param_name) { cli_error(CMD, "--fold and --param are required"); return -1; }
   if (!rq->has_from || !rq->has_to || rq->from == rq->to) {
     cli_error(CMD, "--from and --to are required and must differ");
@@ -146,19 +146,6 @@ static int parse(int argc, char **argv, request *rq)
   snprintf(v, sizeof v, "%.17g", rq->to);
   if (cli_common_option(CMD, rq->param_name, v, &probe) < 0) return -1;
   return cli_common_finish(CMD, &rq->c);
-}
-
-static double *slot(balloon_model *m, balloon_param q)
-{
-  switch (q) {
-  case BALLOON_Q_GAMMA: return &m->gamma;
-  case BALLOON_Q_H: return &m->h;
-  case BALLOON_Q_DN: return &m->dn;
-  case BALLOON_Q_B: return &m->b;
-  case BALLOON_Q_LAMBDA: return &m->Lambda;
-  case BALLOON_Q_EYELET_RADIUS: return &m->eyelet_radius;
-  default: return NULL;
-  }
 }
 
 /* From a point on the curve, step along it (either way) until the
@@ -194,7 +181,7 @@ int cmd_folds(int argc, char **argv)
   balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
   balloon_model *m = balloon_solver_model(s);
-  double *q = slot(m, rq.q);
+  double *q = balloon_param_slot(m, rq.q);
 
   balloon_solution sol;
   int st = balloon_solve_l0(s, balloon_l0_of_delta0(m, rq.start_delta0), &sol);
@@ -310,10 +297,9 @@ int cmd_folds(int argc, char **argv)
   json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
   json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
-  if (atomic_open(&af, path) == 0) {
-    json_dumpf(meta, af.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
-    fputc('\n', af.fp);
-    atomic_commit(&af);
+  if (rc == 0 && report_write_json(path, meta) != 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    rc = EXIT_IO;
   }
   json_decref(meta);
   cont_tracer_free(tr);

@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "balloon/profile.h"
 #include "balloon/solve.h"
@@ -125,18 +124,12 @@ static int parse(int argc, char **argv, request *rq)
     case O_HELP:
       usage(stdout);
       return 1;
-    case ':':
-      cli_error(CMD, "%s: needs a value", argv[optind - 1]);
-      return -1;
     default:
-      cli_error(CMD, "unknown option '%s' (see 'balloon solve --help')", argv[optind - 1]);
+      cli_bad_option(CMD, c, argv);
       return -1;
     }
   }
-  if (optind < argc) {
-    cli_error(CMD, "unexpected argument '%s'", argv[optind]);
-    return -1;
-  }
+  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
   int targets = rq->has_delta0 + rq->has_l0 + rq->has_pe;
   if (targets > 1) {
@@ -164,13 +157,6 @@ static int parse(int argc, char **argv, request *rq)
     rq->has_l0 = 1;
   }
   return 0;
-}
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 /* Explain a failed solve on stderr: the cause, and what was reached. */
@@ -247,7 +233,7 @@ int cmd_solve(int argc, char **argv)
   if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
   const balloon_model *m = balloon_solver_model(s);
 
-  double t0 = now();
+  double t0 = cli_now();
   enum { MAXSOL = 64 };
   balloon_solution list[MAXSOL];
   int nsol = 0, st;
@@ -269,7 +255,7 @@ int cmd_solve(int argc, char **argv)
       nsol = 1;
     }
   }
-  double seconds = now() - t0;
+  double seconds = cli_now() - t0;
   if (st != BALLOON_OK) {
     explain(&rq, st, &list[0]);
     balloon_solver_free(s);

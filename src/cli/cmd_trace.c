@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <jansson.h>
@@ -174,18 +173,12 @@ static int parse(int argc, char **argv, request *rq)
     case O_HELP:
       usage(stdout);
       return 1;
-    case ':':
-      cli_error(CMD, "%s: needs a value", argv[optind - 1]);
-      return -1;
     default:
-      cli_error(CMD, "unknown option '%s' (see 'balloon trace --help')", argv[optind - 1]);
+      cli_bad_option(CMD, c, argv);
       return -1;
     }
   }
-  if (optind < argc) {
-    cli_error(CMD, "unexpected argument '%s'", argv[optind]);
-    return -1;
-  }
+  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
   if (!rq->param_name) { cli_error(CMD, "--param is required"); return -1; }
   if (!rq->has_from || !rq->has_to) { cli_error(CMD, "--from and --to are required"); return -1; }
   if (rq->from == rq->to) { cli_error(CMD, "--from and --to must differ"); return -1; }
@@ -479,18 +472,6 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-static int write_json(const char *path, json_t *j)
-{
-  atomic_file af;
-  if (atomic_open(&af, path) != 0) return -1;
-  if (json_dumpf(j, af.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER) != 0) {
-    atomic_abort(&af);
-    return -1;
-  }
-  fputc('\n', af.fp);
-  return atomic_commit(&af) == 0 ? 0 : -1;
-}
-
 static int make_dir(const char *dir)
 {
   char buf[4096];
@@ -505,13 +486,6 @@ static int make_dir(const char *dir)
   return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
 }
 
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 int cmd_trace(int argc, char **argv)
 {
   request rq;
@@ -524,7 +498,7 @@ int cmd_trace(int argc, char **argv)
   balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
   if (!s) return EXIT_NOSOLVE;
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
-  double t0 = now();
+  double t0 = cli_now();
 
   balloon_solution sol;
   int st = start_balloon(&rq, s, &sol);
@@ -590,7 +564,7 @@ int cmd_trace(int argc, char **argv)
   json_object_set_new(meta, "to", json_real(rq.to));
   json_object_set_new(meta, "points", json_integer((json_int_t)log.n));
   json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
-  json_object_set_new(meta, "seconds", json_real(now() - t0));
+  json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
   long shots, steps;
   balloon_shooter_counts(balloon_solver_shooter(s), &shots, &steps);
   json_object_set_new(meta, "shots", json_integer(shots));
@@ -618,12 +592,12 @@ int cmd_trace(int argc, char **argv)
     rc = EXIT_IO;
   }
   snprintf(path, sizeof path, "%s/special.json", rq.out_dir);
-  if (rc == 0 && write_json(path, log.special) != 0) {
+  if (rc == 0 && report_write_json(path, log.special) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
     rc = EXIT_IO;
   }
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
-  if (rc == 0 && write_json(path, meta) != 0) {
+  if (rc == 0 && report_write_json(path, meta) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
     rc = EXIT_IO;
   }

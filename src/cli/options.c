@@ -1,5 +1,9 @@
 /* options.c — number parsing and error messages for the command line. */
+#define _POSIX_C_SOURCE 200809L
 #include "options.h"
+
+#include <getopt.h>
+#include <time.h>
 
 #include <errno.h>
 #include <math.h>
@@ -96,4 +100,26 @@ int cli_model_option(const char *cmd, const char *name, const char *value, ballo
     return 1;
   }
   return 0;
+}
+
+void cli_bad_option(const char *cmd, int c, char **argv)
+{
+  if (c == ':')
+    cli_error(cmd, "%s: needs a value", argv[optind - 1]);
+  else
+    cli_error(cmd, "unknown option '%s' (see 'balloon %s --help')", argv[optind - 1], cmd);
+}
+
+int cli_no_operands(const char *cmd, int argc, char **argv)
+{
+  if (optind >= argc) return 0;
+  cli_error(cmd, "unexpected argument '%s'", argv[optind]);
+  return -1;
+}
+
+double cli_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }

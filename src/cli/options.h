@@ -14,6 +14,15 @@ bool cli_number(const char *cmd, const char *opt, const char *text, double *out)
 /* Parse an integer in [lo, hi]. */
 bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
+/* getopt_long's ':' (a value is missing) or '?' (unknown option): say so. */
+void cli_bad_option(const char *cmd, int c, char **argv);
+
+/* 0 when getopt left no operands, else print the first and return −1. */
+int cli_no_operands(const char *cmd, int argc, char **argv);
+
+/* Monotonic wall time in seconds. */
+double cli_now(void);
+
 /* Exit codes of the balloon program. */
 enum { EXIT_USAGE = 2, EXIT_NOSOLVE = 3, EXIT_IO = 4 };
 

@@ -27,6 +27,9 @@ json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
  * written by `balloon solve`.  0 on success, else a message in err. */
 int report_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen);
 
+/* Write JSON to path atomically (17 significant digits). 0 or −1. */
+int report_write_json(const char *path, json_t *j);
+
 /* Print JSON on stdout, 17 significant digits, then a newline. */
 int report_print(json_t *j);
 
