@@ -235,6 +235,8 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
   const double dir = target >= q ? 1.0 : -1.0;
   long shots = sol->shots, steps = sol->steps;
   int st = BALLOON_OK;
+  /* a start already past the guard (a tall string, say) is not a runaway */
+  const double runaway = fmax(lambda_runaway, 3.0 * balloon_model_eyelet_stretch(&s->model, cur.shot.pe));
 
   for (int count = 0; fabs(target - q) > 0.0; count++) {
     if (count > 1000) {
@@ -273,7 +275,7 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
       have_prev = 1;
       q = qn;
       if (trial.newton_iterations <= 3) h = fmin(1.6 * h, hmax);
-      if (balloon_model_eyelet_stretch(&s->model, cur.shot.pe) > lambda_runaway) {
+      if (balloon_model_eyelet_stretch(&s->model, cur.shot.pe) > runaway) {
         st = BALLOON_EUNBOUNDED;
         break;
       }
