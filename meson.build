@@ -49,11 +49,17 @@ pkg = import('pkgconfig')
 pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',
   subdirs: ['.'])
 
+plplot_dep = dependency('plplot', required: get_option('plots'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
+cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"']
+if plplot_dep.found()
+  cli_src += files('src/cli/cmd_plot.c')
+  cli_args += ['-DBALLOON_HAVE_PLOT=1']
+endif
 balloon_exe = executable('balloon', cli_src,
-  c_args: ['-DBALLOON_VERSION="' + meson.project_version() + '"'],
-  dependencies: [balloon_dep, jansson_dep],
+  c_args: cli_args,
+  dependencies: [balloon_dep, jansson_dep, plplot_dep],
   install: true)
 
 subdir('tests')

@@ -131,6 +131,21 @@ r = run(["folds", "--fold", "delta0", "--param", "gamma", "--from", "50", "--to"
          "--b", "0.527", "--start-delta0", "-0.4", "--out", os.path.join(tmp, "fd")], 3)
 check(r.returncode == 3 and "turn back" in r.stderr, "a fold curve that turns back in gamma is reported, exit 3")
 
+# -- pictures ---------------------------------------------------------------------
+pic = os.path.join(tmp, "fig")
+r = run(["plot", "--out", pic, "--ylim", "0:14", os.path.join(tmp, "fw"), os.path.join(tmp, "g50")])
+if r.returncode == 2 and "without PLplot" in r.stderr:
+    check(True, "# SKIP balloon built without PLplot")
+else:
+    png = open(pic + ".png", "rb").read(8) if os.path.exists(pic + ".png") else b""
+    check(r.returncode == 0 and png.startswith(b"\x89PNG"), "plot writes a PNG")
+    check(os.path.exists(pic + ".svg") and "<svg" in open(pic + ".svg").read(4096), "and an SVG")
+    check(not [f for f in os.listdir(tmp) if ".tmp." in f], "and leaves no temporary file")
+    r = run(["plot", "--out", pic, "--ylim", "14:0", os.path.join(tmp, "fw")], 2)
+    check(r.returncode == 2 and "--ylim" in r.stderr, "plot --ylim 14:0: exit 2, names the option")
+    r = run(["plot", "--out", pic, os.path.join(tmp, "missing")], 2)
+    check(r.returncode == 2 and "branch.csv" in r.stderr, "plot of a missing folder: exit 2, names the file")
+
 # -- bad input ------------------------------------------------------------------
 for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
                       (["--param", "nonsense", "--from", "0", "--to", "1"], "--param"),

@@ -13,6 +13,7 @@ static void usage(FILE *fp)
         "  solve     find a steady balloon (one JSON object on stdout)\n"
         "  trace     follow a solution curve through its folds (CSV + JSON in a folder)\n"
         "  folds     continue a fold in a second parameter (CSV in a folder)\n"
+        "  plot      pictures (PNG and SVG) of traced curves, folds marked\n"
         "  version   print the program version\n"
         "\n"
         "'balloon COMMAND --help' lists a command's options.\n", fp);
@@ -28,6 +29,15 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "solve") == 0) return cmd_solve(argc - 1, argv + 1);
   if (strcmp(cmd, "trace") == 0) return cmd_trace(argc - 1, argv + 1);
   if (strcmp(cmd, "folds") == 0) return cmd_folds(argc - 1, argv + 1);
+  if (strcmp(cmd, "plot") == 0) {
+#ifdef BALLOON_HAVE_PLOT
+    return cmd_plot(argc - 1, argv + 1);
+#else
+    fprintf(stderr, "balloon plot: this balloon was built without PLplot (apt-get install libplplot-dev "
+                    "plplot-driver-cairo, then rebuild)\n");
+    return EXIT_USAGE;
+#endif
+  }
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("balloon %s\n", BALLOON_VERSION);
     return 0;
