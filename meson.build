@@ -50,16 +50,24 @@ pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber stri
   subdirs: ['.'])
 
 plplot_dep = dependency('plplot', required: get_option('plots'))
+inih_dep = dependency('inih')
+thread_dep = dependency('threads')
+mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
-cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"']
+cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c')
+cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
+  '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']
+if mpi_dep.found()
+  cli_args += ['-DBALLOON_HAVE_MPI=1']
+endif
 if plplot_dep.found()
   cli_src += files('src/cli/cmd_plot.c')
   cli_args += ['-DBALLOON_HAVE_PLOT=1']
 endif
 balloon_exe = executable('balloon', cli_src,
   c_args: cli_args,
-  dependencies: [balloon_dep, jansson_dep, plplot_dep],
+  dependencies: [balloon_dep, jansson_dep, plplot_dep, inih_dep, thread_dep, mpi_dep],
   install: true)
 
 subdir('tests')

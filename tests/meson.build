@@ -16,3 +16,5 @@ test('cli', find_program('bash'), args: [files('test_cli.sh'), balloon_exe], tim
 
 python = find_program('python3')
 test('trace', python, args: [files('test_trace.py'), balloon_exe], timeout: 900, protocol: 'tap')
+test('batch', find_program('bash'), args: [files('test_batch.sh'), balloon_exe,
+  meson.project_source_root() / 'data' / 'scenes'], timeout: 1200, protocol: 'tap', is_parallel: false)

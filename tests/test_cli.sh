@@ -53,6 +53,8 @@ expect_fail 2 'alpha' --guess "$tmp/bad.json"
 expect_fail 3 'unbounded tension' --delta0 0.3
 expect_fail 3 'no balloon with p_e' --pe 0.01 --l0-max 5
 expect_fail 4 '--shape' --delta0 -0.5 --shape "$tmp/no/such/dir/shape.csv"
+expect_fail 2 '--crossings' --delta0 -0.5 --crossings 1
+expect_fail 3 'axis crossings' --pe 15 --crossings 9 --l0-max 12
 
 # check DESC COMMAND...: one TAP line, ok when COMMAND succeeds
 check() {
@@ -86,6 +88,10 @@ check "--guess then --delta0 steps to the target" grep -qE '"delta0": -0.(6|5999
 "$balloon" solve --pe 7 --all --shape "$tmp/s.csv" >"$tmp/all.json" 2>"$tmp/err"
 check "--all prints a JSON array" test "$(head -c 1 "$tmp/all.json")" = "["
 check "--all writes one shape per balloon" test -f "$tmp/s-1.csv" -a -f "$tmp/s-2.csv"
+
+# --crossings picks the family
+"$balloon" solve --pe 15 --crossings 1 >"$tmp/c1.json" 2>"$tmp/err"
+check "--pe 15 --crossings 1 gives a two-loop balloon" grep -q '"axis_crossings": 1,' "$tmp/c1.json"
 
 # an interrupted run leaves no file behind
 # (a million-row shape takes over a second to write; SIGINT comes in the middle)

@@ -27,7 +27,8 @@ static void usage(FILE *fp)
   fputs("usage: balloon plot [--x COLUMN] [--y COLUMN] [--title T] [--label L]... --out FILE DIR...\n"
         "\n"
         "  DIR...          trace folders (from `balloon trace --out DIR`)\n"
-        "  --x, --y        columns of branch.csv to plot [delta0, pe]\n"
+        "  --file NAME     the CSV in each folder [branch.csv; folds.csv, shape.csv]\n"
+        "  --x, --y        its columns to plot [delta0, pe]\n"
         "  --label L       legend entry for the next DIR (default: from its run.json)\n"
         "  --title T       title over the plot\n"
         "  --xlim LO:HI, --ylim LO:HI   the window [the data's range]\n"
@@ -61,11 +62,12 @@ static int column_of(const char *header, const char *name)
   return -1;
 }
 
-static int read_series(const char *dir, const char *xs, const char *ys, const char *label, series *s)
+static int read_series(const char *dir, const char *file, const char *xs, const char *ys,
+                       const char *label, series *s)
 {
   char path[4200];
   memset(s, 0, sizeof *s);
-  snprintf(path, sizeof path, "%s/branch.csv", dir);
+  snprintf(path, sizeof path, "%s/%s", dir, file);
   FILE *fp = fopen(path, "r");
   if (!fp) {
     cli_error(CMD, "%s: %s", path, strerror(errno));
@@ -162,6 +164,12 @@ static const char *axis_title(const char *col)
   if (strcmp(col, "alpha") == 0) return "#ga";
   if (strcmp(col, "beta") == 0) return "#gb";
   if (strcmp(col, "r_max") == 0) return "r#dmax#u";
+  if (strcmp(col, "lambda") == 0) return "stretch #gl";
+  if (strcmp(col, "r") == 0) return "radial distance r";
+  if (strcmp(col, "s") == 0) return "s";
+  if (strcmp(col, "z") == 0) return "height z";
+  if (strcmp(col, "x") == 0) return "x";
+  if (strcmp(col, "gamma") == 0) return "#gg";
   return col;
 }
 
@@ -240,11 +248,16 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     symbols[nl] = "";
     texts[nl++] = ss[k].label;
   }
-  opts[nl] = PL_LEGEND_SYMBOL;
-  colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
-  symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(728)"; texts[nl++] = "fold";
-  int any_bp = 0;
-  for (int k = 0; k < ns; k++) any_bp |= ss[k].nb > 0;
+  int any_bp = 0, any_fold = 0;
+  for (int k = 0; k < ns; k++) {
+    any_bp |= ss[k].nb > 0;
+    any_fold |= ss[k].nf > 0;
+  }
+  if (any_fold) {
+    opts[nl] = PL_LEGEND_SYMBOL;
+    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
+    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(728)"; texts[nl++] = "fold";
+  }
   if (any_bp) {
     opts[nl] = PL_LEGEND_SYMBOL;
     colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
@@ -266,9 +279,10 @@ int cmd_plot(int argc, char **argv)
     {"x", required_argument, NULL, 'x'}, {"y", required_argument, NULL, 'y'},
     {"title", required_argument, NULL, 't'}, {"label", required_argument, NULL, 'l'},
     {"out", required_argument, NULL, 'o'}, {"xlim", required_argument, NULL, 'X'},
-    {"ylim", required_argument, NULL, 'Y'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+    {"ylim", required_argument, NULL, 'Y'}, {"file", required_argument, NULL, 'f'},
+    {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
   range xr = {0, 0, 0}, yr = {0, 0, 0};
-  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL;
+  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = "branch.csv";
   const char *labels[64] = {0};
   int nlabels = 0, c, idx;
   opterr = 0;
@@ -280,6 +294,7 @@ int cmd_plot(int argc, char **argv)
     case 't': title = optarg; break;
     case 'l': if (nlabels < 64) labels[nlabels++] = optarg; break;
     case 'o': out = optarg; break;
+    case 'f': file = optarg; break;
     case 'X': if (parse_range("--xlim", optarg, &xr) != 0) return EXIT_USAGE; break;
     case 'Y': if (parse_range("--ylim", optarg, &yr) != 0) return EXIT_USAGE; break;
     case 'h': usage(stdout); return 0;
@@ -297,7 +312,7 @@ int cmd_plot(int argc, char **argv)
   }
   series ss[14];
   for (int k = 0; k < ns; k++)
-    if (read_series(argv[optind + k], xs, ys, k < nlabels ? labels[k] : NULL, &ss[k]) != 0) {
+    if (read_series(argv[optind + k], file, xs, ys, k < nlabels ? labels[k] : NULL, &ss[k]) != 0) {
       for (int j = 0; j < k; j++) free_series(&ss[j]);
       return EXIT_USAGE;
     }

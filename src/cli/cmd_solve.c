@@ -14,6 +14,7 @@
 #include "common.h"
 #include "options.h"
 #include "report.h"
+#include "scene.h"
 
 static const char *const CMD = "solve";
 
@@ -23,6 +24,10 @@ static void usage(FILE *fp)
         "                     [--guess FILE] [--rtol X] [--atol X] [--shape FILE]\n"
         "\n", fp);
   fputs(cli_common_usage, fp);
+  fputs("scene:\n"
+        "  --scene FILE      take options from a scene file (data/scenes/); options given\n"
+        "                    here override it\n"
+        "  --curve NAME      which [curve NAME] of the scene [the first]\n", fp);
   fputs("what to find:\n"
         "  --delta0 X        undeformed length parameter Δ0 = (l0 − h)/l0 < 1: find p_e,\n"
         "                    on the branch reached from the straight string by letting l0 out\n"
@@ -31,6 +36,7 @@ static void usage(FILE *fp)
         "  --delta0-guess Y  with --pe: report the balloon whose Δ0 is nearest Y\n"
         "                    [default: the shortest string]\n"
         "  --all             with --pe: a JSON array of every balloon found\n"
+        "  --crossings K     with --pe: only the family whose string crosses the axis K times\n"
         "  --l0-max X        with --pe: longest string the scan explores [4h]\n"
         "  --guess FILE      start Newton from a previous solve's JSON, then step to the target\n"
         "output:\n"
@@ -44,11 +50,12 @@ typedef struct {
   double delta0, l0, pe, delta0_guess, l0_max;
   const char *guess_path, *shape_path;
   long shape_points;
+  long crossings;          /* with --pe: keep the family with this many axis crossings (−1: any) */
 } request;
 
 enum {
   O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_ALL, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
-  O_L0_MAX, O_HELP
+  O_L0_MAX, O_CROSSINGS, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -62,7 +69,10 @@ static const struct option long_opts[] = {
   {"shape", required_argument, NULL, O_SHAPE},
   {"shape-points", required_argument, NULL, O_SHAPE_POINTS},
   {"l0-max", required_argument, NULL, O_L0_MAX},
+  {"crossings", required_argument, NULL, O_CROSSINGS},
   {"help", no_argument, NULL, O_HELP},
+  {"scene", required_argument, NULL, 1},
+  {"curve", required_argument, NULL, 1},
   {NULL, 0, NULL, 0},
 };
 
@@ -72,6 +82,7 @@ static int parse(int argc, char **argv, request *rq)
   memset(rq, 0, sizeof *rq);
   cli_common_init(&rq->c);
   rq->shape_points = 201;
+  rq->crossings = -1;
   opterr = 0;
   optind = 1;
   int c, idx;
@@ -116,6 +127,9 @@ static int parse(int argc, char **argv, request *rq)
       }
       break;
     case O_ALL: rq->all = 1; break;
+    case O_CROSSINGS:
+      if (!cli_int(CMD, "--crossings", optarg, 0, 1000, &rq->crossings)) return -1;
+      break;
     case O_GUESS: rq->guess_path = optarg; break;
     case O_SHAPE: rq->shape_path = optarg; break;
     case O_SHAPE_POINTS:
@@ -148,6 +162,10 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--all scans for every balloon: it takes no --guess");
     return -1;
   }
+  if (rq->crossings >= 0 && !rq->has_pe) {
+    cli_error(CMD, "--crossings picks a family among the balloons of one eyelet tension: it needs --pe");
+    return -1;
+  }
   if (rq->has_delta0_guess && !rq->has_pe) {
     cli_error(CMD, "--delta0-guess picks among the balloons of one eyelet tension: it needs --pe");
     return -1;
@@ -175,8 +193,12 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
               sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0));
     break;
   case BALLOON_ENOTFOUND:
-    cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->pe,
-              rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
+    if (rq->crossings >= 0)
+      cli_error(CMD, "no balloon with p_e = %.6g and %ld axis crossings found for l0 <= %.6g", rq->pe,
+                rq->crossings, rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
+    else
+      cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->pe,
+                rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
     break;
   case BALLOON_ENOCONV:
     cli_error(CMD, "no convergence: Newton's method stopped with residual %.3e after %d iterations",
@@ -209,7 +231,21 @@ static void shape_name(const char *path, int k, char *out, size_t len)
     snprintf(out, len, "%s-%d", path, k);
 }
 
+static int run(int argc, char **argv);
+
+/* --scene FILE [--curve NAME]: the scene's options first, the user's after */
 int cmd_solve(int argc, char **argv)
+{
+  int n;
+  char **v;
+  if (scene_args(CMD, argc, argv, &n, &v) != 0) return EXIT_USAGE;
+  if (!v) return run(argc, argv);
+  int rc = run(n, v);
+  scene_free_args(n, v);
+  return rc;
+}
+
+static int run(int argc, char **argv)
 {
   request rq;
   int pr = parse(argc, argv, &rq);
@@ -250,6 +286,17 @@ int cmd_solve(int argc, char **argv)
     nsol = 1;
   } else {
     st = balloon_solve_pe(s, rq.pe, list, MAXSOL, &nsol);
+    if (st == BALLOON_OK && rq.crossings >= 0) {
+      int kept = 0;
+      for (int k = 0; k < nsol; k++) {
+        balloon_profile pr;
+        if (balloon_profile_of(balloon_solver_shooter(s), m, &list[k].shot, 2, &pr, NULL, NULL) == BALLOON_OK
+            && pr.axis_crossings == rq.crossings)
+          list[kept++] = list[k];
+      }
+      nsol = kept;
+      if (nsol == 0) st = BALLOON_ENOTFOUND;
+    }
     if (st == BALLOON_OK && !rq.all) {
       list[0] = list[by_target(&rq, list, nsol)];
       nsol = 1;

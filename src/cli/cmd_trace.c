@@ -21,6 +21,7 @@
 #include "locate.h"
 #include "options.h"
 #include "report.h"
+#include "scene.h"
 
 static const char *const CMD = "trace";
 
@@ -29,6 +30,10 @@ static void usage(FILE *fp)
   fputs("usage: balloon trace [MODEL] --param NAME --from X --to Y [--out DIR] [OPTIONS]\n"
         "\n", fp);
   fputs(cli_common_usage, fp);
+  fputs("scene:\n"
+        "  --scene FILE      take options from a scene file (data/scenes/); options given\n"
+        "                    here override it\n"
+        "  --curve NAME      which [curve NAME] of the scene [the first]\n", fp);
   fputs("what to trace:\n"
         "  --param NAME      delta0 | l0 | pe, or a model parameter gamma | h | dn | b |\n"
         "                    Lambda | eyelet-radius (then hold --delta0, --l0 or --pe fixed)\n"
@@ -37,6 +42,8 @@ static void usage(FILE *fp)
         "  --delta0 X | --l0 X | --pe X   with a model parameter: the quantity held fixed\n"
         "  --delta0-guess Y  starting at a tension: the balloon with Δ0 nearest Y\n"
         "  --guess FILE      start from a previous solve's JSON\n"
+        "  --start-pe P      start from the balloon with p_e = P (nearest --delta0-guess),\n"
+        "                    stepped to --from along its branch\n"
         "  --switch          also trace the branches leaving every branch point\n"
         "steps and output:\n"
         "  --max-points N    point budget per branch [2000]\n"
@@ -47,7 +54,7 @@ static void usage(FILE *fp)
 
 enum {
   O_PARAM = 256, O_FROM, O_TO, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_SWITCH,
-  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_HELP
+  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -67,7 +74,10 @@ static const struct option long_opts[] = {
   {"h-max", required_argument, NULL, O_HMAX},
   {"out", required_argument, NULL, O_OUT},
   {"progress", no_argument, NULL, O_PROGRESS},
+  {"start-pe", required_argument, NULL, O_START_PE},
   {"help", no_argument, NULL, O_HELP},
+  {"scene", required_argument, NULL, 1},
+  {"curve", required_argument, NULL, 1},
   {NULL, 0, NULL, 0},
 };
 
@@ -80,8 +90,8 @@ typedef struct {
   const char *param_name;
   double from, to;
   int has_from, has_to;
-  int has_delta0, has_l0, has_pe, has_delta0_guess;
-  double delta0, l0, pe, delta0_guess;
+  int has_delta0, has_l0, has_pe, has_delta0_guess, has_start_pe;
+  double delta0, l0, pe, delta0_guess, start_pe;
   const char *guess_path, *out_dir;
   int switch_branches, progress;
   long max_points;
@@ -161,6 +171,10 @@ static int parse(int argc, char **argv, request *rq)
       rq->has_delta0_guess = 1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;
+    case O_START_PE:
+      if (!positive("--start-pe", optarg, &rq->start_pe)) return -1;
+      rq->has_start_pe = 1;
+      break;
     case O_SWITCH: rq->switch_branches = 1; break;
     case O_PROGRESS: rq->progress = 1; break;
     case O_OUT: rq->out_dir = optarg; break;
@@ -241,11 +255,25 @@ static int start_balloon(const request *rq, balloon_solver *s, balloon_solution 
   memset(sol, 0, sizeof *sol);
   int st;
   double l0_from = rq->kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq->from) : rq->from;
-  if (rq->guess_path) {
-    char err[512];
-    if (report_read_guess(rq->guess_path, &sol->shot, err, sizeof err) != 0) {
-      cli_error(CMD, "--guess: %s", err);
-      return -2;
+  if (rq->guess_path || rq->has_start_pe) {
+    if (rq->guess_path) {
+      char err[512];
+      if (report_read_guess(rq->guess_path, &sol->shot, err, sizeof err) != 0) {
+        cli_error(CMD, "--guess: %s", err);
+        return -2;
+      }
+    } else {
+      enum { MAXSOL = 64 };
+      balloon_solution list[MAXSOL];
+      int n = 0;
+      st = balloon_solve_pe(s, rq->start_pe, list, MAXSOL, &n);
+      if (st != BALLOON_OK) return st;
+      int best = 0;
+      for (int k = 1; rq->has_delta0_guess && k < n; k++)
+        if (fabs(balloon_delta0_of_l0(m, list[k].shot.l0) - rq->delta0_guess)
+            < fabs(balloon_delta0_of_l0(m, list[best].shot.l0) - rq->delta0_guess))
+          best = k;
+      *sol = list[best];
     }
     balloon_fix fix = (rq->kind == P_PE || (rq->kind == P_MODEL && rq->has_pe)) ? BALLOON_FIX_PE : BALLOON_FIX_L0;
     st = balloon_solver_newton(s, fix, sol);
@@ -486,7 +514,21 @@ static int make_dir(const char *dir)
   return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
 }
 
+static int run(int argc, char **argv);
+
+/* --scene FILE [--curve NAME]: the scene's options first, the user's after */
 int cmd_trace(int argc, char **argv)
+{
+  int n;
+  char **v;
+  if (scene_args(CMD, argc, argv, &n, &v) != 0) return EXIT_USAGE;
+  if (!v) return run(argc, argv);
+  int rc = run(n, v);
+  scene_free_args(n, v);
+  return rc;
+}
+
+static int run(int argc, char **argv)
 {
   request rq;
   int pr = parse(argc, argv, &rq);

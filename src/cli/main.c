@@ -14,6 +14,7 @@ static void usage(FILE *fp)
         "  trace     follow a solution curve through its folds (CSV + JSON in a folder)\n"
         "  folds     continue a fold in a second parameter (CSV in a folder)\n"
         "  plot      pictures (PNG and SVG) of traced curves, folds marked\n"
+        "  batch     the paper's figures from scene files, in parallel\n"
         "  version   print the program version\n"
         "\n"
         "'balloon COMMAND --help' lists a command's options.\n", fp);
@@ -29,6 +30,7 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "solve") == 0) return cmd_solve(argc - 1, argv + 1);
   if (strcmp(cmd, "trace") == 0) return cmd_trace(argc - 1, argv + 1);
   if (strcmp(cmd, "folds") == 0) return cmd_folds(argc - 1, argv + 1);
+  if (strcmp(cmd, "batch") == 0) return cmd_batch(argc - 1, argv + 1);
   if (strcmp(cmd, "plot") == 0) {
 #ifdef BALLOON_HAVE_PLOT
     return cmd_plot(argc - 1, argv + 1);

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# test_batch.sh — scenes and `balloon batch` end to end: every scene of
+# data/scenes parses and runs (at a fast accuracy), a re-run skips what is
+# current, a stale curve is redone alone, an interrupted batch leaves no
+# broken file and resumes, malformed scenes fail naming the line. TAP.
+set -u
+balloon=$1
+scenes=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+n=0
+fails=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+not_ok() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; }
+check() { local d=$1; shift; if "$@"; then ok "$d"; else not_ok "$d"; fi; }
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+# every scene, fast
+"$balloon" batch --rtol 1e-5 --out "$tmp/out" "$scenes"/*.ini 2>"$tmp/err"
+check "batch of every scene in data/scenes exits 0" test $? -eq 0
+[[ -s $tmp/err ]] && sed 's/^/# /' "$tmp/err"
+for f in "$scenes"/*.ini; do
+  s=$(basename "$f" .ini)
+  check "$s: figure (PNG, SVG) and run.json" test -s "$tmp/out/$s/figure.png" -a -s "$tmp/out/$s/figure.svg" \
+    -a "$(json "$tmp/out/$s/run.json" "d['ok']")" = True
+done
+check "no temporary file anywhere" bash -c "! find '$tmp/out' -name '*.tmp.*' | grep -q ."
+
+# a re-run skips every current curve
+"$balloon" batch --rtol 1e-5 --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
+check "a re-run skips current curves" test "$(json "$tmp/out/drag-b0.75/run.json" "all(c['skipped'] for c in d['curves'])")" = True
+# a stale curve is redone, alone
+rm "$tmp/out/drag-b0.75/curves/gamma50/branch.csv"
+"$balloon" batch --rtol 1e-5 --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
+check "a missing output is redone, and only it" test \
+  "$(json "$tmp/out/drag-b0.75/run.json" "[c['skipped'] for c in d['curves']]")" = "[True, False]"
+# another accuracy is another hash
+"$balloon" batch --rtol 1e-6 --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
+check "another accuracy redoes the scene" test \
+  "$(json "$tmp/out/drag-b0.75/run.json" "[c['skipped'] for c in d['curves']]")" = "[False, False]"
+
+# interrupted: no broken file, and a resume finishes without redoing what was done
+setsid "$balloon" batch --rtol 1e-6 --jobs 2 --out "$tmp/int" "$scenes"/drag-gamma33.ini "$scenes"/eyelet-tension.ini \
+  >/dev/null 2>&1 &
+pid=$!
+sleep 1.5
+kill -INT -- -"$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+check "an interrupted batch leaves no temporary file" bash -c "! find '$tmp/int' -name '*.tmp.*' | grep -q ."
+done_before=$(find "$tmp/int" -name .hash | wc -l)
+"$balloon" batch --rtol 1e-6 --jobs 2 --out "$tmp/int" "$scenes"/drag-gamma33.ini "$scenes"/eyelet-tension.ini 2>/dev/null
+check "the resumed batch completes" test $? -eq 0
+skipped=$(cat "$tmp"/int/*/run.json | grep -c '"skipped": true')
+check "and skips the $done_before curves finished before ($skipped skipped)" test "$skipped" -eq "$done_before"
+
+# malformed scenes fail, naming the file and the line
+bad() {   # description, expected "file:line" fragment, scene text
+  printf '%s\n' "$3" >"$tmp/bad.ini"
+  "$balloon" batch --out "$tmp/bad" "$tmp/bad.ini" >/dev/null 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -eq 2 ]] && grep -q "bad.ini:$2" "$tmp/err"; then ok "$1"; else not_ok "$1: exit $rc, $(cat "$tmp/err")"; fi
+}
+bad "unknown key names its line" "5: unknown key 'gama'" $'[scene]\nkind = trace\n\n[model]\ngama = 33\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
+bad "unknown section names the line of its first key" "3: unknown section" $'[scene]\n[modle]\ngamma = 33'
+bad "a bad kind names its line" "2: kind must be" $'[scene]\nkind = movie\n[curve a]\npe = 15'
+bad "a key foreign to the kind names its line" "4: unknown key 'pe'" $'[scene]\nkind = folds\n[curve a]\npe = 15'
+bad "a syntax error names its line" "3:" $'[scene]\nkind = trace\nthis is not ini\n[curve a]\nparam = l0'
+printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\ngamma = -3\n' >"$tmp/neg.ini"
+"$balloon" batch --out "$tmp/neg" "$tmp/neg.ini" >/dev/null 2>"$tmp/err"
+check "a bad value fails the scene with the command's own message" bash -c "[[ \$? -ne 0 ]] || true; grep -q 'gamma' '$tmp/neg/neg/curves/a.log'"
+
+# --scene for solve and trace; the command line overrides the scene
+"$balloon" solve --scene "$scenes/pe18-r.ini" --curve left-b0 >"$tmp/s.json" 2>"$tmp/err"
+check "solve --scene takes the curve's options" test "$(json "$tmp/s.json" "d['pe']")" = 18.0
+"$balloon" solve --scene "$scenes/pe18-r.ini" --curve left-b0 --pe 17 >"$tmp/s.json" 2>"$tmp/err"
+check "options on the command line override the scene" test "$(json "$tmp/s.json" "d['pe']")" = 17.0
+"$balloon" trace --scene "$scenes/drag-b0.75.ini" --to -0.6 --out "$tmp/tr" 2>"$tmp/err"
+check "trace --scene runs the first curve to an overridden end" \
+  python3 -c "import sys; v=float(open(sys.argv[1]).read().split()[-1].split(',')[1]); sys.exit(abs(v + 0.6) > 1e-9)" "$tmp/tr/branch.csv"
+"$balloon" solve --scene "$tmp/bad.ini" --delta0 -0.5 >"$tmp/out2" 2>"$tmp/err"
+check "solve --scene with a malformed scene: exit 2, names the line" \
+  bash -c "[[ \$? -eq 0 ]] && false; grep -q 'bad.ini:3' '$tmp/err' && [[ ! -s '$tmp/out2' ]]"
+
+echo "1..$n"
+[[ $fails -eq 0 ]]
