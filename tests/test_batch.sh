@@ -67,7 +67,8 @@ bad "a key foreign to the kind names its line" "4: unknown key 'pe'" $'[scene]\n
 bad "a syntax error names its line" "3:" $'[scene]\nkind = trace\nthis is not ini\n[curve a]\nparam = l0'
 printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\ngamma = -3\n' >"$tmp/neg.ini"
 "$balloon" batch --out "$tmp/neg" "$tmp/neg.ini" >/dev/null 2>"$tmp/err"
-check "a bad value fails the scene with the command's own message" bash -c "[[ \$? -ne 0 ]] || true; grep -q 'gamma' '$tmp/neg/neg/curves/a.log'"
+check "a bad value fails its curve, naming the scene's line and the option" \
+  bash -c "grep -q 'neg.ini:3: \[curve a\].*--gamma' '$tmp/err'"
 
 # --scene for solve and trace; the command line overrides the scene
 "$balloon" solve --scene "$scenes/pe18-r.ini" --curve left-b0 >"$tmp/s.json" 2>"$tmp/err"

@@ -401,7 +401,17 @@ int cmd_batch(int argc, char **argv)
       for (int c2 = 0; c2 < sc->ncurves; c2++, j++) {
         job *jb = &q.jobs[j];
         if (jb->status != 0) {
-          cli_error(CMD, "%s: curve %s failed (exit %d); see %s.log", sc->path, jb->cv->name, jb->status, jb->dir);
+          /* name the scene's line and the command's own first words */
+          char logp[4300], first[512] = "";
+          snprintf(logp, sizeof logp, "%s.log", jb->dir);
+          FILE *lf = fopen(logp, "r");
+          if (lf) {
+            if (!fgets(first, sizeof first, lf)) first[0] = '\0';
+            fclose(lf);
+            first[strcspn(first, "\n")] = '\0';
+          }
+          cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s", sc->path, jb->cv->line,
+                    jb->cv->name, jb->status, first[0] ? ": " : "", first, logp);
           failed = 1;
         }
         redone |= !jb->skipped;

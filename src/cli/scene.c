@@ -142,6 +142,22 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
   }
   sc->hash = h;
   rewind(fp);
+  /* where each [curve NAME] header stands, for messages about its values */
+  static char headers[SCENE_MAX_CURVES * 4][72];
+  static int header_lines[SCENE_MAX_CURVES * 4];
+  int nh = 0, lineno = 0;
+  while (fgets(line, sizeof line, fp) && nh < SCENE_MAX_CURVES * 4) {
+    lineno++;
+    if (strncmp(line, "[curve ", 7) == 0) {
+      char *end = strchr(line, ']');
+      if (end) {
+        *end = '\0';
+        snprintf(headers[nh], sizeof headers[nh], "%.70s", line + 7);
+        header_lines[nh++] = lineno;
+      }
+    }
+  }
+  rewind(fp);
   loader L = {sc, ""};
   int rc = ini_parse_file(fp, handler, &L);
   fclose(fp);
@@ -153,6 +169,9 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
     snprintf(err, errlen, "%s: cannot read", path);
     return -1;
   }
+  for (int k = 0; k < sc->ncurves; k++)
+    for (int j = 0; j < nh; j++)
+      if (strcmp(headers[j], sc->curves[k].name) == 0 && !sc->curves[k].line) sc->curves[k].line = header_lines[j];
   if (sc->ncurves == 0) {
     snprintf(err, errlen, "%s: no [curve NAME] section", path);
     return -1;

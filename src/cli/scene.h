@@ -25,6 +25,7 @@ typedef struct {
 
 typedef struct {
   char name[64];
+  int line;                      /* of its [curve NAME] header */
   char label[128];
   scene_kv kv[SCENE_MAX_KEYS];   /* model keys and the command's own options */
   int nkv;
