@@ -4,3 +4,5 @@ bench_solve = executable('bench_solve', 'bench_solve.c', dependencies: [balloon_
 benchmark('solve', bench_solve, timeout: 600, verbose: true)
 benchmark('trace', find_program('python3'), args: [files('bench_trace.py'), balloon_exe],
   timeout: 1200, verbose: true)
+benchmark('work-precision', find_program('python3'), args: [files('work_precision.py'), balloon_exe],
+  timeout: 3600, verbose: true)

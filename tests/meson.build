@@ -18,3 +18,4 @@ python = find_program('python3')
 test('trace', python, args: [files('test_trace.py'), balloon_exe], timeout: 900, protocol: 'tap')
 test('batch', find_program('bash'), args: [files('test_batch.sh'), balloon_exe,
   meson.project_source_root() / 'data' / 'scenes'], timeout: 1200, protocol: 'tap', is_parallel: false)
+test('extremes', python, args: [files('test_extremes.py'), balloon_exe], timeout: 600, protocol: 'tap')

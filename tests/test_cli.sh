@@ -54,6 +54,7 @@ expect_fail 3 'unbounded tension' --delta0 0.3
 expect_fail 3 'no balloon with p_e' --pe 0.01 --l0-max 5
 expect_fail 4 '--shape' --delta0 -0.5 --shape "$tmp/no/such/dir/shape.csv"
 expect_fail 2 '--crossings' --delta0 -0.5 --crossings 1
+expect_fail 2 '--accuracy' --delta0 -0.5 --accuracy extreme
 expect_fail 3 'axis crossings' --pe 15 --crossings 9 --l0-max 12
 
 # check DESC COMMAND...: one TAP line, ok when COMMAND succeeds
@@ -73,7 +74,7 @@ has_keys() {
 check "solve --delta0 -0.676 --shape exits 0" test $? -eq 0
 check "the JSON has every documented key" has_keys "$tmp/out.json" pe lambda_e l0 delta0 l1 delta1 \
   alpha beta r_max lambda_min lambda_max axis_crossings newton_iterations residual \
-  first_integral_drift model
+  first_integral_drift model error_estimate
 check "the shape CSV has its header" test "$(head -1 "$tmp/shape.csv")" = "s,x,y,z,r,lambda,p"
 check "the shape CSV has 201 rows or more" test "$(wc -l <"$tmp/shape.csv")" -ge 202
 check "no temporary file is left" bash -c "! ls '$tmp' | grep -q '\.tmp\.'"
@@ -88,6 +89,12 @@ check "--guess then --delta0 steps to the target" grep -qE '"delta0": -0.(6|5999
 "$balloon" solve --pe 7 --all --shape "$tmp/s.csv" >"$tmp/all.json" 2>"$tmp/err"
 check "--all prints a JSON array" test "$(head -c 1 "$tmp/all.json")" = "["
 check "--all writes one shape per balloon" test -f "$tmp/s-1.csv" -a -f "$tmp/s-2.csv"
+
+# presets set the tolerances; --rtol overrides
+"$balloon" solve --delta0 -0.5 --accuracy high >"$tmp/h.json" 2>/dev/null
+check "--accuracy high means rtol 1e-10" grep -q '"rtol": 1e-10' "$tmp/h.json"
+"$balloon" solve --delta0 -0.5 --accuracy high --rtol 1e-7 >"$tmp/h.json" 2>/dev/null
+check "--rtol overrides the preset" grep -q '"rtol": 9.9999999999999995e-8' "$tmp/h.json"
 
 # --crossings picks the family
 "$balloon" solve --pe 15 --crossings 1 >"$tmp/c1.json" 2>"$tmp/err"

@@ -310,6 +310,22 @@ static int run(int argc, char **argv)
   }
 
   for (int k = 0; k < nsol; k++) balloon_shot_canonical(m, &list[k].shot);
+  /* error estimates: the same balloons re-converged at rtol/100 (Newton
+   * from the answer, a few shots); the change is the estimate */
+  balloon_shot tight[MAXSOL];
+  int have_tight[MAXSOL] = {0};
+  double rt = fmax(1e-2 * rq.c.rtol, 1e-14);
+  balloon_solver_set_tolerances(s, rt, 1e-2 * rt, 0.0);
+  for (int k = 0; k < nsol; k++) {
+    balloon_solution x = list[k];
+    balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+    if (balloon_solver_newton(s, fix, &x) == BALLOON_OK) {
+      balloon_shot_canonical(m, &x.shot);
+      tight[k] = x.shot;
+      have_tight[k] = 1;
+    }
+  }
+  balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
   report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, seconds};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
@@ -333,6 +349,16 @@ static int run(int argc, char **argv)
       break;
     }
     json_t *j = report_solution(m, &list[k], &prof, &meta);
+    json_t *err = json_object();
+    if (have_tight[k]) {
+      const balloon_shot *a = &list[k].shot, *b = &tight[k];
+      json_object_set_new(err, "pe", json_real(fabs(a->pe - b->pe)));
+      json_object_set_new(err, "l0", json_real(fabs(a->l0 - b->l0)));
+      json_object_set_new(err, "delta0", json_real(fabs(balloon_delta0_of_l0(m, a->l0) - balloon_delta0_of_l0(m, b->l0))));
+      json_object_set_new(err, "alpha", json_real(fabs(a->alpha - b->alpha)));
+      json_object_set_new(err, "beta", json_real(fabs(a->beta - b->beta)));
+    }
+    json_object_set_new(j, "error_estimate", err);
     if (rq.all) json_array_append_new(out, j);
     else out = j;
   }

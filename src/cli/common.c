@@ -15,6 +15,8 @@ const char cli_common_usage[] =
   "  --eyelet-radius X radius of the rotating eyelet, units of a [1]\n"
   "  --model M         auto | planar | drag [auto]\n"
   "accuracy:\n"
+  "  --accuracy P      fast | default | high | max: rtol 1e-5, 1e-8, 1e-10, 1e-12, with\n"
+  "                    Newton and fold location set to match (--rtol/--atol override)\n"
   "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
   "  --atol X          integrator absolute tolerance [rtol/100]\n"
   "  --method M        sensitivities: variational | cvodes [variational]\n";
@@ -29,7 +31,19 @@ void cli_common_init(cli_common *c)
 
 int cli_common_option(const char *cmd, const char *name, const char *value, cli_common *c)
 {
+  if (strcmp(name, "accuracy") == 0) {
+    static const struct { const char *name; double rtol; } presets[] = {
+      {"fast", 1e-5}, {"default", 1e-8}, {"high", 1e-10}, {"max", 1e-12}};
+    for (size_t k = 0; k < sizeof presets / sizeof *presets; k++)
+      if (strcmp(value, presets[k].name) == 0) {
+        c->preset_rtol = presets[k].rtol;
+        return 1;
+      }
+    cli_error(cmd, "--accuracy: expected fast, default, high or max, got '%s'", value);
+    return -1;
+  }
   if (strcmp(name, "rtol") == 0) {
+    c->has_rtol = 1;
     if (!cli_number(cmd, "--rtol", value, &c->rtol)) return -1;
     if (!(c->rtol >= 1e-14 && c->rtol <= 1e-2)) {
       cli_error(cmd, "--rtol: must lie in [1e-14, 1e-2], got '%s'", value);
@@ -65,6 +79,10 @@ int cli_common_finish(const char *cmd, cli_common *c)
     cli_error(cmd, "%s", why);
     return -1;
   }
+  /* a preset sets what was not given explicitly; Newton's tolerance
+   * (rtol times the string's length) and the fold locator's (its error
+   * estimate is 20 rtol) follow rtol */
+  if (c->preset_rtol > 0.0 && !c->has_rtol) c->rtol = c->preset_rtol;
   if (!c->has_atol) c->atol = 1e-2 * c->rtol;
   return 0;
 }

@@ -12,7 +12,8 @@
 typedef struct {
   balloon_model model;
   double rtol, atol;
-  int has_atol;
+  int has_rtol, has_atol;
+  double preset_rtol;      /* from --accuracy (0: none) */
   balloon_sens_method method;
 } cli_common;
 
@@ -28,7 +29,8 @@ enum { CLI_COMMON = 200 };
   {"eyelet-radius", required_argument, NULL, CLI_COMMON},                        \
   {"rtol", required_argument, NULL, CLI_COMMON},                                 \
   {"atol", required_argument, NULL, CLI_COMMON},                                 \
-  {"method", required_argument, NULL, CLI_COMMON}
+  {"method", required_argument, NULL, CLI_COMMON},                               \
+  {"accuracy", required_argument, NULL, CLI_COMMON}
 
 /* usage text for them */
 extern const char cli_common_usage[];

@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""work_precision.py — what each accuracy setting buys, and what it costs.
+
+For a planar and a drag balloon at fixed Δ0, the folds of a planar and a drag
+curve, and the whole drag curve, the error against a run at --accuracy max (and
+the first integral's drift) against the time, for each preset and both
+sensitivity methods. Prints a markdown table; with --csv DIR also writes
+DIR/wp-*/branch.csv for `balloon plot`. Run on demand (minutes):
+
+    python3 bench/work_precision.py build/balloon [--csv DIR]
+"""
+import json, math, os, statistics, subprocess, sys, tempfile
+
+balloon = sys.argv[1]
+csv_dir = sys.argv[sys.argv.index("--csv") + 1] if "--csv" in sys.argv else None
+presets = ["fast", "default", "high", "max"]
+tmp = tempfile.mkdtemp()
+
+
+def solve(args, preset, method="variational"):
+    times, out = [], None
+    for _ in range(5):
+        r = subprocess.run([balloon, "solve", *args, "--accuracy", preset, "--method", method],
+                           capture_output=True, text=True, check=True)
+        out = json.loads(r.stdout)
+        times.append(out["cost"]["seconds"])
+    return out, statistics.median(times)
+
+
+def trace(args, preset):
+    d = os.path.join(tmp, "t")
+    subprocess.run([balloon, "trace", *args, "--accuracy", preset, "--out", d], capture_output=True, check=True)
+    run = json.load(open(os.path.join(d, "run.json")))
+    folds = [s for s in json.load(open(os.path.join(d, "special.json"))) if s["type"] == "fold"]
+    rows = open(os.path.join(d, "branch.csv")).read().splitlines()[1:]
+    return folds, run["seconds"], rows
+
+
+planar = ["--delta0", "-0.5", "--b", "0.527"]
+drag = ["--delta0", "-0.5", "--b", "0.527", "--dn", "1", "--Lambda", "2"]
+series = {}
+print("| case | setting | seconds (median) | error | estimate | first-integral drift |")
+print("|---|---|---|---|---|---|")
+for name, args in [("planar solve, Δ0 = −0.5", planar), ("drag solve, Δ0 = −0.5", drag)]:
+    for method in ["variational", "cvodes"]:
+        ref, _ = solve(args, "max", method)
+        for p in presets[:-1]:
+            out, t = solve(args, p, method)
+            err = abs(out["pe"] - ref["pe"]) / ref["pe"]
+            est = out["error_estimate"].get("pe", float("nan")) / ref["pe"]
+            print(f"| {name}, {method} | {p} | {t:.5f} | {err:.1e} (p_e, rel.) | {est:.1e} | {out['first_integral_drift']:.1e} |")
+            series.setdefault(f"{name} {method}", []).append((t, err))
+
+curves = [("planar single-loop fold", ["--param", "l0", "--from", "5.9", "--to", "10.3"]),
+          ("drag curve, 11 folds", ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--dn", "1",
+                                    "--Lambda", "2", "--b", "0.527"])]
+for name, args in curves:
+    ref, _, _ = trace(args, "max")
+    for p in presets[:-1]:
+        folds, t, rows = trace(args, p)
+        if len(folds) != len(ref):
+            print(f"| {name} | {p} | {t:.3f} | {len(folds)} folds, not {len(ref)} | | |")
+            continue
+        err = max(abs(a["value"] - b["value"]) / max(abs(b["value"]), 1e-3) for a, b in zip(folds, ref))
+        est = max(a["error"] / max(abs(a["value"]), 1e-3) for a in folds)
+        print(f"| {name} ({len(rows)} points) | {p} | {t:.3f} | {err:.1e} (folds, max rel.) | {est:.1e} | |")
+        series.setdefault(name, []).append((t, err))
+
+if csv_dir:
+    for name, pts in series.items():
+        d = os.path.join(csv_dir, "wp-" + "".join(c if c.isalnum() else "-" for c in name))
+        os.makedirs(d, exist_ok=True)
+        with open(os.path.join(d, "branch.csv"), "w") as f:
+            f.write("log10_seconds,log10_error\n")
+            for t, e in pts:
+                f.write(f"{math.log10(t)},{math.log10(max(e, 1e-16))}\n")
+        json.dump([], open(os.path.join(d, "special.json"), "w"))
