@@ -33,6 +33,7 @@ cont_tracer_opts cont_tracer_defaults(void)
   o.ftol = 1e-10;
   o.accept = 1e-8;
   o.fold_mask = ~0u;
+  o.quadratic = 1;
   return o;
 }
 
@@ -179,8 +180,13 @@ int cont_tracer_step(cont_tracer *tr)
   for (;;) {
     double h = tr->h;
     double upred[CONT_MAX_N], vpred[CONT_MAX_N];
+    /* second-order predictor: the tangent's change over the last step
+     * estimates the curvature, which takes the predictor's miss from
+     * O(h²) to O(h³) and saves Newton iterations */
+    const cont_point *pv = &tr->prev;
+    double bend = c->h > 0.0 && tr->o.quadratic ? 0.5 * h * h / c->h : 0.0;
     for (int j = 0; j < n; j++) {
-      vpred[j] = vc[j] + h * c->t[j];
+      vpred[j] = vc[j] + h * c->t[j] + bend * (c->t[j] - pv->t[j]);
       upred[j] = vpred[j] * weight(p, j);
     }
     cont_point nx;

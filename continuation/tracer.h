@@ -32,6 +32,7 @@ typedef struct {
   int newton_max;             /* iterations before a correction is given up */
   double ftol, accept;        /* Newton: stop at max|F| ≤ ftol; accept a stall ≤ accept */
   unsigned fold_mask;         /* unknowns whose folds excuse a change of the invariant */
+  int quadratic;              /* predict with the curvature of the last step (1) or tangent only (0) */
 } cont_tracer_opts;
 
 cont_tracer_opts cont_tracer_defaults(void);

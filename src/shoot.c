@@ -208,8 +208,11 @@ static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
     switch (sh->roots[i]) {
     case ROOT_KINK: g[i] = sqrt(Tx * Tx + Ty * Ty + Tz * Tz) - sh->rhs.mat.p_Lambda; break;
     case ROOT_GROUND: g[i] = z; break;
-    case ROOT_SIGMA: g[i] = x * Tx + yy * Ty; break;
-    case ROOT_AXIS: g[i] = x; break;
+    /* the tiny biases keep a string that lies on the axis (x ≡ 0 up to
+     * round-off, with both eyelets on it) from triggering a root at every
+     * step; a real crossing is found as before, 1e-12 off */
+    case ROOT_SIGMA: g[i] = x * Tx + yy * Ty + 1e-12 * sh->rhs.mat.gamma; break;
+    case ROOT_AXIS: g[i] = x + 1e-12; break;
     }
   }
   return 0;
@@ -469,7 +472,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
           if (st) return st;
           break;
         case ROOT_AXIS:
-          if (s > 0.0) {
+          if (s > 1e-9 * l0) {   /* not the start, where x = 0 and leaves it */
             st = emit(sh, in, s, BALLOON_SAMPLE_AXIS, o);
             if (st) return st;
           }
