@@ -230,6 +230,5 @@ int cont_tracer_step(cont_tracer *tr)
 
 const cont_point *cont_tracer_point(const cont_tracer *tr) { return &tr->cur; }
 const cont_point *cont_tracer_previous(const cont_tracer *tr) { return &tr->prev; }
-double cont_tracer_next_step(const cont_tracer *tr) { return tr->h; }
 long cont_tracer_evals(const cont_tracer *tr) { return tr->evals; }
 const cont_problem *cont_tracer_problem(const cont_tracer *tr) { return tr->p; }

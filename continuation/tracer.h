@@ -52,7 +52,6 @@ int cont_tracer_step(cont_tracer *tr);
 
 const cont_point *cont_tracer_point(const cont_tracer *tr);     /* current */
 const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
-double cont_tracer_next_step(const cont_tracer *tr);
 
 /* Newton onto the curve from u_pred on the hyperplane normal·(u − u_pred) = 0
  * (normal in weighted units, need not be unit), tangent oriented along
