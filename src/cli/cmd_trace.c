@@ -484,7 +484,7 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   if (atomic_open(&af, path) != 0) return -1;
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   FILE *fp = af.fp;
-  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations");
+  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error");
   if (at.q >= 0) fprintf(fp, ",%s", rq->param_name);
   fputc('\n', fp);
   for (size_t i = 0; i < log->n; i++) {
@@ -494,6 +494,9 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
             (l0 - h) / l0, r->u[at.pe], r->prof.lambda_e, l0, r->prof.l1, r->u[at.alpha],
             at.beta >= 0 ? r->u[at.beta] : 0.0, r->prof.r_max, r->prof.lambda_max,
             r->prof.axis_crossings, r->iterations);
+    /* p_e's error estimate: 20 rtol |p_e|, as calibrated by self-convergence
+     * (docs/accuracy.md); solve measures it, a trace would pay a shot per row */
+    fprintf(fp, ",%.3e", 20.0 * rq->c.rtol * fabs(r->u[at.pe]));
     if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
     fputc('\n', fp);
   }
