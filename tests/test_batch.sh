@@ -65,10 +65,14 @@ bad "unknown section names the line of its first key" "3: unknown section" $'[sc
 bad "a bad kind names its line" "2: kind must be" $'[scene]\nkind = movie\n[curve a]\npe = 15'
 bad "a key foreign to the kind names its line" "4: unknown key 'pe'" $'[scene]\nkind = folds\n[curve a]\npe = 15'
 bad "a syntax error names its line" "3:" $'[scene]\nkind = trace\nthis is not ini\n[curve a]\nparam = l0'
-printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\ngamma = -3\n' >"$tmp/neg.ini"
-"$balloon" batch --out "$tmp/neg" "$tmp/neg.ini" >/dev/null 2>"$tmp/err"
-check "a bad value fails its curve, naming the scene's line and the option" \
-  bash -c "grep -q 'neg.ini:3: \[curve a\].*--gamma' '$tmp/err'"
+bad "a bad value names its line and the option" "7: --gamma: must be a number > 0" \
+  $'[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\ngamma = -3'
+bad "a non-number names its line" "5: 'from' needs a number" $'[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = minus one\nto = 0'
+# a value only the command can judge fails its curve, naming the curve's line
+printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = -0.5\n' >"$tmp/same.ini"
+"$balloon" batch --out "$tmp/same" "$tmp/same.ini" >/dev/null 2>"$tmp/err"
+check "a curve its command refuses names the scene's line and the command's message" \
+  grep -q 'same.ini:3: \[curve a\].*differ' "$tmp/err"
 
 # --scene for solve and trace; the command line overrides the scene
 "$balloon" solve --scene "$scenes/pe18-r.ini" --curve left-b0 >"$tmp/s.json" 2>"$tmp/err"
@@ -78,9 +82,11 @@ check "options on the command line override the scene" test "$(json "$tmp/s.json
 "$balloon" trace --scene "$scenes/drag-b0.75.ini" --to -0.6 --out "$tmp/tr" 2>"$tmp/err"
 check "trace --scene runs the first curve to an overridden end" \
   python3 -c "import sys; v=float(open(sys.argv[1]).read().split()[-1].split(',')[1]); sys.exit(abs(v + 0.6) > 1e-9)" "$tmp/tr/branch.csv"
-"$balloon" solve --scene "$tmp/bad.ini" --delta0 -0.5 >"$tmp/out2" 2>"$tmp/err"
-check "solve --scene with a malformed scene: exit 2, names the line" \
-  bash -c "[[ \$? -eq 0 ]] && false; grep -q 'bad.ini:3' '$tmp/err' && [[ ! -s '$tmp/out2' ]]"
+printf '[scene]\nkind = shapes\n[model]\ngamma = fast\n[curve a]\npe = 15\n' >"$tmp/malformed.ini"
+"$balloon" solve --scene "$tmp/malformed.ini" --delta0 -0.5 >"$tmp/out2" 2>"$tmp/err"
+rc=$?
+check "solve --scene with a bad value: exit 2, one line naming file, line and option, nothing on stdout" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'malformed.ini:4: --gamma' '$tmp/err' && [[ \$(wc -l <'$tmp/err') -eq 1 ]] && [[ ! -s '$tmp/out2' ]]"
 
 echo "1..$n"
 [[ $fails -eq 0 ]]

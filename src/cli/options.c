@@ -13,9 +13,24 @@
 #include <stddef.h>
 #include <string.h>
 
+static char *capture;
+static size_t capture_len;
+
+void cli_error_capture(char *buf, size_t len)
+{
+  capture = buf;
+  capture_len = len;
+}
+
 void cli_error(const char *cmd, const char *fmt, ...)
 {
   va_list ap;
+  if (capture) {
+    va_start(ap, fmt);
+    vsnprintf(capture, capture_len, fmt, ap);
+    va_end(ap);
+    return;
+  }
   fprintf(stderr, "balloon %s: ", cmd);
   va_start(ap, fmt);
   vfprintf(stderr, fmt, ap);

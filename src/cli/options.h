@@ -4,9 +4,14 @@
 #define BALLOON_CLI_OPTIONS_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 /* Print "balloon CMD: MESSAGE" on stderr (printf-style). */
 void cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* While buf is set (not NULL), cli_error writes MESSAGE into it instead
+ * (to check a scene's values with the command line's own rules). */
+void cli_error_capture(char *buf, size_t len);
 
 /* Parse a finite number; on failure print an error naming opt and return false. */
 bool cli_number(const char *cmd, const char *opt, const char *text, double *out);

@@ -8,6 +8,9 @@
 
 #include <ini.h>
 
+#include "common.h"
+#include "options.h"
+
 typedef struct {
   scene *sc;
   char msg[256];
@@ -26,6 +29,11 @@ static int member(const char *key, const char *const *set)
   for (; *set; set++)
     if (strcmp(key, *set) == 0) return 1;
   return 0;
+}
+
+static int is_model_or_accuracy_key(const char *key)
+{
+  return member(key, model_keys) || member(key, accuracy_keys);
 }
 
 static int add(scene_kv *kv, int *n, const char *key, const char *value)
@@ -110,6 +118,52 @@ static int handler(void *user, const char *section, const char *key, const char 
   return 0;
 }
 
+/* Values: the model's and accuracy's through the same parser as the
+ * command line (so the same rules), numbers as numbers, names from their
+ * lists.  The message names the file and the key's line. */
+static const char *const number_keys[] = {"from", "to", "delta0", "l0", "pe", "delta0-guess", "start-pe",
+                                          "h0", "h-min", "h-max", "start-delta0", "l0-max", NULL};
+static const char *const integer_keys[] = {"max-points", "steps", "shape-points", "crossings", NULL};
+
+static int check_value(const scene *sc, const scene_kv *kv, char *err, size_t errlen)
+{
+  char where[1100];
+  snprintf(where, sizeof where, "%s:%d", sc->path, kv->line);
+  if (is_model_or_accuracy_key(kv->key)) {
+    cli_common probe;
+    cli_common_init(&probe);
+    char msg[512] = "";
+    cli_error_capture(msg, sizeof msg);
+    int rc = cli_common_option(where, kv->key, kv->value, &probe);
+    cli_error_capture(NULL, 0);
+    if (rc < 0) {
+      snprintf(err, errlen, "%s: %s", where, msg);
+      return -1;
+    }
+    return 0;
+  }
+  if (member(kv->key, number_keys) || member(kv->key, integer_keys)) {
+    char *end;
+    double v = strtod(kv->value, &end);
+    if (end == kv->value || *end || v != v || (member(kv->key, integer_keys) && v != (long)v)) {
+      snprintf(err, errlen, "%s: '%s' needs a %s, not '%s'", where, kv->key,
+               member(kv->key, integer_keys) ? "whole number" : "number", kv->value);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static int scene_check_values(const scene *sc, char *err, size_t errlen)
+{
+  for (int i = 0; i < sc->ncommon; i++)
+    if (check_value(sc, &sc->common[i], err, errlen) != 0) return -1;
+  for (int k = 0; k < sc->ncurves; k++)
+    for (int i = 0; i < sc->curves[k].nkv; i++)
+      if (check_value(sc, &sc->curves[k].kv[i], err, errlen) != 0) return -1;
+  return 0;
+}
+
 int scene_load(const char *path, scene *sc, char *err, size_t errlen)
 {
   memset(sc, 0, sizeof *sc);
@@ -145,16 +199,30 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
   /* where each [curve NAME] header stands, for messages about its values */
   static char headers[SCENE_MAX_CURVES * 4][72];
   static int header_lines[SCENE_MAX_CURVES * 4];
-  int nh = 0, lineno = 0;
-  while (fgets(line, sizeof line, fp) && nh < SCENE_MAX_CURVES * 4) {
+  /* and where each key stands: section (as inih names it), key, line */
+  enum { MAX_LINES = 1024 };
+  static char where_sec[MAX_LINES][72], where_key[MAX_LINES][40];
+  static int where_line[MAX_LINES];
+  int nh = 0, nw = 0, lineno = 0;
+  char cur[72] = "";
+  while (fgets(line, sizeof line, fp)) {
     lineno++;
-    if (strncmp(line, "[curve ", 7) == 0) {
-      char *end = strchr(line, ']');
+    char *p = line + strspn(line, " \t");
+    if (*p == '[') {
+      char *end = strchr(p, ']');
       if (end) {
         *end = '\0';
-        snprintf(headers[nh], sizeof headers[nh], "%.70s", line + 7);
-        header_lines[nh++] = lineno;
+        snprintf(cur, sizeof cur, "%.70s", p + 1);
+        if (strncmp(cur, "curve ", 6) == 0 && nh < SCENE_MAX_CURVES * 4) {
+          snprintf(headers[nh], sizeof headers[nh], "%.70s", cur + 6);
+          header_lines[nh++] = lineno;
+        }
       }
+    } else if (*p && *p != ';' && *p != '#' && strchr(p, '=') && nw < MAX_LINES) {
+      size_t k = strcspn(p, " \t=");
+      snprintf(where_sec[nw], sizeof where_sec[nw], "%s", cur);
+      snprintf(where_key[nw], sizeof where_key[nw], "%.*s", (int)(k < 39 ? k : 39), p);
+      where_line[nw++] = lineno;
     }
   }
   rewind(fp);
@@ -172,6 +240,23 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
   for (int k = 0; k < sc->ncurves; k++)
     for (int j = 0; j < nh; j++)
       if (strcmp(headers[j], sc->curves[k].name) == 0 && !sc->curves[k].line) sc->curves[k].line = header_lines[j];
+  for (int w = 0; w < nw; w++) {
+    scene_kv *kv = NULL;
+    int n = 0;
+    if (strcmp(where_sec[w], "model") == 0 || strcmp(where_sec[w], "accuracy") == 0) {
+      kv = sc->common;
+      n = sc->ncommon;
+    } else if (strncmp(where_sec[w], "curve ", 6) == 0) {
+      for (int k = 0; k < sc->ncurves; k++)
+        if (strcmp(sc->curves[k].name, where_sec[w] + 6) == 0) {
+          kv = sc->curves[k].kv;
+          n = sc->curves[k].nkv;
+        }
+    }
+    for (int i = 0; i < n; i++)
+      if (strcmp(kv[i].key, where_key[w]) == 0 && !kv[i].line) kv[i].line = where_line[w];
+  }
+  if (scene_check_values(sc, err, errlen) != 0) return -1;
   if (sc->ncurves == 0) {
     snprintf(err, errlen, "%s: no [curve NAME] section", path);
     return -1;
@@ -182,11 +267,6 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
 const char *scene_command(const scene *sc)
 {
   return sc->kind == SCENE_TRACE ? "trace" : sc->kind == SCENE_FOLDS ? "folds" : "solve";
-}
-
-static int is_model_or_accuracy(const char *key)
-{
-  return member(key, model_keys) || member(key, accuracy_keys);
 }
 
 static void push_opt(char **v, int *n, const scene_kv *kv)
@@ -240,7 +320,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   v[n++] = strdup(argv[0]);
   for (int k = 0; k < sc.ncommon; k++) push_opt(v, &n, &sc.common[k]);
   for (int k = 0; k < c->nkv; k++)
-    if (own || is_model_or_accuracy(c->kv[k].key)) push_opt(v, &n, &c->kv[k]);
+    if (own || is_model_or_accuracy_key(c->kv[k].key)) push_opt(v, &n, &c->kv[k]);
   for (int k = 1; k < argc; k++) {
     if (strcmp(argv[k], "--scene") == 0 || strcmp(argv[k], "--curve") == 0) {
       k++;

@@ -21,6 +21,7 @@ enum { SCENE_MAX_CURVES = 16, SCENE_MAX_KEYS = 48 };
 typedef struct {
   char key[40];
   char value[200];
+  int line;                      /* where it stands in the file */
 } scene_kv;
 
 typedef struct {
