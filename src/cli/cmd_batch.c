@@ -89,19 +89,6 @@ static unsigned long long fnv(unsigned long long h, const char *s)
   return (h ^ 0xff) * 1099511628211ull;
 }
 
-static int make_dirs(const char *dir)
-{
-  char buf[4200];
-  snprintf(buf, sizeof buf, "%s", dir);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 static void build_job(job *j, const char *self, const scene *sc, const scene_curve *cv,
                       const char *out, const char *rtol)
 {
@@ -184,7 +171,7 @@ static void run_job(job *j)
     j->skipped = 1;
     return;
   }
-  if (make_dirs(j->dir) != 0) {
+  if (cli_make_dirs(j->dir) != 0) {
     j->status = -1;
     return;
   }
@@ -452,7 +439,7 @@ int cmd_batch(int argc, char **argv)
       char path[4300];
       snprintf(path, sizeof path, "%s/%s/run.json", out, sc->name);
       snprintf(fig, sizeof fig, "%s/%s", out, sc->name);
-      make_dirs(fig);
+      cli_make_dirs(fig);
       report_write_json(path, run);
       json_decref(run);
     }

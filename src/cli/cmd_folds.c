@@ -174,7 +174,7 @@ int cmd_folds(int argc, char **argv)
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  if (mkdir(rq.out_dir, 0777) != 0 && errno != EEXIST) {
+  if (cli_make_dirs(rq.out_dir) != 0) {
     cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
     return EXIT_IO;
   }

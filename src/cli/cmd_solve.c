@@ -234,16 +234,7 @@ static void shape_name(const char *path, int k, char *out, size_t len)
 static int run(int argc, char **argv);
 
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
-int cmd_solve(int argc, char **argv)
-{
-  int n;
-  char **v;
-  if (scene_args(CMD, argc, argv, &n, &v) != 0) return EXIT_USAGE;
-  if (!v) return run(argc, argv);
-  int rc = run(n, v);
-  scene_free_args(n, v);
-  return rc;
-}
+int cmd_solve(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
 
 static int run(int argc, char **argv)
 {

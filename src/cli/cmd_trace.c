@@ -503,40 +503,17 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-static int make_dir(const char *dir)
-{
-  char buf[4096];
-  if (strlen(dir) >= sizeof buf) return -1;
-  strcpy(buf, dir);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 static int run(int argc, char **argv);
 
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
-int cmd_trace(int argc, char **argv)
-{
-  int n;
-  char **v;
-  if (scene_args(CMD, argc, argv, &n, &v) != 0) return EXIT_USAGE;
-  if (!v) return run(argc, argv);
-  int rc = run(n, v);
-  scene_free_args(n, v);
-  return rc;
-}
+int cmd_trace(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
 
 static int run(int argc, char **argv)
 {
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  if (make_dir(rq.out_dir) != 0) {
+  if (cli_make_dirs(rq.out_dir) != 0) {
     cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
     return EXIT_IO;
   }

@@ -25,6 +25,9 @@ void cli_bad_option(const char *cmd, int c, char **argv);
 /* 0 when getopt left no operands, else print the first and return −1. */
 int cli_no_operands(const char *cmd, int argc, char **argv);
 
+/* mkdir -p: 0, or −1 with errno set. */
+int cli_make_dirs(const char *dir);
+
 /* Monotonic wall time in seconds. */
 double cli_now(void);
 

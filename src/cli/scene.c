@@ -340,3 +340,14 @@ void scene_free_args(int argc, char **argv)
   for (int k = 0; k < argc; k++) free(argv[k]);
   free(argv);
 }
+
+int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **))
+{
+  int n;
+  char **v;
+  if (scene_args(cmd, argc, argv, &n, &v) != 0) return EXIT_USAGE;
+  if (!v) return run(argc, argv);
+  int rc = run(n, v);
+  scene_free_args(n, v);
+  return rc;
+}

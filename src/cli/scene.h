@@ -63,4 +63,7 @@ const char *scene_command(const scene *sc);
 int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out);
 void scene_free_args(int argc, char **argv);
 
+/* run(argc, argv) with a --scene's options put in front (see scene_args). */
+int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **));
+
 #endif
