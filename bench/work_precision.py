@@ -19,8 +19,10 @@ tmp = tempfile.mkdtemp()
 
 def solve(args, preset, method="variational"):
     times, out = [], None
+    integ = "bdf" if method.endswith("+bdf") else "adams"
+    method = method.replace("+bdf", "")
     for _ in range(5):
-        r = subprocess.run([balloon, "solve", *args, "--accuracy", preset, "--method", method],
+        r = subprocess.run([balloon, "solve", *args, "--accuracy", preset, "--method", method, "--integrator", integ],
                            capture_output=True, text=True, check=True)
         out = json.loads(r.stdout)
         times.append(out["cost"]["seconds"])
@@ -42,7 +44,7 @@ series = {}
 print("| case | setting | seconds (median) | error | estimate | first-integral drift |")
 print("|---|---|---|---|---|---|")
 for name, args in [("planar solve, Δ0 = −0.5", planar), ("drag solve, Δ0 = −0.5", drag)]:
-    for method in ["variational", "cvodes"]:
+    for method in ["variational", "cvodes", "variational+bdf"]:
         ref, _ = solve(args, "max", method)
         for p in presets[:-1]:
             out, t = solve(args, p, method)

@@ -20,6 +20,8 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
@@ -35,6 +37,8 @@ typedef struct {
   N_Vector y;
   N_Vector *yS;            /* cvodes method only */
   SUNNonlinearSolver nls, nlsS;
+  SUNMatrix A;             /* BDF only: Newton's matrix and its solver */
+  SUNLinearSolver LS;
   int nroots;
   N_Vector q;              /* quadrature l1 = ∫ λ ds, sampled shots only */
   int quad_on;
@@ -44,6 +48,7 @@ struct balloon_shooter {
   SUNContext ctx;
   const balloon_model *model;
   balloon_sens_method method;
+  balloon_integrator integrator;
   double rtol, atol;
   instance inst[BALLOON_NSENS + 1];
 
@@ -95,6 +100,8 @@ static void instance_free(instance *in)
   if (in->y) N_VDestroy(in->y);
   if (in->q) N_VDestroy(in->q);
   if (in->nls) SUNNonlinSolFree(in->nls);
+  if (in->LS) SUNLinSolFree(in->LS);
+  if (in->A) SUNMatDestroy(in->A);
   if (in->nlsS) SUNNonlinSolFree(in->nlsS);
   memset(in, 0, sizeof *in);
 }
@@ -105,6 +112,18 @@ void balloon_shooter_free(balloon_shooter *sh)
   for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
   SUNContext_Free(&sh->ctx);
   free(sh);
+}
+
+const char *balloon_integrator_name(balloon_integrator integrator)
+{
+  return integrator == BALLOON_BDF ? "bdf" : "adams";
+}
+
+void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator)
+{
+  if (sh->integrator == integrator) return;
+  sh->integrator = integrator;
+  for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
 }
 
 void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
@@ -181,6 +200,36 @@ static int f_sens(int Ns, sunrealtype s, N_Vector Y, N_Vector Ydot, N_Vector *yS
   return 0;
 }
 
+/* BDF's Newton matrix: the state's exact Jacobian, one directional
+ * derivative per state, repeated down the diagonal for each sensitivity
+ * block of the variational system (whose coupling to the state, second
+ * derivatives of f, Newton does without) */
+static int jac_dense(sunrealtype s, N_Vector Y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1,
+                     N_Vector t2, N_Vector t3)
+{
+  (void)s; (void)fy; (void)t1; (void)t2; (void)t3;
+  balloon_shooter *sh = data;
+  const double *y = N_VGetArrayPointer(Y);
+  balloon_local loc;
+  int st = balloon_rhs_eval(&sh->rhs, y, &loc, NULL);
+  if (st != BALLOON_OK) {
+    sh->rhs_status = st;
+    return 1;
+  }
+  const int n = sh->n;
+  const long len = SUNDenseMatrix_Rows(J);
+  SUNMatZero(J);
+  balloon_sens_term none = {0.0, 0.0, 0.0, false};
+  for (int j = 0; j < n; j++) {
+    double e[MAX_STATES] = {0}, col[MAX_STATES];
+    e[j] = 1.0;
+    balloon_rhs_direction(&sh->rhs, &loc, y, e, &none, col);
+    for (long b = 0; b < len / n; b++)
+      for (int i = 0; i < n; i++) SM_ELEMENT_D(J, b * n + i, b * n + j) = col[i];
+  }
+  return 0;
+}
+
 static int f_quad(sunrealtype s, N_Vector Y, N_Vector qdot, void *data)
 {
   (void)s;
@@ -233,7 +282,8 @@ static int instance_get(balloon_shooter *sh, instance **out)
   const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
   long len = var ? (long)sh->n * (1 + sh->ns) : sh->n;
   in->y = N_VNew_Serial(len, sh->ctx);
-  in->cv = CVodeCreate(CV_ADAMS, sh->ctx);
+  const bool bdf = sh->integrator == BALLOON_BDF;
+  in->cv = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sh->ctx);
   if (!in->y || !in->cv) goto fail;
   N_VConst(0.0, in->y);
   if (CVodeInit(in->cv, var ? f_variational : f_state, 0.0, in->y) != CV_SUCCESS) goto fail;
@@ -241,8 +291,15 @@ static int instance_get(balloon_shooter *sh, instance **out)
   CVodeSetUserData(in->cv, sh);
   CVodeSStolerances(in->cv, sh->rtol, sh->atol);
   CVodeSetMaxNumSteps(in->cv, 100000);
-  in->nls = SUNNonlinSol_FixedPoint(in->y, 0, sh->ctx);
-  if (!in->nls || CVodeSetNonlinearSolver(in->cv, in->nls) != CV_SUCCESS) goto fail;
+  if (bdf) {
+    in->A = SUNDenseMatrix(len, len, sh->ctx);
+    in->LS = in->A ? SUNLinSol_Dense(in->y, in->A, sh->ctx) : NULL;
+    if (!in->LS || CVodeSetLinearSolver(in->cv, in->LS, in->A) != CV_SUCCESS) goto fail;
+    CVodeSetJacFn(in->cv, jac_dense);
+  } else {
+    in->nls = SUNNonlinSol_FixedPoint(in->y, 0, sh->ctx);
+    if (!in->nls || CVodeSetNonlinearSolver(in->cv, in->nls) != CV_SUCCESS) goto fail;
+  }
   if (!var && sh->ns > 0) {
     in->yS = N_VCloneVectorArray(sh->ns, in->y);
     if (!in->yS) goto fail;
@@ -252,8 +309,10 @@ static int instance_get(balloon_shooter *sh, instance **out)
     for (int k = 0; k < sh->ns; k++) abstol[k] = sh->atol;
     CVodeSensSStolerances(in->cv, sh->rtol, abstol);
     CVodeSetSensErrCon(in->cv, SUNTRUE);
-    in->nlsS = SUNNonlinSol_FixedPointSens(sh->ns, in->y, 0, sh->ctx);
-    if (!in->nlsS || CVodeSetNonlinearSolverSensStg(in->cv, in->nlsS) != CV_SUCCESS) goto fail;
+    if (!bdf) {   /* with BDF the sensitivities share the state's Newton and linear solver */
+      in->nlsS = SUNNonlinSol_FixedPointSens(sh->ns, in->y, 0, sh->ctx);
+      if (!in->nlsS || CVodeSetNonlinearSolverSensStg(in->cv, in->nlsS) != CV_SUCCESS) goto fail;
+    }
   }
   *out = in;
   return BALLOON_OK;

@@ -234,6 +234,33 @@ static void runaway_is_reported(void **state)
   balloon_solver_free(s);
 }
 
+/* BDF (Newton, analytic Jacobian) and Adams integrate the same balloon */
+static void integrators_agree(void **state)
+{
+  (void)state;
+  for (int drag = 0; drag < 2; drag++) {
+    double pe[2][2];
+    for (int method = 0; method < 2; method++)
+      for (int integ = 0; integ < 2; integ++) {
+        balloon_model m = softened(0.527);
+        if (drag) {
+          m.dn = 1.0;
+          m.lambda_mode = BALLOON_LAMBDA_FIXED;
+          m.Lambda = 2.0;
+        }
+        balloon_solver *s = balloon_solver_create(&m, (balloon_sens_method)method);
+        balloon_shooter_set_integrator(balloon_solver_shooter(s), (balloon_integrator)integ);
+        balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
+        balloon_solution sol;
+        assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(&m, -0.5), &sol));
+        pe[method][integ] = sol.shot.pe;
+        balloon_solver_free(s);
+      }
+    for (int method = 0; method < 2; method++) assert_rel(pe[method][0], pe[method][1], 1e-8, 1.0);
+    assert_rel(pe[0][0], pe[1][0], 1e-8, 1.0);
+  }
+}
+
 /* the residual's Jacobian, as Newton sees it, against central differences */
 static void residual_jacobian(void **state)
 {
@@ -275,6 +302,7 @@ int main(void)
     cmocka_unit_test(drag_balloon),
     cmocka_unit_test(runaway_is_reported),
     cmocka_unit_test(residual_jacobian),
+    cmocka_unit_test(integrators_agree),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -36,6 +36,11 @@ typedef enum {
   BALLOON_SENS_CVODES       /* CVODES's forward-sensitivity module */
 } balloon_sens_method;
 
+/* The integration formula: Adams (fixed-point iteration; the default, the
+ * problem is not stiff) or BDF (Newton with a dense linear solver and the
+ * analytic Jacobian; for comparison and for stiff extremes). */
+typedef enum { BALLOON_ADAMS, BALLOON_BDF } balloon_integrator;
+
 typedef struct {
   double r[3], T[3];               /* state at the end of the shot */
   double slope[3];                 /* r'(s_end) = ∂r(l0)/∂l0 */
@@ -65,6 +70,9 @@ typedef struct balloon_shooter balloon_shooter;
  * (continuation in γ, say) and the next shot sees the change. */
 balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_method method);
 void balloon_shooter_free(balloon_shooter *sh);
+
+void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator);
+const char *balloon_integrator_name(balloon_integrator integrator);
 
 /* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10). */
 void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);

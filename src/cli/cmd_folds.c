@@ -179,6 +179,7 @@ int cmd_folds(int argc, char **argv)
     return EXIT_IO;
   }
   balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
+  if (s) balloon_shooter_set_integrator(balloon_solver_shooter(s), rq.c.integrator);
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
   balloon_model *m = balloon_solver_model(s);
   double *q = balloon_param_slot(m, rq.q);

@@ -252,6 +252,7 @@ static int run(int argc, char **argv)
   }
 
   balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
+  if (s) balloon_shooter_set_integrator(balloon_solver_shooter(s), rq.c.integrator);
   if (!s) {
     cli_error(CMD, "out of memory");
     return EXIT_NOSOLVE;
@@ -317,7 +318,7 @@ static int run(int argc, char **argv)
     }
   }
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
-  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, seconds};
+  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, seconds};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
   for (int k = 0; k < nsol && rc == 0; k++) {

@@ -518,6 +518,7 @@ static int run(int argc, char **argv)
     return EXIT_IO;
   }
   balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
+  if (s) balloon_shooter_set_integrator(balloon_solver_shooter(s), rq.c.integrator);
   if (!s) return EXIT_NOSOLVE;
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
   double t0 = cli_now();

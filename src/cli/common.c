@@ -19,7 +19,8 @@ const char cli_common_usage[] =
   "                    Newton and fold location set to match (--rtol/--atol override)\n"
   "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
   "  --atol X          integrator absolute tolerance [rtol/100]\n"
-  "  --method M        sensitivities: variational | cvodes [variational]\n";
+  "  --method M        sensitivities: variational | cvodes [variational]\n"
+  "  --integrator I    adams | bdf [adams]\n";
 
 void cli_common_init(cli_common *c)
 {
@@ -58,6 +59,15 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
       return -1;
     }
     c->has_atol = 1;
+    return 1;
+  }
+  if (strcmp(name, "integrator") == 0) {
+    if (strcmp(value, "adams") == 0) c->integrator = BALLOON_ADAMS;
+    else if (strcmp(value, "bdf") == 0) c->integrator = BALLOON_BDF;
+    else {
+      cli_error(cmd, "--integrator: expected adams or bdf, got '%s'", value);
+      return -1;
+    }
     return 1;
   }
   if (strcmp(name, "method") == 0) {

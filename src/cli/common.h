@@ -15,6 +15,7 @@ typedef struct {
   int has_rtol, has_atol;
   double preset_rtol;      /* from --accuracy (0: none) */
   balloon_sens_method method;
+  balloon_integrator integrator;
 } cli_common;
 
 /* getopt_long entries for the shared options, all with val = CLI_COMMON */
@@ -30,7 +31,8 @@ enum { CLI_COMMON = 200 };
   {"rtol", required_argument, NULL, CLI_COMMON},                                 \
   {"atol", required_argument, NULL, CLI_COMMON},                                 \
   {"method", required_argument, NULL, CLI_COMMON},                               \
-  {"accuracy", required_argument, NULL, CLI_COMMON}
+  {"accuracy", required_argument, NULL, CLI_COMMON},                             \
+  {"integrator", required_argument, NULL, CLI_COMMON}
 
 /* usage text for them */
 extern const char cli_common_usage[];

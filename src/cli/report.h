@@ -11,6 +11,7 @@
 typedef struct {
   double rtol, atol;
   balloon_sens_method method;
+  balloon_integrator integrator;
   double seconds;          /* wall time of the solve */
 } report_meta;
 
