@@ -112,11 +112,7 @@ static int parse(int argc, char **argv, request *rq)
       rq->has_to = 1;
       break;
     case O_START:
-      if (!cli_number(CMD, "--start-delta0", optarg, &rq->start_delta0)) return -1;
-      if (!(rq->start_delta0 < 1.0)) {
-        cli_error(CMD, "--start-delta0: must be < 1, got '%s'", optarg);
-        return -1;
-      }
+      if (!cli_delta0(CMD, "--start-delta0", optarg, &rq->start_delta0)) return -1;
       break;
     case O_STEPS:
       if (!cli_int(CMD, "--steps", optarg, 1, 1000000, &rq->steps)) return -1;

@@ -92,27 +92,15 @@ static int parse(int argc, char **argv, request *rq)
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
       break;
     case O_DELTA0:
-      if (!cli_number(CMD, "--delta0", optarg, &rq->delta0)) return -1;
-      if (!(rq->delta0 < 1.0)) {
-        cli_error(CMD, "--delta0: must be < 1 (Δ0 = (l0 − h)/l0), got '%s'", optarg);
-        return -1;
-      }
+      if (!cli_delta0(CMD, "--delta0", optarg, &rq->delta0)) return -1;
       rq->has_delta0 = 1;
       break;
     case O_L0:
-      if (!cli_number(CMD, "--l0", optarg, &rq->l0)) return -1;
-      if (!(rq->l0 > 0.0)) {
-        cli_error(CMD, "--l0: must be a number > 0, got '%s'", optarg);
-        return -1;
-      }
+      if (!cli_positive(CMD, "--l0", optarg, &rq->l0)) return -1;
       rq->has_l0 = 1;
       break;
     case O_PE:
-      if (!cli_number(CMD, "--pe", optarg, &rq->pe)) return -1;
-      if (!(rq->pe > 0.0)) {
-        cli_error(CMD, "--pe: must be a number > 0, got '%s'", optarg);
-        return -1;
-      }
+      if (!cli_positive(CMD, "--pe", optarg, &rq->pe)) return -1;
       rq->has_pe = 1;
       break;
     case O_DELTA0_GUESS:
@@ -120,11 +108,7 @@ static int parse(int argc, char **argv, request *rq)
       rq->has_delta0_guess = 1;
       break;
     case O_L0_MAX:
-      if (!cli_number(CMD, "--l0-max", optarg, &rq->l0_max)) return -1;
-      if (!(rq->l0_max > 0.0)) {
-        cli_error(CMD, "--l0-max: must be a number > 0, got '%s'", optarg);
-        return -1;
-      }
+      if (!cli_positive(CMD, "--l0-max", optarg, &rq->l0_max)) return -1;
       break;
     case O_ALL: rq->all = 1; break;
     case O_CROSSINGS:

@@ -98,16 +98,6 @@ typedef struct {
   double h0, h_min, h_max;
 } request;
 
-static int positive(const char *opt, const char *text, double *out)
-{
-  if (!cli_number(CMD, opt, text, out)) return 0;
-  if (!(*out > 0.0)) {
-    cli_error(CMD, "%s: must be a number > 0, got '%s'", opt, text);
-    return 0;
-  }
-  return 1;
-}
-
 static int parse(int argc, char **argv, request *rq)
 {
   memset(rq, 0, sizeof *rq);
@@ -151,19 +141,15 @@ static int parse(int argc, char **argv, request *rq)
       rq->has_to = 1;
       break;
     case O_DELTA0:
-      if (!cli_number(CMD, "--delta0", optarg, &rq->delta0)) return -1;
-      if (!(rq->delta0 < 1.0)) {
-        cli_error(CMD, "--delta0: must be < 1, got '%s'", optarg);
-        return -1;
-      }
+      if (!cli_delta0(CMD, "--delta0", optarg, &rq->delta0)) return -1;
       rq->has_delta0 = 1;
       break;
     case O_L0:
-      if (!positive("--l0", optarg, &rq->l0)) return -1;
+      if (!cli_positive(CMD, "--l0", optarg, &rq->l0)) return -1;
       rq->has_l0 = 1;
       break;
     case O_PE:
-      if (!positive("--pe", optarg, &rq->pe)) return -1;
+      if (!cli_positive(CMD, "--pe", optarg, &rq->pe)) return -1;
       rq->has_pe = 1;
       break;
     case O_DELTA0_GUESS:
@@ -172,7 +158,7 @@ static int parse(int argc, char **argv, request *rq)
       break;
     case O_GUESS: rq->guess_path = optarg; break;
     case O_START_PE:
-      if (!positive("--start-pe", optarg, &rq->start_pe)) return -1;
+      if (!cli_positive(CMD, "--start-pe", optarg, &rq->start_pe)) return -1;
       rq->has_start_pe = 1;
       break;
     case O_SWITCH: rq->switch_branches = 1; break;
@@ -181,9 +167,9 @@ static int parse(int argc, char **argv, request *rq)
     case O_MAX_POINTS:
       if (!cli_int(CMD, "--max-points", optarg, 2, 10000000, &rq->max_points)) return -1;
       break;
-    case O_H0: if (!positive("--h0", optarg, &rq->h0)) return -1; break;
-    case O_HMIN: if (!positive("--h-min", optarg, &rq->h_min)) return -1; break;
-    case O_HMAX: if (!positive("--h-max", optarg, &rq->h_max)) return -1; break;
+    case O_H0: if (!cli_positive(CMD, "--h0", optarg, &rq->h0)) return -1; break;
+    case O_HMIN: if (!cli_positive(CMD, "--h-min", optarg, &rq->h_min)) return -1; break;
+    case O_HMAX: if (!cli_positive(CMD, "--h-max", optarg, &rq->h_max)) return -1; break;
     case O_HELP:
       usage(stdout);
       return 1;

@@ -53,6 +53,22 @@ bool cli_number(const char *cmd, const char *opt, const char *text, double *out)
   return true;
 }
 
+bool cli_positive(const char *cmd, const char *opt, const char *text, double *out)
+{
+  if (!cli_number(cmd, opt, text, out)) return false;
+  if (*out > 0.0) return true;
+  cli_error(cmd, "%s: must be a number > 0, got '%s'", opt, text);
+  return false;
+}
+
+bool cli_delta0(const char *cmd, const char *opt, const char *text, double *out)
+{
+  if (!cli_number(cmd, opt, text, out)) return false;
+  if (*out < 1.0) return true;
+  cli_error(cmd, "%s: must be < 1 (Δ0 = (l0 − h)/l0), got '%s'", opt, text);
+  return false;
+}
+
 bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out)
 {
   char *end;

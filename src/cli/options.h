@@ -16,6 +16,10 @@ void cli_error_capture(char *buf, size_t len);
 /* Parse a finite number; on failure print an error naming opt and return false. */
 bool cli_number(const char *cmd, const char *opt, const char *text, double *out);
 
+/* A number > 0; a Δ0 (a number < 1).  Messages name opt. */
+bool cli_positive(const char *cmd, const char *opt, const char *text, double *out);
+bool cli_delta0(const char *cmd, const char *opt, const char *text, double *out);
+
 /* Parse an integer in [lo, hi]. */
 bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
