@@ -26,7 +26,7 @@ continuation_src = files('continuation/newton.c', 'continuation/dense.c',
   'continuation/tracer.c', 'continuation/locate.c')
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/solve.c', 'src/profile.c', 'src/curve.c')
+  'src/solve.c', 'src/solve_all.c', 'src/profile.c', 'src/curve.c')
 
 libballoon = library('balloon', balloon_src + continuation_src,
   include_directories: inc,

@@ -44,7 +44,7 @@ expect_fail 2 'unknown option' --frobnicate --delta0 -0.5
 expect_fail 2 'needs a value' --delta0
 expect_fail 2 'nothing to solve' --gamma 33
 expect_fail 2 'only one of' --delta0 -0.5 --pe 15
-expect_fail 2 '--all' --delta0 -0.5 --all
+expect_fail 2 '--all lists' --guess /dev/null --all
 expect_fail 2 'planar model has no drag' --model planar --dn 1 --delta0 -0.5
 expect_fail 2 '--guess' --guess "$tmp/missing.json" --delta0 -0.5
 echo '{"pe": 15, "alpha": "x"}' >"$tmp/bad.json"

@@ -131,6 +131,19 @@ r = run(["folds", "--fold", "delta0", "--param", "gamma", "--from", "50", "--to"
          "--b", "0.527", "--start-delta0", "-0.4", "--out", os.path.join(tmp, "fd")], 3)
 check(r.returncode == 3 and "turn back" in r.stderr, "a fold curve that turns back in gamma is reported, exit 3")
 
+# -- every balloon of one length: traced families, checked by the angle scan ----------
+allb = solve(["--delta0", "0.3", "--all"]) or []
+check(len(allb) == 7, f"solve --delta0 0.3 --all: 7 balloons (found {len(allb)})")
+ok_all = True
+for b in allb:
+    hits = [x for x in (solve(["--pe", repr(b["pe"]), "--all"]) or []) if abs(x["l0"] - b["l0"]) < 1e-6]
+    ok_all = ok_all and len(hits) >= 1
+check(ok_all, "each of them is found again by the angle scan at its own p_e")
+one = solve(["--delta0", "-0.2", "--all"]) or []
+ref = solve(["--delta0", "-0.2"])
+check(len(one) == 1 and ref and abs(one[0]["pe"] - ref["pe"]) < 1e-7 * ref["pe"],
+      "at Δ0 = -0.2 only the single-loop balloon, the one the straight-string start finds")
+
 # -- pictures ---------------------------------------------------------------------
 pic = os.path.join(tmp, "fig")
 r = run(["plot", "--out", pic, "--ylim", "0:14", os.path.join(tmp, "fw"), os.path.join(tmp, "g50")])

@@ -58,6 +58,11 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
 /* The balloon at undeformed length l0 reached from the straight string. */
 int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol);
 
+/* Every balloon found with undeformed length l0, sorted by p_e: the
+ * families met by the angle scan at the tensions of stretch 1.5 and 2, each traced
+ * both ways in l0 up to λ_e = 4 (src/solve_all.c). */
+int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count);
+
 /* Every balloon found with eyelet tension pe and l0 ≤ l0_max, sorted by l0:
  * up to max of them into list, their number into *count. */
 int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count);

@@ -35,7 +35,9 @@ static void usage(FILE *fp)
         "  --pe X            eyelet tension: find l0 (all balloons by an angle scan)\n"
         "  --delta0-guess Y  with --pe: report the balloon whose Δ0 is nearest Y\n"
         "                    [default: the shortest string]\n"
-        "  --all             with --pe: a JSON array of every balloon found\n"
+        "  --all             a JSON array of every balloon found: with --pe by the angle\n"
+        "                    scan; with --delta0/--l0 on the families that scan meets at\n"
+        "                    stretch 1.5 and 2, traced through their folds to λ_e = 4\n"
         "  --crossings K     with --pe: only the family whose string crosses the axis K times\n"
         "  --l0-max X        with --pe: longest string the scan explores [4h]\n"
         "  --guess FILE      start Newton from a previous solve's JSON, then step to the target\n"
@@ -138,8 +140,8 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "nothing to solve for: give --delta0, --l0, --pe or --guess");
     return -1;
   }
-  if (rq->all && !rq->has_pe) {
-    cli_error(CMD, "--all lists the balloons of one eyelet tension: it needs --pe");
+  if (rq->all && !rq->has_pe && !rq->has_delta0 && !rq->has_l0) {
+    cli_error(CMD, "--all lists the balloons of one eyelet tension or length: give --pe, --delta0 or --l0");
     return -1;
   }
   if (rq->all && rq->guess_path) {
@@ -177,7 +179,10 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
               sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0));
     break;
   case BALLOON_ENOTFOUND:
-    if (rq->crossings >= 0)
+    if (!rq->has_pe)
+      cli_error(CMD, "no balloon with l0 = %.6g (Δ0 = %.6g) and λ_e <= 4 found on the families met at "
+                "stretch 1.5 and 2", rq->l0, balloon_delta0_of_l0(m, rq->l0));
+    else if (rq->crossings >= 0)
       cli_error(CMD, "no balloon with p_e = %.6g and %ld axis crossings found for l0 <= %.6g", rq->pe,
                 rq->crossings, rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
     else
@@ -257,6 +262,8 @@ static int run(int argc, char **argv)
     if (st == BALLOON_OK && rq.has_l0) st = balloon_solver_step(s, fix, rq.l0, &list[0]);
     if (st == BALLOON_OK && rq.has_pe) st = balloon_solver_step(s, fix, rq.pe, &list[0]);
     nsol = 1;
+  } else if (rq.has_l0 && rq.all) {
+    st = balloon_solve_l0_all(s, rq.l0, list, MAXSOL, &nsol);
   } else if (rq.has_l0) {
     st = balloon_solve_l0(s, rq.l0, &list[0]);
     nsol = 1;

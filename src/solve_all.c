@@ -1,0 +1,118 @@
+/* solve_all.c — every balloon of one length: the families found by the
+ * angle scan at a few tensions, each traced in l0 both ways (pseudo-
+ * arclength, continuation/), and every crossing of the target l0 located.
+ *
+ * Drag-free families are separate U-shaped curves, one per number of axis
+ * crossings; with drag they join.  Either way a family that has a balloon
+ * with one of the scan's tensions (those of stretch 1.5 and 2) is followed through all its folds, up to λ_e = 4 on
+ * each arm (beyond the model's range of 3; the arms climb on toward
+ * asymptotes of infinite tension).  A seed that a trace has already passed
+ * through is not traced again. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloon/curve.h"
+#include "balloon/solve.h"
+#include "balloon/status.h"
+#include "locate.h"
+
+static int same(const balloon_solution *a, const balloon_solution *b)
+{
+  return fabs(a->shot.pe - b->shot.pe) < 1e-6 * (1.0 + a->shot.pe)
+      && fabs(a->shot.alpha - b->shot.alpha) < 1e-6
+      && fabs(remainder(a->shot.beta - b->shot.beta, 2.0 * 3.14159265358979323846)) < 1e-6;
+}
+
+static void add(balloon_solution *list, int max, int *count, const balloon_solution *x)
+{
+  for (int k = 0; k < *count; k++)
+    if (same(&list[k], x)) return;
+  if (*count < max) list[(*count)++] = *x;
+}
+
+static int by_pe(const void *a, const void *b)
+{
+  double x = ((const balloon_solution *)a)->shot.pe, y = ((const balloon_solution *)b)->shot.pe;
+  return (x > y) - (x < y);
+}
+
+int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count)
+{
+  if (!(l0 > 0.0) || !isfinite(l0)) return BALLOON_EINVAL;
+  *count = 0;
+  balloon_model *m = balloon_solver_model(s);
+  enum { MAXSEED = 64 };
+  balloon_solution seeds[MAXSEED];
+  balloon_curve *curve = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
+  if (!curve) return BALLOON_ENOMEM;
+  const balloon_curve_layout at = balloon_curve_layout_of(curve);
+  const cont_problem *prob = balloon_curve_problem(curve);
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-8;
+  o.accept = 1e-7;
+  o.fold_mask = 1u << at.pe | 1u << at.l0;
+  cont_tracer *tr = cont_tracer_create(prob, &o);
+  if (!tr) {
+    balloon_curve_free(curve);
+    return BALLOON_ENOMEM;
+  }
+  /* seeds: the balloons at the tensions of stretch 1.5 and 2 (every
+   * drag-free family dips below one of them: the single-loop minimum is
+   * near stretch 1.5, the many-loop families' minima far below it) */
+  const double stretches[2] = {1.5, 2.0}, lambda_stop = 4.0;
+  double pe_scan[2];
+  for (int t = 0; t < 2; t++) pe_scan[t] = m->gamma / 3.0 * (stretches[t] - 1.0 / (stretches[t] * stretches[t]));
+  enum { MAXSEEN = 512 };
+  struct { int t; double l0, alpha; } seen[MAXSEEN];
+  int nseen = 0;
+  for (int t = 0; t < 2; t++) {
+    int nseed = 0;
+    if (balloon_solve_pe(s, pe_scan[t], seeds, MAXSEED, &nseed) != BALLOON_OK) continue;
+    for (int k = 0; k < nseed; k++) {
+      int visited = 0;
+      for (int j = 0; j < nseen && !visited; j++)
+        visited = seen[j].t == t && fabs(seen[j].l0 - seeds[k].shot.l0) < 1e-3 * seeds[k].shot.l0
+               && fabs(remainder(seen[j].alpha - seeds[k].shot.alpha, 3.14159265358979)) < 1e-3;
+      if (visited) continue;
+      for (int way = -1; way <= 1; way += 2) {
+        double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+        balloon_curve_pack(curve, &seeds[k].shot, u);
+        dir[at.l0] = way;
+        if (cont_tracer_start(tr, u, dir) != CONT_OK) continue;
+        for (int i = 0; i < 3000; i++) {
+          if (cont_tracer_step(tr) != CONT_OK) break;
+          const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
+          if ((a->u[at.l0] > l0) != (b->u[at.l0] > l0)) {
+            cont_event ev = {at.l0, l0};
+            cont_located loc;
+            if (cont_locate(tr, a, b, cont_test_event, &ev, 1e-12, &loc) == CONT_OK) {
+              balloon_solution x = {0};
+              balloon_curve_unpack(curve, loc.at.u, &x.shot);
+              x.shot.l0 = l0;
+              /* polish on the exact length with the solver's own Newton */
+              if (balloon_solver_newton(s, BALLOON_FIX_L0, &x) == BALLOON_OK) {
+                balloon_shot_canonical(m, &x.shot);
+                add(list, max, count, &x);
+              }
+            }
+          }
+          /* where this curve passes a scan tension, a seed there is on it */
+          for (int tt = 0; tt < 2; tt++)
+            if ((a->u[at.pe] > pe_scan[tt]) != (b->u[at.pe] > pe_scan[tt]) && nseen < MAXSEEN) {
+              double w = (pe_scan[tt] - a->u[at.pe]) / (b->u[at.pe] - a->u[at.pe]);
+              seen[nseen].t = tt;
+              seen[nseen].l0 = a->u[at.l0] + w * (b->u[at.l0] - a->u[at.l0]);
+              seen[nseen].alpha = a->u[at.alpha] + w * (b->u[at.alpha] - a->u[at.alpha]);
+              nseen++;
+            }
+          if (balloon_model_eyelet_stretch(m, b->u[at.pe]) > lambda_stop) break;
+        }
+      }
+    }
+  }
+  cont_tracer_free(tr);
+  balloon_curve_free(curve);
+  qsort(list, (size_t)*count, sizeof *list, by_pe);
+  return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;
+}
