@@ -138,6 +138,29 @@ int balloon_stretch_of(const balloon_material *m, double p, double guess,
     return BALLOON_OK;
   }
 
+  /* Softened side, warm start away from Λ (the common case inside a shot):
+   * there λ is well conditioned and Newton in λ itself converges in two or
+   * three steps from the last λ; anything unusual falls through to the
+   * bracketed iteration in w below. */
+  const double lnp = log(p);
+  if (guess > 1.0 && L - guess > 1e-2 * L) {
+    double l = guess;
+    for (int it = 0; it < 8; it++) {
+      double th = theta_of(l), u = sqrt((L - l) * gap_ratio(m, l, th));
+      double G = virgin_tension(m->gamma, l);
+      double f = log(G) - m->b * u - lnp;
+      double df = virgin_slope(m->gamma, l) / G + m->b * dtheta_of(l, th) / (2.0 * u);
+      double step = f / df, next = l - step;
+      if (!(next > 1.0 && L - next > 1e-3 * L)) break;    /* leave it to the bracket */
+      l = next;
+      if (fabs(step) <= 2.0 * DBL_EPSILON * l) {
+        th = theta_of(l);
+        softened_derivatives(m, l, th, sqrt((L - l) * gap_ratio(m, l, th)), out);
+        return BALLOON_OK;
+      }
+    }
+  }
+
   /* Softened side: f(w) = ln G(Λ − w²) − b w √Q − ln p, decreasing in w,
    * f(0) = ln(p_Λ/p) > 0 and f(√(Λ − λ_virgin)) ≤ 0 because F ≤ 1. */
   double lv = balloon_virgin_stretch(m->gamma, p);
@@ -149,7 +172,6 @@ int balloon_stretch_of(const balloon_material *m, double p, double guess,
     w = log(m->p_Lambda / p) / (m->b * sqrt(m->dTheta));
   if (!(w > wlo && w < whi)) w = 0.5 * (wlo + whi);
 
-  const double lnp = log(p);
   double l = L - w * w, th = theta_of(l), Q = gap_ratio(m, l, th);
   for (int it = 0; it < 100; it++) {
     double sQ = sqrt(Q);
