@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "dense.h"
+#include "newton.h"
 
 double cont_test_fold(const cont_point *pt, void *ctx) { return pt->t[*(const int *)ctx]; }
 
@@ -145,4 +146,127 @@ int cont_switch(cont_tracer *tr, const cont_located *loc, double eps, int side, 
   memcpy(u_start, pt.u, sizeof(double) * n);
   for (int j = 0; j < n; j++) direction[j] = pt.t[j] * weight(p, j);
   return CONT_OK;
+}
+
+typedef struct {
+  const cont_problem *p;
+  int k;
+  double b[CONT_MAX_N], c[CONT_MAX_N];
+  cont_fold_stats *stats;
+} fold_system;
+
+/* rows 0..m−1 of M (or Mᵀ) = [[A, b], [cᵀ, 0]], A = J without column k */
+static void bordered(const fold_system *fs, const double *J, int transpose, double *M)
+{
+  const int n = fs->p->n, m = n - 1;
+  for (int i = 0; i < m; i++) {
+    for (int jj = 0, j = 0; j < n; j++) {
+      if (j == fs->k) continue;
+      double a = J[i + m * j];
+      if (transpose) M[jj + n * i] = a; else M[i + n * jj] = a;
+      jj++;
+    }
+  }
+  for (int i = 0; i < m; i++) {
+    if (transpose) {
+      M[i + n * m] = fs->c[i];
+      M[m + n * i] = fs->b[i];
+    } else {
+      M[i + n * m] = fs->b[i];
+      M[m + n * i] = fs->c[i];
+    }
+  }
+  M[m + n * m] = 0.0;
+}
+
+static int fold_fdf(const double *u, double *G, double *JG, void *params)
+{
+  fold_system *fs = params;
+  const cont_problem *p = fs->p;
+  const int n = p->n, m = n - 1;
+  double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N], M[CONT_MAX_N * CONT_MAX_N];
+  if (p->fdf(u, F, J, p->params) != 0) return 1;
+  double vg[CONT_MAX_N] = {0}, wg[CONT_MAX_N] = {0};
+  vg[m] = 1.0;
+  wg[m] = 1.0;
+  bordered(fs, J, 0, M);
+  if (cont_lu_solve(n, M, vg, NULL) != 0) return 1;
+  bordered(fs, J, 1, M);
+  if (cont_lu_solve(n, M, wg, NULL) != 0) return 1;
+  double g = vg[m], res = 0.0;
+  for (int i = 0; i < m; i++) {
+    G[i] = F[i];
+    res = fmax(res, fabs(F[i]));
+  }
+  G[m] = g;
+  res = fmax(res, fabs(g));
+  if (fs->stats && fs->stats->nresiduals < 32) fs->stats->residuals[fs->stats->nresiduals++] = res;
+  if (fs->stats) fs->stats->evaluations++;
+  if (!JG) return 0;
+  /* ṽ: v with a zero in slot k */
+  double vt[CONT_MAX_N], H[CONT_MAX_N * CONT_MAX_N];
+  for (int jj = 0, j = 0; j < n; j++) vt[j] = j == fs->k ? 0.0 : vg[jj++];
+  if (p->fuu(u, vt, H, p->params) != 0) return 1;
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < m; i++) JG[i + n * j] = J[i + m * j];
+    double s = 0.0;
+    for (int i = 0; i < m; i++) s += wg[i] * H[i + m * j];
+    JG[m + n * j] = -s;
+  }
+  return 0;
+}
+
+static int fold_f(const double *u, double *G, void *params) { return fold_fdf(u, G, NULL, params); }
+
+int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
+                     cont_fold_stats *stats)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  const int n = p->n, m = n - 1;
+  if (!p->fuu) return CONT_EINVAL;
+  fold_system fs = {p, k, {0}, {0}, stats};
+  if (stats) memset(stats, 0, sizeof *stats);
+  /* b, c: left and right null vectors of A at the start */
+  double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
+  if (p->fdf(start->u, F, J, p->params) != 0) return CONT_EFUNC;
+  double A[CONT_MAX_N * CONT_MAX_N], AtA[CONT_MAX_N * CONT_MAX_N], AAt[CONT_MAX_N * CONT_MAX_N];
+  for (int i = 0; i < m; i++)
+    for (int jj = 0, j = 0; j < n; j++)
+      if (j != k) A[i + m * jj++] = J[i + m * j];
+  for (int i = 0; i < m; i++)
+    for (int j = 0; j < m; j++) {
+      double s1 = 0.0, s2 = 0.0;
+      for (int l = 0; l < m; l++) {
+        s1 += A[l + m * i] * A[l + m * j];
+        s2 += A[i + m * l] * A[j + m * l];
+      }
+      AtA[i + m * j] = s1;
+      AAt[i + m * j] = s2;
+    }
+  double w[CONT_MAX_N], V[CONT_MAX_N * CONT_MAX_N];
+  cont_sym_eigen(m, AtA, w, V);
+  for (int i = 0; i < m; i++) fs.c[i] = V[i];
+  cont_sym_eigen(m, AAt, w, V);
+  for (int i = 0; i < m; i++) fs.b[i] = V[i];
+
+  cont_newton *nw = cont_newton_create(n);
+  if (!nw) return CONT_ENOMEM;
+  double u[CONT_MAX_N];
+  memcpy(u, start->u, sizeof(double) * n);
+  cont_system sys = {n, fold_f, fold_fdf, &fs};
+  cont_newton_opts o = cont_newton_defaults();
+  double rs = p->residual_scale ? p->residual_scale(u, p->params) : 1.0;
+  o.ftol = rs * cont_tracer_ftol(tr);
+  o.accept = 10.0 * rs * cont_tracer_ftol(tr);
+  o.steptol = 1e-14;
+  o.max_iter = 12;
+  cont_newton_stats ns;
+  int rc = cont_newton_solve(nw, &sys, u, &o, &ns);
+  cont_newton_free(nw);
+  if (stats) stats->iterations = ns.iterations;
+  if (rc != CONT_OK) return rc;
+  /* the point with its tangent: on the curve already, corrected in place */
+  double normal[CONT_MAX_N];
+  for (int j = 0; j < n; j++) normal[j] = start->t[j];
+  return cont_tracer_correct(tr, u, normal, start->t, out);
 }

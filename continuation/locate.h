@@ -48,6 +48,23 @@ typedef struct {
 int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
                 void *ctx, double sigma_tol, cont_located *out);
 
+/* A fold in unknown k located by Newton on the minimally augmented system
+ *   F(u) = 0,   g(u) = 0,
+ * g from [[A, b], [cᵀ, 0]] [v; g] = [0; 1] with A = ∂F/∂(u without u_k)
+ * and b, c the left and right null vectors of A at the start; its gradient
+ * g_u = −wᵀ (∂A/∂u) v (w from the transposed system) needs the problem's
+ * second derivatives (problem->fuu).  Newton runs in KINSOL with that exact
+ * Jacobian and converges quadratically.  residuals[] (if not NULL, room for
+ * 32) receives max(|F|, |g|) at every evaluation, in order. */
+typedef struct {
+  int iterations, evaluations;
+  double residuals[32];
+  int nresiduals;
+} cont_fold_stats;
+
+int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
+                     cont_fold_stats *stats);
+
 /* At a located simple branch point: a point on the other branch, a
  * distance eps along the null direction of J orthogonal to the traced
  * branch (bp->chord), on side ±1, and the direction to trace it in. */

@@ -25,6 +25,9 @@ typedef struct {
    * tolerance (for shooting: the length of the string); Newton's
    * tolerances are multiplied by it */
   double (*residual_scale)(const double *u, void *params);
+  /* optional: second derivatives along v, H[i + (n−1) j] = Σ_l v_l ∂²F_i/∂u_l∂u_j;
+   * with it, folds are located by Newton (cont_fold_newton) */
+  int (*fuu)(const double *u, const double *v, double *H, void *params);
   void *params;
 } cont_problem;
 

@@ -59,6 +59,9 @@ const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
 int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
                         const double *orient, cont_point *out);
 
+/* The Newton tolerance the tracer was given (opts.ftol). */
+double cont_tracer_ftol(const cont_tracer *tr);
+
 /* The problem being traced. */
 const cont_problem *cont_tracer_problem(const cont_tracer *tr);
 

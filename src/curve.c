@@ -114,6 +114,35 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
   return 0;
 }
 
+/* H[:, j] = F_uu[v, e_j] from a second-order shot along v's (p_e, α, β)
+ * part: the p_j columns from z_j and, for v's l0 part, d/ds ∂r/∂p_j; the
+ * l0 column from d/ds of the directional sensitivity and r''. */
+static int curve_fuu(const double *u, const double *v, double *H, void *params)
+{
+  balloon_curve *c = params;
+  if (c->at.q >= 0) return 1;                       /* not with a continued parameter */
+  const int n = c->problem.n, m = n - 1;
+  balloon_shot shot;
+  balloon_curve_unpack(c, u, &shot);
+  balloon_shot_second q;
+  memset(&q, 0, sizeof q);
+  q.v[0] = v[c->at.pe];
+  q.v[1] = v[c->at.alpha];
+  q.v[2] = c->at.beta >= 0 ? v[c->at.beta] : 0.0;
+  balloon_shot_result res;
+  if (balloon_shoot_second(balloon_solver_shooter(c->s), &shot, &q, &res) != BALLOON_OK) return 1;
+  const double vl = v[c->at.l0];
+  const bool planar = c->at.beta < 0;
+  const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
+  const int *eq = planar ? eq_planar : eq_drag;
+  const int col[3] = {c->at.pe, c->at.alpha, c->at.beta};
+  for (int i = 0; i < m; i++) {
+    for (int j = 0; j < (planar ? 2 : 3); j++) H[i + m * col[j]] = q.z[j][eq[i]] + vl * q.sdot[j][eq[i]];
+    H[i + m * c->at.l0] = q.svdot[eq[i]] + vl * q.fdot[eq[i]];
+  }
+  return 0;
+}
+
 int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *out)
 {
   const int n = c->problem.n;
@@ -177,6 +206,8 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   c->problem.invariant = curve_invariant;
   c->problem.scale = NULL;
   c->problem.residual_scale = curve_residual_scale;
+  /* second derivatives, for folds by Newton (variational sensitivities only) */
+  c->problem.fuu = q == BALLOON_Q_NONE && balloon_solver_method(s) == BALLOON_SENS_VARIATIONAL ? curve_fuu : NULL;
   c->problem.params = c;
   return c;
 }

@@ -249,3 +249,51 @@ double balloon_tension_work(const balloon_material *m, double lo, double hi)
   if (hi > L) W += virgin_work(m->gamma, L, hi);
   return W;
 }
+
+static double d2theta_of(double l, double th)
+{
+  double d = dtheta_of(l, th);
+  return (6.0 * l * l + 6.0 / (l * l * l * l) - d * d) / th;
+}
+
+static double virgin_curvature(double gamma, double l) { return -2.0 * gamma / (l * l * l * l); }
+
+balloon_stretch2 balloon_stretch_second(const balloon_material *m, const balloon_stretch *st)
+{
+  balloon_stretch2 r = {0.0, 0.0, 0.0};
+  const double l = st->lambda, L = m->Lambda;
+  const double G1 = virgin_slope(m->gamma, l), G2 = virgin_curvature(m->gamma, l);
+  if (m->b == 0.0 || l >= L) {
+    r.pp = -G2 / (G1 * G1 * G1);      /* G(λ) = p */
+    return r;
+  }
+  /* E1 = ln G(λ) − b u − ln p, E2 = u² − Θ(Λ) + θ(λ); z = (λ, u) */
+  const double G = virgin_tension(m->gamma, l), th = theta_of(l);
+  const double u = sqrt((L - l) * gap_ratio(m, l, th));
+  const double a1 = G1 / G, t1 = dtheta_of(l, th), t2 = d2theta_of(l, th);
+  const double E1ll = (G2 * G - G1 * G1) / (G * G);
+  const double det = 2.0 * u * a1 + m->b * t1;
+  const double p = G * exp(-m->b * u);
+  /* first derivatives of (λ, u) in p and Λ */
+  const double lp = 2.0 * u / (p * det), up = -t1 / (p * det);
+  const double lL = m->b * m->dTheta / det, uL = a1 * m->dTheta / det;
+  const double T2 = d2theta_of(L, m->Theta);
+  /* z_ξξ' = −E_z⁻¹ [E_zz(z_ξ, z_ξ') + E_ξξ'],  E_z⁻¹ = [[2u, b], [−θ', a1]] / det */
+  double r1, r2;
+  r1 = E1ll * lp * lp + 1.0 / (p * p);
+  r2 = t2 * lp * lp + 2.0 * up * up;
+  r.pp = -(2.0 * u * r1 + m->b * r2) / det;
+  r1 = E1ll * lp * lL;
+  r2 = t2 * lp * lL + 2.0 * up * uL;
+  r.pL = -(2.0 * u * r1 + m->b * r2) / det;
+  r1 = E1ll * lL * lL;
+  r2 = t2 * lL * lL + 2.0 * uL * uL - T2;
+  r.LL = -(2.0 * u * r1 + m->b * r2) / det;
+  return r;
+}
+
+double balloon_eyelet_stretch_second(double gamma, double pe)
+{
+  double l = balloon_virgin_stretch(gamma, pe), G1 = virgin_slope(gamma, l);
+  return -virgin_curvature(gamma, l) / (G1 * G1 * G1);
+}

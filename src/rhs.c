@@ -112,3 +112,82 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
   dS[4] = -Sr[1] + dD[1];
   dS[5] = dD[2];
 }
+
+/* expand a planar vector (x, z, Tx, Tz) to (x, 0, z, Tx, 0, Tz) */
+static void expand(int n, const double *v, double *v6)
+{
+  if (n == 6) {
+    for (int i = 0; i < 6; i++) v6[i] = v[i];
+    return;
+  }
+  v6[0] = v[0]; v6[1] = 0.0; v6[2] = v[1];
+  v6[3] = v[2]; v6[4] = 0.0; v6[5] = v[3];
+}
+
+void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const double *y,
+                        const double *a_in, double am, const double *b_in, double bm, double *out)
+{
+  const bool planar = balloon_model_planar(rhs->model);
+  const int n = planar ? 4 : 6;
+  double y6[6], a[6], b[6];
+  expand(n, y, y6);
+  expand(n, a_in, a);
+  expand(n, b_in, b);
+  const double *aT = a + 3, *bT = b + 3, *t = loc->t;
+  const double p = loc->p, l = loc->st.lambda;
+  const balloon_stretch *st = &loc->st;
+  const balloon_stretch2 s2 = balloon_stretch_second(&rhs->mat, st);
+  double T[3];
+  for (int i = 0; i < 3; i++) T[i] = p * t[i];
+
+  /* λ and w = φ T, φ = λ/p, to second order */
+  const double tpa = dot3(t, aT), tpb = dot3(t, bT);
+  const double dtp = (dot3(aT, bT) - tpa * tpb) / p;          /* δ_b (t·a_T) */
+  const double phi = l / p, phi_p = (st->dp - phi) / p, phi_pp = (s2.pp - 2.0 * phi_p) / p;
+  const double phi_m = st->dLambda / p, phi_pm = (s2.pL - phi_m) / p, phi_mm = s2.LL / p;
+  const double dla = st->dp * tpa + st->dLambda * am, dlb = st->dp * tpb + st->dLambda * bm;
+  const double ddl = s2.pp * tpa * tpb + s2.pL * (tpa * bm + tpb * am) + s2.LL * am * bm + st->dp * dtp;
+  double dwa[3], dwb[3], ddw[3];
+  for (int i = 0; i < 3; i++) {
+    dwa[i] = phi_p * tpa * T[i] + phi * aT[i] + phi_m * am * T[i];
+    dwb[i] = phi_p * tpb * T[i] + phi * bT[i] + phi_m * bm * T[i];
+    ddw[i] = (phi_pp * tpa * tpb + phi_pm * (tpa * bm + tpb * am) + phi_mm * am * bm + phi_p * dtp) * T[i]
+           + phi_p * (tpa * bT[i] + tpb * aT[i]) + phi_m * (am * bT[i] + bm * aT[i]);
+  }
+  double r6[6] = {ddw[0], ddw[1], ddw[2], 0.0, 0.0, 0.0};   /* T' = −(x, y, 0): linear */
+
+  if (!planar && rhs->model->dn != 0.0) {
+    const double *w = loc->w, *v = loc->v, *nv = loc->n, nn = loc->nn, c = loc->c;
+    const double va[3] = {-a[1], a[0], 0.0}, vb[3] = {-b[1], b[0], 0.0};
+    const double ww = l * l, wv = dot3(w, v);
+    double dna[3], dnb[3], ddn[3];
+    for (int i = 0; i < 3; i++) {
+      dna[i] = 2.0 * dot3(w, dwa) * v[i] + ww * va[i] - (dot3(dwa, v) + dot3(w, va)) * w[i] - wv * dwa[i];
+      dnb[i] = 2.0 * dot3(w, dwb) * v[i] + ww * vb[i] - (dot3(dwb, v) + dot3(w, vb)) * w[i] - wv * dwb[i];
+      ddn[i] = 2.0 * (dot3(dwb, dwa) + dot3(w, ddw)) * v[i] + 2.0 * dot3(w, dwa) * vb[i]
+             + 2.0 * dot3(w, dwb) * va[i]
+             - (dot3(ddw, v) + dot3(dwa, vb) + dot3(dwb, va)) * w[i]
+             - (dot3(dwa, v) + dot3(w, va)) * dwb[i] - (dot3(dwb, v) + dot3(w, vb)) * dwa[i] - wv * ddw[i];
+    }
+    /* N = |n| n and its derivatives; the 1/|n| terms vanish with n */
+    double N[3], dNa[3], dNb[3], ddN[3];
+    const double na = nn > 0.0 ? dot3(nv, dna) / nn : 0.0, nb = nn > 0.0 ? dot3(nv, dnb) / nn : 0.0;
+    for (int i = 0; i < 3; i++) {
+      N[i] = nn * nv[i];
+      dNa[i] = nn * dna[i] + na * nv[i];
+      dNb[i] = nn * dnb[i] + nb * nv[i];
+      ddN[i] = nb * dna[i] + nn * ddn[i] + na * dnb[i];
+      if (nn > 0.0)
+        ddN[i] += nv[i] * (dot3(dnb, dna) + dot3(nv, ddn)) / nn - nv[i] * na * nb / nn;
+    }
+    const double c1 = -3.0 * c / l, c2 = 12.0 * c / (l * l);
+    for (int i = 0; i < 3; i++)
+      r6[3 + i] = c2 * dla * dlb * N[i] + c1 * ddl * N[i] + c1 * dla * dNb[i] + c1 * dlb * dNa[i] + c * ddN[i];
+  }
+  (void)y6;
+  if (planar) {
+    out[0] = r6[0]; out[1] = r6[2]; out[2] = r6[3]; out[3] = r6[5];
+  } else {
+    for (int i = 0; i < 6; i++) out[i] = r6[i];
+  }
+}

@@ -49,4 +49,11 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
                            const double *y, const double *S,
                            const balloon_sens_term *q, double *dS);
 
+/* The second directional derivative D²f[(a, a_Λ), (b, b_Λ)] of f in the
+ * state and in Λ (the only parameter a shot's inputs move: through p_e when
+ * Λ = λ_e).  Symmetric in a and b.  For locating folds by Newton. */
+void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const double *y,
+                        const double *a, double a_Lambda, const double *b, double b_Lambda,
+                        double *out);
+
 #endif

@@ -64,6 +64,12 @@ struct balloon_shooter {
   balloon_local cache_loc;
   int cache_valid;
 
+  /* second-order shots: the first np columns are S_i (i over p_e, α, β),
+   * the next np the Z_j = ∂S_v/∂p_j along S_v = Σ v_i S_i */
+  int np2;                                /* np, or 0 for an ordinary shot */
+  double vdir[3];                         /* v over (p_e, α, β) */
+  double mu[3], mu_v, mu_vj[3];           /* Λ's derivatives along S_i, S_v, and of μ_v */
+
   long shots, steps;
 };
 
@@ -162,8 +168,23 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
     return 1;                       /* recoverable: CVODE cuts the step */
   }
   const int n = sh->n;
-  for (int k = 0; k < sh->ns; k++)
+  const int first = sh->np2 ? sh->np2 : sh->ns;
+  for (int k = 0; k < first; k++)
     balloon_rhs_direction(&sh->rhs, &loc, y, y + n * (k + 1), &sh->term[k], yd + n * (k + 1));
+  if (sh->np2) {
+    /* Z_j' = (∂f/∂y) Z_j + f_Λ μ_vj + D²f[(S_v, μ_v), (S_j, μ_j)] */
+    double Sv[MAX_STATES] = {0};
+    for (int i = 0; i < sh->np2; i++)
+      for (int c = 0; c < n; c++) Sv[c] += sh->vdir[i] * y[n * (i + 1) + c];
+    for (int j = 0; j < sh->np2; j++) {
+      const double *Z = y + n * (1 + sh->np2 + j);
+      double *dZ = yd + n * (1 + sh->np2 + j), d2[MAX_STATES];
+      balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], false};
+      balloon_rhs_direction(&sh->rhs, &loc, y, Z, &t, dZ);
+      balloon_rhs_second(&sh->rhs, &loc, y, Sv, sh->mu_v, y + n * (j + 1), sh->mu[j], d2);
+      for (int c = 0; c < n; c++) dZ[c] += d2[c];
+    }
+  }
   return 0;
 }
 
@@ -462,6 +483,7 @@ typedef struct {
   void *ctx;
   int stop_at_ground;
   double *l1;              /* sampled mode: deformed length ∫ λ ds */
+  balloon_shot_second *second;   /* second-order shot: v and its outputs */
 } run_opts;
 
 static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind kind,
@@ -489,6 +511,38 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
     return BALLOON_EINVAL;
   prepare(sh, shot, mask, y0, S0);
+  sh->np2 = 0;
+  if (o->second) {
+    /* columns 0..np−1 are S_pe, S_α (, S_β) from prepare; append the Z_j */
+    const int np = sh->ns;
+    const bool planar = sh->n == 4;
+    const bool eyelet = sh->model->lambda_mode == BALLOON_LAMBDA_EYELET;
+    double ca = cos(shot->alpha), sa = sin(shot->alpha);
+    double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta), pe = shot->pe;
+    /* ∂²T(0)/∂p_i∂p_j, p = (p_e, α, β) */
+    double d2[3][3][3] = {{{0, 0, 0}, {ca * cb, ca * sb, sa}, {-sa * sb, sa * cb, 0}},
+                          {{ca * cb, ca * sb, sa}, {-pe * sa * cb, -pe * sa * sb, pe * ca}, {-pe * ca * sb, pe * ca * cb, 0}},
+                          {{-sa * sb, sa * cb, 0}, {-pe * ca * sb, pe * ca * cb, 0}, {-pe * sa * cb, -pe * sa * sb, 0}}};
+    const int pack[4] = {0, 2, 3, 5};
+    double lp = 0.0, lpp = 0.0;
+    if (eyelet) {
+      lp = balloon_eyelet_stretch_of(sh->model->gamma, pe).dpe;
+      lpp = balloon_eyelet_stretch_second(sh->model->gamma, pe);
+    }
+    for (int i = 0; i < 3; i++) sh->vdir[i] = o->second->v[i];
+    if (planar) sh->vdir[2] = 0.0;
+    for (int j = 0; j < np; j++) {
+      sh->mu[j] = j == 0 ? lp : 0.0;
+      sh->mu_vj[j] = j == 0 ? sh->vdir[0] * lpp : 0.0;
+      double full[MAX_STATES] = {0};
+      for (int i = 0; i < np; i++)
+        for (int c = 0; c < 3; c++) full[3 + c] += sh->vdir[i] * d2[i][j][c];
+      for (int c = 0; c < sh->n; c++) S0[np + j][c] = planar ? full[pack[c]] : full[c];
+    }
+    sh->mu_v = sh->vdir[0] * lp;
+    sh->np2 = np;
+    sh->ns = 2 * np;
+  }
   if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
   if (o->n_grid) {
     sh->roots[sh->nroots++] = ROOT_SIGMA;
@@ -584,12 +638,32 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     if (st != BALLOON_OK) return st;
     for (int i = 0; i < 3; i++) out->slope[i] = loc.w[i];
     memset(out->dr, 0, sizeof out->dr);
-    for (int k = 0; k < sh->ns; k++) {
+    for (int k = 0; k < (sh->np2 ? sh->np2 : sh->ns); k++) {
       double Tdummy[3];
       to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
     }
     out->s_end = s;
     out->steps = steps;
+    if (o->second) {
+      balloon_shot_second *q = o->second;
+      const int np = sh->np2;
+      const bool planar = sh->n == 4;
+      double Sv[MAX_STATES] = {0}, tmp[3], d[MAX_STATES];
+      for (int i = 0; i < np; i++)
+        for (int c = 0; c < sh->n; c++) Sv[c] += sh->vdir[i] * S[i][c];
+      for (int j = 0; j < np; j++) {
+        to_space(sh->n, S[np + j], q->z[j], tmp);
+        balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
+        to_space(sh->n, d, q->sdot[j], tmp);
+      }
+      balloon_sens_term tv = {0.0, 0.0, sh->mu_v, false}, none = {0.0, 0.0, 0.0, false};
+      balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
+      to_space(sh->n, d, q->svdot, tmp);
+      balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
+      to_space(sh->n, d, q->fdot, tmp);
+      if (planar) memset(q->z[2], 0, sizeof q->z[2]);
+      sh->np2 = 0;
+    }
     if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
       return BALLOON_ENOTFOUND;
   }
@@ -601,6 +675,18 @@ int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
 {
   run_opts o = {0};
   return run(sh, shot, mask, &o, out);
+}
+
+int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_shot_second *second,
+                         balloon_shot_result *out)
+{
+  if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
+  run_opts o = {0};
+  o.second = second;
+  unsigned mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA) | BALLOON_SENS_BIT(BALLOON_D_BETA);
+  int st = run(sh, shot, mask, &o, out);
+  sh->np2 = 0;
+  return st;
 }
 
 int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,

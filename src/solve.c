@@ -14,6 +14,7 @@ enum { U_PE, U_ALPHA, U_BETA, U_L0, NU };
 struct balloon_solver {
   balloon_model model;
   balloon_shooter *sh;
+  balloon_sens_method method;
   cont_newton *newton[4];        /* by system size 2 or 3 */
   double rtol, atol, ftol;
   double l0_max;
@@ -33,6 +34,7 @@ balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_metho
   balloon_solver *s = calloc(1, sizeof *s);
   if (!s) return NULL;
   s->model = *m;
+  s->method = method;
   s->sh = balloon_shooter_create(&s->model, method);
   if (!s->sh) {
     free(s);
@@ -53,6 +55,7 @@ void balloon_solver_free(balloon_solver *s)
 
 balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }
 balloon_shooter *balloon_solver_shooter(balloon_solver *s) { return s->sh; }
+balloon_sens_method balloon_solver_method(const balloon_solver *s) { return s->method; }
 
 void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
 {

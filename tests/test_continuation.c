@@ -30,7 +30,19 @@ static int alg_fdf(const double *u, double *F, double *J, void *params)
   return 0;
 }
 
-static const cont_problem alg = {3, NULL, alg_fdf, NULL, NULL, NULL, NULL};
+/* second derivatives along v: H[:, j] = Σ_l v_l ∂²F/∂u_l∂u_j */
+static int alg_fuu(const double *u, const double *v, double *H, void *params)
+{
+  (void)params;
+  double e1 = exp(u[0]), e2 = exp(u[1]), a = u[2];
+  /* F1_x1x1 = a e1, F1_x1a = e1; F2_x2x2 = a e2, F2_x2a = e2 */
+  H[0] = v[0] * a * e1 + v[2] * e1;  H[1] = 0.0;                      /* column x1 */
+  H[2] = 0.0;                        H[3] = v[1] * a * e2 + v[2] * e2; /* column x2 */
+  H[4] = v[0] * e1;                  H[5] = v[1] * e2;                 /* column α */
+  return 0;
+}
+
+static const cont_problem alg = {.n = 3, .fdf = alg_fdf, .fuu = alg_fuu};
 
 /* trace from x = 0, α = 0 upward in α; locate the fold in α and the branch
  * point on the symmetric branch; switch onto the asymmetric branch */
@@ -55,6 +67,13 @@ static void algebraic_fold_and_pitchfork(void **state)
       assert_ok(cont_locate(tr, a, b, cont_test_fold, &k_alpha, 1e-14, &loc));
       assert_close(loc.at.u[2], exp(-1.0), 1e-12);
       assert_close(loc.at.u[0], 1.0, 1e-7);    /* x is flat in α there: √ of the error */
+      /* Newton on the minimally augmented system finds x itself to round-off */
+      cont_point fold;
+      cont_fold_stats st;
+      assert_ok(cont_fold_newton(tr, k_alpha, a, &fold, &st));
+      assert_close(fold.u[2], exp(-1.0), 1e-15);
+      assert_close(fold.u[0], 1.0, 1e-12);
+      assert_close(fold.u[1], 1.0, 1e-12);
       folds++;
     }
     if ((a->det > 0) != (b->det > 0)) {
@@ -96,18 +115,25 @@ typedef struct {
   SUNNonlinearSolver nls;
 } bratu;
 
-/* y = (u, v, u_s, v_s, u_λ, v_λ); λ rides in user data */
+/* y = (u, v, u_s, v_s, u_λ, v_λ, u_ss, v_ss, u_sλ, v_sλ, u_λλ, v_λλ);
+ * λ rides in user data */
 static int bratu_rhs(sunrealtype x, N_Vector Y, N_Vector Yd, void *data)
 {
   (void)x;
   double lam = *(double *)data, *y = N_VGetArrayPointer(Y), *d = N_VGetArrayPointer(Yd);
-  double e = exp(y[0]);
+  double e = exp(y[0]), us = y[2], ul = y[4];
   d[0] = y[1];
   d[1] = -lam * e;
   d[2] = y[3];
-  d[3] = -lam * e * y[2];
+  d[3] = -lam * e * us;
   d[4] = y[5];
-  d[5] = -e - lam * e * y[4];
+  d[5] = -e - lam * e * ul;
+  d[6] = y[7];
+  d[7] = -lam * e * (us * us + y[6]);
+  d[8] = y[9];
+  d[9] = -e * us - lam * e * (us * ul + y[8]);
+  d[10] = y[11];
+  d[11] = -2.0 * e * ul - lam * e * (ul * ul + y[10]);
   return 0;
 }
 
@@ -117,7 +143,7 @@ static int bratu_fdf(const double *u, double *F, double *J, void *params)
 {
   bratu *b = params;
   double *y = N_VGetArrayPointer(b->y);
-  double y0[6] = {0, u[0], 0, 1, 0, 0};
+  double y0[12] = {0, u[0], 0, 1, 0, 0, 0, 0, 0, 0, 0, 0};
   memcpy(y, y0, sizeof y0);
   bratu_lambda = u[1];
   CVodeReInit(b->cv, 0.0, b->y);
@@ -133,12 +159,23 @@ static int bratu_fdf(const double *u, double *F, double *J, void *params)
   return 0;
 }
 
+static int bratu_fuu(const double *u, const double *v, double *H, void *params)
+{
+  bratu *b = params;
+  double F[1];
+  if (bratu_fdf(u, F, NULL, b) != 0) return 1;
+  const double *y = N_VGetArrayPointer(b->y);
+  H[0] = v[0] * y[6] + v[1] * y[8];    /* ∂/∂s of v·∇u(1) */
+  H[1] = v[0] * y[8] + v[1] * y[10];   /* ∂/∂λ */
+  return 0;
+}
+
 static void bratu_fold(void **state)
 {
   (void)state;
   bratu b;
   SUNContext_Create(NULL, &b.ctx);
-  b.y = N_VNew_Serial(6, b.ctx);
+  b.y = N_VNew_Serial(12, b.ctx);
   N_VConst(0.0, b.y);
   b.cv = CVodeCreate(CV_ADAMS, b.ctx);
   CVodeInit(b.cv, bratu_rhs, 0.0, b.y);
@@ -147,7 +184,7 @@ static void bratu_fold(void **state)
   b.nls = SUNNonlinSol_FixedPoint(b.y, 0, b.ctx);
   CVodeSetNonlinearSolver(b.cv, b.nls);
 
-  const cont_problem p = {2, NULL, bratu_fdf, NULL, NULL, NULL, &b};
+  const cont_problem p = {.n = 2, .fdf = bratu_fdf, .fuu = bratu_fuu, .params = &b};
   cont_tracer_opts o = cont_tracer_defaults();
   o.ftol = 1e-13;
   o.accept = 1e-11;
@@ -165,6 +202,18 @@ static void bratu_fold(void **state)
                     loc.at.u[1], loc.at.u[0], loc.evaluations, fabs(loc.lo.u[1] - loc.hi.u[1]));
       assert_close(loc.at.u[1], 3.513830719125161, 1e-9);
       assert_close(loc.at.u[0], 4.0, 1e-6);
+      /* and by Newton on the minimally augmented system, from the far end
+       * of the step (not from Brent's answer): quadratic convergence */
+      cont_point fold;
+      cont_fold_stats st;
+      assert_ok(cont_fold_newton(tr, k_lambda, c, &fold, &st));
+      print_message("# Bratu fold by Newton: lambda = %.15f, u'(0) = %.12f, %d iterations, residuals",
+                    fold.u[1], fold.u[0], st.iterations);
+      for (int r = 0; r < st.nresiduals; r++) print_message(" %.1e", st.residuals[r]);
+      print_message("\n");
+      assert_close(fold.u[1], 3.513830719125161, 1e-11);
+      assert_close(fold.u[0], 4.0, 1e-6);
+      assert_true(st.iterations <= 6);
       found = 1;
     }
   }

@@ -88,6 +88,52 @@ static void rhs_directional(void **state)
   }
 }
 
+/* D²f[a, b] (state and Λ) against a central difference of the directional
+ * derivative (∂f/∂y)a + f_Λ a_Λ along b */
+static void rhs_second(void **state)
+{
+  (void)state;
+  for (int c = 0; c < NSCENES; c++) {
+    balloon_model m;
+    model_of(&scenes[c], &m);
+    const int n = balloon_model_states(&m);
+    balloon_material mat = balloon_model_material(&m, scenes[c].shot.pe);
+    const double ys6[2][6] = {{0.8, -0.3, 5, 2.0, 1.0, -9.0}, {-0.4, 0.9, 2, -4.0, 2.0, -5.0}};
+    const double a6[6] = {0.3, -0.2, 0.5, 0.7, -0.4, 0.2}, b6[6] = {-0.1, 0.6, 0.2, -0.3, 0.5, 0.8};
+    for (int k = 0; k < 2; k++) {
+      double y[6], a[6], b[6];
+      const int pack[4] = {0, 2, 3, 5};
+      for (int i = 0; i < n; i++) {
+        y[i] = n == 4 ? ys6[k][pack[i]] : ys6[k][i];
+        a[i] = n == 4 ? a6[pack[i]] : a6[i];
+        b[i] = n == 4 ? b6[pack[i]] : b6[i];
+      }
+      double p = n == 4 ? hypot(y[2], y[3]) : sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5]);
+      if (m.b > 0 && fabs(p - mat.p_Lambda) < 0.05 * mat.p_Lambda) continue;
+      const double am = 0.4, bm = -0.7;
+      balloon_rhs rhs = {&m, mat, 0.0};
+      balloon_local loc;
+      assert_ok(balloon_rhs_eval(&rhs, y, &loc, NULL));
+      double d2[6];
+      balloon_rhs_second(&rhs, &loc, y, a, am, b, bm, d2);
+      double e = 1e-6, fp[6], fm[6];
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        double yy[6];
+        for (int i = 0; i < n; i++) yy[i] = y[i] + sgn * e * b[i];
+        balloon_rhs r2 = {&m, mat, 0.0};
+        balloon_material_init(&r2.mat, m.gamma, m.b, mat.Lambda + sgn * e * bm);
+        balloon_local l2;
+        assert_ok(balloon_rhs_eval(&r2, yy, &l2, NULL));
+        balloon_sens_term term = {0.0, 0.0, am, false};
+        balloon_rhs_direction(&r2, &l2, yy, a, &term, sgn < 0 ? fm : fp);
+      }
+      for (int i = 0; i < n; i++)
+        if (!(fabs(d2[i] - (fp[i] - fm[i]) / (2 * e)) <= 1e-6 * (1 + fabs(d2[i]))))
+          fail_msg("%s: D²f[%d] = %.12g, difference %.12g", scenes[c].name, i, d2[i], (fp[i] - fm[i]) / (2 * e));
+    }
+  }
+}
+
 /* ---- shots -------------------------------------------------------------- */
 
 static void end_of(balloon_shooter *sh, const balloon_shot *shot, double r[3])
@@ -204,6 +250,7 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(rhs_directional),
+    cmocka_unit_test(rhs_second),
     cmocka_unit_test(shot_sensitivities_variational),
     cmocka_unit_test(shot_sensitivities_cvodes),
     cmocka_unit_test(methods_agree),
