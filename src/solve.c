@@ -449,3 +449,19 @@ int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int m
   qsort(list, (size_t)*count, sizeof *list, by_l0);
   return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;
 }
+
+int balloon_solve_pe_nearest(balloon_solver *s, double pe, int use_delta0, double delta0,
+                             balloon_solution *sol)
+{
+  enum { MAXSOL = 64 };
+  balloon_solution list[MAXSOL];
+  int n = 0, best = 0;
+  int st = balloon_solve_pe(s, pe, list, MAXSOL, &n);
+  if (st != BALLOON_OK) return st;
+  for (int k = 1; use_delta0 && k < n; k++)
+    if (fabs(balloon_delta0_of_l0(&s->model, list[k].shot.l0) - delta0)
+        < fabs(balloon_delta0_of_l0(&s->model, list[best].shot.l0) - delta0))
+      best = k;
+  *sol = list[best];
+  return BALLOON_OK;
+}

@@ -64,6 +64,11 @@ int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol);
  * both ways in l0 up to λ_e = 4 (src/solve_all.c). */
 int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count);
 
+/* The balloon of p_e = pe nearest to Δ0 = delta0 (with use_delta0 = 0:
+ * the shortest string), by the angle scan. */
+int balloon_solve_pe_nearest(balloon_solver *s, double pe, int use_delta0, double delta0,
+                             balloon_solution *sol);
+
 /* Every balloon found with eyelet tension pe and l0 ≤ l0_max, sorted by l0:
  * up to max of them into list, their number into *count. */
 int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count);

@@ -249,17 +249,8 @@ static int start_balloon(const request *rq, balloon_solver *s, balloon_solution 
         return -2;
       }
     } else {
-      enum { MAXSOL = 64 };
-      balloon_solution list[MAXSOL];
-      int n = 0;
-      st = balloon_solve_pe(s, rq->start_pe, list, MAXSOL, &n);
+      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->has_delta0_guess, rq->delta0_guess, sol);
       if (st != BALLOON_OK) return st;
-      int best = 0;
-      for (int k = 1; rq->has_delta0_guess && k < n; k++)
-        if (fabs(balloon_delta0_of_l0(m, list[k].shot.l0) - rq->delta0_guess)
-            < fabs(balloon_delta0_of_l0(m, list[best].shot.l0) - rq->delta0_guess))
-          best = k;
-      *sol = list[best];
     }
     balloon_fix fix = (rq->kind == P_PE || (rq->kind == P_MODEL && rq->has_pe)) ? BALLOON_FIX_PE : BALLOON_FIX_L0;
     st = balloon_solver_newton(s, fix, sol);
@@ -270,18 +261,7 @@ static int start_balloon(const request *rq, balloon_solver *s, balloon_solution 
   if (rq->kind == P_DELTA0 || rq->kind == P_L0) return balloon_solve_l0(s, l0_from, sol);
   if (rq->kind == P_MODEL && rq->has_l0) return balloon_solve_l0(s, rq->l0, sol);
   double pe = rq->kind == P_PE ? rq->from : rq->pe;
-  enum { MAXSOL = 64 };
-  balloon_solution list[MAXSOL];
-  int n = 0;
-  st = balloon_solve_pe(s, pe, list, MAXSOL, &n);
-  if (st != BALLOON_OK) return st;
-  int best = 0;
-  for (int k = 1; rq->has_delta0_guess && k < n; k++)
-    if (fabs(balloon_delta0_of_l0(m, list[k].shot.l0) - rq->delta0_guess)
-        < fabs(balloon_delta0_of_l0(m, list[best].shot.l0) - rq->delta0_guess))
-      best = k;
-  *sol = list[best];
-  return BALLOON_OK;
+  return balloon_solve_pe_nearest(s, pe, rq->has_delta0_guess, rq->delta0_guess, sol);
 }
 
 /* ---- rows and special points ---------------------------------------------- */
