@@ -56,6 +56,7 @@ void balloon_solver_free(balloon_solver *s)
 balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }
 balloon_shooter *balloon_solver_shooter(balloon_solver *s) { return s->sh; }
 balloon_sens_method balloon_solver_method(const balloon_solver *s) { return s->method; }
+double balloon_solver_rtol(const balloon_solver *s) { return s->rtol; }
 
 void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
 {

@@ -49,8 +49,8 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   const cont_problem *prob = balloon_curve_problem(curve);
   cont_tracer_opts o = cont_tracer_defaults();
-  o.ftol = 1e-8;
-  o.accept = 1e-7;
+  o.ftol = balloon_solver_rtol(s);
+  o.accept = 10.0 * o.ftol;
   o.fold_mask = 1u << at.pe | 1u << at.l0;
   cont_tracer *tr = cont_tracer_create(prob, &o);
   if (!tr) {
