@@ -17,17 +17,19 @@
 #include "balloon/status.h"
 #include "locate.h"
 
-static int same(const balloon_solution *a, const balloon_solution *b)
+/* the same balloon reached along two traces agrees to the integration's
+ * accuracy, not to the last digit */
+static int same(const balloon_solution *a, const balloon_solution *b, double tol)
 {
-  return fabs(a->shot.pe - b->shot.pe) < 1e-6 * (1.0 + a->shot.pe)
-      && fabs(a->shot.alpha - b->shot.alpha) < 1e-6
-      && fabs(remainder(a->shot.beta - b->shot.beta, 2.0 * 3.14159265358979323846)) < 1e-6;
+  return fabs(a->shot.pe - b->shot.pe) < tol * (1.0 + a->shot.pe)
+      && fabs(a->shot.alpha - b->shot.alpha) < tol
+      && fabs(remainder(a->shot.beta - b->shot.beta, 2.0 * 3.14159265358979323846)) < tol;
 }
 
-static void add(balloon_solution *list, int max, int *count, const balloon_solution *x)
+static void add(balloon_solution *list, int max, int *count, const balloon_solution *x, double tol)
 {
   for (int k = 0; k < *count; k++)
-    if (same(&list[k], x)) return;
+    if (same(&list[k], x, tol)) return;
   if (*count < max) list[(*count)++] = *x;
 }
 
@@ -93,7 +95,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
               /* polish on the exact length with the solver's own Newton */
               if (balloon_solver_newton(s, BALLOON_FIX_L0, &x) == BALLOON_OK) {
                 balloon_shot_canonical(m, &x.shot);
-                add(list, max, count, &x);
+                add(list, max, count, &x, fmax(1e-6, 1e3 * balloon_solver_rtol(s)));
               }
             }
           }
