@@ -43,7 +43,9 @@ drag = ["--delta0", "-0.5", "--b", "0.527", "--dn", "1", "--Lambda", "2"]
 series = {}
 print("| case | setting | seconds (median) | error | estimate | first-integral drift |")
 print("|---|---|---|---|---|---|")
-for name, args in [("planar solve, Δ0 = −0.5", planar), ("drag solve, Δ0 = −0.5", drag)]:
+full = planar + ["--model", "drag"]   # the same drag-free balloon in the 6-state model
+for name, args in [("planar solve, Δ0 = −0.5", planar), ("same, 6-state model", full),
+                   ("drag solve, Δ0 = −0.5", drag)]:
     for method in ["variational", "cvodes", "variational+bdf"]:
         ref, _ = solve(args, "max", method)
         for p in presets[:-1]:
