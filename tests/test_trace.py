@@ -166,7 +166,8 @@ for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
                       (["--param", "delta0", "--from", "-0.5", "--to", "1.5"], "< 1"),
                       (["--param", "gamma", "--from", "33", "--to", "40"], "fixed"),
                       (["--param", "Lambda", "--from", "2", "--to", "3", "--delta0", "-0.5"], "numeric"),
-                      (["--param", "delta0", "--from", "-0.5", "--to", "0", "--max-points", "x"], "--max-points")]:
+                      (["--param", "delta0", "--from", "-0.5", "--to", "0", "--max-points", "x"], "--max-points"),
+                      (["--param", "gamma", "--from", "33", "--to", "-5", "--delta0", "-0.4"], "--to -5")]:
     r = run(["trace"] + args + ["--out", os.path.join(tmp, "bad")], 2)
     check(r.returncode == 2 and pattern in r.stderr and not r.stdout, f"trace {' '.join(args)}: exit 2, '{pattern}'")
 

@@ -135,12 +135,7 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   if (rq->q == BALLOON_Q_DN) rq->c.model.kind = BALLOON_KIND_DRAG;
-  char v[64];
-  snprintf(v, sizeof v, "%.17g", rq->from);
-  if (cli_common_option(CMD, rq->param_name, v, &rq->c) < 0) return -1;
-  cli_common probe = rq->c;
-  snprintf(v, sizeof v, "%.17g", rq->to);
-  if (cli_common_option(CMD, rq->param_name, v, &probe) < 0) return -1;
+  if (cli_common_param_range(CMD, rq->param_name, rq->from, rq->to, &rq->c) != 0) return -1;
   return cli_common_finish(CMD, &rq->c);
 }
 

@@ -212,14 +212,7 @@ static int parse(int argc, char **argv, request *rq)
       rq->c.model.kind = BALLOON_KIND_DRAG;   /* the 6-state model all along, even at d_n = 0 */
     }
     /* the model starts at --from */
-    char v[64];
-    snprintf(v, sizeof v, "%.17g", rq->from);
-    if (cli_common_option(CMD, rq->param_name, v, &rq->c) < 0) return -1;
-    snprintf(v, sizeof v, "%.17g", rq->to);
-    balloon_model probe = rq->c.model;
-    cli_common tmp = rq->c;
-    if (cli_common_option(CMD, rq->param_name, v, &tmp) < 0) return -1;
-    (void)probe;
+    if (cli_common_param_range(CMD, rq->param_name, rq->from, rq->to, &rq->c) != 0) return -1;
   } else if (fixed) {
     cli_error(CMD, "--delta0/--l0/--pe hold a quantity fixed while a model parameter moves; "
               "with --param %s use --from", rq->param_name);

@@ -1,6 +1,7 @@
 /* common.c — the shared model and accuracy options (see common.h). */
 #include "common.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include "options.h"
@@ -94,5 +95,24 @@ int cli_common_finish(const char *cmd, cli_common *c)
    * estimate is 20 rtol) follow rtol */
   if (c->preset_rtol > 0.0 && !c->has_rtol) c->rtol = c->preset_rtol;
   if (!c->has_atol) c->atol = 1e-2 * c->rtol;
+  return 0;
+}
+
+int cli_common_param_range(const char *cmd, const char *name, double from, double to, cli_common *c)
+{
+  const double ends[2] = {to, from};      /* `from` last: it is the one kept */
+  const char *opts[2] = {"--to", "--from"};
+  for (int k = 0; k < 2; k++) {
+    char v[64], msg[512] = "";
+    snprintf(v, sizeof v, "%.17g", ends[k]);
+    cli_common probe = *c;
+    cli_error_capture(msg, sizeof msg);
+    int rc = cli_common_option(cmd, name, v, k == 1 ? c : &probe);
+    cli_error_capture(NULL, 0);
+    if (rc < 0) {
+      cli_error(cmd, "%s %s: as %s, %s", opts[k], v, name, msg);
+      return -1;
+    }
+  }
   return 0;
 }

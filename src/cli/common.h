@@ -42,6 +42,11 @@ void cli_common_init(cli_common *c);
 /* Parse one shared option: 1 if valid, −1 (message printed) if not. */
 int cli_common_option(const char *cmd, const char *name, const char *value, cli_common *c);
 
+/* A model parameter continued from `from` to `to`: set the model to from,
+ * and check both ends with the option's own rules; messages name --from
+ * or --to.  0 or −1. */
+int cli_common_param_range(const char *cmd, const char *name, double from, double to, cli_common *c);
+
 /* After all options: check the model as a whole, default atol. 0 or −1. */
 int cli_common_finish(const char *cmd, cli_common *c);
 
