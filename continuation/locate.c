@@ -270,3 +270,22 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   for (int j = 0; j < n; j++) normal[j] = start->t[j];
   return cont_tracer_correct(tr, u, normal, start->t, out);
 }
+
+int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
+                     cont_located *out)
+{
+  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
+  if (rc != CONT_OK) return rc;
+  cont_point fold;
+  cont_fold_stats st;
+  /* Newton is kept only if it stays with Brent's fold (a far jump would be
+   * another fold, or none) */
+  if (cont_tracer_problem(tr)->fuu && cont_fold_newton(tr, k, &out->at, &fold, &st) == CONT_OK
+      && fabs(fold.u[k] - out->at.u[k]) < 1e-6 * (1.0 + fabs(out->at.u[k]))) {
+    out->lo = out->at;
+    out->hi = fold;
+    out->at = fold;
+    out->evaluations += st.evaluations;
+  }
+  return CONT_OK;
+}

@@ -65,6 +65,14 @@ typedef struct {
 int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
                      cont_fold_stats *stats);
 
+/* A fold in unknown k between a and b: Brent (cont_locate on t_k), then,
+ * when the problem has second derivatives, Newton on the minimally
+ * augmented system from Brent's point.  out->at is the fold; out->lo and
+ * out->hi are Brent's final bracket, or Brent's point and Newton's, so
+ * their spread is the location error either way. */
+int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
+                     cont_located *out);
+
 /* At a located simple branch point: a point on the other branch, a
  * distance eps along the null direction of J orthogonal to the traced
  * branch (bp->chord), on side ±1, and the direction to trace it in. */

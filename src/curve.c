@@ -30,7 +30,6 @@ int balloon_param_of(const char *name)
   return -1;
 }
 
-const char *balloon_param_name(balloon_param q) { return param_names[q]; }
 
 double *balloon_param_slot(balloon_model *m, balloon_param q)
 {
@@ -93,22 +92,21 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
   }
   balloon_shot_result res;
   if (balloon_shoot(balloon_solver_shooter(c->s), &shot, mask, &res) != BALLOON_OK) return 1;
-  const double target[3] = {model->eyelet_radius, 0.0, 0.0};
-  const bool planar = c->at.beta < 0;
-  const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
-  const int *eq = planar ? eq_planar : eq_drag, neq = planar ? 2 : 3;
-  for (int i = 0; i < neq; i++) F[i] = res.r[eq[i]] - target[eq[i]];
+  double R[3], Jr[3][4];
+  int eq[3];
+  const int neq = balloon_residual_rows(model, &res, R, J ? Jr : NULL);
+  balloon_residual_components(model, eq);
+  for (int i = 0; i < neq; i++) F[i] = R[i];
   if (c->at.q >= 0) F[neq] = (c->fix == BALLOON_FIX_L0 ? shot.l0 : shot.pe) - c->fixed_value;
   if (!J) return 0;
   memset(J, 0, sizeof(double) * m * n);
   for (int i = 0; i < neq; i++) {
-    int k = eq[i];
-    J[i + m * c->at.pe] = res.dr[BALLOON_D_PE][k];
-    J[i + m * c->at.alpha] = res.dr[BALLOON_D_ALPHA][k];
-    if (!planar) J[i + m * c->at.beta] = res.dr[BALLOON_D_BETA][k];
-    J[i + m * c->at.l0] = res.slope[k];
-    if (c->at.q >= 0)
-      J[i + m * c->at.q] = qs >= 0 ? res.dr[qs][k] : (k == 0 ? -1.0 : 0.0); /* eyelet radius */
+    J[i + m * c->at.pe] = Jr[i][BALLOON_U_PE];
+    J[i + m * c->at.alpha] = Jr[i][BALLOON_U_ALPHA];
+    if (c->at.beta >= 0) J[i + m * c->at.beta] = Jr[i][BALLOON_U_BETA];
+    J[i + m * c->at.l0] = Jr[i][BALLOON_U_L0];
+    if (c->at.q >= 0)   /* the eyelet radius only moves the target */
+      J[i + m * c->at.q] = qs >= 0 ? res.dr[qs][eq[i]] : (eq[i] == 0 ? -1.0 : 0.0);
   }
   if (c->at.q >= 0) J[neq + m * (c->fix == BALLOON_FIX_L0 ? c->at.l0 : c->at.pe)] = 1.0;
   return 0;
@@ -133,8 +131,8 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   if (balloon_shoot_second(balloon_solver_shooter(c->s), &shot, &q, &res) != BALLOON_OK) return 1;
   const double vl = v[c->at.l0];
   const bool planar = c->at.beta < 0;
-  const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
-  const int *eq = planar ? eq_planar : eq_drag;
+  int eq[3];
+  balloon_residual_components(balloon_solver_model(c->s), eq);
   const int col[3] = {c->at.pe, c->at.alpha, c->at.beta};
   for (int i = 0; i < m; i++) {
     for (int j = 0; j < (planar ? 2 : 3); j++) H[i + m * col[j]] = q.z[j][eq[i]] + vl * q.sdot[j][eq[i]];

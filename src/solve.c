@@ -9,7 +9,7 @@
 #include "balloon/status.h"
 #include "newton.h"
 
-enum { U_PE, U_ALPHA, U_BETA, U_L0, NU };
+enum { U_PE = BALLOON_U_PE, U_ALPHA = BALLOON_U_ALPHA, U_BETA = BALLOON_U_BETA, U_L0 = BALLOON_U_L0, NU };
 
 struct balloon_solver {
   balloon_model model;
@@ -22,7 +22,7 @@ struct balloon_solver {
   /* the reduced system being solved */
   double full[NU];
   int active[3], nact;
-  int eq[3], neq;
+  int neq;
   int status;                    /* why the last residual evaluation failed */
 };
 
@@ -80,6 +80,37 @@ static balloon_shot shot_of(const balloon_solver *s, const double *full)
   return shot;
 }
 
+int balloon_residual_components(const balloon_model *m, int eq[3])
+{
+  int n = 0;
+  eq[n++] = 0;
+  if (!balloon_model_planar(m)) eq[n++] = 1;
+  eq[n++] = 2;
+  return n;
+}
+
+int balloon_residual_rows(const balloon_model *m, const balloon_shot_result *res, double R[3],
+                          double J[3][4])
+{
+  int eq[3];
+  const int neq = balloon_residual_components(m, eq);
+  const double target[3] = {m->eyelet_radius, 0.0, 0.0};
+  for (int i = 0; i < neq; i++) {
+    R[i] = res->r[eq[i]] - target[eq[i]];
+    if (!J) continue;
+    J[i][U_PE] = res->dr[BALLOON_D_PE][eq[i]];
+    J[i][U_ALPHA] = res->dr[BALLOON_D_ALPHA][eq[i]];
+    J[i][U_BETA] = balloon_model_planar(m) ? 0.0 : res->dr[BALLOON_D_BETA][eq[i]];
+    J[i][U_L0] = res->slope[eq[i]];
+  }
+  for (int i = neq; i < 3; i++) {
+    R[i] = 0.0;
+    if (J)
+      for (int j = 0; j < 4; j++) J[i][j] = 0.0;
+  }
+  return neq;
+}
+
 int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4])
 {
   unsigned mask = 0;
@@ -88,20 +119,7 @@ int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], d
   balloon_shot_result res;
   int st = balloon_shoot(s->sh, shot, mask, &res);
   if (st != BALLOON_OK) return st;
-  const double target[3] = {s->model.eyelet_radius, 0.0, 0.0};
-  const bool planar = balloon_model_planar(&s->model);
-  const int eq_planar[2] = {0, 2}, eq_drag[3] = {0, 1, 2};
-  const int *eq = planar ? eq_planar : eq_drag, neq = planar ? 2 : 3;
-  for (int i = 0; i < 3; i++) {
-    R[i] = i < neq ? res.r[eq[i]] - target[eq[i]] : 0.0;
-    if (!J) continue;
-    for (int j = 0; j < 4; j++) J[i][j] = 0.0;
-    if (i >= neq) continue;
-    J[i][U_PE] = res.dr[BALLOON_D_PE][eq[i]];
-    J[i][U_ALPHA] = res.dr[BALLOON_D_ALPHA][eq[i]];
-    if (!planar) J[i][U_BETA] = res.dr[BALLOON_D_BETA][eq[i]];
-    J[i][U_L0] = res.slope[eq[i]];
-  }
+  balloon_residual_rows(&s->model, &res, R, J);
   return BALLOON_OK;
 }
 
@@ -127,14 +145,12 @@ static int reduced_fdf(const double *u, double *F, double *J, void *params)
     s->status = st;
     return 1;
   }
-  const double target[3] = {s->model.eyelet_radius, 0.0, 0.0};
+  double R[3], Jr[3][4];
+  balloon_residual_rows(&s->model, &res, R, J ? Jr : NULL);
   for (int i = 0; i < s->neq; i++) {
-    F[i] = res.r[s->eq[i]] - target[s->eq[i]];
-    if (!J) continue;
-    for (int j = 0; j < s->nact; j++) {
-      int a = s->active[j];
-      J[i + s->neq * j] = a == U_L0 ? res.slope[s->eq[i]] : res.dr[sens_of_unknown[a]][s->eq[i]];
-    }
+    F[i] = R[i];
+    if (J)
+      for (int j = 0; j < s->nact; j++) J[i + s->neq * j] = Jr[i][s->active[j]];
   }
   return 0;
 }
@@ -153,10 +169,8 @@ static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot
   s->active[s->nact++] = U_ALPHA;
   if (!planar) s->active[s->nact++] = U_BETA;
   if (fix != BALLOON_FIX_L0) s->active[s->nact++] = U_L0;
-  s->neq = 0;
-  s->eq[s->neq++] = 0;
-  if (!planar) s->eq[s->neq++] = 1;
-  s->eq[s->neq++] = 2;
+  int eq[3];
+  s->neq = balloon_residual_components(&s->model, eq);
 }
 
 static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *sol, int max_iter)
@@ -456,13 +470,20 @@ int balloon_solve_pe_nearest(balloon_solver *s, double pe, int use_delta0, doubl
 {
   enum { MAXSOL = 64 };
   balloon_solution list[MAXSOL];
-  int n = 0, best = 0;
+  int n = 0;
   int st = balloon_solve_pe(s, pe, list, MAXSOL, &n);
   if (st != BALLOON_OK) return st;
-  for (int k = 1; use_delta0 && k < n; k++)
-    if (fabs(balloon_delta0_of_l0(&s->model, list[k].shot.l0) - delta0)
-        < fabs(balloon_delta0_of_l0(&s->model, list[best].shot.l0) - delta0))
-      best = k;
-  *sol = list[best];
+  *sol = list[balloon_nearest_delta0(&s->model, list, n, use_delta0, delta0)];
   return BALLOON_OK;
+}
+
+int balloon_nearest_delta0(const balloon_model *m, const balloon_solution *list, int n, int use_delta0,
+                           double delta0)
+{
+  int best = 0;
+  for (int k = 1; use_delta0 && k < n; k++)
+    if (fabs(balloon_delta0_of_l0(m, list[k].shot.l0) - delta0)
+        < fabs(balloon_delta0_of_l0(m, list[best].shot.l0) - delta0))
+      best = k;
+  return best;
 }

@@ -22,7 +22,6 @@ typedef enum {
 
 /* "gamma", "h", "dn", "b", "Lambda", "eyelet-radius" → the enum; −1 if none */
 int balloon_param_of(const char *name);
-const char *balloon_param_name(balloon_param q);
 
 /* Where q lives in the model (NULL for BALLOON_Q_NONE). */
 double *balloon_param_slot(balloon_model *m, balloon_param q);

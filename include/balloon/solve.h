@@ -65,6 +65,11 @@ int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol);
  * both ways in l0 up to λ_e = 4 (src/solve_all.c). */
 int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count);
 
+/* Index of the balloon in list (sorted by l0) whose Δ0 is nearest delta0;
+ * with use_delta0 = 0 the first, the shortest string. */
+int balloon_nearest_delta0(const balloon_model *m, const balloon_solution *list, int n, int use_delta0,
+                           double delta0);
+
 /* The balloon of p_e = pe nearest to Δ0 = delta0 (with use_delta0 = 0:
  * the shortest string), by the angle scan. */
 int balloon_solve_pe_nearest(balloon_solver *s, double pe, int use_delta0, double delta0,
@@ -74,8 +79,21 @@ int balloon_solve_pe_nearest(balloon_solver *s, double pe, int use_delta0, doubl
  * up to max of them into list, their number into *count. */
 int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count);
 
-/* Residual and its Jacobian ∂R/∂(p_e, α, β, l0) at a shot (for tests and
- * continuation): R has 2 (planar) or 3 components, J is row-major 3 × 4. */
+/* Where p_e, α, β, l0 stand in the columns of a residual's Jacobian. */
+enum { BALLOON_U_PE, BALLOON_U_ALPHA, BALLOON_U_BETA, BALLOON_U_L0 };
+
+/* Which components of r(l0) the residual holds: x, z planar; x, y, z with
+ * drag.  Returns their number. */
+int balloon_residual_components(const balloon_model *m, int eq[3]);
+
+/* The residual R = r(l0) − (ρ_e, 0, 0) of a finished shot, in those
+ * components, and (J not NULL) its derivatives by (p_e, α, β, l0) from the
+ * shot's sensitivities (zero for any not asked of the shot) and r'(l0).
+ * The one place a shot becomes a residual.  Returns the row count. */
+int balloon_residual_rows(const balloon_model *m, const balloon_shot_result *res, double R[3],
+                          double J[3][4]);
+
+/* Shoot, then balloon_residual_rows (for tests and continuation). */
 int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4]);
 
 /* (α, β) and (−α, β + π) launch the same string: with drag, rewrite a

@@ -139,24 +139,6 @@ static int parse(int argc, char **argv, request *rq)
   return cli_common_finish(CMD, &rq->c);
 }
 
-/* Brent between a and b, then Newton on the minimally augmented system
- * (exact in every unknown, not only the folding one); the bracket becomes
- * Brent's point and Newton's, whose spread is the location error */
-static int refine(cont_tracer *tr, const cont_point *a, const cont_point *b, int k, cont_located *out)
-{
-  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
-  if (rc != CONT_OK) return rc;
-  cont_point fold;
-  cont_fold_stats st;
-  if (cont_tracer_problem(tr)->fuu && cont_fold_newton(tr, k, &out->at, &fold, &st) == CONT_OK
-      && fabs(fold.u[k] - out->at.u[k]) < 1e-6 * (1.0 + fabs(out->at.u[k]))) {
-    out->lo = out->at;
-    out->hi = fold;
-    out->at = fold;
-  }
-  return CONT_OK;
-}
-
 /* From a point on the curve, step along it (either way) until the
  * tangent's k-th component changes sign, then locate the fold. */
 static int fold_near(cont_tracer *tr, const double *u, const double *dir, int k, cont_located *out)
@@ -170,7 +152,7 @@ static int fold_near(cont_tracer *tr, const double *u, const double *dir, int k,
     for (int step = 0; step < 60; step++) {
       if (cont_tracer_step(tr) != CONT_OK) break;
       const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
-      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) return refine(tr, a, b, k, out);
+      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) return cont_locate_fold(tr, a, b, k, out);
       if (step == 1 && fabs(b->t[k]) > t0) break;   /* going away from it: turn round */
     }
   }
@@ -219,7 +201,7 @@ int cmd_folds(int argc, char **argv)
     for (int i = 0; i < 4000 && !found; i++) {
       if (cont_tracer_step(tr) != CONT_OK) break;
       const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
-      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) found = refine(tr, a, b, k, &fold) == CONT_OK;
+      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) found = cont_locate_fold(tr, a, b, k, &fold) == CONT_OK;
       if (balloon_model_eyelet_stretch(m, b->u[at.pe]) > 30.0) break;
     }
   if (!found) {

@@ -24,10 +24,7 @@ static void usage(FILE *fp)
         "                     [--guess FILE] [--rtol X] [--atol X] [--shape FILE]\n"
         "\n", fp);
   fputs(cli_common_usage, fp);
-  fputs("scene:\n"
-        "  --scene FILE      take options from a scene file (data/scenes/); options given\n"
-        "                    here override it\n"
-        "  --curve NAME      which [curve NAME] of the scene [the first]\n", fp);
+  fputs(scene_usage, fp);
   fputs("what to find:\n"
         "  --delta0 X        undeformed length parameter Δ0 = (l0 − h)/l0 < 1: find p_e,\n"
         "                    on the branch reached from the straight string by letting l0 out\n"
@@ -199,18 +196,6 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
   }
 }
 
-static int by_target(const request *rq, const balloon_solution *list, int n)
-{
-  int best = 0;
-  for (int k = 1; k < n; k++) {
-    if (!rq->has_delta0_guess) break;   /* list is sorted by l0: the shortest first */
-    double dk = fabs(balloon_delta0_of_l0(&rq->c.model, list[k].shot.l0) - rq->delta0_guess);
-    double db = fabs(balloon_delta0_of_l0(&rq->c.model, list[best].shot.l0) - rq->delta0_guess);
-    if (dk < db) best = k;
-  }
-  return best;
-}
-
 static void shape_name(const char *path, int k, char *out, size_t len)
 {
   const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
@@ -281,7 +266,7 @@ static int run(int argc, char **argv)
       if (nsol == 0) st = BALLOON_ENOTFOUND;
     }
     if (st == BALLOON_OK && !rq.all) {
-      list[0] = list[by_target(&rq, list, nsol)];
+      list[0] = list[balloon_nearest_delta0(m, list, nsol, rq.has_delta0_guess, rq.delta0_guess)];
       nsol = 1;
     }
   }

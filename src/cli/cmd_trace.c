@@ -30,10 +30,7 @@ static void usage(FILE *fp)
   fputs("usage: balloon trace [MODEL] --param NAME --from X --to Y [--out DIR] [OPTIONS]\n"
         "\n", fp);
   fputs(cli_common_usage, fp);
-  fputs("scene:\n"
-        "  --scene FILE      take options from a scene file (data/scenes/); options given\n"
-        "                    here override it\n"
-        "  --curve NAME      which [curve NAME] of the scene [the first]\n", fp);
+  fputs(scene_usage, fp);
   fputs("what to trace:\n"
         "  --param NAME      delta0 | l0 | pe, or a model parameter gamma | h | dn | b |\n"
         "                    Lambda | eyelet-radius (then hold --delta0, --l0 or --pe fixed)\n"
@@ -395,19 +392,7 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
     int k = folds[f];
     if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
     cont_located loc;
-    if (cont_locate(t->tr, a, b, cont_test_fold, &k, tol, &loc) != CONT_OK) continue;
-    /* then Newton on the minimally augmented system, from Brent's point:
-     * quadratic, and exact in the other unknowns too (Brent's point is
-     * exact only in the folding one); the spread is then their difference */
-    cont_point fold;
-    cont_fold_stats fst;
-    if (cont_tracer_problem(t->tr)->fuu && cont_fold_newton(t->tr, k, &loc.at, &fold, &fst) == CONT_OK
-        && fabs(fold.u[k] - loc.at.u[k]) < 1e-6 * (1.0 + fabs(loc.at.u[k]))) {
-      loc.lo = loc.at;
-      loc.hi = fold;
-      loc.at = fold;
-      loc.evaluations += fst.evaluations;
-    }
+    if (cont_locate_fold(t->tr, a, b, k, &loc) != CONT_OK) continue;
     add_special(t->log, t->curve, t->rq, "fold", component_name(t, k), &loc, k, branch);
   }
   if ((a->det > 0.0) != (b->det > 0.0)) {

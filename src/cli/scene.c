@@ -351,3 +351,9 @@ int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **))
   scene_free_args(n, v);
   return rc;
 }
+
+const char scene_usage[] =
+  "scene:\n"
+  "  --scene FILE      take options from a scene file (data/scenes/); options given\n"
+  "                    here override it\n"
+  "  --curve NAME      which [curve NAME] of the scene [the first]\n";

@@ -63,6 +63,9 @@ const char *scene_command(const scene *sc);
 int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out);
 void scene_free_args(int argc, char **argv);
 
+/* usage text for --scene and --curve */
+extern const char scene_usage[];
+
 /* run(argc, argv) with a --scene's options put in front (see scene_args). */
 int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **));
 
