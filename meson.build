@@ -12,21 +12,24 @@ m_dep = cc.find_library('m')
 sundials_deps = []
 foreach lib : ['sundials_cvodes', 'sundials_kinsol', 'sundials_nvecserial',
                'sundials_sunmatrixdense', 'sundials_sunlinsoldense',
-               'sundials_sunnonlinsolfixedpoint']
+               'sundials_sunnonlinsolfixedpoint', 'sundials_sunmatrixsparse',
+               'sundials_sunlinsolklu', 'klu']
   sundials_deps += cc.find_library(lib, required: true)
 endforeach
+# sunlinsol_klu.h includes <klu.h>, which Debian puts under suitesparse/
+klu_inc = include_directories('/usr/include/suitesparse')
 if not cc.has_header('cvodes/cvodes.h') or not cc.has_header('kinsol/kinsol.h')
   error('SUNDIALS headers not found: apt-get install libsundials-dev')
 endif
 jansson_dep = dependency('jansson')
 
-inc = include_directories('include', 'continuation', 'src')
+inc = [include_directories('include', 'continuation', 'src'), klu_inc]
 
 continuation_src = files('continuation/newton.c', 'continuation/dense.c',
   'continuation/tracer.c', 'continuation/locate.c')
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/solve.c', 'src/solve_all.c', 'src/profile.c', 'src/curve.c')
+  'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c')
 
 libballoon = library('balloon', balloon_src + continuation_src,
   include_directories: inc,

@@ -253,7 +253,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   if (!nw) return CONT_ENOMEM;
   double u[CONT_MAX_N];
   memcpy(u, start->u, sizeof(double) * n);
-  cont_system sys = {n, fold_f, fold_fdf, &fs};
+  cont_system sys = {n, fold_f, fold_fdf, &fs, NULL};
   cont_newton_opts o = cont_newton_defaults();
   double rs = p->residual_scale ? p->residual_scale(u, p->params) : 1.0;
   o.ftol = rs * cont_tracer_ftol(tr);

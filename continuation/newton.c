@@ -4,7 +4,8 @@
  * Each residual call therefore evaluates fdf and keeps J, keyed by the
  * exact u, and the Jacobian call that follows at the same u is free.
  * KINSetMaxSetupCalls(1) makes every iteration a full Newton step with a
- * fresh Jacobian. */
+ * fresh Jacobian.  Sparse systems go to KLU, which keeps its symbolic
+ * analysis from one Jacobian to the next. */
 #include "newton.h"
 
 #include <math.h>
@@ -15,7 +16,9 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 struct cont_newton {
   int n;
@@ -26,6 +29,8 @@ struct cont_newton {
   SUNLinearSolver LS;
   const cont_system *sys;
   double *u_cached, *J_cached, *F_cached;
+  long nnz;                 /* sparse: the pattern, else 0 */
+  long *colptr, *rowind;
   int cached;
   long evals;
 };
@@ -83,28 +88,44 @@ static int kin_jac(N_Vector U, N_Vector F, SUNMatrix J, void *data, N_Vector t1,
   (void)F; (void)t1; (void)t2;
   cont_newton *nw = data;
   if (eval(nw, N_VGetArrayPointer(U))) return 1;
+  if (nw->nnz) {
+    /* KINSOL zeroes the matrix, pattern included, before each call */
+    sunindextype *ptr = SUNSparseMatrix_IndexPointers(J), *ind = SUNSparseMatrix_IndexValues(J);
+    for (int j = 0; j <= nw->n; j++) ptr[j] = nw->colptr[j];
+    for (long k = 0; k < nw->nnz; k++) ind[k] = nw->rowind[k];
+    memcpy(SUNSparseMatrix_Data(J), nw->J_cached, sizeof(double) * (size_t)nw->nnz);
+    return 0;
+  }
   for (int j = 0; j < nw->n; j++)
     memcpy(SUNDenseMatrix_Column(J, j), nw->J_cached + (size_t)nw->n * j, sizeof(double) * nw->n);
   return 0;
 }
 
-cont_newton *cont_newton_create(int n)
+static cont_newton *create(int n, const cont_pattern *pattern)
 {
   cont_newton *nw = calloc(1, sizeof *nw);
   if (!nw) return NULL;
   nw->n = n;
+  nw->nnz = pattern ? pattern->nnz : 0;
   nw->u_cached = calloc((size_t)n, sizeof(double));
   nw->F_cached = calloc((size_t)n, sizeof(double));
-  nw->J_cached = calloc((size_t)n * n, sizeof(double));
+  nw->J_cached = calloc(pattern ? (size_t)pattern->nnz : (size_t)n * n, sizeof(double));
   if (!nw->u_cached || !nw->F_cached || !nw->J_cached) goto fail;
+  if (pattern) {
+    nw->colptr = malloc(sizeof(long) * (size_t)(n + 1));
+    nw->rowind = malloc(sizeof(long) * (size_t)pattern->nnz);
+    if (!nw->colptr || !nw->rowind) goto fail;
+    memcpy(nw->colptr, pattern->colptr, sizeof(long) * (size_t)(n + 1));
+    memcpy(nw->rowind, pattern->rowind, sizeof(long) * (size_t)pattern->nnz);
+  }
   if (SUNContext_Create(NULL, &nw->ctx) != 0) goto fail;
   nw->u = N_VNew_Serial(n, nw->ctx);
   nw->scale = N_VNew_Serial(n, nw->ctx);
-  nw->J = SUNDenseMatrix(n, n, nw->ctx);
+  nw->J = pattern ? SUNSparseMatrix(n, n, pattern->nnz, CSC_MAT, nw->ctx) : SUNDenseMatrix(n, n, nw->ctx);
   if (!nw->u || !nw->scale || !nw->J) goto fail;
   N_VConst(0.0, nw->u);
   N_VConst(1.0, nw->scale);
-  nw->LS = SUNLinSol_Dense(nw->u, nw->J, nw->ctx);
+  nw->LS = pattern ? SUNLinSol_KLU(nw->u, nw->J, nw->ctx) : SUNLinSol_Dense(nw->u, nw->J, nw->ctx);
   nw->kin = KINCreate(nw->ctx);
   if (!nw->LS || !nw->kin) goto fail;
   if (KINInit(nw->kin, kin_f, nw->u) != KIN_SUCCESS) goto fail;
@@ -121,6 +142,14 @@ fail:
   return NULL;
 }
 
+cont_newton *cont_newton_create(int n) { return create(n, NULL); }
+
+cont_newton *cont_newton_create_sparse(int n, const cont_pattern *pattern)
+{
+  if (!pattern || pattern->nnz <= 0 || pattern->colptr[n] != pattern->nnz) return NULL;
+  return create(n, pattern);
+}
+
 void cont_newton_free(cont_newton *nw)
 {
   if (!nw) return;
@@ -133,6 +162,8 @@ void cont_newton_free(cont_newton *nw)
   free(nw->u_cached);
   free(nw->F_cached);
   free(nw->J_cached);
+  free(nw->colptr);
+  free(nw->rowind);
   free(nw);
 }
 
@@ -149,7 +180,11 @@ static double max_abs(const double *v, int n)
 int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
                       const cont_newton_opts *opts, cont_newton_stats *stats)
 {
-  if (sys->n != nw->n) return CONT_EINVAL;
+  if (sys->n != nw->n || (sys->pattern != NULL) != (nw->nnz != 0)) return CONT_EINVAL;
+  if (sys->pattern && (sys->pattern->nnz != nw->nnz
+                       || memcmp(sys->pattern->colptr, nw->colptr, sizeof(long) * (size_t)(nw->n + 1))
+                       || memcmp(sys->pattern->rowind, nw->rowind, sizeof(long) * (size_t)nw->nnz)))
+    return CONT_EINVAL;
   cont_newton_opts o = opts ? *opts : cont_newton_defaults();
   nw->sys = sys;
   nw->cached = 0;

@@ -2,7 +2,8 @@
  * system's exact Jacobian (never a difference quotient).
  *
  * One opaque handle per size, reused across solves: create, solve any
- * number of times, free. */
+ * number of times, free.  A dense handle solves with LU (SUNDIALS dense);
+ * a sparse one, made for one sparsity pattern, with KLU. */
 #ifndef CONT_NEWTON_H
 #define CONT_NEWTON_H
 
@@ -27,6 +28,9 @@ typedef struct cont_newton cont_newton;
 
 cont_newton_opts cont_newton_defaults(void);
 cont_newton *cont_newton_create(int n);
+
+/* A handle for systems with this pattern (copied); J by KLU. */
+cont_newton *cont_newton_create_sparse(int n, const cont_pattern *pattern);
 void cont_newton_free(cont_newton *nw);
 
 /* Solve F(u) = 0 from the guess in u; on CONT_OK u holds the solution.
@@ -35,7 +39,8 @@ int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
                       const cont_newton_opts *opts, cont_newton_stats *stats);
 
 /* The Jacobian of the system at the last point evaluated (after a
- * successful cont_newton_solve: at the solution), column-major n × n. */
+ * successful cont_newton_solve: at the solution), column-major n × n
+ * (sparse handles: the nonzeros in pattern order). */
 const double *cont_newton_jacobian(const cont_newton *nw);
 
 #endif

@@ -103,7 +103,7 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   to_weighted(p, u_pred, tr->pred);
   memcpy(v, tr->pred, sizeof(double) * n);
   memcpy(tr->normal, normal, sizeof(double) * n);
-  cont_system sys = {n, bordered_f, bordered_fdf, tr};
+  cont_system sys = {n, bordered_f, bordered_fdf, tr, NULL};
   cont_newton_opts no = cont_newton_defaults();
   double rs = p->residual_scale ? p->residual_scale(u_pred, p->params) : 1.0;
   no.ftol = rs * tr->o.ftol;

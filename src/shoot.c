@@ -342,6 +342,58 @@ fail:
   return BALLOON_ENOMEM;
 }
 
+typedef struct {
+  int n_grid;              /* sampled mode: grid points, else 0 */
+  balloon_sample_fn fn;
+  void *ctx;
+  int stop_at_ground;
+  double *l1;              /* sampled mode: deformed length ∫ λ ds */
+  balloon_shot_second *second;   /* second-order shot: v and its outputs */
+  const double *seg_y0;          /* a segment: its start state (shot->l0 is its length) */
+  int seg_ncols;                 /* a segment: its sensitivity columns */
+  const double (*seg_S0)[6];
+  const double *seg_dLambda;
+  balloon_segment_result *seg;   /* a segment: its outputs */
+} run_opts;
+
+int balloon_launch_state(const balloon_model *m, const balloon_shot *shot, double y[6], double dy[3][6])
+{
+  const bool planar = balloon_model_planar(m);
+  const int n = planar ? 4 : 6;
+  double ca = cos(shot->alpha), sa = sin(shot->alpha);
+  double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta);
+  const double pe = shot->pe;
+  /* full 6-vectors T(0) = p_e (sin α cos β, sin α sin β, −cos α), then
+   * packed to the planar layout if needed */
+  double full[4][6] = {{0.0, 0.0, m->h, pe * sa * cb, pe * sa * sb, -pe * ca},
+                       {0.0, 0.0, 0.0, sa * cb, sa * sb, -ca},
+                       {0.0, 0.0, 0.0, pe * ca * cb, pe * ca * sb, pe * sa},
+                       {0.0, 0.0, 0.0, -pe * sa * sb, pe * sa * cb, 0.0}};
+  static const int pack[4] = {0, 2, 3, 5};
+  for (int i = 0; i < n; i++) {
+    y[i] = planar ? full[0][pack[i]] : full[0][i];
+    if (dy)
+      for (int k = 0; k < 3; k++) dy[k][i] = planar ? full[1 + k][pack[i]] : full[1 + k][i];
+  }
+  if (dy && planar)
+    for (int i = 0; i < n; i++) dy[2][i] = 0.0;
+  return n;
+}
+
+/* The material of a shot with eyelet tension pe, and the root at the kink. */
+static void prepare_material(balloon_shooter *sh, double pe, bool want_db)
+{
+  const balloon_model *m = sh->model;
+  sh->n = balloon_model_states(m);
+  sh->rhs.mat = balloon_model_material(m, pe);
+  sh->rhs.mat.want_db = want_db;
+  sh->rhs.lambda_guess = 0.0;
+  sh->rhs_status = BALLOON_OK;
+  sh->cache_valid = 0;
+  sh->nroots = 0;
+  if (m->lambda_mode != BALLOON_LAMBDA_EYELET && (m->b > 0.0 || want_db)) sh->roots[sh->nroots++] = ROOT_KINK;
+}
+
 /* Resolve Λ, the sensitivity columns and the initial state. */
 static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
                     double *y0, double S0[][MAX_STATES])
@@ -349,25 +401,11 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
   const balloon_model *m = sh->model;
   const bool planar = balloon_model_planar(m);
   const bool eyelet = m->lambda_mode == BALLOON_LAMBDA_EYELET;
-  sh->n = planar ? 4 : 6;
-  sh->rhs.mat = balloon_model_material(m, shot->pe);
-  sh->rhs.mat.want_db = (mask & BALLOON_SENS_BIT(BALLOON_D_B)) != 0;
-  sh->rhs.lambda_guess = 0.0;
-  sh->rhs_status = BALLOON_OK;
-  sh->cache_valid = 0;
+  prepare_material(sh, shot->pe, (mask & BALLOON_SENS_BIT(BALLOON_D_B)) != 0);
   balloon_eyelet_stretch es = {0};
   if (eyelet) es = balloon_eyelet_stretch_of(m->gamma, shot->pe);
-
-  double ca = cos(shot->alpha), sa = sin(shot->alpha);
-  double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta);
-  double dir[3] = {sa * cb, sa * sb, -ca};
-  double dalpha[3] = {ca * cb, ca * sb, sa};
-  double dbeta[3] = {-sa * sb, sa * cb, 0.0};
-  double pe = shot->pe;
-
-  /* full 6-vector, then packed to the planar layout if needed */
-  double full[MAX_STATES] = {0.0, 0.0, m->h, pe * dir[0], pe * dir[1], pe * dir[2]};
-  const int pack[4] = {0, 2, 3, 5};
+  double dy0[3][6];
+  balloon_launch_state(m, shot, y0, dy0);
 
   sh->ns = 0;
   for (int q = 0; q < BALLOON_NSENS; q++) {
@@ -376,23 +414,19 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
     int k = sh->ns++;
     sh->q_of[k] = (balloon_sens)q;
     balloon_sens_term t = {0.0, 0.0, 0.0, false};
-    double s0[MAX_STATES] = {0};
+    for (int i = 0; i < sh->n; i++) S0[k][i] = 0.0;
     switch ((balloon_sens)q) {
     case BALLOON_D_PE:
-      for (int i = 0; i < 3; i++) s0[3 + i] = dir[i];
+      memcpy(S0[k], dy0[0], sizeof(double) * sh->n);
       if (eyelet) t.Lambda = es.dpe;
       break;
-    case BALLOON_D_ALPHA:
-      for (int i = 0; i < 3; i++) s0[3 + i] = pe * dalpha[i];
-      break;
-    case BALLOON_D_BETA:
-      for (int i = 0; i < 3; i++) s0[3 + i] = pe * dbeta[i];
-      break;
+    case BALLOON_D_ALPHA: memcpy(S0[k], dy0[1], sizeof(double) * sh->n); break;
+    case BALLOON_D_BETA: memcpy(S0[k], dy0[2], sizeof(double) * sh->n); break;
     case BALLOON_D_GAMMA:
       t.gamma = 1.0;
       if (eyelet) t.Lambda = es.dgamma;
       break;
-    case BALLOON_D_H: s0[2] = 1.0; break;
+    case BALLOON_D_H: S0[k][planar ? 1 : 2] = 1.0; break;
     case BALLOON_D_DN: t.dn = true; break;
     case BALLOON_D_B: t.b = 1.0; break;
     case BALLOON_D_LAMBDA:
@@ -401,12 +435,21 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
     case BALLOON_NSENS: break;
     }
     sh->term[k] = t;
-    for (int i = 0; i < sh->n; i++) S0[k][i] = planar ? s0[pack[i]] : s0[i];
   }
-  for (int i = 0; i < sh->n; i++) y0[i] = planar ? full[pack[i]] : full[i];
+}
 
-  sh->nroots = 0;
-  if (!eyelet && (m->b > 0.0 || sh->rhs.mat.want_db)) sh->roots[sh->nroots++] = ROOT_KINK;
+/* A segment's columns, as given. */
+static void prepare_segment(balloon_shooter *sh, double pe, const double *y, const run_opts *o,
+                            double *y0, double S0[][MAX_STATES])
+{
+  prepare_material(sh, pe, false);
+  memcpy(y0, y, sizeof(double) * sh->n);
+  sh->ns = o->seg_ncols;
+  for (int k = 0; k < sh->ns; k++) {
+    memcpy(S0[k], o->seg_S0[k], sizeof(double) * sh->n);
+    balloon_sens_term t = {0.0, 0.0, o->seg_dLambda ? o->seg_dLambda[k] : 0.0, false};
+    sh->term[k] = t;
+  }
 }
 
 /* Load y0 and S0 into the instance and restart CVODE at s. */
@@ -477,14 +520,6 @@ static void to_space(int n, const double *y, double *r, double *T)
   }
 }
 
-typedef struct {
-  int n_grid;              /* sampled mode: grid points, else 0 */
-  balloon_sample_fn fn;
-  void *ctx;
-  int stop_at_ground;
-  double *l1;              /* sampled mode: deformed length ∫ λ ds */
-  balloon_shot_second *second;   /* second-order shot: v and its outputs */
-} run_opts;
 
 static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind kind,
                 const run_opts *o)
@@ -510,7 +545,10 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
     return BALLOON_EINVAL;
-  prepare(sh, shot, mask, y0, S0);
+  if (o->seg_y0)
+    prepare_segment(sh, shot->pe, o->seg_y0, o, y0, S0);
+  else
+    prepare(sh, shot, mask, y0, S0);
   sh->np2 = 0;
   if (o->second) {
     /* columns 0..np−1 are S_pe, S_α (, S_β) from prepare; append the Z_j */
@@ -628,6 +666,16 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     CVodeGetQuad(in->cv, &sq, in->q);
     *o->l1 = NV_Ith_S(in->q, 0);
   }
+  if (o->seg) {
+    balloon_segment_result *g = o->seg;
+    double S[BALLOON_NSENS][MAX_STATES];
+    current(sh, in, g->y, S);
+    balloon_local loc;
+    st = balloon_rhs_eval(&sh->rhs, g->y, &loc, g->f);
+    if (st != BALLOON_OK) return st;
+    for (int k = 0; k < sh->ns; k++) memcpy(g->S[k], S[k], sizeof(double) * sh->n);
+    g->steps = steps;
+  }
 
   if (out) {
     double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES], yd[MAX_STATES];
@@ -687,6 +735,22 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
   int st = run(sh, shot, mask, &o, out);
   sh->np2 = 0;
   return st;
+}
+
+int balloon_shoot_segment(balloon_shooter *sh, double pe, const double *y0, double length, int ncols,
+                          const double (*S0)[6], const double *dLambda, balloon_segment_result *out)
+{
+  if (ncols < 0 || ncols > BALLOON_NSENS || (ncols > 0 && !S0)) return BALLOON_EINVAL;
+  for (int i = 0; i < balloon_model_states(sh->model); i++)
+    if (!isfinite(y0[i])) return BALLOON_EINVAL;
+  balloon_shot shot = {pe, 0.0, 0.0, length};
+  run_opts o = {0};
+  o.seg_y0 = y0;
+  o.seg_ncols = ncols;
+  o.seg_S0 = S0;
+  o.seg_dLambda = dLambda;
+  o.seg = out;
+  return run(sh, &shot, 0, &o, NULL);
 }
 
 int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
+#include "multishoot.h"
 #include "newton.h"
 
 enum { U_PE = BALLOON_U_PE, U_ALPHA = BALLOON_U_ALPHA, U_BETA = BALLOON_U_BETA, U_L0 = BALLOON_U_L0, NU };
@@ -18,6 +19,9 @@ struct balloon_solver {
   cont_newton *newton[4];        /* by system size 2 or 3 */
   double rtol, atol, ftol;
   double l0_max;
+  balloon_shooting shooting;
+  int segments;
+  double max_growth;
 
   /* the reduced system being solved */
   double full[NU];
@@ -41,6 +45,7 @@ balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_metho
     return NULL;
   }
   s->l0_max = 0.0;
+  balloon_solver_set_shooting(s, BALLOON_SHOOTING_SINGLE, 0, 0.0);
   balloon_solver_set_tolerances(s, 1e-8, 1e-10, 0.0);
   return s;
 }
@@ -72,6 +77,36 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
 }
 
 void balloon_solver_set_l0_max(balloon_solver *s, double l0_max) { s->l0_max = l0_max; }
+
+void balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth)
+{
+  s->shooting = mode;
+  s->segments = segments >= 2 ? segments : 8;
+  s->max_growth = max_growth > 0.0 ? max_growth : 100.0;
+}
+
+balloon_shooting balloon_solver_shooting(const balloon_solver *s) { return s->shooting; }
+
+const char *balloon_shooting_why_name(balloon_shooting_why why)
+{
+  switch (why) {
+  case BALLOON_WHY_SINGLE: return "single shooting";
+  case BALLOON_WHY_REQUESTED: return "requested";
+  case BALLOON_WHY_GROWTH: return "single shooting's growth above --max-growth";
+  case BALLOON_WHY_NOCONV: return "single shooting did not converge";
+  }
+  return "?";
+}
+
+const char *balloon_shooting_name(balloon_shooting mode)
+{
+  switch (mode) {
+  case BALLOON_SHOOTING_SINGLE: return "single";
+  case BALLOON_SHOOTING_MULTIPLE: return "multiple";
+  case BALLOON_SHOOTING_AUTO: return "auto";
+  }
+  return "?";
+}
 
 static balloon_shot shot_of(const balloon_solver *s, const double *full)
 {
@@ -173,21 +208,17 @@ static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot
   s->neq = balloon_residual_components(&s->model, eq);
 }
 
-static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *sol, int max_iter)
+/* Newton's stopping rules for a solve near shot, u the unknowns (n). */
+static cont_newton_opts newton_opts(const balloon_solver *s, const balloon_shot *shot, const double *u,
+                                    int n, int max_iter)
 {
-  setup_reduced(s, fix, &sol->shot);
-  const int n = s->nact;
-  if (!s->newton[n] && !(s->newton[n] = cont_newton_create(n))) return BALLOON_ENOMEM;
-  double u[3];
-  for (int j = 0; j < n; j++) u[j] = s->full[s->active[j]];
-  cont_system sys = {n, reduced_f, reduced_fdf, s};
   cont_newton_opts o = cont_newton_defaults();
   /* positions carry an integration error of about rtol times the deformed
    * length of the string (λ_e l0, hundreds at high stretch) */
   double size = 1.0;
-  if (sol->shot.pe > 0.0 && sol->shot.l0 > 0.0) {
-    double le = balloon_model_eyelet_stretch(&s->model, sol->shot.pe);
-    if (isfinite(le)) size = fmax(1.0, le * sol->shot.l0 / 10.0);
+  if (shot->pe > 0.0 && shot->l0 > 0.0) {
+    double le = balloon_model_eyelet_stretch(&s->model, shot->pe);
+    if (isfinite(le)) size = fmax(1.0, le * shot->l0 / 10.0);
   }
   o.ftol = size * s->ftol;
   o.accept = size * fmax(100.0 * s->ftol, 10.0 * s->rtol);
@@ -199,6 +230,32 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   for (int j = 0; j < n; j++) unorm += u[j] * u[j];
   o.max_step = 0.5 * (1.0 + sqrt(unorm));
   o.steptol = 1e-2 * s->ftol * (1.0 + sqrt(unorm));
+  return o;
+}
+
+/* The growth G of solve.h from a residual Jacobian J[i][BALLOON_U_*]. */
+static double growth_of(const balloon_solver *s, const balloon_shot *x, const double J[3][4], const int *cols,
+                        int ncols)
+{
+  double le = balloon_model_eyelet_stretch(&s->model, x->pe);
+  double L = fmax(1.0, (isfinite(le) ? le : 1.0) * x->l0), G = 0.0;
+  for (int c = 0; c < ncols; c++) {
+    const int j = cols[c];
+    const double sigma = j == U_PE ? x->pe : j == U_L0 ? x->l0 : 1.0;
+    for (int i = 0; i < s->neq; i++) G = fmax(G, sigma * fabs(J[i][j]) / L);
+  }
+  return G;
+}
+
+static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *sol, int max_iter)
+{
+  setup_reduced(s, fix, &sol->shot);
+  const int n = s->nact;
+  if (!s->newton[n] && !(s->newton[n] = cont_newton_create(n))) return BALLOON_ENOMEM;
+  double u[3];
+  for (int j = 0; j < n; j++) u[j] = s->full[s->active[j]];
+  cont_system sys = {n, reduced_f, reduced_fdf, s, NULL};
+  cont_newton_opts o = newton_opts(s, &sol->shot, u, n, max_iter);
   cont_newton_stats stats;
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
@@ -209,17 +266,97 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   sol->steps += steps1 - steps0;
   sol->newton_iterations = stats.iterations;
   sol->residual = stats.residual;
+  sol->segments = 1;
+  sol->why = BALLOON_WHY_SINGLE;
+  sol->growth = NAN;
   if (st != CONT_OK)
     return st == CONT_EFUNC && s->status != BALLOON_OK ? s->status : BALLOON_ENOCONV;
   for (int j = 0; j < n; j++) s->full[s->active[j]] = u[j];
   sol->shot = shot_of(s, s->full);
   if (!(sol->shot.pe > 0.0) || !(sol->shot.l0 > 0.0)) return BALLOON_ENOCONV;
+  /* the Jacobian at the answer is at hand: measure the growth */
+  const double *Jr = cont_newton_jacobian(s->newton[n]);
+  if (Jr) {
+    double J[3][4] = {{0}};
+    for (int i = 0; i < s->neq; i++)
+      for (int j = 0; j < n; j++) J[i][s->active[j]] = Jr[i + s->neq * j];
+    sol->growth = growth_of(s, &sol->shot, (const double(*)[4])J, s->active, n);
+  }
   return BALLOON_OK;
+}
+
+double balloon_solver_growth(balloon_solver *s, balloon_fix fix, const balloon_shot *x)
+{
+  double R[3], J[3][4];
+  if (balloon_residual(s, x, R, J) != BALLOON_OK) return NAN;
+  setup_reduced(s, fix, x);
+  return growth_of(s, x, (const double(*)[4])J, s->active, s->nact);
+}
+
+int balloon_solver_newton_single(balloon_solver *s, balloon_fix fix, balloon_solution *sol)
+{
+  return newton_budget(s, fix, sol, 30);
+}
+
+/* Multiple shooting from sol->shot, then one single shot from the launch
+ * found: its end residual and growth go into the report. */
+static int newton_multiple(balloon_solver *s, balloon_fix fix, balloon_solution *sol, balloon_shooting_why why)
+{
+  setup_reduced(s, fix, &sol->shot);
+  double u[3];
+  for (int j = 0; j < s->nact; j++) u[j] = s->full[s->active[j]];
+  cont_newton_opts o = newton_opts(s, &sol->shot, u, s->nact, 40);
+  long shots0, steps0, shots1, steps1;
+  balloon_shooter_counts(s->sh, &shots0, &steps0);
+  balloon_multishoot_stats ms;
+  int st = balloon_multishoot_newton(s->sh, &s->model, fix, s->segments, &o, sol, &ms);
+  sol->segments = s->segments;
+  sol->why = why;
+  sol->growth = NAN;
+  sol->single_residual = NAN;
+  sol->continuity = NAN;
+  if (st == BALLOON_OK) {
+    sol->continuity = ms.continuity;
+    double R[3], J[3][4];
+    if (balloon_residual(s, &sol->shot, R, J) == BALLOON_OK) {
+      setup_reduced(s, fix, &sol->shot);
+      sol->growth = growth_of(s, &sol->shot, (const double(*)[4])J, s->active, s->nact);
+      sol->single_residual = 0.0;
+      for (int i = 0; i < s->neq; i++) sol->single_residual = fmax(sol->single_residual, fabs(R[i]));
+    }
+  }
+  balloon_shooter_counts(s->sh, &shots1, &steps1);
+  sol->shots += shots1 - shots0;
+  sol->steps += steps1 - steps0;
+  return st;
 }
 
 int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *sol)
 {
-  return newton_budget(s, fix, sol, 30);
+  switch (s->shooting) {
+  case BALLOON_SHOOTING_SINGLE: return balloon_solver_newton_single(s, fix, sol);
+  case BALLOON_SHOOTING_MULTIPLE: return newton_multiple(s, fix, sol, BALLOON_WHY_REQUESTED);
+  case BALLOON_SHOOTING_AUTO: break;
+  }
+  balloon_solution single = *sol;
+  int st = balloon_solver_newton_single(s, fix, &single);
+  if (st == BALLOON_OK && !(single.growth > s->max_growth)) {
+    *sol = single;
+    return BALLOON_OK;
+  }
+  /* from single shooting's answer when it has one, else from the guess */
+  balloon_solution multi = st == BALLOON_OK ? single : *sol;
+  if (st != BALLOON_OK) {
+    multi.shots = single.shots;
+    multi.steps = single.steps;
+  }
+  int ms = newton_multiple(s, fix, &multi, st == BALLOON_OK ? BALLOON_WHY_GROWTH : BALLOON_WHY_NOCONV);
+  if (ms == BALLOON_OK || st != BALLOON_OK) {
+    *sol = multi;
+    return ms;
+  }
+  *sol = single;        /* multiple shooting failed where single converged: keep single's */
+  return BALLOON_OK;
 }
 
 /* ---- natural-parameter stepping ---------------------------------------- */
@@ -339,7 +476,7 @@ int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol)
   sol->shot.alpha = atan2(m->eyelet_radius, m->h);
   sol->shot.beta = 0.0;
   sol->shot.l0 = l0_start;
-  int st = balloon_solver_newton(s, BALLOON_FIX_L0, sol);
+  int st = balloon_solver_newton_single(s, BALLOON_FIX_L0, sol);
   if (st != BALLOON_OK) return st;
   if (l0_start < l0) st = balloon_solver_step(s, BALLOON_FIX_L0, l0, sol);
   if (st == BALLOON_OK) balloon_shot_canonical(m, &sol->shot);
@@ -417,7 +554,7 @@ static void refine(balloon_solver *s, double pe, const scan_point *a, const scan
   sol.shot.alpha = a->alpha + w * (b->alpha - a->alpha);
   sol.shot.beta = -(w < 0.5 ? a->azimuth : b->azimuth);
   sol.shot.l0 = a->s_ground + w * (b->s_ground - a->s_ground);
-  if (balloon_solver_newton(s, BALLOON_FIX_PE, &sol) != BALLOON_OK) return;
+  if (balloon_solver_newton_single(s, BALLOON_FIX_PE, &sol) != BALLOON_OK) return;
   balloon_shot_canonical(&s->model, &sol.shot);
   if (*found < max && !already_found(list, *found, &sol)) list[(*found)++] = sol;
 }

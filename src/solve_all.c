@@ -93,7 +93,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
               balloon_curve_unpack(curve, loc.at.u, &x.shot);
               x.shot.l0 = l0;
               /* polish on the exact length with the solver's own Newton */
-              if (balloon_solver_newton(s, BALLOON_FIX_L0, &x) == BALLOON_OK) {
+              if (balloon_solver_newton_single(s, BALLOON_FIX_L0, &x) == BALLOON_OK) {
                 balloon_shot_canonical(m, &x.shot);
                 add(list, max, count, &x, fmax(1e-6, 1e3 * balloon_solver_rtol(s)));
               }

@@ -105,6 +105,30 @@ int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,
 int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
                           balloon_sample_fn fn, void *ctx, double *l1);
 
+/* Multiple shooting's pieces (src/multishoot.c).  The state vector y is
+ * the model's own: (x, z, Tx, Tz) planar, (x, y, z, Tx, Ty, Tz) with drag. */
+
+/* The launch state y(0) of a shot and its derivatives dy[k] = ∂y(0)/∂u_k
+ * for u = (p_e, α, β).  Returns the state count n. */
+int balloon_launch_state(const balloon_model *m, const balloon_shot *shot, double y[6], double dy[3][6]);
+
+typedef struct {
+  double y[6];         /* end state */
+  double f[6];         /* y' at the end: ∂y(end)/∂(length) */
+  double S[BALLOON_NSENS][6];   /* the sensitivity columns at the end */
+  long steps;
+} balloon_segment_result;
+
+/* Integrate the state y0 over the given length of undeformed string, with
+ * the material of eyelet tension pe, and ncols ≤ BALLOON_NSENS sensitivity
+ * columns: column k starts at S0[k] and has ∂f/∂Λ · dLambda[k] as its
+ * parametric term (dLambda NULL: none).  The identity as S0 gives the
+ * state-transition matrix; S0 = ∂y0/∂q (with dLambda = dλ_e/dp_e for q =
+ * p_e when Λ = λ_e) the derivatives of a shot by its launch.  The ODEs are
+ * autonomous in s: a segment need not know where on the string it starts. */
+int balloon_shoot_segment(balloon_shooter *sh, double pe, const double *y0, double length, int ncols,
+                          const double (*S0)[6], const double *dLambda, balloon_segment_result *out);
+
 /* Counters since creation: shots and integrator steps. */
 void balloon_shooter_counts(const balloon_shooter *sh, long *shots, long *steps);
 

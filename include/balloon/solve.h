@@ -15,7 +15,13 @@
  *  - balloon_solve_pe: scan the launch angle α at the given p_e, shooting
  *    down to the rotating eyelet's plane, and refine every root (with drag:
  *    from the drag-free roots, stepping d_n up to its value);
- *  - balloon_solver_newton / balloon_solver_step: from a given guess. */
+ *  - balloon_solver_newton / balloon_solver_step: from a given guess.
+ *
+ * The strategies shoot once over the whole string (single shooting); the
+ * final Newton of balloon_solver_newton may instead cut the string into
+ * segments (multiple shooting, src/multishoot.c): on request, or
+ * automatically when single shooting amplifies perturbations of the
+ * launch too much or does not converge. */
 #ifndef BALLOON_SOLVE_H
 #define BALLOON_SOLVE_H
 
@@ -27,11 +33,31 @@ typedef enum {
   BALLOON_FIX_PE    /* p_e given; unknowns α (, β), l0 */
 } balloon_fix;
 
+typedef enum {
+  BALLOON_SHOOTING_SINGLE,    /* one shot over the whole string */
+  BALLOON_SHOOTING_MULTIPLE,  /* always M segments */
+  BALLOON_SHOOTING_AUTO       /* single, unless ill-conditioned or not converging */
+} balloon_shooting;
+
+/* Why the final Newton used the shooting it did. */
+typedef enum {
+  BALLOON_WHY_SINGLE,         /* single shooting, well conditioned (or asked for) */
+  BALLOON_WHY_REQUESTED,      /* multiple shooting was asked for */
+  BALLOON_WHY_GROWTH,         /* auto: single shooting's growth exceeded the limit */
+  BALLOON_WHY_NOCONV          /* auto: single-shooting Newton did not converge */
+} balloon_shooting_why;
+
 typedef struct {
   balloon_shot shot;       /* the balloon: p_e, α, β, l0 */
   int newton_iterations;   /* of the final Newton solve */
   double residual;         /* max |R_i| at the solution */
   long shots, steps;       /* work spent on the whole solve */
+  /* how the final Newton shot (balloon_solver_newton) */
+  int segments;            /* 1: single shooting; M: multiple shooting */
+  balloon_shooting_why why;
+  double growth;           /* single shooting's amplification at the answer (NaN: not measured) */
+  double single_residual;  /* multiple shooting: one shot's end residual from the launch found */
+  double continuity;       /* multiple shooting: largest continuity defect */
 } balloon_solution;
 
 typedef struct balloon_solver balloon_solver;
@@ -51,8 +77,30 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
 /* Largest undeformed length the p_e scan explores (default 4h). */
 void balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
 
-/* Newton from sol->shot, holding l0 or p_e at its value there. */
+/* How balloon_solver_newton shoots (default: single).  segments ≥ 2 is M
+ * for multiple shooting (0: 8); auto switches to it when the growth
+ * (balloon_solution.growth) exceeds max_growth (≤ 0: 100) or when single
+ * shooting does not converge.  The growth is
+ *   G = max_j σ_j max_i |∂R_i/∂u_j| / max(1, λ_e l0),
+ * σ = p_e, 1, 1, l0 for u = p_e, α, β, l0: how much a relative change of a
+ * launch unknown moves the far end, relative to the string's length
+ * (about 1 for a straight string; measured 1–3 on the paper's curves). */
+void balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth);
+const char *balloon_shooting_name(balloon_shooting mode);
+balloon_shooting balloon_solver_shooting(const balloon_solver *s);
+const char *balloon_shooting_why_name(balloon_shooting_why why);
+
+/* The growth G at the balloon x (one shot with sensitivities); NaN if the
+ * shot fails.  fix says which launch unknowns count, as in Newton. */
+double balloon_solver_growth(balloon_solver *s, balloon_fix fix, const balloon_shot *x);
+
+/* Newton from sol->shot, holding l0 or p_e at its value there, with the
+ * solver's shooting (sol->segments and sol->why tell which was used). */
 int balloon_solver_newton(balloon_solver *s, balloon_fix fix, balloon_solution *sol);
+
+/* The same by single shooting, whatever the solver's shooting; sets
+ * sol->growth.  The strategies use it. */
+int balloon_solver_newton_single(balloon_solver *s, balloon_fix fix, balloon_solution *sol);
 
 /* From a solution, step the fixed quantity (l0 or p_e) to target. */
 int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, balloon_solution *sol);

@@ -38,6 +38,12 @@ static void usage(FILE *fp)
         "  --crossings K     with --pe: only the family whose string crosses the axis K times\n"
         "  --l0-max X        with --pe: longest string the scan explores [4h]\n"
         "  --guess FILE      start Newton from a previous solve's JSON, then step to the target\n"
+        "shooting (the final Newton; the search itself shoots once over the string):\n"
+        "  --shooting S      single | multiple | auto [single]: auto cuts the string into\n"
+        "                    segments when single shooting's growth exceeds --max-growth\n"
+        "                    or its Newton does not converge\n"
+        "  --segments M      segments of multiple shooting, 2..256 [8]\n"
+        "  --max-growth G    auto's limit on the growth of single shooting [100]\n"
         "output:\n"
         "  --shape FILE      write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)\n"
         "  --shape-points N  uniform samples in the shape [201]\n", fp);
@@ -50,11 +56,14 @@ typedef struct {
   const char *guess_path, *shape_path;
   long shape_points;
   long crossings;          /* with --pe: keep the family with this many axis crossings (−1: any) */
+  balloon_shooting shooting;
+  long segments;
+  double max_growth;
 } request;
 
 enum {
   O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_ALL, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
-  O_L0_MAX, O_CROSSINGS, O_HELP
+  O_L0_MAX, O_CROSSINGS, O_SHOOTING, O_SEGMENTS, O_MAX_GROWTH, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -69,6 +78,9 @@ static const struct option long_opts[] = {
   {"shape-points", required_argument, NULL, O_SHAPE_POINTS},
   {"l0-max", required_argument, NULL, O_L0_MAX},
   {"crossings", required_argument, NULL, O_CROSSINGS},
+  {"shooting", required_argument, NULL, O_SHOOTING},
+  {"segments", required_argument, NULL, O_SEGMENTS},
+  {"max-growth", required_argument, NULL, O_MAX_GROWTH},
   {"help", no_argument, NULL, O_HELP},
   {"scene", required_argument, NULL, 1},
   {"curve", required_argument, NULL, 1},
@@ -82,6 +94,8 @@ static int parse(int argc, char **argv, request *rq)
   cli_common_init(&rq->c);
   rq->shape_points = 201;
   rq->crossings = -1;
+  rq->segments = 8;
+  rq->max_growth = 100.0;
   opterr = 0;
   optind = 1;
   int c, idx;
@@ -112,6 +126,21 @@ static int parse(int argc, char **argv, request *rq)
     case O_ALL: rq->all = 1; break;
     case O_CROSSINGS:
       if (!cli_int(CMD, "--crossings", optarg, 0, 1000, &rq->crossings)) return -1;
+      break;
+    case O_SHOOTING:
+      if (strcmp(optarg, "single") == 0) rq->shooting = BALLOON_SHOOTING_SINGLE;
+      else if (strcmp(optarg, "multiple") == 0) rq->shooting = BALLOON_SHOOTING_MULTIPLE;
+      else if (strcmp(optarg, "auto") == 0) rq->shooting = BALLOON_SHOOTING_AUTO;
+      else {
+        cli_error(CMD, "--shooting: expected single, multiple or auto, got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_SEGMENTS:
+      if (!cli_int(CMD, "--segments", optarg, 2, 256, &rq->segments)) return -1;
+      break;
+    case O_MAX_GROWTH:
+      if (!cli_positive(CMD, "--max-growth", optarg, &rq->max_growth)) return -1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;
     case O_SHAPE: rq->shape_path = optarg; break;
@@ -232,6 +261,7 @@ static int run(int argc, char **argv)
     return EXIT_NOSOLVE;
   }
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
+  balloon_solver_set_shooting(s, rq.shooting, (int)rq.segments, rq.max_growth);
   if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
   const balloon_model *m = balloon_solver_model(s);
 
@@ -270,6 +300,22 @@ static int run(int argc, char **argv)
       nsol = 1;
     }
   }
+  /* the final Newton with the shooting asked for (the search shot once
+   * over the string; --guess has been through it already) */
+  const balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+  for (int k = 0; k < nsol && st == BALLOON_OK && !rq.guess_path; k++) {
+    if (rq.shooting == BALLOON_SHOOTING_SINGLE) {
+      list[k].segments = 1;
+      list[k].why = BALLOON_WHY_SINGLE;
+      list[k].growth = balloon_solver_growth(s, fix, &list[k].shot);
+    } else {
+      balloon_solution x = list[k];
+      st = balloon_solver_newton(s, fix, &x);
+      x.shots += list[k].shots;
+      x.steps += list[k].steps;
+      list[k] = x;
+    }
+  }
   double seconds = cli_now() - t0;
   if (st != BALLOON_OK) {
     explain(&rq, st, &list[0]);
@@ -286,7 +332,6 @@ static int run(int argc, char **argv)
   balloon_solver_set_tolerances(s, rt, 1e-2 * rt, 0.0);
   for (int k = 0; k < nsol; k++) {
     balloon_solution x = list[k];
-    balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
     if (balloon_solver_newton(s, fix, &x) == BALLOON_OK) {
       balloon_shot_canonical(m, &x.shot);
       tight[k] = x.shot;

@@ -73,6 +73,18 @@ json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
     json_object_set_new(par, "Lambda", json_real(m->Lambda));
   json_object_set_new(j, "parameters", par);
 
+  json_t *sh = json_object();
+  json_object_set_new(sh, "method", json_string(sol->segments > 1 ? "multiple" : "single"));
+  json_object_set_new(sh, "segments", json_integer(sol->segments > 1 ? sol->segments : 1));
+  json_object_set_new(sh, "reason", json_string(balloon_shooting_why_name(sol->why)));
+  if (isfinite(sol->growth)) json_object_set_new(sh, "growth", json_real(sol->growth));
+  if (sol->segments > 1) {
+    if (isfinite(sol->continuity)) json_object_set_new(sh, "continuity", json_real(sol->continuity));
+    if (isfinite(sol->single_residual))
+      json_object_set_new(sh, "single_shot_residual", json_real(sol->single_residual));
+  }
+  json_object_set_new(j, "shooting", sh);
+
   json_t *cost = json_object();
   json_object_set_new(cost, "rtol", json_real(meta->rtol));
   json_object_set_new(cost, "atol", json_real(meta->atol));
