@@ -3,8 +3,9 @@
 
 For a planar and a drag balloon at fixed Δ0, the folds of a planar and a drag
 curve, and the whole drag curve, the error against a run at --accuracy max (and
-the first integral's drift) against the time, for each preset and both
-sensitivity methods. Prints a markdown table; with --csv DIR also writes
+the first integral's drift) against the time, for each preset, both
+sensitivity methods, Adams against BDF, single against multiple shooting
+(also on a 30-loop string), and the planar against the 6-state model. Prints a markdown table; with --csv DIR also writes
 DIR/wp-*/branch.csv for `balloon plot`. Run on demand (minutes):
 
     python3 bench/work_precision.py build/balloon [--csv DIR]
@@ -17,13 +18,15 @@ presets = ["fast", "default", "high", "max"]
 tmp = tempfile.mkdtemp()
 
 
-def solve(args, preset, method="variational"):
+def solve(args, preset, method="variational", repeat=5):
+    """method: variational | cvodes, with +bdf (the integrator) or +multiple (multiple shooting)"""
     times, out = [], None
     integ = "bdf" if method.endswith("+bdf") else "adams"
-    method = method.replace("+bdf", "")
-    for _ in range(5):
-        r = subprocess.run([balloon, "solve", *args, "--accuracy", preset, "--method", method, "--integrator", integ],
-                           capture_output=True, text=True, check=True)
+    shooting = "multiple" if method.endswith("+multiple") else "single"
+    method = method.split("+")[0]
+    for _ in range(repeat):
+        r = subprocess.run([balloon, "solve", *args, "--accuracy", preset, "--method", method, "--integrator", integ,
+                            "--shooting", shooting], capture_output=True, text=True, check=True)
         out = json.loads(r.stdout)
         times.append(out["cost"]["seconds"])
     return out, statistics.median(times)
@@ -44,15 +47,23 @@ series = {}
 print("| case | setting | seconds (median) | error | estimate | first-integral drift |")
 print("|---|---|---|---|---|---|")
 full = planar + ["--model", "drag"]   # the same drag-free balloon in the 6-state model
-for name, args in [("planar solve, Δ0 = −0.5", planar), ("same, 6-state model", full),
-                   ("drag solve, Δ0 = −0.5", drag)]:
-    for method in ["variational", "cvodes", "variational+bdf"]:
-        ref, _ = solve(args, "max", method)
+# a long string: the 30-loop balloon of p_e = 5 with h = 50 (l0 ≈ 183); the unknown is l0
+long = ["--pe", "5", "--h", "50", "--delta0-guess", "0.727"]
+all_methods = ["variational", "cvodes", "variational+bdf", "variational+multiple"]
+for name, args, methods, key in [("planar solve, Δ0 = −0.5", planar, all_methods, "pe"),
+                                 ("same, 6-state model", full, all_methods[:3], "pe"),
+                                 ("drag solve, Δ0 = −0.5", drag, all_methods, "pe"),
+                                 ("planar 30-loop string, p_e = 5, h = 50", long,
+                                  ["variational", "variational+multiple"], "l0")]:
+    for method in methods:
+        repeat = 1 if args is long else 5
+        ref, _ = solve(args, "max", method, repeat)
         for p in presets[:-1]:
-            out, t = solve(args, p, method)
-            err = abs(out["pe"] - ref["pe"]) / ref["pe"]
-            est = out["error_estimate"].get("pe", float("nan")) / ref["pe"]
-            print(f"| {name}, {method} | {p} | {t:.5f} | {err:.1e} (p_e, rel.) | {est:.1e} | {out['first_integral_drift']:.1e} |")
+            out, t = solve(args, p, method, repeat)
+            err = abs(out[key] - ref[key]) / ref[key]
+            est = out["error_estimate"].get(key, float("nan")) / ref[key]
+            seg = f", {out['shooting']['segments']} segments" if out["shooting"]["segments"] > 1 else ""
+            print(f"| {name}, {method}{seg} | {p} | {t:.5f} | {err:.1e} ({key}, rel.) | {est:.1e} | {out['first_integral_drift']:.1e} |")
             series.setdefault(f"{name} {method}", []).append((t, err))
 
 curves = [("planar single-loop fold", ["--param", "l0", "--from", "5.9", "--to", "10.3"]),

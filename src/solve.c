@@ -81,7 +81,7 @@ void balloon_solver_set_l0_max(balloon_solver *s, double l0_max) { s->l0_max = l
 void balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth)
 {
   s->shooting = mode;
-  s->segments = segments >= 2 ? segments : 8;
+  s->segments = segments >= 2 ? segments : 0;
   s->max_growth = max_growth > 0.0 ? max_growth : 100.0;
 }
 
@@ -298,6 +298,19 @@ int balloon_solver_newton_single(balloon_solver *s, balloon_fix fix, balloon_sol
   return newton_budget(s, fix, sol, 30);
 }
 
+/* Segments of a quarter wavelength: near the axis x'' ≈ −(λ/p) x, so the
+ * string's loops have undeformed length about π √(p/λ); measured on a
+ * 30-loop balloon, Newton converges from a launch 1 % off with 64 such
+ * segments and diverges with 16 or 2 (each spanning loops).  At least 4. */
+static int auto_segments(const balloon_solver *s, const balloon_shot *x)
+{
+  double le = balloon_model_eyelet_stretch(&s->model, x->pe);
+  if (!isfinite(le) || !(le > 0.0)) le = 1.0;
+  const double period = 2.0 * 3.14159265358979323846 * sqrt(x->pe / le);
+  double M = ceil(4.0 * x->l0 / period);
+  return (int)fmin(fmax(M, 4.0), 256.0);
+}
+
 /* Multiple shooting from sol->shot, then one single shot from the launch
  * found: its end residual and growth go into the report. */
 static int newton_multiple(balloon_solver *s, balloon_fix fix, balloon_solution *sol, balloon_shooting_why why)
@@ -309,8 +322,9 @@ static int newton_multiple(balloon_solver *s, balloon_fix fix, balloon_solution 
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
   balloon_multishoot_stats ms;
-  int st = balloon_multishoot_newton(s->sh, &s->model, fix, s->segments, &o, sol, &ms);
-  sol->segments = s->segments;
+  const int M = s->segments ? s->segments : auto_segments(s, &sol->shot);
+  int st = balloon_multishoot_newton(s->sh, &s->model, fix, M, &o, sol, &ms);
+  sol->segments = M;
   sol->why = why;
   sol->growth = NAN;
   sol->single_residual = NAN;

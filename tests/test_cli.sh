@@ -56,6 +56,10 @@ expect_fail 4 '--shape' --delta0 -0.5 --shape "$tmp/no/such/dir/shape.csv"
 expect_fail 2 '--crossings' --delta0 -0.5 --crossings 1
 expect_fail 2 '--accuracy' --delta0 -0.5 --accuracy extreme
 expect_fail 3 'axis crossings' --pe 15 --crossings 9 --l0-max 12
+expect_fail 2 '--shooting' --delta0 -0.5 --shooting double
+expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1
+expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1000
+expect_fail 2 '--max-growth' --delta0 -0.5 --shooting auto --max-growth 0
 
 # check DESC COMMAND...: one TAP line, ok when COMMAND succeeds
 check() {
@@ -95,6 +99,24 @@ check "--all writes one shape per balloon" test -f "$tmp/s-1.csv" -a -f "$tmp/s-
 check "--accuracy high means rtol 1e-10" grep -q '"rtol": 1e-10' "$tmp/h.json"
 "$balloon" solve --delta0 -0.5 --accuracy high --rtol 1e-7 >"$tmp/h.json" 2>/dev/null
 check "--rtol overrides the preset" grep -q '"rtol": 9.9999999999999995e-8' "$tmp/h.json"
+
+# the shooting is reported: single by default, multiple when asked or when auto
+# finds single shooting's growth above the limit; both give the same balloon
+"$balloon" solve --delta0 -0.5 >"$tmp/s1.json" 2>/dev/null
+"$balloon" solve --delta0 -0.5 --shooting multiple --segments 6 >"$tmp/s6.json" 2>/dev/null
+"$balloon" solve --delta0 -0.5 --shooting auto --max-growth 0.01 >"$tmp/sa.json" 2>/dev/null
+check "single shooting is reported with its growth" python3 -c "
+import json; d = json.load(open('$tmp/s1.json'))['shooting']
+assert d['method'] == 'single' and d['segments'] == 1 and 0.1 < d['growth'] < 10, d"
+check "--shooting multiple --segments 6 is reported, same p_e to 1e-6" python3 -c "
+import json; a = json.load(open('$tmp/s1.json')); b = json.load(open('$tmp/s6.json'))
+s = b['shooting']
+assert s['method'] == 'multiple' and s['segments'] == 6 and s['reason'] == 'requested', s
+assert s['continuity'] < 1e-7 and s['single_shot_residual'] < 1e-5, s
+assert abs(a['pe'] - b['pe']) < 1e-6 * a['pe'], (a['pe'], b['pe'])"
+check "--shooting auto switches past --max-growth and says why" python3 -c "
+import json; s = json.load(open('$tmp/sa.json'))['shooting']
+assert s['method'] == 'multiple' and s['segments'] >= 4 and 'growth' in s['reason'], s"
 
 # --crossings picks the family
 "$balloon" solve --pe 15 --crossings 1 >"$tmp/c1.json" 2>"$tmp/err"

@@ -78,7 +78,8 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
 void balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
 
 /* How balloon_solver_newton shoots (default: single).  segments ≥ 2 is M
- * for multiple shooting (0: 8); auto switches to it when the growth
+ * for multiple shooting (0: a quarter of the loop length π√(p_e/λ_e) per
+ * segment, at least 4, at most 256); auto switches to it when the growth
  * (balloon_solution.growth) exceeds max_growth (≤ 0: 100) or when single
  * shooting does not converge.  The growth is
  *   G = max_j σ_j max_i |∂R_i/∂u_j| / max(1, λ_e l0),

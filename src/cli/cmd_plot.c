@@ -265,8 +265,11 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   }
   PLFLT lw, lh;
   plcol0(1);
+  /* many curves: two smaller columns, so the legend hides less of them */
+  const int two = nl > 7;
   pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT
-           | PL_POSITION_INSIDE, 0.02, 0.02, 0.1, 0, 1, 1, 0, 0, nl, opts, 1.0, 0.9, 2.0, 1.0,
+           | PL_POSITION_INSIDE, 0.02, 0.02, two ? 0.05 : 0.1, 0, 1, 1, two ? (nl + 1) / 2 : 0, two ? 2 : 0,
+           nl, opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 1.0,
            colors, texts, colors, NULL, NULL, NULL, colors, lstyles, widths, sym_colors, symscales,
            symnum, symbols);
   (void)sym_colors;

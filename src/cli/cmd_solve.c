@@ -42,7 +42,7 @@ static void usage(FILE *fp)
         "  --shooting S      single | multiple | auto [single]: auto cuts the string into\n"
         "                    segments when single shooting's growth exceeds --max-growth\n"
         "                    or its Newton does not converge\n"
-        "  --segments M      segments of multiple shooting, 2..256 [8]\n"
+        "  --segments M      segments of multiple shooting, 2..256 [about 4 per loop, ≥ 4]\n"
         "  --max-growth G    auto's limit on the growth of single shooting [100]\n"
         "output:\n"
         "  --shape FILE      write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)\n"
@@ -94,7 +94,7 @@ static int parse(int argc, char **argv, request *rq)
   cli_common_init(&rq->c);
   rq->shape_points = 201;
   rq->crossings = -1;
-  rq->segments = 8;
+  rq->segments = 0;
   rq->max_growth = 100.0;
   opterr = 0;
   optind = 1;
