@@ -30,7 +30,9 @@ def verified(args, desc, flag=None):
     d = json.loads(r.stdout)
     d = d[0] if isinstance(d, list) else d
     nums = [v for v in d.values() if isinstance(v, float)]
-    ok = all(math.isfinite(v) for v in nums) and d["residual"] < 1e-6 and d["first_integral_drift"] < 1e-5 \
+    # Newton's tolerance grows with the string's deformed length (docs/model.md, Newton)
+    size = max(1.0, d["lambda_e"] * d["l0"] / 10)
+    ok = all(math.isfinite(v) for v in nums) and d["residual"] < 1e-6 * size and d["first_integral_drift"] < 1e-5 \
         and d["error_estimate"].get("pe", 1) < 1e-5 * d["pe"]
     if flag is not None:
         ok = ok and d["outside_model_range"] == flag
