@@ -25,7 +25,7 @@ jansson_dep = dependency('jansson')
 
 inc = [include_directories('include', 'continuation', 'src'), klu_inc]
 
-continuation_src = files('continuation/newton.c', 'continuation/dense.c',
+continuation_src = files('continuation/fastvec.c', 'continuation/newton.c', 'continuation/dense.c',
   'continuation/tracer.c', 'continuation/locate.c')
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',

@@ -153,6 +153,8 @@ typedef struct {
   int k;
   double b[CONT_MAX_N], c[CONT_MAX_N];
   cont_fold_stats *stats;
+  double last[2][CONT_MAX_N];   /* the last two points evaluated with J: Newton's iterates */
+  int nlast;
 } fold_system;
 
 /* rows 0..m−1 of M (or Mᵀ) = [[A, b], [cᵀ, 0]], A = J without column k */
@@ -203,6 +205,9 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   if (fs->stats && fs->stats->nresiduals < 32) fs->stats->residuals[fs->stats->nresiduals++] = res;
   if (fs->stats) fs->stats->evaluations++;
   if (!JG) return 0;
+  memcpy(fs->last[0], fs->last[1], sizeof fs->last[0]);
+  memcpy(fs->last[1], u, sizeof(double) * n);
+  fs->nlast++;
   /* ṽ: v with a zero in slot k */
   double vt[CONT_MAX_N], H[CONT_MAX_N * CONT_MAX_N];
   for (int jj = 0, j = 0; j < n; j++) vt[j] = j == fs->k ? 0.0 : vg[jj++];
@@ -224,7 +229,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n, m = n - 1;
   if (!p->fuu) return CONT_EINVAL;
-  fold_system fs = {p, k, {0}, {0}, stats};
+  fold_system fs = {p, k, {0}, {0}, stats, {{0}}, 0};
   if (stats) memset(stats, 0, sizeof *stats);
   /* b, c: left and right null vectors of A at the start */
   double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
@@ -263,7 +268,12 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   cont_newton_stats ns;
   int rc = cont_newton_solve(nw, &sys, u, &o, &ns);
   cont_newton_free(nw);
-  if (stats) stats->iterations = ns.iterations;
+  if (stats) {
+    stats->iterations = ns.iterations;
+    /* the last correction (an upper bound on the error once convergence is quadratic) */
+    stats->last_step = fs.nlast >= 2 ? fabs(fs.last[1][k] - fs.last[0][k]) : INFINITY;
+    if (fs.nlast >= 1) stats->last_step = fmax(stats->last_step, fabs(u[k] - fs.last[1][k]));
+  }
   if (rc != CONT_OK) return rc;
   /* the point with its tangent: on the curve already, corrected in place */
   double normal[CONT_MAX_N];
@@ -274,18 +284,33 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
                      cont_located *out)
 {
-  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
+  const cont_problem *p = cont_tracer_problem(tr);
+  if (!p->fuu) return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
+  /* Brent only to a thousandth of the step: Newton's quadratic convergence
+   * does the rest (Brent to round-off cost ~10 corrections a fold) */
+  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 1e-3, out);
   if (rc != CONT_OK) return rc;
   cont_point fold;
   cont_fold_stats st;
-  /* Newton is kept only if it stays with Brent's fold (a far jump would be
-   * another fold, or none) */
-  if (cont_tracer_problem(tr)->fuu && cont_fold_newton(tr, k, &out->at, &fold, &st) == CONT_OK
-      && fabs(fold.u[k] - out->at.u[k]) < 1e-6 * (1.0 + fabs(out->at.u[k]))) {
-    out->lo = out->at;
-    out->hi = fold;
-    out->at = fold;
-    out->evaluations += st.evaluations;
+  /* Newton is kept only if its fold lies on this step (a jump would be to
+   * another fold, or none): its chord parameter within the step, give or take */
+  if (cont_fold_newton(tr, k, &out->at, &fold, &st) == CONT_OK) {
+    double sigma = 0.0, cc = 0.0;
+    for (int j = 0; j < p->n; j++) {
+      const double d = b->u[j] - a->u[j];
+      sigma += (fold.u[j] - a->u[j]) * d;
+      cc += d * d;
+    }
+    sigma = cc > 0.0 ? sigma / cc : 0.0;
+    if (sigma > -0.01 && sigma < 1.01) {
+      out->lo = fold;
+      out->hi = fold;
+      out->hi.u[k] += st.last_step;     /* the spread is the last correction */
+      out->at = fold;
+      out->evaluations += st.evaluations;
+      return CONT_OK;
+    }
   }
-  return CONT_OK;
+  /* Newton failed or left the step: Brent to round-off instead */
+  return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
 }

@@ -60,16 +60,18 @@ typedef struct {
   int iterations, evaluations;
   double residuals[32];
   int nresiduals;
+  double last_step;         /* |Δu_k| of the last Newton correction */
 } cont_fold_stats;
 
 int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
                      cont_fold_stats *stats);
 
-/* A fold in unknown k between a and b: Brent (cont_locate on t_k), then,
- * when the problem has second derivatives, Newton on the minimally
- * augmented system from Brent's point.  out->at is the fold; out->lo and
- * out->hi are Brent's final bracket, or Brent's point and Newton's, so
- * their spread is the location error either way. */
+/* A fold in unknown k between a and b.  With second derivatives: Brent
+ * (cont_locate on t_k) to a thousandth of the step, then Newton on the
+ * minimally augmented system from there, kept when its fold lies on the
+ * step; out->lo and out->hi then differ in u_k by Newton's last correction.
+ * Otherwise (or if Newton fails): Brent to round-off, out->lo and out->hi
+ * its final bracket.  Either way their spread bounds the location error. */
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
                      cont_located *out);
 

@@ -8,6 +8,8 @@
  * analysis from one Jacobian to the next. */
 #include "newton.h"
 
+#include "fastvec.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -119,8 +121,8 @@ static cont_newton *create(int n, const cont_pattern *pattern)
     memcpy(nw->rowind, pattern->rowind, sizeof(long) * (size_t)pattern->nnz);
   }
   if (SUNContext_Create(NULL, &nw->ctx) != 0) goto fail;
-  nw->u = N_VNew_Serial(n, nw->ctx);
-  nw->scale = N_VNew_Serial(n, nw->ctx);
+  nw->u = cont_fastvec_new(n, nw->ctx);
+  nw->scale = cont_fastvec_new(n, nw->ctx);
   nw->J = pattern ? SUNSparseMatrix(n, n, pattern->nnz, CSC_MAT, nw->ctx) : SUNDenseMatrix(n, n, nw->ctx);
   if (!nw->u || !nw->scale || !nw->J) goto fail;
   N_VConst(0.0, nw->u);

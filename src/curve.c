@@ -201,7 +201,11 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   c->problem.n = n;
   c->problem.names = c->names;
   c->problem.fdf = curve_fdf;
-  c->problem.invariant = curve_invariant;
+  /* planar: the axis crossings change only where the string lies on the
+   * axis (x = x' = 0 makes x ≡ 0), i.e. at branch points.  With drag the
+   * count (near-approaches to the axis) changes continuously along a
+   * branch, and guarding it only made the tracer refuse good steps */
+  c->problem.invariant = planar ? curve_invariant : NULL;
   c->problem.scale = NULL;
   c->problem.residual_scale = curve_residual_scale;
   /* second derivatives, for folds by Newton (variational sensitivities only) */

@@ -25,6 +25,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
+#include "fastvec.h"
 #include "rhs.h"
 
 enum { MAX_STATES = 6, MAX_ROOTS = 4 };
@@ -302,7 +303,7 @@ static int instance_get(balloon_shooter *sh, instance **out)
   in->ns = sh->ns;
   const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
   long len = var ? (long)sh->n * (1 + sh->ns) : sh->n;
-  in->y = N_VNew_Serial(len, sh->ctx);
+  in->y = cont_fastvec_new(len, sh->ctx);
   const bool bdf = sh->integrator == BALLOON_BDF;
   in->cv = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sh->ctx);
   if (!in->y || !in->cv) goto fail;
@@ -468,7 +469,7 @@ static int restart(balloon_shooter *sh, instance *in, double s, const double *y0
   if (CVodeReInit(in->cv, s, in->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   if (in->yS && CVodeSensReInit(in->cv, CV_STAGGERED, in->yS) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   if (quad) {
-    if (!in->q && !(in->q = N_VNew_Serial(1, sh->ctx))) return BALLOON_ENOMEM;
+    if (!in->q && !(in->q = cont_fastvec_new(1, sh->ctx))) return BALLOON_ENOMEM;
     NV_Ith_S(in->q, 0) = q0;
     int qf = in->quad_on ? CVodeQuadReInit(in->cv, in->q) : CVodeQuadInit(in->cv, f_quad, in->q);
     if (qf != CV_SUCCESS) return BALLOON_EINTEGRATE;
