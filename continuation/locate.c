@@ -286,9 +286,9 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
 {
   const cont_problem *p = cont_tracer_problem(tr);
   if (!p->fuu) return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
-  /* Brent only to a thousandth of the step: Newton's quadratic convergence
-   * does the rest (Brent to round-off cost ~10 corrections a fold) */
-  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 1e-3, out);
+  /* Brent only to 3 % of the step: Newton's quadratic convergence does the
+   * rest (Brent to round-off cost ~10 corrections a fold; to 1e-3, 3) */
+  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 3e-2, out);
   if (rc != CONT_OK) return rc;
   cont_point fold;
   cont_fold_stats st;

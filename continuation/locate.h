@@ -67,7 +67,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
                      cont_fold_stats *stats);
 
 /* A fold in unknown k between a and b.  With second derivatives: Brent
- * (cont_locate on t_k) to a thousandth of the step, then Newton on the
+ * (cont_locate on t_k) to 3 % of the step, then Newton on the
  * minimally augmented system from there, kept when its fold lies on the
  * step; out->lo and out->hi then differ in u_k by Newton's last correction.
  * Otherwise (or if Newton fails): Brent to round-off, out->lo and out->hi

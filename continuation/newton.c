@@ -51,7 +51,7 @@ const char *cont_strerror(int status)
 
 cont_newton_opts cont_newton_defaults(void)
 {
-  cont_newton_opts o = {1e-10, 1e-8, 1e-14, 0.0, 40};
+  cont_newton_opts o = {1e-10, 1e-8, 1e-14, 0.0, 40, 1};
   return o;
 }
 
@@ -196,7 +196,7 @@ int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
   KINSetScaledStepTol(nw->kin, o.steptol);
   KINSetNumMaxIters(nw->kin, o.max_iter);
   KINSetMaxNewtonStep(nw->kin, o.max_step > 0.0 ? o.max_step : 0.0);
-  int flag = KINSol(nw->kin, nw->u, KIN_LINESEARCH, nw->scale, nw->scale);
+  int flag = KINSol(nw->kin, nw->u, o.linesearch ? KIN_LINESEARCH : KIN_NONE, nw->scale, nw->scale);
   long nni = 0;
   KINGetNumNonlinSolvIters(nw->kin, &nni);
   memcpy(u, N_VGetArrayPointer(nw->u), sizeof(double) * nw->n);

@@ -15,6 +15,7 @@ typedef struct {
   double steptol;   /* scaled step below which the iteration is stalled */
   double max_step;  /* largest Newton step (∞-norm); ≤ 0: KINSOL's default */
   int max_iter;
+  int linesearch;   /* 1: KINSOL's line search (a global strategy); 0: plain Newton steps */
 } cont_newton_opts;
 
 typedef struct {

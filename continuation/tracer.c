@@ -26,10 +26,10 @@ cont_tracer_opts cont_tracer_defaults(void)
   o.h0 = 0.05;
   o.h_min = 1e-8;
   o.h_max = 0.5;
-  o.max_angle = 0.15;
+  o.max_angle = 0.4;
   o.max_miss = 0.05;
   o.newton_target = 3;
-  o.newton_max = 8;
+  o.newton_max = 5;
   o.ftol = 1e-10;
   o.accept = 1e-8;
   o.fold_mask = ~0u;
@@ -109,12 +109,20 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   no.ftol = rs * tr->o.ftol;
   no.accept = rs * tr->o.accept;
   no.max_iter = tr->o.newton_max;
+  /* a corrector that does not converge from the predictor within a few
+   * plain Newton steps means the step was too long: shrinking it is far
+   * cheaper than a line search's trial points (a failed search measured
+   * 40–76 evaluations) */
+  no.linesearch = 0;
   double vnorm = 0.0;
   for (int j = 0; j < n; j++) vnorm += v[j] * v[j];
   no.max_step = 0.5 * (1.0 + sqrt(vnorm));   /* KINSOL's default (1000|v|) can throw angles through turns */
-  /* a Newton step far below the accuracy asked for only chases the
-   * problem's evaluation noise: stop there (and accept if F is small) */
-  no.steptol = 1e-2 * no.ftol * (1.0 + sqrt(vnorm));
+  /* Newton converges quadratically here: after a step of size δ the error
+   * is ~δ², so a step below 1e-2 √ftol leaves u converged far below ftol.
+   * Stopping there (accepting if F is below opts.accept) saves the
+   * iterations that would only chase the residual's evaluation noise,
+   * which at rtol 1e-12 lies above ftol (measured 1–2e-11) */
+  no.steptol = 1e-2 * sqrt(no.ftol) * (1.0 + sqrt(vnorm));
   cont_newton_stats st;
   tr->failed = 0;
   int rc = cont_newton_solve(tr->newton, &sys, v, &no, &st);
@@ -170,6 +178,30 @@ static int fold_between(const cont_tracer *tr, const cont_point *a, const cont_p
   return 0;
 }
 
+/* Two folds of a masked unknown inside one step (an S-pair), seen by the
+ * cubic Hermite interpolant of u_j through a and b with slopes h t_j: its
+ * slope, a quadratic in σ ∈ [0, 1], dips to the other sign and back while
+ * both ends have the same sign.  It costs no evaluation; a step it flags
+ * is retried shorter.  (Without it, the S-pair 6.6e-4 apart in Δ0 on the
+ * γ = 50 drag curve was stepped over at some step caps.) */
+static int fold_pair_within(const cont_tracer *tr, const cont_point *a, const cont_point *b, double h)
+{
+  const cont_problem *p = tr->p;
+  for (int j = 0; j < p->n; j++) {
+    if (!(tr->o.fold_mask >> j & 1u)) continue;
+    const double ma = h * a->t[j] * weight(p, j), mb = h * b->t[j] * weight(p, j);
+    if ((ma > 0.0) != (mb > 0.0)) continue;           /* one fold: located as usual */
+    const double D = b->u[j] - a->u[j];
+    const double A = -6.0 * D + 3.0 * ma + 3.0 * mb, B = 6.0 * D - 4.0 * ma - 2.0 * mb;
+    if (A == 0.0) continue;
+    const double sig = -B / (2.0 * A);
+    if (!(sig > 0.0 && sig < 1.0)) continue;
+    const double slope = (A * sig + B) * sig + ma;
+    if ((slope > 0.0) != (ma > 0.0)) return 1;
+  }
+  return 0;
+}
+
 int cont_tracer_step(cont_tracer *tr)
 {
   const cont_problem *p = tr->p;
@@ -206,6 +238,8 @@ int cont_tracer_step(cont_tracer *tr)
       /* refuse: turned too far, went backwards, or changed invariant with
        * no fold in between (unless the step cannot shrink further) */
       if (angle > 2.0 * tr->o.max_angle || advance <= 0.0 || miss > 2.0 * tr->o.max_miss)
+        ok = 0;
+      else if (fold_pair_within(tr, c, &nx, h) && h > 4.0 * tr->o.h_min)
         ok = 0;
       else if (p->invariant && (nx.invariant = p->invariant(nx.u, p->params)) != c->invariant
                && !fold_between(tr, c, &nx) && h > 4.0 * tr->o.h_min)

@@ -153,7 +153,9 @@ int balloon_stretch_of(const balloon_material *m, double p, double guess,
       double step = f / df, next = l - step;
       if (!(next > 1.0 && L - next > 1e-3 * L)) break;    /* leave it to the bracket */
       l = next;
-      if (fabs(step) <= 2.0 * DBL_EPSILON * l) {
+      /* quadratic convergence: after a step of 1e-9 l the next would be
+       * ~1e-18 l (f''/f' is O(1) this far from Λ), below an ulp */
+      if (fabs(step) <= 1e-9 * l) {
         th = theta_of(l);
         softened_derivatives(m, l, th, sqrt((L - l) * gap_ratio(m, l, th)), out);
         return BALLOON_OK;

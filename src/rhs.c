@@ -11,15 +11,31 @@
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+/* The inverse law's warm start: the last λ moved along its slope (the
+ * integrator's p changes little from one evaluation to the next, so this
+ * is good to O(Δp²) and Newton needs a step or two from it). */
+static double balloon_rhs_guess(const balloon_rhs *rhs, double p)
+{
+  if (!(rhs->lambda_guess > 0.0)) return 0.0;
+  return rhs->lambda_guess + rhs->dp_guess * (p - rhs->p_guess);
+}
+
+static void balloon_rhs_remember(balloon_rhs *rhs, double p, const balloon_stretch *st)
+{
+  rhs->lambda_guess = st->lambda;
+  rhs->p_guess = p;
+  rhs->dp_guess = isfinite(st->dp) ? st->dp : 0.0;
+}
+
 int balloon_rhs_eval(balloon_rhs *rhs, const double *y, balloon_local *loc, double *ydot)
 {
   const balloon_model *m = rhs->model;
   if (balloon_model_planar(m)) {
     double Tx = y[2], Tz = y[3];
     double p = hypot(Tx, Tz);
-    int st = balloon_stretch_of(&rhs->mat, p, rhs->lambda_guess, &loc->st);
+    int st = balloon_stretch_of(&rhs->mat, p, balloon_rhs_guess(rhs, p), &loc->st);
     if (st != BALLOON_OK) return st;
-    rhs->lambda_guess = loc->st.lambda;
+    balloon_rhs_remember(rhs, p, &loc->st);
     loc->p = p;
     loc->t[0] = Tx / p; loc->t[1] = 0.0; loc->t[2] = Tz / p;
     double l = loc->st.lambda;
@@ -35,9 +51,9 @@ int balloon_rhs_eval(balloon_rhs *rhs, const double *y, balloon_local *loc, doub
 
   const double *r = y, *T = y + 3;
   double p = sqrt(dot3(T, T));
-  int st = balloon_stretch_of(&rhs->mat, p, rhs->lambda_guess, &loc->st);
+  int st = balloon_stretch_of(&rhs->mat, p, balloon_rhs_guess(rhs, p), &loc->st);
   if (st != BALLOON_OK) return st;
-  rhs->lambda_guess = loc->st.lambda;
+  balloon_rhs_remember(rhs, p, &loc->st);
   double l = loc->st.lambda;
   loc->p = p;
   for (int i = 0; i < 3; i++) {

@@ -38,7 +38,8 @@ typedef struct {
 typedef struct {
   const balloon_model *model;
   balloon_material mat;  /* Λ resolved for the current shot */
-  double lambda_guess;   /* last λ, a warm start for the inverse law */
+  double lambda_guess;   /* last λ, a warm start for the inverse law (0: none) */
+  double p_guess, dp_guess;   /* its p and ∂λ/∂p: the start λ + ∂λ/∂p Δp */
 } balloon_rhs;
 
 /* f(y) into ydot (may be NULL) and the shared local quantities. */

@@ -59,7 +59,7 @@ static void rhs_directional(void **state)
     balloon_model m;
     model_of(&scenes[c], &m);
     const int n = balloon_model_states(&m);
-    balloon_rhs rhs = {&m, balloon_model_material(&m, scenes[c].shot.pe), 0.0};
+    balloon_rhs rhs = {&m, balloon_model_material(&m, scenes[c].shot.pe), 0.0, 0.0, 0.0};
     double p_L = rhs.mat.p_Lambda;
     const double ys6[3][6] = {{0, 0, 10, 3.0, 0.5, -12.0}, {0.8, -0.3, 5, 2.0, 1.0, -9.0},
                               {-0.4, 0.9, 2, -4.0, 2.0, -5.0}};
@@ -111,7 +111,7 @@ static void rhs_second(void **state)
       double p = n == 4 ? hypot(y[2], y[3]) : sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5]);
       if (m.b > 0 && fabs(p - mat.p_Lambda) < 0.05 * mat.p_Lambda) continue;
       const double am = 0.4, bm = -0.7;
-      balloon_rhs rhs = {&m, mat, 0.0};
+      balloon_rhs rhs = {&m, mat, 0.0, 0.0, 0.0};
       balloon_local loc;
       assert_ok(balloon_rhs_eval(&rhs, y, &loc, NULL));
       double d2[6];
@@ -120,7 +120,7 @@ static void rhs_second(void **state)
       for (int sgn = -1; sgn <= 1; sgn += 2) {
         double yy[6];
         for (int i = 0; i < n; i++) yy[i] = y[i] + sgn * e * b[i];
-        balloon_rhs r2 = {&m, mat, 0.0};
+        balloon_rhs r2 = {&m, mat, 0.0, 0.0, 0.0};
         balloon_material_init(&r2.mat, m.gamma, m.b, mat.Lambda + sgn * e * bm);
         balloon_local l2;
         assert_ok(balloon_rhs_eval(&r2, yy, &l2, NULL));

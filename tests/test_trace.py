@@ -75,9 +75,11 @@ drag = ["--dn", "1", "--Lambda", "2", "--b", "0.527"]
 r, fw, rows = trace("fw", ["--param", "delta0", "--from", "-0.8", "--to", "0.45"] + drag)
 check(r.returncode == 0 and abs(float(rows[-1]["delta0"]) - 0.45) < 1e-9, "drag curve traced from Δ0 = -0.8 to 0.45")
 check(len(fw) == 11 and all(s["type"] == "fold" for s in fw), f"11 folds on it (found {len(fw)})")
-jumps = max(abs(float(a["pe"]) - float(b["pe"])) + abs(float(a["l0"]) - float(b["l0"]))
+# consecutive points are one step apart: the chord in (p_e, α, β, l0) is at
+# most the step cap (--h-max, 1) plus the corrector's miss
+jumps = max(math.sqrt(sum((float(a[k]) - float(b[k])) ** 2 for k in ("pe", "alpha", "beta", "l0")))
             for a, b in zip(rows, rows[1:]))
-check(jumps < 1.0, f"no jump between consecutive points (largest move {jumps:.3f})")
+check(jumps < 1.1, f"no jump between consecutive points (largest chord {jumps:.3f} ≤ the step cap 1)")
 last = rows[-1]
 guess = {"pe": float(last["pe"]), "alpha": float(last["alpha"]), "beta": float(last["beta"]), "l0": float(last["l0"])}
 with open(os.path.join(tmp, "end.json"), "w") as f:
@@ -96,6 +98,12 @@ r, g50, _ = trace("g50", ["--param", "delta0", "--from", "-0.8", "--to", "0.45",
 d0 = sorted(s["delta0"] for s in g50 if s["parameter"] == "delta0")
 gap = min(b - a for a, b in zip(d0, d0[1:])) if len(d0) > 1 else 1
 check(len(g50) == 13, f"gamma = 50: 13 folds (found {len(g50)})")
+# the S-pair is not stepped over at any step cap (the tracer's Hermite check)
+for cap in ("2", "4", "8"):
+    r, g50c, _ = trace("g50-" + cap, ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--gamma", "50",
+                                       "--h-max", cap] + drag)
+    check(len(g50c) == 13 and all(abs(a["delta0"] - b["delta0"]) < 1e-6 for a, b in zip(g50, g50c)),
+          f"gamma = 50 with --h-max {cap}: the same 13 folds (found {len(g50c)})")
 check(gap < 1e-3, f"including a pair of Δ0 folds {gap:.2e} apart")
 
 # -- both eyelets on the axis: pitchforks off the straight string ----------------------
@@ -109,9 +117,11 @@ def bp_l0(k, g=33.0, h=10.0):
         m = 0.5 * (a + b)
         a, b = (a, m) if f(a) * f(m) <= 0 else (m, b)
     return 0.5 * (a + b)
-exact = [bp_l0(k) for k in (1, 2, 3)]
-check(len(bps) == 3 and all(abs(s["l0"] - e) < 1e-7 * e for s, e in zip(bps, exact)),
-      "branch points where p(λ)/λ = (l0/kπ)², k = 1, 2, 3, to 1e-7: "
+# they accumulate at l0 = h (k = 4, 5 lie at 9.81, 9.88): at least the first
+# three are found, and every one found is the k-th in order
+exact = [bp_l0(k) for k in range(1, len(bps) + 1)]
+check(len(bps) >= 3 and all(abs(s["l0"] - e) < 1e-7 * e for s, e in zip(bps, exact)),
+      f"{len(bps)} branch points where p(λ)/λ = (l0/kπ)², k = 1, 2, …, to 1e-7: "
       + ", ".join(f"{s['l0']:.10f}/{e:.10f}" for s, e in zip(bps, exact)))
 switched = {int(x["branch"]) for x in rows if abs(float(x["alpha"])) > 0.05}
 check(len(switched) >= 2, f"switched onto the bent branches on both sides ({sorted(switched)})")

@@ -187,7 +187,7 @@ int cmd_folds(int argc, char **argv)
   const int n = prob->n, k = rq.fold_pe ? at.pe : at.l0;
   cont_tracer_opts o = cont_tracer_defaults();
   o.ftol = rq.c.rtol;
-  o.accept = 10.0 * rq.c.rtol;
+  o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
   o.fold_mask = 1u << at.pe | 1u << at.l0;
   cont_tracer *tr = cont_tracer_create(prob, &o);
 

@@ -44,7 +44,7 @@ static void usage(FILE *fp)
         "  --switch          also trace the branches leaving every branch point\n"
         "steps and output:\n"
         "  --max-points N    point budget per branch [2000]\n"
-        "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 0.5]\n"
+        "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 1]\n"
         "  --out DIR         write DIR/branch.csv and DIR/special.json [trace]\n"
         "  --progress        progress on stderr (default: when stderr is a terminal)\n", fp);
 }
@@ -102,7 +102,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->max_points = 2000;
   rq->h0 = 0.05;
   rq->h_min = 1e-7;
-  rq->h_max = 0.5;
+  rq->h_max = 1.0;
   rq->out_dir = "trace";
   rq->progress = isatty(2);
   opterr = 0;
@@ -497,7 +497,7 @@ static int run(int argc, char **argv)
   o.h_min = rq.h_min;
   o.h_max = rq.h_max;
   o.ftol = rq.c.rtol;
-  o.accept = 10.0 * rq.c.rtol;
+  o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
   o.fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
   cont_tracer *tr = cont_tracer_create(prob, &o);
 
