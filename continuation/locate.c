@@ -155,6 +155,7 @@ typedef struct {
   cont_fold_stats *stats;
   double last[2][CONT_MAX_N];   /* the last two points evaluated with J: Newton's iterates */
   int nlast;
+  double J[CONT_MAX_N * CONT_MAX_N], F_res;   /* ∂F/∂u and max |F| at the last of them */
 } fold_system;
 
 /* rows 0..m−1 of M (or Mᵀ) = [[A, b], [cᵀ, 0]], A = J without column k */
@@ -208,6 +209,9 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   memcpy(fs->last[0], fs->last[1], sizeof fs->last[0]);
   memcpy(fs->last[1], u, sizeof(double) * n);
   fs->nlast++;
+  memcpy(fs->J, J, sizeof(double) * (size_t)(m * n));
+  fs->F_res = 0.0;
+  for (int i = 0; i < m; i++) fs->F_res = fmax(fs->F_res, fabs(F[i]));
   /* ṽ: v with a zero in slot k */
   double vt[CONT_MAX_N], H[CONT_MAX_N * CONT_MAX_N];
   for (int jj = 0, j = 0; j < n; j++) vt[j] = j == fs->k ? 0.0 : vg[jj++];
@@ -229,7 +233,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n, m = n - 1;
   if (!p->fuu) return CONT_EINVAL;
-  fold_system fs = {p, k, {0}, {0}, stats, {{0}}, 0};
+  fold_system fs = {p, k, {0}, {0}, stats, {{0}}, 0, {0}, 0.0};
   if (stats) memset(stats, 0, sizeof *stats);
   /* b, c: left and right null vectors of A at the start */
   double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
@@ -275,10 +279,43 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
     if (fs.nlast >= 1) stats->last_step = fmax(stats->last_step, fabs(u[k] - fs.last[1][k]));
   }
   if (rc != CONT_OK) return rc;
-  /* the point with its tangent: on the curve already, corrected in place */
+  /* the point with its tangent, from the Jacobian of Newton's last
+   * evaluation, which was at u (the converged iterate) */
+  if (fs.nlast >= 1 && memcmp(fs.last[1], u, sizeof(double) * n) == 0) {
+    double orient[CONT_MAX_N];
+    for (int j = 0; j < n; j++) orient[j] = start->t[j] * (p->scale ? p->scale[j] : 1.0);
+    return cont_tracer_point_at(tr, u, fs.J, orient, fs.F_res, out);
+  }
   double normal[CONT_MAX_N];
   for (int j = 0; j < n; j++) normal[j] = start->t[j];
   return cont_tracer_correct(tr, u, normal, start->t, out);
+}
+
+/* Newton's fold from start, kept when it lies on the step a → b (a jump
+ * would be to another fold, or none): its chord parameter within [0, 1],
+ * give or take.  On success out->lo and out->hi differ in u_k by Newton's
+ * last correction. */
+static int newton_on_step(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
+                          const cont_point *start, cont_located *out)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  cont_point fold;
+  cont_fold_stats st;
+  if (cont_fold_newton(tr, k, start, &fold, &st) != CONT_OK) return CONT_ENOCONV;
+  double sigma = 0.0, cc = 0.0;
+  for (int j = 0; j < p->n; j++) {
+    const double d = b->u[j] - a->u[j];
+    sigma += (fold.u[j] - a->u[j]) * d;
+    cc += d * d;
+  }
+  sigma = cc > 0.0 ? sigma / cc : 0.0;
+  if (!(sigma > -0.01 && sigma < 1.01)) return CONT_ENOCONV;
+  out->at = fold;
+  out->lo = fold;
+  out->hi = fold;
+  out->hi.u[k] += st.last_step;     /* the spread is the last correction */
+  out->evaluations += st.evaluations;
+  return CONT_OK;
 }
 
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
@@ -286,31 +323,55 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
 {
   const cont_problem *p = cont_tracer_problem(tr);
   if (!p->fuu) return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
-  /* Brent only to 3 % of the step: Newton's quadratic convergence does the
-   * rest (Brent to round-off cost ~10 corrections a fold; to 1e-3, 3) */
-  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 3e-2, out);
-  if (rc != CONT_OK) return rc;
-  cont_point fold;
-  cont_fold_stats st;
-  /* Newton is kept only if its fold lies on this step (a jump would be to
-   * another fold, or none): its chord parameter within the step, give or take */
-  if (cont_fold_newton(tr, k, &out->at, &fold, &st) == CONT_OK) {
-    double sigma = 0.0, cc = 0.0;
-    for (int j = 0; j < p->n; j++) {
-      const double d = b->u[j] - a->u[j];
-      sigma += (fold.u[j] - a->u[j]) * d;
-      cc += d * d;
-    }
-    sigma = cc > 0.0 ? sigma / cc : 0.0;
-    if (sigma > -0.01 && sigma < 1.01) {
-      out->lo = fold;
-      out->hi = fold;
-      out->hi.u[k] += st.last_step;     /* the spread is the last correction */
-      out->at = fold;
-      out->evaluations += st.evaluations;
-      return CONT_OK;
+  const int n = p->n;
+  /* Newton from the cubic Hermite interpolant of the step (values and
+   * tangents at a and b) where its u_k turns: O(h⁴) from the fold and no
+   * evaluation to find it.  Brent to 3 % of the step, then Newton, if that
+   * fails; Brent to round-off if both do. */
+  const double h = b->h;
+  double ma = 0.0, mb = 0.0, w = p->scale ? p->scale[k] : 1.0;
+  ma = h * a->t[k] * w;
+  mb = h * b->t[k] * w;
+  const double D = b->u[k] - a->u[k];
+  const double A = -6.0 * D + 3.0 * ma + 3.0 * mb, B = 6.0 * D - 4.0 * ma - 2.0 * mb, C = ma;
+  double sig = -1.0;
+  if (h > 0.0 && (ma > 0.0) != (mb > 0.0)) {
+    if (fabs(A) < 1e-14 * (fabs(B) + fabs(C))) {
+      sig = -C / B;
+    } else {
+      const double disc = sqrt(fmax(B * B - 4.0 * A * C, 0.0));
+      const double q = -0.5 * (B + (B >= 0.0 ? disc : -disc));
+      const double r1 = q / A, r2 = q != 0.0 ? C / q : -1.0;
+      sig = r1 > 0.0 && r1 < 1.0 ? r1 : r2;
     }
   }
-  /* Newton failed or left the step: Brent to round-off instead */
+  memset(out, 0, sizeof *out);
+  {
+    double norm = 0.0;
+    for (int j = 0; j < n; j++) {
+      out->chord[j] = (b->u[j] - a->u[j]) / (p->scale ? p->scale[j] : 1.0);
+      norm += out->chord[j] * out->chord[j];
+    }
+    for (int j = 0; j < n; j++) out->chord[j] /= sqrt(norm);
+  }
+  if (sig > 0.0 && sig < 1.0) {
+    const double s2 = sig * sig, s3 = s2 * sig;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + sig, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    const double d00 = 6 * s2 - 6 * sig, d10 = 3 * s2 - 4 * sig + 1, d01 = -6 * s2 + 6 * sig, d11 = 3 * s2 - 2 * sig;
+    cont_point start = *a;
+    double tn = 0.0;
+    for (int j = 0; j < n; j++) {
+      const double wj = p->scale ? p->scale[j] : 1.0;
+      start.u[j] = h00 * a->u[j] + h10 * h * a->t[j] * wj + h01 * b->u[j] + h11 * h * b->t[j] * wj;
+      start.t[j] = (d00 * a->u[j] + d01 * b->u[j]) / wj + d10 * h * a->t[j] + d11 * h * b->t[j];
+      tn += start.t[j] * start.t[j];
+    }
+    for (int j = 0; j < n; j++) start.t[j] /= sqrt(tn);
+    if (newton_on_step(tr, a, b, k, &start, out) == CONT_OK) return CONT_OK;
+  }
+  int rc = cont_locate(tr, a, b, cont_test_fold, &k, 3e-2, out);
+  if (rc != CONT_OK) return rc;
+  cont_located brent = *out;
+  if (newton_on_step(tr, a, b, k, &brent.at, out) == CONT_OK) return CONT_OK;
   return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
 }

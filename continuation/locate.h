@@ -66,12 +66,15 @@ typedef struct {
 int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
                      cont_fold_stats *stats);
 
-/* A fold in unknown k between a and b.  With second derivatives: Brent
- * (cont_locate on t_k) to 3 % of the step, then Newton on the
- * minimally augmented system from there, kept when its fold lies on the
- * step; out->lo and out->hi then differ in u_k by Newton's last correction.
- * Otherwise (or if Newton fails): Brent to round-off, out->lo and out->hi
- * its final bracket.  Either way their spread bounds the location error. */
+/* A fold in unknown k between a and b.  With second derivatives: Newton on
+ * the minimally augmented system from the point where the cubic Hermite
+ * interpolant of the step (values and tangents at a and b) turns in u_k
+ * (O(h⁴) off, found without evaluating anything), kept when its fold lies
+ * on the step; failing that, from Brent's point (cont_locate on t_k to 3 %
+ * of the step); failing both, or without second derivatives, Brent to
+ * round-off.  After Newton out->lo and out->hi differ in u_k by its last
+ * correction, after Brent they are its final bracket: their spread bounds
+ * the location error either way. */
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
                      cont_located *out);
 

@@ -29,7 +29,7 @@ cont_tracer_opts cont_tracer_defaults(void)
   o.max_angle = 0.4;
   o.max_miss = 0.05;
   o.newton_target = 3;
-  o.newton_max = 5;
+  o.newton_max = 3;
   o.ftol = 1e-10;
   o.accept = 1e-8;
   o.fold_mask = ~0u;
@@ -94,11 +94,38 @@ static void to_weighted(const cont_problem *p, const double *u, double *v)
   for (int j = 0; j < p->n; j++) v[j] = u[j] / weight(p, j);
 }
 
+/* The unit tangent τ of [J; orientᵀ] τ = [0; 1] and det [J; τᵀ], J the
+ * weighted m × n Jacobian with leading dimension ld (rows 0..m−1). */
+static int tangent_det(int n, const double *J, int ld, const double *orient, cont_point *out)
+{
+  const int m = n - 1;
+  double A[CONT_MAX_N * CONT_MAX_N], b[CONT_MAX_N];
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < m; i++) A[i + n * j] = J[i + ld * j];
+    A[m + n * j] = orient[j];
+    b[j] = 0.0;
+  }
+  b[m] = 1.0;
+  if (cont_lu_solve(n, A, b, NULL) != 0) return -1;
+  double norm = 0.0;
+  for (int j = 0; j < n; j++) norm += b[j] * b[j];
+  norm = sqrt(norm);
+  if (!(norm > 0.0)) return -1;
+  for (int j = 0; j < n; j++) out->t[j] = b[j] / norm;
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < m; i++) A[i + n * j] = J[i + ld * j];
+    A[m + n * j] = out->t[j];
+    b[j] = 0.0;
+  }
+  cont_lu_solve(n, A, b, &out->det);
+  return 0;
+}
+
 int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
                         const double *orient, cont_point *out)
 {
   const cont_problem *p = tr->p;
-  const int n = p->n, m = n - 1;
+  const int n = p->n;
   double v[CONT_MAX_N];
   to_weighted(p, u_pred, tr->pred);
   memcpy(v, tr->pred, sizeof(double) * n);
@@ -129,30 +156,29 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   if (rc != CONT_OK) return rc;
   const double *JG = cont_newton_jacobian(tr->newton);
   if (!JG) return CONT_EFUNC;
-
-  /* tangent: [J; orientᵀ] τ = [0; 1], normalised; then det [J; τᵀ] */
-  double A[CONT_MAX_N * CONT_MAX_N], b[CONT_MAX_N];
-  for (int j = 0; j < n; j++) {
-    for (int i = 0; i < m; i++) A[i + n * j] = JG[i + n * j];
-    A[m + n * j] = orient[j];
-    b[j] = 0.0;
-  }
-  b[m] = 1.0;
-  if (cont_lu_solve(n, A, b, NULL) != 0) return CONT_ENOCONV;
-  double norm = 0.0;
-  for (int j = 0; j < n; j++) norm += b[j] * b[j];
-  norm = sqrt(norm);
-  for (int j = 0; j < n; j++) out->t[j] = b[j] / norm;
-  for (int j = 0; j < n; j++) {
-    for (int i = 0; i < m; i++) A[i + n * j] = JG[i + n * j];
-    A[m + n * j] = out->t[j];
-    b[j] = 0.0;
-  }
-  cont_lu_solve(n, A, b, &out->det);
   for (int j = 0; j < n; j++) out->u[j] = v[j] * weight(p, j);
+  if (tangent_det(n, JG, n, orient, out) != 0) return CONT_ENOCONV;
   out->iterations = st.iterations;
   out->residual = st.residual;
   out->invariant = 0;      /* evaluated by the step, and only for a point it would accept */
+  return CONT_OK;
+}
+
+int cont_tracer_point_at(cont_tracer *tr, const double *u, const double *J, const double *orient,
+                         double residual, cont_point *out)
+{
+  const cont_problem *p = tr->p;
+  const int n = p->n, m = n - 1;
+  double Jw[CONT_MAX_N * CONT_MAX_N], o[CONT_MAX_N];
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < m; i++) Jw[i + m * j] = J[i + m * j] * weight(p, j);
+  to_weighted(p, orient, o);
+  memcpy(out->u, u, sizeof(double) * n);
+  if (tangent_det(n, Jw, m, o, out) != 0) return CONT_ENOCONV;
+  out->h = 0.0;
+  out->iterations = 0;
+  out->residual = residual;
+  out->invariant = 0;
   return CONT_OK;
 }
 

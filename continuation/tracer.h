@@ -59,6 +59,12 @@ const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
 int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
                         const double *orient, cont_point *out);
 
+/* The point u with its tangent (oriented along orient, in unknowns' units)
+ * and det from a Jacobian J of F at u (m × n, column-major) already at
+ * hand, without evaluating the problem; residual is recorded as given. */
+int cont_tracer_point_at(cont_tracer *tr, const double *u, const double *J, const double *orient,
+                         double residual, cont_point *out);
+
 /* The Newton tolerance the tracer was given (opts.ftol). */
 double cont_tracer_ftol(const cont_tracer *tr);
 
