@@ -375,3 +375,35 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
   if (newton_on_step(tr, a, b, k, &brent.at, out) == CONT_OK) return CONT_OK;
   return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
 }
+
+int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b, int k, double value,
+                      cont_located *out)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  const int n = p->n;
+  const double d = b->u[k] - a->u[k];
+  if (d != 0.0 && (a->u[k] - value) * (b->u[k] - value) <= 0.0) {
+    /* one correction on the hyperplane u_k = value, from the chord's point there */
+    const double sigma = (value - a->u[k]) / d;
+    double u[CONT_MAX_N], normal[CONT_MAX_N] = {0};
+    for (int j = 0; j < n; j++) u[j] = a->u[j] + sigma * (b->u[j] - a->u[j]);
+    u[k] = value;
+    normal[k] = 1.0;
+    memset(out, 0, sizeof *out);
+    if (cont_tracer_correct(tr, u, normal, a->t, &out->at) == CONT_OK
+        && fabs(out->at.u[k] - value) <= 1e-12 * (1.0 + fabs(value))) {
+      out->at.u[k] = value;
+      out->lo = out->hi = out->at;
+      double norm = 0.0;
+      for (int j = 0; j < n; j++) {
+        out->chord[j] = (b->u[j] - a->u[j]) / (p->scale ? p->scale[j] : 1.0);
+        norm += out->chord[j] * out->chord[j];
+      }
+      for (int j = 0; j < n; j++) out->chord[j] /= sqrt(norm);
+      out->evaluations = 1;
+      return CONT_OK;
+    }
+  }
+  cont_event ev = {k, value};
+  return cont_locate(tr, a, b, cont_test_event, &ev, 1e-12, out);
+}

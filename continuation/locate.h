@@ -84,4 +84,10 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
 int cont_switch(cont_tracer *tr, const cont_located *bp, double eps, int side, double *u_start,
                 double *direction);
 
+/* Where u_k = value between a and b (on opposite sides of it): one
+ * correction on the hyperplane u_k = value (exact there, up to the
+ * corrector's tolerance), or Brent on cont_test_event if that fails. */
+int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b, int k, double value,
+                      cont_located *out);
+
 #endif

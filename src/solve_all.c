@@ -86,9 +86,8 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
           if (cont_tracer_step(tr) != CONT_OK) break;
           const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
           if ((a->u[at.l0] > l0) != (b->u[at.l0] > l0)) {
-            cont_event ev = {at.l0, l0};
             cont_located loc;
-            if (cont_locate(tr, a, b, cont_test_event, &ev, 1e-12, &loc) == CONT_OK) {
+            if (cont_locate_event(tr, a, b, at.l0, l0, &loc) == CONT_OK) {
               balloon_solution x = {0};
               balloon_curve_unpack(curve, loc.at.u, &x.shot);
               x.shot.l0 = l0;

@@ -402,10 +402,9 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
       if (bps && *bp_count < max_bps) bps[(*bp_count)++] = loc;
     }
   }
-  cont_event ev = {t->k_param, t->target};
   if ((a->u[t->k_param] - t->target > 0.0) != (b->u[t->k_param] - t->target > 0.0)) {
     cont_located loc;
-    if (cont_locate(t->tr, a, b, cont_test_event, &ev, tol, &loc) == CONT_OK) *end = loc.at;
+    if (cont_locate_event(t->tr, a, b, t->k_param, t->target, &loc) == CONT_OK) *end = loc.at;
     else *end = *b;
     return 1;
   }
