@@ -133,13 +133,32 @@ void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator inte
   for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
 }
 
+/* The highest Adams order worth its cost.  A step's Nordsieck update
+ * costs O(q²) vector operations, most of a step on these short vectors,
+ * while a higher order pays only at tight tolerances.  Measured on the
+ * drag curve and the planar branch (seconds, q = 5/6/7/8): rtol 1e-6
+ * 0.091/0.092/0.097/0.096 and 0.028 throughout; 1e-8: q = 6 7 % faster
+ * than 8; 1e-10: 0.435/0.351/0.323/0.346 and 0.097/0.087/0.084/0.088;
+ * 1e-12: 0.997/0.692/0.568/0.574 and 0.212/0.180/0.163/0.154.  CVODES's
+ * default, 12, is never better than 8 here. */
+static int adams_max_order(double rtol)
+{
+  long q = lround(1.0 - 0.6 * log10(rtol));
+  return (int)(q < 5 ? 5 : q > 12 ? 12 : q);
+}
+
 void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
 {
+  const double old_rtol = sh->rtol;
   sh->rtol = rtol;
   sh->atol = atol;
+  /* CVODES cannot raise an instance's maximum order: rebuild them then */
+  if (sh->integrator == BALLOON_ADAMS && adams_max_order(rtol) > adams_max_order(old_rtol))
+    for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
   for (int k = 0; k <= BALLOON_NSENS; k++)
     if (sh->inst[k].cv) {
       CVodeSStolerances(sh->inst[k].cv, rtol, atol);
+      if (sh->integrator == BALLOON_ADAMS) CVodeSetMaxOrd(sh->inst[k].cv, adams_max_order(rtol));
       if (sh->inst[k].yS) {
         double abstol[BALLOON_NSENS];
         for (int j = 0; j < sh->inst[k].ns; j++) abstol[j] = atol;
@@ -313,11 +332,7 @@ static int instance_get(balloon_shooter *sh, instance **out)
   CVodeSetUserData(in->cv, sh);
   CVodeSStolerances(in->cv, sh->rtol, sh->atol);
   CVodeSetMaxNumSteps(in->cv, 100000);
-  /* Adams up to order 8, not 12: each step's Nordsieck update costs
-   * O(q²) vector operations, which on these short vectors are most of a
-   * step; measured, the planar branch at rtol 1e-12 takes 5 % fewer steps
-   * and 10 % less time, the drag curve at 1e-8 the same */
-  if (!bdf) CVodeSetMaxOrd(in->cv, 8);
+  if (!bdf) CVodeSetMaxOrd(in->cv, adams_max_order(sh->rtol));
   if (bdf) {
     in->A = SUNDenseMatrix(len, len, sh->ctx);
     in->LS = in->A ? SUNLinSol_Dense(in->y, in->A, sh->ctx) : NULL;
