@@ -153,7 +153,7 @@ typedef struct {
   int k;
   double b[CONT_MAX_N], c[CONT_MAX_N];
   cont_fold_stats *stats;
-  double last[2][CONT_MAX_N];   /* the last two points evaluated with J: Newton's iterates */
+  double last[3][CONT_MAX_N];   /* the last three points evaluated with J: Newton's iterates */
   int nlast;
   double J[CONT_MAX_N * CONT_MAX_N], F_res;   /* ∂F/∂u and max |F| at the last of them */
 } fold_system;
@@ -207,7 +207,8 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   if (fs->stats) fs->stats->evaluations++;
   if (!JG) return 0;
   memcpy(fs->last[0], fs->last[1], sizeof fs->last[0]);
-  memcpy(fs->last[1], u, sizeof(double) * n);
+  memcpy(fs->last[1], fs->last[2], sizeof fs->last[0]);
+  memcpy(fs->last[2], u, sizeof(double) * n);
   fs->nlast++;
   memcpy(fs->J, J, sizeof(double) * (size_t)(m * n));
   fs->F_res = 0.0;
@@ -275,13 +276,18 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   if (stats) {
     stats->iterations = ns.iterations;
     /* the last correction (an upper bound on the error once convergence is quadratic) */
-    stats->last_step = fs.nlast >= 2 ? fabs(fs.last[1][k] - fs.last[0][k]) : INFINITY;
-    if (fs.nlast >= 1) stats->last_step = fmax(stats->last_step, fabs(u[k] - fs.last[1][k]));
+    /* u_k's remaining error: with quadratic convergence the corrections
+     * obey δ ≈ C δ_prev², and the error left after the last is C δ² =
+     * δ³/δ_prev²; with a single correction, that correction itself */
+    double d = INFINITY, dprev = 0.0;
+    if (fs.nlast >= 2) d = fabs(fs.last[2][k] - fs.last[1][k]);
+    if (fs.nlast >= 3) dprev = fabs(fs.last[1][k] - fs.last[0][k]);
+    stats->error = dprev > d ? d * d * d / (dprev * dprev) : d;
   }
   if (rc != CONT_OK) return rc;
   /* the point with its tangent, from the Jacobian of Newton's last
    * evaluation, which was at u (the converged iterate) */
-  if (fs.nlast >= 1 && memcmp(fs.last[1], u, sizeof(double) * n) == 0) {
+  if (fs.nlast >= 1 && memcmp(fs.last[2], u, sizeof(double) * n) == 0) {
     double orient[CONT_MAX_N];
     for (int j = 0; j < n; j++) orient[j] = start->t[j] * (p->scale ? p->scale[j] : 1.0);
     return cont_tracer_point_at(tr, u, fs.J, orient, fs.F_res, out);
@@ -313,7 +319,7 @@ static int newton_on_step(cont_tracer *tr, const cont_point *a, const cont_point
   out->at = fold;
   out->lo = fold;
   out->hi = fold;
-  out->hi.u[k] += st.last_step;     /* the spread is the last correction */
+  out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
   out->evaluations += st.evaluations;
   return CONT_OK;
 }

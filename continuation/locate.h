@@ -60,7 +60,7 @@ typedef struct {
   int iterations, evaluations;
   double residuals[32];
   int nresiduals;
-  double last_step;         /* |Δu_k| of the last Newton correction */
+  double error;             /* estimate of u_k's error: δ³/δ_prev² from the last two corrections */
 } cont_fold_stats;
 
 int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
@@ -72,9 +72,9 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
  * (O(h⁴) off, found without evaluating anything), kept when its fold lies
  * on the step; failing that, from Brent's point (cont_locate on t_k to 3 %
  * of the step); failing both, or without second derivatives, Brent to
- * round-off.  After Newton out->lo and out->hi differ in u_k by its last
- * correction, after Brent they are its final bracket: their spread bounds
- * the location error either way. */
+ * round-off.  After Newton out->lo and out->hi differ in u_k by its error
+ * estimate (cont_fold_stats.error), after Brent they are its final
+ * bracket: their spread estimates the location error either way. */
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
                      cont_located *out);
 
