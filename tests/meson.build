@@ -4,8 +4,8 @@ if not cmocka_dep.found()
   subdir_done()
 endif
 
-internal_inc = include_directories('../src')
-foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot']
+internal_inc = include_directories('../src', '../continuation')
+foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot', 'fastvec']
   exe = executable('test_' + t, 'test_' + t + '.c',
     dependencies: [balloon_dep, cmocka_dep], include_directories: internal_inc)
   test(t, exe, timeout: 300, protocol: 'tap', env: ['CMOCKA_MESSAGE_OUTPUT=TAP'])
