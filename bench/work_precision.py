@@ -2,7 +2,7 @@
 """work_precision.py — what each accuracy setting buys, and what it costs.
 
 For a planar and a drag balloon at fixed Δ0, the folds of a planar and a drag
-curve, and the whole drag curve, the error against a run at --accuracy max (and
+curve, and those whole curves (rows re-converged at max accuracy), the error against a run at --accuracy max (and
 the first integral's drift) against the time, for each preset, both
 sensitivity methods, Adams against BDF, single against multiple shooting
 (also on a 30-loop string), and the planar against the 6-state model. Prints a markdown table; with --csv DIR also writes
@@ -80,6 +80,24 @@ for name, args in curves:
         est = max(a["error"] / max(abs(a["value"]), 1e-3) for a in folds)
         print(f"| {name} ({len(rows)} points) | {p} | {t:.3f} | {err:.1e} (folds, max rel.) | {est:.1e} | |")
         series.setdefault(name, []).append((t, err))
+        # the whole curve: every fourth row against the balloon re-converged from it
+        # at --accuracy max with its l0 held (rows at a fold in l0 are skipped: there
+        # l0 cannot be held); p_e's relative error against the row's own estimate
+        werr = west = 0.0
+        for row in rows[::4]:
+            f = row.split(",")
+            d0, pe, l0, al, be, pe_err = float(f[1]), float(f[2]), float(f[4]), float(f[6]), float(f[7]), float(f[12])
+            guess = os.path.join(tmp, "row.json")
+            json.dump({"pe": pe, "alpha": al, "beta": be, "l0": l0}, open(guess, "w"))
+            extra = args[args.index("--dn"):] if "--dn" in args else []
+            r = subprocess.run([balloon, "solve", "--guess", guess, "--l0", repr(l0), "--accuracy", "max", *extra],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                continue
+            exact = json.loads(r.stdout)["pe"]
+            werr = max(werr, abs(pe - exact) / exact)
+            west = max(west, pe_err / exact)
+        print(f"| {name}, whole curve (every 4th row) | {p} | {t:.3f} | {werr:.1e} (p_e, max rel.) | {west:.1e} | |")
 
 if csv_dir:
     for name, pts in series.items():

@@ -223,7 +223,8 @@ static int fold_pair_within(const cont_tracer *tr, const cont_point *a, const co
     const double sig = -B / (2.0 * A);
     if (!(sig > 0.0 && sig < 1.0)) continue;
     const double slope = (A * sig + B) * sig + ma;
-    if ((slope > 0.0) != (ma > 0.0)) return 1;
+    /* a dip of round-off size (a component that barely moves) is no pair */
+    if ((slope > 0.0) != (ma > 0.0) && fabs(slope) > 1e-8 * h * weight(p, j)) return 1;
   }
   return 0;
 }

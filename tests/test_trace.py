@@ -43,6 +43,15 @@ def solve(args):
 r, sp, rows = trace("single", ["--param", "l0", "--from", "5.9", "--to", "10.3"])
 check(r.returncode == 0 and abs(float(rows[-1]["l0"]) - 10.3) < 1e-9, "single-loop branch reaches l0 = 10.3")
 folds = [s for s in sp if s["type"] == "fold"]
+# every row's p_e_error bounds its error: rows re-converged at rtol 1e-12 with l0 held
+worst = 0.0
+for row in rows[::8]:
+    with open(os.path.join(tmp, "row.json"), "w") as f:
+        json.dump({"pe": float(row["pe"]), "alpha": float(row["alpha"]), "beta": 0.0, "l0": float(row["l0"])}, f)
+    d = solve(["--guess", os.path.join(tmp, "row.json"), "--l0", row["l0"], "--accuracy", "max"])
+    if d:
+        worst = max(worst, abs(float(row["pe"]) - d["pe"]) / float(row["pe_error"]))
+check(0.0 < worst <= 1.0, f"each row's pe_error bounds its p_e error (worst ratio {worst:.2f})")
 check(len(folds) == 1 and folds[0]["parameter"] == "pe", "exactly one fold on it, in p_e")
 pmin = folds[0]["pe"] if folds else float("nan")
 # independent: the angle scan of solve finds no 0-crossing balloon just below the

@@ -449,9 +449,11 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
             (l0 - h) / l0, r->u[at.pe], r->prof.lambda_e, l0, r->prof.l1, r->u[at.alpha],
             at.beta >= 0 ? r->u[at.beta] : 0.0, r->prof.r_max, r->prof.lambda_max,
             r->prof.axis_crossings, r->iterations);
-    /* p_e's error estimate: 20 rtol |p_e|, as calibrated by self-convergence
-     * (docs/accuracy.md); solve measures it, a trace would pay a shot per row */
-    fprintf(fp, ",%.3e", 20.0 * rq->c.rtol * fabs(r->u[at.pe]));
+    /* a bound on p_e's error, 100 rtol |p_e|: rows re-converged at rtol
+     * 1e-12 missed by 2–41 rtol on the planar branch (most on the climb
+     * to the asymptote), at most 11 rtol on the drag curve (accuracy.md);
+     * solve measures its own, a trace would pay a shot or two per row */
+    fprintf(fp, ",%.3e", 100.0 * rq->c.rtol * fabs(r->u[at.pe]));
     if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
     fputc('\n', fp);
   }
