@@ -276,13 +276,17 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   if (stats) {
     stats->iterations = ns.iterations;
     /* the last correction (an upper bound on the error once convergence is quadratic) */
-    /* u_k's remaining error: with quadratic convergence the corrections
-     * obey δ ≈ C δ_prev², and the error left after the last is C δ² =
-     * δ³/δ_prev²; with a single correction, that correction itself */
-    double d = INFINITY, dprev = 0.0;
+    /* u_k's remaining error: the next correction would be about the last
+     * one, δ, times the residual's reduction over it (tiny once Newton
+     * converges quadratically); with no correction at all (the start was
+     * converged) the distance from the start, 0 */
+    double d = fabs(u[k] - start->u[k]);
     if (fs.nlast >= 2) d = fabs(fs.last[2][k] - fs.last[1][k]);
-    if (fs.nlast >= 3) dprev = fabs(fs.last[1][k] - fs.last[0][k]);
-    stats->error = dprev > d ? d * d * d / (dprev * dprev) : d;
+    const int nr = stats->nresiduals;
+    double ratio = 1.0;
+    if (fs.nlast >= 2 && nr >= 2 && stats->residuals[nr - 2] > 0.0)
+      ratio = fmin(1.0, stats->residuals[nr - 1] / stats->residuals[nr - 2]);
+    stats->error = d * ratio;
   }
   if (rc != CONT_OK) return rc;
   /* the point with its tangent, from the Jacobian of Newton's last

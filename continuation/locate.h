@@ -60,7 +60,7 @@ typedef struct {
   int iterations, evaluations;
   double residuals[32];
   int nresiduals;
-  double error;             /* estimate of u_k's error: δ³/δ_prev² from the last two corrections */
+  double error;             /* estimate of u_k's error: the last correction times the residual's reduction over it */
 } cont_fold_stats;
 
 int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,

@@ -118,7 +118,10 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
 static int curve_fuu(const double *u, const double *v, double *H, void *params)
 {
   balloon_curve *c = params;
-  if (c->at.q >= 0) return 1;                       /* not with a continued parameter */
+  /* a continued model parameter would need second derivatives in it; the
+   * eyelet radius only moves the target, linearly, so its own column and
+   * the row that holds l0 or p_e have none */
+  if (c->at.q >= 0 && c->q != BALLOON_Q_EYELET_RADIUS) return 1;
   const int n = c->problem.n, m = n - 1;
   balloon_shot shot;
   balloon_curve_unpack(c, u, &shot);
@@ -132,9 +135,10 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   const double vl = v[c->at.l0];
   const bool planar = c->at.beta < 0;
   int eq[3];
-  balloon_residual_components(balloon_solver_model(c->s), eq);
+  const int neq = balloon_residual_components(balloon_solver_model(c->s), eq);
   const int col[3] = {c->at.pe, c->at.alpha, c->at.beta};
-  for (int i = 0; i < m; i++) {
+  memset(H, 0, sizeof(double) * m * n);
+  for (int i = 0; i < neq; i++) {
     for (int j = 0; j < (planar ? 2 : 3); j++) H[i + m * col[j]] = q.z[j][eq[i]] + vl * q.sdot[j][eq[i]];
     H[i + m * c->at.l0] = q.svdot[eq[i]] + vl * q.fdot[eq[i]];
   }
@@ -192,6 +196,7 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   c->at.beta = planar ? -1 : n++;
   c->at.l0 = n++;
   c->at.q = q != BALLOON_Q_NONE ? n++ : -1;
+  c->at.held = q == BALLOON_Q_NONE ? -1 : fix == BALLOON_FIX_L0 ? c->at.l0 : c->at.pe;
   c->names[c->at.pe] = "pe";
   c->names[c->at.alpha] = "alpha";
   if (c->at.beta >= 0) c->names[c->at.beta] = "beta";
@@ -208,7 +213,8 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   c->problem.scale = NULL;
   c->problem.residual_scale = curve_residual_scale;
   /* second derivatives, for folds by Newton (variational sensitivities only) */
-  c->problem.fuu = q == BALLOON_Q_NONE && balloon_solver_method(s) == BALLOON_SENS_VARIATIONAL ? curve_fuu : NULL;
+  c->problem.fuu = (q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS)
+                   && balloon_solver_method(s) == BALLOON_SENS_VARIATIONAL ? curve_fuu : NULL;
   c->problem.params = c;
   return c;
 }

@@ -135,6 +135,17 @@ check(len(bps) >= 3 and all(abs(s["l0"] - e) < 1e-7 * e for s, e in zip(bps, exa
 switched = {int(x["branch"]) for x in rows if abs(float(x["alpha"])) > 0.05}
 check(len(switched) >= 2, f"switched onto the bent branches on both sides ({sorted(switched)})")
 
+# -- continuation in the eyelet radius at p_e = 15: a fold in the radius, located by
+# Newton (the radius only moves the target, so its second derivatives vanish), and
+# no spurious fold in the held p_e
+r, er, _ = trace("radius", ["--param", "eyelet-radius", "--from", "1", "--to", "6", "--pe", "15"], expect=3)
+r, er11, _ = trace("radius11", ["--param", "eyelet-radius", "--from", "1", "--to", "6", "--pe", "15",
+                                "--rtol", "1e-11"], expect=3)
+check(len(er) == 1 and er[0]["parameter"] == "eyelet-radius" and len(er11) == 1
+      and abs(er[0]["value"] - er11[0]["value"]) <= er[0]["error"] and er[0]["evaluations"] <= 6,
+      "eyelet radius: one fold, at " + (f"{er[0]['value']:.10f} (rtol 1e-11: {er11[0]['value']:.10f}, "
+                                        f"error {er[0]['error']:.1e})" if er and er11 else "none"))
+
 # -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
 r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
 fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []

@@ -35,8 +35,9 @@ void balloon_curve_free(balloon_curve *c);
 
 const cont_problem *balloon_curve_problem(const balloon_curve *c);
 
-/* Where each quantity sits in u (−1 when absent). */
-typedef struct { int pe, alpha, beta, l0, q; } balloon_curve_layout;
+/* Where each quantity sits in u (−1 when absent); held: with a continued
+ * q, the one of l0 and p_e that an equation holds fixed (it cannot fold). */
+typedef struct { int pe, alpha, beta, l0, q, held; } balloon_curve_layout;
 balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c);
 
 /* shot (and q's current model value) → u, and back (u → shot, model q). */

@@ -238,7 +238,7 @@ int cmd_folds(int argc, char **argv)
     }
     fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", qcur, (l0 - m->h) / l0,
             cur.at.u[at.pe], prof.lambda_e, l0, cur.at.u[at.alpha],
-            at.beta >= 0 ? cur.at.u[at.beta] : 0.0, spread + 20.0 * rq.c.rtol * fabs(value));
+            at.beta >= 0 ? cur.at.u[at.beta] : 0.0, report_location_error(spread, rq.c.rtol, value));
     written++;
     qs[0] = qs[1];
     memcpy(us[0], us[1], sizeof us[0]);

@@ -307,10 +307,8 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   json_object_set_new(j, "alpha", json_real(shot.alpha));
   json_object_set_new(j, "beta", json_real(shot.beta));
   if (at.q >= 0) json_object_set_new(j, rq->param_name, json_real(loc->at.u[at.q]));
-  /* error: the spread of the located value across the final bracket, plus
-   * the integration's share, 20 rtol times the value (measured against
-   * runs at rtol/1000: 0–2.4 rtol on the drag curve's folds, 9 rtol on the
-   * planar single-loop fold) */
+  /* error: the locator's spread in the located value plus the
+   * integration's share (report_location_error) */
   double spread, value;
   if (component >= 0) {
     spread = fabs(loc->lo.u[component] - loc->hi.u[component]);
@@ -328,7 +326,7 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
     }
   }
   json_object_set_new(j, "value", json_real(value));
-  json_object_set_new(j, "error", json_real(spread + 20.0 * rq->c.rtol * fabs(value)));
+  json_object_set_new(j, "error", json_real(report_location_error(spread, rq->c.rtol, value)));
   /* the nearer of the last two rows */
   size_t nearest = log->n ? log->n - 1 : 0;
   if (log->n >= 2) {
@@ -390,6 +388,7 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
   const double tol = 1e-12;
   for (int f = 0; f < nf; f++) {
     int k = folds[f];
+    if (k == at.held) continue;          /* held by an equation: its t_k is round-off */
     if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
     cont_located loc;
     if (cont_locate_fold(t->tr, a, b, k, &loc) != CONT_OK) continue;
@@ -500,6 +499,7 @@ static int run(int argc, char **argv)
   o.ftol = rq.c.rtol;
   o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
   o.fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
+  if (at.held >= 0) o.fold_mask &= ~(1u << at.held);
   cont_tracer *tr = cont_tracer_create(prob, &o);
 
   tracing t = {&rq, curve, tr, NULL, 0, 0.0, 0.0, 0.0, 0};

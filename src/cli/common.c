@@ -92,7 +92,7 @@ int cli_common_finish(const char *cmd, cli_common *c)
   }
   /* a preset sets what was not given explicitly; Newton's tolerance
    * (rtol times the string's length) and the fold locator's (its error
-   * estimate is 20 rtol) follow rtol */
+   * estimate includes 50 rtol, report_location_error) follow rtol */
   if (c->preset_rtol > 0.0 && !c->has_rtol) c->rtol = c->preset_rtol;
   if (!c->has_atol) c->atol = 1e-2 * c->rtol;
   return 0;
