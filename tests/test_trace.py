@@ -146,6 +146,14 @@ check(len(er) == 1 and er[0]["parameter"] == "eyelet-radius" and len(er11) == 1
       "eyelet radius: one fold, at " + (f"{er[0]['value']:.10f} (rtol 1e-11: {er11[0]['value']:.10f}, "
                                         f"error {er[0]['error']:.1e})" if er and er11 else "none"))
 
+# down to radius 0, the edge of its domain: the balloon becomes the straight string,
+# λ = h/l0 = 1.6 and p_e = (γ/3)(λ − λ⁻²) = 13.303125 exactly
+r, _, rows0 = trace("radius0", ["--param", "eyelet-radius", "--from", "1", "--to", "0", "--delta0", "-0.6"])
+end = rows0[-1] if rows0 else {}
+check(r.returncode == 0 and end and float(end["eyelet-radius"]) == 0.0
+      and abs(float(end["pe"]) - 13.303125) < 1e-7 and abs(float(end["lambda_e"]) - 1.6) < 1e-9,
+      "eyelet radius down to 0 ends on the straight string: p_e = " + (end.get("pe", "?") if end else "?"))
+
 # -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
 r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
 fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []

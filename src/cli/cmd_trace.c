@@ -418,7 +418,28 @@ static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_locate
   t->points = 1;
   for (;;) {
     if (t->points >= t->rq->max_points) return END_POINTS;
-    if (cont_tracer_step(t->tr) != CONT_OK) return END_STUCK;
+    if (cont_tracer_step(t->tr) != CONT_OK) {
+      /* a target on the edge of the parameter's domain (the eyelet radius
+       * at 0, say) cannot be stepped across: within a hair of it, finish
+       * with one correction on the hyperplane u_k = target */
+      const cont_point *c = cont_tracer_point(t->tr);
+      const int k = t->k_param;
+      const double span = fmax(1.0, fabs(t->rq->to - t->rq->from));
+      if (fabs(c->u[k] - t->target) <= 1e-6 * span) {
+        double u[CONT_MAX_N], normal[CONT_MAX_N] = {0};
+        memcpy(u, c->u, sizeof u);
+        u[k] = t->target;
+        normal[k] = 1.0;
+        cont_point end;
+        if (cont_tracer_correct(t->tr, u, normal, c->t, &end) == CONT_OK) {
+          end.u[k] = t->target;
+          if (add_row(t->log, t->curve, &end, branch) != BALLOON_OK) return END_STUCK;
+          progress(t, &end, 1);
+          return END_TARGET;
+        }
+      }
+      return END_STUCK;
+    }
     cont_point a = *cont_tracer_previous(t->tr), b = *cont_tracer_point(t->tr), end;
     t->points++;
     int done = tests_on_step(t, &a, &b, branch, bp_count, bps, max_bps, &end);
