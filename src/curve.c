@@ -112,16 +112,25 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
   return 0;
 }
 
+/* Which continued parameters have exact second derivatives: none needs
+ * nothing; the eyelet radius none are needed (it moves the target
+ * linearly); h enters only the start and a fixed Λ only through the law's
+ * Λ-derivatives, which the second-order shot carries.  γ, d_n, b and
+ * Λ = λ_e would need second derivatives of the law in them. */
+static bool curve_has_fuu(balloon_param q, const balloon_model *m)
+{
+  return q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS || q == BALLOON_Q_H
+      || (q == BALLOON_Q_LAMBDA && m->lambda_mode == BALLOON_LAMBDA_FIXED);
+}
+
 /* H[:, j] = F_uu[v, e_j] from a second-order shot along v's (p_e, α, β)
- * part: the p_j columns from z_j and, for v's l0 part, d/ds ∂r/∂p_j; the
- * l0 column from d/ds of the directional sensitivity and r''. */
+ * part (and q's, for h or a fixed Λ): the p_j columns from z_j and, for
+ * v's l0 part, d/ds ∂r/∂p_j; the l0 column from d/ds of the directional
+ * sensitivity and r''; the row that holds l0 or p_e is linear: zero. */
 static int curve_fuu(const double *u, const double *v, double *H, void *params)
 {
   balloon_curve *c = params;
-  /* a continued model parameter would need second derivatives in it; the
-   * eyelet radius only moves the target, linearly, so its own column and
-   * the row that holds l0 or p_e have none */
-  if (c->at.q >= 0 && c->q != BALLOON_Q_EYELET_RADIUS) return 1;
+  if (c->at.q >= 0 && !curve_has_fuu(c->q, balloon_solver_model(c->s))) return 1;
   const int n = c->problem.n, m = n - 1;
   balloon_shot shot;
   balloon_curve_unpack(c, u, &shot);
@@ -130,6 +139,13 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   q.v[0] = v[c->at.pe];
   q.v[1] = v[c->at.alpha];
   q.v[2] = c->at.beta >= 0 ? v[c->at.beta] : 0.0;
+  /* h and a fixed Λ are differentiated by in the shot itself; the eyelet
+   * radius only moves the target, linearly, so it has no second derivatives */
+  const int qs = sens_of_param(c->q);
+  if (c->at.q >= 0 && qs >= 0) {
+    q.q = (balloon_sens)qs;
+    q.v[3] = v[c->at.q];
+  }
   balloon_shot_result res;
   if (balloon_shoot_second(balloon_solver_shooter(c->s), &shot, &q, &res) != BALLOON_OK) return 1;
   const double vl = v[c->at.l0];
@@ -141,6 +157,7 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   for (int i = 0; i < neq; i++) {
     for (int j = 0; j < (planar ? 2 : 3); j++) H[i + m * col[j]] = q.z[j][eq[i]] + vl * q.sdot[j][eq[i]];
     H[i + m * c->at.l0] = q.svdot[eq[i]] + vl * q.fdot[eq[i]];
+    if (c->at.q >= 0 && qs >= 0) H[i + m * c->at.q] = q.z[3][eq[i]] + vl * q.sdot[3][eq[i]];
   }
   return 0;
 }
@@ -213,7 +230,7 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   c->problem.scale = NULL;
   c->problem.residual_scale = curve_residual_scale;
   /* second derivatives, for folds by Newton (variational sensitivities only) */
-  c->problem.fuu = (q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS)
+  c->problem.fuu = curve_has_fuu(q, balloon_solver_model(s))
                    && balloon_solver_method(s) == BALLOON_SENS_VARIATIONAL ? curve_fuu : NULL;
   c->problem.params = c;
   return c;

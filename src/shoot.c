@@ -68,8 +68,9 @@ struct balloon_shooter {
   /* second-order shots: the first np columns are S_i (i over p_e, α, β),
    * the next np the Z_j = ∂S_v/∂p_j along S_v = Σ v_i S_i */
   int np2;                                /* np, or 0 for an ordinary shot */
-  double vdir[3];                         /* v over (p_e, α, β) */
-  double mu[3], mu_v, mu_vj[3];           /* Λ's derivatives along S_i, S_v, and of μ_v */
+  double vdir[4];                         /* v over the first-order columns */
+  double mu[4], mu_v, mu_vj[4];           /* Λ's derivatives along S_i, S_v, and of μ_v */
+  int pidx[4];                            /* column → index in (p_e, α, β, q) */
 
   long shots, steps;
 };
@@ -580,33 +581,41 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     prepare(sh, shot, mask, y0, S0);
   sh->np2 = 0;
   if (o->second) {
-    /* columns 0..np−1 are S_pe, S_α (, S_β) from prepare; append the Z_j */
+    /* columns 0..np−1 are S_pe, S_α (, S_β) (, S_q) from prepare, in that
+     * order; append the Z_j */
     const int np = sh->ns;
     const bool planar = sh->n == 4;
     const bool eyelet = sh->model->lambda_mode == BALLOON_LAMBDA_EYELET;
+    const int with_q = o->second->q != BALLOON_D_PE;
     double ca = cos(shot->alpha), sa = sin(shot->alpha);
     double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta), pe = shot->pe;
-    /* ∂²T(0)/∂p_i∂p_j, p = (p_e, α, β) */
-    double d2[3][3][3] = {{{0, 0, 0}, {ca * cb, ca * sb, sa}, {-sa * sb, sa * cb, 0}},
-                          {{ca * cb, ca * sb, sa}, {-pe * sa * cb, -pe * sa * sb, pe * ca}, {-pe * ca * sb, pe * ca * cb, 0}},
-                          {{-sa * sb, sa * cb, 0}, {-pe * ca * sb, pe * ca * cb, 0}, {-pe * sa * cb, -pe * sa * sb, 0}}};
+    /* ∂²T(0)/∂p_i∂p_j, p = (p_e, α, β, q): q (h or Λ) enters y(0) at most linearly */
+    double d2[4][4][3] = {{{0, 0, 0}, {ca * cb, ca * sb, sa}, {-sa * sb, sa * cb, 0}, {0, 0, 0}},
+                          {{ca * cb, ca * sb, sa}, {-pe * sa * cb, -pe * sa * sb, pe * ca}, {-pe * ca * sb, pe * ca * cb, 0}, {0, 0, 0}},
+                          {{-sa * sb, sa * cb, 0}, {-pe * ca * sb, pe * ca * cb, 0}, {-pe * sa * cb, -pe * sa * sb, 0}, {0, 0, 0}},
+                          {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}}};
     const int pack[4] = {0, 2, 3, 5};
     double lp = 0.0, lpp = 0.0;
     if (eyelet) {
       lp = balloon_eyelet_stretch_of(sh->model->gamma, pe).dpe;
       lpp = balloon_eyelet_stretch_second(sh->model->gamma, pe);
     }
-    for (int i = 0; i < 3; i++) sh->vdir[i] = o->second->v[i];
-    if (planar) sh->vdir[2] = 0.0;
+    for (int k = 0; k < np; k++) {
+      sh->pidx[k] = planar && k >= 2 ? k + 1 : k;       /* planar has no β column */
+      if (with_q && k == np - 1) sh->pidx[k] = 3;
+      sh->vdir[k] = o->second->v[sh->pidx[k]];
+      /* Λ's dependence: on p_e through λ_e, or Λ itself when q = Λ */
+      sh->mu[k] = sh->pidx[k] == 0 ? lp : sh->pidx[k] == 3 && o->second->q == BALLOON_D_LAMBDA ? 1.0 : 0.0;
+    }
+    sh->mu_v = 0.0;
+    for (int k = 0; k < np; k++) sh->mu_v += sh->vdir[k] * sh->mu[k];
     for (int j = 0; j < np; j++) {
-      sh->mu[j] = j == 0 ? lp : 0.0;
-      sh->mu_vj[j] = j == 0 ? sh->vdir[0] * lpp : 0.0;
+      sh->mu_vj[j] = sh->pidx[j] == 0 ? sh->vdir[0] * lpp : 0.0;
       double full[MAX_STATES] = {0};
       for (int i = 0; i < np; i++)
-        for (int c = 0; c < 3; c++) full[3 + c] += sh->vdir[i] * d2[i][j][c];
+        for (int c = 0; c < 3; c++) full[3 + c] += sh->vdir[i] * d2[sh->pidx[i]][sh->pidx[j]][c];
       for (int c = 0; c < sh->n; c++) S0[np + j][c] = planar ? full[pack[c]] : full[c];
     }
-    sh->mu_v = sh->vdir[0] * lp;
     sh->np2 = np;
     sh->ns = 2 * np;
   }
@@ -733,17 +742,19 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
       double Sv[MAX_STATES] = {0}, tmp[3], d[MAX_STATES];
       for (int i = 0; i < np; i++)
         for (int c = 0; c < sh->n; c++) Sv[c] += sh->vdir[i] * S[i][c];
+      memset(q->z, 0, sizeof q->z);
+      memset(q->sdot, 0, sizeof q->sdot);
       for (int j = 0; j < np; j++) {
-        to_space(sh->n, S[np + j], q->z[j], tmp);
+        to_space(sh->n, S[np + j], q->z[sh->pidx[j]], tmp);
         balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
-        to_space(sh->n, d, q->sdot[j], tmp);
+        to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
       }
       balloon_sens_term tv = {0.0, 0.0, sh->mu_v, false}, none = {0.0, 0.0, 0.0, false};
       balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
       to_space(sh->n, d, q->svdot, tmp);
       balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
       to_space(sh->n, d, q->fdot, tmp);
-      if (planar) memset(q->z[2], 0, sizeof q->z[2]);
+      (void)planar;
       sh->np2 = 0;
     }
     if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
@@ -763,9 +774,14 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
                          balloon_shot_result *out)
 {
   if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
+  if (second->q != BALLOON_D_PE
+      && !(second->q == BALLOON_D_H
+           || (second->q == BALLOON_D_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
+    return BALLOON_EINVAL;
   run_opts o = {0};
   o.second = second;
   unsigned mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA) | BALLOON_SENS_BIT(BALLOON_D_BETA);
+  if (second->q != BALLOON_D_PE) mask |= BALLOON_SENS_BIT(second->q);
   int st = run(sh, shot, mask, &o, out);
   sh->np2 = 0;
   return st;

@@ -37,17 +37,22 @@ static balloon_solver *solver_of(const scene *sc, double rtol)
   return s;
 }
 
-/* F_uu[v, e_j] against the difference of J(u ± ε e_j) v */
+/* F_uu[v, e_j] against the difference of J(u ± ε e_j) v, on the p_e–Δ0
+ * curve and with a continued h, eyelet radius or fixed Λ */
 static void second_derivatives(void **state)
 {
   (void)state;
-  for (size_t c = 0; c < sizeof scenes / sizeof *scenes; c++) {
+  const balloon_param qs[] = {BALLOON_Q_NONE, BALLOON_Q_H, BALLOON_Q_EYELET_RADIUS, BALLOON_Q_LAMBDA};
+  for (size_t c = 0; c < sizeof scenes / sizeof *scenes; c++)
+  for (size_t iq = 0; iq < sizeof qs / sizeof *qs; iq++) {
+    if (qs[iq] == BALLOON_Q_LAMBDA && !(scenes[c].Lambda > 0)) continue;
     balloon_solver *s = solver_of(&scenes[c], 1e-12);
-    balloon_curve *cv = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
+    balloon_curve *cv = balloon_curve_create(s, qs[iq], BALLOON_FIX_L0, 8.0);
     const cont_problem *p = balloon_curve_problem(cv);
+    assert_non_null(p->fuu);
     const int n = p->n, m = n - 1;
     balloon_shot shot = {12.0, 0.7, 0.4, 8.0};
-    double u[CONT_MAX_N], v[CONT_MAX_N] = {0.3, -0.5, 0.2, 0.7};
+    double u[CONT_MAX_N], v[CONT_MAX_N] = {0.3, -0.5, 0.2, 0.7, 0.4};
     balloon_curve_pack(cv, &shot, u);
     double H[CONT_MAX_N * CONT_MAX_N];
     assert_ok(p->fuu(u, v, H, p->params));
@@ -68,7 +73,8 @@ static void second_derivatives(void **state)
         }
         double fd = (dp - dm) / (2 * e);
         if (!(fabs(H[i + m * j] - fd) <= 1e-5 * (1.0 + fabs(fd))))
-          fail_msg("%s: F_uu[v, e_%d]_%d = %.10g, difference %.10g", scenes[c].name, j, i, H[i + m * j], fd);
+          fail_msg("%s, continued parameter %d: F_uu[v, e_%d]_%d = %.10g, difference %.10g", scenes[c].name,
+                   (int)qs[iq], j, i, H[i + m * j], fd);
       }
     }
     balloon_curve_free(cv);

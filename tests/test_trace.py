@@ -154,6 +154,23 @@ check(r.returncode == 0 and end and float(end["eyelet-radius"]) == 0.0
       and abs(float(end["pe"]) - 13.303125) < 1e-7 and abs(float(end["lambda_e"]) - 1.6) < 1e-9,
       "eyelet radius down to 0 ends on the straight string: p_e = " + (end.get("pe", "?") if end else "?"))
 
+# -- continuation in a fixed Λ: its second derivatives are in the second-order shot,
+# so folds are located by Newton; below the string's least stretch the string is
+# virgin throughout and p_e no longer depends on Λ — no spurious fold there, and
+# p_e is the virgin balloon's
+r, lf, _ = trace("Lambda", ["--param", "Lambda", "--from", "2", "--to", "4", "--delta0", "-0.3", "--dn", "1",
+                            "--b", "0.527", "--Lambda", "2"])
+r, lf11, _ = trace("Lambda11", ["--param", "Lambda", "--from", "2", "--to", "4", "--delta0", "-0.3", "--dn", "1",
+                                "--b", "0.527", "--Lambda", "2", "--rtol", "1e-11"])
+check(len(lf) == 2 and len(lf11) == 2 and all(a["parameter"] == "pe" and a["evaluations"] <= 6
+                                             and abs(a["value"] - b["value"]) <= a["error"] for a, b in zip(lf, lf11)),
+      "Λ from 2 to 4: two folds in p_e by Newton, within their errors of rtol 1e-11: "
+      + ", ".join(f"{a['value']:.9f}" for a in lf))
+r, lv, rowsv = trace("Lambda-virgin", ["--param", "Lambda", "--from", "1.8", "--to", "1.05", "--delta0", "-0.6",
+                                       "--b", "0.75", "--Lambda", "1.8"])
+check(r.returncode == 0 and lv == [] and rowsv and abs(float(rowsv[-1]["pe"]) - 13.9042408) < 2e-6,
+      f"Λ below the least stretch: no spurious fold, p_e = {rowsv[-1]['pe'] if rowsv else '?'} (virgin 13.9042408)")
+
 # -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
 r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
 fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []

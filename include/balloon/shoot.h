@@ -81,14 +81,18 @@ void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double ato
 int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned sens_mask,
                   balloon_shot_result *out);
 
-/* Second-order shot along v = (v_pe, v_α, v_β) (v_β ignored when planar):
- * besides the first-order end sensitivities, z[j] = ∂/∂p_j (Σ_i v_i ∂r(l0)/∂p_i)
- * and the s-derivatives at l0 that second derivatives in l0 need: sdot[j]
- * = d/ds ∂r/∂p_j, svdot = d/ds Σ v_i ∂r/∂p_i, fdot = r''.  For locating
- * folds by Newton.  Variational method only. */
+/* Second-order shot along v = (v_pe, v_α, v_β, v_q) (v_β ignored when
+ * planar; v_q when there is no q): besides the first-order end
+ * sensitivities, z[j] = ∂/∂p_j (Σ_i v_i ∂r(l0)/∂p_i) and the s-derivatives
+ * at l0 that second derivatives in l0 need: sdot[j] = d/ds ∂r/∂p_j,
+ * svdot = d/ds Σ v_i ∂r/∂p_i, fdot = r''.  p = (p_e, α, β, q), q a model
+ * parameter the shot is also differentiated by: BALLOON_D_H, or
+ * BALLOON_D_LAMBDA when Λ is a number; BALLOON_D_PE (the zero value)
+ * means none.  For locating folds by Newton.  Variational method only. */
 typedef struct {
-  double v[3];
-  double z[3][3], sdot[3][3], svdot[3], fdot[3];
+  double v[4];
+  balloon_sens q;
+  double z[4][3], sdot[4][3], svdot[3], fdot[3];
 } balloon_shot_second;
 int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_shot_second *second,
                          balloon_shot_result *out);

@@ -390,6 +390,11 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
     int k = folds[f];
     if (k == at.held) continue;          /* held by an equation: its t_k is round-off */
     if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
+    /* a "sign change" to or from round-off is no fold: where u_k stops
+     * depending on the curve (p_e once Λ falls below the string's least
+     * stretch: the string is then virgin throughout) t_k is zero up to
+     * noise; a true fold has |t_k| of order h·curvature at both ends */
+    if (fabs(a->t[k]) < 1e-9 || fabs(b->t[k]) < 1e-9) continue;
     cont_located loc;
     if (cont_locate_fold(t->tr, a, b, k, &loc) != CONT_OK) continue;
     add_special(t->log, t->curve, t->rq, "fold", component_name(t, k), &loc, k, branch);
