@@ -114,17 +114,18 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
 
 /* Which continued parameters have exact second derivatives: none needs
  * nothing; the eyelet radius none are needed (it moves the target
- * linearly); h enters only the start and a fixed Λ only through the law's
- * Λ-derivatives, which the second-order shot carries.  γ, d_n, b and
- * Λ = λ_e would need second derivatives of the law in them. */
+ * linearly); h enters only the start; a fixed Λ enters through the law's
+ * Λ-derivatives, γ through its p-derivatives (the law depends on p/γ),
+ * both carried by the second-order shot.  d_n, b and Λ = λ_e would need
+ * more second derivatives of the law or the drag. */
 static bool curve_has_fuu(balloon_param q, const balloon_model *m)
 {
-  return q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS || q == BALLOON_Q_H
+  return q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS || q == BALLOON_Q_H || q == BALLOON_Q_GAMMA
       || (q == BALLOON_Q_LAMBDA && m->lambda_mode == BALLOON_LAMBDA_FIXED);
 }
 
 /* H[:, j] = F_uu[v, e_j] from a second-order shot along v's (p_e, α, β)
- * part (and q's, for h or a fixed Λ): the p_j columns from z_j and, for
+ * part (and q's, for h, γ or a fixed Λ): the p_j columns from z_j and, for
  * v's l0 part, d/ds ∂r/∂p_j; the l0 column from d/ds of the directional
  * sensitivity and r''; the row that holds l0 or p_e is linear: zero. */
 static int curve_fuu(const double *u, const double *v, double *H, void *params)
@@ -139,8 +140,8 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   q.v[0] = v[c->at.pe];
   q.v[1] = v[c->at.alpha];
   q.v[2] = c->at.beta >= 0 ? v[c->at.beta] : 0.0;
-  /* h and a fixed Λ are differentiated by in the shot itself; the eyelet
-   * radius only moves the target, linearly, so it has no second derivatives */
+  /* h, γ and a fixed Λ are differentiated by in the shot itself; the
+   * eyelet radius only moves the target, linearly: no second derivatives */
   const int qs = sens_of_param(c->q);
   if (c->at.q >= 0 && qs >= 0) {
     q.q = (balloon_sens)qs;

@@ -141,8 +141,10 @@ static void expand(int n, const double *v, double *v6)
 }
 
 void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const double *y,
-                        const double *a_in, double am, const double *b_in, double bm, double *out)
+                        const double *a_in, balloon_param_dir aq, const double *b_in, balloon_param_dir bq,
+                        double *out)
 {
+  const double am = aq.Lambda, bm = bq.Lambda, ag = aq.gamma, bg = bq.gamma;
   const bool planar = balloon_model_planar(rhs->model);
   const int n = planar ? 4 : 6;
   double y6[6], a[6], b[6];
@@ -156,19 +158,29 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
   double T[3];
   for (int i = 0; i < 3; i++) T[i] = p * t[i];
 
+  /* the law's γ-derivatives from λ = Φ(p/γ, Λ): λ_γ = −(p/γ)λ_p,
+   * λ_pγ = −λ_p/γ − (p/γ)λ_pp, λ_γγ = 2(p/γ²)λ_p + (p/γ)²λ_pp, λ_γΛ = −(p/γ)λ_pΛ */
+  const double g = rhs->mat.gamma, pg = p / g;
+  const double lg = -pg * st->dp, lpg = -st->dp / g - pg * s2.pp;
+  const double lgg = 2.0 * pg / g * st->dp + pg * pg * s2.pp, lgL = -pg * s2.pL;
+
   /* λ and w = φ T, φ = λ/p, to second order */
   const double tpa = dot3(t, aT), tpb = dot3(t, bT);
   const double dtp = (dot3(aT, bT) - tpa * tpb) / p;          /* δ_b (t·a_T) */
   const double phi = l / p, phi_p = (st->dp - phi) / p, phi_pp = (s2.pp - 2.0 * phi_p) / p;
   const double phi_m = st->dLambda / p, phi_pm = (s2.pL - phi_m) / p, phi_mm = s2.LL / p;
-  const double dla = st->dp * tpa + st->dLambda * am, dlb = st->dp * tpb + st->dLambda * bm;
-  const double ddl = s2.pp * tpa * tpb + s2.pL * (tpa * bm + tpb * am) + s2.LL * am * bm + st->dp * dtp;
+  const double phi_g = lg / p, phi_pg = (lpg - phi_g) / p, phi_gg = lgg / p, phi_gm = lgL / p;
+  const double dla = st->dp * tpa + st->dLambda * am + lg * ag, dlb = st->dp * tpb + st->dLambda * bm + lg * bg;
+  const double ddl = s2.pp * tpa * tpb + s2.pL * (tpa * bm + tpb * am) + s2.LL * am * bm + st->dp * dtp
+                   + lpg * (tpa * bg + tpb * ag) + lgg * ag * bg + lgL * (ag * bm + bg * am);
   double dwa[3], dwb[3], ddw[3];
   for (int i = 0; i < 3; i++) {
-    dwa[i] = phi_p * tpa * T[i] + phi * aT[i] + phi_m * am * T[i];
-    dwb[i] = phi_p * tpb * T[i] + phi * bT[i] + phi_m * bm * T[i];
-    ddw[i] = (phi_pp * tpa * tpb + phi_pm * (tpa * bm + tpb * am) + phi_mm * am * bm + phi_p * dtp) * T[i]
-           + phi_p * (tpa * bT[i] + tpb * aT[i]) + phi_m * (am * bT[i] + bm * aT[i]);
+    dwa[i] = phi_p * tpa * T[i] + phi * aT[i] + phi_m * am * T[i] + phi_g * ag * T[i];
+    dwb[i] = phi_p * tpb * T[i] + phi * bT[i] + phi_m * bm * T[i] + phi_g * bg * T[i];
+    ddw[i] = (phi_pp * tpa * tpb + phi_pm * (tpa * bm + tpb * am) + phi_mm * am * bm + phi_p * dtp
+              + phi_pg * (tpa * bg + tpb * ag) + phi_gg * ag * bg + phi_gm * (ag * bm + bg * am)) * T[i]
+           + phi_p * (tpa * bT[i] + tpb * aT[i]) + phi_m * (am * bT[i] + bm * aT[i])
+           + phi_g * (ag * bT[i] + bg * aT[i]);
   }
   double r6[6] = {ddw[0], ddw[1], ddw[2], 0.0, 0.0, 0.0};   /* T' = −(x, y, 0): linear */
 

@@ -50,11 +50,16 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
                            const double *y, const double *S,
                            const balloon_sens_term *q, double *dS);
 
-/* The second directional derivative D²f[(a, a_Λ), (b, b_Λ)] of f in the
- * state and in Λ (the only parameter a shot's inputs move: through p_e when
- * Λ = λ_e).  Symmetric in a and b.  For locating folds by Newton. */
+/* A direction's parameter part for second derivatives: Λ (which p_e
+ * moves when Λ = λ_e, or Λ itself) and γ. */
+typedef struct { double Lambda, gamma; } balloon_param_dir;
+
+/* The second directional derivative D²f[(a, a_q), (b, b_q)] of f in the
+ * state and in the parameters Λ and γ.  The law depends on p and γ only
+ * through p/γ (G ∝ γ), so its γ-derivatives follow from its p-derivatives.
+ * Symmetric in a and b.  For locating folds by Newton. */
 void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const double *y,
-                        const double *a, double a_Lambda, const double *b, double b_Lambda,
+                        const double *a, balloon_param_dir a_q, const double *b, balloon_param_dir b_q,
                         double *out);
 
 #endif

@@ -71,6 +71,7 @@ struct balloon_shooter {
   double vdir[4];                         /* v over the first-order columns */
   double mu[4], mu_v, mu_vj[4];           /* Λ's derivatives along S_i, S_v, and of μ_v */
   int pidx[4];                            /* column → index in (p_e, α, β, q) */
+  double gamma_dir[4], gamma_v;           /* γ's part of S_j and of S_v (q = γ only) */
 
   long shots, steps;
 };
@@ -193,7 +194,7 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
   for (int k = 0; k < first; k++)
     balloon_rhs_direction(&sh->rhs, &loc, y, y + n * (k + 1), &sh->term[k], yd + n * (k + 1));
   if (sh->np2) {
-    /* Z_j' = (∂f/∂y) Z_j + f_Λ μ_vj + D²f[(S_v, μ_v), (S_j, μ_j)] */
+    /* Z_j' = (∂f/∂y) Z_j + f_Λ μ_vj + D²f[(S_v, μ_v, γ_v), (S_j, μ_j, γ_j)] */
     double Sv[MAX_STATES] = {0};
     for (int i = 0; i < sh->np2; i++)
       for (int c = 0; c < n; c++) Sv[c] += sh->vdir[i] * y[n * (i + 1) + c];
@@ -202,7 +203,8 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
       double *dZ = yd + n * (1 + sh->np2 + j), d2[MAX_STATES];
       balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], false};
       balloon_rhs_direction(&sh->rhs, &loc, y, Z, &t, dZ);
-      balloon_rhs_second(&sh->rhs, &loc, y, Sv, sh->mu_v, y + n * (j + 1), sh->mu[j], d2);
+      balloon_param_dir av = {sh->mu_v, sh->gamma_v}, bj = {sh->mu[j], sh->gamma_dir[j]};
+      balloon_rhs_second(&sh->rhs, &loc, y, Sv, av, y + n * (j + 1), bj, d2);
       for (int c = 0; c < n; c++) dZ[c] += d2[c];
     }
   }
@@ -600,17 +602,31 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
       lp = balloon_eyelet_stretch_of(sh->model->gamma, pe).dpe;
       lpp = balloon_eyelet_stretch_second(sh->model->gamma, pe);
     }
+    /* λ_e = L(3p_e/γ): its γ-derivatives from its p_e-derivatives */
+    const bool q_gamma = o->second->q == BALLOON_D_GAMMA;
+    const double g = sh->model->gamma, lg = -pe / g * lp, lpg = -lp / g - pe / g * lpp;
+    const double lgg = 2.0 * pe / (g * g) * lp + (pe / g) * (pe / g) * lpp;
+    double v_pe = 0.0, v_g = 0.0;
     for (int k = 0; k < np; k++) {
       sh->pidx[k] = planar && k >= 2 ? k + 1 : k;       /* planar has no β column */
       if (with_q && k == np - 1) sh->pidx[k] = 3;
       sh->vdir[k] = o->second->v[sh->pidx[k]];
-      /* Λ's dependence: on p_e through λ_e, or Λ itself when q = Λ */
-      sh->mu[k] = sh->pidx[k] == 0 ? lp : sh->pidx[k] == 3 && o->second->q == BALLOON_D_LAMBDA ? 1.0 : 0.0;
+      const int is_q = sh->pidx[k] == 3;
+      /* Λ's dependence: on p_e (and γ) through λ_e, or Λ itself when q = Λ */
+      sh->mu[k] = sh->pidx[k] == 0 ? lp
+                : is_q && o->second->q == BALLOON_D_LAMBDA ? 1.0
+                : is_q && q_gamma ? lg : 0.0;
+      sh->gamma_dir[k] = is_q && q_gamma ? 1.0 : 0.0;
+      if (sh->pidx[k] == 0) v_pe = sh->vdir[k];
+      if (is_q && q_gamma) v_g = sh->vdir[k];
     }
     sh->mu_v = 0.0;
     for (int k = 0; k < np; k++) sh->mu_v += sh->vdir[k] * sh->mu[k];
+    sh->gamma_v = v_g;
     for (int j = 0; j < np; j++) {
-      sh->mu_vj[j] = sh->pidx[j] == 0 ? sh->vdir[0] * lpp : 0.0;
+      /* μ_vj = Σ_i v_i ∂²λ_e/∂p_i∂p_j over p_e and γ */
+      sh->mu_vj[j] = sh->pidx[j] == 0 ? v_pe * lpp + v_g * lpg
+                   : sh->pidx[j] == 3 && q_gamma ? v_pe * lpg + v_g * lgg : 0.0;
       double full[MAX_STATES] = {0};
       for (int i = 0; i < np; i++)
         for (int c = 0; c < 3; c++) full[3 + c] += sh->vdir[i] * d2[sh->pidx[i]][sh->pidx[j]][c];
@@ -749,7 +765,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
         balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
         to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
       }
-      balloon_sens_term tv = {0.0, 0.0, sh->mu_v, false}, none = {0.0, 0.0, 0.0, false};
+      balloon_sens_term tv = {sh->gamma_v, 0.0, sh->mu_v, false}, none = {0.0, 0.0, 0.0, false};
       balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
       to_space(sh->n, d, q->svdot, tmp);
       balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
@@ -775,7 +791,7 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
 {
   if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
   if (second->q != BALLOON_D_PE
-      && !(second->q == BALLOON_D_H
+      && !(second->q == BALLOON_D_H || second->q == BALLOON_D_GAMMA
            || (second->q == BALLOON_D_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
     return BALLOON_EINVAL;
   run_opts o = {0};

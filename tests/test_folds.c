@@ -38,11 +38,12 @@ static balloon_solver *solver_of(const scene *sc, double rtol)
 }
 
 /* F_uu[v, e_j] against the difference of J(u ± ε e_j) v, on the p_e–Δ0
- * curve and with a continued h, eyelet radius or fixed Λ */
+ * curve and with a continued h, eyelet radius, fixed Λ or γ */
 static void second_derivatives(void **state)
 {
   (void)state;
-  const balloon_param qs[] = {BALLOON_Q_NONE, BALLOON_Q_H, BALLOON_Q_EYELET_RADIUS, BALLOON_Q_LAMBDA};
+  const balloon_param qs[] = {BALLOON_Q_NONE, BALLOON_Q_H, BALLOON_Q_EYELET_RADIUS, BALLOON_Q_LAMBDA,
+                              BALLOON_Q_GAMMA};
   for (size_t c = 0; c < sizeof scenes / sizeof *scenes; c++)
   for (size_t iq = 0; iq < sizeof qs / sizeof *qs; iq++) {
     if (qs[iq] == BALLOON_Q_LAMBDA && !(scenes[c].Lambda > 0)) continue;

@@ -171,6 +171,17 @@ r, lv, rowsv = trace("Lambda-virgin", ["--param", "Lambda", "--from", "1.8", "--
 check(r.returncode == 0 and lv == [] and rowsv and abs(float(rowsv[-1]["pe"]) - 13.9042408) < 2e-6,
       f"Λ below the least stretch: no spurious fold, p_e = {rowsv[-1]['pe'] if rowsv else '?'} (virgin 13.9042408)")
 
+# -- continuation in γ: the law depends on p/γ, so its γ-derivatives come from its
+# p-derivatives and folds in γ are located by Newton as well
+gq = ["--param", "gamma", "--from", "33", "--to", "15", "--delta0", "0.1", "--dn", "1", "--Lambda", "2", "--b", "0.527"]
+r, gf, _ = trace("gamma", gq)
+r, gf11, _ = trace("gamma11", gq + ["--rtol", "1e-11"])
+gfolds = [(a, b) for a, b in zip(gf, gf11) if a["parameter"] == "gamma"]
+check(len(gf) == len(gf11) == 3 and len(gfolds) == 2
+      and all(a["evaluations"] <= 6 and abs(a["value"] - b["value"]) <= a["error"] for a, b in zip(gf, gf11)),
+      "γ from 33: two folds in γ and one in p_e, by Newton, within their errors of rtol 1e-11: "
+      + ", ".join(f"{a['parameter']} {a['value']:.8f}" for a in gf))
+
 # -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
 r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
 fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []
