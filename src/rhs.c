@@ -107,7 +107,7 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
   for (int i = 0; i < 3; i++) dS[i] = dw[i];
 
   double dD[3] = {0.0, 0.0, 0.0};
-  if (rhs->model->dn != 0.0 || q->dn) {
+  if (rhs->model->dn != 0.0 || q->dn != 0.0) {
     const double *w = loc->w, *v = loc->v, *n = loc->n;
     double dv[3] = {-Sr[1], Sr[0], 0.0};
     double ww = l * l, wv = dot3(w, v);
@@ -119,8 +119,8 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
     double ndn = loc->nn > 0.0 ? dot3(n, dn) / loc->nn : 0.0;
     for (int i = 0; i < 3; i++)
       dD[i] = loc->c * (loc->nn * dn[i] + ndn * n[i]) - 3.0 * loc->D[i] * dl / l;
-    if (q->dn) {
-      double chat = 1.0 / (16.0 * l * l * l);
+    if (q->dn != 0.0) {
+      double chat = q->dn / (16.0 * l * l * l);
       for (int i = 0; i < 3; i++) dD[i] += chat * loc->nn * n[i];
     }
   }
@@ -144,7 +144,7 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
                         const double *a_in, balloon_param_dir aq, const double *b_in, balloon_param_dir bq,
                         double *out)
 {
-  const double am = aq.Lambda, bm = bq.Lambda, ag = aq.gamma, bg = bq.gamma;
+  const double am = aq.Lambda, bm = bq.Lambda, ag = aq.gamma, bg = bq.gamma, adn = aq.dn, bdn = bq.dn;
   const bool planar = balloon_model_planar(rhs->model);
   const int n = planar ? 4 : 6;
   double y6[6], a[6], b[6];
@@ -184,7 +184,7 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
   }
   double r6[6] = {ddw[0], ddw[1], ddw[2], 0.0, 0.0, 0.0};   /* T' = −(x, y, 0): linear */
 
-  if (!planar && rhs->model->dn != 0.0) {
+  if (!planar && (rhs->model->dn != 0.0 || adn != 0.0 || bdn != 0.0)) {
     const double *w = loc->w, *v = loc->v, *nv = loc->n, nn = loc->nn, c = loc->c;
     const double va[3] = {-a[1], a[0], 0.0}, vb[3] = {-b[1], b[0], 0.0};
     const double ww = l * l, wv = dot3(w, v);
@@ -211,6 +211,11 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
     const double c1 = -3.0 * c / l, c2 = 12.0 * c / (l * l);
     for (int i = 0; i < 3; i++)
       r6[3 + i] = c2 * dla * dlb * N[i] + c1 * ddl * N[i] + c1 * dla * dNb[i] + c1 * dlb * dNa[i] + c * ddN[i];
+    /* the drag is d_n times ĉ |n| n, ĉ = 1/(16λ³): the d_n parts are its
+     * first variations per unit d_n */
+    const double ch = 1.0 / (16.0 * l * l * l), ch1 = -3.0 * ch / l;
+    for (int i = 0; i < 3; i++)
+      r6[3 + i] += adn * (ch1 * dlb * N[i] + ch * dNb[i]) + bdn * (ch1 * dla * N[i] + ch * dNa[i]);
   }
   (void)y6;
   if (planar) {

@@ -23,7 +23,7 @@
  * on p_e and γ, which puts a Lambda coefficient on those columns. */
 typedef struct {
   double gamma, b, Lambda;
-  bool dn;
+  double dn;             /* coefficient of the explicit ∂(drag)/∂d_n */
 } balloon_sens_term;
 
 /* Everything about one state that f and its derivatives share. */
@@ -51,12 +51,13 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
                            const balloon_sens_term *q, double *dS);
 
 /* A direction's parameter part for second derivatives: Λ (which p_e
- * moves when Λ = λ_e, or Λ itself) and γ. */
-typedef struct { double Lambda, gamma; } balloon_param_dir;
+ * moves when Λ = λ_e, or Λ itself), γ and d_n. */
+typedef struct { double Lambda, gamma, dn; } balloon_param_dir;
 
 /* The second directional derivative D²f[(a, a_q), (b, b_q)] of f in the
- * state and in the parameters Λ and γ.  The law depends on p and γ only
- * through p/γ (G ∝ γ), so its γ-derivatives follow from its p-derivatives.
+ * state and in the parameters Λ, γ and d_n.  The law depends on p and γ
+ * only through p/γ (G ∝ γ), so its γ-derivatives follow from its
+ * p-derivatives; the drag is linear in d_n.
  * Symmetric in a and b.  For locating folds by Newton. */
 void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const double *y,
                         const double *a, balloon_param_dir a_q, const double *b, balloon_param_dir b_q,

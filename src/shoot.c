@@ -72,6 +72,7 @@ struct balloon_shooter {
   double mu[4], mu_v, mu_vj[4];           /* Λ's derivatives along S_i, S_v, and of μ_v */
   int pidx[4];                            /* column → index in (p_e, α, β, q) */
   double gamma_dir[4], gamma_v;           /* γ's part of S_j and of S_v (q = γ only) */
+  double dn_dir[4], dn_v;                 /* d_n's part (q = d_n only) */
 
   long shots, steps;
 };
@@ -201,9 +202,9 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
     for (int j = 0; j < sh->np2; j++) {
       const double *Z = y + n * (1 + sh->np2 + j);
       double *dZ = yd + n * (1 + sh->np2 + j), d2[MAX_STATES];
-      balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], false};
+      balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], 0.0};
       balloon_rhs_direction(&sh->rhs, &loc, y, Z, &t, dZ);
-      balloon_param_dir av = {sh->mu_v, sh->gamma_v}, bj = {sh->mu[j], sh->gamma_dir[j]};
+      balloon_param_dir av = {sh->mu_v, sh->gamma_v, sh->dn_v}, bj = {sh->mu[j], sh->gamma_dir[j], sh->dn_dir[j]};
       balloon_rhs_second(&sh->rhs, &loc, y, Sv, av, y + n * (j + 1), bj, d2);
       for (int c = 0; c < n; c++) dZ[c] += d2[c];
     }
@@ -263,7 +264,7 @@ static int jac_dense(sunrealtype s, N_Vector Y, N_Vector fy, SUNMatrix J, void *
   const int n = sh->n;
   const long len = SUNDenseMatrix_Rows(J);
   SUNMatZero(J);
-  balloon_sens_term none = {0.0, 0.0, 0.0, false};
+  balloon_sens_term none = {0.0, 0.0, 0.0, 0.0};
   for (int j = 0; j < n; j++) {
     double e[MAX_STATES] = {0}, col[MAX_STATES];
     e[j] = 1.0;
@@ -437,7 +438,7 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
     if (planar && q == BALLOON_D_BETA) continue;
     int k = sh->ns++;
     sh->q_of[k] = (balloon_sens)q;
-    balloon_sens_term t = {0.0, 0.0, 0.0, false};
+    balloon_sens_term t = {0.0, 0.0, 0.0, 0.0};
     for (int i = 0; i < sh->n; i++) S0[k][i] = 0.0;
     switch ((balloon_sens)q) {
     case BALLOON_D_PE:
@@ -451,7 +452,7 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
       if (eyelet) t.Lambda = es.dgamma;
       break;
     case BALLOON_D_H: S0[k][planar ? 1 : 2] = 1.0; break;
-    case BALLOON_D_DN: t.dn = true; break;
+    case BALLOON_D_DN: t.dn = 1.0; break;
     case BALLOON_D_B: t.b = 1.0; break;
     case BALLOON_D_LAMBDA:
       if (!eyelet) t.Lambda = 1.0;   /* with Λ = λ_e, Λ is not a free parameter */
@@ -471,7 +472,7 @@ static void prepare_segment(balloon_shooter *sh, double pe, const double *y, con
   sh->ns = o->seg_ncols;
   for (int k = 0; k < sh->ns; k++) {
     memcpy(S0[k], o->seg_S0[k], sizeof(double) * sh->n);
-    balloon_sens_term t = {0.0, 0.0, o->seg_dLambda ? o->seg_dLambda[k] : 0.0, false};
+    balloon_sens_term t = {0.0, 0.0, o->seg_dLambda ? o->seg_dLambda[k] : 0.0, 0.0};
     sh->term[k] = t;
   }
 }
@@ -617,9 +618,12 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
                 : is_q && o->second->q == BALLOON_D_LAMBDA ? 1.0
                 : is_q && q_gamma ? lg : 0.0;
       sh->gamma_dir[k] = is_q && q_gamma ? 1.0 : 0.0;
+      sh->dn_dir[k] = is_q && o->second->q == BALLOON_D_DN ? 1.0 : 0.0;
       if (sh->pidx[k] == 0) v_pe = sh->vdir[k];
       if (is_q && q_gamma) v_g = sh->vdir[k];
     }
+    sh->dn_v = 0.0;
+    for (int k = 0; k < np; k++) sh->dn_v += sh->vdir[k] * sh->dn_dir[k];
     sh->mu_v = 0.0;
     for (int k = 0; k < np; k++) sh->mu_v += sh->vdir[k] * sh->mu[k];
     sh->gamma_v = v_g;
@@ -765,7 +769,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
         balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
         to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
       }
-      balloon_sens_term tv = {sh->gamma_v, 0.0, sh->mu_v, false}, none = {0.0, 0.0, 0.0, false};
+      balloon_sens_term tv = {sh->gamma_v, 0.0, sh->mu_v, sh->dn_v}, none = {0.0, 0.0, 0.0, 0.0};
       balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
       to_space(sh->n, d, q->svdot, tmp);
       balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
@@ -792,6 +796,7 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
   if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
   if (second->q != BALLOON_D_PE
       && !(second->q == BALLOON_D_H || second->q == BALLOON_D_GAMMA
+           || (second->q == BALLOON_D_DN && !balloon_model_planar(sh->model))
            || (second->q == BALLOON_D_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
     return BALLOON_EINVAL;
   run_opts o = {0};

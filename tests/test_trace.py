@@ -182,6 +182,16 @@ check(len(gf) == len(gf11) == 3 and len(gfolds) == 2
       "γ from 33: two folds in γ and one in p_e, by Newton, within their errors of rtol 1e-11: "
       + ", ".join(f"{a['parameter']} {a['value']:.8f}" for a in gf))
 
+# -- continuation in d_n: the drag is linear in it; a fold in d_n by Newton (the
+# branch then turns back to d_n = 0, the edge of its domain, and stops there, exit 3)
+dq = ["--param", "dn", "--from", "1", "--to", "10", "--delta0", "0.1", "--dn", "1", "--Lambda", "2", "--b", "0.527"]
+r, df, _ = trace("dn", dq, expect=3)
+r, df11, _ = trace("dn11", dq + ["--rtol", "1e-11"], expect=3)
+check(len(df) == len(df11) == 1 and df[0]["parameter"] == "dn" and df[0]["evaluations"] <= 6
+      and abs(df[0]["value"] - df11[0]["value"]) <= df[0]["error"],
+      "d_n from 1: a fold in d_n by Newton, within its error of rtol 1e-11: "
+      + (f"{df[0]['value']:.9f} / {df11[0]['value']:.9f}" if df and df11 else "none"))
+
 # -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
 r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
 fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []
