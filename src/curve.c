@@ -116,17 +116,17 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
  * nothing; the eyelet radius none are needed (it moves the target
  * linearly); h enters only the start; a fixed Λ enters through the law's
  * Λ-derivatives, γ through its p-derivatives (the law depends on p/γ),
- * d_n linearly through the drag: all carried by the second-order shot.
- * b and Λ = λ_e would need the law's second derivatives in them. */
+ * b through the law's b-derivatives, d_n linearly through the drag: all
+ * carried by the second-order shot.  (Λ = λ_e is no parameter.) */
 static bool curve_has_fuu(balloon_param q, const balloon_model *m)
 {
   return q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS || q == BALLOON_Q_H || q == BALLOON_Q_GAMMA
-      || (q == BALLOON_Q_DN && !balloon_model_planar(m))
+      || q == BALLOON_Q_B || (q == BALLOON_Q_DN && !balloon_model_planar(m))
       || (q == BALLOON_Q_LAMBDA && m->lambda_mode == BALLOON_LAMBDA_FIXED);
 }
 
 /* H[:, j] = F_uu[v, e_j] from a second-order shot along v's (p_e, α, β)
- * part (and q's, for h, γ, d_n or a fixed Λ): the p_j columns from z_j and, for
+ * part (and q's, for h, γ, d_n, b or a fixed Λ): the p_j columns from z_j and, for
  * v's l0 part, d/ds ∂r/∂p_j; the l0 column from d/ds of the directional
  * sensitivity and r''; the row that holds l0 or p_e is linear: zero. */
 static int curve_fuu(const double *u, const double *v, double *H, void *params)
@@ -141,7 +141,7 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   q.v[0] = v[c->at.pe];
   q.v[1] = v[c->at.alpha];
   q.v[2] = c->at.beta >= 0 ? v[c->at.beta] : 0.0;
-  /* h, γ, d_n and a fixed Λ are differentiated by in the shot itself; the
+  /* h, γ, d_n, b and a fixed Λ are differentiated by in the shot itself; the
    * eyelet radius only moves the target, linearly: no second derivatives */
   const int qs = sens_of_param(c->q);
   if (c->at.q >= 0 && qs >= 0) {

@@ -262,10 +262,12 @@ static double virgin_curvature(double gamma, double l) { return -2.0 * gamma / (
 
 balloon_stretch2 balloon_stretch_second(const balloon_material *m, const balloon_stretch *st)
 {
-  balloon_stretch2 r = {0.0, 0.0, 0.0};
+  balloon_stretch2 r = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const double l = st->lambda, L = m->Lambda;
   const double G1 = virgin_slope(m->gamma, l), G2 = virgin_curvature(m->gamma, l);
-  if (m->b == 0.0 || l >= L) {
+  /* virgin (and at b = 0 without b-derivatives asked for: the law is then
+   * virgin, and so are its p-derivatives) */
+  if (l >= L || (m->b == 0.0 && !m->want_db)) {
     r.pp = -G2 / (G1 * G1 * G1);      /* G(λ) = p */
     return r;
   }
@@ -291,6 +293,17 @@ balloon_stretch2 balloon_stretch_second(const balloon_material *m, const balloon
   r1 = E1ll * lL * lL;
   r2 = t2 * lL * lL + 2.0 * uL * uL - T2;
   r.LL = -(2.0 * u * r1 + m->b * r2) / det;
+  /* in b: E1_b = −u, ∂E1_u/∂b = −1, nothing else */
+  const double lb = 2.0 * u * u / det, ub = -t1 * u / det;
+  r1 = E1ll * lp * lb - up;
+  r2 = t2 * lp * lb + 2.0 * up * ub;
+  r.pb = -(2.0 * u * r1 + m->b * r2) / det;
+  r1 = E1ll * lb * lb - 2.0 * ub;
+  r2 = t2 * lb * lb + 2.0 * ub * ub;
+  r.bb = -(2.0 * u * r1 + m->b * r2) / det;
+  r1 = E1ll * lb * lL - uL;
+  r2 = t2 * lb * lL + 2.0 * ub * uL;
+  r.bL = -(2.0 * u * r1 + m->b * r2) / det;
   return r;
 }
 

@@ -145,6 +145,7 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
                         double *out)
 {
   const double am = aq.Lambda, bm = bq.Lambda, ag = aq.gamma, bg = bq.gamma, adn = aq.dn, bdn = bq.dn;
+  const double ab = aq.b, bb = bq.b;
   const bool planar = balloon_model_planar(rhs->model);
   const int n = planar ? 4 : 6;
   double y6[6], a[6], b[6];
@@ -163,6 +164,8 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
   const double g = rhs->mat.gamma, pg = p / g;
   const double lg = -pg * st->dp, lpg = -st->dp / g - pg * s2.pp;
   const double lgg = 2.0 * pg / g * st->dp + pg * pg * s2.pp, lgL = -pg * s2.pL;
+  /* and in b (the law's own), with λ_bγ = −(p/γ)λ_pb likewise */
+  const double lb = st->db, lpb = s2.pb, lbb = s2.bb, lbL = s2.bL, lbg = -pg * s2.pb;
 
   /* λ and w = φ T, φ = λ/p, to second order */
   const double tpa = dot3(t, aT), tpb = dot3(t, bT);
@@ -170,17 +173,23 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
   const double phi = l / p, phi_p = (st->dp - phi) / p, phi_pp = (s2.pp - 2.0 * phi_p) / p;
   const double phi_m = st->dLambda / p, phi_pm = (s2.pL - phi_m) / p, phi_mm = s2.LL / p;
   const double phi_g = lg / p, phi_pg = (lpg - phi_g) / p, phi_gg = lgg / p, phi_gm = lgL / p;
-  const double dla = st->dp * tpa + st->dLambda * am + lg * ag, dlb = st->dp * tpb + st->dLambda * bm + lg * bg;
+  const double phi_b = lb / p, phi_pb = (lpb - phi_b) / p, phi_bb = lbb / p, phi_bm = lbL / p, phi_bg = lbg / p;
+  const double dla = st->dp * tpa + st->dLambda * am + lg * ag + lb * ab;
+  const double dlb = st->dp * tpb + st->dLambda * bm + lg * bg + lb * bb;
   const double ddl = s2.pp * tpa * tpb + s2.pL * (tpa * bm + tpb * am) + s2.LL * am * bm + st->dp * dtp
-                   + lpg * (tpa * bg + tpb * ag) + lgg * ag * bg + lgL * (ag * bm + bg * am);
+                   + lpg * (tpa * bg + tpb * ag) + lgg * ag * bg + lgL * (ag * bm + bg * am)
+                   + lpb * (tpa * bb + tpb * ab) + lbb * ab * bb + lbL * (ab * bm + bb * am)
+                   + lbg * (ab * bg + bb * ag);
   double dwa[3], dwb[3], ddw[3];
   for (int i = 0; i < 3; i++) {
-    dwa[i] = phi_p * tpa * T[i] + phi * aT[i] + phi_m * am * T[i] + phi_g * ag * T[i];
-    dwb[i] = phi_p * tpb * T[i] + phi * bT[i] + phi_m * bm * T[i] + phi_g * bg * T[i];
+    dwa[i] = phi_p * tpa * T[i] + phi * aT[i] + (phi_m * am + phi_g * ag + phi_b * ab) * T[i];
+    dwb[i] = phi_p * tpb * T[i] + phi * bT[i] + (phi_m * bm + phi_g * bg + phi_b * bb) * T[i];
     ddw[i] = (phi_pp * tpa * tpb + phi_pm * (tpa * bm + tpb * am) + phi_mm * am * bm + phi_p * dtp
-              + phi_pg * (tpa * bg + tpb * ag) + phi_gg * ag * bg + phi_gm * (ag * bm + bg * am)) * T[i]
+              + phi_pg * (tpa * bg + tpb * ag) + phi_gg * ag * bg + phi_gm * (ag * bm + bg * am)
+              + phi_pb * (tpa * bb + tpb * ab) + phi_bb * ab * bb + phi_bm * (ab * bm + bb * am)
+              + phi_bg * (ab * bg + bb * ag)) * T[i]
            + phi_p * (tpa * bT[i] + tpb * aT[i]) + phi_m * (am * bT[i] + bm * aT[i])
-           + phi_g * (ag * bT[i] + bg * aT[i]);
+           + phi_g * (ag * bT[i] + bg * aT[i]) + phi_b * (ab * bT[i] + bb * aT[i]);
   }
   double r6[6] = {ddw[0], ddw[1], ddw[2], 0.0, 0.0, 0.0};   /* T' = −(x, y, 0): linear */
 

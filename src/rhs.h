@@ -51,11 +51,11 @@ void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
                            const balloon_sens_term *q, double *dS);
 
 /* A direction's parameter part for second derivatives: Λ (which p_e
- * moves when Λ = λ_e, or Λ itself), γ and d_n. */
-typedef struct { double Lambda, gamma, dn; } balloon_param_dir;
+ * moves when Λ = λ_e, or Λ itself), γ, d_n and b. */
+typedef struct { double Lambda, gamma, dn, b; } balloon_param_dir;
 
 /* The second directional derivative D²f[(a, a_q), (b, b_q)] of f in the
- * state and in the parameters Λ, γ and d_n.  The law depends on p and γ
+ * state and in the parameters Λ, γ, d_n and b.  The law depends on p and γ
  * only through p/γ (G ∝ γ), so its γ-derivatives follow from its
  * p-derivatives; the drag is linear in d_n.
  * Symmetric in a and b.  For locating folds by Newton. */

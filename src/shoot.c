@@ -73,6 +73,7 @@ struct balloon_shooter {
   int pidx[4];                            /* column → index in (p_e, α, β, q) */
   double gamma_dir[4], gamma_v;           /* γ's part of S_j and of S_v (q = γ only) */
   double dn_dir[4], dn_v;                 /* d_n's part (q = d_n only) */
+  double b_dir[4], b_v;                   /* b's part (q = b only) */
 
   long shots, steps;
 };
@@ -204,7 +205,8 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
       double *dZ = yd + n * (1 + sh->np2 + j), d2[MAX_STATES];
       balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], 0.0};
       balloon_rhs_direction(&sh->rhs, &loc, y, Z, &t, dZ);
-      balloon_param_dir av = {sh->mu_v, sh->gamma_v, sh->dn_v}, bj = {sh->mu[j], sh->gamma_dir[j], sh->dn_dir[j]};
+      balloon_param_dir av = {sh->mu_v, sh->gamma_v, sh->dn_v, sh->b_v};
+      balloon_param_dir bj = {sh->mu[j], sh->gamma_dir[j], sh->dn_dir[j], sh->b_dir[j]};
       balloon_rhs_second(&sh->rhs, &loc, y, Sv, av, y + n * (j + 1), bj, d2);
       for (int c = 0; c < n; c++) dZ[c] += d2[c];
     }
@@ -619,11 +621,15 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
                 : is_q && q_gamma ? lg : 0.0;
       sh->gamma_dir[k] = is_q && q_gamma ? 1.0 : 0.0;
       sh->dn_dir[k] = is_q && o->second->q == BALLOON_D_DN ? 1.0 : 0.0;
+      sh->b_dir[k] = is_q && o->second->q == BALLOON_D_B ? 1.0 : 0.0;
       if (sh->pidx[k] == 0) v_pe = sh->vdir[k];
       if (is_q && q_gamma) v_g = sh->vdir[k];
     }
-    sh->dn_v = 0.0;
-    for (int k = 0; k < np; k++) sh->dn_v += sh->vdir[k] * sh->dn_dir[k];
+    sh->dn_v = sh->b_v = 0.0;
+    for (int k = 0; k < np; k++) {
+      sh->dn_v += sh->vdir[k] * sh->dn_dir[k];
+      sh->b_v += sh->vdir[k] * sh->b_dir[k];
+    }
     sh->mu_v = 0.0;
     for (int k = 0; k < np; k++) sh->mu_v += sh->vdir[k] * sh->mu[k];
     sh->gamma_v = v_g;
@@ -769,7 +775,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
         balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
         to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
       }
-      balloon_sens_term tv = {sh->gamma_v, 0.0, sh->mu_v, sh->dn_v}, none = {0.0, 0.0, 0.0, 0.0};
+      balloon_sens_term tv = {sh->gamma_v, sh->b_v, sh->mu_v, sh->dn_v}, none = {0.0, 0.0, 0.0, 0.0};
       balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
       to_space(sh->n, d, q->svdot, tmp);
       balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
@@ -795,7 +801,7 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
 {
   if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
   if (second->q != BALLOON_D_PE
-      && !(second->q == BALLOON_D_H || second->q == BALLOON_D_GAMMA
+      && !(second->q == BALLOON_D_H || second->q == BALLOON_D_GAMMA || second->q == BALLOON_D_B
            || (second->q == BALLOON_D_DN && !balloon_model_planar(sh->model))
            || (second->q == BALLOON_D_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
     return BALLOON_EINVAL;

@@ -38,16 +38,17 @@ static balloon_solver *solver_of(const scene *sc, double rtol)
 }
 
 /* F_uu[v, e_j] against the difference of J(u ± ε e_j) v, on the p_e–Δ0
- * curve and with a continued h, eyelet radius, fixed Λ, γ or d_n */
+ * curve and with a continued h, eyelet radius, fixed Λ, γ, d_n or b */
 static void second_derivatives(void **state)
 {
   (void)state;
   const balloon_param qs[] = {BALLOON_Q_NONE, BALLOON_Q_H, BALLOON_Q_EYELET_RADIUS, BALLOON_Q_LAMBDA,
-                              BALLOON_Q_GAMMA, BALLOON_Q_DN};
+                              BALLOON_Q_GAMMA, BALLOON_Q_DN, BALLOON_Q_B};
   for (size_t c = 0; c < sizeof scenes / sizeof *scenes; c++)
   for (size_t iq = 0; iq < sizeof qs / sizeof *qs; iq++) {
     if (qs[iq] == BALLOON_Q_LAMBDA && !(scenes[c].Lambda > 0)) continue;
     if (qs[iq] == BALLOON_Q_DN && !(scenes[c].dn > 0)) continue;
+    if (qs[iq] == BALLOON_Q_B && !(scenes[c].b > 0)) continue;     /* b ≥ 0: no central difference at 0 */
     balloon_solver *s = solver_of(&scenes[c], 1e-12);
     balloon_curve *cv = balloon_curve_create(s, qs[iq], BALLOON_FIX_L0, 8.0);
     const cont_problem *p = balloon_curve_problem(cv);

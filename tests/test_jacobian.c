@@ -110,14 +110,16 @@ static void rhs_second(void **state)
       }
       double p = n == 4 ? hypot(y[2], y[3]) : sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5]);
       if (m.b > 0 && fabs(p - mat.p_Lambda) < 0.05 * mat.p_Lambda) continue;
-      /* directions in the state, Λ, γ and (with drag) d_n */
+      /* directions in the state, Λ, γ, (with drag) d_n and (softened) b */
       const double am = 0.4, bm = -0.7, ag = 0.3, bg = -1.1;
       const double adn = n == 6 ? 0.6 : 0.0, bdn = n == 6 ? -0.8 : 0.0;
+      const double ab = m.b > 0 ? 0.5 : 0.0, bb = m.b > 0 ? -0.9 : 0.0;
       balloon_rhs rhs = {&m, mat, 0.0, 0.0, 0.0};
       balloon_local loc;
       assert_ok(balloon_rhs_eval(&rhs, y, &loc, NULL));
       double d2[6];
-      balloon_rhs_second(&rhs, &loc, y, a, (balloon_param_dir){am, ag, adn}, b, (balloon_param_dir){bm, bg, bdn}, d2);
+      balloon_rhs_second(&rhs, &loc, y, a, (balloon_param_dir){am, ag, adn, ab}, b,
+                         (balloon_param_dir){bm, bg, bdn, bb}, d2);
       double e = 1e-6, fp[6], fm[6];
       for (int sgn = -1; sgn <= 1; sgn += 2) {
         double yy[6];
@@ -125,10 +127,10 @@ static void rhs_second(void **state)
         balloon_model m2 = m;
         m2.dn += sgn * e * bdn;
         balloon_rhs r2 = {&m2, mat, 0.0, 0.0, 0.0};
-        balloon_material_init(&r2.mat, m.gamma + sgn * e * bg, m.b, mat.Lambda + sgn * e * bm);
+        balloon_material_init(&r2.mat, m.gamma + sgn * e * bg, m.b + sgn * e * bb, mat.Lambda + sgn * e * bm);
         balloon_local l2;
         assert_ok(balloon_rhs_eval(&r2, yy, &l2, NULL));
-        balloon_sens_term term = {ag, 0.0, am, adn};
+        balloon_sens_term term = {ag, ab, am, adn};
         balloon_rhs_direction(&r2, &l2, yy, a, &term, sgn < 0 ? fm : fp);
       }
       for (int i = 0; i < n; i++)

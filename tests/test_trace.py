@@ -192,6 +192,16 @@ check(len(df) == len(df11) == 1 and df[0]["parameter"] == "dn" and df[0]["evalua
       "d_n from 1: a fold in d_n by Newton, within its error of rtol 1e-11: "
       + (f"{df[0]['value']:.9f} / {df11[0]['value']:.9f}" if df and df11 else "none"))
 
+# -- continuation in b: the softened law's b-derivatives (from the pair that defines
+# it) give a fold in b by Newton (the branch then runs back to b = 0 and stops, exit 3)
+bq = ["--param", "b", "--from", "0.527", "--to", "2", "--delta0", "0.1", "--dn", "1", "--Lambda", "2", "--b", "0.527"]
+r, bf, _ = trace("b", bq, expect=3)
+r, bf11, _ = trace("b11", bq + ["--rtol", "1e-11"], expect=3)
+check(len(bf) == len(bf11) == 1 and bf[0]["parameter"] == "b" and bf[0]["evaluations"] <= 6
+      and abs(bf[0]["value"] - bf11[0]["value"]) <= bf[0]["error"],
+      "b from 0.527: a fold in b by Newton, within its error of rtol 1e-11: "
+      + (f"{bf[0]['value']:.9f} / {bf11[0]['value']:.9f}" if bf and bf11 else "none"))
+
 # -- fold continuation: the minimum p_e as gamma goes 33 -> 50 ------------------------
 r = run(["folds", "--fold", "pe", "--param", "gamma", "--from", "33", "--to", "50", "--out", os.path.join(tmp, "fg")])
 fc = list(csv.DictReader(open(os.path.join(tmp, "fg", "folds.csv")))) if r.returncode == 0 else []

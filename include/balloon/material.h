@@ -44,12 +44,13 @@ double balloon_tension(const balloon_material *m, double lambda);
 int balloon_stretch_of(const balloon_material *m, double p, double guess,
                        balloon_stretch *out);
 
-/* Second derivatives of λ(p; Λ) at fixed γ, b (for locating folds by
- * Newton, which needs the shot's second derivatives).  On the softened
- * side they come from differentiating the pair
+/* Second derivatives of λ(p; b, Λ) at fixed γ (for locating folds by
+ * Newton, which needs the shot's second derivatives; those in γ follow
+ * from these, λ depending on p/γ).  On the softened side they come from
+ * differentiating the pair
  *   ln G(λ) − b u = ln p,   u² = Θ(Λ) − θ(λ)
  * in (λ, u), whose Jacobian stays regular at u = 0: no 1/u appears. */
-typedef struct { double pp, pL, LL; } balloon_stretch2;
+typedef struct { double pp, pL, LL, pb, bb, bL; } balloon_stretch2;
 balloon_stretch2 balloon_stretch_second(const balloon_material *m, const balloon_stretch *st);
 
 /* d²λ_e/dp_e² for Λ = λ_e (the virgin law's). */

@@ -87,7 +87,7 @@ int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned sens_m
  * at l0 that second derivatives in l0 need: sdot[j] = d/ds ∂r/∂p_j,
  * svdot = d/ds Σ v_i ∂r/∂p_i, fdot = r''.  p = (p_e, α, β, q), q a model
  * parameter the shot is also differentiated by: BALLOON_D_H, BALLOON_D_GAMMA,
- * BALLOON_D_DN (with drag), or BALLOON_D_LAMBDA when Λ is a number; BALLOON_D_PE (the zero value)
+ * BALLOON_D_DN (with drag), BALLOON_D_B, or BALLOON_D_LAMBDA when Λ is a number; BALLOON_D_PE (the zero value)
  * means none.  For locating folds by Newton.  Variational method only. */
 typedef struct {
   double v[4];
