@@ -138,9 +138,9 @@ check(len(switched) >= 2, f"switched onto the bent branches on both sides ({sort
 # -- continuation in the eyelet radius at p_e = 15: a fold in the radius, located by
 # Newton (the radius only moves the target, so its second derivatives vanish), and
 # no spurious fold in the held p_e
-r, er, _ = trace("radius", ["--param", "eyelet-radius", "--from", "1", "--to", "6", "--pe", "15"], expect=3)
+r, er, _ = trace("radius", ["--param", "eyelet-radius", "--from", "1", "--to", "6", "--pe", "15"])
 r, er11, _ = trace("radius11", ["--param", "eyelet-radius", "--from", "1", "--to", "6", "--pe", "15",
-                                "--rtol", "1e-11"], expect=3)
+                                "--rtol", "1e-11"])
 check(len(er) == 1 and er[0]["parameter"] == "eyelet-radius" and len(er11) == 1
       and abs(er[0]["value"] - er11[0]["value"]) <= er[0]["error"] and er[0]["evaluations"] <= 6,
       "eyelet radius: one fold, at " + (f"{er[0]['value']:.10f} (rtol 1e-11: {er11[0]['value']:.10f}, "
@@ -183,20 +183,22 @@ check(len(gf) == len(gf11) == 3 and len(gfolds) == 2
       + ", ".join(f"{a['parameter']} {a['value']:.8f}" for a in gf))
 
 # -- continuation in d_n: the drag is linear in it; a fold in d_n by Newton (the
-# branch then turns back to d_n = 0, the edge of its domain, and stops there, exit 3)
+# branch then turns back to d_n = 0, the edge of its domain, and ends there)
 dq = ["--param", "dn", "--from", "1", "--to", "10", "--delta0", "0.1", "--dn", "1", "--Lambda", "2", "--b", "0.527"]
-r, df, _ = trace("dn", dq, expect=3)
-r, df11, _ = trace("dn11", dq + ["--rtol", "1e-11"], expect=3)
+r, df, drows = trace("dn", dq)
+check(r.returncode == 0 and "edge of dn's domain" in r.stderr and drows and float(drows[-1]["dn"]) == 0.0,
+      "d_n: the branch that turns back ends on the edge of the domain, d_n = 0, and says so")
+r, df11, _ = trace("dn11", dq + ["--rtol", "1e-11"])
 check(len(df) == len(df11) == 1 and df[0]["parameter"] == "dn" and df[0]["evaluations"] <= 6
       and abs(df[0]["value"] - df11[0]["value"]) <= df[0]["error"],
       "d_n from 1: a fold in d_n by Newton, within its error of rtol 1e-11: "
       + (f"{df[0]['value']:.9f} / {df11[0]['value']:.9f}" if df and df11 else "none"))
 
 # -- continuation in b: the softened law's b-derivatives (from the pair that defines
-# it) give a fold in b by Newton (the branch then runs back to b = 0 and stops, exit 3)
+# it) give a fold in b by Newton (the branch then runs back to b = 0 and ends there)
 bq = ["--param", "b", "--from", "0.527", "--to", "2", "--delta0", "0.1", "--dn", "1", "--Lambda", "2", "--b", "0.527"]
-r, bf, _ = trace("b", bq, expect=3)
-r, bf11, _ = trace("b11", bq + ["--rtol", "1e-11"], expect=3)
+r, bf, _ = trace("b", bq)
+r, bf11, _ = trace("b11", bq + ["--rtol", "1e-11"])
 check(len(bf) == len(bf11) == 1 and bf[0]["parameter"] == "b" and bf[0]["evaluations"] <= 6
       and abs(bf[0]["value"] - bf11[0]["value"]) <= bf[0]["error"],
       "b from 0.527: a fold in b by Newton, within its error of rtol 1e-11: "

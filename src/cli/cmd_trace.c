@@ -346,7 +346,18 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
 
 /* ---- tracing one branch ---------------------------------------------------- */
 
-typedef enum { END_TARGET, END_POINTS, END_RUNAWAY, END_STUCK, END_LEFT } trace_end;
+typedef enum { END_TARGET, END_POINTS, END_RUNAWAY, END_STUCK, END_LEFT, END_EDGE } trace_end;
+
+/* The closed end of a continued parameter's domain, where a branch can
+ * end (d_n, b, the eyelet radius ≥ 0; Λ ≥ 1); NAN where there is none. */
+static double domain_edge(balloon_param q)
+{
+  switch (q) {
+  case BALLOON_Q_DN: case BALLOON_Q_B: case BALLOON_Q_EYELET_RADIUS: return 0.0;
+  case BALLOON_Q_LAMBDA: return 1.0;
+  default: return NAN;
+  }
+}
 
 typedef struct {
   const request *rq;
@@ -415,6 +426,24 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
   return 0;
 }
 
+/* The last row, on the hyperplane u_k = value (k the traced parameter),
+ * by one correction from the current point. */
+static int finish_at(tracing *t, double value, int branch)
+{
+  const cont_point *c = cont_tracer_point(t->tr);
+  const int k = t->k_param;
+  double u[CONT_MAX_N], normal[CONT_MAX_N] = {0};
+  memcpy(u, c->u, sizeof u);
+  u[k] = value;
+  normal[k] = 1.0;
+  cont_point end;
+  if (cont_tracer_correct(t->tr, u, normal, c->t, &end) != CONT_OK) return BALLOON_ENOCONV;
+  end.u[k] = value;
+  int st = add_row(t->log, t->curve, &end, branch);
+  if (st == BALLOON_OK) progress(t, &end, 1);
+  return st;
+}
+
 static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_located *bps, int max_bps)
 {
   const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
@@ -425,24 +454,17 @@ static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_locate
     if (t->points >= t->rq->max_points) return END_POINTS;
     if (cont_tracer_step(t->tr) != CONT_OK) {
       /* a target on the edge of the parameter's domain (the eyelet radius
-       * at 0, say) cannot be stepped across: within a hair of it, finish
-       * with one correction on the hyperplane u_k = target */
+       * at 0, say) cannot be stepped across, and a branch that runs into
+       * the edge ends there: within a hair of either, finish with one
+       * correction on the hyperplane u_k = that value */
       const cont_point *c = cont_tracer_point(t->tr);
       const int k = t->k_param;
       const double span = fmax(1.0, fabs(t->rq->to - t->rq->from));
-      if (fabs(c->u[k] - t->target) <= 1e-6 * span) {
-        double u[CONT_MAX_N], normal[CONT_MAX_N] = {0};
-        memcpy(u, c->u, sizeof u);
-        u[k] = t->target;
-        normal[k] = 1.0;
-        cont_point end;
-        if (cont_tracer_correct(t->tr, u, normal, c->t, &end) == CONT_OK) {
-          end.u[k] = t->target;
-          if (add_row(t->log, t->curve, &end, branch) != BALLOON_OK) return END_STUCK;
-          progress(t, &end, 1);
-          return END_TARGET;
-        }
-      }
+      const double edge = balloon_curve_layout_of(t->curve).q == k ? domain_edge(t->rq->q) : NAN;
+      if (fabs(c->u[k] - t->target) <= 1e-6 * span)
+        return finish_at(t, t->target, branch) == BALLOON_OK ? END_TARGET : END_STUCK;
+      if (isfinite(edge) && fabs(c->u[k] - edge) <= 1e-6 * span)
+        return finish_at(t, edge, branch) == BALLOON_OK ? END_EDGE : END_STUCK;
       return END_STUCK;
     }
     cont_point a = *cont_tracer_previous(t->tr), b = *cont_tracer_point(t->tr), end;
@@ -624,6 +646,12 @@ static int run(int argc, char **argv)
      * failure: the curve up to there is written and is an answer */
     cli_error(CMD, "stopped: the branch runs off to unbounded tension (lambda_e > 30) at %s = %.6g "
               "(p_e = %.6g), before %s = %.6g", rq.param_name, reached, last.u[at.pe],
+              rq.param_name, rq.to);
+    break;
+  case END_EDGE:
+    /* like a runaway, a real end: the branch leaves the parameter's domain */
+    cli_error(CMD, "stopped: the branch reaches the edge of %s's domain (%s = %g) at p_e = %.6g, "
+              "before %s = %.6g", rq.param_name, rq.param_name, domain_edge(rq.q), last.u[at.pe],
               rq.param_name, rq.to);
     break;
   case END_STUCK:
