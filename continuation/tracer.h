@@ -7,8 +7,11 @@
  * the tangent's turning angle, the predictor's miss and Newton's count.
  * A step is refused, and retried shorter, when Newton fails, when the
  * tangent turns too far, when the corrected point lies behind the last one
- * along the old tangent, or when the problem's invariant changes with no
- * fold in between.  Unknowns may be weighted (problem->scale). */
+ * along the old tangent, when the step's cubic Hermite interpolant shows
+ * two folds of a watched unknown inside it, or when the problem's
+ * invariant changes with no fold in between.  The corrector takes plain
+ * Newton steps (at most newton_max).  Unknowns may be weighted
+ * (problem->scale). */
 #ifndef CONT_TRACER_H
 #define CONT_TRACER_H
 
