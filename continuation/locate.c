@@ -395,14 +395,10 @@ int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b,
   if (d != 0.0 && (a->u[k] - value) * (b->u[k] - value) <= 0.0) {
     /* one correction on the hyperplane u_k = value, from the chord's point there */
     const double sigma = (value - a->u[k]) / d;
-    double u[CONT_MAX_N], normal[CONT_MAX_N] = {0};
+    double u[CONT_MAX_N];
     for (int j = 0; j < n; j++) u[j] = a->u[j] + sigma * (b->u[j] - a->u[j]);
-    u[k] = value;
-    normal[k] = 1.0;
     memset(out, 0, sizeof *out);
-    if (cont_tracer_correct(tr, u, normal, a->t, &out->at) == CONT_OK
-        && fabs(out->at.u[k] - value) <= 1e-12 * (1.0 + fabs(value))) {
-      out->at.u[k] = value;
+    if (cont_tracer_correct_at(tr, u, k, value, a->t, &out->at) == CONT_OK) {
       out->lo = out->hi = out->at;
       double norm = 0.0;
       for (int j = 0; j < n; j++) {

@@ -164,6 +164,22 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   return CONT_OK;
 }
 
+int cont_tracer_correct_at(cont_tracer *tr, const double *u, int k, double value, const double *orient,
+                           cont_point *out)
+{
+  const int n = tr->p->n;
+  double start[CONT_MAX_N], normal[CONT_MAX_N] = {0};
+  memcpy(start, u, sizeof(double) * n);
+  start[k] = value;
+  normal[k] = 1.0;     /* e_k, weighted or not: the hyperplane v_k = const */
+  int rc = cont_tracer_correct(tr, start, normal, orient, out);
+  if (rc != CONT_OK) return rc;
+  /* the hyperplane's equation is linear: Newton meets it to round-off */
+  if (!(fabs(out->u[k] - value) <= 1e-12 * (1.0 + fabs(value)))) return CONT_ENOCONV;
+  out->u[k] = value;
+  return CONT_OK;
+}
+
 int cont_tracer_point_at(cont_tracer *tr, const double *u, const double *J, const double *orient,
                          double residual, cont_point *out)
 {

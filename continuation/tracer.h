@@ -62,6 +62,12 @@ const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
 int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
                         const double *orient, cont_point *out);
 
+/* The point of the curve with u_k = value exactly, by one correction on
+ * that hyperplane from u (which need not lie on it), tangent oriented
+ * along orient (weighted, as a point's t).  CONT_ENOCONV if Newton fails. */
+int cont_tracer_correct_at(cont_tracer *tr, const double *u, int k, double value, const double *orient,
+                           cont_point *out);
+
 /* The point u with its tangent (oriented along orient, in unknowns' units)
  * and det from a Jacobian J of F at u (m × n, column-major) already at
  * hand, without evaluating the problem; residual is recorded as given. */

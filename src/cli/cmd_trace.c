@@ -431,14 +431,8 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
 static int finish_at(tracing *t, double value, int branch)
 {
   const cont_point *c = cont_tracer_point(t->tr);
-  const int k = t->k_param;
-  double u[CONT_MAX_N], normal[CONT_MAX_N] = {0};
-  memcpy(u, c->u, sizeof u);
-  u[k] = value;
-  normal[k] = 1.0;
   cont_point end;
-  if (cont_tracer_correct(t->tr, u, normal, c->t, &end) != CONT_OK) return BALLOON_ENOCONV;
-  end.u[k] = value;
+  if (cont_tracer_correct_at(t->tr, c->u, t->k_param, value, c->t, &end) != CONT_OK) return BALLOON_ENOCONV;
   int st = add_row(t->log, t->curve, &end, branch);
   if (st == BALLOON_OK) progress(t, &end, 1);
   return st;
