@@ -10,34 +10,7 @@
 #include "balloon/solve.h"
 #include "balloon/status.h"
 #include "multishoot.h"
-
-typedef struct {
-  const char *name;
-  double gamma, h, dn, b, Lambda;    /* Lambda ≤ 0: eyelet */
-  balloon_shot shot;
-} scene;
-
-static const scene scenes[] = {
-  {"planar virgin", 33, 10, 0, 0, 0, {15.0, 0.9, 0, 8.35}},
-  {"planar softened, Lambda = 1.3 crossed", 33, 10, 0, 0.75, 1.3, {7.0, -1.11, 0, 13.03}},
-  {"planar softened, Lambda = eyelet", 33, 10, 0, 0.527, 0, {7.0, -1.11, 0, 13.03}},
-  {"drag softened, Lambda = 2", 33, 10, 1, 0.527, 2.0, {15.0, 0.9, 0.3, 8.35}},
-  {"drag softened, Lambda = eyelet", 50, 10, 1, 0.75, 0, {12.0, -1.0, -0.4, 12.0}},
-};
-enum { NSCENES = sizeof scenes / sizeof scenes[0] };
-
-static void model_of(const scene *sc, balloon_model *m)
-{
-  balloon_model_default(m);
-  m->gamma = sc->gamma;
-  m->h = sc->h;
-  m->dn = sc->dn;
-  m->b = sc->b;
-  if (sc->Lambda > 0) {
-    m->lambda_mode = BALLOON_LAMBDA_FIXED;
-    m->Lambda = sc->Lambda;
-  }
-}
+#include "scenes.h"
 
 /* J (sparse, exact) against central differences of F at a point off the
  * solution set, with the nodes moved off the trajectory */
