@@ -24,6 +24,17 @@ double cont_test_event(const cont_point *pt, void *ctx)
 
 static double weight(const cont_problem *p, int j) { return p->scale ? p->scale[j] : 1.0; }
 
+/* (b − a) in weighted units, normalised: a located point's branch direction */
+static void unit_chord(const cont_problem *p, const cont_point *a, const cont_point *b, double *chord)
+{
+  double norm = 0.0;
+  for (int j = 0; j < p->n; j++) {
+    chord[j] = (b->u[j] - a->u[j]) / weight(p, j);
+    norm += chord[j] * chord[j];
+  }
+  for (int j = 0; j < p->n; j++) chord[j] /= sqrt(norm);
+}
+
 typedef struct {
   cont_tracer *tr;
   const cont_point *a;
@@ -100,9 +111,7 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
   out->at = pb;
   out->lo = pb;
   out->hi = pc;
-  double norm = 0.0;
-  for (int j = 0; j < p->n; j++) norm += c.normal[j] * c.normal[j];
-  for (int j = 0; j < p->n; j++) out->chord[j] = c.normal[j] / sqrt(norm);
+  unit_chord(p, a, b, out->chord);
   out->evaluations = c.evaluations;
   return CONT_OK;
 }
@@ -333,19 +342,16 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
 {
   const cont_problem *p = cont_tracer_problem(tr);
   if (!p->fuu) return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
-  const int n = p->n;
   /* Newton from the cubic Hermite interpolant of the step (values and
    * tangents at a and b) where its u_k turns: O(h⁴) from the fold and no
    * evaluation to find it.  Brent to 3 % of the step, then Newton, if that
    * fails; Brent to round-off if both do. */
   const double h = b->h;
-  double ma = 0.0, mb = 0.0, w = p->scale ? p->scale[k] : 1.0;
-  ma = h * a->t[k] * w;
-  mb = h * b->t[k] * w;
-  const double D = b->u[k] - a->u[k];
-  const double A = -6.0 * D + 3.0 * ma + 3.0 * mb, B = 6.0 * D - 4.0 * ma - 2.0 * mb, C = ma;
+  double q[3];
+  cont_hermite_slope(tr, a, b, h, k, q);
+  const double A = q[0], B = q[1], C = q[2];
   double sig = -1.0;
-  if (h > 0.0 && (ma > 0.0) != (mb > 0.0)) {
+  if (h > 0.0 && (a->t[k] > 0.0) != (b->t[k] > 0.0)) {
     if (fabs(A) < 1e-14 * (fabs(B) + fabs(C))) {
       sig = -C / B;
     } else {
@@ -356,27 +362,10 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
     }
   }
   memset(out, 0, sizeof *out);
-  {
-    double norm = 0.0;
-    for (int j = 0; j < n; j++) {
-      out->chord[j] = (b->u[j] - a->u[j]) / (p->scale ? p->scale[j] : 1.0);
-      norm += out->chord[j] * out->chord[j];
-    }
-    for (int j = 0; j < n; j++) out->chord[j] /= sqrt(norm);
-  }
+  unit_chord(p, a, b, out->chord);
   if (sig > 0.0 && sig < 1.0) {
-    const double s2 = sig * sig, s3 = s2 * sig;
-    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + sig, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    const double d00 = 6 * s2 - 6 * sig, d10 = 3 * s2 - 4 * sig + 1, d01 = -6 * s2 + 6 * sig, d11 = 3 * s2 - 2 * sig;
     cont_point start = *a;
-    double tn = 0.0;
-    for (int j = 0; j < n; j++) {
-      const double wj = p->scale ? p->scale[j] : 1.0;
-      start.u[j] = h00 * a->u[j] + h10 * h * a->t[j] * wj + h01 * b->u[j] + h11 * h * b->t[j] * wj;
-      start.t[j] = (d00 * a->u[j] + d01 * b->u[j]) / wj + d10 * h * a->t[j] + d11 * h * b->t[j];
-      tn += start.t[j] * start.t[j];
-    }
-    for (int j = 0; j < n; j++) start.t[j] /= sqrt(tn);
+    cont_hermite_at(tr, a, b, h, sig, start.u, start.t);
     if (newton_on_step(tr, a, b, k, &start, out) == CONT_OK) return CONT_OK;
   }
   int rc = cont_locate(tr, a, b, cont_test_fold, &k, 3e-2, out);
@@ -400,12 +389,7 @@ int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b,
     memset(out, 0, sizeof *out);
     if (cont_tracer_correct_at(tr, u, k, value, a->t, &out->at) == CONT_OK) {
       out->lo = out->hi = out->at;
-      double norm = 0.0;
-      for (int j = 0; j < n; j++) {
-        out->chord[j] = (b->u[j] - a->u[j]) / (p->scale ? p->scale[j] : 1.0);
-        norm += out->chord[j] * out->chord[j];
-      }
-      for (int j = 0; j < n; j++) out->chord[j] /= sqrt(norm);
+      unit_chord(p, a, b, out->chord);
       out->evaluations = 1;
       return CONT_OK;
     }

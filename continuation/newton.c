@@ -224,3 +224,4 @@ int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
 
 
 const double *cont_newton_jacobian(const cont_newton *nw) { return nw->cached ? nw->J_cached : NULL; }
+const double *cont_newton_residual(const cont_newton *nw) { return nw->cached ? nw->F_cached : NULL; }

@@ -44,4 +44,7 @@ int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
  * (sparse handles: the nonzeros in pattern order). */
 const double *cont_newton_jacobian(const cont_newton *nw);
 
+/* F at that same point (n values), or NULL. */
+const double *cont_newton_residual(const cont_newton *nw);
+
 #endif

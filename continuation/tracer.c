@@ -226,15 +226,42 @@ static int fold_between(const cont_tracer *tr, const cont_point *a, const cont_p
  * both ends have the same sign.  It costs no evaluation; a step it flags
  * is retried shorter.  (Without it, the S-pair 6.6e-4 apart in Δ0 on the
  * γ = 50 drag curve was stepped over at some step caps.) */
+void cont_hermite_slope(const cont_tracer *tr, const cont_point *a, const cont_point *b, double h, int k,
+                        double coef[3])
+{
+  const double w = weight(tr->p, k), ma = h * a->t[k] * w, mb = h * b->t[k] * w, D = b->u[k] - a->u[k];
+  coef[0] = -6.0 * D + 3.0 * ma + 3.0 * mb;
+  coef[1] = 6.0 * D - 4.0 * ma - 2.0 * mb;
+  coef[2] = ma;
+}
+
+void cont_hermite_at(const cont_tracer *tr, const cont_point *a, const cont_point *b, double h, double sigma,
+                     double *u, double *t)
+{
+  const cont_problem *p = tr->p;
+  const double s = sigma, s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
+  double tn = 0.0, tw[CONT_MAX_N];
+  for (int j = 0; j < p->n; j++) {
+    const double w = weight(p, j);
+    if (u) u[j] = h00 * a->u[j] + h10 * h * a->t[j] * w + h01 * b->u[j] + h11 * h * b->t[j] * w;
+    tw[j] = (d00 * a->u[j] + d01 * b->u[j]) / w + d10 * h * a->t[j] + d11 * h * b->t[j];
+    tn += tw[j] * tw[j];
+  }
+  if (t)
+    for (int j = 0; j < p->n; j++) t[j] = tw[j] / sqrt(tn);
+}
+
 static int fold_pair_within(const cont_tracer *tr, const cont_point *a, const cont_point *b, double h)
 {
   const cont_problem *p = tr->p;
   for (int j = 0; j < p->n; j++) {
     if (!(tr->o.fold_mask >> j & 1u)) continue;
-    const double ma = h * a->t[j] * weight(p, j), mb = h * b->t[j] * weight(p, j);
-    if ((ma > 0.0) != (mb > 0.0)) continue;           /* one fold: located as usual */
-    const double D = b->u[j] - a->u[j];
-    const double A = -6.0 * D + 3.0 * ma + 3.0 * mb, B = 6.0 * D - 4.0 * ma - 2.0 * mb;
+    double q[3];
+    cont_hermite_slope(tr, a, b, h, j, q);
+    const double A = q[0], B = q[1], ma = q[2];
+    if ((a->t[j] > 0.0) != (b->t[j] > 0.0)) continue;   /* one fold: located as usual */
     if (A == 0.0) continue;
     const double sig = -B / (2.0 * A);
     if (!(sig > 0.0 && sig < 1.0)) continue;

@@ -74,6 +74,17 @@ int cont_tracer_correct_at(cont_tracer *tr, const double *u, int k, double value
 int cont_tracer_point_at(cont_tracer *tr, const double *u, const double *J, const double *orient,
                          double residual, cont_point *out);
 
+/* The step a → b of arclength h (weighted) as the cubic Hermite curve
+ * through a and b with slopes h t there, σ ∈ [0, 1]: the point at σ into u
+ * and its unit tangent (weighted, as a point's t) into t (either may be
+ * NULL); and the slope of unknown k along it, coef[0] σ² + coef[1] σ +
+ * coef[2] (in u_k per unit σ).  Zero-cost models of what happens inside a
+ * step: two folds in it, or where its fold is. */
+void cont_hermite_at(const cont_tracer *tr, const cont_point *a, const cont_point *b, double h, double sigma,
+                     double *u, double *t);
+void cont_hermite_slope(const cont_tracer *tr, const cont_point *a, const cont_point *b, double h, int k,
+                        double coef[3]);
+
 /* The Newton tolerance the tracer was given (opts.ftol). */
 double cont_tracer_ftol(const cont_tracer *tr);
 

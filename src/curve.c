@@ -173,7 +173,8 @@ int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *ou
   }
   balloon_shot shot;
   balloon_curve_unpack(c, u, &shot);
-  int st = balloon_profile_summary(balloon_solver_shooter(c->s), balloon_solver_model(c->s), &shot, &c->prof);
+  int st = balloon_profile_of(balloon_solver_shooter(c->s), balloon_solver_model(c->s), &shot, 2,
+                              &c->prof, NULL, NULL);
   c->prof_valid = st == BALLOON_OK;
   if (st != BALLOON_OK) return st;
   memcpy(c->prof_u, u, sizeof(double) * n);

@@ -255,11 +255,9 @@ int balloon_multishoot_eval(balloon_multishoot *h, const double *u, double *F, d
   return BALLOON_OK;
 }
 
-balloon_shot balloon_multishoot_launch(const balloon_multishoot *h, const double *u) { return launch_of(&h->sys, u); }
 
 int balloon_multishoot_newton(balloon_shooter *sh, const balloon_model *m, balloon_fix fix, int segments,
-                              const cont_newton_opts *opts, balloon_solution *sol,
-                              balloon_multishoot_stats *stats)
+                              const cont_newton_opts *opts, balloon_solution *sol, double *continuity)
 {
   balloon_multishoot *h = balloon_multishoot_create(sh, m, fix, segments, &sol->shot);
   if (!h) return segments < 2 || segments > BALLOON_MULTISHOOT_MAX ? BALLOON_EINVAL : BALLOON_ENOMEM;
@@ -267,10 +265,9 @@ int balloon_multishoot_newton(balloon_shooter *sh, const balloon_model *m, ballo
   const int N = size_of(ms);
   const cont_pattern pattern = balloon_multishoot_pattern(h);
   double *u = calloc((size_t)N, sizeof(double));
-  double *F = calloc((size_t)N, sizeof(double)), *J = calloc((size_t)h->nnz, sizeof(double));
   cont_newton *nw = cont_newton_create_sparse(N, &pattern);
   int st = BALLOON_ENOMEM;
-  if (!u || !F || !J || !nw) goto done;
+  if (!u || !nw) goto done;
   st = balloon_multishoot_guess(h, &sol->shot, u);
   if (st != BALLOON_OK) goto done;
 
@@ -289,26 +286,15 @@ int balloon_multishoot_newton(balloon_shooter *sh, const balloon_model *m, ballo
     st = BALLOON_ENOCONV;
     goto done;
   }
-  if (stats) {
-    /* the largest continuity defect and the largest Φ_k entry at the answer */
-    stats->unknowns = N;
-    stats->nonzeros = h->nnz;
-    stats->continuity = NAN;
-    stats->segment_growth = NAN;
-    if (balloon_multishoot_eval(h, u, F, J) == BALLOON_OK) {
-      stats->continuity = 0.0;
-      for (int i = 0; i < ms->n * (ms->M - 1); i++) stats->continuity = fmax(stats->continuity, fabs(F[i]));
-      stats->segment_growth = 0.0;
-      for (int k = 1; k < ms->M; k++)
-        for (int j = 0; j < ms->n; j++)
-          for (int i = 0; i < ms->n; i++) stats->segment_growth = fmax(stats->segment_growth, fabs(ms->seg[k].S[j][i]));
-    }
+  /* the continuity rows of Newton's last residual, which was at the answer */
+  const double *F = cont_newton_residual(nw);
+  if (continuity) {
+    *continuity = F ? 0.0 : NAN;
+    for (int i = 0; F && i < ms->n * (ms->M - 1); i++) *continuity = fmax(*continuity, fabs(F[i]));
   }
   st = BALLOON_OK;
 done:
   cont_newton_free(nw);
-  free(F);
-  free(J);
   free(u);
   balloon_multishoot_free(h);
   return st;

@@ -8,13 +8,6 @@
 
 enum { BALLOON_MULTISHOOT_MAX = 256 };   /* most segments */
 
-typedef struct {
-  int unknowns;            /* size of the system: launch unknowns + n (M − 1) */
-  long nonzeros;           /* of its Jacobian */
-  double continuity;       /* largest |φ_k(Y_{k−1}) − Y_k| at the answer */
-  double segment_growth;   /* largest entry of Φ_k, k ≥ 2, at the answer */
-} balloon_multishoot_stats;
-
 /* The M-segment system as an object, for Newton and for tests: create
  * (for a fix and with the fixed launch values of *fixed), guess, eval,
  * free.  u has balloon_multishoot_size entries: the launch unknowns in
@@ -29,13 +22,12 @@ cont_pattern balloon_multishoot_pattern(const balloon_multishoot *h);
 int balloon_multishoot_guess(balloon_multishoot *h, const balloon_shot *shot, double *u);
 /* F, and (J not NULL) the Jacobian's nonzeros in pattern order */
 int balloon_multishoot_eval(balloon_multishoot *h, const double *u, double *F, double *J);
-balloon_shot balloon_multishoot_launch(const balloon_multishoot *h, const double *u);
 
 /* Newton on the M-segment system from the guess sol->shot (its interior
  * states from a sampled single shot), holding l0 or p_e fixed; on success
- * sol->shot holds the launch of the balloon found.  stats may be NULL. */
+ * sol->shot holds the launch of the balloon found and *continuity (if not
+ * NULL) the largest |φ_k(Y_{k−1}) − Y_k| there. */
 int balloon_multishoot_newton(balloon_shooter *sh, const balloon_model *m, balloon_fix fix, int segments,
-                              const cont_newton_opts *opts, balloon_solution *sol,
-                              balloon_multishoot_stats *stats);
+                              const cont_newton_opts *opts, balloon_solution *sol, double *continuity);
 
 #endif

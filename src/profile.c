@@ -2,7 +2,6 @@
 #include "balloon/profile.h"
 
 #include <math.h>
-#include <stddef.h>
 
 #include "balloon/status.h"
 
@@ -14,7 +13,6 @@ typedef struct {
   balloon_sample_fn fn;
   void *ctx;
   int first;
-  int drift;              /* evaluate the first integral */
 } profile_acc;
 
 static int accumulate(void *data, const balloon_sample *smp)
@@ -37,20 +35,17 @@ static int accumulate(void *data, const balloon_sample *smp)
   if (smp->kind == BALLOON_SAMPLE_RHO_MIN && !balloon_model_planar(a->model) && rho < 0.5)
     o->axis_crossings++;
 
-  if (a->drift) {
-    double I = smp->lambda * smp->p + balloon_tension_work(&a->mat, smp->lambda, a->lambda_e)
-             - a->lambda_e * a->pe + 0.5 * rho * rho;
-    double drift = fabs(I) / (a->lambda_e * a->pe);
-    if (!(drift <= o->first_integral_drift)) o->first_integral_drift = drift;
-  }
+  double I = smp->lambda * smp->p + balloon_tension_work(&a->mat, smp->lambda, a->lambda_e)
+           - a->lambda_e * a->pe + 0.5 * rho * rho;
+  double drift = fabs(I) / (a->lambda_e * a->pe);
+  if (!(drift <= o->first_integral_drift)) o->first_integral_drift = drift;
   return a->fn ? a->fn(a->ctx, smp) : 0;
 }
 
-static int profile(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot, int n,
-                   balloon_profile *out, balloon_sample_fn fn, void *ctx, int drift)
+int balloon_profile_of(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
+                       int n, balloon_profile *out, balloon_sample_fn fn, void *ctx)
 {
   profile_acc a = {0};
-  a.drift = drift;
   a.model = m;
   a.mat = balloon_model_material(m, shot->pe);
   a.pe = shot->pe;
@@ -68,18 +63,5 @@ static int profile(balloon_shooter *sh, const balloon_model *m, const balloon_sh
   if (rc != BALLOON_OK) return rc;
   out->delta1 = (out->l1 - m->h) / out->l1;
   out->outside_model = out->lambda_max > 3.0;
-  if (!drift) out->first_integral_drift = NAN;
   return BALLOON_OK;
-}
-
-int balloon_profile_of(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
-                       int n, balloon_profile *out, balloon_sample_fn fn, void *ctx)
-{
-  return profile(sh, m, shot, n, out, fn, ctx, 1);
-}
-
-int balloon_profile_summary(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
-                            balloon_profile *out)
-{
-  return profile(sh, m, shot, 2, out, NULL, NULL, 0);
 }

@@ -69,11 +69,12 @@ struct balloon_shooter {
    * the next np the Z_j = ∂S_v/∂p_j along S_v = Σ v_i S_i */
   int np2;                                /* np, or 0 for an ordinary shot */
   double vdir[4];                         /* v over the first-order columns */
-  double mu[4], mu_v, mu_vj[4];           /* Λ's derivatives along S_i, S_v, and of μ_v */
+  /* each column's parameter part (Λ's dependence on p_e, or on q; γ, d_n,
+   * b when q is one of them), v's combination of them, and μ_vj =
+   * ∂(v's Λ part)/∂p_j */
+  balloon_param_dir pdir[4], pv;
+  double mu_vj[4];
   int pidx[4];                            /* column → index in (p_e, α, β, q) */
-  double gamma_dir[4], gamma_v;           /* γ's part of S_j and of S_v (q = γ only) */
-  double dn_dir[4], dn_v;                 /* d_n's part (q = d_n only) */
-  double b_dir[4], b_v;                   /* b's part (q = b only) */
 
   long shots, steps;
 };
@@ -205,9 +206,7 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
       double *dZ = yd + n * (1 + sh->np2 + j), d2[MAX_STATES];
       balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], 0.0};
       balloon_rhs_direction(&sh->rhs, &loc, y, Z, &t, dZ);
-      balloon_param_dir av = {sh->mu_v, sh->gamma_v, sh->dn_v, sh->b_v};
-      balloon_param_dir bj = {sh->mu[j], sh->gamma_dir[j], sh->dn_dir[j], sh->b_dir[j]};
-      balloon_rhs_second(&sh->rhs, &loc, y, Sv, av, y + n * (j + 1), bj, d2);
+      balloon_rhs_second(&sh->rhs, &loc, y, Sv, sh->pv, y + n * (j + 1), sh->pdir[j], d2);
       for (int c = 0; c < n; c++) dZ[c] += d2[c];
     }
   }
@@ -609,30 +608,27 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     const bool q_gamma = o->second->q == BALLOON_D_GAMMA;
     const double g = sh->model->gamma, lg = -pe / g * lp, lpg = -lp / g - pe / g * lpp;
     const double lgg = 2.0 * pe / (g * g) * lp + (pe / g) * (pe / g) * lpp;
+    const balloon_sens q = o->second->q;
     double v_pe = 0.0, v_g = 0.0;
+    sh->pv = (balloon_param_dir){0.0, 0.0, 0.0, 0.0};
     for (int k = 0; k < np; k++) {
       sh->pidx[k] = planar && k >= 2 ? k + 1 : k;       /* planar has no β column */
       if (with_q && k == np - 1) sh->pidx[k] = 3;
       sh->vdir[k] = o->second->v[sh->pidx[k]];
       const int is_q = sh->pidx[k] == 3;
+      balloon_param_dir *d = &sh->pdir[k];
       /* Λ's dependence: on p_e (and γ) through λ_e, or Λ itself when q = Λ */
-      sh->mu[k] = sh->pidx[k] == 0 ? lp
-                : is_q && o->second->q == BALLOON_D_LAMBDA ? 1.0
-                : is_q && q_gamma ? lg : 0.0;
-      sh->gamma_dir[k] = is_q && q_gamma ? 1.0 : 0.0;
-      sh->dn_dir[k] = is_q && o->second->q == BALLOON_D_DN ? 1.0 : 0.0;
-      sh->b_dir[k] = is_q && o->second->q == BALLOON_D_B ? 1.0 : 0.0;
+      d->Lambda = sh->pidx[k] == 0 ? lp : is_q && q == BALLOON_D_LAMBDA ? 1.0 : is_q && q_gamma ? lg : 0.0;
+      d->gamma = is_q && q_gamma ? 1.0 : 0.0;
+      d->dn = is_q && q == BALLOON_D_DN ? 1.0 : 0.0;
+      d->b = is_q && q == BALLOON_D_B ? 1.0 : 0.0;
+      sh->pv.Lambda += sh->vdir[k] * d->Lambda;
+      sh->pv.gamma += sh->vdir[k] * d->gamma;
+      sh->pv.dn += sh->vdir[k] * d->dn;
+      sh->pv.b += sh->vdir[k] * d->b;
       if (sh->pidx[k] == 0) v_pe = sh->vdir[k];
       if (is_q && q_gamma) v_g = sh->vdir[k];
     }
-    sh->dn_v = sh->b_v = 0.0;
-    for (int k = 0; k < np; k++) {
-      sh->dn_v += sh->vdir[k] * sh->dn_dir[k];
-      sh->b_v += sh->vdir[k] * sh->b_dir[k];
-    }
-    sh->mu_v = 0.0;
-    for (int k = 0; k < np; k++) sh->mu_v += sh->vdir[k] * sh->mu[k];
-    sh->gamma_v = v_g;
     for (int j = 0; j < np; j++) {
       /* μ_vj = Σ_i v_i ∂²λ_e/∂p_i∂p_j over p_e and γ */
       sh->mu_vj[j] = sh->pidx[j] == 0 ? v_pe * lpp + v_g * lpg
@@ -764,7 +760,6 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     if (o->second) {
       balloon_shot_second *q = o->second;
       const int np = sh->np2;
-      const bool planar = sh->n == 4;
       double Sv[MAX_STATES] = {0}, tmp[3], d[MAX_STATES];
       for (int i = 0; i < np; i++)
         for (int c = 0; c < sh->n; c++) Sv[c] += sh->vdir[i] * S[i][c];
@@ -775,12 +770,11 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
         balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
         to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
       }
-      balloon_sens_term tv = {sh->gamma_v, sh->b_v, sh->mu_v, sh->dn_v}, none = {0.0, 0.0, 0.0, 0.0};
+      balloon_sens_term tv = {sh->pv.gamma, sh->pv.b, sh->pv.Lambda, sh->pv.dn}, none = {0.0, 0.0, 0.0, 0.0};
       balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
       to_space(sh->n, d, q->svdot, tmp);
       balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
       to_space(sh->n, d, q->fdot, tmp);
-      (void)planar;
       sh->np2 = 0;
     }
     if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))

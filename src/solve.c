@@ -285,12 +285,24 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   return BALLOON_OK;
 }
 
-double balloon_solver_growth(balloon_solver *s, balloon_fix fix, const balloon_shot *x)
+/* One single shot with sensitivities at x: the growth G and, if miss is
+ * not NULL, the end's miss max |R_i|.  G is NaN if the shot fails. */
+static double single_check(balloon_solver *s, balloon_fix fix, const balloon_shot *x, double *miss)
 {
   double R[3], J[3][4];
+  if (miss) *miss = NAN;
   if (balloon_residual(s, x, R, J) != BALLOON_OK) return NAN;
   setup_reduced(s, fix, x);
+  if (miss) {
+    *miss = 0.0;
+    for (int i = 0; i < s->neq; i++) *miss = fmax(*miss, fabs(R[i]));
+  }
   return growth_of(s, x, (const double(*)[4])J, s->active, s->nact);
+}
+
+double balloon_solver_growth(balloon_solver *s, balloon_fix fix, const balloon_shot *x)
+{
+  return single_check(s, fix, x, NULL);
 }
 
 int balloon_solver_newton_single(balloon_solver *s, balloon_fix fix, balloon_solution *sol)
@@ -321,24 +333,14 @@ static int newton_multiple(balloon_solver *s, balloon_fix fix, balloon_solution 
   cont_newton_opts o = newton_opts(s, &sol->shot, u, s->nact, 40);
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
-  balloon_multishoot_stats ms;
   const int M = s->segments ? s->segments : auto_segments(s, &sol->shot);
-  int st = balloon_multishoot_newton(s->sh, &s->model, fix, M, &o, sol, &ms);
+  sol->continuity = NAN;
+  int st = balloon_multishoot_newton(s->sh, &s->model, fix, M, &o, sol, &sol->continuity);
   sol->segments = M;
   sol->why = why;
   sol->growth = NAN;
   sol->single_residual = NAN;
-  sol->continuity = NAN;
-  if (st == BALLOON_OK) {
-    sol->continuity = ms.continuity;
-    double R[3], J[3][4];
-    if (balloon_residual(s, &sol->shot, R, J) == BALLOON_OK) {
-      setup_reduced(s, fix, &sol->shot);
-      sol->growth = growth_of(s, &sol->shot, (const double(*)[4])J, s->active, s->nact);
-      sol->single_residual = 0.0;
-      for (int i = 0; i < s->neq; i++) sol->single_residual = fmax(sol->single_residual, fabs(R[i]));
-    }
-  }
+  if (st == BALLOON_OK) sol->growth = single_check(s, fix, &sol->shot, &sol->single_residual);
   balloon_shooter_counts(s->sh, &shots1, &steps1);
   sol->shots += shots1 - shots0;
   sol->steps += steps1 - steps0;

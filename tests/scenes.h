@@ -39,4 +39,17 @@ static inline void model_of(const scene *sc, balloon_model *m)
   }
 }
 
+/* The scene's model into *m, its shot (β = 0 when planar) into *shot, and a
+ * shooter on *m at rtol 1e-12 (*m must outlive it). */
+static inline balloon_shooter *scene_shooter(const scene *sc, balloon_sens_method method, balloon_model *m,
+                                             balloon_shot *shot)
+{
+  model_of(sc, m);
+  balloon_shooter *sh = balloon_shooter_create(m, method);
+  balloon_shooter_set_tolerances(sh, 1e-12, 1e-14);
+  *shot = sc->shot;
+  if (balloon_model_planar(m)) shot->beta = 0.0;
+  return sh;
+}
+
 #endif

@@ -6,13 +6,7 @@
 set -u
 balloon=$1
 scenes=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-fails=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-not_ok() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; }
-check() { local d=$1; shift; if "$@"; then ok "$d"; else not_ok "$d"; fi; }
+source "$(dirname "$0")/tap.sh"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
 # every scene, fast
@@ -88,5 +82,4 @@ rc=$?
 check "solve --scene with a bad value: exit 2, one line naming file, line and option, nothing on stdout" \
   bash -c "[[ $rc -eq 2 ]] && grep -q 'malformed.ini:4: --gamma' '$tmp/err' && [[ \$(wc -l <'$tmp/err') -eq 1 ]] && [[ ! -s '$tmp/out2' ]]"
 
-echo "1..$n"
-[[ $fails -eq 0 ]]
+tap_done

@@ -4,13 +4,7 @@
 # stderr naming the cause, nothing on stdout, and exit non-zero.
 set -u
 balloon=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-n=0
-# TAP: one line per check
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-not_ok() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; }
+source "$(dirname "$0")/tap.sh"
 
 # expect_fail CODE PATTERN ARGS...: exit CODE, empty stdout, stderr matching PATTERN
 expect_fail() {
@@ -61,12 +55,6 @@ expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1
 expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1000
 expect_fail 2 '--max-growth' --delta0 -0.5 --shooting auto --max-growth 0
 
-# check DESC COMMAND...: one TAP line, ok when COMMAND succeeds
-check() {
-  local desc=$1
-  shift
-  if "$@"; then ok "$desc"; else not_ok "$desc"; fi
-}
 has_keys() {
   local f=$1 key
   shift
@@ -127,5 +115,4 @@ check "--pe 15 --crossings 1 gives a two-loop balloon" grep -q '"axis_crossings"
 ( cd "$tmp" && timeout -s INT 0.4 "$balloon" solve --delta0 -0.5 --shape big.csv --shape-points 1000000 >/dev/null 2>&1 )
 check "an interrupted run leaves no file behind" bash -c "! ls '$tmp' | grep -q big"
 
-echo "1..$n"
-[[ $fails -eq 0 ]]
+tap_done

@@ -139,11 +139,8 @@ static void perturb(balloon_model *m, balloon_shot *s, int q, double e)
 static void check_shot(const scene *sc, balloon_sens_method method)
 {
   balloon_model m;
-  model_of(sc, &m);
-  balloon_shooter *sh = balloon_shooter_create(&m, method);
-  balloon_shooter_set_tolerances(sh, 1e-12, 1e-14);
-  balloon_shot shot = sc->shot;
-  if (balloon_model_planar(&m)) shot.beta = 0.0;
+  balloon_shot shot;
+  balloon_shooter *sh = scene_shooter(sc, method, &m, &shot);
   balloon_shot_result res;
   unsigned all = 0xffu;
   int st = balloon_shoot(sh, &shot, all, &res);

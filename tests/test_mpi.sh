@@ -5,12 +5,8 @@
 set -u
 balloon=$1
 scenes=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/tap.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
-n=0
-fails=0
-check() { local d=$1; shift; n=$((n + 1)); if "$@"; then echo "ok $n - $d"; else fails=$((fails + 1)); echo "not ok $n - $d"; fi; }
 mpirun -n 2 --oversubscribe "$balloon" batch --rtol 1e-5 --jobs 1 --out "$tmp/mpi" \
   "$scenes/drag-b0.75.ini" "$scenes/pe18-r.ini" >"$tmp/log" 2>&1
 check "mpirun -n 2 balloon batch exits 0" test $? -eq 0
@@ -20,5 +16,4 @@ done
 "$balloon" batch --rtol 1e-5 --jobs 1 --out "$tmp/one" "$scenes/drag-b0.75.ini" >/dev/null 2>&1
 check "the curves equal a single process's" cmp -s "$tmp/mpi/drag-b0.75/curves/gamma50/special.json" \
   "$tmp/one/drag-b0.75/curves/gamma50/special.json"
-echo "1..$n"
-[[ $fails -eq 0 ]]
+tap_done

@@ -17,11 +17,8 @@
 static void check_jacobian(const scene *sc, balloon_fix fix, int M)
 {
   balloon_model m;
-  model_of(sc, &m);
-  balloon_shooter *sh = balloon_shooter_create(&m, BALLOON_SENS_VARIATIONAL);
-  balloon_shooter_set_tolerances(sh, 1e-12, 1e-14);
-  balloon_shot shot = sc->shot;
-  if (balloon_model_planar(&m)) shot.beta = 0.0;
+  balloon_shot shot;
+  balloon_shooter *sh = scene_shooter(sc, BALLOON_SENS_VARIATIONAL, &m, &shot);
   balloon_multishoot *h = balloon_multishoot_create(sh, &m, fix, M, &shot);
   assert_non_null(h);
   const int N = balloon_multishoot_size(h);

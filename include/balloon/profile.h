@@ -29,10 +29,4 @@ typedef struct {
 int balloon_profile_of(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
                        int n, balloon_profile *out, balloon_sample_fn fn, void *ctx);
 
-/* The same without the first integral (first_integral_drift is NaN): its
- * work integral is a 40-point quadrature per sample on the softened part,
- * which a trace, writing no drift, does not pay for (7 % of a drag curve). */
-int balloon_profile_summary(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
-                            balloon_profile *out);
-
 #endif

@@ -51,8 +51,9 @@ static void usage(FILE *fp)
 
 typedef struct {
   cli_common c;
-  int has_delta0, has_l0, has_pe, has_delta0_guess, all;
-  double delta0, l0, pe, delta0_guess, l0_max;
+  cli_target t;             /* --delta0, --l0, --pe, --delta0-guess */
+  int all;
+  double l0_max;
   const char *guess_path, *shape_path;
   long shape_points;
   long crossings;          /* with --pe: keep the family with this many axis crossings (−1: any) */
@@ -104,21 +105,8 @@ static int parse(int argc, char **argv, request *rq)
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
       break;
-    case O_DELTA0:
-      if (!cli_delta0(CMD, "--delta0", optarg, &rq->delta0)) return -1;
-      rq->has_delta0 = 1;
-      break;
-    case O_L0:
-      if (!cli_positive(CMD, "--l0", optarg, &rq->l0)) return -1;
-      rq->has_l0 = 1;
-      break;
-    case O_PE:
-      if (!cli_positive(CMD, "--pe", optarg, &rq->pe)) return -1;
-      rq->has_pe = 1;
-      break;
-    case O_DELTA0_GUESS:
-      if (!cli_number(CMD, "--delta0-guess", optarg, &rq->delta0_guess)) return -1;
-      rq->has_delta0_guess = 1;
+    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
       break;
     case O_L0_MAX:
       if (!cli_positive(CMD, "--l0-max", optarg, &rq->l0_max)) return -1;
@@ -157,7 +145,7 @@ static int parse(int argc, char **argv, request *rq)
   }
   if (cli_no_operands(CMD, argc, argv) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
-  int targets = rq->has_delta0 + rq->has_l0 + rq->has_pe;
+  int targets = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe;
   if (targets > 1) {
     cli_error(CMD, "give only one of --delta0, --l0 and --pe");
     return -1;
@@ -166,7 +154,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "nothing to solve for: give --delta0, --l0, --pe or --guess");
     return -1;
   }
-  if (rq->all && !rq->has_pe && !rq->has_delta0 && !rq->has_l0) {
+  if (rq->all && !rq->t.has_pe && !rq->t.has_delta0 && !rq->t.has_l0) {
     cli_error(CMD, "--all lists the balloons of one eyelet tension or length: give --pe, --delta0 or --l0");
     return -1;
   }
@@ -174,17 +162,17 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--all scans for every balloon: it takes no --guess");
     return -1;
   }
-  if (rq->crossings >= 0 && !rq->has_pe) {
+  if (rq->crossings >= 0 && !rq->t.has_pe) {
     cli_error(CMD, "--crossings picks a family among the balloons of one eyelet tension: it needs --pe");
     return -1;
   }
-  if (rq->has_delta0_guess && !rq->has_pe) {
+  if (rq->t.has_delta0_guess && !rq->t.has_pe) {
     cli_error(CMD, "--delta0-guess picks among the balloons of one eyelet tension: it needs --pe");
     return -1;
   }
-  if (rq->has_delta0) {
-    rq->l0 = balloon_l0_of_delta0(&rq->c.model, rq->delta0);
-    rq->has_l0 = 1;
+  if (rq->t.has_delta0) {
+    rq->t.l0 = balloon_l0_of_delta0(&rq->c.model, rq->t.delta0);
+    rq->t.has_l0 = 1;
   }
   return 0;
 }
@@ -205,14 +193,14 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
               sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0));
     break;
   case BALLOON_ENOTFOUND:
-    if (!rq->has_pe)
+    if (!rq->t.has_pe)
       cli_error(CMD, "no balloon with l0 = %.6g (Δ0 = %.6g) and λ_e <= 4 found on the families met at "
-                "stretch 1.5 and 2", rq->l0, balloon_delta0_of_l0(m, rq->l0));
+                "stretch 1.5 and 2", rq->t.l0, balloon_delta0_of_l0(m, rq->t.l0));
     else if (rq->crossings >= 0)
-      cli_error(CMD, "no balloon with p_e = %.6g and %ld axis crossings found for l0 <= %.6g", rq->pe,
+      cli_error(CMD, "no balloon with p_e = %.6g and %ld axis crossings found for l0 <= %.6g", rq->t.pe,
                 rq->crossings, rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
     else
-      cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->pe,
+      cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->t.pe,
                 rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
     break;
   case BALLOON_ENOCONV:
@@ -272,18 +260,18 @@ static int run(int argc, char **argv)
   memset(list, 0, sizeof list);
   if (rq.guess_path) {
     list[0].shot = guess;
-    balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+    balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
     st = balloon_solver_newton(s, fix, &list[0]);
-    if (st == BALLOON_OK && rq.has_l0) st = balloon_solver_step(s, fix, rq.l0, &list[0]);
-    if (st == BALLOON_OK && rq.has_pe) st = balloon_solver_step(s, fix, rq.pe, &list[0]);
+    if (st == BALLOON_OK && rq.t.has_l0) st = balloon_solver_step(s, fix, rq.t.l0, &list[0]);
+    if (st == BALLOON_OK && rq.t.has_pe) st = balloon_solver_step(s, fix, rq.t.pe, &list[0]);
     nsol = 1;
-  } else if (rq.has_l0 && rq.all) {
-    st = balloon_solve_l0_all(s, rq.l0, list, MAXSOL, &nsol);
-  } else if (rq.has_l0) {
-    st = balloon_solve_l0(s, rq.l0, &list[0]);
+  } else if (rq.t.has_l0 && rq.all) {
+    st = balloon_solve_l0_all(s, rq.t.l0, list, MAXSOL, &nsol);
+  } else if (rq.t.has_l0) {
+    st = balloon_solve_l0(s, rq.t.l0, &list[0]);
     nsol = 1;
   } else {
-    st = balloon_solve_pe(s, rq.pe, list, MAXSOL, &nsol);
+    st = balloon_solve_pe(s, rq.t.pe, list, MAXSOL, &nsol);
     if (st == BALLOON_OK && rq.crossings >= 0) {
       int kept = 0;
       for (int k = 0; k < nsol; k++) {
@@ -296,13 +284,13 @@ static int run(int argc, char **argv)
       if (nsol == 0) st = BALLOON_ENOTFOUND;
     }
     if (st == BALLOON_OK && !rq.all) {
-      list[0] = list[balloon_nearest_delta0(m, list, nsol, rq.has_delta0_guess, rq.delta0_guess)];
+      list[0] = list[balloon_nearest_delta0(m, list, nsol, rq.t.has_delta0_guess, rq.t.delta0_guess)];
       nsol = 1;
     }
   }
   /* the final Newton with the shooting asked for (the search shot once
    * over the string; --guess has been through it already) */
-  const balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+  const balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
   for (int k = 0; k < nsol && st == BALLOON_OK && !rq.guess_path; k++) {
     if (rq.shooting == BALLOON_SHOOTING_SINGLE) {
       list[k].segments = 1;

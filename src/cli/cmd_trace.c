@@ -87,8 +87,9 @@ typedef struct {
   const char *param_name;
   double from, to;
   int has_from, has_to;
-  int has_delta0, has_l0, has_pe, has_delta0_guess, has_start_pe;
-  double delta0, l0, pe, delta0_guess, start_pe;
+  cli_target t;             /* --delta0, --l0, --pe, --delta0-guess */
+  int has_start_pe;
+  double start_pe;
   const char *guess_path, *out_dir;
   int switch_branches, progress;
   long max_points;
@@ -137,21 +138,8 @@ static int parse(int argc, char **argv, request *rq)
       if (!cli_number(CMD, "--to", optarg, &rq->to)) return -1;
       rq->has_to = 1;
       break;
-    case O_DELTA0:
-      if (!cli_delta0(CMD, "--delta0", optarg, &rq->delta0)) return -1;
-      rq->has_delta0 = 1;
-      break;
-    case O_L0:
-      if (!cli_positive(CMD, "--l0", optarg, &rq->l0)) return -1;
-      rq->has_l0 = 1;
-      break;
-    case O_PE:
-      if (!cli_positive(CMD, "--pe", optarg, &rq->pe)) return -1;
-      rq->has_pe = 1;
-      break;
-    case O_DELTA0_GUESS:
-      if (!cli_number(CMD, "--delta0-guess", optarg, &rq->delta0_guess)) return -1;
-      rq->has_delta0_guess = 1;
+    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;
     case O_START_PE:
@@ -191,7 +179,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--from/--to: %s must be > 0", rq->param_name);
     return -1;
   }
-  int fixed = rq->has_delta0 + rq->has_l0 + rq->has_pe;
+  int fixed = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe;
   if (rq->kind == P_MODEL) {
     if (fixed != 1) {
       cli_error(CMD, "--param %s: hold exactly one of --delta0, --l0, --pe fixed", rq->param_name);
@@ -216,9 +204,9 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
-  if (rq->has_delta0) {
-    rq->l0 = balloon_l0_of_delta0(&rq->c.model, rq->delta0);
-    rq->has_l0 = 1;
+  if (rq->t.has_delta0) {
+    rq->t.l0 = balloon_l0_of_delta0(&rq->c.model, rq->t.delta0);
+    rq->t.has_l0 = 1;
   }
   return 0;
 }
@@ -239,19 +227,19 @@ static int start_balloon(const request *rq, balloon_solver *s, balloon_solution 
         return -2;
       }
     } else {
-      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->has_delta0_guess, rq->delta0_guess, sol);
+      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->t.has_delta0_guess, rq->t.delta0_guess, sol);
       if (st != BALLOON_OK) return st;
     }
-    balloon_fix fix = (rq->kind == P_PE || (rq->kind == P_MODEL && rq->has_pe)) ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+    balloon_fix fix = (rq->kind == P_PE || (rq->kind == P_MODEL && rq->t.has_pe)) ? BALLOON_FIX_PE : BALLOON_FIX_L0;
     st = balloon_solver_newton(s, fix, sol);
-    double target = rq->kind == P_PE ? rq->from : rq->kind == P_MODEL ? (rq->has_pe ? rq->pe : rq->l0) : l0_from;
+    double target = rq->kind == P_PE ? rq->from : rq->kind == P_MODEL ? (rq->t.has_pe ? rq->t.pe : rq->t.l0) : l0_from;
     if (st == BALLOON_OK) st = balloon_solver_step(s, fix, target, sol);
     return st;
   }
   if (rq->kind == P_DELTA0 || rq->kind == P_L0) return balloon_solve_l0(s, l0_from, sol);
-  if (rq->kind == P_MODEL && rq->has_l0) return balloon_solve_l0(s, rq->l0, sol);
-  double pe = rq->kind == P_PE ? rq->from : rq->pe;
-  return balloon_solve_pe_nearest(s, pe, rq->has_delta0_guess, rq->delta0_guess, sol);
+  if (rq->kind == P_MODEL && rq->t.has_l0) return balloon_solve_l0(s, rq->t.l0, sol);
+  double pe = rq->kind == P_PE ? rq->from : rq->t.pe;
+  return balloon_solve_pe_nearest(s, pe, rq->t.has_delta0_guess, rq->t.delta0_guess, sol);
 }
 
 /* ---- rows and special points ---------------------------------------------- */
@@ -529,9 +517,9 @@ static int run(int argc, char **argv)
     return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
   }
 
-  balloon_fix fix = rq.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+  balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
   balloon_curve *curve = balloon_curve_create(s, rq.kind == P_MODEL ? rq.q : BALLOON_Q_NONE, fix,
-                                              rq.has_pe ? rq.pe : rq.l0);
+                                              rq.t.has_pe ? rq.t.pe : rq.t.l0);
   const cont_problem *prob = balloon_curve_problem(curve);
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   cont_tracer_opts o = cont_tracer_defaults();

@@ -173,3 +173,23 @@ int cli_make_dirs(const char *dir)
     }
   return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
 }
+
+int cli_target_option(const char *cmd, const char *name, const char *value, cli_target *t)
+{
+  if (strcmp(name, "delta0") == 0) {
+    if (!cli_delta0(cmd, "--delta0", value, &t->delta0)) return -1;
+    t->has_delta0 = 1;
+  } else if (strcmp(name, "l0") == 0) {
+    if (!cli_positive(cmd, "--l0", value, &t->l0)) return -1;
+    t->has_l0 = 1;
+  } else if (strcmp(name, "pe") == 0) {
+    if (!cli_positive(cmd, "--pe", value, &t->pe)) return -1;
+    t->has_pe = 1;
+  } else if (strcmp(name, "delta0-guess") == 0) {
+    if (!cli_number(cmd, "--delta0-guess", value, &t->delta0_guess)) return -1;
+    t->has_delta0_guess = 1;
+  } else {
+    return 0;
+  }
+  return 1;
+}

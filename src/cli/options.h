@@ -20,6 +20,17 @@ bool cli_number(const char *cmd, const char *opt, const char *text, double *out)
 bool cli_positive(const char *cmd, const char *opt, const char *text, double *out);
 bool cli_delta0(const char *cmd, const char *opt, const char *text, double *out);
 
+/* Which balloon a command is about: --delta0, --l0, --pe, --delta0-guess,
+ * as solve and trace both take them. */
+typedef struct {
+  int has_delta0, has_l0, has_pe, has_delta0_guess;
+  double delta0, l0, pe, delta0_guess;
+} cli_target;
+
+/* Parse one of those options (by its long name) into t: 1 done, 0 not one
+ * of them, −1 a bad value (message printed). */
+int cli_target_option(const char *cmd, const char *name, const char *value, cli_target *t);
+
 /* Parse an integer in [lo, hi]. */
 bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
