@@ -242,13 +242,8 @@ static int run(int argc, char **argv)
     }
   }
 
-  balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
-  if (s) balloon_shooter_set_integrator(balloon_solver_shooter(s), rq.c.integrator);
-  if (!s) {
-    cli_error(CMD, "out of memory");
-    return EXIT_NOSOLVE;
-  }
-  balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
+  balloon_solver *s = cli_common_solver(CMD, &rq.c);
+  if (!s) return EXIT_NOSOLVE;
   balloon_solver_set_shooting(s, rq.shooting, (int)rq.segments, rq.max_growth);
   if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
   const balloon_model *m = balloon_solver_model(s);

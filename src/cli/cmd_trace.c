@@ -503,10 +503,8 @@ static int run(int argc, char **argv)
     cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
     return EXIT_IO;
   }
-  balloon_solver *s = balloon_solver_create(&rq.c.model, rq.c.method);
-  if (s) balloon_shooter_set_integrator(balloon_solver_shooter(s), rq.c.integrator);
+  balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
-  balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
   double t0 = cli_now();
 
   balloon_solution sol;

@@ -116,3 +116,15 @@ int cli_common_param_range(const char *cmd, const char *name, double from, doubl
   }
   return 0;
 }
+
+balloon_solver *cli_common_solver(const char *cmd, const cli_common *c)
+{
+  balloon_solver *s = balloon_solver_create(&c->model, c->method);
+  if (!s) {
+    cli_error(cmd, "out of memory");
+    return NULL;
+  }
+  balloon_shooter_set_integrator(balloon_solver_shooter(s), c->integrator);
+  balloon_solver_set_tolerances(s, c->rtol, c->atol, 0.0);
+  return s;
+}

@@ -7,6 +7,7 @@
 #include <getopt.h>
 
 #include "balloon/model.h"
+#include "balloon/solve.h"
 #include "balloon/shoot.h"
 
 typedef struct {
@@ -49,5 +50,9 @@ int cli_common_param_range(const char *cmd, const char *name, double from, doubl
 
 /* After all options: check the model as a whole, default atol. 0 or −1. */
 int cli_common_finish(const char *cmd, cli_common *c);
+
+/* A solver for the options: model, sensitivity method, integrator and
+ * tolerances; NULL (with "out of memory" said) if it cannot be made. */
+balloon_solver *cli_common_solver(const char *cmd, const cli_common *c);
 
 #endif
