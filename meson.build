@@ -26,7 +26,7 @@ jansson_dep = dependency('jansson')
 inc = [include_directories('include', 'continuation', 'src'), klu_inc]
 
 continuation_src = files('continuation/fastvec.c', 'continuation/newton.c', 'continuation/dense.c',
-  'continuation/tracer.c', 'continuation/locate.c')
+  'continuation/tracer.c', 'continuation/locate.c', 'continuation/refine.c')
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c')
@@ -46,7 +46,7 @@ install_headers(
   'include/balloon/curve.h',
   subdir: 'balloon')
 install_headers('continuation/system.h', 'continuation/newton.h', 'continuation/problem.h',
-  'continuation/dense.h', 'continuation/tracer.h', 'continuation/locate.h', subdir: 'continuation')
+  'continuation/dense.h', 'continuation/tracer.h', 'continuation/locate.h', 'continuation/refine.h', subdir: 'continuation')
 
 pkg = import('pkgconfig')
 pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',
@@ -57,7 +57,7 @@ inih_dep = dependency('inih')
 thread_dep = dependency('threads')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
-  'src/cli/report.c', 'src/cli/atomic.c')
+  'src/cli/report.c', 'src/cli/atomic.c', 'src/cli/refine_rows.c')
 cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
   '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']

@@ -375,6 +375,20 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
   return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
 }
 
+int cont_fold_refine(cont_tracer *tr, const cont_located *coarse, int k, cont_located *out)
+{
+  cont_point fold;
+  cont_fold_stats st;
+  if (cont_fold_newton(tr, k, &coarse->at, &fold, &st) != CONT_OK) return CONT_ENOCONV;
+  *out = *coarse;
+  out->at = fold;
+  out->lo = fold;
+  out->hi = fold;
+  out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
+  out->evaluations += st.evaluations;
+  return CONT_OK;
+}
+
 int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b, int k, double value,
                       cont_located *out)
 {

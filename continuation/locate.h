@@ -78,6 +78,12 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
                      cont_located *out);
 
+/* A fold located on a coarser evaluation of the same curve (the path's
+ * tolerance), re-located by tr's problem: Newton on the minimally
+ * augmented system from the coarse fold, a step or two.  The bracket is
+ * set as cont_locate_fold's after Newton; CONT_ENOCONV if Newton fails. */
+int cont_fold_refine(cont_tracer *tr, const cont_located *coarse, int k, cont_located *out);
+
 /* At a located simple branch point: a point on the other branch, a
  * distance eps along the null direction of J orthogonal to the traced
  * branch (bp->chord), on side ±1, and the direction to trace it in. */

@@ -45,6 +45,7 @@ const char *cont_strerror(int status)
   case CONT_ENOCONV: return "Newton's method did not converge";
   case CONT_ENOMEM: return "out of memory";
   case CONT_EINVAL: return "invalid argument";
+  case CONT_CONTINUE: return "not done yet";
   }
   return "unknown status";
 }

@@ -16,7 +16,8 @@ typedef enum {
   CONT_EFUNC,      /* the problem's f or fdf failed at a requested point */
   CONT_ENOCONV,    /* Newton did not converge */
   CONT_ENOMEM,
-  CONT_EINVAL
+  CONT_EINVAL,
+  CONT_CONTINUE    /* an iteration the caller drives took a step and is not done */
 } cont_status;
 
 /* Compressed-column sparsity pattern of a Jacobian (rows sorted in each column). */

@@ -158,6 +158,8 @@ int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *nor
   if (!JG) return CONT_EFUNC;
   for (int j = 0; j < n; j++) out->u[j] = v[j] * weight(p, j);
   if (tangent_det(n, JG, n, orient, out) != 0) return CONT_ENOCONV;
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n - 1; i++) out->J[i + (n - 1) * j] = JG[i + n * j] / weight(p, j);
   out->iterations = st.iterations;
   out->residual = st.residual;
   out->invariant = 0;      /* evaluated by the step, and only for a point it would accept */
@@ -190,6 +192,7 @@ int cont_tracer_point_at(cont_tracer *tr, const double *u, const double *J, cons
     for (int i = 0; i < m; i++) Jw[i + m * j] = J[i + m * j] * weight(p, j);
   to_weighted(p, orient, o);
   memcpy(out->u, u, sizeof(double) * n);
+  memcpy(out->J, J, sizeof(double) * m * n);
   if (tangent_det(n, Jw, m, o, out) != 0) return CONT_ENOCONV;
   out->h = 0.0;
   out->iterations = 0;

@@ -25,6 +25,10 @@ typedef struct {
   int iterations;         /* Newton iterations of its correction */
   double residual;        /* max |F_i| there */
   int invariant;          /* the problem's invariant at accepted points (0 without one) */
+  /* F's Jacobian that gave t and det (Newton's last, within a correction
+   * of u): m × n column-major, in the unknowns' own units; what
+   * cont_refine corrects the point with at another accuracy */
+  double J[(CONT_MAX_N - 1) * CONT_MAX_N];
 } cont_point;
 
 typedef struct {

@@ -19,6 +19,7 @@ struct balloon_curve {
   double prof_u[CONT_MAX_N];
   balloon_profile prof;
   int prof_valid;
+  int sampled_residuals;   /* residual-only evaluations also take the profile */
 };
 
 static const char *const param_names[] = {"", "gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
@@ -75,6 +76,16 @@ void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double
   if (c->at.q >= 0) u[c->at.q] = *balloon_param_slot(balloon_solver_model(c->s), c->q);
 }
 
+/* the last sample of a sampled shot is its end, s = l0 */
+static int keep_end(void *ctx, const balloon_sample *smp)
+{
+  balloon_shot_result *end = ctx;
+  memcpy(end->r, smp->r, sizeof end->r);
+  memcpy(end->T, smp->T, sizeof end->T);
+  end->s_end = smp->s;
+  return 0;
+}
+
 static int curve_fdf(const double *u, double *F, double *J, void *params)
 {
   balloon_curve *c = params;
@@ -91,7 +102,17 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
     if (qs >= 0) mask |= BALLOON_SENS_BIT(qs);
   }
   balloon_shot_result res;
-  if (balloon_shoot(balloon_solver_shooter(c->s), &shot, mask, &res) != BALLOON_OK) return 1;
+  if (!J && c->sampled_residuals) {
+    /* one sampled shot gives the residual and the profile, kept for u */
+    memset(&res, 0, sizeof res);
+    c->prof_valid = 0;
+    if (balloon_profile_of(balloon_solver_shooter(c->s), model, &shot, 2, &c->prof, keep_end, &res) != BALLOON_OK)
+      return 1;
+    memcpy(c->prof_u, u, sizeof(double) * n);
+    c->prof_valid = 1;
+  } else if (balloon_shoot(balloon_solver_shooter(c->s), &shot, mask, &res) != BALLOON_OK) {
+    return 1;
+  }
   double R[3], Jr[3][4];
   int eq[3];
   const int neq = balloon_residual_rows(model, &res, R, J ? Jr : NULL);
@@ -240,6 +261,8 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
 }
 
 void balloon_curve_free(balloon_curve *c) { free(c); }
+
+void balloon_curve_sample_residuals(balloon_curve *c, int on) { c->sampled_residuals = on; }
 
 const cont_problem *balloon_curve_problem(const balloon_curve *c) { return &c->problem; }
 

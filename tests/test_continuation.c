@@ -2,7 +2,8 @@
  * the Bratu problem by shooting (fold λ_c = 3.513830719125161 where
  * u'(0) = 4), and the algebraic system
  *   F = (−2x₁ + x₂ + α e^{x₁}, x₁ − 2x₂ + α e^{x₂})
- * (fold at α = 1/e, x = (1, 1); pitchfork at α = 3e⁻³, x = (3, 3)). */
+ * (fold at α = 1/e, x = (1, 1); pitchfork at α = 3e⁻³, x = (3, 3)), and
+ * refining a point traced on a perturbed copy of it (cont_refine). */
 #include "check.h"
 
 #include <string.h>
@@ -12,6 +13,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "locate.h"
+#include "refine.h"
 #include "tracer.h"
 
 /* ---- the algebraic system ---------------------------------------------- */
@@ -254,12 +256,77 @@ static void algebraic_reversible(void **state)
   assert_close(fold[0], fold[1], 1e-13);
 }
 
+/* the algebraic system with a systematic error of 1e-6 (as a loose
+ * integration tolerance would give): F + 1e-6 (sin x₁, cos x₂) */
+static int alg_coarse_fdf(const double *u, double *F, double *J, void *params)
+{
+  alg_fdf(u, F, J, params);
+  F[0] += 1e-6 * sin(u[0]);
+  F[1] += 1e-6 * cos(u[1]);
+  if (J) {
+    J[0] += 1e-6 * cos(u[0]);
+    J[3] -= 1e-6 * sin(u[1]);
+  }
+  return 0;
+}
+
+static const cont_problem alg_coarse = {.n = 3, .fdf = alg_coarse_fdf};
+
+/* Points traced on the coarse copy, refined on the exact system: F = 0 to
+ * round-off in two or three evaluations, on the hyperplane asked for (α
+ * held, or across the tangent); on the symmetric branch x = α eˣ exactly.
+ * A Jacobian three times too large contracts by only 2/3 a step: no
+ * settling within max_evals, said so. */
+static void refine_chord(void **state)
+{
+  (void)state;
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-13;
+  o.accept = 1e-12;
+  o.h_max = 0.1;
+  cont_tracer *tr = cont_tracer_create(&alg_coarse, &o);
+  const double u0[3] = {0, 0, 0}, dir[3] = {0, 0, 1};
+  assert_ok(cont_tracer_start(tr, u0, dir));
+  const double e_alpha[3] = {0, 0, 1};
+  for (int i = 0; i < 6; i++) {
+    assert_ok(cont_tracer_step(tr));
+    const cont_point *pt = cont_tracer_point(tr);
+    double F[2];
+    alg_fdf(pt->u, F, NULL, NULL);
+    assert_true(fmax(fabs(F[0]), fabs(F[1])) > 1e-8);   /* the coarse point is off the exact curve */
+    for (int side = 0; side < 2; side++) {
+      const double *normal = side == 0 ? e_alpha : pt->t;
+      cont_refiner r;
+      assert_int_equal(cont_refine(&r, &alg, pt, normal, NULL), CONT_OK);
+      assert_true(r.evaluations >= 2 && r.evaluations <= 3);
+      double u[3];
+      for (int j = 0; j < 3; j++) u[j] = r.u[j] - r.correction[j];
+      alg_fdf(u, F, NULL, NULL);
+      assert_true(fmax(fabs(F[0]), fabs(F[1])) <= 1e-14);
+      double off = 0.0;
+      for (int j = 0; j < 3; j++) off += normal[j] * (u[j] - pt->u[j]);
+      assert_close(off, 0.0, 1e-15);
+      assert_close(u[0], u[1], 1e-14);                    /* the symmetric branch */
+      assert_close(u[0], u[2] * exp(u[0]), 1e-14);
+    }
+    cont_point bad = *pt;
+    for (int j = 0; j < 6; j++) bad.J[j] *= 3.0;
+    cont_refiner r;
+    cont_refine_opts ro = cont_refine_defaults();
+    ro.tol = 1e-12;
+    assert_int_equal(cont_refine(&r, &alg, &bad, e_alpha, &ro), CONT_ENOCONV);
+    assert_int_equal(r.evaluations, ro.max_evals);
+  }
+  cont_tracer_free(tr);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(algebraic_fold_and_pitchfork),
     cmocka_unit_test(algebraic_reversible),
     cmocka_unit_test(bratu_fold),
+    cmocka_unit_test(refine_chord),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

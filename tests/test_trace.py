@@ -247,6 +247,32 @@ else:
     r = run(["plot", "--out", pic, os.path.join(tmp, "missing")], 2)
     check(r.returncode == 2 and "branch.csv" in r.stderr, "plot of a missing folder: exit 2, names the file")
 
+# -- the path at a loose tolerance, the rows and folds corrected at --rtol -------
+base = ["--param", "l0", "--from", "5.9", "--to", "9.5", "--rtol", "1e-12"]
+r, spr, rowsr = trace("refined", base + ["--path-rtol", "1e-8", "--threads", "2"])
+meta = json.load(open(os.path.join(tmp, "refined", "run.json")))
+check(r.returncode == 0 and meta["path_rtol"] == 1e-8 and meta["refine"]["rows"] == len(rowsr)
+      and meta["refine"]["evaluations"] <= 3 * len(rowsr),
+      f"--path-rtol 1e-8: {len(rowsr)} rows refined in {meta.get('refine', {}).get('evaluations')} evaluations")
+check(rowsr and float(rowsr[0]["l0"]) == 5.9 and float(rowsr[-1]["l0"]) == 9.5, "its ends stay at --from and --to")
+worst = 0.0
+for row in rowsr[::6]:
+    with open(os.path.join(tmp, "row.json"), "w") as f:
+        json.dump({"pe": float(row["pe"]), "alpha": float(row["alpha"]), "beta": 0.0, "l0": float(row["l0"])}, f)
+    d = solve(["--guess", os.path.join(tmp, "row.json"), "--l0", row["l0"], "--rtol", "1e-14"])
+    if d:
+        worst = max(worst, abs(float(row["pe"]) - d["pe"]) / float(row["pe_error"]))
+check(0.0 < worst <= 1.0, f"refined rows: pe_error bounds each p_e error (worst ratio {worst:.2f})")
+r, spu, rowsu = trace("unrefined", base)
+fr = [s for s in spr if s["type"] == "fold"]
+fu = [s for s in spu if s["type"] == "fold"]
+check(len(fr) == len(fu) == 1 and abs(fr[0]["pe"] - fu[0]["pe"]) <= fr[0]["error"] + fu[0]["error"],
+      "its fold is the one traced at --rtol throughout, within their errors")
+r, spr1, rowsr1 = trace("refined1", base + ["--path-rtol", "1e-8"])
+check(len(rowsr1) == len(rowsr) and all(abs(float(a["pe"]) - float(b["pe"])) <= 1e-12 * float(a["pe"])
+                                        for a, b in zip(rowsr, rowsr1)),
+      "one thread or two: the same rows")
+
 # -- bad input ------------------------------------------------------------------
 for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
                       (["--param", "nonsense", "--from", "0", "--to", "1"], "--param"),
@@ -255,7 +281,9 @@ for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
                       (["--param", "gamma", "--from", "33", "--to", "40"], "fixed"),
                       (["--param", "Lambda", "--from", "2", "--to", "3", "--delta0", "-0.5"], "numeric"),
                       (["--param", "delta0", "--from", "-0.5", "--to", "0", "--max-points", "x"], "--max-points"),
-                      (["--param", "gamma", "--from", "33", "--to", "-5", "--delta0", "-0.4"], "--to -5")]:
+                      (["--param", "gamma", "--from", "33", "--to", "-5", "--delta0", "-0.4"], "--to -5"),
+                      (["--param", "l0", "--from", "6", "--to", "7", "--path-rtol", "1e-10"], "--path-rtol"),
+                      (["--param", "l0", "--from", "6", "--to", "7", "--threads", "0"], "--threads")]:
     r = run(["trace"] + args + ["--out", os.path.join(tmp, "bad")], 2)
     check(r.returncode == 2 and pattern in r.stderr and not r.stdout, f"trace {' '.join(args)}: exit 2, '{pattern}'")
 

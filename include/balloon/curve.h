@@ -47,6 +47,11 @@ void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot)
 /* The model the curve's shots use (the solver's; q is written into it). */
 const balloon_model *balloon_curve_model(const balloon_curve *c);
 
+/* With on, an evaluation of F alone (no Jacobian) is one sampled shot
+ * that also takes the profile at u, cached for balloon_curve_profile:
+ * refining a point (cont_refine) then leaves its profile at hand. */
+void balloon_curve_sample_residuals(balloon_curve *c, int on);
+
 /* Profile of the balloon at u (cached: the invariant has usually just
  * computed it). */
 int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *out);

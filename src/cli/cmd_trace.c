@@ -20,6 +20,7 @@
 #include "common.h"
 #include "locate.h"
 #include "options.h"
+#include "refine_rows.h"
 #include "report.h"
 #include "scene.h"
 
@@ -42,6 +43,11 @@ static void usage(FILE *fp)
         "  --start-pe P      start from the balloon with p_e = P (nearest --delta0-guess),\n"
         "                    stepped to --from along its branch\n"
         "  --switch          also trace the branches leaving every branch point\n"
+        "accuracy of the path:\n"
+        "  --path-rtol X     follow the curve at this looser integrator tolerance and\n"
+        "                    correct every row, fold and branch point at --rtol\n"
+        "                    [--rtol: the path is the rows]\n"
+        "  --threads N       rows corrected by N threads while the path goes on [1]\n"
         "steps and output:\n"
         "  --max-points N    point budget per branch [2000]\n"
         "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 1]\n"
@@ -51,7 +57,7 @@ static void usage(FILE *fp)
 
 enum {
   O_PARAM = 256, O_FROM, O_TO, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_SWITCH,
-  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_HELP
+  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_PATH_RTOL, O_THREADS, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -72,6 +78,8 @@ static const struct option long_opts[] = {
   {"out", required_argument, NULL, O_OUT},
   {"progress", no_argument, NULL, O_PROGRESS},
   {"start-pe", required_argument, NULL, O_START_PE},
+  {"path-rtol", required_argument, NULL, O_PATH_RTOL},
+  {"threads", required_argument, NULL, O_THREADS},
   {"help", no_argument, NULL, O_HELP},
   {"scene", required_argument, NULL, 1},
   {"curve", required_argument, NULL, 1},
@@ -94,6 +102,8 @@ typedef struct {
   int switch_branches, progress;
   long max_points;
   double h0, h_min, h_max;
+  double path_rtol;         /* the path's tolerance (0: the default) */
+  long threads;
 } request;
 
 static int parse(int argc, char **argv, request *rq)
@@ -105,6 +115,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->h_min = 1e-7;
   rq->h_max = 1.0;
   rq->out_dir = "trace";
+  rq->threads = 1;
   rq->progress = isatty(2);
   opterr = 0;
   optind = 1;
@@ -155,6 +166,16 @@ static int parse(int argc, char **argv, request *rq)
     case O_H0: if (!cli_positive(CMD, "--h0", optarg, &rq->h0)) return -1; break;
     case O_HMIN: if (!cli_positive(CMD, "--h-min", optarg, &rq->h_min)) return -1; break;
     case O_HMAX: if (!cli_positive(CMD, "--h-max", optarg, &rq->h_max)) return -1; break;
+    case O_PATH_RTOL:
+      if (!cli_number(CMD, "--path-rtol", optarg, &rq->path_rtol)) return -1;
+      if (!(rq->path_rtol >= 1e-14 && rq->path_rtol <= 1e-2)) {
+        cli_error(CMD, "--path-rtol: must lie in [1e-14, 1e-2], got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_THREADS:
+      if (!cli_int(CMD, "--threads", optarg, 1, 64, &rq->threads)) return -1;
+      break;
     case O_HELP:
       usage(stdout);
       return 1;
@@ -204,6 +225,12 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  if (rq->path_rtol == 0.0) rq->path_rtol = rq->c.rtol;
+  if (rq->path_rtol < rq->c.rtol) {
+    cli_error(CMD, "--path-rtol: the path cannot be followed more tightly than the rows are "
+              "corrected (--rtol %g), got %g", rq->c.rtol, rq->path_rtol);
+    return -1;
+  }
   if (rq->t.has_delta0) {
     rq->t.l0 = balloon_l0_of_delta0(&rq->c.model, rq->t.delta0);
     rq->t.has_l0 = 1;
@@ -249,15 +276,22 @@ typedef struct {
   double u[CONT_MAX_N];
   balloon_profile prof;
   int iterations;
+  long job;                 /* its refinement at --rtol, or −1: already there */
+  double pe_correction;     /* |the refinement's last correction of p_e| */
 } row;
 
 typedef struct {
   row *rows;
   size_t n, cap;
   json_t *special;
+  refine_rows *pool;        /* NULL when the path is followed at --rtol itself */
 } trace_log;
 
-static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int branch)
+/* A row at pt.  From the path (normal given) it is queued for refinement
+ * at --rtol when the path is looser, holding normal·(v − v_pt) = 0; a
+ * point already at --rtol (normal NULL, or no pool) takes its profile on
+ * c, the curve it was computed on. */
+static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int branch, const double *normal)
 {
   if (log->n == log->cap) {
     size_t cap = log->cap ? 2 * log->cap : 256;
@@ -270,8 +304,15 @@ static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int b
   r->branch = branch;
   memcpy(r->u, pt->u, sizeof r->u);
   r->iterations = pt->iterations;
-  int st = balloon_curve_profile(c, pt->u, &r->prof);
-  if (st != BALLOON_OK) return st;
+  r->pe_correction = 0.0;
+  r->job = -1;
+  if (log->pool && normal) {
+    r->job = refine_rows_submit(log->pool, pt, normal);
+    if (r->job < 0) return BALLOON_ENOMEM;
+  } else {
+    int st = balloon_curve_profile(c, pt->u, &r->prof);
+    if (st != BALLOON_OK) return st;
+  }
   log->n++;
   return BALLOON_OK;
 }
@@ -349,8 +390,10 @@ static double domain_edge(balloon_param q)
 
 typedef struct {
   const request *rq;
-  balloon_curve *curve;
+  balloon_curve *curve;     /* the path's curve, at --path-rtol */
   cont_tracer *tr;
+  balloon_curve *fine;      /* the same curve at --rtol (the path's when they agree) */
+  cont_tracer *trf;         /* ... and its tracer: folds, branch points, ends */
   trace_log *log;
   int k_param;              /* component of the traced parameter */
   double target;            /* its value at the end (l0 for delta0) */
@@ -377,6 +420,18 @@ static void progress(const tracing *t, const cont_point *pt, int done)
   if (done) fputc('\n', stderr);
 }
 
+/* A fold in u_k on the step a → b at --rtol: on the path, then re-located
+ * from there at --rtol (a Newton step or two instead of the whole search
+ * at the tight tolerance); the whole search at --rtol if that fails. */
+static int locate_fold(tracing *t, const cont_point *a, const cont_point *b, int k, cont_located *loc)
+{
+  if (t->trf == t->tr) return cont_locate_fold(t->tr, a, b, k, loc);
+  cont_located coarse;
+  if (cont_locate_fold(t->tr, a, b, k, &coarse) == CONT_OK && cont_fold_refine(t->trf, &coarse, k, loc) == CONT_OK)
+    return CONT_OK;
+  return cont_locate_fold(t->trf, a, b, k, loc);
+}
+
 /* The tests on one step a → b: folds in p_e, l0 and q, branch points, and
  * the target.  Returns 1 when the target was reached (its point in *end). */
 static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, int branch,
@@ -395,13 +450,13 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
      * noise; a true fold has |t_k| of order h·curvature at both ends */
     if (fabs(a->t[k]) < 1e-9 || fabs(b->t[k]) < 1e-9) continue;
     cont_located loc;
-    if (cont_locate_fold(t->tr, a, b, k, &loc) != CONT_OK) continue;
-    add_special(t->log, t->curve, t->rq, "fold", component_name(t, k), &loc, k, branch);
+    if (locate_fold(t, a, b, k, &loc) != CONT_OK) continue;
+    add_special(t->log, t->fine, t->rq, "fold", component_name(t, k), &loc, k, branch);
   }
   if ((a->det > 0.0) != (b->det > 0.0)) {
     cont_located loc;
-    if (cont_locate(t->tr, a, b, cont_test_branch, NULL, tol, &loc) == CONT_OK) {
-      add_special(t->log, t->curve, t->rq, "branch_point", "", &loc, -1, branch);
+    if (cont_locate(t->trf, a, b, cont_test_branch, NULL, tol, &loc) == CONT_OK) {
+      add_special(t->log, t->fine, t->rq, "branch_point", "", &loc, -1, branch);
       if (bps && *bp_count < max_bps) bps[(*bp_count)++] = loc;
     }
   }
@@ -420,8 +475,8 @@ static int finish_at(tracing *t, double value, int branch)
 {
   const cont_point *c = cont_tracer_point(t->tr);
   cont_point end;
-  if (cont_tracer_correct_at(t->tr, c->u, t->k_param, value, c->t, &end) != CONT_OK) return BALLOON_ENOCONV;
-  int st = add_row(t->log, t->curve, &end, branch);
+  if (cont_tracer_correct_at(t->trf, c->u, t->k_param, value, c->t, &end) != CONT_OK) return BALLOON_ENOCONV;
+  int st = add_row(t->log, t->fine, &end, branch, NULL);
   if (st == BALLOON_OK) progress(t, &end, 1);
   return st;
 }
@@ -430,7 +485,12 @@ static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_locate
 {
   const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
   const balloon_model *m = balloon_curve_model(t->curve);
-  if (add_row(t->log, t->curve, cont_tracer_point(t->tr), branch) != BALLOON_OK) return END_STUCK;
+  /* the first row keeps u_k = --from (the start's correction held it);
+   * a switched branch's first point lies across its own tangent */
+  const cont_point *first = cont_tracer_point(t->tr);
+  double ek[CONT_MAX_N] = {0};
+  ek[t->k_param] = 1.0;
+  if (add_row(t->log, t->curve, first, branch, branch == 0 ? ek : first->t) != BALLOON_OK) return END_STUCK;
   t->points = 1;
   for (;;) {
     if (t->points >= t->rq->max_points) return END_POINTS;
@@ -452,7 +512,13 @@ static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_locate
     cont_point a = *cont_tracer_previous(t->tr), b = *cont_tracer_point(t->tr), end;
     t->points++;
     int done = tests_on_step(t, &a, &b, branch, bp_count, bps, max_bps, &end);
-    if (add_row(t->log, t->curve, done ? &end : &b, branch) != BALLOON_OK) return END_STUCK;
+    /* a row is refined at its own u_k (the end at u_k = target), so that
+     * its other columns are what a solve at that u_k gives; near a fold
+     * in u_k, where that hyperplane meets the curve at a grazing angle,
+     * across the tangent instead */
+    const cont_point *rowp = done ? &end : &b;
+    const double *normal = done || fabs(rowp->t[t->k_param]) >= 0.1 ? ek : rowp->t;
+    if (add_row(t->log, t->curve, rowp, branch, normal) != BALLOON_OK) return END_STUCK;
     progress(t, &b, done);
     if (done) return END_TARGET;
     if (balloon_model_eyelet_stretch(m, b.u[at.pe]) > 30.0) return END_RUNAWAY;
@@ -482,7 +548,7 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
      * 1e-12 missed by 2–41 rtol on the planar branch (most on the climb
      * to the asymptote), at most 11 rtol on the drag curve (accuracy.md);
      * solve measures its own, a trace would pay a shot or two per row */
-    fprintf(fp, ",%.3e", 100.0 * rq->c.rtol * fabs(r->u[at.pe]));
+    fprintf(fp, ",%.3e", 100.0 * rq->c.rtol * fabs(r->u[at.pe]) + r->pe_correction);
     if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
     fputc('\n', fp);
   }
@@ -503,9 +569,15 @@ static int run(int argc, char **argv)
     cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
     return EXIT_IO;
   }
-  balloon_solver *s = cli_common_solver(CMD, &rq.c);
-  if (!s) return EXIT_NOSOLVE;
+  /* the path at --path-rtol (atol in the same ratio to it), the rows,
+   * folds and branch points at --rtol */
+  const int refine = rq.path_rtol > rq.c.rtol;
+  cli_common coarse = rq.c;
+  coarse.rtol = rq.path_rtol;
+  coarse.atol = rq.c.atol * (rq.path_rtol / rq.c.rtol);
   double t0 = cli_now();
+  balloon_solver *s = cli_common_solver(CMD, &coarse);
+  if (!s) return EXIT_NOSOLVE;
 
   balloon_solution sol;
   int st = start_balloon(&rq, s, &sol);
@@ -516,21 +588,42 @@ static int run(int argc, char **argv)
   }
 
   balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
-  balloon_curve *curve = balloon_curve_create(s, rq.kind == P_MODEL ? rq.q : BALLOON_Q_NONE, fix,
-                                              rq.t.has_pe ? rq.t.pe : rq.t.l0);
+  const balloon_param q = rq.kind == P_MODEL ? rq.q : BALLOON_Q_NONE;
+  const double fixed_value = rq.t.has_pe ? rq.t.pe : rq.t.l0;
+  balloon_curve *curve = balloon_curve_create(s, q, fix, fixed_value);
   const cont_problem *prob = balloon_curve_problem(curve);
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   cont_tracer_opts o = cont_tracer_defaults();
   o.h0 = rq.h0;
   o.h_min = rq.h_min;
   o.h_max = rq.h_max;
-  o.ftol = rq.c.rtol;
-  o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
+  o.ftol = coarse.rtol;
+  o.accept = 100.0 * coarse.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
   o.fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
   if (at.held >= 0) o.fold_mask &= ~(1u << at.held);
   cont_tracer *tr = cont_tracer_create(prob, &o);
+  /* the fine side: a solver, curve and tracer at --rtol, and the pool
+   * that refines the rows */
+  balloon_solver *sf = refine ? cli_common_solver(CMD, &rq.c) : s;
+  balloon_curve *fine = refine && sf ? balloon_curve_create(sf, q, fix, fixed_value) : curve;
+  cont_tracer_opts of = o;
+  of.ftol = rq.c.rtol;
+  of.accept = 100.0 * rq.c.rtol;
+  cont_tracer *trf = refine && fine ? cont_tracer_create(balloon_curve_problem(fine), &of) : tr;
+  /* rows are corrected by plain shots, which at equal rtol land 3–5
+   * times farther from the curve than the variational shots of Newton's
+   * corrections (fewer steps: no sensitivities under error control); at
+   * rtol/10 they land as close (planar branch, accuracy.md) */
+  cli_common rows = rq.c;
+  rows.rtol = 0.1 * rq.c.rtol;
+  rows.atol = 0.1 * rq.c.atol;
+  refine_rows *pool = refine ? refine_rows_create(&rows, q, fix, fixed_value, (int)rq.threads) : NULL;
+  if (!sf || !fine || !trf || (refine && !pool)) {
+    cli_error(CMD, "out of memory (or no thread) for correcting rows at --rtol");
+    return EXIT_NOSOLVE;
+  }
 
-  tracing t = {&rq, curve, tr, NULL, 0, 0.0, 0.0, 0.0, 0};
+  tracing t = {&rq, curve, tr, fine, trf, NULL, 0, 0.0, 0.0, 0.0, 0};
   t.k_param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
   const balloon_model *m = balloon_curve_model(curve);
   t.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
@@ -538,7 +631,7 @@ static int run(int argc, char **argv)
   t.lo = fmin(from, t.target);
   t.hi = fmax(from, t.target);
 
-  trace_log log = {NULL, 0, 0, json_array()};
+  trace_log log = {NULL, 0, 0, json_array(), pool};
   t.log = &log;
   double u0[CONT_MAX_N], dir[CONT_MAX_N] = {0};
   balloon_curve_pack(curve, &sol.shot, u0);
@@ -565,6 +658,32 @@ static int run(int argc, char **argv)
       cont_tracer_free(t2);
     }
 
+  /* the rows at --rtol: wait for their refinement and take it */
+  long ref_shots = 0, ref_steps = 0, ref_evals = 0;
+  long failed_row = -1;
+  double failed_residual = 0.0;
+  if (pool) {
+    double tw = cli_now();
+    if (getenv("DBGT")) fprintf(stderr, "path done %.4f\n", tw - t0);
+    refine_rows_finish(pool);
+    if (getenv("DBGT")) fprintf(stderr, "finish %.4f\n", cli_now() - tw);
+    refine_rows_counts(pool, &ref_shots, &ref_steps, &ref_evals);
+    for (size_t i = 0; i < log.n; i++) {
+      row *r = &log.rows[i];
+      if (r->job < 0) continue;
+      const refine_result *res = refine_rows_result(pool, r->job);
+      if (res->status != BALLOON_OK) {
+        failed_row = (long)i;
+        failed_residual = res->residual;
+        log.n = i;            /* written: the rows before it */
+        break;
+      }
+      memcpy(r->u, res->u, sizeof r->u);
+      r->prof = res->prof;
+      r->pe_correction = fabs(res->correction[at.pe]);
+    }
+  }
+
   json_t *meta = json_object();
   json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
   json_object_set_new(meta, "param", json_string(rq.param_name));
@@ -575,10 +694,25 @@ static int run(int argc, char **argv)
   json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
   long shots, steps;
   balloon_shooter_counts(balloon_solver_shooter(s), &shots, &steps);
+  if (refine) {
+    long a, b;
+    balloon_shooter_counts(balloon_solver_shooter(sf), &a, &b);
+    shots += a + ref_shots;
+    steps += b + ref_steps;
+  }
   json_object_set_new(meta, "shots", json_integer(shots));
   json_object_set_new(meta, "steps", json_integer(steps));
   json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
   json_object_set_new(meta, "atol", json_real(rq.c.atol));
+  json_object_set_new(meta, "path_rtol", json_real(coarse.rtol));
+  if (refine) {
+    json_t *rf = json_object();
+    json_object_set_new(rf, "threads", json_integer(rq.threads));
+    json_object_set_new(rf, "rows", json_integer((json_int_t)log.n));
+    json_object_set_new(rf, "evaluations", json_integer(ref_evals));
+    json_object_set_new(rf, "shots", json_integer(ref_shots));
+    json_object_set_new(meta, "refine", rf);
+  }
   json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq.c.method)));
   json_object_set_new(meta, "shooting", json_string("single"));   /* the continuation shoots once over the string */
   json_t *par = json_object();
@@ -615,7 +749,11 @@ static int run(int argc, char **argv)
   double h = m->h;
   double reached = last.u[t.k_param];
   if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
-  if (rc == 0) switch (end) {
+  if (rc == 0 && failed_row >= 0) {
+    cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e); "
+              "written: the %zu rows before it", failed_row, rq.c.rtol, failed_residual, log.n);
+    rc = EXIT_NOSOLVE;
+  } else if (rc == 0) switch (end) {
   case END_TARGET: case END_LEFT: break;
   case END_POINTS:
     cli_error(CMD, "stopped after --max-points %ld at %s = %.6g, before %s = %.6g", rq.max_points,
@@ -643,6 +781,12 @@ static int run(int argc, char **argv)
   }
   json_decref(log.special);
   free(log.rows);
+  refine_rows_free(pool);
+  if (refine) {
+    cont_tracer_free(trf);
+    balloon_curve_free(fine);
+    balloon_solver_free(sf);
+  }
   cont_tracer_free(tr);
   balloon_curve_free(curve);
   balloon_solver_free(s);
