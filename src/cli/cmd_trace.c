@@ -547,7 +547,8 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
     /* a bound on p_e's error, 100 rtol |p_e|: rows re-converged at rtol
      * 1e-12 missed by 2–41 rtol on the planar branch (most on the climb
      * to the asymptote), at most 11 rtol on the drag curve (accuracy.md);
-     * solve measures its own, a trace would pay a shot or two per row */
+     * solve measures its own, a trace would pay a shot or two per row;
+     * a row refined at --rtol (--path-rtol) adds its last correction */
     fprintf(fp, ",%.3e", 100.0 * rq->c.rtol * fabs(r->u[at.pe]) + r->pe_correction);
     if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
     fputc('\n', fp);
@@ -620,6 +621,15 @@ static int run(int argc, char **argv)
   refine_rows *pool = refine ? refine_rows_create(&rows, q, fix, fixed_value, (int)rq.threads) : NULL;
   if (!sf || !fine || !trf || (refine && !pool)) {
     cli_error(CMD, "out of memory (or no thread) for correcting rows at --rtol");
+    refine_rows_free(pool);
+    if (refine) {
+      cont_tracer_free(trf);
+      balloon_curve_free(fine);
+      balloon_solver_free(sf);
+    }
+    cont_tracer_free(tr);
+    balloon_curve_free(curve);
+    balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
 
@@ -663,10 +673,7 @@ static int run(int argc, char **argv)
   long failed_row = -1;
   double failed_residual = 0.0;
   if (pool) {
-    double tw = cli_now();
-    if (getenv("DBGT")) fprintf(stderr, "path done %.4f\n", tw - t0);
     refine_rows_finish(pool);
-    if (getenv("DBGT")) fprintf(stderr, "finish %.4f\n", cli_now() - tw);
     refine_rows_counts(pool, &ref_shots, &ref_steps, &ref_evals);
     for (size_t i = 0; i < log.n; i++) {
       row *r = &log.rows[i];
