@@ -556,6 +556,20 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
+/* The path's solver, curve and tracer, and the fine side's when they are
+ * others (the pool's workers have their own). */
+static void free_sides(balloon_solver *s, balloon_curve *curve, cont_tracer *tr, balloon_solver *sf,
+                       balloon_curve *fine, cont_tracer *trf, refine_rows *pool)
+{
+  refine_rows_free(pool);
+  if (trf != tr) cont_tracer_free(trf);
+  if (fine != curve) balloon_curve_free(fine);
+  if (sf != s) balloon_solver_free(sf);
+  cont_tracer_free(tr);
+  balloon_curve_free(curve);
+  balloon_solver_free(s);
+}
+
 static int run(int argc, char **argv);
 
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
@@ -621,15 +635,7 @@ static int run(int argc, char **argv)
   refine_rows *pool = refine ? refine_rows_create(&rows, q, fix, fixed_value, (int)rq.threads) : NULL;
   if (!sf || !fine || !trf || (refine && !pool)) {
     cli_error(CMD, "out of memory (or no thread) for correcting rows at --rtol");
-    refine_rows_free(pool);
-    if (refine) {
-      cont_tracer_free(trf);
-      balloon_curve_free(fine);
-      balloon_solver_free(sf);
-    }
-    cont_tracer_free(tr);
-    balloon_curve_free(curve);
-    balloon_solver_free(s);
+    free_sides(s, curve, tr, sf, fine, trf, pool);
     return EXIT_NOSOLVE;
   }
 
@@ -788,14 +794,6 @@ static int run(int argc, char **argv)
   }
   json_decref(log.special);
   free(log.rows);
-  refine_rows_free(pool);
-  if (refine) {
-    cont_tracer_free(trf);
-    balloon_curve_free(fine);
-    balloon_solver_free(sf);
-  }
-  cont_tracer_free(tr);
-  balloon_curve_free(curve);
-  balloon_solver_free(s);
+  free_sides(s, curve, tr, sf, fine, trf, pool);
   return rc;
 }
