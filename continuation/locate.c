@@ -310,6 +310,22 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   return cont_tracer_correct(tr, u, normal, start->t, out);
 }
 
+/* Newton on the minimally augmented system from coarse->at (locate.h);
+ * the bracket's spread in u_k is Newton's error estimate. */
+int cont_fold_refine(cont_tracer *tr, const cont_located *coarse, int k, cont_located *out)
+{
+  cont_point fold;
+  cont_fold_stats st;
+  if (cont_fold_newton(tr, k, &coarse->at, &fold, &st) != CONT_OK) return CONT_ENOCONV;
+  *out = *coarse;
+  out->at = fold;
+  out->lo = fold;
+  out->hi = fold;
+  out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
+  out->evaluations += st.evaluations;
+  return CONT_OK;
+}
+
 /* Newton's fold from start, kept when it lies on the step a → b (a jump
  * would be to another fold, or none): its chord parameter within [0, 1],
  * give or take.  On success out->lo and out->hi differ in u_k by Newton's
@@ -318,22 +334,18 @@ static int newton_on_step(cont_tracer *tr, const cont_point *a, const cont_point
                           const cont_point *start, cont_located *out)
 {
   const cont_problem *p = cont_tracer_problem(tr);
-  cont_point fold;
-  cont_fold_stats st;
-  if (cont_fold_newton(tr, k, start, &fold, &st) != CONT_OK) return CONT_ENOCONV;
+  cont_located from = *out, fold;
+  from.at = *start;
+  if (cont_fold_refine(tr, &from, k, &fold) != CONT_OK) return CONT_ENOCONV;
   double sigma = 0.0, cc = 0.0;
   for (int j = 0; j < p->n; j++) {
     const double d = b->u[j] - a->u[j];
-    sigma += (fold.u[j] - a->u[j]) * d;
+    sigma += (fold.at.u[j] - a->u[j]) * d;
     cc += d * d;
   }
   sigma = cc > 0.0 ? sigma / cc : 0.0;
   if (!(sigma > -0.01 && sigma < 1.01)) return CONT_ENOCONV;
-  out->at = fold;
-  out->lo = fold;
-  out->hi = fold;
-  out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
-  out->evaluations += st.evaluations;
+  *out = fold;
   return CONT_OK;
 }
 
@@ -373,20 +385,6 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
   cont_located brent = *out;
   if (newton_on_step(tr, a, b, k, &brent.at, out) == CONT_OK) return CONT_OK;
   return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
-}
-
-int cont_fold_refine(cont_tracer *tr, const cont_located *coarse, int k, cont_located *out)
-{
-  cont_point fold;
-  cont_fold_stats st;
-  if (cont_fold_newton(tr, k, &coarse->at, &fold, &st) != CONT_OK) return CONT_ENOCONV;
-  *out = *coarse;
-  out->at = fold;
-  out->lo = fold;
-  out->hi = fold;
-  out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
-  out->evaluations += st.evaluations;
-  return CONT_OK;
 }
 
 int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b, int k, double value,

@@ -39,18 +39,25 @@ def solve(args):
     return json.loads(r.stdout) if r.returncode == 0 else None
 
 
+def worst_pe_ratio(rows, accuracy):
+    """The largest |p_e − p_e(solve)| / pe_error over rows, each re-converged
+    by solve (given the accuracy options) with its l0 held."""
+    worst = 0.0
+    for row in rows:
+        with open(os.path.join(tmp, "row.json"), "w") as f:
+            json.dump({"pe": float(row["pe"]), "alpha": float(row["alpha"]), "beta": 0.0, "l0": float(row["l0"])}, f)
+        d = solve(["--guess", os.path.join(tmp, "row.json"), "--l0", row["l0"]] + accuracy)
+        if d:
+            worst = max(worst, abs(float(row["pe"]) - d["pe"]) / float(row["pe_error"]))
+    return worst
+
+
 # -- planar virgin single-loop branch: one fold, the minimum of p_e -------------
 r, sp, rows = trace("single", ["--param", "l0", "--from", "5.9", "--to", "10.3"])
 check(r.returncode == 0 and abs(float(rows[-1]["l0"]) - 10.3) < 1e-9, "single-loop branch reaches l0 = 10.3")
 folds = [s for s in sp if s["type"] == "fold"]
 # every row's p_e_error bounds its error: rows re-converged at rtol 1e-12 with l0 held
-worst = 0.0
-for row in rows[::8]:
-    with open(os.path.join(tmp, "row.json"), "w") as f:
-        json.dump({"pe": float(row["pe"]), "alpha": float(row["alpha"]), "beta": 0.0, "l0": float(row["l0"])}, f)
-    d = solve(["--guess", os.path.join(tmp, "row.json"), "--l0", row["l0"], "--accuracy", "max"])
-    if d:
-        worst = max(worst, abs(float(row["pe"]) - d["pe"]) / float(row["pe_error"]))
+worst = worst_pe_ratio(rows[::8], ["--accuracy", "max"])
 check(0.0 < worst <= 1.0, f"each row's pe_error bounds its p_e error (worst ratio {worst:.2f})")
 check(len(folds) == 1 and folds[0]["parameter"] == "pe", "exactly one fold on it, in p_e")
 pmin = folds[0]["pe"] if folds else float("nan")
@@ -255,13 +262,7 @@ check(r.returncode == 0 and meta["path_rtol"] == 1e-8 and meta["refine"]["rows"]
       and meta["refine"]["evaluations"] <= 3 * len(rowsr),
       f"--path-rtol 1e-8: {len(rowsr)} rows refined in {meta.get('refine', {}).get('evaluations')} evaluations")
 check(rowsr and float(rowsr[0]["l0"]) == 5.9 and float(rowsr[-1]["l0"]) == 9.5, "its ends stay at --from and --to")
-worst = 0.0
-for row in rowsr[::6]:
-    with open(os.path.join(tmp, "row.json"), "w") as f:
-        json.dump({"pe": float(row["pe"]), "alpha": float(row["alpha"]), "beta": 0.0, "l0": float(row["l0"])}, f)
-    d = solve(["--guess", os.path.join(tmp, "row.json"), "--l0", row["l0"], "--rtol", "1e-14"])
-    if d:
-        worst = max(worst, abs(float(row["pe"]) - d["pe"]) / float(row["pe_error"]))
+worst = worst_pe_ratio(rowsr[::6], ["--rtol", "1e-14"])
 check(0.0 < worst <= 1.0, f"refined rows: pe_error bounds each p_e error (worst ratio {worst:.2f})")
 r, spu, rowsu = trace("unrefined", base)
 fr = [s for s in spr if s["type"] == "fold"]
