@@ -62,13 +62,11 @@ double balloon_tension(const balloon_material *m, double l)
   return G * exp(-m->b * u);
 }
 
-double balloon_virgin_stretch(double gamma, double p)
+/* λ³ − cλ² − 1 = 0 by Newton from l, which lies right of the root: on
+ * λ > c/3 the cubic is convex, so the iterates decrease monotonically onto
+ * it and stop where they no longer decrease (the root to round-off). */
+static double virgin_descent(double c, double l)
 {
-  /* λ³ − cλ² − 1 is convex right of c/3; from λ0 = c + 1/max(c,1)², which
-   * lies right of the root, Newton decreases monotonically onto it. */
-  double c = 3.0 * p / gamma;
-  double cm = c > 1.0 ? c : 1.0;
-  double l = c + 1.0 / (cm * cm);
   for (int it = 0; it < 100; it++) {
     double phi = l * l * (l - c) - 1.0;
     double dphi = l * (3.0 * l - 2.0 * c);
@@ -79,6 +77,27 @@ double balloon_virgin_stretch(double gamma, double p)
     if (step <= 2.0 * DBL_EPSILON * l) break;
   }
   return l;
+}
+
+double balloon_virgin_stretch(double gamma, double p)
+{
+  /* λ0 = c + 1/max(c,1)² lies right of the root */
+  double c = 3.0 * p / gamma;
+  double cm = c > 1.0 ? c : 1.0;
+  return virgin_descent(c, c + 1.0 / (cm * cm));
+}
+
+/* The same root from a nearby guess (the last λ of a shot, moved along its
+ * slope): two or three steps instead of five to eight.  A guess left of the
+ * root but right of 2c/3, where the cubic rises and is convex, is first
+ * taken across it by one Newton step. */
+static double virgin_stretch_near(double gamma, double p, double guess)
+{
+  double c = 3.0 * p / gamma;
+  if (!(guess > 2.0 * c / 3.0) || !(guess > 0.0) || !isfinite(guess)) return balloon_virgin_stretch(gamma, p);
+  double l = guess, phi = l * l * (l - c) - 1.0;
+  if (phi < 0.0) l -= phi / (l * (3.0 * l - 2.0 * c));
+  return virgin_descent(c, l);
 }
 
 balloon_eyelet_stretch balloon_eyelet_stretch_of(double gamma, double pe)
@@ -128,7 +147,10 @@ int balloon_stretch_of(const balloon_material *m, double p, double guess,
 
   double L = m->Lambda;
   if (p >= m->p_Lambda || m->b == 0.0) {
-    double l = balloon_virgin_stretch(m->gamma, p);
+    /* the virgin law alone takes the warm start; with softening the
+     * virgin side meets the kink at Λ, where which side λ falls on
+     * decides the derivatives, and λ must not depend on the guess by an ulp */
+    double l = m->b == 0.0 ? virgin_stretch_near(m->gamma, p, guess) : balloon_virgin_stretch(m->gamma, p);
     if (l < L && m->want_db) {
       double th = theta_of(l);
       softened_derivatives(m, l, th, sqrt((L - l) * gap_ratio(m, l, th)), out);

@@ -10,7 +10,13 @@
  * kept per sensitivity count, re-initialised for every shot.
  *
  * With Λ a number the law has a kink at p = p_Λ; a root function stops
- * the integrator there and it restarts, rather than stepping across. */
+ * the integrator there and it restarts, rather than stepping across.
+ *
+ * Shots without sensitivities may step in the tension clock τ instead of
+ * s (balloon_shooter_set_clock): ds/dτ = p/p_e, s carried as one more
+ * state, and root functions s − s_target stop the integration at each
+ * point of s it must reach, where one Taylor step of y' = f puts the state
+ * exactly at s_target. */
 #include "balloon/shoot.h"
 
 #include <math.h>
@@ -28,13 +34,14 @@
 #include "fastvec.h"
 #include "rhs.h"
 
-enum { MAX_STATES = 6, MAX_ROOTS = 4 };
+enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCK_SLOT = BALLOON_NSENS + 1, NINST = BALLOON_NSENS + 2 };
 
-typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS } root_kind;
+typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS, ROOT_TARGET } root_kind;
 
 typedef struct {
   void *cv;
   int n, ns;               /* states and sensitivities it was built for */
+  int clocked;             /* steps in τ, with s as state n */
   N_Vector y;
   N_Vector *yS;            /* cvodes method only */
   SUNNonlinearSolver nls, nlsS;
@@ -51,7 +58,8 @@ struct balloon_shooter {
   balloon_sens_method method;
   balloon_integrator integrator;
   double rtol, atol;
-  instance inst[BALLOON_NSENS + 1];
+  instance inst[NINST];     /* by sensitivity count; CLOCK_SLOT: clocked shots */
+  balloon_clock clock;
 
   /* the shot in progress */
   balloon_rhs rhs;
@@ -61,6 +69,9 @@ struct balloon_shooter {
   root_kind roots[MAX_ROOTS];
   int nroots;
   int rhs_status;
+  int clocked;                            /* this shot steps in τ */
+  double inv_pe;                          /* 1/p_e: ds/dτ = p/p_e */
+  double s_target;                        /* ROOT_TARGET: the next s to stop at */
   double cache_y[MAX_STATES];             /* cvodes method: f and fS share loc */
   balloon_local cache_loc;
   int cache_valid;
@@ -121,7 +132,7 @@ static void instance_free(instance *in)
 void balloon_shooter_free(balloon_shooter *sh)
 {
   if (!sh) return;
-  for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
+  for (int k = 0; k < NINST; k++) instance_free(&sh->inst[k]);
   SUNContext_Free(&sh->ctx);
   free(sh);
 }
@@ -131,11 +142,13 @@ const char *balloon_integrator_name(balloon_integrator integrator)
   return integrator == BALLOON_BDF ? "bdf" : "adams";
 }
 
+void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock) { sh->clock = clock; }
+
 void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator)
 {
   if (sh->integrator == integrator) return;
   sh->integrator = integrator;
-  for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
+  for (int k = 0; k < NINST; k++) instance_free(&sh->inst[k]);
 }
 
 /* The highest Adams order worth its cost.  A step's Nordsieck update
@@ -159,8 +172,8 @@ void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double ato
   sh->atol = atol;
   /* CVODES cannot raise an instance's maximum order: rebuild them then */
   if (sh->integrator == BALLOON_ADAMS && adams_max_order(rtol) > adams_max_order(old_rtol))
-    for (int k = 0; k <= BALLOON_NSENS; k++) instance_free(&sh->inst[k]);
-  for (int k = 0; k <= BALLOON_NSENS; k++)
+    for (int k = 0; k < NINST; k++) instance_free(&sh->inst[k]);
+  for (int k = 0; k < NINST; k++)
     if (sh->inst[k].cv) {
       CVodeSStolerances(sh->inst[k].cv, rtol, atol);
       if (sh->integrator == BALLOON_ADAMS) CVodeSetMaxOrd(sh->inst[k].cv, adams_max_order(rtol));
@@ -232,6 +245,25 @@ static int f_state(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
   return local_at(data, N_VGetArrayPointer(Y), N_VGetArrayPointer(Ydot));
 }
 
+/* The state in the tension clock: dy/dτ = (p/p_e) f(y), ds/dτ = p/p_e. */
+static int f_clocked(sunrealtype t, N_Vector Y, N_Vector Ydot, void *data)
+{
+  (void)t;
+  balloon_shooter *sh = data;
+  const double *y = N_VGetArrayPointer(Y);
+  double *yd = N_VGetArrayPointer(Ydot);
+  balloon_local loc;
+  int st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
+  if (st != BALLOON_OK) {
+    sh->rhs_status = st;
+    return 1;
+  }
+  const double g = loc.p * sh->inv_pe;
+  for (int i = 0; i < sh->n; i++) yd[i] *= g;
+  yd[sh->n] = g;
+  return 0;
+}
+
 static int f_sens(int Ns, sunrealtype s, N_Vector Y, N_Vector Ydot, N_Vector *yS,
                   N_Vector *ySdot, void *data, N_Vector tmp1, N_Vector tmp2)
 {
@@ -286,7 +318,7 @@ static int f_quad(sunrealtype s, N_Vector Y, N_Vector qdot, void *data)
     sh->rhs_status = st;
     return 1;
   }
-  NV_Ith_S(qdot, 0) = loc.st.lambda;
+  NV_Ith_S(qdot, 0) = sh->clocked ? loc.st.lambda * loc.p * sh->inv_pe : loc.st.lambda;
   return 0;
 }
 
@@ -308,6 +340,7 @@ static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
      * step; a real crossing is found as before, 1e-12 off */
     case ROOT_SIGMA: g[i] = x * Tx + yy * Ty + 1e-12 * sh->rhs.mat.gamma; break;
     case ROOT_AXIS: g[i] = x + 1e-12; break;
+    case ROOT_TARGET: g[i] = y[sh->n] - sh->s_target; break;
     }
   }
   return 0;
@@ -317,7 +350,7 @@ static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
 
 static int instance_get(balloon_shooter *sh, instance **out)
 {
-  instance *in = &sh->inst[sh->ns];
+  instance *in = &sh->inst[sh->clocked ? CLOCK_SLOT : sh->ns];
   if (in->cv && in->n == sh->n) {
     *out = in;
     return BALLOON_OK;
@@ -325,14 +358,16 @@ static int instance_get(balloon_shooter *sh, instance **out)
   instance_free(in);
   in->n = sh->n;
   in->ns = sh->ns;
+  in->clocked = sh->clocked;
   const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
-  long len = var ? (long)sh->n * (1 + sh->ns) : sh->n;
+  long len = in->clocked ? sh->n + 1 : var ? (long)sh->n * (1 + sh->ns) : sh->n;
   in->y = cont_fastvec_new(len, sh->ctx);
   const bool bdf = sh->integrator == BALLOON_BDF;
   in->cv = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sh->ctx);
   if (!in->y || !in->cv) goto fail;
   N_VConst(0.0, in->y);
-  if (CVodeInit(in->cv, var ? f_variational : f_state, 0.0, in->y) != CV_SUCCESS) goto fail;
+  CVRhsFn f = in->clocked ? f_clocked : var ? f_variational : f_state;
+  if (CVodeInit(in->cv, f, 0.0, in->y) != CV_SUCCESS) goto fail;
   CVodeSetErrHandlerFn(in->cv, quiet, NULL);
   CVodeSetUserData(in->cv, sh);
   CVodeSStolerances(in->cv, sh->rtol, sh->atol);
@@ -479,11 +514,12 @@ static void prepare_segment(balloon_shooter *sh, double pe, const double *y, con
 }
 
 /* Load y0 and S0 into the instance and restart CVODE at s. */
-static int restart(balloon_shooter *sh, instance *in, double s, const double *y0,
+static int restart(balloon_shooter *sh, instance *in, double t, double s, const double *y0,
                    double S0[][MAX_STATES], double s_stop, int quad, double q0)
 {
   double *y = N_VGetArrayPointer(in->y);
   const int n = sh->n;
+  if (in->clocked) y[n] = s;      /* t is τ, s the arclength there */
   if (sh->method == BALLOON_SENS_VARIATIONAL) {
     memcpy(y, y0, sizeof(double) * n);
     for (int k = 0; k < sh->ns; k++) memcpy(y + n * (k + 1), S0[k], sizeof(double) * n);
@@ -491,7 +527,7 @@ static int restart(balloon_shooter *sh, instance *in, double s, const double *y0
     memcpy(y, y0, sizeof(double) * n);
     for (int k = 0; k < sh->ns; k++) memcpy(N_VGetArrayPointer(in->yS[k]), S0[k], sizeof(double) * n);
   }
-  if (CVodeReInit(in->cv, s, in->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
+  if (CVodeReInit(in->cv, t, in->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   if (in->yS && CVodeSensReInit(in->cv, CV_STAGGERED, in->yS) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   if (quad) {
     if (!in->q && !(in->q = cont_fastvec_new(1, sh->ctx))) return BALLOON_ENOMEM;
@@ -511,13 +547,35 @@ static int restart(balloon_shooter *sh, instance *in, double s, const double *y0
     in->nroots = sh->nroots;
     if (sh->nroots) {
       int dir[MAX_ROOTS];
-      for (int i = 0; i < sh->nroots; i++) dir[i] = sh->roots[i] == ROOT_GROUND ? -1 : 0;
+      for (int i = 0; i < sh->nroots; i++)
+        dir[i] = sh->roots[i] == ROOT_GROUND ? -1 : sh->roots[i] == ROOT_TARGET ? 1 : 0;
       CVodeSetRootDirection(in->cv, dir);
       CVodeSetNoInactiveRootWarn(in->cv);
     }
   }
-  CVodeSetStopTime(in->cv, s_stop);
+  if (!in->clocked) CVodeSetStopTime(in->cv, s_stop);
   return BALLOON_OK;
+}
+
+/* A clocked shot at a root of s − s_target: the state moved onto
+ * s = s_target by one step of y' = f (the root is within CVODE's root
+ * tolerance, ~1e-13, so the step's error is below round-off).  Returns the
+ * step in s taken. */
+static double land_on_target(balloon_shooter *sh, instance *in)
+{
+  double *y = N_VGetArrayPointer(in->y), f[MAX_STATES];
+  const double ds = sh->s_target - y[sh->n];
+  balloon_local loc;
+  if (balloon_rhs_eval(&sh->rhs, y, &loc, f) == BALLOON_OK)
+    for (int i = 0; i < sh->n; i++) y[i] += ds * f[i];
+  y[sh->n] = sh->s_target;
+  return ds;
+}
+
+/* The s of grid point i of a sampled shot with n points (the end if none). */
+static double grid_s(int n, int i, double l0)
+{
+  return n == 0 || i >= n - 1 ? l0 : l0 * i / (n - 1);
 }
 
 /* Current state and sensitivities out of the instance. */
@@ -641,31 +699,42 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     sh->np2 = np;
     sh->ns = 2 * np;
   }
+  /* a shot of the state alone may step in the tension clock */
+  sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS && sh->ns == 0
+             && !o->seg_y0 && !o->second;
+  sh->inv_pe = 1.0 / shot->pe;
   if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
   if (o->n_grid) {
     sh->roots[sh->nroots++] = ROOT_SIGMA;
     if (sh->n == 4) sh->roots[sh->nroots++] = ROOT_AXIS;
   }
+  if (sh->clocked) sh->roots[sh->nroots++] = ROOT_TARGET;
   instance *in;
   int st = instance_get(sh, &in);
   if (st != BALLOON_OK) return st;
   const double l0 = shot->l0;
   const int quad = o->n_grid > 0;
-  st = restart(sh, in, 0.0, y0, S0, l0, quad, 0.0);
+  st = restart(sh, in, 0.0, 0.0, y0, S0, l0, quad, 0.0);
   if (st != BALLOON_OK) return st;
   sh->shots++;
 
   long steps = 0, nst;
-  double s = 0.0, last_kink = -1.0;
+  /* t is CVODE's variable: s itself, or τ in a clocked shot (τ ≥ s, as
+   * p ≤ p_e along the string).  t_far, where CVODE is told to go, is
+   * doubled until s reaches l0; a power of two, so that shots of nearly
+   * equal l0 take the same steps in τ (CVODE's first step depends on it) */
+  double t = 0.0, s = 0.0, last_kink = -1.0, t_far = exp2(ceil(log2(2.0 * l0))), end_ds = 0.0;
   int grid_i = 0, finished = 0;
   if (o->n_grid) {
     st = emit(sh, in, 0.0, BALLOON_SAMPLE_GRID, o);
     if (st) return st;
     grid_i = 1;
   }
+  sh->s_target = grid_s(o->n_grid, grid_i, l0);
   while (!finished) {
-    double tout = o->n_grid ? (grid_i == o->n_grid - 1 ? l0 : l0 * grid_i / (o->n_grid - 1)) : l0;
-    int flag = CVode(in->cv, tout, in->y, &s, CV_NORMAL);
+    double tout = sh->clocked ? t_far : grid_s(o->n_grid, grid_i, l0);
+    int flag = CVode(in->cv, tout, in->y, &t, CV_NORMAL);
+    s = sh->clocked ? NV_Ith_S(in->y, sh->n) : t;
     if (flag < 0) {
       CVodeGetNumSteps(in->cv, &nst);
       sh->steps += steps + nst;
@@ -688,6 +757,17 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
             if (st) return st;
           }
           break;
+        case ROOT_TARGET:
+          end_ds = land_on_target(sh, in);
+          s = sh->s_target;
+          if (o->n_grid) {
+            st = emit(sh, in, s, BALLOON_SAMPLE_GRID, o);
+            if (st) return st;
+            grid_i++;
+          }
+          if (s >= l0) finished = 1;
+          else sh->s_target = grid_s(o->n_grid, grid_i, l0);
+          break;
         case ROOT_KINK:
           /* restart past the kink of the law; a root re-found within
            * round-off of the last restart is the same crossing */
@@ -702,13 +782,17 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
               CVodeGetQuad(in->cv, &sq, in->q);
               qv = NV_Ith_S(in->q, 0);
             }
-            st = restart(sh, in, s, y, S, l0, quad, qv);
+            st = restart(sh, in, t, s, y, S, l0, quad, qv);
             if (st != BALLOON_OK) return st;
             last_kink = s;
           }
           break;
         }
       }
+      continue;
+    }
+    if (sh->clocked) {       /* τ reached t_far before s reached its target */
+      t_far *= 2.0;
       continue;
     }
     if (o->n_grid && s >= tout) {
@@ -725,6 +809,11 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     double sq;
     CVodeGetQuad(in->cv, &sq, in->q);
     *o->l1 = NV_Ith_S(in->q, 0);
+    if (sh->clocked) {      /* the quadrature is at the root, end_ds short of l0 */
+      balloon_local loc;
+      if (balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(in->y), &loc, NULL) == BALLOON_OK)
+        *o->l1 += end_ds * loc.st.lambda;
+    }
   }
   if (o->seg) {
     balloon_segment_result *g = o->seg;

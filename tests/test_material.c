@@ -85,6 +85,29 @@ static void inverse_guess_independent(void **state)
   }
 }
 
+/* on the virgin side the warm start lands on the cold start's root from
+ * either side of it, near or far, and falls back to the cold start from a
+ * guess where the cubic is not monotone */
+static void virgin_guess_independent(void **state)
+{
+  (void)state;
+  balloon_material m;
+  balloon_material_init(&m, 33.0, 0.0, 1.0);
+  for (int k = 0; k <= 200; k++) {
+    double l = 1.0 + 1e-6 + 9.0 * k / 200.0;   /* 1⁺ … 10 */
+    double p = balloon_tension(&m, l);
+    balloon_stretch cold;
+    assert_ok(balloon_stretch_of(&m, p, 0.0, &cold));
+    const double guesses[] = {l * (1 - 1e-12), l * (1 + 1e-12), 0.9 * l, 1.1 * l, 3.0 * l, 0.05 * l, -1.0, NAN};
+    for (size_t g = 0; g < sizeof guesses / sizeof *guesses; g++) {
+      balloon_stretch warm;
+      assert_ok(balloon_stretch_of(&m, p, guesses[g], &warm));
+      assert_rel(warm.lambda, cold.lambda, 1e-15, 1.0);
+      assert_rel(warm.dp, cold.dp, 1e-14, 0.0);
+    }
+  }
+}
+
 static double lambda_at(double gamma, double b, double Lambda, double p)
 {
   balloon_material m;
@@ -185,6 +208,7 @@ int main(void)
     cmocka_unit_test(inverse_near_Lambda),
     cmocka_unit_test(inverse_extremes),
     cmocka_unit_test(inverse_guess_independent),
+    cmocka_unit_test(virgin_guess_independent),
     cmocka_unit_test(derivatives_fd),
     cmocka_unit_test(eyelet_stretch),
     cmocka_unit_test(work_integral),

@@ -189,7 +189,9 @@ static void softening_vanishes_at_Lambda_one(void **state)
     pe[k] = sol.shot.pe;
     balloon_solver_free(s);
   }
-  assert_rel(pe[0], pe[1], 1e-12, 1.0);
+  /* equal to the integration's noise: the virgin law alone warm-starts its
+   * inverse, which moves λ by an ulp and CVODE's steps with it */
+  assert_rel(pe[0], pe[1], 1e-10, 1.0);
   /* while Λ = λ_e with the same b does soften the string */
   balloon_model m = softened(0.75);
   balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);

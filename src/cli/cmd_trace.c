@@ -399,6 +399,7 @@ typedef struct {
   double target;            /* its value at the end (l0 for delta0) */
   double lo, hi;            /* the interval a switched branch must stay in */
   long points;
+  double fold_seconds;      /* spent locating folds (wall clock) */
 } tracing;
 
 static const char *component_name(const tracing *t, int k)
@@ -450,7 +451,10 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
      * noise; a true fold has |t_k| of order h·curvature at both ends */
     if (fabs(a->t[k]) < 1e-9 || fabs(b->t[k]) < 1e-9) continue;
     cont_located loc;
-    if (locate_fold(t, a, b, k, &loc) != CONT_OK) continue;
+    const double started = cli_now();
+    const int located = locate_fold(t, a, b, k, &loc);
+    t->fold_seconds += cli_now() - started;
+    if (located != CONT_OK) continue;
     add_special(t->log, t->fine, t->rq, "fold", component_name(t, k), &loc, k, branch);
   }
   if ((a->det > 0.0) != (b->det > 0.0)) {
@@ -625,10 +629,11 @@ static int run(int argc, char **argv)
   of.ftol = rq.c.rtol;
   of.accept = 100.0 * rq.c.rtol;
   cont_tracer *trf = refine && fine ? cont_tracer_create(balloon_curve_problem(fine), &of) : tr;
-  /* rows are corrected by plain shots, which at equal rtol land 3–5
-   * times farther from the curve than the variational shots of Newton's
-   * corrections (fewer steps: no sensitivities under error control); at
-   * rtol/10 they land as close (planar branch, accuracy.md) */
+  /* rows are corrected by shots without sensitivities in the tension
+   * clock (refine_rows.c).  At rtol/10 the planar branch's rows land within
+   * 1.5e-12 of an independent reference at rtol 1e-13, where the
+   * variational shots of a trace at --rtol throughout land within 7.8e-12
+   * (accuracy.md) */
   cli_common rows = rq.c;
   rows.rtol = 0.1 * rq.c.rtol;
   rows.atol = 0.1 * rq.c.atol;
@@ -639,7 +644,7 @@ static int run(int argc, char **argv)
     return EXIT_NOSOLVE;
   }
 
-  tracing t = {&rq, curve, tr, fine, trf, NULL, 0, 0.0, 0.0, 0.0, 0};
+  tracing t = {&rq, curve, tr, fine, trf, NULL, 0, 0.0, 0.0, 0.0, 0, 0.0};
   t.k_param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
   const balloon_model *m = balloon_curve_model(curve);
   t.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
@@ -656,6 +661,7 @@ static int run(int argc, char **argv)
   enum { MAX_BPS = 16 };
   cont_located bps[MAX_BPS];
   int nbp = 0;
+  const double t_start = cli_now();
   if (cont_tracer_start(tr, u0, dir) == CONT_OK)
     end = trace_branch(&t, 0, &nbp, rq.switch_branches ? bps : NULL, MAX_BPS);
   const cont_point last = *cont_tracer_point(tr);
@@ -674,6 +680,7 @@ static int run(int argc, char **argv)
       cont_tracer_free(t2);
     }
 
+  const double t_path = cli_now();
   /* the rows at --rtol: wait for their refinement and take it */
   long ref_shots = 0, ref_steps = 0, ref_evals = 0;
   long failed_row = -1;
@@ -697,6 +704,7 @@ static int run(int argc, char **argv)
     }
   }
 
+  const double t_rows = cli_now();
   json_t *meta = json_object();
   json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
   json_object_set_new(meta, "param", json_string(rq.param_name));
@@ -705,6 +713,14 @@ static int run(int argc, char **argv)
   json_object_set_new(meta, "points", json_integer((json_int_t)log.n));
   json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
   json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
+  /* where the time went: the starting solve, the path (folds and branches
+   * included, and the folds alone), and the wait for the rows after it */
+  json_t *tm = json_object();
+  json_object_set_new(tm, "start", json_real(t_start - t0));
+  json_object_set_new(tm, "path", json_real(t_path - t_start));
+  json_object_set_new(tm, "folds", json_real(t.fold_seconds));
+  json_object_set_new(tm, "rows_after_path", json_real(t_rows - t_path));
+  json_object_set_new(meta, "timing", tm);
   long shots, steps;
   balloon_shooter_counts(balloon_solver_shooter(s), &shots, &steps);
   if (refine) {
