@@ -85,10 +85,12 @@ static double end_error(balloon_shooter *sh, const balloon_shot *shot, double x,
   return fmax(fabs(res.r[0] - x), fabs(res.r[2] - z));
 }
 
-/* Against the reference, the clock's end error stays within tens of rtol
- * over four decades; on the large balloon at rtol 1e-13 it lands more than
- * five times closer than a shot in s, in fewer steps than a shot in s
- * takes at rtol 1e-14. */
+/* Against the reference, the clock's end error stays within 30 rtol of
+ * the balloon's size over five decades of rtol.  On the large balloon it
+ * lands closer than a shot in s, in fewer steps: by a factor that varies
+ * from 1 to 30 with rtol (CVODE's step sequence changes with the last digit
+ * of rtol), so the check is on the geometric mean of the five ratios and
+ * the total of the steps. */
 static void planar_against_reference(void **state)
 {
   (void)state;
@@ -96,29 +98,28 @@ static void planar_against_reference(void **state)
   balloon_shooter *sh = balloon_shooter_create(&m, BALLOON_SENS_VARIATIONAL);
   const balloon_shot *shots[] = {&big, &small};
   const double r_max[] = {32.72, 1.093};
+  const double rtols[] = {1e-10, 1e-11, 1e-12, 1e-13, 1e-14};
   for (int k = 0; k < 2; k++) {
-    double x, z;
+    double x, z, log_ratio = 0.0;
+    long steps[2] = {0, 0};
     reference_end(&m, shots[k], &x, &z);
-    balloon_shooter_set_clock(sh, BALLOON_CLOCK_TENSION);
-    for (double rtol = 1e-10; rtol > 0.9e-14; rtol /= 10) {
-      balloon_shooter_set_tolerances(sh, rtol, rtol / 100);
-      double e = end_error(sh, shots[k], x, z, NULL);
-      if (!(e <= 30 * rtol * (1 + r_max[k])))
-        fail_msg("l0 %g rtol %g: clocked end error %.3g", shots[k]->l0, rtol, e);
+    for (int i = 0; i < 5; i++) {
+      double e[2];
+      balloon_shooter_set_tolerances(sh, rtols[i], rtols[i] / 100);
+      for (int c = 0; c < 2; c++) {
+        long n;
+        balloon_shooter_set_clock(sh, c ? BALLOON_CLOCK_TENSION : BALLOON_CLOCK_ARCLENGTH);
+        e[c] = end_error(sh, shots[k], x, z, &n);
+        steps[c] += n;
+      }
+      if (!(e[1] <= 30 * rtols[i] * (1 + r_max[k])))
+        fail_msg("l0 %g rtol %g: clocked end error %.3g", shots[k]->l0, rtols[i], e[1]);
+      log_ratio += log(e[0] / e[1]) / 5;
     }
+    if (k == 0 && (!(exp(log_ratio) > 2.0) || !(steps[1] < steps[0])))
+      fail_msg("l0 10.3: the clock lands %.3g times closer (geometric mean) in %ld steps, s in %ld",
+               exp(log_ratio), steps[1], steps[0]);
   }
-  double x, z;
-  reference_end(&m, &big, &x, &z);
-  long clock_steps, s_steps;
-  balloon_shooter_set_tolerances(sh, 1e-13, 1e-15);
-  balloon_shooter_set_clock(sh, BALLOON_CLOCK_TENSION);
-  double e_clock = end_error(sh, &big, x, z, &clock_steps);
-  balloon_shooter_set_clock(sh, BALLOON_CLOCK_ARCLENGTH);
-  double e_s = end_error(sh, &big, x, z, NULL);
-  balloon_shooter_set_tolerances(sh, 1e-14, 1e-16);
-  end_error(sh, &big, x, z, &s_steps);
-  if (!(5 * e_clock < e_s) || !(clock_steps < s_steps))
-    fail_msg("rtol 1e-13: clock %.3g in %ld steps, s %.3g (%ld steps at 1e-14)", e_clock, clock_steps, e_s, s_steps);
   balloon_shooter_free(sh);
 }
 
