@@ -276,8 +276,17 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   cont_newton_opts o = cont_newton_defaults();
   double rs = p->residual_scale ? p->residual_scale(u, p->params) : 1.0;
   o.ftol = rs * cont_tracer_ftol(tr);
-  o.accept = 10.0 * rs * cont_tracer_ftol(tr);
-  o.steptol = 1e-14;
+  /* the fold's test function carries the noise of the Jacobian's
+   * sensitivities: at rtol 1e-13 its residual stalls at 1–5e-12, tens of
+   * ftol.  As in the tracer's corrector, stop once a step is below
+   * 1e-2 √ftol (Newton is quadratic here: the error is then far below
+   * ftol) and accept a stall below the tracer's own floor, instead of
+   * line searches chasing the noise (measured: 20 evaluations at rtol
+   * 1e-13 where 3–4 suffice) */
+  double unorm = 0.0;
+  for (int j = 0; j < n; j++) unorm = fmax(unorm, fabs(u[j]));
+  o.accept = fmax(10.0 * o.ftol, rs * cont_tracer_accept(tr));
+  o.steptol = fmax(1e-14, 1e-2 * sqrt(o.ftol) * (1.0 + unorm));
   o.max_iter = 12;
   cont_newton_stats ns;
   int rc = cont_newton_solve(nw, &sys, u, &o, &ns);

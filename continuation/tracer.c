@@ -340,3 +340,5 @@ const cont_point *cont_tracer_previous(const cont_tracer *tr) { return &tr->prev
 long cont_tracer_evals(const cont_tracer *tr) { return tr->evals; }
 const cont_problem *cont_tracer_problem(const cont_tracer *tr) { return tr->p; }
 double cont_tracer_ftol(const cont_tracer *tr) { return tr->o.ftol; }
+
+double cont_tracer_accept(const cont_tracer *tr) { return tr->o.accept; }

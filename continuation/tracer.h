@@ -91,6 +91,8 @@ void cont_hermite_slope(const cont_tracer *tr, const cont_point *a, const cont_p
 
 /* The Newton tolerance the tracer was given (opts.ftol). */
 double cont_tracer_ftol(const cont_tracer *tr);
+/* The residual below which a stalled Newton iteration still counts. */
+double cont_tracer_accept(const cont_tracer *tr);
 
 /* The problem being traced. */
 const cont_problem *cont_tracer_problem(const cont_tracer *tr);

@@ -274,6 +274,20 @@ check(len(rowsr1) == len(rowsr) and all(abs(float(a["pe"]) - float(b["pe"])) <= 
                                         for a, b in zip(rowsr, rowsr1)),
       "one thread or two: the same rows")
 
+# the fold at rtol 1e-13 from a path at 1e-6, against an independent reference:
+# p_e at the minimum, 11.724888468818982, from five solves of the same equations
+# by classical RK4 in long double (Richardson-extrapolated, 8e4 steps) with
+# Newton, l0 = 7.2321578787 ± 0.01, ± 0.02, and the quartic through them.  Its
+# re-location from the path's fold takes a few evaluations, not the 20 a Newton
+# iteration chasing the residual's noise floor took.
+r, spt, rowst = trace("tight", ["--param", "l0", "--from", "5.9", "--to", "10.3", "--rtol", "1e-13",
+                                "--path-rtol", "1e-6"])
+ft = [s for s in spt if s["type"] == "fold"]
+check(r.returncode == 0 and len(ft) == 1 and abs(ft[0]["pe"] - 11.724888468818982) <= 2e-12 * 11.72
+      and abs(ft[0]["pe"] - 11.724888468818982) <= ft[0]["error"] and ft[0]["evaluations"] <= 8,
+      "fold at rtol 1e-13 within 2e-12 (relative) of the long-double reference, in "
+      f"{ft[0]['evaluations'] if ft else '?'} evaluations (off by {(ft[0]['pe'] - 11.724888468818982) / 11.72 if ft else 0:.1e})")
+
 # -- bad input ------------------------------------------------------------------
 for args, pattern in [(["--from", "0", "--to", "1"], "--param"),
                       (["--param", "nonsense", "--from", "0", "--to", "1"], "--param"),
