@@ -165,6 +165,14 @@ typedef struct {
   double last[3][CONT_MAX_N];   /* the last three points evaluated with J: Newton's iterates */
   int nlast;
   double J[CONT_MAX_N * CONT_MAX_N], F_res;   /* ∂F/∂u and max |F| at the last of them */
+  /* the second derivative D²F[ṽ, ·] the test function's gradient is made
+   * of, kept from the point it was evaluated at (a chord in that row
+   * alone: F's rows are exact at every iterate) and evaluated again only
+   * when the residual stops falling fast */
+  double H[CONT_MAX_N * CONT_MAX_N];
+  int have_H;
+  double last_res, floor;   /* the residual at the last iterate; its noise floor */
+  int exact;                /* second derivatives at every iterate */
 } fold_system;
 
 /* rows 0..m−1 of M (or Mᵀ) = [[A, b], [cᵀ, 0]], A = J without column k */
@@ -223,13 +231,18 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   fs->F_res = 0.0;
   for (int i = 0; i < m; i++) fs->F_res = fmax(fs->F_res, fabs(F[i]));
   /* ṽ: v with a zero in slot k */
-  double vt[CONT_MAX_N], H[CONT_MAX_N * CONT_MAX_N];
-  for (int jj = 0, j = 0; j < n; j++) vt[j] = j == fs->k ? 0.0 : vg[jj++];
-  if (p->fuu(u, vt, H, p->params) != 0) return 1;
+  if (fs->exact || !fs->have_H || (res > fs->floor && !(res < 0.1 * fs->last_res))) {
+    double vt[CONT_MAX_N];
+    for (int jj = 0, j = 0; j < n; j++) vt[j] = j == fs->k ? 0.0 : vg[jj++];
+    if (p->fuu(u, vt, fs->H, p->params) != 0) return 1;
+    fs->have_H = 1;
+    if (fs->stats) fs->stats->second_order++;
+  }
+  fs->last_res = res;
   for (int j = 0; j < n; j++) {
     for (int i = 0; i < m; i++) JG[i + n * j] = J[i + m * j];
     double s = 0.0;
-    for (int i = 0; i < m; i++) s += wg[i] * H[i + m * j];
+    for (int i = 0; i < m; i++) s += wg[i] * fs->H[i + m * j];
     JG[m + n * j] = -s;
   }
   return 0;
@@ -243,7 +256,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n, m = n - 1;
   if (!p->fuu) return CONT_EINVAL;
-  fold_system fs = {p, k, {0}, {0}, stats, {{0}}, 0, {0}, 0.0};
+  fold_system fs = {p, k, {0}, {0}, stats, {{0}}, 0, {0}, 0.0, {0}, 0, INFINITY, 0.0, cont_tracer_options(tr)->fold_exact};
   if (stats) memset(stats, 0, sizeof *stats);
   /* b, c: left and right null vectors of A at the start */
   double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
@@ -288,6 +301,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   o.accept = fmax(10.0 * o.ftol, rs * cont_tracer_accept(tr));
   o.steptol = fmax(1e-14, 1e-2 * sqrt(o.ftol) * (1.0 + unorm));
   o.max_iter = 12;
+  fs.floor = o.accept;
   cont_newton_stats ns;
   int rc = cont_newton_solve(nw, &sys, u, &o, &ns);
   cont_newton_free(nw);

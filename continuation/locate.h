@@ -53,11 +53,18 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
  * g from [[A, b], [cᵀ, 0]] [v; g] = [0; 1] with A = ∂F/∂(u without u_k)
  * and b, c the left and right null vectors of A at the start; its gradient
  * g_u = −wᵀ (∂A/∂u) v (w from the transposed system) needs the problem's
- * second derivatives (problem->fuu).  Newton runs in KINSOL with that exact
- * Jacobian and converges quadratically.  residuals[] (if not NULL, room for
- * 32) receives max(|F|, |g|) at every evaluation, in order. */
+ * second derivatives (problem->fuu).  Newton runs in KINSOL with F's rows
+ * of the Jacobian exact at every iterate and g_u's from the last point the
+ * second derivatives were evaluated at: again only when the residual,
+ * above the noise floor, falls by less than 10 times in an iteration (each
+ * costs a second-order shot; from a start O(h⁴) off, the first iterate's
+ * suffice and convergence is superlinear).  With the tracer's fold_exact
+ * they are evaluated at every iterate: Newton proper, quadratic (the tests
+ * check the second derivatives so).  residuals[] (if not NULL, room for 32)
+ * receives max(|F|, |g|) at every evaluation, in order. */
 typedef struct {
   int iterations, evaluations;
+  int second_order;         /* evaluations of the second derivatives */
   double residuals[32];
   int nresiduals;
   double error;             /* estimate of u_k's error: the last correction times the residual's reduction over it */

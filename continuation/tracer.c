@@ -34,6 +34,7 @@ cont_tracer_opts cont_tracer_defaults(void)
   o.accept = 1e-8;
   o.fold_mask = ~0u;
   o.quadratic = 1;
+  o.fold_exact = 0;
   return o;
 }
 
@@ -342,3 +343,5 @@ const cont_problem *cont_tracer_problem(const cont_tracer *tr) { return tr->p; }
 double cont_tracer_ftol(const cont_tracer *tr) { return tr->o.ftol; }
 
 double cont_tracer_accept(const cont_tracer *tr) { return tr->o.accept; }
+
+const cont_tracer_opts *cont_tracer_options(const cont_tracer *tr) { return &tr->o; }

@@ -40,6 +40,8 @@ typedef struct {
   double ftol, accept;        /* Newton: stop at max|F| ≤ ftol; accept a stall ≤ accept */
   unsigned fold_mask;         /* unknowns whose folds excuse a change of the invariant */
   int quadratic;              /* predict with the curvature of the last step (1) or tangent only (0) */
+  int fold_exact;             /* fold Newton: second derivatives at every iterate (1), or only
+                                 while the residual falls slowly (0, locate.h) */
 } cont_tracer_opts;
 
 cont_tracer_opts cont_tracer_defaults(void);
@@ -93,6 +95,8 @@ void cont_hermite_slope(const cont_tracer *tr, const cont_point *a, const cont_p
 double cont_tracer_ftol(const cont_tracer *tr);
 /* The residual below which a stalled Newton iteration still counts. */
 double cont_tracer_accept(const cont_tracer *tr);
+/* The options it was created with. */
+const cont_tracer_opts *cont_tracer_options(const cont_tracer *tr);
 
 /* The problem being traced. */
 const cont_problem *cont_tracer_problem(const cont_tracer *tr);

@@ -99,7 +99,10 @@ static void folds_by_newton(void **state)
     cont_tracer_opts o = cont_tracer_defaults();
     o.ftol = 1e-10;
     o.accept = 1e-9;
+    o.fold_exact = 1;            /* Newton proper: quadratic if the second derivatives are exact */
     cont_tracer *tr = cont_tracer_create(balloon_curve_problem(cv), &o);
+    o.fold_exact = 0;
+    cont_tracer *chord = cont_tracer_create(balloon_curve_problem(cv), &o);
     double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
     balloon_curve_pack(cv, &sol.shot, u);
     dir[at.l0] = 1.0;
@@ -126,9 +129,19 @@ static void folds_by_newton(void **state)
       for (int r = 1; r < st.nresiduals; r++)
         if (st.residuals[r - 1] < 1e-3 && st.residuals[r - 1] > 1e-9)
           assert_true(st.residuals[r] < 50.0 * st.residuals[r - 1] * st.residuals[r - 1] + 1e-9);
+      /* the default reuses the second derivatives while the residual falls
+       * fast: the same fold, with fewer second-order shots */
+      cont_point fold2;
+      cont_fold_stats st2;
+      assert_ok(cont_fold_newton(chord, k, &b, &fold2, &st2));
+      print_message("#   reused: %d evaluations, %d of the second derivatives (exact: %d, %d)\n",
+                    st2.evaluations, st2.second_order, st.evaluations, st.second_order);
+      assert_rel(fold2.u[k], fold.u[k], 1e-9, 1.0);
+      assert_true(st2.second_order < st.second_order && st2.evaluations <= st.evaluations + 3);
       found = 1;
     }
     assert_true(found);
+    cont_tracer_free(chord);
     cont_tracer_free(tr);
     balloon_curve_free(cv);
     balloon_solver_free(s);
