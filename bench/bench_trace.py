@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """bench_trace.py — what a whole curve costs: `balloon trace` on the benchmark
 curves of issue 3, median wall time of 3 runs, points, points per second, and
-the folds found; below rtol 1e-8 also with the path at 1e-8 and the rows
-corrected at rtol (--path-rtol 1e-8, one thread and two). Run: meson test -C
+the folds found and the seconds spent locating them; below rtol 1e-8 also
+with the path at a loose tolerance and the rows corrected at rtol
+(--path-rtol, 1e-6 or $PATH_RTOL; one thread and two). Run: meson test -C
 build --benchmark -v (or directly, with the balloon binary and tolerances as
 arguments). Prints figures; never fails on timing."""
 import json, os, statistics, subprocess, sys, tempfile, time
@@ -17,20 +18,23 @@ cases = [
       "--gamma", "50"]),
 ]
 tols = sys.argv[2:] or ["1e-8"]
-print(f"{'curve':46s} {'rtol':>6s} {'median s':>9s} {'points':>7s} {'pts/s':>7s} {'folds':>5s} {'shots':>6s}")
+path_rtol = os.environ.get("PATH_RTOL", "1e-6")
+print(f"{'curve':46s} {'rtol':>6s} {'median s':>9s} {'points':>7s} {'pts/s':>7s} {'folds':>5s} {'fold s':>7s} {'shots':>6s}")
 for name, args in cases:
     for rtol, extra in [(t, e) for t in tols for e in
-                        ([[]] + ([["--path-rtol", "1e-8"], ["--path-rtol", "1e-8", "--threads", "2"]]
+                        ([[]] + ([["--path-rtol", path_rtol], ["--path-rtol", path_rtol, "--threads", "2"]]
                                  if float(t) < 1e-8 else []))]:
         out = tempfile.mkdtemp()
-        times = []
+        times, fold_s = [], []
         for _ in range(3):
             t0 = time.perf_counter()
             r = subprocess.run([balloon, "trace", *args, "--rtol", rtol, *extra, "--out", out], capture_output=True, text=True)
             times.append(time.perf_counter() - t0)
-        run = json.load(open(os.path.join(out, "run.json")))
+            run = json.load(open(os.path.join(out, "run.json")))
+            fold_s.append(run.get("timing", {}).get("folds", float("nan")))
         folds = sum(1 for s in json.load(open(os.path.join(out, "special.json"))) if s["type"] == "fold")
         med = statistics.median(times)
-        label = name if not extra else "  path 1e-8" + (", 2 threads" if "--threads" in extra else ", 1 thread")
-        print(f"{label:46s} {rtol:>6s} {med:9.3f} {run['points']:7d} {run['points'] / med:7.0f} {folds:5d} {run['shots']:6d}"
+        label = name if not extra else f"  path {path_rtol}" + (", 2 threads" if "--threads" in extra else ", 1 thread")
+        print(f"{label:46s} {rtol:>6s} {med:9.3f} {run['points']:7d} {run['points'] / med:7.0f} {folds:5d}"
+              f" {statistics.median(fold_s):7.3f} {run['shots']:6d}"
               + ("" if r.returncode == 0 else f"  (exit {r.returncode}: {r.stderr.strip()})"))

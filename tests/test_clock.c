@@ -116,6 +116,8 @@ static void planar_against_reference(void **state)
         fail_msg("l0 %g rtol %g: clocked end error %.3g", shots[k]->l0, rtols[i], e[1]);
       log_ratio += log(e[0] / e[1]) / 5;
     }
+    print_message("# l0 %g: the clock lands %.3g times closer (geometric mean), %ld steps against %ld\n",
+                  shots[k]->l0, exp(log_ratio), steps[1], steps[0]);
     if (k == 0 && (!(exp(log_ratio) > 2.0) || !(steps[1] < steps[0])))
       fail_msg("l0 10.3: the clock lands %.3g times closer (geometric mean) in %ld steps, s in %ld",
                exp(log_ratio), steps[1], steps[0]);
