@@ -274,6 +274,16 @@ check(len(rowsr1) == len(rowsr) and all(abs(float(a["pe"]) - float(b["pe"])) <= 
                                         for a, b in zip(rowsr, rowsr1)),
       "one thread or two: the same rows")
 
+# rows refined far out on the softened branch's run to unbounded tension
+# (λ_e 20–30, the deformed string ~30 times l0): their shots tighten with
+# λ_e l0, and each row stays inside its pe_error
+r, sps, rowss = trace("softened-refined", ["--param", "delta0", "--from", "-0.8", "--to", "0.2", "--b", "0.527",
+                                           "--rtol", "1e-11", "--path-rtol", "1e-6", "--threads", "2"])
+far = [row for row in rowss if float(row["lambda_e"]) > 20.0]
+worst = worst_pe_ratio(far[::4] + far[-1:], ["--b", "0.527", "--rtol", "1e-14"])
+check(r.returncode == 0 and len(far) >= 10 and 0.0 < worst <= 1.0,
+      f"refined rows at λ_e 20–30 inside their pe_error (worst ratio {worst:.2f}, {len(far)} rows)")
+
 # the fold at rtol 1e-13 from a path at 1e-6, against an independent reference:
 # p_e at the minimum, 11.724888468818982, from five solves of the same equations
 # by classical RK4 in long double (Richardson-extrapolated, 8e4 steps) with

@@ -1,6 +1,7 @@
 /* refine_rows.c — the pool that re-converges a trace's rows (see refine_rows.h). */
 #include "refine_rows.h"
 
+#include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +19,7 @@ typedef struct {
   balloon_solver *s;
   balloon_curve *curve;
   cont_tracer *tr;          /* the fallback: a full Newton correction */
+  double rtol, atol;        /* the rows' tolerances, before row_tightening */
 } worker;
 
 struct refine_rows {
@@ -46,6 +48,8 @@ static int worker_init(worker *w, const cli_common *fine, balloon_param q, ballo
   memset(w, 0, sizeof *w);
   w->s = cli_common_solver("trace", fine);
   if (!w->s) return -1;
+  w->rtol = fine->rtol;
+  w->atol = fine->atol;
   /* rows are corrected by shots without sensitivities: in the tension
    * clock they land closer to the curve in fewer steps (accuracy.md) */
   balloon_shooter_set_clock(balloon_solver_shooter(w->s), BALLOON_CLOCK_TENSION);
@@ -63,9 +67,30 @@ static int worker_init(worker *w, const cli_common *fine, balloon_param q, ballo
  * the rest sampled ones (so the settling one leaves the profile); if they
  * do not settle, a full Newton correction on the same hyperplane, then
  * its profile. */
+/* How much tighter than the rows' rtol a row's shots go: a shot's end
+ * position carries an error of about rtol times the deformed length,
+ * which λ_e l0 bounds (λ ≤ λ_e), and its p_e error grows with it.  Plain
+ * shots at rtol/10 kept within the rows' pe_error on the planar branch
+ * (λ_e l0 ≤ 101) but missed it by up to 2.6 times on the softened branch's
+ * run to unbounded tension (b = 0.527, λ_e 25–30, λ_e l0 ≈ 280; within
+ * 0.5 of it with this factor, measured against solves at rtol 1e-14). */
+static double row_tightening(worker *w, const double *u)
+{
+  balloon_shot shot;
+  balloon_curve_unpack(w->curve, u, &shot);
+  const balloon_model *m = balloon_curve_model(w->curve);
+  balloon_material mat = balloon_model_material(m, shot.pe);
+  balloon_stretch st;
+  if (balloon_stretch_of(&mat, shot.pe, 0.0, &st) != BALLOON_OK) return 1.0;
+  return fmax(1.0, st.lambda * shot.l0 / 50.0);
+}
+
 static void refine_one(refine_rows *rr, worker *w, job *jb)
 {
   const cont_problem *p = balloon_curve_problem(w->curve);
+  const double tighter = row_tightening(w, jb->pt.u);
+  if (balloon_solver_rtol(w->s) != w->rtol / tighter)
+    balloon_solver_set_tolerances(w->s, w->rtol / tighter, w->atol / tighter, 0.0);
   cont_refiner it;
   refine_result *r = &jb->res;
   cont_refiner_init(&it, p, &jb->pt, jb->normal, &rr->ro);
