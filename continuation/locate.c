@@ -256,7 +256,8 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n, m = n - 1;
   if (!p->fuu) return CONT_EINVAL;
-  fold_system fs = {p, k, {0}, {0}, stats, {{0}}, 0, {0}, 0.0, {0}, 0, INFINITY, 0.0, cont_tracer_options(tr)->fold_exact};
+  fold_system fs = {.p = p, .k = k, .stats = stats, .last_res = INFINITY,
+                    .exact = cont_tracer_options(tr)->fold_exact};
   if (stats) memset(stats, 0, sizeof *stats);
   /* b, c: left and right null vectors of A at the start */
   double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];

@@ -644,7 +644,7 @@ static int run(int argc, char **argv)
     return EXIT_NOSOLVE;
   }
 
-  tracing t = {&rq, curve, tr, fine, trf, NULL, 0, 0.0, 0.0, 0.0, 0, 0.0};
+  tracing t = {.rq = &rq, .curve = curve, .tr = tr, .fine = fine, .trf = trf};
   t.k_param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
   const balloon_model *m = balloon_curve_model(curve);
   t.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
