@@ -5,7 +5,7 @@ For a planar and a drag balloon at fixed Δ0, the folds of a planar and a drag
 curve, and those whole curves (rows re-converged at max accuracy), the error against a run at --accuracy max (and
 the first integral's drift) against the time, for each preset, both
 sensitivity methods, Adams against BDF, single against multiple shooting
-(also on a 30-loop string), and the planar against the 6-state model. Prints a markdown table; with --csv DIR also writes
+(also on a 30-loop string), the tension clock against s, and the planar against the 6-state model. Prints a markdown table; with --csv DIR also writes
 DIR/wp-*/branch.csv for `balloon plot`. Run on demand (minutes):
 
     python3 bench/work_precision.py build/balloon [--csv DIR]
@@ -19,22 +19,25 @@ tmp = tempfile.mkdtemp()
 
 
 def solve(args, preset, method="variational", repeat=5):
-    """method: variational | cvodes, with +bdf (the integrator) or +multiple (multiple shooting)"""
+    """method: variational | cvodes, with +bdf (the integrator), +multiple (multiple shooting)
+    or +s (stepping in s, not the tension clock)"""
     times, out = [], None
     integ = "bdf" if method.endswith("+bdf") else "adams"
     shooting = "multiple" if method.endswith("+multiple") else "single"
+    clock = "s" if method.endswith("+s") else "tension"
     method = method.split("+")[0]
     for _ in range(repeat):
         r = subprocess.run([balloon, "solve", *args, "--accuracy", preset, "--method", method, "--integrator", integ,
-                            "--shooting", shooting], capture_output=True, text=True, check=True)
+                            "--shooting", shooting, "--clock", clock], capture_output=True, text=True, check=True)
         out = json.loads(r.stdout)
         times.append(out["cost"]["seconds"])
     return out, statistics.median(times)
 
 
-def trace(args, preset):
+def trace(args, preset, clock="tension"):
     d = os.path.join(tmp, "t")
-    subprocess.run([balloon, "trace", *args, "--accuracy", preset, "--out", d], capture_output=True, check=True)
+    subprocess.run([balloon, "trace", *args, "--accuracy", preset, "--clock", clock, "--out", d],
+                   capture_output=True, check=True)
     run = json.load(open(os.path.join(d, "run.json")))
     folds = [s for s in json.load(open(os.path.join(d, "special.json"))) if s["type"] == "fold"]
     rows = open(os.path.join(d, "branch.csv")).read().splitlines()[1:]
@@ -49,12 +52,12 @@ print("|---|---|---|---|---|---|")
 full = planar + ["--model", "drag"]   # the same drag-free balloon in the 6-state model
 # a long string: the 30-loop balloon of p_e = 5 with h = 50 (l0 ≈ 183); the unknown is l0
 long = ["--pe", "5", "--h", "50", "--delta0-guess", "0.727"]
-all_methods = ["variational", "cvodes", "variational+bdf", "variational+multiple"]
+all_methods = ["variational", "variational+s", "cvodes", "variational+bdf", "variational+multiple"]
 for name, args, methods, key in [("planar solve, Δ0 = −0.5", planar, all_methods, "pe"),
-                                 ("same, 6-state model", full, all_methods[:3], "pe"),
+                                 ("same, 6-state model", full, all_methods[:4], "pe"),
                                  ("drag solve, Δ0 = −0.5", drag, all_methods, "pe"),
                                  ("planar 30-loop string, p_e = 5, h = 50", long,
-                                  ["variational", "variational+multiple"], "l0")]:
+                                  ["variational", "variational+s", "variational+multiple"], "l0")]:
     for method in methods:
         repeat = 1 if args is long else 5
         ref, _ = solve(args, "max", method, repeat)
@@ -69,10 +72,12 @@ for name, args, methods, key in [("planar solve, Δ0 = −0.5", planar, all_meth
 curves = [("planar single-loop fold", ["--param", "l0", "--from", "5.9", "--to", "10.3"]),
           ("drag curve, 11 folds", ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--dn", "1",
                                     "--Lambda", "2", "--b", "0.527"])]
-for name, args in curves:
+for name, args, clock in [(n, a, c) for n, a in curves for c in ("tension", "s")]:
     ref, _, _ = trace(args, "max")
+    if clock == "s":
+        name += ", in s"
     for p in presets[:-1]:
-        folds, t, rows = trace(args, p)
+        folds, t, rows = trace(args, p, clock)
         if len(folds) != len(ref):
             print(f"| {name} | {p} | {t:.3f} | {len(folds)} folds, not {len(ref)} | | |")
             continue

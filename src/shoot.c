@@ -34,7 +34,7 @@
 #include "fastvec.h"
 #include "rhs.h"
 
-enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCK_SLOT = BALLOON_NSENS + 1, NINST = BALLOON_NSENS + 2 };
+enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, NINST = 2 * (BALLOON_NSENS + 1) };
 
 typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS, ROOT_TARGET } root_kind;
 
@@ -58,7 +58,7 @@ struct balloon_shooter {
   balloon_sens_method method;
   balloon_integrator integrator;
   double rtol, atol;
-  instance inst[NINST];     /* by sensitivity count; CLOCK_SLOT: clocked shots */
+  instance inst[NINST];     /* by sensitivity count, the clocked ones from CLOCKED on */
   balloon_clock clock;
 
   /* the shot in progress */
@@ -143,6 +143,8 @@ const char *balloon_integrator_name(balloon_integrator integrator)
 }
 
 void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock) { sh->clock = clock; }
+
+const char *balloon_clock_name(balloon_clock clock) { return clock == BALLOON_CLOCK_TENSION ? "tension" : "s"; }
 
 void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator)
 {
@@ -245,7 +247,10 @@ static int f_state(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
   return local_at(data, N_VGetArrayPointer(Y), N_VGetArrayPointer(Ydot));
 }
 
-/* The state in the tension clock: dy/dτ = (p/p_e) f(y), ds/dτ = p/p_e. */
+/* The state in the tension clock, dy/dτ = g f(y) and ds/dτ = g with
+ * g = p/p_e (1/p_e a constant of the shot, not differentiated), and the
+ * variational columns in blocks of n + 1, (S, σ) = ∂(y, s)/∂q:
+ *   S' = g (f_y S + f_q) + f (∇g·S),   σ' = ∇g·S,   ∇g·S = (t·S_T)/p_e. */
 static int f_clocked(sunrealtype t, N_Vector Y, N_Vector Ydot, void *data)
 {
   (void)t;
@@ -258,9 +263,19 @@ static int f_clocked(sunrealtype t, N_Vector Y, N_Vector Ydot, void *data)
     sh->rhs_status = st;
     return 1;
   }
+  const int n = sh->n, nb = n + 1;
   const double g = loc.p * sh->inv_pe;
-  for (int i = 0; i < sh->n; i++) yd[i] *= g;
-  yd[sh->n] = g;
+  for (int k = 0; k < sh->ns; k++) {
+    const double *S = y + nb * (k + 1);
+    double *dS = yd + nb * (k + 1);
+    balloon_rhs_direction(&sh->rhs, &loc, y, S, &sh->term[k], dS);
+    const double gS = (n == 4 ? loc.t[0] * S[2] + loc.t[2] * S[3]
+                              : loc.t[0] * S[3] + loc.t[1] * S[4] + loc.t[2] * S[5]) * sh->inv_pe;
+    for (int i = 0; i < n; i++) dS[i] = g * dS[i] + yd[i] * gS;
+    dS[n] = gS;
+  }
+  for (int i = 0; i < n; i++) yd[i] *= g;
+  yd[n] = g;
   return 0;
 }
 
@@ -350,7 +365,7 @@ static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
 
 static int instance_get(balloon_shooter *sh, instance **out)
 {
-  instance *in = &sh->inst[sh->clocked ? CLOCK_SLOT : sh->ns];
+  instance *in = &sh->inst[sh->clocked ? CLOCKED + sh->ns : sh->ns];
   if (in->cv && in->n == sh->n) {
     *out = in;
     return BALLOON_OK;
@@ -360,7 +375,7 @@ static int instance_get(balloon_shooter *sh, instance **out)
   in->ns = sh->ns;
   in->clocked = sh->clocked;
   const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
-  long len = in->clocked ? sh->n + 1 : var ? (long)sh->n * (1 + sh->ns) : sh->n;
+  long len = in->clocked ? (long)(sh->n + 1) * (1 + sh->ns) : var ? (long)sh->n * (1 + sh->ns) : sh->n;
   in->y = cont_fastvec_new(len, sh->ctx);
   const bool bdf = sh->integrator == BALLOON_BDF;
   in->cv = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sh->ctx);
@@ -513,14 +528,24 @@ static void prepare_segment(balloon_shooter *sh, double pe, const double *y, con
   }
 }
 
-/* Load y0 and S0 into the instance and restart CVODE at s. */
+/* Load y0 and S0 into the instance and restart CVODE at t (s, at
+ * arclength s).  A clocked instance restarts at the start from y0, S0
+ * (s = 0, σ = 0), and elsewhere (y0 NULL) from its vector as it stands. */
 static int restart(balloon_shooter *sh, instance *in, double t, double s, const double *y0,
                    double S0[][MAX_STATES], double s_stop, int quad, double q0)
 {
   double *y = N_VGetArrayPointer(in->y);
   const int n = sh->n;
-  if (in->clocked) y[n] = s;      /* t is τ, s the arclength there */
-  if (sh->method == BALLOON_SENS_VARIATIONAL) {
+  if (in->clocked) {
+    if (y0) {
+      memcpy(y, y0, sizeof(double) * n);
+      y[n] = s;
+      for (int k = 0; k < sh->ns; k++) {
+        memcpy(y + (n + 1) * (k + 1), S0[k], sizeof(double) * n);
+        y[(n + 1) * (k + 1) + n] = 0.0;
+      }
+    }
+  } else if (sh->method == BALLOON_SENS_VARIATIONAL) {
     memcpy(y, y0, sizeof(double) * n);
     for (int k = 0; k < sh->ns; k++) memcpy(y + n * (k + 1), S0[k], sizeof(double) * n);
   } else {
@@ -585,7 +610,9 @@ static void current(balloon_shooter *sh, instance *in, double *y, double S[][MAX
   const double *v = N_VGetArrayPointer(in->y);
   memcpy(y, v, sizeof(double) * n);
   if (!S) return;
-  if (sh->method == BALLOON_SENS_VARIATIONAL) {
+  if (in->clocked) {          /* S of the τ system; at the end see end_sensitivities */
+    for (int k = 0; k < sh->ns; k++) memcpy(S[k], v + (n + 1) * (k + 1), sizeof(double) * n);
+  } else if (sh->method == BALLOON_SENS_VARIATIONAL) {
     for (int k = 0; k < sh->ns; k++) memcpy(S[k], v + n * (k + 1), sizeof(double) * n);
   } else if (sh->ns > 0) {
     double s;
@@ -699,9 +726,11 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     sh->np2 = np;
     sh->ns = 2 * np;
   }
-  /* a shot of the state alone may step in the tension clock */
-  sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS && sh->ns == 0
-             && !o->seg_y0 && !o->second;
+  /* a shot may step in the tension clock: Adams, with variational
+   * first-order sensitivities or none; segments and second-order shots
+   * step in s */
+  sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS
+             && (sh->ns == 0 || sh->method == BALLOON_SENS_VARIATIONAL) && !o->seg_y0 && !o->second;
   sh->inv_pe = 1.0 / shot->pe;
   if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
   if (o->n_grid) {
@@ -782,7 +811,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
               CVodeGetQuad(in->cv, &sq, in->q);
               qv = NV_Ith_S(in->q, 0);
             }
-            st = restart(sh, in, t, s, y, S, l0, quad, qv);
+            st = restart(sh, in, t, s, in->clocked ? NULL : y, S, l0, quad, qv);
             if (st != BALLOON_OK) return st;
             last_kink = s;
           }
@@ -834,6 +863,15 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
     if (st != BALLOON_OK) return st;
     for (int i = 0; i < 3; i++) out->slope[i] = loc.w[i];
+    if (in->clocked) {
+      /* the τ system stopped where s = l0, at τ_end(q): ∂y(l0)/∂q =
+       * S − f σ, as s(τ_end) = l0 moves τ_end by −σ/g and dy/dτ = g f */
+      const double *v = N_VGetArrayPointer(in->y);
+      for (int k = 0; k < sh->ns; k++) {
+        const double sigma = v[(sh->n + 1) * (k + 1) + sh->n];
+        for (int i = 0; i < sh->n; i++) S[k][i] -= yd[i] * sigma;
+      }
+    }
     memset(out->dr, 0, sizeof out->dr);
     for (int k = 0; k < (sh->np2 ? sh->np2 : sh->ns); k++) {
       double Tdummy[3];

@@ -45,6 +45,7 @@ balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_metho
     return NULL;
   }
   s->l0_max = 0.0;
+  balloon_shooter_set_clock(s->sh, BALLOON_CLOCK_TENSION);
   balloon_solver_set_shooting(s, BALLOON_SHOOTING_SINGLE, 0, 0.0);
   balloon_solver_set_tolerances(s, 1e-8, 1e-10, 0.0);
   return s;

@@ -54,6 +54,7 @@ expect_fail 2 '--shooting' --delta0 -0.5 --shooting double
 expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1
 expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1000
 expect_fail 2 '--max-growth' --delta0 -0.5 --shooting auto --max-growth 0
+expect_fail 2 '--clock' --delta0 -0.5 --clock tau
 
 has_keys() {
   local f=$1 key
@@ -87,6 +88,14 @@ check "--all writes one shape per balloon" test -f "$tmp/s-1.csv" -a -f "$tmp/s-
 check "--accuracy high means rtol 1e-10" grep -q '"rtol": 1e-10' "$tmp/h.json"
 "$balloon" solve --delta0 -0.5 --accuracy high --rtol 1e-7 >"$tmp/h.json" 2>/dev/null
 check "--rtol overrides the preset" grep -q '"rtol": 9.9999999999999995e-8' "$tmp/h.json"
+
+# the clock is reported: tension by default; in s the same balloon to rtol
+"$balloon" solve --delta0 -0.5 >"$tmp/ct.json" 2>/dev/null
+"$balloon" solve --delta0 -0.5 --clock s >"$tmp/cs.json" 2>/dev/null
+check "the clock is reported, tension by default; --clock s gives the same p_e to 1e-7" python3 -c "
+import json; a = json.load(open('$tmp/ct.json')); b = json.load(open('$tmp/cs.json'))
+assert a['cost']['clock'] == 'tension' and b['cost']['clock'] == 's', (a['cost'], b['cost'])
+assert abs(a['pe'] - b['pe']) <= 1e-7 * a['pe'], (a['pe'], b['pe'])"
 
 # the shooting is reported: single by default, multiple when asked or when auto
 # finds single shooting's growth above the limit; both give the same balloon

@@ -1,5 +1,5 @@
-/* test_clock.c — shots in the tension clock (dτ = (p_e/p) ds) against
- * shots in s and against an independent reference: classical RK4 in long
+/* test_clock.c — shots in the tension clock (dτ = (p_e/p) ds), and their
+ * sensitivities, against shots in s and against an independent reference: classical RK4 in long
  * double on the planar virgin equations, written here from MODEL.md, with
  * one Richardson step (fifth order, ~1e-17 at the step counts used). */
 #include "check.h"
@@ -241,6 +241,54 @@ static void ground_kink_drag(void **state)
   }
 }
 
+/* The sensitivities in the clock, transformed at the end (∂y(l0)/∂q =
+ * S − f σ), against those integrated in s and against central differences
+ * of clocked shots: planar, and with drag across the kink at Λ */
+static void sensitivities(void **state)
+{
+  (void)state;
+  balloon_model ms[2] = {virgin(), virgin()};
+  ms[1].b = 0.527;
+  ms[1].lambda_mode = BALLOON_LAMBDA_FIXED;
+  ms[1].Lambda = 2.0;
+  ms[1].dn = 1.0;
+  const balloon_shot shots[2] = {big, {25.0, 0.5, 0.2, 7.0}};
+  const unsigned mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA)
+                      | BALLOON_SENS_BIT(BALLOON_D_GAMMA);
+  for (int k = 0; k < 2; k++) {
+    balloon_shooter *sh = balloon_shooter_create(&ms[k], BALLOON_SENS_VARIATIONAL);
+    balloon_shooter_set_tolerances(sh, 1e-11, 1e-13);
+    balloon_shot_result r[2];
+    for (int c = 0; c < 2; c++) {
+      balloon_shooter_set_clock(sh, c ? BALLOON_CLOCK_TENSION : BALLOON_CLOCK_ARCLENGTH);
+      assert_ok(balloon_shoot(sh, &shots[k], mask, &r[c]));
+    }
+    const balloon_sens qs[3] = {BALLOON_D_PE, BALLOON_D_ALPHA, BALLOON_D_GAMMA};
+    for (int q = 0; q < 3; q++)
+      for (int j = 0; j < 3; j++) {
+        const double scale = 1.0 + fabs(r[0].dr[qs[q]][j]);
+        assert_close(r[1].dr[qs[q]][j], r[0].dr[qs[q]][j], 1e-7 * scale);
+      }
+    /* central differences of clocked shots in p_e and α, at a tighter
+     * tolerance and a step well above its noise (CVODE's steps change
+     * with the shot, so the end's error is noise of ~1e-10 at rtol 1e-11) */
+    balloon_shooter_set_tolerances(sh, 1e-13, 1e-15);
+    for (int q = 0; q < 2; q++) {
+      const double e = q == 0 ? 1e-4 * shots[k].pe : 1e-4;
+      balloon_shot p = shots[k], m = shots[k];
+      if (q == 0) { p.pe += e; m.pe -= e; } else { p.alpha += e; m.alpha -= e; }
+      balloon_shot_result rp, rm;
+      assert_ok(balloon_shoot(sh, &p, 0, &rp));
+      assert_ok(balloon_shoot(sh, &m, 0, &rm));
+      for (int j = 0; j < 3; j++) {
+        const double fd = (rp.r[j] - rm.r[j]) / (2 * e);
+        assert_close(r[1].dr[qs[q]][j], fd, 1e-5 * (1.0 + fabs(fd)));
+      }
+    }
+    balloon_shooter_free(sh);
+  }
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -248,6 +296,7 @@ int main(void)
     cmocka_unit_test(landing_is_exact),
     cmocka_unit_test(sampled_shot),
     cmocka_unit_test(ground_kink_drag),
+    cmocka_unit_test(sensitivities),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -79,7 +79,9 @@ verified(["--delta0", "-0.5", "--dn", "10", "--Lambda", "2", "--b", "0.527"], "d
 verified(["--delta0", "-0.5", "--b", "2", "--Lambda", "2"], "b = 2, Λ = 2")
 # a long string: the 30-loop balloon of p_e = 5 at h = 50 (l0 ≈ 183), by single and
 # by multiple shooting; they agree within their error estimates, and multiple
-# shooting's estimate is the smaller (tighter integration, restarted per segment)
+# shooting's estimate is no larger (tighter integration, restarted per segment;
+# single shooting in the tension clock comes as close: in s its estimate was
+# 9 times larger)
 long = ["--pe", "5", "--h", "50", "--delta0-guess", "0.727"]
 a = verified(long, "a 30-loop string, single shooting")
 b = verified(long + ["--shooting", "multiple"], "the same, multiple shooting")
@@ -87,7 +89,7 @@ if a and b:
     sa, sb = a["shooting"], b["shooting"]
     ea, eb = a["error_estimate"]["l0"], b["error_estimate"]["l0"]
     check(a["axis_crossings"] == b["axis_crossings"] == 30 and sb["segments"] >= 40
-          and abs(a["l0"] - b["l0"]) <= 2 * (ea + eb) and eb < ea,
+          and abs(a["l0"] - b["l0"]) <= 2 * (ea + eb) and eb <= 1.01 * ea,
           f"30 crossings both; {sb['segments']} segments; l0 {a['l0']:.9g} / {b['l0']:.9g}, "
           f"estimates {ea:.1e} / {eb:.1e}; growth {sa['growth']:.2f}")
 # near the straight-string limit

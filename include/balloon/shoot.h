@@ -74,15 +74,17 @@ void balloon_shooter_free(balloon_shooter *sh);
 void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator);
 const char *balloon_integrator_name(balloon_integrator integrator);
 
-/* The variable a shot without sensitivities steps in.  The arclength s
- * (the default), or the tension clock τ, dτ = (p_e/p) ds: steps in τ are
- * short in s where the tension is low and the string turns fastest (near
- * the balloon's widest point), which spreads the integration error evenly
- * along the string; at equal rtol a tension-clock shot lands several times
- * closer to the exact end state in fewer steps (docs/accuracy.md).
- * Adams only; shots with sensitivities and segments always step in s. */
+/* The variable a shot steps in: the arclength s (a new shooter's), or the
+ * tension clock τ, dτ = (p_e/p) ds (a solver's, balloon_solver_create):
+ * steps in τ are short in s where the tension is low and the string turns
+ * fastest (near the balloon's widest point), which spreads the integration
+ * error evenly along the string; at equal rtol a tension-clock shot lands
+ * up to several times closer to the exact end state (docs/model.md).
+ * Adams only, with variational first-order sensitivities or none;
+ * segments, second-order shots, BDF and the cvodes method step in s. */
 typedef enum { BALLOON_CLOCK_ARCLENGTH, BALLOON_CLOCK_TENSION } balloon_clock;
 void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock);
+const char *balloon_clock_name(balloon_clock clock);   /* "tension" or "s" */
 
 /* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10). */
 void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);

@@ -62,7 +62,9 @@ typedef struct {
 
 typedef struct balloon_solver balloon_solver;
 
-/* The solver keeps its own copy of the model (balloon_solver_model). */
+/* The solver keeps its own copy of the model (balloon_solver_model).  Its
+ * shooter steps in the tension clock (balloon_shooter_set_clock on
+ * balloon_solver_shooter changes that). */
 balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_method method);
 void balloon_solver_free(balloon_solver *s);
 

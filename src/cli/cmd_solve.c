@@ -322,7 +322,7 @@ static int run(int argc, char **argv)
     }
   }
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
-  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, seconds};
+  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, seconds};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
   for (int k = 0; k < nsol && rc == 0; k++) {

@@ -743,6 +743,7 @@ static int run(int argc, char **argv)
     json_object_set_new(meta, "refine", rf);
   }
   json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq.c.method)));
+  json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq.c.clock)));
   json_object_set_new(meta, "shooting", json_string("single"));   /* the continuation shoots once over the string */
   json_t *par = json_object();
   json_object_set_new(par, "gamma", json_real(rq.c.model.gamma));

@@ -21,7 +21,9 @@ const char cli_common_usage[] =
   "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
   "  --atol X          integrator absolute tolerance [rtol/100]\n"
   "  --method M        sensitivities: variational | cvodes [variational]\n"
-  "  --integrator I    adams | bdf [adams]\n";
+  "  --integrator I    adams | bdf [adams]\n"
+  "  --clock C         what Adams steps in: tension (dτ = (p_e/p) ds, even steps\n"
+  "                    through the widest point) | s [tension]\n";
 
 void cli_common_init(cli_common *c)
 {
@@ -29,6 +31,7 @@ void cli_common_init(cli_common *c)
   balloon_model_default(&c->model);
   c->rtol = 1e-8;
   c->method = BALLOON_SENS_VARIATIONAL;
+  c->clock = BALLOON_CLOCK_TENSION;
 }
 
 int cli_common_option(const char *cmd, const char *name, const char *value, cli_common *c)
@@ -67,6 +70,15 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
     else if (strcmp(value, "bdf") == 0) c->integrator = BALLOON_BDF;
     else {
       cli_error(cmd, "--integrator: expected adams or bdf, got '%s'", value);
+      return -1;
+    }
+    return 1;
+  }
+  if (strcmp(name, "clock") == 0) {
+    if (strcmp(value, "tension") == 0) c->clock = BALLOON_CLOCK_TENSION;
+    else if (strcmp(value, "s") == 0) c->clock = BALLOON_CLOCK_ARCLENGTH;
+    else {
+      cli_error(cmd, "--clock: expected tension or s, got '%s'", value);
       return -1;
     }
     return 1;
@@ -125,6 +137,7 @@ balloon_solver *cli_common_solver(const char *cmd, const cli_common *c)
     return NULL;
   }
   balloon_shooter_set_integrator(balloon_solver_shooter(s), c->integrator);
+  balloon_shooter_set_clock(balloon_solver_shooter(s), c->clock);
   balloon_solver_set_tolerances(s, c->rtol, c->atol, 0.0);
   return s;
 }

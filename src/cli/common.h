@@ -17,6 +17,7 @@ typedef struct {
   double preset_rtol;      /* from --accuracy (0: none) */
   balloon_sens_method method;
   balloon_integrator integrator;
+  balloon_clock clock;
 } cli_common;
 
 /* getopt_long entries for the shared options, all with val = CLI_COMMON */
@@ -33,7 +34,8 @@ enum { CLI_COMMON = 200 };
   {"atol", required_argument, NULL, CLI_COMMON},                                 \
   {"method", required_argument, NULL, CLI_COMMON},                               \
   {"accuracy", required_argument, NULL, CLI_COMMON},                             \
-  {"integrator", required_argument, NULL, CLI_COMMON}
+  {"integrator", required_argument, NULL, CLI_COMMON},                           \
+  {"clock", required_argument, NULL, CLI_COMMON}
 
 /* usage text for them */
 extern const char cli_common_usage[];

@@ -50,9 +50,6 @@ static int worker_init(worker *w, const cli_common *fine, balloon_param q, ballo
   if (!w->s) return -1;
   w->rtol = fine->rtol;
   w->atol = fine->atol;
-  /* rows are corrected by shots without sensitivities: in the tension
-   * clock they land closer to the curve in fewer steps (accuracy.md) */
-  balloon_shooter_set_clock(balloon_solver_shooter(w->s), BALLOON_CLOCK_TENSION);
   w->curve = balloon_curve_create(w->s, q, fix, fixed_value);
   if (!w->curve) return -1;
   cont_tracer_opts o = cont_tracer_defaults();

@@ -90,6 +90,7 @@ json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
   json_object_set_new(cost, "atol", json_real(meta->atol));
   json_object_set_new(cost, "sensitivities", json_string(balloon_sens_method_name(meta->method)));
   json_object_set_new(cost, "integrator", json_string(balloon_integrator_name(meta->integrator)));
+  json_object_set_new(cost, "clock", json_string(balloon_clock_name(meta->clock)));
   json_object_set_new(cost, "shots", json_integer(sol->shots));
   json_object_set_new(cost, "steps", json_integer(sol->steps));
   json_object_set_new(cost, "seconds", json_real(meta->seconds));

@@ -12,6 +12,7 @@ typedef struct {
   double rtol, atol;
   balloon_sens_method method;
   balloon_integrator integrator;
+  balloon_clock clock;
   double seconds;          /* wall time of the solve */
 } report_meta;
 
