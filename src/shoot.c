@@ -34,7 +34,8 @@
 #include "fastvec.h"
 #include "rhs.h"
 
-enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, NINST = 2 * (BALLOON_NSENS + 1) };
+enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 2 * (BALLOON_NSENS + 1),
+       NINST = CLOCKED_L1 + 1 };
 
 typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS, ROOT_TARGET } root_kind;
 
@@ -42,6 +43,7 @@ typedef struct {
   void *cv;
   int n, ns;               /* states and sensitivities it was built for */
   int clocked;             /* steps in τ, with s as state n */
+  int l1;                  /* clocked, no sensitivities, l1 = ∫ λ ds as state n + 1 */
   N_Vector y;
   N_Vector *yS;            /* cvodes method only */
   SUNNonlinearSolver nls, nlsS;
@@ -58,7 +60,8 @@ struct balloon_shooter {
   balloon_sens_method method;
   balloon_integrator integrator;
   double rtol, atol;
-  instance inst[NINST];     /* by sensitivity count, the clocked ones from CLOCKED on */
+  instance inst[NINST];     /* by sensitivity count, the clocked ones from CLOCKED on, and
+                               CLOCKED_L1: clocked with l1 as a state */
   balloon_clock clock;
 
   /* the shot in progress */
@@ -70,6 +73,7 @@ struct balloon_shooter {
   int nroots;
   int rhs_status;
   int clocked;                            /* this shot steps in τ */
+  int l1_state;                           /* ... and carries l1 as state n + 1 */
   double inv_pe;                          /* 1/p_e: ds/dτ = p/p_e */
   double s_target;                        /* ROOT_TARGET: the next s to stop at */
   double cache_y[MAX_STATES];             /* cvodes method: f and fS share loc */
@@ -177,7 +181,7 @@ void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double ato
     for (int k = 0; k < NINST; k++) instance_free(&sh->inst[k]);
   for (int k = 0; k < NINST; k++)
     if (sh->inst[k].cv) {
-      CVodeSStolerances(sh->inst[k].cv, rtol, atol);
+      if (!sh->inst[k].l1) CVodeSStolerances(sh->inst[k].cv, rtol, atol);   /* ewt_l1 reads sh's */
       if (sh->integrator == BALLOON_ADAMS) CVodeSetMaxOrd(sh->inst[k].cv, adams_max_order(rtol));
       if (sh->inst[k].yS) {
         double abstol[BALLOON_NSENS];
@@ -276,6 +280,7 @@ static int f_clocked(sunrealtype t, N_Vector Y, N_Vector Ydot, void *data)
   }
   for (int i = 0; i < n; i++) yd[i] *= g;
   yd[n] = g;
+  if (sh->l1_state) yd[n + 1] = loc.st.lambda * g;   /* the deformed length, dl1/ds = λ */
   return 0;
 }
 
@@ -361,11 +366,28 @@ static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
   return 0;
 }
 
+/* Error weights of a clocked shot carrying l1: the usual 1/(rtol|y_i| +
+ * atol), and l1's times √N, so that in CVODE's RMS norm over the N
+ * components it weighs as it would tested on its own (as a quadrature
+ * under error control is); with l1 as one component among N its error
+ * came out 2.6e-11 relative at rtol 1e-12, against 7.3e-12 as a
+ * quadrature (the l0 = 10.3 balloon, long-double reference). */
+static int ewt_l1(N_Vector Y, N_Vector W, void *data)
+{
+  const balloon_shooter *sh = data;
+  const double *y = N_VGetArrayPointer(Y);
+  double *w = N_VGetArrayPointer(W);
+  const long n = N_VGetLength(Y);
+  for (long i = 0; i < n; i++) w[i] = 1.0 / (sh->rtol * fabs(y[i]) + sh->atol);
+  w[n - 1] *= sqrt((double)n);
+  return 0;
+}
+
 /* ---- set-up of one shot ------------------------------------------------ */
 
 static int instance_get(balloon_shooter *sh, instance **out)
 {
-  instance *in = &sh->inst[sh->clocked ? CLOCKED + sh->ns : sh->ns];
+  instance *in = &sh->inst[sh->l1_state ? CLOCKED_L1 : sh->clocked ? CLOCKED + sh->ns : sh->ns];
   if (in->cv && in->n == sh->n) {
     *out = in;
     return BALLOON_OK;
@@ -374,8 +396,9 @@ static int instance_get(balloon_shooter *sh, instance **out)
   in->n = sh->n;
   in->ns = sh->ns;
   in->clocked = sh->clocked;
+  in->l1 = sh->l1_state;
   const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
-  long len = in->clocked ? (long)(sh->n + 1) * (1 + sh->ns) : var ? (long)sh->n * (1 + sh->ns) : sh->n;
+  long len = in->clocked ? (long)(sh->n + 1) * (1 + sh->ns) + in->l1 : var ? (long)sh->n * (1 + sh->ns) : sh->n;
   in->y = cont_fastvec_new(len, sh->ctx);
   const bool bdf = sh->integrator == BALLOON_BDF;
   in->cv = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, sh->ctx);
@@ -385,7 +408,8 @@ static int instance_get(balloon_shooter *sh, instance **out)
   if (CVodeInit(in->cv, f, 0.0, in->y) != CV_SUCCESS) goto fail;
   CVodeSetErrHandlerFn(in->cv, quiet, NULL);
   CVodeSetUserData(in->cv, sh);
-  CVodeSStolerances(in->cv, sh->rtol, sh->atol);
+  if (in->l1) CVodeWFtolerances(in->cv, ewt_l1);
+  else CVodeSStolerances(in->cv, sh->rtol, sh->atol);
   CVodeSetMaxNumSteps(in->cv, 100000);
   if (!bdf) CVodeSetMaxOrd(in->cv, adams_max_order(sh->rtol));
   if (bdf) {
@@ -540,6 +564,7 @@ static int restart(balloon_shooter *sh, instance *in, double t, double s, const 
     if (y0) {
       memcpy(y, y0, sizeof(double) * n);
       y[n] = s;
+      if (in->l1) y[n + 1] = q0;
       for (int k = 0; k < sh->ns; k++) {
         memcpy(y + (n + 1) * (k + 1), S0[k], sizeof(double) * n);
         y[(n + 1) * (k + 1) + n] = 0.0;
@@ -554,7 +579,7 @@ static int restart(balloon_shooter *sh, instance *in, double t, double s, const 
   }
   if (CVodeReInit(in->cv, t, in->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   if (in->yS && CVodeSensReInit(in->cv, CV_STAGGERED, in->yS) != CV_SUCCESS) return BALLOON_EINTEGRATE;
-  if (quad) {
+  if (quad && !in->l1) {
     if (!in->q && !(in->q = cont_fastvec_new(1, sh->ctx))) return BALLOON_ENOMEM;
     NV_Ith_S(in->q, 0) = q0;
     int qf = in->quad_on ? CVodeQuadReInit(in->cv, in->q) : CVodeQuadInit(in->cv, f_quad, in->q);
@@ -732,6 +757,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS
              && (sh->ns == 0 || sh->method == BALLOON_SENS_VARIATIONAL) && !o->seg_y0 && !o->second;
   sh->inv_pe = 1.0 / shot->pe;
+  sh->l1_state = sh->clocked && o->n_grid > 0 && sh->ns == 0;
   if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
   if (o->n_grid) {
     sh->roots[sh->nroots++] = ROOT_SIGMA;
@@ -806,7 +832,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
             CVodeGetNumSteps(in->cv, &nst);
             steps += nst;
             double qv = 0.0;
-            if (quad) {
+            if (quad && !in->l1) {
               double sq;
               CVodeGetQuad(in->cv, &sq, in->q);
               qv = NV_Ith_S(in->q, 0);
@@ -836,9 +862,13 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   sh->steps += steps;
   if (quad && o->l1) {
     double sq;
-    CVodeGetQuad(in->cv, &sq, in->q);
-    *o->l1 = NV_Ith_S(in->q, 0);
-    if (sh->clocked) {      /* the quadrature is at the root, end_ds short of l0 */
+    if (in->l1) {
+      *o->l1 = NV_Ith_S(in->y, sh->n + 1);
+    } else {
+      CVodeGetQuad(in->cv, &sq, in->q);
+      *o->l1 = NV_Ith_S(in->q, 0);
+    }
+    if (sh->clocked) {      /* l1 is at the root, end_ds short of l0 */
       balloon_local loc;
       if (balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(in->y), &loc, NULL) == BALLOON_OK)
         *o->l1 += end_ds * loc.st.lambda;

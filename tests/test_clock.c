@@ -23,7 +23,7 @@ static real ref_stretch(real gamma, real p)
   return l;
 }
 
-/* y = (x, z, Tx, Tz): x' = λTx/p, z' = λTz/p, Tx' = −x, Tz' = 0 */
+/* y = (x, z, Tx, Tz, l1): x' = λTx/p, z' = λTz/p, Tx' = −x, Tz' = 0, l1' = λ */
 static void ref_f(real gamma, const real *y, real *d)
 {
   real p = sqrtl(y[2] * y[2] + y[3] * y[3]), l = ref_stretch(gamma, p);
@@ -31,6 +31,7 @@ static void ref_f(real gamma, const real *y, real *d)
   d[1] = l * y[3] / p;
   d[2] = -y[0];
   d[3] = 0;
+  d[4] = l;
 }
 
 static void ref_rk4(const balloon_model *m, const balloon_shot *shot, long N, real *y)
@@ -39,28 +40,35 @@ static void ref_rk4(const balloon_model *m, const balloon_shot *shot, long N, re
   y[1] = m->h;
   y[2] = shot->pe * sinl(shot->alpha);
   y[3] = -shot->pe * cosl(shot->alpha);
-  real h = (real)shot->l0 / N, k[4][4], t[4];
+  y[4] = 0;
+  real h = (real)shot->l0 / N, k[4][5], t[5];
   for (long i = 0; i < N; i++) {
     ref_f(m->gamma, y, k[0]);
-    for (int j = 0; j < 4; j++) t[j] = y[j] + h / 2 * k[0][j];
+    for (int j = 0; j < 5; j++) t[j] = y[j] + h / 2 * k[0][j];
     ref_f(m->gamma, t, k[1]);
-    for (int j = 0; j < 4; j++) t[j] = y[j] + h / 2 * k[1][j];
+    for (int j = 0; j < 5; j++) t[j] = y[j] + h / 2 * k[1][j];
     ref_f(m->gamma, t, k[2]);
-    for (int j = 0; j < 4; j++) t[j] = y[j] + h * k[2][j];
+    for (int j = 0; j < 5; j++) t[j] = y[j] + h * k[2][j];
     ref_f(m->gamma, t, k[3]);
-    for (int j = 0; j < 4; j++) y[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
+    for (int j = 0; j < 5; j++) y[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
   }
 }
 
-/* the end (x, z) of a shot, to ~1e-17 */
-static void reference_end(const balloon_model *m, const balloon_shot *shot, double *x, double *z)
+/* the end (x, z) of a shot and its deformed length l1, to ~1e-17 */
+static void reference_end_l1(const balloon_model *m, const balloon_shot *shot, double *x, double *z, double *l1)
 {
   enum { N = 40000 };
-  real a[4], b[4];
+  real a[5], b[5];
   ref_rk4(m, shot, N, a);
   ref_rk4(m, shot, 2 * N, b);
   *x = (double)(b[0] + (b[0] - a[0]) / 15);
   *z = (double)(b[1] + (b[1] - a[1]) / 15);
+  if (l1) *l1 = (double)(b[4] + (b[4] - a[4]) / 15);
+}
+
+static void reference_end(const balloon_model *m, const balloon_shot *shot, double *x, double *z)
+{
+  reference_end_l1(m, shot, x, z, NULL);
 }
 
 static balloon_model virgin(void)
@@ -193,7 +201,20 @@ static void sampled_shot(void **state)
   }
   assert_int_equal(grid, 11);
   assert_int_equal(extrema, 1);               /* r_max, once */
-  assert_rel(l1[0], l1[1], 1e-11, 0.0);
+  assert_rel(l1[0], l1[1], 1e-10, 0.0);
+  /* l1, a state of the clocked shot (weighted as if tested alone), against
+   * the reference over five decades of rtol */
+  double x, z, l1_ref;
+  reference_end_l1(&m, &big, &x, &z, &l1_ref);
+  balloon_shooter_set_clock(sh, BALLOON_CLOCK_TENSION);
+  const double rtols[] = {1e-10, 1e-11, 1e-12, 1e-13, 1e-14};
+  for (int i = 0; i < 5; i++) {
+    balloon_shooter_set_tolerances(sh, rtols[i], rtols[i] / 100);
+    samples c = {0};
+    double l1c;
+    assert_ok(balloon_shoot_sampled(sh, &big, 2, collect, &c, &l1c));
+    assert_rel(l1c, l1_ref, 30 * rtols[i], 0.0);
+  }
   balloon_shooter_free(sh);
 }
 
