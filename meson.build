@@ -65,12 +65,37 @@ if mpi_dep.found()
   cli_args += ['-DBALLOON_HAVE_MPI=1']
 endif
 if plplot_dep.found()
-  cli_src += files('src/cli/cmd_plot.c')
   cli_args += ['-DBALLOON_HAVE_PLOT=1']
+  # `balloon plot` execs balloon-plot (src/cli/plot_main.c): only it loads PLplot
+  executable('balloon-plot', files('src/cli/plot_main.c', 'src/cli/cmd_plot.c', 'src/cli/options.c'),
+    c_args: cli_args,
+    dependencies: [balloon_dep, jansson_dep, plplot_dep],
+    install: true)
+endif
+# The program links the library's objects and, where Debian ships them, the
+# static SUNDIALS and KLU archives: a command starts without loading a
+# dozen shared objects (measured: 5.3 → 3.8 ms for `balloon --version`,
+# 1.8 ms of it before PLplot moved out).  Tests and other programs link
+# the shared library.
+exe_sundials = []
+foreach lib : ['sundials_cvodes', 'sundials_kinsol', 'sundials_nvecserial',
+               'sundials_sunmatrixdense', 'sundials_sunlinsoldense',
+               'sundials_sunnonlinsolfixedpoint', 'sundials_sunmatrixsparse',
+               'sundials_sunlinsolklu', 'klu', 'amd', 'colamd', 'btf', 'suitesparseconfig']
+  exe_sundials += cc.find_library(lib, static: true, required: false)
+endforeach
+static_ok = true
+foreach d : exe_sundials
+  static_ok = static_ok and d.found()
+endforeach
+if not static_ok
+  exe_sundials = sundials_deps
 endif
 balloon_exe = executable('balloon', cli_src,
   c_args: cli_args,
-  dependencies: [balloon_dep, jansson_dep, plplot_dep, inih_dep, thread_dep, mpi_dep],
+  objects: libballoon.extract_all_objects(recursive: true),
+  include_directories: inc,
+  dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep] + exe_sundials,
   install: true)
 
 subdir('tests')

@@ -1,6 +1,9 @@
 /* main.c — the `balloon` program: dispatch to a subcommand. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "commands.h"
 #include "options.h"
@@ -20,6 +23,31 @@ static void usage(FILE *fp)
         "'balloon COMMAND --help' lists a command's options.\n", fp);
 }
 
+/* `balloon plot` is balloon-plot, next to this program (plot_main.c):
+ * exec it with argv = {"plot", options…}. */
+static int run_plot(char **argv)
+{
+#ifdef BALLOON_HAVE_PLOT
+  char path[4096];
+  ssize_t n = readlink("/proc/self/exe", path, sizeof path - 16);
+  if (n > 0) path[n] = '\0';
+  char *slash = n > 0 ? strrchr(path, '/') : NULL;
+  if (slash) {
+    strcpy(slash + 1, "balloon-plot");
+    execv(path, argv);
+    fprintf(stderr, "balloon plot: cannot run %s: %s\n", path, strerror(errno));
+  } else {
+    fprintf(stderr, "balloon plot: cannot find this program's folder: %s\n", strerror(errno));
+  }
+  return EXIT_USAGE;
+#else
+  (void)argv;
+  fprintf(stderr, "balloon plot: this balloon was built without PLplot (apt-get install libplplot-dev "
+                  "plplot-driver-cairo, then rebuild)\n");
+  return EXIT_USAGE;
+#endif
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2) {
@@ -31,15 +59,7 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "trace") == 0) return cmd_trace(argc - 1, argv + 1);
   if (strcmp(cmd, "folds") == 0) return cmd_folds(argc - 1, argv + 1);
   if (strcmp(cmd, "batch") == 0) return cmd_batch(argc - 1, argv + 1);
-  if (strcmp(cmd, "plot") == 0) {
-#ifdef BALLOON_HAVE_PLOT
-    return cmd_plot(argc - 1, argv + 1);
-#else
-    fprintf(stderr, "balloon plot: this balloon was built without PLplot (apt-get install libplplot-dev "
-                    "plplot-driver-cairo, then rebuild)\n");
-    return EXIT_USAGE;
-#endif
-  }
+  if (strcmp(cmd, "plot") == 0) return run_plot(argv + 1);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("balloon %s\n", BALLOON_VERSION);
     return 0;
