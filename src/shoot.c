@@ -828,7 +828,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
            * round-off of the last restart is the same crossing */
           if (s - last_kink > 1e-12 * l0) {
             double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES];
-            current(sh, in, y, S);
+            if (!in->clocked) current(sh, in, y, S);   /* a clocked vector restarts as it stands */
             CVodeGetNumSteps(in->cv, &nst);
             steps += nst;
             double qv = 0.0;

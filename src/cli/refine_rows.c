@@ -60,10 +60,6 @@ static int worker_init(worker *w, const cli_common *fine, balloon_param q, ballo
   return w->tr ? 0 : -1;
 }
 
-/* One row: chord steps from the path's point, the first a plain shot and
- * the rest sampled ones (so the settling one leaves the profile); if they
- * do not settle, a full Newton correction on the same hyperplane, then
- * its profile. */
 /* How much tighter than the rows' rtol a row's shots go: a shot's end
  * position carries an error of about rtol times the deformed length,
  * which λ_e l0 bounds (λ ≤ λ_e), and its p_e error grows with it.  Plain
@@ -82,6 +78,10 @@ static double row_tightening(worker *w, const double *u)
   return fmax(1.0, st.lambda * shot.l0 / 50.0);
 }
 
+/* One row: chord steps from the path's point, the first a plain shot and
+ * the rest sampled ones (so the settling one leaves the profile); if they
+ * do not settle, a full Newton correction on the same hyperplane, then
+ * its profile. */
 static void refine_one(refine_rows *rr, worker *w, job *jb)
 {
   const cont_problem *p = balloon_curve_problem(w->curve);
