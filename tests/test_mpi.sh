@@ -13,6 +13,11 @@ check "mpirun -n 2 balloon batch exits 0" test $? -eq 0
 for s in drag-b0.75 pe18-r; do
   check "$s: picture and run.json from rank 0" test -s "$tmp/mpi/$s/figure.png" -a -s "$tmp/mpi/$s/run.json"
 done
+check "run.json has every curve's time and rank, both ranks' among them" python3 -c "
+import json
+cs = [c for s in ('drag-b0.75', 'pe18-r') for c in json.load(open('$tmp/mpi/' + s + '/run.json'))['curves']]
+assert all(c['seconds'] > 0 and not c['skipped'] for c in cs), cs
+assert {c['rank'] for c in cs} == {0, 1}, [c['rank'] for c in cs]"
 "$balloon" batch --rtol 1e-5 --jobs 1 --out "$tmp/one" "$scenes/drag-b0.75.ini" >/dev/null 2>&1
 check "the curves equal a single process's" cmp -s "$tmp/mpi/drag-b0.75/curves/gamma50/special.json" \
   "$tmp/one/drag-b0.75/curves/gamma50/special.json"

@@ -370,15 +370,30 @@ int cmd_batch(int argc, char **argv)
 
   int rc = 0;
 #ifdef BALLOON_HAVE_MPI
-  /* gather every job's outcome on rank 0, which draws and writes run.json */
-  int *mine = calloc((size_t)njobs, sizeof *mine), *all = calloc((size_t)njobs, sizeof *all);
-  for (int j = 0; j < njobs; j++) mine[j] = j % q.size == q.rank ? (q.jobs[j].status != 0 ? 1 : 0) : 0;
-  MPI_Allreduce(mine, all, njobs, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  /* gather every job's outcome on rank 0, which draws and writes run.json:
+   * failed or not, skipped or not, and its time (each job is one rank's,
+   * the others contribute zeros) */
+  int *mine = calloc((size_t)(2 * njobs), sizeof *mine), *all = calloc((size_t)(2 * njobs), sizeof *all);
+  double *secs = calloc((size_t)njobs, sizeof *secs), *secs_all = calloc((size_t)njobs, sizeof *secs_all);
+  for (int j = 0; j < njobs; j++)
+    if (j % q.size == q.rank) {
+      mine[j] = q.jobs[j].status != 0 ? 1 : 0;
+      mine[njobs + j] = q.jobs[j].skipped;
+      secs[j] = q.jobs[j].seconds;
+    }
+  MPI_Allreduce(mine, all, 2 * njobs, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(secs, secs_all, njobs, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   for (int j = 0; j < njobs; j++) {
-    if (j % q.size != q.rank) q.jobs[j].status = all[j];
+    if (j % q.size != q.rank) {
+      q.jobs[j].status = all[j];
+      q.jobs[j].skipped = all[njobs + j];
+      q.jobs[j].seconds = secs_all[j];
+    }
   }
   free(mine);
   free(all);
+  free(secs);
+  free(secs_all);
 #endif
   if (q.rank == 0) {
     for (int k = 0, j = 0; k < nsc; k++) {
@@ -410,6 +425,7 @@ int cmd_batch(int argc, char **argv)
         json_object_set_new(o, "hash", json_string(hs));
         json_object_set_new(o, "skipped", json_boolean(jb->skipped));
         json_object_set_new(o, "seconds", json_real(jb->seconds));
+        json_object_set_new(o, "rank", json_integer(j % q.size));
         json_t *args = json_array();
         for (int a = 1; a < jb->argc; a++) json_array_append_new(args, json_string(jb->argv[a]));
         json_object_set_new(o, "command", args);
