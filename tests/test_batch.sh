@@ -55,7 +55,7 @@ bad() {   # description, expected "file:line" fragment, scene text
   if [[ $rc -eq 2 ]] && grep -q "bad.ini:$2" "$tmp/err"; then ok "$1"; else not_ok "$1: exit $rc, $(cat "$tmp/err")"; fi
 }
 bad "unknown key names its line" "5: unknown key 'gama'" $'[scene]\nkind = trace\n\n[model]\ngama = 33\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
-bad "unknown section names the line of its first key" "3: unknown section" $'[scene]\n[modle]\ngamma = 33'
+bad "unknown section names its header's line" "2: unknown section" $'[scene]\n[modle]\ngamma = 33'
 bad "a bad kind names its line" "2: kind must be" $'[scene]\nkind = movie\n[curve a]\npe = 15'
 bad "a key foreign to the kind names its line" "4: unknown key 'pe'" $'[scene]\nkind = folds\n[curve a]\npe = 15'
 bad "a syntax error names its line" "3:" $'[scene]\nkind = trace\nthis is not ini\n[curve a]\nparam = l0'

@@ -14,6 +14,7 @@
 typedef struct {
   scene *sc;
   char msg[256];
+  char bad_section[72];    /* an unknown section, to be named at its header's line */
 } loader;
 
 static const char *const model_keys[] = {"gamma", "h", "dn", "b", "Lambda", "model", "eyelet-radius", NULL};
@@ -115,6 +116,7 @@ static int handler(void *user, const char *section, const char *key, const char 
     return 1;
   }
   snprintf(L->msg, sizeof L->msg, "unknown section [%s]", section);
+  snprintf(L->bad_section, sizeof L->bad_section, "%s", section);
   return 0;
 }
 
@@ -196,7 +198,8 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
   }
   sc->hash = h;
   rewind(fp);
-  /* where each [curve NAME] header stands, for messages about its values */
+  /* where each [SECTION] header stands, for messages about its values
+   * (inih reports a bad section at its first key) */
   static char headers[SCENE_MAX_CURVES * 4][72];
   static int header_lines[SCENE_MAX_CURVES * 4];
   /* and where each key stands: section (as inih names it), key, line */
@@ -213,8 +216,8 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
       if (end) {
         *end = '\0';
         snprintf(cur, sizeof cur, "%.70s", p + 1);
-        if (strncmp(cur, "curve ", 6) == 0 && nh < SCENE_MAX_CURVES * 4) {
-          snprintf(headers[nh], sizeof headers[nh], "%.70s", cur + 6);
+        if (nh < SCENE_MAX_CURVES * 4) {
+          snprintf(headers[nh], sizeof headers[nh], "%s", cur);
           header_lines[nh++] = lineno;
         }
       }
@@ -226,9 +229,15 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
     }
   }
   rewind(fp);
-  loader L = {sc, ""};
+  loader L = {sc, "", ""};
   int rc = ini_parse_file(fp, handler, &L);
   fclose(fp);
+  if (rc > 0 && L.bad_section[0])
+    for (int j = 0; j < nh; j++)
+      if (strcmp(headers[j], L.bad_section) == 0) {
+        rc = header_lines[j];
+        break;
+      }
   if (rc > 0) {
     snprintf(err, errlen, "%s:%d: %s", path, rc, L.msg[0] ? L.msg : "syntax error");
     return -1;
@@ -239,7 +248,8 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
   }
   for (int k = 0; k < sc->ncurves; k++)
     for (int j = 0; j < nh; j++)
-      if (strcmp(headers[j], sc->curves[k].name) == 0 && !sc->curves[k].line) sc->curves[k].line = header_lines[j];
+      if (strncmp(headers[j], "curve ", 6) == 0 && strcmp(headers[j] + 6, sc->curves[k].name) == 0 && !sc->curves[k].line)
+        sc->curves[k].line = header_lines[j];
   for (int w = 0; w < nw; w++) {
     scene_kv *kv = NULL;
     int n = 0;
