@@ -22,7 +22,7 @@ path_rtol = os.environ.get("PATH_RTOL", "1e-6")
 print(f"{'curve':46s} {'rtol':>6s} {'median s':>9s} {'points':>7s} {'pts/s':>7s} {'folds':>5s} {'fold s':>7s} {'shots':>6s}")
 for name, args in cases:
     for rtol, extra in [(t, e) for t in tols for e in
-                        ([[]] + ([["--path-rtol", path_rtol], ["--path-rtol", path_rtol, "--threads", "2"]]
+                        ([[]] + ([["--path-rtol", path_rtol, "--threads", "1"], ["--path-rtol", path_rtol, "--threads", "2"]]
                                  if float(t) < 1e-8 else []))]:
         out = tempfile.mkdtemp()
         times, fold_s = [], []
@@ -34,7 +34,7 @@ for name, args in cases:
             fold_s.append(run.get("timing", {}).get("folds", float("nan")))
         folds = sum(1 for s in json.load(open(os.path.join(out, "special.json"))) if s["type"] == "fold")
         med = statistics.median(times)
-        label = name if not extra else f"  path {path_rtol}" + (", 2 threads" if "--threads" in extra else ", 1 thread")
+        label = name if not extra else f"  path {path_rtol}" + (", 2 threads" if "2" in extra else ", 1 thread")
         print(f"{label:46s} {rtol:>6s} {med:9.3f} {run['points']:7d} {run['points'] / med:7.0f} {folds:5d}"
               f" {statistics.median(fold_s):7.3f} {run['shots']:6d}"
               + ("" if r.returncode == 0 else f"  (exit {r.returncode}: {r.stderr.strip()})"))

@@ -269,7 +269,7 @@ fr = [s for s in spr if s["type"] == "fold"]
 fu = [s for s in spu if s["type"] == "fold"]
 check(len(fr) == len(fu) == 1 and abs(fr[0]["pe"] - fu[0]["pe"]) <= fr[0]["error"] + fu[0]["error"],
       "its fold is the one traced at --rtol throughout, within their errors")
-r, spr1, rowsr1 = trace("refined1", base + ["--path-rtol", "1e-8"])
+r, spr1, rowsr1 = trace("refined1", base + ["--path-rtol", "1e-8", "--threads", "1"])
 check(len(rowsr1) == len(rowsr) and all(abs(float(a["pe"]) - float(b["pe"])) <= 1e-12 * float(a["pe"])
                                         for a, b in zip(rowsr, rowsr1)),
       "one thread or two: the same rows")

@@ -49,7 +49,7 @@ static void usage(FILE *fp)
         "                    [--rtol: the path is the rows]; 1e-5 to 1e-6 is fastest\n"
         "                    for --rtol below 1e-9\n"
         "  --threads N       rows corrected by N threads in all (N − 1 while the path\n"
-        "                    goes on); the rows are the same for any N [1]\n"
+        "                    goes on); the rows are the same for any N [the cores, ≤ 8]\n"
         "steps and output:\n"
         "  --max-points N    point budget per branch [2000]\n"
         "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 1]\n"
@@ -117,7 +117,11 @@ static int parse(int argc, char **argv, request *rq)
   rq->h_min = 1e-7;
   rq->h_max = 1.0;
   rq->out_dir = "trace";
-  rq->threads = 1;
+  /* every core the machine has online, up to 8: batch's curves never
+   * refine rows (scenes have no path-rtol), so this cannot oversubscribe
+   * them */
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  rq->threads = cores < 1 ? 1 : cores > 8 ? 8 : cores;
   rq->progress = isatty(2);
   opterr = 0;
   optind = 1;
