@@ -264,7 +264,7 @@ check(r.returncode == 0 and meta["path_rtol"] == 1e-8 and meta["refine"]["rows"]
 check(rowsr and float(rowsr[0]["l0"]) == 5.9 and float(rowsr[-1]["l0"]) == 9.5, "its ends stay at --from and --to")
 worst = worst_pe_ratio(rowsr[::6], ["--rtol", "1e-14"])
 check(0.0 < worst <= 1.0, f"refined rows: pe_error bounds each p_e error (worst ratio {worst:.2f})")
-r, spu, rowsu = trace("unrefined", base)
+r, spu, rowsu = trace("unrefined", base + ["--path-rtol", "1e-12"])
 fr = [s for s in spr if s["type"] == "fold"]
 fu = [s for s in spu if s["type"] == "fold"]
 check(len(fr) == len(fu) == 1 and abs(fr[0]["pe"] - fu[0]["pe"]) <= fr[0]["error"] + fu[0]["error"],
@@ -283,6 +283,15 @@ far = [row for row in rowss if float(row["lambda_e"]) > 20.0]
 worst = worst_pe_ratio(far[::4] + far[-1:], ["--b", "0.527", "--rtol", "1e-14"])
 check(r.returncode == 0 and len(far) >= 10 and 0.0 < worst <= 1.0,
       f"refined rows at λ_e 20–30 inside their pe_error (worst ratio {worst:.2f}, {len(far)} rows)")
+
+# a path too loose to follow the curve: the drag curve's γ-continuation past
+# γ = 160 is flat, a path at 1e-6 wanders there past the fold at γ = 163.27,
+# and its rows cannot be corrected: exit 3, naming the row and its residual,
+# with the rows before it written (and inside their errors up to there)
+r, spl, rowsl = trace("loose", gq + ["--rtol", "1e-11", "--path-rtol", "1e-6", "--threads", "1"], 3)
+check(r.returncode == 3 and "could not be corrected" in r.stderr and "residual" in r.stderr
+      and len(rowsl) > 100 and all(float(x["gamma"]) < 163.28 for x in rowsl),
+      f"a path too loose for the curve: exit 3, names the row ({r.stderr.strip()[-90:]})")
 
 # the fold at rtol 1e-13 from a path at 1e-6, against an independent reference:
 # p_e at the minimum, 11.724888468818982, from five solves of the same equations

@@ -47,7 +47,7 @@ static void usage(FILE *fp)
         "  --path-rtol X     follow the curve at this looser integrator tolerance and\n"
         "                    correct every row, fold and branch point at --rtol\n"
         "                    [--rtol: the path is the rows]; 1e-5 to 1e-6 is fastest\n"
-        "                    for --rtol below 1e-9\n"
+        "                    for --rtol below 1e-9, where the path still follows the curve\n"
         "  --threads N       rows corrected by N threads in all (N − 1 while the path\n"
         "                    goes on); the rows are the same for any N [the cores, ≤ 8]\n"
         "steps and output:\n"
@@ -231,6 +231,11 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  /* by default the path is the rows.  A loose path is faster on every
+   * benchmark curve below rtol 1e-9, but it must still follow the curve:
+   * at 1e-6 the drag curve's γ-continuation past γ = 160, where the curve
+   * is flat, wanders and misses the fold at γ = 163.27 (continuation.md),
+   * so the choice is the user's */
   if (rq->path_rtol == 0.0) rq->path_rtol = rq->c.rtol;
   if (rq->path_rtol < rq->c.rtol) {
     cli_error(CMD, "--path-rtol: the path cannot be followed more tightly than the rows are "
