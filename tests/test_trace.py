@@ -285,13 +285,15 @@ check(r.returncode == 0 and len(far) >= 10 and 0.0 < worst <= 1.0,
       f"refined rows at λ_e 20–30 inside their pe_error (worst ratio {worst:.2f}, {len(far)} rows)")
 
 # a path too loose to follow the curve: the drag curve's γ-continuation past
-# γ = 160 is flat, a path at 1e-6 wanders there past the fold at γ = 163.27,
-# and its rows cannot be corrected: exit 3, naming the row and its residual,
-# with the rows before it written (and inside their errors up to there)
-r, spl, rowsl = trace("loose", gq + ["--rtol", "1e-11", "--path-rtol", "1e-6", "--threads", "1"], 3)
-check(r.returncode == 3 and "could not be corrected" in r.stderr and "residual" in r.stderr
-      and len(rowsl) > 100 and all(float(x["gamma"]) < 163.28 for x in rowsl),
-      f"a path too loose for the curve: exit 3, names the row ({r.stderr.strip()[-90:]})")
+# γ = 160 is flat, a path at 1e-6 wanders there past the fold at γ = 163.27, and
+# its rows cannot be corrected; the curve is then traced again at --rtol
+# throughout, with a note, and has the folds of a trace at --rtol
+r, spl, rowsl = trace("loose", gq + ["--rtol", "1e-11", "--path-rtol", "1e-6", "--threads", "1"])
+meta = json.load(open(os.path.join(tmp, "loose", "run.json"))) if r.returncode == 0 else {}
+check(r.returncode == 0 and "traced again" in r.stderr and meta.get("path_rtol_given_up") == 1e-6
+      and meta.get("path_rtol") == 1e-11 and len(spl) == len(gf11) == 3
+      and all(abs(a["value"] - b["value"]) <= a["error"] + b["error"] for a, b in zip(spl, gf11)),
+      "a path too loose for the curve: traced again at --rtol, the same three folds, and said so")
 
 # the fold at rtol 1e-13 from a path at 1e-6, against an independent reference:
 # p_e at the minimum, 11.724888468818982, from five solves of the same equations

@@ -105,6 +105,7 @@ typedef struct {
   long max_points;
   double h0, h_min, h_max;
   double path_rtol;         /* the path's tolerance (0: the default) */
+  double lost_path_rtol;    /* a first path's, given up (0: none) */
   long threads;
 } request;
 
@@ -590,6 +591,8 @@ static int run(int argc, char **argv);
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
 int cmd_trace(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
 
+static int trace_once(request rq, int *path_lost);
+
 static int run(int argc, char **argv)
 {
   request rq;
@@ -599,6 +602,26 @@ static int run(int argc, char **argv)
     cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
     return EXIT_IO;
   }
+  /* A loose path must still follow the curve; where it did not, some row
+   * cannot be corrected onto the tight curve (on a flat stretch it can
+   * wander past a fold), and the curve is traced again at --rtol
+   * throughout, which is what the user gets, with a note */
+  int path_lost = 0;
+  int rc = trace_once(rq, rq.path_rtol > rq.c.rtol ? &path_lost : NULL);
+  if (path_lost) {
+    cli_error(CMD, "note: a row could not be corrected from the path at --path-rtol %g (it strayed from "
+              "the curve); traced again at --rtol %g throughout", rq.path_rtol, rq.c.rtol);
+    rq.lost_path_rtol = rq.path_rtol;
+    rq.path_rtol = rq.c.rtol;
+    rc = trace_once(rq, NULL);
+  }
+  return rc;
+}
+
+/* One trace of the request, written to its --out folder.  With path_lost,
+ * a row that cannot be corrected writes nothing and sets *path_lost. */
+static int trace_once(request rq, int *path_lost)
+{
   /* the path at --path-rtol (atol in the same ratio to it), the rows,
    * folds and branch points at --rtol */
   const int refine = rq.path_rtol > rq.c.rtol;
@@ -706,7 +729,6 @@ static int run(int argc, char **argv)
       if (res->status != BALLOON_OK) {
         failed_row = (long)i;
         failed_residual = res->residual;
-        log.n = i;            /* written: the rows before it */
         break;
       }
       memcpy(r->u, res->u, sizeof r->u);
@@ -745,6 +767,7 @@ static int run(int argc, char **argv)
   json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
   json_object_set_new(meta, "atol", json_real(rq.c.atol));
   json_object_set_new(meta, "path_rtol", json_real(coarse.rtol));
+  if (rq.lost_path_rtol > 0.0) json_object_set_new(meta, "path_rtol_given_up", json_real(rq.lost_path_rtol));
   if (refine) {
     json_t *rf = json_object();
     json_object_set_new(rf, "threads", json_integer(rq.threads));
@@ -770,6 +793,16 @@ static int run(int argc, char **argv)
 
   char path[4200];
   int rc = 0;
+  if (failed_row >= 0) {      /* the path strayed from the curve */
+    if (path_lost) *path_lost = 1;
+    else cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e)",
+                   failed_row, rq.c.rtol, failed_residual);
+    json_decref(meta);
+    json_decref(log.special);
+    free(log.rows);
+    free_sides(s, curve, tr, sf, fine, trf, pool);
+    return EXIT_NOSOLVE;
+  }
   snprintf(path, sizeof path, "%s/branch.csv", rq.out_dir);
   if (write_csv(path, &log, curve, &rq) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
@@ -790,11 +823,7 @@ static int run(int argc, char **argv)
   double h = m->h;
   double reached = last.u[t.k_param];
   if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
-  if (rc == 0 && failed_row >= 0) {
-    cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e); "
-              "written: the %zu rows before it", failed_row, rq.c.rtol, failed_residual, log.n);
-    rc = EXIT_NOSOLVE;
-  } else if (rc == 0) switch (end) {
+  if (rc == 0) switch (end) {
   case END_TARGET: case END_LEFT: break;
   case END_POINTS:
     cli_error(CMD, "stopped after --max-points %ld at %s = %.6g, before %s = %.6g", rq.max_points,
