@@ -199,6 +199,17 @@ void balloon_shooter_counts(const balloon_shooter *sh, long *shots, long *steps)
 
 /* ---- CVODE callbacks ------------------------------------------------- */
 
+/* f(y) into yd (may be NULL) and loc.  A failure (a slack string, say) is
+ * kept as the shot's status and is CVODE's recoverable error: it cuts the
+ * step. */
+static int rhs_at(balloon_shooter *sh, const double *y, balloon_local *loc, double *yd)
+{
+  int st = balloon_rhs_eval(&sh->rhs, y, loc, yd);
+  if (st == BALLOON_OK) return 0;
+  sh->rhs_status = st;
+  return 1;
+}
+
 static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
 {
   (void)s;
@@ -206,11 +217,7 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
   const double *y = N_VGetArrayPointer(Y);
   double *yd = N_VGetArrayPointer(Ydot);
   balloon_local loc;
-  int st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
-  if (st != BALLOON_OK) {
-    sh->rhs_status = st;
-    return 1;                       /* recoverable: CVODE cuts the step */
-  }
+  if (rhs_at(sh, y, &loc, yd)) return 1;
   const int n = sh->n;
   const int first = sh->np2 ? sh->np2 : sh->ns;
   for (int k = 0; k < first; k++)
@@ -234,9 +241,7 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
 
 static int local_at(balloon_shooter *sh, const double *y, double *yd)
 {
-  int st = balloon_rhs_eval(&sh->rhs, y, &sh->cache_loc, yd);
-  if (st != BALLOON_OK) {
-    sh->rhs_status = st;
+  if (rhs_at(sh, y, &sh->cache_loc, yd)) {
     sh->cache_valid = 0;
     return 1;
   }
@@ -262,11 +267,7 @@ static int f_clocked(sunrealtype t, N_Vector Y, N_Vector Ydot, void *data)
   const double *y = N_VGetArrayPointer(Y);
   double *yd = N_VGetArrayPointer(Ydot);
   balloon_local loc;
-  int st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
-  if (st != BALLOON_OK) {
-    sh->rhs_status = st;
-    return 1;
-  }
+  if (rhs_at(sh, y, &loc, yd)) return 1;
   const int n = sh->n, nb = n + 1;
   const double g = loc.p * sh->inv_pe;
   for (int k = 0; k < sh->ns; k++) {
@@ -309,11 +310,7 @@ static int jac_dense(sunrealtype s, N_Vector Y, N_Vector fy, SUNMatrix J, void *
   balloon_shooter *sh = data;
   const double *y = N_VGetArrayPointer(Y);
   balloon_local loc;
-  int st = balloon_rhs_eval(&sh->rhs, y, &loc, NULL);
-  if (st != BALLOON_OK) {
-    sh->rhs_status = st;
-    return 1;
-  }
+  if (rhs_at(sh, y, &loc, NULL)) return 1;
   const int n = sh->n;
   const long len = SUNDenseMatrix_Rows(J);
   SUNMatZero(J);
@@ -333,11 +330,7 @@ static int f_quad(sunrealtype s, N_Vector Y, N_Vector qdot, void *data)
   (void)s;
   balloon_shooter *sh = data;
   balloon_local loc;
-  int st = balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(Y), &loc, NULL);
-  if (st != BALLOON_OK) {
-    sh->rhs_status = st;
-    return 1;
-  }
+  if (rhs_at(sh, N_VGetArrayPointer(Y), &loc, NULL)) return 1;
   NV_Ith_S(qdot, 0) = sh->clocked ? loc.st.lambda * loc.p * sh->inv_pe : loc.st.lambda;
   return 0;
 }
