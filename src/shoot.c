@@ -325,13 +325,13 @@ static int jac_dense(sunrealtype s, N_Vector Y, N_Vector fy, SUNMatrix J, void *
   return 0;
 }
 
+/* l1' = λ, for shots in s (a clocked shot carries l1 as a state) */
 static int f_quad(sunrealtype s, N_Vector Y, N_Vector qdot, void *data)
 {
   (void)s;
-  balloon_shooter *sh = data;
   balloon_local loc;
-  if (rhs_at(sh, N_VGetArrayPointer(Y), &loc, NULL)) return 1;
-  NV_Ith_S(qdot, 0) = sh->clocked ? loc.st.lambda * loc.p * sh->inv_pe : loc.st.lambda;
+  if (rhs_at(data, N_VGetArrayPointer(Y), &loc, NULL)) return 1;
+  NV_Ith_S(qdot, 0) = loc.st.lambda;
   return 0;
 }
 
@@ -854,17 +854,15 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   steps += nst;
   sh->steps += steps;
   if (quad && o->l1) {
-    double sq;
-    if (in->l1) {
-      *o->l1 = NV_Ith_S(in->y, sh->n + 1);
-    } else {
-      CVodeGetQuad(in->cv, &sq, in->q);
-      *o->l1 = NV_Ith_S(in->q, 0);
-    }
-    if (sh->clocked) {      /* l1 is at the root, end_ds short of l0 */
+    if (in->l1) {           /* the state at the root, end_ds short of l0 */
       balloon_local loc;
+      *o->l1 = NV_Ith_S(in->y, sh->n + 1);
       if (balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(in->y), &loc, NULL) == BALLOON_OK)
         *o->l1 += end_ds * loc.st.lambda;
+    } else {
+      double sq;
+      CVodeGetQuad(in->cv, &sq, in->q);
+      *o->l1 = NV_Ith_S(in->q, 0);
     }
   }
   if (o->seg) {

@@ -736,6 +736,14 @@ static int trace_once(request rq, int *path_lost)
       r->pe_correction = fabs(res->correction[at.pe]);
     }
   }
+  int rc = 0;
+  if (failed_row >= 0) {      /* the path strayed from the curve: nothing is written */
+    if (path_lost) *path_lost = 1;
+    else cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e)",
+                   failed_row, rq.c.rtol, failed_residual);
+    rc = EXIT_NOSOLVE;
+    goto done;
+  }
 
   const double t_rows = cli_now();
   json_t *meta = json_object();
@@ -792,17 +800,6 @@ static int trace_once(request rq, int *path_lost)
   json_object_set_new(meta, "parameters", par);
 
   char path[4200];
-  int rc = 0;
-  if (failed_row >= 0) {      /* the path strayed from the curve */
-    if (path_lost) *path_lost = 1;
-    else cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e)",
-                   failed_row, rq.c.rtol, failed_residual);
-    json_decref(meta);
-    json_decref(log.special);
-    free(log.rows);
-    free_sides(s, curve, tr, sf, fine, trf, pool);
-    return EXIT_NOSOLVE;
-  }
   snprintf(path, sizeof path, "%s/branch.csv", rq.out_dir);
   if (write_csv(path, &log, curve, &rq) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
@@ -849,6 +846,7 @@ static int trace_once(request rq, int *path_lost)
     rc = EXIT_NOSOLVE;
     break;
   }
+done:
   json_decref(log.special);
   free(log.rows);
   free_sides(s, curve, tr, sf, fine, trf, pool);
