@@ -67,7 +67,7 @@ endif
 if plplot_dep.found()
   cli_args += ['-DBALLOON_HAVE_PLOT=1']
   # `balloon plot` execs balloon-plot (src/cli/plot_main.c): only it loads PLplot
-  executable('balloon-plot', files('src/cli/plot_main.c', 'src/cli/cmd_plot.c', 'src/cli/options.c'),
+  executable('balloon-plot', files('src/cli/plot_main.c', 'src/cli/cmd_plot.c', 'src/cli/options.c', 'src/cli/atomic.c'),
     c_args: cli_args,
     dependencies: [balloon_dep, jansson_dep, plplot_dep],
     install: true)

@@ -60,3 +60,36 @@ double balloon_model_eyelet_stretch(const balloon_model *m, double pe)
   if (balloon_stretch_of(&mat, pe, 0.0, &st) != BALLOON_OK) return NAN;
   return st.lambda;
 }
+
+/* Φ(λ_e) − ρ_e²/2 at eyelet tension pe */
+static double reach(const balloon_model *m, double pe)
+{
+  balloon_material mat = balloon_model_material(m, pe);
+  double le = balloon_model_eyelet_stretch(m, pe);
+  return le * pe - balloon_tension_work(&mat, 1.0, le) - 0.5 * m->eyelet_radius * m->eyelet_radius;
+}
+
+double balloon_model_pe_min(const balloon_model *m)
+{
+  if (!(m->eyelet_radius > 0.0)) return 0.0;
+  /* Φ(λ_e) ≈ p_e²·3/(2γ) for small p_e and ≈ λ_e p_e for large: bracket,
+   * then bisect (Φ grows with p_e) */
+  double lo = 0.0, hi = fmax(1e-3, m->eyelet_radius * m->eyelet_radius);
+  while (reach(m, hi) < 0.0 && hi < 1e12) {
+    lo = hi;
+    hi *= 2.0;
+  }
+  for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; k++) {
+    double mid = 0.5 * (lo + hi);
+    if (reach(m, mid) < 0.0) lo = mid;
+    else hi = mid;
+  }
+  return lo;
+}
+
+double balloon_model_crossings_min(const balloon_model *m, double pe)
+{
+  const double pi = 3.14159265358979323846;
+  double le = balloon_model_eyelet_stretch(m, pe);
+  return floor(m->h / le / (pi * sqrt(pe)));
+}

@@ -19,6 +19,8 @@ struct balloon_solver {
   cont_newton *newton[4];        /* by system size 2 or 3 */
   double rtol, atol, ftol;
   double l0_max;
+  balloon_progress_fn progress;  /* told how far a long search has come */
+  void *progress_ctx;
   balloon_shooting shooting;
   int segments;
   double max_growth;
@@ -78,6 +80,17 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
 }
 
 void balloon_solver_set_l0_max(balloon_solver *s, double l0_max) { s->l0_max = l0_max; }
+
+void balloon_solver_set_progress(balloon_solver *s, balloon_progress_fn fn, void *ctx)
+{
+  s->progress = fn;
+  s->progress_ctx = ctx;
+}
+
+void balloon_solver_report(balloon_solver *s, const char *stage, double fraction)
+{
+  if (s->progress) s->progress(s->progress_ctx, stage, fraction);
+}
 
 void balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth)
 {
@@ -583,7 +596,10 @@ static void angle_roots(balloon_solver *s, double pe, balloon_solution *list, in
   const double amax = 1.5, amin = planar ? -amax : 0.0;
   double l0_max = s->l0_max > 0.0 ? s->l0_max : 4.0 * s->model.h;
   scan_point pts[N];
-  for (int i = 0; i < N; i++) scan_at(s, pe, amin + (amax - amin) * i / (N - 1), l0_max, &pts[i]);
+  for (int i = 0; i < N; i++) {
+    scan_at(s, pe, amin + (amax - amin) * i / (N - 1), l0_max, &pts[i]);
+    if (i % 8 == 0) balloon_solver_report(s, "scanning the launch angle", (double)i / N);
+  }
 
   int found = 0;
   for (int i = 0; i + 1 < N; i++) {
@@ -614,6 +630,9 @@ int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int m
 {
   if (!(pe > 0.0) || !isfinite(pe)) return BALLOON_EINVAL;
   *count = 0;
+  /* what the model rules out is said at once, not after a fruitless scan */
+  if (pe < balloon_model_pe_min(&s->model)) return BALLOON_EIMPOSSIBLE;
+  if (balloon_model_crossings_min(&s->model, pe) > BALLOON_MAX_CROSSINGS) return BALLOON_ETOOMANY;
   angle_roots(s, pe, list, max, count);
   qsort(list, (size_t)*count, sizeof *list, by_l0);
   return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;

@@ -72,6 +72,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
     int nseed = 0;
     if (balloon_solve_pe(s, pe_scan[t], seeds, MAXSEED, &nseed) != BALLOON_OK) continue;
     for (int k = 0; k < nseed; k++) {
+      balloon_solver_report(s, "tracing the families", 0.5 * (t + (double)k / nseed));
       int visited = 0;
       for (int j = 0; j < nseen && !visited; j++)
         visited = seen[j].t == t && fabs(seen[j].l0 - seeds[k].shot.l0) < 1e-3 * seeds[k].shot.l0

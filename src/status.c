@@ -14,6 +14,8 @@ const char *balloon_strerror(int status)
   case BALLOON_EUNBOUNDED: return "the branch runs off to unbounded tension";
   case BALLOON_ENOTFOUND: return "no balloon found";
   case BALLOON_EIO: return "input/output error";
+  case BALLOON_EIMPOSSIBLE: return "the model allows no balloon here";
+  case BALLOON_ETOOMANY: return "the balloon would cross the axis too often to search for";
   }
   return "unknown status";
 }

@@ -55,4 +55,17 @@ balloon_material balloon_model_material(const balloon_model *m, double pe);
 /* λ_e for eyelet tension pe (equals the virgin stretch when Λ = λ_e). */
 double balloon_model_eyelet_stretch(const balloon_model *m, double pe);
 
+/* The least eyelet tension any balloon can have, from the first integral
+ * (MODEL.md; drag included): Φ(λ) = λ p(λ) − ∫₁^λ p grows with λ from
+ * Φ(1) = 0, and Φ(λ) = Φ(λ_e) − ρ²/2 along the string, so the rotating
+ * eyelet at ρ = ρ_e is reached with p ≥ 0 only if Φ(λ_e) ≥ ρ_e²/2.
+ * 0 for an eyelet on the axis. */
+double balloon_model_pe_min(const balloon_model *m);
+
+/* A lower estimate of how often a balloon with eyelet tension pe crosses
+ * the axis: the string is at least h/λ_e long, and a loop of it at most
+ * about π√p_e (the zeros of x'' + (λ/p) x = 0 with λ ≥ 1, p ≤ p_e, by
+ * Sturm comparison). */
+double balloon_model_crossings_min(const balloon_model *m, double pe);
+
 #endif

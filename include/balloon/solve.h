@@ -79,6 +79,18 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
 /* Largest undeformed length the p_e scan explores (default 4h). */
 void balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
 
+/* A long search (the angle scan, the families of balloon_solve_l0_all)
+ * tells fn how far it has come: a stage's name and the fraction done. */
+typedef void (*balloon_progress_fn)(void *ctx, const char *stage, double fraction);
+void balloon_solver_set_progress(balloon_solver *s, balloon_progress_fn fn, void *ctx);
+void balloon_solver_report(balloon_solver *s, const char *stage, double fraction);
+
+/* The most axis crossings the p_e scan looks for: a tension whose
+ * balloons must cross more often (balloon_model_crossings_min) is refused
+ * at once with BALLOON_ETOOMANY.  Below p_e's least value
+ * (balloon_model_pe_min) the scan returns BALLOON_EIMPOSSIBLE at once. */
+enum { BALLOON_MAX_CROSSINGS = 1000 };
+
 /* How balloon_solver_newton shoots (default: single).  segments ≥ 2 is M
  * for multiple shooting (0: a quarter of the loop length π√(p_e/λ_e) per
  * segment, at least 4, at most 256); auto switches to it when the growth

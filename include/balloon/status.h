@@ -15,7 +15,9 @@ typedef enum {
   BALLOON_EFOLD,       /* stepping toward a target met a fold it cannot pass */
   BALLOON_EUNBOUNDED,  /* the branch runs off to unbounded tension */
   BALLOON_ENOTFOUND,   /* a search found no solution */
-  BALLOON_EIO          /* a file could not be read or written */
+  BALLOON_EIO,         /* a file could not be read or written */
+  BALLOON_EIMPOSSIBLE, /* the model allows no balloon here (below p_e's least value) */
+  BALLOON_ETOOMANY     /* the balloon would cross the axis more often than a search follows */
 } balloon_status;
 
 const char *balloon_strerror(int status);

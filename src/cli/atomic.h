@@ -1,9 +1,13 @@
 /* atomic.h — files that appear whole or not at all.
  *
- * atomic_open writes to a temporary file beside the target; atomic_commit
- * flushes, syncs and renames it over the target; atomic_abort removes it.
- * A SIGINT or SIGTERM while a file is open removes the temporary file
- * before the program dies, so an interrupted run leaves nothing behind. */
+ * atomic_open writes to a temporary file beside the target (NAME.tmp.PID);
+ * atomic_commit flushes, syncs and renames it over the target; atomic_abort
+ * removes it.  A SIGINT or SIGTERM while a file is open removes the
+ * temporary file before the program dies.  Only a regular file (or a new
+ * path) is replaced: a directory, a device or a FIFO is refused; a symbolic
+ * link to a regular file keeps the link and replaces what it points to.
+ * What a kill -9 leaves behind, the next run of that output removes
+ * (atomic_clean_dir). */
 #ifndef BALLOON_CLI_ATOMIC_H
 #define BALLOON_CLI_ATOMIC_H
 
@@ -15,8 +19,19 @@ typedef struct {
   char tmp[4096 + 32];
 } atomic_file;
 
-int atomic_open(atomic_file *af, const char *path);   /* 0 or errno */
+/* The error atomic_open returns for a path that is not a regular file. */
+enum { ATOMIC_ENOTREG = -1 };
+
+int atomic_open(atomic_file *af, const char *path);   /* 0, errno or ATOMIC_ENOTREG */
 int atomic_commit(atomic_file *af);                   /* 0 or errno */
 void atomic_abort(atomic_file *af);
+
+/* strerror, and ATOMIC_ENOTREG's own words. */
+const char *atomic_strerror(int err);
+
+/* Remove the temporaries (NAME.tmp.PID, NAME.tmp.PID.EXT) that killed runs
+ * left in dir: those whose process is gone, or all of them when all is set
+ * (the caller holds the folder's lock).  Returns how many it removed. */
+int atomic_clean_dir(const char *dir, int all);
 
 #endif

@@ -7,24 +7,30 @@
  * job whose command line (and the program version) hashes to the value
  * stored beside its outputs is current and skipped: re-running a batch,
  * or resuming an interrupted one, redoes only what is missing or stale.
- * Each scene then gets its picture (`balloon plot`) and run.json with its
- * metadata; every file is written whole or not at all. */
-#define _POSIX_C_SOURCE 200809L
+ * Each scene then gets its picture (`balloon plot`), redrawn whenever its
+ * inputs' hash changed, and run.json with its metadata; every file is
+ * written whole or not at all.  One batch at a time holds an output
+ * folder (flock), and children die with the batch. */
+#define _GNU_SOURCE
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
 #include <pthread.h>
-#include <spawn.h>
+#include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <jansson.h>
 
+#include "atomic.h"
 #include "commands.h"
 #include "options.h"
 #include "report.h"
@@ -34,20 +40,22 @@
 #include <mpi.h>
 #endif
 
-extern char **environ;
-
 static const char *const CMD = "batch";
 
-enum { MAX_SCENES = 64, MAX_ARGS = 160 };
+/* A growing, NULL-terminated argument vector of malloc'ed strings. */
+typedef struct {
+  char **v;
+  int n, cap;
+} argvec;
 
 typedef struct {
   const scene *sc;
   const scene_curve *cv;
-  char dir[4200];          /* the curve's output folder */
-  char *argv[MAX_ARGS];
-  int argc;
+  char *dir;               /* the curve's output folder */
+  argvec args;
   unsigned long long hash;
-  int skipped, status;     /* status: 0 ok, else the child's exit code or −1 */
+  int skipped, status;     /* status: 0 ok, else the child's exit code (128 + signal if killed) */
+  char why[9000];          /* what went wrong before or around the child, if anything */
   double seconds;
 } job;
 
@@ -59,28 +67,56 @@ typedef struct {
   pthread_mutex_t lock;
 } queue;
 
-static char *dupf(const char *fmt, const char *a, const char *b)
+/* printf into a new string; NULL only when memory runs out */
+static char *str(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static char *str(const char *fmt, ...)
 {
-  size_t n = strlen(fmt) + strlen(a) + (b ? strlen(b) : 0) + 1;
-  char *s = malloc(n);
-  snprintf(s, n, fmt, a, b ? b : "");
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(NULL, 0, fmt, ap);
+  va_end(ap);
+  char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+  if (!s) return NULL;
+  va_start(ap, fmt);
+  vsnprintf(s, (size_t)n + 1, fmt, ap);
+  va_end(ap);
   return s;
 }
 
-static void push(job *j, char *s)
+static void oom(void)
 {
-  if (j->argc < MAX_ARGS - 1) j->argv[j->argc++] = s;
-  j->argv[j->argc] = NULL;
+  cli_error(CMD, "out of memory");
+  exit(EXIT_NOSOLVE);
 }
 
-static void push_kv(job *j, const scene_kv *kv)
+static void push(argvec *a, char *s)
+{
+  if (!s) oom();
+  if (a->n + 2 > a->cap) {
+    int cap = a->cap ? 2 * a->cap : 32;
+    char **v = realloc(a->v, (size_t)cap * sizeof *v);
+    if (!v) oom();
+    a->v = v;
+    a->cap = cap;
+  }
+  a->v[a->n++] = s;
+  a->v[a->n] = NULL;
+}
+
+static void argvec_free(argvec *a)
+{
+  for (int k = 0; k < a->n; k++) free(a->v[k]);
+  free(a->v);
+}
+
+static void push_kv(argvec *a, const scene_kv *kv)
 {
   if (strcmp(kv->key, "switch") == 0) {
-    if (strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0) push(j, strdup("--switch"));
+    if (strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0) push(a, strdup("--switch"));
     return;
   }
-  push(j, dupf("--%s%s", kv->key, NULL));
-  push(j, strdup(kv->value));
+  push(a, str("--%s", kv->key));
+  push(a, strdup(kv->value));
 }
 
 static unsigned long long fnv(unsigned long long h, const char *s)
@@ -89,31 +125,37 @@ static unsigned long long fnv(unsigned long long h, const char *s)
   return (h ^ 0xff) * 1099511628211ull;
 }
 
+static unsigned long long hash_args(const argvec *a, int from)
+{
+  unsigned long long h = fnv(1469598103934665603ull, BALLOON_VERSION);
+  for (int k = from; k < a->n; k++) h = fnv(h, a->v[k]);
+  return h;
+}
+
 static void build_job(job *j, const char *self, const scene *sc, const scene_curve *cv,
                       const char *out, const char *rtol)
 {
   memset(j, 0, sizeof *j);
   j->sc = sc;
   j->cv = cv;
-  snprintf(j->dir, sizeof j->dir, "%s/%s/curves/%s", out, sc->name, cv->name);
-  push(j, strdup(self));
-  push(j, strdup(scene_command(sc)));
-  for (int k = 0; k < sc->ncommon; k++) push_kv(j, &sc->common[k]);
-  for (int k = 0; k < cv->nkv; k++) push_kv(j, &cv->kv[k]);
+  j->dir = str("%s/%s/curves/%s", out, sc->name, cv->name);
+  if (!j->dir) oom();
+  push(&j->args, strdup(self));
+  push(&j->args, strdup(scene_command(sc)));
+  for (int k = 0; k < sc->ncommon; k++) push_kv(&j->args, &sc->common[k]);
+  for (int k = 0; k < cv->nkv; k++) push_kv(&j->args, &cv->kv[k]);
   if (rtol) {
-    push(j, strdup("--rtol"));
-    push(j, strdup(rtol));
+    push(&j->args, strdup("--rtol"));
+    push(&j->args, strdup(rtol));
   }
   if (sc->kind == SCENE_SHAPES) {
-    push(j, strdup("--shape"));
-    push(j, dupf("%s/shape.csv", j->dir, NULL));
+    push(&j->args, strdup("--shape"));
+    push(&j->args, str("%s/shape.csv", j->dir));
   } else {
-    push(j, strdup("--out"));
-    push(j, strdup(j->dir));
+    push(&j->args, strdup("--out"));
+    push(&j->args, strdup(j->dir));
   }
-  unsigned long long h = fnv(1469598103934665603ull, BALLOON_VERSION);
-  for (int k = 1; k < j->argc; k++) h = fnv(h, j->argv[k]);
-  j->hash = h;
+  j->hash = hash_args(&j->args, 1);
 }
 
 static const char *main_output(const scene *sc)
@@ -121,48 +163,80 @@ static const char *main_output(const scene *sc)
   return sc->kind == SCENE_TRACE ? "branch.csv" : sc->kind == SCENE_FOLDS ? "folds.csv" : "shape.csv";
 }
 
-static int is_current(const job *j)
+/* whether path holds the hash h (as written by write_hash) */
+static int has_hash(const char *path, unsigned long long h)
 {
-  char path[4300], buf[64];
-  snprintf(path, sizeof path, "%s/%s", j->dir, main_output(j->sc));
-  if (access(path, F_OK) != 0) return 0;
-  snprintf(path, sizeof path, "%s/.hash", j->dir);
+  char buf[64];
   FILE *fp = fopen(path, "r");
   if (!fp) return 0;
-  int ok = fgets(buf, sizeof buf, fp) && strtoull(buf, NULL, 16) == j->hash;
+  int ok = fgets(buf, sizeof buf, fp) && strtoull(buf, NULL, 16) == h;
   fclose(fp);
   return ok;
 }
 
-static int write_text(const char *path, const char *text)
+static int write_hash(const char *path, unsigned long long h)
 {
-  char tmp[4400];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  FILE *fp = fopen(tmp, "w");
-  if (!fp) return -1;
-  fputs(text, fp);
-  if (fclose(fp) != 0 || rename(tmp, path) != 0) {
-    unlink(tmp);
-    return -1;
-  }
-  return 0;
+  atomic_file af;
+  if (atomic_open(&af, path) != 0) return -1;
+  fprintf(af.fp, "%016llx\n", h);
+  return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-/* run argv with stdout to out_path (or /dev/null) and stderr to log_path */
-static int spawn_wait(char **argv, const char *out_path, const char *log_path)
+static int is_current(const job *j)
 {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path ? out_path : "/dev/null", O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  posix_spawn_file_actions_addopen(&fa, 2, log_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  pid_t pid;
-  int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
+  char path[8300];
+  snprintf(path, sizeof path, "%s/%s", j->dir, main_output(j->sc));
+  if (access(path, F_OK) != 0) return 0;
+  snprintf(path, sizeof path, "%s/.hash", j->dir);
+  return has_hash(path, j->hash);
+}
+
+/* Run argv with stdout to out_path (NULL: /dev/null; "" : the log too)
+ * and stderr to log_path, and wait.  The child dies with this process
+ * (PR_SET_PDEATHSIG: a killed batch leaves no curve running on).
+ * Returns the exit code, 128 + the signal that killed it, or −1 with
+ * why said. */
+static int spawn_wait(char **argv, const char *out_path, const char *log_path, char *why, size_t whylen)
+{
+  int log = open(log_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (log < 0) {
+    snprintf(why, whylen, "cannot write its log '%s': %s", log_path, strerror(errno));
+    return -1;
+  }
+  int out = out_path && !*out_path ? log : open(out_path ? out_path : "/dev/null", O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (out < 0) {
+    snprintf(why, whylen, "cannot write '%s': %s", out_path, strerror(errno));
+    close(log);
+    return -1;
+  }
+  const pid_t parent = getpid();
+  pid_t pid = fork();
+  if (pid == 0) {           /* only async-signal-safe calls until exec */
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    dup2(out, 1);
+    dup2(log, 2);
+    execv(argv[0], argv);
+    _exit(127);
+  }
+  int err = errno;
+  close(log);
+  if (out != log) close(out);
+  if (pid < 0) {
+    snprintf(why, whylen, "cannot start '%s': %s", argv[0], strerror(err));
+    return -1;
+  }
   int status;
   while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (errno != EINTR) {
+      snprintf(why, whylen, "lost its process: %s", strerror(errno));
+      return -1;
+    }
+  if (WIFSIGNALED(status)) {
+    snprintf(why, whylen, "killed by signal %d (%s)", WTERMSIG(status), strsignal(WTERMSIG(status)));
+    return 128 + WTERMSIG(status);
+  }
+  return WEXITSTATUS(status);
 }
 
 static void run_job(job *j)
@@ -171,27 +245,29 @@ static void run_job(job *j)
     j->skipped = 1;
     return;
   }
-  if (cli_make_dirs(j->dir) != 0) {
-    j->status = -1;
-    return;
-  }
-  char log[4300], out[4300], tmp[4400], hashfile[4300], hash[32];
+  char log[8300], out[8300], tmp[8400], hashfile[8300];
   snprintf(log, sizeof log, "%s.log", j->dir);
   snprintf(out, sizeof out, "%s/solution.json", j->dir);
   snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
+  const int shapes = j->sc->kind == SCENE_SHAPES;
   double t0 = cli_now();
-  int rc = spawn_wait(j->argv, j->sc->kind == SCENE_SHAPES ? tmp : NULL, log);
+  int rc = spawn_wait(j->args.v, shapes ? tmp : NULL, log, j->why, sizeof j->why);
   j->seconds = cli_now() - t0;
-  if (j->sc->kind == SCENE_SHAPES) {
-    if (rc == 0) rename(tmp, out);
-    else unlink(tmp);
+  if (shapes) {
+    if (rc == 0 && rename(tmp, out) != 0) {
+      snprintf(j->why, sizeof j->why, "cannot write '%s': %s", out, strerror(errno));
+      rc = EXIT_IO;
+    }
+    if (rc != 0) unlink(tmp);
   }
-  j->status = rc;
   if (rc == 0) {
     snprintf(hashfile, sizeof hashfile, "%s/.hash", j->dir);
-    snprintf(hash, sizeof hash, "%016llx\n", j->hash);
-    write_text(hashfile, hash);
+    if (write_hash(hashfile, j->hash) != 0) {
+      snprintf(j->why, sizeof j->why, "cannot write '%s': %s", hashfile, strerror(errno));
+      rc = EXIT_IO;
+    }
   }
+  j->status = rc < 0 ? EXIT_IO : rc;
 }
 
 static void show_progress(queue *q)
@@ -225,58 +301,83 @@ static void *worker(void *arg)
   }
 }
 
-static int plot_scene(const char *self, const scene *sc, const char *out)
+/* The picture's command line; its hash, with the curves', decides whether
+ * the picture is current. */
+static void plot_args(argvec *a, const char *self, const scene *sc, const char *out)
 {
-  char *argv[MAX_ARGS];
-  int n = 0;
-  char fig[4200], log[4300];
-  snprintf(fig, sizeof fig, "%s/%s/figure", out, sc->name);
-  snprintf(log, sizeof log, "%s/%s/plot.log", out, sc->name);
-  argv[n++] = (char *)self;
-  argv[n++] = "plot";
-  argv[n++] = "--file";
-  argv[n++] = (char *)main_output(sc);
-  argv[n++] = "--x";
-  argv[n++] = (char *)sc->x;
-  argv[n++] = "--y";
-  argv[n++] = (char *)sc->y;
-  if (sc->title[0]) { argv[n++] = "--title"; argv[n++] = (char *)sc->title; }
-  if (sc->xlim[0]) { argv[n++] = "--xlim"; argv[n++] = (char *)sc->xlim; }
-  if (sc->ylim[0]) { argv[n++] = "--ylim"; argv[n++] = (char *)sc->ylim; }
+  push(a, strdup(self));
+  push(a, strdup("plot"));
+  push(a, strdup("--file"));
+  push(a, strdup(main_output(sc)));
+  push(a, strdup("--x"));
+  push(a, strdup(sc->x));
+  push(a, strdup("--y"));
+  push(a, strdup(sc->y));
+  if (sc->title[0]) { push(a, strdup("--title")); push(a, strdup(sc->title)); }
+  if (sc->xlim[0]) { push(a, strdup("--xlim")); push(a, strdup(sc->xlim)); }
+  if (sc->ylim[0]) { push(a, strdup("--ylim")); push(a, strdup(sc->ylim)); }
+  if (sc->legend[0]) { push(a, strdup("--legend")); push(a, strdup(sc->legend)); }
   for (int k = 0; k < sc->ncurves; k++)
-    if (sc->curves[k].label[0]) { argv[n++] = "--label"; argv[n++] = (char *)sc->curves[k].label; }
-  argv[n++] = "--out";
-  argv[n++] = fig;
-  char dirs[SCENE_MAX_CURVES][4200];
-  for (int k = 0; k < sc->ncurves && n < MAX_ARGS - 1; k++) {
-    snprintf(dirs[k], sizeof dirs[k], "%s/%s/curves/%s", out, sc->name, sc->curves[k].name);
-    argv[n++] = dirs[k];
-  }
-  argv[n] = NULL;
-  return spawn_wait(argv, NULL, log);
+    if (sc->curves[k].label[0]) { push(a, strdup("--label")); push(a, strdup(sc->curves[k].label)); }
+  push(a, strdup("--out"));
+  push(a, str("%s/%s/figure", out, sc->name));
+  for (int k = 0; k < sc->ncurves; k++) push(a, str("%s/%s/curves/%s", out, sc->name, sc->curves[k].name));
 }
 
-static int list_scenes(const char *dir, char paths[][1024], int max)
+static int by_name(const void *a, const void *b)
+{
+  return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* the .ini files of dir, by name */
+static int list_scenes(const char *dir, argvec *paths)
 {
   DIR *d = opendir(dir);
   if (!d) return -1;
-  int n = 0;
   struct dirent *e;
-  while ((e = readdir(d)) && n < max) {
+  while ((e = readdir(d))) {
     size_t l = strlen(e->d_name);
-    if (l > 4 && strcmp(e->d_name + l - 4, ".ini") == 0) snprintf(paths[n++], 1024, "%s/%s", dir, e->d_name);
+    if (l > 4 && strcmp(e->d_name + l - 4, ".ini") == 0) push(paths, str("%s/%s", dir, e->d_name));
   }
   closedir(d);
-  /* a stable order: by name */
-  for (int i = 0; i < n; i++)
-    for (int k = i + 1; k < n; k++)
-      if (strcmp(paths[k], paths[i]) < 0) {
-        char t[1024];
-        memcpy(t, paths[i], 1024);
-        memcpy(paths[i], paths[k], 1024);
-        memcpy(paths[k], t, 1024);
+  qsort(paths->v, (size_t)paths->n, sizeof *paths->v, by_name);
+  return paths->n;
+}
+
+/* The output folder, before any work: writable, one batch at a time
+ * (flock on OUT/.lock, held until exit), every scene's and curve's folder
+ * made, and the temporaries of killed runs removed.  0 or EXIT_IO (said). */
+static int prepare_output(const char *out, const scene *scenes, int nsc, int single_process, int *lock_fd)
+{
+  if (cli_output_dir(CMD, "--out", out, NULL) != 0) return EXIT_IO;
+  char path[8300];
+  snprintf(path, sizeof path, "%s/.lock", out);
+  *lock_fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (*lock_fd < 0) {
+    cli_error(CMD, "--out: cannot write '%s': %s", path, strerror(errno));
+    return EXIT_IO;
+  }
+  if (flock(*lock_fd, LOCK_EX | LOCK_NB) != 0) {
+    cli_error(CMD, "--out: '%s' is in use by another batch (its lock %s is held); wait for it, or give "
+              "another --out", out, path);
+    return EXIT_IO;
+  }
+  for (int k = 0; k < nsc; k++) {
+    snprintf(path, sizeof path, "%s/%s", out, scenes[k].name);
+    for (int c = -1; c < scenes[k].ncurves; c++) {
+      char dir[8400];
+      if (c < 0) snprintf(dir, sizeof dir, "%s", path);
+      else snprintf(dir, sizeof dir, "%s/curves/%s", path, scenes[k].curves[c].name);
+      if (cli_make_dirs(dir) != 0) {
+        cli_error(CMD, "--out: cannot create '%s': %s", dir, strerror(errno));
+        return EXIT_IO;
       }
-  return n;
+      atomic_clean_dir(dir, single_process);
+    }
+    snprintf(path, sizeof path, "%s/%s/curves", out, scenes[k].name);
+    atomic_clean_dir(path, single_process);
+  }
+  return 0;
 }
 
 int cmd_batch(int argc, char **argv)
@@ -289,7 +390,7 @@ int cmd_batch(int argc, char **argv)
   int c, idx;
   opterr = 0;
   optind = 1;
-  while ((c = getopt_long(argc, argv, ":", opts, &idx)) != -1) {
+  while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
     switch (c) {
     case 'o': out = optarg; break;
     case 'j': if (!cli_int(CMD, "--jobs", optarg, 1, 1024, &jobs)) return EXIT_USAGE; break;
@@ -306,36 +407,51 @@ int cmd_batch(int argc, char **argv)
       puts("usage: balloon batch [--out DIR] [--jobs N] [--rtol X] [SCENE.ini...]\n"
            "\n"
            "  SCENE.ini...  scene files [every one in data/scenes/]\n"
-           "  --out DIR     one sub-folder per scene [figures]\n"
+           "  --out DIR     one sub-folder per scene [figures]; one batch at a time per DIR\n"
            "  --jobs N      curves computed at once [the number of cores]\n"
-           "  --rtol X      override every scene's accuracy (e.g. a fast check)");
+           "  --rtol X      override every scene's accuracy (e.g. a fast check)\n"
+           "\n"
+           "exit: 0 all done; 2 a bad scene or option; 3 a curve or picture failed;\n"
+           "      4 an output could not be written (or DIR is in use)");
       return 0;
-    default: cli_bad_option(CMD, c, argv); return EXIT_USAGE;
+    default: cli_bad_option(CMD, c, argv, opts); return EXIT_USAGE;
     }
   }
-  static char paths[MAX_SCENES][1024];
-  int nsc = 0;
+  argvec paths = {0};
   if (optind < argc) {
-    for (int k = optind; k < argc && nsc < MAX_SCENES; k++) snprintf(paths[nsc++], 1024, "%s", argv[k]);
+    for (int k = optind; k < argc; k++) push(&paths, strdup(argv[k]));
   } else {
     const char *dir = access("data/scenes", F_OK) == 0 ? "data/scenes" : BALLOON_SCENES_DIR;
-    nsc = list_scenes(dir, paths, MAX_SCENES);
-    if (nsc <= 0) {
+    if (list_scenes(dir, &paths) <= 0) {
       cli_error(CMD, "no scene files in '%s'", dir);
+      argvec_free(&paths);
       return EXIT_USAGE;
     }
   }
+  const int nsc = paths.n;
   scene *scenes = calloc((size_t)nsc, sizeof *scenes);
+  if (!scenes) oom();
   int njobs = 0;
   for (int k = 0; k < nsc; k++) {
     char err[1400];
-    if (scene_load(paths[k], &scenes[k], err, sizeof err) != 0) {
+    if (scene_load(paths.v[k], &scenes[k], err, sizeof err) != 0) {
       cli_error(CMD, "%s", err);
       free(scenes);
+      argvec_free(&paths);
       return EXIT_USAGE;
     }
+    /* one folder per scene name: two scenes of one name would mix */
+    for (int j = 0; j < k; j++)
+      if (strcmp(scenes[j].name, scenes[k].name) == 0) {
+        cli_error(CMD, "%s and %s are both scene '%s': they would share %s/%s; rename one", scenes[j].path,
+                  scenes[k].path, scenes[k].name, out, scenes[k].name);
+        free(scenes);
+        argvec_free(&paths);
+        return EXIT_USAGE;
+      }
     njobs += scenes[k].ncurves;
   }
+  argvec_free(&paths);
   char self[4096];
   ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
   if (len <= 0) {
@@ -346,6 +462,7 @@ int cmd_batch(int argc, char **argv)
   self[len] = '\0';
 
   queue q = {calloc((size_t)njobs, sizeof(job)), njobs, 0, 0, 0, 0, 1, isatty(2), PTHREAD_MUTEX_INITIALIZER};
+  if (!q.jobs) oom();
 #ifdef BALLOON_HAVE_MPI
   int mpi_on = 0;
   MPI_Initialized(&mpi_on);
@@ -356,6 +473,21 @@ int cmd_batch(int argc, char **argv)
   MPI_Comm_size(MPI_COMM_WORLD, &q.size);
   if (q.rank != 0) q.progress = 0;
 #endif
+  /* rank 0 checks and locks the output (and, alone, may remove every
+   * temporary in it); the others wait for its word */
+  int lock_fd = -1, rc = q.rank == 0 ? prepare_output(out, scenes, nsc, q.size == 1, &lock_fd) : 0;
+#ifdef BALLOON_HAVE_MPI
+  MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#endif
+  if (rc != 0) {
+#ifdef BALLOON_HAVE_MPI
+    if (!mpi_on) MPI_Finalize();
+#endif
+    if (lock_fd >= 0) close(lock_fd);
+    free(q.jobs);
+    free(scenes);
+    return rc;
+  }
   for (int k = 0, j = 0; k < nsc; k++)
     for (int c2 = 0; c2 < scenes[k].ncurves; c2++)
       build_job(&q.jobs[j++], self, &scenes[k], &scenes[k].curves[c2], out, rtol);
@@ -364,20 +496,20 @@ int cmd_batch(int argc, char **argv)
   double t0 = cli_now();
   int nthreads = (int)jobs;
   pthread_t *th = calloc((size_t)nthreads, sizeof *th);
+  if (!th) oom();
   for (int k = 0; k < nthreads; k++) pthread_create(&th[k], NULL, worker, &q);
   for (int k = 0; k < nthreads; k++) pthread_join(th[k], NULL);
   free(th);
 
-  int rc = 0;
 #ifdef BALLOON_HAVE_MPI
   /* gather every job's outcome on rank 0, which draws and writes run.json:
-   * failed or not, skipped or not, and its time (each job is one rank's,
+   * its status, skipped or not, and its time (each job is one rank's,
    * the others contribute zeros) */
   int *mine = calloc((size_t)(2 * njobs), sizeof *mine), *all = calloc((size_t)(2 * njobs), sizeof *all);
   double *secs = calloc((size_t)njobs, sizeof *secs), *secs_all = calloc((size_t)njobs, sizeof *secs_all);
   for (int j = 0; j < njobs; j++)
     if (j % q.size == q.rank) {
-      mine[j] = q.jobs[j].status != 0 ? 1 : 0;
+      mine[j] = q.jobs[j].status;
       mine[njobs + j] = q.jobs[j].skipped;
       secs[j] = q.jobs[j].seconds;
     }
@@ -395,16 +527,19 @@ int cmd_batch(int argc, char **argv)
   free(secs);
   free(secs_all);
 #endif
+  int io_failed = 0, failed_any = 0;
   if (q.rank == 0) {
     for (int k = 0, j = 0; k < nsc; k++) {
       const scene *sc = &scenes[k];
       int failed = 0, redone = 0;
       json_t *curves = json_array();
+      unsigned long long fig_hash = 1469598103934665603ull;
       for (int c2 = 0; c2 < sc->ncurves; c2++, j++) {
         job *jb = &q.jobs[j];
         if (jb->status != 0) {
-          /* name the scene's line and the command's own first words */
-          char logp[4300], first[512] = "";
+          /* name the scene's line, and why: the command's own first words,
+           * or what went wrong around it */
+          char logp[8300], first[512] = "";
           snprintf(logp, sizeof logp, "%s.log", jb->dir);
           FILE *lf = fopen(logp, "r");
           if (lf) {
@@ -412,35 +547,59 @@ int cmd_batch(int argc, char **argv)
             fclose(lf);
             first[strcspn(first, "\n")] = '\0';
           }
-          cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s", sc->path, jb->cv->line,
-                    jb->cv->name, jb->status, first[0] ? ": " : "", first, logp);
+          if (jb->why[0] && !first[0])
+            cli_error(CMD, "%s:%d: [curve %s] failed: %s", sc->path, jb->cv->line, jb->cv->name, jb->why);
+          else
+            cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s", sc->path, jb->cv->line,
+                      jb->cv->name, jb->status, first[0] ? ": " : "", first[0] ? first : jb->why, logp);
           failed = 1;
+          io_failed |= jb->status == EXIT_IO;
         }
         redone |= !jb->skipped;
+        fig_hash = fnv(fig_hash, jb->dir);
+        char hs[32];
+        snprintf(hs, sizeof hs, "%016llx", jb->hash);
+        fig_hash = fnv(fig_hash, hs);
         json_t *o = json_object();
         json_object_set_new(o, "name", json_string(jb->cv->name));
         json_object_set_new(o, "label", json_string(jb->cv->label));
-        char hs[32];
-        snprintf(hs, sizeof hs, "%016llx", jb->hash);
         json_object_set_new(o, "hash", json_string(hs));
+        json_object_set_new(o, "status", json_integer(jb->status));
         json_object_set_new(o, "skipped", json_boolean(jb->skipped));
         json_object_set_new(o, "seconds", json_real(jb->seconds));
         json_object_set_new(o, "rank", json_integer(j % q.size));
         json_t *args = json_array();
-        for (int a = 1; a < jb->argc; a++) json_array_append_new(args, json_string(jb->argv[a]));
+        for (int a = 1; a < jb->args.n; a++) json_array_append_new(args, json_string(jb->args.v[a]));
         json_object_set_new(o, "command", args);
         json_array_append_new(curves, o);
       }
-      char fig[4300];
+      /* the picture is current when its inputs (its command line and every
+       * curve's hash) hash to what was stored when it was drawn */
+      argvec pa = {0};
+      plot_args(&pa, self, sc, out);
+      fig_hash = fnv(fig_hash ^ hash_args(&pa, 1), "figure");
+      char fig[8300], svg[8300], fig_hash_path[8300];
       snprintf(fig, sizeof fig, "%s/%s/figure.png", out, sc->name);
-      if (!failed && (redone || access(fig, F_OK) != 0)) {
-        int prc = plot_scene(self, sc, out);
+      snprintf(svg, sizeof svg, "%s/%s/figure.svg", out, sc->name);
+      snprintf(fig_hash_path, sizeof fig_hash_path, "%s/%s/.figure-hash", out, sc->name);
+      const int current = !redone && access(fig, F_OK) == 0 && access(svg, F_OK) == 0
+                          && has_hash(fig_hash_path, fig_hash);
+      if (!failed && !current) {
+        char log[8300], why[512] = "";
+        snprintf(log, sizeof log, "%s/%s/plot.log", out, sc->name);
+        unlink(fig_hash_path);
+        int prc = spawn_wait(pa.v, "", log, why, sizeof why);
         if (prc != 0) {
-          cli_error(CMD, "%s: the picture failed (exit %d); see %s/%s/plot.log", sc->path, prc, out, sc->name);
+          if (why[0] && prc < 0) cli_error(CMD, "%s: the picture failed: %s", sc->path, why);
+          else cli_error(CMD, "%s: the picture failed (exit %d); see %s", sc->path, prc, log);
           failed = 1;
+          io_failed |= prc == EXIT_IO || prc < 0;
+        } else if (write_hash(fig_hash_path, fig_hash) != 0) {
+          cli_error(CMD, "--out: cannot write '%s': %s", fig_hash_path, strerror(errno));
+          failed = io_failed = 1;
         }
       }
-      if (failed) rc = EXIT_NOSOLVE;
+      argvec_free(&pa);
       json_t *run = json_object();
       json_object_set_new(run, "program", json_string("balloon " BALLOON_VERSION));
       json_object_set_new(run, "scene", json_string(sc->path));
@@ -452,21 +611,27 @@ int cmd_batch(int argc, char **argv)
       if (rtol) json_object_set_new(run, "rtol_override", json_string(rtol));
       json_object_set_new(run, "curves", curves);
       json_object_set_new(run, "ok", json_boolean(!failed));
-      char path[4300];
+      char path[8300];
       snprintf(path, sizeof path, "%s/%s/run.json", out, sc->name);
-      snprintf(fig, sizeof fig, "%s/%s", out, sc->name);
-      cli_make_dirs(fig);
-      report_write_json(path, run);
+      if (report_write_json(path, run) != 0) {
+        cli_error(CMD, "--out: cannot write '%s': %s", path, strerror(errno));
+        failed = io_failed = 1;
+      }
       json_decref(run);
+      failed_any |= failed;
     }
+    rc = io_failed ? EXIT_IO : failed_any ? EXIT_NOSOLVE : 0;
     if (q.progress || rc) fprintf(stderr, "batch: %d scenes, %d curves, %.1f s\n", nsc, njobs, cli_now() - t0);
   }
 #ifdef BALLOON_HAVE_MPI
   MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!mpi_on) MPI_Finalize();
 #endif
-  for (int j = 0; j < njobs; j++)
-    for (int a = 0; a < q.jobs[j].argc; a++) free(q.jobs[j].argv[a]);
+  if (lock_fd >= 0) close(lock_fd);
+  for (int j = 0; j < njobs; j++) {
+    argvec_free(&q.jobs[j].args);
+    free(q.jobs[j].dir);
+  }
   free(q.jobs);
   free(scenes);
   return rc;

@@ -79,7 +79,7 @@ static int parse(int argc, char **argv, request *rq)
   opterr = 0;
   optind = 1;
   int c, idx;
-  while ((c = getopt_long(argc, argv, ":", long_opts, &idx)) != -1) {
+  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
     switch (c) {
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
@@ -118,9 +118,9 @@ static int parse(int argc, char **argv, request *rq)
       if (!cli_int(CMD, "--steps", optarg, 1, 1000000, &rq->steps)) return -1;
       break;
     case O_OUT: rq->out_dir = optarg; break;
-    case O_HELP: usage(stdout); return 1;
+    case O_HELP: case 'h': usage(stdout); return 1;
     default:
-      cli_bad_option(CMD, c, argv);
+      cli_bad_option(CMD, c, argv, long_opts);
       return -1;
     }
   }

@@ -290,7 +290,7 @@ int cmd_plot(int argc, char **argv)
   int nlabels = 0, c, idx;
   opterr = 0;
   optind = 1;
-  while ((c = getopt_long(argc, argv, ":", opts, &idx)) != -1) {
+  while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
     switch (c) {
     case 'x': xs = optarg; break;
     case 'y': ys = optarg; break;
@@ -301,7 +301,7 @@ int cmd_plot(int argc, char **argv)
     case 'X': if (parse_range("--xlim", optarg, &xr) != 0) return EXIT_USAGE; break;
     case 'Y': if (parse_range("--ylim", optarg, &yr) != 0) return EXIT_USAGE; break;
     case 'h': usage(stdout); return 0;
-    default: cli_bad_option(CMD, c, argv); return EXIT_USAGE;
+    default: cli_bad_option(CMD, c, argv, opts); return EXIT_USAGE;
     }
   }
   int ns = argc - optind;

@@ -2,6 +2,7 @@
  * balloon found) as JSON on stdout; errors on stderr with a non-zero exit. */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
+#include <unistd.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,7 +47,12 @@ static void usage(FILE *fp)
         "  --max-growth G    auto's limit on the growth of single shooting [100]\n"
         "output:\n"
         "  --shape FILE      write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)\n"
-        "  --shape-points N  uniform samples in the shape [201]\n", fp);
+        "  --shape-points N  uniform samples in the shape [201]\n"
+        "  --progress        progress of a long search on stderr [when stderr is a terminal]\n"
+        "\n"
+        "exit: 0 a balloon (JSON on stdout); 2 bad input; 3 no balloon, or no convergence\n"
+        "      (said on stderr with the residual reached, nothing on stdout); 4 --shape\n"
+        "      cannot be written\n", fp);
 }
 
 typedef struct {
@@ -60,11 +66,12 @@ typedef struct {
   balloon_shooting shooting;
   long segments;
   double max_growth;
+  int progress;
 } request;
 
 enum {
   O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_ALL, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
-  O_L0_MAX, O_CROSSINGS, O_SHOOTING, O_SEGMENTS, O_MAX_GROWTH, O_HELP
+  O_L0_MAX, O_CROSSINGS, O_SHOOTING, O_SEGMENTS, O_MAX_GROWTH, O_PROGRESS, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -82,6 +89,7 @@ static const struct option long_opts[] = {
   {"shooting", required_argument, NULL, O_SHOOTING},
   {"segments", required_argument, NULL, O_SEGMENTS},
   {"max-growth", required_argument, NULL, O_MAX_GROWTH},
+  {"progress", no_argument, NULL, O_PROGRESS},
   {"help", no_argument, NULL, O_HELP},
   {"scene", required_argument, NULL, 1},
   {"curve", required_argument, NULL, 1},
@@ -97,10 +105,11 @@ static int parse(int argc, char **argv, request *rq)
   rq->crossings = -1;
   rq->segments = 0;
   rq->max_growth = 100.0;
+  rq->progress = isatty(2);
   opterr = 0;
   optind = 1;
   int c, idx;
-  while ((c = getopt_long(argc, argv, ":", long_opts, &idx)) != -1) {
+  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
     switch (c) {
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
@@ -112,6 +121,7 @@ static int parse(int argc, char **argv, request *rq)
       if (!cli_positive(CMD, "--l0-max", optarg, &rq->l0_max)) return -1;
       break;
     case O_ALL: rq->all = 1; break;
+    case O_PROGRESS: rq->progress = 1; break;
     case O_CROSSINGS:
       if (!cli_int(CMD, "--crossings", optarg, 0, 1000, &rq->crossings)) return -1;
       break;
@@ -135,11 +145,11 @@ static int parse(int argc, char **argv, request *rq)
     case O_SHAPE_POINTS:
       if (!cli_int(CMD, "--shape-points", optarg, 2, 1000000, &rq->shape_points)) return -1;
       break;
-    case O_HELP:
+    case O_HELP: case 'h':
       usage(stdout);
       return 1;
     default:
-      cli_bad_option(CMD, c, argv);
+      cli_bad_option(CMD, c, argv, long_opts);
       return -1;
     }
   }
@@ -164,6 +174,14 @@ static int parse(int argc, char **argv, request *rq)
   }
   if (rq->crossings >= 0 && !rq->t.has_pe) {
     cli_error(CMD, "--crossings picks a family among the balloons of one eyelet tension: it needs --pe");
+    return -1;
+  }
+  if (rq->l0_max > 0.0 && !rq->t.has_pe) {
+    cli_error(CMD, "--l0-max bounds the scan over one eyelet tension: it needs --pe");
+    return -1;
+  }
+  if (rq->all && rq->t.has_delta0_guess) {
+    cli_error(CMD, "--delta0-guess picks one balloon and --all lists every one: give only one of them");
     return -1;
   }
   if (rq->t.has_delta0_guess && !rq->t.has_pe) {
@@ -203,6 +221,16 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
       cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->t.pe,
                 rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
     break;
+  case BALLOON_EIMPOSSIBLE:
+    cli_error(CMD, "no balloon: with p_e = %.6g the tension would vanish before the string reaches the rotating "
+              "eyelet (the first integral needs p_e >= %.6g at eyelet radius %g)", rq->t.pe,
+              balloon_model_pe_min(m), m->eyelet_radius);
+    break;
+  case BALLOON_ETOOMANY:
+    cli_error(CMD, "no search: a balloon with p_e = %.6g and h = %g would cross the axis at least %.0f times; the "
+              "angle scan follows at most %d", rq->t.pe, m->h, balloon_model_crossings_min(m, rq->t.pe),
+              BALLOON_MAX_CROSSINGS);
+    break;
   case BALLOON_ENOCONV:
     cli_error(CMD, "no convergence: Newton's method stopped with residual %.3e after %d iterations",
               sol->residual, sol->newton_iterations);
@@ -220,6 +248,58 @@ static void shape_name(const char *path, int k, char *out, size_t len)
     snprintf(out, len, "%.*s-%d%s", (int)(dot - path), path, k, dot);
   else
     snprintf(out, len, "%s-%d", path, k);
+}
+
+/* One Newton step at x with the solver's tolerances: x += −J⁻¹R in the
+ * unknowns fix leaves free (Gaussian elimination, partial pivoting). */
+static int newton_step(balloon_solver *s, balloon_fix fix, balloon_shot *x)
+{
+  double R[3], J[3][4];
+  if (balloon_residual(s, x, R, J) != BALLOON_OK) return -1;
+  const balloon_model *m = balloon_solver_model(s);
+  int eq[3], n = balloon_residual_components(m, eq), cols[3], nc = 0;
+  if (fix == BALLOON_FIX_L0) cols[nc++] = BALLOON_U_PE;
+  cols[nc++] = BALLOON_U_ALPHA;
+  if (!balloon_model_planar(m)) cols[nc++] = BALLOON_U_BETA;
+  if (fix == BALLOON_FIX_PE) cols[nc++] = BALLOON_U_L0;
+  if (nc != n) return -1;
+  double A[3][4];
+  for (int i = 0; i < n; i++) {
+    for (int j = 0; j < n; j++) A[i][j] = J[i][cols[j]];
+    A[i][n] = -R[i];
+  }
+  for (int c = 0; c < n; c++) {
+    int piv = c;
+    for (int i = c + 1; i < n; i++)
+      if (fabs(A[i][c]) > fabs(A[piv][c])) piv = i;
+    if (!(fabs(A[piv][c]) > 0.0)) return -1;
+    for (int j = 0; j <= n; j++) {
+      double t = A[c][j];
+      A[c][j] = A[piv][j];
+      A[piv][j] = t;
+    }
+    for (int i = c + 1; i < n; i++) {
+      double f = A[i][c] / A[c][c];
+      for (int j = c; j <= n; j++) A[i][j] -= f * A[c][j];
+    }
+  }
+  double d[3];
+  for (int i = n - 1; i >= 0; i--) {
+    d[i] = A[i][n];
+    for (int j = i + 1; j < n; j++) d[i] -= A[i][j] * d[j];
+    d[i] /= A[i][i];
+  }
+  double *u[4] = {&x->pe, &x->alpha, &x->beta, &x->l0};
+  for (int j = 0; j < n; j++) *u[cols[j]] += d[j];
+  return 0;
+}
+
+/* progress of a long search: one line on stderr, rewritten, then erased */
+static void show_progress(void *ctx, const char *stage, double fraction)
+{
+  (void)ctx;
+  if (fraction < 0.0) fprintf(stderr, "\r\033[K");
+  else fprintf(stderr, "\rsolve: %s %3.0f%%\033[K", stage, 100.0 * fraction);
 }
 
 static int run(int argc, char **argv);
@@ -242,8 +322,11 @@ static int run(int argc, char **argv)
     }
   }
 
+  /* the output can be written: found now, not after the solve */
+  if (rq.shape_path && cli_output_file(CMD, "--shape", rq.shape_path) != 0) return EXIT_IO;
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
+  if (rq.progress) balloon_solver_set_progress(s, show_progress, NULL);
   balloon_solver_set_shooting(s, rq.shooting, (int)rq.segments, rq.max_growth);
   if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
   const balloon_model *m = balloon_solver_model(s);
@@ -300,6 +383,8 @@ static int run(int argc, char **argv)
     }
   }
   double seconds = cli_now() - t0;
+  if (rq.progress) show_progress(NULL, "", -1.0);
+  balloon_solver_set_progress(s, NULL, NULL);
   if (st != BALLOON_OK) {
     explain(&rq, st, &list[0]);
     balloon_solver_free(s);
@@ -316,6 +401,9 @@ static int run(int argc, char **argv)
   for (int k = 0; k < nsol; k++) {
     balloon_solution x = list[k];
     if (balloon_solver_newton(s, fix, &x) == BALLOON_OK) {
+      /* already within the tight tolerance, Newton did not move: the first
+       * Newton step there is then the estimate */
+      if (x.newton_iterations == 0 && newton_step(s, fix, &x.shot) != 0) continue;
       balloon_shot_canonical(m, &x.shot);
       tight[k] = x.shot;
       have_tight[k] = 1;
@@ -345,14 +433,24 @@ static int run(int argc, char **argv)
       break;
     }
     json_t *j = report_solution(m, &list[k], &prof, &meta);
+    if (prof.outside_model)
+      cli_error(CMD, "warning: %s outside the model's range 1 < λ <= 3 (λ_e = %.6g, least stretch %.6g): "
+                "an extrapolation", rq.all ? "a balloon is" : "the balloon is", prof.lambda_e, prof.lambda_min);
     json_t *err = json_object();
     if (have_tight[k]) {
+      /* the change when re-converged at rtol/100; never below the value's
+       * own round-off (an exact 0 would be no estimate: it means Newton
+       * found nothing to move at the tighter tolerance) */
       const balloon_shot *a = &list[k].shot, *b = &tight[k];
-      json_object_set_new(err, "pe", json_real(fabs(a->pe - b->pe)));
-      json_object_set_new(err, "l0", json_real(fabs(a->l0 - b->l0)));
-      json_object_set_new(err, "delta0", json_real(fabs(balloon_delta0_of_l0(m, a->l0) - balloon_delta0_of_l0(m, b->l0))));
-      json_object_set_new(err, "alpha", json_real(fabs(a->alpha - b->alpha)));
-      json_object_set_new(err, "beta", json_real(fabs(a->beta - b->beta)));
+      const double da = balloon_delta0_of_l0(m, a->l0), db = balloon_delta0_of_l0(m, b->l0);
+      const double eps = 2.220446049250313e-16;
+      json_object_set_new(err, "pe", json_real(fmax(fabs(a->pe - b->pe), eps * fabs(a->pe))));
+      json_object_set_new(err, "l0", json_real(fmax(fabs(a->l0 - b->l0), eps * fabs(a->l0))));
+      json_object_set_new(err, "delta0", json_real(fmax(fabs(da - db), eps * fmax(fabs(da), m->h / a->l0))));
+      json_object_set_new(err, "alpha", json_real(fmax(fabs(a->alpha - b->alpha), eps * fmax(1.0, fabs(a->alpha)))));
+      /* planar, β ≡ 0 by symmetry: exactly */
+      json_object_set_new(err, "beta", json_real(balloon_model_planar(m) ? 0.0
+                                                 : fmax(fabs(a->beta - b->beta), eps * fmax(1.0, fabs(a->beta)))));
     }
     json_object_set_new(j, "error_estimate", err);
     if (rq.all) json_array_append_new(out, j);

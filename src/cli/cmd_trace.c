@@ -127,7 +127,7 @@ static int parse(int argc, char **argv, request *rq)
   opterr = 0;
   optind = 1;
   int c, idx;
-  while ((c = getopt_long(argc, argv, ":", long_opts, &idx)) != -1) {
+  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
     switch (c) {
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
@@ -183,11 +183,11 @@ static int parse(int argc, char **argv, request *rq)
     case O_THREADS:
       if (!cli_int(CMD, "--threads", optarg, 1, 64, &rq->threads)) return -1;
       break;
-    case O_HELP:
+    case O_HELP: case 'h':
       usage(stdout);
       return 1;
     default:
-      cli_bad_option(CMD, c, argv);
+      cli_bad_option(CMD, c, argv, long_opts);
       return -1;
     }
   }
@@ -472,7 +472,7 @@ static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, i
   if ((a->det > 0.0) != (b->det > 0.0)) {
     cont_located loc;
     if (cont_locate(t->trf, a, b, cont_test_branch, NULL, tol, &loc) == CONT_OK) {
-      add_special(t->log, t->fine, t->rq, "branch_point", "", &loc, -1, branch);
+      add_special(t->log, t->fine, t->rq, "branch_point", t->rq->param_name, &loc, -1, branch);
       if (bps && *bp_count < max_bps) bps[(*bp_count)++] = loc;
     }
   }
@@ -535,7 +535,7 @@ static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_locate
     const cont_point *rowp = done ? &end : &b;
     const double *normal = done || fabs(rowp->t[t->k_param]) >= 0.1 ? ek : rowp->t;
     if (add_row(t->log, t->curve, rowp, branch, normal) != BALLOON_OK) return END_STUCK;
-    progress(t, &b, done);
+    progress(t, rowp, done);
     if (done) return END_TARGET;
     if (balloon_model_eyelet_stretch(m, b.u[at.pe]) > 30.0) return END_RUNAWAY;
     if (branch > 0 && (b.u[t->k_param] < t->lo || b.u[t->k_param] > t->hi)) return END_LEFT;
@@ -550,7 +550,8 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   if (atomic_open(&af, path) != 0) return -1;
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   FILE *fp = af.fp;
-  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error");
+  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"
+          "lambda_min,delta1");
   if (at.q >= 0) fprintf(fp, ",%s", rq->param_name);
   fputc('\n', fp);
   for (size_t i = 0; i < log->n; i++) {
@@ -565,11 +566,30 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
      * to the asymptote), at most 11 rtol on the drag curve (accuracy.md);
      * solve measures its own, a trace would pay a shot or two per row;
      * a row refined at --rtol (--path-rtol) adds its last correction */
-    fprintf(fp, ",%.3e", 100.0 * rq->c.rtol * fabs(r->u[at.pe]) + r->pe_correction);
+    fprintf(fp, ",%.17g,%.17g,%.17g", 100.0 * rq->c.rtol * fabs(r->u[at.pe]) + r->pe_correction,
+            r->prof.lambda_min, r->prof.delta1);
     if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
     fputc('\n', fp);
   }
   return atomic_commit(&af) == 0 ? 0 : -1;
+}
+
+/* What the trace found, on stdout: where it went and every special point. */
+static void summary(const request *rq, const trace_log *log, const char *end, double reached, double seconds)
+{
+  size_t nsp = json_array_size(log->special);
+  printf("trace: %zu points, %s from %.6g to %.6g (%s), %zu special points, %.2f s; in %s/\n", log->n,
+         rq->param_name, rq->from, reached, end, nsp, seconds, rq->out_dir);
+  size_t i;
+  json_t *o;
+  json_array_foreach(log->special, i, o) {
+    printf("  %-12s in %-13s delta0 = %-12.8g pe = %-12.8g", json_string_value(json_object_get(o, "type")),
+           json_string_value(json_object_get(o, "parameter")), json_number_value(json_object_get(o, "delta0")),
+           json_number_value(json_object_get(o, "pe")));
+    json_t *q = json_object_get(o, rq->param_name);
+    if (rq->kind == P_MODEL && json_is_number(q)) printf(" %s = %.8g", rq->param_name, json_number_value(q));
+    printf("  (error %.2g)\n", json_number_value(json_object_get(o, "error")));
+  }
 }
 
 /* The path's solver, curve and tracer, and the fine side's when they are
@@ -598,10 +618,9 @@ static int run(int argc, char **argv)
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  if (cli_make_dirs(rq.out_dir) != 0) {
-    cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
-    return EXIT_IO;
-  }
+  /* the output can be written: found now, not after the curve */
+  static const char *const outputs[] = {"branch.csv", "special.json", "run.json", NULL};
+  if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   /* A loose path must still follow the curve; where it did not, some row
    * cannot be corrected onto the tight curve (on a flat stretch it can
    * wander past a fold), and the curve is traced again at --rtol
@@ -746,8 +765,24 @@ static int trace_once(request rq, int *path_lost)
   }
 
   const double t_rows = cli_now();
+  /* how the main branch ended: whether the curve is whole */
+  /* the main branch's last row (the tracer's own last point may lie past
+   * the target, which the last row was corrected back onto) */
+  double h = m->h;
+  double reached = last.u[t.k_param];
+  for (size_t i = log.n; i-- > 0;)
+    if (log.rows[i].branch == 0) {
+      reached = log.rows[i].u[t.k_param];
+      break;
+    }
+  if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
+  static const char *const end_names[] = {"target", "max-points", "runaway", "stuck", "left", "edge"};
+  const int complete = end == END_TARGET || end == END_LEFT || end == END_RUNAWAY || end == END_EDGE;
   json_t *meta = json_object();
   json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
+  json_object_set_new(meta, "complete", json_boolean(complete));
+  json_object_set_new(meta, "end", json_string(end_names[end]));
+  json_object_set_new(meta, "reached", json_real(reached));
   json_object_set_new(meta, "param", json_string(rq.param_name));
   json_object_set_new(meta, "from", json_real(rq.from));
   json_object_set_new(meta, "to", json_real(rq.to));
@@ -787,17 +822,7 @@ static int trace_once(request rq, int *path_lost)
   json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq.c.method)));
   json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq.c.clock)));
   json_object_set_new(meta, "shooting", json_string("single"));   /* the continuation shoots once over the string */
-  json_t *par = json_object();
-  json_object_set_new(par, "gamma", json_real(rq.c.model.gamma));
-  json_object_set_new(par, "h", json_real(rq.c.model.h));
-  json_object_set_new(par, "dn", json_real(rq.c.model.dn));
-  json_object_set_new(par, "b", json_real(rq.c.model.b));
-  if (rq.c.model.lambda_mode == BALLOON_LAMBDA_EYELET)
-    json_object_set_new(par, "Lambda", json_string("eyelet"));
-  else
-    json_object_set_new(par, "Lambda", json_real(rq.c.model.Lambda));
-  json_object_set_new(par, "eyelet_radius", json_real(rq.c.model.eyelet_radius));
-  json_object_set_new(meta, "parameters", par);
+  json_object_set_new(meta, "parameters", report_parameters(&rq.c.model));
 
   char path[4200];
   snprintf(path, sizeof path, "%s/branch.csv", rq.out_dir);
@@ -817,14 +842,14 @@ static int trace_once(request rq, int *path_lost)
   }
   json_decref(meta);
 
-  double h = m->h;
-  double reached = last.u[t.k_param];
-  if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
   if (rc == 0) switch (end) {
   case END_TARGET: case END_LEFT: break;
   case END_POINTS:
-    cli_error(CMD, "stopped after --max-points %ld at %s = %.6g, before %s = %.6g", rq.max_points,
-              rq.param_name, reached, rq.param_name, rq.to);
+    /* a partial curve: written, but not the whole of what was asked */
+    cli_error(CMD, "incomplete: stopped after --max-points %ld at %s = %.6g, before %s = %.6g (run.json: "
+              "complete false); raise --max-points or --h-max", rq.max_points, rq.param_name, reached,
+              rq.param_name, rq.to);
+    rc = EXIT_PARTIAL;
     break;
   case END_RUNAWAY:
     /* a real end of the branch (its tension grows without bound), not a
@@ -846,6 +871,7 @@ static int trace_once(request rq, int *path_lost)
     rc = EXIT_NOSOLVE;
     break;
   }
+  if (rc == 0 || rc == EXIT_PARTIAL || rc == EXIT_NOSOLVE) summary(&rq, &log, end_names[end], reached, cli_now() - t0);
 done:
   json_decref(log.special);
   free(log.rows);

@@ -65,8 +65,26 @@ int main(int argc, char **argv)
     return 0;
   }
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
+    /* `balloon help COMMAND` is `balloon COMMAND --help` */
+    if (argc >= 3 && strcmp(cmd, "help") == 0) {
+      static const char *const known[] = {"solve", "trace", "folds", "plot", "batch", NULL};
+      for (int k = 0; known[k]; k++)
+        if (strcmp(argv[2], known[k]) == 0) {
+          char *v[] = {argv[2], "--help", NULL};
+          return main(3, (char *[]){argv[0], v[0], v[1], NULL});
+        }
+      fprintf(stderr, "balloon help: unknown command '%s'\n", argv[2]);
+      usage(stderr);
+      return EXIT_USAGE;
+    }
     usage(stdout);
     return 0;
+  }
+  static const char *const commands[] = {"solve", "trace", "folds", "plot", "batch", "version", "help", NULL};
+  const char *near = cli_suggest(cmd, commands);
+  if (near) {
+    fprintf(stderr, "balloon: unknown command '%s' (did you mean '%s'?)\n", cmd, near);
+    return EXIT_USAGE;
   }
   fprintf(stderr, "balloon: unknown command '%s'\n", cmd);
   usage(stderr);

@@ -3,17 +3,21 @@
 #include "options.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
+#include <libgen.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <stddef.h>
 #include <string.h>
+
+#include "atomic.h"
 
 static char *capture;
 static size_t capture_len;
@@ -90,6 +94,15 @@ int cli_model_option(const char *cmd, const char *name, const char *value, ballo
       m->lambda_mode = BALLOON_LAMBDA_EYELET;
       return 1;
     }
+    char *end;
+    strtod(value, &end);
+    if (end == value || *end) {
+      static const char *const words[] = {"eyelet", NULL};
+      const char *near = cli_suggest(value, words);
+      cli_error(cmd, "--Lambda: expected 'eyelet' or a number >= 1, got '%s'%s", value,
+                near ? " (did you mean 'eyelet'?)" : "");
+      return -1;
+    }
     if (!cli_number(cmd, "--Lambda", value, &v)) return -1;
     if (!(v >= 1.0)) {
       cli_error(cmd, "--Lambda: must be 'eyelet' or a number >= 1, got '%s'", value);
@@ -104,7 +117,7 @@ int cli_model_option(const char *cmd, const char *name, const char *value, ballo
     else if (strcmp(value, "planar") == 0) m->kind = BALLOON_KIND_PLANAR;
     else if (strcmp(value, "drag") == 0) m->kind = BALLOON_KIND_DRAG;
     else {
-      cli_error(cmd, "--model: expected auto, planar or drag, got '%s'", value);
+      cli_bad_choice(cmd, "--model", value, (const char *const[]){"auto", "planar", "drag", NULL});
       return -1;
     }
     return 1;
@@ -135,12 +148,26 @@ int cli_model_option(const char *cmd, const char *name, const char *value, ballo
   return 0;
 }
 
-void cli_bad_option(const char *cmd, int c, char **argv)
+void cli_bad_option(const char *cmd, int c, char **argv, const struct option *opts)
 {
-  if (c == ':')
-    cli_error(cmd, "%s: needs a value", argv[optind - 1]);
+  const char *arg = argv[optind - 1];
+  if (c == ':') {
+    cli_error(cmd, "%s: needs a value", arg);
+    return;
+  }
+  /* the nearest long option, for a slip of the finger */
+  const char *names[128];
+  int n = 0;
+  for (; opts && opts->name && n < 127; opts++) names[n++] = opts->name;
+  names[n] = NULL;
+  char word[64];
+  snprintf(word, sizeof word, "%s", arg + strspn(arg, "-"));
+  word[strcspn(word, "=")] = '\0';
+  const char *near = n ? cli_suggest(word, names) : NULL;
+  if (near)
+    cli_error(cmd, "unknown option '%s' (did you mean --%s? see 'balloon %s --help')", arg, near, cmd);
   else
-    cli_error(cmd, "unknown option '%s' (see 'balloon %s --help')", argv[optind - 1], cmd);
+    cli_error(cmd, "unknown option '%s' (see 'balloon %s --help')", arg, cmd);
 }
 
 int cli_no_operands(const char *cmd, int argc, char **argv)
@@ -192,4 +219,111 @@ int cli_target_option(const char *cmd, const char *name, const char *value, cli_
     return 0;
   }
   return 1;
+}
+
+/* write a probe file in dir: 0, or the errno why not */
+static int probe_dir(const char *dir)
+{
+  char probe[4300];
+  snprintf(probe, sizeof probe, "%s/.balloon-probe.%ld", dir, (long)getpid());
+  int fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0) return errno;
+  close(fd);
+  unlink(probe);
+  return 0;
+}
+
+static int check_target(const char *cmd, const char *opt, const char *path)
+{
+  struct stat st;
+  if (stat(path, &st) == 0 ? !S_ISREG(st.st_mode) : lstat(path, &st) == 0) {
+    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, atomic_strerror(ATOMIC_ENOTREG));
+    return -1;
+  }
+  return 0;
+}
+
+int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char *const *names)
+{
+  if (cli_make_dirs(dir) != 0) {
+    cli_error(cmd, "%s: cannot create '%s': %s", opt, dir, strerror(errno));
+    return -1;
+  }
+  int err = probe_dir(dir);
+  if (err) {
+    cli_error(cmd, "%s: cannot write in '%s': %s", opt, dir, strerror(err));
+    return -1;
+  }
+  atomic_clean_dir(dir, 0);
+  for (; names && *names; names++) {
+    char path[4300];
+    snprintf(path, sizeof path, "%s/%s", dir, *names);
+    if (check_target(cmd, opt, path) != 0) return -1;
+  }
+  return 0;
+}
+
+int cli_output_file(const char *cmd, const char *opt, const char *path)
+{
+  if (check_target(cmd, opt, path) != 0) return -1;
+  char copy[4300];
+  snprintf(copy, sizeof copy, "%s", path);
+  const char *dir = dirname(copy);
+  struct stat st;
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, stat(dir, &st) != 0 ? strerror(errno) : strerror(ENOTDIR));
+    return -1;
+  }
+  int err = probe_dir(dir);
+  if (err) {
+    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, strerror(err));
+    return -1;
+  }
+  atomic_clean_dir(dir, 0);
+  return 0;
+}
+
+static size_t edit_distance(const char *a, const char *b)
+{
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > 60 || lb > 60) return 99;
+  size_t d[61][61];
+  for (size_t i = 0; i <= la; i++) d[i][0] = i;
+  for (size_t j = 0; j <= lb; j++) d[0][j] = j;
+  for (size_t i = 1; i <= la; i++)
+    for (size_t j = 1; j <= lb; j++) {
+      size_t sub = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+      size_t del = d[i - 1][j] + 1, ins = d[i][j - 1] + 1;
+      d[i][j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+    }
+  return d[la][lb];
+}
+
+const char *cli_suggest(const char *word, const char *const *words)
+{
+  const char *best = NULL;
+  size_t bd = 3, n = strlen(word);
+  for (; *words; words++) {
+    size_t d = edit_distance(word, *words);
+    if (n >= 3 && strncmp(word, *words, n) == 0) d = 1;   /* a prefix */
+    if (d < bd) {
+      bd = d;
+      best = *words;
+    }
+  }
+  return best;
+}
+
+void cli_bad_choice(const char *cmd, const char *opt, const char *value, const char *const *choices)
+{
+  char list[512];
+  size_t n = 0;
+  int count = 0;
+  while (choices[count]) count++;
+  list[0] = '\0';
+  for (int k = 0; k < count && n < sizeof list; k++)
+    n += (size_t)snprintf(list + n, sizeof list - n, "%s%s", k == 0 ? "" : k == count - 1 ? " or " : ", ", choices[k]);
+  const char *near = cli_suggest(value, choices);
+  if (near) cli_error(cmd, "%s: expected %s, got '%s' (did you mean '%s'?)", opt, list, value, near);
+  else cli_error(cmd, "%s: expected %s, got '%s'", opt, list, value);
 }

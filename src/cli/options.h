@@ -34,8 +34,13 @@ int cli_target_option(const char *cmd, const char *name, const char *value, cli_
 /* Parse an integer in [lo, hi]. */
 bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
-/* getopt_long's ':' (a value is missing) or '?' (unknown option): say so. */
-void cli_bad_option(const char *cmd, int c, char **argv);
+/* getopt_long's ':' (a value is missing) or '?' (unknown option): say so,
+ * with the nearest of opts' long names when there is one near. */
+struct option;
+void cli_bad_option(const char *cmd, int c, char **argv, const struct option *opts);
+
+/* "OPT: expected a, b or c, got 'x'", with the nearest choice if one is near. */
+void cli_bad_choice(const char *cmd, const char *opt, const char *value, const char *const *choices);
 
 /* 0 when getopt left no operands, else print the first and return −1. */
 int cli_no_operands(const char *cmd, int argc, char **argv);
@@ -43,11 +48,27 @@ int cli_no_operands(const char *cmd, int argc, char **argv);
 /* mkdir -p: 0, or −1 with errno set. */
 int cli_make_dirs(const char *dir);
 
+/* An output folder, checked before any work: made if missing, written to
+ * (a probe file, so a read-only file system or a file in the way is found
+ * now, not after the computation), stale temporaries of killed runs
+ * removed, and each of the NULL-terminated names it will hold (may be
+ * NULL) a regular file or absent.  0, or −1 with one line said naming opt,
+ * the path and the reason. */
+int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char *const *names);
+
+/* An output file, likewise: its folder writable, the path a regular file or
+ * absent.  0 or −1 (said). */
+int cli_output_file(const char *cmd, const char *opt, const char *path);
+
+/* The nearest of the NULL-terminated words to word (at most two edits
+ * away, or a prefix), or NULL: for "did you mean ...?". */
+const char *cli_suggest(const char *word, const char *const *words);
+
 /* Monotonic wall time in seconds. */
 double cli_now(void);
 
 /* Exit codes of the balloon program. */
-enum { EXIT_USAGE = 2, EXIT_NOSOLVE = 3, EXIT_IO = 4 };
+enum { EXIT_USAGE = 2, EXIT_NOSOLVE = 3, EXIT_IO = 4, EXIT_PARTIAL = 5 };
 
 #endif
 

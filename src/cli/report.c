@@ -62,16 +62,7 @@ json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
   json_object_set_new(j, "model", json_string(planar ? "planar" : "drag"));
   json_object_set_new(j, "outside_model_range", json_boolean(pr->outside_model));
 
-  json_t *par = json_object();
-  json_object_set_new(par, "gamma", json_real(m->gamma));
-  json_object_set_new(par, "h", json_real(m->h));
-  json_object_set_new(par, "dn", json_real(m->dn));
-  json_object_set_new(par, "b", json_real(m->b));
-  if (m->lambda_mode == BALLOON_LAMBDA_EYELET)
-    json_object_set_new(par, "Lambda", json_string("eyelet"));
-  else
-    json_object_set_new(par, "Lambda", json_real(m->Lambda));
-  json_object_set_new(j, "parameters", par);
+  json_object_set_new(j, "parameters", report_parameters(m));
 
   json_t *sh = json_object();
   json_object_set_new(sh, "method", json_string(sol->segments > 1 ? "multiple" : "single"));
@@ -96,6 +87,21 @@ json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
   json_object_set_new(cost, "seconds", json_real(meta->seconds));
   json_object_set_new(j, "cost", cost);
   return j;
+}
+
+json_t *report_parameters(const balloon_model *m)
+{
+  json_t *par = json_object();
+  json_object_set_new(par, "gamma", json_real(m->gamma));
+  json_object_set_new(par, "h", json_real(m->h));
+  json_object_set_new(par, "dn", json_real(m->dn));
+  json_object_set_new(par, "b", json_real(m->b));
+  if (m->lambda_mode == BALLOON_LAMBDA_EYELET)
+    json_object_set_new(par, "Lambda", json_string("eyelet"));
+  else
+    json_object_set_new(par, "Lambda", json_real(m->Lambda));
+  json_object_set_new(par, "eyelet_radius", json_real(m->eyelet_radius));
+  return par;
 }
 
 static int get_number(json_t *obj, const char *key, double *out)

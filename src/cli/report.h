@@ -22,6 +22,11 @@ typedef struct {
 int report_profile(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
                    int points, const char *shape_path, balloon_profile *out);
 
+/* The model's parameters as a JSON object (gamma, h, dn, b, Lambda —
+ * "eyelet" or a number — and eyelet_radius), as solve, trace and folds
+ * record them. */
+json_t *report_parameters(const balloon_model *m);
+
 json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
                         const balloon_profile *pr, const report_meta *meta);
 

@@ -1,7 +1,17 @@
-/* scene.c — reading scene files with inih (see scene.h). */
+/* scene.c — reading scene files with inih (see scene.h).
+ *
+ * inih parses; a reader of ours feeds it one whole line at a time, so it
+ * knows every line's number, hashes the bytes, refuses a line too long for
+ * inih's buffer instead of letting inih split it, and checks each
+ * [SECTION] header as it passes (an empty unknown section is still an
+ * error).  It hands inih each header as "[#K]", K the header's index, so
+ * a curve name of any length survives inih's fixed section buffer. */
 #define _POSIX_C_SOURCE 200809L
 #include "scene.h"
 
+#include <ctype.h>
+#include <errno.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,19 +21,46 @@
 #include "common.h"
 #include "options.h"
 
+enum { MAX_LINE = 65536, MAX_SECTIONS = 256 };
+
+typedef struct {
+  char name[160];          /* as written between the brackets, trimmed */
+  int line;
+} section;
+
 typedef struct {
   scene *sc;
-  char msg[256];
-  char bad_section[72];    /* an unknown section, to be named at its header's line */
+  FILE *fp;
+  char *buf;
+  size_t cap;
+  int lineno;              /* of the line last handed to inih */
+  unsigned long long hash;
+  section sections[MAX_SECTIONS];
+  int nsections;
+  int scene_lines[8];      /* where [scene]'s keys stood, for repeats */
+  char msg[1400];          /* the first error, ours or the handler's */
+  int msg_line;
 } loader;
 
 static const char *const model_keys[] = {"gamma", "h", "dn", "b", "Lambda", "model", "eyelet-radius", NULL};
 static const char *const accuracy_keys[] = {"rtol", "atol", "method", "accuracy", "integrator", "clock", NULL};
 static const char *const trace_keys[] = {"param", "from", "to", "delta0", "l0", "pe", "delta0-guess",
                                          "start-pe", "switch", "max-points", "h0", "h-min", "h-max", NULL};
-static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-delta0", "steps", NULL};
+static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-delta0", "start-pe",
+                                         "delta0-guess", "steps", NULL};
 static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", "l0-max", "shape-points",
                                           "crossings", NULL};
+static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", NULL};
+static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
+                                            "outside", "none", NULL};
+
+/* The columns each kind's curves write (plus, for trace and folds, the
+ * continued model parameter, which every curve must then have). */
+static const char *const branch_columns[] = {"branch", "delta0", "pe", "lambda_e", "l0", "l1", "alpha", "beta",
+                                             "r_max", "lambda_max", "axis_crossings", "newton_iterations",
+                                             "pe_error", "lambda_min", "delta1", NULL};
+static const char *const folds_columns[] = {"delta0", "pe", "lambda_e", "l0", "alpha", "beta", "error", NULL};
+static const char *const shape_columns[] = {"s", "x", "y", "z", "r", "lambda", "p", NULL};
 
 static int member(const char *key, const char *const *set)
 {
@@ -32,97 +69,227 @@ static int member(const char *key, const char *const *set)
   return 0;
 }
 
+static int index_of(const char *key, const char *const *set)
+{
+  for (int k = 0; set[k]; k++)
+    if (strcmp(key, set[k]) == 0) return k;
+  return -1;
+}
+
 static int is_model_or_accuracy_key(const char *key)
 {
   return member(key, model_keys) || member(key, accuracy_keys);
 }
 
-static int add(scene_kv *kv, int *n, const char *key, const char *value)
+int scene_plain_name(const char *s)
 {
-  if (*n >= SCENE_MAX_KEYS) return -1;
-  snprintf(kv[*n].key, sizeof kv[*n].key, "%s", key);
-  snprintf(kv[*n].value, sizeof kv[*n].value, "%s", value);
-  (*n)++;
+  if (!s[0] || strcmp(s, ".") == 0 || strcmp(s, "..") == 0) return 0;
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++)
+    if (*p == '/' || *p < 0x20 || *p == 0x7f) return 0;
+  return 1;
+}
+
+static int fail(loader *L, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail(loader *L, int line, const char *fmt, ...)
+{
+  if (L->msg[0]) return 0;                 /* the first error is the one told */
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(L->msg, sizeof L->msg, fmt, ap);
+  va_end(ap);
+  L->msg_line = line;
   return 0;
 }
 
-static int handler(void *user, const char *section, const char *key, const char *value)
+/* text into a fixed field, or an error: nothing is cut short */
+static int keep(loader *L, char *dst, size_t cap, const char *value, const char *what)
+{
+  if (strlen(value) >= cap) {
+    char n[32];
+    snprintf(n, sizeof n, "%zu", cap - 1);
+    return fail(L, L->lineno, "%s is longer than %s characters", what, n);
+  }
+  memcpy(dst, value, strlen(value) + 1);
+  return 1;
+}
+
+static char *trim(char *s)
+{
+  while (isspace((unsigned char)*s)) s++;
+  char *e = s + strlen(s);
+  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
+  return s;
+}
+
+/* inih's reader: one whole line into str (num bytes), or NULL to stop. */
+static char *read_line(char *str, int num, void *stream)
+{
+  loader *L = stream;
+  if (L->msg[0]) return NULL;
+  ssize_t len = getline(&L->buf, &L->cap, L->fp);
+  if (len < 0) return NULL;
+  L->lineno++;
+  for (ssize_t k = 0; k < len; k++) L->hash = (L->hash ^ (unsigned char)L->buf[k]) * 1099511628211ull;
+  if ((size_t)len != strlen(L->buf)) {
+    fail(L, L->lineno, "a NUL byte in the line");
+    return NULL;
+  }
+  if (len + 2 >= num) {
+    char n[32];
+    snprintf(n, sizeof n, "%d", num - 3);
+    fail(L, L->lineno, "line longer than %s characters", n);
+    return NULL;
+  }
+  char *p = L->buf;
+  if (L->lineno == 1 && strncmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
+  while (isspace((unsigned char)*p)) p++;
+  if (*p != '[') {
+    memcpy(str, L->buf, (size_t)len + 1);
+    return str;
+  }
+  /* a section header: check it, and hand it on as [#K] */
+  char *end = strchr(p, ']');
+  if (!end) {
+    fail(L, L->lineno, "a section header needs its closing ']'");
+    return NULL;
+  }
+  char *rest = trim(end + 1);
+  if (*rest && *rest != ';' && *rest != '#') {
+    fail(L, L->lineno, "text after the section header: '%s'", rest);
+    return NULL;
+  }
+  *end = '\0';
+  char *name = trim(p + 1);
+  const int is_curve = strncmp(name, "curve", 5) == 0 && (name[5] == '\0' || isspace((unsigned char)name[5]));
+  if (is_curve) {
+    char *cn = trim(name + 5);
+    if (!*cn) {
+      fail(L, L->lineno, "[curve NAME] needs a name");
+      return NULL;
+    }
+    if (strlen(cn) > 100) {
+      fail(L, L->lineno, "curve name '%.40s...' is longer than 100 characters", cn);
+      return NULL;
+    }
+    if (strspn(cn, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != strlen(cn)
+        || !scene_plain_name(cn)) {
+      fail(L, L->lineno, "curve name '%s': use letters, digits, '.', '_', '-' (and not . or ..)", cn);
+      return NULL;
+    }
+  } else if (strcmp(name, "scene") != 0 && strcmp(name, "model") != 0 && strcmp(name, "accuracy") != 0) {
+    fail(L, L->lineno, "unknown section [%s]: expected [scene], [model], [accuracy] or [curve NAME]", name);
+    return NULL;
+  }
+  if (L->nsections >= MAX_SECTIONS) {
+    fail(L, L->lineno, "more than 256 sections");
+    return NULL;
+  }
+  section *s = &L->sections[L->nsections];
+  if (is_curve) snprintf(s->name, sizeof s->name, "curve %s", trim(name + 5));
+  else snprintf(s->name, sizeof s->name, "%s", name);
+  s->line = L->lineno;
+  snprintf(str, (size_t)num, "[#%d]\n", L->nsections++);
+  return str;
+}
+
+static int add(loader *L, scene_kv *kv, int *n, const char *key, const char *value, const char *where)
+{
+  for (int k = 0; k < *n; k++)
+    if (strcmp(kv[k].key, key) == 0) {
+      char first[32];
+      snprintf(first, sizeof first, "%d", kv[k].line);
+      char what[200];
+      snprintf(what, sizeof what, "'%s' given twice in [%s]", key, where);
+      return fail(L, L->lineno, "%s (first at line %s)", what, first);
+    }
+  if (*n >= SCENE_MAX_KEYS) {
+    char m[16];
+    snprintf(m, sizeof m, "%d", SCENE_MAX_KEYS);
+    return fail(L, L->lineno, "more than %s keys in [%s]", m, where);
+  }
+  if (strlen(key) >= sizeof kv[*n].key) return fail(L, L->lineno, "unknown key '%.60s' in [%s]", key, where);
+  snprintf(kv[*n].key, sizeof kv[*n].key, "%s", key);
+  if (!keep(L, kv[*n].value, sizeof kv[*n].value, value, "the value")) return 0;
+  kv[*n].line = L->lineno;
+  (*n)++;
+  return 1;
+}
+
+static int scene_key(loader *L, const char *key, const char *value)
+{
+  scene *sc = L->sc;
+  int k = index_of(key, scene_keys);
+  if (k < 0)
+    return fail(L, L->lineno, "unknown key '%s' in [scene]: expected title, kind, x, y, xlim, ylim or legend",
+                key);
+  if (L->scene_lines[k]) {
+    char first[32];
+    snprintf(first, sizeof first, "%d", L->scene_lines[k]);
+    return fail(L, L->lineno, "'%s' given twice in [scene] (first at line %s)", key, first);
+  }
+  L->scene_lines[k] = L->lineno;
+  switch (k) {
+  case 0: return keep(L, sc->title, sizeof sc->title, value, "the title");
+  case 1:
+    if (strcmp(value, "trace") == 0) sc->kind = SCENE_TRACE;
+    else if (strcmp(value, "folds") == 0) sc->kind = SCENE_FOLDS;
+    else if (strcmp(value, "shapes") == 0) sc->kind = SCENE_SHAPES;
+    else return fail(L, L->lineno, "kind must be trace, folds or shapes, not '%s'", value);
+    return 1;
+  case 2: sc->x_line = L->lineno; return keep(L, sc->x, sizeof sc->x, value, "the column name");
+  case 3: sc->y_line = L->lineno; return keep(L, sc->y, sizeof sc->y, value, "the column name");
+  case 4: return keep(L, sc->xlim, sizeof sc->xlim, value, "xlim");
+  case 5: return keep(L, sc->ylim, sizeof sc->ylim, value, "ylim");
+  default:
+    if (!member(value, legend_places))
+      return fail(L, L->lineno, "legend must be auto, top-left, top-right, bottom-left, bottom-right, outside "
+                  "or none, not '%s'", value);
+    return keep(L, sc->legend, sizeof sc->legend, value, "legend");
+  }
+}
+
+static int handler(void *user, const char *section_alias, const char *key, const char *value)
 {
   loader *L = user;
   scene *sc = L->sc;
-  if (strcmp(section, "scene") == 0) {
-    if (strcmp(key, "title") == 0) snprintf(sc->title, sizeof sc->title, "%s", value);
-    else if (strcmp(key, "x") == 0) snprintf(sc->x, sizeof sc->x, "%s", value);
-    else if (strcmp(key, "y") == 0) snprintf(sc->y, sizeof sc->y, "%s", value);
-    else if (strcmp(key, "xlim") == 0) snprintf(sc->xlim, sizeof sc->xlim, "%s", value);
-    else if (strcmp(key, "ylim") == 0) snprintf(sc->ylim, sizeof sc->ylim, "%s", value);
-    else if (strcmp(key, "kind") == 0) {
-      if (strcmp(value, "trace") == 0) sc->kind = SCENE_TRACE;
-      else if (strcmp(value, "folds") == 0) sc->kind = SCENE_FOLDS;
-      else if (strcmp(value, "shapes") == 0) sc->kind = SCENE_SHAPES;
-      else {
-        snprintf(L->msg, sizeof L->msg, "kind must be trace, folds or shapes, not '%s'", value);
-        return 0;
-      }
-    } else {
-      snprintf(L->msg, sizeof L->msg, "unknown key '%s' in [scene]", key);
-      return 0;
-    }
-    return 1;
+  if (section_alias[0] != '#') return fail(L, L->lineno, "a key before any [section]: '%s'", key);
+  const section *sec = &L->sections[atoi(section_alias + 1)];
+  const char *name = sec->name;
+  if (strcmp(name, "scene") == 0) return scene_key(L, key, value);
+  if (strcmp(name, "model") == 0 || strcmp(name, "accuracy") == 0) {
+    if (!member(key, name[0] == 'm' ? model_keys : accuracy_keys))
+      return fail(L, L->lineno, "unknown key '%s' in [%s]", key, name);
+    return add(L, sc->common, &sc->ncommon, key, value, name);
   }
-  if (strcmp(section, "model") == 0 || strcmp(section, "accuracy") == 0) {
-    const char *const *set = section[0] == 'm' ? model_keys : accuracy_keys;
-    if (!member(key, set)) {
-      snprintf(L->msg, sizeof L->msg, "unknown key '%s' in [%s]", key, section);
-      return 0;
+  /* a curve */
+  const char *cname = name + 6;
+  scene_curve *c = NULL;
+  for (int k = 0; k < sc->ncurves; k++)
+    if (strcmp(sc->curves[k].name, cname) == 0) c = &sc->curves[k];
+  if (!c) {
+    if (sc->ncurves >= SCENE_MAX_CURVES) {
+      char m[16];
+      snprintf(m, sizeof m, "%d", SCENE_MAX_CURVES);
+      return fail(L, L->lineno, "more than %s curves in a scene", m);
     }
-    if (add(sc->common, &sc->ncommon, key, value) != 0) {
-      snprintf(L->msg, sizeof L->msg, "too many keys");
-      return 0;
-    }
-    return 1;
+    c = &sc->curves[sc->ncurves++];
+    snprintf(c->name, sizeof c->name, "%s", cname);
+    c->line = sec->line;
+  } else if (c->line != sec->line) {
+    char first[32];
+    snprintf(first, sizeof first, "%d", c->line);
+    return fail(L, sec->line, "[%s] given twice (first at line %s)", name, first);
   }
-  if (strncmp(section, "curve ", 6) == 0 && section[6]) {
-    const char *name = section + 6;
-    scene_curve *c = NULL;
-    for (int k = 0; k < sc->ncurves; k++)
-      if (strcmp(sc->curves[k].name, name) == 0) c = &sc->curves[k];
-    if (!c) {
-      if (sc->ncurves >= SCENE_MAX_CURVES) {
-        snprintf(L->msg, sizeof L->msg, "at most %d curves in a scene", SCENE_MAX_CURVES);
-        return 0;
-      }
-      if (strspn(name, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != strlen(name)) {
-        snprintf(L->msg, sizeof L->msg, "curve name '%s': use letters, digits, '.', '_', '-'", name);
-        return 0;
-      }
-      c = &sc->curves[sc->ncurves++];
-      snprintf(c->name, sizeof c->name, "%s", name);
-    }
-    if (strcmp(key, "label") == 0) {
-      snprintf(c->label, sizeof c->label, "%s", value);
-      return 1;
-    }
-    const char *const *own = sc->kind == SCENE_TRACE ? trace_keys : sc->kind == SCENE_FOLDS ? folds_keys : shapes_keys;
-    if (!member(key, model_keys) && !member(key, accuracy_keys) && !member(key, own)) {
-      snprintf(L->msg, sizeof L->msg, "unknown key '%s' in [%s] for a %s scene", key, section,
-               sc->kind == SCENE_TRACE ? "trace" : sc->kind == SCENE_FOLDS ? "folds" : "shapes");
-      return 0;
-    }
-    if (add(c->kv, &c->nkv, key, value) != 0) {
-      snprintf(L->msg, sizeof L->msg, "too many keys in [%s]", section);
-      return 0;
-    }
-    return 1;
+  if (strcmp(key, "label") == 0) {
+    if (c->label[0]) return fail(L, L->lineno, "'label' given twice in [%s]", name);
+    return keep(L, c->label, sizeof c->label, value, "the label");
   }
-  snprintf(L->msg, sizeof L->msg, "unknown section [%s]", section);
-  snprintf(L->bad_section, sizeof L->bad_section, "%s", section);
-  return 0;
+  return add(L, c->kv, &c->nkv, key, value, name);   /* judged by the kind once it is known */
 }
 
 /* Values: the model's and accuracy's through the same parser as the
- * command line (so the same rules), numbers as numbers, names from their
- * lists.  The message names the file and the key's line. */
+ * command line (so the same rules), numbers as numbers, whole numbers
+ * as the command line reads them, names from their lists. */
 static const char *const number_keys[] = {"from", "to", "delta0", "l0", "pe", "delta0-guess", "start-pe",
                                           "h0", "h-min", "h-max", "start-delta0", "l0-max", NULL};
 static const char *const integer_keys[] = {"max-points", "steps", "shape-points", "crossings", NULL};
@@ -144,134 +311,185 @@ static int check_value(const scene *sc, const scene_kv *kv, char *err, size_t er
     }
     return 0;
   }
-  if (member(kv->key, number_keys) || member(kv->key, integer_keys)) {
-    char *end;
+  char *end;
+  errno = 0;
+  if (member(kv->key, integer_keys)) {
+    long v = strtol(kv->value, &end, 10);
+    (void)v;
+    if (end == kv->value || *end || errno == ERANGE) {
+      snprintf(err, errlen, "%s: '%s' needs a whole number, not '%s'", where, kv->key, kv->value);
+      return -1;
+    }
+  } else if (member(kv->key, number_keys)) {
     double v = strtod(kv->value, &end);
-    if (end == kv->value || *end || v != v || (member(kv->key, integer_keys) && v != (long)v)) {
-      snprintf(err, errlen, "%s: '%s' needs a %s, not '%s'", where, kv->key,
-               member(kv->key, integer_keys) ? "whole number" : "number", kv->value);
+    if (end == kv->value || *end || errno == ERANGE || v != v) {
+      snprintf(err, errlen, "%s: '%s' needs a number, not '%s'", where, kv->key, kv->value);
       return -1;
     }
   }
   return 0;
 }
 
-static int scene_check_values(const scene *sc, char *err, size_t errlen)
+static const char *kind_name(scene_kind k)
 {
+  return k == SCENE_TRACE ? "trace" : k == SCENE_FOLDS ? "folds" : "shapes";
+}
+
+static const scene_kv *find_kv(const scene_curve *c, const char *key)
+{
+  for (int i = 0; i < c->nkv; i++)
+    if (strcmp(c->kv[i].key, key) == 0) return &c->kv[i];
+  return NULL;
+}
+
+static void list_into(char *dst, size_t cap, const char *const *set, const char *extra)
+{
+  size_t n = 0;
+  dst[0] = '\0';
+  for (int k = 0; set[k]; k++) n += (size_t)snprintf(dst + n, n < cap ? cap - n : 0, "%s%s", k ? ", " : "", set[k]);
+  if (extra && n < cap) snprintf(dst + n, cap - n, ", %s", extra);
+}
+
+/* the plot's columns must be ones every curve writes */
+static int check_column(const scene *sc, const char *col, int line, const char *which, char *err, size_t errlen)
+{
+  const char *const *set = sc->kind == SCENE_TRACE ? branch_columns : sc->kind == SCENE_FOLDS ? folds_columns
+                                                                                            : shape_columns;
+  if (member(col, set)) return 0;
+  /* the continued parameter's column, when every curve continues it */
+  const char *param = NULL;
+  int every = sc->kind != SCENE_SHAPES && sc->ncurves > 0;
+  for (int k = 0; k < sc->ncurves && every; k++) {
+    const scene_kv *p = find_kv(&sc->curves[k], "param");
+    if (!p || (param && strcmp(p->value, param) != 0)) every = 0;
+    else param = p->value;
+  }
+  if (every && param && strcmp(col, param) == 0 && strcmp(param, "delta0") != 0 && strcmp(param, "l0") != 0
+      && strcmp(param, "pe") != 0)
+    return 0;
+  char cols[600];
+  list_into(cols, sizeof cols, set, every && param && !member(param, set) ? param : NULL);
+  snprintf(err, errlen, "%s:%d: %s = %s: no such column in a %s scene's %s; its columns: %s", sc->path, line, which,
+           col, kind_name(sc->kind),
+           sc->kind == SCENE_TRACE ? "branch.csv" : sc->kind == SCENE_FOLDS ? "folds.csv" : "shape.csv", cols);
+  return -1;
+}
+
+static int scene_check(const scene *sc, const loader *L, char *err, size_t errlen)
+{
+  if (sc->ncurves == 0) {
+    char have[600] = "";
+    size_t n = 0;
+    for (int k = 0; k < L->nsections && n < sizeof have; k++)
+      n += (size_t)snprintf(have + n, sizeof have - n, "%s[%s]", n ? ", " : "", L->sections[k].name);
+    snprintf(err, errlen, "%s: no [curve NAME] section (its sections: %s)", sc->path, n ? have : "none");
+    return -1;
+  }
+  for (int j = 0; j < L->nsections; j++) {
+    if (strncmp(L->sections[j].name, "curve ", 6) != 0) continue;
+    int found = 0;
+    for (int k = 0; k < sc->ncurves; k++) found |= strcmp(sc->curves[k].name, L->sections[j].name + 6) == 0;
+    if (!found) {
+      snprintf(err, errlen, "%s:%d: [%s] is empty: a curve needs its options", sc->path, L->sections[j].line,
+               L->sections[j].name);
+      return -1;
+    }
+  }
+  const char *const *own = sc->kind == SCENE_TRACE ? trace_keys : sc->kind == SCENE_FOLDS ? folds_keys : shapes_keys;
+  for (int k = 0; k < sc->ncurves; k++) {
+    const scene_curve *c = &sc->curves[k];
+    for (int i = 0; i < c->nkv; i++)
+      if (!is_model_or_accuracy_key(c->kv[i].key) && !member(c->kv[i].key, own)) {
+        snprintf(err, errlen, "%s:%d: unknown key '%s' in [curve %s] for a %s scene", sc->path, c->kv[i].line,
+                 c->kv[i].key, c->name, kind_name(sc->kind));
+        return -1;
+      }
+  }
   for (int i = 0; i < sc->ncommon; i++)
     if (check_value(sc, &sc->common[i], err, errlen) != 0) return -1;
   for (int k = 0; k < sc->ncurves; k++)
     for (int i = 0; i < sc->curves[k].nkv; i++)
       if (check_value(sc, &sc->curves[k].kv[i], err, errlen) != 0) return -1;
+  if (check_column(sc, sc->x, sc->x_line, "x", err, errlen) != 0) return -1;
+  if (check_column(sc, sc->y, sc->y_line, "y", err, errlen) != 0) return -1;
   return 0;
 }
 
-int scene_load(const char *path, scene *sc, char *err, size_t errlen)
+int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t errlen)
 {
   memset(sc, 0, sizeof *sc);
+  if (strlen(path) >= sizeof sc->path) {
+    snprintf(err, errlen, "%.60s...: the path is longer than %zu characters", path, sizeof sc->path - 1);
+    return -1;
+  }
   snprintf(sc->path, sizeof sc->path, "%s", path);
   const char *base = strrchr(path, '/');
   base = base ? base + 1 : path;
-  snprintf(sc->name, sizeof sc->name, "%s", base);
-  char *dot = strrchr(sc->name, '.');
-  if (dot && strcmp(dot, ".ini") == 0) *dot = '\0';
+  size_t blen = strlen(base);
+  if (blen > 4 && strcmp(base + blen - 4, ".ini") == 0) blen -= 4;
+  if (blen >= sizeof sc->name) {
+    snprintf(err, errlen, "%s: the file name is longer than %zu characters", path, sizeof sc->name - 1);
+    return -1;
+  }
+  memcpy(sc->name, base, blen);
+  sc->name[blen] = '\0';
+  if (!scene_plain_name(sc->name)) {
+    snprintf(err, errlen, "%s: the scene's name '%s' (its file name without .ini) must be a plain name: not "
+             "empty, . or .., no '/' or control characters", path, sc->name);
+    return -1;
+  }
   strcpy(sc->x, "delta0");
   strcpy(sc->y, "pe");
   sc->kind = SCENE_TRACE;
 
+  /* inih's own limits, set for the whole program (only the main thread
+   * loads scenes): stop at the first error, a line buffer of 64 KiB,
+   * no continuation lines (an indented line is a line of its own) */
+  ini_stop_on_first_error = 1;
+  ini_use_stack = 0;
+  ini_allow_realloc = 0;
+  ini_max_line = MAX_LINE;
+  ini_allow_multiline = 0;
+  loader *L = calloc(1, sizeof *L);
+  if (!L) {
+    snprintf(err, errlen, "%s: out of memory", path);
+    return -1;
+  }
+  L->sc = sc;
+  L->fp = fp;
+  L->hash = 1469598103934665603ull;
+  int rc = ini_parse_stream(read_line, L, handler, L);
+  int bad_read = ferror(fp);
+  free(L->buf);
+  sc->hash = L->hash;
+  int ret = 0;
+  if (L->msg[0]) {
+    snprintf(err, errlen, "%s:%d: %s", path, L->msg_line, L->msg);
+    ret = -1;
+  } else if (rc > 0) {
+    snprintf(err, errlen, "%s:%d: syntax error: expected KEY = VALUE, [SECTION], or a comment (; or #)", path, rc);
+    ret = -1;
+  } else if (rc < 0 || bad_read) {
+    snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno ? errno : EIO));
+    ret = -1;
+  } else {
+    ret = scene_check(sc, L, err, errlen);
+  }
+  free(L);
+  return ret;
+}
+
+int scene_load(const char *path, scene *sc, char *err, size_t errlen)
+{
   FILE *fp = fopen(path, "r");
   if (!fp) {
-    snprintf(err, errlen, "%s: cannot open", path);
+    memset(sc, 0, sizeof *sc);
+    snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
     return -1;
   }
-  /* the kind decides which keys a curve may have: read [scene] kind first */
-  char line[512];
-  unsigned long long h = 1469598103934665603ull;
-  int in_scene = 0;
-  while (fgets(line, sizeof line, fp)) {
-    for (const char *p = line; *p; p++) h = (h ^ (unsigned char)*p) * 1099511628211ull;
-    if (line[0] == '[') in_scene = strncmp(line, "[scene]", 7) == 0;
-    if (in_scene && strncmp(line, "kind", 4) == 0) {
-      if (strstr(line, "folds")) sc->kind = SCENE_FOLDS;
-      else if (strstr(line, "shapes")) sc->kind = SCENE_SHAPES;
-    }
-  }
-  sc->hash = h;
-  rewind(fp);
-  /* where each [SECTION] header stands, for messages about its values
-   * (inih reports a bad section at its first key) */
-  static char headers[SCENE_MAX_CURVES * 4][72];
-  static int header_lines[SCENE_MAX_CURVES * 4];
-  /* and where each key stands: section (as inih names it), key, line */
-  enum { MAX_LINES = 1024 };
-  static char where_sec[MAX_LINES][72], where_key[MAX_LINES][40];
-  static int where_line[MAX_LINES];
-  int nh = 0, nw = 0, lineno = 0;
-  char cur[72] = "";
-  while (fgets(line, sizeof line, fp)) {
-    lineno++;
-    char *p = line + strspn(line, " \t");
-    if (*p == '[') {
-      char *end = strchr(p, ']');
-      if (end) {
-        *end = '\0';
-        snprintf(cur, sizeof cur, "%.70s", p + 1);
-        if (nh < SCENE_MAX_CURVES * 4) {
-          snprintf(headers[nh], sizeof headers[nh], "%s", cur);
-          header_lines[nh++] = lineno;
-        }
-      }
-    } else if (*p && *p != ';' && *p != '#' && strchr(p, '=') && nw < MAX_LINES) {
-      size_t k = strcspn(p, " \t=");
-      snprintf(where_sec[nw], sizeof where_sec[nw], "%s", cur);
-      snprintf(where_key[nw], sizeof where_key[nw], "%.*s", (int)(k < 39 ? k : 39), p);
-      where_line[nw++] = lineno;
-    }
-  }
-  rewind(fp);
-  loader L = {sc, "", ""};
-  int rc = ini_parse_file(fp, handler, &L);
+  int rc = scene_load_stream(fp, path, sc, err, errlen);
   fclose(fp);
-  if (rc > 0 && L.bad_section[0])
-    for (int j = 0; j < nh; j++)
-      if (strcmp(headers[j], L.bad_section) == 0) {
-        rc = header_lines[j];
-        break;
-      }
-  if (rc > 0) {
-    snprintf(err, errlen, "%s:%d: %s", path, rc, L.msg[0] ? L.msg : "syntax error");
-    return -1;
-  }
-  if (rc < 0) {
-    snprintf(err, errlen, "%s: cannot read", path);
-    return -1;
-  }
-  for (int k = 0; k < sc->ncurves; k++)
-    for (int j = 0; j < nh; j++)
-      if (strncmp(headers[j], "curve ", 6) == 0 && strcmp(headers[j] + 6, sc->curves[k].name) == 0 && !sc->curves[k].line)
-        sc->curves[k].line = header_lines[j];
-  for (int w = 0; w < nw; w++) {
-    scene_kv *kv = NULL;
-    int n = 0;
-    if (strcmp(where_sec[w], "model") == 0 || strcmp(where_sec[w], "accuracy") == 0) {
-      kv = sc->common;
-      n = sc->ncommon;
-    } else if (strncmp(where_sec[w], "curve ", 6) == 0) {
-      for (int k = 0; k < sc->ncurves; k++)
-        if (strcmp(sc->curves[k].name, where_sec[w] + 6) == 0) {
-          kv = sc->curves[k].kv;
-          n = sc->curves[k].nkv;
-        }
-    }
-    for (int i = 0; i < n; i++)
-      if (strcmp(kv[i].key, where_key[w]) == 0 && !kv[i].line) kv[i].line = where_line[w];
-  }
-  if (scene_check_values(sc, err, errlen) != 0) return -1;
-  if (sc->ncurves == 0) {
-    snprintf(err, errlen, "%s: no [curve NAME] section", path);
-    return -1;
-  }
-  return 0;
+  return rc;
 }
 
 const char *scene_command(const scene *sc)
@@ -308,29 +526,45 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
     }
     return 0;
   }
-  static scene sc;
+  scene *sc = malloc(sizeof *sc);
   char err[1400];
-  if (scene_load(path, &sc, err, sizeof err) != 0) {
-    fprintf(stderr, "balloon %s: --scene: %s\n", cmd, err);
+  if (!sc || scene_load(path, sc, err, sizeof err) != 0) {
+    fprintf(stderr, "balloon %s: --scene: %s\n", cmd, sc ? err : "out of memory");
+    free(sc);
     return -1;
   }
-  const scene_curve *c = &sc.curves[0];
+  const scene_curve *c = &sc->curves[0];
   if (curve) {
     c = NULL;
-    for (int k = 0; k < sc.ncurves; k++)
-      if (strcmp(sc.curves[k].name, curve) == 0) c = &sc.curves[k];
+    for (int k = 0; k < sc->ncurves; k++)
+      if (strcmp(sc->curves[k].name, curve) == 0) c = &sc->curves[k];
     if (!c) {
       fprintf(stderr, "balloon %s: --curve: no [curve %s] in %s\n", cmd, curve, path);
+      free(sc);
       return -1;
     }
   }
-  const int own = strcmp(scene_command(&sc), cmd) == 0;
-  char **v = calloc((size_t)(argc + 2 * (sc.ncommon + c->nkv) + 2), sizeof *v);
+  const int own = strcmp(scene_command(sc), cmd) == 0;
+  if (!own) {
+    /* the curve's own keys are another command's: refuse, naming them */
+    char keys[600] = "";
+    size_t n = 0;
+    for (int k = 0; k < c->nkv; k++)
+      if (!is_model_or_accuracy_key(c->kv[k].key) && n < sizeof keys)
+        n += (size_t)snprintf(keys + n, sizeof keys - n, "%s%s", n ? ", " : "", c->kv[k].key);
+    if (n) {
+      fprintf(stderr, "balloon %s: --scene: %s:%d: [curve %s] is for 'balloon %s' (a %s scene): its %s would "
+              "not be used; give %s's own options, or run 'balloon %s --scene'\n", cmd, path, c->line, c->name,
+              scene_command(sc), kind_name(sc->kind), keys, cmd, scene_command(sc));
+      free(sc);
+      return -1;
+    }
+  }
+  char **v = calloc((size_t)(argc + 2 * (sc->ncommon + c->nkv) + 2), sizeof *v);
   int n = 0;
   v[n++] = strdup(argv[0]);
-  for (int k = 0; k < sc.ncommon; k++) push_opt(v, &n, &sc.common[k]);
-  for (int k = 0; k < c->nkv; k++)
-    if (own || is_model_or_accuracy_key(c->kv[k].key)) push_opt(v, &n, &c->kv[k]);
+  for (int k = 0; k < sc->ncommon; k++) push_opt(v, &n, &sc->common[k]);
+  for (int k = 0; k < c->nkv; k++) push_opt(v, &n, &c->kv[k]);
   for (int k = 1; k < argc; k++) {
     if (strcmp(argv[k], "--scene") == 0 || strcmp(argv[k], "--curve") == 0) {
       k++;
@@ -341,6 +575,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   v[n] = NULL;
   *out_argc = n;
   *out = v;
+  free(sc);
   return 0;
 }
 

@@ -1,33 +1,36 @@
 /* scene.h — scene files: everything a run needs, in commented INI.
  *
- *   [scene]     title, kind (trace | folds | shapes), x, y, xlim, ylim
+ *   [scene]     title, kind (trace | folds | shapes), x, y, xlim, ylim, legend
  *   [model]     gamma h dn b Lambda model eyelet-radius   (defaults for every curve)
- *   [accuracy]  rtol atol method
+ *   [accuracy]  rtol atol method accuracy integrator clock
  *   [curve NAME]  label, model keys (override), and the options of the
  *               curve's command (trace, folds or solve --shape)
  *
  * A scene becomes command lines: each key is the long option of the same
- * name, so a scene says nothing the command line could not.  Unknown
- * sections and keys, and keys that do not belong to the scene's kind,
- * are errors naming the file and line (inih reports the line of the
- * first line its handler refuses). */
+ * name, so a scene says nothing the command line could not.  The loader
+ * stops at the first error and names its file and line: an unknown
+ * section (even an empty one), an unknown or repeated key, a key that does
+ * not belong to the scene's kind, a value the command line would refuse,
+ * a plot column the scene's curves do not write, a name that is not a
+ * plain name, a value too long to keep.  Nothing is cut short or dropped. */
 #ifndef BALLOON_CLI_SCENE_H
 #define BALLOON_CLI_SCENE_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 enum { SCENE_MAX_CURVES = 16, SCENE_MAX_KEYS = 48 };
 
 typedef struct {
   char key[40];
-  char value[200];
+  char value[256];
   int line;                      /* where it stands in the file */
 } scene_kv;
 
 typedef struct {
-  char name[64];
+  char name[128];
   int line;                      /* of its [curve NAME] header */
-  char label[128];
+  char label[256];
   scene_kv kv[SCENE_MAX_KEYS];   /* model keys and the command's own options */
   int nkv;
 } scene_curve;
@@ -36,10 +39,12 @@ typedef enum { SCENE_TRACE, SCENE_FOLDS, SCENE_SHAPES } scene_kind;
 
 typedef struct {
   char path[1024];
-  char name[128];                /* file name without .ini */
-  char title[200];
+  char name[256];                /* file name without .ini: a plain name */
+  char title[256];
   scene_kind kind;
   char x[40], y[40], xlim[64], ylim[64];
+  char legend[16];               /* where the legend goes ("" = the plot's choice) */
+  int x_line, y_line;
   scene_kv common[SCENE_MAX_KEYS];   /* [model] and [accuracy] */
   int ncommon;
   scene_curve curves[SCENE_MAX_CURVES];
@@ -47,19 +52,29 @@ typedef struct {
   unsigned long long hash;       /* FNV-1a of the file's bytes */
 } scene;
 
-/* Parse path; 0, or −1 with "FILE:LINE: message" in err. */
+/* Parse path; 0, or −1 with "FILE:LINE: message" (or "FILE: message") in err. */
 int scene_load(const char *path, scene *sc, char *err, size_t errlen);
+
+/* The same from an open stream, path used for the name and in messages
+ * (the fuzzing harness reads from memory through fmemopen). */
+int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t errlen);
+
+/* Whether s can name a folder below the output: not empty, not . or ..,
+ * no '/', no control characters. */
+int scene_plain_name(const char *s);
 
 /* The subcommand a curve of this scene runs. */
 const char *scene_command(const scene *sc);
 
 /* `--scene FILE [--curve NAME]` on a command line: the arguments rewritten
  * as argv[0], then the scene's options ([model], [accuracy], and the named
- * curve's — the first by default — those of its model always, its others
- * when the scene is for this command), then the rest of the user's
- * arguments, which getopt reads later and so override the scene.
- * Returns 0 and *out (malloc'ed, NULL-terminated; free with scene_free_args)
- * or −1 with the message printed.  Without --scene, *out is NULL. */
+ * curve's — the first by default), then the rest of the user's arguments,
+ * which getopt reads later and so override the scene.  A curve of a scene
+ * for another command (a trace scene given to solve, say) lends only its
+ * model and accuracy; its own keys would be dropped, so that is an error
+ * naming them.  Returns 0 and *out (malloc'ed, NULL-terminated; free with
+ * scene_free_args) or −1 with the message printed.  Without --scene, *out
+ * is NULL. */
 int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out);
 void scene_free_args(int argc, char **argv);
 
