@@ -19,3 +19,8 @@ test('trace', python, args: [files('test_trace.py'), balloon_exe], timeout: 900,
 test('batch', find_program('bash'), args: [files('test_batch.sh'), balloon_exe,
   meson.project_source_root() / 'data' / 'scenes'], timeout: 1200, protocol: 'tap', is_parallel: false)
 test('extremes', python, args: [files('test_extremes.py'), balloon_exe], timeout: 600, protocol: 'tap')
+test('robust', find_program('bash'), args: [files('test_robust.sh'), balloon_exe,
+  meson.project_source_root() / 'data' / 'scenes'], timeout: 900, protocol: 'tap', is_parallel: false)
+# the docs' examples: their outputs are what the program prints, and every command runs
+test('docs', python, args: [meson.project_source_root() / 'scripts' / 'docs-examples', '--check',
+  meson.project_build_root()], timeout: 900, protocol: 'tap', depends: [balloon_exe])

@@ -45,7 +45,7 @@ echo '{"pe": 15, "alpha": "x"}' >"$tmp/bad.json"
 expect_fail 2 'alpha' --guess "$tmp/bad.json"
 # a target past the single-loop family's end: no number may be printed
 expect_fail 3 'unbounded tension' --delta0 0.3
-expect_fail 3 'no balloon with p_e' --pe 0.01 --l0-max 5
+expect_fail 3 'the first integral needs p_e >= 0.49' --pe 0.01 --l0-max 5
 expect_fail 4 '--shape' --delta0 -0.5 --shape "$tmp/no/such/dir/shape.csv"
 expect_fail 2 '--crossings' --delta0 -0.5 --crossings 1
 expect_fail 2 '--accuracy' --delta0 -0.5 --accuracy extreme

@@ -51,7 +51,7 @@ def clear_failure(args, pattern, desc):
 
 # nearly slack: small eyelet tension, λ_e → 1⁺
 verified(["--pe", "2", "--l0-max", "60"], "low tension, λ_e → 1⁺ (p_e = 2)")
-clear_failure(["--pe", "0.05", "--l0-max", "30"], "no balloon with p_e", "p_e = 0.05: no balloon, said so")
+clear_failure(["--pe", "0.05", "--l0-max", "30"], "the first integral needs p_e >= 0.49", "p_e = 0.05: no balloon (below the first integral's least p_e), said so")
 # large stretch: flagged, not hidden
 verified(["--delta0", "-5"], "λ ≈ 6 at Δ0 = -5, flagged", flag=True)
 verified(["--delta0", "0.02"], "λ ≈ 6 near the single-loop asymptote, flagged", flag=True)

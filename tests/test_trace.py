@@ -29,8 +29,8 @@ def run(args, expect=0):
 def trace(name, args, expect=0):
     out = os.path.join(tmp, name)
     r = run(["trace"] + args + ["--out", out], expect)
-    special = json.load(open(os.path.join(out, "special.json"))) if r.returncode in (0, 3) else []
-    rows = list(csv.DictReader(open(os.path.join(out, "branch.csv")))) if r.returncode in (0, 3) else []
+    special = json.load(open(os.path.join(out, "special.json"))) if r.returncode in (0, 3, 5) else []
+    rows = list(csv.DictReader(open(os.path.join(out, "branch.csv")))) if r.returncode in (0, 3, 5) else []
     return r, special, rows
 
 
@@ -126,6 +126,8 @@ check(gap < 1e-3, f"including a pair of Δ0 folds {gap:.2e} apart")
 r, sp, rows = trace("axis", ["--eyelet-radius", "0", "--param", "l0", "--from", "3", "--to", "9.9",
                              "--rtol", "1e-10", "--switch"])
 bps = [s for s in sp if s["type"] == "branch_point" and s["branch"] == 0]
+check(bps and all(s["parameter"] == "l0" for s in sp if s["type"] == "branch_point"),
+      "branch points name the traced parameter (was \"\")")
 def bp_l0(k, g=33.0, h=10.0):
     f = lambda l0: g / 3 * (h / l0 - (l0 / h) ** 2) / (h / l0) - (l0 / (k * math.pi)) ** 2
     a, b = 1.0, h * (1 - 1e-12)
@@ -252,7 +254,7 @@ else:
     r = run(["plot", "--out", pic, "--ylim", "14:0", os.path.join(tmp, "fw")], 2)
     check(r.returncode == 2 and "--ylim" in r.stderr, "plot --ylim 14:0: exit 2, names the option")
     r = run(["plot", "--out", pic, os.path.join(tmp, "missing")], 2)
-    check(r.returncode == 2 and "branch.csv" in r.stderr, "plot of a missing folder: exit 2, names the file")
+    check(r.returncode == 2 and "missing" in r.stderr, "plot of a missing folder: exit 2, names it")
 
 # -- the path at a loose tolerance, the rows and folds corrected at --rtol -------
 base = ["--param", "l0", "--from", "5.9", "--to", "9.5", "--rtol", "1e-12"]

@@ -40,11 +40,21 @@ static void usage(FILE *fp)
         "  --from X --to Y   the parameter's range (the model starts at X)\n"
         "  --start-delta0 D  trace from the straight string at Δ0 = D [-0.7] to the first\n"
         "                    such fold\n"
+        "  --start-pe P      or start from the balloon with p_e = P (the one nearest\n"
+        "                    --delta0-guess Y) and take the nearest such fold along its branch\n"
+        "  --guess FILE      or start from a solve's JSON, likewise\n"
+        "  --from-special FILE --index K   or continue fold K (from 0) of a trace's\n"
+        "                    special.json; the model, --fold and --from default to that\n"
+        "                    trace's (its run.json beside FILE); options given here override\n"
         "  --steps N         parameter steps at most [400]\n"
-        "  --out DIR         write DIR/folds.csv and DIR/run.json [folds]\n", fp);
+        "  --out DIR         write DIR/folds.csv and DIR/run.json [folds]\n"
+        "\n"
+        "exit: 0 the whole range; 2 bad input; 3 no starting fold, or the fold was lost\n"
+        "      (the rows up to there are written); 4 the output cannot be written\n", fp);
 }
 
-enum { O_FOLD = 256, O_PARAM, O_FROM, O_TO, O_START, O_STEPS, O_OUT, O_HELP };
+enum { O_FOLD = 256, O_PARAM, O_FROM, O_TO, O_START, O_STEPS, O_OUT, O_START_PE, O_DELTA0_GUESS, O_GUESS,
+       O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -55,7 +65,12 @@ static const struct option long_opts[] = {
   {"start-delta0", required_argument, NULL, O_START},
   {"steps", required_argument, NULL, O_STEPS},
   {"out", required_argument, NULL, O_OUT},
+  {"start-pe", required_argument, NULL, O_START_PE},
+  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  {"guess", required_argument, NULL, O_GUESS},
   {"help", no_argument, NULL, O_HELP},
+  {"from-special", required_argument, NULL, 1},   /* read before parsing (special_args) */
+  {"index", required_argument, NULL, 1},
   {NULL, 0, NULL, 0},
 };
 
@@ -67,7 +82,15 @@ typedef struct {
   double from, to, start_delta0;
   int has_from, has_to, has_fold;
   long steps;
+  int has_start_pe, has_delta0_guess, has_start_shot;
+  double start_pe, delta0_guess;
+  const char *guess_path;
+  balloon_shot start_shot;  /* a fold of a trace (--from-special) */
 } request;
+
+/* --from-special's fold, found before parsing */
+static int have_special;
+static balloon_shot special_shot;
 
 static int parse(int argc, char **argv, request *rq)
 {
@@ -118,6 +141,16 @@ static int parse(int argc, char **argv, request *rq)
       if (!cli_int(CMD, "--steps", optarg, 1, 1000000, &rq->steps)) return -1;
       break;
     case O_OUT: rq->out_dir = optarg; break;
+    case O_START_PE:
+      if (!cli_positive(CMD, "--start-pe", optarg, &rq->start_pe)) return -1;
+      rq->has_start_pe = 1;
+      break;
+    case O_DELTA0_GUESS:
+      if (!cli_number(CMD, "--delta0-guess", optarg, &rq->delta0_guess)) return -1;
+      rq->has_delta0_guess = 1;
+      break;
+    case O_GUESS: rq->guess_path = optarg; break;
+    case 1: break;
     case O_HELP: case 'h': usage(stdout); return 1;
     default:
       cli_bad_option(CMD, c, argv, long_opts);
@@ -134,6 +167,16 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--param Lambda: give a numeric --Lambda (with Λ = λ_e, Λ is not free)");
     return -1;
   }
+  if (rq->has_start_pe + (rq->guess_path != NULL) + have_special > 1) {
+    cli_error(CMD, "give only one of --start-pe, --guess and --from-special");
+    return -1;
+  }
+  if (rq->has_delta0_guess && !rq->has_start_pe) {
+    cli_error(CMD, "--delta0-guess picks among the balloons of --start-pe: it needs --start-pe");
+    return -1;
+  }
+  rq->has_start_shot = have_special;
+  rq->start_shot = special_shot;
   if (rq->q == BALLOON_Q_DN) rq->c.model.kind = BALLOON_KIND_DRAG;
   if (cli_common_param_range(CMD, rq->param_name, rq->from, rq->to, &rq->c) != 0) return -1;
   return cli_common_finish(CMD, &rq->c);
@@ -159,27 +202,215 @@ static int fold_near(cont_tracer *tr, const double *u, const double *dir, int k,
   return CONT_ENOCONV;
 }
 
+static char *str_opt(const char *name)
+{
+  size_t len = strlen(name) + 3;
+  char *o = malloc(len);
+  snprintf(o, len, "--%s", name);
+  return o;
+}
+
+static char *dup_num(double v)
+{
+  char buf[64];
+  snprintf(buf, sizeof buf, "%.17g", v);
+  return strdup(buf);
+}
+
+/* --from-special FILE --index K: the trace's model (its run.json beside
+ * FILE), the fold's kind and --from as options put before the user's,
+ * which override them; the fold's balloon kept as the start.  0 with *out
+ * NULL when neither option is given; −1 with the message said. */
+static int special_args(int argc, char **argv, int *out_argc, char ***out)
+{
+  *out = NULL;
+  const char *file = NULL, *index = NULL, *param = NULL;
+  int has_from = 0;
+  for (int k = 1; k < argc; k++) {
+    const int last = k + 1 == argc;
+    if (strcmp(argv[k], "--from-special") == 0 || strcmp(argv[k], "--index") == 0 || strcmp(argv[k], "--param") == 0) {
+      if (last) {
+        cli_error(CMD, "%s: needs a value", argv[k]);
+        return -1;
+      }
+      if (argv[k][2] == 'f') file = argv[k + 1];
+      else if (argv[k][2] == 'i') index = argv[k + 1];
+      else param = argv[k + 1];
+      k++;
+    } else if (strcmp(argv[k], "--from") == 0) {
+      has_from = 1;
+    }
+  }
+  if (!file && !index) return 0;
+  if (!file || !index) {
+    cli_error(CMD, file ? "--from-special needs --index K (which of its entries)" : "--index needs --from-special FILE");
+    return -1;
+  }
+  long K;
+  if (!cli_int(CMD, "--index", index, 0, 1000000, &K)) return -1;
+  json_error_t je;
+  json_t *sp = json_load_file(file, 0, &je);
+  if (!sp) {
+    cli_error(CMD, "--from-special: %s:%d: %s", file, je.line, je.text);
+    return -1;
+  }
+  int rc = -1;
+  json_t *run = NULL;
+  json_t *e = json_is_array(sp) ? json_array_get(sp, (size_t)K) : NULL;
+  const char *type = json_string_value(json_object_get(e, "type"));
+  const char *kind = json_string_value(json_object_get(e, "parameter"));
+  double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
+  if (!json_is_array(sp)) {
+    cli_error(CMD, "--from-special: %s: expected the JSON array of a trace's special.json", file);
+  } else if (!e) {
+    if (json_array_size(sp) == 0) cli_error(CMD, "--index %ld: %s has no special points", K, file);
+    else cli_error(CMD, "--index %ld: %s has %zu special points (0 to %zu)", K, file, json_array_size(sp),
+                   json_array_size(sp) - 1);
+  } else if (!type || strcmp(type, "fold") != 0 || !kind || (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0)) {
+    cli_error(CMD, "--index %ld: entry %ld of %s is a %s%s%s: folds continues a fold in pe or delta0", K, K, file,
+              type ? type : "thing without a type", kind && type && strcmp(type, "fold") == 0 ? " in " : "",
+              kind && type && strcmp(type, "fold") == 0 ? kind : "");
+  } else if (!(pe > 0.0) || !(l0 > 0.0) || !json_is_number(json_object_get(e, "alpha"))) {
+    cli_error(CMD, "--index %ld: entry %ld of %s has no balloon (pe, l0, alpha)", K, K, file);
+  } else {
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s", file);
+    char *slash = strrchr(dir, '/');
+    snprintf(slash ? slash + 1 : dir, sizeof dir - (size_t)(slash ? slash + 1 - dir : 0), "run.json");
+    run = json_load_file(dir, 0, &je);
+    json_t *par = json_object_get(run, "parameters");
+    if (!json_is_object(par)) {
+      cli_error(CMD, "--from-special: %s: no trace run.json with its parameters beside %s", dir, file);
+    } else {
+      /* the model at the fold: the trace's, with its continued parameter at the fold's value */
+      const char *traced = json_string_value(json_object_get(run, "param"));
+      static const char *const names[] = {"gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
+      static const char *const keys[] = {"gamma", "h", "dn", "b", "Lambda", "eyelet_radius"};
+      char **v = calloc((size_t)argc + 20, sizeof *v);
+      int n = 0;
+      v[n++] = strdup(argv[0]);
+      double from = NAN;
+      for (int j = 0; j < 6; j++) {
+        json_t *x = json_object_get(par, keys[j]);
+        if (traced && strcmp(traced, names[j]) == 0 && json_is_number(json_object_get(e, traced)))
+          x = json_object_get(e, traced);
+        if (!x) continue;
+        v[n++] = str_opt(names[j]);
+        v[n++] = json_is_string(x) ? strdup(json_string_value(x)) : dup_num(json_number_value(x));
+        if (param && strcmp(param, names[j]) == 0 && json_is_number(x)) from = json_number_value(x);
+      }
+      v[n++] = strdup("--fold");
+      v[n++] = strdup(kind);
+      if (!has_from && isfinite(from)) {
+        v[n++] = strdup("--from");
+        v[n++] = dup_num(from);
+      }
+      for (int k = 1; k < argc; k++) v[n++] = strdup(argv[k]);
+      v[n] = NULL;
+      *out = v;
+      *out_argc = n;
+      have_special = 1;
+      special_shot.pe = pe;
+      special_shot.l0 = l0;
+      special_shot.alpha = json_number_value(json_object_get(e, "alpha"));
+      special_shot.beta = json_number_value(json_object_get(e, "beta"));
+      rc = 0;
+    }
+  }
+  json_decref(run);
+  json_decref(sp);
+  return rc;
+}
+
+static int run(int argc, char **argv);
+
 int cmd_folds(int argc, char **argv)
+{
+  int n;
+  char **v;
+  have_special = 0;
+  if (special_args(argc, argv, &n, &v) != 0) return EXIT_USAGE;
+  if (!v) return run(argc, argv);
+  int rc = run(n, v);
+  for (int k = 0; k < n; k++) free(v[k]);
+  free(v);
+  return rc;
+}
+
+/* The first fold of the request's kind: from its start (a trace's fold, a
+ * tension, a guess: the nearest fold along the branch either way), or up
+ * in Δ0 from the straight string at --start-delta0. */
+static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, balloon_curve *curve, int k,
+                      cont_located *fold)
+{
+  balloon_model *m = balloon_solver_model(s);
+  const balloon_curve_layout at = balloon_curve_layout_of(curve);
+  balloon_solution sol;
+  memset(&sol, 0, sizeof sol);
+  int st;
+  double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+  /* at (or near) a fold in u_k, u_k is a poor thing to hold or to step
+   * along: hold and step along the other of p_e and l0 */
+  dir[k == at.l0 ? at.pe : at.l0] = 1.0;
+  const balloon_fix hold = k == at.l0 ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+  if (rq->has_start_shot || rq->guess_path || rq->has_start_pe) {
+    if (rq->has_start_shot) {
+      sol.shot = rq->start_shot;
+      st = balloon_solver_newton(s, hold, &sol);
+    } else if (rq->guess_path) {
+      char err[512];
+      if (report_read_guess(rq->guess_path, &sol.shot, err, sizeof err) != 0) {
+        cli_error(CMD, "--guess: %s", err);
+        return EXIT_USAGE;
+      }
+      st = balloon_solver_newton(s, hold, &sol);
+    } else {
+      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->has_delta0_guess, rq->delta0_guess, &sol);
+    }
+    if (st != BALLOON_OK) {
+      cli_error(CMD, "no starting balloon at %s = %g: %s", rq->param_name, rq->from, balloon_strerror(st));
+      return EXIT_NOSOLVE;
+    }
+    balloon_curve_pack(curve, &sol.shot, u);
+    if (fold_near(tr, u, dir, k, fold) == CONT_OK) return 0;
+    cli_error(CMD, "no fold in %s near the starting balloon (p_e = %.6g, Δ0 = %.6g) at %s = %g",
+              rq->fold_pe ? "p_e" : "delta0", sol.shot.pe, balloon_delta0_of_l0(m, sol.shot.l0), rq->param_name,
+              rq->from);
+    return EXIT_NOSOLVE;
+  }
+  memset(dir, 0, sizeof dir);
+  dir[at.l0] = 1.0;
+  st = balloon_solve_l0(s, balloon_l0_of_delta0(m, rq->start_delta0), &sol);
+  if (st != BALLOON_OK) {
+    cli_error(CMD, "no starting balloon at Δ0 = %g: %s (start from a fold a trace found instead: --from-special "
+              "DIR/special.json --index K, or from --start-pe)", rq->start_delta0, balloon_strerror(st));
+    return EXIT_NOSOLVE;
+  }
+  balloon_curve_pack(curve, &sol.shot, u);
+  if (cont_tracer_start(tr, u, dir) == CONT_OK)
+    for (int i = 0; i < 4000; i++) {
+      if (cont_tracer_step(tr) != CONT_OK) break;
+      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
+      if ((a->t[k] > 0.0) != (b->t[k] > 0.0) && cont_locate_fold(tr, a, b, k, fold) == CONT_OK) return 0;
+      if (balloon_model_eyelet_stretch(m, b->u[at.pe]) > 30.0) break;
+    }
+  cli_error(CMD, "no fold in %s on the branch from the straight string at %s = %g",
+            rq->fold_pe ? "p_e" : "delta0", rq->param_name, rq->from);
+  return EXIT_NOSOLVE;
+}
+
+static int run(int argc, char **argv)
 {
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  if (cli_make_dirs(rq.out_dir) != 0) {
-    cli_error(CMD, "--out: cannot create '%s': %s", rq.out_dir, strerror(errno));
-    return EXIT_IO;
-  }
+  static const char *const outputs[] = {"folds.csv", "run.json", NULL};
+  if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
+  const double t0 = cli_now();
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
   balloon_model *m = balloon_solver_model(s);
   double *q = balloon_param_slot(m, rq.q);
-
-  balloon_solution sol;
-  int st = balloon_solve_l0(s, balloon_l0_of_delta0(m, rq.start_delta0), &sol);
-  if (st != BALLOON_OK) {
-    cli_error(CMD, "no starting balloon at Δ0 = %g: %s", rq.start_delta0, balloon_strerror(st));
-    balloon_solver_free(s);
-    return EXIT_NOSOLVE;
-  }
   balloon_curve *curve = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   const cont_problem *prob = balloon_curve_problem(curve);
@@ -189,35 +420,25 @@ int cmd_folds(int argc, char **argv)
   o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
   o.fold_mask = 1u << at.pe | 1u << at.l0;
   cont_tracer *tr = cont_tracer_create(prob, &o);
-
-  /* the first fold of the kind asked for, going up in Δ0 */
-  double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
-  balloon_curve_pack(curve, &sol.shot, u);
-  dir[at.l0] = 1.0;
   cont_located fold;
-  int found = 0;
-  if (cont_tracer_start(tr, u, dir) == CONT_OK)
-    for (int i = 0; i < 4000 && !found; i++) {
-      if (cont_tracer_step(tr) != CONT_OK) break;
-      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
-      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) found = cont_locate_fold(tr, a, b, k, &fold) == CONT_OK;
-      if (balloon_model_eyelet_stretch(m, b->u[at.pe]) > 30.0) break;
-    }
-  if (!found) {
-    cli_error(CMD, "no fold in %s on the branch from the straight string at %s = %g",
-              rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from);
+  int first = first_fold(&rq, s, tr, curve, k, &fold);
+  if (first != 0) {
     cont_tracer_free(tr);
     balloon_curve_free(curve);
     balloon_solver_free(s);
-    return EXIT_NOSOLVE;
+    return first;
   }
 
   /* natural continuation of the fold in q */
   char path[4200];
   snprintf(path, sizeof path, "%s/folds.csv", rq.out_dir);
   atomic_file af;
-  if (atomic_open(&af, path) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
+  int aerr = atomic_open(&af, path);
+  if (aerr != 0) {
+    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_strerror(aerr));
+    cont_tracer_free(tr);
+    balloon_curve_free(curve);
+    balloon_solver_free(s);
     return EXIT_IO;
   }
   fprintf(af.fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,error\n", rq.param_name);
@@ -225,6 +446,7 @@ int cmd_folds(int argc, char **argv)
   int have = 0, rc = 0, written = 0;
   double span = rq.to - rq.from, dq = span / 50.0, qcur = rq.from;
   cont_located cur = fold;
+  const double first_delta0 = (fold.at.u[at.l0] - m->h) / fold.at.u[at.l0], first_pe = fold.at.u[at.pe];
   for (long step = 0;; step++) {
     /* record the fold at qcur */
     balloon_profile prof;
@@ -285,12 +507,22 @@ int cmd_folds(int argc, char **argv)
   json_object_set_new(meta, "folds", json_integer(written));
   json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
   json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
+  json_object_set_new(meta, "complete", json_boolean(rc == 0));
+  json_object_set_new(meta, "reached", json_real(qcur));
+  json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
+  *q = rq.from;                      /* the model the run started from */
+  json_object_set_new(meta, "parameters", report_parameters(m));
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
-  if (rc == 0 && report_write_json(path, meta) != 0) {
+  if ((rc == 0 || rc == EXIT_NOSOLVE) && report_write_json(path, meta) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
     rc = EXIT_IO;
   }
   json_decref(meta);
+  if (rc == 0 || rc == EXIT_NOSOLVE)
+    printf("folds: %d folds in %s from %s = %.8g to %.8g%s, %.2f s; in %s/\n  first: delta0 = %.10g, pe = %.10g\n"
+           "  last:  delta0 = %.10g, pe = %.10g\n", written, rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from,
+           qcur, rc == 0 ? "" : " (lost there)", cli_now() - t0, rq.out_dir, first_delta0, first_pe,
+           (us[1][at.l0] - m->h) / us[1][at.l0], us[1][at.pe]);
   cont_tracer_free(tr);
   balloon_curve_free(curve);
   balloon_solver_free(s);

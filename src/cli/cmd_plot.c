@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <jansson.h>
@@ -24,14 +25,19 @@ static const char *const CMD = "plot";
 
 static void usage(FILE *fp)
 {
-  fputs("usage: balloon plot [--x COLUMN] [--y COLUMN] [--title T] [--label L]... --out FILE DIR...\n"
+  fputs("usage: balloon plot [--x COLUMN] [--y COLUMN] [--title T] [--label L]... --out FILE (DIR|CSV)...\n"
         "\n"
-        "  DIR...          trace folders (from `balloon trace --out DIR`)\n"
-        "  --file NAME     the CSV in each folder [branch.csv; folds.csv, shape.csv]\n"
+        "  DIR...          folders the tool wrote: trace (branch.csv, special.json), folds\n"
+        "                  (folds.csv) or a batch curve of shapes (shape.csv)\n"
+        "  CSV...          or CSV files themselves (a solve --shape, a branch.csv)\n"
+        "  --file NAME     the CSV in each folder [the first of branch.csv, folds.csv, shape.csv]\n"
         "  --x, --y        its columns to plot [delta0, pe]\n"
-        "  --label L       legend entry for the next DIR (default: from its run.json)\n"
+        "  --label L       legend entry for the next curve (default: from its run.json)\n"
         "  --title T       title over the plot\n"
         "  --xlim LO:HI, --ylim LO:HI   the window [the data's range]\n"
+        "  --legend WHERE  auto | top-left | top-right | bottom-left | bottom-right | outside |\n"
+        "                  none [auto: the corner that covers no data, else outside]\n"
+        "  --aspect A      equal | auto [equal when both columns are lengths: x, y, z, r]\n"
         "  --out FILE      the picture without extension: writes FILE.png and FILE.svg\n", fp);
 }
 
@@ -62,12 +68,41 @@ static int column_of(const char *header, const char *name)
   return -1;
 }
 
-static int read_series(const char *dir, const char *file, const char *xs, const char *ys,
+/* An operand: a CSV file, or a folder holding file (NULL: the first of
+ * the tool's CSVs it has).  dir gets the folder its special.json and
+ * run.json would be in. */
+static int resolve(const char *arg, const char *file, char *path, size_t plen, char *dir, size_t dlen)
+{
+  struct stat st;
+  if (stat(arg, &st) != 0) {
+    cli_error(CMD, "%s: %s", arg, strerror(errno));
+    return -1;
+  }
+  if (!S_ISDIR(st.st_mode)) {
+    snprintf(path, plen, "%s", arg);
+    snprintf(dir, dlen, "%s", arg);
+    char *slash = strrchr(dir, '/');
+    if (slash) *slash = '\0';
+    else snprintf(dir, dlen, ".");
+    return 0;
+  }
+  snprintf(dir, dlen, "%s", arg);
+  static const char *const known[] = {"branch.csv", "folds.csv", "shape.csv", NULL};
+  for (int k = 0; file ? k == 0 : known[k] != NULL; k++) {
+    snprintf(path, plen, "%s/%s", arg, file ? file : known[k]);
+    if (access(path, F_OK) == 0) return 0;
+  }
+  if (file) cli_error(CMD, "%s: no %s in this folder", arg, file);
+  else cli_error(CMD, "%s: no branch.csv, folds.csv or shape.csv in this folder", arg);
+  return -1;
+}
+
+static int read_series(const char *arg, const char *file, const char *xs, const char *ys,
                        const char *label, series *s)
 {
-  char path[4200];
+  char path[4400], dir[4200];
   memset(s, 0, sizeof *s);
-  snprintf(path, sizeof path, "%s/%s", dir, file);
+  if (resolve(arg, file, path, sizeof path, dir, sizeof dir) != 0) return -1;
   FILE *fp = fopen(path, "r");
   if (!fp) {
     cli_error(CMD, "%s: %s", path, strerror(errno));
@@ -81,7 +116,8 @@ static int read_series(const char *dir, const char *file, const char *xs, const 
   }
   int cx = column_of(line, xs), cy = column_of(line, ys), cb = column_of(line, "branch");
   if (cx < 0 || cy < 0) {
-    cli_error(CMD, "%s: no column '%s'", path, cx < 0 ? xs : ys);
+    line[strcspn(line, "\r\n")] = '\0';
+    cli_error(CMD, "%s: no column '%s'; its columns: %s", path, cx < 0 ? xs : ys, line);
     fclose(fp);
     return -1;
   }
@@ -109,8 +145,13 @@ static int read_series(const char *dir, const char *file, const char *xs, const 
     s->n++;
   }
   fclose(fp);
-  snprintf(path, sizeof path, "%s/special.json", dir);
-  json_t *sp = json_load_file(path, 0, NULL);
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  json_t *sp = NULL;
+  if (strcmp(base, "branch.csv") == 0) {
+    snprintf(path, sizeof path, "%s/special.json", dir);
+    sp = json_load_file(path, 0, NULL);
+  }
   size_t i;
   json_t *o;
   json_array_foreach(sp, i, o) {
@@ -141,7 +182,13 @@ static int read_series(const char *dir, const char *file, const char *xs, const 
                json_number_value(json_object_get(par, "gamma")), json_number_value(json_object_get(par, "b")),
                json_number_value(json_object_get(par, "dn")), lam);
     } else {
-      snprintf(s->label, sizeof s->label, "%s", dir);
+      /* no run.json: the file's or folder's own name */
+      char name[4200];
+      snprintf(name, sizeof name, "%s", arg);
+      size_t l = strlen(name);
+      while (l > 1 && name[l - 1] == '/') name[--l] = '\0';
+      const char *b = strrchr(name, '/');
+      snprintf(s->label, sizeof s->label, "%s", b ? b + 1 : name);
     }
     json_decref(run);
   }
@@ -190,8 +237,57 @@ bad:
   return -1;
 }
 
+/* Where the legend goes; the box it takes (fractions of the viewport) and
+ * how many points of the data it covers. */
+typedef enum { LEG_AUTO, LEG_TOP_LEFT, LEG_TOP_RIGHT, LEG_BOTTOM_LEFT, LEG_BOTTOM_RIGHT, LEG_OUTSIDE, LEG_NONE } legend_place;
+static const char *const legend_names[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right", "outside",
+                                           "none", NULL};
+
+typedef struct {
+  legend_place place;
+  double lw, lh;           /* its size, from pllegend */
+  long covered, points;    /* data points (sampled along the curves) under it */
+} legend_info;
+
+/* the corner box in world coordinates of a w × h legend (viewport fractions) */
+static void corner_box(legend_place p, double w, double h, const double win[4], double box[4])
+{
+  const double off = 0.02;
+  double fx0 = p == LEG_TOP_LEFT || p == LEG_BOTTOM_LEFT ? off : 1.0 - off - w;
+  double fy0 = p == LEG_BOTTOM_LEFT || p == LEG_BOTTOM_RIGHT ? off : 1.0 - off - h;
+  box[0] = win[0] + fx0 * (win[1] - win[0]);
+  box[1] = win[0] + (fx0 + w) * (win[1] - win[0]);
+  box[2] = win[2] + fy0 * (win[3] - win[2]);
+  box[3] = win[2] + (fy0 + h) * (win[3] - win[2]);
+}
+
+/* data points inside box: every point, 4 samples along each segment, the markers */
+static long count_in(const series *ss, int ns, const double box[4], long *total)
+{
+  long in = 0, all = 0;
+#define IN(px, py) (all++, in += (px) >= box[0] && (px) <= box[1] && (py) >= box[2] && (py) <= box[3])
+  for (int k = 0; k < ns; k++) {
+    const series *s = &ss[k];
+    for (size_t i = 0; i < s->n; i++) {
+      IN(s->x[i], s->y[i]);
+      if (i + 1 < s->n && s->branch[i + 1] == s->branch[i])
+        for (int j = 1; j < 5; j++) IN(s->x[i] + (s->x[i + 1] - s->x[i]) * j / 5.0, s->y[i] + (s->y[i + 1] - s->y[i]) * j / 5.0);
+    }
+    for (size_t i = 0; i < s->nf; i++) IN(s->fx[i], s->fy[i]);
+    for (size_t i = 0; i < s->nb; i++) IN(s->bx[i], s->by[i]);
+  }
+#undef IN
+  if (total) *total = all;
+  return in;
+}
+
+static int is_length(const char *col)
+{
+  return strcmp(col, "x") == 0 || strcmp(col, "y") == 0 || strcmp(col, "z") == 0 || strcmp(col, "r") == 0;
+}
+
 static void draw(const char *device, const char *file, series *ss, int ns, const char *xs,
-                 const char *ys, const char *title, range xr, range yr)
+                 const char *ys, const char *title, range xr, range yr, int equal, legend_info *leg)
 {
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int k = 0; k < ns; k++)
@@ -202,6 +298,7 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   double dx = 0.03 * (xmax - xmin + 1e-12), dy = 0.05 * (ymax - ymin + 1e-12);
   if (xr.set) { xmin = xr.lo; xmax = xr.hi; dx = 0.0; }
   if (yr.set) { ymin = yr.lo; ymax = yr.hi; dy = 0.0; }
+  const double win[4] = {xmin - dx, xmax + dx, ymin - dy, ymax + dy};
   plsdev(device);
   plsfnam(file);
   plsetopt("geometry", "900x650");
@@ -214,30 +311,17 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   for (int c = 0; c < 10; c++) plscol0(c, pal[c][0], pal[c][1], pal[c][2]);
   plcol0(1);
   plschr(0.0, 1.1);
-  plenv(xmin - dx, xmax + dx, ymin - dy, ymax + dy, 0, 0);
-  plcol0(9);
-  plbox("g", 0.0, 0, "g", 0.0, 0);   /* a light grid under the curves */
-  plcol0(1);
-  plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-  pllab(axis_title(xs), axis_title(ys), title ? title : "");
-  PLINT colors[16], lstyles[16], sym_colors[16], opts[16];
-  PLFLT widths[16], symscales[16];
-  PLINT symnum[16];
-  const char *texts[16], *symbols[16];
+
+  /* the legend's entries, and an estimate of its size (viewport fractions,
+   * measured on this geometry: pllegend reports the true size after) */
+  PLINT colors[20], lstyles[20], sym_colors[20], opts[20];
+  PLFLT widths[20], symscales[20];
+  PLINT symnum[20];
+  const char *texts[20], *symbols[20];
   int nl = 0;
-  for (int k = 0; k < ns && k < 14; k++) {
-    plcol0(2 + k % 7);
-    plwidth(2.0);
-    /* one line per branch (switched branches are separate pieces) */
-    size_t start = 0;
-    for (size_t i = 1; i <= ss[k].n; i++)
-      if (i == ss[k].n || ss[k].branch[i] != ss[k].branch[start]) {
-        plline((PLINT)(i - start), ss[k].x + start, ss[k].y + start);
-        start = i;
-      }
-    plwidth(1.0);
-    if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, "#(728)");   /* filled circle */
-    if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, "#(841)");   /* filled square */
+  size_t longest = 0;
+  int any_bp = 0, any_fold = 0;
+  for (int k = 0; k < ns; k++) {
     opts[nl] = PL_LEGEND_LINE;
     colors[nl] = 2 + k % 7;
     lstyles[nl] = 1;
@@ -247,9 +331,13 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     symnum[nl] = 1;
     symbols[nl] = "";
     texts[nl++] = ss[k].label;
-  }
-  int any_bp = 0, any_fold = 0;
-  for (int k = 0; k < ns; k++) {
+    size_t len = 0;   /* printed characters: PLplot escapes (#g, #d, #u, #(nnn)) take none or one */
+    for (const char *c = ss[k].label; *c; c++) {
+      if (c[0] == '#' && c[1] == '(') { c = strchr(c, ')') ? strchr(c, ')') : c + strlen(c) - 1; len++; }
+      else if (c[0] == '#' && c[1]) { c++; len += c[0] == 'g'; }
+      else len++;
+    }
+    if (len > longest) longest = len;
     any_bp |= ss[k].nb > 0;
     any_fold |= ss[k].nf > 0;
   }
@@ -263,16 +351,87 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
     symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(841)"; texts[nl++] = "branch point";
   }
-  PLFLT lw, lh;
+  /* measured on the standard viewport of 900x650: 0.19 + 0.011 per
+   * character wide, 0.071 per entry high; 10 % to spare */
+  const double est_w = 1.1 * (0.19 + 0.0112 * (double)longest), est_h = 1.1 * (0.01 + 0.071 * nl);
+  /* the axes: the standard viewport, at equal scales when asked (the
+   * estimate above is for the standard one: scaled to this) */
+  pladv(0);
+  plvsta();
+  PLFLT vx0, vx1, vy0, vy1, sw, sh;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  sw = vx1 - vx0;
+  sh = vy1 - vy0;
+  if (equal) {
+    plvpas(vx0, vx1, vy0, vy1, (win[3] - win[2]) / (win[1] - win[0]));
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+  }
+  const double fit_w = est_w * sw / (vx1 - vx0), fit_h = est_h * sh / (vy1 - vy0);
+  if (leg->place == LEG_AUTO) {
+    /* the corner whose box covers no data (fewest if every one does);
+     * outside the axes when none is free */
+    static const legend_place order[] = {LEG_TOP_RIGHT, LEG_TOP_LEFT, LEG_BOTTOM_RIGHT, LEG_BOTTOM_LEFT};
+    long best = -1;
+    for (int c = 0; c < 4; c++) {
+      double box[4];
+      corner_box(order[c], fit_w, fit_h, win, box);
+      long n = count_in(ss, ns, box, NULL);
+      if (best < 0 || n < best) {
+        best = n;
+        leg->place = order[c];
+      }
+    }
+    if (best > 0 || fit_w > 0.96 || fit_h > 0.96) leg->place = LEG_OUTSIDE;
+  }
+  if (leg->place == LEG_OUTSIDE) {   /* narrowed on the right for it */
+    plvpor(0.1, 0.68, 0.1, 0.9);
+    if (equal) {
+      plgvpd(&vx0, &vx1, &vy0, &vy1);
+      plvpas(vx0, vx1, vy0, vy1, (win[3] - win[2]) / (win[1] - win[0]));
+    }
+  }
+  plwind(win[0], win[1], win[2], win[3]);
+  plcol0(9);
+  plbox("g", 0.0, 0, "g", 0.0, 0);   /* a light grid under the curves */
   plcol0(1);
-  /* many curves: two smaller columns, so the legend hides less of them */
-  const int two = nl > 7;
-  pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT
-           | PL_POSITION_INSIDE, 0.02, 0.02, two ? 0.05 : 0.1, 0, 1, 1, two ? (nl + 1) / 2 : 0, two ? 2 : 0,
-           nl, opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 1.0,
-           colors, texts, colors, NULL, NULL, NULL, colors, lstyles, widths, sym_colors, symscales,
-           symnum, symbols);
-  (void)sym_colors;
+  plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  pllab(axis_title(xs), axis_title(ys), title ? title : "");
+  for (int k = 0; k < ns; k++) {
+    plcol0(2 + k % 7);
+    plwidth(2.0);
+    /* one line per branch (switched branches are separate pieces) */
+    size_t start = 0;
+    for (size_t i = 1; i <= ss[k].n; i++)
+      if (i == ss[k].n || ss[k].branch[i] != ss[k].branch[start]) {
+        plline((PLINT)(i - start), ss[k].x + start, ss[k].y + start);
+        start = i;
+      }
+    plwidth(1.0);
+    if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, "#(728)");   /* filled circle */
+    if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, "#(841)");   /* filled square */
+  }
+  leg->lw = leg->lh = 0.0;
+  leg->covered = 0;
+  if (leg->place != LEG_NONE) {
+    PLFLT lw, lh;
+    plcol0(1);
+    const int two = nl > 7;   /* many curves: two smaller columns */
+    PLINT pos = leg->place == LEG_OUTSIDE ? PL_POSITION_OUTSIDE | PL_POSITION_RIGHT
+              : (leg->place == LEG_TOP_LEFT || leg->place == LEG_BOTTOM_LEFT ? PL_POSITION_LEFT : PL_POSITION_RIGHT)
+                | (leg->place == LEG_BOTTOM_LEFT || leg->place == LEG_BOTTOM_RIGHT ? PL_POSITION_BOTTOM : PL_POSITION_TOP)
+                | PL_POSITION_INSIDE;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, two ? 0.05 : 0.1, 0, 1, 1,
+             two ? (nl + 1) / 2 : 0, two ? 2 : 0, nl, opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 1.0, colors, texts,
+             colors, NULL, NULL, NULL, colors, lstyles, widths, sym_colors, symscales, symnum, symbols);
+    leg->lw = lw;
+    leg->lh = lh;
+    if (leg->place != LEG_OUTSIDE) {
+      double box[4];
+      corner_box(leg->place, lw, lh, win, box);
+      leg->covered = count_in(ss, ns, box, &leg->points);
+    }
+  }
+  if (!leg->points) count_in(ss, ns, win, &leg->points);
   plend();
 }
 
@@ -283,9 +442,12 @@ int cmd_plot(int argc, char **argv)
     {"title", required_argument, NULL, 't'}, {"label", required_argument, NULL, 'l'},
     {"out", required_argument, NULL, 'o'}, {"xlim", required_argument, NULL, 'X'},
     {"ylim", required_argument, NULL, 'Y'}, {"file", required_argument, NULL, 'f'},
+    {"legend", required_argument, NULL, 'L'}, {"aspect", required_argument, NULL, 'A'},
     {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
   range xr = {0, 0, 0}, yr = {0, 0, 0};
-  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = "branch.csv";
+  legend_place place = LEG_AUTO;
+  int aspect = -1;          /* −1: by the columns */
+  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = NULL;
   const char *labels[64] = {0};
   int nlabels = 0, c, idx;
   opterr = 0;
@@ -295,7 +457,31 @@ int cmd_plot(int argc, char **argv)
     case 'x': xs = optarg; break;
     case 'y': ys = optarg; break;
     case 't': title = optarg; break;
-    case 'l': if (nlabels < 64) labels[nlabels++] = optarg; break;
+    case 'l':
+      if (nlabels >= 64) {
+        cli_error(CMD, "--label: at most 64");
+        return EXIT_USAGE;
+      }
+      labels[nlabels++] = optarg;
+      break;
+    case 'L': {
+      int k = 0;
+      while (legend_names[k] && strcmp(legend_names[k], optarg) != 0) k++;
+      if (!legend_names[k]) {
+        cli_bad_choice(CMD, "--legend", optarg, legend_names);
+        return EXIT_USAGE;
+      }
+      place = (legend_place)k;
+      break;
+    }
+    case 'A':
+      if (strcmp(optarg, "equal") == 0) aspect = 1;
+      else if (strcmp(optarg, "auto") == 0) aspect = 0;
+      else {
+        cli_bad_choice(CMD, "--aspect", optarg, (const char *const[]){"equal", "auto", NULL});
+        return EXIT_USAGE;
+      }
+      break;
     case 'o': out = optarg; break;
     case 'f': file = optarg; break;
     case 'X': if (parse_range("--xlim", optarg, &xr) != 0) return EXIT_USAGE; break;
@@ -306,32 +492,46 @@ int cmd_plot(int argc, char **argv)
   }
   int ns = argc - optind;
   if (!out || ns < 1) {
-    cli_error(CMD, "give --out FILE and at least one trace folder");
+    cli_error(CMD, "give --out FILE and at least one folder or CSV file");
     return EXIT_USAGE;
   }
-  if (ns > 14) {
-    cli_error(CMD, "at most 14 curves in one picture, got %d", ns);
+  if (ns > 16) {
+    cli_error(CMD, "at most 16 curves in one picture, got %d", ns);
     return EXIT_USAGE;
   }
-  series ss[14];
+  if (nlabels > ns) {
+    cli_error(CMD, "--label: %d labels for %d curves", nlabels, ns);
+    return EXIT_USAGE;
+  }
+  /* the pictures can be written: found now, not by PLplot's exit */
+  char png[4200];
+  snprintf(png, sizeof png, "%s.png", out);
+  if (cli_output_file(CMD, "--out", png) != 0) return EXIT_IO;
+  series ss[16];
   for (int k = 0; k < ns; k++)
     if (read_series(argv[optind + k], file, xs, ys, k < nlabels ? labels[k] : NULL, &ss[k]) != 0) {
       for (int j = 0; j < k; j++) free_series(&ss[j]);
       return EXIT_USAGE;
     }
   int rc = 0;
+  const int equal = aspect >= 0 ? aspect : is_length(xs) && is_length(ys);
+  legend_info leg = {place, 0, 0, 0, 0};
   const char *ext[2] = {"png", "svg"}, *dev[2] = {"pngcairo", "svgcairo"};
   for (int f = 0; f < 2 && rc == 0; f++) {
     char final[4200], tmp[4300];
     snprintf(final, sizeof final, "%s.%s", out, ext[f]);
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld.%s", out, (long)getpid(), ext[f]);
-    draw(dev[f], tmp, ss, ns, xs, ys, title, xr, yr);
+    draw(dev[f], tmp, ss, ns, xs, ys, title, xr, yr, equal, &leg);   /* the second picture keeps the first's place */
     if (access(tmp, F_OK) != 0 || rename(tmp, final) != 0) {
       cli_error(CMD, "--out: cannot write '%s'", final);
       unlink(tmp);
       rc = EXIT_IO;
     }
   }
+  if (rc == 0)
+    printf("plot: %s.png, %s.svg: %d curves, %s, legend %s (%.3f x %.3f of the axes) covering %ld of %ld data "
+           "points\n", out, out, ns, equal ? "equal scales" : "scales to fit", legend_names[leg.place], leg.lw,
+           leg.lh, leg.covered, leg.points);
   for (int k = 0; k < ns; k++) free_series(&ss[k]);
   return rc;
 }

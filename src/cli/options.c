@@ -192,13 +192,23 @@ int cli_make_dirs(const char *dir)
     return -1;
   }
   strcpy(buf, dir);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
+  /* each prefix made, or already a folder (a file in the way is ENOTDIR) */
+  struct stat st;
+  for (char *p = buf + 1;; p++)
+    if (*p == '/' || *p == '\0') {
+      const char c = *p;
       *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-      *p = '/';
+      if (mkdir(buf, 0777) != 0) {
+        if (errno != EEXIST) return -1;
+        if (stat(buf, &st) != 0) return -1;
+        if (!S_ISDIR(st.st_mode)) {
+          errno = ENOTDIR;
+          return -1;
+        }
+      }
+      if (!c) return 0;
+      *p = c;
     }
-  return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
 }
 
 int cli_target_option(const char *cmd, const char *name, const char *value, cli_target *t)

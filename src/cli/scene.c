@@ -369,7 +369,10 @@ static int check_column(const scene *sc, const char *col, int line, const char *
     return 0;
   char cols[600];
   list_into(cols, sizeof cols, set, every && param && !member(param, set) ? param : NULL);
-  snprintf(err, errlen, "%s:%d: %s = %s: no such column in a %s scene's %s; its columns: %s", sc->path, line, which,
+  char where[1100];
+  if (line) snprintf(where, sizeof where, "%s:%d", sc->path, line);
+  else snprintf(where, sizeof where, "%s: [scene] (by default)", sc->path);
+  snprintf(err, errlen, "%s: %s = %s: no such column in a %s scene's %s; its columns: %s", where, which,
            col, kind_name(sc->kind),
            sc->kind == SCENE_TRACE ? "branch.csv" : sc->kind == SCENE_FOLDS ? "folds.csv" : "shape.csv", cols);
   return -1;
@@ -473,6 +476,13 @@ int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t e
     snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno ? errno : EIO));
     ret = -1;
   } else {
+    /* the kind's own default columns where the scene names none */
+    if (!sc->x_line && sc->kind == SCENE_SHAPES) strcpy(sc->x, "x");
+    if (!sc->y_line && sc->kind == SCENE_SHAPES) strcpy(sc->y, "z");
+    if (!sc->x_line && sc->kind == SCENE_FOLDS) {
+        const scene_kv *p = find_kv(&sc->curves[0], "param");
+        if (p && strlen(p->value) < sizeof sc->x) strcpy(sc->x, p->value);
+    }
     ret = scene_check(sc, L, err, errlen);
   }
   free(L);

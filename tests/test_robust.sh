@@ -1,0 +1,239 @@
+#!/usr/bin/env bash
+# test_robust.sh — outputs stay where they belong, every failure says why:
+# names that would leave the output folder, silent truncation, two scenes
+# or two batches on one folder, stale pictures and temporaries after a
+# kill, children outliving their batch, special files, unwritable outputs,
+# partial traces, impossible requests, ignored options, and the rough
+# edges of help, plot and folds.  Each check failed before it was mended
+# (issue 11).  TAP.
+set -u
+balloon=$1
+scenes=$2
+source "$(dirname "$0")/tap.sh"
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+fast=$'[scene]\nkind = shapes\nx = x\ny = z\n[accuracy]\nrtol = 1e-5\n[curve a]\ndelta0 = -0.5\nshape-points = 21\n'
+
+# -- 1. names that are not plain names ------------------------------------------
+mkdir -p "$tmp/A" "$tmp/S"
+printf '%s' "$fast" >"$tmp/S/...ini"
+"$balloon" batch --out "$tmp/A/out" "$tmp/S/...ini" >/dev/null 2>"$tmp/err"
+rc=$?
+check "a scene file '...ini' (scene '..') is refused, exit 2, naming the file" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'S/...ini: the scene.s name .... .*plain name' '$tmp/err'"
+check "and nothing is written outside the output" bash -c "[[ -z \$(ls -A '$tmp/A') ]]"
+printf '[scene]\nkind = shapes\n[curve ..]\ndelta0 = -0.5\n' >"$tmp/S/dots.ini"
+"$balloon" batch --out "$tmp/A/out" "$tmp/S/dots.ini" >/dev/null 2>"$tmp/err"
+check "a curve named '..' is refused at its line" grep -q 'dots.ini:3: curve name' "$tmp/err"
+
+# -- 2. nothing cut short: long curve names, many scenes --------------------------
+long=$(printf 'c%.0s' {1..60})
+printf '[scene]\nkind = shapes\n[accuracy]\nrtol = 1e-5\n[curve %sA]\ndelta0 = -0.5\nshape-points = 11\n[curve %sB]\ndelta0 = -0.4\nshape-points = 11\n' \
+  "$long" "$long" >"$tmp/S/long.ini"
+"$balloon" batch --out "$tmp/L" "$tmp/S/long.ini" >/dev/null 2>"$tmp/err"
+check "two curves whose 61-character names share 60 stay two" \
+  bash -c "[[ \$(ls '$tmp/L/long/curves' | grep -vc log) -eq 2 ]] && [[ \$(python3 -c \"import json; print(len(json.load(open('$tmp/L/long/run.json'))['curves']))\") -eq 2 ]]"
+mkdir -p "$tmp/many"
+for k in $(seq 1 66); do printf '%s' "$fast" >"$tmp/many/s$k.ini"; done
+"$balloon" batch --jobs 2 --out "$tmp/M" "$tmp"/many/*.ini >/dev/null 2>"$tmp/err"
+check "66 scene files: all 66 run (at most 64 were kept)" test "$(ls "$tmp"/M/*/run.json | wc -l)" -eq 66
+
+# -- 3. two scenes of one name --------------------------------------------------
+mkdir -p "$tmp/s1" "$tmp/s2"
+printf '%s' "$fast" >"$tmp/s1/x.ini"
+printf '%s' "$fast" >"$tmp/s2/x.ini"
+"$balloon" batch --out "$tmp/D" "$tmp/s1/x.ini" "$tmp/s2/x.ini" >/dev/null 2>"$tmp/err"
+rc=$?
+check "s1/x.ini and s2/x.ini are refused (they would share OUT/x), exit 2" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 's1/x.ini and .*s2/x.ini are both scene' '$tmp/err'"
+
+# -- 4. the picture is redrawn when any input changed ------------------------------
+"$balloon" batch --rtol 1e-5 --out "$tmp/F" "$scenes/drag-b0.75.ini" 2>/dev/null
+cp "$tmp/F/drag-b0.75/figure.svg" "$tmp/old.svg"
+cp "$tmp/F/drag-b0.75/.figure-hash" "$tmp/old.hash"
+"$balloon" batch --rtol 1e-6 --out "$tmp/F" "$scenes/drag-b0.75.ini" 2>/dev/null
+# as if killed while drawing at 1e-6: the curves are new, the picture and its hash the old ones
+cp "$tmp/old.svg" "$tmp/F/drag-b0.75/figure.svg"
+cp "$tmp/old.hash" "$tmp/F/drag-b0.75/.figure-hash"
+"$balloon" batch --rtol 1e-6 --out "$tmp/F" "$scenes/drag-b0.75.ini" 2>/dev/null
+check "curves current, picture stale: the picture is redrawn" \
+  bash -c "[[ \$(python3 -c \"import json; print(all(c['skipped'] for c in json.load(open('$tmp/F/drag-b0.75/run.json'))['curves']))\") == True ]] && ! cmp -s '$tmp/old.svg' '$tmp/F/drag-b0.75/figure.svg'"
+
+# -- 5. temporaries of killed runs are removed by the next run -----------------------
+touch "$tmp/F/drag-b0.75/curves/gamma33/branch.csv.tmp.999999" "$tmp/F/drag-b0.75/figure.tmp.999998.png" \
+  "$tmp/F/drag-b0.75/curves/gamma33/solution.json.tmp.999997"
+"$balloon" batch --rtol 1e-6 --out "$tmp/F" "$scenes/drag-b0.75.ini" 2>/dev/null
+check "a batch removes its output's stale temporaries" bash -c "! find '$tmp/F' -name '*.tmp.*' | grep -q ."
+mkdir -p "$tmp/T"
+touch "$tmp/T/branch.csv.tmp.999996"
+"$balloon" trace --param delta0 --from -0.7 --to -0.6 --out "$tmp/T" >/dev/null 2>&1
+check "trace removes a dead run's temporary in its --out" test ! -e "$tmp/T/branch.csv.tmp.999996"
+
+# -- 6. children die with their batch -------------------------------------------------
+"$balloon" batch --jobs 2 --out "$tmp/K" "$scenes/drag-gamma33.ini" >/dev/null 2>&1 &
+bpid=$!
+for _ in $(seq 50); do pgrep -f -- "--out $tmp/K/" >/dev/null && break; sleep 0.1; done
+kill -9 "$bpid"
+wait "$bpid" 2>/dev/null
+sleep 0.5
+# ([-] keeps the pattern from matching the shell that runs pgrep)
+check "kill -9 of the batch alone leaves none of its curves running" bash -c "! pgrep -f -- '[-]-out $tmp/K/' >/dev/null"
+
+# -- 7. special files are not replaced -------------------------------------------------
+mkfifo "$tmp/fifo"
+"$balloon" solve --delta0 -0.5 --shape "$tmp/fifo" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "solve --shape FIFO: exit 4, one line, the FIFO left a FIFO" \
+  bash -c "[[ $rc -eq 4 && -p '$tmp/fifo' && ! -s '$tmp/out' ]] && grep -q 'not a regular file' '$tmp/err' && [[ \$(wc -l <'$tmp/err') -eq 1 ]]"
+echo old >"$tmp/target.csv"
+ln -s "$tmp/target.csv" "$tmp/link.csv"
+"$balloon" solve --delta0 -0.5 --shape "$tmp/link.csv" >/dev/null 2>&1
+check "solve --shape LINK writes through the link, which stays a link" \
+  bash -c "[[ -L '$tmp/link.csv' ]] && head -1 '$tmp/target.csv' | grep -q '^s,x,y,z'"
+
+# -- 8. one batch at a time on a folder --------------------------------------------------
+"$balloon" batch --jobs 1 --out "$tmp/B" "$scenes/drag-gamma33.ini" >/dev/null 2>&1 &
+bpid=$!
+for _ in $(seq 50); do [[ -e $tmp/B/.lock ]] && break; sleep 0.1; done
+sleep 0.2
+"$balloon" batch --out "$tmp/B" "$scenes/drag-gamma33.ini" >/dev/null 2>"$tmp/err"
+rc=$?
+kill "$bpid" 2>/dev/null
+wait "$bpid" 2>/dev/null
+check "a second batch on a folder in use: exit 4, 'in use'" bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another batch' '$tmp/err'"
+
+# -- 9. unwritable outputs: said at once, exit 4 --------------------------------------------
+echo x >"$tmp/afile"
+io() {   # description, command...
+  local d=$1; shift
+  local t0=$SECONDS
+  "$balloon" "$@" >/dev/null 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -eq 4 && $(wc -l <"$tmp/err") -eq 1 ]] && grep -q "afile" "$tmp/err" && ((SECONDS - t0 < 3)); then
+    ok "$d"
+  else
+    not_ok "$d: exit $rc, $(cat "$tmp/err")"
+  fi
+}
+io "trace --out FILE: exit 4 before tracing" trace --param delta0 --from -0.8 --to 0.45 --dn 1 --Lambda 2 --out "$tmp/afile"
+io "trace --out FILE/sub: exit 4" trace --param delta0 --from -0.8 --to 0.45 --out "$tmp/afile/sub"
+io "folds --out FILE: exit 4" folds --fold pe --param gamma --from 33 --to 50 --out "$tmp/afile"
+io "batch --out FILE: exit 4" batch --out "$tmp/afile" "$scenes/drag-gamma33.ini"
+io "solve --shape FILE/x.csv: exit 4 before solving" solve --pe 7 --all --shape "$tmp/afile/x.csv"
+if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
+  io "plot --out FILE/fig: exit 4, one line (was PLplot's eleven and an abort)" plot --out "$tmp/afile/fig" "$tmp/T"
+fi
+mkdir -p "$tmp/C/drag-b0.75/curves"
+echo x >"$tmp/C/drag-b0.75/curves/gamma33"
+"$balloon" batch --out "$tmp/C" "$scenes/drag-b0.75.ini" >/dev/null 2>"$tmp/err"
+rc=$?
+check "a file where a curve's folder should be: exit 4 naming it" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'cannot create .*curves/gamma33.*Not a directory' '$tmp/err'"
+
+# -- 11. outside the model: said on stderr; error estimates never exactly 0 -----------------
+"$balloon" solve --pe 1e6 >"$tmp/out" 2>"$tmp/err"
+check "solve --pe 1e6: exit 0 with a warning line naming the range" \
+  bash -c "[[ \$? -eq 0 ]] && grep -q 'warning: .*outside the model' '$tmp/err'"
+for args in "--delta0 -1e6" "--h 1e-9 --delta0 0.02" "--delta0 -0.5"; do
+  "$balloon" solve $args >"$tmp/out" 2>/dev/null
+  check "solve $args: every error estimate > 0 (β planar: 0)" python3 -c "
+import json; e = json.load(open('$tmp/out'))['error_estimate']
+assert all(e[k] > 0 for k in ('pe', 'l0', 'delta0', 'alpha')) and e['beta'] == 0, e"
+done
+
+# -- 12. a trace cut short by --max-points says so ---------------------------------------
+"$balloon" trace --param delta0 --from -0.8 --to 0.45 --max-points 10 --out "$tmp/P" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "trace stopped by --max-points: exit 5, run.json complete false, end max-points" \
+  bash -c "[[ $rc -eq 5 ]] && [[ \$(python3 -c \"import json; d=json.load(open('$tmp/P/run.json')); print(d['complete'], d['end'])\") == 'False max-points' ]] && grep -q incomplete '$tmp/err'"
+"$balloon" trace --param delta0 --from -0.7 --to 0.03 --out "$tmp/P2" >"$tmp/out" 2>&1
+check "a whole trace: complete true, end target, and a summary on stdout" \
+  bash -c "[[ \$(python3 -c \"import json; d=json.load(open('$tmp/P2/run.json')); print(d['complete'], d['end'])\") == 'True target' ]] && grep -q '^trace: [0-9]* points' '$tmp/out' && grep -q 'fold *in pe' '$tmp/out'"
+
+# -- 13. hopeless requests fail within a second ----------------------------------------------
+for args in "--pe 1e-12" "--h 1000000 --pe 15"; do
+  t0=$(date +%s.%N)
+  "$balloon" solve $args >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  t1=$(date +%s.%N)
+  check "solve $args: exit 3 in under a second, saying why" \
+    bash -c "[[ $rc -eq 3 && ! -s '$tmp/out' ]] && python3 -c 'import sys; sys.exit(not ($t1 - $t0 < 1.0))' && grep -qE 'first integral|cross the axis' '$tmp/err'"
+done
+
+# -- 14. options that would be ignored are refused ---------------------------------------
+refused() {   # pattern, args...
+  local pat=$1; shift
+  "$balloon" solve "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -eq 2 && ! -s $tmp/out ]] && grep -q -- "$pat" "$tmp/err"; then ok "solve $*: refused"; else not_ok "solve $*: exit $rc, $(cat "$tmp/err")"; fi
+}
+refused "--l0-max" --delta0 -0.5 --l0-max 3
+refused "--delta0-guess" --pe 12 --all --delta0-guess 0.3
+refused "would not be used" --scene "$scenes/drag-gamma33.ini" --pe 4
+
+# -- 15. folds from any fold a trace found ------------------------------------------------
+"$balloon" trace --gamma 40 --b 0.6 --Lambda 2 --dn 0.5 --param delta0 --from -0.7 --to 0.4 --out "$tmp/t40" >/dev/null 2>&1
+check "folds from every fold of a drag trace (special.json), each starting at that fold" python3 - "$balloon" "$tmp" <<'PY'
+import json, subprocess, sys, csv, os
+balloon, tmp = sys.argv[1], sys.argv[2]
+sp = json.load(open(f"{tmp}/t40/special.json"))
+assert len(sp) >= 9, len(sp)
+for k, e in enumerate(sp):
+    out = f"{tmp}/f40-{k}"
+    r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/t40/special.json", "--index", str(k),
+                        "--param", "gamma", "--to", "40.5", "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, (k, e["parameter"], r.stderr)
+    row = next(csv.DictReader(open(f"{out}/folds.csv")))
+    assert float(row["gamma"]) == 40 and abs(float(row["pe"]) - e["pe"]) < 1e-5 * e["pe"] \
+        and abs(float(row["delta0"]) - e["delta0"]) < 1e-6, (k, row, e)
+    assert json.load(open(f"{out}/run.json"))["parameters"]["b"] == 0.6
+PY
+"$balloon" trace --param pe --start-pe 7 --delta0-guess 0.238 --from 7 --to 3 --out "$tmp/two" >/dev/null 2>&1
+"$balloon" folds --from-special "$tmp/two/special.json" --index 0 --param gamma --to 36 --out "$tmp/ftwo" >"$tmp/out" 2>"$tmp/err"
+check "folds continues the planar two-loop minimum from its special.json entry" python3 -c "
+import json, csv; e = json.load(open('$tmp/two/special.json'))[0]; rows = list(csv.DictReader(open('$tmp/ftwo/folds.csv')))
+assert e['parameter'] == 'pe' and abs(float(rows[0]['pe']) - e['pe']) < 1e-6 * e['pe'] and float(rows[-1]['gamma']) == 36, (e, rows[0])"
+check "and says what it found on stdout" grep -q '^folds: [0-9]* folds in p_e from gamma = 33 to 36' "$tmp/out"
+"$balloon" folds --fold pe --param gamma --from 40 --to 41 --b 0.6 --Lambda 2 --dn 0.5 --start-pe 12 --out "$tmp/fsp" >/dev/null 2>&1
+check "folds --start-pe starts from the nearest fold along that balloon's branch" test $? -eq 0
+"$balloon" folds --from-special "$tmp/two/special.json" --index 9 --param gamma --to 36 --out "$tmp/fx" >/dev/null 2>"$tmp/err"
+check "--index past the end names how many there are" grep -q 'has 3 special points (0 to 2)' "$tmp/err"
+
+# -- 16, 17. plot takes files and every folder; the legend hides no data ---------------------
+if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
+  "$balloon" solve --pe 15 --shape "$tmp/shape-1.csv" >/dev/null 2>&1
+  "$balloon" plot --x x --y z --out "$tmp/pic" "$tmp/shape-1.csv" >"$tmp/out" 2>"$tmp/err"
+  check "plot a shape CSV file: equal scales" bash -c "[[ \$? -eq 0 && -s '$tmp/pic.png' ]] && grep -q 'equal scales' '$tmp/out'"
+  "$balloon" plot --x gamma --y pe --out "$tmp/pic2" "$tmp/ftwo" >"$tmp/out" 2>"$tmp/err"
+  check "plot a folds folder" test $? -eq 0 -a -s "$tmp/pic2.svg"
+  "$balloon" plot --y p_e --out "$tmp/pic3" "$tmp/t40" >/dev/null 2>"$tmp/err"
+  check "an unknown column lists the columns there are" grep -q "no column 'p_e'; its columns: branch,delta0,pe" "$tmp/err"
+  "$balloon" plot --out "$tmp/pic4" "$tmp/t40" >"$tmp/out" 2>&1
+  check "the legend of the γ = 40 drag curve covers none of its 9 folds or curve" grep -q 'covering 0 of' "$tmp/out"
+fi
+
+# -- 18. progress stops at --to -------------------------------------------------------------
+"$balloon" trace --param delta0 --from -0.8 --to 0.45 --dn 1 --Lambda 2 --progress --out "$tmp/G" >/dev/null 2>"$tmp/err"
+check "the last progress line of a trace is at --to, not past it" python3 -c "
+import re; v = [float(x) for x in re.findall(r'delta0 = *(-?[0-9.]+)', open('$tmp/err').read())]
+assert v and abs(v[-1] - 0.45) < 1e-9, v[-3:]"
+
+# -- 19. help --------------------------------------------------------------------------------
+check "balloon solve -h shows solve's usage" bash -c "'$balloon' solve -h | grep -q '^usage: balloon solve'"
+check "balloon help trace shows trace's usage" bash -c "'$balloon' help trace | grep -q '^usage: balloon trace'"
+"$balloon" solve --Lambda eyelt --pe 15 >/dev/null 2>"$tmp/err"
+check "--Lambda eyelt suggests eyelet" grep -q "did you mean 'eyelet'" "$tmp/err"
+"$balloon" trace --parm delta0 >/dev/null 2>"$tmp/err"
+check "an unknown option suggests the nearest" grep -q "did you mean --param" "$tmp/err"
+
+# -- 20. branch.csv: full precision, lambda_min and delta1 as solve reports them ---------------
+check "branch.csv: pe_error to 17 digits, lambda_min and delta1 as solve gives them" python3 - "$balloon" "$tmp" <<'PY'
+import csv, json, subprocess, sys
+balloon, tmp = sys.argv[1], sys.argv[2]
+row = next(csv.DictReader(open(f"{tmp}/P2/branch.csv")))
+assert len(row["pe_error"].replace("e-", "").replace(".", "").split("e")[0]) > 8, row["pe_error"]
+j = json.loads(subprocess.run([balloon, "solve", "--delta0", "-0.7"], capture_output=True, text=True).stdout)
+for k in ("lambda_min", "delta1", "l1"):
+    assert abs(float(row[k]) - j[k]) < 1e-6 * abs(j[k]), (k, row[k], j[k])
+PY
+
+tap_done
