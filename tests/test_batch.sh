@@ -62,6 +62,26 @@ bad "a syntax error names its line" "3:" $'[scene]\nkind = trace\nthis is not in
 bad "a bad value names its line and the option" "7: --gamma: must be a number > 0" \
   $'[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\ngamma = -3'
 bad "a non-number names its line" "5: 'from' needs a number" $'[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = minus one\nto = 0'
+# the first error is the one told, with its own line; long lines, ':' and
+# form feeds keep their line numbers; repeats and unknown columns are named
+bad "the first of two errors, its line and its text" "3: unknown key 'gama'" $'[scene]\n[model]\ngama = 33\nbeta = 2'
+bad "a 300-character line is one line (an error on the next names line 3)" "3: unknown key 'gama'" \
+  "$(printf '[model]\n; %300s\ngama = 33\n' x)"
+bad "a line over 64 KiB is refused, naming it" "2: line longer than" "$(printf '[model]\n;%70000s\n' x)"
+bad "key : value names its own line" "4: --gamma" $'[scene]\nkind = trace\n[model]\ngamma : -1\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
+bad "a form feed does not lose the line" "4: --gamma" $'[scene]\nkind = trace\n[model]\n\fgamma = -1\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
+bad "a repeated key names both lines" "5: 'from' given twice in \[curve a\] (first at line 4)" \
+  $'[scene]\nkind = trace\n[curve a]\nfrom = -0.5\nfrom = -0.4\nparam = delta0\nto = 0'
+bad "a whole number out of range" "4: 'max-points' needs a whole number" \
+  $'[scene]\nkind = trace\n[curve a]\nmax-points = 1e999\nparam = delta0\nfrom = -0.5\nto = 0'
+bad "an unknown plot column, before any curve is computed, with the columns there are" \
+  "3: y = p_e: no such column in a trace scene's branch.csv; its columns: branch, delta0, pe" \
+  $'[scene]\nkind = trace\ny = p_e\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
+bad "no curve: the sections there are" ": no \[curve NAME\] section (its sections: \[scene\], \[model\])" $'[scene]\nkind = trace\n[model]\ngamma = 33'
+bad "an empty unknown section" "2: unknown section \[modle\]" $'[scene]\n[modle]\n[curve a]\npe = 1'
+bad "an empty curve" "3: \[curve a\] is empty" $'[scene]\nkind = shapes\n[curve a]\n[curve b]\npe = 15'
+bad "a bad legend place" "3: legend must be" $'[scene]\nkind = shapes\nlegend = middle\n[curve a]\npe = 15'
+
 # a value only the command can judge fails its curve, naming the curve's line
 printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = -0.5\n' >"$tmp/same.ini"
 "$balloon" batch --out "$tmp/same" "$tmp/same.ini" >/dev/null 2>"$tmp/err"
@@ -73,7 +93,7 @@ check "a curve its command refuses names the scene's line and the command's mess
 check "solve --scene takes the curve's options" test "$(json "$tmp/s.json" "d['pe']")" = 18.0
 "$balloon" solve --scene "$scenes/pe18-r.ini" --curve left-b0 --pe 17 >"$tmp/s.json" 2>"$tmp/err"
 check "options on the command line override the scene" test "$(json "$tmp/s.json" "d['pe']")" = 17.0
-"$balloon" trace --scene "$scenes/drag-b0.75.ini" --to -0.6 --out "$tmp/tr" 2>"$tmp/err"
+"$balloon" trace --scene "$scenes/drag-b0.75.ini" --to -0.6 --out "$tmp/tr" >/dev/null 2>"$tmp/err"
 check "trace --scene runs the first curve to an overridden end" \
   python3 -c "import sys; v=float(open(sys.argv[1]).read().split()[-1].split(',')[1]); sys.exit(abs(v + 0.6) > 1e-9)" "$tmp/tr/branch.csv"
 printf '[scene]\nkind = shapes\n[model]\ngamma = fast\n[curve a]\npe = 15\n' >"$tmp/malformed.ini"

@@ -452,6 +452,7 @@ int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t e
   ini_use_stack = 0;
   ini_allow_realloc = 0;
   ini_max_line = MAX_LINE;
+  ini_initial_alloc = MAX_LINE;
   ini_allow_multiline = 0;
   loader *L = calloc(1, sizeof *L);
   if (!L) {
