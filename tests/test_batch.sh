@@ -77,7 +77,7 @@ bad "a whole number out of range" "4: 'max-points' needs a whole number" \
 bad "an unknown plot column, before any curve is computed, with the columns there are" \
   "3: y = p_e: no such column in a trace scene's branch.csv; its columns: branch, delta0, pe" \
   $'[scene]\nkind = trace\ny = p_e\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
-bad "no curve: the sections there are" ": no \[curve NAME\] section (its sections: \[scene\], \[model\])" $'[scene]\nkind = trace\n[model]\ngamma = 33'
+bad "no curve: the sections there are" " no \[curve NAME\] section (its sections: \[scene\], \[model\])" $'[scene]\nkind = trace\n[model]\ngamma = 33'
 bad "an empty unknown section" "2: unknown section \[modle\]" $'[scene]\n[modle]\n[curve a]\npe = 1'
 bad "an empty curve" "3: \[curve a\] is empty" $'[scene]\nkind = shapes\n[curve a]\n[curve b]\npe = 15'
 bad "a bad legend place" "3: legend must be" $'[scene]\nkind = shapes\nlegend = middle\n[curve a]\npe = 15'
