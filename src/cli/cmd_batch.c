@@ -115,7 +115,7 @@ static void push_kv(argvec *a, const scene_kv *kv)
     if (strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0) push(a, strdup("--switch"));
     return;
   }
-  push(a, str("--%s", kv->key));
+  push(a, cli_option_name(kv->key));
   push(a, strdup(kv->value));
 }
 

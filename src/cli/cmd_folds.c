@@ -82,8 +82,9 @@ typedef struct {
   double from, to, start_delta0;
   int has_from, has_to, has_fold;
   long steps;
-  int has_start_pe, has_delta0_guess, has_start_shot;
-  double start_pe, delta0_guess;
+  int has_start_pe, has_start_shot;
+  double start_pe;
+  cli_target t;             /* --delta0-guess */
   const char *guess_path;
   balloon_shot start_shot;  /* a fold of a trace (--from-special) */
 } request;
@@ -146,8 +147,7 @@ static int parse(int argc, char **argv, request *rq)
       rq->has_start_pe = 1;
       break;
     case O_DELTA0_GUESS:
-      if (!cli_number(CMD, "--delta0-guess", optarg, &rq->delta0_guess)) return -1;
-      rq->has_delta0_guess = 1;
+      if (cli_target_option(CMD, "delta0-guess", optarg, &rq->t) < 0) return -1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;
     case 1: break;
@@ -171,7 +171,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "give only one of --start-pe, --guess and --from-special");
     return -1;
   }
-  if (rq->has_delta0_guess && !rq->has_start_pe) {
+  if (rq->t.has_delta0_guess && !rq->has_start_pe) {
     cli_error(CMD, "--delta0-guess picks among the balloons of --start-pe: it needs --start-pe");
     return -1;
   }
@@ -200,14 +200,6 @@ static int fold_near(cont_tracer *tr, const double *u, const double *dir, int k,
     }
   }
   return CONT_ENOCONV;
-}
-
-static char *str_opt(const char *name)
-{
-  size_t len = strlen(name) + 3;
-  char *o = malloc(len);
-  snprintf(o, len, "--%s", name);
-  return o;
 }
 
 static char *dup_num(double v)
@@ -295,7 +287,7 @@ static int special_args(int argc, char **argv, int *out_argc, char ***out)
         if (traced && strcmp(traced, names[j]) == 0 && json_is_number(json_object_get(e, traced)))
           x = json_object_get(e, traced);
         if (!x) continue;
-        v[n++] = str_opt(names[j]);
+        v[n++] = cli_option_name(names[j]);
         v[n++] = json_is_string(x) ? strdup(json_string_value(x)) : dup_num(json_number_value(x));
         if (param && strcmp(param, names[j]) == 0 && json_is_number(x)) from = json_number_value(x);
       }
@@ -365,7 +357,7 @@ static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, bal
       }
       st = balloon_solver_newton(s, hold, &sol);
     } else {
-      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->has_delta0_guess, rq->delta0_guess, &sol);
+      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->t.has_delta0_guess, rq->t.delta0_guess, &sol);
     }
     if (st != BALLOON_OK) {
       cli_error(CMD, "no starting balloon at %s = %g: %s", rq->param_name, rq->from, balloon_strerror(st));

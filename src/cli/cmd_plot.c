@@ -261,24 +261,35 @@ static void corner_box(legend_place p, double w, double h, const double win[4], 
   box[3] = win[2] + (fy0 + h) * (win[3] - win[2]);
 }
 
-/* data points inside box: every point, 4 samples along each segment, the markers */
+typedef struct {
+  double box[4];           /* x0, x1, y0, y1 */
+  long in, all;
+} tally;
+
+static void tally_point(tally *t, double x, double y)
+{
+  t->all++;
+  t->in += x >= t->box[0] && x <= t->box[1] && y >= t->box[2] && y <= t->box[3];
+}
+
+/* data points inside box: every point, 4 samples along each segment, the
+ * markers; their total into *total (if not NULL) */
 static long count_in(const series *ss, int ns, const double box[4], long *total)
 {
-  long in = 0, all = 0;
-#define IN(px, py) (all++, in += (px) >= box[0] && (px) <= box[1] && (py) >= box[2] && (py) <= box[3])
+  tally t = {{box[0], box[1], box[2], box[3]}, 0, 0};
   for (int k = 0; k < ns; k++) {
     const series *s = &ss[k];
     for (size_t i = 0; i < s->n; i++) {
-      IN(s->x[i], s->y[i]);
+      tally_point(&t, s->x[i], s->y[i]);
       if (i + 1 < s->n && s->branch[i + 1] == s->branch[i])
-        for (int j = 1; j < 5; j++) IN(s->x[i] + (s->x[i + 1] - s->x[i]) * j / 5.0, s->y[i] + (s->y[i + 1] - s->y[i]) * j / 5.0);
+        for (int j = 1; j < 5; j++)
+          tally_point(&t, s->x[i] + (s->x[i + 1] - s->x[i]) * j / 5.0, s->y[i] + (s->y[i + 1] - s->y[i]) * j / 5.0);
     }
-    for (size_t i = 0; i < s->nf; i++) IN(s->fx[i], s->fy[i]);
-    for (size_t i = 0; i < s->nb; i++) IN(s->bx[i], s->by[i]);
+    for (size_t i = 0; i < s->nf; i++) tally_point(&t, s->fx[i], s->fy[i]);
+    for (size_t i = 0; i < s->nb; i++) tally_point(&t, s->bx[i], s->by[i]);
   }
-#undef IN
-  if (total) *total = all;
-  return in;
+  if (total) *total = t.all;
+  return t.in;
 }
 
 static int is_length(const char *col)
@@ -412,6 +423,7 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   }
   leg->lw = leg->lh = 0.0;
   leg->covered = 0;
+  count_in(ss, ns, win, &leg->points);
   if (leg->place != LEG_NONE) {
     PLFLT lw, lh;
     plcol0(1);
@@ -428,10 +440,9 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     if (leg->place != LEG_OUTSIDE) {
       double box[4];
       corner_box(leg->place, lw, lh, win, box);
-      leg->covered = count_in(ss, ns, box, &leg->points);
+      leg->covered = count_in(ss, ns, box, NULL);
     }
   }
-  if (!leg->points) count_in(ss, ns, win, &leg->points);
   plend();
 }
 

@@ -1,6 +1,7 @@
 /* cmd_solve.c — `balloon solve`: one steady balloon (or, with --all, every
  * balloon found) as JSON on stdout; errors on stderr with a non-zero exit. */
 #define _POSIX_C_SOURCE 200809L
+#include <float.h>
 #include <getopt.h>
 #include <unistd.h>
 #include <math.h>
@@ -12,6 +13,7 @@
 #include "balloon/solve.h"
 #include "balloon/status.h"
 #include "commands.h"
+#include "dense.h"
 #include "common.h"
 #include "options.h"
 #include "report.h"
@@ -251,7 +253,7 @@ static void shape_name(const char *path, int k, char *out, size_t len)
 }
 
 /* One Newton step at x with the solver's tolerances: x += −J⁻¹R in the
- * unknowns fix leaves free (Gaussian elimination, partial pivoting). */
+ * unknowns fix leaves free. */
 static int newton_step(balloon_solver *s, balloon_fix fix, balloon_shot *x)
 {
   double R[3], J[3][4];
@@ -263,32 +265,12 @@ static int newton_step(balloon_solver *s, balloon_fix fix, balloon_shot *x)
   if (!balloon_model_planar(m)) cols[nc++] = BALLOON_U_BETA;
   if (fix == BALLOON_FIX_PE) cols[nc++] = BALLOON_U_L0;
   if (nc != n) return -1;
-  double A[3][4];
+  double A[9], d[3];   /* column-major, as cont_lu_solve takes it */
   for (int i = 0; i < n; i++) {
-    for (int j = 0; j < n; j++) A[i][j] = J[i][cols[j]];
-    A[i][n] = -R[i];
+    for (int j = 0; j < n; j++) A[i + n * j] = J[i][cols[j]];
+    d[i] = -R[i];
   }
-  for (int c = 0; c < n; c++) {
-    int piv = c;
-    for (int i = c + 1; i < n; i++)
-      if (fabs(A[i][c]) > fabs(A[piv][c])) piv = i;
-    if (!(fabs(A[piv][c]) > 0.0)) return -1;
-    for (int j = 0; j <= n; j++) {
-      double t = A[c][j];
-      A[c][j] = A[piv][j];
-      A[piv][j] = t;
-    }
-    for (int i = c + 1; i < n; i++) {
-      double f = A[i][c] / A[c][c];
-      for (int j = c; j <= n; j++) A[i][j] -= f * A[c][j];
-    }
-  }
-  double d[3];
-  for (int i = n - 1; i >= 0; i--) {
-    d[i] = A[i][n];
-    for (int j = i + 1; j < n; j++) d[i] -= A[i][j] * d[j];
-    d[i] /= A[i][i];
-  }
+  if (cont_lu_solve(n, A, d, NULL) != 0) return -1;
   double *u[4] = {&x->pe, &x->alpha, &x->beta, &x->l0};
   for (int j = 0; j < n; j++) *u[cols[j]] += d[j];
   return 0;
@@ -443,7 +425,7 @@ static int run(int argc, char **argv)
        * found nothing to move at the tighter tolerance) */
       const balloon_shot *a = &list[k].shot, *b = &tight[k];
       const double da = balloon_delta0_of_l0(m, a->l0), db = balloon_delta0_of_l0(m, b->l0);
-      const double eps = 2.220446049250313e-16;
+      const double eps = DBL_EPSILON;
       json_object_set_new(err, "pe", json_real(fmax(fabs(a->pe - b->pe), eps * fabs(a->pe))));
       json_object_set_new(err, "l0", json_real(fmax(fabs(a->l0 - b->l0), eps * fabs(a->l0))));
       json_object_set_new(err, "delta0", json_real(fmax(fabs(da - db), eps * fmax(fabs(da), m->h / a->l0))));

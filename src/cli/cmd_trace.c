@@ -871,7 +871,7 @@ static int trace_once(request rq, int *path_lost)
     rc = EXIT_NOSOLVE;
     break;
   }
-  if (rc == 0 || rc == EXIT_PARTIAL || rc == EXIT_NOSOLVE) summary(&rq, &log, end_names[end], reached, cli_now() - t0);
+  if (rc != EXIT_IO) summary(&rq, &log, end_names[end], reached, cli_now() - t0);
 done:
   json_decref(log.special);
   free(log.rows);

@@ -231,18 +231,25 @@ int cli_target_option(const char *cmd, const char *name, const char *value, cli_
   return 1;
 }
 
-/* write a probe file in dir: 0, or the errno why not */
-static int probe_dir(const char *dir)
+/* dir can be written in (a probe file, made and removed), and what killed
+ * runs left in it is removed; otherwise say "OPT: cannot write TARGET:
+ * reason" (TARGET as the caller names it) and −1 */
+static int writable(const char *cmd, const char *opt, const char *dir, const char *target)
 {
   char probe[4300];
   snprintf(probe, sizeof probe, "%s/.balloon-probe.%ld", dir, (long)getpid());
   int fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0600);
-  if (fd < 0) return errno;
+  if (fd < 0) {
+    cli_error(cmd, "%s: cannot write %s: %s", opt, target, strerror(errno));
+    return -1;
+  }
   close(fd);
   unlink(probe);
+  atomic_clean_dir(dir, 0);
   return 0;
 }
 
+/* path is a regular file or absent (a link to one counts as one) */
 static int check_target(const char *cmd, const char *opt, const char *path)
 {
   struct stat st;
@@ -259,12 +266,9 @@ int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char
     cli_error(cmd, "%s: cannot create '%s': %s", opt, dir, strerror(errno));
     return -1;
   }
-  int err = probe_dir(dir);
-  if (err) {
-    cli_error(cmd, "%s: cannot write in '%s': %s", opt, dir, strerror(err));
-    return -1;
-  }
-  atomic_clean_dir(dir, 0);
+  char target[4300];
+  snprintf(target, sizeof target, "in '%s'", dir);
+  if (writable(cmd, opt, dir, target) != 0) return -1;
   for (; names && *names; names++) {
     char path[4300];
     snprintf(path, sizeof path, "%s/%s", dir, *names);
@@ -276,21 +280,18 @@ int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char
 int cli_output_file(const char *cmd, const char *opt, const char *path)
 {
   if (check_target(cmd, opt, path) != 0) return -1;
-  char copy[4300];
+  char copy[4300], target[4300];
   snprintf(copy, sizeof copy, "%s", path);
-  const char *dir = dirname(copy);
-  struct stat st;
-  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, stat(dir, &st) != 0 ? strerror(errno) : strerror(ENOTDIR));
-    return -1;
-  }
-  int err = probe_dir(dir);
-  if (err) {
-    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, strerror(err));
-    return -1;
-  }
-  atomic_clean_dir(dir, 0);
-  return 0;
+  snprintf(target, sizeof target, "'%s'", path);
+  return writable(cmd, opt, dirname(copy), target);
+}
+
+char *cli_option_name(const char *key)
+{
+  size_t len = strlen(key) + 3;
+  char *opt = malloc(len);
+  if (opt) snprintf(opt, len, "--%s", key);
+  return opt;
 }
 
 static size_t edit_distance(const char *a, const char *b)

@@ -60,6 +60,10 @@ int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char
  * absent.  0 or −1 (said). */
 int cli_output_file(const char *cmd, const char *opt, const char *path);
 
+/* "--KEY", malloc'ed (NULL if memory runs out): a scene's key as the
+ * long option of the same name. */
+char *cli_option_name(const char *key);
+
 /* The nearest of the NULL-terminated words to word (at most two edits
  * away, or a prefix), or NULL: for "did you mean ...?". */
 const char *cli_suggest(const char *word, const char *const *words);

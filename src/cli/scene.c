@@ -104,11 +104,7 @@ static int fail(loader *L, int line, const char *fmt, ...)
 /* text into a fixed field, or an error: nothing is cut short */
 static int keep(loader *L, char *dst, size_t cap, const char *value, const char *what)
 {
-  if (strlen(value) >= cap) {
-    char n[32];
-    snprintf(n, sizeof n, "%zu", cap - 1);
-    return fail(L, L->lineno, "%s is longer than %s characters", what, n);
-  }
+  if (strlen(value) >= cap) return fail(L, L->lineno, "%s is longer than %zu characters", what, cap - 1);
   memcpy(dst, value, strlen(value) + 1);
   return 1;
 }
@@ -135,9 +131,7 @@ static char *read_line(char *str, int num, void *stream)
     return NULL;
   }
   if (len + 2 >= num) {
-    char n[32];
-    snprintf(n, sizeof n, "%d", num - 3);
-    fail(L, L->lineno, "line longer than %s characters", n);
+    fail(L, L->lineno, "line longer than %d characters", num - 3);
     return NULL;
   }
   char *p = L->buf;
@@ -161,8 +155,8 @@ static char *read_line(char *str, int num, void *stream)
   *end = '\0';
   char *name = trim(p + 1);
   const int is_curve = strncmp(name, "curve", 5) == 0 && (name[5] == '\0' || isspace((unsigned char)name[5]));
+  char *cn = is_curve ? trim(name + 5) : NULL;
   if (is_curve) {
-    char *cn = trim(name + 5);
     if (!*cn) {
       fail(L, L->lineno, "[curve NAME] needs a name");
       return NULL;
@@ -181,11 +175,11 @@ static char *read_line(char *str, int num, void *stream)
     return NULL;
   }
   if (L->nsections >= MAX_SECTIONS) {
-    fail(L, L->lineno, "more than 256 sections");
+    fail(L, L->lineno, "more than %d sections", MAX_SECTIONS);
     return NULL;
   }
   section *s = &L->sections[L->nsections];
-  if (is_curve) snprintf(s->name, sizeof s->name, "curve %s", trim(name + 5));
+  if (is_curve) snprintf(s->name, sizeof s->name, "curve %s", cn);
   else snprintf(s->name, sizeof s->name, "%s", name);
   s->line = L->lineno;
   snprintf(str, (size_t)num, "[#%d]\n", L->nsections++);
@@ -195,18 +189,9 @@ static char *read_line(char *str, int num, void *stream)
 static int add(loader *L, scene_kv *kv, int *n, const char *key, const char *value, const char *where)
 {
   for (int k = 0; k < *n; k++)
-    if (strcmp(kv[k].key, key) == 0) {
-      char first[32];
-      snprintf(first, sizeof first, "%d", kv[k].line);
-      char what[200];
-      snprintf(what, sizeof what, "'%s' given twice in [%s]", key, where);
-      return fail(L, L->lineno, "%s (first at line %s)", what, first);
-    }
-  if (*n >= SCENE_MAX_KEYS) {
-    char m[16];
-    snprintf(m, sizeof m, "%d", SCENE_MAX_KEYS);
-    return fail(L, L->lineno, "more than %s keys in [%s]", m, where);
-  }
+    if (strcmp(kv[k].key, key) == 0)
+      return fail(L, L->lineno, "'%s' given twice in [%s] (first at line %d)", key, where, kv[k].line);
+  if (*n >= SCENE_MAX_KEYS) return fail(L, L->lineno, "more than %d keys in [%s]", SCENE_MAX_KEYS, where);
   if (strlen(key) >= sizeof kv[*n].key) return fail(L, L->lineno, "unknown key '%.60s' in [%s]", key, where);
   snprintf(kv[*n].key, sizeof kv[*n].key, "%s", key);
   if (!keep(L, kv[*n].value, sizeof kv[*n].value, value, "the value")) return 0;
@@ -222,11 +207,8 @@ static int scene_key(loader *L, const char *key, const char *value)
   if (k < 0)
     return fail(L, L->lineno, "unknown key '%s' in [scene]: expected title, kind, x, y, xlim, ylim or legend",
                 key);
-  if (L->scene_lines[k]) {
-    char first[32];
-    snprintf(first, sizeof first, "%d", L->scene_lines[k]);
-    return fail(L, L->lineno, "'%s' given twice in [scene] (first at line %s)", key, first);
-  }
+  if (L->scene_lines[k])
+    return fail(L, L->lineno, "'%s' given twice in [scene] (first at line %d)", key, L->scene_lines[k]);
   L->scene_lines[k] = L->lineno;
   switch (k) {
   case 0: return keep(L, sc->title, sizeof sc->title, value, "the title");
@@ -267,18 +249,13 @@ static int handler(void *user, const char *section_alias, const char *key, const
   for (int k = 0; k < sc->ncurves; k++)
     if (strcmp(sc->curves[k].name, cname) == 0) c = &sc->curves[k];
   if (!c) {
-    if (sc->ncurves >= SCENE_MAX_CURVES) {
-      char m[16];
-      snprintf(m, sizeof m, "%d", SCENE_MAX_CURVES);
-      return fail(L, L->lineno, "more than %s curves in a scene", m);
-    }
+    if (sc->ncurves >= SCENE_MAX_CURVES)
+      return fail(L, L->lineno, "more than %d curves in a scene", SCENE_MAX_CURVES);
     c = &sc->curves[sc->ncurves++];
     snprintf(c->name, sizeof c->name, "%s", cname);
     c->line = sec->line;
   } else if (c->line != sec->line) {
-    char first[32];
-    snprintf(first, sizeof first, "%d", c->line);
-    return fail(L, sec->line, "[%s] given twice (first at line %s)", name, first);
+    return fail(L, sec->line, "[%s] given twice (first at line %d)", name, c->line);
   }
   if (strcmp(key, "label") == 0) {
     if (c->label[0]) return fail(L, L->lineno, "'label' given twice in [%s]", name);
@@ -364,9 +341,7 @@ static int check_column(const scene *sc, const char *col, int line, const char *
     if (!p || (param && strcmp(p->value, param) != 0)) every = 0;
     else param = p->value;
   }
-  if (every && param && strcmp(col, param) == 0 && strcmp(param, "delta0") != 0 && strcmp(param, "l0") != 0
-      && strcmp(param, "pe") != 0)
-    return 0;
+  if (every && param && strcmp(col, param) == 0) return 0;   /* (delta0, l0, pe are columns already) */
   char cols[600];
   list_into(cols, sizeof cols, set, every && param && !member(param, set) ? param : NULL);
   char where[1100];
@@ -510,10 +485,7 @@ const char *scene_command(const scene *sc)
 
 static void push_opt(char **v, int *n, const scene_kv *kv)
 {
-  size_t len = strlen(kv->key) + 3;
-  char *opt = malloc(len);
-  snprintf(opt, len, "--%s", kv->key);
-  v[(*n)++] = opt;
+  v[(*n)++] = cli_option_name(kv->key);
   if (strcmp(kv->key, "switch") != 0) v[(*n)++] = strdup(kv->value);
 }
 
