@@ -133,11 +133,23 @@ check "a file where a curve's folder should be: exit 4 naming it" \
 "$balloon" solve --pe 1e6 >"$tmp/out" 2>"$tmp/err"
 check "solve --pe 1e6: exit 0 with a warning line naming the range" \
   bash -c "[[ \$? -eq 0 ]] && grep -q 'warning: .*outside the model' '$tmp/err'"
-for args in "--delta0 -1e6" "--h 1e-9 --delta0 0.02" "--delta0 -0.5"; do
+for args in "--delta0 -1e6" "--h 1e-9 --delta0 0.02"; do
   "$balloon" solve $args >"$tmp/out" 2>/dev/null
-  check "solve $args: every error estimate > 0 (β planar: 0)" python3 -c "
-import json; e = json.load(open('$tmp/out'))['error_estimate']
-assert all(e[k] > 0 for k in ('pe', 'l0', 'delta0', 'alpha')) and e['beta'] == 0, e"
+  check "solve $args: the p_e estimate is Newton's step at rtol/100, above round-off (was exactly 0)" python3 -c "
+import json, sys; d = json.load(open('$tmp/out')); e = d['error_estimate']
+assert e['pe'] > 1.01 * sys.float_info.epsilon * d['pe'] and all(e[k] > 0 for k in ('l0', 'delta0', 'alpha')) \
+    and e['beta'] == 0, e"
+done
+# and the estimate is the error: against the same balloons at rtol 1e-13
+for args in "--delta0 -0.5" "--pe 7 --delta0-guess 0.24" "--delta0 -0.5 --dn 1 --Lambda 2 --b 0.527" \
+            "--pe 15 --delta0-guess -0.2"; do
+  "$balloon" solve $args >"$tmp/a.json" 2>/dev/null
+  "$balloon" solve $args --rtol 1e-13 >"$tmp/b.json" 2>/dev/null
+  check "solve $args: error_estimate within a factor 2 of the error against rtol 1e-13" python3 -c "
+import json; a = json.load(open('$tmp/a.json')); b = json.load(open('$tmp/b.json'))
+free = ('l0', 'alpha') if '--pe' in '$args' else ('pe', 'alpha')
+r = [abs(a[k] - b[k]) / a['error_estimate'][k] for k in free]
+assert all(0.5 < x < 2 for x in r), (free, r)"
 done
 
 # -- 12. a trace cut short by --max-points says so ---------------------------------------
@@ -207,6 +219,10 @@ if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
   check "plot a folds folder" test $? -eq 0 -a -s "$tmp/pic2.svg"
   "$balloon" plot --y p_e --out "$tmp/pic3" "$tmp/t40" >/dev/null 2>"$tmp/err"
   check "an unknown column lists the columns there are" grep -q "no column 'p_e'; its columns: branch,delta0,pe" "$tmp/err"
+  printf '[scene]\nkind = shapes\n[accuracy]\nrtol = 1e-5\n[curve a]\ndelta0 = -0.5\n[curve b]\nlabel = B\ndelta0 = -0.4\n' >"$tmp/S/lab.ini"
+  "$balloon" batch --out "$tmp/lab" "$tmp/S/lab.ini" >/dev/null 2>&1
+  check "a batch's labels go to their own curves (an unlabelled first curve did take the second's)" \
+    bash -c "grep -q '^  curve 1: a$' '$tmp/lab/lab/plot.log' && grep -q '^  curve 2: B$' '$tmp/lab/lab/plot.log'"
   "$balloon" plot --out "$tmp/pic4" "$tmp/t40" >"$tmp/out" 2>&1
   check "the legend of the γ = 40 drag curve covers none of its 9 folds or curve" grep -q 'covering 0 of' "$tmp/out"
 fi
@@ -224,6 +240,10 @@ check "balloon help trace shows trace's usage" bash -c "'$balloon' help trace | 
 check "--Lambda eyelt suggests eyelet" grep -q "did you mean 'eyelet'" "$tmp/err"
 "$balloon" trace --parm delta0 >/dev/null 2>"$tmp/err"
 check "an unknown option suggests the nearest" grep -q "did you mean --param" "$tmp/err"
+"$balloon" solve --accuracy hihg --pe 15 >/dev/null 2>"$tmp/err"
+check "a misspelt choice suggests the nearest (--accuracy hihg)" grep -q "did you mean 'high'" "$tmp/err"
+"$balloon" trace --param gama --from 33 --to 40 --pe 15 >/dev/null 2>"$tmp/err"
+check "so does a misspelt parameter (--param gama)" grep -q "did you mean 'gamma'" "$tmp/err"
 
 # -- 20. branch.csv: full precision, lambda_min and delta1 as solve reports them ---------------
 check "branch.csv: pe_error to 17 digits, lambda_min and delta1 as solve gives them" python3 - "$balloon" "$tmp" <<'PY'

@@ -317,8 +317,12 @@ static void plot_args(argvec *a, const char *self, const scene *sc, const char *
   if (sc->xlim[0]) { push(a, strdup("--xlim")); push(a, strdup(sc->xlim)); }
   if (sc->ylim[0]) { push(a, strdup("--ylim")); push(a, strdup(sc->ylim)); }
   if (sc->legend[0]) { push(a, strdup("--legend")); push(a, strdup(sc->legend)); }
-  for (int k = 0; k < sc->ncurves; k++)
-    if (sc->curves[k].label[0]) { push(a, strdup("--label")); push(a, strdup(sc->curves[k].label)); }
+  /* a label for every curve, in order (plot pairs them by position; an
+   * empty one is the curve's default) */
+  for (int k = 0; k < sc->ncurves; k++) {
+    push(a, strdup("--label"));
+    push(a, strdup(sc->curves[k].label));
+  }
   push(a, strdup("--out"));
   push(a, str("%s/%s/figure", out, sc->name));
   for (int k = 0; k < sc->ncurves; k++) push(a, str("%s/%s/curves/%s", out, sc->name, sc->curves[k].name));
@@ -556,7 +560,6 @@ int cmd_batch(int argc, char **argv)
           io_failed |= jb->status == EXIT_IO;
         }
         redone |= !jb->skipped;
-        fig_hash = fnv(fig_hash, jb->dir);
         char hs[32];
         snprintf(hs, sizeof hs, "%016llx", jb->hash);
         fig_hash = fnv(fig_hash, hs);

@@ -112,7 +112,7 @@ static int parse(int argc, char **argv, request *rq)
       if (strcmp(optarg, "pe") == 0) rq->fold_pe = 1;
       else if (strcmp(optarg, "delta0") == 0) rq->fold_pe = 0;
       else {
-        cli_error(CMD, "--fold: expected pe or delta0, got '%s'", optarg);
+        cli_bad_choice(CMD, "--fold", optarg, (const char *const[]){"pe", "delta0", NULL});
         return -1;
       }
       rq->has_fold = 1;
@@ -120,7 +120,8 @@ static int parse(int argc, char **argv, request *rq)
     case O_PARAM: {
       int q = balloon_param_of(optarg);
       if (q < 0) {
-        cli_error(CMD, "--param: expected gamma, h, dn, b, Lambda or eyelet-radius, got '%s'", optarg);
+        cli_bad_choice(CMD, "--param", optarg,
+                       (const char *const[]){"gamma", "h", "dn", "b", "Lambda", "eyelet-radius", NULL});
         return -1;
       }
       rq->q = (balloon_param)q;

@@ -32,7 +32,7 @@ static void usage(FILE *fp)
         "  CSV...          or CSV files themselves (a solve --shape, a branch.csv)\n"
         "  --file NAME     the CSV in each folder [the first of branch.csv, folds.csv, shape.csv]\n"
         "  --x, --y        its columns to plot [delta0, pe]\n"
-        "  --label L       legend entry for the next curve (default: from its run.json)\n"
+        "  --label L       legend entry for the next curve (empty, or none: from its run.json)\n"
         "  --title T       title over the plot\n"
         "  --xlim LO:HI, --ylim LO:HI   the window [the data's range]\n"
         "  --legend WHERE  auto | top-left | top-right | bottom-left | bottom-right | outside |\n"
@@ -520,7 +520,7 @@ int cmd_plot(int argc, char **argv)
   if (cli_output_file(CMD, "--out", png) != 0) return EXIT_IO;
   series ss[16];
   for (int k = 0; k < ns; k++)
-    if (read_series(argv[optind + k], file, xs, ys, k < nlabels ? labels[k] : NULL, &ss[k]) != 0) {
+    if (read_series(argv[optind + k], file, xs, ys, k < nlabels && labels[k][0] ? labels[k] : NULL, &ss[k]) != 0) {
       for (int j = 0; j < k; j++) free_series(&ss[j]);
       return EXIT_USAGE;
     }
@@ -543,6 +543,7 @@ int cmd_plot(int argc, char **argv)
     printf("plot: %s.png, %s.svg: %d curves, %s, legend %s (%.3f x %.3f of the axes) covering %ld of %ld data "
            "points\n", out, out, ns, equal ? "equal scales" : "scales to fit", legend_names[leg.place], leg.lw,
            leg.lh, leg.covered, leg.points);
+  for (int k = 0; k < ns && rc == 0; k++) printf("  curve %d: %s\n", k + 1, ss[k].label);
   for (int k = 0; k < ns; k++) free_series(&ss[k]);
   return rc;
 }

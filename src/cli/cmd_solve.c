@@ -132,7 +132,7 @@ static int parse(int argc, char **argv, request *rq)
       else if (strcmp(optarg, "multiple") == 0) rq->shooting = BALLOON_SHOOTING_MULTIPLE;
       else if (strcmp(optarg, "auto") == 0) rq->shooting = BALLOON_SHOOTING_AUTO;
       else {
-        cli_error(CMD, "--shooting: expected single, multiple or auto, got '%s'", optarg);
+        cli_bad_choice(CMD, "--shooting", optarg, (const char *const[]){"single", "multiple", "auto", NULL});
         return -1;
       }
       break;

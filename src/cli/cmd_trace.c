@@ -140,8 +140,8 @@ static int parse(int argc, char **argv, request *rq)
       else {
         int q = balloon_param_of(optarg);
         if (q < 0) {
-          cli_error(CMD, "--param: expected delta0, l0, pe, gamma, h, dn, b, Lambda or "
-                    "eyelet-radius, got '%s'", optarg);
+          cli_bad_choice(CMD, "--param", optarg, (const char *const[]){"delta0", "l0", "pe", "gamma", "h", "dn", "b",
+                                                                      "Lambda", "eyelet-radius", NULL});
           return -1;
         }
         rq->kind = P_MODEL;

@@ -44,7 +44,7 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
         c->preset_rtol = presets[k].rtol;
         return 1;
       }
-    cli_error(cmd, "--accuracy: expected fast, default, high or max, got '%s'", value);
+    cli_bad_choice(cmd, "--accuracy", value, (const char *const[]){"fast", "default", "high", "max", NULL});
     return -1;
   }
   if (strcmp(name, "rtol") == 0) {
@@ -69,7 +69,7 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
     if (strcmp(value, "adams") == 0) c->integrator = BALLOON_ADAMS;
     else if (strcmp(value, "bdf") == 0) c->integrator = BALLOON_BDF;
     else {
-      cli_error(cmd, "--integrator: expected adams or bdf, got '%s'", value);
+      cli_bad_choice(cmd, "--integrator", value, (const char *const[]){"adams", "bdf", NULL});
       return -1;
     }
     return 1;
@@ -78,7 +78,7 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
     if (strcmp(value, "tension") == 0) c->clock = BALLOON_CLOCK_TENSION;
     else if (strcmp(value, "s") == 0) c->clock = BALLOON_CLOCK_ARCLENGTH;
     else {
-      cli_error(cmd, "--clock: expected tension or s, got '%s'", value);
+      cli_bad_choice(cmd, "--clock", value, (const char *const[]){"tension", "s", NULL});
       return -1;
     }
     return 1;
@@ -87,7 +87,7 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
     if (strcmp(value, "variational") == 0) c->method = BALLOON_SENS_VARIATIONAL;
     else if (strcmp(value, "cvodes") == 0) c->method = BALLOON_SENS_CVODES;
     else {
-      cli_error(cmd, "--method: expected variational or cvodes, got '%s'", value);
+      cli_bad_choice(cmd, "--method", value, (const char *const[]){"variational", "cvodes", NULL});
       return -1;
     }
     return 1;

@@ -97,10 +97,7 @@ int cli_model_option(const char *cmd, const char *name, const char *value, ballo
     char *end;
     strtod(value, &end);
     if (end == value || *end) {
-      static const char *const words[] = {"eyelet", NULL};
-      const char *near = cli_suggest(value, words);
-      cli_error(cmd, "--Lambda: expected 'eyelet' or a number >= 1, got '%s'%s", value,
-                near ? " (did you mean 'eyelet'?)" : "");
+      cli_bad_choice(cmd, "--Lambda", value, (const char *const[]){"eyelet", "a number >= 1", NULL});
       return -1;
     }
     if (!cli_number(cmd, "--Lambda", value, &v)) return -1;
