@@ -23,41 +23,60 @@ if not cc.has_header('cvodes/cvodes.h') or not cc.has_header('kinsol/kinsol.h')
 endif
 jansson_dep = dependency('jansson')
 
-inc = [include_directories('include', 'continuation', 'src'), klu_inc]
+# libcont: the generic continuation layer (continuation/), its own library
+# with its own headers (<cont/...>) and pkg-config file; it knows nothing of
+# balloons.  libballoon (src/, <balloon/...>) is built on it.
+cont_inc = [include_directories('continuation', 'continuation/cont'), klu_inc]
+thread_dep = dependency('threads')
+subdir('continuation/cont')   # cont/version.h, made from the project's version
+cont_src = files('continuation/fastvec.c', 'continuation/newton.c', 'continuation/dense.c',
+  'continuation/sparse.c', 'continuation/tracer.c', 'continuation/locate.c', 'continuation/refine.c',
+  'continuation/pool.c', 'continuation/branch.c', 'continuation/foldcont.c')
+libcont = library('cont', cont_src,
+  include_directories: cont_inc,
+  dependencies: [m_dep, thread_dep] + sundials_deps,
+  version: meson.project_version(),
+  install: true)
+cont_dep = declare_dependency(link_with: libcont, include_directories: cont_inc,
+  dependencies: [m_dep] + sundials_deps)
 
-continuation_src = files('continuation/fastvec.c', 'continuation/newton.c', 'continuation/dense.c',
-  'continuation/tracer.c', 'continuation/locate.c', 'continuation/refine.c')
+inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c')
+  'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c', 'src/curve_pool.c')
 
-libballoon = library('balloon', balloon_src + continuation_src,
+libballoon = library('balloon', balloon_src,
+  c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],
   include_directories: inc,
-  dependencies: [m_dep] + sundials_deps,
+  dependencies: [m_dep, cont_dep] + sundials_deps,
   version: meson.project_version(),
   install: true)
 
 balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc,
-  dependencies: [m_dep] + sundials_deps)
+  dependencies: [m_dep, cont_dep] + sundials_deps)
 
 install_headers(
-  'include/balloon/status.h', 'include/balloon/material.h', 'include/balloon/model.h',
-  'include/balloon/shoot.h', 'include/balloon/solve.h', 'include/balloon/profile.h',
-  'include/balloon/curve.h',
+  'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
+  'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
+  'include/balloon/profile.h', 'include/balloon/curve.h',
   subdir: 'balloon')
-install_headers('continuation/system.h', 'continuation/newton.h', 'continuation/problem.h',
-  'continuation/dense.h', 'continuation/tracer.h', 'continuation/locate.h', 'continuation/refine.h', subdir: 'continuation')
+install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
+  'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',
+  'continuation/cont/locate.h', 'continuation/cont/refine.h', 'continuation/cont/pool.h',
+  'continuation/cont/branch.h', 'continuation/cont/foldcont.h', 'continuation/cont/fastvec.h',
+  cont_version_h, subdir: 'cont')
 
 pkg = import('pkgconfig')
-pkg.generate(libballoon, description: 'Steady balloons of a rotating rubber string',
+pkg.generate(libcont, name: 'cont', description: 'Pseudo-arclength continuation with exact Jacobians (libcont)',
   subdirs: ['.'])
+pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rotating rubber string',
+  requires: ['cont'], subdirs: ['.'])
 
 plplot_dep = dependency('plplot', required: get_option('plots'))
 inih_dep = dependency('inih')
-thread_dep = dependency('threads')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
-  'src/cli/report.c', 'src/cli/atomic.c', 'src/cli/refine_rows.c')
+  'src/cli/report.c', 'src/cli/atomic.c')
 cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
   '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']
@@ -93,10 +112,11 @@ if not static_ok
 endif
 balloon_exe = executable('balloon', cli_src,
   c_args: cli_args,
-  objects: libballoon.extract_all_objects(recursive: true),
+  objects: [libballoon.extract_all_objects(recursive: true), libcont.extract_all_objects(recursive: true)],
   include_directories: inc,
   dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep] + exe_sundials,
   install: true)
 
 subdir('tests')
 subdir('bench')
+subdir('examples')

@@ -1,10 +1,9 @@
 /* dense.c — LU solve and symmetric eigenproblems for tiny matrices. */
-#include "dense.h"
+#include "cont/dense.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
-
-#include "problem.h"
 
 int cont_lu_solve(int n, double *A, double *b, double *det)
 {
@@ -45,10 +44,11 @@ int cont_lu_solve(int n, double *A, double *b, double *det)
   return 0;
 }
 
-void cont_sym_eigen(int n, const double *A, double *w, double *V)
+int cont_sym_eigen(int n, const double *A, double *w, double *V)
 {
-  double a[CONT_MAX_N * CONT_MAX_N];
-  memcpy(a, A, sizeof(double) * n * n);
+  double *a = malloc(sizeof(double) * (size_t)n * (size_t)n);
+  if (!a) return -1;
+  memcpy(a, A, sizeof(double) * (size_t)n * (size_t)n);
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) V[i + n * j] = i == j;
   for (int sweep = 0; sweep < 100; sweep++) {
@@ -94,4 +94,6 @@ void cont_sym_eigen(int n, const double *A, double *w, double *V)
           V[k + n * j] = v;
         }
       }
+  free(a);
+  return 0;
 }

@@ -1,12 +1,13 @@
 /* locate.c — zeros of test functions along the curve, and branch switching. */
-#include "locate.h"
+#include "cont/locate.h"
 
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
-#include "dense.h"
-#include "newton.h"
+#include "cont/dense.h"
+#include "cont/newton.h"
 
 double cont_test_fold(const cont_point *pt, void *ctx) { return pt->t[*(const int *)ctx]; }
 
@@ -24,6 +25,37 @@ double cont_test_event(const cont_point *pt, void *ctx)
 
 static double weight(const cont_problem *p, int j) { return p->scale ? p->scale[j] : 1.0; }
 
+int cont_located_init(cont_located *loc, const cont_problem *p)
+{
+  memset(loc, 0, sizeof *loc);
+  loc->chord = calloc((size_t)p->n, sizeof(double));
+  if (!loc->chord || cont_point_init(&loc->at, p) || cont_point_init(&loc->lo, p) || cont_point_init(&loc->hi, p)) {
+    cont_located_free(loc);
+    return CONT_ENOMEM;
+  }
+  return CONT_OK;
+}
+
+void cont_located_free(cont_located *loc)
+{
+  if (!loc) return;
+  cont_point_free(&loc->at);
+  cont_point_free(&loc->lo);
+  cont_point_free(&loc->hi);
+  free(loc->chord);
+  loc->chord = NULL;
+}
+
+void cont_located_copy(cont_located *dst, const cont_located *src)
+{
+  if (dst == src) return;
+  cont_point_copy(&dst->at, &src->at);
+  cont_point_copy(&dst->lo, &src->lo);
+  cont_point_copy(&dst->hi, &src->hi);
+  memcpy(dst->chord, src->chord, sizeof(double) * (size_t)src->at.n);
+  dst->evaluations = src->evaluations;
+}
+
 /* (b − a) in weighted units, normalised: a located point's branch direction */
 static void unit_chord(const cont_problem *p, const cont_point *a, const cont_point *b, double *chord)
 {
@@ -39,43 +71,39 @@ typedef struct {
   cont_tracer *tr;
   const cont_point *a;
   int n;
-  double chord[CONT_MAX_N];     /* b − a in the unknowns */
-  double normal[CONT_MAX_N];    /* the chord in weighted units */
+  double *chord;     /* b − a in the unknowns */
+  double *normal;    /* the chord in weighted units */
+  double *u;         /* scratch */
   int evaluations;
 } chord;
 
 static int point_at(chord *c, double sigma, cont_point *out)
 {
-  double u[CONT_MAX_N];
-  for (int j = 0; j < c->n; j++) u[j] = c->a->u[j] + sigma * c->chord[j];
+  for (int j = 0; j < c->n; j++) c->u[j] = c->a->u[j] + sigma * c->chord[j];
   c->evaluations++;
-  return cont_tracer_correct(c->tr, u, c->normal, c->a->t, out);
+  return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out);
 }
 
-int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
-                void *ctx, double sigma_tol, cont_located *out)
+/* Brent's zeroin on σ ∈ [0, 1], keeping the curve points with the σs
+ * (pa, pb, pc initialised for the problem) */
+static int brent(chord *c, const cont_point *a, const cont_point *b, cont_test_fn psi, void *ctx,
+                 double sigma_tol, cont_point *pa, cont_point *pb, cont_point *pc)
 {
-  const cont_problem *p = cont_tracer_problem(tr);
-  chord c = {tr, a, p->n, {0}, {0}, 0};
-  for (int j = 0; j < p->n; j++) {
-    c.chord[j] = b->u[j] - a->u[j];
-    c.normal[j] = c.chord[j] / weight(p, j);
-  }
-  /* Brent's zeroin on σ ∈ [0, 1], keeping the curve points with the σs */
   double sa = 0.0, sb = 1.0, fa = psi(a, ctx), fb = psi(b, ctx);
-  cont_point pa = *a, pb = *b, pc;
+  cont_point_copy(pa, a);
+  cont_point_copy(pb, b);
   if ((fa > 0.0) == (fb > 0.0) && fa != 0.0 && fb != 0.0) return CONT_EINVAL;
   double sc = sa, fc = fa, d = sb - sa, e = d;
-  pc = pa;
+  cont_point_copy(pc, pa);
   for (int it = 0; it < 100; it++) {
     if ((fb > 0.0) == (fc > 0.0)) {
-      sc = sa; fc = fa; pc = pa;
+      sc = sa; fc = fa; cont_point_copy(pc, pa);
       d = e = sb - sa;
     }
     if (fabs(fc) < fabs(fb)) {
-      sa = sb; fa = fb; pa = pb;
-      sb = sc; fb = fc; pb = pc;
-      sc = sa; fc = fa; pc = pa;
+      sa = sb; fa = fb; cont_point_copy(pa, pb);
+      sb = sc; fb = fc; cont_point_copy(pb, pc);
+      sc = sa; fc = fa; cont_point_copy(pc, pa);
     }
     double tol1 = 2.0 * DBL_EPSILON * fabs(sb) + 0.5 * sigma_tol, xm = 0.5 * (sc - sb);
     if (fabs(xm) <= tol1 || fb == 0.0) break;
@@ -102,18 +130,57 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
       d = xm;
       e = d;
     }
-    sa = sb; fa = fb; pa = pb;
+    sa = sb; fa = fb; cont_point_copy(pa, pb);
     sb += fabs(d) > tol1 ? d : (xm > 0.0 ? tol1 : -tol1);
-    int rc = point_at(&c, sb, &pb);
+    int rc = point_at(c, sb, pb);
     if (rc != CONT_OK) return rc;
-    fb = psi(&pb, ctx);
+    fb = psi(pb, ctx);
   }
-  out->at = pb;
-  out->lo = pb;
-  out->hi = pc;
-  unit_chord(p, a, b, out->chord);
-  out->evaluations = c.evaluations;
   return CONT_OK;
+}
+
+int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
+                void *ctx, double sigma_tol, cont_located *out)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  const int n = p->n;
+  chord c = {tr, a, n, calloc(3 * (size_t)n, sizeof(double)), NULL, NULL, 0};
+  cont_point pa, pb, pc;
+  int rc = CONT_ENOMEM;
+  const int ia = cont_point_init(&pa, p), ib = cont_point_init(&pb, p), ic = cont_point_init(&pc, p);
+  if (c.chord && !ia && !ib && !ic) {
+    c.normal = c.chord + n;
+    c.u = c.normal + n;
+    for (int j = 0; j < n; j++) {
+      c.chord[j] = b->u[j] - a->u[j];
+      c.normal[j] = c.chord[j] / weight(p, j);
+    }
+    rc = brent(&c, a, b, psi, ctx, sigma_tol, &pa, &pb, &pc);
+    if (rc == CONT_OK) {
+      cont_point_copy(&out->at, &pb);
+      cont_point_copy(&out->lo, &pb);
+      cont_point_copy(&out->hi, &pc);
+      unit_chord(p, a, b, out->chord);
+      out->evaluations = c.evaluations;
+    }
+  }
+  cont_point_free(&pa);
+  cont_point_free(&pb);
+  cont_point_free(&pc);
+  free(c.chord);
+  return rc;
+}
+
+/* n·k doubles, zeroed; NULL without memory */
+static double *scratch(size_t count) { return calloc(count ? count : 1, sizeof(double)); }
+
+/* F and the dense (n−1) × n Jacobian of p at u (J of fdf's layout in raw) */
+static int dense_fdf(const cont_problem *p, const double *u, double *F, double *J, double *raw)
+{
+  if (!p->pattern) return p->fdf(u, F, J, p->params);
+  if (p->fdf(u, F, raw, p->params) != 0) return 1;
+  cont_problem_dense_jacobian(p, raw, J);
+  return 0;
 }
 
 int cont_switch(cont_tracer *tr, const cont_located *loc, double eps, int side, double *u_start,
@@ -121,59 +188,92 @@ int cont_switch(cont_tracer *tr, const cont_located *loc, double eps, int side, 
 {
   const cont_problem *p = cont_tracer_problem(tr);
   const cont_point *bp = &loc->at;
-  const int n = p->n, m = n - 1;
-  double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
-  if (p->fdf(bp->u, F, J, p->params) != 0) return CONT_EFUNC;
+  const size_t n = (size_t)p->n, m = n - 1;
+  double *F = scratch(n), *J = scratch(m * n), *raw = scratch((size_t)cont_problem_jacobian_size(p));
+  double *JtJ = scratch(n * n), *w = scratch(n), *V = scratch(n * n), *phi = scratch(n), *u = scratch(n);
+  cont_point pt = {0};
+  int rc = CONT_ENOMEM;
+  if (!F || !J || !raw || !JtJ || !w || !V || !phi || !u || cont_point_init(&pt, p)) goto done;
+  rc = CONT_EFUNC;
+  if (dense_fdf(p, bp->u, F, J, raw) != 0) goto done;
   /* null space of J (weighted): the two smallest eigenvectors of JᵀJ */
-  double JtJ[CONT_MAX_N * CONT_MAX_N], w[CONT_MAX_N], V[CONT_MAX_N * CONT_MAX_N];
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++) {
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = 0; j < n; j++) {
       double s = 0.0;
-      for (int k = 0; k < m; k++) s += J[k + m * i] * weight(p, i) * J[k + m * j] * weight(p, j);
+      for (size_t k = 0; k < m; k++) s += J[k + m * i] * weight(p, (int)i) * J[k + m * j] * weight(p, (int)j);
       JtJ[i + n * j] = s;
     }
-  cont_sym_eigen(n, JtJ, w, V);
+  cont_sym_eigen((int)n, JtJ, w, V);
   /* the direction in span{V0, V1} orthogonal to the current tangent */
-  double phi[CONT_MAX_N], a0 = 0.0, a1 = 0.0;
-  for (int j = 0; j < n; j++) {
+  double a0 = 0.0, a1 = 0.0;
+  for (size_t j = 0; j < n; j++) {
     a0 += V[j] * loc->chord[j];
     a1 += V[j + n] * loc->chord[j];
   }
   double norm = 0.0;
-  for (int j = 0; j < n; j++) {
+  for (size_t j = 0; j < n; j++) {
     phi[j] = a1 * V[j] - a0 * V[j + n];
     norm += phi[j] * phi[j];
   }
   norm = sqrt(norm);
-  if (!(norm > 0.0)) return CONT_EINVAL;
-  for (int j = 0; j < n; j++) phi[j] = side * phi[j] / norm;
-  double u[CONT_MAX_N];
-  for (int j = 0; j < n; j++) u[j] = bp->u[j] + eps * phi[j] * weight(p, j);
-  cont_point pt;
-  int rc = cont_tracer_correct(tr, u, phi, phi, &pt);
-  if (rc != CONT_OK) return rc;
-  memcpy(u_start, pt.u, sizeof(double) * n);
-  for (int j = 0; j < n; j++) direction[j] = pt.t[j] * weight(p, j);
-  return CONT_OK;
+  rc = CONT_EINVAL;
+  if (!(norm > 0.0)) goto done;
+  for (size_t j = 0; j < n; j++) phi[j] = side * phi[j] / norm;
+  for (size_t j = 0; j < n; j++) u[j] = bp->u[j] + eps * phi[j] * weight(p, (int)j);
+  rc = cont_tracer_correct(tr, u, phi, phi, &pt);
+  if (rc == CONT_OK) {
+    memcpy(u_start, pt.u, sizeof(double) * n);
+    for (size_t j = 0; j < n; j++) direction[j] = pt.t[j] * weight(p, (int)j);
+  }
+done:
+  cont_point_free(&pt);
+  free(F); free(J); free(raw); free(JtJ); free(w); free(V); free(phi); free(u);
+  return rc;
 }
 
 typedef struct {
   const cont_problem *p;
   int k;
-  double b[CONT_MAX_N], c[CONT_MAX_N];
+  double *b, *c;                /* n − 1 each */
   cont_fold_stats *stats;
-  double last[3][CONT_MAX_N];   /* the last three points evaluated with J: Newton's iterates */
+  double *last[3];              /* the last three points evaluated with J: Newton's iterates */
   int nlast;
-  double J[CONT_MAX_N * CONT_MAX_N], F_res;   /* ∂F/∂u and max |F| at the last of them */
+  double *J, F_res;             /* ∂F/∂u (dense) and max |F| at the last of them */
   /* the second derivative D²F[ṽ, ·] the test function's gradient is made
    * of, kept from the point it was evaluated at (a chord in that row
    * alone: F's rows are exact at every iterate) and evaluated again only
    * when the residual stops falling fast */
-  double H[CONT_MAX_N * CONT_MAX_N];
+  double *H;
   int have_H;
   double last_res, floor;   /* the residual at the last iterate; its noise floor */
   int exact;                /* second derivatives at every iterate */
+  /* scratch: F, J, M (n × n), vg, wg, vt, fdf's raw J */
+  double *sF, *sJ, *M, *vg, *wg, *vt, *raw;
+  double *block;            /* everything above, one allocation */
 } fold_system;
+
+static int fold_system_init(fold_system *fs, const cont_problem *p)
+{
+  const size_t n = (size_t)p->n, m = n - 1;
+  const size_t count = 2 * m + 3 * n + 2 * m * n + m * n + n + m * n + n * n + 3 * n
+                     + (size_t)cont_problem_jacobian_size(p);
+  fs->block = scratch(count);
+  if (!fs->block) return CONT_ENOMEM;
+  double *x = fs->block;
+  fs->b = x; x += m;
+  fs->c = x; x += m;
+  for (int i = 0; i < 3; i++) { fs->last[i] = x; x += n; }
+  fs->J = x; x += m * n;
+  fs->H = x; x += m * n;
+  fs->sF = x; x += n;
+  fs->sJ = x; x += m * n;
+  fs->M = x; x += n * n;
+  fs->vg = x; x += n;
+  fs->wg = x; x += n;
+  fs->vt = x; x += n;
+  fs->raw = x;
+  return CONT_OK;
+}
 
 /* rows 0..m−1 of M (or Mᵀ) = [[A, b], [cᵀ, 0]], A = J without column k */
 static void bordered(const fold_system *fs, const double *J, int transpose, double *M)
@@ -204,9 +304,10 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   fold_system *fs = params;
   const cont_problem *p = fs->p;
   const int n = p->n, m = n - 1;
-  double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N], M[CONT_MAX_N * CONT_MAX_N];
-  if (p->fdf(u, F, J, p->params) != 0) return 1;
-  double vg[CONT_MAX_N] = {0}, wg[CONT_MAX_N] = {0};
+  double *F = fs->sF, *J = fs->sJ, *M = fs->M, *vg = fs->vg, *wg = fs->wg;
+  if (dense_fdf(p, u, F, J, fs->raw) != 0) return 1;
+  memset(vg, 0, sizeof(double) * (size_t)n);
+  memset(wg, 0, sizeof(double) * (size_t)n);
   vg[m] = 1.0;
   wg[m] = 1.0;
   bordered(fs, J, 0, M);
@@ -223,8 +324,10 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   if (fs->stats && fs->stats->nresiduals < 32) fs->stats->residuals[fs->stats->nresiduals++] = res;
   if (fs->stats) fs->stats->evaluations++;
   if (!JG) return 0;
-  memcpy(fs->last[0], fs->last[1], sizeof fs->last[0]);
-  memcpy(fs->last[1], fs->last[2], sizeof fs->last[0]);
+  double *oldest = fs->last[0];
+  fs->last[0] = fs->last[1];
+  fs->last[1] = fs->last[2];
+  fs->last[2] = oldest;
   memcpy(fs->last[2], u, sizeof(double) * n);
   fs->nlast++;
   memcpy(fs->J, J, sizeof(double) * (size_t)(m * n));
@@ -232,7 +335,7 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
   for (int i = 0; i < m; i++) fs->F_res = fmax(fs->F_res, fabs(F[i]));
   /* ṽ: v with a zero in slot k */
   if (fs->exact || !fs->have_H || (res > fs->floor && !(res < 0.1 * fs->last_res))) {
-    double vt[CONT_MAX_N];
+    double *vt = fs->vt;
     for (int jj = 0, j = 0; j < n; j++) vt[j] = j == fs->k ? 0.0 : vg[jj++];
     if (p->fuu(u, vt, fs->H, p->params) != 0) return 1;
     fs->have_H = 1;
@@ -250,41 +353,56 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
 
 static int fold_f(const double *u, double *G, void *params) { return fold_fdf(u, G, NULL, params); }
 
+/* b, c: left and right null vectors of A = J without column k (m × m) */
+static int fold_null_vectors(fold_system *fs, const double *J)
+{
+  const int n = fs->p->n, m = n - 1, k = fs->k;
+  const size_t mm = (size_t)m * (size_t)m;
+  double *A = scratch(mm), *AtA = scratch(mm), *AAt = scratch(mm), *w = scratch((size_t)m), *V = scratch(mm);
+  int rc = CONT_ENOMEM;
+  if (A && AtA && AAt && w && V) {
+    for (int i = 0; i < m; i++)
+      for (int jj = 0, j = 0; j < n; j++)
+        if (j != k) A[i + m * jj++] = J[i + m * j];
+    for (int i = 0; i < m; i++)
+      for (int j = 0; j < m; j++) {
+        double s1 = 0.0, s2 = 0.0;
+        for (int l = 0; l < m; l++) {
+          s1 += A[l + m * i] * A[l + m * j];
+          s2 += A[i + m * l] * A[j + m * l];
+        }
+        AtA[i + m * j] = s1;
+        AAt[i + m * j] = s2;
+      }
+    cont_sym_eigen(m, AtA, w, V);
+    for (int i = 0; i < m; i++) fs->c[i] = V[i];
+    cont_sym_eigen(m, AAt, w, V);
+    for (int i = 0; i < m; i++) fs->b[i] = V[i];
+    rc = CONT_OK;
+  }
+  free(A); free(AtA); free(AAt); free(w); free(V);
+  return rc;
+}
+
 int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point *out,
                      cont_fold_stats *stats)
 {
   const cont_problem *p = cont_tracer_problem(tr);
-  const int n = p->n, m = n - 1;
+  const int n = p->n;
   if (!p->fuu) return CONT_EINVAL;
   fold_system fs = {.p = p, .k = k, .stats = stats, .last_res = INFINITY,
                     .exact = cont_tracer_options(tr)->fold_exact};
   if (stats) memset(stats, 0, sizeof *stats);
-  /* b, c: left and right null vectors of A at the start */
-  double F[CONT_MAX_N], J[CONT_MAX_N * CONT_MAX_N];
-  if (p->fdf(start->u, F, J, p->params) != 0) return CONT_EFUNC;
-  double A[CONT_MAX_N * CONT_MAX_N], AtA[CONT_MAX_N * CONT_MAX_N], AAt[CONT_MAX_N * CONT_MAX_N];
-  for (int i = 0; i < m; i++)
-    for (int jj = 0, j = 0; j < n; j++)
-      if (j != k) A[i + m * jj++] = J[i + m * j];
-  for (int i = 0; i < m; i++)
-    for (int j = 0; j < m; j++) {
-      double s1 = 0.0, s2 = 0.0;
-      for (int l = 0; l < m; l++) {
-        s1 += A[l + m * i] * A[l + m * j];
-        s2 += A[i + m * l] * A[j + m * l];
-      }
-      AtA[i + m * j] = s1;
-      AAt[i + m * j] = s2;
-    }
-  double w[CONT_MAX_N], V[CONT_MAX_N * CONT_MAX_N];
-  cont_sym_eigen(m, AtA, w, V);
-  for (int i = 0; i < m; i++) fs.c[i] = V[i];
-  cont_sym_eigen(m, AAt, w, V);
-  for (int i = 0; i < m; i++) fs.b[i] = V[i];
-
+  if (fold_system_init(&fs, p) != CONT_OK) return CONT_ENOMEM;
+  double *u = scratch((size_t)n);
   cont_newton *nw = cont_newton_create(n);
-  if (!nw) return CONT_ENOMEM;
-  double u[CONT_MAX_N];
+  int rc = CONT_ENOMEM;
+  if (!u || !nw) goto done;
+  /* b, c: left and right null vectors of A at the start */
+  rc = CONT_EFUNC;
+  if (dense_fdf(p, start->u, fs.sF, fs.sJ, fs.raw) != 0) goto done;
+  if ((rc = fold_null_vectors(&fs, fs.sJ)) != CONT_OK) goto done;
+
   memcpy(u, start->u, sizeof(double) * n);
   cont_system sys = {n, fold_f, fold_fdf, &fs, NULL};
   cont_newton_opts o = cont_newton_defaults();
@@ -304,11 +422,9 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   o.max_iter = 12;
   fs.floor = o.accept;
   cont_newton_stats ns;
-  int rc = cont_newton_solve(nw, &sys, u, &o, &ns);
-  cont_newton_free(nw);
+  rc = cont_newton_solve(nw, &sys, u, &o, &ns);
   if (stats) {
     stats->iterations = ns.iterations;
-    /* the last correction (an upper bound on the error once convergence is quadratic) */
     /* u_k's remaining error: the next correction would be about the last
      * one, δ, times the residual's reduction over it (tiny once Newton
      * converges quadratically); with no correction at all (the start was
@@ -321,17 +437,21 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
       ratio = fmin(1.0, stats->residuals[nr - 1] / stats->residuals[nr - 2]);
     stats->error = d * ratio;
   }
-  if (rc != CONT_OK) return rc;
+  if (rc != CONT_OK) goto done;
   /* the point with its tangent, from the Jacobian of Newton's last
    * evaluation, which was at u (the converged iterate) */
-  if (fs.nlast >= 1 && memcmp(fs.last[2], u, sizeof(double) * n) == 0) {
-    double orient[CONT_MAX_N];
+  if (fs.nlast >= 1 && memcmp(fs.last[2], u, sizeof(double) * n) == 0 && !p->pattern) {
+    double *orient = fs.vt;
     for (int j = 0; j < n; j++) orient[j] = start->t[j] * (p->scale ? p->scale[j] : 1.0);
-    return cont_tracer_point_at(tr, u, fs.J, orient, fs.F_res, out);
+    rc = cont_tracer_point_at(tr, u, fs.J, orient, fs.F_res, out);
+  } else {
+    rc = cont_tracer_correct(tr, u, start->t, start->t, out);
   }
-  double normal[CONT_MAX_N];
-  for (int j = 0; j < n; j++) normal[j] = start->t[j];
-  return cont_tracer_correct(tr, u, normal, start->t, out);
+done:
+  cont_newton_free(nw);
+  free(u);
+  free(fs.block);
+  return rc;
 }
 
 /* Newton on the minimally augmented system from coarse->at (locate.h);
@@ -340,14 +460,18 @@ int cont_fold_refine(cont_tracer *tr, const cont_located *coarse, int k, cont_lo
 {
   cont_point fold;
   cont_fold_stats st;
-  if (cont_fold_newton(tr, k, &coarse->at, &fold, &st) != CONT_OK) return CONT_ENOCONV;
-  *out = *coarse;
-  out->at = fold;
-  out->lo = fold;
-  out->hi = fold;
-  out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
-  out->evaluations += st.evaluations;
-  return CONT_OK;
+  if (cont_point_init(&fold, cont_tracer_problem(tr)) != CONT_OK) return CONT_ENOMEM;
+  int rc = cont_fold_newton(tr, k, &coarse->at, &fold, &st) == CONT_OK ? CONT_OK : CONT_ENOCONV;
+  if (rc == CONT_OK) {
+    cont_located_copy(out, coarse);
+    cont_point_copy(&out->at, &fold);
+    cont_point_copy(&out->lo, &fold);
+    cont_point_copy(&out->hi, &fold);
+    out->hi.u[k] += st.error;         /* the spread is Newton's error estimate */
+    out->evaluations += st.evaluations;
+  }
+  cont_point_free(&fold);
+  return rc;
 }
 
 /* Newton's fold from start, kept when it lies on the step a → b (a jump
@@ -358,19 +482,55 @@ static int newton_on_step(cont_tracer *tr, const cont_point *a, const cont_point
                           const cont_point *start, cont_located *out)
 {
   const cont_problem *p = cont_tracer_problem(tr);
-  cont_located from = *out, fold;
-  from.at = *start;
-  if (cont_fold_refine(tr, &from, k, &fold) != CONT_OK) return CONT_ENOCONV;
-  double sigma = 0.0, cc = 0.0;
-  for (int j = 0; j < p->n; j++) {
-    const double d = b->u[j] - a->u[j];
-    sigma += (fold.at.u[j] - a->u[j]) * d;
-    cc += d * d;
+  cont_located from, fold;
+  int ia = cont_located_init(&from, p), ib = cont_located_init(&fold, p);
+  int rc = CONT_ENOMEM;
+  if (!ia && !ib) {
+    cont_located_copy(&from, out);
+    cont_point_copy(&from.at, start);
+    rc = CONT_ENOCONV;
+    if (cont_fold_refine(tr, &from, k, &fold) == CONT_OK) {
+      double sigma = 0.0, cc = 0.0;
+      for (int j = 0; j < p->n; j++) {
+        const double d = b->u[j] - a->u[j];
+        sigma += (fold.at.u[j] - a->u[j]) * d;
+        cc += d * d;
+      }
+      sigma = cc > 0.0 ? sigma / cc : 0.0;
+      if (sigma > -0.01 && sigma < 1.01) {
+        cont_located_copy(out, &fold);
+        rc = CONT_OK;
+      }
+    }
   }
-  sigma = cc > 0.0 ? sigma / cc : 0.0;
-  if (!(sigma > -0.01 && sigma < 1.01)) return CONT_ENOCONV;
-  *out = fold;
-  return CONT_OK;
+  cont_located_free(&from);
+  cont_located_free(&fold);
+  return rc;
+}
+
+static void located_clear(cont_located *loc)
+{
+  const cont_located empty = {0};
+  cont_located keep = *loc;
+  *loc = empty;
+  loc->at = keep.at;
+  loc->lo = keep.lo;
+  loc->hi = keep.hi;
+  loc->chord = keep.chord;
+  const int n = keep.at.n;
+  const long nj = keep.at.nj;
+  cont_point *pts[3] = {&loc->at, &loc->lo, &loc->hi};
+  for (int i = 0; i < 3; i++) {
+    double *u = pts[i]->u, *t = pts[i]->t, *J = pts[i]->J;
+    memset(u, 0, sizeof(double) * (size_t)(2 * n + nj));
+    memset(pts[i], 0, sizeof *pts[i]);
+    pts[i]->n = n;
+    pts[i]->nj = nj;
+    pts[i]->u = u;
+    pts[i]->t = t;
+    pts[i]->J = J;
+  }
+  memset(loc->chord, 0, sizeof(double) * (size_t)n);
 }
 
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,
@@ -397,17 +557,25 @@ int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, 
       sig = r1 > 0.0 && r1 < 1.0 ? r1 : r2;
     }
   }
-  memset(out, 0, sizeof *out);
+  located_clear(out);
   unit_chord(p, a, b, out->chord);
   if (sig > 0.0 && sig < 1.0) {
-    cont_point start = *a;
+    cont_point start;
+    if (cont_point_init(&start, p) != CONT_OK) return CONT_ENOMEM;
+    cont_point_copy(&start, a);
     cont_hermite_at(tr, a, b, h, sig, start.u, start.t);
-    if (newton_on_step(tr, a, b, k, &start, out) == CONT_OK) return CONT_OK;
+    const int rc = newton_on_step(tr, a, b, k, &start, out);
+    cont_point_free(&start);
+    if (rc == CONT_OK) return CONT_OK;
   }
   int rc = cont_locate(tr, a, b, cont_test_fold, &k, 3e-2, out);
   if (rc != CONT_OK) return rc;
-  cont_located brent = *out;
-  if (newton_on_step(tr, a, b, k, &brent.at, out) == CONT_OK) return CONT_OK;
+  cont_located brent;
+  if (cont_located_init(&brent, p) != CONT_OK) return CONT_ENOMEM;
+  cont_located_copy(&brent, out);
+  rc = newton_on_step(tr, a, b, k, &brent.at, out);
+  cont_located_free(&brent);
+  if (rc == CONT_OK) return CONT_OK;
   return cont_locate(tr, a, b, cont_test_fold, &k, 1e-12, out);
 }
 
@@ -420,11 +588,15 @@ int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b,
   if (d != 0.0 && (a->u[k] - value) * (b->u[k] - value) <= 0.0) {
     /* one correction on the hyperplane u_k = value, from the chord's point there */
     const double sigma = (value - a->u[k]) / d;
-    double u[CONT_MAX_N];
+    double *u = scratch((size_t)n);
+    if (!u) return CONT_ENOMEM;
     for (int j = 0; j < n; j++) u[j] = a->u[j] + sigma * (b->u[j] - a->u[j]);
-    memset(out, 0, sizeof *out);
-    if (cont_tracer_correct_at(tr, u, k, value, a->t, &out->at) == CONT_OK) {
-      out->lo = out->hi = out->at;
+    located_clear(out);
+    const int rc = cont_tracer_correct_at(tr, u, k, value, a->t, &out->at);
+    free(u);
+    if (rc == CONT_OK) {
+      cont_point_copy(&out->lo, &out->at);
+      cont_point_copy(&out->hi, &out->at);
       unit_chord(p, a, b, out->chord);
       out->evaluations = 1;
       return CONT_OK;
@@ -432,4 +604,30 @@ int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b,
   }
   cont_event ev = {k, value};
   return cont_locate(tr, a, b, cont_test_event, &ev, 1e-12, out);
+}
+
+int cont_fold_near(cont_tracer *tr, const double *u, const double *dir, int k, int max_steps,
+                   cont_located *out)
+{
+  const int n = cont_tracer_problem(tr)->n;
+  double *d = scratch((size_t)n);
+  if (!d) return CONT_ENOMEM;
+  int rc = CONT_ENOCONV;
+  for (int way = 1; way >= -1 && rc == CONT_ENOCONV; way -= 2) {
+    for (int j = 0; j < n; j++) d[j] = way * dir[j];
+    if (cont_tracer_start(tr, u, d) != CONT_OK) break;
+    double t0 = fabs(cont_tracer_point(tr)->t[k]);
+    for (int step = 0; step < max_steps; step++) {
+      if (cont_tracer_step(tr) != CONT_OK) break;
+      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
+      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) {
+        rc = cont_locate_fold(tr, a, b, k, out);
+        way = -3;   /* located or not, no other way */
+        break;
+      }
+      if (step == 1 && fabs(b->t[k]) > t0) break;   /* going away from it: turn round */
+    }
+  }
+  free(d);
+  return rc;
 }

@@ -6,9 +6,9 @@
  * KINSetMaxSetupCalls(1) makes every iteration a full Newton step with a
  * fresh Jacobian.  Sparse systems go to KLU, which keeps its symbolic
  * analysis from one Jacobian to the next. */
-#include "newton.h"
+#include "cont/newton.h"
 
-#include "fastvec.h"
+#include "cont/fastvec.h"
 
 #include <math.h>
 #include <stdlib.h>

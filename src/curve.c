@@ -8,15 +8,15 @@
 #include "balloon/status.h"
 
 struct balloon_curve {
-  balloon_solver *s;
+  balloon_solver *s;        /* its own (balloon_solver_clone) */
   balloon_param q;
   balloon_fix fix;
   double fixed_value;
   balloon_curve_layout at;
   cont_problem problem;
-  const char *names[CONT_MAX_N];
+  const char *names[BALLOON_CURVE_MAX_N];
   /* the last profile, keyed by u */
-  double prof_u[CONT_MAX_N];
+  double prof_u[BALLOON_CURVE_MAX_N];
   balloon_profile prof;
   int prof_valid;
   int sampled_residuals;   /* residual-only evaluations also take the profile */
@@ -221,16 +221,32 @@ static int curve_invariant(const double *u, void *params)
   return pr.axis_crossings;
 }
 
-balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_fix fix,
+balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q, balloon_fix fix,
                                     double fixed_value)
 {
+  if ((int)q < BALLOON_Q_NONE || q > BALLOON_Q_EYELET_RADIUS || (fix != BALLOON_FIX_L0 && fix != BALLOON_FIX_PE))
+    return NULL;
   balloon_curve *c = calloc(1, sizeof *c);
   if (!c) return NULL;
-  c->s = s;
+  c->s = balloon_solver_clone(from);
+  if (!c->s) {
+    free(c);
+    return NULL;
+  }
+  balloon_solver *s = c->s;
+  balloon_model *model = balloon_solver_model(s);
+  /* the kind is fixed here: continued in d_n, the drag system throughout
+   * (at d_n = 0 too, where AUTO would be planar and the layout would lose β) */
+  if (q == BALLOON_Q_DN && model->kind == BALLOON_KIND_AUTO) model->kind = BALLOON_KIND_DRAG;
+  if ((q == BALLOON_Q_DN && model->kind == BALLOON_KIND_PLANAR)
+      || (q == BALLOON_Q_LAMBDA && model->lambda_mode != BALLOON_LAMBDA_FIXED)) {
+    balloon_curve_free(c);
+    return NULL;
+  }
   c->q = q;
   c->fix = fix;
   c->fixed_value = fixed_value;
-  const bool planar = balloon_model_planar(balloon_solver_model(s));
+  const bool planar = balloon_model_planar(model);
   int n = 0;
   c->at.pe = n++;
   c->at.alpha = n++;
@@ -260,7 +276,29 @@ balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_
   return c;
 }
 
-void balloon_curve_free(balloon_curve *c) { free(c); }
+void balloon_curve_free(balloon_curve *c)
+{
+  if (!c) return;
+  balloon_solver_free(c->s);
+  free(c);
+}
+
+balloon_solver *balloon_curve_solver(balloon_curve *c) { return c->s; }
+
+int balloon_curve_set(balloon_curve *c, balloon_param q, double value)
+{
+  if (q == BALLOON_Q_NONE || q == c->q) return BALLOON_EINVAL;
+  double *slot = balloon_param_slot(balloon_solver_model(c->s), q);
+  if (!slot) return BALLOON_EINVAL;
+  const double old = *slot;
+  *slot = value;
+  if (balloon_model_check(balloon_solver_model(c->s), NULL) != BALLOON_OK) {
+    *slot = old;
+    return BALLOON_EINVAL;
+  }
+  c->prof_valid = 0;
+  return BALLOON_OK;
+}
 
 void balloon_curve_sample_residuals(balloon_curve *c, int on) { c->sampled_residuals = on; }
 

@@ -28,7 +28,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
-#include "newton.h"
+#include "cont/newton.h"
 
 typedef struct {
   const balloon_model *m;

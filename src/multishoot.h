@@ -4,7 +4,7 @@
 #define BALLOON_MULTISHOOT_H
 
 #include "balloon/solve.h"
-#include "newton.h"
+#include "cont/newton.h"
 
 enum { BALLOON_MULTISHOOT_MAX = 256 };   /* most segments */
 

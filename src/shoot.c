@@ -19,6 +19,8 @@
  * exactly at s_target. */
 #include "balloon/shoot.h"
 
+#include "sundials_flag.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,7 +33,8 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
-#include "fastvec.h"
+#include "sundials_flag.h"
+#include "cont/fastvec.h"
 #include "rhs.h"
 
 enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 2 * (BALLOON_NSENS + 1),
@@ -147,6 +150,8 @@ const char *balloon_integrator_name(balloon_integrator integrator)
 }
 
 void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock) { sh->clock = clock; }
+balloon_clock balloon_shooter_clock(const balloon_shooter *sh) { return sh->clock; }
+balloon_integrator balloon_shooter_integrator(const balloon_shooter *sh) { return sh->integrator; }
 
 const char *balloon_clock_name(balloon_clock clock) { return clock == BALLOON_CLOCK_TENSION ? "tension" : "s"; }
 
@@ -786,6 +791,10 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     if (flag < 0) {
       CVodeGetNumSteps(in->cv, &nst);
       sh->steps += steps + nst;
+      /* the flag's name kept for the error report (balloon_last_sundials_flag) */
+      char *name = CVodeGetReturnFlagName(flag);
+      balloon_note_sundials_flag(name);
+      free(name);
       return sh->rhs_status != BALLOON_OK ? sh->rhs_status : BALLOON_EINTEGRATE;
     }
     if (flag == CV_ROOT_RETURN) {

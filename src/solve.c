@@ -8,7 +8,10 @@
 
 #include "balloon/status.h"
 #include "multishoot.h"
-#include "newton.h"
+#include "cont/newton.h"
+#include "sundials_flag.h"
+
+#include <kinsol/kinsol.h>
 
 enum { U_PE = BALLOON_U_PE, U_ALPHA = BALLOON_U_ALPHA, U_BETA = BALLOON_U_BETA, U_L0 = BALLOON_U_L0, NU };
 
@@ -61,10 +64,25 @@ void balloon_solver_free(balloon_solver *s)
   free(s);
 }
 
+balloon_solver *balloon_solver_clone(const balloon_solver *s)
+{
+  balloon_solver *c = balloon_solver_create(&s->model, s->method);
+  if (!c) return NULL;
+  balloon_shooter_set_integrator(c->sh, balloon_shooter_integrator(s->sh));
+  balloon_shooter_set_clock(c->sh, balloon_shooter_clock(s->sh));
+  balloon_solver_set_tolerances(c, s->rtol, s->atol, s->ftol);
+  c->l0_max = s->l0_max;
+  c->shooting = s->shooting;
+  c->segments = s->segments;
+  c->max_growth = s->max_growth;
+  return c;
+}
+
 balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }
 balloon_shooter *balloon_solver_shooter(balloon_solver *s) { return s->sh; }
 balloon_sens_method balloon_solver_method(const balloon_solver *s) { return s->method; }
 double balloon_solver_rtol(const balloon_solver *s) { return s->rtol; }
+double balloon_solver_atol(const balloon_solver *s) { return s->atol; }
 
 void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
 {
@@ -280,6 +298,12 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   sol->steps += steps1 - steps0;
   sol->newton_iterations = stats.iterations;
   sol->residual = stats.residual;
+  if (st != CONT_OK && stats.kinsol_flag < 0) {
+    /* KINSOL's own word for the failure, kept for the error report */
+    char *name = KINGetReturnFlagName(stats.kinsol_flag);
+    balloon_note_sundials_flag(name);
+    free(name);
+  }
   sol->segments = 1;
   sol->why = BALLOON_WHY_SINGLE;
   sol->growth = NAN;

@@ -15,7 +15,7 @@
 #include "balloon/curve.h"
 #include "balloon/solve.h"
 #include "balloon/status.h"
-#include "locate.h"
+#include "cont/branch.h"
 
 /* the same balloon reached along two traces agrees to the integration's
  * accuracy, not to the last digit */
@@ -39,6 +39,54 @@ static int by_pe(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* The traces' observer: every crossing of the target length polished and
+ * kept, every passage through a scan tension remembered (a seed there is
+ * on a curve already traced), and the branch stopped past λ_e = 4. */
+enum { MAXSEEN = 512 };
+typedef struct {
+  balloon_solver *s;
+  balloon_curve *curve;
+  double l0;
+  const double *pe_scan;
+  balloon_solution *list;
+  int max, *count;
+  struct { int t; double l0, alpha; } seen[MAXSEEN];
+  int nseen;
+} families;
+
+static int at_length(void *ctx, const cont_special *sp)
+{
+  families *f = ctx;
+  balloon_solution x = {0};
+  balloon_curve_unpack(f->curve, sp->loc->at.u, &x.shot);
+  x.shot.l0 = f->l0;
+  /* polish on the exact length with the solver's own Newton */
+  if (balloon_solver_newton_single(f->s, BALLOON_FIX_L0, &x) == BALLOON_OK) {
+    balloon_shot_canonical(balloon_solver_model(f->s), &x.shot);
+    add(f->list, f->max, f->count, &x, fmax(1e-6, 1e3 * balloon_solver_rtol(f->s)));
+  }
+  return 0;
+}
+
+static int family_row(void *ctx, const cont_row *r)
+{
+  families *f = ctx;
+  if (!r->prev) return 0;
+  const balloon_curve_layout at = balloon_curve_layout_of(f->curve);
+  const cont_point *a = r->prev, *b = r->pt;
+  /* where this curve passes a scan tension, a seed there is on it */
+  for (int tt = 0; tt < 2; tt++)
+    if ((a->u[at.pe] > f->pe_scan[tt]) != (b->u[at.pe] > f->pe_scan[tt]) && f->nseen < MAXSEEN) {
+      double w = (f->pe_scan[tt] - a->u[at.pe]) / (b->u[at.pe] - a->u[at.pe]);
+      f->seen[f->nseen].t = tt;
+      f->seen[f->nseen].l0 = a->u[at.l0] + w * (b->u[at.l0] - a->u[at.l0]);
+      f->seen[f->nseen].alpha = a->u[at.alpha] + w * (b->u[at.alpha] - a->u[at.alpha]);
+      f->nseen++;
+    }
+  const double lambda_stop = 4.0;
+  return balloon_model_eyelet_stretch(balloon_curve_model(f->curve), b->u[at.pe]) > lambda_stop;
+}
+
 int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count)
 {
   if (!(l0 > 0.0) || !isfinite(l0)) return BALLOON_EINVAL;
@@ -49,71 +97,59 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   balloon_curve *curve = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
   if (!curve) return BALLOON_ENOMEM;
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
-  const cont_problem *prob = balloon_curve_problem(curve);
-  cont_tracer_opts o = cont_tracer_defaults();
-  o.ftol = balloon_solver_rtol(s);
-  o.accept = 10.0 * o.ftol;
-  o.fold_mask = 1u << at.pe | 1u << at.l0;
-  cont_tracer *tr = cont_tracer_create(prob, &o);
-  if (!tr) {
-    balloon_curve_free(curve);
-    return BALLOON_ENOMEM;
-  }
   /* seeds: the balloons at the tensions of stretch 1.5 and 2 (every
    * drag-free family dips below one of them: the single-loop minimum is
    * near stretch 1.5, the many-loop families' minima far below it) */
-  const double stretches[2] = {1.5, 2.0}, lambda_stop = 4.0;
+  const double stretches[2] = {1.5, 2.0};
   double pe_scan[2];
   for (int t = 0; t < 2; t++) pe_scan[t] = m->gamma / 3.0 * (stretches[t] - 1.0 / (stretches[t] * stretches[t]));
-  enum { MAXSEEN = 512 };
-  struct { int t; double l0, alpha; } seen[MAXSEEN];
-  int nseen = 0;
+  /* each family traced both ways in l0, 3000 steps at most, its crossings
+   * of l0 located as events; no folds or branch points located */
+  cont_branch_opts bo = cont_branch_defaults();
+  bo.tracer.ftol = balloon_solver_rtol(s);
+  bo.tracer.accept = 10.0 * bo.tracer.ftol;
+  bo.tracer.fold_mask = 1u << at.pe | 1u << at.l0;
+  bo.folds = 0;
+  bo.branch_points = 0;
+  bo.max_points = 3001;
+  const cont_event_at length = {at.l0, l0};
+  bo.events = &length;
+  bo.nevents = 1;
+  families *f = calloc(1, sizeof *f);
+  cont_observer obs = {family_row, at_length, f};
+  cont_branch *br = f ? cont_branch_create(balloon_curve_problem(curve), &bo, &obs) : NULL;
+  if (!br) {
+    free(f);
+    balloon_curve_free(curve);
+    return BALLOON_ENOMEM;
+  }
+  f->s = s;
+  f->curve = curve;
+  f->l0 = l0;
+  f->pe_scan = pe_scan;
+  f->list = list;
+  f->max = max;
+  f->count = count;
   for (int t = 0; t < 2; t++) {
     int nseed = 0;
     if (balloon_solve_pe(s, pe_scan[t], seeds, MAXSEED, &nseed) != BALLOON_OK) continue;
     for (int k = 0; k < nseed; k++) {
       balloon_solver_report(s, "tracing the families", 0.5 * (t + (double)k / nseed));
       int visited = 0;
-      for (int j = 0; j < nseen && !visited; j++)
-        visited = seen[j].t == t && fabs(seen[j].l0 - seeds[k].shot.l0) < 1e-3 * seeds[k].shot.l0
-               && fabs(remainder(seen[j].alpha - seeds[k].shot.alpha, 3.14159265358979)) < 1e-3;
+      for (int j = 0; j < f->nseen && !visited; j++)
+        visited = f->seen[j].t == t && fabs(f->seen[j].l0 - seeds[k].shot.l0) < 1e-3 * seeds[k].shot.l0
+               && fabs(remainder(f->seen[j].alpha - seeds[k].shot.alpha, 3.14159265358979)) < 1e-3;
       if (visited) continue;
       for (int way = -1; way <= 1; way += 2) {
-        double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+        double u[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
         balloon_curve_pack(curve, &seeds[k].shot, u);
         dir[at.l0] = way;
-        if (cont_tracer_start(tr, u, dir) != CONT_OK) continue;
-        for (int i = 0; i < 3000; i++) {
-          if (cont_tracer_step(tr) != CONT_OK) break;
-          const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
-          if ((a->u[at.l0] > l0) != (b->u[at.l0] > l0)) {
-            cont_located loc;
-            if (cont_locate_event(tr, a, b, at.l0, l0, &loc) == CONT_OK) {
-              balloon_solution x = {0};
-              balloon_curve_unpack(curve, loc.at.u, &x.shot);
-              x.shot.l0 = l0;
-              /* polish on the exact length with the solver's own Newton */
-              if (balloon_solver_newton_single(s, BALLOON_FIX_L0, &x) == BALLOON_OK) {
-                balloon_shot_canonical(m, &x.shot);
-                add(list, max, count, &x, fmax(1e-6, 1e3 * balloon_solver_rtol(s)));
-              }
-            }
-          }
-          /* where this curve passes a scan tension, a seed there is on it */
-          for (int tt = 0; tt < 2; tt++)
-            if ((a->u[at.pe] > pe_scan[tt]) != (b->u[at.pe] > pe_scan[tt]) && nseen < MAXSEEN) {
-              double w = (pe_scan[tt] - a->u[at.pe]) / (b->u[at.pe] - a->u[at.pe]);
-              seen[nseen].t = tt;
-              seen[nseen].l0 = a->u[at.l0] + w * (b->u[at.l0] - a->u[at.l0]);
-              seen[nseen].alpha = a->u[at.alpha] + w * (b->u[at.alpha] - a->u[at.alpha]);
-              nseen++;
-            }
-          if (balloon_model_eyelet_stretch(m, b->u[at.pe]) > lambda_stop) break;
-        }
+        if (cont_branch_start(br, u, dir) == CONT_OK) cont_branch_run(br);
       }
     }
   }
-  cont_tracer_free(tr);
+  cont_branch_free(br);
+  free(f);
   balloon_curve_free(curve);
   qsort(list, (size_t)*count, sizeof *list, by_pe);
   return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;

@@ -1,8 +1,16 @@
-/* status.c — the words for balloon_status codes. */
-#include "balloon/status.h"
+/* status.c — the words for balloon_status codes (and, through libcont, for
+ * cont_status), and the last SUNDIALS flag a shot or solve met. */
+#include "balloon/balloon.h"
+
+#include <stdio.h>
+
+#include <cont/system.h>
+
+#include "sundials_flag.h"
 
 const char *balloon_strerror(int status)
 {
+  if (status >= 0 && status < 100) return cont_strerror(status);
   switch ((balloon_status)status) {
   case BALLOON_OK: return "success";
   case BALLOON_EINVAL: return "invalid parameter";
@@ -19,3 +27,20 @@ const char *balloon_strerror(int status)
   }
   return "unknown status";
 }
+
+static _Thread_local char last_flag[64];
+
+void balloon_note_sundials_flag(const char *name)
+{
+  snprintf(last_flag, sizeof last_flag, "%s", name ? name : "");
+}
+
+const char *balloon_last_sundials_flag(void)
+{
+  static _Thread_local char out[64];
+  snprintf(out, sizeof out, "%s", last_flag);
+  last_flag[0] = '\0';
+  return out;
+}
+
+const char *balloon_version(void) { return BALLOON_LIB_VERSION; }

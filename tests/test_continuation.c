@@ -12,9 +12,9 @@
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "locate.h"
-#include "refine.h"
-#include "tracer.h"
+#include "cont/locate.h"
+#include "cont/refine.h"
+#include "cont/tracer.h"
 
 /* ---- the algebraic system ---------------------------------------------- */
 
@@ -59,18 +59,19 @@ static void algebraic_fold_and_pitchfork(void **state)
   const double u0[3] = {0, 0, 0}, dir[3] = {0, 0, 1};
   assert_ok(cont_tracer_start(tr, u0, dir));
   int k_alpha = 2, folds = 0, bps = 0;
-  cont_located bp;
-  memset(&bp, 0, sizeof bp);
+  cont_located bp, loc;
+  assert_ok(cont_located_init(&bp, &alg));
+  assert_ok(cont_located_init(&loc, &alg));
+  cont_point fold;
+  assert_ok(cont_point_init(&fold, &alg));
   for (int i = 0; i < 400 && cont_tracer_point(tr)->u[0] < 4.0; i++) {
     assert_ok(cont_tracer_step(tr));
     const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
     if ((a->t[2] > 0) != (b->t[2] > 0)) {
-      cont_located loc;
       assert_ok(cont_locate(tr, a, b, cont_test_fold, &k_alpha, 1e-14, &loc));
       assert_close(loc.at.u[2], exp(-1.0), 1e-12);
       assert_close(loc.at.u[0], 1.0, 1e-7);    /* x is flat in α there: √ of the error */
       /* Newton on the minimally augmented system finds x itself to round-off */
-      cont_point fold;
       cont_fold_stats st;
       assert_ok(cont_fold_newton(tr, k_alpha, a, &fold, &st));
       assert_close(fold.u[2], exp(-1.0), 1e-15);
@@ -79,12 +80,11 @@ static void algebraic_fold_and_pitchfork(void **state)
       folds++;
     }
     if ((a->det > 0) != (b->det > 0)) {
-      cont_located loc;
       assert_ok(cont_locate(tr, a, b, cont_test_branch, NULL, 1e-14, &loc));
       assert_close(loc.at.u[0], 3.0, 1e-9);
       assert_close(loc.at.u[1], 3.0, 1e-9);
       assert_close(loc.at.u[2], 3.0 * exp(-3.0), 1e-10);
-      bp = loc;
+      cont_located_copy(&bp, &loc);
       bps++;
     }
   }
@@ -105,6 +105,9 @@ static void algebraic_fold_and_pitchfork(void **state)
     assert_true(fabs(q->u[0] - q->u[1]) > 0.1);      /* off the symmetric branch */
     cont_tracer_free(t2);
   }
+  cont_located_free(&bp);
+  cont_located_free(&loc);
+  cont_point_free(&fold);
   cont_tracer_free(tr);
 }
 
@@ -194,11 +197,14 @@ static void bratu_fold(void **state)
   const double u0[2] = {0.5, 0.5}, dir[2] = {1, 1};
   assert_ok(cont_tracer_start(tr, u0, dir));
   int k_lambda = 1, found = 0;
+  cont_located loc;
+  cont_point fold;
+  assert_ok(cont_located_init(&loc, &p));
+  assert_ok(cont_point_init(&fold, &p));
   for (int i = 0; i < 300 && !found; i++) {
     assert_ok(cont_tracer_step(tr));
     const cont_point *a = cont_tracer_previous(tr), *c = cont_tracer_point(tr);
     if ((a->t[1] > 0) != (c->t[1] > 0)) {
-      cont_located loc;
       assert_ok(cont_locate(tr, a, c, cont_test_fold, &k_lambda, 1e-10, &loc));
       print_message("# Bratu fold: lambda = %.15f, u'(0) = %.12f, %d corrections, spread %.1e\n",
                     loc.at.u[1], loc.at.u[0], loc.evaluations, fabs(loc.lo.u[1] - loc.hi.u[1]));
@@ -206,7 +212,6 @@ static void bratu_fold(void **state)
       assert_close(loc.at.u[0], 4.0, 1e-6);
       /* and by Newton on the minimally augmented system, from the far end
        * of the step (not from Brent's answer): quadratic convergence */
-      cont_point fold;
       cont_fold_stats st;
       assert_ok(cont_fold_newton(tr, k_lambda, c, &fold, &st));
       print_message("# Bratu fold by Newton: lambda = %.15f, u'(0) = %.12f, %d iterations, residuals",
@@ -220,6 +225,8 @@ static void bratu_fold(void **state)
     }
   }
   assert_true(found);
+  cont_located_free(&loc);
+  cont_point_free(&fold);
   cont_tracer_free(tr);
   CVodeFree(&b.cv);
   SUNNonlinSolFree(b.nls);
@@ -247,8 +254,10 @@ static void algebraic_reversible(void **state)
       const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
       if ((a->t[2] > 0) != (b->t[2] > 0)) {
         cont_located loc;
+        assert_ok(cont_located_init(&loc, &alg));
         assert_ok(cont_locate(tr, a, b, cont_test_fold, &k, 1e-14, &loc));
         fold[run] = loc.at.u[2];
+        cont_located_free(&loc);
       }
     }
     cont_tracer_free(tr);
@@ -308,14 +317,19 @@ static void refine_chord(void **state)
       assert_close(off, 0.0, 1e-15);
       assert_close(u[0], u[1], 1e-14);                    /* the symmetric branch */
       assert_close(u[0], u[2] * exp(u[0]), 1e-14);
+      cont_refiner_free(&r);
     }
-    cont_point bad = *pt;
+    cont_point bad;
+    assert_ok(cont_point_init(&bad, &alg));
+    cont_point_copy(&bad, pt);
     for (int j = 0; j < 6; j++) bad.J[j] *= 3.0;
     cont_refiner r;
     cont_refine_opts ro = cont_refine_defaults();
     ro.tol = 1e-12;
     assert_int_equal(cont_refine(&r, &alg, &bad, e_alpha, &ro), CONT_ENOCONV);
     assert_int_equal(r.evaluations, ro.max_evals);
+    cont_refiner_free(&r);
+    cont_point_free(&bad);
   }
   cont_tracer_free(tr);
 }

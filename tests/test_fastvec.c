@@ -7,7 +7,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
-#include "fastvec.h"
+#include "cont/fastvec.h"
 
 enum { NV = 4 };
 

@@ -8,7 +8,7 @@
 
 #include "balloon/curve.h"
 #include "balloon/solve.h"
-#include "locate.h"
+#include "cont/locate.h"
 
 typedef struct {
   const char *name;
@@ -55,17 +55,17 @@ static void second_derivatives(void **state)
     assert_non_null(p->fuu);
     const int n = p->n, m = n - 1;
     balloon_shot shot = {12.0, 0.7, 0.4, 8.0};
-    double u[CONT_MAX_N], v[CONT_MAX_N] = {0.3, -0.5, 0.2, 0.7, 0.4};
+    double u[BALLOON_CURVE_MAX_N], v[BALLOON_CURVE_MAX_N] = {0.3, -0.5, 0.2, 0.7, 0.4};
     balloon_curve_pack(cv, &shot, u);
-    double H[CONT_MAX_N * CONT_MAX_N];
+    double H[BALLOON_CURVE_MAX_N * BALLOON_CURVE_MAX_N];
     assert_ok(p->fuu(u, v, H, p->params));
     for (int j = 0; j < n; j++) {
-      double e = 1e-4 * (j == 0 ? u[0] : 1.0), up[CONT_MAX_N], um[CONT_MAX_N];
+      double e = 1e-4 * (j == 0 ? u[0] : 1.0), up[BALLOON_CURVE_MAX_N], um[BALLOON_CURVE_MAX_N];
       memcpy(up, u, sizeof up);
       memcpy(um, u, sizeof um);
       up[j] += e;
       um[j] -= e;
-      double F[CONT_MAX_N], Jp[CONT_MAX_N * CONT_MAX_N], Jm[CONT_MAX_N * CONT_MAX_N];
+      double F[BALLOON_CURVE_MAX_N], Jp[BALLOON_CURVE_MAX_N * BALLOON_CURVE_MAX_N], Jm[BALLOON_CURVE_MAX_N * BALLOON_CURVE_MAX_N];
       assert_ok(p->fdf(up, F, Jp, p->params));
       assert_ok(p->fdf(um, F, Jm, p->params));
       for (int i = 0; i < m; i++) {
@@ -103,20 +103,27 @@ static void folds_by_newton(void **state)
     cont_tracer *tr = cont_tracer_create(balloon_curve_problem(cv), &o);
     o.fold_exact = 0;
     cont_tracer *chord = cont_tracer_create(balloon_curve_problem(cv), &o);
-    double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+    double u[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
     balloon_curve_pack(cv, &sol.shot, u);
     dir[at.l0] = 1.0;
     assert_ok(cont_tracer_start(tr, u, dir));
     int found = 0;
+    const cont_problem *p = balloon_curve_problem(cv);
+    cont_point a, b, fold, fold2;
+    cont_located loc;
+    assert_ok(cont_point_init(&a, p));
+    assert_ok(cont_point_init(&b, p));
+    assert_ok(cont_point_init(&fold, p));
+    assert_ok(cont_point_init(&fold2, p));
+    assert_ok(cont_located_init(&loc, p));
     for (int i = 0; i < 400 && !found; i++) {
       assert_ok(cont_tracer_step(tr));
-      cont_point a = *cont_tracer_previous(tr), b = *cont_tracer_point(tr);
+      cont_point_copy(&a, cont_tracer_previous(tr));
+      cont_point_copy(&b, cont_tracer_point(tr));
       int k = (a.t[at.pe] > 0) != (b.t[at.pe] > 0) ? at.pe : (a.t[at.l0] > 0) != (b.t[at.l0] > 0) ? at.l0 : -1;
       if (k < 0) continue;
-      cont_located loc;
       assert_ok(cont_locate(tr, &a, &b, cont_test_fold, &k, 1e-13, &loc));
       /* Newton from the far end of the step, not from Brent's answer */
-      cont_point fold;
       cont_fold_stats st;
       assert_ok(cont_fold_newton(tr, k, &b, &fold, &st));
       print_message("# %s: fold in %s at %.12f (Brent %.12f), %d iterations, residuals", scenes[c].name,
@@ -131,7 +138,6 @@ static void folds_by_newton(void **state)
           assert_true(st.residuals[r] < 50.0 * st.residuals[r - 1] * st.residuals[r - 1] + 1e-9);
       /* the default reuses the second derivatives while the residual falls
        * fast: the same fold, with fewer second-order shots */
-      cont_point fold2;
       cont_fold_stats st2;
       assert_ok(cont_fold_newton(chord, k, &b, &fold2, &st2));
       print_message("#   reused: %d evaluations, %d of the second derivatives (exact: %d, %d)\n",
@@ -141,6 +147,11 @@ static void folds_by_newton(void **state)
       found = 1;
     }
     assert_true(found);
+    cont_point_free(&a);
+    cont_point_free(&b);
+    cont_point_free(&fold);
+    cont_point_free(&fold2);
+    cont_located_free(&loc);
     cont_tracer_free(chord);
     cont_tracer_free(tr);
     balloon_curve_free(cv);

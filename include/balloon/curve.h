@@ -5,14 +5,27 @@
  * the shooting residual r(l0) − (ρ_e, 0, 0) (2 planar, 3 with drag) and,
  * with q, one more that holds l0 or p_e at its value.  The Jacobian is
  * exact (forward sensitivities, including ∂/∂q).  The invariant is the
- * number of axis crossings.  The adapter writes q into the solver's model
- * before each shot, so the model stays the one place parameters live. */
+ * number of axis crossings.
+ *
+ * The curve owns its model: balloon_curve_create copies the solver's
+ * model and configuration (balloon_solver_clone) into a solver of its
+ * own, and fixes the model's kind there (the drag system when d_n is
+ * continued, even from d_n = 0), so tracing never changes the caller's
+ * solver.  The adapter writes q into its own model before each shot. */
 #ifndef BALLOON_CURVE_H
 #define BALLOON_CURVE_H
 
 #include "balloon/profile.h"
 #include "balloon/solve.h"
-#include "problem.h"
+#include <cont/pool.h>
+#include <cont/problem.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The most unknowns a balloon curve has: p_e, α, β, l0, q. */
+enum { BALLOON_CURVE_MAX_N = 5 };
 
 typedef enum {
   BALLOON_Q_NONE,           /* the p_e–Δ0 curve itself */
@@ -28,12 +41,24 @@ double *balloon_param_slot(balloon_model *m, balloon_param q);
 
 typedef struct balloon_curve balloon_curve;
 
-/* fix says which of l0, p_e the extra equation holds (only with a q). */
-balloon_curve *balloon_curve_create(balloon_solver *s, balloon_param q, balloon_fix fix,
+/* The curve of s's model (copied; see above).  fix says which of l0, p_e
+ * the extra equation holds (only with a q).  NULL if q is not a parameter
+ * of the model (Λ when Λ = λ_e; d_n with the planar kind) or without
+ * memory. */
+balloon_curve *balloon_curve_create(const balloon_solver *s, balloon_param q, balloon_fix fix,
                                     double fixed_value);
 void balloon_curve_free(balloon_curve *c);
 
+/* The problem (its params are the curve: problem->params == c). */
 const cont_problem *balloon_curve_problem(const balloon_curve *c);
+
+/* The curve's own solver (its shots; its counters). */
+balloon_solver *balloon_curve_solver(balloon_curve *c);
+
+/* Set a model parameter of the curve's model (one not continued: a fold
+ * followed in it, say).  BALLOON_OK, or BALLOON_EINVAL (the continued q,
+ * or a value the model refuses: the model is left as it was). */
+int balloon_curve_set(balloon_curve *c, balloon_param q, double value);
 
 /* Where each quantity sits in u (−1 when absent); held: with a continued
  * q, the one of l0 and p_e that an equation holds fixed (it cannot fold). */
@@ -44,7 +69,7 @@ balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c);
 void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u);
 void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot);
 
-/* The model the curve's shots use (the solver's; q is written into it). */
+/* The model the curve's shots use (its own; q is written into it). */
 const balloon_model *balloon_curve_model(const balloon_curve *c);
 
 /* With on, an evaluation of F alone (no Jacobian) is one sampled shot
@@ -55,5 +80,21 @@ void balloon_curve_sample_residuals(balloon_curve *c, int on);
 /* Profile of the balloon at u (cached: the invariant has usually just
  * computed it). */
 int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *out);
+
+/* A pool (cont/pool.h) that refines a trace's rows onto this curve at
+ * fine's accuracy: each of threads workers solves with a clone of fine
+ * (tightened further, row by row, where the string is long and
+ * stretched), one sampled shot per chord step so the settling one leaves
+ * the row's profile (the result's extra is a balloon_profile).  NULL
+ * without memory or a thread. */
+cont_pool *balloon_curve_pool(const balloon_solver *fine, balloon_param q, balloon_fix fix, double fixed_value,
+                              int threads);
+
+/* The shots and integrator steps a pool's workers have spent. */
+void balloon_curve_pool_counts(const cont_pool *pool, long *shots, long *steps);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

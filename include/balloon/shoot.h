@@ -72,6 +72,7 @@ balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_met
 void balloon_shooter_free(balloon_shooter *sh);
 
 void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator);
+balloon_integrator balloon_shooter_integrator(const balloon_shooter *sh);
 const char *balloon_integrator_name(balloon_integrator integrator);
 
 /* The variable a shot steps in: the arclength s (a new shooter's), or the
@@ -84,6 +85,7 @@ const char *balloon_integrator_name(balloon_integrator integrator);
  * segments, second-order shots, BDF and the cvodes method step in s. */
 typedef enum { BALLOON_CLOCK_ARCLENGTH, BALLOON_CLOCK_TENSION } balloon_clock;
 void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock);
+balloon_clock balloon_shooter_clock(const balloon_shooter *sh);
 const char *balloon_clock_name(balloon_clock clock);   /* "tension" or "s" */
 
 /* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10). */

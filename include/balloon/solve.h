@@ -68,10 +68,15 @@ typedef struct balloon_solver balloon_solver;
 balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_method method);
 void balloon_solver_free(balloon_solver *s);
 
+/* A new solver with s's model and configuration (method, tolerances,
+ * integrator, clock, shooting, l0_max; not its progress hook). */
+balloon_solver *balloon_solver_clone(const balloon_solver *s);
+
 balloon_model *balloon_solver_model(balloon_solver *s);
 balloon_shooter *balloon_solver_shooter(balloon_solver *s);
 balloon_sens_method balloon_solver_method(const balloon_solver *s);
 double balloon_solver_rtol(const balloon_solver *s);
+double balloon_solver_atol(const balloon_solver *s);
 
 /* Integrator tolerances and the Newton residual tolerance. */
 void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol);

@@ -1,13 +1,19 @@
 /* status.h — named status codes shared by every balloon module.
  *
- * Every function that can fail returns one of these; balloon_strerror()
- * turns it into the phrase the command-line program prints. */
+ * One status space with libcont's (<cont/system.h>): success is 0 in both
+ * (BALLOON_OK = CONT_OK), libcont's failures are 1..99 and balloon's are
+ * 100 and up, so a code from either layer means one thing, and
+ * balloon_strerror names both. */
 #ifndef BALLOON_STATUS_H
 #define BALLOON_STATUS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
   BALLOON_OK = 0,
-  BALLOON_EINVAL,      /* a parameter or option is out of its domain */
+  BALLOON_EINVAL = 100, /* a parameter or option is out of its domain */
   BALLOON_ENOMEM,      /* allocation failed */
   BALLOON_ESLACK,      /* the tension vanished: the string went slack */
   BALLOON_EINTEGRATE,  /* the integrator (CVODES) failed on a shot */
@@ -20,6 +26,17 @@ typedef enum {
   BALLOON_ETOOMANY     /* the balloon would cross the axis more often than a search follows */
 } balloon_status;
 
+/* The phrase for a balloon_status or a cont_status. */
 const char *balloon_strerror(int status);
+
+/* The name of the last CVODES or KINSOL failure a shot or Newton solve in
+ * this thread met (CVodeGetReturnFlagName, KINGetReturnFlagName), e.g.
+ * "CV_TOO_MUCH_WORK", or "" when there was none since the last call;
+ * reading it clears it. */
+const char *balloon_last_sundials_flag(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

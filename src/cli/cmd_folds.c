@@ -22,7 +22,8 @@
 #include "balloon/status.h"
 #include "commands.h"
 #include "common.h"
-#include "locate.h"
+#include "cont/branch.h"
+#include "cont/foldcont.h"
 #include "options.h"
 #include "report.h"
 
@@ -183,26 +184,6 @@ static int parse(int argc, char **argv, request *rq)
   return cli_common_finish(CMD, &rq->c);
 }
 
-/* From a point on the curve, step along it (either way) until the
- * tangent's k-th component changes sign, then locate the fold. */
-static int fold_near(cont_tracer *tr, const double *u, const double *dir, int k, cont_located *out)
-{
-  for (int way = 1; way >= -1; way -= 2) {
-    double d[CONT_MAX_N];
-    const int n = cont_tracer_problem(tr)->n;
-    for (int j = 0; j < n; j++) d[j] = way * dir[j];
-    if (cont_tracer_start(tr, u, d) != CONT_OK) return CONT_ENOCONV;
-    double t0 = fabs(cont_tracer_point(tr)->t[k]);
-    for (int step = 0; step < 60; step++) {
-      if (cont_tracer_step(tr) != CONT_OK) break;
-      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
-      if ((a->t[k] > 0.0) != (b->t[k] > 0.0)) return cont_locate_fold(tr, a, b, k, out);
-      if (step == 1 && fabs(b->t[k]) > t0) break;   /* going away from it: turn round */
-    }
-  }
-  return CONT_ENOCONV;
-}
-
 static char *dup_num(double v)
 {
   char buf[64];
@@ -330,18 +311,42 @@ int cmd_folds(int argc, char **argv)
   return rc;
 }
 
+/* The straight-string search: the branch driver up in l0 from the start,
+ * stopping at the first fold in u_k it locates, or where the branch runs
+ * off to unbounded tension (λ_e > 30). */
+typedef struct {
+  const balloon_curve *curve;
+  cont_located *fold;
+  int found;
+} first_search;
+
+static int search_row(void *ctx, const cont_row *r)
+{
+  const first_search *f = ctx;
+  const balloon_curve_layout at = balloon_curve_layout_of(f->curve);
+  return r->index > 0 && balloon_model_eyelet_stretch(balloon_curve_model(f->curve), r->pt->u[at.pe]) > 30.0;
+}
+
+static int search_special(void *ctx, const cont_special *sp)
+{
+  first_search *f = ctx;
+  cont_located_copy(f->fold, sp->loc);
+  f->found = 1;
+  return 1;
+}
+
 /* The first fold of the request's kind: from its start (a trace's fold, a
  * tension, a guess: the nearest fold along the branch either way), or up
  * in Δ0 from the straight string at --start-delta0. */
 static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, balloon_curve *curve, int k,
                       cont_located *fold)
 {
-  balloon_model *m = balloon_solver_model(s);
+  const balloon_model *m = balloon_curve_model(curve);
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   balloon_solution sol;
   memset(&sol, 0, sizeof sol);
   int st;
-  double u[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+  double u[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
   /* at (or near) a fold in u_k, u_k is a poor thing to hold or to step
    * along: hold and step along the other of p_e and l0 */
   dir[k == at.l0 ? at.pe : at.l0] = 1.0;
@@ -365,7 +370,7 @@ static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, bal
       return EXIT_NOSOLVE;
     }
     balloon_curve_pack(curve, &sol.shot, u);
-    if (fold_near(tr, u, dir, k, fold) == CONT_OK) return 0;
+    if (cont_fold_near(tr, u, dir, k, 60, fold) == CONT_OK) return 0;
     cli_error(CMD, "no fold in %s near the starting balloon (p_e = %.6g, Δ0 = %.6g) at %s = %g",
               rq->fold_pe ? "p_e" : "delta0", sol.shot.pe, balloon_delta0_of_l0(m, sol.shot.l0), rq->param_name,
               rq->from);
@@ -380,16 +385,70 @@ static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, bal
     return EXIT_NOSOLVE;
   }
   balloon_curve_pack(curve, &sol.shot, u);
-  if (cont_tracer_start(tr, u, dir) == CONT_OK)
-    for (int i = 0; i < 4000; i++) {
-      if (cont_tracer_step(tr) != CONT_OK) break;
-      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
-      if ((a->t[k] > 0.0) != (b->t[k] > 0.0) && cont_locate_fold(tr, a, b, k, fold) == CONT_OK) return 0;
-      if (balloon_model_eyelet_stretch(m, b->u[at.pe]) > 30.0) break;
-    }
+  cont_branch_opts bo = cont_branch_defaults();
+  bo.tracer = *cont_tracer_options(tr);
+  bo.folds = 1u << k;
+  bo.fold_floor = 0.0;        /* any sign change of t_k */
+  bo.branch_points = 0;
+  bo.max_points = 4001;       /* 4000 steps */
+  first_search f = {curve, fold, 0};
+  cont_observer obs = {search_row, search_special, &f};
+  cont_branch *br = cont_branch_create(cont_tracer_problem(tr), &bo, &obs);
+  if (br && cont_branch_start(br, u, dir) == CONT_OK) cont_branch_run(br);
+  cont_branch_free(br);
+  if (f.found) return 0;
   cli_error(CMD, "no fold in %s on the branch from the straight string at %s = %g",
             rq->fold_pe ? "p_e" : "delta0", rq->param_name, rq->from);
   return EXIT_NOSOLVE;
+}
+
+/* The fold curve's rows, as the continuation finds them. */
+typedef struct {
+  const request *rq;
+  balloon_curve *curve;
+  FILE *fp;
+  int k, written;
+  double last_u[BALLOON_CURVE_MAX_N];
+} fold_rows;
+
+static void set_param(void *ctx, double value)
+{
+  fold_rows *fr = ctx;
+  balloon_curve_set(fr->curve, fr->rq->q, value);
+}
+
+/* the fold found from the prediction is the one followed, not a jump to
+ * another: within 0.5 in l0, and 20 % (+ 0.5) in p_e */
+static int same_fold(void *ctx, const double *pred, const cont_located *fold)
+{
+  const fold_rows *fr = ctx;
+  const balloon_curve_layout at = balloon_curve_layout_of(fr->curve);
+  return fabs(fold->at.u[at.l0] - pred[at.l0]) < 0.5 && fabs(fold->at.u[at.pe] - pred[at.pe]) < 0.2 * pred[at.pe] + 0.5;
+}
+
+static int write_fold(void *ctx, double qcur, const cont_located *cur)
+{
+  fold_rows *fr = ctx;
+  const balloon_curve_layout at = balloon_curve_layout_of(fr->curve);
+  const balloon_model *m = balloon_curve_model(fr->curve);
+  const int k = fr->k;
+  balloon_profile prof;
+  if (balloon_curve_profile(fr->curve, cur->at.u, &prof) != BALLOON_OK) {
+    cli_error(CMD, "no profile of the fold at %s = %.6g", fr->rq->param_name, qcur);
+    return BALLOON_EINTEGRATE;
+  }
+  double l0 = cur->at.u[at.l0], spread = fabs(cur->lo.u[k] - cur->hi.u[k]);
+  double value = cur->at.u[k];
+  if (!fr->rq->fold_pe) {
+    spread *= m->h / (l0 * l0);
+    value = (l0 - m->h) / l0;
+  }
+  fprintf(fr->fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", qcur, (l0 - m->h) / l0,
+          cur->at.u[at.pe], prof.lambda_e, l0, cur->at.u[at.alpha],
+          at.beta >= 0 ? cur->at.u[at.beta] : 0.0, report_location_error(spread, fr->rq->c.rtol, value));
+  fr->written++;
+  memcpy(fr->last_u, cur->at.u, sizeof(double) * (size_t)cur->at.n);
+  return 0;
 }
 
 static int run(int argc, char **argv)
@@ -402,25 +461,29 @@ static int run(int argc, char **argv)
   const double t0 = cli_now();
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
-  balloon_model *m = balloon_solver_model(s);
-  double *q = balloon_param_slot(m, rq.q);
   balloon_curve *curve = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
+  cont_located fold = {0};
+  cont_tracer *tr = NULL;
+  int rc = EXIT_NOSOLVE;
+  if (!curve || cont_located_init(&fold, balloon_curve_problem(curve)) != CONT_OK) {
+    cli_error(CMD, "out of memory");
+    goto out;
+  }
+  const balloon_model *m = balloon_curve_model(curve);
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   const cont_problem *prob = balloon_curve_problem(curve);
-  const int n = prob->n, k = rq.fold_pe ? at.pe : at.l0;
+  const int k = rq.fold_pe ? at.pe : at.l0;
   cont_tracer_opts o = cont_tracer_defaults();
   o.ftol = rq.c.rtol;
   o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
   o.fold_mask = 1u << at.pe | 1u << at.l0;
-  cont_tracer *tr = cont_tracer_create(prob, &o);
-  cont_located fold;
-  int first = first_fold(&rq, s, tr, curve, k, &fold);
-  if (first != 0) {
-    cont_tracer_free(tr);
-    balloon_curve_free(curve);
-    balloon_solver_free(s);
-    return first;
+  tr = cont_tracer_create(prob, &o);
+  if (!tr) {
+    cli_error(CMD, "out of memory");
+    goto out;
   }
+  if ((rc = first_fold(&rq, s, tr, curve, k, &fold)) != 0) goto out;
+  const double first_delta0 = (fold.at.u[at.l0] - m->h) / fold.at.u[at.l0], first_pe = fold.at.u[at.pe];
 
   /* natural continuation of the fold in q */
   char path[4200];
@@ -429,63 +492,32 @@ static int run(int argc, char **argv)
   int aerr = atomic_open(&af, path);
   if (aerr != 0) {
     cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_strerror(aerr));
-    cont_tracer_free(tr);
-    balloon_curve_free(curve);
-    balloon_solver_free(s);
-    return EXIT_IO;
+    rc = EXIT_IO;
+    goto out;
   }
   fprintf(af.fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,error\n", rq.param_name);
-  double qs[2] = {rq.from, rq.from}, us[2][CONT_MAX_N];
-  int have = 0, rc = 0, written = 0;
-  double span = rq.to - rq.from, dq = span / 50.0, qcur = rq.from;
-  cont_located cur = fold;
-  const double first_delta0 = (fold.at.u[at.l0] - m->h) / fold.at.u[at.l0], first_pe = fold.at.u[at.pe];
-  for (long step = 0;; step++) {
-    /* record the fold at qcur */
-    balloon_profile prof;
-    balloon_curve_profile(curve, cur.at.u, &prof);
-    double l0 = cur.at.u[at.l0], spread = fabs(cur.lo.u[k] - cur.hi.u[k]);
-    double value = cur.at.u[k];
-    if (!rq.fold_pe) {
-      spread *= m->h / (l0 * l0);
-      value = (l0 - m->h) / l0;
-    }
-    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", qcur, (l0 - m->h) / l0,
-            cur.at.u[at.pe], prof.lambda_e, l0, cur.at.u[at.alpha],
-            at.beta >= 0 ? cur.at.u[at.beta] : 0.0, report_location_error(spread, rq.c.rtol, value));
-    written++;
-    qs[0] = qs[1];
-    memcpy(us[0], us[1], sizeof us[0]);
-    qs[1] = qcur;
-    memcpy(us[1], cur.at.u, sizeof us[1]);
-    have++;
-    if (qcur == rq.to || step >= rq.steps) break;
-    /* next q; shrink the step until the fold is found again */
-    int ok = 0;
-    while (!ok && fabs(dq) > 1e-6 * fabs(span)) {
-      double qn = (span > 0 ? fmin(qcur + dq, rq.to) : fmax(qcur + dq, rq.to));
-      double pred[CONT_MAX_N];
-      for (int j = 0; j < n; j++)
-        pred[j] = have >= 2 ? us[1][j] + (us[1][j] - us[0][j]) * (qn - qs[1]) / (qs[1] - qs[0]) : us[1][j];
-      *q = qn;
-      if (fold_near(tr, pred, cur.chord, k, &fold) == CONT_OK
-          && fabs(fold.at.u[at.l0] - pred[at.l0]) < 0.5 && fabs(fold.at.u[at.pe] - pred[at.pe]) < 0.2 * pred[at.pe] + 0.5) {
-        ok = 1;
-        cur = fold;
-        qcur = qn;
-        dq *= 1.3;
-        if (fabs(dq) > fabs(span) / 10.0) dq = span / 10.0;
-      } else {
-        *q = qcur;
-        dq *= 0.5;
-      }
-    }
-    if (!ok) {
+  fold_rows fr = {&rq, curve, af.fp, k, 0, {0}};
+  cont_foldcont_opts fo = cont_foldcont_defaults();
+  fo.k = k;
+  fo.from = rq.from;
+  fo.to = rq.to;
+  fo.max_steps = rq.steps;
+  fo.set = set_param;
+  fo.accept = same_fold;
+  fo.fold = write_fold;
+  fo.ctx = &fr;
+  double qcur = rq.from;
+  const int fc = cont_foldcont_run(tr, &fold, &fo, &qcur);
+  rc = 0;
+  if (fc == CONT_CONTINUE) {
+    cli_error(CMD, "incomplete: stopped after --steps %ld at %s = %.6g, before %s = %.6g (run.json: complete "
+              "false); raise --steps", rq.steps, rq.param_name, qcur, rq.param_name, rq.to);
+    rc = EXIT_PARTIAL;
+  } else if (fc != CONT_OK) {
+    if (fc == CONT_ENOCONV)
       cli_error(CMD, "lost the fold at %s = %.6g (the fold curve may turn back in %s here)",
                 rq.param_name, qcur, rq.param_name);
-      rc = EXIT_NOSOLVE;
-      break;
-    }
+    rc = EXIT_NOSOLVE;
   }
   if (atomic_commit(&af) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
@@ -497,25 +529,29 @@ static int run(int argc, char **argv)
   json_object_set_new(meta, "param", json_string(rq.param_name));
   json_object_set_new(meta, "from", json_real(rq.from));
   json_object_set_new(meta, "to", json_real(rq.to));
-  json_object_set_new(meta, "folds", json_integer(written));
+  json_object_set_new(meta, "folds", json_integer(fr.written));
   json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
   json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
   json_object_set_new(meta, "complete", json_boolean(rc == 0));
   json_object_set_new(meta, "reached", json_real(qcur));
   json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
-  *q = rq.from;                      /* the model the run started from */
-  json_object_set_new(meta, "parameters", report_parameters(m));
+  balloon_model started = *m;          /* the model the run started from */
+  *balloon_param_slot(&started, rq.q) = rq.from;
+  json_object_set_new(meta, "parameters", report_parameters(&started));
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
-  if ((rc == 0 || rc == EXIT_NOSOLVE) && report_write_json(path, meta) != 0) {
+  const int written = rc == 0 || rc == EXIT_NOSOLVE || rc == EXIT_PARTIAL;
+  if (written && report_write_json(path, meta) != 0) {
     cli_error(CMD, "--out: cannot write '%s'", path);
     rc = EXIT_IO;
   }
   json_decref(meta);
-  if (rc == 0 || rc == EXIT_NOSOLVE)
+  if (written && rc != EXIT_IO)
     printf("folds: %d folds in %s from %s = %.8g to %.8g%s, %.2f s; in %s/\n  first: delta0 = %.10g, pe = %.10g\n"
-           "  last:  delta0 = %.10g, pe = %.10g\n", written, rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from,
-           qcur, rc == 0 ? "" : " (lost there)", cli_now() - t0, rq.out_dir, first_delta0, first_pe,
-           (us[1][at.l0] - m->h) / us[1][at.l0], us[1][at.pe]);
+           "  last:  delta0 = %.10g, pe = %.10g\n", fr.written, rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from,
+           qcur, rc == 0 ? "" : rc == EXIT_PARTIAL ? " (incomplete)" : " (lost there)", cli_now() - t0, rq.out_dir,
+           first_delta0, first_pe, (fr.last_u[at.l0] - m->h) / fr.last_u[at.l0], fr.last_u[at.pe]);
+out:
+  cont_located_free(&fold);
   cont_tracer_free(tr);
   balloon_curve_free(curve);
   balloon_solver_free(s);

@@ -13,7 +13,7 @@
 #include "balloon/solve.h"
 #include "balloon/status.h"
 #include "commands.h"
-#include "dense.h"
+#include "cont/dense.h"
 #include "common.h"
 #include "options.h"
 #include "report.h"

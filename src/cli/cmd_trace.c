@@ -18,9 +18,8 @@
 #include "balloon/status.h"
 #include "commands.h"
 #include "common.h"
-#include "locate.h"
+#include "cont/branch.h"
 #include "options.h"
-#include "refine_rows.h"
 #include "report.h"
 #include "scene.h"
 
@@ -285,7 +284,7 @@ static int start_balloon(const request *rq, balloon_solver *s, balloon_solution 
 
 typedef struct {
   int branch;
-  double u[CONT_MAX_N];
+  double u[BALLOON_CURVE_MAX_N];
   balloon_profile prof;
   int iterations;
   long job;                 /* its refinement at --rtol, or −1: already there */
@@ -296,14 +295,12 @@ typedef struct {
   row *rows;
   size_t n, cap;
   json_t *special;
-  refine_rows *pool;        /* NULL when the path is followed at --rtol itself */
 } trace_log;
 
-/* A row at pt.  From the path (normal given) it is queued for refinement
- * at --rtol when the path is looser, holding normal·(v − v_pt) = 0; a
- * point already at --rtol (normal NULL, or no pool) takes its profile on
- * c, the curve it was computed on. */
-static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int branch, const double *normal)
+/* A row at pt, on the curve c it was computed on.  A row the driver gave
+ * the pool (job ≥ 0) takes its profile from the refinement; any other
+ * takes it on c now. */
+static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int branch, long job)
 {
   if (log->n == log->cap) {
     size_t cap = log->cap ? 2 * log->cap : 256;
@@ -314,14 +311,11 @@ static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int b
   }
   row *r = &log->rows[log->n];
   r->branch = branch;
-  memcpy(r->u, pt->u, sizeof r->u);
+  memcpy(r->u, pt->u, sizeof(double) * (size_t)pt->n);
   r->iterations = pt->iterations;
   r->pe_correction = 0.0;
-  r->job = -1;
-  if (log->pool && normal) {
-    r->job = refine_rows_submit(log->pool, pt, normal);
-    if (r->job < 0) return BALLOON_ENOMEM;
-  } else {
+  r->job = job;
+  if (job < 0) {
     int st = balloon_curve_profile(c, pt->u, &r->prof);
     if (st != BALLOON_OK) return st;
   }
@@ -336,7 +330,12 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   balloon_shot shot;
   balloon_curve_unpack(c, loc->at.u, &shot);
   balloon_profile pr;
-  balloon_curve_profile(c, loc->at.u, &pr);
+  if (balloon_curve_profile(c, loc->at.u, &pr) != BALLOON_OK) {
+    /* no profile, no entry: a special point is reported with its balloon or not at all */
+    cli_error(CMD, "note: the %s in %s at p_e = %.6g has no profile; left out of special.json", type, parameter,
+              shot.pe);
+    return;
+  }
   json_t *j = json_object();
   json_object_set_new(j, "type", json_string(type));
   json_object_set_new(j, "parameter", json_string(parameter));
@@ -385,8 +384,9 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   json_array_append_new(log->special, j);
 }
 
-/* ---- tracing one branch ---------------------------------------------------- */
+/* ---- the branch driver's observer ------------------------------------------ */
 
+/* How the trace's first branch ended (run.json's "end" names them). */
 typedef enum { END_TARGET, END_POINTS, END_RUNAWAY, END_STUCK, END_LEFT, END_EDGE } trace_end;
 
 /* The closed end of a continued parameter's domain, where a branch can
@@ -400,18 +400,14 @@ static double domain_edge(balloon_param q)
   }
 }
 
+/* the driver's rows and special points, kept in the log */
 typedef struct {
   const request *rq;
-  balloon_curve *curve;     /* the path's curve, at --path-rtol */
-  cont_tracer *tr;
-  balloon_curve *fine;      /* the same curve at --rtol (the path's when they agree) */
-  cont_tracer *trf;         /* ... and its tracer: folds, branch points, ends */
+  balloon_curve *curve;     /* the path's curve (its layout and model) */
   trace_log *log;
-  int k_param;              /* component of the traced parameter */
-  double target;            /* its value at the end (l0 for delta0) */
-  double lo, hi;            /* the interval a switched branch must stay in */
-  long points;
-  double fold_seconds;      /* spent locating folds (wall clock) */
+  long points;              /* rows on the branch being traced */
+  int row_failed;           /* a row could not be kept (no profile, no memory) */
+  int runaway;              /* the branch ran off to unbounded tension */
 } tracing;
 
 static const char *component_name(const tracing *t, int k)
@@ -433,113 +429,35 @@ static void progress(const tracing *t, const cont_point *pt, int done)
   if (done) fputc('\n', stderr);
 }
 
-/* A fold in u_k on the step a → b at --rtol: on the path, then re-located
- * from there at --rtol (a Newton step or two instead of the whole search
- * at the tight tolerance); the whole search at --rtol if that fails. */
-static int locate_fold(tracing *t, const cont_point *a, const cont_point *b, int k, cont_located *loc)
+/* A row: into the log (its profile on the curve it lies on: the problem's
+ * params are the curve); past a branch's first row, the branch stops where
+ * it runs off to unbounded tension (λ_e > 30). */
+static int on_row(void *ctx, const cont_row *r)
 {
-  if (t->trf == t->tr) return cont_locate_fold(t->tr, a, b, k, loc);
-  cont_located coarse;
-  if (cont_locate_fold(t->tr, a, b, k, &coarse) == CONT_OK && cont_fold_refine(t->trf, &coarse, k, loc) == CONT_OK)
-    return CONT_OK;
-  return cont_locate_fold(t->trf, a, b, k, loc);
-}
-
-/* The tests on one step a → b: folds in p_e, l0 and q, branch points, and
- * the target.  Returns 1 when the target was reached (its point in *end). */
-static int tests_on_step(tracing *t, const cont_point *a, const cont_point *b, int branch,
-                         int *bp_count, cont_located *bps, int max_bps, cont_point *end)
-{
+  tracing *t = ctx;
+  t->points = r->index + 1;
+  if (add_row(t->log, r->on->params, r->pt, r->branch, r->job) != BALLOON_OK) {
+    t->row_failed = 1;
+    return 1;
+  }
+  if (r->index == 0) return 0;
+  progress(t, r->pt, r->last);
   const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
-  int folds[3] = {at.pe, at.l0, at.q}, nf = at.q >= 0 ? 3 : 2;
-  const double tol = 1e-12;
-  for (int f = 0; f < nf; f++) {
-    int k = folds[f];
-    if (k == at.held) continue;          /* held by an equation: its t_k is round-off */
-    if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
-    /* a "sign change" to or from round-off is no fold: where u_k stops
-     * depending on the curve (p_e once Λ falls below the string's least
-     * stretch: the string is then virgin throughout) t_k is zero up to
-     * noise; a true fold has |t_k| of order h·curvature at both ends */
-    if (fabs(a->t[k]) < 1e-9 || fabs(b->t[k]) < 1e-9) continue;
-    cont_located loc;
-    const double started = cli_now();
-    const int located = locate_fold(t, a, b, k, &loc);
-    t->fold_seconds += cli_now() - started;
-    if (located != CONT_OK) continue;
-    add_special(t->log, t->fine, t->rq, "fold", component_name(t, k), &loc, k, branch);
-  }
-  if ((a->det > 0.0) != (b->det > 0.0)) {
-    cont_located loc;
-    if (cont_locate(t->trf, a, b, cont_test_branch, NULL, tol, &loc) == CONT_OK) {
-      add_special(t->log, t->fine, t->rq, "branch_point", t->rq->param_name, &loc, -1, branch);
-      if (bps && *bp_count < max_bps) bps[(*bp_count)++] = loc;
-    }
-  }
-  if ((a->u[t->k_param] - t->target > 0.0) != (b->u[t->k_param] - t->target > 0.0)) {
-    cont_located loc;
-    if (cont_locate_event(t->tr, a, b, t->k_param, t->target, &loc) == CONT_OK) *end = loc.at;
-    else *end = *b;
+  if (!r->last && balloon_model_eyelet_stretch(balloon_curve_model(t->curve), r->pt->u[at.pe]) > 30.0) {
+    t->runaway = 1;
     return 1;
   }
   return 0;
 }
 
-/* The last row, on the hyperplane u_k = value (k the traced parameter),
- * by one correction from the current point. */
-static int finish_at(tracing *t, double value, int branch)
+static int on_special(void *ctx, const cont_special *sp)
 {
-  const cont_point *c = cont_tracer_point(t->tr);
-  cont_point end;
-  if (cont_tracer_correct_at(t->trf, c->u, t->k_param, value, c->t, &end) != CONT_OK) return BALLOON_ENOCONV;
-  int st = add_row(t->log, t->fine, &end, branch, NULL);
-  if (st == BALLOON_OK) progress(t, &end, 1);
-  return st;
-}
-
-static trace_end trace_branch(tracing *t, int branch, int *bp_count, cont_located *bps, int max_bps)
-{
-  const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
-  const balloon_model *m = balloon_curve_model(t->curve);
-  /* the first row keeps u_k = --from (the start's correction held it);
-   * a switched branch's first point lies across its own tangent */
-  const cont_point *first = cont_tracer_point(t->tr);
-  double ek[CONT_MAX_N] = {0};
-  ek[t->k_param] = 1.0;
-  if (add_row(t->log, t->curve, first, branch, branch == 0 ? ek : first->t) != BALLOON_OK) return END_STUCK;
-  t->points = 1;
-  for (;;) {
-    if (t->points >= t->rq->max_points) return END_POINTS;
-    if (cont_tracer_step(t->tr) != CONT_OK) {
-      /* a target on the edge of the parameter's domain (the eyelet radius
-       * at 0, say) cannot be stepped across, and a branch that runs into
-       * the edge ends there: within a hair of either, finish with one
-       * correction on the hyperplane u_k = that value */
-      const cont_point *c = cont_tracer_point(t->tr);
-      const int k = t->k_param;
-      const double span = fmax(1.0, fabs(t->rq->to - t->rq->from));
-      const double edge = balloon_curve_layout_of(t->curve).q == k ? domain_edge(t->rq->q) : NAN;
-      if (fabs(c->u[k] - t->target) <= 1e-6 * span)
-        return finish_at(t, t->target, branch) == BALLOON_OK ? END_TARGET : END_STUCK;
-      if (isfinite(edge) && fabs(c->u[k] - edge) <= 1e-6 * span)
-        return finish_at(t, edge, branch) == BALLOON_OK ? END_EDGE : END_STUCK;
-      return END_STUCK;
-    }
-    cont_point a = *cont_tracer_previous(t->tr), b = *cont_tracer_point(t->tr), end;
-    t->points++;
-    int done = tests_on_step(t, &a, &b, branch, bp_count, bps, max_bps, &end);
-    /* a row is refined at its own u_k (the end at u_k = target), so that
-     * its other columns are what a solve at that u_k gives; near a fold
-     * in u_k, where that hyperplane meets the curve at a grazing angle,
-     * across the tangent instead */
-    const cont_point *rowp = done ? &end : &b;
-    const double *normal = done || fabs(rowp->t[t->k_param]) >= 0.1 ? ek : rowp->t;
-    if (add_row(t->log, t->curve, rowp, branch, normal) != BALLOON_OK) return END_STUCK;
-    progress(t, rowp, done);
-    if (done) return END_TARGET;
-    if (balloon_model_eyelet_stretch(m, b.u[at.pe]) > 30.0) return END_RUNAWAY;
-    if (branch > 0 && (b.u[t->k_param] < t->lo || b.u[t->k_param] > t->hi)) return END_LEFT;
-  }
+  tracing *t = ctx;
+  if (sp->kind == CONT_SPECIAL_FOLD)
+    add_special(t->log, sp->on->params, t->rq, "fold", component_name(t, sp->k), sp->loc, sp->k, sp->branch);
+  else if (sp->kind == CONT_SPECIAL_BRANCH_POINT)
+    add_special(t->log, sp->on->params, t->rq, "branch_point", t->rq->param_name, sp->loc, -1, sp->branch);
+  return 0;
 }
 
 /* ---- output ------------------------------------------------------------------ */
@@ -590,20 +508,6 @@ static void summary(const request *rq, const trace_log *log, const char *end, do
     if (rq->kind == P_MODEL && json_is_number(q)) printf(" %s = %.8g", rq->param_name, json_number_value(q));
     printf("  (error %.2g)\n", json_number_value(json_object_get(o, "error")));
   }
-}
-
-/* The path's solver, curve and tracer, and the fine side's when they are
- * others (the pool's workers have their own). */
-static void free_sides(balloon_solver *s, balloon_curve *curve, cont_tracer *tr, balloon_solver *sf,
-                       balloon_curve *fine, cont_tracer *trf, refine_rows *pool)
-{
-  refine_rows_free(pool);
-  if (trf != tr) cont_tracer_free(trf);
-  if (fine != curve) balloon_curve_free(fine);
-  if (sf != s) balloon_solver_free(sf);
-  cont_tracer_free(tr);
-  balloon_curve_free(curve);
-  balloon_solver_free(s);
 }
 
 static int run(int argc, char **argv);
@@ -662,76 +566,93 @@ static int trace_once(request rq, int *path_lost)
   balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
   const balloon_param q = rq.kind == P_MODEL ? rq.q : BALLOON_Q_NONE;
   const double fixed_value = rq.t.has_pe ? rq.t.pe : rq.t.l0;
+  /* the path's curve at --path-rtol; the fine side's at --rtol (the same
+   * curve when the path is the rows), and the pool that refines the rows */
   balloon_curve *curve = balloon_curve_create(s, q, fix, fixed_value);
-  const cont_problem *prob = balloon_curve_problem(curve);
-  const balloon_curve_layout at = balloon_curve_layout_of(curve);
-  cont_tracer_opts o = cont_tracer_defaults();
-  o.h0 = rq.h0;
-  o.h_min = rq.h_min;
-  o.h_max = rq.h_max;
-  o.ftol = coarse.rtol;
-  o.accept = 100.0 * coarse.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
-  o.fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
-  if (at.held >= 0) o.fold_mask &= ~(1u << at.held);
-  cont_tracer *tr = cont_tracer_create(prob, &o);
-  /* the fine side: a solver, curve and tracer at --rtol, and the pool
-   * that refines the rows */
-  balloon_solver *sf = refine ? cli_common_solver(CMD, &rq.c) : s;
-  balloon_curve *fine = refine && sf ? balloon_curve_create(sf, q, fix, fixed_value) : curve;
-  cont_tracer_opts of = o;
-  of.ftol = rq.c.rtol;
-  of.accept = 100.0 * rq.c.rtol;
-  cont_tracer *trf = refine && fine ? cont_tracer_create(balloon_curve_problem(fine), &of) : tr;
+  balloon_solver *sf = refine ? cli_common_solver(CMD, &rq.c) : NULL;
+  balloon_curve *fine = refine && sf ? balloon_curve_create(sf, q, fix, fixed_value) : NULL;
   /* rows are corrected by shots without sensitivities in the tension
-   * clock (refine_rows.c).  At rtol/10 the planar branch's rows land within
+   * clock (curve_pool.c).  At rtol/10 the planar branch's rows land within
    * 1.5e-12 of an independent reference at rtol 1e-13, where the
    * variational shots of a trace at --rtol throughout land within 7.8e-12
    * (accuracy.md) */
   cli_common rows = rq.c;
   rows.rtol = 0.1 * rq.c.rtol;
   rows.atol = 0.1 * rq.c.atol;
-  refine_rows *pool = refine ? refine_rows_create(&rows, q, fix, fixed_value, (int)rq.threads) : NULL;
-  if (!sf || !fine || !trf || (refine && !pool)) {
-    cli_error(CMD, "out of memory (or no thread) for correcting rows at --rtol");
-    free_sides(s, curve, tr, sf, fine, trf, pool);
+  balloon_solver *srows = refine ? cli_common_solver(CMD, &rows) : NULL;
+  cont_pool *pool = srows ? balloon_curve_pool(srows, q, fix, fixed_value, (int)rq.threads) : NULL;
+  balloon_solver_free(srows);
+  if (!curve || (refine && (!fine || !pool))) {
+    cli_error(CMD, "out of memory (or no thread) for %s", curve ? "correcting rows at --rtol" : "the curve");
+    cont_pool_free(pool);
+    balloon_curve_free(fine);
+    balloon_solver_free(sf);
+    balloon_curve_free(curve);
+    balloon_solver_free(s);
+    return EXIT_NOSOLVE;
+  }
+  const balloon_curve_layout at = balloon_curve_layout_of(curve);
+  const balloon_model *m = balloon_curve_model(curve);
+
+  /* the driver: the path at --path-rtol, folds, branch points and the
+   * last row at --rtol, the other rows refined by the pool */
+  cont_branch_opts bo = cont_branch_defaults();
+  cont_tracer_opts *o = &bo.tracer;
+  o->h0 = rq.h0;
+  o->h_min = rq.h_min;
+  o->h_max = rq.h_max;
+  o->ftol = coarse.rtol;
+  o->accept = 100.0 * coarse.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
+  o->fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
+  if (at.held >= 0) o->fold_mask &= ~(1u << at.held);   /* held by an equation: its t_k is round-off */
+  bo.folds = o->fold_mask;
+  bo.fine_tracer = *o;
+  bo.fine_tracer.ftol = rq.c.rtol;
+  bo.fine_tracer.accept = 100.0 * rq.c.rtol;
+  bo.fine = fine ? balloon_curve_problem(fine) : NULL;
+  bo.pool = pool;
+  bo.param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
+  bo.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
+  bo.from = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.from) : rq.from;
+  bo.edge = at.q == bo.param ? domain_edge(rq.q) : NAN;
+  bo.end_tol = 1e-6 * fmax(1.0, fabs(rq.to - rq.from));
+  bo.max_points = rq.max_points;
+  bo.switch_branches = rq.switch_branches;
+  bo.switch_eps = rq.h0;
+  trace_log log = {NULL, 0, 0, json_array()};
+  tracing t = {.rq = &rq, .curve = curve, .log = &log};
+  cont_observer obs = {on_row, on_special, &t};
+  cont_branch *br = cont_branch_create(balloon_curve_problem(curve), &bo, &obs);
+  if (!br) {
+    cli_error(CMD, "out of memory for the branch driver");
+    json_decref(log.special);
+    cont_pool_free(pool);
+    balloon_curve_free(fine);
+    balloon_solver_free(sf);
+    balloon_curve_free(curve);
+    balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
 
-  tracing t = {.rq = &rq, .curve = curve, .tr = tr, .fine = fine, .trf = trf};
-  t.k_param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
-  const balloon_model *m = balloon_curve_model(curve);
-  t.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
-  double from = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.from) : rq.from;
-  t.lo = fmin(from, t.target);
-  t.hi = fmax(from, t.target);
-
-  trace_log log = {NULL, 0, 0, json_array(), pool};
-  t.log = &log;
-  double u0[CONT_MAX_N], dir[CONT_MAX_N] = {0};
+  double u0[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
   balloon_curve_pack(curve, &sol.shot, u0);
-  dir[t.k_param] = t.target > u0[t.k_param] ? 1.0 : -1.0;
-  trace_end end = END_STUCK;
-  enum { MAX_BPS = 16 };
-  cont_located bps[MAX_BPS];
-  int nbp = 0;
+  dir[bo.param] = bo.target > u0[bo.param] ? 1.0 : -1.0;
   const double t_start = cli_now();
-  if (cont_tracer_start(tr, u0, dir) == CONT_OK)
-    end = trace_branch(&t, 0, &nbp, rq.switch_branches ? bps : NULL, MAX_BPS);
-  const cont_point last = *cont_tracer_point(tr);
-
-  int branch = 0;
-  for (int k = 0; k < nbp; k++)
-    for (int side = -1; side <= 1; side += 2) {
-      double us[CONT_MAX_N], ds[CONT_MAX_N];
-      if (cont_switch(tr, &bps[k], rq.h0, side, us, ds) != CONT_OK) continue;
-      cont_tracer *t2 = cont_tracer_create(prob, &o);
-      if (t2 && cont_tracer_start(t2, us, ds) == CONT_OK) {
-        tracing tb = t;
-        tb.tr = t2;
-        trace_branch(&tb, ++branch, NULL, NULL, 0);
-      }
-      cont_tracer_free(t2);
-    }
+  int rc = 0;
+  if (cont_branch_start(br, u0, dir) == CONT_OK && cont_branch_run(br) == CONT_ENOMEM) {
+    cli_error(CMD, "out of memory while tracing");
+    rc = EXIT_NOSOLVE;
+  }
+  const cont_point *last = cont_branch_last(br);
+  trace_end end = END_STUCK;
+  switch (cont_branch_end(br)) {
+  case CONT_END_TARGET: end = END_TARGET; break;
+  case CONT_END_MAX_POINTS: end = END_POINTS; break;
+  case CONT_END_STOPPED: end = t.runaway && !t.row_failed ? END_RUNAWAY : END_STUCK; break;
+  case CONT_END_LEFT: end = END_LEFT; break;
+  case CONT_END_EDGE: end = END_EDGE; break;
+  case CONT_END_STUCK: case CONT_END_NONE: end = END_STUCK; break;
+  }
 
   const double t_path = cli_now();
   /* the rows at --rtol: wait for their refinement and take it */
@@ -739,40 +660,40 @@ static int trace_once(request rq, int *path_lost)
   long failed_row = -1;
   double failed_residual = 0.0;
   if (pool) {
-    refine_rows_finish(pool);
-    refine_rows_counts(pool, &ref_shots, &ref_steps, &ref_evals);
+    cont_pool_finish(pool);
+    balloon_curve_pool_counts(pool, &ref_shots, &ref_steps);
+    ref_evals = cont_pool_evaluations(pool);
     for (size_t i = 0; i < log.n; i++) {
       row *r = &log.rows[i];
       if (r->job < 0) continue;
-      const refine_result *res = refine_rows_result(pool, r->job);
+      const cont_pool_result *res = cont_pool_result_of(pool, r->job);
       if (res->status != BALLOON_OK) {
         failed_row = (long)i;
         failed_residual = res->residual;
         break;
       }
-      memcpy(r->u, res->u, sizeof r->u);
-      r->prof = res->prof;
+      memcpy(r->u, res->u, sizeof(double) * (size_t)last->n);
+      r->prof = *(const balloon_profile *)res->extra;
       r->pe_correction = fabs(res->correction[at.pe]);
     }
   }
-  int rc = 0;
-  if (failed_row >= 0) {      /* the path strayed from the curve: nothing is written */
+  if (rc == 0 && failed_row >= 0) {      /* the path strayed from the curve: nothing is written */
     if (path_lost) *path_lost = 1;
     else cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e)",
                    failed_row, rq.c.rtol, failed_residual);
     rc = EXIT_NOSOLVE;
-    goto done;
   }
+  if (rc != 0) goto done;
 
   const double t_rows = cli_now();
   /* how the main branch ended: whether the curve is whole */
   /* the main branch's last row (the tracer's own last point may lie past
    * the target, which the last row was corrected back onto) */
   double h = m->h;
-  double reached = last.u[t.k_param];
+  double reached = last->u[bo.param];
   for (size_t i = log.n; i-- > 0;)
     if (log.rows[i].branch == 0) {
-      reached = log.rows[i].u[t.k_param];
+      reached = log.rows[i].u[bo.param];
       break;
     }
   if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
@@ -787,23 +708,25 @@ static int trace_once(request rq, int *path_lost)
   json_object_set_new(meta, "from", json_real(rq.from));
   json_object_set_new(meta, "to", json_real(rq.to));
   json_object_set_new(meta, "points", json_integer((json_int_t)log.n));
-  json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
+  json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(cont_branch_tracer(br))));
   json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
   /* where the time went: the starting solve, the path (folds and branches
    * included, and the folds alone), and the wait for the rows after it */
   json_t *tm = json_object();
   json_object_set_new(tm, "start", json_real(t_start - t0));
   json_object_set_new(tm, "path", json_real(t_path - t_start));
-  json_object_set_new(tm, "folds", json_real(t.fold_seconds));
+  json_object_set_new(tm, "folds", json_real(cont_branch_stats_of(br).fold_seconds));
   json_object_set_new(tm, "rows_after_path", json_real(t_rows - t_path));
   json_object_set_new(meta, "timing", tm);
-  long shots, steps;
-  balloon_shooter_counts(balloon_solver_shooter(s), &shots, &steps);
-  if (refine) {
+  /* every solver's shots: the start's, the path's, the fine side's and the pool's */
+  long shots = ref_shots, steps = ref_steps;
+  balloon_solver *solvers[4] = {s, balloon_curve_solver(curve), sf, fine ? balloon_curve_solver(fine) : NULL};
+  for (int k = 0; k < 4; k++) {
+    if (!solvers[k]) continue;
     long a, b;
-    balloon_shooter_counts(balloon_solver_shooter(sf), &a, &b);
-    shots += a + ref_shots;
-    steps += b + ref_steps;
+    balloon_shooter_counts(balloon_solver_shooter(solvers[k]), &a, &b);
+    shots += a;
+    steps += b;
   }
   json_object_set_new(meta, "shots", json_integer(shots));
   json_object_set_new(meta, "steps", json_integer(steps));
@@ -855,19 +778,19 @@ static int trace_once(request rq, int *path_lost)
     /* a real end of the branch (its tension grows without bound), not a
      * failure: the curve up to there is written and is an answer */
     cli_error(CMD, "stopped: the branch runs off to unbounded tension (lambda_e > 30) at %s = %.6g "
-              "(p_e = %.6g), before %s = %.6g", rq.param_name, reached, last.u[at.pe],
+              "(p_e = %.6g), before %s = %.6g", rq.param_name, reached, last->u[at.pe],
               rq.param_name, rq.to);
     break;
   case END_EDGE:
     /* like a runaway, a real end: the branch leaves the parameter's domain */
     cli_error(CMD, "stopped: the branch reaches the edge of %s's domain (%s = %g) at p_e = %.6g, "
-              "before %s = %.6g", rq.param_name, rq.param_name, domain_edge(rq.q), last.u[at.pe],
+              "before %s = %.6g", rq.param_name, rq.param_name, domain_edge(rq.q), last->u[at.pe],
               rq.param_name, rq.to);
     break;
   case END_STUCK:
     cli_error(CMD, "no convergence: the step fell below --h-min at %s = %.6g (p_e = %.6g), "
-              "residual %.3e; written so far: %zu points", rq.param_name, reached, last.u[at.pe],
-              last.residual, log.n);
+              "residual %.3e; written so far: %zu points", rq.param_name, reached, last->u[at.pe],
+              last->residual, log.n);
     rc = EXIT_NOSOLVE;
     break;
   }
@@ -875,6 +798,11 @@ static int trace_once(request rq, int *path_lost)
 done:
   json_decref(log.special);
   free(log.rows);
-  free_sides(s, curve, tr, sf, fine, trf, pool);
+  cont_branch_free(br);
+  cont_pool_free(pool);
+  balloon_curve_free(fine);
+  balloon_solver_free(sf);
+  balloon_curve_free(curve);
+  balloon_solver_free(s);
   return rc;
 }

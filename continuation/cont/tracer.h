@@ -17,19 +17,37 @@
 
 #include "problem.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A point of the curve.  Its arrays are the point's own (cont_point_init
+ * allocates them for a problem, cont_point_free releases them); copy one
+ * point into another with cont_point_copy, never by assignment. */
 typedef struct {
-  double u[CONT_MAX_N];   /* the point */
-  double t[CONT_MAX_N];   /* unit tangent (in weighted units), continuously oriented */
+  int n;                  /* unknowns */
+  long nj;                /* entries of J (cont_problem_jacobian_size) */
+  double *u;              /* the point */
+  double *t;              /* unit tangent (in weighted units), continuously oriented */
   double det;             /* det [J; tᵀ]: changes sign at simple branch points only */
   double h;               /* arclength step that reached it */
   int iterations;         /* Newton iterations of its correction */
   double residual;        /* max |F_i| there */
   int invariant;          /* the problem's invariant at accepted points (0 without one) */
   /* F's Jacobian that gave t and det (Newton's last, within a correction
-   * of u): m × n column-major, in the unknowns' own units; what
-   * cont_refine corrects the point with at another accuracy */
-  double J[(CONT_MAX_N - 1) * CONT_MAX_N];
+   * of u): as the problem's fdf writes it (dense m × n column-major, or
+   * the pattern's nonzeros), in the unknowns' own units; what cont_refine
+   * corrects the point with at another accuracy */
+  double *J;
 } cont_point;
+
+/* Storage for a point of p (contents zero): CONT_OK or CONT_ENOMEM. */
+int cont_point_init(cont_point *pt, const cont_problem *p);
+void cont_point_free(cont_point *pt);
+/* dst (initialised for the same problem) takes src's contents. */
+void cont_point_copy(cont_point *dst, const cont_point *src);
+/* Exchange two points' contents (and storage): no copy. */
+void cont_point_swap(cont_point *a, cont_point *b);
 
 typedef struct {
   double h0, h_min, h_max;    /* arclength steps, in weighted units */
@@ -48,7 +66,12 @@ cont_tracer_opts cont_tracer_defaults(void);
 
 typedef struct cont_tracer cont_tracer;
 
+/* NULL when p is malformed (n < 2, no fdf, a pattern of the wrong shape),
+ * when the options are out of range (cont_tracer_check), or without memory. */
 cont_tracer *cont_tracer_create(const cont_problem *p, const cont_tracer_opts *o);
+
+/* CONT_OK, or CONT_EINVAL with *why (if not NULL) naming the option at fault. */
+int cont_tracer_check(const cont_tracer_opts *o, const char **why);
 void cont_tracer_free(cont_tracer *tr);
 
 /* Correct u0 onto the curve (holding direction·(u − u0) = 0) and orient
@@ -62,7 +85,9 @@ int cont_tracer_step(cont_tracer *tr);
 const cont_point *cont_tracer_point(const cont_tracer *tr);     /* current */
 const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
 
-/* Newton onto the curve from u_pred on the hyperplane normal·(u − u_pred) = 0
+/* (Every cont_point *out below must be initialised for the tracer's problem.)
+ *
+ * Newton onto the curve from u_pred on the hyperplane normal·(u − u_pred) = 0
  * (normal in weighted units, need not be unit), tangent oriented along
  * orient.  The building block of steps, locators and branch switching. */
 int cont_tracer_correct(cont_tracer *tr, const double *u_pred, const double *normal,
@@ -103,5 +128,9 @@ const cont_problem *cont_tracer_problem(const cont_tracer *tr);
 
 /* Calls of the problem's fdf so far. */
 long cont_tracer_evals(const cont_tracer *tr);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -9,6 +9,10 @@
 
 #include "system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   double ftol;      /* stop when max |F_i| ≤ ftol */
   double accept;    /* a stalled iteration with max |F_i| ≤ accept still counts */
@@ -46,5 +50,9 @@ const double *cont_newton_jacobian(const cont_newton *nw);
 
 /* F at that same point (n values), or NULL. */
 const double *cont_newton_residual(const cont_newton *nw);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

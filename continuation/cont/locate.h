@@ -20,6 +20,10 @@
 
 #include "tracer.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef double (*cont_test_fn)(const cont_point *pt, void *ctx);
 
 /* ψ = t_k, with ctx pointing at the int k */
@@ -37,11 +41,17 @@ double cont_test_event(const cont_point *pt, void *ctx);
 typedef struct {
   cont_point at;            /* the zero */
   cont_point lo, hi;        /* the final bracket */
-  double chord[CONT_MAX_N]; /* unit chord a → b (weighted): the branch's direction
+  double *chord;            /* unit chord a → b (weighted): the branch's direction
                                through the zero, where at.t may be undefined (a
                                branch point makes the bordered matrix singular) */
   int evaluations;          /* corrections spent */
 } cont_located;
+
+/* Storage for a located point of p, as for cont_point (every cont_located
+ * *out below must be initialised so); copy with cont_located_copy. */
+int cont_located_init(cont_located *loc, const cont_problem *p);
+void cont_located_free(cont_located *loc);
+void cont_located_copy(cont_located *dst, const cont_located *src);
 
 /* Zero of psi between a and b (psi(a), psi(b) of opposite signs), to
  * sigma_tol in the chord parameter. */
@@ -65,7 +75,7 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
 typedef struct {
   int iterations, evaluations;
   int second_order;         /* evaluations of the second derivatives */
-  double residuals[32];
+  double residuals[32];     /* (a record of the iteration, not sized by the problem) */
   int nresiduals;
   double error;             /* estimate of u_k's error: the last correction times the residual's reduction over it */
 } cont_fold_stats;
@@ -102,5 +112,16 @@ int cont_switch(cont_tracer *tr, const cont_located *bp, double eps, int side, d
  * corrector's tolerance), or Brent on cont_test_event if that fails. */
 int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b, int k, double value,
                       cont_located *out);
+
+/* From u on the curve, step along it (along dir, then against it) until
+ * the tangent's k-th component changes sign, and locate that fold: at
+ * most max_steps steps each way, turning round when |t_k| grows over the
+ * first two.  CONT_ENOCONV when there is none within reach. */
+int cont_fold_near(cont_tracer *tr, const double *u, const double *dir, int k, int max_steps,
+                   cont_located *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

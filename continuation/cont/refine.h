@@ -21,6 +21,10 @@
 #include "problem.h"
 #include "tracer.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   int max_evals;   /* residual evaluations before giving up [4] */
   double tol;      /* settled when ‖δ_j / (1 + |u_j|)‖∞ ≤ tol after a step (≤ tol/100
@@ -29,23 +33,28 @@ typedef struct {
 
 cont_refine_opts cont_refine_defaults(void);
 
+typedef struct cont_klu cont_klu;
+
 typedef struct {
   /* the state, read it after each iteration */
-  double u[CONT_MAX_N];           /* the point: the next (or, when settled, last) evaluation's */
-  double correction[CONT_MAX_N];  /* the chord step the last evaluation asked for */
+  double *u;                      /* the point: the next (or, when settled, last) evaluation's */
+  double *correction;             /* the chord step the last evaluation asked for */
   double residual;                /* max |F_i| at the last evaluation */
   int evaluations;
-  /* set up by cont_refiner_init */
+  /* set up by cont_refiner_init, released by cont_refiner_free */
   const cont_problem *p;
-  double J[(CONT_MAX_N - 1) * CONT_MAX_N], normal[CONT_MAX_N];
+  double *J, *normal, *F, *A;
+  cont_klu *klu;                  /* sparse problems: [J; normalᵀ] factored once */
   cont_refine_opts o;
 } cont_refiner;
 
 /* Start refining pt (its u and J) on problem p, which evaluates F at the
  * higher accuracy, holding normal·(v − v_pt) = 0 (normal in weighted
- * units, as a point's tangent; e_k holds u_k). */
-void cont_refiner_init(cont_refiner *r, const cont_problem *p, const cont_point *pt, const double *normal,
-                       const cont_refine_opts *o);
+ * units, as a point's tangent; e_k holds u_k).  CONT_OK or CONT_ENOMEM;
+ * either way cont_refiner_free releases it. */
+int cont_refiner_init(cont_refiner *r, const cont_problem *p, const cont_point *pt, const double *normal,
+                      const cont_refine_opts *o);
+void cont_refiner_free(cont_refiner *r);
 
 /* One evaluation of F at r->u: CONT_OK when settled (u is the refined
  * point, correction its error), CONT_CONTINUE after a chord step (u
@@ -53,8 +62,12 @@ void cont_refiner_init(cont_refiner *r, const cont_problem *p, const cont_point 
  * do not settle within max_evals. */
 int cont_refiner_iterate(cont_refiner *r);
 
-/* The whole loop. */
+/* The whole loop (init and iterate; free it after). */
 int cont_refine(cont_refiner *r, const cont_problem *p, const cont_point *pt, const double *normal,
                 const cont_refine_opts *o);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

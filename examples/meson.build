@@ -1,0 +1,1 @@
+# examples/meson.build — filled below
