@@ -53,7 +53,7 @@ cont_branch_opts cont_branch_defaults(void)
   o.edge = NAN;
   o.end_tol = 0.0;
   o.max_points = 2000;
-  o.folds = o.tracer.fold_mask;
+  o.folds = o.tracer.folds;
   o.fold_floor = 1e-9;
   o.branch_points = 1;
   o.branch_tol = 1e-12;
@@ -65,7 +65,7 @@ cont_branch_opts cont_branch_defaults(void)
 
 /* ---- options by name ----------------------------------------------------- */
 
-typedef enum { T_DOUBLE, T_INT, T_LONG, T_UNSIGNED } opt_type;
+typedef enum { T_DOUBLE, T_INT, T_LONG } opt_type;
 typedef struct {
   const char *name;
   size_t offset;
@@ -84,7 +84,6 @@ static const opt_entry opt_table[] = {
   {"newton_max", TR(newton_max), T_INT, 1, 1000},
   {"ftol", TR(ftol), T_DOUBLE, 0x1p-1074, INFINITY},
   {"accept", TR(accept), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"fold_mask", TR(fold_mask), T_UNSIGNED, 0, 4294967295.0},
   {"quadratic", TR(quadratic), T_INT, 0, 1},
   {"fold_exact", TR(fold_exact), T_INT, 0, 1},
   {"param", offsetof(cont_branch_opts, param), T_INT, -1, 2147483647.0},
@@ -93,7 +92,6 @@ static const opt_entry opt_table[] = {
   {"edge", offsetof(cont_branch_opts, edge), T_DOUBLE, -INFINITY, INFINITY},
   {"end_tol", offsetof(cont_branch_opts, end_tol), T_DOUBLE, 0, INFINITY},
   {"max_points", offsetof(cont_branch_opts, max_points), T_LONG, 1, 1e15},
-  {"folds", offsetof(cont_branch_opts, folds), T_UNSIGNED, 0, 4294967295.0},
   {"fold_floor", offsetof(cont_branch_opts, fold_floor), T_DOUBLE, 0, INFINITY},
   {"branch_points", offsetof(cont_branch_opts, branch_points), T_INT, 0, 1},
   {"branch_tol", offsetof(cont_branch_opts, branch_tol), T_DOUBLE, 0x1p-1074, 1},
@@ -118,7 +116,6 @@ int cont_branch_opts_set(cont_branch_opts *o, const char *name, double value)
     case T_DOUBLE: *(double *)at = value; break;
     case T_INT: *(int *)at = (int)value; break;
     case T_LONG: *(long *)at = (long)value; break;
-    case T_UNSIGNED: *(unsigned *)at = (unsigned)value; break;
     }
     return CONT_OK;
   }
@@ -152,6 +149,8 @@ int cont_branch_check(const cont_branch_opts *o, const cont_problem *p, const ch
     w = "events: nevents without events";
   } else if (o->fine && p && o->fine->n != p->n) {
     w = "fine: a problem of another size";
+  } else if (o->folds.count > CONT_MAX_WATCH) {
+    w = "folds: more unknowns than CONT_MAX_WATCH";
   } else if (o->max_branch_points < 0) {
     w = "max_branch_points: must be >= 0";
   } else {
@@ -267,8 +266,8 @@ static int crossed(double a, double b, double value) { return (a - value > 0.0) 
 static int tests_on_step(cont_branch *br, const cont_point *a, const cont_point *b)
 {
   const int n = br->p->n;
-  for (int k = 0; k < n && k < 32; k++) {
-    if (!(br->o.folds >> k & 1u)) continue;
+  for (int k = 0; k < n; k++) {
+    if (!cont_unknowns_has(&br->o.folds, k)) continue;
     if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
     /* a "sign change" to or from round-off is no fold: where u_k stops
      * depending on the curve t_k is zero up to noise; a true fold has

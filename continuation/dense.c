@@ -1,4 +1,4 @@
-/* dense.c — LU solve and symmetric eigenproblems for tiny matrices. */
+/* dense.c — LU solve, and null vectors by pivoted Householder QR. */
 #include "cont/dense.h"
 
 #include <math.h>
@@ -44,56 +44,79 @@ int cont_lu_solve(int n, double *A, double *b, double *det)
   return 0;
 }
 
-int cont_sym_eigen(int n, const double *A, double *w, double *V)
+int cont_qr_null(int p, int q, const double *B, int k, double *out)
 {
-  double *a = malloc(sizeof(double) * (size_t)n * (size_t)n);
-  if (!a) return -1;
-  memcpy(a, A, sizeof(double) * (size_t)n * (size_t)n);
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++) V[i + n * j] = i == j;
-  for (int sweep = 0; sweep < 100; sweep++) {
-    double off = 0.0;
-    for (int p = 0; p < n; p++)
-      for (int q = p + 1; q < n; q++) off += a[p + n * q] * a[p + n * q];
-    if (off < 1e-300) break;
-    for (int p = 0; p < n; p++)
-      for (int q = p + 1; q < n; q++) {
-        double apq = a[p + n * q];
-        if (apq == 0.0) continue;
-        double theta = (a[q + n * q] - a[p + n * p]) / (2.0 * apq);
-        double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
-        double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
-        for (int k = 0; k < n; k++) {
-          double akp = a[k + n * p], akq = a[k + n * q];
-          a[k + n * p] = c * akp - s * akq;
-          a[k + n * q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < n; k++) {
-          double apk = a[p + n * k], aqk = a[q + n * k];
-          a[p + n * k] = c * apk - s * aqk;
-          a[q + n * k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < n; k++) {
-          double vkp = V[k + n * p], vkq = V[k + n * q];
-          V[k + n * p] = c * vkp - s * vkq;
-          V[k + n * q] = s * vkp + c * vkq;
-        }
-      }
+  if (k < 1 || k > p || q < 0) return -1;
+  double *R = malloc(sizeof(double) * (size_t)p * (size_t)(q > 0 ? q : 1));
+  double *V = malloc(sizeof(double) * (size_t)p * (size_t)(q > 0 ? q : 1));   /* the reflectors' vectors */
+  double *beta = malloc(sizeof(double) * (size_t)(q > 0 ? q : 1));
+  double *norms = malloc(sizeof(double) * (size_t)(q > 0 ? q : 1));
+  if (!R || !V || !beta || !norms) {
+    free(R); free(V); free(beta); free(norms);
+    return -1;
   }
-  for (int i = 0; i < n; i++) w[i] = a[i + n * i];
-  /* sort ascending */
-  for (int i = 0; i < n; i++)
-    for (int j = i + 1; j < n; j++)
-      if (w[j] < w[i]) {
-        double t = w[i];
-        w[i] = w[j];
-        w[j] = t;
-        for (int k = 0; k < n; k++) {
-          double v = V[k + n * i];
-          V[k + n * i] = V[k + n * j];
-          V[k + n * j] = v;
-        }
+  memcpy(R, B, sizeof(double) * (size_t)p * (size_t)q);
+  const int steps = q < p ? q : p;
+  for (int j = 0; j < q; j++) {
+    double s = 0.0;
+    for (int i = 0; i < p; i++) s += R[i + p * j] * R[i + p * j];
+    norms[j] = s;
+  }
+  for (int c = 0; c < steps; c++) {
+    /* pivot: the remaining column of largest norm (below row c) */
+    int piv = c;
+    for (int j = c + 1; j < q; j++)
+      if (norms[j] > norms[piv]) piv = j;
+    if (piv != c) {
+      for (int i = 0; i < p; i++) {
+        const double t = R[i + p * c];
+        R[i + p * c] = R[i + p * piv];
+        R[i + p * piv] = t;
       }
-  free(a);
+      const double t = norms[c];
+      norms[c] = norms[piv];
+      norms[piv] = t;
+    }
+    /* the reflector H = I − β v vᵀ taking R[c.., c] to ∓‖·‖ e_c */
+    double alpha = 0.0;
+    for (int i = c; i < p; i++) alpha += R[i + p * c] * R[i + p * c];
+    alpha = sqrt(alpha);
+    double *v = V + (size_t)p * c;
+    for (int i = 0; i < p; i++) v[i] = i < c ? 0.0 : R[i + p * c];
+    if (alpha == 0.0) {
+      beta[c] = 0.0;
+    } else {
+      if (v[c] > 0.0) alpha = -alpha;
+      v[c] -= alpha;
+      double vv = 0.0;
+      for (int i = c; i < p; i++) vv += v[i] * v[i];
+      beta[c] = vv > 0.0 ? 2.0 / vv : 0.0;
+    }
+    for (int j = c; j < q; j++) {
+      double d = 0.0;
+      for (int i = c; i < p; i++) d += v[i] * R[i + p * j];
+      d *= beta[c];
+      for (int i = c; i < p; i++) R[i + p * j] -= d * v[i];
+    }
+    /* the remaining columns' norms below row c (recomputed: cheap, and exact) */
+    for (int j = c + 1; j < q; j++) {
+      double s = 0.0;
+      for (int i = c + 1; i < p; i++) s += R[i + p * j] * R[i + p * j];
+      norms[j] = s;
+    }
+  }
+  /* Q's last k columns: Q e_j = H_0 H_1 … H_{steps−1} e_j */
+  for (int l = 0; l < k; l++) {
+    double *x = out + (size_t)p * l;
+    for (int i = 0; i < p; i++) x[i] = i == p - k + l ? 1.0 : 0.0;
+    for (int c = steps - 1; c >= 0; c--) {
+      const double *v = V + (size_t)p * c;
+      double d = 0.0;
+      for (int i = c; i < p; i++) d += v[i] * x[i];
+      d *= beta[c];
+      for (int i = c; i < p; i++) x[i] -= d * v[i];
+    }
+  }
+  free(R); free(V); free(beta); free(norms);
   return 0;
 }

@@ -190,20 +190,20 @@ int cont_switch(cont_tracer *tr, const cont_located *loc, double eps, int side, 
   const cont_point *bp = &loc->at;
   const size_t n = (size_t)p->n, m = n - 1;
   double *F = scratch(n), *J = scratch(m * n), *raw = scratch((size_t)cont_problem_jacobian_size(p));
-  double *JtJ = scratch(n * n), *w = scratch(n), *V = scratch(n * n), *phi = scratch(n), *u = scratch(n);
+  double *JtJ = scratch(n * m), *V = scratch(2 * n), *phi = scratch(n), *u = scratch(n);
   cont_point pt = {0};
   int rc = CONT_ENOMEM;
-  if (!F || !J || !raw || !JtJ || !w || !V || !phi || !u || cont_point_init(&pt, p)) goto done;
+  if (!F || !J || !raw || !JtJ || !V || !phi || !u || cont_point_init(&pt, p)) goto done;
   rc = CONT_EFUNC;
   if (dense_fdf(p, bp->u, F, J, raw) != 0) goto done;
-  /* null space of J (weighted): the two smallest eigenvectors of JᵀJ */
+  /* null space of J (weighted): two vectors by QR of Jᵀ (n × m), not the
+   * eigenvectors of JᵀJ, whose condition is J's squared */
   for (size_t i = 0; i < n; i++)
-    for (size_t j = 0; j < n; j++) {
-      double s = 0.0;
-      for (size_t k = 0; k < m; k++) s += J[k + m * i] * weight(p, (int)i) * J[k + m * j] * weight(p, (int)j);
-      JtJ[i + n * j] = s;
-    }
-  cont_sym_eigen((int)n, JtJ, w, V);
+    for (size_t k = 0; k < m; k++) JtJ[i + n * k] = J[k + m * i] * weight(p, (int)i);   /* (J W)ᵀ */
+  if (cont_qr_null((int)n, (int)m, JtJ, 2, V) != 0) {
+    rc = CONT_ENOMEM;
+    goto done;
+  }
   /* the direction in span{V0, V1} orthogonal to the current tangent */
   double a0 = 0.0, a1 = 0.0;
   for (size_t j = 0; j < n; j++) {
@@ -227,7 +227,7 @@ int cont_switch(cont_tracer *tr, const cont_located *loc, double eps, int side, 
   }
 done:
   cont_point_free(&pt);
-  free(F); free(J); free(raw); free(JtJ); free(w); free(V); free(phi); free(u);
+  free(F); free(J); free(raw); free(JtJ); free(V); free(phi); free(u);
   return rc;
 }
 
@@ -353,34 +353,26 @@ static int fold_fdf(const double *u, double *G, double *JG, void *params)
 
 static int fold_f(const double *u, double *G, void *params) { return fold_fdf(u, G, NULL, params); }
 
-/* b, c: left and right null vectors of A = J without column k (m × m) */
+/* b, c: left and right null vectors of A = J without column k (m × m),
+ * by QR of A and of Aᵀ (cont_qr_null) */
 static int fold_null_vectors(fold_system *fs, const double *J)
 {
   const int n = fs->p->n, m = n - 1, k = fs->k;
   const size_t mm = (size_t)m * (size_t)m;
-  double *A = scratch(mm), *AtA = scratch(mm), *AAt = scratch(mm), *w = scratch((size_t)m), *V = scratch(mm);
+  double *A = scratch(mm), *At = scratch(mm);
   int rc = CONT_ENOMEM;
-  if (A && AtA && AAt && w && V) {
+  if (A && At) {
     for (int i = 0; i < m; i++)
       for (int jj = 0, j = 0; j < n; j++)
-        if (j != k) A[i + m * jj++] = J[i + m * j];
-    for (int i = 0; i < m; i++)
-      for (int j = 0; j < m; j++) {
-        double s1 = 0.0, s2 = 0.0;
-        for (int l = 0; l < m; l++) {
-          s1 += A[l + m * i] * A[l + m * j];
-          s2 += A[i + m * l] * A[j + m * l];
+        if (j != k) {
+          A[i + m * jj] = J[i + m * j];
+          At[jj + m * i] = J[i + m * j];
+          jj++;
         }
-        AtA[i + m * j] = s1;
-        AAt[i + m * j] = s2;
-      }
-    cont_sym_eigen(m, AtA, w, V);
-    for (int i = 0; i < m; i++) fs->c[i] = V[i];
-    cont_sym_eigen(m, AAt, w, V);
-    for (int i = 0; i < m; i++) fs->b[i] = V[i];
-    rc = CONT_OK;
+    if (cont_qr_null(m, m, At, 1, fs->c) == 0 && cont_qr_null(m, m, A, 1, fs->b) == 0) rc = CONT_OK;
   }
-  free(A); free(AtA); free(AAt); free(w); free(V);
+  free(A);
+  free(At);
   return rc;
 }
 

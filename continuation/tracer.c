@@ -82,6 +82,55 @@ void cont_point_swap(cont_point *a, cont_point *b)
   *b = x;
 }
 
+cont_unknowns cont_unknowns_all(void)
+{
+  cont_unknowns s;
+  memset(&s, 0, sizeof s);
+  s.count = -1;
+  return s;
+}
+
+cont_unknowns cont_unknowns_none(void)
+{
+  cont_unknowns s;
+  memset(&s, 0, sizeof s);
+  return s;
+}
+
+int cont_unknowns_has(const cont_unknowns *set, int j)
+{
+  if (set->count < 0) return j >= 0;
+  for (int i = 0; i < set->count && i < CONT_MAX_WATCH; i++)
+    if (set->k[i] == j) return 1;
+  return 0;
+}
+
+int cont_unknowns_add(cont_unknowns *set, int k)
+{
+  if (k < 0) return CONT_EINVAL;
+  if (cont_unknowns_has(set, k)) return CONT_OK;
+  if (set->count >= CONT_MAX_WATCH) return CONT_EINVAL;
+  set->k[set->count++] = k;
+  return CONT_OK;
+}
+
+void cont_unknowns_remove(cont_unknowns *set, int k, int n)
+{
+  if (set->count < 0) {
+    /* all n but k: listed only when they fit, else left as all */
+    if (n - 1 > CONT_MAX_WATCH) return;
+    cont_unknowns s = cont_unknowns_none();
+    for (int j = 0; j < n; j++)
+      if (j != k) cont_unknowns_add(&s, j);
+    *set = s;
+    return;
+  }
+  int w = 0;
+  for (int i = 0; i < set->count; i++)
+    if (set->k[i] != k) set->k[w++] = set->k[i];
+  set->count = w;
+}
+
 cont_tracer_opts cont_tracer_defaults(void)
 {
   cont_tracer_opts o;
@@ -94,7 +143,7 @@ cont_tracer_opts cont_tracer_defaults(void)
   o.newton_max = 3;
   o.ftol = 1e-10;
   o.accept = 1e-8;
-  o.fold_mask = ~0u;
+  o.folds = cont_unknowns_all();
   o.quadratic = 1;
   o.fold_exact = 0;
   return o;
@@ -139,6 +188,7 @@ int cont_tracer_check(const cont_tracer_opts *o, const char **why)
   else if (!(o->max_miss > 0.0)) w = "max_miss: must be > 0";
   else if (o->newton_target < 1 || o->newton_max < 1) w = "newton_target, newton_max: must be >= 1";
   else if (!(o->ftol > 0.0) || !(o->accept >= o->ftol)) w = "ftol, accept: need 0 < ftol <= accept";
+  else if (o->folds.count > CONT_MAX_WATCH) w = "folds: more unknowns than CONT_MAX_WATCH";
   if (why) *why = w;
   return w ? CONT_EINVAL : CONT_OK;
 }
@@ -395,7 +445,7 @@ int cont_tracer_start(cont_tracer *tr, const double *u0, const double *direction
 static int fold_between(const cont_tracer *tr, const cont_point *a, const cont_point *b)
 {
   for (int j = 0; j < tr->p->n; j++)
-    if ((tr->o.fold_mask >> j & 1u) && (a->t[j] > 0.0) != (b->t[j] > 0.0)) return 1;
+    if (cont_unknowns_has(&tr->o.folds, j) && (a->t[j] > 0.0) != (b->t[j] > 0.0)) return 1;
   return 0;
 }
 
@@ -437,7 +487,7 @@ static int fold_pair_within(const cont_tracer *tr, const cont_point *a, const co
 {
   const cont_problem *p = tr->p;
   for (int j = 0; j < p->n; j++) {
-    if (!(tr->o.fold_mask >> j & 1u)) continue;
+    if (!cont_unknowns_has(&tr->o.folds, j)) continue;
     double q[3];
     cont_hermite_slope(tr, a, b, h, j, q);
     const double A = q[0], B = q[1], ma = q[2];

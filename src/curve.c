@@ -208,10 +208,7 @@ int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *ou
 static double curve_residual_scale(const double *u, void *params)
 {
   balloon_curve *c = params;
-  double pe = u[c->at.pe], l0 = u[c->at.l0];
-  if (!(pe > 0.0) || !(l0 > 0.0)) return 1.0;
-  double le = balloon_model_eyelet_stretch(balloon_solver_model(c->s), pe);
-  return isfinite(le) ? fmax(1.0, le * l0 / 10.0) : 1.0;
+  return balloon_model_residual_scale(balloon_solver_model(c->s), u[c->at.pe], u[c->at.l0]);
 }
 
 static int curve_invariant(const double *u, void *params)
@@ -298,6 +295,18 @@ int balloon_curve_set(balloon_curve *c, balloon_param q, double value)
   }
   c->prof_valid = 0;
   return BALLOON_OK;
+}
+
+cont_tracer_opts balloon_curve_tracer_opts(const balloon_curve *c, double rtol)
+{
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = rtol;
+  o.accept = 100.0 * rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
+  o.folds = cont_unknowns_none();
+  const int watched[3] = {c->at.pe, c->at.l0, c->at.q};
+  for (int f = 0; f < 3; f++)
+    if (watched[f] >= 0 && watched[f] != c->at.held) cont_unknowns_add(&o.folds, watched[f]);
+  return o;
 }
 
 void balloon_curve_sample_residuals(balloon_curve *c, int on) { c->sampled_residuals = on; }

@@ -97,7 +97,7 @@ cont_pool *balloon_curve_pool(const balloon_solver *fine, balloon_param q, ballo
    * one step from a path at 1e-8 the next asks for 1–25 rtol at rtol 1e-13,
    * and no further step makes it smaller.  That last step is applied. */
   o.refine.tol = 1000.0 * balloon_solver_rtol(fine);
-  o.fallback.ftol = balloon_solver_rtol(fine);
+  o.fallback.ftol = balloon_solver_rtol(fine);   /* as balloon_curve_tracer_opts (no steps: no folds) */
   o.fallback.accept = 100.0 * balloon_solver_rtol(fine);
   o.fallback.newton_max = 8;
   return cont_pool_create(&hooks, &o);

@@ -42,7 +42,6 @@ bool balloon_model_planar(const balloon_model *m)
 
 int balloon_model_states(const balloon_model *m) { return balloon_model_planar(m) ? 4 : 6; }
 
-int balloon_model_angles(const balloon_model *m) { return balloon_model_planar(m) ? 1 : 2; }
 
 balloon_material balloon_model_material(const balloon_model *m, double pe)
 {
@@ -92,4 +91,11 @@ double balloon_model_crossings_min(const balloon_model *m, double pe)
   const double pi = 3.14159265358979323846;
   double le = balloon_model_eyelet_stretch(m, pe);
   return floor(m->h / le / (pi * sqrt(pe)));
+}
+
+double balloon_model_residual_scale(const balloon_model *m, double pe, double l0)
+{
+  if (!(pe > 0.0) || !(l0 > 0.0)) return 1.0;
+  const double le = balloon_model_eyelet_stretch(m, pe);
+  return isfinite(le) ? fmax(1.0, le * l0 / 10.0) : 1.0;
 }

@@ -149,17 +149,24 @@ const char *balloon_integrator_name(balloon_integrator integrator)
   return integrator == BALLOON_BDF ? "bdf" : "adams";
 }
 
-void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock) { sh->clock = clock; }
+int balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock)
+{
+  if (clock != BALLOON_CLOCK_ARCLENGTH && clock != BALLOON_CLOCK_TENSION) return BALLOON_EINVAL;
+  sh->clock = clock;
+  return BALLOON_OK;
+}
 balloon_clock balloon_shooter_clock(const balloon_shooter *sh) { return sh->clock; }
 balloon_integrator balloon_shooter_integrator(const balloon_shooter *sh) { return sh->integrator; }
 
 const char *balloon_clock_name(balloon_clock clock) { return clock == BALLOON_CLOCK_TENSION ? "tension" : "s"; }
 
-void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator)
+int balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator)
 {
-  if (sh->integrator == integrator) return;
+  if (integrator != BALLOON_ADAMS && integrator != BALLOON_BDF) return BALLOON_EINVAL;
+  if (sh->integrator == integrator) return BALLOON_OK;
   sh->integrator = integrator;
   for (int k = 0; k < NINST; k++) instance_free(&sh->inst[k]);
+  return BALLOON_OK;
 }
 
 /* The highest Adams order worth its cost.  A step's Nordsieck update
@@ -176,8 +183,9 @@ static int adams_max_order(double rtol)
   return (int)(q < 5 ? 5 : q > 12 ? 12 : q);
 }
 
-void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
+int balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
 {
+  if (!(rtol > 0.0 && rtol < 1.0) || !(atol > 0.0 && isfinite(atol))) return BALLOON_EINVAL;
   const double old_rtol = sh->rtol;
   sh->rtol = rtol;
   sh->atol = atol;
@@ -194,6 +202,7 @@ void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double ato
         CVodeSensSStolerances(sh->inst[k].cv, rtol, abstol);
       }
     }
+  return BALLOON_OK;
 }
 
 void balloon_shooter_counts(const balloon_shooter *sh, long *shots, long *steps)

@@ -84,8 +84,10 @@ balloon_sens_method balloon_solver_method(const balloon_solver *s) { return s->m
 double balloon_solver_rtol(const balloon_solver *s) { return s->rtol; }
 double balloon_solver_atol(const balloon_solver *s) { return s->atol; }
 
-void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
+int balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
 {
+  if (!(rtol > 0.0 && rtol < 1.0) || !(atol > 0.0 && isfinite(atol)) || !(ftol >= 0.0 && isfinite(ftol)))
+    return BALLOON_EINVAL;
   s->rtol = rtol;
   s->atol = atol;
   /* The computed residual is smooth in the unknowns only down to a floor
@@ -94,10 +96,15 @@ void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, 
    * that Newton would chase noise, not the balloon: stop at rtol, which is
    * also the accuracy of the end position itself. */
   s->ftol = ftol > 0.0 ? ftol : fmax(rtol, 1e-15);
-  balloon_shooter_set_tolerances(s->sh, rtol, atol);
+  return balloon_shooter_set_tolerances(s->sh, rtol, atol);
 }
 
-void balloon_solver_set_l0_max(balloon_solver *s, double l0_max) { s->l0_max = l0_max; }
+int balloon_solver_set_l0_max(balloon_solver *s, double l0_max)
+{
+  if (!(l0_max >= 0.0 && isfinite(l0_max))) return BALLOON_EINVAL;
+  s->l0_max = l0_max;
+  return BALLOON_OK;
+}
 
 void balloon_solver_set_progress(balloon_solver *s, balloon_progress_fn fn, void *ctx)
 {
@@ -110,14 +117,17 @@ void balloon_solver_report(balloon_solver *s, const char *stage, double fraction
   if (s->progress) s->progress(s->progress_ctx, stage, fraction);
 }
 
-void balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth)
+int balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth)
 {
+  if ((mode != BALLOON_SHOOTING_SINGLE && mode != BALLOON_SHOOTING_MULTIPLE && mode != BALLOON_SHOOTING_AUTO)
+      || segments < 0 || segments > 100000 || isnan(max_growth) || max_growth == INFINITY)
+    return BALLOON_EINVAL;
   s->shooting = mode;
   s->segments = segments >= 2 ? segments : 0;
   s->max_growth = max_growth > 0.0 ? max_growth : 100.0;
+  return BALLOON_OK;
 }
 
-balloon_shooting balloon_solver_shooting(const balloon_solver *s) { return s->shooting; }
 
 const char *balloon_shooting_why_name(balloon_shooting_why why)
 {
@@ -130,15 +140,6 @@ const char *balloon_shooting_why_name(balloon_shooting_why why)
   return "?";
 }
 
-const char *balloon_shooting_name(balloon_shooting mode)
-{
-  switch (mode) {
-  case BALLOON_SHOOTING_SINGLE: return "single";
-  case BALLOON_SHOOTING_MULTIPLE: return "multiple";
-  case BALLOON_SHOOTING_AUTO: return "auto";
-  }
-  return "?";
-}
 
 static balloon_shot shot_of(const balloon_solver *s, const double *full)
 {
@@ -247,11 +248,7 @@ static cont_newton_opts newton_opts(const balloon_solver *s, const balloon_shot 
   cont_newton_opts o = cont_newton_defaults();
   /* positions carry an integration error of about rtol times the deformed
    * length of the string (λ_e l0, hundreds at high stretch) */
-  double size = 1.0;
-  if (shot->pe > 0.0 && shot->l0 > 0.0) {
-    double le = balloon_model_eyelet_stretch(&s->model, shot->pe);
-    if (isfinite(le)) size = fmax(1.0, le * shot->l0 / 10.0);
-  }
+  const double size = balloon_model_residual_scale(&s->model, shot->pe, shot->l0);
   o.ftol = size * s->ftol;
   o.accept = size * fmax(100.0 * s->ftol, 10.0 * s->rtol);
   o.max_iter = max_iter;
@@ -424,7 +421,6 @@ static void set_fixed(balloon_fix fix, balloon_shot *x, double q)
 
 /* The eyelet stretch beyond which a branch is taken to run off to infinite
  * tension (ten times the model's range). */
-static const double lambda_runaway = 30.0;
 
 /* Natural-parameter continuation of a solution in l0 or p_e, with a
  * secant predictor, step control by Newton's count, and a guard against
@@ -445,7 +441,7 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
   long shots = sol->shots, steps = sol->steps;
   int st = BALLOON_OK;
   /* a start already past the guard (a tall string, say) is not a runaway */
-  const double runaway = fmax(lambda_runaway, 3.0 * balloon_model_eyelet_stretch(&s->model, cur.shot.pe));
+  const double runaway = fmax(BALLOON_LAMBDA_RUNAWAY, 3.0 * balloon_model_eyelet_stretch(&s->model, cur.shot.pe));
 
   for (int count = 0; fabs(target - q) > 0.0; count++) {
     if (count > 1000) {

@@ -106,10 +106,8 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   /* each family traced both ways in l0, 3000 steps at most, its crossings
    * of l0 located as events; no folds or branch points located */
   cont_branch_opts bo = cont_branch_defaults();
-  bo.tracer.ftol = balloon_solver_rtol(s);
-  bo.tracer.accept = 10.0 * bo.tracer.ftol;
-  bo.tracer.fold_mask = 1u << at.pe | 1u << at.l0;
-  bo.folds = 0;
+  bo.tracer = balloon_curve_tracer_opts(curve, balloon_solver_rtol(s));
+  bo.folds = cont_unknowns_none();
   bo.branch_points = 0;
   bo.max_points = 3001;
   const cont_event_at length = {at.l0, l0};

@@ -93,7 +93,7 @@ typedef struct {
   double edge;                 /* a closed end of u_param's domain (NaN: none) */
   double end_tol;              /* "within a hair" of target or edge (0: 1e-6 max(1, |target − from|)) */
   long max_points;             /* rows per branch [2000] */
-  unsigned folds;              /* unknowns whose folds are located [tracer.fold_mask] */
+  cont_unknowns folds;         /* unknowns whose folds are located [all] */
   double fold_floor;           /* |t_k| below this at either end is round-off, no fold [1e-9] */
   int branch_points;           /* locate simple branch points [1] */
   double branch_tol;           /* Brent's tolerance in the chord parameter [1e-12] */

@@ -1,6 +1,6 @@
 /* dense.h — the dense linear algebra of the generic layer: LU with partial
- * pivoting and its determinant, and symmetric eigenproblems (null spaces
- * at folds and branch points).  Any n; the caller owns every array. */
+ * pivoting and its determinant, and null vectors by QR (at folds and
+ * branch points).  Any n; the caller owns every array. */
 #ifndef CONT_DENSE_H
 #define CONT_DENSE_H
 
@@ -13,10 +13,13 @@ extern "C" {
  * NULL) receives det A. */
 int cont_lu_solve(int n, double *A, double *b, double *det);
 
-/* Eigen-decomposition of a symmetric n × n matrix by Jacobi rotations:
- * eigenvalues ascending in w, eigenvectors as columns of V.  0, or −1
- * without memory. */
-int cont_sym_eigen(int n, const double *A, double *w, double *V);
+/* Null vectors by QR: B (p × q, column-major) factored B P = Q R by
+ * Householder reflections with column pivoting; the last k columns of Q
+ * (p each, orthonormal) into out.  For B = Aᵀ of an m × n matrix A of
+ * rank n − k they span A's null space, to the accuracy of A itself (no
+ * normal equations: the condition number is not squared).  0, or −1
+ * (bad sizes, no memory). */
+int cont_qr_null(int p, int q, const double *B, int k, double *out);
 
 #ifdef __cplusplus
 }

@@ -49,6 +49,22 @@ void cont_point_copy(cont_point *dst, const cont_point *src);
 /* Exchange two points' contents (and storage): no copy. */
 void cont_point_swap(cont_point *a, cont_point *b);
 
+/* A set of unknowns, by index: every unknown (count < 0), or the count
+ * (≤ CONT_MAX_WATCH) listed in k.  A value, copied with the options. */
+enum { CONT_MAX_WATCH = 8 };
+typedef struct {
+  int count;
+  int k[CONT_MAX_WATCH];
+} cont_unknowns;
+
+cont_unknowns cont_unknowns_all(void);
+cont_unknowns cont_unknowns_none(void);
+/* Add k (CONT_OK; CONT_EINVAL when k < 0 or the set is full). */
+int cont_unknowns_add(cont_unknowns *set, int k);
+/* Take k out (the set "all" of n unknowns becomes the other n − 1). */
+void cont_unknowns_remove(cont_unknowns *set, int k, int n);
+int cont_unknowns_has(const cont_unknowns *set, int j);
+
 typedef struct {
   double h0, h_min, h_max;    /* arclength steps, in weighted units */
   double max_angle;           /* largest turn of the tangent per step (rad) */
@@ -56,7 +72,8 @@ typedef struct {
   int newton_target;          /* iterations a step should take (steps grow below it) */
   int newton_max;             /* iterations before a correction is given up */
   double ftol, accept;        /* Newton: stop at max|F| ≤ ftol; accept a stall ≤ accept */
-  unsigned fold_mask;         /* unknowns whose folds excuse a change of the invariant */
+  cont_unknowns folds;        /* unknowns watched for folds: a fold pair inside a step
+                                 refuses it, a fold excuses a change of the invariant [all] */
   int quadratic;              /* predict with the curvature of the last step (1) or tangent only (0) */
   int fold_exact;             /* fold Newton: second derivatives at every iterate (1), or only
                                  while the residual falls slowly (0, locate.h) */

@@ -11,7 +11,7 @@
 #ifndef BALLOON_BALLOON_H
 #define BALLOON_BALLOON_H
 
-#include <cont/version.h>
+#include <cont/cont.h>   /* the continuation layer the curves are traced with */
 
 /* balloon and libcont are released together: one version */
 #define BALLOON_VERSION_STRING CONT_VERSION

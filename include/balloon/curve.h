@@ -19,6 +19,7 @@
 #include "balloon/solve.h"
 #include <cont/pool.h>
 #include <cont/problem.h>
+#include <cont/tracer.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -68,6 +69,13 @@ balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c);
 /* shot (and q's current model value) → u, and back (u → shot, model q). */
 void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u);
 void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot);
+
+/* The tracer's options for this curve with shots at tolerance rtol: Newton
+ * stops at max|F| ≤ rtol (times the residual scale) and accepts a stall
+ * below 100 rtol, the residual's noise floor (10–20 rtol at rtol 1e-12);
+ * folds watched in p_e, l0 and q, less the one an equation holds (its
+ * tangent component is round-off).  The other fields are the defaults. */
+cont_tracer_opts balloon_curve_tracer_opts(const balloon_curve *c, double rtol);
 
 /* The model the curve's shots use (its own; q is written into it). */
 const balloon_model *balloon_curve_model(const balloon_curve *c);

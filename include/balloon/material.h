@@ -12,6 +12,10 @@
 
 #include <stdbool.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   double gamma;    /* γ = Y/(ρ a² Ω²) */
   double b;        /* softening parameter b ≥ 0 */
@@ -67,5 +71,9 @@ balloon_eyelet_stretch balloon_eyelet_stretch_of(double gamma, double pe);
 /* W = ∫_lo^hi p(ξ) dξ, exact on the virgin part, Gauss–Legendre in
  * w = √(Λ − ξ) on the softened part, where the integrand is smooth. */
 double balloon_tension_work(const balloon_material *m, double lo, double hi);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 
 #include "balloon/material.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
   BALLOON_LAMBDA_FIXED,  /* Λ is a number */
   BALLOON_LAMBDA_EYELET  /* Λ = λ_e: preconditioned to its own eyelet stretch */
@@ -33,6 +37,11 @@ typedef struct {
   double eyelet_radius;            /* radius of the rotating eyelet, units of a (1; ≥ 0) */
 } balloon_model;
 
+/* The eyelet stretch past which a branch is taken to run off to unbounded
+ * tension: λ_e > 30, ten times the model's range (trace, folds and the
+ * strategies stop there). */
+#define BALLOON_LAMBDA_RUNAWAY 30.0
+
 /* The defaults of `balloon solve`: γ = 33, h = 10, d_n = 0, b = 0, Λ = λ_e,
  * eyelet radius 1. */
 void balloon_model_default(balloon_model *m);
@@ -46,14 +55,18 @@ bool balloon_model_planar(const balloon_model *m);
 /* Number of ODE states: 4 planar, 6 with drag. */
 int balloon_model_states(const balloon_model *m);
 
-/* Number of shooting angles: 1 (α) planar, 2 (α, β) with drag. */
-int balloon_model_angles(const balloon_model *m);
-
 /* The material seen by a shot with eyelet tension pe (Λ resolved). */
 balloon_material balloon_model_material(const balloon_model *m, double pe);
 
 /* λ_e for eyelet tension pe (equals the virgin stretch when Λ = λ_e). */
 double balloon_model_eyelet_stretch(const balloon_model *m, double pe);
+
+/* The size of a shot's end-position error in units of the integration
+ * tolerance: about rtol times the deformed length λ_e l0 of the string
+ * (hundreds at high stretch), as max(1, λ_e l0 / 10); 1 where p_e or l0
+ * is not positive.  Newton's tolerances on the shooting residual scale
+ * with it (solve, multiple shooting, the curves). */
+double balloon_model_residual_scale(const balloon_model *m, double pe, double l0);
 
 /* The least eyelet tension any balloon can have, from the first integral
  * (MODEL.md; drag included): Φ(λ) = λ p(λ) − ∫₁^λ p grows with λ from
@@ -67,5 +80,9 @@ double balloon_model_pe_min(const balloon_model *m);
  * about π√p_e (the zeros of x'' + (λ/p) x = 0 with λ ≥ 1, p ≤ p_e, by
  * Sturm comparison). */
 double balloon_model_crossings_min(const balloon_model *m, double pe);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

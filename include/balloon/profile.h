@@ -14,6 +14,10 @@
 #include "balloon/model.h"
 #include "balloon/shoot.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   double lambda_e;              /* eyelet stretch λ(p_e) */
   double l1, delta1;            /* deformed length and Δ1 = (l1 − h)/l1 */
@@ -28,5 +32,9 @@ typedef struct {
  * every sample, in order (for writing the shape). */
 int balloon_profile_of(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
                        int n, balloon_profile *out, balloon_sample_fn fn, void *ctx);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,6 +14,10 @@
 
 #include "balloon/model.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
   double pe;     /* eyelet tension p_e = p(0) */
   double alpha;  /* angle of T(0) from −e_z, radians */
@@ -71,7 +75,9 @@ typedef struct balloon_shooter balloon_shooter;
 balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_method method);
 void balloon_shooter_free(balloon_shooter *sh);
 
-void balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator);
+/* The setters return BALLOON_OK, or BALLOON_EINVAL (and change nothing)
+ * for a value out of range. */
+int balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integrator);
 balloon_integrator balloon_shooter_integrator(const balloon_shooter *sh);
 const char *balloon_integrator_name(balloon_integrator integrator);
 
@@ -84,12 +90,12 @@ const char *balloon_integrator_name(balloon_integrator integrator);
  * Adams only, with variational first-order sensitivities or none;
  * segments, second-order shots, BDF and the cvodes method step in s. */
 typedef enum { BALLOON_CLOCK_ARCLENGTH, BALLOON_CLOCK_TENSION } balloon_clock;
-void balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock);
+int balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock);
 balloon_clock balloon_shooter_clock(const balloon_shooter *sh);
 const char *balloon_clock_name(balloon_clock clock);   /* "tension" or "s" */
 
-/* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10). */
-void balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);
+/* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10): 0 < rtol < 1, atol > 0. */
+int balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);
 
 /* Integrate to s = shot->l0, with sensitivities for each bit in sens_mask. */
 int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned sens_mask,
@@ -151,5 +157,9 @@ int balloon_shoot_segment(balloon_shooter *sh, double pe, const double *y0, doub
 void balloon_shooter_counts(const balloon_shooter *sh, long *shots, long *steps);
 
 const char *balloon_sens_method_name(balloon_sens_method m);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

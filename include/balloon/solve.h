@@ -28,6 +28,10 @@
 #include "balloon/model.h"
 #include "balloon/shoot.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
   BALLOON_FIX_L0,   /* l0 given; unknowns p_e, α (, β) */
   BALLOON_FIX_PE    /* p_e given; unknowns α (, β), l0 */
@@ -78,11 +82,13 @@ balloon_sens_method balloon_solver_method(const balloon_solver *s);
 double balloon_solver_rtol(const balloon_solver *s);
 double balloon_solver_atol(const balloon_solver *s);
 
-/* Integrator tolerances and the Newton residual tolerance. */
-void balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol);
+/* Integrator tolerances and the Newton residual tolerance (0: rtol).  The
+ * setters return BALLOON_OK, or BALLOON_EINVAL (changing nothing) for a
+ * value out of range: 0 < rtol < 1, atol > 0, ftol ≥ 0. */
+int balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol);
 
 /* Largest undeformed length the p_e scan explores (default 4h). */
-void balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
+int balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
 
 /* A long search (the angle scan, the families of balloon_solve_l0_all)
  * tells fn how far it has come: a stage's name and the fraction done. */
@@ -105,9 +111,7 @@ enum { BALLOON_MAX_CROSSINGS = 1000 };
  * σ = p_e, 1, 1, l0 for u = p_e, α, β, l0: how much a relative change of a
  * launch unknown moves the far end, relative to the string's length
  * (about 1 for a straight string; measured 1–3 on the paper's curves). */
-void balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth);
-const char *balloon_shooting_name(balloon_shooting mode);
-balloon_shooting balloon_solver_shooting(const balloon_solver *s);
+int balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth);
 const char *balloon_shooting_why_name(balloon_shooting_why why);
 
 /* The growth G at the balloon x (one shot with sensitivities); NaN if the
@@ -171,5 +175,9 @@ void balloon_shot_canonical(const balloon_model *m, balloon_shot *x);
 /* Δ0 = (l0 − h)/l0 and back. */
 double balloon_delta0_of_l0(const balloon_model *m, double l0);
 double balloon_l0_of_delta0(const balloon_model *m, double delta0);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

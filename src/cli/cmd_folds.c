@@ -324,7 +324,7 @@ static int search_row(void *ctx, const cont_row *r)
 {
   const first_search *f = ctx;
   const balloon_curve_layout at = balloon_curve_layout_of(f->curve);
-  return r->index > 0 && balloon_model_eyelet_stretch(balloon_curve_model(f->curve), r->pt->u[at.pe]) > 30.0;
+  return r->index > 0 && balloon_model_eyelet_stretch(balloon_curve_model(f->curve), r->pt->u[at.pe]) > BALLOON_LAMBDA_RUNAWAY;
 }
 
 static int search_special(void *ctx, const cont_special *sp)
@@ -387,7 +387,8 @@ static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, bal
   balloon_curve_pack(curve, &sol.shot, u);
   cont_branch_opts bo = cont_branch_defaults();
   bo.tracer = *cont_tracer_options(tr);
-  bo.folds = 1u << k;
+  bo.folds = cont_unknowns_none();
+  cont_unknowns_add(&bo.folds, k);
   bo.fold_floor = 0.0;        /* any sign change of t_k */
   bo.branch_points = 0;
   bo.max_points = 4001;       /* 4000 steps */
@@ -473,10 +474,7 @@ static int run(int argc, char **argv)
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   const cont_problem *prob = balloon_curve_problem(curve);
   const int k = rq.fold_pe ? at.pe : at.l0;
-  cont_tracer_opts o = cont_tracer_defaults();
-  o.ftol = rq.c.rtol;
-  o.accept = 100.0 * rq.c.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
-  o.fold_mask = 1u << at.pe | 1u << at.l0;
+  const cont_tracer_opts o = balloon_curve_tracer_opts(curve, rq.c.rtol);
   tr = cont_tracer_create(prob, &o);
   if (!tr) {
     cli_error(CMD, "out of memory");

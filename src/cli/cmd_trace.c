@@ -443,7 +443,7 @@ static int on_row(void *ctx, const cont_row *r)
   if (r->index == 0) return 0;
   progress(t, r->pt, r->last);
   const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
-  if (!r->last && balloon_model_eyelet_stretch(balloon_curve_model(t->curve), r->pt->u[at.pe]) > 30.0) {
+  if (!r->last && balloon_model_eyelet_stretch(balloon_curve_model(t->curve), r->pt->u[at.pe]) > BALLOON_LAMBDA_RUNAWAY) {
     t->runaway = 1;
     return 1;
   }
@@ -597,16 +597,12 @@ static int trace_once(request rq, int *path_lost)
   /* the driver: the path at --path-rtol, folds, branch points and the
    * last row at --rtol, the other rows refined by the pool */
   cont_branch_opts bo = cont_branch_defaults();
-  cont_tracer_opts *o = &bo.tracer;
-  o->h0 = rq.h0;
-  o->h_min = rq.h_min;
-  o->h_max = rq.h_max;
-  o->ftol = coarse.rtol;
-  o->accept = 100.0 * coarse.rtol;   /* the residual's noise floor: 10–20 rtol at rtol 1e-12 (as solve) */
-  o->fold_mask = 1u << at.pe | 1u << at.l0 | (at.q >= 0 ? 1u << at.q : 0u);
-  if (at.held >= 0) o->fold_mask &= ~(1u << at.held);   /* held by an equation: its t_k is round-off */
-  bo.folds = o->fold_mask;
-  bo.fine_tracer = *o;
+  bo.tracer = balloon_curve_tracer_opts(curve, coarse.rtol);
+  bo.tracer.h0 = rq.h0;
+  bo.tracer.h_min = rq.h_min;
+  bo.tracer.h_max = rq.h_max;
+  bo.folds = bo.tracer.folds;
+  bo.fine_tracer = bo.tracer;
   bo.fine_tracer.ftol = rq.c.rtol;
   bo.fine_tracer.accept = 100.0 * rq.c.rtol;
   bo.fine = fine ? balloon_curve_problem(fine) : NULL;
@@ -777,8 +773,8 @@ static int trace_once(request rq, int *path_lost)
   case END_RUNAWAY:
     /* a real end of the branch (its tension grows without bound), not a
      * failure: the curve up to there is written and is an answer */
-    cli_error(CMD, "stopped: the branch runs off to unbounded tension (lambda_e > 30) at %s = %.6g "
-              "(p_e = %.6g), before %s = %.6g", rq.param_name, reached, last->u[at.pe],
+    cli_error(CMD, "stopped: the branch runs off to unbounded tension (lambda_e > %g) at %s = %.6g "
+              "(p_e = %.6g), before %s = %.6g", BALLOON_LAMBDA_RUNAWAY, rq.param_name, reached, last->u[at.pe],
               rq.param_name, rq.to);
     break;
   case END_EDGE:

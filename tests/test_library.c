@@ -1,0 +1,499 @@
+/* test_library.c — the toolkit as a library: libcont's branch driver,
+ * sparse problems, options by name, fold continuation, and the balloon
+ * API's guarantees (the curve owns its model, one status space,
+ * validating setters, version macros).
+ *
+ * Problems with exact answers:
+ *   - the algebraic system F = (−2x₁ + x₂ + α e^{x₁}, x₁ − 2x₂ + α e^{x₂}):
+ *     fold at α = 1/e, x = (1, 1); pitchfork at α = 3e⁻³, x = (3, 3);
+ *   - Bratu by Numerov (N interior points), dense and sparse: the same curve;
+ *   - F = λ − q x² + x⁴: a fold in λ at x² = q/2, λ = q²/4, for every q. */
+#include "check.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloon/balloon.h"
+
+/* ---- the algebraic system ---------------------------------------------- */
+
+static int alg_fdf(const double *u, double *F, double *J, void *params)
+{
+  (void)params;
+  double x1 = u[0], x2 = u[1], a = u[2], e1 = exp(x1), e2 = exp(x2);
+  F[0] = -2 * x1 + x2 + a * e1;
+  F[1] = x1 - 2 * x2 + a * e2;
+  if (J) {
+    J[0] = -2 + a * e1; J[1] = 1;
+    J[2] = 1;           J[3] = -2 + a * e2;
+    J[4] = e1;          J[5] = e2;
+  }
+  return 0;
+}
+
+static const cont_problem alg = {.n = 3, .fdf = alg_fdf};
+
+typedef struct {
+  int folds, bps, rows[8], branches;
+  double fold_alpha, bp_alpha;
+} alg_seen;
+
+static int alg_row(void *ctx, const cont_row *r)
+{
+  alg_seen *s = ctx;
+  if (r->branch < 8) s->rows[r->branch]++;
+  if (r->branch + 1 > s->branches) s->branches = r->branch + 1;
+  return 0;
+}
+
+static int alg_special(void *ctx, const cont_special *sp)
+{
+  alg_seen *s = ctx;
+  if (sp->kind == CONT_SPECIAL_FOLD && sp->k == 2 && sp->branch == 0) {
+    s->folds++;
+    s->fold_alpha = sp->loc->at.u[2];
+  }
+  if (sp->kind == CONT_SPECIAL_BRANCH_POINT && sp->branch == 0) {
+    s->bps++;
+    s->bp_alpha = sp->loc->at.u[2];
+  }
+  return 0;
+}
+
+/* the driver traces the symmetric branch from α = 0 (x = 0) in x₁ to
+ * x₁ = 4, locating the fold at α = 1/e and the pitchfork at α = 3e⁻³, and
+ * follows both halves of the asymmetric branch through it; driven by
+ * cont_branch_iterate, it gives the same as cont_branch_run */
+static void driver_fold_and_pitchfork(void **state)
+{
+  (void)state;
+  cont_branch_opts o = cont_branch_defaults();
+  o.tracer.ftol = 1e-14;
+  o.tracer.accept = 1e-12;
+  o.tracer.h_max = 0.2;
+  o.param = 0;
+  o.target = 4.0;
+  o.switch_branches = 1;
+  o.folds = cont_unknowns_none();
+  cont_unknowns_add(&o.folds, 2);
+  const double u0[3] = {0, 0, 0}, dir[3] = {0, 0, 1};
+  alg_seen a = {0}, b = {0};
+  cont_observer obs = {alg_row, alg_special, &a};
+  cont_branch *br = cont_branch_create(&alg, &o, &obs);
+  assert_non_null(br);
+  assert_ok(cont_branch_start(br, u0, dir));
+  assert_ok(cont_branch_run(br));
+  assert_int_equal(cont_branch_end(br), CONT_END_TARGET);
+  assert_int_equal(a.folds, 1);
+  assert_int_equal(a.bps, 1);
+  assert_close(a.fold_alpha, exp(-1.0), 1e-12);
+  assert_close(a.bp_alpha, 3.0 * exp(-3.0), 1e-10);
+  assert_int_equal(a.branches, 3);              /* the symmetric branch and both asymmetric halves */
+  assert_true(a.rows[1] > 3 && a.rows[2] > 3);
+  const cont_branch_stats st = cont_branch_stats_of(br);
+  assert_int_equal(st.branches, 3);
+  assert_int_equal(st.rows, a.rows[0] + a.rows[1] + a.rows[2]);
+  /* the caller's own loop, restarting the same driver */
+  obs.ctx = &b;
+  cont_branch_free(br);
+  br = cont_branch_create(&alg, &o, &obs);
+  assert_ok(cont_branch_start(br, u0, dir));
+  int rc, iterations = 0;
+  while ((rc = cont_branch_iterate(br)) == CONT_CONTINUE) iterations++;
+  assert_ok(rc);
+  assert_true(iterations >= a.rows[0]);
+  assert_memory_equal(a.rows, b.rows, sizeof a.rows);
+  assert_true(a.fold_alpha == b.fold_alpha && a.bp_alpha == b.bp_alpha);
+  cont_branch_free(br);
+}
+
+static int stop_at_third(void *ctx, const cont_row *r)
+{
+  (void)ctx;
+  return r->index == 2;
+}
+
+/* ends: max_points, the observer's stop, a start that fails */
+static void driver_ends(void **state)
+{
+  (void)state;
+  cont_branch_opts o = cont_branch_defaults();
+  o.param = 0;
+  o.target = 4.0;
+  o.max_points = 5;
+  const double u0[3] = {0, 0, 0}, dir[3] = {0, 0, 1};
+  alg_seen a = {0};
+  cont_observer obs = {alg_row, NULL, &a};
+  cont_branch *br = cont_branch_create(&alg, &o, &obs);
+  assert_ok(cont_branch_start(br, u0, dir));
+  assert_ok(cont_branch_run(br));
+  assert_int_equal(cont_branch_end(br), CONT_END_MAX_POINTS);
+  assert_int_equal(a.rows[0], 5);
+  assert_string_equal(cont_end_name(CONT_END_MAX_POINTS), "max-points");
+  cont_branch_free(br);
+  o.max_points = 100;
+  cont_observer stop = {stop_at_third, NULL, NULL};
+  br = cont_branch_create(&alg, &o, &stop);
+  assert_ok(cont_branch_start(br, u0, dir));
+  assert_ok(cont_branch_run(br));
+  assert_int_equal(cont_branch_end(br), CONT_END_STOPPED);
+  assert_int_equal(cont_branch_stats_of(br).rows, 3);
+  /* no curve through a point where F cannot be evaluated */
+  const double bad[3] = {NAN, 0, 0};
+  assert_true(cont_branch_start(br, bad, dir) != CONT_OK);
+  assert_int_equal(cont_branch_end(br), CONT_END_STUCK);
+  assert_ok(cont_branch_run(br));
+  cont_branch_free(br);
+}
+
+/* options by name and the checks of options and problems */
+static void options_checked(void **state)
+{
+  (void)state;
+  cont_branch_opts o = cont_branch_defaults();
+  assert_ok(cont_branch_opts_set(&o, "h_max", 0.3));
+  assert_close(o.tracer.h_max, 0.3, 0.0);
+  assert_ok(cont_branch_opts_set(&o, "max_points", 77));
+  assert_int_equal(o.max_points, 77);
+  assert_ok(cont_branch_opts_set(&o, "target", NAN));
+  assert_int_equal(cont_branch_opts_set(&o, "max_points", 2.5), CONT_EINVAL);
+  assert_int_equal(cont_branch_opts_set(&o, "h_min", -1.0), CONT_EINVAL);
+  assert_int_equal(cont_branch_opts_set(&o, "no_such_option", 1.0), CONT_EINVAL);
+  int names = 0;
+  for (const char *const *n = cont_branch_opts_names(); *n; n++) {
+    cont_branch_opts d = cont_branch_defaults();
+    names++;
+    assert_true(cont_branch_opts_set(&d, *n, 1.0) == CONT_OK || cont_branch_opts_set(&d, *n, 0.0) == CONT_OK);
+  }
+  assert_true(names >= 20);
+  const char *why = NULL;
+  cont_tracer_opts t = cont_tracer_defaults();
+  t.h_min = 2.0 * t.h0;
+  assert_int_equal(cont_tracer_check(&t, &why), CONT_EINVAL);
+  assert_non_null(why);
+  assert_null(cont_tracer_create(&alg, &t));
+  o = cont_branch_defaults();
+  o.param = 3;                                    /* the algebraic system has 3 unknowns */
+  assert_int_equal(cont_branch_check(&o, &alg, &why), CONT_EINVAL);
+  assert_null(cont_branch_create(&alg, &o, NULL));
+  /* a pattern whose rows leave the matrix is refused */
+  const long colptr[4] = {0, 1, 2, 4}, rowind[4] = {0, 1, 0, 2};
+  const cont_pattern bad = {4, colptr, rowind};
+  cont_problem p = alg;
+  p.pattern = &bad;
+  assert_null(cont_tracer_create(&p, NULL));
+}
+
+/* ---- Bratu by Numerov, dense and sparse ---------------------------------- */
+
+enum { NB = 30 };
+static const double hb = 1.0 / (NB + 1);
+static long b_colptr[NB + 2], b_rowind[4 * NB - 2];
+static cont_pattern b_pattern;
+
+static void bratu_F(const double *x, double *F)
+{
+  const double lam = x[NB], c = hb * hb / 12.0;
+  for (int i = 0; i < NB; i++) {
+    const double um = i > 0 ? x[i - 1] : 0.0, up = i < NB - 1 ? x[i + 1] : 0.0;
+    F[i] = um - 2.0 * x[i] + up + c * lam * (exp(um) + 10.0 * exp(x[i]) + exp(up));
+  }
+}
+
+/* ∂F_i/∂x_j, 0 outside the tridiagonal and the λ column */
+static double bratu_J(const double *x, int i, int j)
+{
+  const double lam = x[NB], c = hb * hb / 12.0;
+  if (j == NB) {
+    const double um = i > 0 ? x[i - 1] : 0.0, up = i < NB - 1 ? x[i + 1] : 0.0;
+    return c * (exp(um) + 10.0 * exp(x[i]) + exp(up));
+  }
+  if (abs(i - j) > 1) return 0.0;
+  return (i == j ? -2.0 : 1.0) + c * lam * (i == j ? 10.0 : 1.0) * exp(x[j]);
+}
+
+static int bratu_dense(const double *x, double *F, double *J, void *params)
+{
+  (void)params;
+  bratu_F(x, F);
+  if (J)
+    for (int j = 0; j <= NB; j++)
+      for (int i = 0; i < NB; i++) J[i + NB * j] = bratu_J(x, i, j);
+  return 0;
+}
+
+static int bratu_sparse(const double *x, double *F, double *J, void *params)
+{
+  (void)params;
+  bratu_F(x, F);
+  if (J)
+    for (int j = 0; j <= NB; j++)
+      for (long k = b_colptr[j]; k < b_colptr[j + 1]; k++) J[k] = bratu_J(x, (int)b_rowind[k], j);
+  return 0;
+}
+
+static void bratu_pattern(void)
+{
+  long k = 0;
+  for (int j = 0; j < NB; j++) {
+    b_colptr[j] = k;
+    for (int i = j - 1; i <= j + 1; i++)
+      if (i >= 0 && i < NB) b_rowind[k++] = i;
+  }
+  b_colptr[NB] = k;
+  for (int i = 0; i < NB; i++) b_rowind[k++] = i;
+  b_colptr[NB + 1] = k;
+  b_pattern = (cont_pattern){k, b_colptr, b_rowind};
+}
+
+/* the same curve, tangents, dets' signs and fold either way; the sparse
+ * Jacobian expands to the dense one; refining works on both */
+static void sparse_equals_dense(void **state)
+{
+  (void)state;
+  bratu_pattern();
+  cont_problem pd = {.n = NB + 1, .fdf = bratu_dense};
+  cont_problem ps = {.n = NB + 1, .fdf = bratu_sparse, .pattern = &b_pattern};
+  assert_int_equal(cont_problem_jacobian_size(&ps), 4 * NB - 2);
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-12;
+  o.accept = 1e-10;
+  o.folds = cont_unknowns_none();
+  cont_unknowns_add(&o.folds, NB);
+  cont_tracer *td = cont_tracer_create(&pd, &o), *ts = cont_tracer_create(&ps, &o);
+  assert_non_null(td);
+  assert_non_null(ts);
+  double u0[NB + 1] = {0}, dir[NB + 1] = {0};
+  dir[NB] = 1.0;
+  assert_ok(cont_tracer_start(td, u0, dir));
+  assert_ok(cont_tracer_start(ts, u0, dir));
+  double worst = 0.0;
+  int folds = 0;
+  cont_located fd, fs;
+  assert_ok(cont_located_init(&fd, &pd));
+  assert_ok(cont_located_init(&fs, &ps));
+  double *Jd = malloc(sizeof(double) * NB * (NB + 1));
+  for (int step = 0; step < 60; step++) {
+    assert_ok(cont_tracer_step(td));
+    assert_ok(cont_tracer_step(ts));
+    const cont_point *a = cont_tracer_point(td), *b = cont_tracer_point(ts);
+    for (int j = 0; j <= NB; j++) {
+      worst = fmax(worst, fabs(a->u[j] - b->u[j]));
+      worst = fmax(worst, fabs(a->t[j] - b->t[j]));
+    }
+    assert_true((a->det > 0) == (b->det > 0));
+    assert_rel(a->det, b->det, 1e-8, 0.0);
+    cont_problem_dense_jacobian(&ps, b->J, Jd);
+    for (int k = 0; k < NB * (NB + 1); k++) assert_close(Jd[k], a->J[k], 1e-12 * (1.0 + fabs(a->J[k])));
+    const cont_point *pa = cont_tracer_previous(td), *pb = cont_tracer_previous(ts);
+    if ((pa->t[NB] > 0) != (a->t[NB] > 0)) {
+      assert_true((pb->t[NB] > 0) != (b->t[NB] > 0));
+      assert_ok(cont_locate_fold(td, pa, a, NB, &fd));
+      assert_ok(cont_locate_fold(ts, pb, b, NB, &fs));
+      assert_close(fd.at.u[NB], fs.at.u[NB], 1e-12);
+      assert_close(fs.at.u[NB], 3.513830719125161, 1e-5);   /* Numerov at N = 30: O(h⁴) */
+      folds++;
+    }
+  }
+  print_message("# dense and sparse Bratu (n = %d): largest difference of points and tangents %.1e\n", NB + 1,
+                worst);
+  assert_true(worst < 1e-10);
+  assert_int_equal(folds, 1);
+  /* refining a point of the sparse curve (KLU inside) */
+  cont_refiner r;
+  const cont_point *pt = cont_tracer_point(ts);
+  assert_ok(cont_refine(&r, &ps, pt, pt->t, NULL));
+  cont_refiner_free(&r);
+  free(Jd);
+  cont_located_free(&fd);
+  cont_located_free(&fs);
+  cont_tracer_free(td);
+  cont_tracer_free(ts);
+}
+
+/* ---- a fold followed in a second parameter -------------------------------- */
+
+static double q_now;
+
+static int quartic_fdf(const double *u, double *F, double *J, void *params)
+{
+  (void)params;
+  const double x = u[0], lam = u[1];
+  F[0] = lam - q_now * x * x + x * x * x * x;
+  if (J) {
+    J[0] = -2.0 * q_now * x + 4.0 * x * x * x;
+    J[1] = 1.0;
+  }
+  return 0;
+}
+
+static void set_q(void *ctx, double q)
+{
+  (void)ctx;
+  q_now = q;
+}
+
+typedef struct { int n; double worst; } fold_check;
+
+static int check_fold(void *ctx, double q, const cont_located *f)
+{
+  fold_check *c = ctx;
+  c->n++;
+  c->worst = fmax(c->worst, fabs(f->at.u[1] - q * q / 4.0));
+  c->worst = fmax(c->worst, fabs(f->at.u[0] - sqrt(q / 2.0)));
+  return 0;
+}
+
+static void fold_continuation(void **state)
+{
+  (void)state;
+  cont_problem p = {.n = 2, .fdf = quartic_fdf};
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-14;
+  o.accept = 1e-13;
+  o.h_max = 0.1;
+  cont_tracer *tr = cont_tracer_create(&p, &o);
+  q_now = 1.0;
+  const double x0 = 0.55, u0[2] = {x0, x0 * x0 - x0 * x0 * x0 * x0}, dir[2] = {1.0, 0.0};
+  cont_located first;
+  assert_ok(cont_located_init(&first, &p));
+  assert_ok(cont_fold_near(tr, u0, dir, 1, 60, &first));
+  assert_close(first.at.u[1], 0.25, 1e-10);
+  fold_check c = {0, 0.0};
+  cont_foldcont_opts fo = cont_foldcont_defaults();
+  fo.k = 1;
+  fo.from = 1.0;
+  fo.to = 3.0;
+  fo.set = set_q;
+  fo.fold = check_fold;
+  fo.ctx = &c;
+  double reached = 0.0;
+  assert_ok(cont_foldcont_run(tr, &first, &fo, &reached));
+  print_message("# fold of lambda - q x^2 + x^4 followed from q = 1 to %g: %d folds, largest miss %.1e\n", reached,
+                c.n, c.worst);
+  assert_close(reached, 3.0, 0.0);
+  assert_true(c.n >= 10);
+  assert_true(c.worst < 1e-9);
+  fo.max_steps = 3;                /* too few steps: said so */
+  q_now = 1.0;
+  c.n = 0;
+  assert_int_equal(cont_foldcont_run(tr, &first, &fo, &reached), CONT_CONTINUE);
+  assert_int_equal(c.n, 4);
+  cont_located_free(&first);
+  cont_tracer_free(tr);
+}
+
+/* ---- the balloon API -------------------------------------------------------- */
+
+/* continuing in d_n from 0 with the default (AUTO) kind: the curve fixes the
+ * drag system (with β) at create, every step converges, and the caller's
+ * solver keeps its model */
+static int last_q(void *ctx, const cont_row *r)
+{
+  double *q = ctx;
+  q[0] = r->pt->u[(int)q[1]];
+  return 0;
+}
+
+static void curve_owns_model(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_model_default(&m);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+  balloon_solution sol;
+  assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(&m, 0.0), &sol));
+  balloon_curve *c = balloon_curve_create(s, BALLOON_Q_DN, BALLOON_FIX_L0, sol.shot.l0);
+  assert_non_null(c);
+  const balloon_curve_layout at = balloon_curve_layout_of(c);
+  assert_true(at.beta >= 0 && at.q >= 0);
+  assert_int_equal(balloon_curve_model(c)->kind, BALLOON_KIND_DRAG);
+  cont_branch_opts o = cont_branch_defaults();
+  o.tracer.ftol = 1e-8;
+  o.tracer.accept = 1e-6;
+  o.param = at.q;
+  o.target = 0.1;
+  o.branch_points = 0;
+  double u[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
+  balloon_curve_pack(c, &sol.shot, u);
+  assert_close(u[at.q], 0.0, 0.0);
+  dir[at.q] = 1.0;
+  double q[2] = {NAN, at.q};
+  cont_observer obs = {last_q, NULL, q};
+  cont_branch *br = cont_branch_create(balloon_curve_problem(c), &o, &obs);
+  assert_ok(cont_branch_start(br, u, dir));
+  assert_ok(cont_branch_run(br));
+  assert_int_equal(cont_branch_end(br), CONT_END_TARGET);
+  assert_close(q[0], 0.1, 1e-12);            /* the last row lies on d_n = 0.1 */
+  assert_true(cont_branch_stats_of(br).rows >= 3);
+  /* the caller's model is as it was */
+  assert_int_equal(balloon_solver_model(s)->kind, BALLOON_KIND_AUTO);
+  assert_close(balloon_solver_model(s)->dn, 0.0, 0.0);
+  /* the continued parameter cannot be set from outside; another can, in range */
+  assert_int_equal(balloon_curve_set(c, BALLOON_Q_DN, 0.5), BALLOON_EINVAL);
+  assert_int_equal(balloon_curve_set(c, BALLOON_Q_GAMMA, -1.0), BALLOON_EINVAL);
+  assert_ok(balloon_curve_set(c, BALLOON_Q_GAMMA, 40.0));
+  assert_close(balloon_curve_model(c)->gamma, 40.0, 0.0);
+  assert_close(balloon_solver_model(s)->gamma, 33.0, 0.0);
+  cont_branch_free(br);
+  balloon_curve_free(c);
+  /* Λ is no parameter when Λ = λ_e; d_n none of the planar kind */
+  assert_null(balloon_curve_create(s, BALLOON_Q_LAMBDA, BALLOON_FIX_L0, 8.0));
+  balloon_solver_model(s)->kind = BALLOON_KIND_PLANAR;
+  assert_null(balloon_curve_create(s, BALLOON_Q_DN, BALLOON_FIX_L0, 8.0));
+  balloon_solver_free(s);
+}
+
+/* one status space, one strerror; setters that validate; the version */
+static void api_statuses_and_setters(void **state)
+{
+  (void)state;
+  assert_true(BALLOON_EINVAL >= 100 && BALLOON_ETOOMANY > BALLOON_EINVAL);
+  assert_true((int)BALLOON_OK == (int)CONT_OK);
+  assert_string_equal(balloon_strerror(CONT_ENOCONV), cont_strerror(CONT_ENOCONV));
+  assert_string_equal(balloon_strerror(BALLOON_ESLACK), "the tension vanished (slack string)");
+  assert_string_equal(balloon_strerror(12345), "unknown status");
+  balloon_model m;
+  balloon_model_default(&m);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+  assert_int_equal(balloon_solver_set_tolerances(s, -1.0, 1e-10, 0.0), BALLOON_EINVAL);
+  assert_int_equal(balloon_solver_set_tolerances(s, 1e-8, NAN, 0.0), BALLOON_EINVAL);
+  assert_close(balloon_solver_rtol(s), 1e-8, 0.0);
+  assert_ok(balloon_solver_set_tolerances(s, 1e-9, 1e-11, 0.0));
+  assert_close(balloon_solver_rtol(s), 1e-9, 0.0);
+  assert_int_equal(balloon_solver_set_l0_max(s, -3.0), BALLOON_EINVAL);
+  assert_int_equal(balloon_solver_set_shooting(s, (balloon_shooting)7, 0, 0.0), BALLOON_EINVAL);
+  assert_int_equal(balloon_shooter_set_clock(balloon_solver_shooter(s), (balloon_clock)9), BALLOON_EINVAL);
+  assert_int_equal(balloon_shooter_set_integrator(balloon_solver_shooter(s), (balloon_integrator)9), BALLOON_EINVAL);
+  /* the clone has the configuration */
+  balloon_solver *c = balloon_solver_clone(s);
+  assert_close(balloon_solver_rtol(c), 1e-9, 0.0);
+  assert_close(balloon_solver_atol(c), 1e-11, 0.0);
+  assert_int_equal(balloon_shooter_clock(balloon_solver_shooter(c)), BALLOON_CLOCK_TENSION);
+  balloon_solver_free(c);
+  balloon_solver_free(s);
+  assert_string_equal(balloon_version(), BALLOON_VERSION_STRING);
+  assert_true(CONT_VERSION_NUMBER == 10000 * CONT_VERSION_MAJOR + 100 * CONT_VERSION_MINOR + CONT_VERSION_PATCH);
+  /* a failed shot names CVODES's flag */
+  balloon_shooter *sh = balloon_shooter_create(&m, BALLOON_SENS_VARIATIONAL);
+  balloon_shot_result res;
+  const balloon_shot huge = {15.0, 0.5, 0.0, 1e9};
+  (void)balloon_last_sundials_flag();
+  int st = balloon_shoot(sh, &huge, 0, &res);
+  if (st == BALLOON_EINTEGRATE) assert_true(strncmp(balloon_last_sundials_flag(), "CV_", 3) == 0);
+  balloon_shooter_free(sh);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(driver_fold_and_pitchfork),
+    cmocka_unit_test(driver_ends),
+    cmocka_unit_test(options_checked),
+    cmocka_unit_test(sparse_equals_dense),
+    cmocka_unit_test(fold_continuation),
+    cmocka_unit_test(curve_owns_model),
+    cmocka_unit_test(api_statuses_and_setters),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
