@@ -3,7 +3,7 @@
  * Debian's libsundials-nvecserial 6.4 is built without optimisation: every
  * element of every vector operation goes through the stack (see its
  * disassembly), and on the 4- to 28-component vectors of a balloon shot the vector
- * operations took 67 % of a drag trace's time (perf, 2026-12-12).  The
+ * operations took most of a trace's time (docs/continuation.md measures it).  The
  * vectors made here are the library's own serial vectors — same content,
  * N_VGetArrayPointer, clone and destroy — with the arithmetic operations
  * CVODES and KINSOL call replaced by the same loops compiled with our flags,

@@ -169,14 +169,11 @@ int balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integ
   return BALLOON_OK;
 }
 
-/* The highest Adams order worth its cost.  A step's Nordsieck update
- * costs O(q²) vector operations, most of a step on these short vectors,
- * while a higher order pays only at tight tolerances.  Measured on the
- * drag curve and the planar branch (seconds, q = 5/6/7/8): rtol 1e-6
- * 0.091/0.092/0.097/0.096 and 0.028 throughout; 1e-8: q = 6 7 % faster
- * than 8; 1e-10: 0.435/0.351/0.323/0.346 and 0.097/0.087/0.084/0.088;
- * 1e-12: 0.997/0.692/0.568/0.574 and 0.212/0.180/0.163/0.154.  CVODES's
- * default, 12, is never better than 8 here. */
+/* The highest Adams order worth its cost: round(1 − 0.6 log10 rtol) in
+ * [5, 12].  A step's Nordsieck update costs O(q²) vector operations, most
+ * of a step on these short vectors, while a higher order pays only at
+ * tight tolerances (docs/accuracy.md, "The Adams order cap", has the
+ * measurements; CVODES's default, 12, is never better than 8 here). */
 static int adams_max_order(double rtol)
 {
   long q = lround(1.0 - 0.6 * log10(rtol));
