@@ -679,105 +679,82 @@ static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind
 }
 
 /* The integration loop shared by every kind of shot. */
-static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
-               const run_opts *o, balloon_shot_result *out)
+/* A second-order shot's set-up: the directions of its parameters and the
+ * start of the columns Z_j = ∂/∂p_j (Σ v_i S_i), appended to S0 after the
+ * first-order columns prepare made (columns 0..np−1: S_pe, S_α (, S_β)
+ * (, S_q), in that order). */
+static void second_order_setup(balloon_shooter *sh, const balloon_shot *shot, const balloon_shot_second *second,
+                               double S0[][MAX_STATES])
 {
-  double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
-  if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
-    return BALLOON_EINVAL;
-  /* With drag the equations are equivariant under rotations about the
-   * axis, which fixes the eyelet: the shot of azimuth β is the one of
-   * azimuth 0 turned by β, so ∂y/∂β = e_z × y exactly, for r and T alike.
-   * An ordinary shot takes that column from the end state instead of
-   * integrating it (a quarter of the variational system). */
-  const int beta_by_symmetry = !o->seg_y0 && !o->second && !balloon_model_planar(sh->model)
-                            && (mask & BALLOON_SENS_BIT(BALLOON_D_BETA));
-  if (beta_by_symmetry) mask &= ~BALLOON_SENS_BIT(BALLOON_D_BETA);
-  if (o->seg_y0)
-    prepare_segment(sh, shot->pe, o->seg_y0, o, y0, S0);
-  else
-    prepare(sh, shot, mask, y0, S0);
-  sh->np2 = 0;
-  if (o->second) {
-    /* columns 0..np−1 are S_pe, S_α (, S_β) (, S_q) from prepare, in that
-     * order; append the Z_j */
-    const int np = sh->ns;
-    const bool planar = sh->n == 4;
-    const bool eyelet = sh->model->lambda_mode == BALLOON_LAMBDA_EYELET;
-    const int with_q = o->second->q != BALLOON_D_PE;
-    double ca = cos(shot->alpha), sa = sin(shot->alpha);
-    double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta), pe = shot->pe;
-    /* ∂²T(0)/∂p_i∂p_j, p = (p_e, α, β, q): q (h or Λ) enters y(0) at most linearly */
-    double d2[4][4][3] = {{{0, 0, 0}, {ca * cb, ca * sb, sa}, {-sa * sb, sa * cb, 0}, {0, 0, 0}},
-                          {{ca * cb, ca * sb, sa}, {-pe * sa * cb, -pe * sa * sb, pe * ca}, {-pe * ca * sb, pe * ca * cb, 0}, {0, 0, 0}},
-                          {{-sa * sb, sa * cb, 0}, {-pe * ca * sb, pe * ca * cb, 0}, {-pe * sa * cb, -pe * sa * sb, 0}, {0, 0, 0}},
-                          {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}}};
-    const int pack[4] = {0, 2, 3, 5};
-    double lp = 0.0, lpp = 0.0;
-    if (eyelet) {
-      lp = balloon_eyelet_stretch_of(sh->model->gamma, pe).dpe;
-      lpp = balloon_eyelet_stretch_second(sh->model->gamma, pe);
-    }
-    /* λ_e = L(3p_e/γ): its γ-derivatives from its p_e-derivatives */
-    const bool q_gamma = o->second->q == BALLOON_D_GAMMA;
-    const double g = sh->model->gamma, lg = -pe / g * lp, lpg = -lp / g - pe / g * lpp;
-    const double lgg = 2.0 * pe / (g * g) * lp + (pe / g) * (pe / g) * lpp;
-    const balloon_sens q = o->second->q;
-    double v_pe = 0.0, v_g = 0.0;
-    sh->pv = (balloon_param_dir){0.0, 0.0, 0.0, 0.0};
-    for (int k = 0; k < np; k++) {
-      sh->pidx[k] = planar && k >= 2 ? k + 1 : k;       /* planar has no β column */
-      if (with_q && k == np - 1) sh->pidx[k] = 3;
-      sh->vdir[k] = o->second->v[sh->pidx[k]];
-      const int is_q = sh->pidx[k] == 3;
-      balloon_param_dir *d = &sh->pdir[k];
-      /* Λ's dependence: on p_e (and γ) through λ_e, or Λ itself when q = Λ */
-      d->Lambda = sh->pidx[k] == 0 ? lp : is_q && q == BALLOON_D_LAMBDA ? 1.0 : is_q && q_gamma ? lg : 0.0;
-      d->gamma = is_q && q_gamma ? 1.0 : 0.0;
-      d->dn = is_q && q == BALLOON_D_DN ? 1.0 : 0.0;
-      d->b = is_q && q == BALLOON_D_B ? 1.0 : 0.0;
-      sh->pv.Lambda += sh->vdir[k] * d->Lambda;
-      sh->pv.gamma += sh->vdir[k] * d->gamma;
-      sh->pv.dn += sh->vdir[k] * d->dn;
-      sh->pv.b += sh->vdir[k] * d->b;
-      if (sh->pidx[k] == 0) v_pe = sh->vdir[k];
-      if (is_q && q_gamma) v_g = sh->vdir[k];
-    }
-    for (int j = 0; j < np; j++) {
-      /* μ_vj = Σ_i v_i ∂²λ_e/∂p_i∂p_j over p_e and γ */
-      sh->mu_vj[j] = sh->pidx[j] == 0 ? v_pe * lpp + v_g * lpg
-                   : sh->pidx[j] == 3 && q_gamma ? v_pe * lpg + v_g * lgg : 0.0;
-      double full[MAX_STATES] = {0};
-      for (int i = 0; i < np; i++)
-        for (int c = 0; c < 3; c++) full[3 + c] += sh->vdir[i] * d2[sh->pidx[i]][sh->pidx[j]][c];
-      for (int c = 0; c < sh->n; c++) S0[np + j][c] = planar ? full[pack[c]] : full[c];
-    }
-    sh->np2 = np;
-    sh->ns = 2 * np;
+  /* columns 0..np−1 are S_pe, S_α (, S_β) (, S_q) from prepare, in that
+   * order; append the Z_j */
+  const int np = sh->ns;
+  const bool planar = sh->n == 4;
+  const bool eyelet = sh->model->lambda_mode == BALLOON_LAMBDA_EYELET;
+  const int with_q = second->q != BALLOON_D_PE;
+  double ca = cos(shot->alpha), sa = sin(shot->alpha);
+  double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta), pe = shot->pe;
+  /* ∂²T(0)/∂p_i∂p_j, p = (p_e, α, β, q): q (h or Λ) enters y(0) at most linearly */
+  double d2[4][4][3] = {{{0, 0, 0}, {ca * cb, ca * sb, sa}, {-sa * sb, sa * cb, 0}, {0, 0, 0}},
+                        {{ca * cb, ca * sb, sa}, {-pe * sa * cb, -pe * sa * sb, pe * ca}, {-pe * ca * sb, pe * ca * cb, 0}, {0, 0, 0}},
+                        {{-sa * sb, sa * cb, 0}, {-pe * ca * sb, pe * ca * cb, 0}, {-pe * sa * cb, -pe * sa * sb, 0}, {0, 0, 0}},
+                        {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}}};
+  const int pack[4] = {0, 2, 3, 5};
+  double lp = 0.0, lpp = 0.0;
+  if (eyelet) {
+    lp = balloon_eyelet_stretch_of(sh->model->gamma, pe).dpe;
+    lpp = balloon_eyelet_stretch_second(sh->model->gamma, pe);
   }
-  /* a shot may step in the tension clock: Adams, with variational
-   * first-order sensitivities or none; segments and second-order shots
-   * step in s */
-  sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS
-             && (sh->ns == 0 || sh->method == BALLOON_SENS_VARIATIONAL) && !o->seg_y0 && !o->second;
-  sh->inv_pe = 1.0 / shot->pe;
-  sh->l1_state = sh->clocked && o->n_grid > 0 && sh->ns == 0;
-  if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
-  if (o->n_grid) {
-    sh->roots[sh->nroots++] = ROOT_SIGMA;
-    if (sh->n == 4) sh->roots[sh->nroots++] = ROOT_AXIS;
+  /* λ_e = L(3p_e/γ): its γ-derivatives from its p_e-derivatives */
+  const bool q_gamma = second->q == BALLOON_D_GAMMA;
+  const double g = sh->model->gamma, lg = -pe / g * lp, lpg = -lp / g - pe / g * lpp;
+  const double lgg = 2.0 * pe / (g * g) * lp + (pe / g) * (pe / g) * lpp;
+  const balloon_sens q = second->q;
+  double v_pe = 0.0, v_g = 0.0;
+  sh->pv = (balloon_param_dir){0.0, 0.0, 0.0, 0.0};
+  for (int k = 0; k < np; k++) {
+    sh->pidx[k] = planar && k >= 2 ? k + 1 : k;       /* planar has no β column */
+    if (with_q && k == np - 1) sh->pidx[k] = 3;
+    sh->vdir[k] = second->v[sh->pidx[k]];
+    const int is_q = sh->pidx[k] == 3;
+    balloon_param_dir *d = &sh->pdir[k];
+    /* Λ's dependence: on p_e (and γ) through λ_e, or Λ itself when q = Λ */
+    d->Lambda = sh->pidx[k] == 0 ? lp : is_q && q == BALLOON_D_LAMBDA ? 1.0 : is_q && q_gamma ? lg : 0.0;
+    d->gamma = is_q && q_gamma ? 1.0 : 0.0;
+    d->dn = is_q && q == BALLOON_D_DN ? 1.0 : 0.0;
+    d->b = is_q && q == BALLOON_D_B ? 1.0 : 0.0;
+    sh->pv.Lambda += sh->vdir[k] * d->Lambda;
+    sh->pv.gamma += sh->vdir[k] * d->gamma;
+    sh->pv.dn += sh->vdir[k] * d->dn;
+    sh->pv.b += sh->vdir[k] * d->b;
+    if (sh->pidx[k] == 0) v_pe = sh->vdir[k];
+    if (is_q && q_gamma) v_g = sh->vdir[k];
   }
-  if (sh->clocked) sh->roots[sh->nroots++] = ROOT_TARGET;
-  instance *in;
-  int st = instance_get(sh, &in);
-  if (st != BALLOON_OK) return st;
-  const double l0 = shot->l0;
-  const int quad = o->n_grid > 0;
-  st = restart(sh, in, 0.0, 0.0, y0, S0, l0, quad, 0.0);
-  if (st != BALLOON_OK) return st;
-  sh->shots++;
+  for (int j = 0; j < np; j++) {
+    /* μ_vj = Σ_i v_i ∂²λ_e/∂p_i∂p_j over p_e and γ */
+    sh->mu_vj[j] = sh->pidx[j] == 0 ? v_pe * lpp + v_g * lpg
+                 : sh->pidx[j] == 3 && q_gamma ? v_pe * lpg + v_g * lgg : 0.0;
+    double full[MAX_STATES] = {0};
+    for (int i = 0; i < np; i++)
+      for (int c = 0; c < 3; c++) full[3 + c] += sh->vdir[i] * d2[sh->pidx[i]][sh->pidx[j]][c];
+    for (int c = 0; c < sh->n; c++) S0[np + j][c] = planar ? full[pack[c]] : full[c];
+  }
+  sh->np2 = np;
+  sh->ns = 2 * np;
+}
 
+/* The CVODES core of a shot, from the restart at s = 0 to s = l0 (or the
+ * ground): steps in s or in the tension clock τ, the roots (kinks of the
+ * law: restart past them; extrema of ρ and axis crossings: samples; the
+ * clock's targets: land on them), the grid of a sampled shot.  On
+ * BALLOON_OK *s_end is where it stopped, *steps its integrator steps and
+ * *end_ds how far short of s_end a clocked shot's state lies. */
+static int integrate(balloon_shooter *sh, instance *in, double l0, const run_opts *o, double *s_end, long *steps_out,
+                     double *end_ds_out)
+{
   long steps = 0, nst;
+  const int quad = o->n_grid > 0;
+  int st;
   /* t is CVODE's variable: s itself, or τ in a clocked shot (τ ≥ s, as
    * p ≤ p_e along the string).  t_far, where CVODE is told to go, is
    * doubled until s reaches l0; a power of two, so that shots of nearly
@@ -868,82 +845,161 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   CVodeGetNumSteps(in->cv, &nst);
   steps += nst;
   sh->steps += steps;
-  if (quad && o->l1) {
-    if (in->l1) {           /* the state at the root, end_ds short of l0 */
-      balloon_local loc;
-      *o->l1 = NV_Ith_S(in->y, sh->n + 1);
-      if (balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(in->y), &loc, NULL) == BALLOON_OK)
-        *o->l1 += end_ds * loc.st.lambda;
-    } else {
-      double sq;
-      CVodeGetQuad(in->cv, &sq, in->q);
-      *o->l1 = NV_Ith_S(in->q, 0);
-    }
-  }
-  if (o->seg) {
-    balloon_segment_result *g = o->seg;
-    double S[BALLOON_NSENS][MAX_STATES];
-    current(sh, in, g->y, S);
-    balloon_local loc;
-    st = balloon_rhs_eval(&sh->rhs, g->y, &loc, g->f);
-    if (st != BALLOON_OK) return st;
-    for (int k = 0; k < sh->ns; k++) memcpy(g->S[k], S[k], sizeof(double) * sh->n);
-    g->steps = steps;
-  }
-
-  if (out) {
-    double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES], yd[MAX_STATES];
-    current(sh, in, y, S);
-    to_space(sh->n, y, out->r, out->T);
-    balloon_local loc;
-    st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
-    if (st != BALLOON_OK) return st;
-    for (int i = 0; i < 3; i++) out->slope[i] = loc.w[i];
-    if (in->clocked) {
-      /* the τ system stopped where s = l0, at τ_end(q): ∂y(l0)/∂q =
-       * S − f σ, as s(τ_end) = l0 moves τ_end by −σ/g and dy/dτ = g f */
-      const double *v = N_VGetArrayPointer(in->y);
-      for (int k = 0; k < sh->ns; k++) {
-        const double sigma = v[(sh->n + 1) * (k + 1) + sh->n];
-        for (int i = 0; i < sh->n; i++) S[k][i] -= yd[i] * sigma;
-      }
-    }
-    memset(out->dr, 0, sizeof out->dr);
-    for (int k = 0; k < (sh->np2 ? sh->np2 : sh->ns); k++) {
-      double Tdummy[3];
-      to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
-    }
-    if (beta_by_symmetry) {
-      out->dr[BALLOON_D_BETA][0] = -out->r[1];
-      out->dr[BALLOON_D_BETA][1] = out->r[0];
-      out->dr[BALLOON_D_BETA][2] = 0.0;
-    }
-    out->s_end = s;
-    out->steps = steps;
-    if (o->second) {
-      balloon_shot_second *q = o->second;
-      const int np = sh->np2;
-      double Sv[MAX_STATES] = {0}, tmp[3], d[MAX_STATES];
-      for (int i = 0; i < np; i++)
-        for (int c = 0; c < sh->n; c++) Sv[c] += sh->vdir[i] * S[i][c];
-      memset(q->z, 0, sizeof q->z);
-      memset(q->sdot, 0, sizeof q->sdot);
-      for (int j = 0; j < np; j++) {
-        to_space(sh->n, S[np + j], q->z[sh->pidx[j]], tmp);
-        balloon_rhs_direction(&sh->rhs, &loc, y, S[j], &sh->term[j], d);
-        to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
-      }
-      balloon_sens_term tv = {sh->pv.gamma, sh->pv.b, sh->pv.Lambda, sh->pv.dn}, none = {0.0, 0.0, 0.0, 0.0};
-      balloon_rhs_direction(&sh->rhs, &loc, y, Sv, &tv, d);
-      to_space(sh->n, d, q->svdot, tmp);
-      balloon_rhs_direction(&sh->rhs, &loc, y, yd, &none, d);
-      to_space(sh->n, d, q->fdot, tmp);
-      sh->np2 = 0;
-    }
-    if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
-      return BALLOON_ENOTFOUND;
-  }
+  *s_end = s;
+  *steps_out = steps;
+  *end_ds_out = end_ds;
   return BALLOON_OK;
+}
+
+/* Whether the shot steps in the tension clock (Adams, with variational
+ * first-order sensitivities or none; segments and second-order shots step
+ * in s), and the root functions it needs. */
+static void choose_clock_and_roots(balloon_shooter *sh, const balloon_shot *shot, const run_opts *o)
+{
+  sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS
+             && (sh->ns == 0 || sh->method == BALLOON_SENS_VARIATIONAL) && !o->seg_y0 && !o->second;
+  sh->inv_pe = 1.0 / shot->pe;
+  sh->l1_state = sh->clocked && o->n_grid > 0 && sh->ns == 0;
+  if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
+  if (o->n_grid) {
+    sh->roots[sh->nroots++] = ROOT_SIGMA;
+    if (sh->n == 4) sh->roots[sh->nroots++] = ROOT_AXIS;
+  }
+  if (sh->clocked) sh->roots[sh->nroots++] = ROOT_TARGET;
+}
+
+/* A sampled shot's deformed length ∫ λ ds: the clocked state's (at the
+ * root, end_ds short of l0, plus that last piece) or the quadrature's. */
+static void finish_length(balloon_shooter *sh, instance *in, double end_ds, double *l1)
+{
+  if (in->l1) {           /* the state at the root, end_ds short of l0 */
+    balloon_local loc;
+    *l1 = NV_Ith_S(in->y, sh->n + 1);
+    if (balloon_rhs_eval(&sh->rhs, N_VGetArrayPointer(in->y), &loc, NULL) == BALLOON_OK)
+      *l1 += end_ds * loc.st.lambda;
+  } else {
+    double sq;
+    CVodeGetQuad(in->cv, &sq, in->q);
+    *l1 = NV_Ith_S(in->q, 0);
+  }
+}
+
+/* A segment's outputs: its end state, y' there and its sensitivity columns. */
+static int finish_segment(balloon_shooter *sh, instance *in, long steps, balloon_segment_result *g)
+{
+  double S[BALLOON_NSENS][MAX_STATES];
+  current(sh, in, g->y, S);
+  balloon_local loc;
+  int st = balloon_rhs_eval(&sh->rhs, g->y, &loc, g->f);
+  if (st != BALLOON_OK) return st;
+  for (int k = 0; k < sh->ns; k++) memcpy(g->S[k], S[k], sizeof(double) * sh->n);
+  g->steps = steps;
+  return BALLOON_OK;
+}
+
+/* A second-order shot's outputs at the end (y, S, y' and the local state
+ * there): z_j, sdot_j, svdot and fdot (shoot.h). */
+static void finish_second(balloon_shooter *sh, const balloon_local *loc, const double *y, double S[][MAX_STATES],
+                          const double *yd, balloon_shot_second *q)
+{
+  const int np = sh->np2;
+  double Sv[MAX_STATES] = {0}, tmp[3], d[MAX_STATES];
+  for (int i = 0; i < np; i++)
+    for (int c = 0; c < sh->n; c++) Sv[c] += sh->vdir[i] * S[i][c];
+  memset(q->z, 0, sizeof q->z);
+  memset(q->sdot, 0, sizeof q->sdot);
+  for (int j = 0; j < np; j++) {
+    to_space(sh->n, S[np + j], q->z[sh->pidx[j]], tmp);
+    balloon_rhs_direction(&sh->rhs, loc, y, S[j], &sh->term[j], d);
+    to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
+  }
+  balloon_sens_term tv = {sh->pv.gamma, sh->pv.b, sh->pv.Lambda, sh->pv.dn}, none = {0.0, 0.0, 0.0, 0.0};
+  balloon_rhs_direction(&sh->rhs, loc, y, Sv, &tv, d);
+  to_space(sh->n, d, q->svdot, tmp);
+  balloon_rhs_direction(&sh->rhs, loc, y, yd, &none, d);
+  to_space(sh->n, d, q->fdot, tmp);
+  sh->np2 = 0;
+}
+
+/* A shot's outputs at its end s after steps: the end state, r'(l0), the
+ * sensitivities of r(l0) (by rotation for β with drag), and a
+ * second-order shot's; BALLOON_ENOTFOUND for a shot to the ground that
+ * stopped above it. */
+static int finish_shot(balloon_shooter *sh, instance *in, const run_opts *o, int beta_by_symmetry, double s,
+                       long steps, balloon_shot_result *out)
+{
+  double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES], yd[MAX_STATES];
+  current(sh, in, y, S);
+  to_space(sh->n, y, out->r, out->T);
+  balloon_local loc;
+  const int st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
+  if (st != BALLOON_OK) return st;
+  for (int i = 0; i < 3; i++) out->slope[i] = loc.w[i];
+  if (in->clocked) {
+    /* the τ system stopped where s = l0, at τ_end(q): ∂y(l0)/∂q =
+     * S − f σ, as s(τ_end) = l0 moves τ_end by −σ/g and dy/dτ = g f */
+    const double *v = N_VGetArrayPointer(in->y);
+    for (int k = 0; k < sh->ns; k++) {
+      const double sigma = v[(sh->n + 1) * (k + 1) + sh->n];
+      for (int i = 0; i < sh->n; i++) S[k][i] -= yd[i] * sigma;
+    }
+  }
+  memset(out->dr, 0, sizeof out->dr);
+  for (int k = 0; k < (sh->np2 ? sh->np2 : sh->ns); k++) {
+    double Tdummy[3];
+    to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
+  }
+  if (beta_by_symmetry) {
+    out->dr[BALLOON_D_BETA][0] = -out->r[1];
+    out->dr[BALLOON_D_BETA][1] = out->r[0];
+    out->dr[BALLOON_D_BETA][2] = 0.0;
+  }
+  out->s_end = s;
+  out->steps = steps;
+  if (o->second) finish_second(sh, &loc, y, S, yd, o->second);
+  if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
+    return BALLOON_ENOTFOUND;
+  return BALLOON_OK;
+}
+
+static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
+               const run_opts *o, balloon_shot_result *out)
+{
+  double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
+  if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
+    return BALLOON_EINVAL;
+  /* With drag the equations are equivariant under rotations about the
+   * axis, which fixes the eyelet: the shot of azimuth β is the one of
+   * azimuth 0 turned by β, so ∂y/∂β = e_z × y exactly, for r and T alike.
+   * An ordinary shot takes that column from the end state instead of
+   * integrating it (a quarter of the variational system). */
+  const int beta_by_symmetry = !o->seg_y0 && !o->second && !balloon_model_planar(sh->model)
+                            && (mask & BALLOON_SENS_BIT(BALLOON_D_BETA));
+  if (beta_by_symmetry) mask &= ~BALLOON_SENS_BIT(BALLOON_D_BETA);
+  if (o->seg_y0)
+    prepare_segment(sh, shot->pe, o->seg_y0, o, y0, S0);
+  else
+    prepare(sh, shot, mask, y0, S0);
+  sh->np2 = 0;
+  if (o->second) second_order_setup(sh, shot, o->second, S0);
+  choose_clock_and_roots(sh, shot, o);
+  instance *in;
+  int st = instance_get(sh, &in);
+  if (st != BALLOON_OK) return st;
+  const double l0 = shot->l0;
+  const int quad = o->n_grid > 0;
+  st = restart(sh, in, 0.0, 0.0, y0, S0, l0, quad, 0.0);
+  if (st != BALLOON_OK) return st;
+  sh->shots++;
+
+  double s = 0.0, end_ds = 0.0;
+  long steps = 0;
+  st = integrate(sh, in, l0, o, &s, &steps, &end_ds);
+  if (st != BALLOON_OK) return st;
+  if (quad && o->l1) finish_length(sh, in, end_ds, o->l1);
+  if (o->seg && (st = finish_segment(sh, in, steps, o->seg)) != BALLOON_OK) return st;
+
+  return out ? finish_shot(sh, in, o, beta_by_symmetry, s, steps, out) : BALLOON_OK;
 }
 
 int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
