@@ -82,8 +82,12 @@ void cont_klu_free(cont_klu *k)
 int cont_klu_factor(cont_klu *k, const double *values)
 {
   memcpy(k->values, values, sizeof(double) * (size_t)k->colptr[k->n]);
-  /* a fresh factorization each time: the pivots of the last one may not
-   * suit this matrix (klu_l_refactor keeps them) */
+  /* the last factorization's pivots, kept (klu_l_refactor: no search, no
+   * allocation), while they still suit the matrix: its reciprocal
+   * condition estimate above 1e-10; a fresh factorization otherwise */
+  if (k->numeric && klu_l_refactor(k->colptr, k->rowind, k->values, k->symbolic, k->numeric, &k->common)
+      && k->common.status == KLU_OK && klu_l_rcond(k->symbolic, k->numeric, &k->common) && k->common.rcond > 1e-10)
+    return 0;
   if (k->numeric) klu_l_free_numeric(&k->numeric, &k->common);
   k->numeric = klu_l_factor(k->colptr, k->rowind, k->values, k->symbolic, &k->common);
   return k->numeric && k->common.status == KLU_OK ? 0 : -1;

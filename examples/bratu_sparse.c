@@ -12,49 +12,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-enum { N = 200 };                 /* interior points; unknowns u_1..u_N, λ */
-static const double h = 1.0 / (N + 1);
-static long colptr[N + 2], rowind[4 * N - 2];
+#include "bratu_numerov.h"   /* the problem: residual, sparse Jacobian, second derivatives */
 
-/* F_i = u_{i−1} − 2u_i + u_{i+1} + (h²λ/12)(e^{u_{i−1}} + 10 e^{u_i} + e^{u_{i+1}}), u_0 = u_{N+1} = 0 */
-static int bratu_fdf(const double *x, double *F, double *J, void *params)
-{
-  (void)params;
-  const double lam = x[N], c = h * h / 12.0;
-  for (int i = 0; i < N; i++) {
-    const double um = i > 0 ? x[i - 1] : 0.0, up = i < N - 1 ? x[i + 1] : 0.0;
-    F[i] = um - 2.0 * x[i] + up + c * lam * (exp(um) + 10.0 * exp(x[i]) + exp(up));
-  }
-  if (!J) return 0;
-  long k = 0;
-  for (int j = 0; j < N; j++) {         /* column u_j: rows j−1, j, j+1 */
-    const double e = c * lam * exp(x[j]);
-    if (j > 0) J[k++] = 1.0 + e;
-    J[k++] = -2.0 + 10.0 * e;
-    if (j < N - 1) J[k++] = 1.0 + e;
-  }
-  for (int i = 0; i < N; i++) {         /* column λ: every row */
-    const double um = i > 0 ? x[i - 1] : 0.0, up = i < N - 1 ? x[i + 1] : 0.0;
-    J[k++] = c * (exp(um) + 10.0 * exp(x[i]) + exp(up));
-  }
-  return 0;
-}
-
-/* H[i + N j] = Σ_l v_l ∂²F_i/∂x_l∂x_j (dense N × (N + 1)) */
-static int bratu_fuu(const double *x, const double *v, double *H, void *params)
-{
-  (void)params;
-  const double lam = x[N], c = h * h / 12.0;
-  for (long k = 0; k < (long)N * (N + 1); k++) H[k] = 0.0;
-  for (int i = 0; i < N; i++)
-    for (int j = i - 1; j <= i + 1; j++) {
-      if (j < 0 || j >= N) continue;
-      const double w = j == i ? 10.0 : 1.0, e = c * w * exp(x[j]);
-      H[i + (long)N * j] = v[j] * lam * e + v[N] * e;
-      H[i + (long)N * N] += v[j] * e;
-    }
-  return 0;
-}
+enum { N = 200 };            /* interior points; unknowns u_1..u_N, λ */
 
 static double fold_lambda = NAN, fold_error = NAN;
 
@@ -69,17 +29,9 @@ static int on_special(void *ctx, const cont_special *sp)
 
 int main(void)
 {
-  long k = 0;
-  for (int j = 0; j < N; j++) {
-    colptr[j] = k;
-    for (int i = j - 1; i <= j + 1; i++)
-      if (i >= 0 && i < N) rowind[k++] = i;
-  }
-  colptr[N] = k;
-  for (int i = 0; i < N; i++) rowind[k++] = i;
-  colptr[N + 1] = k;
-  const cont_pattern pattern = {k, colptr, rowind};
-  cont_problem p = {.n = N + 1, .fdf = bratu_fdf, .fuu = bratu_fuu, .pattern = &pattern};
+  bratu b;
+  if (bratu_init(&b, N) != 0) return 1;
+  const cont_problem p = bratu_problem(&b, 1, 1);   /* sparse, with second derivatives */
 
   /* the branch driver: from u = 0, λ = 0 up the lower branch, through
    * the fold and on along the upper one until the middle value u(1/2)
@@ -104,10 +56,11 @@ int main(void)
   const double lambda_c = 3.513830719125161;
   printf("libcont %s: Bratu by Numerov, N = %d, %ld nonzeros of %ld: %ld rows to the %s, fold at lambda = "
          "%.15f (Newton's error estimate %.1e; exact %.15f, difference %.2e), %ld evaluations\n", CONT_VERSION, N,
-         pattern.nnz, (long)N * (N + 1), st.rows, cont_end_name(cont_branch_end(br)), fold_lambda, fold_error,
+         b.pattern.nnz, (long)N * (N + 1), st.rows, cont_end_name(cont_branch_end(br)), fold_lambda, fold_error,
          lambda_c, fold_lambda - lambda_c, st.evaluations);
   const int ok = cont_branch_end(br) == CONT_END_TARGET && fabs(fold_lambda - lambda_c) < 1e-7;
   cont_branch_free(br);
+  bratu_free(&b);
   free(u0);
   free(dir);
   return ok ? 0 : 1;
