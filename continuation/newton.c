@@ -129,7 +129,6 @@ static cont_newton *create(int n, const cont_pattern *pattern)
   N_VConst(0.0, nw->u);
   N_VConst(1.0, nw->scale);
   nw->LS = pattern ? SUNLinSol_KLU(nw->u, nw->J, nw->ctx) : SUNLinSol_Dense(nw->u, nw->J, nw->ctx);
-  if (pattern && nw->LS) SUNLinSol_KLUSetOrdering(nw->LS, 0);   /* AMD */
   nw->kin = KINCreate(nw->ctx);
   if (!nw->LS || !nw->kin) goto fail;
   if (KINInit(nw->kin, kin_f, nw->u) != KIN_SUCCESS) goto fail;
