@@ -61,8 +61,8 @@ static void bench_model(const char *name, const balloon_model *m)
     }
     balloon_shooter *sh = balloon_solver_shooter(s);
     long steps_plain, steps_sens;
-    unsigned sens = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA)
-                  | (balloon_model_planar(m) ? 0u : BALLOON_SENS_BIT(BALLOON_D_BETA));
+    unsigned sens = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA)
+                  | (balloon_model_planar(m) ? 0u : BALLOON_SENS_BIT(BALLOON_BETA));
     double plain = time_shot(sh, &sol.shot, 0, &steps_plain);
     double with = time_shot(sh, &sol.shot, sens, &steps_sens);
 

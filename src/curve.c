@@ -22,41 +22,43 @@ struct balloon_curve {
   int sampled_residuals;   /* residual-only evaluations also take the profile */
 };
 
-static const char *const param_names[] = {"", "gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
+/* the model parameters a curve continues, by name */
+static const struct { balloon_param q; const char *name; } param_names[] = {
+  {BALLOON_GAMMA, "gamma"}, {BALLOON_H, "h"}, {BALLOON_DN, "dn"}, {BALLOON_B, "b"}, {BALLOON_LAMBDA, "Lambda"},
+  {BALLOON_EYELET_RADIUS, "eyelet-radius"},
+};
 
 int balloon_param_of(const char *name)
 {
-  for (int q = 1; q < (int)(sizeof param_names / sizeof *param_names); q++)
-    if (strcmp(name, param_names[q]) == 0) return q;
-  return -1;
+  for (size_t k = 0; k < sizeof param_names / sizeof *param_names; k++)
+    if (strcmp(name, param_names[k].name) == 0) return param_names[k].q;
+  return BALLOON_NONE;
 }
 
+const char *balloon_param_name(balloon_param q)
+{
+  for (size_t k = 0; k < sizeof param_names / sizeof *param_names; k++)
+    if (param_names[k].q == q) return param_names[k].name;
+  return "";
+}
 
 double *balloon_param_slot(balloon_model *m, balloon_param q)
 {
   switch (q) {
-  case BALLOON_Q_GAMMA: return &m->gamma;
-  case BALLOON_Q_H: return &m->h;
-  case BALLOON_Q_DN: return &m->dn;
-  case BALLOON_Q_B: return &m->b;
-  case BALLOON_Q_LAMBDA: return &m->Lambda;
-  case BALLOON_Q_EYELET_RADIUS: return &m->eyelet_radius;
-  case BALLOON_Q_NONE: break;
+  case BALLOON_GAMMA: return &m->gamma;
+  case BALLOON_H: return &m->h;
+  case BALLOON_DN: return &m->dn;
+  case BALLOON_B: return &m->b;
+  case BALLOON_LAMBDA: return &m->Lambda;
+  case BALLOON_EYELET_RADIUS: return &m->eyelet_radius;
+  case BALLOON_NONE: case BALLOON_PE: case BALLOON_ALPHA: case BALLOON_BETA: break;
   }
   return NULL;
 }
 
-static int sens_of_param(balloon_param q)
-{
-  switch (q) {
-  case BALLOON_Q_GAMMA: return BALLOON_D_GAMMA;
-  case BALLOON_Q_H: return BALLOON_D_H;
-  case BALLOON_Q_DN: return BALLOON_D_DN;
-  case BALLOON_Q_B: return BALLOON_D_B;
-  case BALLOON_Q_LAMBDA: return BALLOON_D_LAMBDA;
-  default: return -1;
-  }
-}
+/* the sensitivity a shot takes for q (−1: none; the eyelet radius only
+ * moves the target) */
+static int sens_of_param(balloon_param q) { return q >= BALLOON_GAMMA && q < BALLOON_NSENS ? (int)q : -1; }
 
 void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot)
 {
@@ -97,8 +99,8 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
   unsigned mask = 0;
   int qs = sens_of_param(c->q);
   if (J) {
-    mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA);
-    if (c->at.beta >= 0) mask |= BALLOON_SENS_BIT(BALLOON_D_BETA);
+    mask = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA);
+    if (c->at.beta >= 0) mask |= BALLOON_SENS_BIT(BALLOON_BETA);
     if (qs >= 0) mask |= BALLOON_SENS_BIT(qs);
   }
   balloon_shot_result res;
@@ -141,9 +143,9 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
  * carried by the second-order shot.  (Λ = λ_e is no parameter.) */
 static bool curve_has_fuu(balloon_param q, const balloon_model *m)
 {
-  return q == BALLOON_Q_NONE || q == BALLOON_Q_EYELET_RADIUS || q == BALLOON_Q_H || q == BALLOON_Q_GAMMA
-      || q == BALLOON_Q_B || (q == BALLOON_Q_DN && !balloon_model_planar(m))
-      || (q == BALLOON_Q_LAMBDA && m->lambda_mode == BALLOON_LAMBDA_FIXED);
+  return q == BALLOON_NONE || q == BALLOON_EYELET_RADIUS || q == BALLOON_H || q == BALLOON_GAMMA
+      || q == BALLOON_B || (q == BALLOON_DN && !balloon_model_planar(m))
+      || (q == BALLOON_LAMBDA && m->lambda_mode == BALLOON_LAMBDA_FIXED);
 }
 
 /* H[:, j] = F_uu[v, e_j] from a second-order shot along v's (p_e, α, β)
@@ -166,7 +168,7 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
    * eyelet radius only moves the target, linearly: no second derivatives */
   const int qs = sens_of_param(c->q);
   if (c->at.q >= 0 && qs >= 0) {
-    q.q = (balloon_sens)qs;
+    q.q = (balloon_param)qs;
     q.v[3] = v[c->at.q];
   }
   balloon_shot_result res;
@@ -221,7 +223,8 @@ static int curve_invariant(const double *u, void *params)
 balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q, balloon_fix fix,
                                     double fixed_value)
 {
-  if ((int)q < BALLOON_Q_NONE || q > BALLOON_Q_EYELET_RADIUS || (fix != BALLOON_FIX_L0 && fix != BALLOON_FIX_PE))
+  if ((q != BALLOON_NONE && (q < BALLOON_GAMMA || q > BALLOON_EYELET_RADIUS))
+      || (fix != BALLOON_FIX_L0 && fix != BALLOON_FIX_PE))
     return NULL;
   balloon_curve *c = calloc(1, sizeof *c);
   if (!c) return NULL;
@@ -234,9 +237,9 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   balloon_model *model = balloon_solver_model(s);
   /* the kind is fixed here: continued in d_n, the drag system throughout
    * (at d_n = 0 too, where AUTO would be planar and the layout would lose β) */
-  if (q == BALLOON_Q_DN && model->kind == BALLOON_KIND_AUTO) model->kind = BALLOON_KIND_DRAG;
-  if ((q == BALLOON_Q_DN && model->kind == BALLOON_KIND_PLANAR)
-      || (q == BALLOON_Q_LAMBDA && model->lambda_mode != BALLOON_LAMBDA_FIXED)) {
+  if (q == BALLOON_DN && model->kind == BALLOON_KIND_AUTO) model->kind = BALLOON_KIND_DRAG;
+  if ((q == BALLOON_DN && model->kind == BALLOON_KIND_PLANAR)
+      || (q == BALLOON_LAMBDA && model->lambda_mode != BALLOON_LAMBDA_FIXED)) {
     balloon_curve_free(c);
     return NULL;
   }
@@ -249,13 +252,13 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   c->at.alpha = n++;
   c->at.beta = planar ? -1 : n++;
   c->at.l0 = n++;
-  c->at.q = q != BALLOON_Q_NONE ? n++ : -1;
-  c->at.held = q == BALLOON_Q_NONE ? -1 : fix == BALLOON_FIX_L0 ? c->at.l0 : c->at.pe;
+  c->at.q = q != BALLOON_NONE ? n++ : -1;
+  c->at.held = q == BALLOON_NONE ? -1 : fix == BALLOON_FIX_L0 ? c->at.l0 : c->at.pe;
   c->names[c->at.pe] = "pe";
   c->names[c->at.alpha] = "alpha";
   if (c->at.beta >= 0) c->names[c->at.beta] = "beta";
   c->names[c->at.l0] = "l0";
-  if (c->at.q >= 0) c->names[c->at.q] = param_names[q];
+  if (c->at.q >= 0) c->names[c->at.q] = balloon_param_name(q);
   c->problem.n = n;
   c->problem.names = c->names;
   c->problem.fdf = curve_fdf;
@@ -284,7 +287,7 @@ balloon_solver *balloon_curve_solver(balloon_curve *c) { return c->s; }
 
 int balloon_curve_set(balloon_curve *c, balloon_param q, double value)
 {
-  if (q == BALLOON_Q_NONE || q == c->q) return BALLOON_EINVAL;
+  if (q == BALLOON_NONE || q == c->q) return BALLOON_EINVAL;
   double *slot = balloon_param_slot(balloon_solver_model(c->s), q);
   if (!slot) return BALLOON_EINVAL;
   const double old = *slot;

@@ -76,14 +76,14 @@ int balloon_rhs_eval(balloon_rhs *rhs, const double *y, balloon_local *loc, doub
 }
 
 /* λ_q at fixed p for the parameter described by q */
-static double stretch_term(const balloon_stretch *st, const balloon_sens_term *q)
+static double stretch_term(const balloon_stretch *st, const balloon_param_dir *q)
 {
   return q->gamma * st->dgamma + q->b * st->db + q->Lambda * st->dLambda;
 }
 
 void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
                            const double *y, const double *S,
-                           const balloon_sens_term *q, double *dS)
+                           const balloon_param_dir *q, double *dS)
 {
   const double l = loc->st.lambda, lp = l / loc->p;
   const double *t = loc->t;

@@ -18,13 +18,15 @@
 #include "balloon/material.h"
 #include "balloon/model.h"
 
-/* How parameter q enters at fixed p: λ_q = gamma·∂λ/∂γ + b·∂λ/∂b + Lambda·∂λ/∂Λ,
- * plus the explicit ∂(drag)/∂d_n when dn is set.  With Λ = λ_e, Λ depends
- * on p_e and γ, which puts a Lambda coefficient on those columns. */
+/* A direction in the model's parameters (γ, b, Λ, d_n): how a sensitivity
+ * column's parameter enters at fixed p, λ_q = gamma·∂λ/∂γ + b·∂λ/∂b +
+ * Lambda·∂λ/∂Λ plus dn times the explicit ∂(drag)/∂d_n, and a second
+ * derivative's direction in them.  With Λ = λ_e, Λ depends on p_e and γ,
+ * which puts a Lambda coefficient on those columns. */
 typedef struct {
   double gamma, b, Lambda;
   double dn;             /* coefficient of the explicit ∂(drag)/∂d_n */
-} balloon_sens_term;
+} balloon_param_dir;
 
 /* Everything about one state that f and its derivatives share. */
 typedef struct {
@@ -48,11 +50,7 @@ int balloon_rhs_eval(balloon_rhs *rhs, const double *y, balloon_local *loc, doub
 /* (∂f/∂y) S + ∂f/∂q into dS, for the term describing q. */
 void balloon_rhs_direction(const balloon_rhs *rhs, const balloon_local *loc,
                            const double *y, const double *S,
-                           const balloon_sens_term *q, double *dS);
-
-/* A direction's parameter part for second derivatives: Λ (which p_e
- * moves when Λ = λ_e, or Λ itself), γ, d_n and b. */
-typedef struct { double Lambda, gamma, dn, b; } balloon_param_dir;
+                           const balloon_param_dir *q, double *dS);
 
 /* The second directional derivative D²f[(a, a_q), (b, b_q)] of f in the
  * state and in the parameters Λ, γ, d_n and b.  The law depends on p and γ

@@ -70,8 +70,8 @@ struct balloon_shooter {
   /* the shot in progress */
   balloon_rhs rhs;
   int n, ns;
-  balloon_sens q_of[BALLOON_NSENS];       /* sensitivity column → quantity */
-  balloon_sens_term term[BALLOON_NSENS];
+  balloon_param q_of[BALLOON_NSENS];       /* sensitivity column → quantity */
+  balloon_param_dir term[BALLOON_NSENS];
   root_kind roots[MAX_ROOTS];
   int nroots;
   int rhs_status;
@@ -241,7 +241,7 @@ static int f_variational(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
     for (int j = 0; j < sh->np2; j++) {
       const double *Z = y + n * (1 + sh->np2 + j);
       double *dZ = yd + n * (1 + sh->np2 + j), d2[MAX_STATES];
-      balloon_sens_term t = {0.0, 0.0, sh->mu_vj[j], 0.0};
+      balloon_param_dir t = {.Lambda = sh->mu_vj[j]};
       balloon_rhs_direction(&sh->rhs, &loc, y, Z, &t, dZ);
       balloon_rhs_second(&sh->rhs, &loc, y, Sv, sh->pv, y + n * (j + 1), sh->pdir[j], d2);
       for (int c = 0; c < n; c++) dZ[c] += d2[c];
@@ -325,7 +325,7 @@ static int jac_dense(sunrealtype s, N_Vector Y, N_Vector fy, SUNMatrix J, void *
   const int n = sh->n;
   const long len = SUNDenseMatrix_Rows(J);
   SUNMatZero(J);
-  balloon_sens_term none = {0.0, 0.0, 0.0, 0.0};
+  balloon_param_dir none = {0.0, 0.0, 0.0, 0.0};
   for (int j = 0; j < n; j++) {
     double e[MAX_STATES] = {0}, col[MAX_STATES];
     e[j] = 1.0;
@@ -505,7 +505,7 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
   const balloon_model *m = sh->model;
   const bool planar = balloon_model_planar(m);
   const bool eyelet = m->lambda_mode == BALLOON_LAMBDA_EYELET;
-  prepare_material(sh, shot->pe, (mask & BALLOON_SENS_BIT(BALLOON_D_B)) != 0);
+  prepare_material(sh, shot->pe, (mask & BALLOON_SENS_BIT(BALLOON_B)) != 0);
   balloon_eyelet_stretch es = {0};
   if (eyelet) es = balloon_eyelet_stretch_of(m->gamma, shot->pe);
   double dy0[3][6];
@@ -514,29 +514,29 @@ static void prepare(balloon_shooter *sh, const balloon_shot *shot, unsigned mask
   sh->ns = 0;
   for (int q = 0; q < BALLOON_NSENS; q++) {
     if (!(mask & BALLOON_SENS_BIT(q))) continue;
-    if (planar && q == BALLOON_D_BETA) continue;
+    if (planar && q == BALLOON_BETA) continue;
     int k = sh->ns++;
-    sh->q_of[k] = (balloon_sens)q;
-    balloon_sens_term t = {0.0, 0.0, 0.0, 0.0};
+    sh->q_of[k] = (balloon_param)q;
+    balloon_param_dir t = {0.0, 0.0, 0.0, 0.0};
     for (int i = 0; i < sh->n; i++) S0[k][i] = 0.0;
-    switch ((balloon_sens)q) {
-    case BALLOON_D_PE:
+    switch ((balloon_param)q) {
+    case BALLOON_PE:
       memcpy(S0[k], dy0[0], sizeof(double) * sh->n);
       if (eyelet) t.Lambda = es.dpe;
       break;
-    case BALLOON_D_ALPHA: memcpy(S0[k], dy0[1], sizeof(double) * sh->n); break;
-    case BALLOON_D_BETA: memcpy(S0[k], dy0[2], sizeof(double) * sh->n); break;
-    case BALLOON_D_GAMMA:
+    case BALLOON_ALPHA: memcpy(S0[k], dy0[1], sizeof(double) * sh->n); break;
+    case BALLOON_BETA: memcpy(S0[k], dy0[2], sizeof(double) * sh->n); break;
+    case BALLOON_GAMMA:
       t.gamma = 1.0;
       if (eyelet) t.Lambda = es.dgamma;
       break;
-    case BALLOON_D_H: S0[k][planar ? 1 : 2] = 1.0; break;
-    case BALLOON_D_DN: t.dn = 1.0; break;
-    case BALLOON_D_B: t.b = 1.0; break;
-    case BALLOON_D_LAMBDA:
+    case BALLOON_H: S0[k][planar ? 1 : 2] = 1.0; break;
+    case BALLOON_DN: t.dn = 1.0; break;
+    case BALLOON_B: t.b = 1.0; break;
+    case BALLOON_LAMBDA:
       if (!eyelet) t.Lambda = 1.0;   /* with Λ = λ_e, Λ is not a free parameter */
       break;
-    case BALLOON_NSENS: break;
+    case BALLOON_EYELET_RADIUS: case BALLOON_NONE: break;   /* not a shot's */
     }
     sh->term[k] = t;
   }
@@ -551,7 +551,7 @@ static void prepare_segment(balloon_shooter *sh, double pe, const double *y, con
   sh->ns = o->seg_ncols;
   for (int k = 0; k < sh->ns; k++) {
     memcpy(S0[k], o->seg_S0[k], sizeof(double) * sh->n);
-    balloon_sens_term t = {0.0, 0.0, o->seg_dLambda ? o->seg_dLambda[k] : 0.0, 0.0};
+    balloon_param_dir t = {.Lambda = o->seg_dLambda ? o->seg_dLambda[k] : 0.0};
     sh->term[k] = t;
   }
 }
@@ -691,7 +691,7 @@ static void second_order_setup(balloon_shooter *sh, const balloon_shot *shot, co
   const int np = sh->ns;
   const bool planar = sh->n == 4;
   const bool eyelet = sh->model->lambda_mode == BALLOON_LAMBDA_EYELET;
-  const int with_q = second->q != BALLOON_D_PE;
+  const int with_q = second->q != BALLOON_PE;
   double ca = cos(shot->alpha), sa = sin(shot->alpha);
   double cb = planar ? 1.0 : cos(shot->beta), sb = planar ? 0.0 : sin(shot->beta), pe = shot->pe;
   /* ∂²T(0)/∂p_i∂p_j, p = (p_e, α, β, q): q (h or Λ) enters y(0) at most linearly */
@@ -706,10 +706,10 @@ static void second_order_setup(balloon_shooter *sh, const balloon_shot *shot, co
     lpp = balloon_eyelet_stretch_second(sh->model->gamma, pe);
   }
   /* λ_e = L(3p_e/γ): its γ-derivatives from its p_e-derivatives */
-  const bool q_gamma = second->q == BALLOON_D_GAMMA;
+  const bool q_gamma = second->q == BALLOON_GAMMA;
   const double g = sh->model->gamma, lg = -pe / g * lp, lpg = -lp / g - pe / g * lpp;
   const double lgg = 2.0 * pe / (g * g) * lp + (pe / g) * (pe / g) * lpp;
-  const balloon_sens q = second->q;
+  const balloon_param q = second->q;
   double v_pe = 0.0, v_g = 0.0;
   sh->pv = (balloon_param_dir){0.0, 0.0, 0.0, 0.0};
   for (int k = 0; k < np; k++) {
@@ -719,10 +719,10 @@ static void second_order_setup(balloon_shooter *sh, const balloon_shot *shot, co
     const int is_q = sh->pidx[k] == 3;
     balloon_param_dir *d = &sh->pdir[k];
     /* Λ's dependence: on p_e (and γ) through λ_e, or Λ itself when q = Λ */
-    d->Lambda = sh->pidx[k] == 0 ? lp : is_q && q == BALLOON_D_LAMBDA ? 1.0 : is_q && q_gamma ? lg : 0.0;
+    d->Lambda = sh->pidx[k] == 0 ? lp : is_q && q == BALLOON_LAMBDA ? 1.0 : is_q && q_gamma ? lg : 0.0;
     d->gamma = is_q && q_gamma ? 1.0 : 0.0;
-    d->dn = is_q && q == BALLOON_D_DN ? 1.0 : 0.0;
-    d->b = is_q && q == BALLOON_D_B ? 1.0 : 0.0;
+    d->dn = is_q && q == BALLOON_DN ? 1.0 : 0.0;
+    d->b = is_q && q == BALLOON_B ? 1.0 : 0.0;
     sh->pv.Lambda += sh->vdir[k] * d->Lambda;
     sh->pv.gamma += sh->vdir[k] * d->gamma;
     sh->pv.dn += sh->vdir[k] * d->dn;
@@ -913,8 +913,8 @@ static void finish_second(balloon_shooter *sh, const balloon_local *loc, const d
     balloon_rhs_direction(&sh->rhs, loc, y, S[j], &sh->term[j], d);
     to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
   }
-  balloon_sens_term tv = {sh->pv.gamma, sh->pv.b, sh->pv.Lambda, sh->pv.dn}, none = {0.0, 0.0, 0.0, 0.0};
-  balloon_rhs_direction(&sh->rhs, loc, y, Sv, &tv, d);
+  const balloon_param_dir none = {0.0, 0.0, 0.0, 0.0};
+  balloon_rhs_direction(&sh->rhs, loc, y, Sv, &sh->pv, d);
   to_space(sh->n, d, q->svdot, tmp);
   balloon_rhs_direction(&sh->rhs, loc, y, yd, &none, d);
   to_space(sh->n, d, q->fdot, tmp);
@@ -950,9 +950,9 @@ static int finish_shot(balloon_shooter *sh, instance *in, const run_opts *o, int
     to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
   }
   if (beta_by_symmetry) {
-    out->dr[BALLOON_D_BETA][0] = -out->r[1];
-    out->dr[BALLOON_D_BETA][1] = out->r[0];
-    out->dr[BALLOON_D_BETA][2] = 0.0;
+    out->dr[BALLOON_BETA][0] = -out->r[1];
+    out->dr[BALLOON_BETA][1] = out->r[0];
+    out->dr[BALLOON_BETA][2] = 0.0;
   }
   out->s_end = s;
   out->steps = steps;
@@ -974,8 +974,8 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
    * An ordinary shot takes that column from the end state instead of
    * integrating it (a quarter of the variational system). */
   const int beta_by_symmetry = !o->seg_y0 && !o->second && !balloon_model_planar(sh->model)
-                            && (mask & BALLOON_SENS_BIT(BALLOON_D_BETA));
-  if (beta_by_symmetry) mask &= ~BALLOON_SENS_BIT(BALLOON_D_BETA);
+                            && (mask & BALLOON_SENS_BIT(BALLOON_BETA));
+  if (beta_by_symmetry) mask &= ~BALLOON_SENS_BIT(BALLOON_BETA);
   if (o->seg_y0)
     prepare_segment(sh, shot->pe, o->seg_y0, o, y0, S0);
   else
@@ -1013,15 +1013,15 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
                          balloon_shot_result *out)
 {
   if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
-  if (second->q != BALLOON_D_PE
-      && !(second->q == BALLOON_D_H || second->q == BALLOON_D_GAMMA || second->q == BALLOON_D_B
-           || (second->q == BALLOON_D_DN && !balloon_model_planar(sh->model))
-           || (second->q == BALLOON_D_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
+  if (second->q != BALLOON_PE
+      && !(second->q == BALLOON_H || second->q == BALLOON_GAMMA || second->q == BALLOON_B
+           || (second->q == BALLOON_DN && !balloon_model_planar(sh->model))
+           || (second->q == BALLOON_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
     return BALLOON_EINVAL;
   run_opts o = {0};
   o.second = second;
-  unsigned mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA) | BALLOON_SENS_BIT(BALLOON_D_BETA);
-  if (second->q != BALLOON_D_PE) mask |= BALLOON_SENS_BIT(second->q);
+  unsigned mask = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA) | BALLOON_SENS_BIT(BALLOON_BETA);
+  if (second->q != BALLOON_PE) mask |= BALLOON_SENS_BIT(second->q);
   int st = run(sh, shot, mask, &o, out);
   sh->np2 = 0;
   return st;

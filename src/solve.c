@@ -166,9 +166,9 @@ int balloon_residual_rows(const balloon_model *m, const balloon_shot_result *res
   for (int i = 0; i < neq; i++) {
     R[i] = res->r[eq[i]] - target[eq[i]];
     if (!J) continue;
-    J[i][U_PE] = res->dr[BALLOON_D_PE][eq[i]];
-    J[i][U_ALPHA] = res->dr[BALLOON_D_ALPHA][eq[i]];
-    J[i][U_BETA] = balloon_model_planar(m) ? 0.0 : res->dr[BALLOON_D_BETA][eq[i]];
+    J[i][U_PE] = res->dr[BALLOON_PE][eq[i]];
+    J[i][U_ALPHA] = res->dr[BALLOON_ALPHA][eq[i]];
+    J[i][U_BETA] = balloon_model_planar(m) ? 0.0 : res->dr[BALLOON_BETA][eq[i]];
     J[i][U_L0] = res->slope[eq[i]];
   }
   for (int i = neq; i < 3; i++) {
@@ -182,8 +182,8 @@ int balloon_residual_rows(const balloon_model *m, const balloon_shot_result *res
 int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4])
 {
   unsigned mask = 0;
-  if (J) mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA)
-              | BALLOON_SENS_BIT(BALLOON_D_BETA);
+  if (J) mask = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA)
+              | BALLOON_SENS_BIT(BALLOON_BETA);
   balloon_shot_result res;
   int st = balloon_shoot(s->sh, shot, mask, &res);
   if (st != BALLOON_OK) return st;
@@ -193,8 +193,8 @@ int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], d
 
 /* ---- the reduced square system ------------------------------------------ */
 
-static const balloon_sens sens_of_unknown[NU] = {BALLOON_D_PE, BALLOON_D_ALPHA, BALLOON_D_BETA,
-                                                 BALLOON_NSENS};
+static const balloon_param sens_of_unknown[NU] = {BALLOON_PE, BALLOON_ALPHA, BALLOON_BETA,
+                                                 BALLOON_NONE};   /* l0: r'(l0), no sensitivity */
 
 static int reduced_fdf(const double *u, double *F, double *J, void *params)
 {

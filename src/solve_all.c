@@ -94,7 +94,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   balloon_model *m = balloon_solver_model(s);
   enum { MAXSEED = 64 };
   balloon_solution seeds[MAXSEED];
-  balloon_curve *curve = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
+  balloon_curve *curve = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
   if (!curve) return BALLOON_ENOMEM;
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   /* seeds: the balloons at the tensions of stretch 1.5 and 2 (every

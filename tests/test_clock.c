@@ -274,8 +274,8 @@ static void sensitivities(void **state)
   ms[1].Lambda = 2.0;
   ms[1].dn = 1.0;
   const balloon_shot shots[2] = {big, {25.0, 0.5, 0.2, 7.0}};
-  const unsigned mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA)
-                      | BALLOON_SENS_BIT(BALLOON_D_GAMMA);
+  const unsigned mask = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA)
+                      | BALLOON_SENS_BIT(BALLOON_GAMMA);
   for (int k = 0; k < 2; k++) {
     balloon_shooter *sh = balloon_shooter_create(&ms[k], BALLOON_SENS_VARIATIONAL);
     balloon_shooter_set_tolerances(sh, 1e-11, 1e-13);
@@ -284,7 +284,7 @@ static void sensitivities(void **state)
       balloon_shooter_set_clock(sh, c ? BALLOON_CLOCK_TENSION : BALLOON_CLOCK_ARCLENGTH);
       assert_ok(balloon_shoot(sh, &shots[k], mask, &r[c]));
     }
-    const balloon_sens qs[3] = {BALLOON_D_PE, BALLOON_D_ALPHA, BALLOON_D_GAMMA};
+    const balloon_param qs[3] = {BALLOON_PE, BALLOON_ALPHA, BALLOON_GAMMA};
     for (int q = 0; q < 3; q++)
       for (int j = 0; j < 3; j++) {
         const double scale = 1.0 + fabs(r[0].dr[qs[q]][j]);

@@ -42,13 +42,13 @@ static balloon_solver *solver_of(const scene *sc, double rtol)
 static void second_derivatives(void **state)
 {
   (void)state;
-  const balloon_param qs[] = {BALLOON_Q_NONE, BALLOON_Q_H, BALLOON_Q_EYELET_RADIUS, BALLOON_Q_LAMBDA,
-                              BALLOON_Q_GAMMA, BALLOON_Q_DN, BALLOON_Q_B};
+  const balloon_param qs[] = {BALLOON_NONE, BALLOON_H, BALLOON_EYELET_RADIUS, BALLOON_LAMBDA,
+                              BALLOON_GAMMA, BALLOON_DN, BALLOON_B};
   for (size_t c = 0; c < sizeof scenes / sizeof *scenes; c++)
   for (size_t iq = 0; iq < sizeof qs / sizeof *qs; iq++) {
-    if (qs[iq] == BALLOON_Q_LAMBDA && !(scenes[c].Lambda > 0)) continue;
-    if (qs[iq] == BALLOON_Q_DN && !(scenes[c].dn > 0)) continue;
-    if (qs[iq] == BALLOON_Q_B && !(scenes[c].b > 0)) continue;     /* b ≥ 0: no central difference at 0 */
+    if (qs[iq] == BALLOON_LAMBDA && !(scenes[c].Lambda > 0)) continue;
+    if (qs[iq] == BALLOON_DN && !(scenes[c].dn > 0)) continue;
+    if (qs[iq] == BALLOON_B && !(scenes[c].b > 0)) continue;     /* b ≥ 0: no central difference at 0 */
     balloon_solver *s = solver_of(&scenes[c], 1e-12);
     balloon_curve *cv = balloon_curve_create(s, qs[iq], BALLOON_FIX_L0, 8.0);
     const cont_problem *p = balloon_curve_problem(cv);
@@ -94,7 +94,7 @@ static void folds_by_newton(void **state)
     balloon_model *m = balloon_solver_model(s);
     balloon_solution sol;
     assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(m, scenes[c].delta0), &sol));
-    balloon_curve *cv = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
+    balloon_curve *cv = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
     const balloon_curve_layout at = balloon_curve_layout_of(cv);
     cont_tracer_opts o = cont_tracer_defaults();
     o.ftol = 1e-10;

@@ -44,7 +44,7 @@ static void rhs_directional(void **state)
         S[dir] = 1.0;
         balloon_local loc;
         assert_ok(balloon_rhs_eval(&rhs, y, &loc, NULL));
-        balloon_sens_term none = {0, 0, 0, 0};
+        balloon_param_dir none = {0, 0, 0, 0};
         balloon_rhs_direction(&rhs, &loc, y, S, &none, dS);
         double e = 1e-6;
         memcpy(yp, y, sizeof yp); memcpy(ym, y, sizeof ym);
@@ -88,8 +88,8 @@ static void rhs_second(void **state)
       balloon_local loc;
       assert_ok(balloon_rhs_eval(&rhs, y, &loc, NULL));
       double d2[6];
-      balloon_rhs_second(&rhs, &loc, y, a, (balloon_param_dir){am, ag, adn, ab}, b,
-                         (balloon_param_dir){bm, bg, bdn, bb}, d2);
+      balloon_rhs_second(&rhs, &loc, y, a, (balloon_param_dir){.gamma = ag, .b = ab, .Lambda = am, .dn = adn}, b,
+                         (balloon_param_dir){.gamma = bg, .b = bb, .Lambda = bm, .dn = bdn}, d2);
       double e = 1e-6, fp[6], fm[6];
       for (int sgn = -1; sgn <= 1; sgn += 2) {
         double yy[6];
@@ -100,7 +100,7 @@ static void rhs_second(void **state)
         balloon_material_init(&r2.mat, m.gamma + sgn * e * bg, m.b + sgn * e * bb, mat.Lambda + sgn * e * bm);
         balloon_local l2;
         assert_ok(balloon_rhs_eval(&r2, yy, &l2, NULL));
-        balloon_sens_term term = {ag, ab, am, adn};
+        balloon_param_dir term = {.gamma = ag, .b = ab, .Lambda = am, .dn = adn};
         balloon_rhs_direction(&r2, &l2, yy, a, &term, sgn < 0 ? fm : fp);
       }
       for (int i = 0; i < n; i++)
@@ -124,14 +124,14 @@ static void end_of(balloon_shooter *sh, const balloon_shot *shot, double r[3])
 static void perturb(balloon_model *m, balloon_shot *s, int q, double e)
 {
   switch (q) {
-  case BALLOON_D_PE: s->pe += e; break;
-  case BALLOON_D_ALPHA: s->alpha += e; break;
-  case BALLOON_D_BETA: s->beta += e; break;
-  case BALLOON_D_GAMMA: m->gamma += e; break;
-  case BALLOON_D_H: m->h += e; break;
-  case BALLOON_D_DN: m->dn += e; break;
-  case BALLOON_D_B: m->b += e; break;
-  case BALLOON_D_LAMBDA: m->Lambda += e; break;
+  case BALLOON_PE: s->pe += e; break;
+  case BALLOON_ALPHA: s->alpha += e; break;
+  case BALLOON_BETA: s->beta += e; break;
+  case BALLOON_GAMMA: m->gamma += e; break;
+  case BALLOON_H: m->h += e; break;
+  case BALLOON_DN: m->dn += e; break;
+  case BALLOON_B: m->b += e; break;
+  case BALLOON_LAMBDA: m->Lambda += e; break;
   default: s->l0 += e; break;       /* BALLOON_NSENS stands for l0 */
   }
 }
@@ -147,14 +147,14 @@ static void check_shot(const scene *sc, balloon_sens_method method)
   if (st != BALLOON_OK) fail_msg("%s: shot failed: %s", sc->name, balloon_strerror(st));
 
   for (int q = 0; q <= BALLOON_NSENS; q++) {
-    if (q == BALLOON_D_BETA && balloon_model_planar(&m)) continue;
-    if (q == BALLOON_D_DN && balloon_model_planar(&m)) continue;
-    if (q == BALLOON_D_LAMBDA && m.lambda_mode == BALLOON_LAMBDA_EYELET) continue;
-    double e = 1e-4 * (q == BALLOON_D_PE ? shot.pe : q == BALLOON_D_GAMMA ? m.gamma : 1.0);
+    if (q == BALLOON_BETA && balloon_model_planar(&m)) continue;
+    if (q == BALLOON_DN && balloon_model_planar(&m)) continue;
+    if (q == BALLOON_LAMBDA && m.lambda_mode == BALLOON_LAMBDA_EYELET) continue;
+    double e = 1e-4 * (q == BALLOON_PE ? shot.pe : q == BALLOON_GAMMA ? m.gamma : 1.0);
     double rp[3], rm[3], fd[3], r0[3];
     /* ∂/∂b at b = 0 is one-sided (b cannot be negative): second order
      * forward difference from r(0), r(e), r(2e) */
-    const int one_sided = q == BALLOON_D_B && m.b == 0.0;
+    const int one_sided = q == BALLOON_B && m.b == 0.0;
     balloon_model mp = m, mm = m;
     balloon_shot sp = shot, sm = shot;
     perturb(&mp, &sp, q, e);
@@ -205,14 +205,14 @@ static void methods_agree(void **state)
     balloon_shooter_set_tolerances(a, 1e-11, 1e-13);
     balloon_shooter_set_tolerances(b, 1e-11, 1e-13);
     balloon_shot_result ra, rb;
-    unsigned mask = BALLOON_SENS_BIT(BALLOON_D_PE) | BALLOON_SENS_BIT(BALLOON_D_ALPHA)
-                  | BALLOON_SENS_BIT(BALLOON_D_GAMMA);
+    unsigned mask = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA)
+                  | BALLOON_SENS_BIT(BALLOON_GAMMA);
     assert_ok(balloon_shoot(a, &scenes[c].shot, mask, &ra));
     assert_ok(balloon_shoot(b, &scenes[c].shot, mask, &rb));
     for (int i = 0; i < 3; i++) {
       assert_close(ra.r[i], rb.r[i], 1e-8);
-      assert_close(ra.dr[BALLOON_D_ALPHA][i], rb.dr[BALLOON_D_ALPHA][i], 1e-7);
-      assert_close(ra.dr[BALLOON_D_GAMMA][i], rb.dr[BALLOON_D_GAMMA][i], 1e-7);
+      assert_close(ra.dr[BALLOON_ALPHA][i], rb.dr[BALLOON_ALPHA][i], 1e-7);
+      assert_close(ra.dr[BALLOON_GAMMA][i], rb.dr[BALLOON_GAMMA][i], 1e-7);
     }
     balloon_shooter_free(a);
     balloon_shooter_free(b);

@@ -403,7 +403,7 @@ static void curve_owns_model(void **state)
   balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
   balloon_solution sol;
   assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(&m, 0.0), &sol));
-  balloon_curve *c = balloon_curve_create(s, BALLOON_Q_DN, BALLOON_FIX_L0, sol.shot.l0);
+  balloon_curve *c = balloon_curve_create(s, BALLOON_DN, BALLOON_FIX_L0, sol.shot.l0);
   assert_non_null(c);
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   assert_true(at.beta >= 0 && at.q >= 0);
@@ -430,17 +430,17 @@ static void curve_owns_model(void **state)
   assert_int_equal(balloon_solver_model(s)->kind, BALLOON_KIND_AUTO);
   assert_close(balloon_solver_model(s)->dn, 0.0, 0.0);
   /* the continued parameter cannot be set from outside; another can, in range */
-  assert_int_equal(balloon_curve_set(c, BALLOON_Q_DN, 0.5), BALLOON_EINVAL);
-  assert_int_equal(balloon_curve_set(c, BALLOON_Q_GAMMA, -1.0), BALLOON_EINVAL);
-  assert_ok(balloon_curve_set(c, BALLOON_Q_GAMMA, 40.0));
+  assert_int_equal(balloon_curve_set(c, BALLOON_DN, 0.5), BALLOON_EINVAL);
+  assert_int_equal(balloon_curve_set(c, BALLOON_GAMMA, -1.0), BALLOON_EINVAL);
+  assert_ok(balloon_curve_set(c, BALLOON_GAMMA, 40.0));
   assert_close(balloon_curve_model(c)->gamma, 40.0, 0.0);
   assert_close(balloon_solver_model(s)->gamma, 33.0, 0.0);
   cont_branch_free(br);
   balloon_curve_free(c);
   /* Λ is no parameter when Λ = λ_e; d_n none of the planar kind */
-  assert_null(balloon_curve_create(s, BALLOON_Q_LAMBDA, BALLOON_FIX_L0, 8.0));
+  assert_null(balloon_curve_create(s, BALLOON_LAMBDA, BALLOON_FIX_L0, 8.0));
   balloon_solver_model(s)->kind = BALLOON_KIND_PLANAR;
-  assert_null(balloon_curve_create(s, BALLOON_Q_DN, BALLOON_FIX_L0, 8.0));
+  assert_null(balloon_curve_create(s, BALLOON_DN, BALLOON_FIX_L0, 8.0));
   balloon_solver_free(s);
 }
 

@@ -28,16 +28,17 @@ extern "C" {
 /* The most unknowns a balloon curve has: p_e, α, β, l0, q. */
 enum { BALLOON_CURVE_MAX_N = 5 };
 
-typedef enum {
-  BALLOON_Q_NONE,           /* the p_e–Δ0 curve itself */
-  BALLOON_Q_GAMMA, BALLOON_Q_H, BALLOON_Q_DN, BALLOON_Q_B, BALLOON_Q_LAMBDA,
-  BALLOON_Q_EYELET_RADIUS
-} balloon_param;
+/* The continued parameter q is one of balloon_param's model parameters
+ * (BALLOON_GAMMA, _H, _DN, _B, _LAMBDA, _EYELET_RADIUS; shoot.h), or
+ * BALLOON_NONE for the p_e–Δ0 curve itself. */
 
-/* "gamma", "h", "dn", "b", "Lambda", "eyelet-radius" → the enum; −1 if none */
+/* "gamma", "h", "dn", "b", "Lambda", "eyelet-radius" → the parameter;
+ * BALLOON_NONE for any other name.  balloon_param_name is the inverse
+ * ("" for the others). */
 int balloon_param_of(const char *name);
+const char *balloon_param_name(balloon_param q);
 
-/* Where q lives in the model (NULL for BALLOON_Q_NONE). */
+/* Where q lives in the model (NULL for BALLOON_NONE and the shot's p_e, α, β). */
 double *balloon_param_slot(balloon_model *m, balloon_param q);
 
 typedef struct balloon_curve balloon_curve;

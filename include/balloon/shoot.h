@@ -25,12 +25,21 @@ typedef struct {
   double l0;     /* undeformed length: the shot ends at s = l0 */
 } balloon_shot;
 
-/* Quantities a shot can be differentiated by. */
+/* The quantities a balloon depends on, in one enumeration: the shot's
+ * launch (p_e, α, β), the model's parameters a shot can be differentiated
+ * by (γ, h, d_n, b, Λ), and the eyelet radius, which moves only the
+ * shooting target.  Shots take sensitivities by the first BALLOON_NSENS
+ * (BALLOON_SENS_BIT); a curve continues a model parameter, BALLOON_GAMMA
+ * to BALLOON_EYELET_RADIUS, or none (BALLOON_NONE). */
 typedef enum {
-  BALLOON_D_PE, BALLOON_D_ALPHA, BALLOON_D_BETA, BALLOON_D_GAMMA,
-  BALLOON_D_H, BALLOON_D_DN, BALLOON_D_B, BALLOON_D_LAMBDA,
-  BALLOON_NSENS
-} balloon_sens;
+  BALLOON_NONE = -1,
+  BALLOON_PE, BALLOON_ALPHA, BALLOON_BETA,
+  BALLOON_GAMMA, BALLOON_H, BALLOON_DN, BALLOON_B, BALLOON_LAMBDA,
+  BALLOON_EYELET_RADIUS
+} balloon_param;
+
+/* the quantities a shot differentiates by: BALLOON_PE … BALLOON_LAMBDA */
+#define BALLOON_NSENS ((int)BALLOON_EYELET_RADIUS)
 
 #define BALLOON_SENS_BIT(q) (1u << (q))
 
@@ -106,12 +115,12 @@ int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned sens_m
  * sensitivities, z[j] = ∂/∂p_j (Σ_i v_i ∂r(l0)/∂p_i) and the s-derivatives
  * at l0 that second derivatives in l0 need: sdot[j] = d/ds ∂r/∂p_j,
  * svdot = d/ds Σ v_i ∂r/∂p_i, fdot = r''.  p = (p_e, α, β, q), q a model
- * parameter the shot is also differentiated by: BALLOON_D_H, BALLOON_D_GAMMA,
- * BALLOON_D_DN (with drag), BALLOON_D_B, or BALLOON_D_LAMBDA when Λ is a number; BALLOON_D_PE (the zero value)
+ * parameter the shot is also differentiated by: BALLOON_H, BALLOON_GAMMA,
+ * BALLOON_DN (with drag), BALLOON_B, or BALLOON_LAMBDA when Λ is a number; BALLOON_PE (the zero value)
  * means none.  For locating folds by Newton.  Variational method only. */
 typedef struct {
   double v[4];
-  balloon_sens q;
+  balloon_param q;
   double z[4][3], sdot[4][3], svdot[3], fdot[3];
 } balloon_shot_second;
 int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_shot_second *second,

@@ -165,7 +165,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--from and --to are required and must differ");
     return -1;
   }
-  if (rq->q == BALLOON_Q_LAMBDA && rq->c.model.lambda_mode != BALLOON_LAMBDA_FIXED) {
+  if (rq->q == BALLOON_LAMBDA && rq->c.model.lambda_mode != BALLOON_LAMBDA_FIXED) {
     cli_error(CMD, "--param Lambda: give a numeric --Lambda (with Λ = λ_e, Λ is not free)");
     return -1;
   }
@@ -179,7 +179,7 @@ static int parse(int argc, char **argv, request *rq)
   }
   rq->has_start_shot = have_special;
   rq->start_shot = special_shot;
-  if (rq->q == BALLOON_Q_DN) rq->c.model.kind = BALLOON_KIND_DRAG;
+  if (rq->q == BALLOON_DN) rq->c.model.kind = BALLOON_KIND_DRAG;
   if (cli_common_param_range(CMD, rq->param_name, rq->from, rq->to, &rq->c) != 0) return -1;
   return cli_common_finish(CMD, &rq->c);
 }
@@ -462,7 +462,7 @@ static int run(int argc, char **argv)
   const double t0 = cli_now();
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
-  balloon_curve *curve = balloon_curve_create(s, BALLOON_Q_NONE, BALLOON_FIX_L0, 0.0);
+  balloon_curve *curve = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
   cont_located fold = {0};
   cont_tracer *tr = NULL;
   int rc = EXIT_NOSOLVE;

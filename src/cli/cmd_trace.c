@@ -212,11 +212,11 @@ static int parse(int argc, char **argv, request *rq)
       cli_error(CMD, "--param %s: hold exactly one of --delta0, --l0, --pe fixed", rq->param_name);
       return -1;
     }
-    if (rq->q == BALLOON_Q_LAMBDA && rq->c.model.lambda_mode != BALLOON_LAMBDA_FIXED) {
+    if (rq->q == BALLOON_LAMBDA && rq->c.model.lambda_mode != BALLOON_LAMBDA_FIXED) {
       cli_error(CMD, "--param Lambda: give a numeric --Lambda (with Λ = λ_e, Λ is not free)");
       return -1;
     }
-    if (rq->q == BALLOON_Q_DN) {
+    if (rq->q == BALLOON_DN) {
       if (rq->c.model.kind == BALLOON_KIND_PLANAR) {
         cli_error(CMD, "--param dn: the planar model has no drag");
         return -1;
@@ -394,8 +394,8 @@ typedef enum { END_TARGET, END_POINTS, END_RUNAWAY, END_STUCK, END_LEFT, END_EDG
 static double domain_edge(balloon_param q)
 {
   switch (q) {
-  case BALLOON_Q_DN: case BALLOON_Q_B: case BALLOON_Q_EYELET_RADIUS: return 0.0;
-  case BALLOON_Q_LAMBDA: return 1.0;
+  case BALLOON_DN: case BALLOON_B: case BALLOON_EYELET_RADIUS: return 0.0;
+  case BALLOON_LAMBDA: return 1.0;
   default: return NAN;
   }
 }
@@ -474,7 +474,7 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   fputc('\n', fp);
   for (size_t i = 0; i < log->n; i++) {
     const row *r = &log->rows[i];
-    double l0 = r->u[at.l0], h = at.q >= 0 && rq->q == BALLOON_Q_H ? r->u[at.q] : rq->c.model.h;
+    double l0 = r->u[at.l0], h = at.q >= 0 && rq->q == BALLOON_H ? r->u[at.q] : rq->c.model.h;
     fprintf(fp, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d", r->branch,
             (l0 - h) / l0, r->u[at.pe], r->prof.lambda_e, l0, r->prof.l1, r->u[at.alpha],
             at.beta >= 0 ? r->u[at.beta] : 0.0, r->prof.r_max, r->prof.lambda_max,
@@ -564,7 +564,7 @@ static int trace_once(request rq, int *path_lost)
   }
 
   balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
-  const balloon_param q = rq.kind == P_MODEL ? rq.q : BALLOON_Q_NONE;
+  const balloon_param q = rq.kind == P_MODEL ? rq.q : BALLOON_NONE;
   const double fixed_value = rq.t.has_pe ? rq.t.pe : rq.t.l0;
   /* the path's curve at --path-rtol; the fine side's at --rtol (the same
    * curve when the path is the rows), and the pool that refines the rows */
