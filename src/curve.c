@@ -246,12 +246,12 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   c->q = q;
   c->fix = fix;
   c->fixed_value = fixed_value;
-  const bool planar = balloon_model_planar(model);
-  int n = 0;
-  c->at.pe = n++;
-  c->at.alpha = n++;
-  c->at.beta = planar ? -1 : n++;
-  c->at.l0 = n++;
+  /* the launch unknowns as every solver lays them out, then q */
+  int unknowns[4];
+  int n = balloon_launch_unknowns(model, BALLOON_HOLD_NONE, unknowns);
+  int *slot[4] = {&c->at.pe, &c->at.alpha, &c->at.beta, &c->at.l0};
+  c->at.beta = -1;
+  for (int j = 0; j < n; j++) *slot[unknowns[j]] = j;
   c->at.q = q != BALLOON_NONE ? n++ : -1;
   c->at.held = q == BALLOON_NONE ? -1 : fix == BALLOON_FIX_L0 ? c->at.l0 : c->at.pe;
   c->names[c->at.pe] = "pe";
@@ -266,7 +266,7 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
    * axis (x = x' = 0 makes x ≡ 0), i.e. at branch points.  With drag the
    * count (near-approaches to the axis) changes continuously along a
    * branch, and guarding it only made the tracer refuse good steps */
-  c->problem.invariant = planar ? curve_invariant : NULL;
+  c->problem.invariant = c->at.beta < 0 ? curve_invariant : NULL;
   c->problem.scale = NULL;
   c->problem.residual_scale = curve_residual_scale;
   /* second derivatives, for folds by Newton (variational sensitivities only) */

@@ -35,7 +35,7 @@ typedef struct {
   balloon_shooter *sh;
   int n, neq, M;            /* states, boundary rows, segments */
   int nact;                 /* launch unknowns */
-  int active[3];            /* which of BALLOON_U_* they are */
+  int active[4];            /* which of BALLOON_U_* they are */
   balloon_shot fixed;       /* the launch values that are not unknowns */
   int eyelet;               /* Λ = λ_e: p_e enters every segment */
   balloon_segment_result *seg;
@@ -214,10 +214,7 @@ balloon_multishoot *balloon_multishoot_create(balloon_shooter *sh, const balloon
   ms->eyelet = m->lambda_mode == BALLOON_LAMBDA_EYELET;
   ms->fixed = *fixed;
   if (balloon_model_planar(m)) ms->fixed.beta = 0.0;
-  if (fix != BALLOON_FIX_PE) ms->active[ms->nact++] = BALLOON_U_PE;
-  ms->active[ms->nact++] = BALLOON_U_ALPHA;
-  if (!balloon_model_planar(m)) ms->active[ms->nact++] = BALLOON_U_BETA;
-  if (fix != BALLOON_FIX_L0) ms->active[ms->nact++] = BALLOON_U_L0;
+  ms->nact = balloon_launch_unknowns(m, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, ms->active);
   const int N = size_of(ms);
   ms->seg = calloc((size_t)segments, sizeof *ms->seg);
   h->colptr = calloc((size_t)N + 1, sizeof(long));

@@ -30,7 +30,7 @@ struct balloon_solver {
 
   /* the reduced system being solved */
   double full[NU];
-  int active[3], nact;
+  int active[4], nact;
   int neq;
   int status;                    /* why the last residual evaluation failed */
 };
@@ -148,6 +148,16 @@ static balloon_shot shot_of(const balloon_solver *s, const double *full)
   return shot;
 }
 
+int balloon_launch_unknowns(const balloon_model *m, balloon_hold hold, int unknowns[4])
+{
+  int n = 0;
+  if (hold != BALLOON_HOLD_PE) unknowns[n++] = BALLOON_U_PE;
+  unknowns[n++] = BALLOON_U_ALPHA;
+  if (!balloon_model_planar(m)) unknowns[n++] = BALLOON_U_BETA;
+  if (hold != BALLOON_HOLD_L0) unknowns[n++] = BALLOON_U_L0;
+  return n;
+}
+
 int balloon_residual_components(const balloon_model *m, int eq[3])
 {
   int n = 0;
@@ -232,11 +242,7 @@ static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot
   s->full[U_ALPHA] = shot->alpha;
   s->full[U_BETA] = planar ? 0.0 : shot->beta;
   s->full[U_L0] = shot->l0;
-  s->nact = 0;
-  if (fix != BALLOON_FIX_PE) s->active[s->nact++] = U_PE;
-  s->active[s->nact++] = U_ALPHA;
-  if (!planar) s->active[s->nact++] = U_BETA;
-  if (fix != BALLOON_FIX_L0) s->active[s->nact++] = U_L0;
+  s->nact = balloon_launch_unknowns(&s->model, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, s->active);
   int eq[3];
   s->neq = balloon_residual_components(&s->model, eq);
 }

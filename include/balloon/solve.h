@@ -154,6 +154,13 @@ int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int m
 /* Where p_e, α, β, l0 stand in the columns of a residual's Jacobian. */
 enum { BALLOON_U_PE, BALLOON_U_ALPHA, BALLOON_U_BETA, BALLOON_U_L0 };
 
+/* The launch unknowns of the shooting residual, in the one order every
+ * solver lays them out in (Newton, multiple shooting, the curves):
+ * p_e (unless held), α, β (with drag only), l0 (unless held), as
+ * BALLOON_U_* into unknowns.  Returns their number. */
+typedef enum { BALLOON_HOLD_NONE, BALLOON_HOLD_L0, BALLOON_HOLD_PE } balloon_hold;
+int balloon_launch_unknowns(const balloon_model *m, balloon_hold hold, int unknowns[4]);
+
 /* Which components of r(l0) the residual holds: x, z planar; x, y, z with
  * drag.  Returns their number. */
 int balloon_residual_components(const balloon_model *m, int eq[3]);
