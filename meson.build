@@ -43,7 +43,8 @@ cont_dep = declare_dependency(link_with: libcont, include_directories: cont_inc,
 inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c', 'src/curve_pool.c')
+  'src/shoot_core.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
+  'src/curve_pool.c')
 
 libballoon = library('balloon', balloon_src,
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],

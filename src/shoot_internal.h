@@ -1,0 +1,120 @@
+/* shoot_internal.h — what shoot.c (the kinds of shot) and shoot_core.c
+ * (the CVODES core) share: the shooter's state, a CVODES instance, the
+ * options of one run, and the core's entry points.  Private to
+ * libballoon. */
+#ifndef BALLOON_SHOOT_INTERNAL_H
+#define BALLOON_SHOOT_INTERNAL_H
+
+#include <stdbool.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "balloon/shoot.h"
+#include "rhs.h"
+
+enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 2 * (BALLOON_NSENS + 1),
+       NINST = CLOCKED_L1 + 1 };
+
+typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS, ROOT_TARGET } root_kind;
+
+typedef struct {
+  void *cv;
+  int n, ns;               /* states and sensitivities it was built for */
+  int clocked;             /* steps in τ, with s as state n */
+  int l1;                  /* clocked, no sensitivities, l1 = ∫ λ ds as state n + 1 */
+  N_Vector y;
+  N_Vector *yS;            /* cvodes method only */
+  SUNNonlinearSolver nls, nlsS;
+  SUNMatrix A;             /* BDF only: Newton's matrix and its solver */
+  SUNLinearSolver LS;
+  int nroots;
+  N_Vector q;              /* quadrature l1 = ∫ λ ds, sampled shots only */
+  int quad_on;
+} instance;
+
+struct balloon_shooter {
+  SUNContext ctx;
+  const balloon_model *model;
+  balloon_sens_method method;
+  balloon_integrator integrator;
+  double rtol, atol;
+  instance inst[NINST];     /* by sensitivity count, the clocked ones from CLOCKED on, and
+                               CLOCKED_L1: clocked with l1 as a state */
+  balloon_clock clock;
+
+  /* the shot in progress */
+  balloon_rhs rhs;
+  int n, ns;
+  balloon_param q_of[BALLOON_NSENS];       /* sensitivity column → quantity */
+  balloon_param_dir term[BALLOON_NSENS];
+  root_kind roots[MAX_ROOTS];
+  int nroots;
+  int rhs_status;
+  int clocked;                            /* this shot steps in τ */
+  int l1_state;                           /* ... and carries l1 as state n + 1 */
+  double inv_pe;                          /* 1/p_e: ds/dτ = p/p_e */
+  double s_target;                        /* ROOT_TARGET: the next s to stop at */
+  double cache_y[MAX_STATES];             /* cvodes method: f and fS share loc */
+  balloon_local cache_loc;
+  int cache_valid;
+
+  /* second-order shots: the first np columns are S_i (i over p_e, α, β),
+   * the next np the Z_j = ∂S_v/∂p_j along S_v = Σ v_i S_i */
+  int np2;                                /* np, or 0 for an ordinary shot */
+  double vdir[4];                         /* v over the first-order columns */
+  /* each column's parameter part (Λ's dependence on p_e, or on q; γ, d_n,
+   * b when q is one of them), v's combination of them, and μ_vj =
+   * ∂(v's Λ part)/∂p_j */
+  balloon_param_dir pdir[4], pv;
+  double mu_vj[4];
+  int pidx[4];                            /* column → index in (p_e, α, β, q) */
+
+  long shots, steps;
+};
+
+typedef struct {
+  int n_grid;              /* sampled mode: grid points, else 0 */
+  balloon_sample_fn fn;
+  void *ctx;
+  int stop_at_ground;
+  double *l1;              /* sampled mode: deformed length ∫ λ ds */
+  balloon_shot_second *second;   /* second-order shot: v and its outputs */
+  const double *seg_y0;          /* a segment: its start state (shot->l0 is its length) */
+  int seg_ncols;                 /* a segment: its sensitivity columns */
+  const double (*seg_S0)[6];
+  const double *seg_dLambda;
+  balloon_segment_result *seg;   /* a segment: its outputs */
+} run_opts;
+
+/* ---- the CVODES core (shoot_core.c) ---------------------------------------- */
+
+/* CVODES's largest Adams order at rtol (docs/accuracy.md). */
+int shoot_adams_max_order(double rtol);
+
+/* An instance of the shot's kind (sensitivities, clock) from the cache,
+ * made on first use. */
+int shoot_instance_get(balloon_shooter *sh, instance **out);
+void shoot_instance_free(instance *in);
+
+/* (Re)start in at t (s along the string) from y0 and S0 (y0 NULL: a
+ * clocked vector restarts as it stands), to stop at s_stop, with the
+ * quadrature of ∫ λ ds when quad (from q0). */
+int shoot_restart(balloon_shooter *sh, instance *in, double t, double s, const double *y0,
+                  double S0[][MAX_STATES], double s_stop, int quad, double q0);
+
+/* The shot's integration from the restart at s = 0 to its end. */
+int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts *o, double *s_end, long *steps_out,
+                    double *end_ds_out);
+
+/* The state and sensitivity columns now, in s. */
+void shoot_current(balloon_shooter *sh, instance *in, double *y, double S[][MAX_STATES]);
+
+/* A state vector's r and T in space (planar: y = 0). */
+void shoot_to_space(int n, const double *y, double *r, double *T);
+
+#endif
