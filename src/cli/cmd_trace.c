@@ -541,182 +541,186 @@ static int run(int argc, char **argv)
   return rc;
 }
 
-/* One trace of the request, written to its --out folder.  With path_lost,
- * a row that cannot be corrected writes nothing and sets *path_lost. */
-static int trace_once(request rq, int *path_lost)
+/* ---- one trace ----------------------------------------------------------------- */
+
+/* Everything one trace holds: the path's solver (the start's too) and
+ * curve, the fine side's at --rtol and the row pool (with --path-rtol),
+ * the driver, and what they found. */
+typedef struct {
+  const request *rq;
+  cli_common coarse;        /* the path's tolerances */
+  int refine;               /* the path is looser than the rows */
+  balloon_solver *s, *sf;
+  balloon_curve *curve, *fine;
+  cont_pool *pool;
+  cont_branch *br;
+  cont_branch_opts bo;
+  balloon_curve_layout at;
+  trace_log log;
+  tracing t;
+  trace_end end;
+  double reached;           /* the first branch's last row's value of the traced parameter */
+  double t0, t_start, t_path, t_rows;
+  long ref_shots, ref_steps, ref_evals;
+} trace_run;
+
+static void tear_down(trace_run *r)
 {
-  /* the path at --path-rtol (atol in the same ratio to it), the rows,
-   * folds and branch points at --rtol */
-  const int refine = rq.path_rtol > rq.c.rtol;
-  cli_common coarse = rq.c;
-  coarse.rtol = rq.path_rtol;
-  coarse.atol = rq.c.atol * (rq.path_rtol / rq.c.rtol);
-  double t0 = cli_now();
-  balloon_solver *s = cli_common_solver(CMD, &coarse);
-  if (!s) return EXIT_NOSOLVE;
+  json_decref(r->log.special);
+  free(r->log.rows);
+  cont_branch_free(r->br);
+  cont_pool_free(r->pool);
+  balloon_curve_free(r->fine);
+  balloon_solver_free(r->sf);
+  balloon_curve_free(r->curve);
+  balloon_solver_free(r->s);
+}
 
-  balloon_solution sol;
-  int st = start_balloon(&rq, s, &sol);
-  if (st != BALLOON_OK) {
-    if (st != -2) cli_error(CMD, "no starting balloon: %s", balloon_strerror(st));
-    balloon_solver_free(s);
-    return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
-  }
-
-  balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
-  const balloon_param q = rq.kind == P_MODEL ? rq.q : BALLOON_NONE;
-  const double fixed_value = rq.t.has_pe ? rq.t.pe : rq.t.l0;
-  /* the path's curve at --path-rtol; the fine side's at --rtol (the same
-   * curve when the path is the rows), and the pool that refines the rows */
-  balloon_curve *curve = balloon_curve_create(s, q, fix, fixed_value);
-  balloon_solver *sf = refine ? cli_common_solver(CMD, &rq.c) : NULL;
-  balloon_curve *fine = refine && sf ? balloon_curve_create(sf, q, fix, fixed_value) : NULL;
+/* The path's curve at --path-rtol; the fine side's at --rtol (none when
+ * the path is the rows) and the pool that refines the rows; the driver
+ * configured for the request.  0, or the exit status with the message
+ * said. */
+static int set_up(trace_run *r)
+{
+  const request *rq = r->rq;
+  const balloon_fix fix = rq->t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
+  const balloon_param q = rq->kind == P_MODEL ? rq->q : BALLOON_NONE;
+  const double fixed_value = rq->t.has_pe ? rq->t.pe : rq->t.l0;
+  r->curve = balloon_curve_create(r->s, q, fix, fixed_value);
+  r->sf = r->refine ? cli_common_solver(CMD, &rq->c) : NULL;
+  r->fine = r->refine && r->sf ? balloon_curve_create(r->sf, q, fix, fixed_value) : NULL;
   /* rows are corrected by shots without sensitivities in the tension
    * clock (curve_pool.c).  At rtol/10 the planar branch's rows land within
    * 1.5e-12 of an independent reference at rtol 1e-13, where the
    * variational shots of a trace at --rtol throughout land within 7.8e-12
    * (accuracy.md) */
-  cli_common rows = rq.c;
-  rows.rtol = 0.1 * rq.c.rtol;
-  rows.atol = 0.1 * rq.c.atol;
-  balloon_solver *srows = refine ? cli_common_solver(CMD, &rows) : NULL;
-  cont_pool *pool = srows ? balloon_curve_pool(srows, q, fix, fixed_value, (int)rq.threads) : NULL;
+  cli_common rows = rq->c;
+  rows.rtol = 0.1 * rq->c.rtol;
+  rows.atol = 0.1 * rq->c.atol;
+  balloon_solver *srows = r->refine ? cli_common_solver(CMD, &rows) : NULL;
+  r->pool = srows ? balloon_curve_pool(srows, q, fix, fixed_value, (int)rq->threads) : NULL;
   balloon_solver_free(srows);
-  if (!curve || (refine && (!fine || !pool))) {
-    cli_error(CMD, "out of memory (or no thread) for %s", curve ? "correcting rows at --rtol" : "the curve");
-    cont_pool_free(pool);
-    balloon_curve_free(fine);
-    balloon_solver_free(sf);
-    balloon_curve_free(curve);
-    balloon_solver_free(s);
+  if (!r->curve || (r->refine && (!r->fine || !r->pool))) {
+    cli_error(CMD, "out of memory (or no thread) for %s", r->curve ? "correcting rows at --rtol" : "the curve");
     return EXIT_NOSOLVE;
   }
-  const balloon_curve_layout at = balloon_curve_layout_of(curve);
-  const balloon_model *m = balloon_curve_model(curve);
-
+  const balloon_curve_layout at = r->at = balloon_curve_layout_of(r->curve);
+  const balloon_model *m = balloon_curve_model(r->curve);
   /* the driver: the path at --path-rtol, folds, branch points and the
    * last row at --rtol, the other rows refined by the pool */
-  cont_branch_opts bo = cont_branch_defaults();
-  bo.tracer = balloon_curve_tracer_opts(curve, coarse.rtol);
-  bo.tracer.h0 = rq.h0;
-  bo.tracer.h_min = rq.h_min;
-  bo.tracer.h_max = rq.h_max;
-  bo.folds = bo.tracer.folds;
-  bo.fine_tracer = bo.tracer;
-  bo.fine_tracer.ftol = rq.c.rtol;
-  bo.fine_tracer.accept = 100.0 * rq.c.rtol;
-  bo.fine = fine ? balloon_curve_problem(fine) : NULL;
-  bo.pool = pool;
-  bo.param = rq.kind == P_PE ? at.pe : rq.kind == P_MODEL ? at.q : at.l0;
-  bo.target = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.to) : rq.to;
-  bo.from = rq.kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq.from) : rq.from;
-  bo.edge = at.q == bo.param ? domain_edge(rq.q) : NAN;
-  bo.end_tol = 1e-6 * fmax(1.0, fabs(rq.to - rq.from));
-  bo.max_points = rq.max_points;
-  bo.switch_branches = rq.switch_branches;
-  bo.switch_eps = rq.h0;
-  trace_log log = {NULL, 0, 0, json_array()};
-  tracing t = {.rq = &rq, .curve = curve, .log = &log};
-  cont_observer obs = {on_row, on_special, &t};
-  cont_branch *br = cont_branch_create(balloon_curve_problem(curve), &bo, &obs);
-  if (!br) {
+  cont_branch_opts *bo = &r->bo;
+  *bo = cont_branch_defaults();
+  bo->tracer = balloon_curve_tracer_opts(r->curve, r->coarse.rtol);
+  bo->tracer.h0 = rq->h0;
+  bo->tracer.h_min = rq->h_min;
+  bo->tracer.h_max = rq->h_max;
+  bo->folds = bo->tracer.folds;
+  bo->fine_tracer = bo->tracer;
+  bo->fine_tracer.ftol = rq->c.rtol;
+  bo->fine_tracer.accept = 100.0 * rq->c.rtol;
+  bo->fine = r->fine ? balloon_curve_problem(r->fine) : NULL;
+  bo->pool = r->pool;
+  bo->param = rq->kind == P_PE ? at.pe : rq->kind == P_MODEL ? at.q : at.l0;
+  bo->target = rq->kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq->to) : rq->to;
+  bo->from = rq->kind == P_DELTA0 ? balloon_l0_of_delta0(m, rq->from) : rq->from;
+  bo->edge = at.q == bo->param ? domain_edge(rq->q) : NAN;
+  bo->end_tol = 1e-6 * fmax(1.0, fabs(rq->to - rq->from));
+  bo->max_points = rq->max_points;
+  bo->switch_branches = rq->switch_branches;
+  bo->switch_eps = rq->h0;
+  r->t = (tracing){.rq = rq, .curve = r->curve, .log = &r->log};
+  const cont_observer obs = {on_row, on_special, &r->t};
+  r->br = cont_branch_create(balloon_curve_problem(r->curve), bo, &obs);
+  if (!r->br) {
     cli_error(CMD, "out of memory for the branch driver");
-    json_decref(log.special);
-    cont_pool_free(pool);
-    balloon_curve_free(fine);
-    balloon_solver_free(sf);
-    balloon_curve_free(curve);
-    balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
+  return 0;
+}
 
+/* Trace from the start: 0, or EXIT_NOSOLVE (out of memory). */
+static int drive(trace_run *r, const balloon_solution *start)
+{
   double u0[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
-  balloon_curve_pack(curve, &sol.shot, u0);
-  dir[bo.param] = bo.target > u0[bo.param] ? 1.0 : -1.0;
-  const double t_start = cli_now();
+  const int k = r->bo.param;
+  balloon_curve_pack(r->curve, &start->shot, u0);
+  dir[k] = r->bo.target > u0[k] ? 1.0 : -1.0;
+  r->t_start = cli_now();
   int rc = 0;
-  if (cont_branch_start(br, u0, dir) == CONT_OK && cont_branch_run(br) == CONT_ENOMEM) {
+  if (cont_branch_start(r->br, u0, dir) == CONT_OK && cont_branch_run(r->br) == CONT_ENOMEM) {
     cli_error(CMD, "out of memory while tracing");
     rc = EXIT_NOSOLVE;
   }
-  const cont_point *last = cont_branch_last(br);
-  trace_end end = END_STUCK;
-  switch (cont_branch_end(br)) {
-  case CONT_END_TARGET: end = END_TARGET; break;
-  case CONT_END_MAX_POINTS: end = END_POINTS; break;
-  case CONT_END_STOPPED: end = t.runaway && !t.row_failed ? END_RUNAWAY : END_STUCK; break;
-  case CONT_END_LEFT: end = END_LEFT; break;
-  case CONT_END_EDGE: end = END_EDGE; break;
-  case CONT_END_STUCK: case CONT_END_NONE: end = END_STUCK; break;
+  switch (cont_branch_end(r->br)) {
+  case CONT_END_TARGET: r->end = END_TARGET; break;
+  case CONT_END_MAX_POINTS: r->end = END_POINTS; break;
+  case CONT_END_STOPPED: r->end = r->t.runaway && !r->t.row_failed ? END_RUNAWAY : END_STUCK; break;
+  case CONT_END_LEFT: r->end = END_LEFT; break;
+  case CONT_END_EDGE: r->end = END_EDGE; break;
+  case CONT_END_STUCK: case CONT_END_NONE: r->end = END_STUCK; break;
   }
+  r->t_path = cli_now();
+  return rc;
+}
 
-  const double t_path = cli_now();
-  /* the rows at --rtol: wait for their refinement and take it */
-  long ref_shots = 0, ref_steps = 0, ref_evals = 0;
-  long failed_row = -1;
-  double failed_residual = 0.0;
-  if (pool) {
-    cont_pool_finish(pool);
-    balloon_curve_pool_counts(pool, &ref_shots, &ref_steps);
-    ref_evals = cont_pool_evaluations(pool);
-    for (size_t i = 0; i < log.n; i++) {
-      row *r = &log.rows[i];
-      if (r->job < 0) continue;
-      const cont_pool_result *res = cont_pool_result_of(pool, r->job);
-      if (res->status != BALLOON_OK) {
-        failed_row = (long)i;
-        failed_residual = res->residual;
-        break;
-      }
-      memcpy(r->u, res->u, sizeof(double) * (size_t)last->n);
-      r->prof = *(const balloon_profile *)res->extra;
-      r->pe_correction = fabs(res->correction[at.pe]);
+/* The rows at --rtol: wait for their refinement and take it.  0, or
+ * EXIT_NOSOLVE when a row could not be corrected (the path strayed from
+ * the curve: with path_lost, *path_lost is set and nothing said). */
+static int take_rows(trace_run *r, int *path_lost)
+{
+  if (!r->pool) return 0;
+  cont_pool_finish(r->pool);
+  balloon_curve_pool_counts(r->pool, &r->ref_shots, &r->ref_steps);
+  r->ref_evals = cont_pool_evaluations(r->pool);
+  const int n = balloon_curve_problem(r->curve)->n;
+  for (size_t i = 0; i < r->log.n; i++) {
+    row *w = &r->log.rows[i];
+    if (w->job < 0) continue;
+    const cont_pool_result *res = cont_pool_result_of(r->pool, w->job);
+    if (res->status != BALLOON_OK) {
+      if (path_lost) *path_lost = 1;
+      else cli_error(CMD, "no convergence: row %zu could not be corrected at --rtol %g (residual %.3e)", i,
+                     r->rq->c.rtol, res->residual);
+      return EXIT_NOSOLVE;
     }
+    memcpy(w->u, res->u, sizeof(double) * (size_t)n);
+    w->prof = *(const balloon_profile *)res->extra;
+    w->pe_correction = fabs(res->correction[r->at.pe]);
   }
-  if (rc == 0 && failed_row >= 0) {      /* the path strayed from the curve: nothing is written */
-    if (path_lost) *path_lost = 1;
-    else cli_error(CMD, "no convergence: row %ld could not be corrected at --rtol %g (residual %.3e)",
-                   failed_row, rq.c.rtol, failed_residual);
-    rc = EXIT_NOSOLVE;
-  }
-  if (rc != 0) goto done;
+  return 0;
+}
 
-  const double t_rows = cli_now();
-  /* how the main branch ended: whether the curve is whole */
-  /* the main branch's last row (the tracer's own last point may lie past
-   * the target, which the last row was corrected back onto) */
-  double h = m->h;
-  double reached = last->u[bo.param];
-  for (size_t i = log.n; i-- > 0;)
-    if (log.rows[i].branch == 0) {
-      reached = log.rows[i].u[bo.param];
-      break;
-    }
-  if (rq.kind == P_DELTA0) reached = (reached - h) / reached;
-  static const char *const end_names[] = {"target", "max-points", "runaway", "stuck", "left", "edge"};
+static const char *const end_names[] = {"target", "max-points", "runaway", "stuck", "left", "edge"};
+
+/* run.json: how the trace ended, where the time and the shots went, the
+ * tolerances and the model. */
+static json_t *run_json(const trace_run *r)
+{
+  const request *rq = r->rq;
+  const trace_end end = r->end;
   const int complete = end == END_TARGET || end == END_LEFT || end == END_RUNAWAY || end == END_EDGE;
   json_t *meta = json_object();
   json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
   json_object_set_new(meta, "complete", json_boolean(complete));
   json_object_set_new(meta, "end", json_string(end_names[end]));
-  json_object_set_new(meta, "reached", json_real(reached));
-  json_object_set_new(meta, "param", json_string(rq.param_name));
-  json_object_set_new(meta, "from", json_real(rq.from));
-  json_object_set_new(meta, "to", json_real(rq.to));
-  json_object_set_new(meta, "points", json_integer((json_int_t)log.n));
-  json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(cont_branch_tracer(br))));
-  json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
+  json_object_set_new(meta, "reached", json_real(r->reached));
+  json_object_set_new(meta, "param", json_string(rq->param_name));
+  json_object_set_new(meta, "from", json_real(rq->from));
+  json_object_set_new(meta, "to", json_real(rq->to));
+  json_object_set_new(meta, "points", json_integer((json_int_t)r->log.n));
+  json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(cont_branch_tracer(r->br))));
+  json_object_set_new(meta, "seconds", json_real(cli_now() - r->t0));
   /* where the time went: the starting solve, the path (folds and branches
    * included, and the folds alone), and the wait for the rows after it */
   json_t *tm = json_object();
-  json_object_set_new(tm, "start", json_real(t_start - t0));
-  json_object_set_new(tm, "path", json_real(t_path - t_start));
-  json_object_set_new(tm, "folds", json_real(cont_branch_stats_of(br).fold_seconds));
-  json_object_set_new(tm, "rows_after_path", json_real(t_rows - t_path));
+  json_object_set_new(tm, "start", json_real(r->t_start - r->t0));
+  json_object_set_new(tm, "path", json_real(r->t_path - r->t_start));
+  json_object_set_new(tm, "folds", json_real(cont_branch_stats_of(r->br).fold_seconds));
+  json_object_set_new(tm, "rows_after_path", json_real(r->t_rows - r->t_path));
   json_object_set_new(meta, "timing", tm);
   /* every solver's shots: the start's, the path's, the fine side's and the pool's */
-  long shots = ref_shots, steps = ref_steps;
-  balloon_solver *solvers[4] = {s, balloon_curve_solver(curve), sf, fine ? balloon_curve_solver(fine) : NULL};
+  long shots = r->ref_shots, steps = r->ref_steps;
+  balloon_solver *solvers[4] = {r->s, balloon_curve_solver(r->curve), r->sf, r->fine ? balloon_curve_solver(r->fine) : NULL};
   for (int k = 0; k < 4; k++) {
     if (!solvers[k]) continue;
     long a, b;
@@ -726,79 +730,125 @@ static int trace_once(request rq, int *path_lost)
   }
   json_object_set_new(meta, "shots", json_integer(shots));
   json_object_set_new(meta, "steps", json_integer(steps));
-  json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
-  json_object_set_new(meta, "atol", json_real(rq.c.atol));
-  json_object_set_new(meta, "path_rtol", json_real(coarse.rtol));
-  if (rq.lost_path_rtol > 0.0) json_object_set_new(meta, "path_rtol_given_up", json_real(rq.lost_path_rtol));
-  if (refine) {
+  json_object_set_new(meta, "rtol", json_real(rq->c.rtol));
+  json_object_set_new(meta, "atol", json_real(rq->c.atol));
+  json_object_set_new(meta, "path_rtol", json_real(r->coarse.rtol));
+  if (rq->lost_path_rtol > 0.0) json_object_set_new(meta, "path_rtol_given_up", json_real(rq->lost_path_rtol));
+  if (r->refine) {
     json_t *rf = json_object();
-    json_object_set_new(rf, "threads", json_integer(rq.threads));
-    json_object_set_new(rf, "rows", json_integer((json_int_t)log.n));
-    json_object_set_new(rf, "evaluations", json_integer(ref_evals));
-    json_object_set_new(rf, "shots", json_integer(ref_shots));
+    json_object_set_new(rf, "threads", json_integer(rq->threads));
+    json_object_set_new(rf, "rows", json_integer((json_int_t)r->log.n));
+    json_object_set_new(rf, "evaluations", json_integer(r->ref_evals));
+    json_object_set_new(rf, "shots", json_integer(r->ref_shots));
     json_object_set_new(meta, "refine", rf);
   }
-  json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq.c.method)));
-  json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq.c.clock)));
+  json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq->c.method)));
+  json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq->c.clock)));
   json_object_set_new(meta, "shooting", json_string("single"));   /* the continuation shoots once over the string */
-  json_object_set_new(meta, "parameters", report_parameters(&rq.c.model));
+  json_object_set_new(meta, "parameters", report_parameters(&rq->c.model));
+  return meta;
+}
 
+/* branch.csv, special.json and run.json: 0 or EXIT_IO with the message said. */
+static int write_outputs(trace_run *r)
+{
+  const request *rq = r->rq;
   char path[4200];
-  snprintf(path, sizeof path, "%s/branch.csv", rq.out_dir);
-  if (write_csv(path, &log, curve, &rq) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
-    rc = EXIT_IO;
+  int rc = 0;
+  snprintf(path, sizeof path, "%s/branch.csv", rq->out_dir);
+  if (write_csv(path, &r->log, r->curve, rq) != 0) rc = EXIT_IO;
+  if (rc == 0) {
+    snprintf(path, sizeof path, "%s/special.json", rq->out_dir);
+    if (report_write_json(path, r->log.special) != 0) rc = EXIT_IO;
   }
-  snprintf(path, sizeof path, "%s/special.json", rq.out_dir);
-  if (rc == 0 && report_write_json(path, log.special) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
-    rc = EXIT_IO;
+  if (rc == 0) {
+    json_t *meta = run_json(r);
+    snprintf(path, sizeof path, "%s/run.json", rq->out_dir);
+    if (report_write_json(path, meta) != 0) rc = EXIT_IO;
+    json_decref(meta);
   }
-  snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
-  if (rc == 0 && report_write_json(path, meta) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
-    rc = EXIT_IO;
-  }
-  json_decref(meta);
+  if (rc) cli_error(CMD, "--out: cannot write '%s'", path);
+  return rc;
+}
 
-  if (rc == 0) switch (end) {
-  case END_TARGET: case END_LEFT: break;
+/* How the first branch ended, said on stderr when it is not the target:
+ * 0, EXIT_PARTIAL (--max-points) or EXIT_NOSOLVE (stuck). */
+static int say_end(const trace_run *r)
+{
+  const request *rq = r->rq;
+  const cont_point *last = cont_branch_last(r->br);
+  const double pe = last->u[r->at.pe];
+  switch (r->end) {
+  case END_TARGET: case END_LEFT: return 0;
   case END_POINTS:
     /* a partial curve: written, but not the whole of what was asked */
     cli_error(CMD, "incomplete: stopped after --max-points %ld at %s = %.6g, before %s = %.6g (run.json: "
-              "complete false); raise --max-points or --h-max", rq.max_points, rq.param_name, reached,
-              rq.param_name, rq.to);
-    rc = EXIT_PARTIAL;
-    break;
+              "complete false); raise --max-points or --h-max", rq->max_points, rq->param_name, r->reached,
+              rq->param_name, rq->to);
+    return EXIT_PARTIAL;
   case END_RUNAWAY:
     /* a real end of the branch (its tension grows without bound), not a
      * failure: the curve up to there is written and is an answer */
     cli_error(CMD, "stopped: the branch runs off to unbounded tension (lambda_e > %g) at %s = %.6g "
-              "(p_e = %.6g), before %s = %.6g", BALLOON_LAMBDA_RUNAWAY, rq.param_name, reached, last->u[at.pe],
-              rq.param_name, rq.to);
-    break;
+              "(p_e = %.6g), before %s = %.6g", BALLOON_LAMBDA_RUNAWAY, rq->param_name, r->reached, pe,
+              rq->param_name, rq->to);
+    return 0;
   case END_EDGE:
     /* like a runaway, a real end: the branch leaves the parameter's domain */
     cli_error(CMD, "stopped: the branch reaches the edge of %s's domain (%s = %g) at p_e = %.6g, "
-              "before %s = %.6g", rq.param_name, rq.param_name, domain_edge(rq.q), last->u[at.pe],
-              rq.param_name, rq.to);
-    break;
+              "before %s = %.6g", rq->param_name, rq->param_name, domain_edge(rq->q), pe, rq->param_name, rq->to);
+    return 0;
   case END_STUCK:
     cli_error(CMD, "no convergence: the step fell below --h-min at %s = %.6g (p_e = %.6g), "
-              "residual %.3e; written so far: %zu points", rq.param_name, reached, last->u[at.pe],
-              last->residual, log.n);
-    rc = EXIT_NOSOLVE;
-    break;
+              "residual %.3e; written so far: %zu points", rq->param_name, r->reached, pe, last->residual,
+              r->log.n);
+    return EXIT_NOSOLVE;
   }
-  if (rc != EXIT_IO) summary(&rq, &log, end_names[end], reached, cli_now() - t0);
-done:
-  json_decref(log.special);
-  free(log.rows);
-  cont_branch_free(br);
-  cont_pool_free(pool);
-  balloon_curve_free(fine);
-  balloon_solver_free(sf);
-  balloon_curve_free(curve);
-  balloon_solver_free(s);
+  return 0;
+}
+
+/* One trace of the request, written to its --out folder.  With path_lost,
+ * a row that cannot be corrected writes nothing and sets *path_lost. */
+static int trace_once(request rq, int *path_lost)
+{
+  /* the path at --path-rtol (atol in the same ratio to it), the rows,
+   * folds and branch points at --rtol */
+  trace_run r = {.rq = &rq, .coarse = rq.c, .refine = rq.path_rtol > rq.c.rtol, .t0 = cli_now()};
+  r.coarse.rtol = rq.path_rtol;
+  r.coarse.atol = rq.c.atol * (rq.path_rtol / rq.c.rtol);
+  r.log.special = json_array();
+  r.s = cli_common_solver(CMD, &r.coarse);
+  if (!r.s) {
+    tear_down(&r);
+    return EXIT_NOSOLVE;
+  }
+  balloon_solution sol;
+  int rc = start_balloon(&rq, r.s, &sol);
+  if (rc != BALLOON_OK) {
+    if (rc != -2) cli_error(CMD, "no starting balloon: %s", balloon_strerror(rc));
+    tear_down(&r);
+    return rc == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
+  }
+  rc = set_up(&r);
+  if (rc == 0) rc = drive(&r, &sol);
+  if (rc == 0) rc = take_rows(&r, path_lost);
+  if (rc == 0) {
+    r.t_rows = cli_now();
+    /* the first branch's last row (the tracer's own last point may lie
+     * past the target, which the last row was corrected back onto) */
+    const int k = r.bo.param;
+    r.reached = cont_branch_last(r.br)->u[k];
+    for (size_t i = r.log.n; i-- > 0;)
+      if (r.log.rows[i].branch == 0) {
+        r.reached = r.log.rows[i].u[k];
+        break;
+      }
+    const double h = balloon_curve_model(r.curve)->h;
+    if (rq.kind == P_DELTA0) r.reached = (r.reached - h) / r.reached;
+    rc = write_outputs(&r);
+    if (rc == 0) rc = say_end(&r);
+    if (rc != EXIT_IO) summary(&rq, &r.log, end_names[r.end], r.reached, cli_now() - r.t0);
+  }
+  tear_down(&r);
   return rc;
 }
