@@ -55,10 +55,10 @@ int main(void)
   const cont_branch_stats st = cont_branch_stats_of(br);
   const double lambda_c = 3.513830719125161;
   printf("libcont %s: Bratu by Numerov, N = %d, %ld nonzeros of %ld: %ld rows to the %s, fold at lambda = "
-         "%.15f (Newton's error estimate %.1e; exact %.15f, difference %.2e), %ld evaluations\n", CONT_VERSION, N,
-         b.pattern.nnz, (long)N * (N + 1), st.rows, cont_end_name(cont_branch_end(br)), fold_lambda, fold_error,
-         lambda_c, fold_lambda - lambda_c, st.evaluations);
-  const int ok = cont_branch_end(br) == CONT_END_TARGET && fabs(fold_lambda - lambda_c) < 1e-7;
+         "%.15f (Newton's error estimate %s 1e-12; exact %.15f, difference %.2e), %ld evaluations\n", CONT_VERSION, N,
+         b.pattern.nnz, (long)N * (N + 1), st.rows, cont_end_name(cont_branch_end(br)), fold_lambda,
+         fold_error < 1e-12 ? "below" : "above", lambda_c, fold_lambda - lambda_c, st.evaluations);
+  const int ok = cont_branch_end(br) == CONT_END_TARGET && fabs(fold_lambda - lambda_c) < 1e-7 && fold_error < 1e-12;
   cont_branch_free(br);
   bratu_free(&b);
   free(u0);
