@@ -8,6 +8,7 @@
 
 #include "cont/dense.h"
 #include "cont/newton.h"
+#include "internal.h"
 
 double cont_test_fold(const cont_point *pt, void *ctx) { return pt->t[*(const int *)ctx]; }
 
@@ -387,7 +388,7 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
   if (stats) memset(stats, 0, sizeof *stats);
   if (fold_system_init(&fs, p) != CONT_OK) return CONT_ENOMEM;
   double *u = scratch((size_t)n);
-  cont_newton *nw = cont_newton_create(n);
+  cont_newton *nw = cont_tracer_fold_newton(tr);
   int rc = CONT_ENOMEM;
   if (!u || !nw) goto done;
   /* b, c: left and right null vectors of A at the start */
@@ -440,7 +441,6 @@ int cont_fold_newton(cont_tracer *tr, int k, const cont_point *start, cont_point
     rc = cont_tracer_correct(tr, u, start->t, start->t, out);
   }
 done:
-  cont_newton_free(nw);
   free(u);
   free(fs.block);
   return rc;

@@ -26,7 +26,8 @@ struct cont_newton {
   int n;
   SUNContext ctx;
   void *kin;
-  N_Vector u, scale;
+  N_Vector u, scale, constraints;
+  int constrained;          /* constraints set on KINSOL now */
   SUNMatrix J;
   SUNLinearSolver LS;
   const cont_system *sys;
@@ -52,7 +53,7 @@ const char *cont_strerror(int status)
 
 cont_newton_opts cont_newton_defaults(void)
 {
-  cont_newton_opts o = {1e-10, 1e-8, 1e-14, 0.0, 40, 1};
+  cont_newton_opts o = {1e-10, 1e-8, 1e-14, 0.0, 40, 1, NULL};
   return o;
 }
 
@@ -124,8 +125,9 @@ static cont_newton *create(int n, const cont_pattern *pattern)
   if (SUNContext_Create(NULL, &nw->ctx) != 0) goto fail;
   nw->u = cont_fastvec_new(n, nw->ctx);
   nw->scale = cont_fastvec_new(n, nw->ctx);
+  nw->constraints = cont_fastvec_new(n, nw->ctx);
   nw->J = pattern ? SUNSparseMatrix(n, n, pattern->nnz, CSC_MAT, nw->ctx) : SUNDenseMatrix(n, n, nw->ctx);
-  if (!nw->u || !nw->scale || !nw->J) goto fail;
+  if (!nw->u || !nw->scale || !nw->constraints || !nw->J) goto fail;
   N_VConst(0.0, nw->u);
   N_VConst(1.0, nw->scale);
   nw->LS = pattern ? SUNLinSol_KLU(nw->u, nw->J, nw->ctx) : SUNLinSol_Dense(nw->u, nw->J, nw->ctx);
@@ -161,6 +163,7 @@ void cont_newton_free(cont_newton *nw)
   if (nw->J) SUNMatDestroy(nw->J);
   if (nw->u) N_VDestroy(nw->u);
   if (nw->scale) N_VDestroy(nw->scale);
+  if (nw->constraints) N_VDestroy(nw->constraints);
   if (nw->ctx) SUNContext_Free(&nw->ctx);
   free(nw->u_cached);
   free(nw->F_cached);
@@ -197,6 +200,14 @@ int cont_newton_solve(cont_newton *nw, const cont_system *sys, double *u,
   KINSetScaledStepTol(nw->kin, o.steptol);
   KINSetNumMaxIters(nw->kin, o.max_iter);
   KINSetMaxNewtonStep(nw->kin, o.max_step > 0.0 ? o.max_step : 0.0);
+  if (o.constraints) {
+    memcpy(N_VGetArrayPointer(nw->constraints), o.constraints, sizeof(double) * nw->n);
+    KINSetConstraints(nw->kin, nw->constraints);
+    nw->constrained = 1;
+  } else if (nw->constrained) {
+    KINSetConstraints(nw->kin, NULL);   /* KINSOL keeps the last ones: remove them */
+    nw->constrained = 0;
+  }
   int flag = KINSol(nw->kin, nw->u, o.linesearch ? KIN_LINESEARCH : KIN_NONE, nw->scale, nw->scale);
   long nni = 0;
   KINGetNumNonlinSolvIters(nw->kin, &nni);

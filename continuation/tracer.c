@@ -7,12 +7,14 @@
 
 #include "cont/dense.h"
 #include "cont/newton.h"
+#include "internal.h"
 #include "sparse.h"
 
 struct cont_tracer {
   const cont_problem *p;
   cont_tracer_opts o;
   cont_newton *newton;
+  cont_newton *fold_newton;     /* the folds' augmented system (locate.c), made on first use */
   cont_point cur, prev, next;   /* next: a step's trial point */
   double h;                   /* next step */
   /* the bordered square system of a correction */
@@ -251,6 +253,7 @@ void cont_tracer_free(cont_tracer *tr)
 {
   if (!tr) return;
   cont_newton_free(tr->newton);
+  cont_newton_free(tr->fold_newton);
   cont_klu_free(tr->klu);
   cont_point_free(&tr->cur);
   cont_point_free(&tr->prev);
@@ -572,6 +575,12 @@ int cont_tracer_step(cont_tracer *tr)
   }
   free(vc);
   return status;
+}
+
+cont_newton *cont_tracer_fold_newton(cont_tracer *tr)
+{
+  if (!tr->fold_newton) tr->fold_newton = cont_newton_create(tr->p->n);
+  return tr->fold_newton;
 }
 
 const cont_point *cont_tracer_point(const cont_tracer *tr) { return &tr->cur; }

@@ -31,6 +31,7 @@ struct balloon_solver {
   /* the reduced system being solved */
   double full[NU];
   int active[4], nact;
+  double constraints[4];         /* KINSOL's, by active unknown: 2 (> 0) for p_e and l0 */
   int neq;
   int status;                    /* why the last residual evaluation failed */
 };
@@ -243,6 +244,7 @@ static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot
   s->full[U_BETA] = planar ? 0.0 : shot->beta;
   s->full[U_L0] = shot->l0;
   s->nact = balloon_launch_unknowns(&s->model, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, s->active);
+  for (int j = 0; j < s->nact; j++) s->constraints[j] = s->active[j] == U_PE || s->active[j] == U_L0 ? 2.0 : 0.0;
   int eq[3];
   s->neq = balloon_residual_components(&s->model, eq);
 }
@@ -265,6 +267,9 @@ static cont_newton_opts newton_opts(const balloon_solver *s, const balloon_shot 
   for (int j = 0; j < n; j++) unorm += u[j] * u[j];
   o.max_step = 0.5 * (1.0 + sqrt(unorm));
   o.steptol = 1e-2 * s->ftol * (1.0 + sqrt(unorm));
+  /* p_e > 0 and l0 > 0: KINSOL shortens a step that would leave them,
+   * instead of a shot refusing the point (solve.h's active unknowns) */
+  o.constraints = s->constraints;
   return o;
 }
 
@@ -372,6 +377,7 @@ static int newton_multiple(balloon_solver *s, balloon_fix fix, balloon_solution 
   double u[3];
   for (int j = 0; j < s->nact; j++) u[j] = s->full[s->active[j]];
   cont_newton_opts o = newton_opts(s, &sol->shot, u, s->nact, 40);
+  o.constraints = NULL;   /* they are the single-shooting system's: the launch's unknowns alone */
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
   const int M = s->segments ? s->segments : auto_segments(s, &sol->shot);

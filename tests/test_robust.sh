@@ -256,4 +256,16 @@ for k in ("lambda_min", "delta1", "l1"):
     assert abs(float(row[k]) - j[k]) < 1e-6 * abs(j[k]), (k, row[k], j[k])
 PY
 
+# -- 21. the library redesign (issue 12): paths that leaked or said "complete" ----------------
+"$balloon" folds --fold pe --param gamma --from 33 --to 34 --start-pe 300 --out "$tmp/fnf" >/dev/null 2>"$tmp/err"
+rc=$?
+check "folds with no fold near its start: exit 3, said, and (under LeakSanitizer) nothing leaked" \
+  bash -c "[[ $rc -eq 3 ]] && grep -q 'no fold in p_e near the starting balloon' '$tmp/err'"
+"$balloon" folds --fold pe --param gamma --from 33 --to 35 --steps 2 --out "$tmp/fst" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "folds that runs out of --steps: exit 5, 'incomplete', run.json complete false, the rows written" \
+  bash -c "[[ $rc -eq 5 ]] && grep -q '^balloon folds: incomplete: stopped after --steps 2' '$tmp/err' \
+    && [[ \$(python3 -c \"import json; print(json.load(open('$tmp/fst/run.json'))['complete'])\") == False ]] \
+    && [[ \$(wc -l <'$tmp/fst/folds.csv') -eq 4 ]]"
+
 tap_done

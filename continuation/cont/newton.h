@@ -20,6 +20,10 @@ typedef struct {
   double max_step;  /* largest Newton step (∞-norm); ≤ 0: KINSOL's default */
   int max_iter;
   int linesearch;   /* 1: KINSOL's line search (a global strategy); 0: plain Newton steps */
+  /* optional, n entries as KINSOL takes them: 0 none, 1 u_i ≥ 0, 2 u_i > 0,
+   * −1 u_i ≤ 0, −2 u_i < 0; a step that would break one is shortened
+   * (KINSetConstraints).  NULL: none */
+  const double *constraints;
 } cont_newton_opts;
 
 typedef struct {

@@ -51,7 +51,8 @@ static void usage(FILE *fp)
         "  --out DIR         write DIR/folds.csv and DIR/run.json [folds]\n"
         "\n"
         "exit: 0 the whole range; 2 bad input; 3 no starting fold, or the fold was lost\n"
-        "      (the rows up to there are written); 4 the output cannot be written\n", fp);
+        "      (the rows up to there are written); 4 the output cannot be written;\n"
+        "      5 --steps ran out before --to (the rows up to there are written)\n", fp);
 }
 
 enum { O_FOLD = 256, O_PARAM, O_FROM, O_TO, O_START, O_STEPS, O_OUT, O_START_PE, O_DELTA0_GUESS, O_GUESS,
