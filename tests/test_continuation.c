@@ -5,6 +5,7 @@
  * (fold at α = 1/e, x = (1, 1); pitchfork at α = 3e⁻³, x = (3, 3)), and
  * refining a point traced on a perturbed copy of it (cont_refine). */
 #include "check.h"
+#include "problems.h"
 
 #include <string.h>
 
@@ -18,19 +19,6 @@
 
 /* ---- the algebraic system ---------------------------------------------- */
 
-static int alg_fdf(const double *u, double *F, double *J, void *params)
-{
-  (void)params;
-  double x1 = u[0], x2 = u[1], a = u[2], e1 = exp(x1), e2 = exp(x2);
-  F[0] = -2 * x1 + x2 + a * e1;
-  F[1] = x1 - 2 * x2 + a * e2;
-  if (J) {
-    J[0] = -2 + a * e1; J[1] = 1;             /* column x1 */
-    J[2] = 1;           J[3] = -2 + a * e2;   /* column x2 */
-    J[4] = e1;          J[5] = e2;            /* column α */
-  }
-  return 0;
-}
 
 /* second derivatives along v: H[:, j] = Σ_l v_l ∂²F/∂u_l∂u_j */
 static int alg_fuu(const double *u, const double *v, double *H, void *params)

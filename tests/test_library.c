@@ -9,6 +9,7 @@
  *   - Bratu by Numerov (N interior points), dense and sparse: the same curve;
  *   - F = λ − q x² + x⁴: a fold in λ at x² = q/2, λ = q²/4, for every q. */
 #include "check.h"
+#include "problems.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -17,19 +18,6 @@
 
 /* ---- the algebraic system ---------------------------------------------- */
 
-static int alg_fdf(const double *u, double *F, double *J, void *params)
-{
-  (void)params;
-  double x1 = u[0], x2 = u[1], a = u[2], e1 = exp(x1), e2 = exp(x2);
-  F[0] = -2 * x1 + x2 + a * e1;
-  F[1] = x1 - 2 * x2 + a * e2;
-  if (J) {
-    J[0] = -2 + a * e1; J[1] = 1;
-    J[2] = 1;           J[3] = -2 + a * e2;
-    J[4] = e1;          J[5] = e2;
-  }
-  return 0;
-}
 
 static const cont_problem alg = {.n = 3, .fdf = alg_fdf};
 
