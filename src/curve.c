@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
+#include "multishoot.h"
 
 struct balloon_curve {
   balloon_solver *s;        /* its own (balloon_solver_clone) */
@@ -20,6 +21,12 @@ struct balloon_curve {
   balloon_profile prof;
   int prof_valid;
   int sampled_residuals;   /* residual-only evaluations also take the profile */
+  int key_n;               /* the leading unknowns a profile depends on (the cache's key) */
+  /* multiple shooting: the segments' system (unknowns: the launch's, then
+   * the interior states) and its pattern; NULL for single shooting */
+  balloon_multishoot *ms;
+  cont_pattern pattern;
+  int segments;            /* 1: single shooting */
 };
 
 /* the model parameters a curve continues, by name */
@@ -69,13 +76,16 @@ void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot)
   if (c->at.q >= 0) *balloon_param_slot(balloon_solver_model(c->s), c->q) = u[c->at.q];
 }
 
-void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u)
+int balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u)
 {
+  /* multiple shooting: the launch and the interior states of a sampled shot */
+  if (c->ms) return balloon_multishoot_guess(c->ms, shot, u);
   u[c->at.pe] = shot->pe;
   u[c->at.alpha] = shot->alpha;
   if (c->at.beta >= 0) u[c->at.beta] = shot->beta;
   u[c->at.l0] = shot->l0;
   if (c->at.q >= 0) u[c->at.q] = *balloon_param_slot(balloon_solver_model(c->s), c->q);
+  return BALLOON_OK;
 }
 
 /* the last sample of a sampled shot is its end, s = l0 */
@@ -110,7 +120,7 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
     c->prof_valid = 0;
     if (balloon_profile_of(balloon_solver_shooter(c->s), model, &shot, 2, &c->prof, keep_end, &res) != BALLOON_OK)
       return 1;
-    memcpy(c->prof_u, u, sizeof(double) * n);
+    memcpy(c->prof_u, u, sizeof(double) * c->key_n);
     c->prof_valid = 1;
   } else if (balloon_shoot(balloon_solver_shooter(c->s), &shot, mask, &res) != BALLOON_OK) {
     return 1;
@@ -189,7 +199,7 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
 
 int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *out)
 {
-  const int n = c->problem.n;
+  const int n = c->key_n;
   if (c->prof_valid && memcmp(u, c->prof_u, sizeof(double) * n) == 0) {
     *out = c->prof;
     return BALLOON_OK;
@@ -260,6 +270,8 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   c->names[c->at.l0] = "l0";
   if (c->at.q >= 0) c->names[c->at.q] = balloon_param_name(q);
   c->problem.n = n;
+  c->key_n = n;
+  c->segments = 1;
   c->problem.names = c->names;
   c->problem.fdf = curve_fdf;
   /* planar: the axis crossings change only where the string lies on the
@@ -276,9 +288,41 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   return c;
 }
 
+/* F and the sparse J of the segments' system */
+static int curve_fdf_multiple(const double *u, double *F, double *J, void *params)
+{
+  balloon_curve *c = params;
+  return balloon_multishoot_eval(c->ms, u, F, J) == BALLOON_OK ? 0 : 1;
+}
+
+balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segments)
+{
+  if (segments < 2 || segments > BALLOON_MULTISHOOT_MAX) return NULL;
+  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+  if (!c) return NULL;
+  const int nact = c->problem.n;    /* the launch unknowns, laid out as the single-shooting curve's */
+  c->ms = balloon_multishoot_create_curve(balloon_solver_shooter(c->s), balloon_solver_model(c->s), segments);
+  if (!c->ms) {
+    balloon_curve_free(c);
+    return NULL;
+  }
+  c->pattern = balloon_multishoot_pattern(c->ms);
+  c->problem.n = balloon_multishoot_size(c->ms);
+  c->problem.names = NULL;
+  c->problem.fdf = curve_fdf_multiple;
+  c->problem.fuu = NULL;          /* no second derivatives of segments: folds by Brent */
+  c->problem.pattern = &c->pattern;
+  c->key_n = nact;                /* a balloon's profile is its launch's */
+  c->segments = segments;
+  return c;
+}
+
+int balloon_curve_segments(const balloon_curve *c) { return c->segments; }
+
 void balloon_curve_free(balloon_curve *c)
 {
   if (!c) return;
+  balloon_multishoot_free(c->ms);
   balloon_solver_free(c->s);
   free(c);
 }

@@ -198,8 +198,11 @@ void balloon_multishoot_free(balloon_multishoot *h)
   free(h);
 }
 
-balloon_multishoot *balloon_multishoot_create(balloon_shooter *sh, const balloon_model *m, balloon_fix fix,
-                                              int segments, const balloon_shot *fixed)
+/* The system of segments with the launch unknowns less the held ones:
+ * square when one of p_e, l0 is held, a curve's (one more unknown than
+ * rows) when neither is. */
+static balloon_multishoot *create(balloon_shooter *sh, const balloon_model *m, balloon_hold hold, int segments,
+                                  const balloon_shot *fixed)
 {
   if (segments < 2 || segments > BALLOON_MULTISHOOT_MAX) return NULL;
   balloon_multishoot *h = calloc(1, sizeof *h);
@@ -214,7 +217,7 @@ balloon_multishoot *balloon_multishoot_create(balloon_shooter *sh, const balloon
   ms->eyelet = m->lambda_mode == BALLOON_LAMBDA_EYELET;
   ms->fixed = *fixed;
   if (balloon_model_planar(m)) ms->fixed.beta = 0.0;
-  ms->nact = balloon_launch_unknowns(m, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, ms->active);
+  ms->nact = balloon_launch_unknowns(m, hold, ms->active);
   const int N = size_of(ms);
   ms->seg = calloc((size_t)segments, sizeof *ms->seg);
   h->colptr = calloc((size_t)N + 1, sizeof(long));
@@ -228,7 +231,21 @@ fail:
   return NULL;
 }
 
+balloon_multishoot *balloon_multishoot_create(balloon_shooter *sh, const balloon_model *m, balloon_fix fix,
+                                              int segments, const balloon_shot *fixed)
+{
+  return create(sh, m, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, segments, fixed);
+}
+
+balloon_multishoot *balloon_multishoot_create_curve(balloon_shooter *sh, const balloon_model *m, int segments)
+{
+  const balloon_shot none = {0.0, 0.0, 0.0, 0.0};
+  return create(sh, m, BALLOON_HOLD_NONE, segments, &none);
+}
+
 int balloon_multishoot_size(const balloon_multishoot *h) { return size_of(&h->sys); }
+
+int balloon_multishoot_rows(const balloon_multishoot *h) { return h->sys.neq + h->sys.n * (h->sys.M - 1); }
 
 cont_pattern balloon_multishoot_pattern(const balloon_multishoot *h)
 {

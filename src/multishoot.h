@@ -16,7 +16,13 @@ typedef struct balloon_multishoot balloon_multishoot;
 balloon_multishoot *balloon_multishoot_create(balloon_shooter *sh, const balloon_model *m, balloon_fix fix,
                                               int segments, const balloon_shot *fixed);
 void balloon_multishoot_free(balloon_multishoot *h);
+/* The same with neither p_e nor l0 held: a curve's system, with one more
+ * unknown (balloon_multishoot_size) than rows (balloon_multishoot_rows);
+ * its pattern is rows × size.  The launch unknowns come first, p_e, α,
+ * (β,) l0, as a single-shooting curve lays them out. */
+balloon_multishoot *balloon_multishoot_create_curve(balloon_shooter *sh, const balloon_model *m, int segments);
 int balloon_multishoot_size(const balloon_multishoot *h);
+int balloon_multishoot_rows(const balloon_multishoot *h);
 cont_pattern balloon_multishoot_pattern(const balloon_multishoot *h);
 /* u from a launch: its unknowns, and the nodes of a sampled single shot */
 int balloon_multishoot_guess(balloon_multishoot *h, const balloon_shot *shot, double *u);

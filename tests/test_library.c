@@ -376,6 +376,12 @@ static void fold_continuation(void **state)
 /* continuing in d_n from 0 with the default (AUTO) kind: the curve fixes the
  * drag system (with β) at create, every step converges, and the caller's
  * solver keeps its model */
+static int fold_pe_of(void *ctx, const cont_special *sp)
+{
+  if (sp->kind == CONT_SPECIAL_FOLD && sp->k == 0) *(double *)ctx = sp->loc->at.u[0];
+  return 0;
+}
+
 static int last_q(void *ctx, const cont_row *r)
 {
   double *q = ctx;
@@ -432,6 +438,88 @@ static void curve_owns_model(void **state)
   balloon_solver_free(s);
 }
 
+/* the p_e–Δ0 curve by multiple shooting: a sparse problem of one more
+ * unknown than rows, its exact Jacobian against central differences, and
+ * traced through the planar fold in p_e, which it finds where single
+ * shooting does */
+static void multiple_shooting_curve(void **state)
+{
+  (void)state;
+  for (int drag = 0; drag <= 1; drag++) {
+    balloon_model m;
+    balloon_model_default(&m);
+    if (drag) m.dn = 0.05;
+    balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+    balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
+    balloon_solution sol;
+    assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(&m, -0.45), &sol));
+    balloon_curve *c = balloon_curve_create_multiple(s, 6);
+    assert_non_null(c);
+    assert_int_equal(balloon_curve_segments(c), 6);
+    const cont_problem *p = balloon_curve_problem(c);
+    const int n = p->n, rows = n - 1, states = drag ? 6 : 4;
+    assert_int_equal(n, (drag ? 4 : 3) + states * 5);
+    assert_non_null(p->pattern);
+    double *u = calloc((size_t)n, sizeof(double)), *up = calloc((size_t)n, sizeof(double));
+    double *F = calloc((size_t)rows, sizeof(double)), *Fp = calloc((size_t)rows, sizeof(double));
+    double *Fm = calloc((size_t)rows, sizeof(double)), *J = calloc((size_t)p->pattern->nnz, sizeof(double));
+    double *Jd = calloc((size_t)rows * n, sizeof(double));
+    assert_ok(balloon_curve_pack(c, &sol.shot, u));
+    assert_ok(p->fdf(u, F, J, p->params));
+    for (int i = 0; i < rows; i++) assert_true(fabs(F[i]) < 1e-7);   /* the solution, segment by segment */
+    cont_problem_dense_jacobian(p, J, Jd);
+    double worst = 0.0;
+    for (int j = 0; j < n; j++) {
+      const double e = 1e-6 * (1.0 + fabs(u[j]));
+      memcpy(up, u, sizeof(double) * n);
+      up[j] += e;
+      assert_ok(p->fdf(up, Fp, NULL, p->params));
+      up[j] -= 2 * e;
+      assert_ok(p->fdf(up, Fm, NULL, p->params));
+      for (int i = 0; i < rows; i++) {
+        const double fd = (Fp[i] - Fm[i]) / (2 * e);
+        worst = fmax(worst, fabs(Jd[i + rows * j] - fd) / (1.0 + fabs(fd)));
+      }
+    }
+    print_message("# multiple-shooting curve (%s, n = %d, %ld nonzeros): Jacobian against differences %.1e\n",
+                  drag ? "drag" : "planar", n, p->pattern->nnz, worst);
+    assert_true(worst < 1e-5);
+    /* the fold in p_e, single and multiple shooting */
+    double fold[2];
+    for (int multiple = 0; multiple <= 1; multiple++) {
+      balloon_curve *cv = multiple ? c : balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+      const balloon_curve_layout at = balloon_curve_layout_of(cv);
+      cont_branch_opts o = cont_branch_defaults();
+      o.tracer = balloon_curve_tracer_opts(cv, 1e-10);
+      o.folds = cont_unknowns_none();
+      cont_unknowns_add(&o.folds, at.pe);
+      o.param = at.l0;
+      o.target = balloon_l0_of_delta0(&m, -0.2);
+      o.branch_points = 0;
+      double pe = NAN;
+      cont_observer obs = {NULL, fold_pe_of, &pe};
+      const cont_problem *pv = balloon_curve_problem(cv);
+      double *v = calloc((size_t)pv->n, sizeof(double)), *dir = calloc((size_t)pv->n, sizeof(double));
+      assert_ok(balloon_curve_pack(cv, &sol.shot, v));
+      dir[at.l0] = 1.0;
+      cont_branch *br = cont_branch_create(pv, &o, &obs);
+      assert_ok(cont_branch_start(br, v, dir));
+      assert_ok(cont_branch_run(br));
+      assert_int_equal(cont_branch_end(br), CONT_END_TARGET);
+      fold[multiple] = pe;
+      cont_branch_free(br);
+      free(v);
+      free(dir);
+      if (!multiple) balloon_curve_free(cv);
+    }
+    print_message("#   fold in p_e: single %.12f, multiple %.12f\n", fold[0], fold[1]);
+    assert_rel(fold[1], fold[0], 1e-7, 1.0);
+    free(u); free(up); free(F); free(Fp); free(Fm); free(J); free(Jd);
+    balloon_curve_free(c);
+    balloon_solver_free(s);
+  }
+}
+
 /* one status space, one strerror; setters that validate; the version */
 static void api_statuses_and_setters(void **state)
 {
@@ -481,6 +569,7 @@ int main(void)
     cmocka_unit_test(sparse_equals_dense),
     cmocka_unit_test(fold_continuation),
     cmocka_unit_test(curve_owns_model),
+    cmocka_unit_test(multiple_shooting_curve),
     cmocka_unit_test(api_statuses_and_setters),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

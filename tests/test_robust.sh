@@ -267,5 +267,19 @@ check "folds that runs out of --steps: exit 5, 'incomplete', run.json complete f
   bash -c "[[ $rc -eq 5 ]] && grep -q '^balloon folds: incomplete: stopped after --steps 2' '$tmp/err' \
     && [[ \$(python3 -c \"import json; print(json.load(open('$tmp/fst/run.json'))['complete'])\") == False ]] \
     && [[ \$(wc -l <'$tmp/fst/folds.csv') -eq 4 ]]"
+"$balloon" trace --param delta0 --from -0.7 --to 0.0 --segments 8 --out "$tmp/ms8" >/dev/null 2>&1
+rc=$?
+"$balloon" trace --param delta0 --from -0.7 --to 0.0 --out "$tmp/ms1" >/dev/null 2>&1
+check "trace --segments 8 (multiple shooting, a sparse curve): exit $rc, the fold in p_e where single shooting finds it" \
+  python3 -c "
+import json, sys
+a, b = json.load(open('$tmp/ms8/special.json')), json.load(open('$tmp/ms1/special.json'))
+r = json.load(open('$tmp/ms8/run.json'))
+assert $rc == 0 and r['shooting'] == 'multiple' and r['segments'] == 8, r
+assert len(a) == len(b) == 1 and abs(a[0]['pe'] - b[0]['pe']) < b[0]['error'], (a, b)"
+"$balloon" trace --param gamma --from 33 --to 40 --delta0 -0.4 --segments 8 --out "$tmp/msg" >/dev/null 2>"$tmp/err"
+rc=$?
+check "--segments with a model parameter is refused, exit 2, saying why" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'multiple shooting traces the p_e' '$tmp/err'"
 
 tap_done

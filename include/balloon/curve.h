@@ -51,6 +51,18 @@ balloon_curve *balloon_curve_create(const balloon_solver *s, balloon_param q, ba
                                     double fixed_value);
 void balloon_curve_free(balloon_curve *c);
 
+/* The p_e–Δ0 curve by multiple shooting over segments (2..256) of equal
+ * undeformed length: unknowns the launch's, p_e, α, (β,) l0 as above, then
+ * the states at the segments' ends; the Jacobian sparse (its pattern on the
+ * problem: the tracer factors with KLU); no second derivatives (folds are
+ * located by Brent).  Where single shooting amplifies perturbations of the
+ * launch too much (long strings, strong drag) each segment's do not.
+ * NULL for bad segments or without memory. */
+balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segments);
+
+/* Its segments (1: single shooting). */
+int balloon_curve_segments(const balloon_curve *c);
+
 /* The problem (its params are the curve: problem->params == c). */
 const cont_problem *balloon_curve_problem(const balloon_curve *c);
 
@@ -67,8 +79,10 @@ int balloon_curve_set(balloon_curve *c, balloon_param q, double value);
 typedef struct { int pe, alpha, beta, l0, q, held; } balloon_curve_layout;
 balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c);
 
-/* shot (and q's current model value) → u, and back (u → shot, model q). */
-void balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u);
+/* shot (and q's current model value) → u, and back (u → shot, model q).
+ * pack: BALLOON_OK, or why a multiple-shooting curve's sampled shot (its
+ * interior states) failed. */
+int balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u);
 void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot);
 
 /* The tracer's options for this curve with shots at tolerance rtol: Newton

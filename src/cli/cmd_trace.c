@@ -42,6 +42,8 @@ static void usage(FILE *fp)
         "  --start-pe P      start from the balloon with p_e = P (nearest --delta0-guess),\n"
         "                    stepped to --from along its branch\n"
         "  --switch          also trace the branches leaving every branch point\n"
+        "  --segments M      trace by multiple shooting over M segments (2..256; with\n"
+        "                    --param delta0, l0 or pe) [single shooting]\n"
         "accuracy of the path:\n"
         "  --path-rtol X     follow the curve at this looser integrator tolerance and\n"
         "                    correct every row, fold and branch point at --rtol\n"
@@ -58,7 +60,7 @@ static void usage(FILE *fp)
 
 enum {
   O_PARAM = 256, O_FROM, O_TO, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_SWITCH,
-  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_PATH_RTOL, O_THREADS, O_HELP
+  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_PATH_RTOL, O_THREADS, O_SEGMENTS, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -81,6 +83,7 @@ static const struct option long_opts[] = {
   {"start-pe", required_argument, NULL, O_START_PE},
   {"path-rtol", required_argument, NULL, O_PATH_RTOL},
   {"threads", required_argument, NULL, O_THREADS},
+  {"segments", required_argument, NULL, O_SEGMENTS},
   {"help", no_argument, NULL, O_HELP},
   {"scene", required_argument, NULL, 1},
   {"curve", required_argument, NULL, 1},
@@ -106,6 +109,7 @@ typedef struct {
   double path_rtol;         /* the path's tolerance (0: the default) */
   double lost_path_rtol;    /* a first path's, given up (0: none) */
   long threads;
+  long segments;            /* multiple shooting over this many (0: single shooting) */
 } request;
 
 static int parse(int argc, char **argv, request *rq)
@@ -182,6 +186,9 @@ static int parse(int argc, char **argv, request *rq)
     case O_THREADS:
       if (!cli_int(CMD, "--threads", optarg, 1, 64, &rq->threads)) return -1;
       break;
+    case O_SEGMENTS:
+      if (!cli_int(CMD, "--segments", optarg, 2, 256, &rq->segments)) return -1;
+      break;
     case O_HELP: case 'h':
       usage(stdout);
       return 1;
@@ -240,6 +247,15 @@ static int parse(int argc, char **argv, request *rq)
   if (rq->path_rtol < rq->c.rtol) {
     cli_error(CMD, "--path-rtol: the path cannot be followed more tightly than the rows are "
               "corrected (--rtol %g), got %g", rq->c.rtol, rq->path_rtol);
+    return -1;
+  }
+  if (rq->segments && rq->kind == P_MODEL) {
+    cli_error(CMD, "--segments: multiple shooting traces the p_e–Δ0 curve (--param delta0, l0 or pe), "
+              "not --param %s", rq->param_name);
+    return -1;
+  }
+  if (rq->segments && rq->path_rtol > rq->c.rtol) {
+    cli_error(CMD, "--segments: a loose path (--path-rtol) is single shooting's; give one or the other");
     return -1;
   }
   if (rq->t.has_delta0) {
@@ -311,7 +327,8 @@ static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int b
   }
   row *r = &log->rows[log->n];
   r->branch = branch;
-  memcpy(r->u, pt->u, sizeof(double) * (size_t)pt->n);
+  /* the curve's own unknowns (multiple shooting's interior states are not kept) */
+  memcpy(r->u, pt->u, sizeof(double) * (size_t)(pt->n < BALLOON_CURVE_MAX_N ? pt->n : BALLOON_CURVE_MAX_N));
   r->iterations = pt->iterations;
   r->pe_correction = 0.0;
   r->job = job;
@@ -371,7 +388,8 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   size_t nearest = log->n ? log->n - 1 : 0;
   if (log->n >= 2) {
     double d1 = 0.0, d2 = 0.0;
-    for (int k = 0; k < balloon_curve_problem(c)->n; k++) {
+    const int n = balloon_curve_problem(c)->n, nk = n < BALLOON_CURVE_MAX_N ? n : BALLOON_CURVE_MAX_N;
+    for (int k = 0; k < nk; k++) {
       d1 += pow(log->rows[log->n - 1].u[k] - loc->at.u[k], 2);
       d2 += pow(log->rows[log->n - 2].u[k] - loc->at.u[k], 2);
     }
@@ -586,7 +604,8 @@ static int set_up(trace_run *r)
   const balloon_fix fix = rq->t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
   const balloon_param q = rq->kind == P_MODEL ? rq->q : BALLOON_NONE;
   const double fixed_value = rq->t.has_pe ? rq->t.pe : rq->t.l0;
-  r->curve = balloon_curve_create(r->s, q, fix, fixed_value);
+  r->curve = rq->segments ? balloon_curve_create_multiple(r->s, (int)rq->segments)
+                          : balloon_curve_create(r->s, q, fix, fixed_value);
   r->sf = r->refine ? cli_common_solver(CMD, &rq->c) : NULL;
   r->fine = r->refine && r->sf ? balloon_curve_create(r->sf, q, fix, fixed_value) : NULL;
   /* rows are corrected by shots without sensitivities in the tension
@@ -641,9 +660,18 @@ static int set_up(trace_run *r)
 /* Trace from the start: 0, or EXIT_NOSOLVE (out of memory). */
 static int drive(trace_run *r, const balloon_solution *start)
 {
-  double u0[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
-  const int k = r->bo.param;
-  balloon_curve_pack(r->curve, &start->shot, u0);
+  const int n = balloon_curve_problem(r->curve)->n, k = r->bo.param;
+  double *u0 = calloc(2 * (size_t)n, sizeof(double)), *dir = u0 ? u0 + n : NULL;
+  if (!u0) {
+    cli_error(CMD, "out of memory");
+    return EXIT_NOSOLVE;
+  }
+  const int packed = balloon_curve_pack(r->curve, &start->shot, u0);
+  if (packed != BALLOON_OK) {
+    cli_error(CMD, "no starting balloon for the segments: %s", balloon_strerror(packed));
+    free(u0);
+    return EXIT_NOSOLVE;
+  }
   dir[k] = r->bo.target > u0[k] ? 1.0 : -1.0;
   r->t_start = cli_now();
   int rc = 0;
@@ -651,6 +679,7 @@ static int drive(trace_run *r, const balloon_solution *start)
     cli_error(CMD, "out of memory while tracing");
     rc = EXIT_NOSOLVE;
   }
+  free(u0);
   switch (cont_branch_end(r->br)) {
   case CONT_END_TARGET: r->end = END_TARGET; break;
   case CONT_END_MAX_POINTS: r->end = END_POINTS; break;
@@ -744,7 +773,9 @@ static json_t *run_json(const trace_run *r)
   }
   json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq->c.method)));
   json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq->c.clock)));
-  json_object_set_new(meta, "shooting", json_string("single"));   /* the continuation shoots once over the string */
+  /* the continuation shoots once over the string, or over --segments */
+  json_object_set_new(meta, "shooting", json_string(rq->segments ? "multiple" : "single"));
+  json_object_set_new(meta, "segments", json_integer(rq->segments ? rq->segments : 1));
   json_object_set_new(meta, "parameters", report_parameters(&rq->c.model));
   return meta;
 }
