@@ -74,31 +74,31 @@ typedef struct {
 } opt_entry;
 
 #define TR(f) offsetof(cont_branch_opts, tracer) + offsetof(cont_tracer_opts, f)
-static const opt_entry opt_table[] = {
-  {"h0", TR(h0), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"h_min", TR(h_min), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"h_max", TR(h_max), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"max_angle", TR(max_angle), T_DOUBLE, 0x1p-1074, 3.2},
-  {"max_miss", TR(max_miss), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"newton_target", TR(newton_target), T_INT, 1, 1000},
-  {"newton_max", TR(newton_max), T_INT, 1, 1000},
-  {"ftol", TR(ftol), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"accept", TR(accept), T_DOUBLE, 0x1p-1074, INFINITY},
-  {"quadratic", TR(quadratic), T_INT, 0, 1},
-  {"fold_exact", TR(fold_exact), T_INT, 0, 1},
-  {"param", offsetof(cont_branch_opts, param), T_INT, -1, 2147483647.0},
-  {"target", offsetof(cont_branch_opts, target), T_DOUBLE, -INFINITY, INFINITY},
-  {"from", offsetof(cont_branch_opts, from), T_DOUBLE, -INFINITY, INFINITY},
-  {"edge", offsetof(cont_branch_opts, edge), T_DOUBLE, -INFINITY, INFINITY},
-  {"end_tol", offsetof(cont_branch_opts, end_tol), T_DOUBLE, 0, INFINITY},
-  {"max_points", offsetof(cont_branch_opts, max_points), T_LONG, 1, 1e15},
-  {"fold_floor", offsetof(cont_branch_opts, fold_floor), T_DOUBLE, 0, INFINITY},
-  {"branch_points", offsetof(cont_branch_opts, branch_points), T_INT, 0, 1},
-  {"branch_tol", offsetof(cont_branch_opts, branch_tol), T_DOUBLE, 0x1p-1074, 1},
-  {"switch_branches", offsetof(cont_branch_opts, switch_branches), T_INT, 0, 1},
-  {"max_branch_points", offsetof(cont_branch_opts, max_branch_points), T_INT, 0, 1000000},
-  {"switch_eps", offsetof(cont_branch_opts, switch_eps), T_DOUBLE, 0, INFINITY},
-};
+#define BR(f) offsetof(cont_branch_opts, f)
+#define TINY 0x1p-1074
+/* every option a name sets: name, where, type, closed range */
+#define OPTIONS(X)                                                                                 \
+  X("h0", TR(h0), T_DOUBLE, TINY, INFINITY) X("h_min", TR(h_min), T_DOUBLE, TINY, INFINITY)          \
+  X("h_max", TR(h_max), T_DOUBLE, TINY, INFINITY) X("max_angle", TR(max_angle), T_DOUBLE, TINY, 3.2) \
+  X("max_miss", TR(max_miss), T_DOUBLE, TINY, INFINITY)                                             \
+  X("newton_target", TR(newton_target), T_INT, 1, 1000) X("newton_max", TR(newton_max), T_INT, 1, 1000) \
+  X("ftol", TR(ftol), T_DOUBLE, TINY, INFINITY) X("accept", TR(accept), T_DOUBLE, TINY, INFINITY)    \
+  X("quadratic", TR(quadratic), T_INT, 0, 1) X("fold_exact", TR(fold_exact), T_INT, 0, 1)            \
+  X("param", BR(param), T_INT, -1, 2147483647.0) X("target", BR(target), T_DOUBLE, -INFINITY, INFINITY) \
+  X("from", BR(from), T_DOUBLE, -INFINITY, INFINITY) X("edge", BR(edge), T_DOUBLE, -INFINITY, INFINITY) \
+  X("end_tol", BR(end_tol), T_DOUBLE, 0, INFINITY) X("max_points", BR(max_points), T_LONG, 1, 1e15)  \
+  X("fold_floor", BR(fold_floor), T_DOUBLE, 0, INFINITY) X("branch_points", BR(branch_points), T_INT, 0, 1) \
+  X("branch_tol", BR(branch_tol), T_DOUBLE, TINY, 1) X("switch_branches", BR(switch_branches), T_INT, 0, 1) \
+  X("max_branch_points", BR(max_branch_points), T_INT, 0, 1000000)                                  \
+  X("switch_eps", BR(switch_eps), T_DOUBLE, 0, INFINITY)
+#define ENTRY(name, offset, type, lo, hi) {name, offset, type, lo, hi},
+#define NAME(name, offset, type, lo, hi) name,
+static const opt_entry opt_table[] = {OPTIONS(ENTRY)};
+static const char *const opt_names[] = {OPTIONS(NAME) NULL};
+#undef ENTRY
+#undef NAME
+#undef TINY
+#undef BR
 #undef TR
 
 int cont_branch_opts_set(cont_branch_opts *o, const char *name, double value)
@@ -122,13 +122,7 @@ int cont_branch_opts_set(cont_branch_opts *o, const char *name, double value)
   return CONT_EINVAL;
 }
 
-const char *const *cont_branch_opts_names(void)
-{
-  static const char *names[sizeof opt_table / sizeof *opt_table + 1];
-  if (!names[0])
-    for (size_t i = 0; i < sizeof opt_table / sizeof *opt_table; i++) names[i] = opt_table[i].name;
-  return names;
-}
+const char *const *cont_branch_opts_names(void) { return opt_names; }
 
 int cont_branch_check(const cont_branch_opts *o, const cont_problem *p, const char **why)
 {
