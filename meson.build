@@ -22,6 +22,7 @@ if not cc.has_header('cvodes/cvodes.h') or not cc.has_header('kinsol/kinsol.h')
   error('SUNDIALS headers not found: apt-get install libsundials-dev')
 endif
 jansson_dep = dependency('jansson')
+lapack_dep = cc.find_library('lapack', required: true)   # the spectrum's eigenvalues (dgeev)
 
 # libcont: the generic continuation layer (continuation/), its own library
 # with its own headers (<cont/...>) and pkg-config file; it knows nothing of
@@ -44,12 +45,12 @@ inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/shoot_core.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
-  'src/curve_pool.c')
+  'src/curve_pool.c', 'src/stability.c')
 
 libballoon = library('balloon', balloon_src,
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],
   include_directories: inc,
-  dependencies: [m_dep, cont_dep] + sundials_deps,
+  dependencies: [m_dep, cont_dep, lapack_dep] + sundials_deps,
   version: meson.project_version(),
   install: true)
 
@@ -59,7 +60,7 @@ balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc
 install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
-  'include/balloon/profile.h', 'include/balloon/curve.h',
+  'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h',
   subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',
@@ -78,7 +79,7 @@ inih_dep = dependency('inih')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
-cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c')
+cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
   '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']
 if mpi_dep.found()
@@ -115,7 +116,7 @@ balloon_exe = executable('balloon', cli_src,
   c_args: cli_args,
   objects: [libballoon.extract_all_objects(recursive: true), libcont.extract_all_objects(recursive: true)],
   include_directories: inc,
-  dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep] + exe_sundials,
+  dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep, lapack_dep] + exe_sundials,
   install: true)
 
 subdir('tests')

@@ -124,4 +124,25 @@ check "--pe 15 --crossings 1 gives a two-loop balloon" grep -q '"axis_crossings"
 ( cd "$tmp" && timeout -s INT 0.4 "$balloon" solve --delta0 -0.5 --shape big.csv --shape-points 1000000 >/dev/null 2>&1 )
 check "an interrupted run leaves no file behind" bash -c "! ls '$tmp' | grep -q big"
 
+# -- stability (issue 13, first step: drag-free, virgin) --------------------------------
+"$balloon" stability --pe 15 --delta0-guess -0.676 --modes 8 >"$tmp/st.json" 2>"$tmp/err"
+check "stability --pe 15: exit 0, the published balloon stable, 8 modes each with re, im, error, kind, nodes" \
+  python3 -c "
+import json; j = json.load(open('$tmp/st.json'))
+assert j['stable'] is True and j['unstable_count'] == 0 and len(j['eigenvalues']) == 8, j
+assert abs(j['delta0'] + 0.676) < 5e-4
+for e in j['eigenvalues']: assert set(e) == {'re', 'im', 'error', 'kind', 'nodes'} and abs(e['re']) < 1e-8 and e['error'] < 1e-6, e"
+"$balloon" stability --pe 7 --delta0-guess -0.2 --modes 4 >"$tmp/st2.json" 2>"$tmp/err"
+check "stability between the two-loop family's folds: one real pair (a divergence, frequency 0), growth rate its root" \
+  python3 -c "
+import json; j = json.load(open('$tmp/st2.json'))
+assert j['stable'] is False and j['unstable_count'] == 1 and j['frequency'] == 0.0, j
+lead = max(j['eigenvalues'], key=lambda e: e['re'])
+assert abs(lead['im']) < 1e-9 and abs(j['growth_rate'] - lead['re']) < 1e-15 and lead['re'] > 0.05, lead"
+"$balloon" stability --pe 15 --dn 0.1 >/dev/null 2>"$tmp/err"
+rc=$?
+check "stability with drag: refused (not yet), exit 2, saying so" bash -c "[[ $rc -eq 2 ]] && grep -q 'drag-free' '$tmp/err'"
+"$balloon" help stability >"$tmp/help" 2>&1
+check "balloon help stability shows its options" grep -q -- '--modes K' "$tmp/help"
+
 tap_done

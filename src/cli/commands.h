@@ -5,6 +5,7 @@
 int cmd_solve(int argc, char **argv);
 int cmd_trace(int argc, char **argv);
 int cmd_folds(int argc, char **argv);
+int cmd_stability(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_batch(int argc, char **argv);
 

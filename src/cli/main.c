@@ -16,6 +16,7 @@ static void usage(FILE *fp)
         "  solve     find a steady balloon (one JSON object on stdout)\n"
         "  trace     follow a solution curve through its folds (CSV + JSON in a folder)\n"
         "  folds     continue a fold in a second parameter (CSV in a folder)\n"
+        "  stability the spectrum of one balloon's small motions (JSON on stdout)\n"
         "  plot      pictures (PNG and SVG) of traced curves, folds marked\n"
         "  batch     the paper's figures from scene files, in parallel\n"
         "  version   print the program version\n"
@@ -58,6 +59,7 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "solve") == 0) return cmd_solve(argc - 1, argv + 1);
   if (strcmp(cmd, "trace") == 0) return cmd_trace(argc - 1, argv + 1);
   if (strcmp(cmd, "folds") == 0) return cmd_folds(argc - 1, argv + 1);
+  if (strcmp(cmd, "stability") == 0) return cmd_stability(argc - 1, argv + 1);
   if (strcmp(cmd, "batch") == 0) return cmd_batch(argc - 1, argv + 1);
   if (strcmp(cmd, "plot") == 0) return run_plot(argv + 1);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
@@ -67,7 +69,7 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
     /* `balloon help COMMAND` is `balloon COMMAND --help` */
     if (argc >= 3 && strcmp(cmd, "help") == 0) {
-      static const char *const known[] = {"solve", "trace", "folds", "plot", "batch", NULL};
+      static const char *const known[] = {"solve", "trace", "folds", "stability", "plot", "batch", NULL};
       for (int k = 0; known[k]; k++)
         if (strcmp(argv[2], known[k]) == 0) {
           char *v[] = {argv[2], "--help", NULL};
@@ -80,7 +82,8 @@ int main(int argc, char **argv)
     usage(stdout);
     return 0;
   }
-  static const char *const commands[] = {"solve", "trace", "folds", "plot", "batch", "version", "help", NULL};
+  static const char *const commands[] = {"solve", "trace", "folds", "stability", "plot", "batch", "version", "help",
+                                         NULL};
   const char *near = cli_suggest(cmd, commands);
   if (near) {
     fprintf(stderr, "balloon: unknown command '%s' (did you mean '%s'?)\n", cmd, near);

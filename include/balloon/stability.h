@@ -1,0 +1,66 @@
+/* stability.h — the linear stability of a steady drag-free balloon: the
+ * spectrum of its small motions (MODEL.md, "Motion"; docs/stability.md).
+ *
+ * About a steady balloon r0(s), u = φ(s) e^{σt} with φ(0) = φ(l0) = 0 solves
+ *   (A φ')' = σ² φ + σ G φ − P φ,
+ *   A = g I + (p'(λ) − g) t tᵀ,  g = p/λ,  G φ = 2 e_z × φ,  P = diag(1, 1, 0),
+ * t = r0'/λ the unit tangent: a quadratic eigenvalue problem in σ.  It is
+ * discretised by Chebyshev collocation on N + 1 points of [0, l0] (the
+ * steady state integrated to each point) and solved as the 2·3(N − 1)
+ * companion eigenproblem with LAPACK's dgeev; each eigenvalue's error is
+ * its distance to the nearest eigenvalue at a second resolution (about
+ * 1.5 N points), so an eigenvalue of an under-resolved discretisation
+ * shows a large error.  Without drag the problem is gyroscopic and
+ * conservative: the spectrum is symmetric under σ → −σ and σ → σ̄, and a
+ * balloon is spectrally stable when every σ is imaginary.
+ *
+ * Not yet (issue 13): drag (the linearised |n| n), the modes' shapes, a
+ * second method (shooting on det M(σ)), stability along a traced branch. */
+#ifndef BALLOON_STABILITY_H
+#define BALLOON_STABILITY_H
+
+#include "balloon/solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What a mode mostly moves: transverse in the balloon's plane (the plane
+ * of t and e_z × … for a planar balloon: x–z), out of it (y), or along
+ * the string. */
+typedef enum { BALLOON_MODE_IN_PLANE, BALLOON_MODE_OUT_OF_PLANE, BALLOON_MODE_AXIAL } balloon_mode_kind;
+
+const char *balloon_mode_kind_name(balloon_mode_kind kind);   /* "in-plane", "out-of-plane", "axial" */
+
+typedef struct {
+  double re, im;            /* σ: growth rate and frequency, per unit t = Ω t̃ */
+  double error;             /* distance to the nearest eigenvalue at the second resolution */
+  balloon_mode_kind kind;
+  int nodes;                /* sign changes of its main component inside (0, l0) */
+} balloon_mode;
+
+typedef struct {
+  int points;               /* Chebyshev intervals N (≥ 8) [32] */
+  double unstable_tol;      /* Re σ above this (and above its error) is growth [1e-7] */
+} balloon_stability_opts;
+
+balloon_stability_opts balloon_stability_defaults(void);
+
+typedef struct {
+  int count;                /* modes returned, by increasing |σ| */
+  int unstable;             /* of those with Re σ > tol and > error */
+  int stable;               /* none unstable */
+  double max_re;            /* the largest Re σ among them */
+} balloon_spectrum_info;
+
+/* The lowest max modes (by |σ|, each conjugate and ± counted) of the
+ * balloon shot (a solution of s's model), at the solver's tolerances.
+ * BALLOON_EINVAL for a model with drag (not yet) or bad options. */
+int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
+                     balloon_mode *modes, int max, balloon_spectrum_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

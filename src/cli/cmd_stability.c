@@ -1,0 +1,191 @@
+/* cmd_stability.c — `balloon stability`: the spectrum of one steady
+ * drag-free balloon's small motions, as JSON on stdout (stability.h). */
+#define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "balloon/stability.h"
+#include "balloon/status.h"
+#include "commands.h"
+#include "common.h"
+#include "options.h"
+#include "report.h"
+
+static const char *const CMD = "stability";
+
+static void usage(FILE *fp)
+{
+  fputs("usage: balloon stability [MODEL] (--delta0 D | --l0 L | --pe P [--delta0-guess D] | --guess FILE)\n"
+        "                         [--modes K] [--points N]\n"
+        "\n"
+        "The lowest K modes of the balloon's small motions (σ: growth rate re,\n"
+        "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
+        "nearest eigenvalue at 1.5 times the resolution), whether it is mainly\n"
+        "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows.\n"
+        "Drag-free and virgin balloons (Λ = λ_e or a fixed Λ with b = 0) so far.\n"
+        "\n", fp);
+  fputs(cli_common_usage, fp);
+  fputs("which balloon:\n"
+        "  --delta0 D | --l0 L   the one reached from the straight string at that length\n"
+        "  --pe P [--delta0-guess D]   the one of that eyelet tension nearest Δ0 = D\n"
+        "  --guess FILE          a solve's JSON (its p_e, α, l0), corrected at fixed l0\n"
+        "spectrum:\n"
+        "  --modes K             how many, by increasing |σ| [20]\n"
+        "  --points N            Chebyshev intervals, 8..400 [32]\n", fp);
+}
+
+enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_MODES, O_POINTS, O_HELP };
+
+static const struct option long_opts[] = {
+  CLI_COMMON_OPTIONS,
+  {"delta0", required_argument, NULL, O_DELTA0},
+  {"l0", required_argument, NULL, O_L0},
+  {"pe", required_argument, NULL, O_PE},
+  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  {"guess", required_argument, NULL, O_GUESS},
+  {"modes", required_argument, NULL, O_MODES},
+  {"points", required_argument, NULL, O_POINTS},
+  {"help", no_argument, NULL, O_HELP},
+  {NULL, 0, NULL, 0},
+};
+
+typedef struct {
+  cli_common c;
+  cli_target t;
+  const char *guess_path;
+  long modes, points;
+} request;
+
+static int parse(int argc, char **argv, request *rq)
+{
+  memset(rq, 0, sizeof *rq);
+  cli_common_init(&rq->c);
+  rq->modes = 20;
+  rq->points = 32;
+  opterr = 0;
+  optind = 1;
+  int c, idx;
+  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
+    switch (c) {
+    case CLI_COMMON:
+      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
+      break;
+    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
+      break;
+    case O_GUESS: rq->guess_path = optarg; break;
+    case O_MODES:
+      if (!cli_int(CMD, "--modes", optarg, 1, 1000, &rq->modes)) return -1;
+      break;
+    case O_POINTS:
+      if (!cli_int(CMD, "--points", optarg, 8, 400, &rq->points)) return -1;
+      break;
+    case O_HELP: case 'h': usage(stdout); return 1;
+    default:
+      cli_bad_option(CMD, c, argv, long_opts);
+      return -1;
+    }
+  }
+  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  const int targets = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe + (rq->guess_path != NULL);
+  if (targets != 1) {
+    cli_error(CMD, "give exactly one of --delta0, --l0, --pe and --guess");
+    return -1;
+  }
+  if (rq->t.has_delta0_guess && !rq->t.has_pe) {
+    cli_error(CMD, "--delta0-guess picks among the balloons of --pe: it needs --pe");
+    return -1;
+  }
+  if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  if (rq->c.model.dn != 0.0 || rq->c.model.b != 0.0) {
+    cli_error(CMD, "%s: the spectrum is for drag-free, virgin balloons so far (d_n = 0, b = 0); "
+              "drag and softening are issue 13's next steps", rq->c.model.dn != 0.0 ? "--dn" : "--b");
+    return -1;
+  }
+  return 0;
+}
+
+/* the balloon the request names */
+static int find(const request *rq, balloon_solver *s, balloon_solution *sol)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  memset(sol, 0, sizeof *sol);
+  if (rq->guess_path) {
+    char err[512];
+    if (report_read_guess(rq->guess_path, &sol->shot, err, sizeof err) != 0) {
+      cli_error(CMD, "--guess: %s", err);
+      return -2;
+    }
+    return balloon_solver_newton(s, BALLOON_FIX_L0, sol);
+  }
+  if (rq->t.has_pe) return balloon_solve_pe_nearest(s, rq->t.pe, rq->t.has_delta0_guess, rq->t.delta0_guess, sol);
+  return balloon_solve_l0(s, rq->t.has_l0 ? rq->t.l0 : balloon_l0_of_delta0(m, rq->t.delta0), sol);
+}
+
+int cmd_stability(int argc, char **argv)
+{
+  request rq;
+  const int pr = parse(argc, argv, &rq);
+  if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+  const double t0 = cli_now();
+  balloon_solver *s = cli_common_solver(CMD, &rq.c);
+  if (!s) return EXIT_NOSOLVE;
+  balloon_solution sol;
+  int st = find(&rq, s, &sol);
+  if (st != BALLOON_OK) {
+    if (st != -2) cli_error(CMD, "no balloon: %s", balloon_strerror(st));
+    balloon_solver_free(s);
+    return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
+  }
+  balloon_stability_opts o = balloon_stability_defaults();
+  o.points = (int)rq.points;
+  balloon_mode *md = calloc((size_t)rq.modes, sizeof *md);
+  balloon_spectrum_info in = {0};
+  st = md ? balloon_spectrum(s, &sol.shot, &o, md, (int)rq.modes, &in) : BALLOON_ENOMEM;
+  if (st != BALLOON_OK) {
+    cli_error(CMD, "no spectrum: %s", balloon_strerror(st));
+    free(md);
+    balloon_solver_free(s);
+    return EXIT_NOSOLVE;
+  }
+  const balloon_model *m = balloon_solver_model(s);
+  json_t *j = json_object();
+  json_object_set_new(j, "pe", json_real(sol.shot.pe));
+  json_object_set_new(j, "delta0", json_real(balloon_delta0_of_l0(m, sol.shot.l0)));
+  json_object_set_new(j, "l0", json_real(sol.shot.l0));
+  json_object_set_new(j, "alpha", json_real(sol.shot.alpha));
+  json_object_set_new(j, "stable", json_boolean(in.stable));
+  json_object_set_new(j, "unstable_count", json_integer(in.unstable));
+  json_object_set_new(j, "max_re", json_real(in.max_re));
+  /* the most unstable mode: the largest Re σ that counts as growth */
+  int lead = -1;
+  for (int k = 0; k < in.count; k++)
+    if (md[k].re > o.unstable_tol && md[k].re > md[k].error && (lead < 0 || md[k].re > md[lead].re)) lead = k;
+  json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));
+  json_object_set_new(j, "frequency", lead >= 0 ? json_real(fabs(md[lead].im)) : json_null());
+  json_t *ev = json_array();
+  for (int k = 0; k < in.count; k++) {
+    json_t *e = json_object();
+    json_object_set_new(e, "re", json_real(md[k].re));
+    json_object_set_new(e, "im", json_real(md[k].im));
+    json_object_set_new(e, "error", json_real(md[k].error));
+    json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(md[k].kind)));
+    json_object_set_new(e, "nodes", json_integer(md[k].nodes));
+    json_array_append_new(ev, e);
+  }
+  json_object_set_new(j, "eigenvalues", ev);
+  json_object_set_new(j, "points", json_integer(rq.points));
+  json_object_set_new(j, "rtol", json_real(rq.c.rtol));
+  json_object_set_new(j, "parameters", report_parameters(m));
+  json_object_set_new(j, "seconds", json_real(cli_now() - t0));
+  const int rc = report_print(j) == 0 ? 0 : EXIT_IO;
+  json_decref(j);
+  free(md);
+  balloon_solver_free(s);
+  return rc;
+}
