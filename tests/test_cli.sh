@@ -133,12 +133,13 @@ assert j['stable'] is True and j['unstable_count'] == 0 and len(j['eigenvalues']
 assert abs(j['delta0'] + 0.676) < 5e-4
 for e in j['eigenvalues']: assert set(e) == {'re', 'im', 'error', 'kind', 'nodes'} and abs(e['re']) < 1e-8 and e['error'] < 1e-6, e"
 "$balloon" stability --pe 7 --delta0-guess -0.2 --modes 4 >"$tmp/st2.json" 2>"$tmp/err"
-check "stability between the two-loop family's folds: one real pair (a divergence, frequency 0), growth rate its root" \
+check "stability between the two-loop family's folds: one real pair (a divergence, frequency 0), confirmed by shooting" \
   python3 -c "
 import json; j = json.load(open('$tmp/st2.json'))
 assert j['stable'] is False and j['unstable_count'] == 1 and j['frequency'] == 0.0, j
 lead = max(j['eigenvalues'], key=lambda e: e['re'])
-assert abs(lead['im']) < 1e-9 and abs(j['growth_rate'] - lead['re']) < 1e-15 and lead['re'] > 0.05, lead"
+assert abs(lead['im']) < 1e-9 and abs(j['growth_rate'] - lead['re']) < 1e-15 and lead['re'] > 0.05, lead
+assert lead['confirmed'] is True and lead['shooting']['re'] > 0.05 and j['unconfirmed'] == 0, lead"
 "$balloon" stability --pe 15 --dn 0.1 >/dev/null 2>"$tmp/err"
 rc=$?
 check "stability with drag: refused (not yet), exit 2, saying so" bash -c "[[ $rc -eq 2 ]] && grep -q 'drag-free' '$tmp/err'"

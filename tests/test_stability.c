@@ -6,7 +6,8 @@
  *   - a bent balloon (the published one at p_e = 15): the gyroscopic
  *     symmetry σ → −σ, σ → σ̄, and every low eigenvalue converged;
  *   - a fold in Δ0 (planar, virgin): a zero eigenvalue there, none at
- *     the fold in p_e. */
+ *     the fold in p_e;
+ *   - the second method (shooting on det M(σ)) agreeing with the first. */
 #include "check.h"
 
 #include <stdlib.h>
@@ -156,6 +157,44 @@ static void zero_eigenvalue_at_folds_in_delta0(void **state)
   balloon_solver_free(s);
 }
 
+/* the second, independent method: the same eigenvalues as zeros of the
+ * shooting characteristic function det M(σ), to 1e-10 (at rtol 1e-12),
+ * the growing one included; the straight string's exact ones likewise */
+static void two_methods_agree(void **state)
+{
+  (void)state;
+  balloon_solver *s = solver(1.0);
+  const double guess[2][2] = {{15.0, -0.676}, {7.0, -0.2}};
+  for (int b = 0; b < 2; b++) {
+    balloon_solution sol;
+    assert_ok(balloon_solve_pe_nearest(s, guess[b][0], 1, guess[b][1], &sol));
+    balloon_mode md[8];
+    balloon_spectrum_info in;
+    assert_ok(balloon_spectrum(s, &sol.shot, NULL, md, 8, &in));
+    double worst = 0.0;
+    for (int k = 0; k < 8; k += 2) {
+      double re = md[k].re, im = md[k].im;
+      assert_ok(balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL));
+      worst = fmax(worst, hypot(re - md[k].re, im - md[k].im));
+      if (md[k].re > 1e-3) assert_true(re > 1e-3);   /* the growth confirmed */
+    }
+    print_message("# p_e = %g balloon (%s): collocation and shooting within %.1e\n", guess[b][0],
+                  in.stable ? "stable" : "unstable", worst);
+    assert_true(worst < 1e-10);
+    assert_int_equal(in.unstable, b);   /* the one between the two-loop family's folds grows */
+  }
+  balloon_solver_free(s);
+  s = solver(0.0);
+  double g, dp;
+  const balloon_shot shot = straight(balloon_solver_model(s), 8.0, &g, &dp);
+  for (int k = 1; k <= 3; k++) {
+    double re = 0.0, im = 1.0 + k * pi * sqrt(g) / 8.0 + 1e-3;   /* a start off the exact value */
+    assert_ok(balloon_spectrum_shoot(s, &shot, &re, &im, NULL));
+    assert_true(hypot(re, im - (1.0 + k * pi * sqrt(g) / 8.0)) < 1e-10);
+  }
+  balloon_solver_free(s);
+}
+
 static void refused(void **state)
 {
   (void)state;
@@ -175,6 +214,7 @@ int main(void)
     cmocka_unit_test(straight_string_exact),
     cmocka_unit_test(bent_balloon_symmetric_and_converged),
     cmocka_unit_test(zero_eigenvalue_at_folds_in_delta0),
+    cmocka_unit_test(two_methods_agree),
     cmocka_unit_test(refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -14,8 +14,8 @@
  * conservative: the spectrum is symmetric under σ → −σ and σ → σ̄, and a
  * balloon is spectrally stable when every σ is imaginary.
  *
- * Not yet (issue 13): drag (the linearised |n| n), the modes' shapes, a
- * second method (shooting on det M(σ)), stability along a traced branch. */
+ * Not yet (issue 13): drag (the linearised |n| n), softening, the modes'
+ * shapes, stability along a traced branch. */
 #ifndef BALLOON_STABILITY_H
 #define BALLOON_STABILITY_H
 
@@ -58,6 +58,16 @@ typedef struct {
  * BALLOON_EINVAL for a model with drag (not yet) or bad options. */
 int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
                      balloon_mode *modes, int max, balloon_spectrum_info *info);
+
+/* The second, independent method (src/stability_shoot.c): the eigenvalue
+ * σ = re + i im near the given start as a zero of the shooting
+ * characteristic function det M(σ), the linearised motion integrated with
+ * CVODES together with the steady balloon (rtol min(1e-12, the solver's)),
+ * by the secant method in complex σ.  On BALLOON_OK re and im hold it and
+ * *step (if not NULL) the secant's last step; BALLOON_ENOCONV when the
+ * steps did not settle.  Drag-free, virgin balloons (BALLOON_EINVAL
+ * otherwise). */
+int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step);
 
 #ifdef __cplusplus
 }

@@ -27,6 +27,8 @@ static void usage(FILE *fp)
         "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
         "nearest eigenvalue at 1.5 times the resolution), whether it is mainly\n"
         "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows.\n"
+        "Every growing mode and the lowest pair are computed again by a second,\n"
+        "independent method (shooting on det M(σ) = 0): `shooting`, `confirmed`.\n"
         "Drag-free and virgin balloons (Λ = λ_e or a fixed Λ with b = 0) so far.\n"
         "\n", fp);
   fputs(cli_common_usage, fp);
@@ -168,7 +170,11 @@ int cmd_stability(int argc, char **argv)
     if (md[k].re > o.unstable_tol && md[k].re > md[k].error && (lead < 0 || md[k].re > md[lead].re)) lead = k;
   json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));
   json_object_set_new(j, "frequency", lead >= 0 ? json_real(fabs(md[lead].im)) : json_null());
+  /* the second method on the modes that decide stability: every growing
+   * one and the lowest pair (balloon_spectrum_shoot: det M(σ) = 0 by
+   * shooting, from the collocation's value) */
   json_t *ev = json_array();
+  int unconfirmed = 0;
   for (int k = 0; k < in.count; k++) {
     json_t *e = json_object();
     json_object_set_new(e, "re", json_real(md[k].re));
@@ -176,8 +182,23 @@ int cmd_stability(int argc, char **argv)
     json_object_set_new(e, "error", json_real(md[k].error));
     json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(md[k].kind)));
     json_object_set_new(e, "nodes", json_integer(md[k].nodes));
+    const int growing = md[k].re > o.unstable_tol && md[k].re > md[k].error;
+    if (growing || k < 2) {
+      double re = md[k].re, im = md[k].im;
+      const int sh = balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL);
+      const double d = hypot(re - md[k].re, im - md[k].im);
+      const int confirmed = sh == BALLOON_OK && d <= fmax(1e-6, 100.0 * md[k].error);
+      json_t *c = json_object();
+      json_object_set_new(c, "re", json_real(re));
+      json_object_set_new(c, "im", json_real(im));
+      json_object_set_new(c, "difference", sh == BALLOON_OK ? json_real(d) : json_null());
+      json_object_set_new(e, "shooting", c);
+      json_object_set_new(e, "confirmed", json_boolean(confirmed));
+      if (growing && !confirmed) unconfirmed++;
+    }
     json_array_append_new(ev, e);
   }
+  json_object_set_new(j, "unconfirmed", json_integer(unconfirmed));
   json_object_set_new(j, "eigenvalues", ev);
   json_object_set_new(j, "points", json_integer(rq.points));
   json_object_set_new(j, "rtol", json_real(rq.c.rtol));

@@ -1,0 +1,160 @@
+/* stability_shoot.c — the second, independent method for the spectrum: an
+ * eigenvalue σ is a zero of the shooting characteristic function
+ *   f(σ) = det M(σ),   M(σ) = [φ_1(l0) φ_2(l0) φ_3(l0)],
+ * φ_k the solution of the linearised motion with φ(0) = 0 and δT(0) = e_k,
+ * integrated with CVODES together with the steady balloon itself (no
+ * collocation, no interpolation of the steady state); the zero is found by
+ * the secant method in complex σ from a start (the collocation's value).
+ *
+ * In first-order form, with q = δT = A φ' (A = g I + (p' − g) t tᵀ):
+ *   φ' = A⁻¹ q = q/g + (1/p' − 1/g)(t·q) t,
+ *   q' = σ² φ + 2σ e_z × φ − (φ_x, φ_y, 0),
+ * and the steady state r' = λ(p) T/p, T' = −(x, y, 0), p = |T|. */
+#include "balloon/stability.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "balloon/status.h"
+
+enum { NSTEADY = 6, NCOL = 3, NPER = 12, NY = NSTEADY + NCOL * NPER };   /* per column: φ, q complex: 12 reals */
+
+typedef struct {
+  balloon_material mat;
+  double complex sigma;
+  double lambda_guess;
+  int failed;
+} shot_ctx;
+
+static int rhs(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
+{
+  (void)s;
+  shot_ctx *c = data;
+  const double *y = N_VGetArrayPointer(Y);
+  double *yd = N_VGetArrayPointer(Ydot);
+  const double *T = y + 3;
+  const double p = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
+  balloon_stretch st;
+  if (balloon_stretch_of(&c->mat, p, c->lambda_guess, &st) != BALLOON_OK) {
+    c->failed = 1;
+    return 1;
+  }
+  c->lambda_guess = st.lambda;
+  const double t[3] = {T[0] / p, T[1] / p, T[2] / p}, g = p / st.lambda, inv_dp = st.dp;   /* 1/p'(λ) = ∂λ/∂p */
+  for (int a = 0; a < 3; a++) yd[a] = st.lambda * t[a];
+  yd[3] = -y[0];
+  yd[4] = -y[1];
+  yd[5] = 0.0;
+  const double complex s2 = c->sigma * c->sigma, s1 = c->sigma;
+  for (int k = 0; k < NCOL; k++) {
+    const double *v = y + NSTEADY + NPER * k;
+    double *vd = yd + NSTEADY + NPER * k;
+    double complex phi[3], q[3];
+    for (int a = 0; a < 3; a++) {
+      phi[a] = v[a] + I * v[3 + a];
+      q[a] = v[6 + a] + I * v[9 + a];
+    }
+    const double complex tq = t[0] * q[0] + t[1] * q[1] + t[2] * q[2];
+    const double complex zx = -phi[1], zy = phi[0];   /* e_z × φ */
+    double complex dphi[3], dq[3];
+    for (int a = 0; a < 3; a++) dphi[a] = q[a] / g + (inv_dp - 1.0 / g) * tq * t[a];
+    dq[0] = s2 * phi[0] + 2.0 * s1 * zx - phi[0];
+    dq[1] = s2 * phi[1] + 2.0 * s1 * zy - phi[1];
+    dq[2] = s2 * phi[2];
+    for (int a = 0; a < 3; a++) {
+      vd[a] = creal(dphi[a]);
+      vd[3 + a] = cimag(dphi[a]);
+      vd[6 + a] = creal(dq[a]);
+      vd[9 + a] = cimag(dq[a]);
+    }
+  }
+  return 0;
+}
+
+static void quiet(int code, const char *module, const char *fn, char *msg, void *data)
+{
+  (void)code; (void)module; (void)fn; (void)msg; (void)data;
+}
+
+/* det M(σ), or NAN when the integration fails */
+static double complex characteristic(void *cv, N_Vector y, shot_ctx *c, const balloon_model *m,
+                                     const balloon_shot *shot, double complex sigma)
+{
+  double *v = N_VGetArrayPointer(y);
+  memset(v, 0, sizeof(double) * NY);
+  const double sa = sin(shot->alpha), ca = cos(shot->alpha), sb = sin(shot->beta), cb = cos(shot->beta);
+  v[2] = m->h;
+  v[3] = shot->pe * sa * cb;
+  v[4] = shot->pe * sa * sb;
+  v[5] = -shot->pe * ca;
+  for (int k = 0; k < NCOL; k++) v[NSTEADY + NPER * k + 6 + k] = 1.0;   /* q(0) = e_k, φ(0) = 0 */
+  c->sigma = sigma;
+  c->failed = 0;
+  c->lambda_guess = 0.0;
+  if (CVodeReInit(cv, 0.0, y) != CV_SUCCESS) return NAN;
+  double t = 0.0;
+  if (CVode(cv, shot->l0, y, &t, CV_NORMAL) < 0 || c->failed) return NAN;
+  double complex M[3][3];
+  for (int k = 0; k < NCOL; k++)
+    for (int a = 0; a < 3; a++) M[a][k] = v[NSTEADY + NPER * k + a] + I * v[NSTEADY + NPER * k + 3 + a];
+  return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+       + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+}
+
+int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  if (m->dn != 0.0 || m->b != 0.0 || !(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
+  shot_ctx c = {0};
+  c.mat = balloon_model_material(m, shot->pe);
+  SUNContext ctx;
+  if (SUNContext_Create(NULL, &ctx) != 0) return BALLOON_ENOMEM;
+  N_Vector y = N_VNew_Serial(NY, ctx);
+  void *cv = CVodeCreate(CV_ADAMS, ctx);
+  SUNNonlinearSolver nls = y ? SUNNonlinSol_FixedPoint(y, 0, ctx) : NULL;
+  int rc = BALLOON_ENOMEM;
+  if (!y || !cv || !nls) goto done;
+  N_VConst(0.0, y);
+  if (CVodeInit(cv, rhs, 0.0, y) != CV_SUCCESS || CVodeSetNonlinearSolver(cv, nls) != CV_SUCCESS) goto done;
+  CVodeSetUserData(cv, &c);
+  CVodeSetErrHandlerFn(cv, quiet, NULL);
+  CVodeSetMaxNumSteps(cv, 1000000);
+  /* tighter than the solver's: the characteristic function is a
+   * difference of products of the columns */
+  const double rtol = fmin(1e-12, balloon_solver_rtol(s));
+  CVodeSStolerances(cv, rtol, 1e-2 * rtol);
+  /* secant in complex σ from σ0 and σ0 (1 + 1e-6) */
+  double complex x0 = *re + I * *im, x1 = x0 + 1e-6 * (cabs(x0) + 1e-3);
+  double complex f0 = characteristic(cv, y, &c, m, shot, x0), f1 = characteristic(cv, y, &c, m, shot, x1);
+  rc = BALLOON_ENOCONV;
+  double last = INFINITY;
+  for (int it = 0; it < 40; it++) {
+    if (!isfinite(creal(f0)) || !isfinite(creal(f1)) || f1 == f0) break;
+    const double complex x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    last = cabs(x2 - x1);
+    x0 = x1;
+    f0 = f1;
+    x1 = x2;
+    if (last <= 1e-13 * (1.0 + cabs(x1))) {
+      rc = BALLOON_OK;
+      break;
+    }
+    f1 = characteristic(cv, y, &c, m, shot, x1);
+  }
+  *re = creal(x1);
+  *im = cimag(x1);
+  if (step) *step = last;
+done:
+  if (nls) SUNNonlinSolFree(nls);
+  if (cv) CVodeFree(&cv);
+  if (y) N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return rc;
+}
