@@ -131,7 +131,8 @@ check "stability --pe 15: exit 0, the published balloon stable, 8 modes each wit
 import json; j = json.load(open('$tmp/st.json'))
 assert j['stable'] is True and j['unstable_count'] == 0 and len(j['eigenvalues']) == 8, j
 assert abs(j['delta0'] + 0.676) < 5e-4
-for e in j['eigenvalues']: assert set(e) == {'re', 'im', 'error', 'kind', 'nodes'} and abs(e['re']) < 1e-8 and e['error'] < 1e-6, e"
+for e in j['eigenvalues']: assert {'re', 'im', 'error', 'kind', 'nodes'} <= set(e) and abs(e['re']) < 1e-8 and e['error'] < 1e-6, e
+assert all(e['confirmed'] for e in j['eigenvalues'][:2])"
 "$balloon" stability --pe 7 --delta0-guess -0.2 --modes 4 >"$tmp/st2.json" 2>"$tmp/err"
 check "stability between the two-loop family's folds: one real pair (a divergence, frequency 0), confirmed by shooting" \
   python3 -c "
