@@ -262,7 +262,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
   if (rc == BALLOON_OK) {
     for (int k = 0; k < M2; k++) order[k] = (eig){wr[0][k], wi[0][k], k};
     qsort(order, (size_t)M2, sizeof *order, by_modulus);
-    balloon_spectrum_info in = {0, 0, 1, -INFINITY};
+    balloon_spectrum_info in = {0, 0, 0, 1, -INFINITY};
     for (int k = 0; k < M2 && in.count < max; k++) {
       balloon_mode *md = &modes[in.count++];
       md->re = order[k].re;
@@ -273,8 +273,9 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
       classify(&b[0], V, M2, wi[0], order[k].index, md);
       in.max_re = fmax(in.max_re, md->re);
       if (md->re > o.unstable_tol && md->re > md->error) in.unstable++;
+      if (!(md->error <= 1e-6 * (1.0 + hypot(md->re, md->im)))) in.unresolved++;
     }
-    in.stable = in.unstable == 0;
+    in.stable = in.unstable == 0 && in.unresolved == 0;
     if (info) *info = in;
   }
   free(order);

@@ -144,6 +144,9 @@ assert lead['confirmed'] is True and lead['shooting']['re'] > 0.05 and j['unconf
 "$balloon" stability --pe 15 --dn 0.1 >/dev/null 2>"$tmp/err"
 rc=$?
 check "stability with drag: refused (not yet), exit 2, saying so" bash -c "[[ $rc -eq 2 ]] && grep -q 'drag-free' '$tmp/err'"
+"$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --modes 4 >"$tmp/st3.json" 2>"$tmp/err"
+check "stability of a tense balloon at too few --points: not called stable, its modes counted unresolved, said" \
+  bash -c "python3 -c \"import json; j = json.load(open('$tmp/st3.json')); assert j['stable'] is False and j['unresolved'] > 0, j\" && grep -q 'raise --points' '$tmp/err'"
 "$balloon" help stability >"$tmp/help" 2>&1
 check "balloon help stability shows its options" grep -q -- '--modes K' "$tmp/help"
 

@@ -69,7 +69,7 @@ static void straight_string_exact(void **state)
     }
   }
   print_message("# straight string (l0 = %g): the exact modes k = 1..5 within %.1e\n", l0, worst);
-  assert_true(in.stable);
+  assert_int_equal(in.unstable, 0);   /* (its 80th mode is past what 32 points resolve: not "stable") */
   /* its branch point: kπ√(p/λ)/l0 = 1 at k = 1 (bisection in l0) puts σ = 0 */
   double lo = 5.0, hi = 9.9;
   for (int it = 0; it < 200; it++) {

@@ -49,7 +49,8 @@ balloon_stability_opts balloon_stability_defaults(void);
 typedef struct {
   int count;                /* modes returned, by increasing |σ| */
   int unstable;             /* of those with Re σ > tol and > error */
-  int stable;               /* none unstable */
+  int unresolved;           /* of those with an error above 1e-6 (1 + |σ|): raise points */
+  int stable;               /* none unstable, and every one resolved */
   double max_re;            /* the largest Re σ among them */
 } balloon_spectrum_info;
 

@@ -26,7 +26,9 @@ static void usage(FILE *fp)
         "The lowest K modes of the balloon's small motions (σ: growth rate re,\n"
         "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
         "nearest eigenvalue at 1.5 times the resolution), whether it is mainly\n"
-        "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows.\n"
+        "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows\n"
+        "and every one is resolved (`unresolved` counts those whose error is above\n"
+        "1e-6 (1 + |σ|): raise --points).\n"
         "Every growing mode and the lowest pair are computed again by a second,\n"
         "independent method (shooting on det M(σ) = 0): `shooting`, `confirmed`.\n"
         "Drag-free and virgin balloons (Λ = λ_e or a fixed Λ with b = 0) so far.\n"
@@ -163,6 +165,10 @@ int cmd_stability(int argc, char **argv)
   json_object_set_new(j, "alpha", json_real(sol.shot.alpha));
   json_object_set_new(j, "stable", json_boolean(in.stable));
   json_object_set_new(j, "unstable_count", json_integer(in.unstable));
+  json_object_set_new(j, "unresolved", json_integer(in.unresolved));
+  if (in.unresolved)
+    cli_error(CMD, "note: %d of the %d modes are not resolved at --points %ld (error above 1e-6 (1 + |sigma|)); "
+              "not called stable: raise --points", in.unresolved, in.count, rq.points);
   json_object_set_new(j, "max_re", json_real(in.max_re));
   /* the most unstable mode: the largest Re σ that counts as growth */
   int lead = -1;
