@@ -327,11 +327,12 @@ static int begin_branch(cont_branch *br, int branch)
   br->stats.branches++;
   const cont_point *first = cont_tracer_point(br->cur);
   const double *normal = branch == 0 && br->o.param >= 0 ? br->ek : first->t;
-  if (row(br, first, NULL, br->p, normal, 0) < 0) {
+  const int wants = row(br, first, NULL, br->p, normal, 0);
+  if (wants < 0) {
     end_branch(br, CONT_END_STUCK);
     return CONT_ENOMEM;
   }
-  br->stop = 0;   /* a first row cannot stop its branch */
+  if (wants) end_branch(br, CONT_END_STOPPED);   /* the observer ends it at its first row */
   return CONT_OK;
 }
 

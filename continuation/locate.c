@@ -500,29 +500,21 @@ static int newton_on_step(cont_tracer *tr, const cont_point *a, const cont_point
   return rc;
 }
 
+/* zero a point's contents, keeping its storage */
+static void point_clear(cont_point *pt)
+{
+  memset(pt->u, 0, sizeof(double) * (size_t)(2 * pt->n + pt->nj));
+  pt->det = pt->h = pt->residual = 0.0;
+  pt->iterations = pt->invariant = 0;
+}
+
 static void located_clear(cont_located *loc)
 {
-  const cont_located empty = {0};
-  cont_located keep = *loc;
-  *loc = empty;
-  loc->at = keep.at;
-  loc->lo = keep.lo;
-  loc->hi = keep.hi;
-  loc->chord = keep.chord;
-  const int n = keep.at.n;
-  const long nj = keep.at.nj;
-  cont_point *pts[3] = {&loc->at, &loc->lo, &loc->hi};
-  for (int i = 0; i < 3; i++) {
-    double *u = pts[i]->u, *t = pts[i]->t, *J = pts[i]->J;
-    memset(u, 0, sizeof(double) * (size_t)(2 * n + nj));
-    memset(pts[i], 0, sizeof *pts[i]);
-    pts[i]->n = n;
-    pts[i]->nj = nj;
-    pts[i]->u = u;
-    pts[i]->t = t;
-    pts[i]->J = J;
-  }
-  memset(loc->chord, 0, sizeof(double) * (size_t)n);
+  point_clear(&loc->at);
+  point_clear(&loc->lo);
+  point_clear(&loc->hi);
+  memset(loc->chord, 0, sizeof(double) * (size_t)loc->at.n);
+  loc->evaluations = 0;
 }
 
 int cont_locate_fold(cont_tracer *tr, const cont_point *a, const cont_point *b, int k,

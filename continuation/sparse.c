@@ -42,6 +42,7 @@ struct cont_klu {
   long n;
   long *colptr, *rowind;
   double *values;
+  char *seen;               /* cont_klu_det's scratch, n */
   klu_l_common common;
   klu_l_symbolic *symbolic;
   klu_l_numeric *numeric;
@@ -56,7 +57,8 @@ cont_klu *cont_klu_create(int n, const long *colptr, const long *rowind)
   k->colptr = malloc(sizeof(long) * (size_t)(n + 1));
   k->rowind = malloc(sizeof(long) * (size_t)nnz);
   k->values = malloc(sizeof(double) * (size_t)nnz);
-  if (!k->colptr || !k->rowind || !k->values) goto fail;
+  k->seen = malloc((size_t)n);
+  if (!k->colptr || !k->rowind || !k->values || !k->seen) goto fail;
   memcpy(k->colptr, colptr, sizeof(long) * (size_t)(n + 1));
   memcpy(k->rowind, rowind, sizeof(long) * (size_t)nnz);
   klu_l_defaults(&k->common);
@@ -76,6 +78,7 @@ void cont_klu_free(cont_klu *k)
   free(k->colptr);
   free(k->rowind);
   free(k->values);
+  free(k->seen);
   free(k);
 }
 
@@ -113,16 +116,12 @@ static int perm_sign(const long *p, long n, char *seen)
 }
 
 /* P R⁻¹ A Q = L U with L unit lower triangular: det A = ΠR · sgn P · sgn Q · Π diag U */
-double cont_klu_det(const cont_klu *k)
+double cont_klu_det(cont_klu *k)
 {
   if (!k->numeric || k->n <= 0) return 0.0;
   const long n = k->n;
   const double *ud = k->numeric->Udiag, *rs = k->numeric->Rs;
   double d = 1.0;
   for (long i = 0; i < n; i++) d *= ud[i] * (rs ? rs[i] : 1.0);
-  char *seen = malloc((size_t)n);
-  if (!seen) return d;
-  d *= perm_sign(k->numeric->Pnum, n, seen) * perm_sign(k->symbolic->Q, n, seen);
-  free(seen);
-  return d;
+  return d * perm_sign(k->numeric->Pnum, n, k->seen) * perm_sign(k->symbolic->Q, n, k->seen);
 }

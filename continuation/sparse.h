@@ -30,6 +30,6 @@ int cont_klu_factor(cont_klu *k, const double *values);
 int cont_klu_solve(cont_klu *k, double *x);
 
 /* det A of the last factorization (its sign exact; ±∞ or 0 past double's range). */
-double cont_klu_det(const cont_klu *k);
+double cont_klu_det(cont_klu *k);
 
 #endif

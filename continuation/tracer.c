@@ -19,6 +19,9 @@ struct cont_tracer {
   double h;                   /* next step */
   /* the bordered square system of a correction */
   double *pred, *normal;
+  /* a step's scratch: the current point, the predictor (weighted and not),
+   * the trial point (weighted); and correct_at's start and normal */
+  double *vc, *upred, *vpred, *vn, *at_start, *at_normal;
   /* scratch: n-vectors, F, the problem's J, and a dense n × n matrix
    * (dense problems) or the bordered pattern's values (sparse ones) */
   double *u, *v, *w, *F, *J, *A;
@@ -168,8 +171,7 @@ static int bordered_fdf(const double *v, double *G, double *JG, void *params)
   for (int i = 0; i < m; i++) G[i] = F[i];
   G[m] = c;
   if (JG && p->pattern) {
-    for (int j = 0; j < n; j++) tr->w[j] = weight(p, j);
-    cont_bordered_values(n, p->pattern, J, tr->w, tr->normal, JG);
+    cont_bordered_values(n, p->pattern, J, p->scale, tr->normal, JG);   /* weights: p->scale, or 1 */
   } else if (JG) {
     for (int j = 0; j < n; j++) {
       for (int i = 0; i < m; i++) JG[i + n * j] = J[i + m * j] * weight(p, j);
@@ -222,7 +224,7 @@ cont_tracer *cont_tracer_create(const cont_problem *p, const cont_tracer_opts *o
   const size_t n = (size_t)p->n;
   tr->p = p;
   tr->o = opts;
-  tr->pred = calloc(5 * n, sizeof(double));
+  tr->pred = calloc(11 * n, sizeof(double));
   tr->F = calloc(n, sizeof(double));
   tr->J = calloc((size_t)cont_problem_jacobian_size(p), sizeof(double));
   if (!tr->pred || !tr->F || !tr->J) goto fail;
@@ -230,6 +232,12 @@ cont_tracer *cont_tracer_create(const cont_problem *p, const cont_tracer_opts *o
   tr->u = tr->normal + n;
   tr->v = tr->u + n;
   tr->w = tr->v + n;
+  tr->vc = tr->w + n;
+  tr->upred = tr->vc + n;
+  tr->vpred = tr->upred + n;
+  tr->vn = tr->vpred + n;
+  tr->at_start = tr->vn + n;
+  tr->at_normal = tr->at_start + n;
   if (p->pattern) {
     if (cont_bordered_pattern(p->n, p->pattern, &tr->bcolptr, &tr->browind) != 0) goto fail;
     tr->bpat = (cont_pattern){tr->bcolptr[n], tr->bcolptr, tr->browind};
@@ -387,14 +395,12 @@ int cont_tracer_correct_at(cont_tracer *tr, const double *u, int k, double value
                            cont_point *out)
 {
   const int n = tr->p->n;
-  double *start = calloc(2 * (size_t)n, sizeof(double));
-  if (!start) return CONT_ENOMEM;
-  double *normal = start + n;
+  double *start = tr->at_start, *normal = tr->at_normal;
   memcpy(start, u, sizeof(double) * n);
+  memset(normal, 0, sizeof(double) * n);
   start[k] = value;
   normal[k] = 1.0;     /* e_k, weighted or not: the hyperplane v_k = const */
   int rc = cont_tracer_correct(tr, start, normal, orient, out);
-  free(start);
   if (rc != CONT_OK) return rc;
   /* the hyperplane's equation is linear: Newton meets it to round-off */
   if (!(fabs(out->u[k] - value) <= 1e-12 * (1.0 + fabs(value)))) return CONT_ENOCONV;
@@ -510,11 +516,7 @@ int cont_tracer_step(cont_tracer *tr)
   const cont_problem *p = tr->p;
   const int n = p->n;
   const cont_point *c = &tr->cur;
-  /* scratch of the step: the current point, the predictor (weighted and
-   * not) and the trial point (weighted) */
-  double *vc = malloc(sizeof(double) * 4 * (size_t)n);
-  if (!vc) return CONT_ENOMEM;
-  double *upred = vc + n, *vpred = upred + n, *vn = vpred + n;
+  double *vc = tr->vc, *upred = tr->upred, *vpred = tr->vpred, *vn = tr->vn;
   int status = CONT_ENOCONV;
   to_weighted(p, c->u, vc);
   for (;;) {
@@ -573,7 +575,6 @@ int cont_tracer_step(cont_tracer *tr)
     if (h <= tr->o.h_min) break;
     tr->h = fmax(tr->o.h_min, 0.4 * h);
   }
-  free(vc);
   return status;
 }
 

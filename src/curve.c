@@ -21,7 +21,6 @@ struct balloon_curve {
   balloon_profile prof;
   int prof_valid;
   int sampled_residuals;   /* residual-only evaluations also take the profile */
-  int key_n;               /* the leading unknowns a profile depends on (the cache's key) */
   /* multiple shooting: the segments' system (unknowns: the launch's, then
    * the interior states) and its pattern; NULL for single shooting */
   balloon_multishoot *ms;
@@ -120,7 +119,7 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
     c->prof_valid = 0;
     if (balloon_profile_of(balloon_solver_shooter(c->s), model, &shot, 2, &c->prof, keep_end, &res) != BALLOON_OK)
       return 1;
-    memcpy(c->prof_u, u, sizeof(double) * c->key_n);
+    memcpy(c->prof_u, u, sizeof(double) * c->at.n);
     c->prof_valid = 1;
   } else if (balloon_shoot(balloon_solver_shooter(c->s), &shot, mask, &res) != BALLOON_OK) {
     return 1;
@@ -199,7 +198,7 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
 
 int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *out)
 {
-  const int n = c->key_n;
+  const int n = c->at.n;   /* the profile depends on these alone */
   if (c->prof_valid && memcmp(u, c->prof_u, sizeof(double) * n) == 0) {
     *out = c->prof;
     return BALLOON_OK;
@@ -269,8 +268,8 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   if (c->at.beta >= 0) c->names[c->at.beta] = "beta";
   c->names[c->at.l0] = "l0";
   if (c->at.q >= 0) c->names[c->at.q] = balloon_param_name(q);
+  c->at.n = n;
   c->problem.n = n;
-  c->key_n = n;
   c->segments = 1;
   c->problem.names = c->names;
   c->problem.fdf = curve_fdf;
@@ -300,7 +299,6 @@ balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segmen
   if (segments < 2 || segments > BALLOON_MULTISHOOT_MAX) return NULL;
   balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
   if (!c) return NULL;
-  const int nact = c->problem.n;    /* the launch unknowns, laid out as the single-shooting curve's */
   c->ms = balloon_multishoot_create_curve(balloon_solver_shooter(c->s), balloon_solver_model(c->s), segments);
   if (!c->ms) {
     balloon_curve_free(c);
@@ -312,7 +310,6 @@ balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segmen
   c->problem.fdf = curve_fdf_multiple;
   c->problem.fuu = NULL;          /* no second derivatives of segments: folds by Brent */
   c->problem.pattern = &c->pattern;
-  c->key_n = nact;                /* a balloon's profile is its launch's */
   c->segments = segments;
   return c;
 }

@@ -267,9 +267,6 @@ static cont_newton_opts newton_opts(const balloon_solver *s, const balloon_shot 
   for (int j = 0; j < n; j++) unorm += u[j] * u[j];
   o.max_step = 0.5 * (1.0 + sqrt(unorm));
   o.steptol = 1e-2 * s->ftol * (1.0 + sqrt(unorm));
-  /* p_e > 0 and l0 > 0: KINSOL shortens a step that would leave them,
-   * instead of a shot refusing the point (solve.h's active unknowns) */
-  o.constraints = s->constraints;
   return o;
 }
 
@@ -296,6 +293,9 @@ static int newton_budget(balloon_solver *s, balloon_fix fix, balloon_solution *s
   for (int j = 0; j < n; j++) u[j] = s->full[s->active[j]];
   cont_system sys = {n, reduced_f, reduced_fdf, s, NULL};
   cont_newton_opts o = newton_opts(s, &sol->shot, u, n, max_iter);
+  /* p_e > 0 and l0 > 0: KINSOL shortens a step that would leave them,
+   * instead of a shot refusing the point (the reduced system's unknowns) */
+  o.constraints = s->constraints;
   cont_newton_stats stats;
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
@@ -376,8 +376,7 @@ static int newton_multiple(balloon_solver *s, balloon_fix fix, balloon_solution 
   setup_reduced(s, fix, &sol->shot);
   double u[3];
   for (int j = 0; j < s->nact; j++) u[j] = s->full[s->active[j]];
-  cont_newton_opts o = newton_opts(s, &sol->shot, u, s->nact, 40);
-  o.constraints = NULL;   /* they are the single-shooting system's: the launch's unknowns alone */
+  const cont_newton_opts o = newton_opts(s, &sol->shot, u, s->nact, 40);
   long shots0, steps0, shots1, steps1;
   balloon_shooter_counts(s->sh, &shots0, &steps0);
   const int M = s->segments ? s->segments : auto_segments(s, &sol->shot);

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
+#include "rhs.h"
 
 static const double pi = 3.14159265358979323846;
 
@@ -37,12 +38,11 @@ balloon_stability_opts balloon_stability_defaults(void)
  * the state integrated from point to point (each segment from the last). */
 typedef struct {
   int N;
-  double *s, *t, *A;        /* N + 1; 3 (N + 1); 9 (N + 1) */
+  double *t, *A;            /* 3 (N + 1); 9 (N + 1) */
 } steady;
 
 static void steady_free(steady *b)
 {
-  free(b->s);
   free(b->t);
   free(b->A);
 }
@@ -52,40 +52,29 @@ static int steady_at_points(balloon_solver *sv, const balloon_shot *shot, int N,
   const balloon_model *m = balloon_solver_model(sv);
   balloon_shooter *sh = balloon_solver_shooter(sv);
   b->N = N;
-  b->s = malloc(sizeof(double) * (size_t)(N + 1));
   b->t = malloc(sizeof(double) * 3 * (size_t)(N + 1));
   b->A = malloc(sizeof(double) * 9 * (size_t)(N + 1));
-  if (!b->s || !b->t || !b->A) return BALLOON_ENOMEM;
-  const balloon_material mat = balloon_model_material(m, shot->pe);
-  const int planar = balloon_model_planar(m);
-  double y[6], dy[3][6];
+  if (!b->t || !b->A) return BALLOON_ENOMEM;
+  /* p, t and λ of a state as the shots' right-hand side has them (rhs.c) */
+  balloon_rhs rhs = {.model = m, .mat = balloon_model_material(m, shot->pe)};
+  double y[6], dy[3][6], s_prev = 0.0;
   balloon_launch_state(m, shot, y, dy);
   for (int j = 0; j <= N; j++) {
-    b->s[j] = 0.5 * shot->l0 * (1.0 - cos(pi * j / N));
+    const double s_j = 0.5 * shot->l0 * (1.0 - cos(pi * j / N));
     if (j > 0) {
       balloon_segment_result seg;
-      const int st = balloon_shoot_segment(sh, shot->pe, y, b->s[j] - b->s[j - 1], 0, NULL, NULL, &seg);
+      const int st = balloon_shoot_segment(sh, shot->pe, y, s_j - s_prev, 0, NULL, NULL, &seg);
       if (st != BALLOON_OK) return st;
       memcpy(y, seg.y, sizeof y);
     }
-    double T[3];
-    if (planar) {
-      T[0] = y[2];
-      T[1] = 0.0;
-      T[2] = y[3];
-    } else {
-      T[0] = y[3];
-      T[1] = y[4];
-      T[2] = y[5];
-    }
-    const double p = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
-    balloon_stretch st;
-    const int rc = balloon_stretch_of(&mat, p, 0.0, &st);
+    s_prev = s_j;
+    balloon_local loc;
+    const int rc = balloon_rhs_eval(&rhs, y, &loc, NULL);
     if (rc != BALLOON_OK) return rc;
-    const double g = p / st.lambda, dp = 1.0 / st.dp;   /* p'(λ) = 1/(∂λ/∂p) */
+    const double g = loc.p / loc.st.lambda, dp = 1.0 / loc.st.dp;   /* p'(λ) = 1/(∂λ/∂p) */
     if (!isfinite(dp)) return BALLOON_EINVAL;
     double *t = b->t + 3 * j, *A = b->A + 9 * j;
-    for (int a = 0; a < 3; a++) t[a] = T[a] / p;
+    for (int a = 0; a < 3; a++) t[a] = loc.t[a];
     for (int a = 0; a < 3; a++)
       for (int c = 0; c < 3; c++) A[a + 3 * c] = (a == c ? g : 0.0) + (dp - g) * t[a] * t[c];
   }
@@ -176,7 +165,7 @@ static void classify(const steady *b, const double *V, int M2, const double *wi,
   const int pair = wi[e] != 0.0;
   const int re_col = pair && e > 0 && wi[e] < 0.0 && wi[e - 1] > 0.0 ? e - 1 : e;
   const double sign = pair && re_col != e ? -1.0 : 1.0;
-  double energy[3] = {0.0, 0.0, 0.0};
+  double energy[3] = {0.0, 0.0, 0.0};   /* in-plane, out-of-plane, axial */
   double complex *phi = malloc(sizeof(double complex) * 3 * (size_t)(N - 1));
   if (!phi) return;
   for (int i = 1; i < N; i++)
@@ -186,7 +175,6 @@ static void classify(const steady *b, const double *V, int M2, const double *wi,
     }
   /* in-plane: ⊥ t in the plane of t and ẑ × … — taken as the part ⊥ t
    * and ⊥ e_y; out-of-plane: e_y's; axial: t's */
-  int main_axis = 0;
   for (int i = 1; i < N; i++) {
     const double *t = b->t + 3 * i;
     const double complex *f = phi + 3 * (i - 1);
@@ -199,18 +187,18 @@ static void classify(const steady *b, const double *V, int M2, const double *wi,
   }
   md->kind = energy[2] >= energy[0] && energy[2] >= energy[1] ? BALLOON_MODE_AXIAL
            : energy[1] > energy[0] ? BALLOON_MODE_OUT_OF_PLANE : BALLOON_MODE_IN_PLANE;
-  main_axis = md->kind == BALLOON_MODE_OUT_OF_PLANE ? 1 : md->kind == BALLOON_MODE_AXIAL ? 2 : 0;
   /* nodes: sign changes of the main component's real part, its phase
-   * turned so the largest value is real */
+   * turned so the largest value is real; the component at point i + 1
+   * overwrites φ_x there (read no more) */
   double complex big = 0.0;
   const int np = N - 1;
   for (int i = 0; i < np; i++) {
     const double *t = b->t + 3 * (i + 1);
-    const double complex *f = phi + 3 * i;
-    const double complex c = main_axis == 2 ? t[0] * f[0] + t[1] * f[1] + t[2] * f[2]
-                           : main_axis == 1 ? f[1] : f[0] * t[2] - f[2] * t[0];
+    double complex *f = phi + 3 * i;
+    const double complex c = md->kind == BALLOON_MODE_AXIAL ? t[0] * f[0] + t[1] * f[1] + t[2] * f[2]
+                           : md->kind == BALLOON_MODE_OUT_OF_PLANE ? f[1] : f[0] * t[2] - f[2] * t[0];
     if (cabs(c) > cabs(big)) big = c;
-    phi[3 * i] = c;
+    f[0] = c;
   }
   const double complex turn = big != 0.0 ? conj(big) / cabs(big) : 1.0;
   int nodes = 0;
@@ -262,7 +250,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
   if (rc == BALLOON_OK) {
     for (int k = 0; k < M2; k++) order[k] = (eig){wr[0][k], wi[0][k], k};
     qsort(order, (size_t)M2, sizeof *order, by_modulus);
-    balloon_spectrum_info in = {0, 0, 0, 1, -INFINITY};
+    balloon_spectrum_info in = {.leading = -1, .max_re = -INFINITY};
     for (int k = 0; k < M2 && in.count < max; k++) {
       balloon_mode *md = &modes[in.count++];
       md->re = order[k].re;
@@ -272,7 +260,11 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
       md->error = err;
       classify(&b[0], V, M2, wi[0], order[k].index, md);
       in.max_re = fmax(in.max_re, md->re);
-      if (md->re > o.unstable_tol && md->re > md->error) in.unstable++;
+      md->growing = md->re > o.unstable_tol && md->re > md->error;
+      if (md->growing) {
+        if (in.leading < 0 || md->re > modes[in.leading].re) in.leading = in.count - 1;
+        in.unstable++;
+      }
       if (!(md->error <= 1e-6 * (1.0 + hypot(md->re, md->im)))) in.unresolved++;
     }
     in.stable = in.unstable == 0 && in.unresolved == 0;

@@ -9,7 +9,8 @@
  * In first-order form, with q = δT = A φ' (A = g I + (p' − g) t tᵀ):
  *   φ' = A⁻¹ q = q/g + (1/p' − 1/g)(t·q) t,
  *   q' = σ² φ + 2σ e_z × φ − (φ_x, φ_y, 0),
- * and the steady state r' = λ(p) T/p, T' = −(x, y, 0), p = |T|. */
+ * and the steady state r' = λ(p) T/p, T' = −(x, y, 0), p = |T|, by the
+ * shots' own right-hand side (rhs.c) in the 6-state layout. */
 #include "balloon/stability.h"
 
 #include <complex.h>
@@ -23,13 +24,14 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
+#include "rhs.h"
 
 enum { NSTEADY = 6, NCOL = 3, NPER = 12, NY = NSTEADY + NCOL * NPER };   /* per column: φ, q complex: 12 reals */
 
 typedef struct {
-  balloon_material mat;
+  balloon_model model;      /* the solver's, in the 6-state layout (drag-free: no drag term) */
+  balloon_rhs rhs;
   double complex sigma;
-  double lambda_guess;
   int failed;
 } shot_ctx;
 
@@ -39,19 +41,12 @@ static int rhs(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
   shot_ctx *c = data;
   const double *y = N_VGetArrayPointer(Y);
   double *yd = N_VGetArrayPointer(Ydot);
-  const double *T = y + 3;
-  const double p = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
-  balloon_stretch st;
-  if (balloon_stretch_of(&c->mat, p, c->lambda_guess, &st) != BALLOON_OK) {
+  balloon_local loc;
+  if (balloon_rhs_eval(&c->rhs, y, &loc, yd) != BALLOON_OK) {   /* the steady state's f into yd[0..5] */
     c->failed = 1;
     return 1;
   }
-  c->lambda_guess = st.lambda;
-  const double t[3] = {T[0] / p, T[1] / p, T[2] / p}, g = p / st.lambda, inv_dp = st.dp;   /* 1/p'(λ) = ∂λ/∂p */
-  for (int a = 0; a < 3; a++) yd[a] = st.lambda * t[a];
-  yd[3] = -y[0];
-  yd[4] = -y[1];
-  yd[5] = 0.0;
+  const double *t = loc.t, g = loc.p / loc.st.lambda, inv_dp = loc.st.dp;   /* 1/p'(λ) = ∂λ/∂p */
   const double complex s2 = c->sigma * c->sigma, s1 = c->sigma;
   for (int k = 0; k < NCOL; k++) {
     const double *v = y + NSTEADY + NPER * k;
@@ -84,20 +79,17 @@ static void quiet(int code, const char *module, const char *fn, char *msg, void 
 }
 
 /* det M(σ), or NAN when the integration fails */
-static double complex characteristic(void *cv, N_Vector y, shot_ctx *c, const balloon_model *m,
-                                     const balloon_shot *shot, double complex sigma)
+static double complex characteristic(void *cv, N_Vector y, shot_ctx *c, const balloon_shot *shot,
+                                     double complex sigma)
 {
   double *v = N_VGetArrayPointer(y);
   memset(v, 0, sizeof(double) * NY);
-  const double sa = sin(shot->alpha), ca = cos(shot->alpha), sb = sin(shot->beta), cb = cos(shot->beta);
-  v[2] = m->h;
-  v[3] = shot->pe * sa * cb;
-  v[4] = shot->pe * sa * sb;
-  v[5] = -shot->pe * ca;
+  double dy[3][6];
+  balloon_launch_state(&c->model, shot, v, dy);   /* r(0), T(0) in the 6-state layout */
   for (int k = 0; k < NCOL; k++) v[NSTEADY + NPER * k + 6 + k] = 1.0;   /* q(0) = e_k, φ(0) = 0 */
   c->sigma = sigma;
   c->failed = 0;
-  c->lambda_guess = 0.0;
+  c->rhs.lambda_guess = 0.0;
   if (CVodeReInit(cv, 0.0, y) != CV_SUCCESS) return NAN;
   double t = 0.0;
   if (CVode(cv, shot->l0, y, &t, CV_NORMAL) < 0 || c->failed) return NAN;
@@ -113,7 +105,10 @@ int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *
   const balloon_model *m = balloon_solver_model(s);
   if (m->dn != 0.0 || m->b != 0.0 || !(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
   shot_ctx c = {0};
-  c.mat = balloon_model_material(m, shot->pe);
+  c.model = *m;
+  c.model.kind = BALLOON_KIND_DRAG;    /* (x, y, z, Tx, Ty, Tz), d_n = 0 */
+  c.rhs.model = &c.model;
+  c.rhs.mat = balloon_model_material(&c.model, shot->pe);
   SUNContext ctx;
   if (SUNContext_Create(NULL, &ctx) != 0) return BALLOON_ENOMEM;
   N_Vector y = N_VNew_Serial(NY, ctx);
@@ -132,7 +127,7 @@ int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *
   CVodeSStolerances(cv, rtol, 1e-2 * rtol);
   /* secant in complex σ from σ0 and σ0 (1 + 1e-6) */
   double complex x0 = *re + I * *im, x1 = x0 + 1e-6 * (cabs(x0) + 1e-3);
-  double complex f0 = characteristic(cv, y, &c, m, shot, x0), f1 = characteristic(cv, y, &c, m, shot, x1);
+  double complex f0 = characteristic(cv, y, &c, shot, x0), f1 = characteristic(cv, y, &c, shot, x1);
   rc = BALLOON_ENOCONV;
   double last = INFINITY;
   for (int it = 0; it < 40; it++) {
@@ -146,7 +141,7 @@ int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *
       rc = BALLOON_OK;
       break;
     }
-    f1 = characteristic(cv, y, &c, m, shot, x1);
+    f1 = characteristic(cv, y, &c, shot, x1);
   }
   *re = creal(x1);
   *im = cimag(x1);

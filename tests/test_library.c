@@ -555,8 +555,9 @@ static void api_statuses_and_setters(void **state)
   balloon_shot_result res;
   const balloon_shot huge = {15.0, 0.5, 0.0, 1e9};
   (void)balloon_last_sundials_flag();
-  int st = balloon_shoot(sh, &huge, 0, &res);
-  if (st == BALLOON_EINTEGRATE) assert_true(strncmp(balloon_last_sundials_flag(), "CV_", 3) == 0);
+  assert_int_equal(balloon_shoot(sh, &huge, 0, &res), BALLOON_EINTEGRATE);   /* a billion units of string */
+  assert_string_equal(balloon_last_sundials_flag(), "CV_TOO_MUCH_WORK");
+  assert_string_equal(balloon_last_sundials_flag(), "");                     /* read once */
   balloon_shooter_free(sh);
 }
 

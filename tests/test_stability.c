@@ -97,7 +97,8 @@ static void bent_balloon_symmetric_and_converged(void **state)
   assert_ok(balloon_spectrum(s, &sol.shot, NULL, md, MAX, &in));
   double asym = 0.0, worst_err = 0.0;
   for (int k = 0; k < 24; k++) {   /* the lowest 24: their partners are among the 40 */
-    asym = fmax(asym, nearest(md, in.count, -md[k].re, md[k].im));
+    /* −σ and σ̄ (for an imaginary σ, −σ̄ is σ itself: no check) */
+    asym = fmax(asym, nearest(md, in.count, -md[k].re, -md[k].im));
     asym = fmax(asym, nearest(md, in.count, md[k].re, -md[k].im));
     worst_err = fmax(worst_err, md[k].error);
   }

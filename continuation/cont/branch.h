@@ -73,7 +73,7 @@ typedef struct {
 
 typedef struct {
   /* a row; non-zero asks the branch to end after it (CONT_END_STOPPED;
-   * ignored on a branch's first row and at the target).  May be NULL. */
+   * at the target it ends there anyway).  May be NULL. */
   int (*row)(void *ctx, const cont_row *row);
   /* a special point; non-zero likewise ends the branch.  May be NULL. */
   int (*special)(void *ctx, const cont_special *sp);

@@ -75,8 +75,10 @@ balloon_solver *balloon_curve_solver(balloon_curve *c);
 int balloon_curve_set(balloon_curve *c, balloon_param q, double value);
 
 /* Where each quantity sits in u (−1 when absent); held: with a continued
- * q, the one of l0 and p_e that an equation holds fixed (it cannot fold). */
-typedef struct { int pe, alpha, beta, l0, q, held; } balloon_curve_layout;
+ * q, the one of l0 and p_e that an equation holds fixed (it cannot fold);
+ * n: how many these are, first in u (≤ BALLOON_CURVE_MAX_N; a
+ * multiple-shooting curve's interior states follow them). */
+typedef struct { int pe, alpha, beta, l0, q, held, n; } balloon_curve_layout;
 balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c);
 
 /* shot (and q's current model value) → u, and back (u → shot, model q).

@@ -37,6 +37,7 @@ typedef struct {
   double error;             /* distance to the nearest eigenvalue at the second resolution */
   balloon_mode_kind kind;
   int nodes;                /* sign changes of its main component inside (0, l0) */
+  int growing;              /* Re σ above unstable_tol and above its error */
 } balloon_mode;
 
 typedef struct {
@@ -48,7 +49,8 @@ balloon_stability_opts balloon_stability_defaults(void);
 
 typedef struct {
   int count;                /* modes returned, by increasing |σ| */
-  int unstable;             /* of those with Re σ > tol and > error */
+  int unstable;             /* of those growing */
+  int leading;              /* the index of the one that grows fastest, or −1 */
   int unresolved;           /* of those with an error above 1e-6 (1 + |σ|): raise points */
   int stable;               /* none unstable, and every one resolved */
   double max_re;            /* the largest Re σ among them */

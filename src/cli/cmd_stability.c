@@ -170,17 +170,18 @@ int cmd_stability(int argc, char **argv)
     cli_error(CMD, "note: %d of the %d modes are not resolved at --points %ld (error above 1e-6 (1 + |sigma|)); "
               "not called stable: raise --points", in.unresolved, in.count, rq.points);
   json_object_set_new(j, "max_re", json_real(in.max_re));
-  /* the most unstable mode: the largest Re σ that counts as growth */
-  int lead = -1;
-  for (int k = 0; k < in.count; k++)
-    if (md[k].re > o.unstable_tol && md[k].re > md[k].error && (lead < 0 || md[k].re > md[lead].re)) lead = k;
+  const int lead = in.leading;   /* the mode that grows fastest, or −1 */
   json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));
   json_object_set_new(j, "frequency", lead >= 0 ? json_real(fabs(md[lead].im)) : json_null());
   /* the second method on the modes that decide stability: every growing
    * one and the lowest pair (balloon_spectrum_shoot: det M(σ) = 0 by
-   * shooting, from the collocation's value) */
+   * shooting, from the collocation's value).  The problem is real: a
+   * mode whose conjugate was just confirmed takes that answer, conjugated */
   json_t *ev = json_array();
   int unconfirmed = 0;
+  const balloon_mode *shot_mode = NULL;   /* the last mode shot, and what shooting gave for it */
+  double shot_re = 0.0, shot_im = 0.0;
+  int shot_st = BALLOON_OK;
   for (int k = 0; k < in.count; k++) {
     json_t *e = json_object();
     json_object_set_new(e, "re", json_real(md[k].re));
@@ -188,10 +189,22 @@ int cmd_stability(int argc, char **argv)
     json_object_set_new(e, "error", json_real(md[k].error));
     json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(md[k].kind)));
     json_object_set_new(e, "nodes", json_integer(md[k].nodes));
-    const int growing = md[k].re > o.unstable_tol && md[k].re > md[k].error;
+    const int growing = md[k].growing;
     if (growing || k < 2) {
+      const int conjugate = shot_mode && md[k].im != 0.0 && md[k].re == shot_mode->re && md[k].im == -shot_mode->im;
       double re = md[k].re, im = md[k].im;
-      const int sh = balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL);
+      int sh;
+      if (conjugate) {
+        re = shot_re;
+        im = -shot_im;
+        sh = shot_st;
+      } else {
+        sh = balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL);
+        shot_mode = &md[k];
+        shot_re = re;
+        shot_im = im;
+        shot_st = sh;
+      }
       const double d = hypot(re - md[k].re, im - md[k].im);
       const int confirmed = sh == BALLOON_OK && d <= fmax(1e-6, 100.0 * md[k].error);
       json_t *c = json_object();

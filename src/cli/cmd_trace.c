@@ -328,7 +328,7 @@ static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int b
   row *r = &log->rows[log->n];
   r->branch = branch;
   /* the curve's own unknowns (multiple shooting's interior states are not kept) */
-  memcpy(r->u, pt->u, sizeof(double) * (size_t)(pt->n < BALLOON_CURVE_MAX_N ? pt->n : BALLOON_CURVE_MAX_N));
+  memcpy(r->u, pt->u, sizeof(double) * (size_t)balloon_curve_layout_of(c).n);
   r->iterations = pt->iterations;
   r->pe_correction = 0.0;
   r->job = job;
@@ -377,7 +377,7 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   } else {
     spread = 0.0;
     value = 0.0;
-    for (int k = 0; k < balloon_curve_problem(c)->n; k++) {
+    for (int k = 0; k < at.n; k++) {   /* the balloon's own quantities */
       spread = fmax(spread, fabs(loc->lo.u[k] - loc->hi.u[k]));
       value = fmax(value, fabs(loc->at.u[k]));
     }
@@ -388,8 +388,7 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   size_t nearest = log->n ? log->n - 1 : 0;
   if (log->n >= 2) {
     double d1 = 0.0, d2 = 0.0;
-    const int n = balloon_curve_problem(c)->n, nk = n < BALLOON_CURVE_MAX_N ? n : BALLOON_CURVE_MAX_N;
-    for (int k = 0; k < nk; k++) {
+    for (int k = 0; k < at.n; k++) {
       d1 += pow(log->rows[log->n - 1].u[k] - loc->at.u[k], 2);
       d2 += pow(log->rows[log->n - 2].u[k] - loc->at.u[k], 2);
     }
@@ -701,7 +700,7 @@ static int take_rows(trace_run *r, int *path_lost)
   cont_pool_finish(r->pool);
   balloon_curve_pool_counts(r->pool, &r->ref_shots, &r->ref_steps);
   r->ref_evals = cont_pool_evaluations(r->pool);
-  const int n = balloon_curve_problem(r->curve)->n;
+  const int n = r->at.n;
   for (size_t i = 0; i < r->log.n; i++) {
     row *w = &r->log.rows[i];
     if (w->job < 0) continue;
