@@ -45,7 +45,7 @@ inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/shoot_core.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
-  'src/curve_pool.c', 'src/stability.c', 'src/stability_shoot.c')
+  'src/curve_pool.c', 'src/stability.c', 'src/stability_linear.c', 'src/stability_shoot.c')
 
 libballoon = library('balloon', balloon_src,
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],

@@ -9,3 +9,5 @@ benchmark('work-precision', find_program('python3'), args: [files('work_precisio
 bench_sparse = executable('bench_sparse', 'bench_sparse.c', dependencies: [cont_dep, m_dep],
   include_directories: include_directories('../examples'))
 benchmark('sparse', bench_sparse, timeout: 600, verbose: true)
+bench_stability = executable('bench_stability', 'bench_stability.c', dependencies: [balloon_dep, m_dep])
+benchmark('stability', bench_stability, timeout: 600, verbose: true)

@@ -486,3 +486,17 @@ int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
   o.ctx = ctx;
   return run(sh, shot, 0, &o, NULL);
 }
+
+int balloon_shoot_at(balloon_shooter *sh, const balloon_shot *shot, int n, const double *s,
+                     balloon_sample_fn fn, void *ctx)
+{
+  if (n < 2 || s[0] != 0.0 || s[n - 1] != shot->l0) return BALLOON_EINVAL;
+  for (int i = 1; i < n; i++)
+    if (!(s[i] > s[i - 1])) return BALLOON_EINVAL;
+  run_opts o = {0};
+  o.n_grid = n;
+  o.grid = s;
+  o.fn = fn;
+  o.ctx = ctx;
+  return run(sh, shot, 0, &o, NULL);
+}

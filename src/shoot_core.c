@@ -348,10 +348,13 @@ static double land_on_target(balloon_shooter *sh, instance *in)
   return ds;
 }
 
-/* The s of grid point i of a sampled shot with n points (the end if none). */
-static double grid_s(int n, int i, double l0)
+/* The s of grid point i of a sampled shot (the end if none): uniform, or
+ * the caller's points. */
+static double grid_s(const run_opts *o, int i, double l0)
 {
-  return n == 0 || i >= n - 1 ? l0 : l0 * i / (n - 1);
+  const int n = o->n_grid;
+  if (n == 0 || i >= n - 1) return l0;
+  return o->grid ? o->grid[i] : l0 * i / (n - 1);
 }
 
 /* Current state and sensitivities out of the instance. */
@@ -422,9 +425,9 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
     if (st) return st;
     grid_i = 1;
   }
-  sh->s_target = grid_s(o->n_grid, grid_i, l0);
+  sh->s_target = grid_s(o, grid_i, l0);
   while (!finished) {
-    double tout = sh->clocked ? t_far : grid_s(o->n_grid, grid_i, l0);
+    double tout = sh->clocked ? t_far : grid_s(o, grid_i, l0);
     int flag = CVode(in->cv, tout, in->y, &t, CV_NORMAL);
     s = sh->clocked ? NV_Ith_S(in->y, sh->n) : t;
     if (flag < 0) {
@@ -462,7 +465,7 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
             grid_i++;
           }
           if (s >= l0) finished = 1;
-          else sh->s_target = grid_s(o->n_grid, grid_i, l0);
+          else sh->s_target = grid_s(o, grid_i, l0);
           break;
         case ROOT_KINK:
           /* restart past the kink of the law; a root re-found within

@@ -6,11 +6,12 @@
  * collocation, no interpolation of the steady state); the zero is found by
  * the secant method in complex σ from a start (the collocation's value).
  *
- * In first-order form, with q = δT = A φ' (A = g I + (p' − g) t tᵀ):
- *   φ' = A⁻¹ q = q/g + (1/p' − 1/g)(t·q) t,
- *   q' = σ² φ + 2σ e_z × φ − (φ_x, φ_y, 0),
- * and the steady state r' = λ(p) T/p, T' = −(x, y, 0), p = |T|, by the
- * shots' own right-hand side (rhs.c) in the 6-state layout. */
+ * In first-order form (stability_internal.h), with q = δT:
+ *   (φ, q)' = J (φ, q) + (0, σ² φ + σ (G + C1) φ),
+ * J the steady right-hand side's Jacobian (rhs.c's directional derivative,
+ * so drag, softening and Λ held come with it), and the steady state
+ * r' = λ(p) T/p, T' = −(x, y, 0) + drag by the shots' own right-hand side,
+ * all in the 6-state layout. */
 #include "balloon/stability.h"
 
 #include <complex.h>
@@ -24,13 +25,12 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
-#include "rhs.h"
+#include "stability_internal.h"
 
 enum { NSTEADY = 6, NCOL = 3, NPER = 12, NY = NSTEADY + NCOL * NPER };   /* per column: φ, q complex: 12 reals */
 
 typedef struct {
-  balloon_model model;      /* the solver's, in the 6-state layout (drag-free: no drag term) */
-  balloon_rhs rhs;
+  lin_ctx lin;              /* the solver's model in the 6-state layout */
   double complex sigma;
   int failed;
 } shot_ctx;
@@ -42,30 +42,29 @@ static int rhs(sunrealtype s, N_Vector Y, N_Vector Ydot, void *data)
   const double *y = N_VGetArrayPointer(Y);
   double *yd = N_VGetArrayPointer(Ydot);
   balloon_local loc;
-  if (balloon_rhs_eval(&c->rhs, y, &loc, yd) != BALLOON_OK) {   /* the steady state's f into yd[0..5] */
+  if (lin_local(&c->lin, y, &loc, yd) != BALLOON_OK) {   /* the steady state's f into yd[0..5] */
     c->failed = 1;
     return 1;
   }
-  const double *t = loc.t, g = loc.p / loc.st.lambda, inv_dp = loc.st.dp;   /* 1/p'(λ) = ∂λ/∂p */
   const double complex s2 = c->sigma * c->sigma, s1 = c->sigma;
   for (int k = 0; k < NCOL; k++) {
     const double *v = y + NSTEADY + NPER * k;
     double *vd = yd + NSTEADY + NPER * k;
-    double complex phi[3], q[3];
+    /* J (φ, q) on the real and the imaginary parts */
+    const double re[6] = {v[0], v[1], v[2], v[6], v[7], v[8]}, im[6] = {v[3], v[4], v[5], v[9], v[10], v[11]};
+    double Jre[6], Jim[6], Cre[3], Cim[3];
+    lin_apply(&c->lin, &loc, y, re, Jre);
+    lin_apply(&c->lin, &loc, y, im, Jim);
+    lin_drag_velocity(&c->lin, &loc, re, Cre);
+    lin_drag_velocity(&c->lin, &loc, im, Cim);
+    double complex phi[3], dq[3];
+    for (int a = 0; a < 3; a++) phi[a] = re[a] + I * im[a];
+    const double complex Gphi[3] = {-2.0 * phi[1], 2.0 * phi[0], 0.0};   /* 2 e_z × φ */
+    for (int a = 0; a < 3; a++)
+      dq[a] = Jre[3 + a] + I * Jim[3 + a] + s2 * phi[a] + s1 * (Gphi[a] + Cre[a] + I * Cim[a]);
     for (int a = 0; a < 3; a++) {
-      phi[a] = v[a] + I * v[3 + a];
-      q[a] = v[6 + a] + I * v[9 + a];
-    }
-    const double complex tq = t[0] * q[0] + t[1] * q[1] + t[2] * q[2];
-    const double complex zx = -phi[1], zy = phi[0];   /* e_z × φ */
-    double complex dphi[3], dq[3];
-    for (int a = 0; a < 3; a++) dphi[a] = q[a] / g + (inv_dp - 1.0 / g) * tq * t[a];
-    dq[0] = s2 * phi[0] + 2.0 * s1 * zx - phi[0];
-    dq[1] = s2 * phi[1] + 2.0 * s1 * zy - phi[1];
-    dq[2] = s2 * phi[2];
-    for (int a = 0; a < 3; a++) {
-      vd[a] = creal(dphi[a]);
-      vd[3 + a] = cimag(dphi[a]);
+      vd[a] = Jre[a];
+      vd[3 + a] = Jim[a];
       vd[6 + a] = creal(dq[a]);
       vd[9 + a] = cimag(dq[a]);
     }
@@ -85,11 +84,11 @@ static double complex characteristic(void *cv, N_Vector y, shot_ctx *c, const ba
   double *v = N_VGetArrayPointer(y);
   memset(v, 0, sizeof(double) * NY);
   double dy[3][6];
-  balloon_launch_state(&c->model, shot, v, dy);   /* r(0), T(0) in the 6-state layout */
+  balloon_launch_state(&c->lin.model, shot, v, dy);   /* r(0), T(0) in the 6-state layout */
   for (int k = 0; k < NCOL; k++) v[NSTEADY + NPER * k + 6 + k] = 1.0;   /* q(0) = e_k, φ(0) = 0 */
   c->sigma = sigma;
   c->failed = 0;
-  c->rhs.lambda_guess = 0.0;
+  c->lin.rhs.lambda_guess = 0.0;
   if (CVodeReInit(cv, 0.0, y) != CV_SUCCESS) return NAN;
   double t = 0.0;
   if (CVode(cv, shot->l0, y, &t, CV_NORMAL) < 0 || c->failed) return NAN;
@@ -103,12 +102,10 @@ static double complex characteristic(void *cv, N_Vector y, shot_ctx *c, const ba
 int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step)
 {
   const balloon_model *m = balloon_solver_model(s);
-  if (m->dn != 0.0 || m->b != 0.0 || !(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
-  shot_ctx c = {0};
-  c.model = *m;
-  c.model.kind = BALLOON_KIND_DRAG;    /* (x, y, z, Tx, Ty, Tz), d_n = 0 */
-  c.rhs.model = &c.model;
-  c.rhs.mat = balloon_model_material(&c.model, shot->pe);
+  if (!(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
+  shot_ctx c;
+  memset(&c, 0, sizeof c);
+  lin_ctx_init(&c.lin, m, shot->pe);
   SUNContext ctx;
   if (SUNContext_Create(NULL, &ctx) != 0) return BALLOON_ENOMEM;
   N_Vector y = N_VNew_Serial(NY, ctx);

@@ -141,9 +141,18 @@ assert j['stable'] is False and j['unstable_count'] == 1 and j['frequency'] == 0
 lead = max(j['eigenvalues'], key=lambda e: e['re'])
 assert abs(lead['im']) < 1e-9 and abs(j['growth_rate'] - lead['re']) < 1e-15 and lead['re'] > 0.05, lead
 assert lead['confirmed'] is True and lead['shooting']['re'] > 0.05 and j['unconfirmed'] == 0, lead"
-"$balloon" stability --pe 15 --dn 0.1 >/dev/null 2>"$tmp/err"
-rc=$?
-check "stability with drag: refused (not yet), exit 2, saying so" bash -c "[[ $rc -eq 2 ]] && grep -q 'drag-free' '$tmp/err'"
+"$balloon" stability --dn 1 --Lambda 2 --pe 9 --delta0-guess -0.13 --modes 4 >"$tmp/st4.json" 2>"$tmp/err"
+check "stability with drag (the Fig. 3 curve between its first two folds in Δ0): one real eigenvalue grows, confirmed" \
+  python3 -c "
+import json; j = json.load(open('$tmp/st4.json'))
+assert j['stable'] is False and j['unstable_count'] == 1 and j['frequency'] == 0.0, j
+lead = max(j['eigenvalues'], key=lambda e: e['re'])
+assert lead['confirmed'] is True and lead['re'] > 1e-3 and j['unconfirmed'] == 0, lead"
+"$balloon" stability --pe 15 --delta0-guess -0.689 --b 0.527 --modes 4 >"$tmp/st5.json" 2>"$tmp/err"
+check "stability of the published softened balloon (Λ = λ_e): stable, its lowest pair confirmed by shooting" \
+  python3 -c "
+import json; j = json.load(open('$tmp/st5.json'))
+assert j['stable'] is True and all(e['confirmed'] for e in j['eigenvalues'][:2]), j"
 "$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --modes 4 >"$tmp/st3.json" 2>"$tmp/err"
 check "stability of a tense balloon at too few --points: not called stable, its modes counted unresolved, said" \
   bash -c "python3 -c \"import json; j = json.load(open('$tmp/st3.json')); assert j['stable'] is False and j['unresolved'] > 0, j\" && grep -q 'raise --points' '$tmp/err'"

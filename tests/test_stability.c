@@ -196,16 +196,173 @@ static void two_methods_agree(void **state)
   balloon_solver_free(s);
 }
 
+static balloon_solver *solver_of(double dn, double b, double Lambda)
+{
+  balloon_model m;
+  balloon_model_default(&m);
+  m.dn = dn;
+  m.b = b;
+  if (Lambda > 0.0) {
+    m.lambda_mode = BALLOON_LAMBDA_FIXED;
+    m.Lambda = Lambda;
+  }
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+  balloon_solver_set_tolerances(s, 1e-12, 1e-14, 0.0);
+  return s;
+}
+
+/* with drag (d_n = 1, Λ = 2: the paper's Fig. 3 curve) the zero
+ * eigenvalue sits at the folds in Δ0 too, and not at those in p_e; with
+ * damping σ is linear (not a square root) in the distance from the fold */
+static void drag_zero_eigenvalue_at_folds_in_delta0(void **state)
+{
+  (void)state;
+  balloon_solver *s = solver_of(1.0, 0.0, 2.0);
+  /* from balloon trace --dn 1 --Lambda 2 --param delta0 --from -0.8 --to 0.45 */
+  const balloon_shot near_delta0_fold = {9.43641833645191, 0.7097548199612174, -2.529773226940833, 8.885429129549218};
+  const balloon_shot near_pe_fold = {11.535458034540559, 0.5265553228824318, -0.5097633424054723, 7.400030007478072};
+  double v1, v2;
+  const double at_delta0 = smallest_at_fold(s, near_delta0_fold, 0, &v1);
+  const double at_pe = smallest_at_fold(s, near_pe_fold, 1, &v2);
+  print_message("# drag: smallest |sigma| %.2e at the fold in delta0 (l0 = %.10f), %.2e at the fold in p_e (%.10f)\n",
+                at_delta0, v1, at_pe, v2);
+  assert_true(at_delta0 < 1e-8);
+  assert_true(at_pe > 1e-2);
+  balloon_solver_free(s);
+}
+
+/* the two methods on drag and softened balloons: drag (virgin and b =
+ * 0.527, Λ = 2), softened Λ = λ_e (the published p_e = 15 one), and the
+ * drag curve's branch between its first two folds in Δ0, where a real
+ * eigenvalue has crossed zero: every growing mode confirmed */
+static void two_methods_agree_drag_and_softened(void **state)
+{
+  (void)state;
+  /* |n| n is once, not twice, differentiable where n = 0 (the fixed
+   * eyelet): the drag balloons converge algebraically and take more
+   * points; softened with Λ = λ_e the axial stiffness p' grows like s⁻²
+   * at the fixed eyelet, and round-off grows with the points (best near 32) */
+  const struct { double dn, b, Lambda, pe, delta0; int unstable, points; } cases[] = {
+    {1.0, 0.0, 2.0, 11.0, -0.6, 0, 64},
+    {1.0, 0.527, 2.0, 9.0, -0.5, 0, 64},
+    {0.0, 0.527, 0.0, 15.0, -0.689, 0, 32},
+    {1.0, 0.0, 2.0, 9.0, -0.5, 1, 64},   /* Δ0 = −0.1259, between the folds at −0.1254 and −0.1313 */
+  };
+  for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+    balloon_solver *s = solver_of(cases[c].dn, cases[c].b, cases[c].Lambda);
+    balloon_solution sol;
+    assert_ok(balloon_solve_pe_nearest(s, cases[c].pe, 1, cases[c].delta0, &sol));
+    balloon_mode md[8];
+    balloon_spectrum_info in;
+    balloon_stability_opts o = balloon_stability_defaults();
+    o.points = cases[c].points;
+    assert_ok(balloon_spectrum(s, &sol.shot, &o, md, 8, &in));
+    double worst = 0.0, err = 0.0;
+    for (int k = 0; k < 8; k++) {
+      double re = md[k].re, im = md[k].im;
+      assert_ok(balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL));
+      worst = fmax(worst, hypot(re - md[k].re, im - md[k].im));
+      err = fmax(err, md[k].error);
+      if (md[k].growing) assert_true(re > 1e-3);   /* the growth confirmed */
+    }
+    print_message("# d_n = %g, b = %g, %s: Delta0 %.4f, %d unstable, lowest sigma %.6f%+.6fi, methods within %.1e, "
+                  "resolution %.1e\n", cases[c].dn, cases[c].b, cases[c].Lambda > 0 ? "Lambda = 2" : "Lambda = lambda_e",
+                  balloon_delta0_of_l0(balloon_solver_model(s), sol.shot.l0), in.unstable, md[0].re, md[0].im, worst, err);
+    assert_true(worst < 1e-10);
+    assert_true(err < 1e-10);
+    assert_int_equal(in.unstable, cases[c].unstable);
+    balloon_solver_free(s);
+  }
+}
+
+/* the leading modes by shift-invert Arnoldi are the whole spectrum's
+ * lowest; the leading eigenvalues converge as the points grow */
+static void leading_is_the_lowest_of_all(void **state)
+{
+  (void)state;
+  balloon_solver *s = solver_of(1.0, 0.527, 2.0);
+  balloon_solution sol;
+  assert_ok(balloon_solve_pe_nearest(s, 9.0, 1, -0.5, &sol));
+  enum { K = 20 };
+  balloon_mode lead[K], all[K];
+  balloon_spectrum_info il, ia;
+  balloon_stability_opts o = balloon_stability_defaults();
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, lead, K, &il));
+  o.method = BALLOON_SPECTRUM_ALL;
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, all, K, &ia));
+  double worst = 0.0;
+  for (int k = 0; k < K; k++) worst = fmax(worst, nearest(all, K, lead[k].re, lead[k].im));
+  print_message("# the lowest %d: Arnoldi and dgeev within %.1e\n", K, worst);
+  assert_true(worst < 1e-10);
+  /* self-convergence: the lowest 10 at N = 16, 24, 32, 48 against N = 64 */
+  o.method = BALLOON_SPECTRUM_LEADING;
+  o.points = 64;
+  balloon_mode ref[K];
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, ref, K, NULL));
+  const int Ns[4] = {16, 24, 32, 48};
+  double last = INFINITY;
+  for (int i = 0; i < 4; i++) {
+    o.points = Ns[i];
+    balloon_mode md[K];
+    assert_ok(balloon_spectrum(s, &sol.shot, &o, md, K, NULL));
+    double d = 0.0;
+    for (int k = 0; k < 10; k++) d = fmax(d, nearest(ref, K, md[k].re, md[k].im));
+    print_message("#   N = %d: lowest 10 within %.1e of N = 64\n", Ns[i], d);
+    assert_true(d < last || d < 1e-12);
+    last = d;
+  }
+  assert_true(last < 1e-10);
+  balloon_solver_free(s);
+}
+
+/* the straight string's first transverse mode is sin(π s/l0) in each
+ * transverse component; shapes come with max |φ| = 1 */
+static void straight_string_shape(void **state)
+{
+  (void)state;
+  balloon_solver *s = solver(0.0);
+  double g, dp;
+  const double l0 = 8.0;
+  const balloon_shot shot = straight(balloon_solver_model(s), l0, &g, &dp);
+  balloon_stability_opts o = balloon_stability_defaults();
+  o.shapes = 1;
+  balloon_mode md[4];
+  balloon_spectrum_info in;
+  assert_ok(balloon_spectrum(s, &shot, &o, md, 4, &in));
+  assert_non_null(md[0].shape);
+  assert_int_equal(in.shape_points, o.points + 1);
+  /* a circular mode: |φ| ∝ sin(π s/l0), φ_z = 0; the middle point (s = l0/2) gives the scale */
+  const double *mid = md[0].shape + 7 * (in.shape_points / 2);
+  const double scale = sqrt(mid[1] * mid[1] + mid[2] * mid[2] + mid[4] * mid[4] + mid[5] * mid[5]);
+  double worst = 0.0, big = 0.0;
+  for (int j = 0; j < in.shape_points; j++) {
+    const double *row = md[0].shape + 7 * j;
+    const double mod = sqrt(row[1] * row[1] + row[2] * row[2] + row[4] * row[4] + row[5] * row[5]);
+    worst = fmax(worst, fabs(mod - scale * sin(pi * row[0] / l0)));
+    worst = fmax(worst, fabs(row[3]) + fabs(row[6]));
+    for (int a = 1; a < 7; a++) big = fmax(big, fabs(row[a]));
+  }
+  print_message("# straight string, first mode: |phi| against sin(pi s/l0) within %.1e, largest component %.3f\n", worst, big);
+  assert_true(worst < 1e-10);
+  assert_true(big <= 1.0 + 1e-12 && big > 0.5);
+  balloon_modes_free(md, in.count);
+  assert_null(md[0].shape);
+  balloon_solver_free(s);
+}
+
 static void refused(void **state)
 {
   (void)state;
-  balloon_model m;
-  balloon_model_default(&m);
-  m.dn = 0.1;
-  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+  balloon_solver *s = solver(1.0);
   balloon_mode md[4];
   const balloon_shot shot = {15.0, 0.5, 0.0, 6.0};
-  assert_int_equal(balloon_spectrum(s, &shot, NULL, md, 4, NULL), BALLOON_EINVAL);   /* drag: not yet */
+  balloon_stability_opts o = balloon_stability_defaults();
+  o.points = 4;
+  assert_int_equal(balloon_spectrum(s, &shot, &o, md, 4, NULL), BALLOON_EINVAL);
+  o = balloon_stability_defaults();
+  o.method = (balloon_spectrum_method)7;
+  assert_int_equal(balloon_spectrum(s, &shot, &o, md, 4, NULL), BALLOON_EINVAL);
+  assert_int_equal(balloon_spectrum(s, &shot, NULL, md, 0, NULL), BALLOON_EINVAL);
   balloon_solver_free(s);
 }
 
@@ -216,6 +373,10 @@ int main(void)
     cmocka_unit_test(bent_balloon_symmetric_and_converged),
     cmocka_unit_test(zero_eigenvalue_at_folds_in_delta0),
     cmocka_unit_test(two_methods_agree),
+    cmocka_unit_test(drag_zero_eigenvalue_at_folds_in_delta0),
+    cmocka_unit_test(two_methods_agree_drag_and_softened),
+    cmocka_unit_test(leading_is_the_lowest_of_all),
+    cmocka_unit_test(straight_string_shape),
     cmocka_unit_test(refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

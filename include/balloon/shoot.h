@@ -138,6 +138,12 @@ int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,
 int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
                           balloon_sample_fn fn, void *ctx, double *l1);
 
+/* The same at the caller's n ≥ 2 points s[0] = 0 < s[1] < … < s[n−1] =
+ * shot->l0 (BALLOON_EINVAL otherwise), each landed on under error
+ * control, without the deformed length. */
+int balloon_shoot_at(balloon_shooter *sh, const balloon_shot *shot, int n, const double *s,
+                     balloon_sample_fn fn, void *ctx);
+
 /* Multiple shooting's pieces (src/multishoot.c).  The state vector y is
  * the model's own: (x, z, Tx, Tz) planar, (x, y, z, Tx, Ty, Tz) with drag. */
 

@@ -1,21 +1,26 @@
-/* stability.h — the linear stability of a steady drag-free balloon: the
- * spectrum of its small motions (MODEL.md, "Motion"; docs/stability.md).
+/* stability.h — the linear stability of a steady balloon: the spectrum of
+ * its small motions (MODEL.md, "Motion"; docs/model.md, "Linear
+ * stability"; docs/stability.md).
  *
  * About a steady balloon r0(s), u = φ(s) e^{σt} with φ(0) = φ(l0) = 0 solves
- *   (A φ')' = σ² φ + σ G φ − P φ,
- *   A = g I + (p'(λ) − g) t tᵀ,  g = p/λ,  G φ = 2 e_z × φ,  P = diag(1, 1, 0),
- * t = r0'/λ the unit tangent: a quadratic eigenvalue problem in σ.  It is
- * discretised by Chebyshev collocation on N + 1 points of [0, l0] (the
- * steady state integrated to each point) and solved as the 2·3(N − 1)
- * companion eigenproblem with LAPACK's dgeev; each eigenvalue's error is
- * its distance to the nearest eigenvalue at a second resolution (about
+ *   (A φ')' = σ² φ + σ (G + C1) φ + Jtt A φ' + Jtr φ,
+ *   A = g (I − t tᵀ) + p'(λ) t tᵀ,  g = p/λ,  G φ = 2 e_z × φ,
+ * t = r0'/λ the unit tangent, Jtr and Jtt the steady right-hand side's
+ * change with r and T (−(φ_x, φ_y, 0) and the drag's change), C1 the
+ * drag's change with the string's velocity: a quadratic eigenvalue problem
+ * in σ, for drag and drag-free, virgin and softened balloons.  It is
+ * discretised by staggered Chebyshev collocation: φ on the N + 1 Lobatto
+ * points of [0, l0], the tension change A φ' on the N Gauss points between
+ * them (so A, infinite at a softened string's fixed eyelet when Λ = λ_e,
+ * is never needed at an end), the steady state landed on at every point.
+ * The companion eigenproblem is solved whole by LAPACK's dgeev
+ * (BALLOON_SPECTRUM_ALL) or for the modes nearest σ = 0 by shift-invert
+ * Arnoldi (BALLOON_SPECTRUM_LEADING, the default); each eigenvalue's error
+ * is its distance to the nearest eigenvalue at a second resolution (about
  * 1.5 N points), so an eigenvalue of an under-resolved discretisation
  * shows a large error.  Without drag the problem is gyroscopic and
  * conservative: the spectrum is symmetric under σ → −σ and σ → σ̄, and a
- * balloon is spectrally stable when every σ is imaginary.
- *
- * Not yet (issue 13): drag (the linearised |n| n), softening, the modes'
- * shapes, stability along a traced branch. */
+ * balloon is spectrally stable when every σ is imaginary. */
 #ifndef BALLOON_STABILITY_H
 #define BALLOON_STABILITY_H
 
@@ -38,11 +43,20 @@ typedef struct {
   balloon_mode_kind kind;
   int nodes;                /* sign changes of its main component inside (0, l0) */
   int growing;              /* Re σ above unstable_tol and above its error */
+  double *shape;            /* with opts.shapes: 7 values per Lobatto point (s, Re φ, Im φ),
+                               info.shape_points of them, max |φ| = 1; else NULL */
 } balloon_mode;
 
+typedef enum {
+  BALLOON_SPECTRUM_LEADING,   /* the modes nearest σ = 0: shift-invert Arnoldi */
+  BALLOON_SPECTRUM_ALL        /* every eigenvalue of the discretisation: dgeev */
+} balloon_spectrum_method;
+
 typedef struct {
-  int points;               /* Chebyshev intervals N (≥ 8) [32] */
+  int points;               /* Chebyshev intervals N (8..400) [32] */
   double unstable_tol;      /* Re σ above this (and above its error) is growth [1e-7] */
+  balloon_spectrum_method method;   /* [LEADING] */
+  int shapes;               /* fill balloon_mode.shape [0] */
 } balloon_stability_opts;
 
 balloon_stability_opts balloon_stability_defaults(void);
@@ -54,13 +68,17 @@ typedef struct {
   int unresolved;           /* of those with an error above 1e-6 (1 + |σ|): raise points */
   int stable;               /* none unstable, and every one resolved */
   double max_re;            /* the largest Re σ among them */
+  int shape_points;         /* points per shape (N + 1) */
 } balloon_spectrum_info;
 
 /* The lowest max modes (by |σ|, each conjugate and ± counted) of the
- * balloon shot (a solution of s's model), at the solver's tolerances.
- * BALLOON_EINVAL for a model with drag (not yet) or bad options. */
+ * balloon shot (a solution of s's model), the steady state at the
+ * solver's tolerances.  BALLOON_EINVAL for bad options.  With o->shapes,
+ * free the shapes by balloon_modes_free. */
 int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
                      balloon_mode *modes, int max, balloon_spectrum_info *info);
+
+void balloon_modes_free(balloon_mode *modes, int count);
 
 /* The second, independent method (src/stability_shoot.c): the eigenvalue
  * σ = re + i im near the given start as a zero of the shooting
@@ -68,8 +86,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
  * CVODES together with the steady balloon (rtol min(1e-12, the solver's)),
  * by the secant method in complex σ.  On BALLOON_OK re and im hold it and
  * *step (if not NULL) the secant's last step; BALLOON_ENOCONV when the
- * steps did not settle.  Drag-free, virgin balloons (BALLOON_EINVAL
- * otherwise). */
+ * steps did not settle.  Every model the collocation takes. */
 int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step);
 
 #ifdef __cplusplus

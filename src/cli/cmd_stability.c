@@ -1,5 +1,5 @@
 /* cmd_stability.c — `balloon stability`: the spectrum of one steady
- * drag-free balloon's small motions, as JSON on stdout (stability.h). */
+ * balloon's small motions, as JSON on stdout (stability.h). */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
 #include <math.h>
@@ -31,7 +31,7 @@ static void usage(FILE *fp)
         "1e-6 (1 + |σ|): raise --points).\n"
         "Every growing mode and the lowest pair are computed again by a second,\n"
         "independent method (shooting on det M(σ) = 0): `shooting`, `confirmed`.\n"
-        "Drag-free and virgin balloons (Λ = λ_e or a fixed Λ with b = 0) so far.\n"
+        "Drag and drag-free, virgin and softened balloons (Λ = λ_e or fixed).\n"
         "\n", fp);
   fputs(cli_common_usage, fp);
   fputs("which balloon:\n"
@@ -106,11 +106,6 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
-  if (rq->c.model.dn != 0.0 || rq->c.model.b != 0.0) {
-    cli_error(CMD, "%s: the spectrum is for drag-free, virgin balloons so far (d_n = 0, b = 0); "
-              "drag and softening are issue 13's next steps", rq->c.model.dn != 0.0 ? "--dn" : "--b");
-    return -1;
-  }
   return 0;
 }
 
