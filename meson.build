@@ -45,7 +45,7 @@ inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/shoot_core.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
-  'src/curve_pool.c', 'src/stability.c', 'src/stability_linear.c', 'src/stability_shoot.c')
+  'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c')
 
 libballoon = library('balloon', balloon_src,
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],
@@ -60,7 +60,7 @@ balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc
 install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
-  'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h',
+  'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h', 'include/balloon/curve_stability.h',
   subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',

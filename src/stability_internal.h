@@ -19,7 +19,10 @@
 #ifndef BALLOON_STABILITY_INTERNAL_H
 #define BALLOON_STABILITY_INTERNAL_H
 
+#include <complex.h>
+
 #include "balloon/model.h"
+#include "balloon/solve.h"
 #include "rhs.h"
 
 typedef struct {
@@ -53,5 +56,65 @@ typedef struct {
 } lin_point;
 
 int lin_point_at(lin_ctx *c, const double *r, const double *T, lin_point *pt);
+
+/* ---- the collocation (stability_grid.c) ------------------------------------ */
+
+/* The steady balloon at the points of a staggered Chebyshev collocation
+ * on [0, l0], split into subdomains where the string passes the axis
+ * (with drag: a minimum of ρ below 0.25; there |n| → 0 and the drag's
+ * linearisation, ∝ |n|, has a kink or a sharp bend, which one polynomial
+ * resolves only slowly, and Chebyshev points crowd at a subdomain's ends):
+ * in each, its Lobatto points (shared with the neighbours at the ends) and
+ * its Gauss points. */
+typedef struct {
+  int D;                    /* subdomains */
+  int *N;                   /* D: each one's intervals */
+  int *first_l, *first_g;   /* D: its first Lobatto and Gauss point (global index) */
+  double *a, *b;            /* D: its ends */
+  int nl, ng;               /* Lobatto and Gauss points in all */
+  double *s_l, *s_g;
+  lin_point *lob, *gau;
+  double l0;
+} grid;
+
+/* About N intervals in all (each subdomain at least 8) */
+int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid *g);
+void grid_free(grid *g);
+
+/* The discrete problem σ² φ + σ Gp φ − K φ = 0 on the unknowns: φ at the
+ * Lobatto points inside the subdomains (the ends are fixed, the
+ * interfaces' φ follows from the continuity of q = δT there, φ_i = R φ). */
+typedef struct {
+  int m;                    /* 3 × the unknown points */
+  int *node;                /* m/3: each unknown point's Lobatto index */
+  double *K, *Gp;           /* m × m; the 3 × 3 blocks of G + C1, one per unknown point */
+  int mi;                   /* 3 × the interfaces */
+  int *inode;               /* mi/3: their Lobatto indices */
+  double *R;                /* mi × m */
+} discrete;
+
+int discretise(const grid *g, discrete *d);
+void discrete_free(discrete *d);
+
+/* φ at every Lobatto point (0 at the two ends) from the unknowns' φ_b */
+void discrete_expand(const discrete *d, const grid *g, const double complex *phi_b, double complex *phi);
+
+/* ---- eigenvalues (stability_eigen.c) --------------------------------------- */
+
+/* Eigenvalues and (if asked) each one's φ on the unknowns, complex. */
+typedef struct {
+  int count;
+  double *wr, *wi;          /* count */
+  double *err;              /* count: the method's own error estimate (0 for dgeev) */
+  double complex *U;        /* m × count, or NULL */
+} eigs;
+
+void eigs_free(eigs *e);
+
+/* every eigenvalue, by dgeev on the companion matrix */
+int all_eigen(const discrete *d, int vectors, eigs *e);
+
+/* the want nearest σ = 0 (and the last one's conjugate), by shift-invert Arnoldi */
+int leading_eigen(const discrete *d, int want, int vectors, eigs *e);
 
 #endif

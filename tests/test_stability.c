@@ -242,11 +242,14 @@ static void two_methods_agree_drag_and_softened(void **state)
    * eyelet): the drag balloons converge algebraically and take more
    * points; softened with Λ = λ_e the axial stiffness p' grows like s⁻²
    * at the fixed eyelet, and round-off grows with the points (best near 32) */
-  const struct { double dn, b, Lambda, pe, delta0; int unstable, points; } cases[] = {
-    {1.0, 0.0, 2.0, 11.0, -0.6, 0, 64},
-    {1.0, 0.527, 2.0, 9.0, -0.5, 0, 64},
-    {0.0, 0.527, 0.0, 15.0, -0.689, 0, 32},
-    {1.0, 0.0, 2.0, 9.0, -0.5, 1, 64},   /* Δ0 = −0.1259, between the folds at −0.1254 and −0.1313 */
+  /* the last passes within 0.12 of the axis (its ρ minimum): its
+   * collocation is split there into two subdomains */
+  const struct { double dn, b, Lambda, pe, delta0; int unstable, points; double tol; } cases[] = {
+    {1.0, 0.0, 2.0, 11.0, -0.6, 0, 64, 1e-10},
+    {1.0, 0.527, 2.0, 9.0, -0.5, 0, 64, 1e-10},
+    {0.0, 0.527, 0.0, 15.0, -0.689, 0, 32, 1e-10},
+    {1.0, 0.0, 2.0, 9.0, -0.5, 1, 64, 1e-10},   /* Δ0 = −0.1259, between the folds at −0.1254 and −0.1313 */
+    {1.0, 0.0, 2.0, 5.47069, -0.1, 0, 64, 1e-8},
   };
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     balloon_solver *s = solver_of(cases[c].dn, cases[c].b, cases[c].Lambda);
@@ -268,8 +271,8 @@ static void two_methods_agree_drag_and_softened(void **state)
     print_message("# d_n = %g, b = %g, %s: Delta0 %.4f, %d unstable, lowest sigma %.6f%+.6fi, methods within %.1e, "
                   "resolution %.1e\n", cases[c].dn, cases[c].b, cases[c].Lambda > 0 ? "Lambda = 2" : "Lambda = lambda_e",
                   balloon_delta0_of_l0(balloon_solver_model(s), sol.shot.l0), in.unstable, md[0].re, md[0].im, worst, err);
-    assert_true(worst < 1e-10);
-    assert_true(err < 1e-10);
+    assert_true(worst < cases[c].tol);
+    assert_true(err < cases[c].tol);
     assert_int_equal(in.unstable, cases[c].unstable);
     balloon_solver_free(s);
   }

@@ -29,6 +29,7 @@
 #include "balloon/profile.h"
 #include "balloon/curve.h"
 #include "balloon/stability.h"
+#include "balloon/curve_stability.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -57,6 +57,10 @@ typedef struct {
   double unstable_tol;      /* Re σ above this (and above its error) is growth [1e-7] */
   balloon_spectrum_method method;   /* [LEADING] */
   int shapes;               /* fill balloon_mode.shape [0] */
+  double tol;               /* > 0: raise the points (× 1.5, to 400) until every mode's error is
+                               below tol (1 + |σ|) [0: the points as given] */
+  int resolutions;          /* 2: each error from a second resolution [2]; 1: the eigensolver's
+                               own estimate only (faster, and blind to the discretisation) */
 } balloon_stability_opts;
 
 balloon_stability_opts balloon_stability_defaults(void);
@@ -68,7 +72,8 @@ typedef struct {
   int unresolved;           /* of those with an error above 1e-6 (1 + |σ|): raise points */
   int stable;               /* none unstable, and every one resolved */
   double max_re;            /* the largest Re σ among them */
-  int shape_points;         /* points per shape (N + 1) */
+  int shape_points;         /* points per shape (the Lobatto points, N + 1) */
+  int points;               /* the resolution N the modes come from */
 } balloon_spectrum_info;
 
 /* The lowest max modes (by |σ|, each conjugate and ± counted) of the

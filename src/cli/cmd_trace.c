@@ -15,6 +15,7 @@
 
 #include "atomic.h"
 #include "balloon/curve.h"
+#include "balloon/curve_stability.h"
 #include "balloon/status.h"
 #include "commands.h"
 #include "common.h"
@@ -51,6 +52,15 @@ static void usage(FILE *fp)
         "                    for --rtol below 1e-9, where the path still follows the curve\n"
         "  --threads N       rows corrected by N threads in all (N − 1 while the path\n"
         "                    goes on); the rows are the same for any N [the cores, ≤ 8]\n"
+        "stability (docs/stability.md):\n"
+        "  --stability       the leading spectrum of every row (branch.csv: stable,\n"
+        "                    unstable_count, max_re, omega) and every change of stability\n"
+        "                    located between rows (special.json: stability_change, kind\n"
+        "                    real | hopf | krein); not with --path-rtol or --segments\n"
+        "  --stability-modes K   leading modes per row, by |σ| [12]\n"
+        "  --stability-points N  Chebyshev intervals to start from [32]\n"
+        "  --stability-tol X     raise them (× 1.5, to 400) until each mode's error is\n"
+        "                    below X (1 + |σ|); 0: keep them [1e-6]\n"
         "steps and output:\n"
         "  --max-points N    point budget per branch [2000]\n"
         "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 1]\n"
@@ -60,7 +70,8 @@ static void usage(FILE *fp)
 
 enum {
   O_PARAM = 256, O_FROM, O_TO, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_SWITCH,
-  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_PATH_RTOL, O_THREADS, O_SEGMENTS, O_HELP
+  O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_PATH_RTOL, O_THREADS, O_SEGMENTS,
+  O_STABILITY, O_STABILITY_MODES, O_STABILITY_POINTS, O_STABILITY_TOL, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -84,6 +95,10 @@ static const struct option long_opts[] = {
   {"path-rtol", required_argument, NULL, O_PATH_RTOL},
   {"threads", required_argument, NULL, O_THREADS},
   {"segments", required_argument, NULL, O_SEGMENTS},
+  {"stability", no_argument, NULL, O_STABILITY},
+  {"stability-modes", required_argument, NULL, O_STABILITY_MODES},
+  {"stability-points", required_argument, NULL, O_STABILITY_POINTS},
+  {"stability-tol", required_argument, NULL, O_STABILITY_TOL},
   {"help", no_argument, NULL, O_HELP},
   {"scene", required_argument, NULL, 1},
   {"curve", required_argument, NULL, 1},
@@ -110,6 +125,9 @@ typedef struct {
   double lost_path_rtol;    /* a first path's, given up (0: none) */
   long threads;
   long segments;            /* multiple shooting over this many (0: single shooting) */
+  int stability;            /* --stability */
+  long stability_modes, stability_points;
+  double stability_tol;
 } request;
 
 static int parse(int argc, char **argv, request *rq)
@@ -121,6 +139,9 @@ static int parse(int argc, char **argv, request *rq)
   rq->h_min = 1e-7;
   rq->h_max = 1.0;
   rq->out_dir = "trace";
+  rq->stability_modes = 12;
+  rq->stability_points = 32;
+  rq->stability_tol = 1e-6;
   /* every core the machine has online, up to 8: batch's curves never
    * refine rows (scenes have no path-rtol), so this cannot oversubscribe
    * them */
@@ -188,6 +209,20 @@ static int parse(int argc, char **argv, request *rq)
       break;
     case O_SEGMENTS:
       if (!cli_int(CMD, "--segments", optarg, 2, 256, &rq->segments)) return -1;
+      break;
+    case O_STABILITY: rq->stability = 1; break;
+    case O_STABILITY_MODES:
+      if (!cli_int(CMD, "--stability-modes", optarg, 2, 400, &rq->stability_modes)) return -1;
+      break;
+    case O_STABILITY_POINTS:
+      if (!cli_int(CMD, "--stability-points", optarg, 8, 400, &rq->stability_points)) return -1;
+      break;
+    case O_STABILITY_TOL:
+      if (!cli_number(CMD, "--stability-tol", optarg, &rq->stability_tol)) return -1;
+      if (!(rq->stability_tol >= 0.0 && rq->stability_tol <= 1e-2)) {
+        cli_error(CMD, "--stability-tol: must lie in [0, 1e-2], got '%s'", optarg);
+        return -1;
+      }
       break;
     case O_HELP: case 'h':
       usage(stdout);
@@ -258,6 +293,11 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--segments: a loose path (--path-rtol) is single shooting's; give one or the other");
     return -1;
   }
+  if (rq->stability && (rq->segments || rq->path_rtol > rq->c.rtol)) {
+    cli_error(CMD, "--stability: the spectrum is taken on the rows as traced; not with %s",
+              rq->segments ? "--segments" : "--path-rtol");
+    return -1;
+  }
   if (rq->t.has_delta0) {
     rq->t.l0 = balloon_l0_of_delta0(&rq->c.model, rq->t.delta0);
     rq->t.has_l0 = 1;
@@ -305,6 +345,7 @@ typedef struct {
   int iterations;
   long job;                 /* its refinement at --rtol, or −1: already there */
   double pe_correction;     /* |the refinement's last correction of p_e| */
+  balloon_row_stability stab;   /* with --stability */
 } row;
 
 typedef struct {
@@ -332,6 +373,7 @@ static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int b
   r->iterations = pt->iterations;
   r->pe_correction = 0.0;
   r->job = job;
+  memset(&r->stab, 0, sizeof r->stab);
   if (job < 0) {
     int st = balloon_curve_profile(c, pt->u, &r->prof);
     if (st != BALLOON_OK) return st;
@@ -340,8 +382,8 @@ static int add_row(trace_log *log, balloon_curve *c, const cont_point *pt, int b
   return BALLOON_OK;
 }
 
-static void add_special(trace_log *log, balloon_curve *c, const request *rq, const char *type,
-                        const char *parameter, const cont_located *loc, int component, int branch)
+static json_t *add_special(trace_log *log, balloon_curve *c, const request *rq, const char *type,
+                           const char *parameter, const cont_located *loc, int component, int branch)
 {
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   balloon_shot shot;
@@ -351,7 +393,7 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
     /* no profile, no entry: a special point is reported with its balloon or not at all */
     cli_error(CMD, "note: the %s in %s at p_e = %.6g has no profile; left out of special.json", type, parameter,
               shot.pe);
-    return;
+    return NULL;
   }
   json_t *j = json_object();
   json_object_set_new(j, "type", json_string(type));
@@ -399,6 +441,7 @@ static void add_special(trace_log *log, balloon_curve *c, const request *rq, con
   json_object_set_new(j, "axis_crossings", json_integer(pr.axis_crossings));
   json_object_set_new(j, "evaluations", json_integer(loc->evaluations));
   json_array_append_new(log->special, j);
+  return j;
 }
 
 /* ---- the branch driver's observer ------------------------------------------ */
@@ -425,6 +468,11 @@ typedef struct {
   long points;              /* rows on the branch being traced */
   int row_failed;           /* a row could not be kept (no profile, no memory) */
   int runaway;              /* the branch ran off to unbounded tension */
+  balloon_stability_watch *watch;   /* --stability, else NULL */
+  balloon_stability_change change;
+  cont_branch *const *br;   /* the driver (its tracer locates stability changes) */
+  int stability_failed;     /* rows whose spectrum failed */
+  double stability_seconds;
 } tracing;
 
 static const char *component_name(const tracing *t, int k)
@@ -446,6 +494,33 @@ static void progress(const tracing *t, const cont_point *pt, int done)
   if (done) fputc('\n', stderr);
 }
 
+/* --stability: the row's spectrum, and a change since the last row located
+ * (special.json: stability_change) */
+static void row_stability(tracing *t, const cont_row *r)
+{
+  int changed = 0;
+  const double t0 = cli_now();
+  row *w = &t->log->rows[t->log->n - 1];
+  const int st = balloon_stability_row(t->watch, cont_branch_tracer(*t->br), r->prev, r->pt, 1e-9, &w->stab,
+                                       &t->change, &changed);
+  t->stability_seconds += cli_now() - t0;
+  if (st != BALLOON_OK) {
+    w->stab = (balloon_row_stability){0, -1, 0, NAN, NAN};
+    t->stability_failed++;
+    return;
+  }
+  if (!changed) return;
+  const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
+  json_t *j = add_special(t->log, t->curve, t->rq, "stability_change", "delta0", &t->change.loc, at.l0, r->branch);
+  if (!j) return;
+  json_object_set_new(j, "kind", json_string(balloon_change_kind_name(t->change.kind)));
+  json_object_set_new(j, "located", json_boolean(t->change.located));
+  json_object_set_new(j, "frequency", json_real(t->change.im));
+  json_object_set_new(j, "growth_rate", json_real(t->change.re));
+  json_object_set_new(j, "unstable_before", json_integer(t->change.unstable_before));
+  json_object_set_new(j, "unstable_after", json_integer(t->change.unstable_after));
+}
+
 /* A row: into the log (its profile on the curve it lies on: the problem's
  * params are the curve); past a branch's first row, the branch stops where
  * it runs off to unbounded tension (λ_e > 30). */
@@ -457,6 +532,7 @@ static int on_row(void *ctx, const cont_row *r)
     t->row_failed = 1;
     return 1;
   }
+  if (t->watch) row_stability(t, r);
   if (r->index == 0) return 0;
   progress(t, r->pt, r->last);
   const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
@@ -488,6 +564,7 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
   fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"
           "lambda_min,delta1");
   if (at.q >= 0) fprintf(fp, ",%s", rq->param_name);
+  if (rq->stability) fprintf(fp, ",stable,unstable_count,max_re,omega");
   fputc('\n', fp);
   for (size_t i = 0; i < log->n; i++) {
     const row *r = &log->rows[i];
@@ -504,6 +581,11 @@ static int write_csv(const char *path, const trace_log *log, balloon_curve *c, c
     fprintf(fp, ",%.17g,%.17g,%.17g", 100.0 * rq->c.rtol * fabs(r->u[at.pe]) + r->pe_correction,
             r->prof.lambda_min, r->prof.delta1);
     if (at.q >= 0) fprintf(fp, ",%.17g", r->u[at.q]);
+    if (rq->stability) {
+      /* a row whose spectrum failed: unstable_count −1, no numbers */
+      if (r->stab.unstable < 0) fprintf(fp, ",,-1,,");
+      else fprintf(fp, ",%d,%d,%.17g,%.17g", r->stab.stable, r->stab.unstable, r->stab.max_re, r->stab.omega);
+    }
     fputc('\n', fp);
   }
   return atomic_commit(&af) == 0 ? 0 : -1;
@@ -585,6 +667,8 @@ static void tear_down(trace_run *r)
 {
   json_decref(r->log.special);
   free(r->log.rows);
+  if (r->t.watch) balloon_stability_change_free(&r->t.change);
+  balloon_stability_watch_free(r->t.watch);
   cont_branch_free(r->br);
   cont_pool_free(r->pool);
   balloon_curve_free(r->fine);
@@ -646,7 +730,19 @@ static int set_up(trace_run *r)
   bo->max_points = rq->max_points;
   bo->switch_branches = rq->switch_branches;
   bo->switch_eps = rq->h0;
-  r->t = (tracing){.rq = rq, .curve = r->curve, .log = &r->log};
+  r->t = (tracing){.rq = rq, .curve = r->curve, .log = &r->log, .br = &r->br};
+  if (rq->stability) {
+    balloon_stability_opts so = balloon_stability_defaults();
+    so.points = (int)rq->stability_points;
+    so.tol = rq->stability_tol;
+    r->t.watch = balloon_stability_watch_create(r->curve, &so, (int)rq->stability_modes);
+    if (!r->t.watch || balloon_stability_change_init(&r->t.change, r->curve) != BALLOON_OK) {
+      balloon_stability_watch_free(r->t.watch);
+      r->t.watch = NULL;
+      cli_error(CMD, "out of memory for --stability");
+      return EXIT_NOSOLVE;
+    }
+  }
   const cont_observer obs = {on_row, on_special, &r->t};
   r->br = cont_branch_create(balloon_curve_problem(r->curve), bo, &obs);
   if (!r->br) {
@@ -775,6 +871,14 @@ static json_t *run_json(const trace_run *r)
   /* the continuation shoots once over the string, or over --segments */
   json_object_set_new(meta, "shooting", json_string(rq->segments ? "multiple" : "single"));
   json_object_set_new(meta, "segments", json_integer(rq->segments ? rq->segments : 1));
+  if (rq->stability) {
+    json_t *st = json_object();
+    json_object_set_new(st, "modes", json_integer(rq->stability_modes));
+    json_object_set_new(st, "points", json_integer(rq->stability_points));
+    json_object_set_new(st, "rows_failed", json_integer(r->t.stability_failed));
+    json_object_set_new(st, "seconds", json_real(r->t.stability_seconds));
+    json_object_set_new(meta, "stability", st);
+  }
   json_object_set_new(meta, "parameters", report_parameters(&rq->c.model));
   return meta;
 }

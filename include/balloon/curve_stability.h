@@ -1,0 +1,78 @@
+/* curve_stability.h — stability along a traced balloon curve: the leading
+ * spectrum of every row (stability.h), and every change in the number of
+ * growing modes between two rows located on the curve by Brent's method
+ * on a test function ψ that changes sign there (docs/stability.md):
+ *   - a real eigenvalue through σ = 0 with drag: ψ = that eigenvalue;
+ *   - a Hopf point (drag: a complex pair through the imaginary axis):
+ *     ψ = the pair's Re σ;
+ *   - without drag, where the system is gyroscopic and conservative, a
+ *     collision of two eigenvalues on the imaginary axis that then leave
+ *     it: at σ = 0 (a divergence: "real") or at σ = ±iω (a Krein
+ *     collision, flutter): ψ = Re (σ1 − σ2)², σ1 and σ2 the two nearest
+ *     the collision, negative while they are apart on the axis and
+ *     positive once they have left it.
+ * The rows are the caller's (a cont_branch observer's, say): a loop the
+ * caller drives. */
+#ifndef BALLOON_CURVE_STABILITY_H
+#define BALLOON_CURVE_STABILITY_H
+
+#include <cont/locate.h>
+
+#include "balloon/curve.h"
+#include "balloon/stability.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One row's stability. */
+typedef struct {
+  int stable;               /* no mode grows, every one resolved */
+  int unstable;             /* growing modes among the leading */
+  int unresolved;
+  double max_re;            /* the leading mode's growth rate (the largest Re σ) */
+  double omega;             /* its frequency |Im σ| */
+} balloon_row_stability;
+
+typedef enum { BALLOON_CHANGE_REAL, BALLOON_CHANGE_HOPF, BALLOON_CHANGE_KREIN } balloon_change_kind;
+
+const char *balloon_change_kind_name(balloon_change_kind kind);   /* "real", "hopf", "krein" */
+
+/* A change of stability between two rows. */
+typedef struct {
+  balloon_change_kind kind;
+  int located;              /* 1: ψ's zero by Brent, in loc; 0: ψ did not change sign
+                               (two changes between the rows, or a mode not resolved):
+                               only bracketed, loc.lo and loc.hi the two rows */
+  cont_located loc;         /* where (and the final bracket) */
+  double re, im;            /* the crossing or colliding eigenvalue there (im ≥ 0) */
+  int unstable_before, unstable_after;   /* growing modes at the two rows */
+} balloon_stability_change;
+
+typedef struct balloon_stability_watch balloon_stability_watch;
+
+/* A watch over the rows of curve c (not owned), modes leading modes each
+ * (2..400), the spectrum's options o (NULL: the defaults).  NULL without
+ * memory or for bad arguments. */
+balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes);
+void balloon_stability_watch_free(balloon_stability_watch *w);
+
+/* The stability of row pt (on the watch's curve) into *out.  With prev
+ * (the row before it on the same branch, whose stability the watch holds
+ * from the last call) and a different count of growing modes, the change
+ * is located between them on tracer tr (the curve's) to sigma_tol in the
+ * chord parameter, into *change, and *changed is 1 (else 0).  BALLOON_OK
+ * or a status (the spectrum failed at pt). */
+int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
+                          double sigma_tol, balloon_row_stability *out, balloon_stability_change *change, int *changed);
+
+/* Storage for a change's located point (cont_located_init on the curve's
+ * problem), and its release. */
+int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c);
+void balloon_stability_change_free(balloon_stability_change *ch);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
