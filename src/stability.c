@@ -24,7 +24,7 @@ const char *balloon_mode_kind_name(balloon_mode_kind kind)
 
 balloon_stability_opts balloon_stability_defaults(void)
 {
-  balloon_stability_opts o = {32, 1e-7, BALLOON_SPECTRUM_LEADING, 0, 0.0, 2};
+  balloon_stability_opts o = {32, 1e-7, BALLOON_SPECTRUM_LEADING, 0, 0.0, 400, 2};
   return o;
 }
 
@@ -129,7 +129,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
   const balloon_stability_opts o = opts ? *opts : balloon_stability_defaults();
   if (o.points < 8 || o.points > 400 || max < 1 || !(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
   if (o.method != BALLOON_SPECTRUM_LEADING && o.method != BALLOON_SPECTRUM_ALL) return BALLOON_EINVAL;
-  if (!(o.tol >= 0.0) || o.resolutions < 1 || o.resolutions > 2) return BALLOON_EINVAL;
+  if (!(o.tol >= 0.0) || o.resolutions < 1 || o.resolutions > 2 || o.max_points > 400) return BALLOON_EINVAL;
   /* resolutions N, 1.5 N, 2.25 N, …: the first whose eigenvalues the next
    * confirms to o.tol (or the first, with tol 0), its errors from the next */
   grid g[2] = {{0}, {0}};
@@ -178,7 +178,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
       if (!(md->error <= 1e-6 * (1.0 + hypot(md->re, md->im)))) in.unresolved++;
     }
     in.stable = in.unstable == 0 && in.unresolved == 0;
-    if (rc != BALLOON_OK || !(o.tol > 0.0) || o.resolutions == 1 || worst <= o.tol || N1 + N1 / 2 > 400) break;
+    if (rc != BALLOON_OK || !(o.tol > 0.0) || o.resolutions == 1 || worst <= o.tol || N1 + N1 / 2 > o.max_points) break;
     /* the finer resolution becomes the first */
     eigs_free(&e[0]);
     discrete_free(&d[0]);

@@ -9,8 +9,9 @@ scenes=$2
 source "$(dirname "$0")/tap.sh"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
-# every scene, fast
-"$balloon" batch --rtol 1e-5 --out "$tmp/out" "$scenes"/*.ini 2>"$tmp/err"
+# every scene, fast (the curves alone: the spectra of stability = true
+# scenes are checked below on a short curve)
+"$balloon" batch --rtol 1e-5 --no-stability --out "$tmp/out" "$scenes"/*.ini 2>"$tmp/err"
 check "batch of every scene in data/scenes exits 0" test $? -eq 0
 [[ -s $tmp/err ]] && sed 's/^/# /' "$tmp/err"
 for f in "$scenes"/*.ini; do
@@ -21,20 +22,20 @@ done
 check "no temporary file anywhere" bash -c "! find '$tmp/out' -name '*.tmp.*' | grep -q ."
 
 # a re-run skips every current curve
-"$balloon" batch --rtol 1e-5 --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
+"$balloon" batch --rtol 1e-5 --no-stability --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
 check "a re-run skips current curves" test "$(json "$tmp/out/drag-b0.75/run.json" "all(c['skipped'] for c in d['curves'])")" = True
 # a stale curve is redone, alone
 rm "$tmp/out/drag-b0.75/curves/gamma50/branch.csv"
-"$balloon" batch --rtol 1e-5 --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
+"$balloon" batch --rtol 1e-5 --no-stability --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
 check "a missing output is redone, and only it" test \
   "$(json "$tmp/out/drag-b0.75/run.json" "[c['skipped'] for c in d['curves']]")" = "[True, False]"
 # another accuracy is another hash
-"$balloon" batch --rtol 1e-6 --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
+"$balloon" batch --rtol 1e-6 --no-stability --out "$tmp/out" "$scenes"/drag-b0.75.ini 2>/dev/null
 check "another accuracy redoes the scene" test \
   "$(json "$tmp/out/drag-b0.75/run.json" "[c['skipped'] for c in d['curves']]")" = "[False, False]"
 
 # interrupted: no broken file, and a resume finishes without redoing what was done
-setsid "$balloon" batch --rtol 1e-6 --jobs 2 --out "$tmp/int" "$scenes"/drag-gamma33.ini "$scenes"/eyelet-tension.ini \
+setsid "$balloon" batch --rtol 1e-6 --no-stability --jobs 2 --out "$tmp/int" "$scenes"/drag-gamma33.ini "$scenes"/eyelet-tension.ini \
   >/dev/null 2>&1 &
 pid=$!
 sleep 1.5
@@ -42,7 +43,7 @@ kill -INT -- -"$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 check "an interrupted batch leaves no temporary file" bash -c "! find '$tmp/int' -name '*.tmp.*' | grep -q ."
 done_before=$(find "$tmp/int" -name .hash | wc -l)
-"$balloon" batch --rtol 1e-6 --jobs 2 --out "$tmp/int" "$scenes"/drag-gamma33.ini "$scenes"/eyelet-tension.ini 2>/dev/null
+"$balloon" batch --rtol 1e-6 --no-stability --jobs 2 --out "$tmp/int" "$scenes"/drag-gamma33.ini "$scenes"/eyelet-tension.ini 2>/dev/null
 check "the resumed batch completes" test $? -eq 0
 skipped=$(cat "$tmp"/int/*/run.json | grep -c '"skipped": true')
 check "and skips the $done_before curves finished before ($skipped skipped)" test "$skipped" -eq "$done_before"
@@ -81,6 +82,27 @@ bad "no curve: the sections there are" " no \[curve NAME\] section (its sections
 bad "an empty unknown section" "2: unknown section \[modle\]" $'[scene]\n[modle]\n[curve a]\npe = 1'
 bad "an empty curve" "3: \[curve a\] is empty" $'[scene]\nkind = shapes\n[curve a]\n[curve b]\npe = 15'
 bad "a bad legend place" "3: legend must be" $'[scene]\nkind = shapes\nlegend = middle\n[curve a]\npe = 15'
+bad "stability takes true or false" "3: stability must be true or false" $'[scene]\nkind = trace\nstability = maybe\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
+bad "a stability column without stability = true" "4: y = max_re: no such column" $'[scene]\nkind = trace\nx = delta0\ny = max_re\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0'
+
+# stability = true: the curves traced with --stability, the figure dashed where unstable
+printf '[scene]\nkind = trace\nstability = true\n[curve two-loop]\nparam = pe\nfrom = 4.1\nto = 9\ndelta0-guess = -0.07\n' >"$tmp/stab.ini"
+"$balloon" batch --out "$tmp/stabout" "$tmp/stab.ini" >/dev/null 2>"$tmp/err"
+check "a stability = true scene: its curve has the stability columns and changes, and a figure" \
+  python3 -c "
+import csv, json, os
+d = '$tmp/stabout/stab'
+rows = list(csv.DictReader(open(d + '/curves/two-loop/branch.csv')))
+assert {'stable', 'unstable_count', 'max_re', 'omega'} <= set(rows[0]), rows[0]
+sp = json.load(open(d + '/curves/two-loop/special.json'))
+assert [p['kind'] for p in sp if p['type'] == 'stability_change'] == ['krein', 'real'], sp
+assert os.path.getsize(d + '/figure.png') > 0"
+"$balloon" batch --no-stability --out "$tmp/stabout2" "$tmp/stab.ini" >/dev/null 2>"$tmp/err"
+check "batch --no-stability: the same scene's curve without them" \
+  python3 -c "
+import csv
+rows = list(csv.DictReader(open('$tmp/stabout2/stab/curves/two-loop/branch.csv')))
+assert 'stable' not in rows[0], rows[0]"
 
 # a value only the command can judge fails its curve, naming the curve's line
 printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = -0.5\n' >"$tmp/same.ini"

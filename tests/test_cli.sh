@@ -153,6 +153,25 @@ check "stability of the published softened balloon (Λ = λ_e): stable, its lowe
   python3 -c "
 import json; j = json.load(open('$tmp/st5.json'))
 assert j['stable'] is True and all(e['confirmed'] for e in j['eigenvalues'][:2]), j"
+"$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --out "$tmp/stab" >"$tmp/out" 2>"$tmp/err"
+check "trace --stability on the two-loop family: the Krein collision at delta0 -0.0890694 (flutter, frequency 0.336) and the divergence at the fold in delta0, within 1e-8 of it" \
+  python3 -c "
+import csv, json
+sp = json.load(open('$tmp/stab/special.json'))
+ch = [p for p in sp if p['type'] == 'stability_change']
+fold = [p for p in sp if p['type'] == 'fold' and p['parameter'] == 'delta0']
+assert len(ch) == 2 and len(fold) == 1, sp
+k, r = ch
+assert k['kind'] == 'krein' and k['located'] and abs(k['delta0'] + 0.0890694) < 1e-6 and abs(k['frequency'] - 0.3361) < 1e-3, k
+assert k['unstable_before'] == 2 and k['unstable_after'] == 0, k
+assert r['kind'] == 'real' and r['located'] and abs(r['delta0'] - fold[0]['delta0']) < 1e-8 and abs(r['growth_rate']) < 1e-5, r
+rows = list(csv.DictReader(open('$tmp/stab/branch.csv')))
+assert rows[0]['unstable_count'] == '2' and rows[0]['stable'] == '0' and rows[-1]['unstable_count'] == '1', rows[0]
+assert any(w['stable'] == '1' for w in rows), 'a stable stretch between the two'
+assert json.load(open('$tmp/stab/run.json'))['stability']['rows_failed'] == 0"
+"$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"
 "$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --modes 4 >"$tmp/st3.json" 2>"$tmp/err"
 check "stability of a tense balloon at too few --points: not called stable, its modes counted unresolved, said" \
   bash -c "python3 -c \"import json; j = json.load(open('$tmp/st3.json')); assert j['stable'] is False and j['unresolved'] > 0, j\" && grep -q 'raise --points' '$tmp/err'"

@@ -57,8 +57,9 @@ typedef struct {
   double unstable_tol;      /* Re σ above this (and above its error) is growth [1e-7] */
   balloon_spectrum_method method;   /* [LEADING] */
   int shapes;               /* fill balloon_mode.shape [0] */
-  double tol;               /* > 0: raise the points (× 1.5, to 400) until every mode's error is
-                               below tol (1 + |σ|) [0: the points as given] */
+  double tol;               /* > 0: raise the points (× 1.5, to max_points) until every mode's
+                               error is below tol (1 + |σ|) [0: the points as given] */
+  int max_points;           /* [400] */
   int resolutions;          /* 2: each error from a second resolution [2]; 1: the eigensolver's
                                own estimate only (faster, and blind to the discretisation) */
 } balloon_stability_opts;

@@ -133,7 +133,7 @@ static unsigned long long hash_args(const argvec *a, int from)
 }
 
 static void build_job(job *j, const char *self, const scene *sc, const scene_curve *cv,
-                      const char *out, const char *rtol)
+                      const char *out, const char *rtol, int with_stability)
 {
   memset(j, 0, sizeof *j);
   j->sc = sc;
@@ -144,6 +144,7 @@ static void build_job(job *j, const char *self, const scene *sc, const scene_cur
   push(&j->args, strdup(scene_command(sc)));
   for (int k = 0; k < sc->ncommon; k++) push_kv(&j->args, &sc->common[k]);
   for (int k = 0; k < cv->nkv; k++) push_kv(&j->args, &cv->kv[k]);
+  if (sc->kind == SCENE_TRACE && sc->stability && with_stability) push(&j->args, strdup("--stability"));
   if (rtol) {
     push(&j->args, strdup("--rtol"));
     push(&j->args, strdup(rtol));
@@ -388,8 +389,10 @@ int cmd_batch(int argc, char **argv)
 {
   static const struct option opts[] = {
     {"out", required_argument, NULL, 'o'}, {"jobs", required_argument, NULL, 'j'},
-    {"rtol", required_argument, NULL, 'r'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+    {"rtol", required_argument, NULL, 'r'}, {"no-stability", no_argument, NULL, 's'},
+    {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
   const char *out = "figures", *rtol = NULL;
+  int with_stability = 1;
   long jobs = sysconf(_SC_NPROCESSORS_ONLN);
   int c, idx;
   opterr = 0;
@@ -407,13 +410,16 @@ int cmd_batch(int argc, char **argv)
       rtol = optarg;
       break;
     }
+    case 's': with_stability = 0; break;
     case 'h':
-      puts("usage: balloon batch [--out DIR] [--jobs N] [--rtol X] [SCENE.ini...]\n"
+      puts("usage: balloon batch [--out DIR] [--jobs N] [--rtol X] [--no-stability] [SCENE.ini...]\n"
            "\n"
            "  SCENE.ini...  scene files [every one in data/scenes/]\n"
            "  --out DIR     one sub-folder per scene [figures]; one batch at a time per DIR\n"
            "  --jobs N      curves computed at once [the number of cores]\n"
            "  --rtol X      override every scene's accuracy (e.g. a fast check)\n"
+           "  --no-stability  trace without the spectra even where a scene asks for them\n"
+           "                (stability = true): the curves alone, faster\n"
            "\n"
            "exit: 0 all done; 2 a bad scene or option; 3 a curve or picture failed;\n"
            "      4 an output could not be written (or DIR is in use)");
@@ -494,7 +500,7 @@ int cmd_batch(int argc, char **argv)
   }
   for (int k = 0, j = 0; k < nsc; k++)
     for (int c2 = 0; c2 < scenes[k].ncurves; c2++)
-      build_job(&q.jobs[j++], self, &scenes[k], &scenes[k].curves[c2], out, rtol);
+      build_job(&q.jobs[j++], self, &scenes[k], &scenes[k].curves[c2], out, rtol, with_stability);
 
   for (int j = 0; j < njobs; j++) q.mine += j % q.size == q.rank;
   double t0 = cli_now();

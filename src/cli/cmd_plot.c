@@ -1,8 +1,9 @@
 /* cmd_plot.c — `balloon plot`: pictures of traced curves.
  *
  * Reads one or more trace folders (branch.csv, special.json, run.json)
- * and draws one quantity against another for each, folds and branch
- * points marked, with axes, labels and a legend, as PNG and SVG through
+ * and draws one quantity against another for each, folds, branch points
+ * and stability changes marked (a trace --stability's unstable rows
+ * dashed), with axes, labels and a legend, as PNG and SVG through
  * PLplot's cairo devices.  Each picture is written to a temporary name
  * and renamed, so an interrupted run leaves no broken file. */
 #define _POSIX_C_SOURCE 200809L
@@ -44,7 +45,11 @@ static void usage(FILE *fp)
 typedef struct {
   double *x, *y;
   int *branch;
+  int *stable;       /* 1 stable, 0 unstable (a mode grows), 2 unresolved (none shown to grow, some
+                        mode not resolved), −1 unknown (no such column, or its spectrum failed) */
   size_t n;
+  double *cx, *cy;   /* stability changes */
+  size_t nc;
   double *fx, *fy;   /* folds */
   size_t nf;
   double *bx, *by;   /* branch points */
@@ -115,6 +120,7 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
     return -1;
   }
   int cx = column_of(line, xs), cy = column_of(line, ys), cb = column_of(line, "branch");
+  const int cs = column_of(line, "stable"), cu = column_of(line, "unstable_count");
   if (cx < 0 || cy < 0) {
     line[strcspn(line, "\r\n")] = '\0';
     cli_error(CMD, "%s: no column '%s'; its columns: %s", path, cx < 0 ? xs : ys, line);
@@ -130,10 +136,18 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
       s->x = realloc(s->x, cap * sizeof *s->x);
       s->y = realloc(s->y, cap * sizeof *s->y);
       s->branch = realloc(s->branch, cap * sizeof *s->branch);
+      s->stable = realloc(s->stable, cap * sizeof *s->stable);
     }
     double v[64];
-    int k = 0;
-    for (char *tok = strtok(line, ","); tok && k < 64; tok = strtok(NULL, ",")) v[k++] = strtod(tok, NULL);
+    int empty[64], k = 0;
+    /* fields split by hand: an empty one (a failed spectrum's) is a field too */
+    for (char *tok = line; tok && k < 64; k++) {
+      char *comma = strchr(tok, ',');
+      if (comma) *comma = '\0';
+      empty[k] = tok[strspn(tok, " \r\n")] == '\0';
+      v[k] = strtod(tok, NULL);
+      tok = comma ? comma + 1 : NULL;
+    }
     if (k <= cx || k <= cy) {
       cli_error(CMD, "%s:%d: too few columns", path, lineno);
       fclose(fp);
@@ -142,6 +156,8 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
     s->x[s->n] = v[cx];
     s->y[s->n] = v[cy];
     s->branch[s->n] = cb >= 0 ? (int)v[cb] : 0;
+    s->stable[s->n] = cs < 0 || cs >= k || empty[cs] || cu < 0 || cu >= k || v[cu] < 0.0 ? -1
+                    : v[cs] != 0.0 ? 1 : v[cu] > 0.0 ? 0 : 2;
     s->n++;
   }
   fclose(fp);
@@ -157,9 +173,10 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
   json_array_foreach(sp, i, o) {
     json_t *jx = json_object_get(o, xs), *jy = json_object_get(o, ys);
     if (!json_is_number(jx) || !json_is_number(jy)) continue;
-    int bp = strcmp(json_string_value(json_object_get(o, "type")), "branch_point") == 0;
-    double **px = bp ? &s->bx : &s->fx, **py = bp ? &s->by : &s->fy;
-    size_t *cnt = bp ? &s->nb : &s->nf;
+    const char *type = json_string_value(json_object_get(o, "type"));
+    const int bp = type && strcmp(type, "branch_point") == 0, sc = type && strcmp(type, "stability_change") == 0;
+    double **px = bp ? &s->bx : sc ? &s->cx : &s->fx, **py = bp ? &s->by : sc ? &s->cy : &s->fy;
+    size_t *cnt = bp ? &s->nb : sc ? &s->nc : &s->nf;
     *px = realloc(*px, (*cnt + 1) * sizeof **px);
     *py = realloc(*py, (*cnt + 1) * sizeof **py);
     (*px)[*cnt] = json_number_value(jx);
@@ -197,7 +214,8 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
 
 static void free_series(series *s)
 {
-  free(s->x); free(s->y); free(s->branch); free(s->fx); free(s->fy); free(s->bx); free(s->by);
+  free(s->x); free(s->y); free(s->branch); free(s->stable); free(s->fx); free(s->fy); free(s->bx); free(s->by);
+  free(s->cx); free(s->cy);
 }
 
 /* axis titles in PLplot's escape syntax for the usual columns */
@@ -331,7 +349,7 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   const char *texts[20], *symbols[20];
   int nl = 0;
   size_t longest = 0;
-  int any_bp = 0, any_fold = 0;
+  int any_bp = 0, any_fold = 0, any_unstable = 0, any_unresolved = 0, any_change = 0;
   for (int k = 0; k < ns; k++) {
     opts[nl] = PL_LEGEND_LINE;
     colors[nl] = 2 + k % 7;
@@ -351,6 +369,21 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     if (len > longest) longest = len;
     any_bp |= ss[k].nb > 0;
     any_fold |= ss[k].nf > 0;
+    any_change |= ss[k].nc > 0;
+    for (size_t i = 0; i < ss[k].n; i++) {
+      any_unstable |= ss[k].stable[i] == 0;
+      any_unresolved |= ss[k].stable[i] == 2;
+    }
+  }
+  if (any_unstable) {   /* the line styles' own entries */
+    opts[nl] = PL_LEGEND_LINE;
+    colors[nl] = 1; lstyles[nl] = 2; widths[nl] = 2.0; sym_colors[nl] = 1;
+    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = ""; texts[nl++] = "unstable";
+  }
+  if (any_unresolved) {
+    opts[nl] = PL_LEGEND_LINE;
+    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 0.6; sym_colors[nl] = 1;
+    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = ""; texts[nl++] = "stability unresolved";
   }
   if (any_fold) {
     opts[nl] = PL_LEGEND_SYMBOL;
@@ -361,6 +394,11 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     opts[nl] = PL_LEGEND_SYMBOL;
     colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
     symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(841)"; texts[nl++] = "branch point";
+  }
+  if (any_change) {
+    opts[nl] = PL_LEGEND_SYMBOL;
+    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
+    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(842)"; texts[nl++] = "stability change";
   }
   /* measured on the standard viewport of 900x650: 0.19 + 0.011 per
    * character wide, 0.071 per entry high; 10 % to spare */
@@ -394,8 +432,9 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     }
     if (best > 0 || fit_w > 0.96 || fit_h > 0.96) leg->place = LEG_OUTSIDE;
   }
-  if (leg->place == LEG_OUTSIDE) {   /* narrowed on the right for it */
-    plvpor(0.1, 0.68, 0.1, 0.9);
+  if (leg->place == LEG_OUTSIDE) {   /* narrowed on the right for it: its estimated width and a margin */
+    const double right = fmin(0.68, fmax(0.45, 0.97 - 0.03 - est_w * sw));
+    plvpor(0.1, right, 0.1, 0.9);
     if (equal) {
       plgvpd(&vx0, &vx1, &vy0, &vy1);
       plvpas(vx0, vx1, vy0, vy1, (win[3] - win[2]) / (win[1] - win[0]));
@@ -410,16 +449,26 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   for (int k = 0; k < ns; k++) {
     plcol0(2 + k % 7);
     plwidth(2.0);
-    /* one line per branch (switched branches are separate pieces) */
+    /* one line per branch (switched branches are separate pieces), in
+     * runs of one stability: solid where stable (or unknown), dashed where
+     * a mode grows, thin where unresolved; a run reaches the first point
+     * of the next */
     size_t start = 0;
-    for (size_t i = 1; i <= ss[k].n; i++)
-      if (i == ss[k].n || ss[k].branch[i] != ss[k].branch[start]) {
-        plline((PLINT)(i - start), ss[k].x + start, ss[k].y + start);
-        start = i;
-      }
+    for (size_t i = 1; i <= ss[k].n; i++) {
+      const int new_branch = i == ss[k].n || ss[k].branch[i] != ss[k].branch[start];
+      const int new_style = !new_branch && ss[k].stable[i] != ss[k].stable[start];
+      if (!new_branch && !new_style) continue;
+      const size_t end = new_style ? i + 1 : i;
+      pllsty(ss[k].stable[start] == 0 ? 2 : 1);
+      plwidth(ss[k].stable[start] == 2 ? 0.6 : 2.0);
+      plline((PLINT)(end - start), ss[k].x + start, ss[k].y + start);
+      start = i;
+    }
+    pllsty(1);
     plwidth(1.0);
     if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, "#(728)");   /* filled circle */
     if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, "#(841)");   /* filled square */
+    if (ss[k].nc) plstring((PLINT)ss[k].nc, ss[k].cx, ss[k].cy, "#(842)");   /* open triangle */
   }
   leg->lw = leg->lh = 0.0;
   leg->covered = 0;

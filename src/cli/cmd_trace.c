@@ -59,8 +59,10 @@ static void usage(FILE *fp)
         "                    real | hopf | krein); not with --path-rtol or --segments\n"
         "  --stability-modes K   leading modes per row, by |σ| [12]\n"
         "  --stability-points N  Chebyshev intervals to start from [32]\n"
-        "  --stability-tol X     raise them (× 1.5, to 400) until each mode's error is\n"
-        "                    below X (1 + |σ|); 0: keep them [1e-6]\n"
+        "  --stability-tol X     raise them (× 1.5) until each mode's error is below\n"
+        "                    X (1 + |σ|); 0: keep them [1e-6]\n"
+        "  --stability-max-points N   but not past N [108]; a row still above X has its\n"
+        "                    modes counted unresolved (stable 0)\n"
         "steps and output:\n"
         "  --max-points N    point budget per branch [2000]\n"
         "  --h0 X --h-min X --h-max X   arclength steps [0.05, 1e-7, 1]\n"
@@ -71,7 +73,7 @@ static void usage(FILE *fp)
 enum {
   O_PARAM = 256, O_FROM, O_TO, O_DELTA0, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_SWITCH,
   O_MAX_POINTS, O_H0, O_HMIN, O_HMAX, O_OUT, O_PROGRESS, O_START_PE, O_PATH_RTOL, O_THREADS, O_SEGMENTS,
-  O_STABILITY, O_STABILITY_MODES, O_STABILITY_POINTS, O_STABILITY_TOL, O_HELP
+  O_STABILITY, O_STABILITY_MODES, O_STABILITY_POINTS, O_STABILITY_TOL, O_STABILITY_MAX_POINTS, O_HELP
 };
 
 static const struct option long_opts[] = {
@@ -99,6 +101,7 @@ static const struct option long_opts[] = {
   {"stability-modes", required_argument, NULL, O_STABILITY_MODES},
   {"stability-points", required_argument, NULL, O_STABILITY_POINTS},
   {"stability-tol", required_argument, NULL, O_STABILITY_TOL},
+  {"stability-max-points", required_argument, NULL, O_STABILITY_MAX_POINTS},
   {"help", no_argument, NULL, O_HELP},
   {"scene", required_argument, NULL, 1},
   {"curve", required_argument, NULL, 1},
@@ -128,6 +131,7 @@ typedef struct {
   int stability;            /* --stability */
   long stability_modes, stability_points;
   double stability_tol;
+  long stability_max_points;
 } request;
 
 static int parse(int argc, char **argv, request *rq)
@@ -142,6 +146,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->stability_modes = 12;
   rq->stability_points = 32;
   rq->stability_tol = 1e-6;
+  rq->stability_max_points = 108;
   /* every core the machine has online, up to 8: batch's curves never
    * refine rows (scenes have no path-rtol), so this cannot oversubscribe
    * them */
@@ -216,6 +221,9 @@ static int parse(int argc, char **argv, request *rq)
       break;
     case O_STABILITY_POINTS:
       if (!cli_int(CMD, "--stability-points", optarg, 8, 400, &rq->stability_points)) return -1;
+      break;
+    case O_STABILITY_MAX_POINTS:
+      if (!cli_int(CMD, "--stability-max-points", optarg, 8, 400, &rq->stability_max_points)) return -1;
       break;
     case O_STABILITY_TOL:
       if (!cli_number(CMD, "--stability-tol", optarg, &rq->stability_tol)) return -1;
@@ -735,6 +743,7 @@ static int set_up(trace_run *r)
     balloon_stability_opts so = balloon_stability_defaults();
     so.points = (int)rq->stability_points;
     so.tol = rq->stability_tol;
+    so.max_points = (int)rq->stability_max_points;
     r->t.watch = balloon_stability_watch_create(r->curve, &so, (int)rq->stability_modes);
     if (!r->t.watch || balloon_stability_change_init(&r->t.change, r->curve) != BALLOON_OK) {
       balloon_stability_watch_free(r->t.watch);

@@ -37,7 +37,7 @@ typedef struct {
   unsigned long long hash;
   section sections[MAX_SECTIONS];
   int nsections;
-  int scene_lines[8];      /* where [scene]'s keys stood, for repeats */
+  int scene_lines[9];      /* where [scene]'s keys stood, for repeats */
   char msg[1400];          /* the first error, ours or the handler's */
   int msg_line;
 } loader;
@@ -50,7 +50,7 @@ static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-d
                                          "delta0-guess", "steps", NULL};
 static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", "l0-max", "shape-points",
                                           "crossings", NULL};
-static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", NULL};
+static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", "stability", NULL};
 static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
                                             "outside", "none", NULL};
 
@@ -59,6 +59,7 @@ static const char *const legend_places[] = {"auto", "top-left", "top-right", "bo
 static const char *const branch_columns[] = {"branch", "delta0", "pe", "lambda_e", "l0", "l1", "alpha", "beta",
                                              "r_max", "lambda_max", "axis_crossings", "newton_iterations",
                                              "pe_error", "lambda_min", "delta1", NULL};
+static const char *const stability_columns[] = {"stable", "unstable_count", "max_re", "omega", NULL};
 static const char *const folds_columns[] = {"delta0", "pe", "lambda_e", "l0", "alpha", "beta", "error", NULL};
 static const char *const shape_columns[] = {"s", "x", "y", "z", "r", "lambda", "p", NULL};
 
@@ -205,8 +206,8 @@ static int scene_key(loader *L, const char *key, const char *value)
   scene *sc = L->sc;
   int k = index_of(key, scene_keys);
   if (k < 0)
-    return fail(L, L->lineno, "unknown key '%s' in [scene]: expected title, kind, x, y, xlim, ylim or legend",
-                key);
+    return fail(L, L->lineno, "unknown key '%s' in [scene]: expected title, kind, x, y, xlim, ylim, legend or "
+                "stability", key);
   if (L->scene_lines[k])
     return fail(L, L->lineno, "'%s' given twice in [scene] (first at line %d)", key, L->scene_lines[k]);
   L->scene_lines[k] = L->lineno;
@@ -222,6 +223,11 @@ static int scene_key(loader *L, const char *key, const char *value)
   case 3: sc->y_line = L->lineno; return keep(L, sc->y, sizeof sc->y, value, "the column name");
   case 4: return keep(L, sc->xlim, sizeof sc->xlim, value, "xlim");
   case 5: return keep(L, sc->ylim, sizeof sc->ylim, value, "ylim");
+  case 7:
+    if (strcmp(value, "true") == 0) sc->stability = 1;
+    else if (strcmp(value, "false") == 0) sc->stability = 0;
+    else return fail(L, L->lineno, "stability must be true or false, not '%s'", value);
+    return 1;
   default:
     if (!member(value, legend_places))
       return fail(L, L->lineno, "legend must be auto, top-left, top-right, bottom-left, bottom-right, outside "
@@ -333,6 +339,7 @@ static int check_column(const scene *sc, const char *col, int line, const char *
   const char *const *set = sc->kind == SCENE_TRACE ? branch_columns : sc->kind == SCENE_FOLDS ? folds_columns
                                                                                             : shape_columns;
   if (member(col, set)) return 0;
+  if (sc->kind == SCENE_TRACE && sc->stability && member(col, stability_columns)) return 0;
   /* the continued parameter's column, when every curve continues it */
   const char *param = NULL;
   int every = sc->kind != SCENE_SHAPES && sc->ncurves > 0;
@@ -548,6 +555,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   v[n++] = strdup(argv[0]);
   for (int k = 0; k < sc->ncommon; k++) push_opt(v, &n, &sc->common[k]);
   for (int k = 0; k < c->nkv; k++) push_opt(v, &n, &c->kv[k]);
+  if (own && sc->kind == SCENE_TRACE && sc->stability) v[n++] = strdup("--stability");
   for (int k = 1; k < argc; k++) {
     if (strcmp(argv[k], "--scene") == 0 || strcmp(argv[k], "--curve") == 0) {
       k++;

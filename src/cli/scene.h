@@ -1,6 +1,7 @@
 /* scene.h — scene files: everything a run needs, in commented INI.
  *
- *   [scene]     title, kind (trace | folds | shapes), x, y, xlim, ylim, legend
+ *   [scene]     title, kind (trace | folds | shapes), x, y, xlim, ylim, legend,
+ *               stability (true | false: a trace scene's curves with --stability)
  *   [model]     gamma h dn b Lambda model eyelet-radius   (defaults for every curve)
  *   [accuracy]  rtol atol method accuracy integrator clock
  *   [curve NAME]  label, model keys (override), and the options of the
@@ -44,6 +45,8 @@ typedef struct {
   scene_kind kind;
   char x[40], y[40], xlim[64], ylim[64];
   char legend[16];               /* where the legend goes ("" = the plot's choice) */
+  int stability;                 /* stability = true: trace every curve with --stability
+                                    (its unstable parts drawn dashed) */
   int x_line, y_line;
   scene_kv common[SCENE_MAX_KEYS];   /* [model] and [accuracy] */
   int ncommon;
