@@ -125,7 +125,7 @@ check "--pe 15 --crossings 1 gives a two-loop balloon" grep -q '"axis_crossings"
 check "an interrupted run leaves no file behind" bash -c "! ls '$tmp' | grep -q big"
 
 # -- stability (issue 13, first step: drag-free, virgin) --------------------------------
-"$balloon" stability --pe 15 --delta0-guess -0.676 --modes 8 >"$tmp/st.json" 2>"$tmp/err"
+"$balloon" stability --pe 15 --delta0-guess -0.676 --count 8 >"$tmp/st.json" 2>"$tmp/err"
 check "stability --pe 15: exit 0, the published balloon stable, 8 modes each with re, im, error, kind, nodes" \
   python3 -c "
 import json; j = json.load(open('$tmp/st.json'))
@@ -133,7 +133,7 @@ assert j['stable'] is True and j['unstable_count'] == 0 and len(j['eigenvalues']
 assert abs(j['delta0'] + 0.676) < 5e-4
 for e in j['eigenvalues']: assert {'re', 'im', 'error', 'kind', 'nodes'} <= set(e) and abs(e['re']) < 1e-8 and e['error'] < 1e-6, e
 assert all(e['confirmed'] for e in j['eigenvalues'][:2])"
-"$balloon" stability --pe 7 --delta0-guess -0.2 --modes 4 >"$tmp/st2.json" 2>"$tmp/err"
+"$balloon" stability --pe 7 --delta0-guess -0.2 --count 4 >"$tmp/st2.json" 2>"$tmp/err"
 check "stability between the two-loop family's folds: one real pair (a divergence, frequency 0), confirmed by shooting" \
   python3 -c "
 import json; j = json.load(open('$tmp/st2.json'))
@@ -141,14 +141,14 @@ assert j['stable'] is False and j['unstable_count'] == 1 and j['frequency'] == 0
 lead = max(j['eigenvalues'], key=lambda e: e['re'])
 assert abs(lead['im']) < 1e-9 and abs(j['growth_rate'] - lead['re']) < 1e-15 and lead['re'] > 0.05, lead
 assert lead['confirmed'] is True and lead['shooting']['re'] > 0.05 and j['unconfirmed'] == 0, lead"
-"$balloon" stability --dn 1 --Lambda 2 --pe 9 --delta0-guess -0.13 --modes 4 >"$tmp/st4.json" 2>"$tmp/err"
+"$balloon" stability --dn 1 --Lambda 2 --pe 9 --delta0-guess -0.13 --count 4 >"$tmp/st4.json" 2>"$tmp/err"
 check "stability with drag (the Fig. 3 curve between its first two folds in Δ0): one real eigenvalue grows, confirmed" \
   python3 -c "
 import json; j = json.load(open('$tmp/st4.json'))
 assert j['stable'] is False and j['unstable_count'] == 1 and j['frequency'] == 0.0, j
 lead = max(j['eigenvalues'], key=lambda e: e['re'])
 assert lead['confirmed'] is True and lead['re'] > 1e-3 and j['unconfirmed'] == 0, lead"
-"$balloon" stability --pe 15 --delta0-guess -0.689 --b 0.527 --modes 4 >"$tmp/st5.json" 2>"$tmp/err"
+"$balloon" stability --pe 15 --delta0-guess -0.689 --b 0.527 --count 4 >"$tmp/st5.json" 2>"$tmp/err"
 check "stability of the published softened balloon (Λ = λ_e): stable, its lowest pair confirmed by shooting" \
   python3 -c "
 import json; j = json.load(open('$tmp/st5.json'))
@@ -172,10 +172,31 @@ assert json.load(open('$tmp/stab/run.json'))['stability']['rows_failed'] == 0"
 "$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"
-"$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --modes 4 >"$tmp/st3.json" 2>"$tmp/err"
+"$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --count 4 >"$tmp/st3.json" 2>"$tmp/err"
 check "stability of a tense balloon at too few --points: not called stable, its modes counted unresolved, said" \
   bash -c "python3 -c \"import json; j = json.load(open('$tmp/st3.json')); assert j['stable'] is False and j['unresolved'] > 0, j\" && grep -q 'raise --points' '$tmp/err'"
+"$balloon" stability --pe 7 --delta0-guess -0.2 --count 6 --modes "$tmp/modes.csv" >"$tmp/st6.json" 2>"$tmp/err"
+check "stability --modes FILE: every mode's shape, zero at both eyelets, max |phi| = 1" \
+  python3 -c "
+import csv, json
+rows = list(csv.DictReader(open('$tmp/modes.csv')))
+j = json.load(open('$tmp/st6.json'))
+assert sorted({int(r['mode']) for r in rows}) == list(range(6)), rows[0]
+for k in range(6):
+    m = [r for r in rows if int(r['mode']) == k]
+    assert float(m[0]['s']) == 0.0 and abs(float(m[-1]['s']) - j['l0']) < 1e-12
+    mod = [max(abs(float(r[c + '_re'])), abs(float(r[c + '_im']))) for r in m for c in 'xyz']
+    assert max(mod[:3]) == 0.0 and max(mod[-3:]) == 0.0 and abs(max(mod) - 1.0) < 1e-12, k
+    assert abs(float(m[0]['re']) - j['eigenvalues'][k]['re']) < 1e-15"
+if [[ -x "$(dirname "$balloon")/balloon-plot" ]]; then
+  "$balloon" stability --pe 7 --delta0-guess -0.2 --count 6 --plot "$tmp/pic" >"$tmp/st7.json" 2>"$tmp/err"
+  check "stability --plot FILE: the spectrum and the leading mode, PNG and SVG, and the JSON on stdout alone" \
+    bash -c "test -s '$tmp/pic-spectrum.png' -a -s '$tmp/pic-spectrum.svg' -a -s '$tmp/pic-mode.png' -a -s '$tmp/pic-mode.svg' && python3 -c \"import json; json.load(open('$tmp/st7.json'))\""
+fi
+"$balloon" stability --pe 7 --delta0-guess -0.2 --modes /nonexistent/dir/m.csv >/dev/null 2>"$tmp/err"
+rc=$?
+check "stability --modes into a folder that is not there: exit 2, naming the option" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--modes' '$tmp/err'"
 "$balloon" help stability >"$tmp/help" 2>&1
-check "balloon help stability shows its options" grep -q -- '--modes K' "$tmp/help"
+check "balloon help stability shows its options" grep -q -- '--count K' "$tmp/help"
 
 tap_done

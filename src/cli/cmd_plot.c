@@ -39,6 +39,7 @@ static void usage(FILE *fp)
         "  --legend WHERE  auto | top-left | top-right | bottom-left | bottom-right | outside |\n"
         "                  none [auto: the corner that covers no data, else outside]\n"
         "  --aspect A      equal | auto [equal when both columns are lengths: x, y, z, r]\n"
+        "  --markers       points, not lines (a spectrum, say)\n"
         "  --out FILE      the picture without extension: writes FILE.png and FILE.svg\n", fp);
 }
 
@@ -316,7 +317,7 @@ static int is_length(const char *col)
 }
 
 static void draw(const char *device, const char *file, series *ss, int ns, const char *xs,
-                 const char *ys, const char *title, range xr, range yr, int equal, legend_info *leg)
+                 const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
 {
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int k = 0; k < ns; k++)
@@ -351,14 +352,14 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   size_t longest = 0;
   int any_bp = 0, any_fold = 0, any_unstable = 0, any_unresolved = 0, any_change = 0;
   for (int k = 0; k < ns; k++) {
-    opts[nl] = PL_LEGEND_LINE;
+    opts[nl] = markers ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
     colors[nl] = 2 + k % 7;
     lstyles[nl] = 1;
     widths[nl] = 2.0;
-    sym_colors[nl] = 1;
+    sym_colors[nl] = 2 + k % 7;
     symscales[nl] = 1.0;
     symnum[nl] = 1;
-    symbols[nl] = "";
+    symbols[nl] = markers ? "#(840)" : "";
     texts[nl++] = ss[k].label;
     size_t len = 0;   /* printed characters: PLplot escapes (#g, #d, #u, #(nnn)) take none or one */
     for (const char *c = ss[k].label; *c; c++) {
@@ -453,8 +454,9 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
      * runs of one stability: solid where stable (or unknown), dashed where
      * a mode grows, thin where unresolved; a run reaches the first point
      * of the next */
+    if (markers) plstring((PLINT)ss[k].n, ss[k].x, ss[k].y, "#(840)");   /* open circles */
     size_t start = 0;
-    for (size_t i = 1; i <= ss[k].n; i++) {
+    for (size_t i = 1; i <= ss[k].n && !markers; i++) {
       const int new_branch = i == ss[k].n || ss[k].branch[i] != ss[k].branch[start];
       const int new_style = !new_branch && ss[k].stable[i] != ss[k].stable[start];
       if (!new_branch && !new_style) continue;
@@ -503,10 +505,11 @@ int cmd_plot(int argc, char **argv)
     {"out", required_argument, NULL, 'o'}, {"xlim", required_argument, NULL, 'X'},
     {"ylim", required_argument, NULL, 'Y'}, {"file", required_argument, NULL, 'f'},
     {"legend", required_argument, NULL, 'L'}, {"aspect", required_argument, NULL, 'A'},
-    {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+    {"markers", no_argument, NULL, 'M'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
   range xr = {0, 0, 0}, yr = {0, 0, 0};
   legend_place place = LEG_AUTO;
   int aspect = -1;          /* −1: by the columns */
+  int markers = 0;
   const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = NULL;
   const char *labels[64] = {0};
   int nlabels = 0, c, idx;
@@ -543,6 +546,7 @@ int cmd_plot(int argc, char **argv)
       }
       break;
     case 'o': out = optarg; break;
+    case 'M': markers = 1; break;
     case 'f': file = optarg; break;
     case 'X': if (parse_range("--xlim", optarg, &xr) != 0) return EXIT_USAGE; break;
     case 'Y': if (parse_range("--ylim", optarg, &yr) != 0) return EXIT_USAGE; break;
@@ -581,7 +585,7 @@ int cmd_plot(int argc, char **argv)
     char final[4200], tmp[4300];
     snprintf(final, sizeof final, "%s.%s", out, ext[f]);
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld.%s", out, (long)getpid(), ext[f]);
-    draw(dev[f], tmp, ss, ns, xs, ys, title, xr, yr, equal, &leg);   /* the second picture keeps the first's place */
+    draw(dev[f], tmp, ss, ns, xs, ys, title, xr, yr, equal, markers, &leg);   /* the second picture keeps the first's place */
     if (access(tmp, F_OK) != 0 || rename(tmp, final) != 0) {
       cli_error(CMD, "--out: cannot write '%s'", final);
       unlink(tmp);

@@ -7,8 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <jansson.h>
 
+#include "atomic.h"
 #include "balloon/stability.h"
 #include "balloon/status.h"
 #include "commands.h"
@@ -21,7 +25,7 @@ static const char *const CMD = "stability";
 static void usage(FILE *fp)
 {
   fputs("usage: balloon stability [MODEL] (--delta0 D | --l0 L | --pe P [--delta0-guess D] | --guess FILE)\n"
-        "                         [--modes K] [--points N]\n"
+        "                         [--count K] [--points N] [--modes FILE] [--plot FILE]\n"
         "\n"
         "The lowest K modes of the balloon's small motions (σ: growth rate re,\n"
         "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
@@ -39,11 +43,19 @@ static void usage(FILE *fp)
         "  --pe P [--delta0-guess D]   the one of that eyelet tension nearest Δ0 = D\n"
         "  --guess FILE          a solve's JSON (its p_e, α, l0), corrected at fixed l0\n"
         "spectrum:\n"
-        "  --modes K             how many, by increasing |σ| [20]\n"
-        "  --points N            Chebyshev intervals, 8..400 [32]\n", fp);
+        "  --count K             how many, by increasing |σ| [20]\n"
+        "  --points N            Chebyshev intervals, 8..400 [32]\n"
+        "  --method M            leading (shift-invert Arnoldi) | all (dgeev, every eigenvalue\n"
+        "                        of the discretisation) [leading]\n"
+        "output:\n"
+        "  --modes FILE          every mode's shape (CSV: mode, re, im, kind, s, x_re, y_re,\n"
+        "                        z_re, x_im, y_im, z_im; max |φ| = 1)\n"
+        "  --plot FILE           pictures: FILE-spectrum (Im σ against Re σ) and FILE-mode\n"
+        "                        (the leading mode's main component along s), PNG and SVG,\n"
+        "                        with the CSVs they are drawn from\n", fp);
 }
 
-enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_MODES, O_POINTS, O_HELP };
+enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_COUNT, O_POINTS, O_MODES, O_PLOT, O_METHOD, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -52,8 +64,11 @@ static const struct option long_opts[] = {
   {"pe", required_argument, NULL, O_PE},
   {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
   {"guess", required_argument, NULL, O_GUESS},
-  {"modes", required_argument, NULL, O_MODES},
+  {"count", required_argument, NULL, O_COUNT},
   {"points", required_argument, NULL, O_POINTS},
+  {"modes", required_argument, NULL, O_MODES},
+  {"plot", required_argument, NULL, O_PLOT},
+  {"method", required_argument, NULL, O_METHOD},
   {"help", no_argument, NULL, O_HELP},
   {NULL, 0, NULL, 0},
 };
@@ -63,6 +78,8 @@ typedef struct {
   cli_target t;
   const char *guess_path;
   long modes, points;
+  const char *modes_path, *plot_path;
+  balloon_spectrum_method method;
 } request;
 
 static int parse(int argc, char **argv, request *rq)
@@ -83,8 +100,18 @@ static int parse(int argc, char **argv, request *rq)
       if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;
-    case O_MODES:
-      if (!cli_int(CMD, "--modes", optarg, 1, 1000, &rq->modes)) return -1;
+    case O_COUNT:
+      if (!cli_int(CMD, "--count", optarg, 1, 1000, &rq->modes)) return -1;
+      break;
+    case O_MODES: rq->modes_path = optarg; break;
+    case O_PLOT: rq->plot_path = optarg; break;
+    case O_METHOD:
+      if (strcmp(optarg, "leading") == 0) rq->method = BALLOON_SPECTRUM_LEADING;
+      else if (strcmp(optarg, "all") == 0) rq->method = BALLOON_SPECTRUM_ALL;
+      else {
+        cli_bad_choice(CMD, "--method", optarg, (const char *const[]){"leading", "all", NULL});
+        return -1;
+      }
       break;
     case O_POINTS:
       if (!cli_int(CMD, "--points", optarg, 8, 400, &rq->points)) return -1;
@@ -106,7 +133,84 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  if (rq->modes_path && cli_output_file(CMD, "--modes", rq->modes_path) != 0) return -1;
+  if (rq->plot_path) {
+    char png[4200];
+    snprintf(png, sizeof png, "%s-spectrum.png", rq->plot_path);
+    if (cli_output_file(CMD, "--plot", png) != 0) return -1;
+  }
   return 0;
+}
+
+/* --modes: every mode's shape, one row per mode and point */
+static int write_modes(const char *path, const balloon_mode *md, const balloon_spectrum_info *in)
+{
+  atomic_file af;
+  if (atomic_open(&af, path) != 0) return -1;
+  fprintf(af.fp, "mode,re,im,kind,s,x_re,y_re,z_re,x_im,y_im,z_im\n");
+  for (int k = 0; k < in->count; k++)
+    for (int j = 0; j < in->shape_points; j++) {
+      const double *r = md[k].shape + 7 * j;
+      fprintf(af.fp, "%d,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, md[k].re, md[k].im,
+              balloon_mode_kind_name(md[k].kind), r[0], r[1], r[2], r[3], r[4], r[5], r[6]);
+    }
+  return atomic_commit(&af) == 0 ? 0 : -1;
+}
+
+/* balloon plot ARGS… (this program's plot command), waited for: 0 or −1 */
+static int run_plot(char *const *args)
+{
+  fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    /* its report on stdout would spoil the JSON: to stderr */
+    dup2(2, 1);
+    execv("/proc/self/exe", args);
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+}
+
+/* --plot: FILE-spectrum.{csv,png,svg} and FILE-mode.{csv,png,svg} (the
+ * leading mode, or the lowest: its main component, the phase turned so
+ * that the largest value is real) */
+static int write_plots(const char *base, const balloon_mode *md, const balloon_spectrum_info *in)
+{
+  char csv[4200], out[4200], title[256];
+  snprintf(csv, sizeof csv, "%s-spectrum.csv", base);
+  atomic_file af;
+  if (atomic_open(&af, csv) != 0) return -1;
+  fprintf(af.fp, "re,im,error\n");
+  for (int k = 0; k < in->count; k++) fprintf(af.fp, "%.17g,%.17g,%.17g\n", md[k].re, md[k].im, md[k].error);
+  if (atomic_commit(&af) != 0) return -1;
+  snprintf(out, sizeof out, "%s-spectrum", base);
+  snprintf(title, sizeof title, "the lowest %d modes: %d growing", in->count, in->unstable);
+  char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--legend", "none",
+                "--title", title, "--out", out, csv, NULL};
+  if (run_plot(a1) != 0) return -1;
+  const int k = in->leading >= 0 ? in->leading : 0;
+  const balloon_mode *m = &md[k];
+  /* the main component: the largest in modulus */
+  int comp = 0;
+  double big[3] = {0.0, 0.0, 0.0};
+  for (int j = 0; j < in->shape_points; j++)
+    for (int a = 0; a < 3; a++) big[a] = fmax(big[a], hypot(m->shape[7 * j + 1 + a], m->shape[7 * j + 4 + a]));
+  for (int a = 1; a < 3; a++)
+    if (big[a] > big[comp]) comp = a;
+  snprintf(csv, sizeof csv, "%s-mode.csv", base);
+  if (atomic_open(&af, csv) != 0) return -1;
+  fprintf(af.fp, "s,phi\n");
+  for (int j = 0; j < in->shape_points; j++) fprintf(af.fp, "%.17g,%.17g\n", m->shape[7 * j], m->shape[7 * j + 1 + comp]);
+  if (atomic_commit(&af) != 0) return -1;
+  snprintf(out, sizeof out, "%s-mode", base);
+  snprintf(title, sizeof title, "mode %d: #gs = %.6g %+.6gi, %s, %d nodes (its %c component)", k, m->re, m->im,
+           balloon_mode_kind_name(m->kind), m->nodes, "xyz"[comp]);
+  char *a2[] = {"balloon", "plot", "--x", "s", "--y", "phi", "--aspect", "auto", "--legend", "none",
+                "--title", title, "--out", out, csv, NULL};
+  return run_plot(a2);
 }
 
 /* the balloon the request names */
@@ -143,6 +247,8 @@ int cmd_stability(int argc, char **argv)
   }
   balloon_stability_opts o = balloon_stability_defaults();
   o.points = (int)rq.points;
+  o.method = rq.method;
+  o.shapes = rq.modes_path || rq.plot_path;
   balloon_mode *md = calloc((size_t)rq.modes, sizeof *md);
   balloon_spectrum_info in = {0};
   st = md ? balloon_spectrum(s, &sol.shot, &o, md, (int)rq.modes, &in) : BALLOON_ENOMEM;
@@ -214,12 +320,24 @@ int cmd_stability(int argc, char **argv)
   }
   json_object_set_new(j, "unconfirmed", json_integer(unconfirmed));
   json_object_set_new(j, "eigenvalues", ev);
-  json_object_set_new(j, "points", json_integer(rq.points));
+  json_object_set_new(j, "points", json_integer(in.points));
   json_object_set_new(j, "rtol", json_real(rq.c.rtol));
   json_object_set_new(j, "parameters", report_parameters(m));
   json_object_set_new(j, "seconds", json_real(cli_now() - t0));
-  const int rc = report_print(j) == 0 ? 0 : EXIT_IO;
+  /* the shapes and pictures before the JSON: a failure to write them is the answer's */
+  int rc = 0;
+  if (rq.modes_path && write_modes(rq.modes_path, md, &in) != 0) {
+    cli_error(CMD, "--modes: cannot write '%s'", rq.modes_path);
+    rc = EXIT_IO;
+  }
+  if (rc == 0 && rq.plot_path && write_plots(rq.plot_path, md, &in) != 0) {
+    cli_error(CMD, "--plot: cannot draw '%s-spectrum' and '%s-mode' (balloon plot failed, or no PLplot)",
+              rq.plot_path, rq.plot_path);
+    rc = EXIT_IO;
+  }
+  if (rc == 0) rc = report_print(j) == 0 ? 0 : EXIT_IO;
   json_decref(j);
+  balloon_modes_free(md, in.count);
   free(md);
   balloon_solver_free(s);
   return rc;
