@@ -353,6 +353,34 @@ static void straight_string_shape(void **state)
   balloon_solver_free(s);
 }
 
+/* with drag, the on-axis straight string still has the drag-free modes:
+ * n = 0 all along it, where |n| n's linearisation is 0 */
+static void straight_string_with_drag(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_model_default(&m);
+  m.eyelet_radius = 0.0;
+  m.dn = 1.0;
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+  balloon_solver_set_tolerances(s, 1e-12, 1e-14, 0.0);
+  double g, dp;
+  const double l0 = 8.0;
+  const balloon_shot shot = straight(balloon_solver_model(s), l0, &g, &dp);
+  balloon_mode md[24];
+  balloon_spectrum_info in;
+  assert_ok(balloon_spectrum(s, &shot, NULL, md, 24, &in));
+  double worst = 0.0;
+  for (int k = 1; k <= 3; k++) {
+    const double c = k * pi * sqrt(g) / l0;
+    worst = fmax(worst, nearest(md, in.count, 0.0, 1.0 + c));
+    worst = fmax(worst, nearest(md, in.count, 0.0, c - 1.0));
+  }
+  print_message("# straight string with d_n = 1: the drag-free transverse modes k = 1..3 within %.1e\n", worst);
+  assert_true(worst < 1e-10);
+  balloon_solver_free(s);
+}
+
 static void refused(void **state)
 {
   (void)state;
@@ -380,6 +408,7 @@ int main(void)
     cmocka_unit_test(two_methods_agree_drag_and_softened),
     cmocka_unit_test(leading_is_the_lowest_of_all),
     cmocka_unit_test(straight_string_shape),
+    cmocka_unit_test(straight_string_with_drag),
     cmocka_unit_test(refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
