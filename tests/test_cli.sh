@@ -196,6 +196,14 @@ fi
 "$balloon" stability --pe 7 --delta0-guess -0.2 --modes /nonexistent/dir/m.csv >/dev/null 2>"$tmp/err"
 rc=$?
 check "stability --modes into a folder that is not there: exit 2, naming the option" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--modes' '$tmp/err'"
+"$balloon" stability --dn 1 --Lambda 2 --pe 11 --delta0-guess -0.6 --count 10 --window 0.05 >"$tmp/st8.json" 2>"$tmp/err"
+check "stability --window EPS: the resolved modes past the lowest K with Re > -EPS, none of them the lowest K's" \
+  python3 -c "
+import json; j = json.load(open('$tmp/st8.json'))
+w = j['window']; low = max(abs(complex(e['re'], e['im'])) for e in j['eigenvalues'])
+assert len(w) > 0 and j['window_eps'] == 0.05 and j['stable'] is True, j
+assert all(e['re'] > -0.05 and e['error'] <= 1e-6 * (1 + abs(complex(e['re'], e['im']))) for e in w), w
+assert all(abs(complex(e['re'], e['im'])) >= low - 1e-12 for e in w), w"
 "$balloon" help stability >"$tmp/help" 2>&1
 check "balloon help stability shows its options" grep -q -- '--count K' "$tmp/help"
 

@@ -47,6 +47,9 @@ static void usage(FILE *fp)
         "  --points N            Chebyshev intervals, 8..400 [32]\n"
         "  --method M            leading (shift-invert Arnoldi) | all (dgeev, every eigenvalue\n"
         "                        of the discretisation) [leading]\n"
+        "  --window EPS          also every resolved mode beyond the lowest K with Re σ > −EPS\n"
+        "                        (the whole discretisation's, by dgeev): `window`; a growing\n"
+        "                        one there makes the balloon unstable too\n"
         "output:\n"
         "  --modes FILE          every mode's shape (CSV: mode, re, im, kind, s, x_re, y_re,\n"
         "                        z_re, x_im, y_im, z_im; max |φ| = 1)\n"
@@ -55,7 +58,8 @@ static void usage(FILE *fp)
         "                        with the CSVs they are drawn from\n", fp);
 }
 
-enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_COUNT, O_POINTS, O_MODES, O_PLOT, O_METHOD, O_HELP };
+enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_COUNT, O_POINTS, O_MODES, O_PLOT, O_METHOD, O_WINDOW,
+       O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -69,6 +73,7 @@ static const struct option long_opts[] = {
   {"modes", required_argument, NULL, O_MODES},
   {"plot", required_argument, NULL, O_PLOT},
   {"method", required_argument, NULL, O_METHOD},
+  {"window", required_argument, NULL, O_WINDOW},
   {"help", no_argument, NULL, O_HELP},
   {NULL, 0, NULL, 0},
 };
@@ -80,6 +85,7 @@ typedef struct {
   long modes, points;
   const char *modes_path, *plot_path;
   balloon_spectrum_method method;
+  double window;            /* --window EPS, or NAN */
 } request;
 
 static int parse(int argc, char **argv, request *rq)
@@ -87,6 +93,7 @@ static int parse(int argc, char **argv, request *rq)
   memset(rq, 0, sizeof *rq);
   cli_common_init(&rq->c);
   rq->modes = 20;
+  rq->window = NAN;
   rq->points = 32;
   opterr = 0;
   optind = 1;
@@ -104,6 +111,12 @@ static int parse(int argc, char **argv, request *rq)
       if (!cli_int(CMD, "--count", optarg, 1, 1000, &rq->modes)) return -1;
       break;
     case O_MODES: rq->modes_path = optarg; break;
+    case O_WINDOW:
+      if (!cli_number(CMD, "--window", optarg, &rq->window) || !(rq->window >= 0.0)) {
+        cli_error(CMD, "--window: a damping rate ε >= 0, got '%s'", optarg);
+        return -1;
+      }
+      break;
     case O_PLOT: rq->plot_path = optarg; break;
     case O_METHOD:
       if (strcmp(optarg, "leading") == 0) rq->method = BALLOON_SPECTRUM_LEADING;
@@ -319,6 +332,43 @@ int cmd_stability(int argc, char **argv)
     json_array_append_new(ev, e);
   }
   json_object_set_new(j, "unconfirmed", json_integer(unconfirmed));
+  if (!isnan(rq.window)) {
+    /* every eigenvalue of the discretisation: those past the lowest K with
+     * Re σ > −ε, resolved (the top of a discretisation never is) */
+    balloon_stability_opts wo = o;
+    wo.method = BALLOON_SPECTRUM_ALL;
+    wo.shapes = 0;
+    const int all = 6 * (int)rq.points * 4;
+    balloon_mode *wm = calloc((size_t)all, sizeof *wm);
+    balloon_spectrum_info wi = {0};
+    const int ws = wm ? balloon_spectrum(s, &sol.shot, &wo, wm, all, &wi) : BALLOON_ENOMEM;
+    json_t *win = json_array();
+    int grow = 0, unres = 0;
+    for (int k = in.count; ws == BALLOON_OK && k < wi.count; k++) {
+      if (!(wm[k].re > -rq.window)) continue;
+      if (!(wm[k].error <= 1e-6 * (1.0 + hypot(wm[k].re, wm[k].im)))) {
+        unres++;
+        continue;
+      }
+      json_t *e = json_object();
+      json_object_set_new(e, "re", json_real(wm[k].re));
+      json_object_set_new(e, "im", json_real(wm[k].im));
+      json_object_set_new(e, "error", json_real(wm[k].error));
+      json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(wm[k].kind)));
+      json_object_set_new(e, "nodes", json_integer(wm[k].nodes));
+      json_array_append_new(win, e);
+      grow += wm[k].growing;
+    }
+    if (ws != BALLOON_OK) cli_error(CMD, "note: --window: no whole spectrum: %s", balloon_strerror(ws));
+    json_object_set_new(j, "window", win);
+    json_object_set_new(j, "window_eps", json_real(rq.window));
+    json_object_set_new(j, "window_unresolved", json_integer(unres));
+    if (grow) {
+      json_object_set_new(j, "unstable_count", json_integer(in.unstable + grow));
+      json_object_set_new(j, "stable", json_false());
+    }
+    free(wm);
+  }
   json_object_set_new(j, "eigenvalues", ev);
   json_object_set_new(j, "points", json_integer(in.points));
   json_object_set_new(j, "rtol", json_real(rq.c.rtol));
