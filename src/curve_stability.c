@@ -33,6 +33,7 @@ struct balloon_stability_watch {
   double last_re, last_im;  /* ψ's eigenvalue at its last evaluation */
   int have_last;            /* (in this change's location) */
   int failed;               /* a spectrum inside the locator failed */
+  long noise;               /* count changes taken for noise */
 };
 
 balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes)
@@ -60,6 +61,8 @@ void balloon_stability_watch_free(balloon_stability_watch *w)
   free(w->prev);
   free(w);
 }
+
+long balloon_stability_watch_noise(const balloon_stability_watch *w) { return w->noise; }
 
 int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c)
 {
@@ -219,7 +222,12 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
         change->im = w->last_im;
       }
     }
-    if (!change->located) {   /* bracketed by the rows */
+    if (!change->located && (w->in.unresolved || w->in_prev.unresolved)) {
+      /* no sign change, and a row with modes it does not resolve: the
+       * count moved with a mode at its error's edge, not with the balloon */
+      *changed = 0;
+      w->noise++;
+    } else if (!change->located) {   /* bracketed by the rows */
       cont_point_copy(&change->loc.at, pt);
       cont_point_copy(&change->loc.lo, prev);
       cont_point_copy(&change->loc.hi, pt);

@@ -61,10 +61,16 @@ void balloon_stability_watch_free(balloon_stability_watch *w);
  * (the row before it on the same branch, whose stability the watch holds
  * from the last call) and a different count of growing modes, the change
  * is located between them on tracer tr (the curve's) to sigma_tol in the
- * chord parameter, into *change, and *changed is 1 (else 0).  BALLOON_OK
+ * chord parameter, into *change, and *changed is 1 (else 0; see
+ * balloon_stability_watch_noise).  BALLOON_OK
  * or a status (the spectrum failed at pt). */
 int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
                           double sigma_tol, balloon_row_stability *out, balloon_stability_change *change, int *changed);
+
+/* Count changes not taken for changes of stability: ψ kept its sign and
+ * one of the two rows has modes it does not resolve (a mode at the edge
+ * of its error flips the count, the balloon does not change). */
+long balloon_stability_watch_noise(const balloon_stability_watch *w);
 
 /* Storage for a change's located point (cont_located_init on the curve's
  * problem), and its release. */

@@ -885,6 +885,7 @@ static json_t *run_json(const trace_run *r)
     json_object_set_new(st, "modes", json_integer(rq->stability_modes));
     json_object_set_new(st, "points", json_integer(rq->stability_points));
     json_object_set_new(st, "rows_failed", json_integer(r->t.stability_failed));
+    json_object_set_new(st, "count_noise", json_integer(balloon_stability_watch_noise(r->t.watch)));
     json_object_set_new(st, "seconds", json_real(r->t.stability_seconds));
     json_object_set_new(meta, "stability", st);
   }
