@@ -496,6 +496,7 @@ int balloon_shoot_at(balloon_shooter *sh, const balloon_shot *shot, int n, const
   run_opts o = {0};
   o.n_grid = n;
   o.grid = s;
+  o.kinks = 1;
   o.fn = fn;
   o.ctx = ctx;
   return run(sh, shot, 0, &o, NULL);

@@ -471,6 +471,10 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
           /* restart past the kink of the law; a root re-found within
            * round-off of the last restart is the same crossing */
           if (s - last_kink > 1e-12 * l0) {
+            if (o->kinks && o->n_grid) {
+              st = emit(sh, in, s, BALLOON_SAMPLE_KINK, o);
+              if (st) return st;
+            }
             double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES];
             if (!in->clocked) shoot_current(sh, in, y, S);   /* a clocked vector restarts as it stands */
             CVodeGetNumSteps(in->cv, &nst);

@@ -80,6 +80,7 @@ struct balloon_shooter {
 typedef struct {
   int n_grid;              /* sampled mode: grid points, else 0 */
   const double *grid;      /* its points when not uniform (first 0, last l0), or NULL */
+  int kinks;               /* sampled mode: a sample at each crossing of Λ too */
   balloon_sample_fn fn;
   void *ctx;
   int stop_at_ground;

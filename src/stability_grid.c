@@ -37,16 +37,26 @@ enum { MAX_CROSSINGS = 64 };
 typedef struct {
   double s[MAX_CROSSINGS];
   int n;
+  int drag;
 } crossings;
+
+static int by_s(const void *a, const void *b)
+{
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
 
 static int on_crossing(void *ctx, const balloon_sample *smp)
 {
   crossings *c = ctx;
   /* with drag the string passes near the axis rather than through it:
    * |n| has a sharp minimum there, at a minimum of ρ */
-  if ((smp->kind == BALLOON_SAMPLE_AXIS || smp->kind == BALLOON_SAMPLE_RHO_MIN) && c->n < MAX_CROSSINGS &&
+  if (c->n >= MAX_CROSSINGS) return 0;
+  if (c->drag && (smp->kind == BALLOON_SAMPLE_AXIS || smp->kind == BALLOON_SAMPLE_RHO_MIN) &&
       hypot(smp->r[0], smp->r[1]) < 0.25)
     c->s[c->n++] = smp->s;
+  /* the law's kink: the compliance jumps there (virgin to softened) */
+  if (smp->kind == BALLOON_SAMPLE_KINK) c->s[c->n++] = smp->s;
   return 0;
 }
 
@@ -87,13 +97,15 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid *g)
   balloon_shooter *sh = balloon_solver_shooter(sv);
   const double l0 = shot->l0;
   g->l0 = l0;
-  /* the subdomains' ends: the axis crossings (drag only; a crossing
-   * within 1e-6 l0 of an end or of the last is no new subdomain) */
-  crossings c = {.n = 0};
-  if (m->dn != 0.0) {
+  /* the subdomains' ends: the near-axis passes (drag) and the crossings
+   * of a fixed Λ (softened); one within 1e-6 l0 of an end or of the last
+   * is no new subdomain */
+  crossings c = {.n = 0, .drag = m->dn != 0.0};
+  if (m->dn != 0.0 || (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_FIXED)) {
     const double ends[2] = {0.0, l0};
     const int rc = balloon_shoot_at(sh, shot, 2, ends, on_crossing, &c);
     if (rc != BALLOON_OK) return rc;
+    qsort(c.s, (size_t)c.n, sizeof c.s[0], by_s);
   }
   double cut[MAX_CROSSINGS + 2];
   int D = 0;

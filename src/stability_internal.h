@@ -65,7 +65,8 @@ int lin_point_at(lin_ctx *c, const double *r, const double *T, lin_point *pt);
  * linearisation, ∝ |n|, has a kink or a sharp bend, which one polynomial
  * resolves only slowly, and Chebyshev points crowd at a subdomain's ends):
  * in each, its Lobatto points (shared with the neighbours at the ends) and
- * its Gauss points. */
+ * its Gauss points.  Where the stretch crosses a fixed Λ (softening) the
+ * law's kink makes the compliance jump: it is split there too. */
 typedef struct {
   int D;                    /* subdomains */
   int *N;                   /* D: each one's intervals */

@@ -242,7 +242,7 @@ static void two_methods_agree_drag_and_softened(void **state)
    * eyelet): the drag balloons converge algebraically and take more
    * points; softened with Λ = λ_e the axial stiffness p' grows like s⁻²
    * at the fixed eyelet, and round-off grows with the points (best near 32) */
-  /* the last passes within 0.12 of the axis (its ρ minimum): its
+  /* the fifth passes within 0.12 of the axis (its ρ minimum): its
    * collocation is split there into two subdomains */
   const struct { double dn, b, Lambda, pe, delta0; int unstable, points; double tol; } cases[] = {
     {1.0, 0.0, 2.0, 11.0, -0.6, 0, 64, 1e-10},
@@ -250,6 +250,9 @@ static void two_methods_agree_drag_and_softened(void **state)
     {0.0, 0.527, 0.0, 15.0, -0.689, 0, 32, 1e-10},
     {1.0, 0.0, 2.0, 9.0, -0.5, 1, 64, 1e-10},   /* Δ0 = −0.1259, between the folds at −0.1254 and −0.1313 */
     {1.0, 0.0, 2.0, 5.47069, -0.1, 0, 64, 1e-8},
+    /* a fixed Λ = 1.7 crossed inside the string (λ from 1.707 to 1.684):
+     * split at the crossing, where the compliance jumps (unsplit: 1e-3) */
+    {0.0, 0.527, 1.7, 15.0, -0.68, 0, 32, 1e-9},
   };
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     balloon_solver *s = solver_of(cases[c].dn, cases[c].b, cases[c].Lambda);
@@ -268,8 +271,11 @@ static void two_methods_agree_drag_and_softened(void **state)
       err = fmax(err, md[k].error);
       if (md[k].growing) assert_true(re > 1e-3);   /* the growth confirmed */
     }
+    char lam[32];
+    if (cases[c].Lambda > 0) snprintf(lam, sizeof lam, "Lambda = %g", cases[c].Lambda);
+    else snprintf(lam, sizeof lam, "Lambda = lambda_e");
     print_message("# d_n = %g, b = %g, %s: Delta0 %.4f, %d unstable, lowest sigma %.6f%+.6fi, methods within %.1e, "
-                  "resolution %.1e\n", cases[c].dn, cases[c].b, cases[c].Lambda > 0 ? "Lambda = 2" : "Lambda = lambda_e",
+                  "resolution %.1e\n", cases[c].dn, cases[c].b, lam,
                   balloon_delta0_of_l0(balloon_solver_model(s), sol.shot.l0), in.unstable, md[0].re, md[0].im, worst, err);
     assert_true(worst < cases[c].tol);
     assert_true(err < cases[c].tol);

@@ -67,7 +67,8 @@ typedef enum {
   BALLOON_SAMPLE_GRID,     /* a point of the uniform s grid (first: s = 0, last: s = l0) */
   BALLOON_SAMPLE_RHO_MIN,  /* interior minimum of ρ = √(x² + y²) */
   BALLOON_SAMPLE_RHO_MAX,  /* interior maximum of ρ */
-  BALLOON_SAMPLE_AXIS      /* x changes sign (planar only): the string crosses the axis */
+  BALLOON_SAMPLE_AXIS,     /* x changes sign (planar only): the string crosses the axis */
+  BALLOON_SAMPLE_KINK      /* the stretch crosses Λ, the law's kink (balloon_shoot_at only) */
 } balloon_sample_kind;
 
 typedef struct {
@@ -140,7 +141,8 @@ int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
 
 /* The same at the caller's n ≥ 2 points s[0] = 0 < s[1] < … < s[n−1] =
  * shot->l0 (BALLOON_EINVAL otherwise), each landed on under error
- * control, without the deformed length. */
+ * control, without the deformed length, and also where the stretch
+ * crosses a fixed Λ (BALLOON_SAMPLE_KINK). */
 int balloon_shoot_at(balloon_shooter *sh, const balloon_shot *shot, int n, const double *s,
                      balloon_sample_fn fn, void *ctx);
 
