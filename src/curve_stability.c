@@ -72,12 +72,15 @@ int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c
 
 void balloon_stability_change_free(balloon_stability_change *ch) { cont_located_free(&ch->loc); }
 
-static int spectrum_at(balloon_stability_watch *w, const double *u, balloon_mode *md, balloon_spectrum_info *in)
+/* the spectrum of the curve's balloon at u, with options o, into w->md */
+static int spectrum_at(balloon_stability_watch *w, const double *u, const balloon_stability_opts *o,
+                       balloon_spectrum_info *in, balloon_shot *shot)
 {
-  balloon_shot shot;
-  balloon_curve_unpack(w->curve, u, &shot);
-  return balloon_spectrum(balloon_curve_solver(w->curve), &shot, &w->o, md, w->modes, in);
+  balloon_curve_unpack(w->curve, u, shot);
+  return balloon_spectrum(balloon_curve_solver(w->curve), shot, o, w->md, w->modes, in);
 }
+
+static double complex sigma_of(const balloon_mode *m) { return m->re + I * m->im; }
 
 /* the leading mode: the growing one that grows fastest, else the one of
  * largest Re σ (beyond the errors; the lowest |σ| among equals) */
@@ -100,7 +103,6 @@ static double psi(const cont_point *pt, void *ctx)
   balloon_stability_watch *w = ctx;
   balloon_spectrum_info in;
   balloon_shot shot;
-  balloon_curve_unpack(w->curve, pt->u, &shot);
   balloon_solver *s = balloon_curve_solver(w->curve);
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   balloon_stability_opts o = w->o;
@@ -108,7 +110,7 @@ static double psi(const cont_point *pt, void *ctx)
     o.resolutions = 1;
     o.tol = 0.0;
   }
-  if (balloon_spectrum(s, &shot, &o, w->md, w->modes, &in) != BALLOON_OK) {
+  if (spectrum_at(w, pt->u, &o, &in, &shot) != BALLOON_OK) {
     w->failed = 1;
     return NAN;
   }
@@ -116,19 +118,18 @@ static double psi(const cont_point *pt, void *ctx)
   if (drag) {   /* the eigenvalue nearest the crossing (upper half plane): its Re σ */
     int best = -1;
     for (int k = 0; k < in.count; k++)
-      if (w->md[k].im >= 0.0 && (best < 0 || cabs(w->md[k].re + I * w->md[k].im - target) <
-                                                 cabs(w->md[best].re + I * w->md[best].im - target)))
+      if (w->md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&w->md[k]) - target) < cabs(sigma_of(&w->md[best]) - target)))
         best = k;
     if (best < 0) return NAN;
     /* the start: ψ's last refined eigenvalue when the collocation's is near it
      * (Brent's points lie close together), else the collocation's */
     double re = w->md[best].re, im = w->md[best].im;
-    if (w->have_last && cabs(w->last_re + I * w->last_im - (re + I * im)) < 0.02 * (1.0 + w->omega)) {
+    if (w->have_last && cabs(w->last_re + I * w->last_im - sigma_of(&w->md[best])) < 0.02 * (1.0 + w->omega)) {
       re = w->last_re;
       im = w->last_im;
     }
     if (balloon_spectrum_shoot(s, &shot, &re, &im, NULL) == BALLOON_OK &&
-        cabs(re + I * im - (w->md[best].re + I * w->md[best].im)) < 0.1 * (1.0 + w->omega)) {
+        cabs(re + I * im - sigma_of(&w->md[best])) < 0.1 * (1.0 + w->omega)) {
       w->md[best].re = re;   /* (the refined value, for the change's report) */
       w->md[best].im = im;
     }
@@ -142,16 +143,16 @@ static double psi(const cont_point *pt, void *ctx)
   int a = -1, b = -1;
   for (int k = 0; k < in.count; k++) {
     if (w->kind == BALLOON_CHANGE_KREIN && w->md[k].im < 0.0) continue;
-    const double d = cabs(w->md[k].re + I * w->md[k].im - target);
-    if (a < 0 || d < cabs(w->md[a].re + I * w->md[a].im - target)) {
+    const double d = cabs(sigma_of(&w->md[k]) - target);
+    if (a < 0 || d < cabs(sigma_of(&w->md[a]) - target)) {
       b = a;
       a = k;
-    } else if (b < 0 || d < cabs(w->md[b].re + I * w->md[b].im - target)) {
+    } else if (b < 0 || d < cabs(sigma_of(&w->md[b]) - target)) {
       b = k;
     }
   }
   if (a < 0 || b < 0) return NAN;
-  const double complex d = (w->md[a].re - w->md[b].re) + I * (w->md[a].im - w->md[b].im);
+  const double complex d = sigma_of(&w->md[a]) - sigma_of(&w->md[b]);
   w->last_re = fmax(w->md[a].re, w->md[b].re);
   w->last_im = 0.5 * fabs(w->md[a].im + w->md[b].im);
   return creal(d * d);
@@ -174,8 +175,7 @@ static void classify_change(balloon_stability_watch *w, balloon_stability_change
     if (k_any < 0 || md[j].re < md[k_any].re) k_any = j;
     int near = -1;
     for (int q = 0; q < oin->count; q++)
-      if (near < 0 || cabs((md[j].re - other[q].re) + I * (md[j].im - other[q].im)) <
-                          cabs((md[j].re - other[near].re) + I * (md[j].im - other[near].im)))
+      if (near < 0 || cabs(sigma_of(&md[j]) - sigma_of(&other[q])) < cabs(sigma_of(&md[j]) - sigma_of(&other[near])))
         near = q;
     if (near >= 0 && !other[near].growing && (k < 0 || md[j].re < md[k].re)) k = j;
   }
@@ -191,7 +191,8 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
                           double sigma_tol, balloon_row_stability *out, balloon_stability_change *change, int *changed)
 {
   *changed = 0;
-  int rc = spectrum_at(w, pt->u, w->md, &w->in);
+  balloon_shot shot;
+  int rc = spectrum_at(w, pt->u, &w->o, &w->in, &shot);
   if (rc != BALLOON_OK) {
     w->have_prev = 0;
     return rc;

@@ -154,21 +154,19 @@ static void shift_invert_apply(const shift_invert *op, const double *b, double *
   for (int r = 0; r < m; r++) x2[r] = b1[r] + op->tau * x1[r];
 }
 
-/* Arnoldi from step j0 to k on op (dimension n = 2m), re-orthogonalised
- * (classical Gram–Schmidt twice): V (n × (k + 1)), H ((k + 1) × k), both
- * already holding the first j0 steps.  Returns the steps taken (fewer at
- * an invariant subspace). */
-static int arnoldi(const shift_invert *op, int n, int j0, int k, double *V, double *H, double *w, double *h)
+/* k steps of Arnoldi on op (dimension n = 2m), re-orthogonalised
+ * (classical Gram–Schmidt twice): V (n × (k + 1)), H ((k + 1) × k); w
+ * (n) and h (k + 1) are scratch.  Returns the steps taken (fewer at an
+ * invariant subspace). */
+static int arnoldi(const shift_invert *op, int n, int k, double *V, double *H, double *w, double *h)
 {
-  if (j0 == 0) {
-    double nv = 0.0;
-    for (int r = 0; r < n; r++) {   /* a fixed start: every component, no symmetry */
-      V[r] = 1.0 + 0.5 * sin(1.0 + 7.3 * r);
-      nv += V[r] * V[r];
-    }
-    for (int r = 0; r < n; r++) V[r] /= sqrt(nv);
+  double nv = 0.0;
+  for (int r = 0; r < n; r++) {   /* a fixed start: every component, no symmetry */
+    V[r] = 1.0 + 0.5 * sin(1.0 + 7.3 * r);
+    nv += V[r] * V[r];
   }
-  for (int j = j0; j < k; j++) {
+  for (int r = 0; r < n; r++) V[r] /= sqrt(nv);
+  for (int j = 0; j < k; j++) {
     double *Hj = H + (size_t)(k + 1) * j;
     for (int i = 0; i <= k; i++) Hj[i] = 0.0;
     shift_invert_apply(op, V + (size_t)n * j, w);
@@ -288,7 +286,7 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
       rc = BALLOON_ENOMEM;
       break;
     }
-    steps = arnoldi(&op, n, 0, k, V, H, w, h);
+    steps = arnoldi(&op, n, k, V, H, w, h);
     for (int c = 0; c < steps; c++)
       for (int r = 0; r < steps; r++) Hk[r + (size_t)steps * c] = H[r + (size_t)(k + 1) * c];
     rc = hessenberg_eigen(Hk, steps, tr, ti);

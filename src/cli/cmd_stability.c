@@ -338,7 +338,7 @@ int cmd_stability(int argc, char **argv)
     balloon_stability_opts wo = o;
     wo.method = BALLOON_SPECTRUM_ALL;
     wo.shapes = 0;
-    const int all = 6 * (int)rq.points * 4;
+    const int all = 6 * (int)rq.points;   /* the discretisation has 2·3(N − 1) */
     balloon_mode *wm = calloc((size_t)all, sizeof *wm);
     balloon_spectrum_info wi = {0};
     const int ws = wm ? balloon_spectrum(s, &sol.shot, &wo, wm, all, &wi) : BALLOON_ENOMEM;
