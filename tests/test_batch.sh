@@ -118,6 +118,10 @@ check "options on the command line override the scene" test "$(json "$tmp/s.json
 "$balloon" trace --scene "$scenes/drag-b0.75.ini" --to -0.6 --out "$tmp/tr" >/dev/null 2>"$tmp/err"
 check "trace --scene runs the first curve to an overridden end" \
   python3 -c "import sys; v=float(open(sys.argv[1]).read().split()[-1].split(',')[1]); sys.exit(abs(v + 0.6) > 1e-9)" "$tmp/tr/branch.csv"
+printf '[scene]\nkind = trace\n[model]\neyelet-radius = 0\n[curve a]\nparam = l0\nfrom = 3\nto = 9.9\nswitch = false\n' >"$tmp/noswitch.ini"
+"$balloon" trace --scene "$tmp/noswitch.ini" --out "$tmp/nosw" >/dev/null 2>"$tmp/err"
+check "trace --scene with switch = false does not switch branches (one branch only)" \
+  python3 -c "import csv, sys; sys.exit(any(r['branch'] != '0' for r in csv.DictReader(open('$tmp/nosw/branch.csv'))))"
 printf '[scene]\nkind = shapes\n[model]\ngamma = fast\n[curve a]\npe = 15\n' >"$tmp/malformed.ini"
 "$balloon" solve --scene "$tmp/malformed.ini" --delta0 -0.5 >"$tmp/out2" 2>"$tmp/err"
 rc=$?

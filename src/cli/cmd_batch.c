@@ -112,7 +112,7 @@ static void argvec_free(argvec *a)
 static void push_kv(argvec *a, const scene_kv *kv)
 {
   if (strcmp(kv->key, "switch") == 0) {
-    if (strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0) push(a, strdup("--switch"));
+    if (scene_flag_on(kv)) push(a, strdup("--switch"));
     return;
   }
   push(a, cli_option_name(kv->key));

@@ -490,8 +490,15 @@ const char *scene_command(const scene *sc)
   return sc->kind == SCENE_TRACE ? "trace" : sc->kind == SCENE_FOLDS ? "folds" : "solve";
 }
 
+int scene_flag_on(const scene_kv *kv)
+{
+  return strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0;
+}
+
 static void push_opt(char **v, int *n, const scene_kv *kv)
 {
+  /* switch is a flag: switch = false (or 0) gives nothing */
+  if (strcmp(kv->key, "switch") == 0 && !scene_flag_on(kv)) return;
   v[(*n)++] = cli_option_name(kv->key);
   if (strcmp(kv->key, "switch") != 0) v[(*n)++] = strdup(kv->value);
 }

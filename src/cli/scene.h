@@ -66,6 +66,9 @@ int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t e
  * no '/', no control characters. */
 int scene_plain_name(const char *s);
 
+/* A flag key's value (switch = true | false | 0 | anything else): on unless false or 0. */
+int scene_flag_on(const scene_kv *kv);
+
 /* The subcommand a curve of this scene runs. */
 const char *scene_command(const scene *sc);
 
