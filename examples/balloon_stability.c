@@ -10,7 +10,7 @@
 
 typedef struct {
   balloon_stability_watch *watch;
-  balloon_stability_change change;
+  balloon_stability_change change[4];   /* the changes between two rows */
   cont_branch *br;
   int krein, real;
 } watching;
@@ -19,15 +19,17 @@ static int on_row(void *ctx, const cont_row *r)
 {
   watching *w = ctx;
   balloon_row_stability st;
-  int changed = 0;
-  if (balloon_stability_row(w->watch, cont_branch_tracer(w->br), r->prev, r->pt, 1e-9, &st, &w->change, &changed) !=
+  int n = 0;
+  if (balloon_stability_row(w->watch, cont_branch_tracer(w->br), r->prev, r->pt, 1e-9, &st, w->change, 4, &n) !=
       BALLOON_OK)
     return 1;
-  if (changed && w->change.located) {
-    if (w->change.kind == BALLOON_CHANGE_KREIN) w->krein++;
-    if (w->change.kind == BALLOON_CHANGE_REAL) w->real++;
-    printf("%s change: %d -> %d growing, frequency %.6f\n", balloon_change_kind_name(w->change.kind),
-           w->change.unstable_before, w->change.unstable_after, w->change.im);
+  for (int k = 0; k < n; k++) {
+    const balloon_stability_change *ch = &w->change[k];
+    if (!ch->located) continue;
+    if (ch->kind == BALLOON_CHANGE_KREIN) w->krein++;
+    if (ch->kind == BALLOON_CHANGE_REAL) w->real++;
+    printf("%s change: %d -> %d growing, frequency %.6f\n", balloon_change_kind_name(ch->kind), ch->unstable_before,
+           ch->unstable_after, ch->im);
   }
   return 0;
 }
@@ -52,7 +54,9 @@ int main(void)
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   watching w = {0};
   w.watch = balloon_stability_watch_create(c, NULL, 12);
-  if (!w.watch || balloon_stability_change_init(&w.change, c) != BALLOON_OK) return 1;
+  if (!w.watch) return 1;
+  for (int k = 0; k < 4; k++)
+    if (balloon_stability_change_init(&w.change[k], c) != BALLOON_OK) return 1;
   cont_branch_opts o = cont_branch_defaults();
   o.tracer = balloon_curve_tracer_opts(c, balloon_solver_rtol(s));
   o.param = at.pe;
@@ -66,7 +70,7 @@ int main(void)
   ok = ok && w.krein == 1 && w.real == 1;
   printf("%s: %d Krein collision, %d divergence\n", ok ? "ok" : "WRONG", w.krein, w.real);
   cont_branch_free(w.br);
-  balloon_stability_change_free(&w.change);
+  for (int k = 0; k < 4; k++) balloon_stability_change_free(&w.change[k]);
   balloon_stability_watch_free(w.watch);
   balloon_curve_free(c);
   balloon_solver_free(s);

@@ -158,39 +158,156 @@ static double psi(const cont_point *pt, void *ctx)
   return creal(d * d);
 }
 
-/* the change between the last row (w->prev) and this one (w->md) */
-static void classify_change(balloon_stability_watch *w, balloon_stability_change *ch)
+/* A spectrum kept aside: the modes and their summary at one point. */
+typedef struct {
+  balloon_mode *md;
+  balloon_spectrum_info in;
+} spectrum;
+
+/* the change between spectra A and B (its kind and the test function's
+ * target) */
+static void classify_change(balloon_stability_watch *w, const spectrum *A, const spectrum *B,
+                            balloon_stability_change *ch)
 {
-  const int after = w->in.unstable > w->in_prev.unstable;   /* the unstable side is this row */
-  const balloon_mode *md = after ? w->md : w->prev;
-  const balloon_spectrum_info *in = after ? &w->in : &w->in_prev;
+  const int after = B->in.unstable > A->in.unstable;   /* the unstable side is B */
+  const spectrum *U = after ? B : A, *S = after ? A : B;
   /* the mode that crossed: a growing one on the unstable side whose
    * nearest mode on the other side does not grow (the one nearest the
    * axis among them); failing that, the growing one nearest the axis */
-  const balloon_mode *other = after ? w->prev : w->md;
-  const balloon_spectrum_info *oin = after ? &w->in_prev : &w->in;
   int k = -1, k_any = -1;
-  for (int j = 0; j < in->count; j++) {
-    if (!md[j].growing) continue;
-    if (k_any < 0 || md[j].re < md[k_any].re) k_any = j;
+  for (int j = 0; j < U->in.count; j++) {
+    const balloon_mode *m = &U->md[j];
+    if (!m->growing) continue;
+    if (k_any < 0 || m->re < U->md[k_any].re) k_any = j;
     int near = -1;
-    for (int q = 0; q < oin->count; q++)
-      if (near < 0 || cabs(sigma_of(&md[j]) - sigma_of(&other[q])) < cabs(sigma_of(&md[j]) - sigma_of(&other[near])))
+    for (int q = 0; q < S->in.count; q++)
+      if (near < 0 || cabs(sigma_of(m) - sigma_of(&S->md[q])) < cabs(sigma_of(m) - sigma_of(&S->md[near])))
         near = q;
-    if (near >= 0 && !other[near].growing && (k < 0 || md[j].re < md[k].re)) k = j;
+    if (near >= 0 && !S->md[near].growing && (k < 0 || m->re < U->md[k].re)) k = j;
   }
   if (k < 0) k = k_any;
-  const double re = k >= 0 ? md[k].re : 0.0, im = k >= 0 ? fabs(md[k].im) : 0.0;
+  const double re = k >= 0 ? U->md[k].re : 0.0, im = k >= 0 ? fabs(U->md[k].im) : 0.0;
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   ch->kind = im <= 1e-6 * (1.0 + fabs(re)) ? BALLOON_CHANGE_REAL : drag ? BALLOON_CHANGE_HOPF : BALLOON_CHANGE_KREIN;
+  ch->unstable_before = A->in.unstable;
+  ch->unstable_after = B->in.unstable;
   w->kind = ch->kind;
   w->omega = ch->kind == BALLOON_CHANGE_REAL ? 0.0 : im;
 }
 
-int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
-                          double sigma_tol, balloon_row_stability *out, balloon_stability_change *change, int *changed)
+static int spectrum_keep(spectrum *sp, int modes)
 {
-  *changed = 0;
+  sp->md = malloc(sizeof *sp->md * (size_t)modes);
+  return sp->md ? BALLOON_OK : BALLOON_ENOMEM;
+}
+
+/* the row spectrum at u into *sp (w->md is the scratch) */
+static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *sp)
+{
+  balloon_shot shot;
+  const int rc = spectrum_at(w, u, &w->o, &sp->in, &shot);
+  if (rc == BALLOON_OK) memcpy(sp->md, w->md, sizeof *sp->md * (size_t)w->modes);
+  return rc;
+}
+
+/* growing modes of sp other than the crossing one: the modes nearest z
+ * and z̄ (z = the crossing eigenvalue at the change) left out */
+static int others_growing(const spectrum *sp, double complex z)
+{
+  int a = -1, b = -1;
+  for (int k = 0; k < sp->in.count; k++) {
+    const double complex s = sigma_of(&sp->md[k]);
+    if (a < 0 || cabs(s - z) < cabs(sigma_of(&sp->md[a]) - z)) a = k;
+    if (b < 0 || cabs(s - conj(z)) < cabs(sigma_of(&sp->md[b]) - conj(z))) b = k;
+  }
+  int n = 0;
+  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && k != a && k != b;
+  return n;
+}
+
+enum { MAX_DEPTH = 3 };
+
+/* The changes between a and b (spectra A and B, counts different) into
+ * changes[*n..max): one located by ψ's zero; then, on either side of it,
+ * those left where the growing modes other than the crossing one differ
+ * between the bracket's end and the row (to a depth of MAX_DEPTH). */
+static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const spectrum *A,
+                           const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *changes,
+                           int max, int *n, int depth)
+{
+  if (*n >= max) return BALLOON_OK;
+  balloon_stability_change *ch = &changes[*n];
+  classify_change(w, A, B, ch);
+  w->failed = 0;
+  w->have_last = 0;
+  const double pa = psi(a, w), pb = psi(b, w);
+  ch->located = 0;
+  if (!w->failed && pa * pb < 0.0 && cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) == CONT_OK && !w->failed) {
+    ch->located = 1;
+    /* the eigenvalue at the change: ψ's at the zero */
+    if (!isnan(psi(&ch->loc.at, w))) {
+      ch->re = w->last_re;
+      ch->im = w->last_im;
+    }
+  }
+  if (!ch->located) {
+    if (A->in.unresolved || B->in.unresolved) {
+      /* no sign change, and a spectrum with modes it does not resolve:
+       * the count moved with a mode at its error's edge, not with the balloon */
+      w->noise++;
+      return BALLOON_OK;
+    }
+    cont_point_copy(&ch->loc.at, b);   /* bracketed by a and b */
+    cont_point_copy(&ch->loc.lo, a);
+    cont_point_copy(&ch->loc.hi, b);
+    ch->loc.evaluations = 0;
+    ch->re = 0.0;
+    ch->im = w->omega;
+    (*n)++;
+    return BALLOON_OK;
+  }
+  (*n)++;
+  if (depth >= MAX_DEPTH || *n >= max) return BALLOON_OK;
+  /* the rest: at the bracket's ends the crossing mode is within the
+   * location's accuracy of the axis, so only the other modes are compared */
+  const double complex z = ch->re + I * ch->im;
+  spectrum L = {0}, H = {0};
+  const cont_located *loc = &ch->loc;
+  const cont_problem *p = balloon_curve_problem(w->curve);
+  cont_point lo = {0}, hi = {0};
+  int rc = spectrum_keep(&L, w->modes);
+  if (rc == BALLOON_OK) rc = spectrum_keep(&H, w->modes);
+  if (rc == BALLOON_OK && (cont_point_init(&lo, p) || cont_point_init(&hi, p))) rc = BALLOON_ENOMEM;
+  if (rc == BALLOON_OK) {
+    /* cont_locate's lo is its best point, on either side: the end on a's
+     * side by the projection on the chord a → b */
+    double dlo = 0.0, dhi = 0.0;
+    for (int c = 0; c < p->n; c++) {
+      const double chord = b->u[c] - a->u[c];
+      dlo += (loc->lo.u[c] - a->u[c]) * chord;
+      dhi += (loc->hi.u[c] - a->u[c]) * chord;
+    }
+    cont_point_copy(&lo, dlo <= dhi ? &loc->lo : &loc->hi);
+    cont_point_copy(&hi, dlo <= dhi ? &loc->hi : &loc->lo);
+  }
+  if (rc == BALLOON_OK && spectrum_into(w, lo.u, &L) == BALLOON_OK && spectrum_into(w, hi.u, &H) == BALLOON_OK) {
+    if (others_growing(&L, z) != others_growing(A, z))
+      rc = changes_between(w, tr, a, A, &lo, &L, sigma_tol, changes, max, n, depth + 1);
+    if (rc == BALLOON_OK && others_growing(&H, z) != others_growing(B, z))
+      rc = changes_between(w, tr, &hi, &H, b, B, sigma_tol, changes, max, n, depth + 1);
+  }
+  cont_point_free(&lo);
+  cont_point_free(&hi);
+  free(L.md);
+  free(H.md);
+  return rc;
+}
+
+int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
+                          double sigma_tol, balloon_row_stability *out, balloon_stability_change *changes, int max,
+                          int *nchanges)
+{
+  *nchanges = 0;
   balloon_shot shot;
   int rc = spectrum_at(w, pt->u, &w->o, &w->in, &shot);
   if (rc != BALLOON_OK) {
@@ -199,46 +316,38 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
   }
   const int lead = leading(w->md, &w->in);
   *out = (balloon_row_stability){w->in.stable, w->in.unstable, w->in.unresolved, w->md[lead].re, fabs(w->md[lead].im)};
-  if (prev && w->have_prev && w->in.unstable != w->in_prev.unstable && change && tr) {
-    *changed = 1;
-    classify_change(w, change);
-    change->unstable_before = w->in_prev.unstable;
-    change->unstable_after = w->in.unstable;
-    /* ψ at both rows, then its zero between them; the row's own modes
-     * are kept aside (ψ overwrites w->md) */
-    balloon_mode *keep = malloc(sizeof *keep * (size_t)w->modes);
-    if (!keep) return BALLOON_ENOMEM;
-    memcpy(keep, w->md, sizeof *keep * (size_t)w->modes);
-    const balloon_spectrum_info keep_in = w->in;
-    w->failed = 0;
-    w->have_last = 0;
-    const double pa = psi(prev, w), pb = psi(pt, w);
-    change->located = 0;
-    if (!w->failed && pa * pb < 0.0 &&
-        cont_locate(tr, prev, pt, psi, w, sigma_tol, &change->loc) == CONT_OK && !w->failed) {
-      change->located = 1;
-      /* the eigenvalue at the change: ψ's at the zero */
-      if (!isnan(psi(&change->loc.at, w))) {
-        change->re = w->last_re;
-        change->im = w->last_im;
-      }
+  if (prev && w->have_prev && w->in.unstable != w->in_prev.unstable && changes && max > 0 && tr) {
+    /* the two rows' spectra kept aside (ψ overwrites w->md) */
+    spectrum A = {0}, B = {0};
+    rc = spectrum_keep(&A, w->modes);
+    if (rc == BALLOON_OK) rc = spectrum_keep(&B, w->modes);
+    if (rc == BALLOON_OK) {
+      memcpy(A.md, w->prev, sizeof *A.md * (size_t)w->modes);
+      A.in = w->in_prev;
+      memcpy(B.md, w->md, sizeof *B.md * (size_t)w->modes);
+      B.in = w->in;
+      rc = changes_between(w, tr, prev, &A, pt, &B, sigma_tol, changes, max, nchanges, 0);
+      /* in the order of the curve: by the projection on the chord prev → pt */
+      const int n = balloon_curve_problem(w->curve)->n;
+      for (int i = 1; i < *nchanges; i++)
+        for (int j = i; j > 0; j--) {
+          double dj = 0.0, dk = 0.0;
+          for (int c = 0; c < n; c++) {
+            const double chord = pt->u[c] - prev->u[c];
+            dj += (changes[j].loc.at.u[c] - prev->u[c]) * chord;
+            dk += (changes[j - 1].loc.at.u[c] - prev->u[c]) * chord;
+          }
+          if (dk <= dj) break;
+          const balloon_stability_change t = changes[j];
+          changes[j] = changes[j - 1];
+          changes[j - 1] = t;
+        }
+      memcpy(w->md, B.md, sizeof *B.md * (size_t)w->modes);
+      w->in = B.in;
     }
-    if (!change->located && (w->in.unresolved || w->in_prev.unresolved)) {
-      /* no sign change, and a row with modes it does not resolve: the
-       * count moved with a mode at its error's edge, not with the balloon */
-      *changed = 0;
-      w->noise++;
-    } else if (!change->located) {   /* bracketed by the rows */
-      cont_point_copy(&change->loc.at, pt);
-      cont_point_copy(&change->loc.lo, prev);
-      cont_point_copy(&change->loc.hi, pt);
-      change->loc.evaluations = 0;
-      change->re = 0.0;
-      change->im = w->omega;
-    }
-    memcpy(w->md, keep, sizeof *keep * (size_t)w->modes);
-    w->in = keep_in;
-    free(keep);
+    free(A.md);
+    free(B.md);
+    if (rc != BALLOON_OK) return rc;
   }
   /* this row becomes the last */
   balloon_mode *t = w->prev;

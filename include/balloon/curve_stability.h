@@ -42,8 +42,8 @@ const char *balloon_change_kind_name(balloon_change_kind kind);   /* "real", "ho
 typedef struct {
   balloon_change_kind kind;
   int located;              /* 1: ψ's zero by Brent, in loc; 0: ψ did not change sign
-                               (two changes between the rows, or a mode not resolved):
-                               only bracketed, loc.lo and loc.hi the two rows */
+                               (changes that cancel in it): only bracketed, loc.lo
+                               and loc.hi the ends */
   cont_located loc;         /* where (and the final bracket) */
   double re, im;            /* the crossing or colliding eigenvalue there (im ≥ 0) */
   int unstable_before, unstable_after;   /* growing modes at the two rows */
@@ -59,13 +59,18 @@ void balloon_stability_watch_free(balloon_stability_watch *w);
 
 /* The stability of row pt (on the watch's curve) into *out.  With prev
  * (the row before it on the same branch, whose stability the watch holds
- * from the last call) and a different count of growing modes, the change
- * is located between them on tracer tr (the curve's) to sigma_tol in the
- * chord parameter, into *change, and *changed is 1 (else 0; see
- * balloon_stability_watch_noise).  BALLOON_OK
- * or a status (the spectrum failed at pt). */
+ * from the last call) and a different count of growing modes, the
+ * changes between them are located on tracer tr (the curve's) to
+ * sigma_tol in the chord parameter, into changes[0 .. *nchanges), at most
+ * max, in the order of the curve: one by ψ's zero, then, on either side
+ * of it, any left (several modes crossing between two rows: where the
+ * growing modes other than the crossing one differ between the zero's
+ * bracket and the row).  A count change taken for noise gives none
+ * (balloon_stability_watch_noise).  BALLOON_OK or a status (the spectrum
+ * failed at pt). */
 int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
-                          double sigma_tol, balloon_row_stability *out, balloon_stability_change *change, int *changed);
+                          double sigma_tol, balloon_row_stability *out, balloon_stability_change *changes, int max,
+                          int *nchanges);
 
 /* Count changes not taken for changes of stability: ψ kept its sign and
  * one of the two rows has modes it does not resolve (a mode at the edge

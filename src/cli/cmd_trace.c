@@ -468,6 +468,8 @@ static double domain_edge(balloon_param q)
   }
 }
 
+enum { MAX_CHANGES = 8 };   /* stability changes located between two rows */
+
 /* the driver's rows and special points, kept in the log */
 typedef struct {
   const request *rq;
@@ -477,7 +479,7 @@ typedef struct {
   int row_failed;           /* a row could not be kept (no profile, no memory) */
   int runaway;              /* the branch ran off to unbounded tension */
   balloon_stability_watch *watch;   /* --stability, else NULL */
-  balloon_stability_change change;
+  balloon_stability_change changes[MAX_CHANGES];   /* between two rows */
   cont_branch *const *br;   /* the driver (its tracer locates stability changes) */
   int stability_failed;     /* rows whose spectrum failed */
   double stability_seconds;
@@ -506,27 +508,29 @@ static void progress(const tracing *t, const cont_point *pt, int done)
  * (special.json: stability_change) */
 static void row_stability(tracing *t, const cont_row *r)
 {
-  int changed = 0;
+  int nchanges = 0;
   const double t0 = cli_now();
   row *w = &t->log->rows[t->log->n - 1];
   const int st = balloon_stability_row(t->watch, cont_branch_tracer(*t->br), r->prev, r->pt, 1e-9, &w->stab,
-                                       &t->change, &changed);
+                                       t->changes, MAX_CHANGES, &nchanges);
   t->stability_seconds += cli_now() - t0;
   if (st != BALLOON_OK) {
     w->stab = (balloon_row_stability){0, -1, 0, NAN, NAN};
     t->stability_failed++;
     return;
   }
-  if (!changed) return;
   const balloon_curve_layout at = balloon_curve_layout_of(t->curve);
-  json_t *j = add_special(t->log, t->curve, t->rq, "stability_change", "delta0", &t->change.loc, at.l0, r->branch);
-  if (!j) return;
-  json_object_set_new(j, "kind", json_string(balloon_change_kind_name(t->change.kind)));
-  json_object_set_new(j, "located", json_boolean(t->change.located));
-  json_object_set_new(j, "frequency", json_real(t->change.im));
-  json_object_set_new(j, "growth_rate", json_real(t->change.re));
-  json_object_set_new(j, "unstable_before", json_integer(t->change.unstable_before));
-  json_object_set_new(j, "unstable_after", json_integer(t->change.unstable_after));
+  for (int k = 0; k < nchanges; k++) {
+    const balloon_stability_change *ch = &t->changes[k];
+    json_t *j = add_special(t->log, t->curve, t->rq, "stability_change", "delta0", &ch->loc, at.l0, r->branch);
+    if (!j) continue;
+    json_object_set_new(j, "kind", json_string(balloon_change_kind_name(ch->kind)));
+    json_object_set_new(j, "located", json_boolean(ch->located));
+    json_object_set_new(j, "frequency", json_real(ch->im));
+    json_object_set_new(j, "growth_rate", json_real(ch->re));
+    json_object_set_new(j, "unstable_before", json_integer(ch->unstable_before));
+    json_object_set_new(j, "unstable_after", json_integer(ch->unstable_after));
+  }
 }
 
 /* A row: into the log (its profile on the curve it lies on: the problem's
@@ -675,7 +679,8 @@ static void tear_down(trace_run *r)
 {
   json_decref(r->log.special);
   free(r->log.rows);
-  if (r->t.watch) balloon_stability_change_free(&r->t.change);
+  if (r->t.watch)
+    for (int k = 0; k < MAX_CHANGES; k++) balloon_stability_change_free(&r->t.changes[k]);
   balloon_stability_watch_free(r->t.watch);
   cont_branch_free(r->br);
   cont_pool_free(r->pool);
@@ -745,7 +750,10 @@ static int set_up(trace_run *r)
     so.tol = rq->stability_tol;
     so.max_points = (int)rq->stability_max_points;
     r->t.watch = balloon_stability_watch_create(r->curve, &so, (int)rq->stability_modes);
-    if (!r->t.watch || balloon_stability_change_init(&r->t.change, r->curve) != BALLOON_OK) {
+    int ok = r->t.watch != NULL;
+    for (int k = 0; k < MAX_CHANGES; k++) ok = balloon_stability_change_init(&r->t.changes[k], r->curve) == BALLOON_OK && ok;
+    if (!ok) {
+      for (int k = 0; k < MAX_CHANGES; k++) balloon_stability_change_free(&r->t.changes[k]);
       balloon_stability_watch_free(r->t.watch);
       r->t.watch = NULL;
       cli_error(CMD, "out of memory for --stability");
