@@ -8,29 +8,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "balloon/shoot.h"
 #include "balloon/solve.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-  qsort(v, (size_t)n, sizeof *v, cmp);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+#include "timing.h"
 
 enum { REPEAT = 301 };
 
@@ -39,12 +20,12 @@ static double time_shot(balloon_shooter *sh, const balloon_shot *shot, unsigned 
   double t[REPEAT];
   balloon_shot_result res;
   for (int k = 0; k < REPEAT; k++) {
-    double t0 = now();
+    double t0 = bench_now();
     balloon_shoot(sh, shot, mask, &res);
-    t[k] = now() - t0;
+    t[k] = bench_now() - t0;
   }
   *steps = res.steps;
-  return median(t, REPEAT);
+  return bench_median(t, REPEAT);
 }
 
 static void bench_model(const char *name, const balloon_model *m)
@@ -73,13 +54,13 @@ static void bench_model(const char *name, const balloon_model *m)
       balloon_solution x = guess;
       x.shot.l0 = sol.shot.l0;       /* the neighbour's p_e and angles, this l0 */
       x.shots = x.steps = 0;
-      double t0 = now();
+      double t0 = bench_now();
       balloon_solver_newton(s, BALLOON_FIX_L0, &x);
-      t[k] = now() - t0;
+      t[k] = bench_now() - t0;
       iters = x.newton_iterations;
       shots = x.shots;
     }
-    double solve = median(t, REPEAT);
+    double solve = bench_median(t, REPEAT);
     printf("%-7s %-11s  shot %7.1f us (%4ld steps)  with sensitivities %7.1f us (%4ld steps, x%.2f)"
            "  solve %7.3f ms (%d Newton, %ld shots)\n",
            name, balloon_sens_method_name((balloon_sens_method)method), 1e6 * plain, steps_plain,

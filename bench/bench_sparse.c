@@ -7,9 +7,9 @@
  * fails on timing. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
-#include <time.h>
 
 #include "bratu_numerov.h"
+#include "timing.h"
 
 static double fold;
 
@@ -18,19 +18,6 @@ static int on_special(void *ctx, const cont_special *sp)
   const bratu *b = ctx;
   if (sp->kind == CONT_SPECIAL_FOLD && sp->k == b->N) fold = sp->loc->at.u[b->N];
   return 0;
-}
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-  const double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
 }
 
 /* one trace: its wall time, the fold into *f, the rows into *rows */
@@ -51,10 +38,10 @@ static double trace(bratu *b, int sparse, double *f, long *rows)
   double *u0 = calloc((size_t)b->N + 1, sizeof(double)), *dir = calloc((size_t)b->N + 1, sizeof(double));
   dir[b->N] = 1.0;
   fold = NAN;
-  const double t0 = now();
+  const double t0 = bench_now();
   cont_branch *br = cont_branch_create(&p, &o, &obs);
   if (br && cont_branch_start(br, u0, dir) == CONT_OK) cont_branch_run(br);
-  const double t = now() - t0;
+  const double t = bench_now() - t0;
   *f = fold;
   *rows = br ? cont_branch_stats_of(br).rows : 0;
   cont_branch_free(br);
@@ -78,8 +65,8 @@ int main(void)
       td[r] = dense ? trace(&b, 0, &fd, &rows) : NAN;
       ts[r] = trace(&b, 1, &fs, &rows);
     }
-    qsort(td, 5, sizeof *td, cmp);
-    qsort(ts, 5, sizeof *ts, cmp);
+    qsort(td, 5, sizeof *td, bench_cmp);
+    qsort(ts, 5, sizeof *ts, bench_cmp);
     if (dense)
       printf("%6d %8ld %6ld %12.4f %12.4f %8.1f   %.15f %.15f\n", b.N, b.pattern.nnz, rows, td[2], ts[2],
              td[2] / ts[2], fd, fs);

@@ -11,28 +11,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "balloon/balloon.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-  qsort(v, (size_t)n, sizeof *v, cmp);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+#include "timing.h"
 
 enum { REPEAT = 21, K = 20 };
 
@@ -43,13 +24,13 @@ static double time_spectrum(balloon_solver *s, const balloon_shot *shot, balloon
   balloon_spectrum_info in;
   *err = NAN;
   for (int r = 0; r < REPEAT; r++) {
-    const double t0 = now();
+    const double t0 = bench_now();
     if (balloon_spectrum(s, shot, &o, md, K, &in) != BALLOON_OK) return NAN;
-    t[r] = now() - t0;
+    t[r] = bench_now() - t0;
   }
   *err = 0.0;
   for (int k = 0; k < in.count; k++) *err = fmax(*err, md[k].error);
-  return median(t, REPEAT);
+  return bench_median(t, REPEAT);
 }
 
 int main(void)
@@ -94,11 +75,11 @@ int main(void)
       double t[5];
       for (int r = 0; r < 5; r++) {
         double re = md[0].re, im = md[0].im;
-        const double t0 = now();
+        const double t0 = bench_now();
         balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL);
-        t[r] = now() - t0;
+        t[r] = bench_now() - t0;
       }
-      t_shoot = median(t, 5);
+      t_shoot = bench_median(t, 5);
     }
     printf("%-46s %4d %12.2f %10.1e %12.2f %10.1f %12.2f\n", cases[c].name, cases[c].points, 1e3 * t_lead, err_lead,
            1e3 * t_all, t_all / t_lead, 1e3 * t_shoot);

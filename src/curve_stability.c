@@ -20,13 +20,19 @@ const char *balloon_change_kind_name(balloon_change_kind kind)
   return "?";
 }
 
+/* A spectrum kept: the modes and their summary at one point. */
+typedef struct {
+  balloon_mode *md;
+  balloon_spectrum_info in;
+} spectrum;
+
 struct balloon_stability_watch {
   balloon_curve *curve;
   balloon_stability_opts o;
   int modes;
-  balloon_mode *md, *prev;  /* this row's modes and the last row's */
-  balloon_spectrum_info in, in_prev;
-  int have_prev;
+  spectrum cur, last;       /* this row's and the last row's */
+  int have_last_row;
+  balloon_mode *scratch;    /* the test function's spectra */
   /* the test function's target: the collision point i omega (or 0) */
   balloon_change_kind kind;
   double omega;
@@ -45,9 +51,10 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->o = o ? *o : balloon_stability_defaults();
   w->o.shapes = 0;
   w->modes = modes;
-  w->md = calloc((size_t)modes, sizeof *w->md);
-  w->prev = calloc((size_t)modes, sizeof *w->prev);
-  if (!w->md || !w->prev) {
+  w->cur.md = calloc((size_t)modes, sizeof *w->cur.md);
+  w->last.md = calloc((size_t)modes, sizeof *w->last.md);
+  w->scratch = calloc((size_t)modes, sizeof *w->scratch);
+  if (!w->cur.md || !w->last.md || !w->scratch) {
     balloon_stability_watch_free(w);
     return NULL;
   }
@@ -57,8 +64,9 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
 void balloon_stability_watch_free(balloon_stability_watch *w)
 {
   if (!w) return;
-  free(w->md);
-  free(w->prev);
+  free(w->cur.md);
+  free(w->last.md);
+  free(w->scratch);
   free(w);
 }
 
@@ -72,12 +80,12 @@ int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c
 
 void balloon_stability_change_free(balloon_stability_change *ch) { cont_located_free(&ch->loc); }
 
-/* the spectrum of the curve's balloon at u, with options o, into w->md */
+/* the spectrum of the curve's balloon at u, with options o, into md and *in */
 static int spectrum_at(balloon_stability_watch *w, const double *u, const balloon_stability_opts *o,
-                       balloon_spectrum_info *in, balloon_shot *shot)
+                       balloon_mode *md, balloon_spectrum_info *in, balloon_shot *shot)
 {
   balloon_curve_unpack(w->curve, u, shot);
-  return balloon_spectrum(balloon_curve_solver(w->curve), shot, o, w->md, w->modes, in);
+  return balloon_spectrum(balloon_curve_solver(w->curve), shot, o, md, w->modes, in);
 }
 
 static double complex sigma_of(const balloon_mode *m) { return m->re + I * m->im; }
@@ -101,6 +109,7 @@ static int leading(const balloon_mode *md, const balloon_spectrum_info *in)
 static double psi(const cont_point *pt, void *ctx)
 {
   balloon_stability_watch *w = ctx;
+  balloon_mode *md = w->scratch;
   balloon_spectrum_info in;
   balloon_shot shot;
   balloon_solver *s = balloon_curve_solver(w->curve);
@@ -110,7 +119,7 @@ static double psi(const cont_point *pt, void *ctx)
     o.resolutions = 1;
     o.tol = 0.0;
   }
-  if (spectrum_at(w, pt->u, &o, &in, &shot) != BALLOON_OK) {
+  if (spectrum_at(w, pt->u, &o, md, &in, &shot) != BALLOON_OK) {
     w->failed = 1;
     return NAN;
   }
@@ -118,51 +127,45 @@ static double psi(const cont_point *pt, void *ctx)
   if (drag) {   /* the eigenvalue nearest the crossing (upper half plane): its Re σ */
     int best = -1;
     for (int k = 0; k < in.count; k++)
-      if (w->md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&w->md[k]) - target) < cabs(sigma_of(&w->md[best]) - target)))
+      if (md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&md[k]) - target) < cabs(sigma_of(&md[best]) - target)))
         best = k;
     if (best < 0) return NAN;
     /* the start: ψ's last refined eigenvalue when the collocation's is near it
      * (Brent's points lie close together), else the collocation's */
-    double re = w->md[best].re, im = w->md[best].im;
-    if (w->have_last && cabs(w->last_re + I * w->last_im - sigma_of(&w->md[best])) < 0.02 * (1.0 + w->omega)) {
+    double re = md[best].re, im = md[best].im;
+    if (w->have_last && cabs(w->last_re + I * w->last_im - sigma_of(&md[best])) < 0.02 * (1.0 + w->omega)) {
       re = w->last_re;
       im = w->last_im;
     }
     if (balloon_spectrum_shoot(s, &shot, &re, &im, NULL) == BALLOON_OK &&
-        cabs(re + I * im - sigma_of(&w->md[best])) < 0.1 * (1.0 + w->omega)) {
-      w->md[best].re = re;   /* (the refined value, for the change's report) */
-      w->md[best].im = im;
+        cabs(re + I * im - sigma_of(&md[best])) < 0.1 * (1.0 + w->omega)) {
+      md[best].re = re;   /* (the refined value, for the change's report) */
+      md[best].im = im;
     }
-    w->last_re = w->md[best].re;
-    w->last_im = fabs(w->md[best].im);
+    w->last_re = md[best].re;
+    w->last_im = fabs(md[best].im);
     w->have_last = 1;
-    return w->md[best].re;
+    return md[best].re;
   }
   /* drag-free: the two nearest the collision (in the upper half plane
    * for a Krein collision) */
   int a = -1, b = -1;
   for (int k = 0; k < in.count; k++) {
-    if (w->kind == BALLOON_CHANGE_KREIN && w->md[k].im < 0.0) continue;
-    const double d = cabs(sigma_of(&w->md[k]) - target);
-    if (a < 0 || d < cabs(sigma_of(&w->md[a]) - target)) {
+    if (w->kind == BALLOON_CHANGE_KREIN && md[k].im < 0.0) continue;
+    const double d = cabs(sigma_of(&md[k]) - target);
+    if (a < 0 || d < cabs(sigma_of(&md[a]) - target)) {
       b = a;
       a = k;
-    } else if (b < 0 || d < cabs(sigma_of(&w->md[b]) - target)) {
+    } else if (b < 0 || d < cabs(sigma_of(&md[b]) - target)) {
       b = k;
     }
   }
   if (a < 0 || b < 0) return NAN;
-  const double complex d = sigma_of(&w->md[a]) - sigma_of(&w->md[b]);
-  w->last_re = fmax(w->md[a].re, w->md[b].re);
-  w->last_im = 0.5 * fabs(w->md[a].im + w->md[b].im);
+  const double complex d = sigma_of(&md[a]) - sigma_of(&md[b]);
+  w->last_re = fmax(md[a].re, md[b].re);
+  w->last_im = 0.5 * fabs(md[a].im + md[b].im);
   return creal(d * d);
 }
-
-/* A spectrum kept aside: the modes and their summary at one point. */
-typedef struct {
-  balloon_mode *md;
-  balloon_spectrum_info in;
-} spectrum;
 
 /* the change between spectra A and B (its kind and the test function's
  * target) */
@@ -201,13 +204,11 @@ static int spectrum_keep(spectrum *sp, int modes)
   return sp->md ? BALLOON_OK : BALLOON_ENOMEM;
 }
 
-/* the row spectrum at u into *sp (w->md is the scratch) */
+/* the row spectrum at u into *sp */
 static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *sp)
 {
   balloon_shot shot;
-  const int rc = spectrum_at(w, u, &w->o, &sp->in, &shot);
-  if (rc == BALLOON_OK) memcpy(sp->md, w->md, sizeof *sp->md * (size_t)w->modes);
-  return rc;
+  return spectrum_at(w, u, &w->o, sp->md, &sp->in, &shot);
 }
 
 /* growing modes of sp other than the crossing one: the modes nearest z
@@ -308,52 +309,38 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
                           int *nchanges)
 {
   *nchanges = 0;
-  balloon_shot shot;
-  int rc = spectrum_at(w, pt->u, &w->o, &w->in, &shot);
+  spectrum *cur = &w->cur;
+  int rc = spectrum_into(w, pt->u, cur);
   if (rc != BALLOON_OK) {
-    w->have_prev = 0;
+    w->have_last_row = 0;
     return rc;
   }
-  const int lead = leading(w->md, &w->in);
-  *out = (balloon_row_stability){w->in.stable, w->in.unstable, w->in.unresolved, w->md[lead].re, fabs(w->md[lead].im)};
-  if (prev && w->have_prev && w->in.unstable != w->in_prev.unstable && changes && max > 0 && tr) {
-    /* the two rows' spectra kept aside (ψ overwrites w->md) */
-    spectrum A = {0}, B = {0};
-    rc = spectrum_keep(&A, w->modes);
-    if (rc == BALLOON_OK) rc = spectrum_keep(&B, w->modes);
-    if (rc == BALLOON_OK) {
-      memcpy(A.md, w->prev, sizeof *A.md * (size_t)w->modes);
-      A.in = w->in_prev;
-      memcpy(B.md, w->md, sizeof *B.md * (size_t)w->modes);
-      B.in = w->in;
-      rc = changes_between(w, tr, prev, &A, pt, &B, sigma_tol, changes, max, nchanges, 0);
-      /* in the order of the curve: by the projection on the chord prev → pt */
-      const int n = balloon_curve_problem(w->curve)->n;
-      for (int i = 1; i < *nchanges; i++)
-        for (int j = i; j > 0; j--) {
-          double dj = 0.0, dk = 0.0;
-          for (int c = 0; c < n; c++) {
-            const double chord = pt->u[c] - prev->u[c];
-            dj += (changes[j].loc.at.u[c] - prev->u[c]) * chord;
-            dk += (changes[j - 1].loc.at.u[c] - prev->u[c]) * chord;
-          }
-          if (dk <= dj) break;
-          const balloon_stability_change t = changes[j];
-          changes[j] = changes[j - 1];
-          changes[j - 1] = t;
-        }
-      memcpy(w->md, B.md, sizeof *B.md * (size_t)w->modes);
-      w->in = B.in;
-    }
-    free(A.md);
-    free(B.md);
+  const int lead = leading(cur->md, &cur->in);
+  *out = (balloon_row_stability){cur->in.stable, cur->in.unstable, cur->in.unresolved, cur->md[lead].re,
+                                 fabs(cur->md[lead].im)};
+  if (prev && w->have_last_row && cur->in.unstable != w->last.in.unstable && changes && max > 0 && tr) {
+    rc = changes_between(w, tr, prev, &w->last, pt, cur, sigma_tol, changes, max, nchanges, 0);
     if (rc != BALLOON_OK) return rc;
+    /* in the order of the curve: by the projection on the chord prev → pt */
+    const int n = balloon_curve_problem(w->curve)->n;
+    for (int i = 1; i < *nchanges; i++)
+      for (int j = i; j > 0; j--) {
+        double dj = 0.0, dk = 0.0;
+        for (int c = 0; c < n; c++) {
+          const double chord = pt->u[c] - prev->u[c];
+          dj += (changes[j].loc.at.u[c] - prev->u[c]) * chord;
+          dk += (changes[j - 1].loc.at.u[c] - prev->u[c]) * chord;
+        }
+        if (dk <= dj) break;
+        const balloon_stability_change t = changes[j];
+        changes[j] = changes[j - 1];
+        changes[j - 1] = t;
+      }
   }
   /* this row becomes the last */
-  balloon_mode *t = w->prev;
-  w->prev = w->md;
-  w->md = t;
-  w->in_prev = w->in;
-  w->have_prev = 1;
+  const spectrum t = w->last;
+  w->last = *cur;
+  *cur = t;
+  w->have_last_row = 1;
   return BALLOON_OK;
 }

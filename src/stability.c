@@ -28,6 +28,11 @@ balloon_stability_opts balloon_stability_defaults(void)
   return o;
 }
 
+int balloon_mode_resolved(const balloon_mode *m)
+{
+  return m->error <= BALLOON_MODE_RESOLVED * (1.0 + hypot(m->re, m->im));
+}
+
 void balloon_modes_free(balloon_mode *modes, int count)
 {
   for (int k = 0; k < count; k++) {
@@ -175,7 +180,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
         if (in.leading < 0 || md->re > modes[in.leading].re) in.leading = in.count - 1;
         in.unstable++;
       }
-      if (!(md->error <= 1e-6 * (1.0 + hypot(md->re, md->im)))) in.unresolved++;
+      if (!balloon_mode_resolved(md)) in.unresolved++;
     }
     in.stable = in.unstable == 0 && in.unresolved == 0;
     if (rc != BALLOON_OK || !(o.tol > 0.0) || o.resolutions == 1 || worst <= o.tol || N1 + N1 / 2 > o.max_points) break;

@@ -195,16 +195,16 @@ static int arnoldi(const shift_invert *op, int n, int k, double *V, double *H, d
 
 /* y with (H − θ) y ≈ 0, |y| = 1: inverse iteration (two steps) on the
  * k × k upper Hessenberg H (leading dimension ld), complex Gaussian
- * elimination with partial pivoting between neighbouring rows. */
+ * elimination with partial pivoting between neighbouring rows.  work:
+ * k (k + 1) complex, then k ints (the complex first: their alignment). */
 static void hessenberg_vector(const double *H, int ld, int k, double complex theta, double complex *y,
                               double complex *work)
 {
-  double complex *R = work;   /* k × k, column-major */
+  double complex *R = work, *mult = work + (size_t)k * k;   /* k × k, column-major; the multipliers */
+  int *swapped = (int *)(mult + k);
   for (int j = 0; j < k; j++)
     for (int i = 0; i < k; i++) R[i + (size_t)k * j] = (i <= j + 1 ? H[i + (size_t)ld * j] : 0.0) - (i == j ? theta : 0.0);
   /* eliminate the subdiagonal, row i + 1 against row i */
-  int *swapped = (int *)(R + (size_t)k * k);
-  double complex *mult = (double complex *)(swapped + k) ;
   for (int i = 0; i + 1 < k; i++) {
     const double complex a = R[i + (size_t)k * i], b = R[(i + 1) + (size_t)k * i];
     swapped[i] = cabs(b) > cabs(a);
@@ -280,7 +280,7 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
     tr = malloc(sizeof(double) * (size_t)k);
     ti = malloc(sizeof(double) * (size_t)k);
     y = malloc(sizeof(double complex) * (size_t)k * (want + 2));
-    work = malloc(sizeof(double complex) * ((size_t)k * k + 2 * (size_t)k) + sizeof(int) * (size_t)k);
+    work = malloc(sizeof(double complex) * ((size_t)k * k + (size_t)k) + sizeof(int) * (size_t)k);
     order = malloc(sizeof *order * (size_t)k);
     if (!H || !Hk || !tr || !ti || !y || !work || !order) {
       rc = BALLOON_ENOMEM;

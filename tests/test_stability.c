@@ -16,15 +16,26 @@
 
 static const double pi = 3.14159265358979323846;
 
-static balloon_solver *solver(double eyelet_radius)
+/* the default model (γ = 33, h = 10) with drag d_n, softening b, a fixed
+ * Λ (or, for Λ ≤ 0, Λ = λ_e) and the eyelet radius given, at rtol 1e-12 */
+static balloon_solver *solver_of(double dn, double b, double Lambda, double eyelet_radius)
 {
   balloon_model m;
   balloon_model_default(&m);
+  m.dn = dn;
+  m.b = b;
+  if (Lambda > 0.0) {
+    m.lambda_mode = BALLOON_LAMBDA_FIXED;
+    m.Lambda = Lambda;
+  }
   m.eyelet_radius = eyelet_radius;
   balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
   balloon_solver_set_tolerances(s, 1e-12, 1e-14, 0.0);
   return s;
 }
+
+/* drag-free and virgin, Λ = λ_e */
+static balloon_solver *solver(double eyelet_radius) { return solver_of(0.0, 0.0, 0.0, eyelet_radius); }
 
 /* the straight string of length l0 between eyelets on the axis */
 static balloon_shot straight(const balloon_model *m, double l0, double *g, double *dp)
@@ -140,22 +151,37 @@ static double smallest_at_fold(balloon_solver *s, balloon_shot guess, int in_pe,
   return hypot(md[0].re, md[0].im);
 }
 
+/* σ = 0 at the folds in Δ0, not at those in p_e (MODEL.md, "Motion"):
+ * planar, the two-loop family's folds (balloon trace --param pe --from 7
+ * --to 3 --delta0-guess 0.238), where σ² is linear in the distance from
+ * the fold, so |σ| is about the square root of the fold's location error
+ * (~1e-12); with drag (d_n = 1, Λ = 2: balloon trace --dn 1 --Lambda 2
+ * --param delta0 --from -0.8 --to 0.45), damped, σ itself is linear */
 static void zero_eigenvalue_at_folds_in_delta0(void **state)
 {
   (void)state;
-  balloon_solver *s = solver(1.0);
-  /* the two-loop family's folds (balloon trace --param pe --from 7 --to 3 --delta0-guess 0.238) */
-  const balloon_shot near_delta0_fold = {6.676153639198594, -0.5347312602275147, 0.0, 8.863946264801944};
-  const balloon_shot near_pe_fold = {3.9667560236558606, -0.5858593993888302, 0.0, 9.713809109460882};
-  double v1, v2;
-  const double at_delta0 = smallest_at_fold(s, near_delta0_fold, 0, &v1);
-  const double at_pe = smallest_at_fold(s, near_pe_fold, 1, &v2);
-  print_message("# smallest |sigma|: %.2e at the fold in delta0 (l0 = %.10f), %.2e at the fold in p_e (%.10f)\n",
-                at_delta0, v1, at_pe, v2);
-  /* σ² is linear in the distance from the fold: |σ| ~ its square root */
-  assert_true(at_delta0 < 1e-4);
-  assert_true(at_pe > 1e-2);
-  balloon_solver_free(s);
+  const struct {
+    const char *name;
+    double dn, Lambda;
+    balloon_shot near_delta0_fold, near_pe_fold;
+    double at_delta0_max;
+  } cases[] = {
+    {"planar", 0.0, 0.0, {6.676153639198594, -0.5347312602275147, 0.0, 8.863946264801944},
+     {3.9667560236558606, -0.5858593993888302, 0.0, 9.713809109460882}, 1e-5},
+    {"drag", 1.0, 2.0, {9.43641833645191, 0.7097548199612174, -2.529773226940833, 8.885429129549218},
+     {11.535458034540559, 0.5265553228824318, -0.5097633424054723, 7.400030007478072}, 1e-8},
+  };
+  for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+    balloon_solver *s = solver_of(cases[c].dn, 0.0, cases[c].Lambda, 1.0);
+    double v1, v2;
+    const double at_delta0 = smallest_at_fold(s, cases[c].near_delta0_fold, 0, &v1);
+    const double at_pe = smallest_at_fold(s, cases[c].near_pe_fold, 1, &v2);
+    print_message("# %s: smallest |sigma| %.2e at the fold in delta0 (l0 = %.10f), %.2e at the fold in p_e (%.10f)\n",
+                  cases[c].name, at_delta0, v1, at_pe, v2);
+    assert_true(at_delta0 < cases[c].at_delta0_max);
+    assert_true(at_pe > 1e-2);
+    balloon_solver_free(s);
+  }
 }
 
 /* the second, independent method: the same eigenvalues as zeros of the
@@ -196,41 +222,6 @@ static void two_methods_agree(void **state)
   balloon_solver_free(s);
 }
 
-static balloon_solver *solver_of(double dn, double b, double Lambda)
-{
-  balloon_model m;
-  balloon_model_default(&m);
-  m.dn = dn;
-  m.b = b;
-  if (Lambda > 0.0) {
-    m.lambda_mode = BALLOON_LAMBDA_FIXED;
-    m.Lambda = Lambda;
-  }
-  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
-  balloon_solver_set_tolerances(s, 1e-12, 1e-14, 0.0);
-  return s;
-}
-
-/* with drag (d_n = 1, Λ = 2: the paper's Fig. 3 curve) the zero
- * eigenvalue sits at the folds in Δ0 too, and not at those in p_e; with
- * damping σ is linear (not a square root) in the distance from the fold */
-static void drag_zero_eigenvalue_at_folds_in_delta0(void **state)
-{
-  (void)state;
-  balloon_solver *s = solver_of(1.0, 0.0, 2.0);
-  /* from balloon trace --dn 1 --Lambda 2 --param delta0 --from -0.8 --to 0.45 */
-  const balloon_shot near_delta0_fold = {9.43641833645191, 0.7097548199612174, -2.529773226940833, 8.885429129549218};
-  const balloon_shot near_pe_fold = {11.535458034540559, 0.5265553228824318, -0.5097633424054723, 7.400030007478072};
-  double v1, v2;
-  const double at_delta0 = smallest_at_fold(s, near_delta0_fold, 0, &v1);
-  const double at_pe = smallest_at_fold(s, near_pe_fold, 1, &v2);
-  print_message("# drag: smallest |sigma| %.2e at the fold in delta0 (l0 = %.10f), %.2e at the fold in p_e (%.10f)\n",
-                at_delta0, v1, at_pe, v2);
-  assert_true(at_delta0 < 1e-8);
-  assert_true(at_pe > 1e-2);
-  balloon_solver_free(s);
-}
-
 /* the two methods on drag and softened balloons: drag (virgin and b =
  * 0.527, Λ = 2), softened Λ = λ_e (the published p_e = 15 one), and the
  * drag curve's branch between its first two folds in Δ0, where a real
@@ -238,10 +229,9 @@ static void drag_zero_eigenvalue_at_folds_in_delta0(void **state)
 static void two_methods_agree_drag_and_softened(void **state)
 {
   (void)state;
-  /* |n| n is once, not twice, differentiable where n = 0 (the fixed
-   * eyelet): the drag balloons converge algebraically and take more
-   * points; softened with Λ = λ_e the axial stiffness p' grows like s⁻²
-   * at the fixed eyelet, and round-off grows with the points (best near 32) */
+  /* N = 64 brings the drag balloons' errors to 1e-12 (N = 32: 1e-9 to
+   * 1e-8); softened with Λ = λ_e the axial stiffness p' grows like s⁻² at
+   * the fixed eyelet, and round-off grows with the points (best near 32) */
   /* the fifth passes within 0.12 of the axis (its ρ minimum): its
    * collocation is split there into two subdomains */
   const struct { double dn, b, Lambda, pe, delta0; int unstable, points; double tol; } cases[] = {
@@ -249,13 +239,16 @@ static void two_methods_agree_drag_and_softened(void **state)
     {1.0, 0.527, 2.0, 9.0, -0.5, 0, 64, 1e-10},
     {0.0, 0.527, 0.0, 15.0, -0.689, 0, 32, 1e-10},
     {1.0, 0.0, 2.0, 9.0, -0.5, 1, 64, 1e-10},   /* Δ0 = −0.1259, between the folds at −0.1254 and −0.1313 */
-    {1.0, 0.0, 2.0, 5.47069, -0.1, 0, 64, 1e-8},
+    {1.0, 0.0, 2.0, 5.47069, -0.1, 0, 128, 1e-10},   /* (N = 64: 4.6e-9) */
     /* a fixed Λ = 1.7 crossed inside the string (λ from 1.707 to 1.684):
-     * split at the crossing, where the compliance jumps (unsplit: 1e-3) */
+     * split at the crossing, where the compliance jumps (unsplit: 1e-3);
+     * the softened side's stiffness grows without bound at the crossing,
+     * so round-off grows with N: 32 is best, the higher of the lowest
+     * eight modes at 3.4e-10 */
     {0.0, 0.527, 1.7, 15.0, -0.68, 0, 32, 1e-9},
   };
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-    balloon_solver *s = solver_of(cases[c].dn, cases[c].b, cases[c].Lambda);
+    balloon_solver *s = solver_of(cases[c].dn, cases[c].b, cases[c].Lambda, 1.0);
     balloon_solution sol;
     assert_ok(balloon_solve_pe_nearest(s, cases[c].pe, 1, cases[c].delta0, &sol));
     balloon_mode md[8];
@@ -289,7 +282,7 @@ static void two_methods_agree_drag_and_softened(void **state)
 static void leading_is_the_lowest_of_all(void **state)
 {
   (void)state;
-  balloon_solver *s = solver_of(1.0, 0.527, 2.0);
+  balloon_solver *s = solver_of(1.0, 0.527, 2.0, 1.0);
   balloon_solution sol;
   assert_ok(balloon_solve_pe_nearest(s, 9.0, 1, -0.5, &sol));
   enum { K = 20 };
@@ -364,12 +357,7 @@ static void straight_string_shape(void **state)
 static void straight_string_with_drag(void **state)
 {
   (void)state;
-  balloon_model m;
-  balloon_model_default(&m);
-  m.eyelet_radius = 0.0;
-  m.dn = 1.0;
-  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
-  balloon_solver_set_tolerances(s, 1e-12, 1e-14, 0.0);
+  balloon_solver *s = solver_of(1.0, 0.0, 0.0, 0.0);
   double g, dp;
   const double l0 = 8.0;
   const balloon_shot shot = straight(balloon_solver_model(s), l0, &g, &dp);
@@ -410,7 +398,6 @@ int main(void)
     cmocka_unit_test(bent_balloon_symmetric_and_converged),
     cmocka_unit_test(zero_eigenvalue_at_folds_in_delta0),
     cmocka_unit_test(two_methods_agree),
-    cmocka_unit_test(drag_zero_eigenvalue_at_folds_in_delta0),
     cmocka_unit_test(two_methods_agree_drag_and_softened),
     cmocka_unit_test(leading_is_the_lowest_of_all),
     cmocka_unit_test(straight_string_shape),

@@ -47,6 +47,10 @@ typedef struct {
                                info.shape_points of them, max |φ| = 1; else NULL */
 } balloon_mode;
 
+/* A mode is resolved when its error is at most BALLOON_MODE_RESOLVED (1 + |σ|). */
+#define BALLOON_MODE_RESOLVED 1e-6
+int balloon_mode_resolved(const balloon_mode *m);
+
 typedef enum {
   BALLOON_SPECTRUM_LEADING,   /* the modes nearest σ = 0: shift-invert Arnoldi */
   BALLOON_SPECTRUM_ALL        /* every eigenvalue of the discretisation: dgeev */
@@ -70,7 +74,7 @@ typedef struct {
   int count;                /* modes returned, by increasing |σ| */
   int unstable;             /* of those growing */
   int leading;              /* the index of the one that grows fastest, or −1 */
-  int unresolved;           /* of those with an error above 1e-6 (1 + |σ|): raise points */
+  int unresolved;           /* of those not resolved (balloon_mode_resolved): raise points */
   int stable;               /* none unstable, and every one resolved */
   double max_re;            /* the largest Re σ among them */
   int shape_points;         /* points per shape (the Lobatto points, N + 1) */

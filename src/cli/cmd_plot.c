@@ -316,6 +316,34 @@ static int is_length(const char *col)
   return strcmp(col, "x") == 0 || strcmp(col, "y") == 0 || strcmp(col, "z") == 0 || strcmp(col, "r") == 0;
 }
 
+/* PLplot's Hershey markers: open circle (points), asterisk (fold),
+ * filled square (branch point), open triangle (stability change) */
+static const char SYM_POINT[] = "#(840)", SYM_FOLD[] = "#(728)", SYM_BRANCH[] = "#(841)", SYM_CHANGE[] = "#(842)";
+
+/* The legend's entries: one per curve (at most 16) and the styles' and
+ * markers' (at most 5), each in its colour for line and marker. */
+enum { MAX_LEGEND = 16 + 5 };
+typedef struct {
+  PLINT opts[MAX_LEGEND], colors[MAX_LEGEND], lstyles[MAX_LEGEND], symnum[MAX_LEGEND];
+  PLFLT widths[MAX_LEGEND], symscales[MAX_LEGEND];
+  const char *texts[MAX_LEGEND], *symbols[MAX_LEGEND];
+  int n;
+} legend;
+
+static void legend_add(legend *lg, PLINT opt, PLINT color, PLINT lstyle, PLFLT width, const char *symbol,
+                       const char *text)
+{
+  const int k = lg->n++;
+  lg->opts[k] = opt;
+  lg->colors[k] = color;
+  lg->lstyles[k] = lstyle;
+  lg->widths[k] = width;
+  lg->symscales[k] = 1.0;
+  lg->symnum[k] = 1;
+  lg->symbols[k] = symbol;
+  lg->texts[k] = text;
+}
+
 static void draw(const char *device, const char *file, series *ss, int ns, const char *xs,
                  const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
 {
@@ -344,23 +372,12 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
 
   /* the legend's entries, and an estimate of its size (viewport fractions,
    * measured on this geometry: pllegend reports the true size after) */
-  PLINT colors[20], lstyles[20], sym_colors[20], opts[20];
-  PLFLT widths[20], symscales[20];
-  PLINT symnum[20];
-  const char *texts[20], *symbols[20];
-  int nl = 0;
+  legend lg = {.n = 0};
   size_t longest = 0;
   int any_bp = 0, any_fold = 0, any_unstable = 0, any_unresolved = 0, any_change = 0;
   for (int k = 0; k < ns; k++) {
-    opts[nl] = markers ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
-    colors[nl] = 2 + k % 7;
-    lstyles[nl] = 1;
-    widths[nl] = 2.0;
-    sym_colors[nl] = 2 + k % 7;
-    symscales[nl] = 1.0;
-    symnum[nl] = 1;
-    symbols[nl] = markers ? "#(840)" : "";
-    texts[nl++] = ss[k].label;
+    legend_add(&lg, markers ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE, 2 + k % 7, 1, 2.0, markers ? SYM_POINT : "",
+               ss[k].label);
     size_t len = 0;   /* printed characters: PLplot escapes (#g, #d, #u, #(nnn)) take none or one */
     for (const char *c = ss[k].label; *c; c++) {
       if (c[0] == '#' && c[1] == '(') { c = strchr(c, ')') ? strchr(c, ')') : c + strlen(c) - 1; len++; }
@@ -376,31 +393,13 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
       any_unresolved |= ss[k].stable[i] == 2;
     }
   }
-  if (any_unstable) {   /* the line styles' own entries */
-    opts[nl] = PL_LEGEND_LINE;
-    colors[nl] = 1; lstyles[nl] = 2; widths[nl] = 2.0; sym_colors[nl] = 1;
-    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = ""; texts[nl++] = "unstable";
-  }
-  if (any_unresolved) {
-    opts[nl] = PL_LEGEND_LINE;
-    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 0.6; sym_colors[nl] = 1;
-    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = ""; texts[nl++] = "stability unresolved";
-  }
-  if (any_fold) {
-    opts[nl] = PL_LEGEND_SYMBOL;
-    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
-    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(728)"; texts[nl++] = "fold";
-  }
-  if (any_bp) {
-    opts[nl] = PL_LEGEND_SYMBOL;
-    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
-    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(841)"; texts[nl++] = "branch point";
-  }
-  if (any_change) {
-    opts[nl] = PL_LEGEND_SYMBOL;
-    colors[nl] = 1; lstyles[nl] = 1; widths[nl] = 1.0; sym_colors[nl] = 1;
-    symscales[nl] = 1.0; symnum[nl] = 1; symbols[nl] = "#(842)"; texts[nl++] = "stability change";
-  }
+  /* the line styles' and the markers' own entries, in black */
+  if (any_unstable) legend_add(&lg, PL_LEGEND_LINE, 1, 2, 2.0, "", "unstable");
+  if (any_unresolved) legend_add(&lg, PL_LEGEND_LINE, 1, 1, 0.6, "", "stability unresolved");
+  if (any_fold) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_FOLD, "fold");
+  if (any_bp) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_BRANCH, "branch point");
+  if (any_change) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_CHANGE, "stability change");
+  const int nl = lg.n;
   /* measured on the standard viewport of 900x650: 0.19 + 0.011 per
    * character wide, 0.071 per entry high; 10 % to spare */
   const double est_w = 1.1 * (0.19 + 0.0112 * (double)longest), est_h = 1.1 * (0.01 + 0.071 * nl);
@@ -454,7 +453,7 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
      * runs of one stability: solid where stable (or unknown), dashed where
      * a mode grows, thin where unresolved; a run reaches the first point
      * of the next */
-    if (markers) plstring((PLINT)ss[k].n, ss[k].x, ss[k].y, "#(840)");   /* open circles */
+    if (markers) plstring((PLINT)ss[k].n, ss[k].x, ss[k].y, SYM_POINT);
     size_t start = 0;
     for (size_t i = 1; i <= ss[k].n && !markers; i++) {
       const int new_branch = i == ss[k].n || ss[k].branch[i] != ss[k].branch[start];
@@ -468,9 +467,9 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
     }
     pllsty(1);
     plwidth(1.0);
-    if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, "#(728)");   /* filled circle */
-    if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, "#(841)");   /* filled square */
-    if (ss[k].nc) plstring((PLINT)ss[k].nc, ss[k].cx, ss[k].cy, "#(842)");   /* open triangle */
+    if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, SYM_FOLD);
+    if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, SYM_BRANCH);
+    if (ss[k].nc) plstring((PLINT)ss[k].nc, ss[k].cx, ss[k].cy, SYM_CHANGE);
   }
   leg->lw = leg->lh = 0.0;
   leg->covered = 0;
@@ -484,8 +483,9 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
                 | (leg->place == LEG_BOTTOM_LEFT || leg->place == LEG_BOTTOM_RIGHT ? PL_POSITION_BOTTOM : PL_POSITION_TOP)
                 | PL_POSITION_INSIDE;
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, two ? 0.05 : 0.1, 0, 1, 1,
-             two ? (nl + 1) / 2 : 0, two ? 2 : 0, nl, opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 1.0, colors, texts,
-             colors, NULL, NULL, NULL, colors, lstyles, widths, sym_colors, symscales, symnum, symbols);
+             two ? (nl + 1) / 2 : 0, two ? 2 : 0, nl, lg.opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 1.0, lg.colors,
+             lg.texts, lg.colors, NULL, NULL, NULL, lg.colors, lg.lstyles, lg.widths, lg.colors, lg.symscales,
+             lg.symnum, lg.symbols);
     leg->lw = lw;
     leg->lh = lh;
     if (leg->place != LEG_OUTSIDE) {

@@ -155,6 +155,18 @@ static int parse(int argc, char **argv, request *rq)
   return 0;
 }
 
+/* a mode in the JSON: σ, its error, kind and nodes */
+static json_t *mode_json(const balloon_mode *m)
+{
+  json_t *e = json_object();
+  json_object_set_new(e, "re", json_real(m->re));
+  json_object_set_new(e, "im", json_real(m->im));
+  json_object_set_new(e, "error", json_real(m->error));
+  json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(m->kind)));
+  json_object_set_new(e, "nodes", json_integer(m->nodes));
+  return e;
+}
+
 /* --modes: every mode's shape, one row per mode and point */
 static int write_modes(const char *path, const balloon_mode *md, const balloon_spectrum_info *in)
 {
@@ -297,12 +309,7 @@ int cmd_stability(int argc, char **argv)
   double shot_re = 0.0, shot_im = 0.0;
   int shot_st = BALLOON_OK;
   for (int k = 0; k < in.count; k++) {
-    json_t *e = json_object();
-    json_object_set_new(e, "re", json_real(md[k].re));
-    json_object_set_new(e, "im", json_real(md[k].im));
-    json_object_set_new(e, "error", json_real(md[k].error));
-    json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(md[k].kind)));
-    json_object_set_new(e, "nodes", json_integer(md[k].nodes));
+    json_t *e = mode_json(&md[k]);
     const int growing = md[k].growing;
     if (growing || k < 2) {
       const int conjugate = shot_mode && md[k].im != 0.0 && md[k].re == shot_mode->re && md[k].im == -shot_mode->im;
@@ -346,17 +353,11 @@ int cmd_stability(int argc, char **argv)
     int grow = 0, unres = 0;
     for (int k = in.count; ws == BALLOON_OK && k < wi.count; k++) {
       if (!(wm[k].re > -rq.window)) continue;
-      if (!(wm[k].error <= 1e-6 * (1.0 + hypot(wm[k].re, wm[k].im)))) {
+      if (!balloon_mode_resolved(&wm[k])) {
         unres++;
         continue;
       }
-      json_t *e = json_object();
-      json_object_set_new(e, "re", json_real(wm[k].re));
-      json_object_set_new(e, "im", json_real(wm[k].im));
-      json_object_set_new(e, "error", json_real(wm[k].error));
-      json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(wm[k].kind)));
-      json_object_set_new(e, "nodes", json_integer(wm[k].nodes));
-      json_array_append_new(win, e);
+      json_array_append_new(win, mode_json(&wm[k]));
       grow += wm[k].growing;
     }
     if (ws != BALLOON_OK) cli_error(CMD, "note: --window: no whole spectrum: %s", balloon_strerror(ws));
