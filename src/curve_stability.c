@@ -38,6 +38,8 @@ struct balloon_stability_watch {
   double omega;
   double last_re, last_im;  /* ψ's eigenvalue at its last evaluation */
   int have_last;            /* (in this change's location) */
+  enum { PSI_COLLOCATION, PSI_TRACK, PSI_REFINE } psi_mode;   /* with drag (psi_drag) */
+  int points;               /* with drag: ψ's collocation resolution */
   int failed;               /* a spectrum inside the locator failed */
   long noise;               /* count changes taken for noise */
 };
@@ -101,52 +103,80 @@ static int leading(const balloon_mode *md, const balloon_spectrum_info *in)
   return best;
 }
 
-/* ψ at a point of the curve (see curve_stability.h).  With drag the
- * crossing eigenvalue is refined by the second method (shooting on
- * det M(σ), to 1e-10 whatever the collocation's resolution) from the
- * collocation's nearest one at a single resolution; without drag the
- * collocation converges fast, and the two colliding eigenvalues are its */
-static double psi(const cont_point *pt, void *ctx)
+/* With drag, ψ = Re σ of the crossing eigenvalue, taken in one of three
+ * ways (the watch's psi_mode):
+ *   PSI_COLLOCATION  the collocation's eigenvalue nearest the crossing i ω,
+ *                    at a single resolution (the rows');
+ *   PSI_TRACK        refined by shooting on det M(σ) (to 1e-10, whatever the
+ *                    collocation's resolution) from ψ's last eigenvalue,
+ *                    no collocation: for points close together;
+ *   PSI_REFINE       the collocation's, refined by shooting (from ψ's last
+ *                    eigenvalue when the collocation's is near it). */
+static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
 {
-  balloon_stability_watch *w = ctx;
   balloon_mode *md = w->scratch;
   balloon_spectrum_info in;
   balloon_shot shot;
   balloon_solver *s = balloon_curve_solver(w->curve);
-  const int drag = balloon_curve_model(w->curve)->dn != 0.0;
-  balloon_stability_opts o = w->o;
-  if (drag) {
+  double re = w->last_re, im = w->last_im;
+  if (w->psi_mode == PSI_TRACK) {
+    if (!w->have_last) return NAN;
+    balloon_curve_unpack(w->curve, pt->u, &shot);
+  } else {
+    balloon_stability_opts o = w->o;
     o.resolutions = 1;
     o.tol = 0.0;
-  }
-  if (spectrum_at(w, pt->u, &o, md, &in, &shot) != BALLOON_OK) {
-    w->failed = 1;
-    return NAN;
-  }
-  const double complex target = I * w->omega;
-  if (drag) {   /* the eigenvalue nearest the crossing (upper half plane): its Re σ */
+    o.points = w->points;
+    if (spectrum_at(w, pt->u, &o, md, &in, &shot) != BALLOON_OK) {
+      w->failed = 1;
+      return NAN;
+    }
+    /* the eigenvalue nearest the crossing (upper half plane) */
+    const double complex target = I * w->omega;
     int best = -1;
     for (int k = 0; k < in.count; k++)
       if (md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&md[k]) - target) < cabs(sigma_of(&md[best]) - target)))
         best = k;
     if (best < 0) return NAN;
-    /* the start: ψ's last refined eigenvalue when the collocation's is near it
-     * (Brent's points lie close together), else the collocation's */
-    double re = md[best].re, im = md[best].im;
-    if (w->have_last && cabs(w->last_re + I * w->last_im - sigma_of(&md[best])) < 0.02 * (1.0 + w->omega)) {
-      re = w->last_re;
-      im = w->last_im;
-    }
-    if (balloon_spectrum_shoot(s, &shot, &re, &im, NULL) == BALLOON_OK &&
-        cabs(re + I * im - sigma_of(&md[best])) < 0.1 * (1.0 + w->omega)) {
-      md[best].re = re;   /* (the refined value, for the change's report) */
-      md[best].im = im;
+    const double complex z = sigma_of(&md[best]);
+    if (w->psi_mode == PSI_COLLOCATION || !w->have_last ||
+        !(cabs(w->last_re + I * w->last_im - z) < 0.02 * (1.0 + w->omega))) {
+      re = md[best].re;
+      im = md[best].im;
     }
     w->last_re = md[best].re;
     w->last_im = fabs(md[best].im);
     w->have_last = 1;
-    return md[best].re;
+    if (w->psi_mode == PSI_COLLOCATION) return md[best].re;
   }
+  /* the refined value, kept when it is the one started from */
+  const double complex start = w->last_re + I * w->last_im;
+  if (balloon_spectrum_shoot(s, &shot, &re, &im, NULL) == BALLOON_OK &&
+      cabs(re + I * im - start) < 0.1 * (1.0 + w->omega)) {
+    w->last_re = re;
+    w->last_im = fabs(im);
+  } else if (w->psi_mode == PSI_TRACK) {
+    w->failed = 1;
+    return NAN;
+  }
+  return w->last_re;
+}
+
+/* ψ at a point of the curve (see curve_stability.h): with drag psi_drag;
+ * without drag the collocation converges fast, and the two colliding
+ * eigenvalues are its */
+static double psi(const cont_point *pt, void *ctx)
+{
+  balloon_stability_watch *w = ctx;
+  if (balloon_curve_model(w->curve)->dn != 0.0) return psi_drag(w, pt);
+  balloon_mode *md = w->scratch;
+  balloon_spectrum_info in;
+  balloon_shot shot;
+  if (spectrum_at(w, pt->u, &w->o, md, &in, &shot) != BALLOON_OK) {
+    w->failed = 1;
+    return NAN;
+  }
+  const double complex target = I * w->omega;
   /* drag-free: the two nearest the collision (in the upper half plane
    * for a Krein collision) */
   int a = -1, b = -1;
@@ -226,6 +256,105 @@ static int others_growing(const spectrum *sp, double complex z)
   return n;
 }
 
+/* The chord a → b of a change's bracket: points on the curve by the chord
+ * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
+ * hyperplane through a + τ (b − a) normal to the chord, weighted). */
+typedef struct {
+  cont_tracer *tr;
+  const cont_point *a;
+  int n;
+  double *d, *normal, *u;   /* b − a, the normal, scratch */
+  double dd;                /* d · normal */
+} chord;
+
+static int chord_init(chord *c, cont_tracer *tr, const cont_point *a, const cont_point *b)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  *c = (chord){tr, a, p->n, calloc(3 * (size_t)p->n, sizeof(double)), NULL, NULL, 0.0};
+  if (!c->d) return BALLOON_ENOMEM;
+  c->normal = c->d + c->n;
+  c->u = c->normal + c->n;
+  for (int j = 0; j < c->n; j++) {
+    c->d[j] = b->u[j] - a->u[j];
+    c->normal[j] = c->d[j] / (p->scale ? p->scale[j] : 1.0);
+    c->dd += c->d[j] * c->normal[j];
+  }
+  return BALLOON_OK;
+}
+
+static double chord_tau(const chord *c, const cont_point *pt)
+{
+  double t = 0.0;
+  for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
+  return t / c->dd;
+}
+
+static int chord_point(chord *c, double tau, cont_point *out)
+{
+  for (int j = 0; j < c->n; j++) c->u[j] = c->a->u[j] + tau * c->d[j];
+  return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out) == CONT_OK ? BALLOON_OK : BALLOON_ENOCONV;
+}
+
+/* With drag, in two stages: Brent on ψ from the collocation alone (at the
+ * rows' resolution, its eigenvalue within about 1e-6 of the true one),
+ * then the secant method on ψ with its eigenvalue refined by shooting,
+ * from that zero (a step or two: the two ψ differ by a smooth function of
+ * the size of the collocation's error).  1 when located (ch->loc.at the
+ * zero, lo and hi the secant's last two points, re and im the refined
+ * eigenvalue there); 0 to fall back to Brent on the refined ψ throughout. */
+static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const cont_point *b,
+                       double sigma_tol, balloon_stability_change *ch)
+{
+  w->psi_mode = PSI_COLLOCATION;
+  w->failed = 0;
+  w->have_last = 0;
+  const double pa = psi(a, w), pb = psi(b, w);
+  if (w->failed || !(pa * pb < 0.0)) return 0;
+  if (cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) != CONT_OK || w->failed) return 0;
+  const double omega = w->omega;
+  const cont_problem *p = cont_tracer_problem(tr);
+  chord c;
+  cont_point P0 = {0}, P1 = {0};
+  int ok = 0, evaluations = 0;
+  if (chord_init(&c, tr, a, b) != BALLOON_OK || cont_point_init(&P0, p) || cont_point_init(&P1, p)) goto done;
+  /* the secant on the refined ψ, its first step with the rows' slope */
+  w->psi_mode = PSI_TRACK;   /* from the collocation's eigenvalue at the zero */
+  cont_point_copy(&P0, &ch->loc.at);
+  w->omega = w->last_im;   /* the crossing eigenvalue's frequency there */
+  double t0 = chord_tau(&c, &P0), f0 = psi(&P0, w);
+  double t1 = t0 - f0 / (pb - pa);
+  for (int it = 0; it < 8 && isfinite(f0) && !w->failed; it++) {
+    if (!(t1 >= 0.0 && t1 <= 1.0) || chord_point(&c, t1, &P1) != BALLOON_OK) break;
+    evaluations++;
+    const double f1 = psi(&P1, w);
+    if (!isfinite(f1) || w->failed) break;
+    if (fabs(t1 - t0) <= sigma_tol || f1 == 0.0) {
+      ok = 1;
+      break;
+    }
+    if (f1 == f0) break;
+    const double t2 = t1 - f1 * (t1 - t0) / (f1 - f0);
+    t0 = t1;
+    f0 = f1;
+    cont_point_swap(&P0, &P1);
+    t1 = t2;
+  }
+  if (ok) {
+    ch->re = w->last_re;
+    ch->im = w->last_im;
+    cont_point_copy(&ch->loc.at, &P1);
+    cont_point_copy(&ch->loc.lo, &P0);
+    cont_point_copy(&ch->loc.hi, &P1);
+    ch->loc.evaluations += evaluations;
+  }
+done:
+  w->omega = omega;
+  free(c.d);
+  cont_point_free(&P0);
+  cont_point_free(&P1);
+  return ok;
+}
+
 enum { MAX_DEPTH = 3 };
 
 /* The changes between a and b (spectra A and B, counts different) into
@@ -239,11 +368,15 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   if (*n >= max) return BALLOON_OK;
   balloon_stability_change *ch = &changes[*n];
   classify_change(w, A, B, ch);
+  const int drag = balloon_curve_model(w->curve)->dn != 0.0;
+  w->points = A->in.points > B->in.points ? A->in.points : B->in.points;
+  ch->located = drag && locate_drag(w, tr, a, b, sigma_tol, ch);
+  w->psi_mode = PSI_REFINE;
   w->failed = 0;
   w->have_last = 0;
-  const double pa = psi(a, w), pb = psi(b, w);
-  ch->located = 0;
-  if (!w->failed && pa * pb < 0.0 && cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) == CONT_OK && !w->failed) {
+  const double pa = ch->located ? 0.0 : psi(a, w), pb = ch->located ? 0.0 : psi(b, w);
+  if (!ch->located && !w->failed && pa * pb < 0.0 && cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) == CONT_OK &&
+      !w->failed) {
     ch->located = 1;
     /* the eigenvalue at the change: ψ's at the zero */
     if (!isnan(psi(&ch->loc.at, w))) {

@@ -130,11 +130,14 @@ int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *
   for (int it = 0; it < 40; it++) {
     if (!isfinite(creal(f0)) || !isfinite(creal(f1)) || f1 == f0) break;
     const double complex x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    const double before = last;
     last = cabs(x2 - x1);
     x0 = x1;
     f0 = f1;
     x1 = x2;
-    if (last <= 1e-13 * (1.0 + cabs(x1))) {
+    /* converged; or at the characteristic function's noise (the steps no
+     * longer fall, below 1e-10), as at σ ≈ 0 where 1e-13 is absolute */
+    if (last <= 1e-13 * (1.0 + cabs(x1)) || (last <= 1e-10 * (1.0 + cabs(x1)) && last >= 0.5 * before)) {
       rc = BALLOON_OK;
       break;
     }

@@ -171,7 +171,7 @@ assert any(w['stable'] == '1' for w in rows), 'a stable stretch between the two'
 assert json.load(open('$tmp/stab/run.json'))['stability']['rows_failed'] == 0"
 "$balloon" trace --b 0.75 --dn 1 --Lambda 2 --param pe --from 1.40 --to 1.33 --start-pe 1.40 --delta0-guess 0.122 \
   --stability --out "$tmp/stab3" >"$tmp/out" 2>"$tmp/err"
-check "trace --stability: three modes stabilise between two rows (drag, b = 0.75, at a fold in delta0): a Hopf pair and a real one, both located, the real one on the fold" \
+check "trace --stability: three modes stabilise between two rows (drag, b = 0.75, at a fold in delta0): a Hopf pair and a real one, both located, the real one on the fold, both crossing eigenvalues refined onto the axis (|Re sigma| < 1e-10)" \
   python3 -c "
 import json
 sp = json.load(open('$tmp/stab3/special.json'))
@@ -179,7 +179,7 @@ ch = [p for p in sp if p['type'] == 'stability_change']
 fold = [p for p in sp if p['type'] == 'fold' and p['parameter'] == 'delta0']
 assert sorted(p['kind'] for p in ch) == ['hopf', 'real'] and all(p['located'] for p in ch) and len(fold) == 1, sp
 r = [p for p in ch if p['kind'] == 'real'][0]
-assert abs(r['delta0'] - fold[0]['delta0']) < 1e-8 and abs(r['growth_rate']) < 1e-8, r"
+assert abs(r['delta0'] - fold[0]['delta0']) < 1e-8 and all(abs(p['growth_rate']) < 1e-10 for p in ch), ch"
 "$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"

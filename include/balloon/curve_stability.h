@@ -5,6 +5,8 @@
  *   - a real eigenvalue through σ = 0 with drag: ψ = that eigenvalue;
  *   - a Hopf point (drag: a complex pair through the imaginary axis):
  *     ψ = the pair's Re σ;
+ *   (with drag ψ's zero is found first from the collocation alone, then
+ *   by the secant method with the eigenvalue refined by shooting);
  *   - without drag, where the system is gyroscopic and conservative, a
  *     collision of two eigenvalues on the imaginary axis that then leave
  *     it: at σ = 0 (a divergence: "real") or at σ = ±iω (a Krein
