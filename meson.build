@@ -44,7 +44,7 @@ cont_dep = declare_dependency(link_with: libcont, include_directories: cont_inc,
 inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/shoot_core.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
+  'src/shoot_core.c', 'src/shoot_quadrature.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
   'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c')
 
 libballoon = library('balloon', balloon_src,

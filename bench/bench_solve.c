@@ -3,7 +3,8 @@
  * Run with `meson test -C build --benchmark` (or build/bench/bench_solve).
  * Prints medians over repeated runs: a plain shot, a shot with the
  * sensitivities Newton needs, and a converged solve from a nearby guess
- * (the neighbour at ΔΔ0 = 0.01), planar and with drag, at rtol 1e-8. */
+ * (the neighbour at ΔΔ0 = 0.01), planar and with drag, at rtol 1e-8; the
+ * planar model also by the quadrature method. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,7 +32,8 @@ static double time_shot(balloon_shooter *sh, const balloon_shot *shot, unsigned 
 static void bench_model(const char *name, const balloon_model *m)
 {
   const double d0 = -0.45, d_guess = -0.44;
-  for (int method = 0; method < 2; method++) {
+  /* variational, cvodes, and without drag the quadrature */
+  for (int method = 0; method < (balloon_model_planar(m) ? 3 : 2); method++) {
     balloon_solver *s = balloon_solver_create(m, (balloon_sens_method)method);
     balloon_solution sol, guess;
     if (balloon_solve_l0(s, balloon_l0_of_delta0(m, d_guess), &guess) != 0

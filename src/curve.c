@@ -282,7 +282,7 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   c->problem.residual_scale = curve_residual_scale;
   /* second derivatives, for folds by Newton (variational sensitivities only) */
   c->problem.fuu = curve_has_fuu(q, balloon_solver_model(s))
-                   && balloon_solver_method(s) == BALLOON_SENS_VARIATIONAL ? curve_fuu : NULL;
+                   && balloon_solver_method(s) != BALLOON_SENS_CVODES ? curve_fuu : NULL;
   c->problem.params = c;
   return c;
 }

@@ -31,7 +31,7 @@
 
 const char *balloon_sens_method_name(balloon_sens_method m)
 {
-  return m == BALLOON_SENS_CVODES ? "cvodes" : "variational";
+  return m == BALLOON_SENS_CVODES ? "cvodes" : m == BALLOON_SENS_QUADRATURE ? "quadrature" : "variational";
 }
 
 balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_method method)
@@ -54,6 +54,7 @@ void balloon_shooter_free(balloon_shooter *sh)
 {
   if (!sh) return;
   for (int k = 0; k < NINST; k++) shoot_instance_free(&sh->inst[k]);
+  quadrature_free(sh->quad);
   SUNContext_Free(&sh->ctx);
   free(sh);
 }
@@ -82,6 +83,17 @@ int balloon_shooter_set_integrator(balloon_shooter *sh, balloon_integrator integ
   for (int k = 0; k < NINST; k++) shoot_instance_free(&sh->inst[k]);
   return BALLOON_OK;
 }
+
+int balloon_shooter_set_quadrature_nodes(balloon_shooter *sh, int nodes)
+{
+  if (nodes != 0 && (nodes < 2 || nodes > 128)) return BALLOON_EINVAL;
+  sh->quad_nodes = nodes;
+  quadrature_free(sh->quad);
+  sh->quad = NULL;
+  return BALLOON_OK;
+}
+
+int balloon_shooter_quadrature_nodes(const balloon_shooter *sh) { return sh->quad_nodes; }
 
 int balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
 {
@@ -282,7 +294,7 @@ static void second_order_setup(balloon_shooter *sh, const balloon_shot *shot, co
 static void choose_clock_and_roots(balloon_shooter *sh, const balloon_shot *shot, const run_opts *o)
 {
   sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS
-             && (sh->ns == 0 || sh->method == BALLOON_SENS_VARIATIONAL) && !o->seg_y0 && !o->second;
+             && (sh->ns == 0 || shoot_variational(sh)) && !o->seg_y0 && !o->second;
   sh->inv_pe = 1.0 / shot->pe;
   sh->l1_state = sh->clocked && o->n_grid > 0 && sh->ns == 0;
   if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
@@ -393,6 +405,11 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
     return BALLOON_EINVAL;
+  if (sh->method == BALLOON_SENS_QUADRATURE && !o->seg_y0 && !o->second) {
+    if (!sh->quad && !(sh->quad = quadrature_create(sh->quad_nodes))) return BALLOON_ENOMEM;
+    balloon_shot_result scratch;
+    return quadrature_run(sh, sh->quad, shot, mask, o, out ? out : &scratch);
+  }
   /* With drag the equations are equivariant under rotations about the
    * axis, which fixes the eyelet: the shot of azimuth β is the one of
    * azimuth 0 turned by β, so ∂y/∂β = e_z × y exactly, for r and T alike.
@@ -437,7 +454,7 @@ int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
 int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_shot_second *second,
                          balloon_shot_result *out)
 {
-  if (sh->method != BALLOON_SENS_VARIATIONAL) return BALLOON_EINVAL;
+  if (!shoot_variational(sh)) return BALLOON_EINVAL;
   if (second->q != BALLOON_PE
       && !(second->q == BALLOON_H || second->q == BALLOON_GAMMA || second->q == BALLOON_B
            || (second->q == BALLOON_DN && !balloon_model_planar(sh->model))

@@ -233,7 +233,7 @@ int shoot_instance_get(balloon_shooter *sh, instance **out)
   in->ns = sh->ns;
   in->clocked = sh->clocked;
   in->l1 = sh->l1_state;
-  const bool var = sh->method == BALLOON_SENS_VARIATIONAL;
+  const bool var = shoot_variational(sh);
   long len = in->clocked ? (long)(sh->n + 1) * (1 + sh->ns) + in->l1 : var ? (long)sh->n * (1 + sh->ns) : sh->n;
   in->y = cont_fastvec_new(len, sh->ctx);
   const bool bdf = sh->integrator == BALLOON_BDF;
@@ -296,7 +296,7 @@ int shoot_restart(balloon_shooter *sh, instance *in, double t, double s, const d
         y[(n + 1) * (k + 1) + n] = 0.0;
       }
     }
-  } else if (sh->method == BALLOON_SENS_VARIATIONAL) {
+  } else if (shoot_variational(sh)) {
     memcpy(y, y0, sizeof(double) * n);
     for (int k = 0; k < sh->ns; k++) memcpy(y + n * (k + 1), S0[k], sizeof(double) * n);
   } else {
@@ -366,7 +366,7 @@ void shoot_current(balloon_shooter *sh, instance *in, double *y, double S[][MAX_
   if (!S) return;
   if (in->clocked) {          /* S of the τ system; at the end see end_sensitivities */
     for (int k = 0; k < sh->ns; k++) memcpy(S[k], v + (n + 1) * (k + 1), sizeof(double) * n);
-  } else if (sh->method == BALLOON_SENS_VARIATIONAL) {
+  } else if (shoot_variational(sh)) {
     for (int k = 0; k < sh->ns; k++) memcpy(S[k], v + n * (k + 1), sizeof(double) * n);
   } else if (sh->ns > 0) {
     double s;

@@ -22,6 +22,8 @@ enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 
 
 typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS, ROOT_TARGET } root_kind;
 
+typedef struct balloon_quadrature balloon_quadrature;   /* shoot_quadrature.c */
+
 typedef struct {
   void *cv;
   int n, ns;               /* states and sensitivities it was built for */
@@ -75,7 +77,15 @@ struct balloon_shooter {
   int pidx[4];                            /* column → index in (p_e, α, β, q) */
 
   long shots, steps;
+
+  balloon_quadrature *quad;               /* the quadrature method's state, on first use */
+  int quad_nodes;
 };
+
+/* The variational equations integrate a shot's sensitivities unless the
+ * method is CVODES's module (the quadrature method's second-order shots
+ * and segments are variational). */
+static inline bool shoot_variational(const balloon_shooter *sh) { return sh->method != BALLOON_SENS_CVODES; }
 
 typedef struct {
   int n_grid;              /* sampled mode: grid points, else 0 */
@@ -92,6 +102,16 @@ typedef struct {
   const double *seg_dLambda;
   balloon_segment_result *seg;   /* a segment: its outputs */
 } run_opts;
+
+/* ---- the quadrature method (shoot_quadrature.c) ----------------------------- */
+
+balloon_quadrature *quadrature_create(int nodes);
+void quadrature_free(balloon_quadrature *q);
+/* A shot of a planar model by quadrature: ordinary (sensitivities in
+ * mask), to the ground, or sampled (o->n_grid, o->grid, o->kinks, o->fn,
+ * o->l1); BALLOON_EINVAL with drag. */
+int quadrature_run(balloon_shooter *sh, balloon_quadrature *q, const balloon_shot *shot, unsigned mask,
+                   const run_opts *o, balloon_shot_result *out);
 
 /* ---- the CVODES core (shoot_core.c) ---------------------------------------- */
 

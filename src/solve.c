@@ -71,6 +71,7 @@ balloon_solver *balloon_solver_clone(const balloon_solver *s)
   if (!c) return NULL;
   balloon_shooter_set_integrator(c->sh, balloon_shooter_integrator(s->sh));
   balloon_shooter_set_clock(c->sh, balloon_shooter_clock(s->sh));
+  balloon_shooter_set_quadrature_nodes(c->sh, balloon_shooter_quadrature_nodes(s->sh));
   balloon_solver_set_tolerances(c, s->rtol, s->atol, s->ftol);
   c->l0_max = s->l0_max;
   c->shooting = s->shooting;

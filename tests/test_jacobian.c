@@ -116,7 +116,8 @@ static void end_of(balloon_shooter *sh, const balloon_shot *shot, double r[3])
 {
   balloon_shot_result res;
   int st = balloon_shoot(sh, shot, 0, &res);
-  if (st != BALLOON_OK) fail_msg("shot failed: %s", balloon_strerror(st));
+  if (st != BALLOON_OK)
+    fail_msg("shot failed: %s (p_e %.17g, alpha %.17g, l0 %.17g)", balloon_strerror(st), shot->pe, shot->alpha, shot->l0);
   memcpy(r, res.r, sizeof res.r);
 }
 
@@ -138,6 +139,9 @@ static void perturb(balloon_model *m, balloon_shot *s, int q, double e)
 
 static void check_shot(const scene *sc, balloon_sens_method method)
 {
+  /* the quadrature's derivatives are those of its own map, to round-off:
+   * the central differences' O(e²) is all that is left */
+  const double tol = method == BALLOON_SENS_QUADRATURE ? 2e-7 : 2e-6;
   balloon_model m;
   balloon_shot shot;
   balloon_shooter *sh = scene_shooter(sc, method, &m, &shot);
@@ -155,6 +159,11 @@ static void check_shot(const scene *sc, balloon_sens_method method)
     /* ∂/∂b at b = 0 is one-sided (b cannot be negative): second order
      * forward difference from r(0), r(e), r(2e) */
     const int one_sided = q == BALLOON_B && m.b == 0.0;
+    /* the quadrature at b = e, 2e with Λ = λ_e: the softening's layer at the
+     * eyelet is O(b) wide in its phase, past its nodes at rtol 1e-12 (a
+     * failed shot, docs/model.md); its ∂/∂b at b = 0 is checked against the
+     * variational sensitivities in test_quadrature.c */
+    if (one_sided && method == BALLOON_SENS_QUADRATURE) continue;
     balloon_model mp = m, mm = m;
     balloon_shot sp = shot, sm = shot;
     perturb(&mp, &sp, q, e);
@@ -174,7 +183,7 @@ static void check_shot(const scene *sc, balloon_sens_method method)
       scale = fmax(scale, fabs(fd[i]));
     }
     for (int i = 0; i < 3; i++)
-      if (!(fabs(exact[i] - fd[i]) <= 2e-6 * (scale + 1e-3)))
+      if (!(fabs(exact[i] - fd[i]) <= tol * (scale + 1e-3)))
         fail_msg("%s (%s): d r_%d / d q%d: exact %.12g, central difference %.12g", sc->name,
                  balloon_sens_method_name(method), i, q, exact[i], fd[i]);
   }
@@ -191,6 +200,18 @@ static void shot_sensitivities_cvodes(void **state)
 {
   (void)state;
   for (int c = 0; c < NSCENES; c++) check_shot(&scenes[c], BALLOON_SENS_CVODES);
+}
+
+/* the quadrature method, drag-free scenes only (each planar scene, and the
+ * virgin one also by b from b = 0) */
+static void shot_sensitivities_quadrature(void **state)
+{
+  (void)state;
+  for (int c = 0; c < NSCENES; c++) {
+    balloon_model m;
+    model_of(&scenes[c], &m);
+    if (balloon_model_planar(&m)) check_shot(&scenes[c], BALLOON_SENS_QUADRATURE);
+  }
 }
 
 /* the two methods integrate the same equations: they agree to tolerance */
@@ -226,6 +247,7 @@ int main(void)
     cmocka_unit_test(rhs_second),
     cmocka_unit_test(shot_sensitivities_variational),
     cmocka_unit_test(shot_sensitivities_cvodes),
+    cmocka_unit_test(shot_sensitivities_quadrature),
     cmocka_unit_test(methods_agree),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

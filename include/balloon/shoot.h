@@ -43,10 +43,17 @@ typedef enum {
 
 #define BALLOON_SENS_BIT(q) (1u << (q))
 
-/* How sensitivities are integrated (docs/model.md compares them). */
+/* How a shot and its sensitivities are computed (docs/model.md compares
+ * them). */
 typedef enum {
   BALLOON_SENS_VARIATIONAL, /* variational equations appended to the state */
-  BALLOON_SENS_CVODES       /* CVODES's forward-sensitivity module */
+  BALLOON_SENS_CVODES,      /* CVODES's forward-sensitivity module */
+  BALLOON_SENS_QUADRATURE   /* drag-free (planar) models only: no ODE, two
+                               quadratures of the first integral in the phase
+                               along the loop, the derivatives carried through
+                               them exactly (src/shoot_quadrature.c); second-order
+                               shots and segments integrate the variational
+                               equations; a model with drag gives BALLOON_EINVAL */
 } balloon_sens_method;
 
 /* The integration formula: Adams (fixed-point iteration; the default, the
@@ -103,6 +110,12 @@ typedef enum { BALLOON_CLOCK_ARCLENGTH, BALLOON_CLOCK_TENSION } balloon_clock;
 int balloon_shooter_set_clock(balloon_shooter *sh, balloon_clock clock);
 balloon_clock balloon_shooter_clock(const balloon_shooter *sh);
 const char *balloon_clock_name(balloon_clock clock);   /* "tension" or "s" */
+
+/* The quadrature method's Chebyshev intervals per piece of the quarter
+ * loop: 2..128, or 0 (the default) to double them from 8 until the
+ * interpolants' coefficients fall below rtol/10 (at least 2e-15). */
+int balloon_shooter_set_quadrature_nodes(balloon_shooter *sh, int nodes);
+int balloon_shooter_quadrature_nodes(const balloon_shooter *sh);
 
 /* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10): 0 < rtol < 1, atol > 0. */
 int balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);

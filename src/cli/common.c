@@ -20,7 +20,12 @@ const char cli_common_usage[] =
   "                    Newton and fold location set to match (--rtol/--atol override)\n"
   "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
   "  --atol X          integrator absolute tolerance [rtol/100]\n"
-  "  --method M        sensitivities: variational | cvodes [variational]\n"
+  "  --method M        variational | cvodes (shooting: CVODES with sensitivities) |\n"
+  "                    quadrature (drag-free only: the first integral's two\n"
+  "                    quadratures, no ODE) [variational]\n"
+  "  --quadrature-nodes N  with --method quadrature: N Chebyshev intervals per piece\n"
+  "                    of the quarter loop (2..128) [doubled from 8 until the\n"
+  "                    interpolants' tails are below rtol/10]\n"
   "  --integrator I    adams | bdf [adams]\n"
   "  --clock C         what Adams steps in: tension (dτ = (p_e/p) ds, even steps\n"
   "                    through the widest point) | s [tension]\n";
@@ -74,6 +79,12 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
     }
     return 1;
   }
+  if (strcmp(name, "quadrature-nodes") == 0) {
+    long n;
+    if (!cli_int(cmd, "--quadrature-nodes", value, 2, 128, &n)) return -1;
+    c->quadrature_nodes = (int)n;
+    return 1;
+  }
   if (strcmp(name, "clock") == 0) {
     if (strcmp(value, "tension") == 0) c->clock = BALLOON_CLOCK_TENSION;
     else if (strcmp(value, "s") == 0) c->clock = BALLOON_CLOCK_ARCLENGTH;
@@ -86,8 +97,9 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
   if (strcmp(name, "method") == 0) {
     if (strcmp(value, "variational") == 0) c->method = BALLOON_SENS_VARIATIONAL;
     else if (strcmp(value, "cvodes") == 0) c->method = BALLOON_SENS_CVODES;
+    else if (strcmp(value, "quadrature") == 0) c->method = BALLOON_SENS_QUADRATURE;
     else {
-      cli_bad_choice(cmd, "--method", value, (const char *const[]){"variational", "cvodes", NULL});
+      cli_bad_choice(cmd, "--method", value, (const char *const[]){"variational", "cvodes", "quadrature", NULL});
       return -1;
     }
     return 1;
@@ -105,6 +117,11 @@ int cli_common_finish(const char *cmd, cli_common *c)
   /* a preset sets what was not given explicitly; Newton's tolerance
    * (rtol times the string's length) and the fold locator's (its error
    * estimate includes 50 rtol, report_location_error) follow rtol */
+  if (c->method == BALLOON_SENS_QUADRATURE && !balloon_model_planar(&c->model)) {
+    cli_error(cmd, "--method quadrature: drag-free models only (d_n = 0, --model planar or auto), got d_n = %g%s; "
+              "with drag shoot (--method variational)", c->model.dn, c->model.kind == BALLOON_KIND_DRAG ? ", --model drag" : "");
+    return -1;
+  }
   if (c->preset_rtol > 0.0 && !c->has_rtol) c->rtol = c->preset_rtol;
   if (!c->has_atol) c->atol = 1e-2 * c->rtol;
   return 0;
@@ -138,6 +155,7 @@ balloon_solver *cli_common_solver(const char *cmd, const cli_common *c)
   }
   balloon_shooter_set_integrator(balloon_solver_shooter(s), c->integrator);
   balloon_shooter_set_clock(balloon_solver_shooter(s), c->clock);
+  balloon_shooter_set_quadrature_nodes(balloon_solver_shooter(s), c->quadrature_nodes);
   balloon_solver_set_tolerances(s, c->rtol, c->atol, 0.0);
   return s;
 }

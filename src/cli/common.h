@@ -18,6 +18,7 @@ typedef struct {
   balloon_sens_method method;
   balloon_integrator integrator;
   balloon_clock clock;
+  int quadrature_nodes;    /* --quadrature-nodes (0: adaptive) */
 } cli_common;
 
 /* getopt_long entries for the shared options, all with val = CLI_COMMON */
@@ -35,7 +36,8 @@ enum { CLI_COMMON = 200 };
   {"method", required_argument, NULL, CLI_COMMON},                               \
   {"accuracy", required_argument, NULL, CLI_COMMON},                             \
   {"integrator", required_argument, NULL, CLI_COMMON},                           \
-  {"clock", required_argument, NULL, CLI_COMMON}
+  {"clock", required_argument, NULL, CLI_COMMON},                                \
+  {"quadrature-nodes", required_argument, NULL, CLI_COMMON}
 
 /* usage text for them */
 extern const char cli_common_usage[];

@@ -43,7 +43,8 @@ typedef struct {
 } loader;
 
 static const char *const model_keys[] = {"gamma", "h", "dn", "b", "Lambda", "model", "eyelet-radius", NULL};
-static const char *const accuracy_keys[] = {"rtol", "atol", "method", "accuracy", "integrator", "clock", NULL};
+static const char *const accuracy_keys[] = {"rtol", "atol", "method", "accuracy", "integrator", "clock", "quadrature-nodes",
+                                            NULL};
 static const char *const trace_keys[] = {"param", "from", "to", "delta0", "l0", "pe", "delta0-guess",
                                          "start-pe", "switch", "max-points", "h0", "h-min", "h-max", NULL};
 static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-delta0", "start-pe",
