@@ -5,7 +5,10 @@ For a planar and a drag balloon at fixed Δ0, the folds of a planar and a drag
 curve, and those whole curves (rows re-converged at max accuracy), the error against a run at --accuracy max (and
 the first integral's drift) against the time, for each preset, both
 sensitivity methods, Adams against BDF, single against multiple shooting
-(also on a 30-loop string), the tension clock against s, and the planar against the 6-state model. Prints a markdown table; with --csv DIR also writes
+(also on a 30-loop string), the tension clock against s, the planar against the
+6-state model, and without drag the quadrature of the first integral against
+shooting. Drag-free errors are against the quadrature at --accuracy max (exact to
+round-off), the others against the same method at max. Prints a markdown table; with --csv DIR also writes
 DIR/wp-*/branch.csv for `balloon plot`. Run on demand (minutes):
 
     python3 bench/work_precision.py build/balloon [--csv DIR]
@@ -20,7 +23,7 @@ tmp = tempfile.mkdtemp()
 
 def solve(args, preset, method="variational", repeat=5):
     """method: variational | cvodes, with +bdf (the integrator), +multiple (multiple shooting)
-    or +s (stepping in s, not the tension clock)"""
+    or +s (stepping in s, not the tension clock); or quadrature"""
     times, out = [], None
     integ = "bdf" if method.endswith("+bdf") else "adams"
     shooting = "multiple" if method.endswith("+multiple") else "single"
@@ -34,9 +37,9 @@ def solve(args, preset, method="variational", repeat=5):
     return out, statistics.median(times)
 
 
-def trace(args, preset, clock="tension"):
+def trace(args, preset, clock="tension", method="variational"):
     d = os.path.join(tmp, "t")
-    subprocess.run([balloon, "trace", *args, "--accuracy", preset, "--clock", clock, "--out", d],
+    subprocess.run([balloon, "trace", *args, "--accuracy", preset, "--clock", clock, "--method", method, "--out", d],
                    capture_output=True, check=True)
     run = json.load(open(os.path.join(d, "run.json")))
     folds = [s for s in json.load(open(os.path.join(d, "special.json"))) if s["type"] == "fold"]
@@ -53,14 +56,17 @@ full = planar + ["--model", "drag"]   # the same drag-free balloon in the 6-stat
 # a long string: the 30-loop balloon of p_e = 5 with h = 50 (l0 ≈ 183); the unknown is l0
 long = ["--pe", "5", "--h", "50", "--delta0-guess", "0.727"]
 all_methods = ["variational", "variational+s", "cvodes", "variational+bdf", "variational+multiple"]
-for name, args, methods, key in [("planar solve, Δ0 = −0.5", planar, all_methods, "pe"),
+for name, args, methods, key in [("planar solve, Δ0 = −0.5", planar, all_methods + ["quadrature"], "pe"),
                                  ("same, 6-state model", full, all_methods[:4], "pe"),
                                  ("drag solve, Δ0 = −0.5", drag, all_methods, "pe"),
                                  ("planar 30-loop string, p_e = 5, h = 50", long,
-                                  ["variational", "variational+s", "variational+multiple"], "l0")]:
+                                  ["variational", "variational+s", "variational+multiple", "quadrature"], "l0")]:
+    drag_free = "--dn" not in args
+    planar_args = [a for i, a in enumerate(args) if a != "--model" and (i == 0 or args[i - 1] != "--model")]
+    qref = solve(planar_args, "max", "quadrature", 1)[0] if drag_free else None   # the 6-state model's too
     for method in methods:
         repeat = 1 if args is long else 5
-        ref, _ = solve(args, "max", method, repeat)
+        ref = qref if drag_free else solve(args, "max", method, repeat)[0]
         for p in presets[:-1]:
             out, t = solve(args, p, method, repeat)
             err = abs(out[key] - ref[key]) / ref[key]
@@ -72,12 +78,17 @@ for name, args, methods, key in [("planar solve, Δ0 = −0.5", planar, all_meth
 curves = [("planar single-loop fold", ["--param", "l0", "--from", "5.9", "--to", "10.3"]),
           ("drag curve, 11 folds", ["--param", "delta0", "--from", "-0.8", "--to", "0.45", "--dn", "1",
                                     "--Lambda", "2", "--b", "0.527"])]
-for name, args, clock in [(n, a, c) for n, a in curves for c in ("tension", "s")]:
-    ref, _, _ = trace(args, "max")
+for name, args, clock, method in [(n, a, c, m) for n, a in curves for c, m in
+                                  (("tension", "variational"), ("s", "variational"), ("tension", "quadrature"))
+                                  if m == "variational" or "--dn" not in a]:
+    drag_free = "--dn" not in args
+    ref, _, _ = trace(args, "max", "tension", "quadrature" if drag_free else "variational")
     if clock == "s":
         name += ", in s"
+    if method == "quadrature":
+        name += ", quadrature"
     for p in presets[:-1]:
-        folds, t, rows = trace(args, p, clock)
+        folds, t, rows = trace(args, p, clock, method)
         if len(folds) != len(ref):
             print(f"| {name} | {p} | {t:.3f} | {len(folds)} folds, not {len(ref)} | | |")
             continue

@@ -214,12 +214,13 @@ int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *ou
   return BALLOON_OK;
 }
 
-/* Positions carry an integration error of about rtol times the deformed
- * length λ_e l0 of the string, which reaches hundreds at high stretch. */
+/* Shot positions carry an integration error of about rtol times the
+ * deformed length λ_e l0 of the string, which reaches hundreds at high
+ * stretch (by the quadrature, rtol: balloon_solver_residual_scale). */
 static double curve_residual_scale(const double *u, void *params)
 {
   balloon_curve *c = params;
-  return balloon_model_residual_scale(balloon_solver_model(c->s), u[c->at.pe], u[c->at.l0]);
+  return balloon_solver_residual_scale(c->s, u[c->at.pe], u[c->at.l0]);
 }
 
 static int curve_invariant(const double *u, void *params)

@@ -31,7 +31,8 @@
 
 const char *balloon_sens_method_name(balloon_sens_method m)
 {
-  return m == BALLOON_SENS_CVODES ? "cvodes" : m == BALLOON_SENS_QUADRATURE ? "quadrature" : "variational";
+  return m == BALLOON_SENS_CVODES ? "cvodes" : m == BALLOON_SENS_QUADRATURE ? "quadrature"
+       : m == BALLOON_SENS_AUTO ? "auto" : "variational";
 }
 
 balloon_shooter *balloon_shooter_create(const balloon_model *m, balloon_sens_method method)
@@ -94,6 +95,18 @@ int balloon_shooter_set_quadrature_nodes(balloon_shooter *sh, int nodes)
 }
 
 int balloon_shooter_quadrature_nodes(const balloon_shooter *sh) { return sh->quad_nodes; }
+
+void balloon_shooter_quadrature_counts(const balloon_shooter *sh, long *quadrature, long *fallbacks)
+{
+  if (quadrature) *quadrature = sh->quad_shots;
+  if (fallbacks) *fallbacks = sh->quad_fallbacks;
+}
+
+const char *balloon_sens_method_kind(balloon_sens_method method, const balloon_model *m)
+{
+  return method == BALLOON_SENS_QUADRATURE || (method == BALLOON_SENS_AUTO && balloon_model_planar(m)) ? "quadrature"
+                                                                                                       : "shooting";
+}
 
 int balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol)
 {
@@ -405,10 +418,17 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
   double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
     return BALLOON_EINVAL;
-  if (sh->method == BALLOON_SENS_QUADRATURE && !o->seg_y0 && !o->second) {
+  const bool quadrature = sh->method == BALLOON_SENS_QUADRATURE
+                          || (sh->method == BALLOON_SENS_AUTO && balloon_model_planar(sh->model));
+  if (quadrature && !o->seg_y0 && !o->second) {
     if (!sh->quad && !(sh->quad = quadrature_create(sh->quad_nodes))) return BALLOON_ENOMEM;
     balloon_shot_result scratch;
-    return quadrature_run(sh, sh->quad, shot, mask, o, out ? out : &scratch);
+    const int st = quadrature_run(sh, sh->quad, shot, mask, o, out ? out : &scratch);
+    sh->quad_shots++;
+    /* auto: a quadrature that does not converge gives way to the ODE */
+    if (st != BALLOON_EINTEGRATE || sh->method != BALLOON_SENS_AUTO) return st;
+    sh->quad_fallbacks++;
+    sh->shots--;   /* counted once, by the ODE below */
   }
   /* With drag the equations are equivariant under rotations about the
    * axis, which fixes the eyelet: the shot of azimuth β is the one of

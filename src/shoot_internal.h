@@ -80,6 +80,7 @@ struct balloon_shooter {
 
   balloon_quadrature *quad;               /* the quadrature method's state, on first use */
   int quad_nodes;
+  long quad_shots, quad_fallbacks;
 };
 
 /* The variational equations integrate a shot's sensitivities unless the

@@ -183,6 +183,7 @@ enum { NPOW = 7 };   /* 2, 4, …, 128 */
 typedef struct {
   double pow2[NPOW][2 * NMAX];
   double sinq[NPOW][NMAX + 1], cosq[NPOW][NMAX + 1];   /* at θ_j = (π/4)(1 + cos(jπ/n)) */
+  double *dct[NPOW];        /* (n + 1)², row k: the coefficient c_k's weights on f_j */
   int have[NPOW];
   int n;
   double c[2 * NMAX];
@@ -207,6 +208,27 @@ static const double *cos_of(cos_table *t, int n)
     t->n = n;
   }
   return t->c;
+}
+
+/* The matrix of c = M f (coefficients below) for a power of two n, made on
+ * first use; NULL for another n or without memory (the loops serve) */
+static const double *dct_of(cos_table *t, int n)
+{
+  for (int e = 0; e < NPOW; e++)
+    if (n == 2 << e) {
+      if (!t->dct[e]) {
+        const double *cosn = cos_of(t, n);
+        double *M = malloc(sizeof(double) * (size_t)(n + 1) * (n + 1));
+        if (!M) return NULL;
+        for (int k = 0; k <= n; k++)
+          for (int j = 0; j <= n; j++)
+            M[(size_t)k * (n + 1) + j] = (k == 0 || k == n ? 1.0 : 2.0) * (j == 0 || j == n ? 0.5 : 1.0) / n
+                                       * cosn[(j * k) % (2 * n)];
+        t->dct[e] = M;
+      }
+      return t->dct[e];
+    }
+  return NULL;
 }
 
 struct balloon_quadrature {
@@ -241,7 +263,12 @@ balloon_quadrature *quadrature_create(int nodes)
   return q;
 }
 
-void quadrature_free(balloon_quadrature *q) { free(q); }
+void quadrature_free(balloon_quadrature *q)
+{
+  if (!q) return;
+  for (int e = 0; e < NPOW; e++) free(q->cosn.dct[e]);
+  free(q);
+}
 
 /* Gauss–Legendre nodes and weights on [0, 1], m of them, by Newton on P_m. */
 static void gauss_legendre(int m, double *tau, double *w)
@@ -393,8 +420,21 @@ static qd piece_node(const piece *P, int j, const double *cosn)
 
 /* the values' coefficients c_k = (2/n) κ_k Σ_j ν_j f_j cos(jkπ/n) (κ, ν = ½
  * at the ends), so that f ≈ Σ c_k T_k(t) */
-static void coefficients(const qd *f, int n, const double *cosn, double *c)
+static void coefficients(const qd *f, int n, cos_table *table, double *c)
 {
+  const double *M = dct_of(table, n), *cosn = cos_of(table, n);
+  if (M) {
+    double v[NMAX + 1];
+    for (int j = 0; j <= n; j++) v[j] = f[j].v;
+    for (int k = 0; k <= n; k++) {
+      const double *row = M + (size_t)k * (n + 1);
+      double sum = 0.0;
+      for (int j = 0; j <= n; j++) sum += row[j] * v[j];
+      c[k] = sum;
+    }
+    c[n + 1] = 0.0;
+    return;
+  }
   for (int k = 0; k <= n; k++) {
     double sum = 0.5 * (f[0].v + (k % 2 ? -f[n].v : f[n].v));
     for (int j = 1, jk = k; j < n; j++) {
@@ -445,7 +485,7 @@ static void cheb_antiderivative(const double *c, int n, double *C)
 
 /* weights w_j with ∫_{−1}^{t} of the interpolant = Σ w_j f_j (the
  * transposes of the two maps above) */
-static void integral_weights(int n, const double *cosn, double t, double *w)
+static void integral_weights(int n, cos_table *table, double t, double *w)
 {
   double T[NMAX + 3], h[NMAX + 3], e[NMAX + 2];
   T[0] = 1.0;
@@ -462,6 +502,15 @@ static void integral_weights(int n, const double *cosn, double t, double *w)
       else if (j >= 3) v -= h[j - 1] / (2.0 * (j - 1));
     }
     e[j] = v;
+  }
+  const double *M = dct_of(table, n), *cosn = cos_of(table, n);
+  if (M) {   /* w = Mᵀ e */
+    for (int j = 0; j <= n; j++) w[j] = 0.0;
+    for (int k = 0; k <= n; k++) {
+      const double *row = M + (size_t)k * (n + 1), ek = e[k];
+      for (int j = 0; j <= n; j++) w[j] += ek * row[j];
+    }
+    return;
   }
   for (int j = 0; j <= n; j++) {
     const double nu = j == 0 || j == n ? 0.5 : 1.0;
@@ -526,7 +575,7 @@ static int piece_fill(balloon_quadrature *Q, piece *P)
     have = 1;
   }
   const double *cosn = cos_of(&Q->cosn, n);
-  coefficients(P->f[G_S], n, cosn, P->c[G_S]);
+  coefficients(P->f[G_S], n, &Q->cosn, P->c[G_S]);
   cheb_antiderivative(P->c[G_S], n, P->C[G_S]);
   P->have_c[G_S] = true;
   P->have_c[G_Z] = P->have_c[G_L] = false;
@@ -541,7 +590,7 @@ static int piece_fill(balloon_quadrature *Q, piece *P)
 static const double *coef(balloon_quadrature *Q, piece *P, int g)
 {
   if (!P->have_c[g]) {
-    coefficients(P->f[g], P->n, cos_of(&Q->cosn, P->n), P->c[g]);
+    coefficients(P->f[g], P->n, &Q->cosn, P->c[g]);
     cheb_antiderivative(P->c[g], P->n, P->C[g]);
     P->have_c[g] = true;
   }
@@ -604,7 +653,7 @@ static qd quarter_dual(balloon_quadrature *Q, int g, qd phi)
   const qd half = qd_scale(qd_sub(P->b, P->a), 0.5);
   const qd t = qd_sub(qd_div(qd_sub(phi, P->a), half), qd_c(1.0));
   if (Q->w_n != P->n || Q->w_t != t.v) {
-    integral_weights(P->n, cos_of(&Q->cosn, P->n), t.v, Q->wt);
+    integral_weights(P->n, &Q->cosn, t.v, Q->wt);
     Q->w_n = P->n;
     Q->w_t = t.v;
   }

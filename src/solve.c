@@ -84,6 +84,12 @@ balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }
 balloon_shooter *balloon_solver_shooter(balloon_solver *s) { return s->sh; }
 balloon_sens_method balloon_solver_method(const balloon_solver *s) { return s->method; }
 double balloon_solver_rtol(const balloon_solver *s) { return s->rtol; }
+
+double balloon_solver_residual_scale(const balloon_solver *s, double pe, double l0)
+{
+  if (strcmp(balloon_sens_method_kind(s->method, &s->model), "quadrature") == 0) return 1.0;
+  return balloon_model_residual_scale(&s->model, pe, l0);
+}
 double balloon_solver_atol(const balloon_solver *s) { return s->atol; }
 
 int balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
@@ -256,8 +262,8 @@ static cont_newton_opts newton_opts(const balloon_solver *s, const balloon_shot 
 {
   cont_newton_opts o = cont_newton_defaults();
   /* positions carry an integration error of about rtol times the deformed
-   * length of the string (λ_e l0, hundreds at high stretch) */
-  const double size = balloon_model_residual_scale(&s->model, shot->pe, shot->l0);
+   * length of the string (λ_e l0, hundreds at high stretch) when shot */
+  const double size = balloon_solver_residual_scale(s, shot->pe, shot->l0);
   o.ftol = size * s->ftol;
   o.accept = size * fmax(100.0 * s->ftol, 10.0 * s->rtol);
   o.max_iter = max_iter;

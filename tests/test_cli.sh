@@ -55,6 +55,31 @@ expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1
 expect_fail 2 '--segments' --delta0 -0.5 --shooting multiple --segments 1000
 expect_fail 2 '--max-growth' --delta0 -0.5 --shooting auto --max-growth 0
 expect_fail 2 '--clock' --delta0 -0.5 --clock tau
+# the quadrature: drag-free only, nothing to cut into segments, its nodes in range
+expect_fail 2 '--method quadrature: drag-free models only' --delta0 -0.5 --dn 1 --method quadrature
+expect_fail 2 '--method quadrature: drag-free models only' --delta0 -0.5 --model drag --method quadrature
+expect_fail 2 '--shooting: --method quadrature' --delta0 -0.5 --method quadrature --shooting multiple
+expect_fail 2 '--segments: --method quadrature' --delta0 -0.5 --method quadrature --segments 8
+expect_fail 2 '--quadrature-nodes' --delta0 -0.5 --quadrature-nodes 1
+expect_fail 2 '--quadrature-nodes' --delta0 -0.5 --quadrature-nodes 129
+expect_fail 2 '--method' --delta0 -0.5 --method simpson
+"$balloon" solve --delta0 -0.5 >"$tmp/q1.json" 2>/dev/null
+"$balloon" solve --delta0 -0.5 --dn 1 >"$tmp/q2.json" 2>/dev/null
+"$balloon" solve --delta0 -0.5 --method variational >"$tmp/q3.json" 2>/dev/null
+check "--method auto (the default) says in cost what it chose: the quadrature without drag, shooting with it; --method variational shoots" \
+  python3 -c "
+import json; a, b, c = (json.load(open('$tmp/q%d.json' % k)) for k in (1, 2, 3))
+assert a['cost']['method'] == 'quadrature' and a['cost']['chosen'].startswith('auto') and a['cost']['sensitivities'] == 'quadrature', a['cost']
+assert b['cost']['method'] == 'shooting' and b['cost']['chosen'].startswith('auto') and b['cost']['sensitivities'] == 'variational', b['cost']
+assert c['cost']['method'] == 'shooting' and c['cost']['chosen'].startswith('given'), c['cost']
+assert abs(a['pe'] - c['pe']) < 1e-7 * a['pe'] and abs(a['alpha'] - c['alpha']) < 1e-7, (a['pe'], c['pe'])"
+"$balloon" trace --param dn --from 0 --to 1 --delta0 -0.5 --method quadrature --out "$tmp/qd" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "trace --param dn --method quadrature: refused, exit 2, naming both" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q -- '--param dn' '$tmp/err' && grep -q -- '--method quadrature' '$tmp/err'"
+"$balloon" trace --param l0 --from 6 --to 7 --segments 8 --method quadrature --out "$tmp/qs" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "trace --segments --method quadrature: refused, exit 2" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--segments' '$tmp/err'"
 
 has_keys() {
   local f=$1 key

@@ -82,7 +82,7 @@ verified(["--delta0", "-0.5", "--b", "2", "--Lambda", "2"], "b = 2, Λ = 2")
 # shooting's estimate is no larger (tighter integration, restarted per segment;
 # single shooting in the tension clock comes as close: in s its estimate was
 # 9 times larger)
-long = ["--pe", "5", "--h", "50", "--delta0-guess", "0.727"]
+long = ["--pe", "5", "--h", "50", "--delta0-guess", "0.727", "--method", "variational"]
 a = verified(long, "a 30-loop string, single shooting")
 b = verified(long + ["--shooting", "multiple"], "the same, multiple shooting")
 if a and b:
@@ -92,6 +92,14 @@ if a and b:
           and abs(a["l0"] - b["l0"]) <= 2 * (ea + eb) and eb <= 1.01 * ea,
           f"30 crossings both; {sb['segments']} segments; l0 {a['l0']:.9g} / {b['l0']:.9g}, "
           f"estimates {ea:.1e} / {eb:.1e}; growth {sa['growth']:.2f}")
+# and by the quadrature (no ODE, --method auto's choice without drag): the same balloon
+# within shooting's estimates, its own at round-off
+q = verified(long[:-2], "the same by the quadrature")
+if a and q:
+    check(q["cost"]["method"] == "quadrature" and q["axis_crossings"] == 30
+          and abs(q["l0"] - a["l0"]) <= 2 * a["error_estimate"]["l0"] and q["error_estimate"]["l0"] < 1e-12 * q["l0"],
+          f"30 crossings by the quadrature: l0 {q['l0']:.12g} (shooting {a['l0']:.12g} ± {a['error_estimate']['l0']:.1e}), "
+          f"estimate {q['error_estimate']['l0']:.1e}, {q['cost']['steps']} evaluations")
 # near the straight-string limit
 verified(["--delta0", "-20"], "Δ0 = -20, nearly straight and hugely stretched", flag=True)
 

@@ -140,9 +140,11 @@ import json, sys; d = json.load(open('$tmp/out')); e = d['error_estimate']
 assert e['pe'] > 1.01 * sys.float_info.epsilon * d['pe'] and all(e[k] > 0 for k in ('l0', 'delta0', 'alpha')) \
     and e['beta'] == 0, e"
 done
-# and the estimate is the error: against the same balloons at rtol 1e-13
-for args in "--delta0 -0.5" "--pe 7 --delta0-guess 0.24" "--delta0 -0.5 --dn 1 --Lambda 2 --b 0.527" \
-            "--pe 15 --delta0-guess -0.2"; do
+# and the estimate is the error: against the same balloons at rtol 1e-13, when shooting
+# (the drag-free ones by --method variational: by the quadrature, --method auto's,
+# they are at round-off at any rtol, below)
+for args in "--delta0 -0.5 --method variational" "--pe 7 --delta0-guess 0.24 --method variational" \
+            "--delta0 -0.5 --dn 1 --Lambda 2 --b 0.527" "--pe 15 --delta0-guess -0.2 --method variational"; do
   "$balloon" solve $args >"$tmp/a.json" 2>/dev/null
   "$balloon" solve $args --rtol 1e-13 >"$tmp/b.json" 2>/dev/null
   check "solve $args: error_estimate within a factor 2 of the error against rtol 1e-13" python3 -c "
@@ -150,6 +152,16 @@ import json; a = json.load(open('$tmp/a.json')); b = json.load(open('$tmp/b.json
 free = ('l0', 'alpha') if '--pe' in '$args' else ('pe', 'alpha')
 r = [abs(a[k] - b[k]) / a['error_estimate'][k] for k in free]
 assert all(0.5 < x < 2 for x in r), (free, r)"
+done
+for args in "--delta0 -0.5" "--pe 7 --delta0-guess 0.24" "--pe 15 --delta0-guess -0.2"; do
+  "$balloon" solve $args >"$tmp/a.json" 2>/dev/null
+  "$balloon" solve $args --rtol 1e-13 >"$tmp/b.json" 2>/dev/null
+  check "solve $args (drag-free: the quadrature): the error against rtol 1e-13 within twice error_estimate, which is within twice the error unless both are at round-off" python3 -c "
+import json; a = json.load(open('$tmp/a.json')); b = json.load(open('$tmp/b.json'))
+free = ('l0', 'alpha') if '--pe' in '$args' else ('pe', 'alpha')
+assert a['cost']['method'] == 'quadrature', a['cost']
+pairs = [(abs(a[k] - b[k]), a['error_estimate'][k], max(1, abs(a[k]))) for k in free]
+assert all(err <= 2 * est and (est <= 2 * err or est < 1e-13 * size) for err, est, size in pairs), pairs"
 done
 
 # -- 12. a trace cut short by --max-points says so ---------------------------------------

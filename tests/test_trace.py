@@ -86,6 +86,23 @@ kinds = [(s["parameter"], s["axis_crossings"]) for s in sp]
 check(kinds[:2] == [("pe", 1), ("delta0", 1)], f"two-loop family: fold in p_e, then Δ0 turns back ({kinds})")
 check(all(int(x["axis_crossings"]) == 1 for x in rows), "the two-loop family keeps one axis crossing")
 
+# -- the quadrature (--method auto's choice without drag) against shooting: the folds of the
+# single-loop branch and of the two-loop family at rtol 1e-12, to 1e-11 relative in the
+# quantity that folds (the other is ill-conditioned there: a fold in Δ0 at p_e = 62 moves
+# p_e by 1e-8 between shooting's rtol 1e-12 and 1e-13); located by the same Newton (second
+# derivatives from the variational equations), on a residual exact to round-off
+for name, args in [("single", ["--param", "l0", "--from", "5.9", "--to", "10.3"]),
+                   ("two", ["--param", "delta0", "--from", "0.238", "--to", "-0.2", "--guess", os.path.join(tmp, "two.json")])]:
+    got = {}
+    for method in ("quadrature", "variational"):
+        r, sp, rows = trace(f"{name}-{method}", args + ["--rtol", "1e-12", "--method", method])
+        got[method] = ([s for s in sp if s["type"] == "fold"], json.load(open(os.path.join(tmp, f"{name}-{method}", "run.json"))))
+    (fq, rq), (fv, rv) = got["quadrature"], got["variational"]
+    worst = max((abs(a[k] - b[k]) / max(1.0, abs(b[k])) for a, b in zip(fq, fv) for k in ("value", "l0")), default=1.0)
+    check(len(fq) == len(fv) >= 1 and worst < 1e-11 and rq["method"] == "quadrature" and rv["method"] == "shooting",
+          f"{name}: the {len(fq)} fold(s) by quadrature and by shooting at rtol 1e-12 agree to {worst:.1e} "
+          f"(the quadrature's shots {rq['shots']}, {rq['seconds']:.3f} s; shooting's {rv['shots']}, {rv['seconds']:.3f} s)")
+
 # -- the drag curve, forward and backward ---------------------------------------
 drag = ["--dn", "1", "--Lambda", "2", "--b", "0.527"]
 r, fw, rows = trace("fw", ["--param", "delta0", "--from", "-0.8", "--to", "0.45"] + drag)

@@ -48,13 +48,17 @@ typedef enum {
 typedef enum {
   BALLOON_SENS_VARIATIONAL, /* variational equations appended to the state */
   BALLOON_SENS_CVODES,      /* CVODES's forward-sensitivity module */
-  BALLOON_SENS_QUADRATURE   /* drag-free (planar) models only: no ODE, two
+  BALLOON_SENS_QUADRATURE,  /* drag-free (planar) models only: no ODE, two
                                quadratures of the first integral in the phase
                                along the loop, the derivatives carried through
                                them exactly (src/shoot_quadrature.c); second-order
                                shots and segments integrate the variational
                                equations; a model with drag gives BALLOON_EINVAL */
+  BALLOON_SENS_AUTO         /* each shot by quadrature when the model is planar,
+                               else (and should the quadrature not converge: a
+                               near-singular integrand, docs/model.md) variational */
 } balloon_sens_method;
+
 
 /* The integration formula: Adams (fixed-point iteration; the default, the
  * problem is not stiff) or BDF (Newton with a dense linear solver and the
@@ -116,6 +120,13 @@ const char *balloon_clock_name(balloon_clock clock);   /* "tension" or "s" */
  * interpolants' coefficients fall below rtol/10 (at least 2e-15). */
 int balloon_shooter_set_quadrature_nodes(balloon_shooter *sh, int nodes);
 int balloon_shooter_quadrature_nodes(const balloon_shooter *sh);
+
+/* The shots of the quadrature method, and of the auto method those that
+ * fell back to the variational equations, since creation. */
+void balloon_shooter_quadrature_counts(const balloon_shooter *sh, long *quadrature, long *fallbacks);
+
+/* What the shots of a method on model m are: "quadrature" or "shooting". */
+const char *balloon_sens_method_kind(balloon_sens_method method, const balloon_model *m);
 
 /* Integrator tolerances (defaults rtol = 1e-8, atol = 1e-10): 0 < rtol < 1, atol > 0. */
 int balloon_shooter_set_tolerances(balloon_shooter *sh, double rtol, double atol);

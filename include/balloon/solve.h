@@ -80,6 +80,12 @@ balloon_model *balloon_solver_model(balloon_solver *s);
 balloon_shooter *balloon_solver_shooter(balloon_solver *s);
 balloon_sens_method balloon_solver_method(const balloon_solver *s);
 double balloon_solver_rtol(const balloon_solver *s);
+
+/* The size of the solver's end-position error in units of rtol at (p_e,
+ * l0), which Newton's tolerances are multiplied by: the model's
+ * (balloon_model_residual_scale: about the deformed length) for shooting,
+ * 1 for the quadrature, whose error does not grow along the string. */
+double balloon_solver_residual_scale(const balloon_solver *s, double pe, double l0);
 double balloon_solver_atol(const balloon_solver *s);
 
 /* Integrator tolerances and the Newton residual tolerance (0: rtol).  The

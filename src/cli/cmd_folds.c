@@ -447,7 +447,9 @@ static int write_fold(void *ctx, double qcur, const cont_located *cur)
   }
   fprintf(fr->fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", qcur, (l0 - m->h) / l0,
           cur->at.u[at.pe], prof.lambda_e, l0, cur->at.u[at.alpha],
-          at.beta >= 0 ? cur->at.u[at.beta] : 0.0, report_location_error(spread, fr->rq->c.rtol, value));
+          at.beta >= 0 ? cur->at.u[at.beta] : 0.0,
+          report_location_error(spread, fr->rq->c.rtol, value,
+                                strcmp(balloon_sens_method_kind(fr->rq->c.method, m), "quadrature") == 0));
   fr->written++;
   memcpy(fr->last_u, cur->at.u, sizeof(double) * (size_t)cur->at.n);
   return 0;

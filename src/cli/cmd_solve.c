@@ -157,6 +157,11 @@ static int parse(int argc, char **argv, request *rq)
   }
   if (cli_no_operands(CMD, argc, argv) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  if (rq->c.method == BALLOON_SENS_QUADRATURE && (rq->shooting != BALLOON_SHOOTING_SINGLE || rq->segments)) {
+    cli_error(CMD, "%s: --method quadrature integrates nothing to cut into segments; give one or the other",
+              rq->segments ? "--segments" : "--shooting");
+    return -1;
+  }
   int targets = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe;
   if (targets > 1) {
     cli_error(CMD, "give only one of --delta0, --l0 and --pe");
@@ -392,7 +397,8 @@ static int run(int argc, char **argv)
     }
   }
   balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
-  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, seconds};
+  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, seconds, 0};
+  balloon_shooter_quadrature_counts(balloon_solver_shooter(s), NULL, &meta.fallbacks);
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
   for (int k = 0; k < nsol && rc == 0; k++) {
@@ -421,11 +427,12 @@ static int run(int argc, char **argv)
     json_t *err = json_object();
     if (have_tight[k]) {
       /* the change when re-converged at rtol/100; never below the value's
-       * own round-off (an exact 0 would be no estimate: it means Newton
-       * found nothing to move at the tighter tolerance) */
+       * own round-off, a few ulps (an exact 0 would be no estimate: it means
+       * Newton found nothing to move at the tighter tolerance, as with the
+       * quadrature, whose balloons are at round-off at any rtol) */
       const balloon_shot *a = &list[k].shot, *b = &tight[k];
       const double da = balloon_delta0_of_l0(m, a->l0), db = balloon_delta0_of_l0(m, b->l0);
-      const double eps = DBL_EPSILON;
+      const double eps = 4.0 * DBL_EPSILON;
       json_object_set_new(err, "pe", json_real(fmax(fabs(a->pe - b->pe), eps * fabs(a->pe))));
       json_object_set_new(err, "l0", json_real(fmax(fabs(a->l0 - b->l0), eps * fabs(a->l0))));
       json_object_set_new(err, "delta0", json_real(fmax(fabs(da - db), eps * fmax(fabs(da), m->h / a->l0))));

@@ -267,6 +267,11 @@ static int parse(int argc, char **argv, request *rq)
       return -1;
     }
     if (rq->q == BALLOON_DN) {
+      if (rq->c.method == BALLOON_SENS_QUADRATURE) {
+        cli_error(CMD, "--param dn: --method quadrature is for drag-free models; continue d_n by shooting "
+                  "(--method variational)");
+        return -1;
+      }
       if (rq->c.model.kind == BALLOON_KIND_PLANAR) {
         cli_error(CMD, "--param dn: the planar model has no drag");
         return -1;
@@ -295,6 +300,10 @@ static int parse(int argc, char **argv, request *rq)
   if (rq->segments && rq->kind == P_MODEL) {
     cli_error(CMD, "--segments: multiple shooting traces the p_e–Δ0 curve (--param delta0, l0 or pe), "
               "not --param %s", rq->param_name);
+    return -1;
+  }
+  if (rq->segments && rq->c.method == BALLOON_SENS_QUADRATURE) {
+    cli_error(CMD, "--segments: --method quadrature integrates nothing to cut into segments; give one or the other");
     return -1;
   }
   if (rq->segments && rq->path_rtol > rq->c.rtol) {
@@ -433,7 +442,8 @@ static json_t *add_special(trace_log *log, balloon_curve *c, const request *rq, 
     }
   }
   json_object_set_new(j, "value", json_real(value));
-  json_object_set_new(j, "error", json_real(report_location_error(spread, rq->c.rtol, value)));
+  const int quadrature = strcmp(balloon_sens_method_kind(rq->c.method, balloon_curve_model(c)), "quadrature") == 0;
+  json_object_set_new(j, "error", json_real(report_location_error(spread, rq->c.rtol, value, quadrature)));
   /* the nearer of the last two rows */
   size_t nearest = log->n ? log->n - 1 : 0;
   if (log->n >= 2) {
@@ -883,6 +893,7 @@ static json_t *run_json(const trace_run *r)
     json_object_set_new(rf, "shots", json_integer(r->ref_shots));
     json_object_set_new(meta, "refine", rf);
   }
+  json_object_set_new(meta, "method", json_string(balloon_sens_method_kind(rq->c.method, &rq->c.model)));
   json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq->c.method)));
   json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq->c.clock)));
   /* the continuation shoots once over the string, or over --segments */

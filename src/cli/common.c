@@ -20,9 +20,11 @@ const char cli_common_usage[] =
   "                    Newton and fold location set to match (--rtol/--atol override)\n"
   "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
   "  --atol X          integrator absolute tolerance [rtol/100]\n"
-  "  --method M        variational | cvodes (shooting: CVODES with sensitivities) |\n"
-  "                    quadrature (drag-free only: the first integral's two\n"
-  "                    quadratures, no ODE) [variational]\n"
+  "  --method M        auto | variational | cvodes | quadrature [auto]: variational\n"
+  "                    and cvodes shoot (CVODES with sensitivities); quadrature\n"
+  "                    (drag-free only) takes the first integral's two\n"
+  "                    quadratures, no ODE; auto is quadrature without drag and\n"
+  "                    variational with it (JSON cost: method, chosen)\n"
   "  --quadrature-nodes N  with --method quadrature: N Chebyshev intervals per piece\n"
   "                    of the quarter loop (2..128) [doubled from 8 until the\n"
   "                    interpolants' tails are below rtol/10]\n"
@@ -35,7 +37,7 @@ void cli_common_init(cli_common *c)
   memset(c, 0, sizeof *c);
   balloon_model_default(&c->model);
   c->rtol = 1e-8;
-  c->method = BALLOON_SENS_VARIATIONAL;
+  c->method = BALLOON_SENS_AUTO;
   c->clock = BALLOON_CLOCK_TENSION;
 }
 
@@ -98,8 +100,9 @@ int cli_common_option(const char *cmd, const char *name, const char *value, cli_
     if (strcmp(value, "variational") == 0) c->method = BALLOON_SENS_VARIATIONAL;
     else if (strcmp(value, "cvodes") == 0) c->method = BALLOON_SENS_CVODES;
     else if (strcmp(value, "quadrature") == 0) c->method = BALLOON_SENS_QUADRATURE;
+    else if (strcmp(value, "auto") == 0) c->method = BALLOON_SENS_AUTO;
     else {
-      cli_bad_choice(cmd, "--method", value, (const char *const[]){"variational", "cvodes", "quadrature", NULL});
+      cli_bad_choice(cmd, "--method", value, (const char *const[]){"auto", "variational", "cvodes", "quadrature", NULL});
       return -1;
     }
     return 1;

@@ -79,7 +79,17 @@ json_t *report_solution(const balloon_model *m, const balloon_solution *sol,
   json_t *cost = json_object();
   json_object_set_new(cost, "rtol", json_real(meta->rtol));
   json_object_set_new(cost, "atol", json_real(meta->atol));
-  json_object_set_new(cost, "sensitivities", json_string(balloon_sens_method_name(meta->method)));
+  /* how the shots were made: quadrature of the first integral (no ODE), or
+   * CVODES with sensitivities; with auto, the choice for this model and the
+   * shots that fell back */
+  const int quad = strcmp(balloon_sens_method_kind(meta->method, m), "quadrature") == 0;
+  json_object_set_new(cost, "method", json_string(balloon_sens_method_kind(meta->method, m)));
+  json_object_set_new(cost, "chosen", json_string(meta->method == BALLOON_SENS_AUTO
+                                                     ? (quad ? "auto: drag-free, quadrature" : "auto: drag, shooting")
+                                                     : "given (--method)"));
+  if (meta->fallbacks > 0) json_object_set_new(cost, "fallbacks", json_integer(meta->fallbacks));
+  json_object_set_new(cost, "sensitivities",
+                      json_string(quad ? "quadrature" : meta->method == BALLOON_SENS_CVODES ? "cvodes" : "variational"));
   json_object_set_new(cost, "integrator", json_string(balloon_integrator_name(meta->integrator)));
   json_object_set_new(cost, "clock", json_string(balloon_clock_name(meta->clock)));
   json_object_set_new(cost, "shots", json_integer(sol->shots));
@@ -160,7 +170,7 @@ int report_write_json(const char *path, json_t *j)
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-double report_location_error(double spread, double rtol, double value)
+double report_location_error(double spread, double rtol, double value, int quadrature)
 {
-  return spread + 50.0 * rtol * fabs(value);
+  return spread + (quadrature ? 1.0 : 50.0) * rtol * fabs(value);
 }

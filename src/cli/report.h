@@ -14,6 +14,7 @@ typedef struct {
   balloon_integrator integrator;
   balloon_clock clock;
   double seconds;          /* wall time of the solve */
+  long fallbacks;          /* --method auto: quadrature shots that fell back to the ODE */
 } report_meta;
 
 /* Profile the solution (one sampled shot) and, if shape_path is not NULL,
@@ -44,7 +45,10 @@ int report_print(json_t *j);
  * own spread (Newton's estimate, or Brent's bracket) plus the
  * integration's share, 50 rtol |value|.  Measured against runs at
  * rtol/1000: 0–2.4 rtol on the drag curve's folds, 9 rtol on the planar
- * single-loop fold, 30 rtol on a fold in the eyelet radius. */
-double report_location_error(double spread, double rtol, double value);
+ * single-loop fold, 30 rtol on a fold in the eyelet radius.  By the
+ * quadrature (quadrature != 0), whose shots are within rtol/10 (their
+ * interpolants' tails), rtol |value|: measured 1e-15 relative on the
+ * single-loop fold at rtol 1e-12. */
+double report_location_error(double spread, double rtol, double value, int quadrature);
 
 #endif
