@@ -288,7 +288,7 @@ import json, sys
 a, b = json.load(open('$tmp/ms8/special.json')), json.load(open('$tmp/ms1/special.json'))
 r = json.load(open('$tmp/ms8/run.json'))
 assert $rc == 0 and r['shooting'] == 'multiple' and r['segments'] == 8, r
-assert len(a) == len(b) == 1 and abs(a[0]['pe'] - b[0]['pe']) < b[0]['error'], (a, b)"
+assert len(a) == len(b) == 1 and abs(a[0]['pe'] - b[0]['pe']) < a[0]['error'] + b[0]['error'], (a, b)"
 "$balloon" trace --param gamma --from 33 --to 40 --delta0 -0.4 --segments 8 --out "$tmp/msg" >/dev/null 2>"$tmp/err"
 rc=$?
 check "--segments with a model parameter is refused, exit 2, saying why" \

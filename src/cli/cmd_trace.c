@@ -442,7 +442,9 @@ static json_t *add_special(trace_log *log, balloon_curve *c, const request *rq, 
     }
   }
   json_object_set_new(j, "value", json_real(value));
-  const int quadrature = strcmp(balloon_sens_method_kind(rq->c.method, balloon_curve_model(c)), "quadrature") == 0;
+  /* (multiple shooting's segments are shot) */
+  const int quadrature =
+    !rq->segments && strcmp(balloon_sens_method_kind(rq->c.method, balloon_curve_model(c)), "quadrature") == 0;
   json_object_set_new(j, "error", json_real(report_location_error(spread, rq->c.rtol, value, quadrature)));
   /* the nearer of the last two rows */
   size_t nearest = log->n ? log->n - 1 : 0;
@@ -893,7 +895,8 @@ static json_t *run_json(const trace_run *r)
     json_object_set_new(rf, "shots", json_integer(r->ref_shots));
     json_object_set_new(meta, "refine", rf);
   }
-  json_object_set_new(meta, "method", json_string(balloon_sens_method_kind(rq->c.method, &rq->c.model)));
+  json_object_set_new(meta, "method",
+                      json_string(rq->segments ? "shooting" : balloon_sens_method_kind(rq->c.method, &rq->c.model)));
   json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq->c.method)));
   json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq->c.clock)));
   /* the continuation shoots once over the string, or over --segments */
