@@ -45,7 +45,7 @@ inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/shoot_core.c', 'src/shoot_quadrature.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
-  'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c')
+  'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c', 'src/motion.c')
 
 libballoon = library('balloon', balloon_src,
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],
@@ -61,7 +61,7 @@ install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
   'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h', 'include/balloon/curve_stability.h',
-  subdir: 'balloon')
+  'include/balloon/motion.h', subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',
   'continuation/cont/locate.h', 'continuation/cont/refine.h', 'continuation/cont/pool.h',
@@ -77,7 +77,7 @@ pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rot
 plplot_dep = dependency('plplot', required: get_option('plots'))
 inih_dep = dependency('inih')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
-cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/options.c', 'src/cli/common.c',
+cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
 cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',

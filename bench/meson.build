@@ -11,3 +11,5 @@ bench_sparse = executable('bench_sparse', 'bench_sparse.c', dependencies: [cont_
 benchmark('sparse', bench_sparse, timeout: 600, verbose: true)
 bench_stability = executable('bench_stability', 'bench_stability.c', dependencies: [balloon_dep, m_dep])
 benchmark('stability', bench_stability, timeout: 600, verbose: true)
+bench_motion = executable('bench_motion', 'bench_motion.c', dependencies: [balloon_dep, m_dep])
+benchmark('motion', bench_motion, timeout: 600, verbose: true)

@@ -4,6 +4,7 @@
 examples = {
   'balloon_trace': [files('balloon_trace.c'), balloon_dep],
   'balloon_stability': [files('balloon_stability.c'), balloon_dep],
+  'balloon_motion': [files('balloon_motion.c'), balloon_dep],
   'bratu_sparse': [files('bratu_sparse.c'), cont_dep],
   'elastica': [files('elastica.c'), cont_dep],
 }

@@ -62,6 +62,16 @@ double balloon_tension(const balloon_material *m, double l)
   return G * exp(-m->b * u);
 }
 
+double balloon_tension_slope(const balloon_material *m, double l)
+{
+  const double Gp = virgin_slope(m->gamma, l);
+  if (m->b == 0.0 || l >= m->Lambda) return Gp;
+  const double th = theta_of(l), u = sqrt((m->Lambda - l) * gap_ratio(m, l, th));
+  if (!(u > 0.0)) return INFINITY;
+  const double G = virgin_tension(m->gamma, l), F = exp(-m->b * u);
+  return F * (Gp + G * m->b * dtheta_of(l, th) / (2.0 * u));
+}
+
 /* λ³ − cλ² − 1 = 0 by Newton from l, which lies right of the root: on
  * λ > c/3 the cubic is convex, so the iterates decrease monotonically onto
  * it and stop where they no longer decrease (the root to round-off). */

@@ -5,7 +5,7 @@ if not cmocka_dep.found()
 endif
 
 internal_inc = include_directories('../src', '../continuation')
-foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot', 'fastvec', 'clock', 'library', 'stability', 'quadrature']
+foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot', 'fastvec', 'clock', 'library', 'stability', 'quadrature', 'motion']
   exe = executable('test_' + t, 'test_' + t + '.c',
     dependencies: [balloon_dep, cmocka_dep], include_directories: internal_inc)
   test(t, exe, timeout: 300, protocol: 'tap', env: ['CMOCKA_MESSAGE_OUTPUT=TAP'])
@@ -29,3 +29,4 @@ test('fuzz-scene', find_program('bash'), args: [meson.project_source_root() / 't
   timeout: 300, protocol: 'tap', is_parallel: false)
 test('fuzz-cli', python, args: [meson.project_source_root() / 'tests' / 'fuzz' / 'fuzz_cli.py', balloon_exe, '300', '1'],
   timeout: 600, protocol: 'tap')
+test('simulate', find_program('bash'), args: [files('test_simulate.sh'), balloon_exe], timeout: 300, protocol: 'tap')

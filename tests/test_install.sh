@@ -55,6 +55,7 @@ build_run() {   # name, compiler, source, package
 }
 build_run balloon_trace "cc -std=c17" balloon_trace.c balloon
 build_run balloon_stability "cc -std=c17" balloon_stability.c balloon
+build_run balloon_motion "cc -std=c17" balloon_motion.c balloon
 build_run bratu_sparse "cc -std=c17" bratu_sparse.c cont
 build_run elastica "cc -std=c17" elastica.c cont
 build_run balloon_cpp "c++ -std=c++17" balloon_cpp.cpp balloon

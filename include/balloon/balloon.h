@@ -6,7 +6,8 @@
  *   solve.h              balloons: Newton and the strategies that need no guess
  *   curve.h              a balloon curve as a cont_problem, and its row pool
  *   profile.h            what a balloon looks like (stretch, radius, crossings)
- *   stability.h          the spectrum of its small motions (drag-free, so far)
+ *   stability.h          the spectrum of its small motions
+ *   motion.h             the string in motion (method of lines, CVODE BDF, KLU)
  *   status.h             the status codes and their words
  * Compile with `pkg-config --cflags --libs balloon`; docs/library.md. */
 #ifndef BALLOON_BALLOON_H
@@ -28,6 +29,7 @@
 #include "balloon/solve.h"
 #include "balloon/profile.h"
 #include "balloon/curve.h"
+#include "balloon/motion.h"
 #include "balloon/stability.h"
 #include "balloon/curve_stability.h"
 

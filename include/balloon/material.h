@@ -43,6 +43,11 @@ void balloon_material_init(balloon_material *m, double gamma, double b,
 /* p(λ) for λ ≥ 1. */
 double balloon_tension(const balloon_material *m, double lambda);
 
+/* dp/dλ for λ ≥ 1: the virgin slope (γ/3)(1 + 2λ⁻³) at or above Λ; below
+ * it F (G' + G b θ'/(2u)), u = √(Θ − θ), which grows without bound as
+ * λ → Λ⁻ (the law's √ singularity): INFINITY at λ = Λ⁻ exactly. */
+double balloon_tension_slope(const balloon_material *m, double lambda);
+
 /* λ(p) for p > 0, to round-off.  guess (≤ 0 for none) only speeds it up.
  * Returns BALLOON_OK, or BALLOON_ESLACK for p ≤ 0 or p not finite. */
 int balloon_stretch_of(const balloon_material *m, double p, double guess,

@@ -7,8 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <jansson.h>
 
@@ -183,22 +181,6 @@ static int write_modes(const char *path, const balloon_mode *md, const balloon_s
 }
 
 /* balloon plot ARGS… (this program's plot command), waited for: 0 or −1 */
-static int run_plot(char *const *args)
-{
-  fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    /* its report on stdout would spoil the JSON: to stderr */
-    dup2(2, 1);
-    execv("/proc/self/exe", args);
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
-}
-
 /* --plot: FILE-spectrum.{csv,png,svg} and FILE-mode.{csv,png,svg} (the
  * leading mode, or the lowest: its main component, the phase turned so
  * that the largest value is real) */
@@ -215,7 +197,7 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
   snprintf(title, sizeof title, "the lowest %d modes: %d growing", in->count, in->unstable);
   char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--legend", "none",
                 "--title", title, "--out", out, csv, NULL};
-  if (run_plot(a1) != 0) return -1;
+  if (cli_run_plot(a1) != 0) return -1;
   const int k = in->leading >= 0 ? in->leading : 0;
   const balloon_mode *m = &md[k];
   /* the main component: the largest in modulus */
@@ -235,24 +217,7 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
            balloon_mode_kind_name(m->kind), m->nodes, "xyz"[comp]);
   char *a2[] = {"balloon", "plot", "--x", "s", "--y", "phi", "--aspect", "auto", "--legend", "none",
                 "--title", title, "--out", out, csv, NULL};
-  return run_plot(a2);
-}
-
-/* the balloon the request names */
-static int find(const request *rq, balloon_solver *s, balloon_solution *sol)
-{
-  const balloon_model *m = balloon_solver_model(s);
-  memset(sol, 0, sizeof *sol);
-  if (rq->guess_path) {
-    char err[512];
-    if (report_read_guess(rq->guess_path, &sol->shot, err, sizeof err) != 0) {
-      cli_error(CMD, "--guess: %s", err);
-      return -2;
-    }
-    return balloon_solver_newton(s, BALLOON_FIX_L0, sol);
-  }
-  if (rq->t.has_pe) return balloon_solve_pe_nearest(s, rq->t.pe, rq->t.has_delta0_guess, rq->t.delta0_guess, sol);
-  return balloon_solve_l0(s, rq->t.has_l0 ? rq->t.l0 : balloon_l0_of_delta0(m, rq->t.delta0), sol);
+  return cli_run_plot(a2);
 }
 
 int cmd_stability(int argc, char **argv)
@@ -264,7 +229,7 @@ int cmd_stability(int argc, char **argv)
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
   balloon_solution sol;
-  int st = find(&rq, s, &sol);
+  int st = cli_find_balloon(CMD, &rq.t, rq.guess_path, s, &sol);
   if (st != BALLOON_OK) {
     if (st != -2) cli_error(CMD, "no balloon: %s", balloon_strerror(st));
     balloon_solver_free(s);

@@ -8,5 +8,6 @@ int cmd_folds(int argc, char **argv);
 int cmd_stability(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_batch(int argc, char **argv);
+int cmd_simulate(int argc, char **argv);
 
 #endif

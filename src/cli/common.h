@@ -9,6 +9,7 @@
 #include "balloon/model.h"
 #include "balloon/solve.h"
 #include "balloon/shoot.h"
+#include "options.h"
 
 typedef struct {
   balloon_model model;
@@ -58,5 +59,14 @@ int cli_common_finish(const char *cmd, cli_common *c);
 /* A solver for the options: model, sensitivity method, integrator and
  * tolerances; NULL (with "out of memory" said) if it cannot be made. */
 balloon_solver *cli_common_solver(const char *cmd, const cli_common *c);
+
+/* The balloon the target options (or a solve's JSON at guess_path) name,
+ * by s: BALLOON_OK, a status, or −2 when the guess cannot be read (said). */
+int cli_find_balloon(const char *cmd, const cli_target *target, const char *guess_path, balloon_solver *s,
+                     balloon_solution *sol);
+
+/* Run `balloon ARGS…` (args[0] the program's name, NULL-terminated) as a
+ * child, its report on stderr: 0 when it exits 0 (the pictures). */
+int cli_run_plot(char *const *args);
 
 #endif

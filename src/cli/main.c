@@ -17,6 +17,7 @@ static void usage(FILE *fp)
         "  trace     follow a solution curve through its folds (CSV + JSON in a folder)\n"
         "  folds     continue a fold in a second parameter (CSV in a folder)\n"
         "  stability the spectrum of one balloon's small motions (JSON on stdout)\n"
+        "  simulate  a balloon in motion: disturbed, or ramped through a fold (a folder)\n"
         "  plot      pictures (PNG and SVG) of traced curves, folds marked\n"
         "  batch     the paper's figures from scene files, in parallel\n"
         "  version   print the program version\n"
@@ -61,6 +62,7 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "folds") == 0) return cmd_folds(argc - 1, argv + 1);
   if (strcmp(cmd, "stability") == 0) return cmd_stability(argc - 1, argv + 1);
   if (strcmp(cmd, "batch") == 0) return cmd_batch(argc - 1, argv + 1);
+  if (strcmp(cmd, "simulate") == 0) return cmd_simulate(argc - 1, argv + 1);
   if (strcmp(cmd, "plot") == 0) return run_plot(argv + 1);
   if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
     printf("balloon %s\n", BALLOON_VERSION);
@@ -69,7 +71,7 @@ int main(int argc, char **argv)
   if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
     /* `balloon help COMMAND` is `balloon COMMAND --help` */
     if (argc >= 3 && strcmp(cmd, "help") == 0) {
-      static const char *const known[] = {"solve", "trace", "folds", "stability", "plot", "batch", NULL};
+      static const char *const known[] = {"solve", "trace", "folds", "stability", "simulate", "plot", "batch", NULL};
       for (int k = 0; known[k]; k++)
         if (strcmp(argv[2], known[k]) == 0) {
           char *v[] = {argv[2], "--help", NULL};
@@ -82,8 +84,8 @@ int main(int argc, char **argv)
     usage(stdout);
     return 0;
   }
-  static const char *const commands[] = {"solve", "trace", "folds", "stability", "plot", "batch", "version", "help",
-                                         NULL};
+  static const char *const commands[] = {"solve", "trace", "folds", "stability", "simulate", "plot", "batch", "version",
+                                         "help", NULL};
   const char *near = cli_suggest(cmd, commands);
   if (near) {
     fprintf(stderr, "balloon: unknown command '%s' (did you mean '%s'?)\n", cmd, near);

@@ -1,0 +1,112 @@
+/* motion.h — the string in motion: MODEL.md's equation of motion in the
+ * rotating frame by the method of lines (docs/motion.md).
+ *
+ * The string is cut into N elements of reference length l0/N; its N − 1
+ * interior nodes carry positions and velocities (6 states each), the
+ * eyelets are prescribed.  Node i moves by
+ *   r̈_i = (T_{i+1} − T_i)/h − 2 e_z × ṙ_i + (x_i, y_i, 0) − D_i,
+ * T_e = p(λ_e) (r_e − r_{e−1})/|r_e − r_{e−1}|, λ_e = |r_e − r_{e−1}|/h (the
+ * string slack, p = 0, below λ = 1), D_i the normal drag with r' = (r_{i+1}
+ * − r_{i−1})/(2h) and the velocity relative to still air ṙ_i + e_z × r_i:
+ * second order in h = l0/N.  Without drag the discrete energy
+ *   E = Σ_i h (½|ṙ_i|² − ½ρ_i²) + Σ_e h W(λ_e)
+ * is an exact invariant of the semi-discrete system (the Coriolis force
+ * does no work).  CVODE integrates it by BDF with the exact Jacobian, sparse
+ * (block tridiagonal), factored by KLU (or dense LU, for comparison).
+ *
+ * The fixed eyelet's height and the string's length may follow linear
+ * ramps in time; a length ramp rescales every element alike (the string's
+ * reference length changes uniformly: a slow ramp passes through the
+ * steady balloons of each length, which is what a hysteresis loop needs;
+ * it is not a string fed through the eyelet).  The law's Λ is the
+ * starting model's (Λ = λ_e: the starting balloon's eyelet stretch), held
+ * during the motion. */
+#ifndef BALLOON_MOTION_H
+#define BALLOON_MOTION_H
+
+#include "balloon/model.h"
+#include "balloon/shoot.h"
+#include "balloon/solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { BALLOON_MOTION_KLU, BALLOON_MOTION_DENSE } balloon_motion_solver;
+
+typedef struct {
+  int elements;             /* N (4..100000) [200] */
+  double rtol, atol;        /* CVODE's [1e-6, 1e-6: positions are O(1)] */
+  balloon_motion_solver solver;   /* [KLU] */
+  int max_order;            /* BDF's (1..5) [2: A-stable; the string's modes are undamped] */
+  /* linear ramps from t = 0 to ramp_time (0: none): the fixed eyelet's
+   * height h and the string's length l0 from their starting values */
+  double h_to, l0_to, ramp_time;
+  int ramp_h, ramp_l0;
+} balloon_motion_opts;
+
+balloon_motion_opts balloon_motion_defaults(void);
+
+typedef struct balloon_motion balloon_motion;
+
+/* The string of model m (copied) at rest in the discrete steady state
+ * nearest the steady balloon shot (solved by Newton on the discrete
+ * equations from the shot's positions at the nodes).  NULL with *status
+ * set on failure (BALLOON_EINVAL, BALLOON_ENOMEM, BALLOON_ENOCONV). */
+balloon_motion *balloon_motion_create(const balloon_model *m, const balloon_shot *steady, const balloon_motion_opts *o,
+                                      int *status);
+void balloon_motion_free(balloon_motion *mo);
+
+/* Nodes N + 1, and the reference arclength of node i. */
+int balloon_motion_nodes(const balloon_motion *mo);
+double balloon_motion_s(const balloon_motion *mo, int i);
+
+/* The state: positions (N + 1) × 3 of every node (the eyelets included)
+ * and velocities (the eyelets' zero), at the current time. */
+void balloon_motion_positions(const balloon_motion *mo, double *r);
+void balloon_motion_velocities(const balloon_motion *mo, double *v);
+
+/* Add dr_i and dv_i ((N + 1) × 3, the eyelets' ignored) to the state and
+ * restart the integrator there. */
+int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *dv);
+
+/* Add A times a mode of the steady balloon shot (s's model, the motion's
+ * start: `balloon stability`'s leading mode, the one that grows fastest,
+ * else the lowest; mode ≥ 0 picks by index among the lowest 8) to the
+ * state: the displacement A Re φ(s_i) (max |φ| = 1, cubic interpolation
+ * between its 128-point collocation), the velocity A Re(σ φ(s_i)); its
+ * σ into *re, *im (if not NULL).  BALLOON_OK or the spectrum's status. */
+int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const balloon_shot *shot, double A, int mode,
+                                double *re, double *im);
+
+/* Integrate to t (> the current time).  BALLOON_OK, or BALLOON_EINTEGRATE
+ * (the time reached is then the current one). */
+int balloon_motion_advance(balloon_motion *mo, double t);
+
+typedef struct {
+  double t;
+  double pe;                /* the tension at the fixed eyelet (second-order extrapolation) */
+  double r_max;             /* the largest distance from the axis */
+  double lambda_max;        /* the largest element stretch */
+  double energy;            /* E above (with drag it decays) */
+  int axis_crossings;       /* planar-like: interior minima of ρ below 1/2 */
+  double distance;          /* max_i |r_i − r_i(0)|: from the starting balloon */
+  double h, l0;             /* the eyelet height and the length now */
+  long steps, jacobians;    /* CVODE's steps and Jacobian evaluations so far */
+} balloon_motion_info;
+
+void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *info);
+
+/* The right-hand side and its exact Jacobian (dense, n × n column-major,
+ * n = 6(N − 1)) at time t and state y: for the tests against differences. */
+int balloon_motion_states(const balloon_motion *mo);
+int balloon_motion_rhs(balloon_motion *mo, double t, const double *y, double *ydot);
+int balloon_motion_jacobian(balloon_motion *mo, double t, const double *y, double *J);
+/* the current state vector (n) */
+const double *balloon_motion_state(const balloon_motion *mo);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,396 @@
+/* cmd_simulate.c — `balloon simulate`: a steady balloon set in motion
+ * (motion.h): disturbed along its leading mode (stability.h) or ramped in
+ * its eyelet height or length; the time series and snapshots into a
+ * folder. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "atomic.h"
+#include "balloon/motion.h"
+#include "balloon/status.h"
+#include "commands.h"
+#include "common.h"
+#include "options.h"
+#include "report.h"
+
+#define CMD "simulate"
+
+static const double pi = 3.14159265358979323846;
+
+static void usage(FILE *fp)
+{
+  fprintf(fp,
+          "usage: balloon simulate (--delta0 X | --l0 X | --pe X [--delta0-guess X] | --guess FILE)\n"
+          "                        [options] --out DIR\n"
+          "\n"
+          "The steady balloon named as for `solve`, set in motion: the equation of\n"
+          "motion (MODEL.md) on N elements (docs/motion.md), CVODE BDF with the exact\n"
+          "sparse Jacobian (KLU). Time t = Ω t̃: one turn of the eyelet is 2π.\n"
+          "\n"
+          "  --turns T         how long [10]\n"
+          "  --nodes N         elements along the string [200]\n"
+          "  --samples K       rows of series.csv per turn [16]\n"
+          "  --snapshots K     a snapshot of r(s) every K rows [K = --samples: once a turn]\n"
+          "  --disturb A       add A times the leading mode (`balloon stability`: the one\n"
+          "                    that grows fastest, else the lowest), its velocity σ φ too\n"
+          "  --ramp NAME:FROM:TO:TURNS  move h or l0 linearly from FROM (the start: the\n"
+          "                    balloon is found there) to TO over TURNS turns\n"
+          "  --motion-rtol X   CVODE's relative tolerance [1e-6]\n"
+          "  --motion-atol X   and absolute (positions are O(1)) [the relative]\n"
+          "  --solver S        klu | dense [klu]: the Newton matrix's factorisation\n"
+          "  --plot            DIR/series.png: p_e and the distance from the start against t\n"
+          "  --out DIR         series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
+          "                    axis_crossings, distance, h, l0, steps), snapshots.csv\n"
+          "                    (t, s, x, y, z, vx, vy, vz), run.json [simulate]\n"
+          "%s",
+          cli_common_usage);
+}
+
+enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
+       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_OUT, O_HELP };
+
+static const struct option long_opts[] = {
+  CLI_COMMON_OPTIONS,
+  {"delta0", required_argument, NULL, O_DELTA0},
+  {"l0", required_argument, NULL, O_L0},
+  {"pe", required_argument, NULL, O_PE},
+  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  {"guess", required_argument, NULL, O_GUESS},
+  {"turns", required_argument, NULL, O_TURNS},
+  {"nodes", required_argument, NULL, O_NODES},
+  {"samples", required_argument, NULL, O_SAMPLES},
+  {"snapshots", required_argument, NULL, O_SNAPSHOTS},
+  {"disturb", required_argument, NULL, O_DISTURB},
+  {"ramp", required_argument, NULL, O_RAMP},
+  {"motion-rtol", required_argument, NULL, O_MRTOL},
+  {"motion-atol", required_argument, NULL, O_MATOL},
+  {"solver", required_argument, NULL, O_SOLVER},
+  {"plot", no_argument, NULL, O_PLOT},
+  {"out", required_argument, NULL, O_OUT},
+  {"help", no_argument, NULL, O_HELP},
+  {NULL, 0, NULL, 0},
+};
+
+typedef struct {
+  cli_common c;
+  cli_target t;
+  const char *guess_path, *out_dir;
+  double turns, disturb;
+  long nodes, samples, snapshots;
+  balloon_motion_opts mo;
+  int has_atol, plot;
+  /* --ramp */
+  int ramp;                 /* 0 none, 1 h, 2 l0 */
+  double ramp_from, ramp_to, ramp_turns;
+} request;
+
+static int parse_ramp(const char *text, request *rq)
+{
+  char name[16];
+  double from, to, turns;
+  int used = 0;
+  if (sscanf(text, "%15[^:]:%lf:%lf:%lf%n", name, &from, &to, &turns, &used) != 4 || text[used] != '\0') {
+    cli_error(CMD, "--ramp: NAME:FROM:TO:TURNS (NAME h or l0), got '%s'", text);
+    return -1;
+  }
+  if (strcmp(name, "h") == 0) rq->ramp = 1;
+  else if (strcmp(name, "l0") == 0) rq->ramp = 2;
+  else {
+    cli_error(CMD, "--ramp: NAME is h (the fixed eyelet's height) or l0 (the string's length), got '%s'", name);
+    return -1;
+  }
+  if (!(from > 0.0) || !(to > 0.0) || !isfinite(from) || !isfinite(to) || !(turns > 0.0) || !isfinite(turns)) {
+    cli_error(CMD, "--ramp: FROM and TO must be > 0 and TURNS > 0, got '%s'", text);
+    return -1;
+  }
+  rq->ramp_from = from;
+  rq->ramp_to = to;
+  rq->ramp_turns = turns;
+  return 0;
+}
+
+static int parse(int argc, char **argv, request *rq)
+{
+  memset(rq, 0, sizeof *rq);
+  cli_common_init(&rq->c);
+  rq->out_dir = "simulate";
+  rq->turns = 10.0;
+  rq->nodes = 200;
+  rq->samples = 16;
+  rq->snapshots = 0;
+  rq->mo = balloon_motion_defaults();
+  opterr = 0;
+  optind = 1;
+  int c, idx;
+  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
+    switch (c) {
+    case CLI_COMMON:
+      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
+      break;
+    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
+      break;
+    case O_GUESS: rq->guess_path = optarg; break;
+    case O_TURNS:
+      if (!cli_positive(CMD, "--turns", optarg, &rq->turns)) return -1;
+      if (rq->turns > 1e6) {
+        cli_error(CMD, "--turns: at most 1e6, got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_NODES:
+      if (!cli_int(CMD, "--nodes", optarg, 4, 100000, &rq->nodes)) return -1;
+      break;
+    case O_SAMPLES:
+      if (!cli_int(CMD, "--samples", optarg, 1, 100000, &rq->samples)) return -1;
+      break;
+    case O_SNAPSHOTS:
+      if (!cli_int(CMD, "--snapshots", optarg, 1, 100000000, &rq->snapshots)) return -1;
+      break;
+    case O_DISTURB:
+      if (!cli_number(CMD, "--disturb", optarg, &rq->disturb)) return -1;
+      break;
+    case O_RAMP:
+      if (parse_ramp(optarg, rq) != 0) return -1;
+      break;
+    case O_MRTOL:
+      if (!cli_positive(CMD, "--motion-rtol", optarg, &rq->mo.rtol) || !(rq->mo.rtol < 1.0)) {
+        cli_error(CMD, "--motion-rtol: must lie in (0, 1), got '%s'", optarg);
+        return -1;
+      }
+      break;
+    case O_MATOL:
+      if (!cli_positive(CMD, "--motion-atol", optarg, &rq->mo.atol)) return -1;
+      rq->has_atol = 1;
+      break;
+    case O_SOLVER:
+      if (strcmp(optarg, "klu") == 0) rq->mo.solver = BALLOON_MOTION_KLU;
+      else if (strcmp(optarg, "dense") == 0) rq->mo.solver = BALLOON_MOTION_DENSE;
+      else {
+        cli_bad_choice(CMD, "--solver", optarg, (const char *const[]){"klu", "dense", NULL});
+        return -1;
+      }
+      break;
+    case O_PLOT: rq->plot = 1; break;
+    case O_OUT: rq->out_dir = optarg; break;
+    case O_HELP: case 'h': usage(stdout); return 1;
+    default:
+      cli_bad_option(CMD, c, argv, long_opts);
+      return -1;
+    }
+  }
+  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  if (!rq->has_atol) rq->mo.atol = rq->mo.rtol;
+  if (rq->snapshots == 0) rq->snapshots = rq->samples;
+  /* the ramp's FROM is the start */
+  if (rq->ramp == 1) {
+    char v[64];
+    snprintf(v, sizeof v, "%.17g", rq->ramp_from);
+    if (cli_common_option(CMD, "h", v, &rq->c) < 0) return -1;
+  }
+  const int targets = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe + (rq->guess_path != NULL);
+  if (rq->ramp == 2) {
+    if (targets) {
+      cli_error(CMD, "--ramp l0:FROM:…: the balloon starts at l0 = FROM; give no --delta0, --l0, --pe or --guess");
+      return -1;
+    }
+    rq->t.has_l0 = 1;
+    rq->t.l0 = rq->ramp_from;
+  } else if (targets != 1) {
+    cli_error(CMD, "give exactly one of --delta0, --l0, --pe and --guess");
+    return -1;
+  }
+  if (rq->t.has_delta0_guess && !rq->t.has_pe) {
+    cli_error(CMD, "--delta0-guess picks among the balloons of --pe: it needs --pe");
+    return -1;
+  }
+  if (cli_common_finish(CMD, &rq->c) != 0) return -1;
+  if (rq->turns * rq->samples > 1e7) {
+    cli_error(CMD, "--turns × --samples: at most 1e7 rows, got %.3g", rq->turns * rq->samples);
+    return -1;
+  }
+  rq->mo.elements = (int)rq->nodes;
+  if (rq->ramp) {
+    rq->mo.ramp_time = 2.0 * pi * rq->ramp_turns;
+    if (rq->ramp == 1) {
+      rq->mo.ramp_h = 1;
+      rq->mo.h_to = rq->ramp_to;
+    } else {
+      rq->mo.ramp_l0 = 1;
+      rq->mo.l0_to = rq->ramp_to;
+    }
+  }
+  return 0;
+}
+
+static void series_row(FILE *fp, const balloon_motion_info *in)
+{
+  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%ld\n", in->t, in->t / (2.0 * pi), in->pe,
+          in->r_max, in->lambda_max, in->energy, in->axis_crossings, in->distance, in->h, in->l0, in->steps);
+}
+
+static void snapshot_rows(FILE *fp, const balloon_motion *mo, double t, double *r, double *v)
+{
+  balloon_motion_positions(mo, r);
+  balloon_motion_velocities(mo, v);
+  for (int i = 0; i < balloon_motion_nodes(mo); i++)
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, balloon_motion_s(mo, i), r[3 * i], r[3 * i + 1],
+            r[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+  request rq;
+  const int pr = parse(argc, argv, &rq);
+  if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+  static const char *const outputs[] = {"series.csv", "snapshots.csv", "run.json", "series.png", NULL};
+  if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
+  const double t0 = cli_now();
+  balloon_solver *s = cli_common_solver(CMD, &rq.c);
+  if (!s) return EXIT_NOSOLVE;
+  balloon_solution sol;
+  int st = cli_find_balloon(CMD, &rq.t, rq.guess_path, s, &sol);
+  if (st != BALLOON_OK) {
+    if (st != -2) cli_error(CMD, "no balloon to start from: %s", balloon_strerror(st));
+    balloon_solver_free(s);
+    return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
+  }
+  const balloon_model *m = balloon_solver_model(s);
+  balloon_motion *mo = balloon_motion_create(m, &sol.shot, &rq.mo, &st);
+  if (!mo) {
+    cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
+    balloon_solver_free(s);
+    return EXIT_NOSOLVE;
+  }
+  json_t *run = json_object(), *dist = json_object();
+  const int N = balloon_motion_nodes(mo);
+  double *r = malloc(sizeof(double) * 3 * (size_t)N), *dv = malloc(sizeof(double) * 3 * (size_t)N);
+  int rc = 0;
+  if (!r || !dv) {
+    cli_error(CMD, "out of memory");
+    rc = EXIT_NOSOLVE;
+    goto done;
+  }
+  if (rq.disturb != 0.0) {
+    double re = 0.0, im = 0.0;
+    st = balloon_motion_disturb_mode(mo, s, &sol.shot, rq.disturb, -1, &re, &im);
+    json_object_set_new(dist, "amplitude", json_real(rq.disturb));
+    json_object_set_new(dist, "mode_re", json_real(re));
+    json_object_set_new(dist, "mode_im", json_real(im));
+    if (st != BALLOON_OK) {
+      cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
+      rc = EXIT_NOSOLVE;
+      goto done;
+    }
+  }
+  char path[4300];
+  atomic_file series, snaps;
+  snprintf(path, sizeof path, "%s/series.csv", rq.out_dir);
+  if (atomic_open(&series, path) != 0) {
+    cli_error(CMD, "cannot write '%s'", path);
+    rc = EXIT_IO;
+    goto done;
+  }
+  snprintf(path, sizeof path, "%s/snapshots.csv", rq.out_dir);
+  if (atomic_open(&snaps, path) != 0) {
+    cli_error(CMD, "cannot write '%s'", path);
+    atomic_abort(&series);
+    rc = EXIT_IO;
+    goto done;
+  }
+  fprintf(series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,steps\n");
+  fprintf(snaps.fp, "t,s,x,y,z,vx,vy,vz\n");
+  balloon_motion_info in;
+  balloon_motion_info_of(mo, &in);
+  series_row(series.fp, &in);
+  snapshot_rows(snaps.fp, mo, 0.0, r, dv);
+  const double e0 = in.energy;
+  int crossings = in.axis_crossings;
+  json_t *events = json_array();
+  const long rows = (long)ceil(rq.turns * rq.samples);
+  const double t_integrate = cli_now();
+  const double t_end = 2.0 * pi * rq.turns;
+  long done_rows = 0;
+  for (long k = 1; k <= rows; k++) {
+    const double t = k == rows ? t_end : 2.0 * pi * k / rq.samples;
+    st = balloon_motion_advance(mo, t);
+    balloon_motion_info_of(mo, &in);
+    if (st != BALLOON_OK) break;
+    series_row(series.fp, &in);
+    if (k % rq.snapshots == 0 || k == rows) snapshot_rows(snaps.fp, mo, in.t, r, dv);
+    if (in.axis_crossings != crossings) {   /* the loop count changed: an event, to a row */
+      json_t *ev = json_object();
+      json_object_set_new(ev, "t", json_real(in.t));
+      json_object_set_new(ev, "turns", json_real(in.t / (2.0 * pi)));
+      json_object_set_new(ev, "axis_crossings_before", json_integer(crossings));
+      json_object_set_new(ev, "axis_crossings_after", json_integer(in.axis_crossings));
+      json_array_append_new(events, ev);
+      crossings = in.axis_crossings;
+    }
+    done_rows = k;
+  }
+  const int complete = done_rows == rows;
+  const double integration_seconds = cli_now() - t_integrate;
+  if (!complete) cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", in.t,
+                           in.t / (2.0 * pi));
+  if (atomic_commit(&series) != 0 || atomic_commit(&snaps) != 0) {
+    cli_error(CMD, "cannot write the series in '%s'", rq.out_dir);
+    json_decref(events);
+    rc = EXIT_IO;
+    goto done;
+  }
+  json_object_set_new(run, "complete", json_boolean(complete));
+  json_object_set_new(run, "t_end", json_real(in.t));
+  json_object_set_new(run, "turns", json_real(in.t / (2.0 * pi)));
+  json_object_set_new(run, "elements", json_integer(rq.nodes));
+  balloon_profile prof;
+  if (report_profile(balloon_solver_shooter(s), m, &sol.shot, 101, NULL, &prof) == BALLOON_OK) {
+    report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, 0.0, 0};
+    json_object_set_new(run, "start", report_solution(m, &sol, &prof, &meta));
+  }
+  json_object_set_new(run, "disturbance", dist);
+  dist = NULL;
+  json_object_set_new(run, "events", events);
+  json_object_set_new(run, "energy_start", json_real(e0));
+  json_object_set_new(run, "energy_end", json_real(in.energy));
+  json_t *cost = json_object();
+  json_object_set_new(cost, "rtol", json_real(rq.mo.rtol));
+  json_object_set_new(cost, "atol", json_real(rq.mo.atol));
+  json_object_set_new(cost, "solver", json_string(rq.mo.solver == BALLOON_MOTION_DENSE ? "dense" : "klu"));
+  json_object_set_new(cost, "steps", json_integer(in.steps));
+  json_object_set_new(cost, "jacobians", json_integer(in.jacobians));
+  json_object_set_new(cost, "seconds", json_real(cli_now() - t0));
+  json_object_set_new(cost, "integration_seconds", json_real(integration_seconds));
+  json_object_set_new(run, "cost", cost);
+  snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
+  if (report_write_json(path, run) != 0) {
+    cli_error(CMD, "cannot write '%s'", path);
+    rc = EXIT_IO;
+    goto done;
+  }
+  if (rq.plot) {
+    char csv[4300], out[4300];
+    snprintf(csv, sizeof csv, "%s/series.csv", rq.out_dir);
+    snprintf(out, sizeof out, "%s/series", rq.out_dir);
+    char *a[] = {"balloon", "plot", "--x", "turns", "--y", "pe", "--aspect", "auto", "--legend", "none",
+                 "--title", "eyelet tension in motion", "--out", out, csv, NULL};
+    if (cli_run_plot(a) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
+  }
+  printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes -> %s\n",
+         in.t / (2.0 * pi), (int)rq.nodes, in.steps, cli_now() - t0, e0, in.energy, json_array_size(
+           json_object_get(run, "events")), rq.out_dir);
+  if (!complete) rc = EXIT_NOSOLVE;
+done:
+  json_decref(run);
+  json_decref(dist);
+  free(r);
+  free(dv);
+  balloon_motion_free(mo);
+  balloon_solver_free(s);
+  return rc;
+}

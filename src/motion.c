@@ -1,0 +1,600 @@
+/* motion.c — the string in motion by the method of lines (motion.h): the
+ * discrete right-hand side and its exact block-tridiagonal Jacobian, the
+ * discrete steady state (Newton, KLU), and CVODE BDF over them. */
+#include "balloon/motion.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "balloon/stability.h"
+#include "balloon/status.h"
+
+balloon_motion_opts balloon_motion_defaults(void)
+{
+  balloon_motion_opts o = {0};
+  o.elements = 200;
+  o.rtol = 1e-6;
+  o.atol = 1e-6;
+  o.solver = BALLOON_MOTION_KLU;
+  o.max_order = 2;
+  return o;
+}
+
+struct balloon_motion {
+  balloon_model model;
+  balloon_material mat;     /* Λ resolved at the start, held */
+  balloon_motion_opts o;
+  int N, n;                 /* elements; states 6 (N − 1) */
+  double h0, l00;           /* the starting eyelet height and length */
+  double t;
+  double *start;            /* (N + 1) × 3: the starting positions */
+  double *pos;              /* (N + 1) × 3 scratch: every node's position */
+  double *T, *K;            /* per element: tension vector (3), stiffness (9) */
+  double *blk;              /* per interior node: ∂a/∂r_{i−1}, ∂a/∂r_i, ∂a/∂r_{i+1}, ∂a/∂v_i (4 × 9) */
+  SUNContext ctx;
+  void *cv;
+  N_Vector y;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  long jacobians;
+};
+
+/* ---- geometry at time t ---------------------------------------------------------- */
+
+static double ramp(double from, double to, double t, double over)
+{
+  if (!(over > 0.0)) return to;
+  const double f = t >= over ? 1.0 : t <= 0.0 ? 0.0 : t / over;
+  return from + (to - from) * f;
+}
+
+static double height_at(const balloon_motion *mo, double t)
+{
+  return mo->o.ramp_h ? ramp(mo->h0, mo->o.h_to, t, mo->o.ramp_time) : mo->h0;
+}
+
+static double length_at(const balloon_motion *mo, double t)
+{
+  return mo->o.ramp_l0 ? ramp(mo->l00, mo->o.l0_to, t, mo->o.ramp_time) : mo->l00;
+}
+
+/* every node's position into mo->pos: the eyelets and the interior from y */
+static void gather(balloon_motion *mo, double t, const double *y)
+{
+  double *r = mo->pos;
+  r[0] = 0.0;
+  r[1] = 0.0;
+  r[2] = height_at(mo, t);
+  for (int i = 1; i < mo->N; i++) memcpy(r + 3 * i, y + 6 * (i - 1), 3 * sizeof(double));
+  r[3 * mo->N] = mo->model.eyelet_radius;
+  r[3 * mo->N + 1] = 0.0;
+  r[3 * mo->N + 2] = 0.0;
+}
+
+/* element e (1..N): tension vector T_e and stiffness K_e = ∂T_e/∂d_e */
+static void element(const balloon_motion *mo, const double *d, double hs, double *T, double *K)
+{
+  const double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), lambda = len / hs;
+  if (!(lambda > 1.0)) {   /* slack: no compression */
+    memset(T, 0, 3 * sizeof(double));
+    if (K) memset(K, 0, 9 * sizeof(double));
+    return;
+  }
+  const double p = balloon_tension(&mo->mat, lambda);
+  double slope = balloon_tension_slope(&mo->mat, lambda);
+  if (!isfinite(slope)) slope = 1e8 * mo->mat.gamma;   /* λ = Λ⁻ exactly: the √ law's vertical tangent */
+  const double u[3] = {d[0] / len, d[1] / len, d[2] / len};
+  for (int a = 0; a < 3; a++) T[a] = p * u[a];
+  if (!K) return;
+  const double g = p / len, k = slope / hs;
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) K[3 * a + b] = g * ((a == b) - u[a] * u[b]) + k * u[a] * u[b];
+}
+
+/* the drag at a node, D = c |n| n, c = d_n/(16λ³), n = |r'|² w − (r'·w) r',
+ * and (with Dw, Dr not NULL) ∂D/∂w and ∂D/∂r' (3 × 3, row-major) */
+static void drag(double dn, const double *rp, const double *w, double *D, double *Dw, double *Dr)
+{
+  const double l2 = rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2], l = sqrt(l2);
+  const double rw = rp[0] * w[0] + rp[1] * w[1] + rp[2] * w[2];
+  double n[3];
+  for (int a = 0; a < 3; a++) n[a] = l2 * w[a] - rw * rp[a];
+  const double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), c = dn / (16.0 * l2 * l);
+  for (int a = 0; a < 3; a++) D[a] = c * nn * n[a];
+  if (!Dw) return;
+  /* M = ∂(|n| n)/∂n = |n| I + n nᵀ/|n| (0 at n = 0) */
+  double M[9], Nw[9], Nr[9];
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      M[3 * a + b] = nn > 0.0 ? nn * (a == b) + n[a] * n[b] / nn : 0.0;
+      Nw[3 * a + b] = l2 * (a == b) - rp[a] * rp[b];                           /* ∂n/∂w */
+      Nr[3 * a + b] = 2.0 * w[a] * rp[b] - rw * (a == b) - rp[a] * w[b];       /* ∂n/∂r' */
+    }
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double sw = 0.0, sr = 0.0;
+      for (int k = 0; k < 3; k++) {
+        sw += M[3 * a + k] * Nw[3 * k + b];
+        sr += M[3 * a + k] * Nr[3 * k + b];
+      }
+      Dw[3 * a + b] = c * sw;
+      /* ∂c/∂r' = −3c r'ᵀ/λ² */
+      Dr[3 * a + b] = c * sr - 3.0 * c / l2 * nn * n[a] * rp[b];
+    }
+}
+
+/* f(t, y) into ydot; with jac, the blocks into mo->blk */
+static int evaluate(balloon_motion *mo, double t, const double *y, double *ydot, int jac)
+{
+  const int N = mo->N;
+  const double hs = length_at(mo, t) / N, dn = mo->model.dn;
+  gather(mo, t, y);
+  const double *r = mo->pos;
+  for (int e = 1; e <= N; e++) {
+    double d[3];
+    for (int a = 0; a < 3; a++) d[a] = r[3 * e + a] - r[3 * (e - 1) + a];
+    element(mo, d, hs, mo->T + 3 * e, jac ? mo->K + 9 * e : NULL);
+  }
+  for (int i = 1; i < N; i++) {
+    const double *ri = r + 3 * i, *v = y + 6 * (i - 1) + 3;
+    const double *Tl = mo->T + 3 * i, *Tr = mo->T + 3 * (i + 1);
+    double acc[3] = {(Tr[0] - Tl[0]) / hs + 2.0 * v[1] + ri[0], (Tr[1] - Tl[1]) / hs - 2.0 * v[0] + ri[1],
+                     (Tr[2] - Tl[2]) / hs};
+    double Dw[9], Dr[9];
+    if (dn > 0.0) {
+      double rp[3], w[3] = {v[0] - ri[1], v[1] + ri[0], v[2]}, D[3];
+      for (int a = 0; a < 3; a++) rp[a] = (r[3 * (i + 1) + a] - r[3 * (i - 1) + a]) / (2.0 * hs);
+      drag(dn, rp, w, D, jac ? Dw : NULL, jac ? Dr : NULL);
+      for (int a = 0; a < 3; a++) acc[a] -= D[a];
+    }
+    if (ydot) {
+      memcpy(ydot + 6 * (i - 1), v, 3 * sizeof(double));
+      memcpy(ydot + 6 * (i - 1) + 3, acc, 3 * sizeof(double));
+    }
+    if (!jac) continue;
+    double *Am = mo->blk + 36 * i, *A0 = Am + 9, *Ap = Am + 18, *B = Am + 27;
+    const double *Kl = mo->K + 9 * i, *Kr = mo->K + 9 * (i + 1);
+    for (int k = 0; k < 9; k++) {
+      Am[k] = Kl[k] / hs;
+      Ap[k] = Kr[k] / hs;
+      A0[k] = -(Kl[k] + Kr[k]) / hs;
+      B[k] = 0.0;
+    }
+    A0[0] += 1.0;   /* the centrifugal (x, y, 0) */
+    A0[4] += 1.0;
+    B[1] = 2.0;     /* −2 e_z × v = (2 v_y, −2 v_x, 0) */
+    B[3] = -2.0;
+    if (dn > 0.0) {
+      /* w = v + e_z × r: ∂w/∂r = E = [[0, −1, 0], [1, 0, 0], [0, 0, 0]] */
+      for (int a = 0; a < 3; a++) {
+        A0[3 * a + 0] -= Dw[3 * a + 1];
+        A0[3 * a + 1] += Dw[3 * a + 0];
+        for (int b = 0; b < 3; b++) {
+          B[3 * a + b] -= Dw[3 * a + b];
+          Ap[3 * a + b] -= Dr[3 * a + b] / (2.0 * hs);
+          Am[3 * a + b] += Dr[3 * a + b] / (2.0 * hs);
+        }
+      }
+    }
+  }
+  if (jac) mo->jacobians++;
+  return 0;
+}
+
+/* ---- CVODE's callbacks ----------------------------------------------------------- */
+
+static int cv_rhs(sunrealtype t, N_Vector Y, N_Vector Ydot, void *data)
+{
+  return evaluate(data, t, N_VGetArrayPointer(Y), N_VGetArrayPointer(Ydot), 0);
+}
+
+/* the value of ∂f_j/∂y_k's entry (row a, column c of the 6 × 6 block) */
+static double block_entry(const balloon_motion *mo, int j, int k, int a, int c)
+{
+  if (a < 3) return j == k && c == a + 3 ? 1.0 : 0.0;       /* ṙ = v */
+  const double *blk = mo->blk + 36 * j;
+  const int row = a - 3;
+  if (c >= 3) return j == k ? blk[27 + 3 * row + (c - 3)] : 0.0;
+  const double *M = k == j - 1 ? blk : k == j ? blk + 9 : blk + 18;
+  return M[3 * row + c];
+}
+
+/* The CSC pattern: column (k, c) holds the 6 rows of block rows k − 1, k,
+ * k + 1 (those that exist) */
+static void fill_sparse(const balloon_motion *mo, SUNMatrix J)
+{
+  sunindextype *colptr = SUNSparseMatrix_IndexPointers(J), *rowval = SUNSparseMatrix_IndexValues(J);
+  sunrealtype *val = SUNSparseMatrix_Data(J);
+  const int N = mo->N;
+  sunindextype nz = 0;
+  for (int k = 1; k < N; k++)
+    for (int c = 0; c < 6; c++) {
+      colptr[6 * (k - 1) + c] = nz;
+      for (int j = k - 1; j <= k + 1; j++) {
+        if (j < 1 || j > N - 1) continue;
+        for (int a = 0; a < 6; a++) {
+          rowval[nz] = 6 * (j - 1) + a;
+          val[nz] = block_entry(mo, j, k, a, c);
+          nz++;
+        }
+      }
+    }
+  colptr[mo->n] = nz;
+}
+
+static sunindextype nonzeros(int N) { return (sunindextype)36 * (3 * (N - 1) - 2); }
+
+static int cv_jac(sunrealtype t, N_Vector Y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2,
+                  N_Vector t3)
+{
+  (void)fy; (void)t1; (void)t2; (void)t3;
+  balloon_motion *mo = data;
+  evaluate(mo, t, N_VGetArrayPointer(Y), NULL, 1);
+  if (mo->o.solver == BALLOON_MOTION_DENSE) {
+    SUNMatZero(J);
+    for (int j = 1; j < mo->N; j++)
+      for (int k = j - 1; k <= j + 1; k++) {
+        if (k < 1 || k > mo->N - 1) continue;
+        for (int a = 0; a < 6; a++)
+          for (int c = 0; c < 6; c++) SM_ELEMENT_D(J, 6 * (j - 1) + a, 6 * (k - 1) + c) = block_entry(mo, j, k, a, c);
+      }
+  } else {
+    fill_sparse(mo, J);
+  }
+  return 0;
+}
+
+static void quiet(int code, const char *module, const char *fn, char *msg, void *data)
+{
+  (void)code; (void)module; (void)fn; (void)msg; (void)data;
+}
+
+/* ---- the discrete steady state ---------------------------------------------------- */
+
+static int take_grid(void *ctx, const balloon_sample *smp)
+{
+  double **cursor = ctx;
+  if (smp->kind != BALLOON_SAMPLE_GRID) return 0;
+  memcpy(*cursor, smp->r, 3 * sizeof(double));
+  *cursor += 3;
+  return 0;
+}
+
+/* Newton on a(r, v = 0) = 0 over the interior positions, from y's, the
+ * position blocks of the Jacobian factored by KLU */
+static int steady_state(balloon_motion *mo, double *y)
+{
+  const int N = mo->N, m = 3 * (N - 1);
+  const sunindextype nnz = (sunindextype)9 * (3 * (N - 1) - 2);
+  SUNMatrix A = SUNSparseMatrix(m, m, nnz, CSC_MAT, mo->ctx);
+  N_Vector x = N_VNew_Serial(m, mo->ctx), b = N_VNew_Serial(m, mo->ctx);
+  SUNLinearSolver LS = A && x ? SUNLinSol_KLU(x, A, mo->ctx) : NULL;
+  double *f = malloc(sizeof(double) * (size_t)mo->n);
+  int rc = BALLOON_ENOMEM;
+  if (!A || !x || !b || !LS || !f || SUNLinSolInitialize(LS) != 0) goto done;
+  rc = BALLOON_ENOCONV;
+  for (int i = 1; i < N; i++) memset(y + 6 * (i - 1) + 3, 0, 3 * sizeof(double));
+  double last = INFINITY;
+  for (int it = 0; it < 40; it++) {
+    evaluate(mo, 0.0, y, f, 1);
+    double res = 0.0;
+    for (int i = 1; i < N; i++)
+      for (int a = 0; a < 3; a++) res = fmax(res, fabs(f[6 * (i - 1) + 3 + a]));
+    /* converged, or at round-off: (T_{i+1} − T_i)/h loses digits as
+     * N² (8e-10 at N = 800), where Newton stops gaining */
+    if (res <= 1e-11 * mo->mat.gamma || (res <= 1e-6 * mo->mat.gamma && res >= 0.5 * last)) {
+      rc = BALLOON_OK;
+      break;
+    }
+    last = res;
+    sunindextype *colptr = SUNSparseMatrix_IndexPointers(A), *rowval = SUNSparseMatrix_IndexValues(A);
+    sunrealtype *val = SUNSparseMatrix_Data(A);
+    sunindextype nz = 0;
+    for (int k = 1; k < N; k++)
+      for (int c = 0; c < 3; c++) {
+        colptr[3 * (k - 1) + c] = nz;
+        for (int j = k - 1; j <= k + 1; j++) {
+          if (j < 1 || j > N - 1) continue;
+          for (int a = 0; a < 3; a++) {
+            rowval[nz] = 3 * (j - 1) + a;
+            val[nz] = block_entry(mo, j, k, 3 + a, c);
+            nz++;
+          }
+        }
+      }
+    colptr[m] = nz;
+    double *bv = N_VGetArrayPointer(b);
+    for (int i = 1; i < N; i++)
+      for (int a = 0; a < 3; a++) bv[3 * (i - 1) + a] = -f[6 * (i - 1) + 3 + a];
+    if (SUNLinSolSetup(LS, A) != 0 || SUNLinSolSolve(LS, A, x, b, 0.0) != 0) break;
+    const double *dx = N_VGetArrayPointer(x);
+    for (int i = 1; i < N; i++)
+      for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] += dx[3 * (i - 1) + a];
+  }
+done:
+  free(f);
+  if (LS) SUNLinSolFree(LS);
+  if (A) SUNMatDestroy(A);
+  if (x) N_VDestroy(x);
+  if (b) N_VDestroy(b);
+  return rc;
+}
+
+/* ---- life cycle ---------------------------------------------------------------- */
+
+void balloon_motion_free(balloon_motion *mo)
+{
+  if (!mo) return;
+  if (mo->cv) CVodeFree(&mo->cv);
+  if (mo->LS) SUNLinSolFree(mo->LS);
+  if (mo->A) SUNMatDestroy(mo->A);
+  if (mo->y) N_VDestroy(mo->y);
+  if (mo->ctx) SUNContext_Free(&mo->ctx);
+  free(mo->start);
+  free(mo->pos);
+  free(mo->T);
+  free(mo->K);
+  free(mo->blk);
+  free(mo);
+}
+
+balloon_motion *balloon_motion_create(const balloon_model *m, const balloon_shot *steady, const balloon_motion_opts *opts,
+                                      int *status)
+{
+  const balloon_motion_opts o = opts ? *opts : balloon_motion_defaults();
+  *status = BALLOON_EINVAL;
+  if (o.elements < 4 || o.elements > 100000 || !(o.rtol > 0.0 && o.rtol < 1.0) || !(o.atol > 0.0) || o.max_order < 1 ||
+      o.max_order > 5)
+    return NULL;
+  if ((o.ramp_h && !(o.h_to > 0.0)) || (o.ramp_l0 && !(o.l0_to > 0.0)) || !(o.ramp_time >= 0.0)) return NULL;
+  *status = BALLOON_ENOMEM;
+  balloon_motion *mo = calloc(1, sizeof *mo);
+  if (!mo) return NULL;
+  mo->model = *m;
+  mo->mat = balloon_model_material(m, steady->pe);
+  mo->o = o;
+  mo->N = o.elements;
+  mo->n = 6 * (mo->N - 1);
+  mo->h0 = m->h;
+  mo->l00 = steady->l0;
+  const int N = mo->N;
+  mo->start = malloc(sizeof(double) * 3 * (size_t)(N + 1));
+  mo->pos = malloc(sizeof(double) * 3 * (size_t)(N + 1));
+  mo->T = malloc(sizeof(double) * 3 * (size_t)(N + 1));
+  mo->K = malloc(sizeof(double) * 9 * (size_t)(N + 1));
+  mo->blk = calloc(36 * (size_t)(N + 1), sizeof(double));
+  if (!mo->start || !mo->pos || !mo->T || !mo->K || !mo->blk || SUNContext_Create(NULL, &mo->ctx) != 0) goto fail;
+  mo->y = N_VNew_Serial(mo->n, mo->ctx);
+  if (!mo->y) goto fail;
+  /* the steady balloon at the nodes, by a shot */
+  {
+    double *s = malloc(sizeof(double) * (size_t)(N + 1));
+    balloon_shooter *sh = balloon_shooter_create(&mo->model, balloon_model_planar(m) ? BALLOON_SENS_AUTO
+                                                                                     : BALLOON_SENS_VARIATIONAL);
+    int rc = s && sh ? BALLOON_OK : BALLOON_ENOMEM;
+    if (rc == BALLOON_OK) {
+      balloon_shooter_set_tolerances(sh, 1e-11, 1e-13);
+      for (int i = 0; i <= N; i++) s[i] = steady->l0 * i / N;
+      s[N] = steady->l0;
+      double *cursor = mo->start;
+      rc = balloon_shoot_at(sh, steady, N + 1, s, take_grid, &cursor);
+    }
+    free(s);
+    balloon_shooter_free(sh);
+    if (rc != BALLOON_OK) {
+      *status = rc;
+      goto fail;
+    }
+  }
+  double *y = N_VGetArrayPointer(mo->y);
+  for (int i = 1; i < N; i++) {
+    memcpy(y + 6 * (i - 1), mo->start + 3 * i, 3 * sizeof(double));
+    memset(y + 6 * (i - 1) + 3, 0, 3 * sizeof(double));
+  }
+  int rc = steady_state(mo, y);
+  if (rc != BALLOON_OK) {
+    *status = rc;
+    goto fail;
+  }
+  gather(mo, 0.0, y);
+  memcpy(mo->start, mo->pos, sizeof(double) * 3 * (size_t)(N + 1));
+  /* CVODE BDF, the exact Jacobian, KLU or dense LU */
+  mo->cv = CVodeCreate(CV_BDF, mo->ctx);
+  if (!mo->cv || CVodeInit(mo->cv, cv_rhs, 0.0, mo->y) != CV_SUCCESS) goto fail;
+  CVodeSetUserData(mo->cv, mo);
+  CVodeSetErrHandlerFn(mo->cv, quiet, NULL);
+  CVodeSStolerances(mo->cv, o.rtol, o.atol);
+  CVodeSetMaxNumSteps(mo->cv, 10000000);
+  /* BDF's orders 3–5 are unstable on part of the imaginary axis: the
+   * string's undamped high-frequency modes sit there, and their errors
+   * grow until the steps shrink to resolve them (at N = 200, 43000 steps
+   * for ten turns against 1000 at order 2, measured) */
+  CVodeSetMaxOrd(mo->cv, o.max_order);
+  if (o.solver == BALLOON_MOTION_DENSE) {
+    mo->A = SUNDenseMatrix(mo->n, mo->n, mo->ctx);
+    mo->LS = mo->A ? SUNLinSol_Dense(mo->y, mo->A, mo->ctx) : NULL;
+  } else {
+    mo->A = SUNSparseMatrix(mo->n, mo->n, nonzeros(N), CSC_MAT, mo->ctx);
+    mo->LS = mo->A ? SUNLinSol_KLU(mo->y, mo->A, mo->ctx) : NULL;
+  }
+  if (!mo->LS || CVodeSetLinearSolver(mo->cv, mo->LS, mo->A) != CV_SUCCESS || CVodeSetJacFn(mo->cv, cv_jac) != CV_SUCCESS)
+    goto fail;
+  *status = BALLOON_OK;
+  return mo;
+fail:
+  balloon_motion_free(mo);
+  return NULL;
+}
+
+/* ---- access ------------------------------------------------------------------- */
+
+int balloon_motion_nodes(const balloon_motion *mo) { return mo->N + 1; }
+double balloon_motion_s(const balloon_motion *mo, int i) { return length_at(mo, mo->t) * i / mo->N; }
+int balloon_motion_states(const balloon_motion *mo) { return mo->n; }
+const double *balloon_motion_state(const balloon_motion *mo) { return N_VGetArrayPointer(mo->y); }
+
+void balloon_motion_positions(const balloon_motion *mo, double *r)
+{
+  balloon_motion *w = (balloon_motion *)mo;   /* (gather's scratch) */
+  gather(w, mo->t, N_VGetArrayPointer(mo->y));
+  memcpy(r, mo->pos, sizeof(double) * 3 * (size_t)(mo->N + 1));
+}
+
+void balloon_motion_velocities(const balloon_motion *mo, double *v)
+{
+  const double *y = N_VGetArrayPointer(mo->y);
+  memset(v, 0, sizeof(double) * 3 * (size_t)(mo->N + 1));
+  for (int i = 1; i < mo->N; i++) memcpy(v + 3 * i, y + 6 * (i - 1) + 3, 3 * sizeof(double));
+}
+
+int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *dv)
+{
+  double *y = N_VGetArrayPointer(mo->y);
+  for (int i = 1; i < mo->N; i++)
+    for (int a = 0; a < 3; a++) {
+      if (dr) y[6 * (i - 1) + a] += dr[3 * i + a];
+      if (dv) y[6 * (i - 1) + 3 + a] += dv[3 * i + a];
+    }
+  return CVodeReInit(mo->cv, mo->t, mo->y) == CV_SUCCESS ? BALLOON_OK : BALLOON_EINTEGRATE;
+}
+
+int balloon_motion_advance(balloon_motion *mo, double t)
+{
+  if (!(t > mo->t)) return t == mo->t ? BALLOON_OK : BALLOON_EINVAL;
+  sunrealtype reached = mo->t;
+  const int flag = CVode(mo->cv, t, mo->y, &reached, CV_NORMAL);
+  mo->t = reached;
+  return flag >= 0 ? BALLOON_OK : BALLOON_EINTEGRATE;
+}
+
+void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *in)
+{
+  balloon_motion *w = (balloon_motion *)mo;
+  const int N = mo->N;
+  const double *y = N_VGetArrayPointer(mo->y);
+  const double l0 = length_at(mo, mo->t), hs = l0 / N;
+  evaluate(w, mo->t, y, NULL, 0);   /* the element tensions, positions */
+  const double *r = mo->pos;
+  memset(in, 0, sizeof *in);
+  in->t = mo->t;
+  in->h = height_at(mo, mo->t);
+  in->l0 = l0;
+  double p[2];
+  for (int e = 1; e <= 2; e++) {
+    const double *T = mo->T + 3 * e;
+    p[e - 1] = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
+  }
+  in->pe = 1.5 * p[0] - 0.5 * p[1];
+  double energy = 0.0;
+  for (int e = 1; e <= N; e++) {
+    double d2 = 0.0;
+    for (int a = 0; a < 3; a++) d2 += (r[3 * e + a] - r[3 * (e - 1) + a]) * (r[3 * e + a] - r[3 * (e - 1) + a]);
+    const double lambda = sqrt(d2) / hs;
+    in->lambda_max = fmax(in->lambda_max, lambda);
+    if (lambda > 1.0) energy += hs * balloon_tension_work(&mo->mat, 1.0, lambda);
+  }
+  for (int i = 0; i <= N; i++) {
+    const double rho = hypot(r[3 * i], r[3 * i + 1]);
+    in->r_max = fmax(in->r_max, rho);
+    double dd = 0.0;
+    for (int a = 0; a < 3; a++) dd += (r[3 * i + a] - mo->start[3 * i + a]) * (r[3 * i + a] - mo->start[3 * i + a]);
+    in->distance = fmax(in->distance, sqrt(dd));
+    if (i > 0 && i < N) {
+      const double *v = y + 6 * (i - 1) + 3;
+      energy += hs * (0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) - 0.5 * rho * rho);
+      const double before = hypot(r[3 * (i - 1)], r[3 * (i - 1) + 1]), after = hypot(r[3 * (i + 1)], r[3 * (i + 1) + 1]);
+      if (rho < 0.5 && rho < before && rho <= after) in->axis_crossings++;
+    }
+  }
+  in->energy = energy;
+  long steps = 0;
+  CVodeGetNumSteps(mo->cv, &steps);
+  in->steps = steps;
+  in->jacobians = mo->jacobians;
+}
+
+int balloon_motion_rhs(balloon_motion *mo, double t, const double *y, double *ydot)
+{
+  return evaluate(mo, t, y, ydot, 0) == 0 ? BALLOON_OK : BALLOON_EINVAL;
+}
+
+int balloon_motion_jacobian(balloon_motion *mo, double t, const double *y, double *J)
+{
+  evaluate(mo, t, y, NULL, 1);
+  const int n = mo->n;
+  memset(J, 0, sizeof(double) * (size_t)n * n);
+  for (int j = 1; j < mo->N; j++)
+    for (int k = j - 1; k <= j + 1; k++) {
+      if (k < 1 || k > mo->N - 1) continue;
+      for (int a = 0; a < 6; a++)
+        for (int c = 0; c < 6; c++) J[(size_t)(6 * (k - 1) + c) * n + 6 * (j - 1) + a] = block_entry(mo, j, k, a, c);
+    }
+  return BALLOON_OK;
+}
+
+/* φ's component c (0..5: Re x, y, z, Im x, y, z) at s by cubic Lagrange
+ * interpolation on the four collocation points around it (rows of 7:
+ * s, Re φ, Im φ, s ascending; repeated s at subdomain interfaces skipped) */
+static double shape_at(const double *shape, int np, double s, int c)
+{
+  int j = 0;
+  while (j + 1 < np && shape[7 * (j + 1)] < s) j++;
+  int idx[4], k = 0;
+  for (int q = j - 1; q <= j + 2 && k < 4; q++) {
+    if (q < 0 || q >= np) continue;
+    if (k > 0 && shape[7 * q] == shape[7 * idx[k - 1]]) continue;
+    idx[k++] = q;
+  }
+  double v = 0.0;
+  for (int a = 0; a < k; a++) {
+    double w = 1.0;
+    for (int b = 0; b < k; b++)
+      if (b != a) w *= (s - shape[7 * idx[b]]) / (shape[7 * idx[a]] - shape[7 * idx[b]]);
+    v += w * shape[7 * idx[a] + 1 + c];
+  }
+  return v;
+}
+
+int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const balloon_shot *shot, double A, int mode,
+                                double *re, double *im)
+{
+  balloon_stability_opts o = balloon_stability_defaults();
+  o.shapes = 1;
+  o.points = 128;
+  balloon_mode md[8];
+  balloon_spectrum_info in;
+  int st = balloon_spectrum(s, shot, &o, md, 8, &in);
+  if (st != BALLOON_OK) return st;
+  const int k = mode >= 0 ? (mode < in.count ? mode : in.count - 1) : in.leading >= 0 ? in.leading : 0;
+  const balloon_mode *m = &md[k];
+  const int N = mo->N, np = in.shape_points;
+  double *dr = calloc(3 * (size_t)(N + 1), sizeof(double)), *dv = calloc(3 * (size_t)(N + 1), sizeof(double));
+  st = dr && dv ? BALLOON_OK : BALLOON_ENOMEM;
+  if (st == BALLOON_OK) {
+    /* the shape lives on the steady string's [0, l0]: the nodes at their share of it */
+    for (int i = 1; i < N; i++) {
+      const double si = shot->l0 * i / N;
+      for (int c = 0; c < 3; c++) {
+        const double pr = shape_at(m->shape, np, si, c), pi_ = shape_at(m->shape, np, si, 3 + c);
+        dr[3 * i + c] = A * pr;
+        dv[3 * i + c] = A * (m->re * pr - m->im * pi_);
+      }
+    }
+    if (re) *re = m->re;
+    if (im) *im = m->im;
+    st = balloon_motion_disturb(mo, dr, dv);
+  }
+  free(dr);
+  free(dv);
+  balloon_modes_free(md, in.count);
+  return st;
+}

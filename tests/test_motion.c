@@ -1,0 +1,324 @@
+/* test_motion.c — the string in motion (motion.h): the exact sparse
+ * Jacobian against central differences, KLU against a dense solve, the
+ * discrete steady state converging to the shooting solution at second
+ * order, the discrete energy conserved without drag, small oscillations
+ * at the frequency `balloon stability` computes, and with drag a stable
+ * balloon returning to itself. */
+#include "check.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloon/motion.h"
+#include "balloon/solve.h"
+#include "balloon/stability.h"
+#include "balloon/status.h"
+
+static const double pi = 3.14159265358979323846;
+
+/* the published virgin left balloon (p_e = 15), or with drag and a fixed Λ */
+static void steady(balloon_model *m, balloon_solution *sol, int drag)
+{
+  balloon_model_default(m);
+  if (drag) {
+    m->dn = 1.0;
+    m->b = 0.527;
+    m->lambda_mode = BALLOON_LAMBDA_FIXED;
+    m->Lambda = 2.0;
+  }
+  balloon_solver *s = balloon_solver_create(m, BALLOON_SENS_AUTO);
+  assert_ok(balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0));
+  if (drag) assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(m, -0.5), sol));
+  else assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, -0.676, sol));
+  balloon_solver_free(s);
+}
+
+static balloon_motion *motion(const balloon_model *m, const balloon_shot *shot, int N, double rtol,
+                              balloon_motion_solver solver)
+{
+  balloon_motion_opts o = balloon_motion_defaults();
+  o.elements = N;
+  o.rtol = o.atol = rtol;
+  o.solver = solver;
+  int st;
+  balloon_motion *mo = balloon_motion_create(m, shot, &o, &st);
+  if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+  return mo;
+}
+
+/* a smooth disturbance: out of the plane and in it, zero at the eyelets */
+static void disturb(balloon_motion *mo, double A)
+{
+  const int n = balloon_motion_nodes(mo);
+  double *dr = calloc(3 * (size_t)n, sizeof(double)), *dv = calloc(3 * (size_t)n, sizeof(double));
+  for (int i = 0; i < n; i++) {
+    const double u = (double)i / (n - 1);
+    dr[3 * i + 1] = A * sin(pi * u);
+    dr[3 * i + 0] = 0.3 * A * sin(2 * pi * u);
+    dv[3 * i + 2] = 0.2 * A * sin(pi * u);
+  }
+  assert_ok(balloon_motion_disturb(mo, dr, dv));
+  free(dr);
+  free(dv);
+}
+
+/* ∂f/∂y against central differences at a disturbed state (velocities
+ * non-zero), without drag and with drag and softening */
+static void jacobian(void **state)
+{
+  (void)state;
+  for (int drag = 0; drag < 2; drag++) {
+    balloon_model m;
+    balloon_solution sol;
+    steady(&m, &sol, drag);
+    balloon_motion *mo = motion(&m, &sol.shot, 12, 1e-6, BALLOON_MOTION_KLU);
+    disturb(mo, 0.05);
+    const int n = balloon_motion_states(mo);
+    double *y = malloc(sizeof(double) * n), *J = malloc(sizeof(double) * n * n);
+    double *fp = malloc(sizeof(double) * n), *fm = malloc(sizeof(double) * n);
+    memcpy(y, balloon_motion_state(mo), sizeof(double) * n);
+    assert_ok(balloon_motion_jacobian(mo, 0.0, y, J));
+    double worst = 0.0;
+    for (int c = 0; c < n; c++) {
+      const double e = 1e-6 * (1.0 + fabs(y[c])), keep = y[c];
+      y[c] = keep + e;
+      assert_ok(balloon_motion_rhs(mo, 0.0, y, fp));
+      y[c] = keep - e;
+      assert_ok(balloon_motion_rhs(mo, 0.0, y, fm));
+      y[c] = keep;
+      for (int i = 0; i < n; i++) {
+        const double fd = (fp[i] - fm[i]) / (2 * e);
+        worst = fmax(worst, fabs(fd - J[(size_t)c * n + i]) / (1.0 + fabs(fd)));
+      }
+    }
+    print_message("# %s: the Jacobian against central differences, worst %.1e\n", drag ? "drag" : "drag-free", worst);
+    assert_true(worst < 1e-6);
+    free(y);
+    free(J);
+    free(fp);
+    free(fm);
+    balloon_motion_free(mo);
+  }
+}
+
+/* KLU and dense LU integrate the same equations: one turn agrees to the
+ * tolerance */
+static void klu_against_dense(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 1);
+  double *r[2];
+  for (int k = 0; k < 2; k++) {
+    balloon_motion *mo = motion(&m, &sol.shot, 30, 1e-9, k ? BALLOON_MOTION_DENSE : BALLOON_MOTION_KLU);
+    disturb(mo, 0.01);
+    assert_ok(balloon_motion_advance(mo, 2 * pi));
+    r[k] = malloc(sizeof(double) * 3 * balloon_motion_nodes(mo));
+    balloon_motion_positions(mo, r[k]);
+    balloon_motion_free(mo);
+  }
+  double d = 0.0;
+  for (int i = 0; i < 3 * 31; i++) d = fmax(d, fabs(r[0][i] - r[1][i]));
+  print_message("# KLU against dense after one turn: %.1e\n", d);
+  assert_true(d < 1e-7);
+  free(r[0]);
+  free(r[1]);
+}
+
+typedef struct {
+  double *r;
+  int n;
+} sampled;
+
+static int take(void *ctx, const balloon_sample *smp)
+{
+  sampled *a = ctx;
+  if (smp->kind != BALLOON_SAMPLE_GRID) return 0;
+  memcpy(a->r + 3 * a->n++, smp->r, 3 * sizeof(double));
+  return 0;
+}
+
+/* The discrete steady state against the shooting solution at the nodes:
+ * second order in N (the errors fall 4 times as N doubles) */
+static void steady_state_order(void **state)
+{
+  (void)state;
+  for (int drag = 0; drag < 2; drag++) {
+    balloon_model m;
+    balloon_solution sol;
+    steady(&m, &sol, drag);
+    double last = 0.0;
+    for (int N = 25; N <= 200; N *= 2) {
+      balloon_motion *mo = motion(&m, &sol.shot, N, 1e-6, BALLOON_MOTION_KLU);
+      double *r = malloc(sizeof(double) * 3 * (N + 1)), *s = malloc(sizeof(double) * (N + 1));
+      sampled a = {malloc(sizeof(double) * 3 * (N + 1)), 0};
+      balloon_motion_positions(mo, r);
+      for (int i = 0; i <= N; i++) s[i] = sol.shot.l0 * i / N;
+      s[N] = sol.shot.l0;
+      balloon_shooter *sh = balloon_shooter_create(&m, BALLOON_SENS_VARIATIONAL);
+      balloon_shooter_set_tolerances(sh, 1e-12, 1e-14);
+      assert_ok(balloon_shoot_at(sh, &sol.shot, N + 1, s, take, &a));
+      double err = 0.0;
+      for (int i = 0; i < 3 * (N + 1); i++) err = fmax(err, fabs(r[i] - a.r[i]));
+      print_message("# %s, N = %d: the discrete steady state %.2e from the shooting solution%s", drag ? "drag" : "drag-free",
+                    N, err, last > 0.0 ? "" : "\n");
+      if (last > 0.0) {
+        const double order = log2(last / err);
+        print_message(" (order %.2f)\n", order);
+        assert_true(order > 1.8 && order < 2.2);
+      }
+      last = err;
+      balloon_shooter_free(sh);
+      free(a.r);
+      free(r);
+      free(s);
+      balloon_motion_free(mo);
+    }
+  }
+}
+
+/* Without drag the discrete energy is an invariant: over 100 turns of a
+ * disturbed balloon it moves by no more than the integration's error */
+static void energy(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 0);
+  balloon_motion *mo = motion(&m, &sol.shot, 60, 1e-8, BALLOON_MOTION_KLU);
+  disturb(mo, 0.02);
+  balloon_motion_info in;
+  balloon_motion_info_of(mo, &in);
+  const double e0 = in.energy;
+  double worst = 0.0;
+  for (int k = 1; k <= 100; k++) {
+    assert_ok(balloon_motion_advance(mo, 2 * pi * k));
+    balloon_motion_info_of(mo, &in);
+    worst = fmax(worst, fabs(in.energy - e0) / fabs(e0));
+  }
+  print_message("# energy over 100 turns at rtol 1e-8: drift %.1e relative (%ld steps)\n", worst, in.steps);
+  assert_true(worst < 1e-6);
+  assert_true(in.distance > 1e-3);   /* it did move */
+  balloon_motion_free(mo);
+}
+
+/* A small disturbance along the lowest mode oscillates at its frequency:
+ * the zero crossings of the out-of-plane displacement at the string's
+ * middle over six periods, against |Im σ| of `balloon stability`, to 1e-3
+ * at N = 200 */
+static void frequency(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 0);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0);
+  balloon_motion *mo = motion(&m, &sol.shot, 200, 1e-9, BALLOON_MOTION_KLU);
+  const int n = balloon_motion_nodes(mo), mid = n / 2;
+  double *r0 = malloc(sizeof(double) * 3 * n), *dr = malloc(sizeof(double) * 3 * n);
+  balloon_motion_positions(mo, r0);
+  double re, im;
+  /* the lowest mode; an amplitude that is small (its frequency shifts by
+   * O(A²)) but well above the tolerance on the O(1) positions */
+  assert_ok(balloon_motion_disturb_mode(mo, s, &sol.shot, 1e-3, 0, &re, &im));
+  balloon_solver_free(s);
+  const double omega = fabs(im);
+  /* its largest component at the middle */
+  balloon_motion_positions(mo, dr);
+  int comp = 0;
+  for (int c = 1; c < 3; c++)
+    if (fabs(dr[3 * mid + c] - r0[3 * mid + c]) > fabs(dr[3 * mid + comp] - r0[3 * mid + comp])) comp = c;
+  double *r = malloc(sizeof(double) * 3 * n), last = dr[3 * mid + comp] - r0[3 * mid + comp], t_last = 0.0;
+  double first = NAN, latest = NAN;
+  int crossings = 0;
+  const double period = 2 * pi / omega, dt = period / 200;
+  for (int k = 1; k <= 1300 && crossings < 13; k++) {
+    assert_ok(balloon_motion_advance(mo, k * dt));
+    balloon_motion_positions(mo, r);
+    const double y = r[3 * mid + comp] - r0[3 * mid + comp];
+    if ((y > 0.0) != (last > 0.0)) {
+      const double tc = t_last + (k * dt - t_last) * last / (last - y);   /* linear interpolation */
+      if (crossings == 0) first = tc;
+      latest = tc;
+      crossings++;
+    }
+    last = y;
+    t_last = k * dt;
+  }
+  assert_true(crossings >= 13);
+  const double measured = pi * (crossings - 1) / (latest - first);
+  print_message("# the lowest mode: %.8f measured, %.8f from the spectrum (%.1e relative)\n", measured, omega,
+                fabs(measured - omega) / omega);
+  assert_true(fabs(measured - omega) < 1e-3 * omega);
+  free(dr);
+  free(r0);
+  free(r);
+  balloon_motion_free(mo);
+}
+
+/* An unstable balloon leaves along its growing mode at its growth rate:
+ * the two-loop balloon of p_e = 7 just past its fold in Δ0 (−0.1276, a
+ * divergence: σ = ±0.0699 real), disturbed by 1e-5 along that mode; the
+ * slope of log(distance) between t = 20 and 60 against σ, to 3 % at
+ * N = 200 (σ² ∝ the distance to the fold, which the discretisation moves
+ * by O(h²)) */
+static void unstable_leaves(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_model_default(&m);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0);
+  balloon_solution sol;
+  assert_ok(balloon_solve_pe_nearest(s, 7.0, 1, -0.2, &sol));
+  balloon_motion *mo = motion(&m, &sol.shot, 200, 1e-11, BALLOON_MOTION_KLU);
+  double re, im;
+  assert_ok(balloon_motion_disturb_mode(mo, s, &sol.shot, 1e-5, -1, &re, &im));   /* the leading: it grows */
+  balloon_solver_free(s);
+  assert_true(re > 0.05 && fabs(im) < 1e-9);
+  balloon_motion_info a, b;
+  assert_ok(balloon_motion_advance(mo, 20.0));
+  balloon_motion_info_of(mo, &a);
+  assert_ok(balloon_motion_advance(mo, 60.0));
+  balloon_motion_info_of(mo, &b);
+  const double rate = log(b.distance / a.distance) / 40.0;
+  print_message("# the two-loop balloon past its fold: grows at %.6f, its spectrum's %.6f (%.1e relative)\n", rate, re,
+                fabs(rate - re) / re);
+  assert_true(fabs(rate - re) < 0.03 * re);
+  balloon_motion_free(mo);
+}
+
+/* With drag a stable balloon returns to itself */
+static void drag_returns(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 1);
+  balloon_motion *mo = motion(&m, &sol.shot, 60, 1e-7, BALLOON_MOTION_KLU);
+  disturb(mo, 0.01);
+  balloon_motion_info in;
+  balloon_motion_info_of(mo, &in);
+  const double d0 = in.distance;
+  assert_ok(balloon_motion_advance(mo, 2 * pi * 20));
+  balloon_motion_info_of(mo, &in);
+  print_message("# drag: the disturbance from %.1e to %.1e in 20 turns\n", d0, in.distance);
+  assert_true(in.distance < 0.1 * d0);
+  balloon_motion_free(mo);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(jacobian),
+    cmocka_unit_test(klu_against_dense),
+    cmocka_unit_test(steady_state_order),
+    cmocka_unit_test(energy),
+    cmocka_unit_test(frequency),
+    cmocka_unit_test(unstable_leaves),
+    cmocka_unit_test(drag_returns),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

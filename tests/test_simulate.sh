@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# test_simulate.sh — `balloon simulate` end to end: its files and their
+# columns, a balloon at rest staying at rest, a disturbed one keeping its
+# energy without drag and settling with it, a slow length ramp through the
+# steady balloons, and bad input refused with exit 2 naming the option.
+set -u
+balloon=$1
+source "$(dirname "$0")/tap.sh"
+
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.01 --turns 2 --nodes 60 --out "$tmp/a" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "simulate --disturb: exit 0, series.csv (33 rows and the issue's columns), snapshots.csv, run.json; the mode is the lowest, σ ≈ ±0.5617i; without drag the energy kept to 1e-7" \
+  python3 -c "
+import csv, json
+assert $rc == 0
+rows = list(csv.DictReader(open('$tmp/a/series.csv')))
+assert len(rows) == 33 and all(k in rows[0] for k in ('t', 'pe', 'r_max', 'lambda_max', 'energy', 'axis_crossings', 'distance')), rows[0]
+snaps = list(csv.DictReader(open('$tmp/a/snapshots.csv')))
+assert len(snaps) == 3 * 61 and set(snaps[0]) == {'t', 's', 'x', 'y', 'z', 'vx', 'vy', 'vz'}, len(snaps)
+r = json.load(open('$tmp/a/run.json'))
+assert r['complete'] and abs(abs(r['disturbance']['mode_im']) - 0.5617) < 1e-3 and r['start']['cost']['method'] == 'quadrature', r['disturbance']
+assert abs(r['energy_end'] - r['energy_start']) < 1e-7 * abs(r['energy_start']), (r['energy_start'], r['energy_end'])
+assert 0.009 < float(rows[0]['distance']) < 0.011 and abs(float(rows[0]['pe']) - 15) < 0.01, rows[0]"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 1 --nodes 60 --out "$tmp/b" >/dev/null 2>&1
+check "simulate without a disturbance: the discrete steady state stays at rest (distance below 1e-9 over a turn)" \
+  python3 -c "
+import csv
+rows = list(csv.DictReader(open('$tmp/b/series.csv')))
+assert max(float(r['distance']) for r in rows) < 1e-9, max(float(r['distance']) for r in rows)"
+"$balloon" simulate --delta0 -0.5 --dn 1 --Lambda 2 --b 0.527 --disturb 0.01 --turns 10 --nodes 60 --out "$tmp/c" >/dev/null 2>&1
+check "simulate with drag: the disturbance of a stable balloon dies away (10 turns: below a hundredth)" \
+  python3 -c "
+import csv, json
+rows = list(csv.DictReader(open('$tmp/c/series.csv')))
+r = json.load(open('$tmp/c/run.json'))
+assert r['complete'] and float(rows[-1]['distance']) < 0.01 * float(rows[0]['distance']), (rows[0]['distance'], rows[-1]['distance'])"
+"$balloon" simulate --ramp l0:5.9:6.1:20 --turns 22 --nodes 80 --samples 4 --out "$tmp/d" >/dev/null 2>&1
+"$balloon" solve --l0 6.1 >"$tmp/d.json" 2>/dev/null
+check "a slow length ramp (l0 5.9 -> 6.1 over 20 turns): it ends at the steady balloon solve finds at 6.1 (p_e to 2e-3)" \
+  python3 -c "
+import csv, json
+rows = list(csv.DictReader(open('$tmp/d/series.csv')))
+s = json.load(open('$tmp/d.json'))
+assert abs(float(rows[-1]['l0']) - 6.1) < 1e-12 and abs(float(rows[-1]['pe']) - s['pe']) < 2e-3 * s['pe'], (rows[-1]['pe'], s['pe'])"
+
+expect_usage() {
+  local pattern=$1
+  shift
+  "$balloon" simulate "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -eq 2 ]] && grep -q -- "$pattern" "$tmp/err"; then ok "simulate $*: exit 2, '$pattern'"
+  else not_ok "simulate $* -> exit $rc: $(cat "$tmp/err")"; fi
+}
+expect_usage '--ramp' --ramp x:1:2:3 --out "$tmp/e"
+expect_usage '--ramp' --ramp h:1:2 --delta0 -0.5 --out "$tmp/e"
+expect_usage 'the balloon starts at l0 = FROM' --ramp l0:6:7:3 --pe 15 --out "$tmp/e"
+expect_usage '--nodes' --delta0 -0.5 --nodes 2 --out "$tmp/e"
+expect_usage '--solver' --delta0 -0.5 --solver lu --out "$tmp/e"
+expect_usage 'exactly one of' --out "$tmp/e"
+expect_usage '--turns' --delta0 -0.5 --turns 0 --out "$tmp/e"
+touch "$tmp/file"
+"$balloon" simulate --delta0 -0.5 --out "$tmp/file" >/dev/null 2>"$tmp/err"
+rc=$?
+check "simulate --out onto a file: exit 4, naming it" bash -c "[[ $rc -eq 4 ]] && grep -q -- '--out' '$tmp/err'"
+
+tap_done
