@@ -77,7 +77,7 @@ pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rot
 plplot_dep = dependency('plplot', required: get_option('plots'))
 inih_dep = dependency('inih')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
-cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/options.c', 'src/cli/common.c',
+cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/start.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c')
 cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',

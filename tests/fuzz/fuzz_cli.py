@@ -25,12 +25,15 @@ seeds = [
     "trace --param gamma --from 33 --to 35 --delta0 -0.4 --out out/g",
     "folds --fold pe --param gamma --from 33 --to 34 --out out/f",
     "solve --scene data/scenes/pe18-r.ini --curve left-b0",
+    "simulate --pe 15 --delta0-guess -0.676 --disturb 0.01 --turns 0.5 --nodes 20 --samples 4 --out out/m",
+    "solve --delta0 -0.5 --method quadrature --quadrature-nodes 16",
 ]
 values = ["0", "-1", "1e999", "nan", "inf", "-0", "1e-300", "abc", "", "eyelet", "eyelt", "3", "0.5", "1000000",
           "../x", "out/../../escape", "/dev/null", "--", "-h", "1e-12", "0.999999", "-1e6"]
 options = ["--gamma", "--h", "--dn", "--b", "--Lambda", "--pe", "--delta0", "--l0", "--rtol", "--atol", "--all",
            "--max-points", "--from", "--to", "--param", "--fold", "--steps", "--shape-points", "--gama", "--pee",
-           "--segments", "--shooting", "--clock", "--model", "--eyelet-radius", "--out", "--shape", "--help"]
+           "--segments", "--shooting", "--clock", "--model", "--eyelet-radius", "--out", "--shape", "--help",
+           "--method", "--quadrature-nodes", "--turns", "--nodes", "--disturb", "--ramp", "--samples"]
 
 
 def mutate(words):

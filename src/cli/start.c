@@ -1,0 +1,46 @@
+/* start.c — what the commands that start from one balloon share (see
+ * common.h): the balloon the target options or a solve's JSON name, and a
+ * picture drawn by `balloon plot` in a child process. */
+#include "common.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "options.h"
+#include "report.h"
+
+int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_path, balloon_solver *s,
+                     balloon_solution *sol)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  memset(sol, 0, sizeof *sol);
+  if (guess_path) {
+    char err[512];
+    if (report_read_guess(guess_path, &sol->shot, err, sizeof err) != 0) {
+      cli_error(cmd, "--guess: %s", err);
+      return -2;
+    }
+    return balloon_solver_newton(s, BALLOON_FIX_L0, sol);
+  }
+  if (t->has_pe) return balloon_solve_pe_nearest(s, t->pe, t->has_delta0_guess, t->delta0_guess, sol);
+  return balloon_solve_l0(s, t->has_l0 ? t->l0 : balloon_l0_of_delta0(m, t->delta0), sol);
+}
+
+int cli_run_plot(char *const *args)
+{
+  fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    /* its report on stdout would spoil the JSON: to stderr */
+    dup2(2, 1);
+    execv("/proc/self/exe", args);
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+}
