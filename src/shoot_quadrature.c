@@ -25,8 +25,10 @@
  *
  * Λ̄: for the virgin law in closed form, without cancellation,
  *   Λ̄ = λ_e − (3/γ) δ λ⁴ (1/2 + 1/(λ² λ_e)) / D²,   D = λ² + (λ_e + λ)/λ_e²,
- * δ = p_e − p; with softening (or ∂/∂b asked for) by Gauss–Legendre in
- * q ∈ [p, p_e], split at p_Λ. */
+ * δ = p_e − p; with softening (or ∂/∂b asked for) by Gauss–Legendre over
+ * q ∈ [p, p_e], split at a fixed Λ's p_Λ, and in τ with q = p_Λ − (p_Λ −
+ * p)τ² below a kink (with Λ = λ_e, p_e itself), where λ is smooth in
+ * √(p_Λ − q), not in q. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -270,32 +272,30 @@ void quadrature_free(balloon_quadrature *q)
   free(q);
 }
 
+/* P_m(x) and P_m'(x) by the three-term recurrence */
+static double legendre(int m, double x, double *dp)
+{
+  double p0 = 1.0, p1 = x;
+  for (int k = 2; k <= m; k++) {
+    const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  *dp = m * (x * p1 - p0) / (x * x - 1.0);
+  return p1;
+}
+
 /* Gauss–Legendre nodes and weights on [0, 1], m of them, by Newton on P_m. */
 static void gauss_legendre(int m, double *tau, double *w)
 {
   for (int i = 0; i < (m + 1) / 2; i++) {
     double x = cos(pi * (i + 0.75) / (m + 0.5)), dp = 1.0;
     for (int it = 0; it < 100; it++) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= m; k++) {
-        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = m * (x * p1 - p0) / (x * x - 1.0);
-      const double step = p1 / dp;
+      const double step = legendre(m, x, &dp) / dp;
       x -= step;
       if (fabs(step) < 1e-16) break;
     }
-    {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= m; k++) {
-        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = m * (x * p1 - p0) / (x * x - 1.0);
-    }
+    legendre(m, x, &dp);   /* P_m' at the node itself */
     const double wi = 1.0 / ((1.0 - x * x) * dp * dp);   /* 2/(…) on [−1, 1], halved */
     tau[i] = 0.5 * (1.0 - x);
     tau[m - 1 - i] = 0.5 * (1.0 + x);

@@ -21,6 +21,17 @@ static balloon_model published_model(double b)
   return m;
 }
 
+/* the same with a fixed Λ (Lambda > 0), else Λ = λ_e */
+static balloon_model softened_model(double b, double Lambda)
+{
+  balloon_model m = published_model(b);
+  if (Lambda > 0.0) {
+    m.lambda_mode = BALLOON_LAMBDA_FIXED;
+    m.Lambda = Lambda;
+  }
+  return m;
+}
+
 static balloon_solver *solver(const balloon_model *m, balloon_sens_method method, double rtol)
 {
   balloon_solver *s = balloon_solver_create(m, method);
@@ -228,11 +239,7 @@ static void sampled_shot(void **state)
     balloon_shot shot;
   } cases[] = {{0.0, 0.0, {7.0, -1.1037979, 0.0, 13.13}}, {0.75, 1.15, {7.0, -1.11, 0.0, 13.03}}};
   for (int c = 0; c < 2; c++) {
-    balloon_model m = published_model(cases[c].b);
-    if (cases[c].Lambda > 0.0) {
-      m.lambda_mode = BALLOON_LAMBDA_FIXED;
-      m.Lambda = cases[c].Lambda;
-    }
+    balloon_model m = softened_model(cases[c].b, cases[c].Lambda);
     samples a[2];
     double l1[2];
     double at[11];
@@ -301,11 +308,7 @@ static void derivatives_agree(void **state)
                {0.75, 1.3, {7.0, -1.11, 0.0, 13.03}},
                {0.75, 1.15, {7.0, -1.11, 0.0, 13.03}}};
   for (int c = 0; c < 4; c++) {
-    balloon_model m = published_model(cases[c].b);
-    if (cases[c].Lambda > 0.0) {
-      m.lambda_mode = BALLOON_LAMBDA_FIXED;
-      m.Lambda = cases[c].Lambda;
-    }
+    balloon_model m = softened_model(cases[c].b, cases[c].Lambda);
     balloon_shot_result r[2];
     for (int k = 0; k < 2; k++) {
       balloon_shooter *sh = balloon_shooter_create(&m, k ? BALLOON_SENS_QUADRATURE : BALLOON_SENS_VARIATIONAL);

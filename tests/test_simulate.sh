@@ -43,6 +43,36 @@ rows = list(csv.DictReader(open('$tmp/d/series.csv')))
 s = json.load(open('$tmp/d.json'))
 assert abs(float(rows[-1]['l0']) - 6.1) < 1e-12 and abs(float(rows[-1]['pe']) - s['pe']) < 2e-3 * s['pe'], (rows[-1]['pe'], s['pe'])"
 
+# hysteresis: the drag curve's S between its folds in Δ0 at l0 = 8.8395 and 8.8854 (γ = 33, d_n = 1,
+# Λ = 2, b = 0). Ramped up from the high-tension balloon at l0 = 8.80 the string stays on its branch
+# past the fold at 8.8854 and then jumps to the low-tension one; ramped down from that one at 8.95
+# it jumps back only past the other fold, at 8.8395. Both end at the steady balloon solve finds at
+# the end length (N = 60: to 1e-3).
+drag=(--dn 1 --Lambda 2)
+"$balloon" trace --param delta0 --from -0.2 --to -0.1 "${drag[@]}" --out "$tmp/s" >/dev/null 2>&1
+"$balloon" solve "${drag[@]}" --l0 8.80 >"$tmp/high.json" 2>/dev/null
+"$balloon" solve "${drag[@]}" --pe 5.4 --delta0-guess -0.117 >"$tmp/low0.json" 2>/dev/null
+"$balloon" solve "${drag[@]}" --guess "$tmp/low0.json" --l0 8.95 >"$tmp/low.json" 2>/dev/null
+"$balloon" simulate "${drag[@]}" --ramp l0:8.80:8.95:40 --turns 120 --nodes 60 --samples 4 --out "$tmp/up" >/dev/null 2>&1
+"$balloon" simulate "${drag[@]}" --guess "$tmp/low.json" --ramp l0:8.95:8.80:40 --turns 120 --nodes 60 --samples 4 \
+  --out "$tmp/down" >/dev/null 2>&1
+check "hysteresis through the S of the drag curve: up, the jump past trace's fold at l0 8.8854 to the low-tension balloon; down, back past the fold at 8.8395; each ends at solve's balloon (p_e to 1e-3)" \
+  python3 -c "
+import csv, json
+folds = sorted(s['l0'] for s in json.load(open('$tmp/s/special.json')) if s['type'] == 'fold' and s['parameter'] == 'delta0')
+assert len(folds) == 2 and abs(folds[0] - 8.8395) < 1e-3 and abs(folds[1] - 8.8854) < 1e-3, folds
+high, low = json.load(open('$tmp/high.json'))['pe'], json.load(open('$tmp/low.json'))['pe']
+def run(name):
+    rows = list(csv.DictReader(open('$tmp/%s/series.csv' % name)))
+    pe, l0 = [float(r['pe']) for r in rows], [float(r['l0']) for r in rows]
+    mid = 0.5 * (high + low)
+    jump = next(l0[i] for i in range(len(rows)) if (pe[i] < mid) != (pe[0] < mid))
+    return jump, pe[-1]
+up_jump, up_end = run('up')
+down_jump, down_end = run('down')
+assert up_jump > folds[1] and down_jump < folds[0], (up_jump, down_jump, folds)
+assert abs(up_end - low) < 1e-3 * low and abs(down_end - high) < 1e-3 * high, (up_end, low, down_end, high)"
+
 expect_usage() {
   local pattern=$1
   shift
@@ -53,7 +83,7 @@ expect_usage() {
 }
 expect_usage '--ramp' --ramp x:1:2:3 --out "$tmp/e"
 expect_usage '--ramp' --ramp h:1:2 --delta0 -0.5 --out "$tmp/e"
-expect_usage 'the balloon starts at l0 = FROM' --ramp l0:6:7:3 --pe 15 --out "$tmp/e"
+expect_usage 'the balloon found has l0' --ramp l0:6:7:3 --pe 15 --out "$tmp/e"
 expect_usage '--nodes' --delta0 -0.5 --nodes 2 --out "$tmp/e"
 expect_usage '--solver' --delta0 -0.5 --solver lu --out "$tmp/e"
 expect_usage 'exactly one of' --out "$tmp/e"

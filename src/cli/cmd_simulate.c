@@ -38,8 +38,9 @@ static void usage(FILE *fp)
           "  --snapshots K     a snapshot of r(s) every K rows [K = --samples: once a turn]\n"
           "  --disturb A       add A times the leading mode (`balloon stability`: the one\n"
           "                    that grows fastest, else the lowest), its velocity σ φ too\n"
-          "  --ramp NAME:FROM:TO:TURNS  move h or l0 linearly from FROM (the start: the\n"
-          "                    balloon is found there) to TO over TURNS turns\n"
+          "  --ramp NAME:FROM:TO:TURNS  move h or l0 linearly from FROM to TO over TURNS\n"
+          "                    turns: the balloon is found at h = FROM, or at l0 = FROM\n"
+          "                    (a target or --guess must name one of that length)\n"
           "  --motion-rtol X   CVODE's relative tolerance [1e-6]\n"
           "  --motion-atol X   and absolute (positions are O(1)) [the relative]\n"
           "  --solver S        klu | dense [klu]: the Newton matrix's factorisation\n"
@@ -194,11 +195,7 @@ static int parse(int argc, char **argv, request *rq)
     if (cli_common_option(CMD, "h", v, &rq->c) < 0) return -1;
   }
   const int targets = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe + (rq->guess_path != NULL);
-  if (rq->ramp == 2) {
-    if (targets) {
-      cli_error(CMD, "--ramp l0:FROM:…: the balloon starts at l0 = FROM; give no --delta0, --l0, --pe or --guess");
-      return -1;
-    }
+  if (rq->ramp == 2 && targets == 0) {   /* the balloon of length FROM */
     rq->t.has_l0 = 1;
     rq->t.l0 = rq->ramp_from;
   } else if (targets != 1) {
@@ -261,6 +258,12 @@ int cmd_simulate(int argc, char **argv)
     return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
   }
   const balloon_model *m = balloon_solver_model(s);
+  if (rq.ramp == 2 && !(fabs(sol.shot.l0 - rq.ramp_from) <= 1e-9 * rq.ramp_from)) {
+    cli_error(CMD, "--ramp l0:%.10g:…: the balloon found has l0 = %.10g; start the ramp there (or give no target: "
+              "the balloon of length FROM)", rq.ramp_from, sol.shot.l0);
+    balloon_solver_free(s);
+    return EXIT_USAGE;
+  }
   balloon_motion *mo = balloon_motion_create(m, &sol.shot, &rq.mo, &st);
   if (!mo) {
     cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
