@@ -59,6 +59,9 @@ bad "unknown key names its line" "5: unknown key 'gama'" $'[scene]\nkind = trace
 bad "unknown section names its header's line" "2: unknown section" $'[scene]\n[modle]\ngamma = 33'
 bad "a bad kind names its line" "2: kind must be" $'[scene]\nkind = movie\n[curve a]\npe = 15'
 bad "a key foreign to the kind names its line" "4: unknown key 'pe'" $'[scene]\nkind = folds\n[curve a]\npe = 15'
+bad "a simulate scene: a trace key is foreign to it" "4: unknown key 'param'" $'[scene]\nkind = simulate\n[curve a]\nparam = l0'
+bad "a simulate scene: its whole numbers read as such" "5: 'nodes'" $'[scene]\nkind = simulate\n[curve a]\npe = 15\nnodes = many'
+bad "a simulate scene: a column series.csv does not write" "3: y = alpha: no such column" $'[scene]\nkind = simulate\ny = alpha\n[curve a]\npe = 15'
 bad "a syntax error names its line" "3:" $'[scene]\nkind = trace\nthis is not ini\n[curve a]\nparam = l0'
 bad "a bad value names its line and the option" "7: --gamma: must be a number > 0" \
   $'[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\ngamma = -3'

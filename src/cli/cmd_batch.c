@@ -159,10 +159,6 @@ static void build_job(job *j, const char *self, const scene *sc, const scene_cur
   j->hash = hash_args(&j->args, 1);
 }
 
-static const char *main_output(const scene *sc)
-{
-  return sc->kind == SCENE_TRACE ? "branch.csv" : sc->kind == SCENE_FOLDS ? "folds.csv" : "shape.csv";
-}
 
 /* whether path holds the hash h (as written by write_hash) */
 static int has_hash(const char *path, unsigned long long h)
@@ -186,7 +182,7 @@ static int write_hash(const char *path, unsigned long long h)
 static int is_current(const job *j)
 {
   char path[8300];
-  snprintf(path, sizeof path, "%s/%s", j->dir, main_output(j->sc));
+  snprintf(path, sizeof path, "%s/%s", j->dir, scene_output(j->sc));
   if (access(path, F_OK) != 0) return 0;
   snprintf(path, sizeof path, "%s/.hash", j->dir);
   return has_hash(path, j->hash);
@@ -309,7 +305,7 @@ static void plot_args(argvec *a, const char *self, const scene *sc, const char *
   push(a, strdup(self));
   push(a, strdup("plot"));
   push(a, strdup("--file"));
-  push(a, strdup(main_output(sc)));
+  push(a, strdup(scene_output(sc)));
   push(a, strdup("--x"));
   push(a, strdup(sc->x));
   push(a, strdup("--y"));

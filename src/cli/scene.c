@@ -51,6 +51,9 @@ static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-d
                                          "delta0-guess", "steps", NULL};
 static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", "l0-max", "shape-points",
                                           "crossings", NULL};
+static const char *const simulate_keys[] = {"delta0", "l0", "pe", "delta0-guess", "turns", "nodes", "samples",
+                                            "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver",
+                                            NULL};
 static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", "stability", NULL};
 static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
                                             "outside", "none", NULL};
@@ -63,6 +66,20 @@ static const char *const branch_columns[] = {"branch", "delta0", "pe", "lambda_e
 static const char *const stability_columns[] = {"stable", "unstable_count", "max_re", "omega", NULL};
 static const char *const folds_columns[] = {"delta0", "pe", "lambda_e", "l0", "alpha", "beta", "error", NULL};
 static const char *const shape_columns[] = {"s", "x", "y", "z", "r", "lambda", "p", NULL};
+static const char *const series_columns[] = {"t", "turns", "pe", "r_max", "lambda_max", "energy", "axis_crossings",
+                                             "distance", "h", "l0", "steps", NULL};
+
+/* Each kind: its name in a scene, the command its curves run, the file
+ * they write, their own keys and that file's columns. */
+static const struct {
+  const char *name, *command, *output;
+  const char *const *keys, *const *columns;
+} kinds[] = {
+  [SCENE_TRACE] = {"trace", "trace", "branch.csv", trace_keys, branch_columns},
+  [SCENE_FOLDS] = {"folds", "folds", "folds.csv", folds_keys, folds_columns},
+  [SCENE_SHAPES] = {"shapes", "solve", "shape.csv", shapes_keys, shape_columns},
+  [SCENE_SIMULATE] = {"simulate", "simulate", "series.csv", simulate_keys, series_columns},
+};
 
 static int member(const char *key, const char *const *set)
 {
@@ -215,11 +232,12 @@ static int scene_key(loader *L, const char *key, const char *value)
   switch (k) {
   case 0: return keep(L, sc->title, sizeof sc->title, value, "the title");
   case 1:
-    if (strcmp(value, "trace") == 0) sc->kind = SCENE_TRACE;
-    else if (strcmp(value, "folds") == 0) sc->kind = SCENE_FOLDS;
-    else if (strcmp(value, "shapes") == 0) sc->kind = SCENE_SHAPES;
-    else return fail(L, L->lineno, "kind must be trace, folds or shapes, not '%s'", value);
-    return 1;
+    for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++)
+      if (strcmp(value, kinds[k].name) == 0) {
+        sc->kind = (scene_kind)k;
+        return 1;
+      }
+    return fail(L, L->lineno, "kind must be trace, folds, shapes or simulate, not '%s'", value);
   case 2: sc->x_line = L->lineno; return keep(L, sc->x, sizeof sc->x, value, "the column name");
   case 3: sc->y_line = L->lineno; return keep(L, sc->y, sizeof sc->y, value, "the column name");
   case 4: return keep(L, sc->xlim, sizeof sc->xlim, value, "xlim");
@@ -275,8 +293,10 @@ static int handler(void *user, const char *section_alias, const char *key, const
  * command line (so the same rules), numbers as numbers, whole numbers
  * as the command line reads them, names from their lists. */
 static const char *const number_keys[] = {"from", "to", "delta0", "l0", "pe", "delta0-guess", "start-pe",
-                                          "h0", "h-min", "h-max", "start-delta0", "l0-max", NULL};
-static const char *const integer_keys[] = {"max-points", "steps", "shape-points", "crossings", NULL};
+                                          "h0", "h-min", "h-max", "start-delta0", "l0-max", "turns", "disturb",
+                                          "motion-rtol", "motion-atol", NULL};
+static const char *const integer_keys[] = {"max-points", "steps", "shape-points", "crossings", "nodes", "samples",
+                                           "snapshots", NULL};
 
 static int check_value(const scene *sc, const scene_kv *kv, char *err, size_t errlen)
 {
@@ -314,10 +334,7 @@ static int check_value(const scene *sc, const scene_kv *kv, char *err, size_t er
   return 0;
 }
 
-static const char *kind_name(scene_kind k)
-{
-  return k == SCENE_TRACE ? "trace" : k == SCENE_FOLDS ? "folds" : "shapes";
-}
+static const char *kind_name(scene_kind k) { return kinds[k].name; }
 
 static const scene_kv *find_kv(const scene_curve *c, const char *key)
 {
@@ -337,13 +354,12 @@ static void list_into(char *dst, size_t cap, const char *const *set, const char 
 /* the plot's columns must be ones every curve writes */
 static int check_column(const scene *sc, const char *col, int line, const char *which, char *err, size_t errlen)
 {
-  const char *const *set = sc->kind == SCENE_TRACE ? branch_columns : sc->kind == SCENE_FOLDS ? folds_columns
-                                                                                            : shape_columns;
+  const char *const *set = kinds[sc->kind].columns;
   if (member(col, set)) return 0;
   if (sc->kind == SCENE_TRACE && sc->stability && member(col, stability_columns)) return 0;
   /* the continued parameter's column, when every curve continues it */
   const char *param = NULL;
-  int every = sc->kind != SCENE_SHAPES && sc->ncurves > 0;
+  int every = (sc->kind == SCENE_TRACE || sc->kind == SCENE_FOLDS) && sc->ncurves > 0;
   for (int k = 0; k < sc->ncurves && every; k++) {
     const scene_kv *p = find_kv(&sc->curves[k], "param");
     if (!p || (param && strcmp(p->value, param) != 0)) every = 0;
@@ -356,8 +372,7 @@ static int check_column(const scene *sc, const char *col, int line, const char *
   if (line) snprintf(where, sizeof where, "%s:%d", sc->path, line);
   else snprintf(where, sizeof where, "%s: [scene] (by default)", sc->path);
   snprintf(err, errlen, "%s: %s = %s: no such column in a %s scene's %s; its columns: %s", where, which,
-           col, kind_name(sc->kind),
-           sc->kind == SCENE_TRACE ? "branch.csv" : sc->kind == SCENE_FOLDS ? "folds.csv" : "shape.csv", cols);
+           col, kind_name(sc->kind), kinds[sc->kind].output, cols);
   return -1;
 }
 
@@ -381,7 +396,7 @@ static int scene_check(const scene *sc, const loader *L, char *err, size_t errle
       return -1;
     }
   }
-  const char *const *own = sc->kind == SCENE_TRACE ? trace_keys : sc->kind == SCENE_FOLDS ? folds_keys : shapes_keys;
+  const char *const *own = kinds[sc->kind].keys;
   for (int k = 0; k < sc->ncurves; k++) {
     const scene_curve *c = &sc->curves[k];
     for (int i = 0; i < c->nkv; i++)
@@ -463,6 +478,7 @@ int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t e
     /* the kind's own default columns where the scene names none */
     if (!sc->x_line && sc->kind == SCENE_SHAPES) strcpy(sc->x, "x");
     if (!sc->y_line && sc->kind == SCENE_SHAPES) strcpy(sc->y, "z");
+    if (!sc->x_line && sc->kind == SCENE_SIMULATE) strcpy(sc->x, "turns");
     if (!sc->x_line && sc->kind == SCENE_FOLDS) {
         const scene_kv *p = find_kv(&sc->curves[0], "param");
         if (p && strlen(p->value) < sizeof sc->x) strcpy(sc->x, p->value);
@@ -486,10 +502,9 @@ int scene_load(const char *path, scene *sc, char *err, size_t errlen)
   return rc;
 }
 
-const char *scene_command(const scene *sc)
-{
-  return sc->kind == SCENE_TRACE ? "trace" : sc->kind == SCENE_FOLDS ? "folds" : "solve";
-}
+const char *scene_command(const scene *sc) { return kinds[sc->kind].command; }
+
+const char *scene_output(const scene *sc) { return kinds[sc->kind].output; }
 
 int scene_flag_on(const scene_kv *kv)
 {

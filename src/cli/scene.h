@@ -1,11 +1,11 @@
 /* scene.h — scene files: everything a run needs, in commented INI.
  *
- *   [scene]     title, kind (trace | folds | shapes), x, y, xlim, ylim, legend,
+ *   [scene]     title, kind (trace | folds | shapes | simulate), x, y, xlim, ylim, legend,
  *               stability (true | false: a trace scene's curves with --stability)
  *   [model]     gamma h dn b Lambda model eyelet-radius   (defaults for every curve)
  *   [accuracy]  rtol atol method accuracy integrator clock
  *   [curve NAME]  label, model keys (override), and the options of the
- *               curve's command (trace, folds or solve --shape)
+ *               curve's command (trace, folds, solve --shape or simulate)
  *
  * A scene becomes command lines: each key is the long option of the same
  * name, so a scene says nothing the command line could not.  The loader
@@ -36,7 +36,7 @@ typedef struct {
   int nkv;
 } scene_curve;
 
-typedef enum { SCENE_TRACE, SCENE_FOLDS, SCENE_SHAPES } scene_kind;
+typedef enum { SCENE_TRACE, SCENE_FOLDS, SCENE_SHAPES, SCENE_SIMULATE } scene_kind;
 
 typedef struct {
   char path[1024];
@@ -69,8 +69,10 @@ int scene_plain_name(const char *s);
 /* A flag key's value (switch = true | false | 0 | anything else): on unless false or 0. */
 int scene_flag_on(const scene_kv *kv);
 
-/* The subcommand a curve of this scene runs. */
+/* The subcommand a curve of this scene runs, and the file it writes (in
+ * its folder: branch.csv, folds.csv, shape.csv or series.csv). */
 const char *scene_command(const scene *sc);
+const char *scene_output(const scene *sc);
 
 /* `--scene FILE [--curve NAME]` on a command line: the arguments rewritten
  * as argv[0], then the scene's options ([model], [accuracy], and the named
