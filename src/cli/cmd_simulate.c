@@ -198,14 +198,8 @@ static int parse(int argc, char **argv, request *rq)
   if (rq->ramp == 2 && targets == 0) {   /* the balloon of length FROM */
     rq->t.has_l0 = 1;
     rq->t.l0 = rq->ramp_from;
-  } else if (targets != 1) {
-    cli_error(CMD, "give exactly one of --delta0, --l0, --pe and --guess");
-    return -1;
   }
-  if (rq->t.has_delta0_guess && !rq->t.has_pe) {
-    cli_error(CMD, "--delta0-guess picks among the balloons of --pe: it needs --pe");
-    return -1;
-  }
+  if (cli_target_check(CMD, &rq->t, rq->guess_path) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
   if (rq->turns * rq->samples > 1e7) {
     cli_error(CMD, "--turns × --samples: at most 1e7 rows, got %.3g", rq->turns * rq->samples);

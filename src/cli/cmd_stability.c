@@ -134,15 +134,7 @@ static int parse(int argc, char **argv, request *rq)
     }
   }
   if (cli_no_operands(CMD, argc, argv) != 0) return -1;
-  const int targets = rq->t.has_delta0 + rq->t.has_l0 + rq->t.has_pe + (rq->guess_path != NULL);
-  if (targets != 1) {
-    cli_error(CMD, "give exactly one of --delta0, --l0, --pe and --guess");
-    return -1;
-  }
-  if (rq->t.has_delta0_guess && !rq->t.has_pe) {
-    cli_error(CMD, "--delta0-guess picks among the balloons of --pe: it needs --pe");
-    return -1;
-  }
+  if (cli_target_check(CMD, &rq->t, rq->guess_path) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
   if (rq->modes_path && cli_output_file(CMD, "--modes", rq->modes_path) != 0) return -1;
   if (rq->plot_path) {

@@ -65,6 +65,10 @@ balloon_solver *cli_common_solver(const char *cmd, const cli_common *c);
 int cli_find_balloon(const char *cmd, const cli_target *target, const char *guess_path, balloon_solver *s,
                      balloon_solution *sol);
 
+/* The target options name exactly one balloon (one of --delta0, --l0,
+ * --pe, --guess; --delta0-guess only with --pe): 0, or −1 said. */
+int cli_target_check(const char *cmd, const cli_target *target, const char *guess_path);
+
 /* Run `balloon ARGS…` (args[0] the program's name, NULL-terminated) as a
  * child, its report on stderr: 0 when it exits 0 (the pictures). */
 int cli_run_plot(char *const *args);

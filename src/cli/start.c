@@ -29,6 +29,19 @@ int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_pat
   return balloon_solve_l0(s, t->has_l0 ? t->l0 : balloon_l0_of_delta0(m, t->delta0), sol);
 }
 
+int cli_target_check(const char *cmd, const cli_target *t, const char *guess_path)
+{
+  if (t->has_delta0 + t->has_l0 + t->has_pe + (guess_path != NULL) != 1) {
+    cli_error(cmd, "give exactly one of --delta0, --l0, --pe and --guess");
+    return -1;
+  }
+  if (t->has_delta0_guess && !t->has_pe) {
+    cli_error(cmd, "--delta0-guess picks among the balloons of --pe: it needs --pe");
+    return -1;
+  }
+  return 0;
+}
+
 int cli_run_plot(char *const *args)
 {
   fflush(stdout);
