@@ -72,6 +72,11 @@ up_jump, up_end = run('up')
 down_jump, down_end = run('down')
 assert up_jump > folds[1] and down_jump < folds[0], (up_jump, down_jump, folds)
 assert abs(up_end - low) < 1e-3 * low and abs(down_end - high) < 1e-3 * high, (up_end, low, down_end, high)"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1 --nodes 40 --samples 4 --snapshots 2 \
+  --frames --out "$tmp/f" >/dev/null 2>"$tmp/ferr"
+rc=$?
+check "simulate --frames: exit 0, quiet, three frames (every snapshot) from the side and from above, PNG and SVG, their CSV" \
+  bash -c "[[ $rc -eq 0 && ! -s '$tmp/ferr' ]] && for k in 0000 0001 0002; do for v in side top; do [[ -s '$tmp/f/frames/'\$v-\$k.png && -s '$tmp/f/frames/'\$v-\$k.svg ]] || exit 1; done; [[ -s '$tmp/f/frames/frame-'\$k.csv ]] || exit 1; done; [[ ! -e '$tmp/f/frames/frame-0003.csv' ]]"
 
 expect_usage() {
   local pattern=$1

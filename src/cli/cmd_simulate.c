@@ -44,7 +44,9 @@ static void usage(FILE *fp)
           "  --motion-rtol X   CVODE's relative tolerance [1e-6]\n"
           "  --motion-atol X   and absolute (positions are O(1)) [the relative]\n"
           "  --solver S        klu | dense [klu]: the Newton matrix's factorisation\n"
-          "  --plot            DIR/series.png: p_e and the distance from the start against t\n"
+          "  --plot            DIR/series.png: p_e against the turns\n"
+          "  --frames          an animation's frames at every snapshot: DIR/frames/side-NNNN\n"
+          "                    (x–z) and top-NNNN (x–y), PNG and SVG, the axes fixed\n"
           "  --out DIR         series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
           "                    axis_crossings, distance, h, l0, steps), snapshots.csv\n"
           "                    (t, s, x, y, z, vx, vy, vz), run.json [simulate]\n"
@@ -53,7 +55,7 @@ static void usage(FILE *fp)
 }
 
 enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
-       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_OUT, O_HELP };
+       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_OUT, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -72,6 +74,7 @@ static const struct option long_opts[] = {
   {"motion-atol", required_argument, NULL, O_MATOL},
   {"solver", required_argument, NULL, O_SOLVER},
   {"plot", no_argument, NULL, O_PLOT},
+  {"frames", no_argument, NULL, O_FRAMES},
   {"out", required_argument, NULL, O_OUT},
   {"help", no_argument, NULL, O_HELP},
   {NULL, 0, NULL, 0},
@@ -84,7 +87,7 @@ typedef struct {
   double turns, disturb;
   long nodes, samples, snapshots;
   balloon_motion_opts mo;
-  int has_atol, plot;
+  int has_atol, plot, frames;
   /* --ramp */
   int ramp;                 /* 0 none, 1 h, 2 l0 */
   double ramp_from, ramp_to, ramp_turns;
@@ -178,6 +181,7 @@ static int parse(int argc, char **argv, request *rq)
       }
       break;
     case O_PLOT: rq->plot = 1; break;
+    case O_FRAMES: rq->frames = 1; break;
     case O_OUT: rq->out_dir = optarg; break;
     case O_HELP: case 'h': usage(stdout); return 1;
     default:
@@ -234,6 +238,49 @@ static void snapshot_rows(FILE *fp, const balloon_motion *mo, double t, double *
             r[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2]);
 }
 
+/* --frames: the string at a snapshot into DIR/frames/frame-NNNN.csv, its
+ * extent into *box (|x|, |y| max, z min and max) */
+static int write_frame(const char *dir, int k, const balloon_motion *mo, double *r, double box[4])
+{
+  char path[4400];
+  snprintf(path, sizeof path, "%s/frames/frame-%04d.csv", dir, k);
+  atomic_file af;
+  if (atomic_open(&af, path) != 0) return -1;
+  balloon_motion_positions(mo, r);
+  fprintf(af.fp, "s,x,y,z\n");
+  for (int i = 0; i < balloon_motion_nodes(mo); i++) {
+    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g\n", balloon_motion_s(mo, i), r[3 * i], r[3 * i + 1], r[3 * i + 2]);
+    box[0] = fmax(box[0], fabs(r[3 * i]));
+    box[1] = fmax(box[1], fabs(r[3 * i + 1]));
+    box[2] = fmin(box[2], r[3 * i + 2]);
+    box[3] = fmax(box[3], r[3 * i + 2]);
+  }
+  return atomic_commit(&af) == 0 ? 0 : -1;
+}
+
+/* the frames' pictures, every one on the same axes */
+static int draw_frames(const char *dir, int n, const double *times, const double box[4])
+{
+  const double R = 1.05 * fmax(box[0], box[1]);
+  char xl[64], zl[64], yl[64];
+  snprintf(xl, sizeof xl, "%.6g:%.6g", -R, R);
+  snprintf(yl, sizeof yl, "%.6g:%.6g", -R, R);
+  snprintf(zl, sizeof zl, "%.6g:%.6g", box[2] - 0.05 * R, box[3] + 0.05 * R);
+  for (int k = 0; k < n; k++) {
+    char csv[4400], side[4400], top[4400], title[128];
+    snprintf(csv, sizeof csv, "%s/frames/frame-%04d.csv", dir, k);
+    snprintf(side, sizeof side, "%s/frames/side-%04d", dir, k);
+    snprintf(top, sizeof top, "%s/frames/top-%04d", dir, k);
+    snprintf(title, sizeof title, "t = %.3f turns", times[k] / (2.0 * pi));
+    char *a[] = {"balloon", "plot", "--x", "x", "--y", "z", "--xlim", xl, "--ylim", zl, "--legend", "none",
+                 "--title", title, "--out", side, csv, NULL};
+    char *b[] = {"balloon", "plot", "--x", "x", "--y", "y", "--xlim", xl, "--ylim", yl, "--legend", "none",
+                 "--title", title, "--out", top, csv, NULL};
+    if (cli_run_plot(a, 1) != 0 || cli_run_plot(b, 1) != 0) return -1;
+  }
+  return 0;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
   request rq;
@@ -265,6 +312,7 @@ int cmd_simulate(int argc, char **argv)
     return EXIT_NOSOLVE;
   }
   json_t *run = json_object(), *dist = json_object();
+  double *frame_t = NULL;   /* --frames: their times */
   const int N = balloon_motion_nodes(mo);
   double *r = malloc(sizeof(double) * 3 * (size_t)N), *dv = malloc(sizeof(double) * 3 * (size_t)N);
   int rc = 0;
@@ -306,6 +354,22 @@ int cmd_simulate(int argc, char **argv)
   balloon_motion_info_of(mo, &in);
   series_row(series.fp, &in);
   snapshot_rows(snaps.fp, mo, 0.0, r, dv);
+  /* --frames: one at every snapshot */
+  double box[4] = {0.0, 0.0, INFINITY, -INFINITY};
+  int nframes = 0;
+  if (rq.frames) {
+    const long most = (long)ceil(rq.turns * rq.samples) / rq.snapshots + 2;
+    snprintf(path, sizeof path, "%s/frames", rq.out_dir);
+    if (most > 100000 || cli_make_dirs(path) != 0 || !(frame_t = malloc(sizeof(double) * (size_t)most))) {
+      cli_error(CMD, "--frames: cannot make '%s' (or more than 1e5 frames: raise --snapshots)", path);
+      atomic_abort(&series);
+      atomic_abort(&snaps);
+      rc = most > 100000 ? EXIT_USAGE : EXIT_IO;
+      goto done;
+    }
+    frame_t[nframes] = 0.0;
+    if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
+  }
   const double e0 = in.energy;
   int crossings = in.axis_crossings;
   json_t *events = json_array();
@@ -319,7 +383,13 @@ int cmd_simulate(int argc, char **argv)
     balloon_motion_info_of(mo, &in);
     if (st != BALLOON_OK) break;
     series_row(series.fp, &in);
-    if (k % rq.snapshots == 0 || k == rows) snapshot_rows(snaps.fp, mo, in.t, r, dv);
+    if (k % rq.snapshots == 0 || k == rows) {
+      snapshot_rows(snaps.fp, mo, in.t, r, dv);
+      if (rq.frames > 0) {
+        frame_t[nframes] = in.t;
+        if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
+      }
+    }
     if (in.axis_crossings != crossings) {   /* the loop count changed: an event, to a row */
       json_t *ev = json_object();
       json_object_set_new(ev, "t", json_real(in.t));
@@ -376,13 +446,21 @@ int cmd_simulate(int argc, char **argv)
     snprintf(out, sizeof out, "%s/series", rq.out_dir);
     char *a[] = {"balloon", "plot", "--x", "turns", "--y", "pe", "--aspect", "auto", "--legend", "none",
                  "--title", "eyelet tension in motion", "--out", out, csv, NULL};
-    if (cli_run_plot(a) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
+    if (cli_run_plot(a, 0) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
   }
+  if (rq.frames < 0) {
+    cli_error(CMD, "--frames: cannot write the frames in '%s/frames'", rq.out_dir);
+    rc = EXIT_IO;
+    goto done;
+  }
+  if (rq.frames > 0 && draw_frames(rq.out_dir, nframes, frame_t, box) != 0)
+    cli_error(CMD, "warning: --frames: the pictures could not be drawn (the frames' CSV are there)");
   printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes -> %s\n",
          in.t / (2.0 * pi), (int)rq.nodes, in.steps, cli_now() - t0, e0, in.energy, json_array_size(
            json_object_get(run, "events")), rq.out_dir);
   if (!complete) rc = EXIT_NOSOLVE;
 done:
+  free(frame_t);
   json_decref(run);
   json_decref(dist);
   free(r);

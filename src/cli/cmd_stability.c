@@ -189,7 +189,7 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
   snprintf(title, sizeof title, "the lowest %d modes: %d growing", in->count, in->unstable);
   char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--legend", "none",
                 "--title", title, "--out", out, csv, NULL};
-  if (cli_run_plot(a1) != 0) return -1;
+  if (cli_run_plot(a1, 0) != 0) return -1;
   const int k = in->leading >= 0 ? in->leading : 0;
   const balloon_mode *m = &md[k];
   /* the main component: the largest in modulus */
@@ -209,7 +209,7 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
            balloon_mode_kind_name(m->kind), m->nodes, "xyz"[comp]);
   char *a2[] = {"balloon", "plot", "--x", "s", "--y", "phi", "--aspect", "auto", "--legend", "none",
                 "--title", title, "--out", out, csv, NULL};
-  return cli_run_plot(a2);
+  return cli_run_plot(a2, 0);
 }
 
 int cmd_stability(int argc, char **argv)

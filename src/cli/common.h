@@ -70,7 +70,8 @@ int cli_find_balloon(const char *cmd, const cli_target *target, const char *gues
 int cli_target_check(const char *cmd, const cli_target *target, const char *guess_path);
 
 /* Run `balloon ARGS…` (args[0] the program's name, NULL-terminated) as a
- * child, its report on stderr: 0 when it exits 0 (the pictures). */
-int cli_run_plot(char *const *args);
+ * child, its report on stderr (quiet: nowhere, its errors still on
+ * stderr): 0 when it exits 0 (the pictures). */
+int cli_run_plot(char *const *args, int quiet);
 
 #endif

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,14 +43,19 @@ int cli_target_check(const char *cmd, const cli_target *t, const char *guess_pat
   return 0;
 }
 
-int cli_run_plot(char *const *args)
+int cli_run_plot(char *const *args, int quiet)
 {
   fflush(stdout);
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
-    /* its report on stdout would spoil the JSON: to stderr */
-    dup2(2, 1);
+    /* its report on stdout would spoil the JSON: to stderr, or away */
+    if (quiet) {
+      const int null = open("/dev/null", O_WRONLY);
+      if (null >= 0) dup2(null, 1);
+    } else {
+      dup2(2, 1);
+    }
     execv("/proc/self/exe", args);
     _exit(127);
   }
