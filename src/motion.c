@@ -32,6 +32,7 @@ balloon_motion_opts balloon_motion_defaults(void)
 struct balloon_motion {
   balloon_model model;
   balloon_material mat;     /* Λ resolved at the start, held */
+  balloon_material *emat;   /* history: each element's, its Λ the largest stretch it has seen (or NULL) */
   balloon_motion_opts o;
   int N, n;                 /* elements; states 6 (N − 1) */
   double h0, l00;           /* the starting eyelet height and length */
@@ -81,7 +82,7 @@ static void gather(balloon_motion *mo, double t, const double *y)
 }
 
 /* element e (1..N): tension vector T_e and stiffness K_e = ∂T_e/∂d_e */
-static void element(const balloon_motion *mo, const double *d, double hs, double *T, double *K)
+static void element(const balloon_material *mat, const double *d, double hs, double *T, double *K)
 {
   const double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), lambda = len / hs;
   if (!(lambda > 1.0)) {   /* slack: no compression */
@@ -89,9 +90,9 @@ static void element(const balloon_motion *mo, const double *d, double hs, double
     if (K) memset(K, 0, 9 * sizeof(double));
     return;
   }
-  const double p = balloon_tension(&mo->mat, lambda);
-  double slope = balloon_tension_slope(&mo->mat, lambda);
-  if (!isfinite(slope)) slope = 1e8 * mo->mat.gamma;   /* λ = Λ⁻ exactly: the √ law's vertical tangent */
+  const double p = balloon_tension(mat, lambda);
+  double slope = balloon_tension_slope(mat, lambda);
+  if (!isfinite(slope)) slope = 1e8 * mat->gamma;   /* λ = Λ⁻ exactly: the √ law's vertical tangent */
   const double u[3] = {d[0] / len, d[1] / len, d[2] / len};
   for (int a = 0; a < 3; a++) T[a] = p * u[a];
   if (!K) return;
@@ -142,7 +143,7 @@ static int evaluate(balloon_motion *mo, double t, const double *y, double *ydot,
   for (int e = 1; e <= N; e++) {
     double d[3];
     for (int a = 0; a < 3; a++) d[a] = r[3 * e + a] - r[3 * (e - 1) + a];
-    element(mo, d, hs, mo->T + 3 * e, jac ? mo->K + 9 * e : NULL);
+    element(mo->emat ? &mo->emat[e] : &mo->mat, d, hs, mo->T + 3 * e, jac ? mo->K + 9 * e : NULL);
   }
   for (int i = 1; i < N; i++) {
     const double *ri = r + 3 * i, *v = y + 6 * (i - 1) + 3;
@@ -316,9 +317,26 @@ static int steady_state(balloon_motion *mo, double *y)
     for (int i = 1; i < N; i++)
       for (int a = 0; a < 3; a++) bv[3 * (i - 1) + a] = -f[6 * (i - 1) + 3 + a];
     if (SUNLinSolSetup(LS, A) != 0 || SUNLinSolSolve(LS, A, x, b, 0.0) != 0) break;
+    /* the step, halved until the residual falls: with Λ = λ_e the first
+     * element sits just below the law's kink, where p' is unbounded and a
+     * full step throws it across (the iterates then cycle) */
     const double *dx = N_VGetArrayPointer(x);
-    for (int i = 1; i < N; i++)
-      for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] += dx[3 * (i - 1) + a];
+    double scale = 1.0, trial = INFINITY;
+    for (int h = 0; h < 30; h++, scale *= 0.5) {
+      for (int i = 1; i < N; i++)
+        for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] += scale * dx[3 * (i - 1) + a];
+      evaluate(mo, 0.0, y, f, 0);
+      trial = 0.0;
+      for (int i = 1; i < N; i++)
+        for (int a = 0; a < 3; a++) trial = fmax(trial, fabs(f[6 * (i - 1) + 3 + a]));
+      if (trial < res) break;
+      for (int i = 1; i < N; i++)   /* back, and half as far */
+        for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] -= scale * dx[3 * (i - 1) + a];
+    }
+    if (!(trial < res)) {   /* no step lowers it: at the law's kink (an element at λ = Λ), accepted when small */
+      if (res <= 1e-6 * mo->mat.gamma) rc = BALLOON_OK;
+      break;
+    }
   }
 done:
   free(f);
@@ -344,6 +362,7 @@ void balloon_motion_free(balloon_motion *mo)
   free(mo->T);
   free(mo->K);
   free(mo->blk);
+  free(mo->emat);
   free(mo);
 }
 
@@ -372,6 +391,11 @@ balloon_motion *balloon_motion_create(const balloon_model *m, const balloon_shot
   mo->T = malloc(sizeof(double) * 3 * (size_t)(N + 1));
   mo->K = malloc(sizeof(double) * 9 * (size_t)(N + 1));
   mo->blk = calloc(36 * (size_t)(N + 1), sizeof(double));
+  if (o.history && m->b > 0.0) {   /* (without softening Λ changes nothing) */
+    mo->emat = malloc(sizeof *mo->emat * (size_t)(N + 1));
+    if (!mo->emat) goto fail;
+    for (int e = 0; e <= N; e++) mo->emat[e] = mo->mat;
+  }
   if (!mo->start || !mo->pos || !mo->T || !mo->K || !mo->blk || SUNContext_Create(NULL, &mo->ctx) != 0) goto fail;
   mo->y = N_VNew_Serial(mo->n, mo->ctx);
   if (!mo->y) goto fail;
@@ -467,13 +491,45 @@ int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *d
   return CVodeReInit(mo->cv, mo->t, mo->y) == CV_SUCCESS ? BALLOON_OK : BALLOON_EINTEGRATE;
 }
 
+/* history: each element's Λ raised to its stretch where that is larger
+ * (the law is the virgin one there, so p does not jump: only its future
+ * unloading is softer) */
+static void raise_history(balloon_motion *mo)
+{
+  const int N = mo->N;
+  const double hs = length_at(mo, mo->t) / N;
+  gather(mo, mo->t, N_VGetArrayPointer(mo->y));
+  for (int e = 1; e <= N; e++) {
+    double d2 = 0.0;
+    for (int a = 0; a < 3; a++) d2 += (mo->pos[3 * e + a] - mo->pos[3 * (e - 1) + a]) * (mo->pos[3 * e + a] - mo->pos[3 * (e - 1) + a]);
+    const double lambda = sqrt(d2) / hs;
+    if (lambda > mo->emat[e].Lambda) balloon_material_init(&mo->emat[e], mo->mat.gamma, mo->mat.b, lambda);
+  }
+}
+
 int balloon_motion_advance(balloon_motion *mo, double t)
 {
   if (!(t > mo->t)) return t == mo->t ? BALLOON_OK : BALLOON_EINVAL;
   sunrealtype reached = mo->t;
-  const int flag = CVode(mo->cv, t, mo->y, &reached, CV_NORMAL);
-  mo->t = reached;
-  return flag >= 0 ? BALLOON_OK : BALLOON_EINTEGRATE;
+  if (!mo->emat) {
+    const int flag = CVode(mo->cv, t, mo->y, &reached, CV_NORMAL);
+    mo->t = reached;
+    return flag >= 0 ? BALLOON_OK : BALLOON_EINTEGRATE;
+  }
+  /* history: step by step, Λ raised after each */
+  CVodeSetStopTime(mo->cv, t);
+  while (reached < t) {
+    const int flag = CVode(mo->cv, t, mo->y, &reached, CV_ONE_STEP);
+    mo->t = reached;
+    if (flag < 0) return BALLOON_EINTEGRATE;
+    raise_history(mo);
+  }
+  return BALLOON_OK;
+}
+
+double balloon_motion_Lambda(const balloon_motion *mo, int e)
+{
+  return mo->emat && e >= 1 && e <= mo->N ? mo->emat[e].Lambda : mo->mat.Lambda;
 }
 
 void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *in)
@@ -516,6 +572,11 @@ void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *in)
     }
   }
   in->energy = energy;
+  in->Lambda_max = mo->mat.Lambda;
+  for (int e = 1; mo->emat && e <= N; e++) {
+    in->Lambda_max = fmax(in->Lambda_max, mo->emat[e].Lambda);
+    if (mo->emat[e].Lambda > mo->mat.Lambda) in->front = hs * e;
+  }
   long steps = 0;
   CVodeGetNumSteps(mo->cv, &steps);
   in->steps = steps;

@@ -290,6 +290,67 @@ static void unstable_leaves(void **state)
   balloon_motion_free(mo);
 }
 
+/* History (the Mullins effect in motion): a softened string with a fixed
+ * Λ = 1.7 that its balloon just crosses (λ from 1.707 at the eyelet to
+ * 1.700), stretched by raising the fixed eyelet from 10 to 10.4 over six
+ * turns: with history every element's Λ never falls and stays at or above
+ * its stretch (to the steps' granularity: the check is after each output),
+ * and the largest reaches the largest stretch seen; without, Λ is held */
+static void history(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_model_default(&m);
+  m.b = 0.527;
+  m.lambda_mode = BALLOON_LAMBDA_FIXED;
+  m.Lambda = 1.7;
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
+  balloon_solution sol;
+  assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, -0.68, &sol));
+  balloon_solver_free(s);
+  for (int with = 0; with < 2; with++) {
+    balloon_motion_opts o = balloon_motion_defaults();
+    o.elements = 60;
+    o.history = with;
+    o.ramp_h = 1;
+    o.h_to = 10.4;
+    o.ramp_time = 2 * pi * 6;
+    int st;
+    balloon_motion *mo = balloon_motion_create(&m, &sol.shot, &o, &st);
+    if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+    double last[61], seen = 0.0, r[3 * 61];
+    for (int e = 1; e <= 60; e++) last[e] = balloon_motion_Lambda(mo, e);
+    for (int k = 1; k <= 32; k++) {
+      assert_ok(balloon_motion_advance(mo, 2 * pi * k / 4));
+      balloon_motion_info in;
+      balloon_motion_info_of(mo, &in);
+      seen = fmax(seen, in.lambda_max);
+      balloon_motion_positions(mo, r);
+      const double hs = in.l0 / 60;
+      for (int e = 1; e <= 60; e++) {
+        const double L = balloon_motion_Lambda(mo, e);
+        double d2 = 0.0;
+        for (int a = 0; a < 3; a++) d2 += (r[3 * e + a] - r[3 * (e - 1) + a]) * (r[3 * e + a] - r[3 * (e - 1) + a]);
+        if (with) {
+          assert_true(L >= last[e]);                       /* never falls */
+          assert_true(L >= sqrt(d2) / hs * (1 - 1e-12));   /* at or above the stretch now */
+        } else {
+          assert_true(L == 1.7);
+        }
+        last[e] = L;
+      }
+      if (k == 32) {
+        print_message("# history %s: the largest stretch seen %.6f, the largest Λ %.6f, grown as far as s = %.4f\n",
+                      with ? "on" : "off", seen, in.Lambda_max, in.front);
+        if (with) assert_true(fabs(in.Lambda_max - seen) < 1e-3 && in.front > 0.0);
+        else assert_true(in.Lambda_max == 1.7 && in.front == 0.0);
+      }
+    }
+    balloon_motion_free(mo);
+  }
+}
+
 /* With drag a stable balloon returns to itself */
 static void drag_returns(void **state)
 {
@@ -318,6 +379,7 @@ int main(void)
     cmocka_unit_test(energy),
     cmocka_unit_test(frequency),
     cmocka_unit_test(unstable_leaves),
+    cmocka_unit_test(history),
     cmocka_unit_test(drag_returns),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -77,6 +77,18 @@ assert abs(up_end - low) < 1e-3 * low and abs(down_end - high) < 1e-3 * high, (u
 rc=$?
 check "simulate --frames: exit 0, quiet, three frames (every snapshot) from the side and from above, PNG and SVG, their CSV" \
   bash -c "[[ $rc -eq 0 && ! -s '$tmp/ferr' ]] && for k in 0000 0001 0002; do for v in side top; do [[ -s '$tmp/f/frames/'\$v-\$k.png && -s '$tmp/f/frames/'\$v-\$k.svg ]] || exit 1; done; [[ -s '$tmp/f/frames/frame-'\$k.csv ]] || exit 1; done; [[ ! -e '$tmp/f/frames/frame-0003.csv' ]]"
+"$balloon" simulate --pe 15 --delta0-guess -0.68 --b 0.527 --Lambda 1.7 --ramp h:10:10.4:6 --turns 8 --nodes 60 \
+  --samples 4 --history --out "$tmp/hist" >/dev/null 2>&1
+"$balloon" simulate --pe 15 --delta0-guess -0.689 --b 0.527 --turns 1 --out "$tmp/eyelet" >/dev/null 2>"$tmp/eerr"
+rc=$?
+check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string; with Λ = λ_e (no discrete steady state at the law's singularity) exit 3, saying so" \
+  bash -c "python3 -c \"
+import csv
+rows = list(csv.DictReader(open('$tmp/hist/series.csv')))
+L = [float(r['Lambda_max']) for r in rows]
+assert L[0] == 1.7 and all(b >= a for a, b in zip(L, L[1:])) and L[-1] >= max(float(r['lambda_max']) for r in rows) - 1e-12
+assert float(rows[-1]['front']) > 5.9, rows[-1]
+\" && [[ $rc -eq 3 ]] && grep -q 'fixed --Lambda' '$tmp/eerr'"
 
 expect_usage() {
   local pattern=$1

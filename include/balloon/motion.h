@@ -39,6 +39,8 @@ typedef struct {
   double rtol, atol;        /* CVODE's [1e-6, 1e-6: positions are O(1)] */
   balloon_motion_solver solver;   /* [KLU] */
   int max_order;            /* BDF's (1..5) [2: A-stable; the string's modes are undamped] */
+  int history;              /* with softening, each element's Λ the largest stretch it has seen
+                               (the Mullins effect in motion; raised after every step) [0: held] */
   /* linear ramps from t = 0 to ramp_time (0: none): the fixed eyelet's
    * height h and the string's length l0 from their starting values */
   double h_to, l0_to, ramp_time;
@@ -92,10 +94,16 @@ typedef struct {
   int axis_crossings;       /* planar-like: interior minima of ρ below 1/2 */
   double distance;          /* max_i |r_i − r_i(0)|: from the starting balloon */
   double h, l0;             /* the eyelet height and the length now */
+  double Lambda_max;        /* the largest element Λ (history: the largest stretch seen) */
+  double front;             /* history: the largest s of an element whose Λ has grown (0: none) */
   long steps, jacobians;    /* CVODE's steps and Jacobian evaluations so far */
 } balloon_motion_info;
 
 void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *info);
+
+/* Element e's Λ (1..N): the start's, or with history the largest stretch
+ * it has seen since. */
+double balloon_motion_Lambda(const balloon_motion *mo, int e);
 
 /* The right-hand side and its exact Jacobian (dense, n × n column-major,
  * n = 6(N − 1)) at time t and state y: for the tests against differences. */

@@ -111,8 +111,8 @@ static void argvec_free(argvec *a)
 
 static void push_kv(argvec *a, const scene_kv *kv)
 {
-  if (strcmp(kv->key, "switch") == 0) {
-    if (scene_flag_on(kv)) push(a, strdup("--switch"));
+  if (scene_flag_key(kv->key)) {
+    if (scene_flag_on(kv)) push(a, cli_option_name(kv->key));
     return;
   }
   push(a, cli_option_name(kv->key));

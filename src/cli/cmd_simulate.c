@@ -17,6 +17,7 @@
 #include "common.h"
 #include "options.h"
 #include "report.h"
+#include "scene.h"
 
 #define CMD "simulate"
 
@@ -44,18 +45,22 @@ static void usage(FILE *fp)
           "  --motion-rtol X   CVODE's relative tolerance [1e-6]\n"
           "  --motion-atol X   and absolute (positions are O(1)) [the relative]\n"
           "  --solver S        klu | dense [klu]: the Newton matrix's factorisation\n"
+          "  --history         with softening, each element's Λ the largest stretch it has\n"
+          "                    seen (the Mullins effect in motion) [Λ held at the start's]\n"
           "  --plot            DIR/series.png: p_e against the turns\n"
           "  --frames          an animation's frames at every snapshot: DIR/frames/side-NNNN\n"
           "                    (x–z) and top-NNNN (x–y), PNG and SVG, the axes fixed\n"
+          "  --scene FILE [--curve NAME]  the options of a simulate scene's curve\n"
           "  --out DIR         series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
-          "                    axis_crossings, distance, h, l0, steps), snapshots.csv\n"
+          "                    axis_crossings, distance, h, l0, Lambda_max, front, steps),\n"
+          "                    snapshots.csv\n"
           "                    (t, s, x, y, z, vx, vy, vz), run.json [simulate]\n"
           "%s",
           cli_common_usage);
 }
 
 enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
-       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_OUT, O_HELP };
+       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_HISTORY, O_OUT, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -75,6 +80,7 @@ static const struct option long_opts[] = {
   {"solver", required_argument, NULL, O_SOLVER},
   {"plot", no_argument, NULL, O_PLOT},
   {"frames", no_argument, NULL, O_FRAMES},
+  {"history", no_argument, NULL, O_HISTORY},
   {"out", required_argument, NULL, O_OUT},
   {"help", no_argument, NULL, O_HELP},
   {NULL, 0, NULL, 0},
@@ -182,6 +188,7 @@ static int parse(int argc, char **argv, request *rq)
       break;
     case O_PLOT: rq->plot = 1; break;
     case O_FRAMES: rq->frames = 1; break;
+    case O_HISTORY: rq->mo.history = 1; break;
     case O_OUT: rq->out_dir = optarg; break;
     case O_HELP: case 'h': usage(stdout); return 1;
     default:
@@ -225,8 +232,9 @@ static int parse(int argc, char **argv, request *rq)
 
 static void series_row(FILE *fp, const balloon_motion_info *in)
 {
-  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%ld\n", in->t, in->t / (2.0 * pi), in->pe,
-          in->r_max, in->lambda_max, in->energy, in->axis_crossings, in->distance, in->h, in->l0, in->steps);
+  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", in->t, in->t / (2.0 * pi),
+          in->pe, in->r_max, in->lambda_max, in->energy, in->axis_crossings, in->distance, in->h, in->l0, in->Lambda_max,
+          in->front, in->steps);
 }
 
 static void snapshot_rows(FILE *fp, const balloon_motion *mo, double t, double *r, double *v)
@@ -281,7 +289,11 @@ static int draw_frames(const char *dir, int n, const double *times, const double
   return 0;
 }
 
-int cmd_simulate(int argc, char **argv)
+static int run(int argc, char **argv);
+
+int cmd_simulate(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
+
+static int run(int argc, char **argv)
 {
   request rq;
   const int pr = parse(argc, argv, &rq);
@@ -307,7 +319,12 @@ int cmd_simulate(int argc, char **argv)
   }
   balloon_motion *mo = balloon_motion_create(m, &sol.shot, &rq.mo, &st);
   if (!mo) {
-    cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
+    if (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_EYELET)
+      cli_error(CMD, "the discrete string (--nodes %ld): %s: with Λ = λ_e its first element sits at the law's √ "
+                "singularity, where no discrete steady state is found; give a fixed --Lambda", rq.nodes,
+                balloon_strerror(st));
+    else
+      cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
     balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
@@ -348,7 +365,7 @@ int cmd_simulate(int argc, char **argv)
     rc = EXIT_IO;
     goto done;
   }
-  fprintf(series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,steps\n");
+  fprintf(series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,Lambda_max,front,steps\n");
   fprintf(snaps.fp, "t,s,x,y,z,vx,vy,vz\n");
   balloon_motion_info in;
   balloon_motion_info_of(mo, &in);

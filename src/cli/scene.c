@@ -52,7 +52,7 @@ static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-d
 static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", "l0-max", "shape-points",
                                           "crossings", NULL};
 static const char *const simulate_keys[] = {"delta0", "l0", "pe", "delta0-guess", "turns", "nodes", "samples",
-                                            "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver",
+                                            "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver", "history",
                                             NULL};
 static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", "stability", NULL};
 static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
@@ -67,7 +67,7 @@ static const char *const stability_columns[] = {"stable", "unstable_count", "max
 static const char *const folds_columns[] = {"delta0", "pe", "lambda_e", "l0", "alpha", "beta", "error", NULL};
 static const char *const shape_columns[] = {"s", "x", "y", "z", "r", "lambda", "p", NULL};
 static const char *const series_columns[] = {"t", "turns", "pe", "r_max", "lambda_max", "energy", "axis_crossings",
-                                             "distance", "h", "l0", "steps", NULL};
+                                             "distance", "h", "l0", "Lambda_max", "front", "steps", NULL};
 
 /* Each kind: its name in a scene, the command its curves run, the file
  * they write, their own keys and that file's columns. */
@@ -511,12 +511,15 @@ int scene_flag_on(const scene_kv *kv)
   return strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0;
 }
 
+int scene_flag_key(const char *key) { return strcmp(key, "switch") == 0 || strcmp(key, "history") == 0; }
+
 static void push_opt(char **v, int *n, const scene_kv *kv)
 {
-  /* switch is a flag: switch = false (or 0) gives nothing */
-  if (strcmp(kv->key, "switch") == 0 && !scene_flag_on(kv)) return;
+  /* a flag: KEY = false (or 0) gives nothing, anything else the bare option */
+  const int flag = scene_flag_key(kv->key);
+  if (flag && !scene_flag_on(kv)) return;
   v[(*n)++] = cli_option_name(kv->key);
-  if (strcmp(kv->key, "switch") != 0) v[(*n)++] = strdup(kv->value);
+  if (!flag) v[(*n)++] = strdup(kv->value);
 }
 
 int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out)

@@ -66,8 +66,10 @@ int scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, size_t e
  * no '/', no control characters. */
 int scene_plain_name(const char *s);
 
-/* A flag key's value (switch = true | false | 0 | anything else): on unless false or 0. */
+/* A flag key's value (switch = true | false | 0 | anything else): on unless false or 0;
+ * and whether a key is a flag (switch, history): an option without a value. */
 int scene_flag_on(const scene_kv *kv);
+int scene_flag_key(const char *key);
 
 /* The subcommand a curve of this scene runs, and the file it writes (in
  * its folder: branch.csv, folds.csv, shape.csv or series.csv). */
