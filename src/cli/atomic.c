@@ -37,6 +37,18 @@ static void install_handlers(void)
   sigaction(SIGHUP, &sa, NULL);
 }
 
+void atomic_pending(const char *tmp)
+{
+  if (!tmp || strlen(tmp) >= sizeof pending) {
+    have_pending = 0;
+    return;
+  }
+  install_handlers();
+  have_pending = 0;
+  memcpy(pending, tmp, strlen(tmp) + 1);
+  have_pending = 1;
+}
+
 const char *atomic_strerror(int err)
 {
   return err == ATOMIC_ENOTREG ? "not a regular file (refusing to replace it)" : strerror(err);

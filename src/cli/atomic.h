@@ -26,6 +26,10 @@ int atomic_open(atomic_file *af, const char *path);   /* 0, errno or ATOMIC_ENOT
 int atomic_commit(atomic_file *af);                   /* 0 or errno */
 void atomic_abort(atomic_file *af);
 
+/* A temporary file written by someone else (PLplot's pictures) that a
+ * signal must remove too, until it is renamed (tmp NULL: none). */
+void atomic_pending(const char *tmp);
+
 /* strerror, and ATOMIC_ENOTREG's own words. */
 const char *atomic_strerror(int err);
 

@@ -19,6 +19,7 @@
 #include <jansson.h>
 #include <plplot.h>
 
+#include "atomic.h"
 #include "commands.h"
 #include "options.h"
 
@@ -585,8 +586,11 @@ int cmd_plot(int argc, char **argv)
     char final[4200], tmp[4300];
     snprintf(final, sizeof final, "%s.%s", out, ext[f]);
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld.%s", out, (long)getpid(), ext[f]);
+    atomic_pending(tmp);   /* an interrupt removes it */
     draw(dev[f], tmp, ss, ns, xs, ys, title, xr, yr, equal, markers, &leg);   /* the second picture keeps the first's place */
-    if (access(tmp, F_OK) != 0 || rename(tmp, final) != 0) {
+    const int moved = access(tmp, F_OK) == 0 && rename(tmp, final) == 0;
+    atomic_pending(NULL);
+    if (!moved) {
       cli_error(CMD, "--out: cannot write '%s'", final);
       unlink(tmp);
       rc = EXIT_IO;
