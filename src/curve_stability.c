@@ -355,6 +355,15 @@ done:
   return ok;
 }
 
+/* where u lies along the chord from → to: (u − from)·(to − from),
+ * unweighted (for ordering points of one step) */
+static double along(const cont_point *from, const cont_point *to, const double *u)
+{
+  double d = 0.0;
+  for (int c = 0; c < from->n; c++) d += (u[c] - from->u[c]) * (to->u[c] - from->u[c]);
+  return d;
+}
+
 enum { MAX_DEPTH = 3 };
 
 /* The changes between a and b (spectra A and B, counts different) into
@@ -415,12 +424,7 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   if (rc == BALLOON_OK) {
     /* cont_locate's lo is its best point, on either side: the end on a's
      * side by the projection on the chord a → b */
-    double dlo = 0.0, dhi = 0.0;
-    for (int c = 0; c < p->n; c++) {
-      const double chord = b->u[c] - a->u[c];
-      dlo += (loc->lo.u[c] - a->u[c]) * chord;
-      dhi += (loc->hi.u[c] - a->u[c]) * chord;
-    }
+    const double dlo = along(a, b, loc->lo.u), dhi = along(a, b, loc->hi.u);
     cont_point_copy(&lo, dlo <= dhi ? &loc->lo : &loc->hi);
     cont_point_copy(&hi, dlo <= dhi ? &loc->hi : &loc->lo);
   }
@@ -455,16 +459,9 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
     rc = changes_between(w, tr, prev, &w->last, pt, cur, sigma_tol, changes, max, nchanges, 0);
     if (rc != BALLOON_OK) return rc;
     /* in the order of the curve: by the projection on the chord prev → pt */
-    const int n = balloon_curve_problem(w->curve)->n;
     for (int i = 1; i < *nchanges; i++)
       for (int j = i; j > 0; j--) {
-        double dj = 0.0, dk = 0.0;
-        for (int c = 0; c < n; c++) {
-          const double chord = pt->u[c] - prev->u[c];
-          dj += (changes[j].loc.at.u[c] - prev->u[c]) * chord;
-          dk += (changes[j - 1].loc.at.u[c] - prev->u[c]) * chord;
-        }
-        if (dk <= dj) break;
+        if (along(prev, pt, changes[j - 1].loc.at.u) <= along(prev, pt, changes[j].loc.at.u)) break;
         const balloon_stability_change t = changes[j];
         changes[j] = changes[j - 1];
         changes[j - 1] = t;

@@ -81,6 +81,19 @@ static void gather(balloon_motion *mo, double t, const double *y)
   r[3 * mo->N + 2] = 0.0;
 }
 
+/* element e's stretch |r_e − r_{e−1}|/h from the positions r (gather's) */
+static double element_stretch(const double *r, int e, double hs)
+{
+  const double *a = r + 3 * (e - 1), *b = r + 3 * e;
+  return sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2])) / hs;
+}
+
+/* element e's law: its own with history, else the string's */
+static const balloon_material *element_law(const balloon_motion *mo, int e)
+{
+  return mo->emat ? &mo->emat[e] : &mo->mat;
+}
+
 /* element e (1..N): tension vector T_e and stiffness K_e = ∂T_e/∂d_e */
 static void element(const balloon_material *mat, const double *d, double hs, double *T, double *K)
 {
@@ -143,7 +156,7 @@ static int evaluate(balloon_motion *mo, double t, const double *y, double *ydot,
   for (int e = 1; e <= N; e++) {
     double d[3];
     for (int a = 0; a < 3; a++) d[a] = r[3 * e + a] - r[3 * (e - 1) + a];
-    element(mo->emat ? &mo->emat[e] : &mo->mat, d, hs, mo->T + 3 * e, jac ? mo->K + 9 * e : NULL);
+    element(element_law(mo, e), d, hs, mo->T + 3 * e, jac ? mo->K + 9 * e : NULL);
   }
   for (int i = 1; i < N; i++) {
     const double *ri = r + 3 * i, *v = y + 6 * (i - 1) + 3;
@@ -209,30 +222,46 @@ static double block_entry(const balloon_motion *mo, int j, int k, int a, int c)
   return M[3 * row + c];
 }
 
-/* The CSC pattern: column (k, c) holds the 6 rows of block rows k − 1, k,
- * k + 1 (those that exist) */
-static void fill_sparse(const balloon_motion *mo, SUNMatrix J)
+/* The blocks of nb rows and columns (6: the whole Jacobian; 3: from row 3
+ * on, the accelerations by the positions, for the steady state's Newton)
+ * as CSC: column (k, c) holds the rows of block rows k − 1, k, k + 1
+ * (those that exist) */
+static void fill_sparse(const balloon_motion *mo, SUNMatrix J, int nb, int row0)
 {
   sunindextype *colptr = SUNSparseMatrix_IndexPointers(J), *rowval = SUNSparseMatrix_IndexValues(J);
   sunrealtype *val = SUNSparseMatrix_Data(J);
   const int N = mo->N;
   sunindextype nz = 0;
   for (int k = 1; k < N; k++)
-    for (int c = 0; c < 6; c++) {
-      colptr[6 * (k - 1) + c] = nz;
+    for (int c = 0; c < nb; c++) {
+      colptr[nb * (k - 1) + c] = nz;
       for (int j = k - 1; j <= k + 1; j++) {
         if (j < 1 || j > N - 1) continue;
-        for (int a = 0; a < 6; a++) {
-          rowval[nz] = 6 * (j - 1) + a;
-          val[nz] = block_entry(mo, j, k, a, c);
+        for (int a = 0; a < nb; a++) {
+          rowval[nz] = nb * (j - 1) + a;
+          val[nz] = block_entry(mo, j, k, row0 + a, c);
           nz++;
         }
       }
     }
-  colptr[mo->n] = nz;
+  colptr[nb * (N - 1)] = nz;
 }
 
-static sunindextype nonzeros(int N) { return (sunindextype)36 * (3 * (N - 1) - 2); }
+/* entries of fill_sparse's pattern */
+static sunindextype nonzeros(int N, int nb) { return (sunindextype)nb * nb * (3 * (N - 1) - 2); }
+
+/* the Jacobian into J (n × n, column-major, zeroed here) */
+static void fill_dense(const balloon_motion *mo, double *J)
+{
+  const size_t n = (size_t)mo->n;
+  memset(J, 0, sizeof(double) * n * n);
+  for (int j = 1; j < mo->N; j++)
+    for (int k = j - 1; k <= j + 1; k++) {
+      if (k < 1 || k > mo->N - 1) continue;
+      for (int a = 0; a < 6; a++)
+        for (int c = 0; c < 6; c++) J[(size_t)(6 * (k - 1) + c) * n + 6 * (j - 1) + a] = block_entry(mo, j, k, a, c);
+    }
+}
 
 static int cv_jac(sunrealtype t, N_Vector Y, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2,
                   N_Vector t3)
@@ -240,17 +269,8 @@ static int cv_jac(sunrealtype t, N_Vector Y, N_Vector fy, SUNMatrix J, void *dat
   (void)fy; (void)t1; (void)t2; (void)t3;
   balloon_motion *mo = data;
   evaluate(mo, t, N_VGetArrayPointer(Y), NULL, 1);
-  if (mo->o.solver == BALLOON_MOTION_DENSE) {
-    SUNMatZero(J);
-    for (int j = 1; j < mo->N; j++)
-      for (int k = j - 1; k <= j + 1; k++) {
-        if (k < 1 || k > mo->N - 1) continue;
-        for (int a = 0; a < 6; a++)
-          for (int c = 0; c < 6; c++) SM_ELEMENT_D(J, 6 * (j - 1) + a, 6 * (k - 1) + c) = block_entry(mo, j, k, a, c);
-      }
-  } else {
-    fill_sparse(mo, J);
-  }
+  if (mo->o.solver == BALLOON_MOTION_DENSE) fill_dense(mo, SM_DATA_D(J));   /* (column-major, n × n) */
+  else fill_sparse(mo, J, 6, 0);
   return 0;
 }
 
@@ -270,13 +290,21 @@ static int take_grid(void *ctx, const balloon_sample *smp)
   return 0;
 }
 
+/* the largest acceleration in f (the steady state's residual) */
+static double acceleration_max(const balloon_motion *mo, const double *f)
+{
+  double res = 0.0;
+  for (int i = 1; i < mo->N; i++)
+    for (int a = 0; a < 3; a++) res = fmax(res, fabs(f[6 * (i - 1) + 3 + a]));
+  return res;
+}
+
 /* Newton on a(r, v = 0) = 0 over the interior positions, from y's, the
  * position blocks of the Jacobian factored by KLU */
 static int steady_state(balloon_motion *mo, double *y)
 {
   const int N = mo->N, m = 3 * (N - 1);
-  const sunindextype nnz = (sunindextype)9 * (3 * (N - 1) - 2);
-  SUNMatrix A = SUNSparseMatrix(m, m, nnz, CSC_MAT, mo->ctx);
+  SUNMatrix A = SUNSparseMatrix(m, m, nonzeros(N, 3), CSC_MAT, mo->ctx);
   N_Vector x = N_VNew_Serial(m, mo->ctx), b = N_VNew_Serial(m, mo->ctx);
   SUNLinearSolver LS = A && x ? SUNLinSol_KLU(x, A, mo->ctx) : NULL;
   double *f = malloc(sizeof(double) * (size_t)mo->n);
@@ -287,9 +315,7 @@ static int steady_state(balloon_motion *mo, double *y)
   double last = INFINITY;
   for (int it = 0; it < 40; it++) {
     evaluate(mo, 0.0, y, f, 1);
-    double res = 0.0;
-    for (int i = 1; i < N; i++)
-      for (int a = 0; a < 3; a++) res = fmax(res, fabs(f[6 * (i - 1) + 3 + a]));
+    const double res = acceleration_max(mo, f);
     /* converged, or at round-off: (T_{i+1} − T_i)/h loses digits as
      * N² (8e-10 at N = 800), where Newton stops gaining */
     if (res <= 1e-11 * mo->mat.gamma || (res <= 1e-6 * mo->mat.gamma && res >= 0.5 * last)) {
@@ -297,22 +323,7 @@ static int steady_state(balloon_motion *mo, double *y)
       break;
     }
     last = res;
-    sunindextype *colptr = SUNSparseMatrix_IndexPointers(A), *rowval = SUNSparseMatrix_IndexValues(A);
-    sunrealtype *val = SUNSparseMatrix_Data(A);
-    sunindextype nz = 0;
-    for (int k = 1; k < N; k++)
-      for (int c = 0; c < 3; c++) {
-        colptr[3 * (k - 1) + c] = nz;
-        for (int j = k - 1; j <= k + 1; j++) {
-          if (j < 1 || j > N - 1) continue;
-          for (int a = 0; a < 3; a++) {
-            rowval[nz] = 3 * (j - 1) + a;
-            val[nz] = block_entry(mo, j, k, 3 + a, c);
-            nz++;
-          }
-        }
-      }
-    colptr[m] = nz;
+    fill_sparse(mo, A, 3, 3);
     double *bv = N_VGetArrayPointer(b);
     for (int i = 1; i < N; i++)
       for (int a = 0; a < 3; a++) bv[3 * (i - 1) + a] = -f[6 * (i - 1) + 3 + a];
@@ -326,9 +337,7 @@ static int steady_state(balloon_motion *mo, double *y)
       for (int i = 1; i < N; i++)
         for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] += scale * dx[3 * (i - 1) + a];
       evaluate(mo, 0.0, y, f, 0);
-      trial = 0.0;
-      for (int i = 1; i < N; i++)
-        for (int a = 0; a < 3; a++) trial = fmax(trial, fabs(f[6 * (i - 1) + 3 + a]));
+      trial = acceleration_max(mo, f);
       if (trial < res) break;
       for (int i = 1; i < N; i++)   /* back, and half as far */
         for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] -= scale * dx[3 * (i - 1) + a];
@@ -447,7 +456,7 @@ balloon_motion *balloon_motion_create(const balloon_model *m, const balloon_shot
     mo->A = SUNDenseMatrix(mo->n, mo->n, mo->ctx);
     mo->LS = mo->A ? SUNLinSol_Dense(mo->y, mo->A, mo->ctx) : NULL;
   } else {
-    mo->A = SUNSparseMatrix(mo->n, mo->n, nonzeros(N), CSC_MAT, mo->ctx);
+    mo->A = SUNSparseMatrix(mo->n, mo->n, nonzeros(N, 6), CSC_MAT, mo->ctx);
     mo->LS = mo->A ? SUNLinSol_KLU(mo->y, mo->A, mo->ctx) : NULL;
   }
   if (!mo->LS || CVodeSetLinearSolver(mo->cv, mo->LS, mo->A) != CV_SUCCESS || CVodeSetJacFn(mo->cv, cv_jac) != CV_SUCCESS)
@@ -500,9 +509,7 @@ static void raise_history(balloon_motion *mo)
   const double hs = length_at(mo, mo->t) / N;
   gather(mo, mo->t, N_VGetArrayPointer(mo->y));
   for (int e = 1; e <= N; e++) {
-    double d2 = 0.0;
-    for (int a = 0; a < 3; a++) d2 += (mo->pos[3 * e + a] - mo->pos[3 * (e - 1) + a]) * (mo->pos[3 * e + a] - mo->pos[3 * (e - 1) + a]);
-    const double lambda = sqrt(d2) / hs;
+    const double lambda = element_stretch(mo->pos, e, hs);
     if (lambda > mo->emat[e].Lambda) balloon_material_init(&mo->emat[e], mo->mat.gamma, mo->mat.b, lambda);
   }
 }
@@ -552,9 +559,7 @@ void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *in)
   in->pe = 1.5 * p[0] - 0.5 * p[1];
   double energy = 0.0;
   for (int e = 1; e <= N; e++) {
-    double d2 = 0.0;
-    for (int a = 0; a < 3; a++) d2 += (r[3 * e + a] - r[3 * (e - 1) + a]) * (r[3 * e + a] - r[3 * (e - 1) + a]);
-    const double lambda = sqrt(d2) / hs;
+    const double lambda = element_stretch(r, e, hs);
     in->lambda_max = fmax(in->lambda_max, lambda);
     if (lambda > 1.0) energy += hs * balloon_tension_work(&mo->mat, 1.0, lambda);
   }
@@ -591,14 +596,7 @@ int balloon_motion_rhs(balloon_motion *mo, double t, const double *y, double *yd
 int balloon_motion_jacobian(balloon_motion *mo, double t, const double *y, double *J)
 {
   evaluate(mo, t, y, NULL, 1);
-  const int n = mo->n;
-  memset(J, 0, sizeof(double) * (size_t)n * n);
-  for (int j = 1; j < mo->N; j++)
-    for (int k = j - 1; k <= j + 1; k++) {
-      if (k < 1 || k > mo->N - 1) continue;
-      for (int a = 0; a < 6; a++)
-        for (int c = 0; c < 6; c++) J[(size_t)(6 * (k - 1) + c) * n + 6 * (j - 1) + a] = block_entry(mo, j, k, a, c);
-    }
+  fill_dense(mo, J);
   return BALLOON_OK;
 }
 

@@ -420,15 +420,19 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     return BALLOON_EINVAL;
   const bool quadrature = sh->method == BALLOON_SENS_QUADRATURE
                           || (sh->method == BALLOON_SENS_AUTO && balloon_model_planar(sh->model));
+  if (quadrature && !balloon_model_planar(sh->model)) return BALLOON_EINVAL;   /* (no quadrature with drag) */
   if (quadrature && !o->seg_y0 && !o->second) {
     if (!sh->quad && !(sh->quad = quadrature_create(sh->quad_nodes))) return BALLOON_ENOMEM;
     balloon_shot_result scratch;
     const int st = quadrature_run(sh, sh->quad, shot, mask, o, out ? out : &scratch);
     sh->quad_shots++;
-    /* auto: a quadrature that does not converge gives way to the ODE */
-    if (st != BALLOON_EINTEGRATE || sh->method != BALLOON_SENS_AUTO) return st;
+    sh->steps += quadrature_evals(sh->quad);
+    /* auto: a quadrature that does not converge gives way to the ODE (which counts the shot) */
+    if (st != BALLOON_EINTEGRATE || sh->method != BALLOON_SENS_AUTO) {
+      sh->shots++;
+      return st;
+    }
     sh->quad_fallbacks++;
-    sh->shots--;   /* counted once, by the ODE below */
   }
   /* With drag the equations are equivariant under rotations about the
    * axis, which fixes the eyelet: the shot of azimuth β is the one of

@@ -113,6 +113,8 @@ void quadrature_free(balloon_quadrature *q);
  * o->l1); BALLOON_EINVAL with drag. */
 int quadrature_run(balloon_shooter *sh, balloon_quadrature *q, const balloon_shot *shot, unsigned mask,
                    const run_opts *o, balloon_shot_result *out);
+/* the law's evaluations of q's last shot (the shooter's steps) */
+long quadrature_evals(const balloon_quadrature *q);
 
 /* ---- the CVODES core (shoot_core.c) ---------------------------------------- */
 

@@ -186,9 +186,11 @@ typedef struct {
   double pow2[NPOW][2 * NMAX];
   double sinq[NPOW][NMAX + 1], cosq[NPOW][NMAX + 1];   /* at θ_j = (π/4)(1 + cos(jπ/n)) */
   double *dct[NPOW];        /* (n + 1)², row k: the coefficient c_k's weights on f_j */
+  double *cc[NPOW];         /* n + 1: Clenshaw–Curtis, ∫_{−1}^{1} of the interpolant = Σ cc_j f_j */
   int have[NPOW];
-  int n;
+  int n;                    /* another n (a fixed --quadrature-nodes): its tables */
   double c[2 * NMAX];
+  double *dct_n, *cc_n;
 } cos_table;
 
 static const double *cos_of(cos_table *t, int n)
@@ -208,29 +210,45 @@ static const double *cos_of(cos_table *t, int n)
   if (t->n != n) {
     for (int k = 0; k < 2 * n; k++) t->c[k] = cos(pi * k / n);
     t->n = n;
+    free(t->dct_n);
+    free(t->cc_n);
+    t->dct_n = t->cc_n = NULL;
   }
   return t->c;
 }
 
-/* The matrix of c = M f (coefficients below) for a power of two n, made on
- * first use; NULL for another n or without memory (the loops serve) */
-static const double *dct_of(cos_table *t, int n)
+/* the slots of n's matrix and weights: a power of two's, or the other n's
+ * (emptied when that n changes) */
+static void slots_of(cos_table *t, int n, double ***dct, double ***cc)
 {
   for (int e = 0; e < NPOW; e++)
     if (n == 2 << e) {
-      if (!t->dct[e]) {
-        const double *cosn = cos_of(t, n);
-        double *M = malloc(sizeof(double) * (size_t)(n + 1) * (n + 1));
-        if (!M) return NULL;
-        for (int k = 0; k <= n; k++)
-          for (int j = 0; j <= n; j++)
-            M[(size_t)k * (n + 1) + j] = (k == 0 || k == n ? 1.0 : 2.0) * (j == 0 || j == n ? 0.5 : 1.0) / n
-                                       * cosn[(j * k) % (2 * n)];
-        t->dct[e] = M;
-      }
-      return t->dct[e];
+      *dct = &t->dct[e];
+      *cc = &t->cc[e];
+      return;
     }
-  return NULL;
+  cos_of(t, n);   /* (t->n becomes n) */
+  *dct = &t->dct_n;
+  *cc = &t->cc_n;
+}
+
+/* The matrix of c = M f (coefficients below): c_k = (2/n) κ_k Σ_j ν_j f_j
+ * cos(jkπ/n), κ, ν = ½ at the ends; made on first use, NULL without memory */
+static const double *dct_of(cos_table *t, int n)
+{
+  double **dct, **cc;
+  slots_of(t, n, &dct, &cc);
+  if (!*dct) {
+    const double *cosn = cos_of(t, n);
+    double *M = malloc(sizeof(double) * (size_t)(n + 1) * (n + 1));
+    if (!M) return NULL;
+    for (int k = 0; k <= n; k++)
+      for (int j = 0; j <= n; j++)
+        M[(size_t)k * (n + 1) + j] = (k == 0 || k == n ? 1.0 : 2.0) * (j == 0 || j == n ? 0.5 : 1.0) / n
+                                   * cosn[(j * k) % (2 * n)];
+    *dct = M;
+  }
+  return *dct;
 }
 
 struct balloon_quadrature {
@@ -268,7 +286,12 @@ balloon_quadrature *quadrature_create(int nodes)
 void quadrature_free(balloon_quadrature *q)
 {
   if (!q) return;
-  for (int e = 0; e < NPOW; e++) free(q->cosn.dct[e]);
+  for (int e = 0; e < NPOW; e++) {
+    free(q->cosn.dct[e]);
+    free(q->cosn.cc[e]);
+  }
+  free(q->cosn.dct_n);
+  free(q->cosn.cc_n);
   free(q);
 }
 
@@ -418,46 +441,21 @@ static qd piece_node(const piece *P, int j, const double *cosn)
   return qd_add(P->a, qd_scale(qd_sub(P->b, P->a), 0.5 * (1.0 + t)));
 }
 
-/* the values' coefficients c_k = (2/n) κ_k Σ_j ν_j f_j cos(jkπ/n) (κ, ν = ½
- * at the ends), so that f ≈ Σ c_k T_k(t) */
-static void coefficients(const qd *f, int n, cos_table *table, double *c)
+/* the values' coefficients, f ≈ Σ c_k T_k(t): c = M f (dct_of) */
+static int coefficients(const qd *f, int n, cos_table *table, double *c)
 {
-  const double *M = dct_of(table, n), *cosn = cos_of(table, n);
-  if (M) {
-    double v[NMAX + 1];
-    for (int j = 0; j <= n; j++) v[j] = f[j].v;
-    for (int k = 0; k <= n; k++) {
-      const double *row = M + (size_t)k * (n + 1);
-      double sum = 0.0;
-      for (int j = 0; j <= n; j++) sum += row[j] * v[j];
-      c[k] = sum;
-    }
-    c[n + 1] = 0.0;
-    return;
-  }
+  const double *M = dct_of(table, n);
+  if (!M) return BALLOON_ENOMEM;
+  double v[NMAX + 1];
+  for (int j = 0; j <= n; j++) v[j] = f[j].v;
   for (int k = 0; k <= n; k++) {
-    double sum = 0.5 * (f[0].v + (k % 2 ? -f[n].v : f[n].v));
-    for (int j = 1, jk = k; j < n; j++) {
-      sum += f[j].v * cosn[jk];
-      if ((jk += k) >= 2 * n) jk -= 2 * n;
-    }
-    c[k] = (k == 0 || k == n ? 1.0 : 2.0) * sum / n;
+    const double *row = M + (size_t)k * (n + 1);
+    double sum = 0.0;
+    for (int j = 0; j <= n; j++) sum += row[j] * v[j];
+    c[k] = sum;
   }
   c[n + 1] = 0.0;
-}
-
-/* Clenshaw–Curtis weights: ∫_{−1}^{1} of the interpolant = Σ w_j f_j */
-static void cc_weights(int n, const double *cosn, double *w)
-{
-  for (int j = 0; j <= n; j++) {
-    const double nu = j == 0 || j == n ? 0.5 : 1.0;
-    double sum = 0.0;
-    for (int k = 0; k <= n; k += 2) {
-      const double kappa = k == 0 || k == n ? 0.5 : 1.0;
-      sum += kappa * cosn[(j * k) % (2 * n)] * 2.0 / (1.0 - (double)k * k);
-    }
-    w[j] = 2.0 * nu * sum / n;
-  }
+  return BALLOON_OK;
 }
 
 /* Σ c_k T_k(t) (Clenshaw) */
@@ -485,7 +483,7 @@ static void cheb_antiderivative(const double *c, int n, double *C)
 
 /* weights w_j with ∫_{−1}^{t} of the interpolant = Σ w_j f_j (the
  * transposes of the two maps above) */
-static void integral_weights(int n, cos_table *table, double t, double *w)
+static int integral_weights(int n, cos_table *table, double t, double *w)
 {
   double T[NMAX + 3], h[NMAX + 3], e[NMAX + 2];
   T[0] = 1.0;
@@ -503,25 +501,39 @@ static void integral_weights(int n, cos_table *table, double t, double *w)
     }
     e[j] = v;
   }
-  const double *M = dct_of(table, n), *cosn = cos_of(table, n);
-  if (M) {   /* w = Mᵀ e */
-    for (int j = 0; j <= n; j++) w[j] = 0.0;
-    for (int k = 0; k <= n; k++) {
-      const double *row = M + (size_t)k * (n + 1), ek = e[k];
-      for (int j = 0; j <= n; j++) w[j] += ek * row[j];
-    }
-    return;
+  const double *M = dct_of(table, n);
+  if (!M) return BALLOON_ENOMEM;
+  for (int j = 0; j <= n; j++) w[j] = 0.0;   /* w = Mᵀ e */
+  for (int k = 0; k <= n; k++) {
+    const double *row = M + (size_t)k * (n + 1), ek = e[k];
+    for (int j = 0; j <= n; j++) w[j] += ek * row[j];
   }
-  for (int j = 0; j <= n; j++) {
-    const double nu = j == 0 || j == n ? 0.5 : 1.0;
-    double sum = 0.5 * (e[0] + (j % 2 ? -e[n] : e[n]));
-    for (int k = 1, jk = j; k < n; k++) {
-      sum += e[k] * cosn[jk];
-      if ((jk += j) >= 2 * n) jk -= 2 * n;
+  return BALLOON_OK;
+}
+
+/* Clenshaw–Curtis weights, ∫_{−1}^{1} of the interpolant = Σ w_j f_j,
+ * w_j = (2/n) ν_j Σ_{k even} κ_k cos(jkπ/n) 2/(1 − k²): made once per n,
+ * NULL without memory */
+static const double *cc_of(cos_table *table, int n)
+{
+  double **dct, **cc;
+  slots_of(table, n, &dct, &cc);
+  if (!*cc) {
+    const double *cosn = cos_of(table, n);
+    double *w = malloc(sizeof(double) * (size_t)(n + 1));
+    if (!w) return NULL;
+    for (int j = 0; j <= n; j++) {
+      const double nu = j == 0 || j == n ? 0.5 : 1.0;
+      double sum = 0.0;
+      for (int k = 0; k <= n; k += 2) {
+        const double kappa = k == 0 || k == n ? 0.5 : 1.0;
+        sum += kappa * cosn[(j * k) % (2 * n)] * 2.0 / (1.0 - (double)k * k);
+      }
+      w[j] = 2.0 * nu * sum / n;
     }
-    sum *= 2.0;
-    w[j] = nu * sum / n;
+    *cc = w;
   }
+  return *cc;
 }
 
 /* the coefficients' tail, |c_n| and |c_{n−1}| (each O(n)), relative to the
@@ -574,13 +586,11 @@ static int piece_fill(balloon_quadrature *Q, piece *P)
     n *= 2;
     have = 1;
   }
-  const double *cosn = cos_of(&Q->cosn, n);
-  coefficients(P->f[G_S], n, &Q->cosn, P->c[G_S]);
+  const double *w = cc_of(&Q->cosn, n);
+  if (!w || coefficients(P->f[G_S], n, &Q->cosn, P->c[G_S]) != BALLOON_OK) return BALLOON_ENOMEM;
   cheb_antiderivative(P->c[G_S], n, P->C[G_S]);
   P->have_c[G_S] = true;
   P->have_c[G_Z] = P->have_c[G_L] = false;
-  double w[NMAX + 1];
-  cc_weights(n, cosn, w);
   const qd half = qd_scale(qd_sub(P->b, P->a), 0.5);
   for (int g = 0; g < (Q->want_l1 ? NG : G_L); g++) P->total[g] = qd_mul(half, qd_dot(w, P->f[g], n + 1));
   return BALLOON_OK;
@@ -590,7 +600,7 @@ static int piece_fill(balloon_quadrature *Q, piece *P)
 static const double *coef(balloon_quadrature *Q, piece *P, int g)
 {
   if (!P->have_c[g]) {
-    coefficients(P->f[g], P->n, &Q->cosn, P->c[g]);
+    (void)coefficients(P->f[g], P->n, &Q->cosn, P->c[g]);   /* (P->n's matrix made by piece_fill) */
     cheb_antiderivative(P->c[g], P->n, P->C[g]);
     P->have_c[g] = true;
   }
@@ -653,7 +663,7 @@ static qd quarter_dual(balloon_quadrature *Q, int g, qd phi)
   const qd half = qd_scale(qd_sub(P->b, P->a), 0.5);
   const qd t = qd_sub(qd_div(qd_sub(phi, P->a), half), qd_c(1.0));
   if (Q->w_n != P->n || Q->w_t != t.v) {
-    integral_weights(P->n, &Q->cosn, t.v, Q->wt);
+    (void)integral_weights(P->n, &Q->cosn, t.v, Q->wt);   /* (its matrix made by piece_fill) */
     Q->w_n = P->n;
     Q->w_t = t.v;
   }
@@ -663,19 +673,14 @@ static qd quarter_dual(balloon_quadrature *Q, int g, qd phi)
   return qd_add(sum, qd_mul(half, F));
 }
 
-static double quarter_total(balloon_quadrature *Q, int g)
-{
-  double sum = 0.0;
-  for (int k = 0; k < Q->npiece; k++) sum += Q->pc[k].total[g].v;
-  return sum;
-}
-
 static qd quarter_total_dual(balloon_quadrature *Q, int g)
 {
   qd sum = qd_c(0.0);
   for (int k = 0; k < Q->npiece; k++) sum = qd_add(sum, Q->pc[k].total[g]);
   return sum;
 }
+
+static double quarter_total(balloon_quadrature *Q, int g) { return quarter_total_dual(Q, g).v; }
 
 /* ∫_0^θ of g, any θ ≥ 0: whole half loops (each twice the quarter), then
  * the quarter or its mirror (the integrands are even about π/2) */
@@ -869,11 +874,7 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
   if (!balloon_model_planar(m)) return BALLOON_EINVAL;
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha)) return BALLOON_EINVAL;
   int rc = prepare(Q, m, shot, (mask & BALLOON_SENS_BIT(BALLOON_B)) != 0, sh->rtol, o->n_grid > 0 && o->l1);
-  sh->shots++;
-  if (rc != BALLOON_OK) {
-    sh->steps += Q->evals;
-    return rc;
-  }
+  if (rc != BALLOON_OK) return rc;
   const double l0 = shot->l0;
   const double theta_end = global_solve(Q, G_S, l0);
   if (o->stop_at_ground) {
@@ -887,7 +888,6 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
       }
     }
     rc = finish_at(Q, theta, s, 0, out);
-    sh->steps += Q->evals;
     if (rc != BALLOON_OK) return rc;
     return out->r[2] <= 0.0 || fabs(out->r[2]) < 1e-9 ? BALLOON_OK : BALLOON_ENOTFOUND;
   }
@@ -899,10 +899,14 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
     int gi = 0;
     double next_event = 0.5 * pi, next_kink = theta_kink;
     int event_k = 1;   /* the events' counter: odd π/2 (ρ max), even π/2 (axis) */
-    int kink_k = 0;
+    int kink_k = 0, solved = -1;
+    double s_grid = 0.0, th_grid = 0.0;
     while (gi < o->n_grid) {
-      const double s_grid = gi == o->n_grid - 1 ? l0 : o->grid ? o->grid[gi] : l0 * gi / (o->n_grid - 1);
-      const double th_grid = gi == 0 ? 0.0 : gi == o->n_grid - 1 ? theta_end : global_solve(Q, G_S, s_grid);
+      if (solved != gi) {   /* the grid point's phase, once */
+        s_grid = gi == o->n_grid - 1 ? l0 : o->grid ? o->grid[gi] : l0 * gi / (o->n_grid - 1);
+        th_grid = gi == 0 ? 0.0 : gi == o->n_grid - 1 ? theta_end : global_solve(Q, G_S, s_grid);
+        solved = gi;
+      }
       balloon_sample smp;
       if (loops && next_event < th_grid && (!o->kinks || !Q->kink || next_event <= next_kink)) {
         const double s = global_value(Q, G_S, next_event);
@@ -929,10 +933,9 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
       gi++;
     }
     if (rc == BALLOON_OK && o->l1) *o->l1 = global_value(Q, G_L, theta_end);
-    sh->steps += Q->evals;
     return rc;
   }
-  rc = finish_at(Q, theta_end, l0, mask, out);
-  sh->steps += Q->evals;
-  return rc;
+  return finish_at(Q, theta_end, l0, mask, out);
 }
+
+long quadrature_evals(const balloon_quadrature *q) { return q->evals; }
