@@ -561,7 +561,7 @@ void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *in)
   for (int e = 1; e <= N; e++) {
     const double lambda = element_stretch(r, e, hs);
     in->lambda_max = fmax(in->lambda_max, lambda);
-    if (lambda > 1.0) energy += hs * balloon_tension_work(&mo->mat, 1.0, lambda);
+    if (lambda > 1.0) energy += hs * balloon_tension_work(element_law(mo, e), 1.0, lambda);
   }
   for (int i = 0; i <= N; i++) {
     const double rho = hypot(r[3 * i], r[3 * i + 1]);

@@ -351,6 +351,50 @@ static void history(void **state)
   }
 }
 
+/* With history the energy (each element's W under its own Λ) is no longer
+ * an invariant but falls: raising Λ lowers W at the stretch it has, the
+ * softening dissipates. A disturbed balloon, no ramp: between outputs the
+ * energy never rises past the integration's error, and over six turns it
+ * falls, while the Λ rise */
+static void history_dissipates(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_model_default(&m);
+  m.b = 0.527;
+  m.lambda_mode = BALLOON_LAMBDA_FIXED;
+  m.Lambda = 1.7;
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
+  balloon_solution sol;
+  assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, -0.68, &sol));
+  balloon_solver_free(s);
+  balloon_motion_opts o = balloon_motion_defaults();
+  o.elements = 60;
+  o.history = 1;
+  o.rtol = o.atol = 1e-9;
+  int st;
+  balloon_motion *mo = balloon_motion_create(&m, &sol.shot, &o, &st);
+  if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+  disturb(mo, 0.05);
+  balloon_motion_info in;
+  balloon_motion_info_of(mo, &in);
+  const double E0 = in.energy;
+  double last = E0, rise = 0.0;
+  for (int k = 1; k <= 24; k++) {
+    assert_ok(balloon_motion_advance(mo, 2 * pi * k / 4));
+    balloon_motion_info_of(mo, &in);
+    rise = fmax(rise, in.energy - last);
+    last = in.energy;
+  }
+  print_message("# history dissipates: energy %.8f -> %.8f, largest rise between outputs %.1e, largest Λ %.5f\n",
+                E0, last, rise, in.Lambda_max);
+  assert_true(rise < 1e-6 * fabs(E0));
+  assert_true(last < E0 - 1e-3 * fabs(E0));
+  assert_true(in.Lambda_max > 1.705);
+  balloon_motion_free(mo);
+}
+
 /* With drag a stable balloon returns to itself */
 static void drag_returns(void **state)
 {
@@ -380,6 +424,7 @@ int main(void)
     cmocka_unit_test(frequency),
     cmocka_unit_test(unstable_leaves),
     cmocka_unit_test(history),
+    cmocka_unit_test(history_dissipates),
     cmocka_unit_test(drag_returns),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

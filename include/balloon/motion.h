@@ -90,7 +90,7 @@ typedef struct {
   double pe;                /* the tension at the fixed eyelet (second-order extrapolation) */
   double r_max;             /* the largest distance from the axis */
   double lambda_max;        /* the largest element stretch */
-  double energy;            /* E above (with drag it decays) */
+  double energy;            /* E above, W each element's own law (with drag or history it decays) */
   int axis_crossings;       /* planar-like: interior minima of ρ below 1/2 */
   double distance;          /* max_i |r_i − r_i(0)|: from the starting balloon */
   double h, l0;             /* the eyelet height and the length now */
