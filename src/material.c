@@ -72,6 +72,14 @@ double balloon_tension_slope(const balloon_material *m, double l)
   return F * (Gp + G * m->b * dtheta_of(l, th) / (2.0 * u));
 }
 
+double balloon_tension_dLambda(const balloon_material *m, double l)
+{
+  if (m->b == 0.0 || l >= m->Lambda) return 0.0;
+  const double u = sqrt((m->Lambda - l) * gap_ratio(m, l, theta_of(l)));
+  if (!(u > 0.0)) return -INFINITY;
+  return -m->b * balloon_tension(m, l) * m->dTheta / (2.0 * u);
+}
+
 /* λ³ − cλ² − 1 = 0 by Newton from l, which lies right of the root: on
  * λ > c/3 the cubic is convex, so the iterates decrease monotonically onto
  * it and stop where they no longer decrease (the root to round-off). */

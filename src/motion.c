@@ -3,6 +3,7 @@
  * discrete steady state (Newton, KLU), and CVODE BDF over them. */
 #include "balloon/motion.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -299,21 +300,67 @@ static double acceleration_max(const balloon_motion *mo, const double *f)
   return res;
 }
 
+/* With softening and Λ = λ_e the discrete string's Λ is its first
+ * element's stretch (MODEL.md's Λ = λ_e, λ at the fixed eyelet: that
+ * element's stretch is λ(h/2) = λ_e + O(h²), λ' being 0 on the axis),
+ * tied to the iterate while the steady state is sought and held after.
+ * That element then sits on the virgin side of its kink, where its law
+ * is smooth (Λ a few ulps below its stretch, so that it stays there in
+ * round-off); the others lie below Λ. */
+static int Lambda_tied(const balloon_motion *mo)
+{
+  return mo->model.b > 0.0 && mo->model.lambda_mode == BALLOON_LAMBDA_EYELET;
+}
+
+static void tie_Lambda(balloon_motion *mo, const double *y)
+{
+  gather(mo, 0.0, y);
+  const double lambda1 = element_stretch(mo->pos, 1, length_at(mo, 0.0) / mo->N);
+  balloon_material_init(&mo->mat, mo->mat.gamma, mo->mat.b, fmax(1.0, lambda1 * (1.0 - 4.0 * DBL_EPSILON)));
+  for (int e = 0; mo->emat && e <= mo->N; e++) mo->emat[e] = mo->mat;
+}
+
+/* the tied Λ's column of the steady Jacobian, c = ∂a/∂Λ (m = 3 (N − 1)):
+ * c_i = (∂T_{i+1}/∂Λ − ∂T_i/∂Λ)/h, ∂T_e/∂Λ = ∂p/∂Λ (λ_e) t_e; its row is
+ * ∂Λ/∂r_1 = t_1/h (node 1's three entries) */
+static void Lambda_column(balloon_motion *mo, double *c, double *g)
+{
+  const int N = mo->N;
+  const double hs = length_at(mo, 0.0) / N, *r = mo->pos;
+  double dT_left[3] = {0.0, 0.0, 0.0};   /* element 1's: 0, at its kink's virgin side */
+  for (int e = 1; e <= N; e++) {
+    const double lambda = element_stretch(r, e, hs);
+    double dT[3] = {0.0, 0.0, 0.0};
+    const double dp = lambda > 1.0 ? balloon_tension_dLambda(&mo->mat, lambda) : 0.0;
+    for (int a = 0; a < 3; a++) {
+      const double t = (r[3 * e + a] - r[3 * (e - 1) + a]) / (lambda * hs);
+      if (e == 1) g[a] = t / hs;
+      dT[a] = isfinite(dp) ? dp * t : 0.0;
+    }
+    if (e >= 2)
+      for (int a = 0; a < 3; a++) c[3 * (e - 2) + a] = (dT[a] - dT_left[a]) / hs;
+    memcpy(dT_left, dT, sizeof dT);
+  }
+}
+
 /* Newton on a(r, v = 0) = 0 over the interior positions, from y's, the
- * position blocks of the Jacobian factored by KLU */
+ * position blocks of the Jacobian factored by KLU (with a tied Λ, the
+ * rank-one change c gᵀ by Sherman–Morrison: two solves) */
 static int steady_state(balloon_motion *mo, double *y)
 {
-  const int N = mo->N, m = 3 * (N - 1);
+  const int N = mo->N, m = 3 * (N - 1), tied = Lambda_tied(mo);
   SUNMatrix A = SUNSparseMatrix(m, m, nonzeros(N, 3), CSC_MAT, mo->ctx);
   N_Vector x = N_VNew_Serial(m, mo->ctx), b = N_VNew_Serial(m, mo->ctx);
+  N_Vector z = tied ? N_VNew_Serial(m, mo->ctx) : NULL, c = tied ? N_VNew_Serial(m, mo->ctx) : NULL;
   SUNLinearSolver LS = A && x ? SUNLinSol_KLU(x, A, mo->ctx) : NULL;
   double *f = malloc(sizeof(double) * (size_t)mo->n);
   int rc = BALLOON_ENOMEM;
-  if (!A || !x || !b || !LS || !f || SUNLinSolInitialize(LS) != 0) goto done;
+  if (!A || !x || !b || !LS || !f || (tied && (!z || !c)) || SUNLinSolInitialize(LS) != 0) goto done;
   rc = BALLOON_ENOCONV;
   for (int i = 1; i < N; i++) memset(y + 6 * (i - 1) + 3, 0, 3 * sizeof(double));
   double last = INFINITY;
   for (int it = 0; it < 40; it++) {
+    if (tied) tie_Lambda(mo, y);
     evaluate(mo, 0.0, y, f, 1);
     const double res = acceleration_max(mo, f);
     /* converged, or at round-off: (T_{i+1} − T_i)/h loses digits as
@@ -328,14 +375,24 @@ static int steady_state(balloon_motion *mo, double *y)
     for (int i = 1; i < N; i++)
       for (int a = 0; a < 3; a++) bv[3 * (i - 1) + a] = -f[6 * (i - 1) + 3 + a];
     if (SUNLinSolSetup(LS, A) != 0 || SUNLinSolSolve(LS, A, x, b, 0.0) != 0) break;
-    /* the step, halved until the residual falls: with Λ = λ_e the first
-     * element sits just below the law's kink, where p' is unbounded and a
-     * full step throws it across (the iterates then cycle) */
+    if (tied) {
+      double g[3] = {0.0, 0.0, 0.0};
+      Lambda_column(mo, N_VGetArrayPointer(c), g);
+      if (SUNLinSolSolve(LS, A, z, c, 0.0) != 0) break;
+      double *xv = N_VGetArrayPointer(x);
+      const double *zv = N_VGetArrayPointer(z);
+      const double gx = g[0] * xv[0] + g[1] * xv[1] + g[2] * xv[2], gz = g[0] * zv[0] + g[1] * zv[1] + g[2] * zv[2];
+      for (int k = 0; k < m; k++) xv[k] -= zv[k] * gx / (1.0 + gz);
+    }
+    /* the step, halved until the residual falls (a fixed Λ crossed inside
+     * the string puts elements at the law's kink, where p' is unbounded
+     * on one side and a full step may throw them across) */
     const double *dx = N_VGetArrayPointer(x);
     double scale = 1.0, trial = INFINITY;
     for (int h = 0; h < 30; h++, scale *= 0.5) {
       for (int i = 1; i < N; i++)
         for (int a = 0; a < 3; a++) y[6 * (i - 1) + a] += scale * dx[3 * (i - 1) + a];
+      if (tied) tie_Lambda(mo, y);
       evaluate(mo, 0.0, y, f, 0);
       trial = acceleration_max(mo, f);
       if (trial < res) break;
@@ -347,12 +404,15 @@ static int steady_state(balloon_motion *mo, double *y)
       break;
     }
   }
+  if (tied) tie_Lambda(mo, y);
 done:
   free(f);
   if (LS) SUNLinSolFree(LS);
   if (A) SUNMatDestroy(A);
   if (x) N_VDestroy(x);
   if (b) N_VDestroy(b);
+  if (z) N_VDestroy(z);
+  if (c) N_VDestroy(c);
   return rc;
 }
 

@@ -140,6 +140,13 @@ static void derivatives_fd(void **state)
       assert_rel(st.dp, dp, 1e-6, 1e-3);
       assert_rel(st.dgamma, dg, 1e-6, 1e-4);
       assert_rel(st.dLambda, dL, 1e-5, 1e-3);
+      /* ∂p/∂Λ at fixed λ (the motion's tied Λ) */
+      balloon_material mp, mm;
+      balloon_material_init(&mp, g, b, L + e);
+      balloon_material_init(&mm, g, b, L - e);
+      const double dpL = (balloon_tension(&mp, st.lambda) - balloon_tension(&mm, st.lambda)) / (2 * e);
+      assert_rel(balloon_tension_dLambda(&m, st.lambda), dpL, 1e-6, 1e-4);
+      if (p > m.p_Lambda || b == 0.0) assert_true(balloon_tension_dLambda(&m, st.lambda) == 0.0);
       if (b > 0.0) {
         double db = (lambda_at(g, b + e, L, p) - lambda_at(g, b - e, L, p)) / (2 * e);
         assert_rel(st.db, db, 1e-6, 1e-4);

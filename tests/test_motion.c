@@ -1,7 +1,8 @@
 /* test_motion.c — the string in motion (motion.h): the exact sparse
  * Jacobian against central differences, KLU against a dense solve, the
  * discrete steady state converging to the shooting solution at second
- * order, the discrete energy conserved without drag, small oscillations
+ * order (virgin, drag, softened with Λ = λ_e), the discrete energy
+ * conserved without drag (also softened with Λ = λ_e), small oscillations
  * at the frequency `balloon stability` computes, and with drag a stable
  * balloon returning to itself. */
 #include "check.h"
@@ -16,20 +17,27 @@
 
 static const double pi = 3.14159265358979323846;
 
-/* the published virgin left balloon (p_e = 15), or with drag and a fixed Λ */
-static void steady(balloon_model *m, balloon_solution *sol, int drag)
+/* the published virgin left balloon (p_e = 15) (kind 0); with drag and a
+ * fixed Λ (1); softened with Λ = λ_e, the published b = 0.527 ones: left,
+ * p_e = 15 (2), and of the two-loop family, p_e = 7 (3) */
+static void steady(balloon_model *m, balloon_solution *sol, int kind)
 {
   balloon_model_default(m);
-  if (drag) {
+  if (kind == 1) {
     m->dn = 1.0;
     m->b = 0.527;
     m->lambda_mode = BALLOON_LAMBDA_FIXED;
     m->Lambda = 2.0;
   }
+  if (kind >= 2) {
+    m->b = 0.527;
+    m->lambda_mode = BALLOON_LAMBDA_EYELET;
+  }
   balloon_solver *s = balloon_solver_create(m, BALLOON_SENS_AUTO);
   assert_ok(balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0));
-  if (drag) assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(m, -0.5), sol));
-  else assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, -0.676, sol));
+  if (kind == 1) assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(m, -0.5), sol));
+  else if (kind == 3) assert_ok(balloon_solve_pe_nearest(s, 7.0, 1, 0.231, sol));
+  else assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, kind == 2 ? -0.689 : -0.676, sol));
   balloon_solver_free(s);
 }
 
@@ -144,10 +152,11 @@ static int take(void *ctx, const balloon_sample *smp)
 static void steady_state_order(void **state)
 {
   (void)state;
-  for (int drag = 0; drag < 2; drag++) {
+  static const char *const name[] = {"drag-free", "drag", "softened, Lambda = lambda_e"};
+  for (int kind = 0; kind < 3; kind++) {
     balloon_model m;
     balloon_solution sol;
-    steady(&m, &sol, drag);
+    steady(&m, &sol, kind);
     double last = 0.0;
     for (int N = 25; N <= 200; N *= 2) {
       balloon_motion *mo = motion(&m, &sol.shot, N, 1e-6, BALLOON_MOTION_KLU);
@@ -161,8 +170,8 @@ static void steady_state_order(void **state)
       assert_ok(balloon_shoot_at(sh, &sol.shot, N + 1, s, take, &a));
       double err = 0.0;
       for (int i = 0; i < 3 * (N + 1); i++) err = fmax(err, fabs(r[i] - a.r[i]));
-      print_message("# %s, N = %d: the discrete steady state %.2e from the shooting solution%s", drag ? "drag" : "drag-free",
-                    N, err, last > 0.0 ? "" : "\n");
+      print_message("# %s, N = %d: the discrete steady state %.2e from the shooting solution%s", name[kind], N, err,
+                    last > 0.0 ? "" : "\n");
       if (last > 0.0) {
         const double order = log2(last / err);
         print_message(" (order %.2f)\n", order);
@@ -395,6 +404,47 @@ static void history_dissipates(void **state)
   balloon_motion_free(mo);
 }
 
+/* Softened with Λ = λ_e: the discrete Λ is the first element's stretch
+ * (that element at its kink, on the virgin side), within O(h²) of the
+ * shot's λ_e; disturbed, the string moves and keeps its energy (the law,
+ * kink and all, has a potential W).  The two-loop balloon: on the left one
+ * every element lies within 6e-4 of Λ, on the law's steep √ side, and any
+ * disturbance sends the whole string back and forth across the kink
+ * (some 10⁵ steps a turn; docs/motion.md) */
+static void eyelet_softened(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 3);
+  const int N = 40;
+  balloon_motion *mo = motion(&m, &sol.shot, N, 1e-8, BALLOON_MOTION_KLU);
+  double *r = malloc(sizeof(double) * 3 * (N + 1));
+  balloon_motion_positions(mo, r);
+  const double h = sol.shot.l0 / N, lambda1 = sqrt(pow(r[3], 2) + pow(r[4], 2) + pow(r[5] - r[2], 2)) / h;
+  const double Lambda = balloon_motion_Lambda(mo, 1), lambda_e = balloon_model_eyelet_stretch(&m, sol.shot.pe);
+  print_message("# Lambda = lambda_e, N = %d: the discrete Lambda %.10f, the first element's stretch %.10f, "
+                "the shot's lambda_e %.10f\n", N, Lambda, lambda1, lambda_e);
+  assert_true(Lambda <= lambda1 && lambda1 - Lambda < 1e-14);
+  assert_true(fabs(Lambda - lambda_e) < 1e-3 && Lambda != lambda_e);
+  disturb(mo, 0.005);
+  balloon_motion_info in;
+  balloon_motion_info_of(mo, &in);
+  const double e0 = in.energy;
+  double worst = 0.0;
+  for (int k = 1; k <= 4; k++) {
+    assert_ok(balloon_motion_advance(mo, 2 * pi * k / 4));
+    balloon_motion_info_of(mo, &in);
+    worst = fmax(worst, fabs(in.energy - e0) / fabs(e0));
+  }
+  print_message("# Lambda = lambda_e: energy over a turn at rtol 1e-8: drift %.1e relative (%ld steps), "
+                "moved %.1e\n", worst, in.steps, in.distance);
+  assert_true(worst < 1e-6);
+  assert_true(in.distance > 1e-3);
+  free(r);
+  balloon_motion_free(mo);
+}
+
 /* With drag a stable balloon returns to itself */
 static void drag_returns(void **state)
 {
@@ -425,6 +475,7 @@ int main(void)
     cmocka_unit_test(unstable_leaves),
     cmocka_unit_test(history),
     cmocka_unit_test(history_dissipates),
+    cmocka_unit_test(eyelet_softened),
     cmocka_unit_test(drag_returns),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

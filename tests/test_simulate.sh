@@ -81,14 +81,19 @@ check "simulate --frames: exit 0, quiet, three frames (every snapshot) from the 
   --samples 4 --history --out "$tmp/hist" >/dev/null 2>&1
 "$balloon" simulate --pe 15 --delta0-guess -0.689 --b 0.527 --turns 1 --out "$tmp/eyelet" >/dev/null 2>"$tmp/eerr"
 rc=$?
-check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string; with Λ = λ_e (no discrete steady state at the law's singularity) exit 3, saying so" \
+check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string; with Λ = λ_e: exit 0, Λ the discrete string's eyelet stretch (within 1e-4 of the shot's λ_e), the balloon at rest over a turn" \
   bash -c "python3 -c \"
-import csv
+import csv, json
 rows = list(csv.DictReader(open('$tmp/hist/series.csv')))
 L = [float(r['Lambda_max']) for r in rows]
 assert L[0] == 1.7 and all(b >= a for a, b in zip(L, L[1:])) and L[-1] >= max(float(r['lambda_max']) for r in rows) - 1e-12
 assert float(rows[-1]['front']) > 5.9, rows[-1]
-\" && [[ $rc -eq 3 ]] && grep -q 'fixed --Lambda' '$tmp/eerr'"
+j = json.load(open('$tmp/eyelet/run.json'))
+L, le = j['Lambda'], j['start']['lambda_e']
+rows = list(csv.DictReader(open('$tmp/eyelet/series.csv')))
+assert L != le and abs(L - le) < 1e-4 and abs(float(rows[0]['Lambda_max']) - L) < 1e-15, (L, le)
+assert max(float(r['distance']) for r in rows) < 1e-6, [r['distance'] for r in rows]
+\" && [[ $rc -eq 0 ]]"
 
 expect_usage() {
   local pattern=$1

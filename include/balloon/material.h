@@ -48,6 +48,10 @@ double balloon_tension(const balloon_material *m, double lambda);
  * λ → Λ⁻ (the law's √ singularity): INFINITY at λ = Λ⁻ exactly. */
 double balloon_tension_slope(const balloon_material *m, double lambda);
 
+/* ∂p/∂Λ at fixed λ ≥ 1: 0 at or above Λ; below it −b p θ'(Λ)/(2u),
+ * unbounded as λ → Λ⁻ like the slope (−INFINITY at λ = Λ⁻ exactly). */
+double balloon_tension_dLambda(const balloon_material *m, double lambda);
+
 /* λ(p) for p > 0, to round-off.  guess (≤ 0 for none) only speeds it up.
  * Returns BALLOON_OK, or BALLOON_ESLACK for p ≤ 0 or p not finite. */
 int balloon_stretch_of(const balloon_material *m, double p, double guess,

@@ -19,8 +19,9 @@
  * reference length changes uniformly: a slow ramp passes through the
  * steady balloons of each length, which is what a hysteresis loop needs;
  * it is not a string fed through the eyelet).  The law's Λ is the
- * starting model's (Λ = λ_e: the starting balloon's eyelet stretch), held
- * during the motion. */
+ * starting model's, held during the motion; with softening and Λ = λ_e it
+ * is the discrete string's own eyelet stretch, its first element's at the
+ * discrete steady state (λ_e + O(h²)), found with it. */
 #ifndef BALLOON_MOTION_H
 #define BALLOON_MOTION_H
 

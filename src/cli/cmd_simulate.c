@@ -319,12 +319,7 @@ static int run(int argc, char **argv)
   }
   balloon_motion *mo = balloon_motion_create(m, &sol.shot, &rq.mo, &st);
   if (!mo) {
-    if (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_EYELET)
-      cli_error(CMD, "the discrete string (--nodes %ld): %s: with Λ = λ_e its first element sits at the law's √ "
-                "singularity, where no discrete steady state is found; give a fixed --Lambda", rq.nodes,
-                balloon_strerror(st));
-    else
-      cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
+    cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
     balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
@@ -432,6 +427,8 @@ static int run(int argc, char **argv)
   json_object_set_new(run, "t_end", json_real(in.t));
   json_object_set_new(run, "turns", json_real(in.t / (2.0 * pi)));
   json_object_set_new(run, "elements", json_integer(rq.nodes));
+  /* the law's Λ at the start (Λ = λ_e: the discrete string's first element's stretch) */
+  json_object_set_new(run, "Lambda", json_real(balloon_motion_Lambda(mo, 0)));
   balloon_profile prof;
   if (report_profile(balloon_solver_shooter(s), m, &sol.shot, 101, NULL, &prof) == BALLOON_OK) {
     report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, 0.0, 0};
