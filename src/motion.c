@@ -30,6 +30,8 @@ balloon_motion_opts balloon_motion_defaults(void)
   return o;
 }
 
+typedef struct { double t; int k; } found_root;   /* a root of event function k */
+
 struct balloon_motion {
   balloon_model model;
   balloon_material mat;     /* Λ resolved at the start, held */
@@ -48,6 +50,15 @@ struct balloon_motion {
   SUNMatrix A;
   SUNLinearSolver LS;
   long jacobians;
+  /* opts.events: the event functions at t_checked and scratch (2 (N − 1)),
+   * the segments' dot products (N − 1), the roots found in a step, the
+   * log, the loop count */
+  double *g_old, *g_new, *dot_old, *dot_new, t_checked;
+  found_root *found;
+  N_Vector ytmp;
+  balloon_motion_event *ev;
+  int nev, cap;
+  int loops;
 };
 
 /* ---- geometry at time t ---------------------------------------------------------- */
@@ -275,6 +286,190 @@ static int cv_jac(sunrealtype t, N_Vector Y, N_Vector fy, SUNMatrix J, void *dat
   return 0;
 }
 
+/* ---- events -------------------------------------------------------------------- */
+
+/* node i's distance from the axis (node at's taken as rho_at) */
+static double rho_of(const double *r, int i, int at, double rho_at)
+{
+  return i == at ? rho_at : hypot(r[3 * i], r[3 * i + 1]);
+}
+
+/* the loop count of the positions r: interior minima of ρ below 1/2
+ * (node at's ρ taken as rho_at; at < 0: none) */
+static int loop_count(const double *r, int N, int at, double rho_at)
+{
+  int count = 0;
+  for (int i = 1; i < N; i++) {
+    const double rho = rho_of(r, i, at, rho_at);
+    if (rho < 0.5 && rho < rho_of(r, i - 1, at, rho_at) && rho <= rho_of(r, i + 1, at, rho_at)) count++;
+  }
+  return count;
+}
+
+/* The event functions at the positions r: for the segments e = 2..N
+ * (segment 1 starts on the axis, at the fixed eyelet) the cross product
+ * x_{e−1} y_e − y_{e−1} x_e, zero when the segment's projection lies on a
+ * line through the axis, and the dot product x_{e−1} x_e + y_{e−1} y_e,
+ * negative when the axis lies between its ends; then ρ_i − 1/2 for the
+ * interior nodes.  g: 2 (N − 1) values, dot: N − 1. */
+static void event_functions(const balloon_motion *mo, const double *r, double *g, double *dot)
+{
+  const int N = mo->N;
+  for (int e = 2; e <= N; e++) {
+    const double *a = r + 3 * (e - 1), *b = r + 3 * e;
+    g[e - 2] = a[0] * b[1] - a[1] * b[0];
+    if (dot) dot[e - 2] = a[0] * b[0] + a[1] * b[1];
+  }
+  for (int i = 1; i < N; i++) g[N - 2 + i] = hypot(r[3 * i], r[3 * i + 1]) - 0.5;
+}
+
+/* the positions at t (within the last step) from CVODE's dense output */
+static int positions_at(balloon_motion *mo, double t)
+{
+  if (CVodeGetDky(mo->cv, t, 0, mo->ytmp) != CV_SUCCESS) return BALLOON_EINTEGRATE;
+  gather(mo, t, N_VGetArrayPointer(mo->ytmp));
+  return BALLOON_OK;
+}
+
+/* event function k at t */
+static int event_at(balloon_motion *mo, int k, double t, double *g)
+{
+  if (positions_at(mo, t) != BALLOON_OK) return BALLOON_EINTEGRATE;
+  const double *r = mo->pos;
+  const int N = mo->N;
+  if (k < N - 1) {
+    const double *a = r + 3 * (k + 1), *b = r + 3 * (k + 2);
+    *g = a[0] * b[1] - a[1] * b[0];
+  } else {
+    const int i = k - (N - 2);
+    *g = hypot(r[3 * i], r[3 * i + 1]) - 0.5;
+  }
+  return BALLOON_OK;
+}
+
+/* the root of event function k in [a, b] (ga, gb of opposite signs, or gb
+ * = 0) by the Illinois method on the dense output, to the bracket's
+ * round-off */
+static int event_root(balloon_motion *mo, int k, double a, double ga, double b, double gb, double *root)
+{
+  int side = 0;
+  for (int it = 0; it < 100 && gb != 0.0 && b - a > 4.0 * DBL_EPSILON * fmax(1.0, fabs(b)); it++) {
+    double c = b - gb * (b - a) / (gb - ga), gc;
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    if (event_at(mo, k, c, &gc) != BALLOON_OK) return BALLOON_EINTEGRATE;
+    if ((gc > 0.0) == (gb > 0.0)) {   /* the root in [a, c] */
+      b = c;
+      gb = gc;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      ga = gc;
+      if (side == 1) gb *= 0.5;
+      side = 1;
+    }
+  }
+  *root = b;
+  return BALLOON_OK;
+}
+
+static int by_time(const void *x, const void *y)
+{
+  const found_root *a = x, *b = y;
+  return (a->t > b->t) - (a->t < b->t);
+}
+
+static int log_event(balloon_motion *mo, const balloon_motion_event *e)
+{
+  if (mo->nev == mo->cap) {
+    const int cap = mo->cap ? 2 * mo->cap : 16;
+    balloon_motion_event *grown = realloc(mo->ev, sizeof *grown * (size_t)cap);
+    if (!grown) return BALLOON_ENOMEM;
+    mo->ev = grown;
+    mo->cap = cap;
+  }
+  mo->ev[mo->nev++] = *e;
+  return BALLOON_OK;
+}
+
+/* The events in (t_checked, t]: every event function that changes sign
+ * there (a segment's only with the axis between its ends at either end),
+ * located, then taken in the order of time: a passage through the axis
+ * where the axis lies between the ends at the root; a loop-count change
+ * where the node's crossing of ρ = 1/2 changes the count. */
+static int check_events(balloon_motion *mo, double t)
+{
+  const int N = mo->N, K = 2 * (N - 1);
+  if (!(t > mo->t_checked)) return BALLOON_OK;
+  if (positions_at(mo, t) != BALLOON_OK) return BALLOON_EINTEGRATE;
+  event_functions(mo, mo->pos, mo->g_new, mo->dot_new);
+  int nf = 0;
+  for (int k = 0; k < K; k++) {
+    const double ga = mo->g_old[k], gb = mo->g_new[k];
+    if (ga == 0.0 || !(gb == 0.0 || (ga > 0.0) != (gb > 0.0))) continue;
+    if (k < N - 1 && !(mo->dot_old[k] < 0.0 || mo->dot_new[k] < 0.0)) continue;
+    if (event_root(mo, k, mo->t_checked, ga, t, gb, &mo->found[nf].t) != BALLOON_OK) return BALLOON_EINTEGRATE;
+    mo->found[nf++].k = k;
+  }
+  qsort(mo->found, (size_t)nf, sizeof *mo->found, by_time);
+  const double hs = length_at(mo, t) / N;
+  for (int q = 0; q < nf; q++) {
+    const double tr = mo->found[q].t;
+    const int k = mo->found[q].k;
+    if (positions_at(mo, tr) != BALLOON_OK) return BALLOON_EINTEGRATE;
+    const double *r = mo->pos;
+    balloon_motion_event ev = {BALLOON_EVENT_AXIS, tr, 1, tr, 0.0, {0}, mo->loops, mo->loops};
+    if (k < N - 1) {
+      const double *a = r + 3 * (k + 1), *b = r + 3 * (k + 2);
+      if (!(a[0] * b[0] + a[1] * b[1] < 0.0)) continue;   /* the line through the ends, not the segment */
+      const double ra = hypot(a[0], a[1]), rb = hypot(b[0], b[1]), f = ra / (ra + rb);
+      ev.s = hs * (k + 1 + f);
+      for (int c = 0; c < 3; c++) ev.r[c] = a[c] + f * (b[c] - a[c]);
+    } else {
+      const int i = k - (N - 2);
+      /* the count just after: the node on the side it is going to */
+      const int count = loop_count(r, N, i, mo->g_new[k] < 0.0 ? nextafter(0.5, 0.0) : 0.5);
+      if (count == mo->loops) continue;
+      ev.kind = BALLOON_EVENT_LOOPS;
+      ev.s = hs * i;
+      memcpy(ev.r, r + 3 * i, sizeof ev.r);
+      ev.loops_after = count;
+      mo->loops = count;
+    }
+    if (log_event(mo, &ev) != BALLOON_OK) return BALLOON_ENOMEM;
+  }
+  double *swap = mo->g_old;
+  mo->g_old = mo->g_new;
+  mo->g_new = swap;
+  swap = mo->dot_old;
+  mo->dot_old = mo->dot_new;
+  mo->dot_new = swap;
+  mo->t_checked = t;
+  return BALLOON_OK;
+}
+
+/* the event functions' start (after the steady state, a disturbance) */
+static void events_restart(balloon_motion *mo)
+{
+  gather(mo, mo->t, N_VGetArrayPointer(mo->y));
+  mo->loops = loop_count(mo->pos, mo->N, -1, 0.0);
+  if (!mo->g_old) return;
+  event_functions(mo, mo->pos, mo->g_old, mo->dot_old);
+  mo->t_checked = mo->t;
+}
+
+const char *balloon_motion_event_kind_name(balloon_motion_event_kind kind)
+{
+  return kind == BALLOON_EVENT_AXIS ? "axis" : kind == BALLOON_EVENT_LOOPS ? "loops" : "?";
+}
+
+int balloon_motion_event_count(const balloon_motion *mo) { return mo->nev; }
+
+const balloon_motion_event *balloon_motion_event_at(const balloon_motion *mo, int k)
+{
+  return k >= 0 && k < mo->nev ? &mo->ev[k] : NULL;
+}
+
 static void quiet(int code, const char *module, const char *fn, char *msg, void *data)
 {
   (void)code; (void)module; (void)fn; (void)msg; (void)data;
@@ -432,6 +627,13 @@ void balloon_motion_free(balloon_motion *mo)
   free(mo->K);
   free(mo->blk);
   free(mo->emat);
+  free(mo->g_old);
+  free(mo->g_new);
+  free(mo->dot_old);
+  free(mo->dot_new);
+  free(mo->found);
+  if (mo->ytmp) N_VDestroy(mo->ytmp);
+  free(mo->ev);
   free(mo);
 }
 
@@ -521,6 +723,17 @@ balloon_motion *balloon_motion_create(const balloon_model *m, const balloon_shot
   }
   if (!mo->LS || CVodeSetLinearSolver(mo->cv, mo->LS, mo->A) != CV_SUCCESS || CVodeSetJacFn(mo->cv, cv_jac) != CV_SUCCESS)
     goto fail;
+  if (o.events) {
+    const size_t K = 2 * (size_t)(N - 1);
+    mo->g_old = malloc(sizeof(double) * K);
+    mo->g_new = malloc(sizeof(double) * K);
+    mo->dot_old = malloc(sizeof(double) * K / 2);
+    mo->dot_new = malloc(sizeof(double) * K / 2);
+    mo->found = malloc(sizeof *mo->found * K);
+    mo->ytmp = N_VClone(mo->y);
+    if (!mo->g_old || !mo->g_new || !mo->dot_old || !mo->dot_new || !mo->found || !mo->ytmp) goto fail;
+  }
+  events_restart(mo);
   *status = BALLOON_OK;
   return mo;
 fail:
@@ -557,6 +770,7 @@ int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *d
       if (dr) y[6 * (i - 1) + a] += dr[3 * i + a];
       if (dv) y[6 * (i - 1) + 3 + a] += dv[3 * i + a];
     }
+  events_restart(mo);   /* (the disturbance's own change is no event) */
   return CVodeReInit(mo->cv, mo->t, mo->y) == CV_SUCCESS ? BALLOON_OK : BALLOON_EINTEGRATE;
 }
 
@@ -574,24 +788,48 @@ static void raise_history(balloon_motion *mo)
   }
 }
 
+/* after an advance that ended at t_from..t: a loop-count change no root
+ * explained, recorded unlocated */
+static int unexplained_change(balloon_motion *mo, double t_from)
+{
+  gather(mo, mo->t, N_VGetArrayPointer(mo->y));
+  const int count = loop_count(mo->pos, mo->N, -1, 0.0);
+  if (count == mo->loops) return BALLOON_OK;
+  balloon_motion_event ev = {BALLOON_EVENT_LOOPS, mo->t, 0, t_from, 0.0, {0}, mo->loops, count};
+  mo->loops = count;
+  return log_event(mo, &ev);
+}
+
 int balloon_motion_advance(balloon_motion *mo, double t)
 {
   if (!(t > mo->t)) return t == mo->t ? BALLOON_OK : BALLOON_EINVAL;
+  const double t_from = mo->t;
   sunrealtype reached = mo->t;
-  if (!mo->emat) {
+  if (!mo->emat && !mo->g_old) {
     const int flag = CVode(mo->cv, t, mo->y, &reached, CV_NORMAL);
     mo->t = reached;
     return flag >= 0 ? BALLOON_OK : BALLOON_EINTEGRATE;
   }
-  /* history: step by step, Λ raised after each */
-  CVodeSetStopTime(mo->cv, t);
-  while (reached < t) {
+  /* history: step by step to t, Λ raised after each; events: step by step
+   * (the steps CV_NORMAL takes: past t, then interpolated), each step's
+   * events located on its dense output */
+  if (mo->emat) CVodeSetStopTime(mo->cv, t);
+  sunrealtype tn = mo->t;
+  CVodeGetCurrentTime(mo->cv, &tn);
+  for (;;) {
+    if (mo->g_old && check_events(mo, fmin(tn, t)) != BALLOON_OK) return BALLOON_EINTEGRATE;
+    if (tn >= t) break;
     const int flag = CVode(mo->cv, t, mo->y, &reached, CV_ONE_STEP);
-    mo->t = reached;
     if (flag < 0) return BALLOON_EINTEGRATE;
-    raise_history(mo);
+    tn = reached;
+    if (mo->emat) {
+      mo->t = reached;
+      raise_history(mo);
+    }
   }
-  return BALLOON_OK;
+  if (CVodeGetDky(mo->cv, t, 0, mo->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
+  mo->t = t;
+  return mo->g_old ? unexplained_change(mo, t_from) : BALLOON_OK;
 }
 
 double balloon_motion_Lambda(const balloon_motion *mo, int e)
@@ -632,10 +870,9 @@ void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *in)
     if (i > 0 && i < N) {
       const double *v = y + 6 * (i - 1) + 3;
       energy += hs * (0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) - 0.5 * rho * rho);
-      const double before = hypot(r[3 * (i - 1)], r[3 * (i - 1) + 1]), after = hypot(r[3 * (i + 1)], r[3 * (i + 1) + 1]);
-      if (rho < 0.5 && rho < before && rho <= after) in->axis_crossings++;
     }
   }
+  in->axis_crossings = loop_count(r, N, -1, 0.0);
   in->energy = energy;
   in->Lambda_max = mo->mat.Lambda;
   for (int e = 1; mo->emat && e <= N; e++) {

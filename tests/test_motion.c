@@ -445,6 +445,120 @@ static void eyelet_softened(void **state)
   balloon_motion_free(mo);
 }
 
+/* the motion with events at rtol, advanced to t; its events' count */
+static balloon_motion *with_events(const balloon_model *m, const balloon_shot *shot, int N, double rtol, int events,
+                                   const balloon_motion_opts *base, double A)
+{
+  balloon_motion_opts o = base ? *base : balloon_motion_defaults();
+  o.elements = N;
+  o.rtol = o.atol = rtol;
+  o.events = events;
+  int st;
+  balloon_motion *mo = balloon_motion_create(m, shot, &o, &st);
+  if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+  if (A != 0.0) disturb(mo, A);
+  return mo;
+}
+
+/* the distance from the axis of segment e's projection (nodes e − 1, e) */
+static double segment_from_axis(const double *r, int e)
+{
+  const double *a = r + 3 * (e - 1), *b = r + 3 * e;
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  const double f = fmin(1.0, fmax(0.0, -(a[0] * dx + a[1] * dy) / (dx * dx + dy * dy)));
+  return hypot(a[0] + f * dx, a[1] + f * dy);
+}
+
+/* Events located in time.  A passage through the axis (the two-loop
+ * balloon disturbed: its crossing point swings through the axis) and a
+ * loop-count change (the drag curve's S, ramped in l0 through its fold):
+ * at each located time a second run without events, advanced there,
+ * has that segment's projection on the axis (or that node at ρ = 1/2);
+ * the motion is the same with events as without, to the last bit; the
+ * times move by little more than the integration's error as rtol falls */
+static void events(void **state)
+{
+  (void)state;
+  for (int scene = 0; scene < 2; scene++) {
+    balloon_model m;
+    balloon_model_default(&m);
+    balloon_motion_opts o = balloon_motion_defaults();
+    balloon_solution sol;
+    if (scene == 1) {
+      m.dn = 1.0;
+      m.lambda_mode = BALLOON_LAMBDA_FIXED;
+      m.Lambda = 2.0;
+      o.ramp_l0 = 1;
+      o.l0_to = 8.95;
+      o.ramp_time = 2 * pi * 40;
+    }
+    balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+    assert_ok(balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0));
+    if (scene == 0) assert_ok(balloon_solve_pe_nearest(s, 7.0, 1, 0.238, &sol));
+    else assert_ok(balloon_solve_l0(s, 8.80, &sol));
+    balloon_solver_free(s);
+    const int N = scene == 0 ? 100 : 60;
+    const double A = scene == 0 ? 0.01 : 0.0, t_end = 2 * pi * (scene == 0 ? 3 : 40);
+    const balloon_motion_event_kind kind = scene == 0 ? BALLOON_EVENT_AXIS : BALLOON_EVENT_LOOPS;
+    double t_loose = 0.0, t_tight = 0.0;
+    for (int tight = 0; tight < 2; tight++) {
+      const double rtol = tight ? 1e-9 : 1e-6;
+      balloon_motion *mo = with_events(&m, &sol.shot, N, rtol, 1, &o, A);
+      balloon_motion *plain = with_events(&m, &sol.shot, N, rtol, 0, &o, A);
+      for (int k = 1; k <= 16; k++) assert_ok(balloon_motion_advance(mo, t_end * k / 16));
+      const int n = balloon_motion_event_count(mo);
+      int found = 0;
+      double *r = malloc(sizeof(double) * 3 * (N + 1));
+      for (int q = 0; q < n; q++) {
+        const balloon_motion_event *ev = balloon_motion_event_at(mo, q);
+        assert_non_null(ev);
+        if (q > 0) assert_true(ev->t >= balloon_motion_event_at(mo, q - 1)->t);
+        if (ev->kind != kind) continue;
+        assert_true(ev->located);
+        if (!found) *(tight ? &t_tight : &t_loose) = ev->t;
+        found++;
+        /* (CVODE's first step depends on the first output time: the same as mo's) */
+        balloon_motion_info at;
+        balloon_motion_info_of(plain, &at);
+        if (at.t == 0.0) assert_ok(balloon_motion_advance(plain, t_end / 16));
+        assert_true(ev->t >= t_end / 16);
+        assert_ok(balloon_motion_advance(plain, ev->t));
+        balloon_motion_positions(plain, r);
+        balloon_motion_info in;
+        balloon_motion_info_of(plain, &in);
+        const double hs = in.l0 / N;
+        if (kind == BALLOON_EVENT_AXIS) {
+          const int e = (int)floor(ev->s / hs) + 1;
+          const double off = segment_from_axis(r, e);
+          print_message("# rtol %.0e: the string through the axis at t = %.10f (turn %.4f), s = %.4f: the segment "
+                        "%.1e from it\n", rtol, ev->t, ev->t / (2 * pi), ev->s, off);
+          assert_true(off < 1e-10);
+          assert_true(hypot(ev->r[0], ev->r[1]) < 1e-10);
+          assert_true(e > 1 && (e == 2 || segment_from_axis(r, e - 1) > 1e-6));
+        } else {
+          const int i = (int)lround(ev->s / hs);
+          const double rho = hypot(r[3 * i], r[3 * i + 1]);
+          print_message("# rtol %.0e: the loop count %d -> %d at t = %.10f (turn %.4f), node %d at rho %.12f\n", rtol,
+                        ev->loops_before, ev->loops_after, ev->t, ev->t / (2 * pi), i, rho);
+          assert_true(fabs(rho - 0.5) < 1e-10);
+          assert_true(ev->loops_before == 0 && ev->loops_after == 1);
+        }
+      }
+      assert_true(found >= 1);
+      /* the same motion with events as without */
+      assert_ok(balloon_motion_advance(plain, t_end));
+      const double *y1 = balloon_motion_state(mo), *y2 = balloon_motion_state(plain);
+      assert_memory_equal(y1, y2, sizeof(double) * (size_t)balloon_motion_states(mo));
+      free(r);
+      balloon_motion_free(mo);
+      balloon_motion_free(plain);
+    }
+    print_message("# %s: the first located at rtol 1e-6 and 1e-9 %.2e apart in t\n",
+                  kind == BALLOON_EVENT_AXIS ? "axis" : "loops", fabs(t_loose - t_tight));
+    assert_true(fabs(t_loose - t_tight) < (scene == 0 ? 1e-3 : 0.1));
+  }
+}
+
 /* With drag a stable balloon returns to itself */
 static void drag_returns(void **state)
 {
@@ -476,6 +590,7 @@ int main(void)
     cmocka_unit_test(history),
     cmocka_unit_test(history_dissipates),
     cmocka_unit_test(eyelet_softened),
+    cmocka_unit_test(events),
     cmocka_unit_test(drag_returns),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -72,6 +72,29 @@ up_jump, up_end = run('up')
 down_jump, down_end = run('down')
 assert up_jump > folds[1] and down_jump < folds[0], (up_jump, down_jump, folds)
 assert abs(up_end - low) < 1e-3 * low and abs(down_end - high) < 1e-3 * high, (up_end, low, down_end, high)"
+check "events located in time on the hysteresis loop: up, the loop count 0 -> 1, down, 1 -> 0, each located (events.csv, run.json) inside the two rows of series.csv between which the count changes" \
+  python3 -c "
+import csv, json
+for name, before, after in (('up', 0, 1), ('down', 1, 0)):
+    rows = list(csv.DictReader(open('$tmp/%s/series.csv' % name)))
+    ev = [e for e in csv.DictReader(open('$tmp/%s/events.csv' % name)) if e['kind'] == 'loops']
+    js = json.load(open('$tmp/%s/run.json' % name))['events']
+    assert len(ev) == 1 and len(js) == 1 and js[0]['located'] and ev[0]['located'] == '1', (ev, js)
+    e = ev[0]
+    assert int(e['axis_crossings_before']) == before and int(e['axis_crossings_after']) == after, e
+    t = float(e['t'])
+    assert abs(js[0]['t'] - t) < 1e-12 * t
+    k = next(i for i in range(1, len(rows)) if rows[i]['axis_crossings'] != rows[i - 1]['axis_crossings'])
+    assert float(rows[k - 1]['t']) < t <= float(rows[k]['t']), (rows[k - 1]['t'], t, rows[k]['t'])"
+"$balloon" simulate "${drag[@]}" --ramp l0:8.80:8.95:40 --turns 120 --nodes 60 --samples 4 --no-events --out "$tmp/upn" \
+  >/dev/null 2>&1
+check "simulate --no-events: the same series to the last digit, no events.csv, the loop-count change to its row (located false)" \
+  python3 -c "
+import json, os
+assert open('$tmp/up/series.csv').read() == open('$tmp/upn/series.csv').read()
+assert not os.path.exists('$tmp/upn/events.csv')
+js = json.load(open('$tmp/upn/run.json'))
+assert len(js['events']) == 1 and not js['events'][0]['located'] and 'axis_passages' not in js, js['events']"
 "$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1 --nodes 40 --samples 4 --snapshots 2 \
   --frames --out "$tmp/f" >/dev/null 2>"$tmp/ferr"
 rc=$?

@@ -46,6 +46,7 @@ typedef struct {
    * height h and the string's length l0 from their starting values */
   double h_to, l0_to, ramp_time;
   int ramp_h, ramp_l0;
+  int events;               /* locate events in time by CVODE's root finding (below) [0: off] */
 } balloon_motion_opts;
 
 balloon_motion_opts balloon_motion_defaults(void);
@@ -101,6 +102,33 @@ typedef struct {
 } balloon_motion_info;
 
 void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *info);
+
+/* Events, with opts.events (motion.c):
+ *   BALLOON_EVENT_AXIS: the string passes through the axis (a segment's
+ *     projection on the x–y plane sweeps over the origin): the root of
+ *     x_{e−1} y_e − y_{e−1} x_e with the origin between the two ends;
+ *   BALLOON_EVENT_LOOPS: the loop count (balloon_motion_info's
+ *     axis_crossings) changes: located at the root of ρ_i − 1/2 that
+ *     changes it.  A change no root explains (a new minimum of ρ growing
+ *     below 1/2 between nodes) is recorded unlocated, at the end of the
+ *     advance it was seen in (t_from: its start).
+ * Located times are CVODE's roots of the dense output: the integration's
+ * accuracy.  Every event since the start is kept, in the order of time. */
+typedef enum { BALLOON_EVENT_AXIS, BALLOON_EVENT_LOOPS } balloon_motion_event_kind;
+
+typedef struct {
+  balloon_motion_event_kind kind;
+  double t;                 /* located: the root; else the advance's end */
+  int located;
+  double t_from;            /* unlocated: the advance's start (the change lies in (t_from, t]) */
+  double s;                 /* AXIS: the reference arclength of the point on the axis; LOOPS: of the node at ρ = 1/2 */
+  double r[3];              /* that point at t (AXIS: x, y at the root's accuracy of 0) */
+  int loops_before, loops_after;   /* the loop count before and after (AXIS: the same, unless it also changes) */
+} balloon_motion_event;
+
+const char *balloon_motion_event_kind_name(balloon_motion_event_kind kind);   /* "axis", "loops" */
+int balloon_motion_event_count(const balloon_motion *mo);
+const balloon_motion_event *balloon_motion_event_at(const balloon_motion *mo, int k);   /* NULL outside 0..count−1 */
 
 /* Element e's Λ (1..N): the start's, or with history the largest stretch
  * it has seen since. */

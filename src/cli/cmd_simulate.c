@@ -45,6 +45,8 @@ static void usage(FILE *fp)
           "  --motion-rtol X   CVODE's relative tolerance [1e-6]\n"
           "  --motion-atol X   and absolute (positions are O(1)) [the relative]\n"
           "  --solver S        klu | dense [klu]: the Newton matrix's factorisation\n"
+          "  --no-events       do not locate events in time (the loop count is then\n"
+          "                    compared row by row)\n"
           "  --history         with softening, each element's Λ the largest stretch it has\n"
           "                    seen (the Mullins effect in motion) [Λ held at the start's]\n"
           "  --plot            DIR/series.png: p_e against the turns\n"
@@ -53,14 +55,15 @@ static void usage(FILE *fp)
           "  --scene FILE [--curve NAME]  the options of a simulate scene's curve\n"
           "  --out DIR         series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
           "                    axis_crossings, distance, h, l0, Lambda_max, front, steps),\n"
-          "                    snapshots.csv\n"
-          "                    (t, s, x, y, z, vx, vy, vz), run.json [simulate]\n"
+          "                    snapshots.csv (t, s, x, y, z, vx, vy, vz), events.csv\n"
+          "                    (passages through the axis, loop-count changes, located\n"
+          "                    in time), run.json [simulate]\n"
           "%s",
           cli_common_usage);
 }
 
 enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
-       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_HISTORY, O_OUT, O_HELP };
+       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_HISTORY, O_NO_EVENTS, O_OUT, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -81,6 +84,7 @@ static const struct option long_opts[] = {
   {"plot", no_argument, NULL, O_PLOT},
   {"frames", no_argument, NULL, O_FRAMES},
   {"history", no_argument, NULL, O_HISTORY},
+  {"no-events", no_argument, NULL, O_NO_EVENTS},
   {"out", required_argument, NULL, O_OUT},
   {"help", no_argument, NULL, O_HELP},
   {NULL, 0, NULL, 0},
@@ -134,6 +138,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->samples = 16;
   rq->snapshots = 0;
   rq->mo = balloon_motion_defaults();
+  rq->mo.events = 1;
   opterr = 0;
   optind = 1;
   int c, idx;
@@ -189,6 +194,7 @@ static int parse(int argc, char **argv, request *rq)
     case O_PLOT: rq->plot = 1; break;
     case O_FRAMES: rq->frames = 1; break;
     case O_HISTORY: rq->mo.history = 1; break;
+    case O_NO_EVENTS: rq->mo.events = 0; break;
     case O_OUT: rq->out_dir = optarg; break;
     case O_HELP: case 'h': usage(stdout); return 1;
     default:
@@ -246,6 +252,35 @@ static void snapshot_rows(FILE *fp, const balloon_motion *mo, double t, double *
             r[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2]);
 }
 
+/* a loop-count change for run.json */
+static json_t *event_json(const balloon_motion_event *ev)
+{
+  json_t *j = json_object();
+  json_object_set_new(j, "t", json_real(ev->t));
+  json_object_set_new(j, "turns", json_real(ev->t / (2.0 * pi)));
+  json_object_set_new(j, "located", json_boolean(ev->located));
+  if (ev->located) json_object_set_new(j, "s", json_real(ev->s));
+  else json_object_set_new(j, "t_from", json_real(ev->t_from));
+  json_object_set_new(j, "axis_crossings_before", json_integer(ev->loops_before));
+  json_object_set_new(j, "axis_crossings_after", json_integer(ev->loops_after));
+  return j;
+}
+
+/* every event, in the order of time, into path (CSV, atomically) */
+static int write_events(const char *path, const balloon_motion *mo)
+{
+  atomic_file af;
+  if (atomic_open(&af, path) != 0) return -1;
+  fprintf(af.fp, "kind,t,turns,located,t_from,s,x,y,z,axis_crossings_before,axis_crossings_after\n");
+  for (int k = 0; k < balloon_motion_event_count(mo); k++) {
+    const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
+    fprintf(af.fp, "%s,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", balloon_motion_event_kind_name(ev->kind),
+            ev->t, ev->t / (2.0 * pi), ev->located, ev->t_from, ev->s, ev->r[0], ev->r[1], ev->r[2], ev->loops_before,
+            ev->loops_after);
+  }
+  return atomic_commit(&af) == 0 ? 0 : -1;
+}
+
 /* --frames: the string at a snapshot into DIR/frames/frame-NNNN.csv, its
  * extent into *box (|x|, |y| max, z min and max) */
 static int write_frame(const char *dir, int k, const balloon_motion *mo, double *r, double box[4])
@@ -298,7 +333,7 @@ static int run(int argc, char **argv)
   request rq;
   const int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  static const char *const outputs[] = {"series.csv", "snapshots.csv", "run.json", "series.png", NULL};
+  static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   const double t0 = cli_now();
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
@@ -389,6 +424,7 @@ static int run(int argc, char **argv)
   const double t_integrate = cli_now();
   const double t_end = 2.0 * pi * rq.turns;
   long done_rows = 0;
+  double t_row = 0.0;
   for (long k = 1; k <= rows; k++) {
     const double t = k == rows ? t_end : 2.0 * pi * k / rq.samples;
     st = balloon_motion_advance(mo, t);
@@ -402,21 +438,35 @@ static int run(int argc, char **argv)
         if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
       }
     }
-    if (in.axis_crossings != crossings) {   /* the loop count changed: an event, to a row */
-      json_t *ev = json_object();
-      json_object_set_new(ev, "t", json_real(in.t));
-      json_object_set_new(ev, "turns", json_real(in.t / (2.0 * pi)));
-      json_object_set_new(ev, "axis_crossings_before", json_integer(crossings));
-      json_object_set_new(ev, "axis_crossings_after", json_integer(in.axis_crossings));
-      json_array_append_new(events, ev);
+    if (!rq.mo.events && in.axis_crossings != crossings) {   /* the loop count changed: to a row */
+      const balloon_motion_event ev = {BALLOON_EVENT_LOOPS, in.t, 0, t_row, 0.0, {0}, crossings, in.axis_crossings};
+      json_array_append_new(events, event_json(&ev));
       crossings = in.axis_crossings;
     }
+    t_row = in.t;
     done_rows = k;
   }
   const int complete = done_rows == rows;
   const double integration_seconds = cli_now() - t_integrate;
   if (!complete) cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", in.t,
                            in.t / (2.0 * pi));
+  long passages = 0;
+  if (rq.mo.events) {
+    for (int k = 0; k < balloon_motion_event_count(mo); k++) {
+      const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
+      if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
+      else passages++;
+    }
+    snprintf(path, sizeof path, "%s/events.csv", rq.out_dir);
+    if (write_events(path, mo) != 0) {
+      cli_error(CMD, "cannot write '%s'", path);
+      atomic_abort(&series);
+      atomic_abort(&snaps);
+      json_decref(events);
+      rc = EXIT_IO;
+      goto done;
+    }
+  }
   if (atomic_commit(&series) != 0 || atomic_commit(&snaps) != 0) {
     cli_error(CMD, "cannot write the series in '%s'", rq.out_dir);
     json_decref(events);
@@ -437,6 +487,7 @@ static int run(int argc, char **argv)
   json_object_set_new(run, "disturbance", dist);
   dist = NULL;
   json_object_set_new(run, "events", events);
+  if (rq.mo.events) json_object_set_new(run, "axis_passages", json_integer(passages));
   json_object_set_new(run, "energy_start", json_real(e0));
   json_object_set_new(run, "energy_end", json_real(in.energy));
   json_t *cost = json_object();
@@ -469,9 +520,11 @@ static int run(int argc, char **argv)
   }
   if (rq.frames > 0 && draw_frames(rq.out_dir, nframes, frame_t, box) != 0)
     cli_error(CMD, "warning: --frames: the pictures could not be drawn (the frames' CSV are there)");
-  printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes -> %s\n",
-         in.t / (2.0 * pi), (int)rq.nodes, in.steps, cli_now() - t0, e0, in.energy, json_array_size(
-           json_object_get(run, "events")), rq.out_dir);
+  printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes",
+         in.t / (2.0 * pi), (int)rq.nodes, in.steps, cli_now() - t0, e0, in.energy,
+         json_array_size(json_object_get(run, "events")));
+  if (rq.mo.events) printf(", %ld passages through the axis", passages);
+  printf(" -> %s\n", rq.out_dir);
   if (!complete) rc = EXIT_NOSOLVE;
 done:
   free(frame_t);
