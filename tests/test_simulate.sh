@@ -72,6 +72,40 @@ up_jump, up_end = run('up')
 down_jump, down_end = run('down')
 assert up_jump > folds[1] and down_jump < folds[0], (up_jump, down_jump, folds)
 assert abs(up_end - low) < 1e-3 * low and abs(down_end - high) < 1e-3 * high, (up_end, low, down_end, high)"
+# hysteresis in the eyelet height: at l0 = 8.86 the same S folds in h at 9.9138 and 10.0472. Ramped
+# up from the low-tension balloon at h = 9.8 to 10.2 over 40 turns the string stays on its branch past
+# the upper fold, then jumps to the high-tension balloon (losing its loop); ramped down from that one
+# it jumps back only past the lower fold. Both end at solve's balloon (p_e to 1e-3).
+"$balloon" trace --param h --l0 8.86 --from 10 --to 9.5 "${drag[@]}" --out "$tmp/sh" >/dev/null 2>&1
+"$balloon" solve "${drag[@]}" --h 9.8 --pe 5.2 --delta0-guess -0.107 >"$tmp/hlow0.json" 2>/dev/null
+"$balloon" solve "${drag[@]}" --h 9.8 --guess "$tmp/hlow0.json" --l0 8.86 >"$tmp/hlow.json" 2>/dev/null
+"$balloon" solve "${drag[@]}" --h 10.2 --l0 8.86 >"$tmp/hhigh.json" 2>/dev/null
+"$balloon" simulate "${drag[@]}" --h 9.8 --guess "$tmp/hlow.json" --ramp h:9.8:10.2:40 --turns 120 --nodes 60 --samples 4 \
+  --out "$tmp/hup" >/dev/null 2>&1
+"$balloon" simulate "${drag[@]}" --l0 8.86 --h 10.2 --ramp h:10.2:9.8:40 --turns 120 --nodes 60 --samples 4 \
+  --out "$tmp/hdown" >/dev/null 2>&1
+check "hysteresis in the eyelet height (l0 = 8.86): up, the jump past trace's fold in h at 10.0472 and the loop lost past it; down, back only past the fold at 9.9138, the loop regained below it; each ends at solve's balloon (p_e to 1e-3)" \
+  python3 -c "
+import csv, json
+folds = sorted(s['h'] for s in json.load(open('$tmp/sh/special.json')) if s['type'] == 'fold' and s['parameter'] == 'h')
+assert len(folds) == 2 and abs(folds[0] - 9.9138) < 1e-3 and abs(folds[1] - 10.0472) < 1e-3, folds
+low, high = json.load(open('$tmp/hlow.json')), json.load(open('$tmp/hhigh.json'))
+assert abs(low['l0'] - 8.86) < 1e-9 and abs(high['l0'] - 8.86) < 1e-9 and low['pe'] < 6 < 10 < high['pe'], (low['pe'], high['pe'])
+mid = 0.5 * (low['pe'] + high['pe'])
+def run(name, before, after):
+    rows = list(csv.DictReader(open('$tmp/%s/series.csv' % name)))
+    pe, h = [float(r['pe']) for r in rows], [float(r['h']) for r in rows]
+    jump = next(h[i] for i in range(len(rows)) if (pe[i] < mid) != (pe[0] < mid))
+    ev = [e for e in csv.DictReader(open('$tmp/%s/events.csv' % name)) if e['kind'] == 'loops']
+    assert len(ev) == 1 and ev[0]['located'] == '1', ev
+    assert (int(ev[0]['axis_crossings_before']), int(ev[0]['axis_crossings_after'])) == (before, after), ev
+    t = float(ev[0]['t'])
+    h_event = next(h[i] for i in range(len(rows)) if float(rows[i]['t']) >= t)
+    return jump, h_event, pe[-1]
+up_jump, up_event, up_end = run('hup', 1, 0)
+down_jump, down_event, down_end = run('hdown', 0, 1)
+assert up_jump > folds[1] and up_event > folds[1] and down_jump < folds[0] and down_event < folds[0], (up_jump, up_event, down_jump, down_event)
+assert abs(up_end - high['pe']) < 1e-3 * high['pe'] and abs(down_end - low['pe']) < 1e-3 * low['pe'], (up_end, down_end)"
 check "events located in time on the hysteresis loop: up, the loop count 0 -> 1, down, 1 -> 0, each located (events.csv, run.json) inside the two rows of series.csv between which the count changes" \
   python3 -c "
 import csv, json
