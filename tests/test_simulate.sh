@@ -134,6 +134,40 @@ assert len(js['events']) == 1 and not js['events'][0]['located'] and 'axis_passa
 rc=$?
 check "simulate --frames: exit 0, quiet, three frames (every snapshot) from the side and from above, PNG and SVG, their CSV" \
   bash -c "[[ $rc -eq 0 && ! -s '$tmp/ferr' ]] && for k in 0000 0001 0002; do for v in side top; do [[ -s '$tmp/f/frames/'\$v-\$k.png && -s '$tmp/f/frames/'\$v-\$k.svg ]] || exit 1; done; [[ -s '$tmp/f/frames/frame-'\$k.csv ]] || exit 1; done; [[ ! -e '$tmp/f/frames/frame-0003.csv' ]]"
+gifinfo=$(dirname "$0")/gifinfo.py
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1 --nodes 40 --samples 4 --snapshots 2 \
+  --animate --out "$tmp/an" >/dev/null 2>"$tmp/anerr"
+rc=$?
+check "simulate --animate: exit 0, quiet, animation.gif (read by the test's own decoder): GIF89a, looping for ever, three frames (every snapshot) of 0.1 s, the side and top views side by side (650 pixels high), every pixel of the plot palette, the string (blue) and the axes (black) in each; the frames' CSV, no per-frame pictures" \
+  bash -c "[[ $rc -eq 0 && ! -s '$tmp/anerr' ]] && python3 '$gifinfo' '$tmp/an/animation.gif' >'$tmp/an.json' && python3 -c \"
+import json, glob
+g = json.load(open('$tmp/an.json'))
+assert g['version'] == 'GIF89a' and g['loop'] == 0 and g['height'] == 650 and 700 < g['width'] < 1800, (g['version'], g['loop'], g['width'])
+assert g['palette'][:3] == [[255, 255, 255], [0, 0, 0], [31, 119, 180]], g['palette'][:3]
+assert len(g['frames']) == 3, len(g['frames'])
+for f in g['frames']:
+    assert f['delay'] == 10 and (f['w'], f['h']) == (g['width'], g['height']), f
+    c = {int(k): v for k, v in f['colours'].items()}
+    assert set(c) <= {0, 1, 2, 9} and c.get(2, 0) > 200 and c.get(1, 0) > 1000, c
+assert sorted(glob.glob('$tmp/an/frames/*')) == ['$tmp/an/frames/frame-%04d.csv' % k for k in range(3)]
+\""
+expect_plot() {
+  local pattern=$1
+  shift
+  "$balloon" plot "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -eq 2 ]] && grep -q -- "$pattern" "$tmp/err"; then ok "plot $*: exit 2, '$pattern'"
+  else not_ok "plot $* -> exit $rc: $(cat "$tmp/err")"; fi
+}
+expect_plot '--markers' --gif --markers --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_plot '--x2 and --y2' --gif --x x --y z --x2 x --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_plot '--x2' --x x --y z --x2 x --y2 y --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_plot '--delay' --gif --delay 0 --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 200 --samples 16 --snapshots 1 --animate --out "$tmp/big" \
+  >/dev/null 2>"$tmp/err"
+rc=$?
+check "simulate --animate with 3200 snapshots: exit 2 before integrating, naming --animate and --snapshots, nothing written" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q -- '--animate' '$tmp/err' && grep -q -- '--snapshots' '$tmp/err' && [[ ! -e '$tmp/big/series.csv' ]]"
 "$balloon" simulate --pe 15 --delta0-guess -0.68 --b 0.527 --Lambda 1.7 --ramp h:10:10.4:6 --turns 8 --nodes 60 \
   --samples 4 --history --out "$tmp/hist" >/dev/null 2>&1
 "$balloon" simulate --pe 15 --delta0-guess -0.689 --b 0.527 --turns 1 --out "$tmp/eyelet" >/dev/null 2>"$tmp/eerr"

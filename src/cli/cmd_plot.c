@@ -4,8 +4,10 @@
  * and draws one quantity against another for each, folds, branch points
  * and stability changes marked (a trace --stability's unstable rows
  * dashed), with axes, labels and a legend, as PNG and SVG through
- * PLplot's cairo devices.  Each picture is written to a temporary name
- * and renamed, so an interrupted run leaves no broken file. */
+ * PLplot's cairo devices; or, with --gif, each CSV a frame of an animated
+ * GIF (PLplot's mem device, giflib), on axes fixed over the frames.  Each
+ * picture is written to a temporary name and renamed, so an interrupted
+ * run leaves no broken file. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <getopt.h>
@@ -22,6 +24,9 @@
 #include "atomic.h"
 #include "commands.h"
 #include "options.h"
+#ifdef BALLOON_HAVE_GIF
+#include "gif.h"
+#endif
 
 static const char *const CMD = "plot";
 
@@ -41,7 +46,12 @@ static void usage(FILE *fp)
         "                  none [auto: the corner that covers no data, else outside]\n"
         "  --aspect A      equal | auto [equal when both columns are lengths: x, y, z, r]\n"
         "  --markers       points, not lines (a spectrum, say)\n"
-        "  --out FILE      the picture without extension: writes FILE.png and FILE.svg\n", fp);
+        "  --out FILE      the picture without extension: writes FILE.png and FILE.svg\n"
+        "  --gif           each CSV a frame of an animated GIF, FILE.gif, on the axes of\n"
+        "                  them all (or --xlim/--ylim); --label L: a frame's title\n"
+        "  --x2, --y2      with --gif, a second view of each frame beside the first\n"
+        "  --xlim2, --ylim2  its window\n"
+        "  --delay CS      a GIF frame's time, hundredths of a second [10]\n", fp);
 }
 
 typedef struct {
@@ -345,7 +355,15 @@ static void legend_add(legend *lg, PLINT opt, PLINT color, PLINT lstyle, PLFLT w
   lg->texts[k] = text;
 }
 
-static void draw(const char *device, const char *file, series *ss, int ns, const char *xs,
+/* a readable palette on white: index 1 black for axes, then curve colours */
+static const unsigned char palette[][3] = {{255, 255, 255}, {0, 0, 0}, {31, 119, 180}, {214, 39, 40}, {44, 160, 44},
+                                           {148, 103, 189}, {255, 127, 14}, {140, 86, 75}, {227, 119, 194},
+                                           {215, 215, 215}};
+enum { PALETTE = sizeof palette / sizeof palette[0], FRAME_W = 900, FRAME_H = 650 };
+
+/* The picture on device into file, or with mem (FRAME_W × FRAME_H RGB,
+ * white) into memory by PLplot's mem device */
+static void draw(const char *device, const char *file, unsigned char *mem, series *ss, int ns, const char *xs,
                  const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
 {
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
@@ -358,16 +376,17 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   if (xr.set) { xmin = xr.lo; xmax = xr.hi; dx = 0.0; }
   if (yr.set) { ymin = yr.lo; ymax = yr.hi; dy = 0.0; }
   const double win[4] = {xmin - dx, xmax + dx, ymin - dy, ymax + dy};
-  plsdev(device);
-  plsfnam(file);
-  plsetopt("geometry", "900x650");
+  if (mem) {
+    plsdev("mem");
+    plsmem(FRAME_W, FRAME_H, mem);
+  } else {
+    plsdev(device);
+    plsfnam(file);
+    plsetopt("geometry", "900x650");
+  }
   plscolbg(255, 255, 255);
   plinit();
-  /* a readable palette on white: index 1 black for axes, then curve colours */
-  static const int pal[][3] = {{255, 255, 255}, {0, 0, 0}, {31, 119, 180}, {214, 39, 40}, {44, 160, 44},
-                               {148, 103, 189}, {255, 127, 14}, {140, 86, 75}, {227, 119, 194},
-                               {215, 215, 215}};
-  for (int c = 0; c < 10; c++) plscol0(c, pal[c][0], pal[c][1], pal[c][2]);
+  for (int c = 0; c < PALETTE; c++) plscol0(c, palette[c][0], palette[c][1], palette[c][2]);
   plcol0(1);
   plschr(0.0, 1.1);
 
@@ -498,7 +517,152 @@ static void draw(const char *device, const char *file, series *ss, int ns, const
   plend();
 }
 
+#ifdef BALLOON_HAVE_GIF
+/* --gif's frames: n CSV (or folders) read as (xs, ys), and with xs2 a
+ * second view (xs2, ys2) of each; each view's axes fixed over the frames
+ * (its limits, or the range of them all with draw()'s margins) */
+typedef struct {
+  series *ss;
+  int n, read;
+  range xr, yr;
+  int equal;
+  int c0, c1;   /* the columns of its pictures kept: the first frame's ink and a margin */
+} view;
+
+static int view_read(view *v, char **paths, int n, const char *file, const char *xs, const char *ys)
+{
+  v->ss = calloc((size_t)n, sizeof *v->ss);
+  if (!v->ss) {
+    cli_error(CMD, "out of memory");
+    return EXIT_USAGE;
+  }
+  v->n = n;
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (; v->read < n; v->read++) {
+    if (read_series(paths[v->read], file, xs, ys, NULL, &v->ss[v->read]) != 0) return EXIT_USAGE;
+    const series *sk = &v->ss[v->read];
+    for (size_t i = 0; i < sk->n; i++) {
+      x0 = fmin(x0, sk->x[i]); x1 = fmax(x1, sk->x[i]);
+      y0 = fmin(y0, sk->y[i]); y1 = fmax(y1, sk->y[i]);
+    }
+  }
+  if (!v->xr.set) v->xr = (range){x0 - 0.03 * (x1 - x0 + 1e-12), x1 + 0.03 * (x1 - x0 + 1e-12), 1};
+  if (!v->yr.set) v->yr = (range){y0 - 0.05 * (y1 - y0 + 1e-12), y1 + 0.05 * (y1 - y0 + 1e-12), 1};
+  return 0;
+}
+
+static void view_free(view *v)
+{
+  for (int k = 0; k < v->read; k++) free_series(&v->ss[k]);
+  free(v->ss);
+}
+
+/* the columns with ink (not white) in a FRAME_W × FRAME_H picture, 24
+ * pixels to spare each side */
+static void ink_columns(const unsigned char *rgb, int *c0, int *c1)
+{
+  int lo = FRAME_W, hi = -1;
+  for (int y = 0; y < FRAME_H; y++)
+    for (int x = 0; x < FRAME_W; x++) {
+      const unsigned char *p = rgb + 3 * ((size_t)FRAME_W * y + x);
+      if (p[0] != 255 || p[1] != 255 || p[2] != 255) {
+        if (x < lo) lo = x;
+        if (x > hi) hi = x;
+      }
+    }
+  *c0 = hi < 0 ? 0 : (lo - 24 > 0 ? lo - 24 : 0);
+  *c1 = hi < 0 ? FRAME_W : (hi + 25 < FRAME_W ? hi + 25 : FRAME_W);
+}
+
+/* --gif: frame k of each view drawn (its title labels[k], or title), the
+ * views' inked columns side by side, into FILE.gif */
+static int animate(const char *out, char **paths, int n, const char *file, const char *xs, const char *ys,
+                   const char *xs2, const char *ys2, const char **labels, int nlabels, const char *title,
+                   const range lim[4], int aspect, int delay)
+{
+  char path[4200], why[256];
+  snprintf(path, sizeof path, "%s.gif", out);
+  if (cli_output_file(CMD, "--out", path) != 0) return EXIT_IO;
+  const int nv = xs2 ? 2 : 1;
+  view v[2] = {{.xr = lim[0], .yr = lim[1]}, {.xr = lim[2], .yr = lim[3]}};
+  v[0].equal = aspect >= 0 ? aspect : is_length(xs) && is_length(ys);
+  if (nv == 2) v[1].equal = aspect >= 0 ? aspect : is_length(xs2) && is_length(ys2);
+  int rc = view_read(&v[0], paths, n, file, xs, ys);
+  if (rc == 0 && nv == 2) rc = view_read(&v[1], paths, n, file, xs2, ys2);
+  unsigned char *rgb[2] = {malloc(3 * (size_t)FRAME_W * FRAME_H), malloc(3 * (size_t)FRAME_W * FRAME_H)};
+  unsigned char *frame = malloc(3 * (size_t)FRAME_W * FRAME_H * nv);
+  if (rc == 0 && (!rgb[0] || !rgb[1] || !frame)) {
+    cli_error(CMD, "out of memory");
+    rc = EXIT_USAGE;
+  }
+  atomic_file af;
+  int opened = 0, W = 0;
+  gif_writer *g = NULL;
+  legend_info leg = {LEG_NONE, 0, 0, 0, 0};
+  for (int k = 0; k < n && rc == 0; k++) {
+    const char *t = k < nlabels && labels[k][0] ? labels[k] : title;
+    for (int q = 0; q < nv; q++) {
+      memset(rgb[q], 255, 3 * (size_t)FRAME_W * FRAME_H);
+      draw(NULL, NULL, rgb[q], &v[q].ss[k], 1, q ? xs2 : xs, q ? ys2 : ys, t, v[q].xr, v[q].yr, v[q].equal, 0, &leg);
+      if (k == 0) ink_columns(rgb[q], &v[q].c0, &v[q].c1);
+    }
+    if (k == 0) {
+      for (int q = 0; q < nv; q++) W += v[q].c1 - v[q].c0;
+      if (atomic_open(&af, path) != 0) {
+        cli_error(CMD, "--out: cannot write '%s'", path);
+        rc = EXIT_IO;
+        break;
+      }
+      opened = 1;
+      if (!(g = gif_open(af.fp, W, FRAME_H, &palette[0][0], PALETTE, delay, why, sizeof why))) {
+        cli_error(CMD, "--gif: %s", why);
+        rc = EXIT_IO;
+        break;
+      }
+    }
+    for (int y = 0; y < FRAME_H; y++) {
+      unsigned char *row = frame + 3 * (size_t)W * y;
+      for (int q = 0; q < nv; q++) {
+        const size_t w = (size_t)(v[q].c1 - v[q].c0);
+        memcpy(row, rgb[q] + 3 * ((size_t)FRAME_W * y + v[q].c0), 3 * w);
+        row += 3 * w;
+      }
+    }
+    if (gif_frame(g, frame) != 0) rc = EXIT_IO;
+  }
+  const long unmatched = g ? gif_unmatched(g) : 0;
+  if (g && gif_close(g) != 0 && rc == 0) rc = EXIT_IO;
+  if (opened && (rc != 0 || atomic_commit(&af) != 0)) {
+    if (rc == 0 || rc == EXIT_IO) cli_error(CMD, "--out: cannot write '%s'", path);
+    atomic_abort(&af);
+    if (rc == 0) rc = EXIT_IO;
+  }
+  if (rc == 0)
+    printf("plot: %s: %d frames of %d x %d (%d view%s), %.2f s each; %ld pixels off the palette (the nearest "
+           "colour taken)\n", path, n, W, FRAME_H, nv, nv > 1 ? "s" : "", delay / 100.0, unmatched);
+  for (int q = 0; q < nv; q++) view_free(&v[q]);
+  free(rgb[0]);
+  free(rgb[1]);
+  free(frame);
+  return rc;
+}
+#endif
+
+static int plot(int argc, char **argv, const char **labels);
+
 int cmd_plot(int argc, char **argv)
+{
+  const char **labels = calloc((size_t)argc + 1, sizeof *labels);
+  if (!labels) {
+    cli_error(CMD, "out of memory");
+    return EXIT_USAGE;
+  }
+  const int rc = plot(argc, argv, labels);
+  free(labels);
+  return rc;
+}
+
+static int plot(int argc, char **argv, const char **labels)
 {
   static const struct option opts[] = {
     {"x", required_argument, NULL, 'x'}, {"y", required_argument, NULL, 'y'},
@@ -506,14 +670,17 @@ int cmd_plot(int argc, char **argv)
     {"out", required_argument, NULL, 'o'}, {"xlim", required_argument, NULL, 'X'},
     {"ylim", required_argument, NULL, 'Y'}, {"file", required_argument, NULL, 'f'},
     {"legend", required_argument, NULL, 'L'}, {"aspect", required_argument, NULL, 'A'},
-    {"markers", no_argument, NULL, 'M'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
-  range xr = {0, 0, 0}, yr = {0, 0, 0};
+    {"markers", no_argument, NULL, 'M'}, {"gif", no_argument, NULL, 'G'}, {"delay", required_argument, NULL, 'D'},
+    {"x2", required_argument, NULL, 'u'}, {"y2", required_argument, NULL, 'v'},
+    {"xlim2", required_argument, NULL, 'U'}, {"ylim2", required_argument, NULL, 'V'},
+    {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+  range xr = {0, 0, 0}, yr = {0, 0, 0}, xr2 = {0, 0, 0}, yr2 = {0, 0, 0};
   legend_place place = LEG_AUTO;
   int aspect = -1;          /* −1: by the columns */
   int markers = 0;
-  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = NULL;
-  const char *labels[64] = {0};
-  int nlabels = 0, c, idx;
+  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = NULL, *xs2 = NULL, *ys2 = NULL;
+  int nlabels = 0, c, idx, gif = 0;
+  long delay = 10;
   opterr = 0;
   optind = 1;
   while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
@@ -521,13 +688,22 @@ int cmd_plot(int argc, char **argv)
     case 'x': xs = optarg; break;
     case 'y': ys = optarg; break;
     case 't': title = optarg; break;
-    case 'l':
-      if (nlabels >= 64) {
-        cli_error(CMD, "--label: at most 64");
+    case 'l': labels[nlabels++] = optarg; break;
+    case 'G': gif = 1; break;
+    case 'u': xs2 = optarg; break;
+    case 'U': if (parse_range("--xlim2", optarg, &xr2) != 0) return EXIT_USAGE; break;
+    case 'V': if (parse_range("--ylim2", optarg, &yr2) != 0) return EXIT_USAGE; break;
+    case 'v': ys2 = optarg; break;
+    case 'D': {
+      char *end;
+      errno = 0;
+      delay = strtol(optarg, &end, 10);
+      if (errno || end == optarg || *end || delay < 1 || delay > 65535) {
+        cli_error(CMD, "--delay: expected hundredths of a second, 1 to 65535, got '%s'", optarg);
         return EXIT_USAGE;
       }
-      labels[nlabels++] = optarg;
       break;
+    }
     case 'L': {
       int k = 0;
       while (legend_names[k] && strcmp(legend_names[k], optarg) != 0) k++;
@@ -560,12 +736,34 @@ int cmd_plot(int argc, char **argv)
     cli_error(CMD, "give --out FILE and at least one folder or CSV file");
     return EXIT_USAGE;
   }
-  if (ns > 16) {
-    cli_error(CMD, "at most 16 curves in one picture, got %d", ns);
+  if (nlabels > ns) {
+    cli_error(CMD, "--label: %d labels for %d %s", nlabels, ns, gif ? "frames" : "curves");
     return EXIT_USAGE;
   }
-  if (nlabels > ns) {
-    cli_error(CMD, "--label: %d labels for %d curves", nlabels, ns);
+  const int equal = aspect >= 0 ? aspect : is_length(xs) && is_length(ys);
+  if (gif) {
+#ifdef BALLOON_HAVE_GIF
+    if (markers) {
+      cli_error(CMD, "--gif: frames are drawn as lines (--markers is for pictures)");
+      return EXIT_USAGE;
+    }
+    if (!xs2 != !ys2) {
+      cli_error(CMD, "--gif: a second view needs both --x2 and --y2");
+      return EXIT_USAGE;
+    }
+    const range lim[4] = {xr, yr, xr2, yr2};
+    return animate(out, argv + optind, ns, file, xs, ys, xs2, ys2, labels, nlabels, title, lim, aspect, (int)delay);
+#else
+    cli_error(CMD, "--gif: this build has no GIF encoder (giflib, Debian's libgif-dev)");
+    return EXIT_USAGE;
+#endif
+  }
+  if (xs2 || ys2 || xr2.set || yr2.set) {
+    cli_error(CMD, "--x2/--y2/--xlim2/--ylim2: a second view is for --gif");
+    return EXIT_USAGE;
+  }
+  if (ns > 16) {
+    cli_error(CMD, "at most 16 curves in one picture, got %d", ns);
     return EXIT_USAGE;
   }
   /* the pictures can be written: found now, not by PLplot's exit */
@@ -579,7 +777,6 @@ int cmd_plot(int argc, char **argv)
       return EXIT_USAGE;
     }
   int rc = 0;
-  const int equal = aspect >= 0 ? aspect : is_length(xs) && is_length(ys);
   legend_info leg = {place, 0, 0, 0, 0};
   const char *ext[2] = {"png", "svg"}, *dev[2] = {"pngcairo", "svgcairo"};
   for (int f = 0; f < 2 && rc == 0; f++) {
@@ -587,7 +784,7 @@ int cmd_plot(int argc, char **argv)
     snprintf(final, sizeof final, "%s.%s", out, ext[f]);
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld.%s", out, (long)getpid(), ext[f]);
     atomic_pending(tmp);   /* an interrupt removes it */
-    draw(dev[f], tmp, ss, ns, xs, ys, title, xr, yr, equal, markers, &leg);   /* the second picture keeps the first's place */
+    draw(dev[f], tmp, NULL, ss, ns, xs, ys, title, xr, yr, equal, markers, &leg);   /* the second picture keeps the first's place */
     const int moved = access(tmp, F_OK) == 0 && rename(tmp, final) == 0;
     atomic_pending(NULL);
     if (!moved) {

@@ -50,6 +50,9 @@ static void usage(FILE *fp)
           "  --history         with softening, each element's Λ the largest stretch it has\n"
           "                    seen (the Mullins effect in motion) [Λ held at the start's]\n"
           "  --plot            DIR/series.png: p_e against the turns\n"
+          "  --animate         an animated GIF, DIR/animation.gif: the string from the side\n"
+          "                    (x–z) and from above (x–y) at every snapshot, the axes fixed\n"
+          "                    (at most 2000 snapshots: raise --snapshots)\n"
           "  --frames          an animation's frames at every snapshot: DIR/frames/side-NNNN\n"
           "                    (x–z) and top-NNNN (x–y), PNG and SVG, the axes fixed\n"
           "  --scene FILE [--curve NAME]  the options of a simulate scene's curve\n"
@@ -63,7 +66,7 @@ static void usage(FILE *fp)
 }
 
 enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
-       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_HISTORY, O_NO_EVENTS, O_OUT, O_HELP };
+       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_ANIMATE, O_HISTORY, O_NO_EVENTS, O_OUT, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -84,6 +87,7 @@ static const struct option long_opts[] = {
   {"plot", no_argument, NULL, O_PLOT},
   {"frames", no_argument, NULL, O_FRAMES},
   {"history", no_argument, NULL, O_HISTORY},
+  {"animate", no_argument, NULL, O_ANIMATE},
   {"no-events", no_argument, NULL, O_NO_EVENTS},
   {"out", required_argument, NULL, O_OUT},
   {"help", no_argument, NULL, O_HELP},
@@ -97,7 +101,7 @@ typedef struct {
   double turns, disturb;
   long nodes, samples, snapshots;
   balloon_motion_opts mo;
-  int has_atol, plot, frames;
+  int has_atol, plot, frames, animate;
   /* --ramp */
   int ramp;                 /* 0 none, 1 h, 2 l0 */
   double ramp_from, ramp_to, ramp_turns;
@@ -193,6 +197,7 @@ static int parse(int argc, char **argv, request *rq)
       break;
     case O_PLOT: rq->plot = 1; break;
     case O_FRAMES: rq->frames = 1; break;
+    case O_ANIMATE: rq->animate = 1; break;
     case O_HISTORY: rq->mo.history = 1; break;
     case O_NO_EVENTS: rq->mo.events = 0; break;
     case O_OUT: rq->out_dir = optarg; break;
@@ -301,14 +306,66 @@ static int write_frame(const char *dir, int k, const balloon_motion *mo, double 
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
+/* the windows of every frame: x and y in ±R, z over the run's range */
+typedef struct { char x[64], y[64], z[64]; } windows;
+
+static windows windows_of(const double box[4])
+{
+  windows w;
+  const double R = 1.05 * fmax(box[0], box[1]);
+  snprintf(w.x, sizeof w.x, "%.6g:%.6g", -R, R);
+  snprintf(w.y, sizeof w.y, "%.6g:%.6g", -R, R);
+  snprintf(w.z, sizeof w.z, "%.6g:%.6g", box[2] - 0.05 * R, box[3] + 0.05 * R);
+  return w;
+}
+
+enum { ANIMATE_MAX = 2000 };
+
+/* --animate: DIR/animation.gif, the frames' CSV side (x–z) and top (x–y)
+ * by `balloon plot --gif` */
+static int draw_animation(const char *dir, int n, const double *times, const double box[4])
+{
+  windows w = windows_of(box);
+  enum { FIXED = 24 };
+  char **a = calloc((size_t)FIXED + 3 * (size_t)n + 1, sizeof *a);
+  char *text = malloc((size_t)n * (64 + 4400));
+  char out[4400];
+  if (!a || !text) {
+    free(a);
+    free(text);
+    return -1;
+  }
+  snprintf(out, sizeof out, "%s/animation", dir);
+  char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--x2", "x", "--y2", "y", "--xlim", w.x,
+                   "--ylim", w.z, "--xlim2", w.x, "--ylim2", w.y, "--out", out, NULL};
+  int m = 0;
+  while (fixed[m]) {
+    a[m] = fixed[m];
+    m++;
+  }
+  for (int k = 0; k < n; k++) {   /* each frame's title, then the frames */
+    char *label = text + (size_t)k * (64 + 4400);
+    snprintf(label, 64, "t = %.3f turns", times[k] / (2.0 * pi));
+    a[m++] = "--label";
+    a[m++] = label;
+  }
+  for (int k = 0; k < n; k++) {
+    char *csv = text + (size_t)k * (64 + 4400) + 64;
+    snprintf(csv, 4400, "%s/frames/frame-%04d.csv", dir, k);
+    a[m++] = csv;
+  }
+  a[m] = NULL;
+  const int rc = cli_run_plot(a, 1);
+  free(a);
+  free(text);
+  return rc;
+}
+
 /* the frames' pictures, every one on the same axes */
 static int draw_frames(const char *dir, int n, const double *times, const double box[4])
 {
-  const double R = 1.05 * fmax(box[0], box[1]);
-  char xl[64], zl[64], yl[64];
-  snprintf(xl, sizeof xl, "%.6g:%.6g", -R, R);
-  snprintf(yl, sizeof yl, "%.6g:%.6g", -R, R);
-  snprintf(zl, sizeof zl, "%.6g:%.6g", box[2] - 0.05 * R, box[3] + 0.05 * R);
+  windows w = windows_of(box);
+  char *xl = w.x, *yl = w.y, *zl = w.z;
   for (int k = 0; k < n; k++) {
     char csv[4400], side[4400], top[4400], title[128];
     snprintf(csv, sizeof csv, "%s/frames/frame-%04d.csv", dir, k);
@@ -333,7 +390,8 @@ static int run(int argc, char **argv)
   request rq;
   const int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png", NULL};
+  static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png",
+                                        "animation.gif", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   const double t0 = cli_now();
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
@@ -404,16 +462,22 @@ static int run(int argc, char **argv)
   /* --frames: one at every snapshot */
   double box[4] = {0.0, 0.0, INFINITY, -INFINITY};
   int nframes = 0;
-  if (rq.frames) {
+  if (rq.frames || rq.animate) {   /* the frames' CSV: --animate's too */
     const long most = (long)ceil(rq.turns * rq.samples) / rq.snapshots + 2;
+    const long limit = rq.animate ? ANIMATE_MAX : 100000;
     snprintf(path, sizeof path, "%s/frames", rq.out_dir);
-    if (most > 100000 || cli_make_dirs(path) != 0 || !(frame_t = malloc(sizeof(double) * (size_t)most))) {
-      cli_error(CMD, "--frames: cannot make '%s' (or more than 1e5 frames: raise --snapshots)", path);
+    if (most > limit || cli_make_dirs(path) != 0 || !(frame_t = malloc(sizeof(double) * (size_t)most))) {
+      if (most > limit)
+        cli_error(CMD, "%s: %ld snapshots, more than %ld: raise --snapshots", rq.animate ? "--animate" : "--frames",
+                  most - 1, limit);
+      else
+        cli_error(CMD, "--frames: cannot make '%s'", path);
       atomic_abort(&series);
       atomic_abort(&snaps);
-      rc = most > 100000 ? EXIT_USAGE : EXIT_IO;
+      rc = most > limit ? EXIT_USAGE : EXIT_IO;
       goto done;
     }
+    if (!rq.frames) rq.frames = 2;   /* the CSV only */
     frame_t[nframes] = 0.0;
     if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
   }
@@ -518,8 +582,10 @@ static int run(int argc, char **argv)
     rc = EXIT_IO;
     goto done;
   }
-  if (rq.frames > 0 && draw_frames(rq.out_dir, nframes, frame_t, box) != 0)
+  if (rq.frames == 1 && draw_frames(rq.out_dir, nframes, frame_t, box) != 0)
     cli_error(CMD, "warning: --frames: the pictures could not be drawn (the frames' CSV are there)");
+  if (rq.animate && rq.frames > 0 && draw_animation(rq.out_dir, nframes, frame_t, box) != 0)
+    cli_error(CMD, "warning: --animate: the animation could not be drawn (the frames' CSV are there)");
   printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes",
          in.t / (2.0 * pi), (int)rq.nodes, in.steps, cli_now() - t0, e0, in.energy,
          json_array_size(json_object_get(run, "events")));

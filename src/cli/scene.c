@@ -52,7 +52,7 @@ static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-d
 static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", "l0-max", "shape-points",
                                           "crossings", NULL};
 static const char *const simulate_keys[] = {"delta0", "l0", "pe", "delta0-guess", "turns", "nodes", "samples",
-                                            "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver", "history",
+                                            "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver", "history", "animate",
                                             NULL};
 static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", "stability", NULL};
 static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
@@ -511,7 +511,10 @@ int scene_flag_on(const scene_kv *kv)
   return strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0;
 }
 
-int scene_flag_key(const char *key) { return strcmp(key, "switch") == 0 || strcmp(key, "history") == 0; }
+int scene_flag_key(const char *key)
+{
+  return strcmp(key, "switch") == 0 || strcmp(key, "history") == 0 || strcmp(key, "animate") == 0;
+}
 
 static void push_opt(char **v, int *n, const scene_kv *kv)
 {
