@@ -24,8 +24,8 @@ test('robust', find_program('bash'), args: [files('test_robust.sh'), balloon_exe
 # the docs' examples: their outputs are what the program prints, and every command runs
 test('docs', python, args: [meson.project_source_root() / 'scripts' / 'docs-examples', '--check',
   meson.project_build_root()], timeout: 900, protocol: 'tap', depends: [balloon_exe])
-# fuzzing, short and seeded: the scene loader under libFuzzer (clang), command lines mutated
-test('fuzz-scene', find_program('bash'), args: [meson.project_source_root() / 'tests' / 'fuzz' / 'run', '15'],
+# fuzzing, short and seeded: the scene loader and the shape reader under libFuzzer (clang), command lines mutated
+test('fuzz-parsers', find_program('bash'), args: [meson.project_source_root() / 'tests' / 'fuzz' / 'run', '15'],
   timeout: 300, protocol: 'tap', is_parallel: false)
 test('fuzz-cli', python, args: [meson.project_source_root() / 'tests' / 'fuzz' / 'fuzz_cli.py', balloon_exe, '300', '1'],
   timeout: 600, protocol: 'tap')

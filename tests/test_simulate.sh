@@ -134,6 +134,35 @@ assert len(js['events']) == 1 and not js['events'][0]['located'] and 'axis_passa
 rc=$?
 check "simulate --frames: exit 0, quiet, three frames (every snapshot) from the side and from above, PNG and SVG, their CSV" \
   bash -c "[[ $rc -eq 0 && ! -s '$tmp/ferr' ]] && for k in 0000 0001 0002; do for v in side top; do [[ -s '$tmp/f/frames/'\$v-\$k.png && -s '$tmp/f/frames/'\$v-\$k.svg ]] || exit 1; done; [[ -s '$tmp/f/frames/frame-'\$k.csv ]] || exit 1; done; [[ ! -e '$tmp/f/frames/frame-0003.csv' ]]"
+# a given shape: out of the plane and in it, over the string (s past l0 a little), scaled to A
+python3 -c "
+import math
+l0 = 5.97
+print('s, dy, dx')
+for k in range(101):
+    s = l0 * k / 100
+    print('%.10g, %.10g, %.10g' % (s, math.sin(math.pi * s / l0), 0.2 * math.sin(2 * math.pi * s / l0)))" >"$tmp/shape.csv"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.01 --disturb-shape "$tmp/shape.csv" --turns 2 --nodes 60 \
+  --out "$tmp/ds" >/dev/null 2>"$tmp/dserr"
+rc=$?
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.01 --disturb-mode 2 --turns 1 --nodes 60 --out "$tmp/dm" \
+  >/dev/null 2>&1
+check "simulate --disturb-shape: the given shape at the nodes, its largest displacement A = 0.01 (the distance at t = 0), out of the plane; the energy kept; run.json names it; --disturb-mode 2: the next mode up (σ ≠ the lowest's)" \
+  bash -c "[[ $rc -eq 0 && ! -s '$tmp/dserr' ]] && python3 -c \"
+import csv, json
+rows = list(csv.DictReader(open('$tmp/ds/series.csv')))
+assert abs(float(rows[0]['distance']) - 0.01) < 1e-12, rows[0]['distance']
+e = [float(r['energy']) for r in rows]
+assert max(abs(x - e[0]) for x in e) < 1e-5 * abs(e[0]) and float(rows[-1]['distance']) > 1e-3
+d = json.load(open('$tmp/ds/run.json'))['disturbance']
+assert d['shape'].endswith('shape.csv') and d['shape_points'] == 101 and d['amplitude'] == 0.01, d
+m = json.load(open('$tmp/dm/run.json'))['disturbance']
+assert m['mode'] == 2 and abs(abs(m['mode_im']) - 0.5616538) > 1e-3, m
+\""
+printf 's,dq\n0,1\n' >"$tmp/bad1.csv"
+printf 's,dy\n0,1\n3,2\n3,2\n' >"$tmp/bad2.csv"
+printf 's,dy\n0,1\n1,2\n' >"$tmp/bad3.csv"
+printf 's,dy\n0,1\n8,abc\n' >"$tmp/bad4.csv"
 gifinfo=$(dirname "$0")/gifinfo.py
 "$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1 --nodes 40 --samples 4 --snapshots 2 \
   --animate --out "$tmp/an" >/dev/null 2>"$tmp/anerr"
@@ -201,6 +230,14 @@ expect_usage '--nodes' --delta0 -0.5 --nodes 2 --out "$tmp/e"
 expect_usage '--solver' --delta0 -0.5 --solver lu --out "$tmp/e"
 expect_usage 'exactly one of' --out "$tmp/e"
 expect_usage '--turns' --delta0 -0.5 --turns 0 --out "$tmp/e"
+expect_usage "line 1: column 'dq'" --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad1.csv" --out "$tmp/e"
+expect_usage 'line 4: s = 3 does not increase' --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad2.csv" --out "$tmp/e"
+expect_usage 'not over the string' --pe 15 --delta0-guess -0.676 --disturb 0.01 --disturb-shape "$tmp/bad3.csv" --out "$tmp/e"
+expect_usage "line 3: field 2 (dy): 'abc'" --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad4.csv" --out "$tmp/e"
+expect_usage 'cannot read' --pe 15 --disturb 0.01 --disturb-shape "$tmp/none.csv" --out "$tmp/e"
+expect_usage 'give the amplitude' --pe 15 --disturb-shape "$tmp/shape.csv" --out "$tmp/e"
+expect_usage 'not both' --pe 15 --disturb 0.01 --disturb-shape "$tmp/shape.csv" --disturb-mode 1 --out "$tmp/e"
+expect_usage '--disturb-mode' --pe 15 --disturb 0.01 --disturb-mode 8 --out "$tmp/e"
 touch "$tmp/file"
 "$balloon" simulate --delta0 -0.5 --out "$tmp/file" >/dev/null 2>"$tmp/err"
 rc=$?

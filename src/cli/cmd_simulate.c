@@ -2,6 +2,7 @@
  * (motion.h): disturbed along its leading mode (stability.h) or ramped in
  * its eyelet height or length; the time series and snapshots into a
  * folder. */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include <jansson.h>
 
 #include "atomic.h"
+#include "shape_csv.h"
 #include "balloon/motion.h"
 #include "balloon/status.h"
 #include "commands.h"
@@ -39,6 +41,10 @@ static void usage(FILE *fp)
           "  --snapshots K     a snapshot of r(s) every K rows [K = --samples: once a turn]\n"
           "  --disturb A       add A times the leading mode (`balloon stability`: the one\n"
           "                    that grows fastest, else the lowest), its velocity σ φ too\n"
+          "  --disturb-mode K  along the K-th lowest mode instead (0..7)\n"
+          "  --disturb-shape FILE  along a given shape instead: CSV with columns s and any\n"
+          "                    of dx, dy, dz, vx, vy, vz (s from 0 to l0; linear between\n"
+          "                    its points), scaled to a largest displacement of A\n"
           "  --ramp NAME:FROM:TO:TURNS  move h or l0 linearly from FROM to TO over TURNS\n"
           "                    turns: the balloon is found at h = FROM, or at l0 = FROM\n"
           "                    (a target or --guess must name one of that length)\n"
@@ -66,7 +72,7 @@ static void usage(FILE *fp)
 }
 
 enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
-       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_ANIMATE, O_HISTORY, O_NO_EVENTS, O_OUT, O_HELP };
+       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_ANIMATE, O_HISTORY, O_NO_EVENTS, O_DISTURB_MODE, O_DISTURB_SHAPE, O_OUT, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
@@ -88,6 +94,8 @@ static const struct option long_opts[] = {
   {"frames", no_argument, NULL, O_FRAMES},
   {"history", no_argument, NULL, O_HISTORY},
   {"animate", no_argument, NULL, O_ANIMATE},
+  {"disturb-mode", required_argument, NULL, O_DISTURB_MODE},
+  {"disturb-shape", required_argument, NULL, O_DISTURB_SHAPE},
   {"no-events", no_argument, NULL, O_NO_EVENTS},
   {"out", required_argument, NULL, O_OUT},
   {"help", no_argument, NULL, O_HELP},
@@ -102,6 +110,9 @@ typedef struct {
   long nodes, samples, snapshots;
   balloon_motion_opts mo;
   int has_atol, plot, frames, animate;
+  long disturb_mode;        /* −1: the leading */
+  const char *shape_path;   /* --disturb-shape */
+  shape_table shape;
   /* --ramp */
   int ramp;                 /* 0 none, 1 h, 2 l0 */
   double ramp_from, ramp_to, ramp_turns;
@@ -132,6 +143,95 @@ static int parse_ramp(const char *text, request *rq)
   return 0;
 }
 
+/* --disturb-shape FILE: read whole (at most 64 MB) and parsed */
+static int read_shape(const char *path, shape_table *t)
+{
+  FILE *fp = fopen(path, "rb");
+  if (!fp) {
+    cli_error(CMD, "--disturb-shape: cannot read '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  size_t cap = 1 << 16, len = 0;
+  char *text = malloc(cap);
+  int rc = text ? 0 : -1;
+  while (rc == 0) {
+    if (len == cap) {
+      char *grown = cap < ((size_t)64 << 20) ? realloc(text, 2 * cap) : NULL;
+      if (!grown) {
+        cli_error(CMD, "--disturb-shape: '%s' is larger than 64 MB", path);
+        rc = -1;
+        break;
+      }
+      text = grown;
+      cap *= 2;
+    }
+    const size_t got = fread(text + len, 1, cap - len, fp);
+    len += got;
+    if (got == 0) {
+      if (ferror(fp)) {
+        cli_error(CMD, "--disturb-shape: cannot read '%s'", path);
+        rc = -1;
+      }
+      break;
+    }
+  }
+  fclose(fp);
+  char why[256];
+  if (rc == 0 && shape_csv_parse(text, len, t, why, sizeof why) != 0) {
+    cli_error(CMD, "--disturb-shape: %s: %s", path, why);
+    rc = -1;
+  }
+  free(text);
+  return rc;
+}
+
+/* the shape at the motion's nodes (s_i = l0 i/N on the steady string),
+ * scaled to a largest displacement (or, without one, velocity) of A */
+static int disturb_shape(balloon_motion *mo, const shape_table *t, double l0, double A, const char *path)
+{
+  if (t->s[0] > 1e-6 * l0 || t->s[t->n - 1] < l0 * (1.0 - 1e-6)) {
+    cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]", path, t->s[0],
+              t->s[t->n - 1], l0);
+    return -1;
+  }
+  const int N = balloon_motion_nodes(mo) - 1;
+  double *dr = calloc(3 * (size_t)(N + 1), sizeof(double)), *dv = calloc(3 * (size_t)(N + 1), sizeof(double));
+  if (!dr || !dv) {
+    free(dr);
+    free(dv);
+    cli_error(CMD, "out of memory");
+    return -1;
+  }
+  double most_d = 0.0, most_v = 0.0;
+  for (int i = 1; i < N; i++) {
+    const double si = l0 * i / N;
+    for (int c = 0; c < 3; c++) {
+      dr[3 * i + c] = shape_table_at(t, c, si);
+      dv[3 * i + c] = shape_table_at(t, 3 + c, si);
+    }
+    most_d = fmax(most_d, hypot(hypot(dr[3 * i], dr[3 * i + 1]), dr[3 * i + 2]));
+    most_v = fmax(most_v, hypot(hypot(dv[3 * i], dv[3 * i + 1]), dv[3 * i + 2]));
+  }
+  const double most = most_d > 0.0 ? most_d : most_v;
+  int rc = 0;
+  if (!(most > 0.0)) {
+    cli_error(CMD, "--disturb-shape: %s: the shape is zero at every node", path);
+    rc = -1;
+  } else {
+    for (size_t k = 0; k < 3 * (size_t)(N + 1); k++) {
+      dr[k] *= A / most;
+      dv[k] *= A / most;
+    }
+    if (balloon_motion_disturb(mo, dr, dv) != BALLOON_OK) {
+      cli_error(CMD, "--disturb-shape: the integrator did not restart");
+      rc = -1;
+    }
+  }
+  free(dr);
+  free(dv);
+  return rc;
+}
+
 static int parse(int argc, char **argv, request *rq)
 {
   memset(rq, 0, sizeof *rq);
@@ -143,6 +243,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->snapshots = 0;
   rq->mo = balloon_motion_defaults();
   rq->mo.events = 1;
+  rq->disturb_mode = -1;
   opterr = 0;
   optind = 1;
   int c, idx;
@@ -198,6 +299,10 @@ static int parse(int argc, char **argv, request *rq)
     case O_PLOT: rq->plot = 1; break;
     case O_FRAMES: rq->frames = 1; break;
     case O_ANIMATE: rq->animate = 1; break;
+    case O_DISTURB_MODE:
+      if (!cli_int(CMD, "--disturb-mode", optarg, 0, 7, &rq->disturb_mode)) return -1;
+      break;
+    case O_DISTURB_SHAPE: rq->shape_path = optarg; break;
     case O_HISTORY: rq->mo.history = 1; break;
     case O_NO_EVENTS: rq->mo.events = 0; break;
     case O_OUT: rq->out_dir = optarg; break;
@@ -208,6 +313,14 @@ static int parse(int argc, char **argv, request *rq)
     }
   }
   if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  if ((rq->shape_path || rq->disturb_mode >= 0) && rq->disturb == 0.0) {
+    cli_error(CMD, "%s: give the amplitude, --disturb A", rq->shape_path ? "--disturb-shape" : "--disturb-mode");
+    return -1;
+  }
+  if (rq->shape_path && rq->disturb_mode >= 0) {
+    cli_error(CMD, "--disturb-shape and --disturb-mode: one disturbance, not both");
+    return -1;
+  }
   if (!rq->has_atol) rq->mo.atol = rq->mo.rtol;
   if (rq->snapshots == 0) rq->snapshots = rq->samples;
   /* the ramp's FROM is the start */
@@ -385,11 +498,22 @@ static int run(int argc, char **argv);
 
 int cmd_simulate(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
 
+static int simulate(const request *given);
+
 static int run(int argc, char **argv)
 {
   request rq;
   const int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+  if (rq.shape_path && read_shape(rq.shape_path, &rq.shape) != 0) return EXIT_USAGE;
+  const int rc = simulate(&rq);
+  shape_table_free(&rq.shape);
+  return rc;
+}
+
+static int simulate(const request *given)
+{
+  request rq = *given;   /* (the shape's arrays stay the caller's) */
   static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png",
                                         "animation.gif", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
@@ -426,10 +550,19 @@ static int run(int argc, char **argv)
     rc = EXIT_NOSOLVE;
     goto done;
   }
-  if (rq.disturb != 0.0) {
-    double re = 0.0, im = 0.0;
-    st = balloon_motion_disturb_mode(mo, s, &sol.shot, rq.disturb, -1, &re, &im);
+  if (rq.disturb != 0.0 && rq.shape_path) {
     json_object_set_new(dist, "amplitude", json_real(rq.disturb));
+    json_object_set_new(dist, "shape", json_string(rq.shape_path));
+    json_object_set_new(dist, "shape_points", json_integer((json_int_t)rq.shape.n));
+    if (disturb_shape(mo, &rq.shape, sol.shot.l0, rq.disturb, rq.shape_path) != 0) {
+      rc = EXIT_USAGE;
+      goto done;
+    }
+  } else if (rq.disturb != 0.0) {
+    double re = 0.0, im = 0.0;
+    st = balloon_motion_disturb_mode(mo, s, &sol.shot, rq.disturb, (int)rq.disturb_mode, &re, &im);
+    json_object_set_new(dist, "amplitude", json_real(rq.disturb));
+    if (rq.disturb_mode >= 0) json_object_set_new(dist, "mode", json_integer(rq.disturb_mode));
     json_object_set_new(dist, "mode_re", json_real(re));
     json_object_set_new(dist, "mode_im", json_real(im));
     if (st != BALLOON_OK) {

@@ -1,0 +1,29 @@
+/* shape_csv.h — a disturbance's shape from CSV (`simulate --disturb-shape`):
+ * a header naming the columns s (the reference arclength, strictly
+ * increasing) and any of dx, dy, dz (the displacement) and vx, vy, vz (the
+ * velocity), in any order, then a row of numbers for each point.  Blank
+ * lines are skipped; anything else (an unknown or repeated column, a
+ * missing or extra field, a number that is not finite, s not increasing)
+ * is refused with its line. */
+#ifndef BALLOON_CLI_SHAPE_CSV_H
+#define BALLOON_CLI_SHAPE_CSV_H
+
+#include <stddef.h>
+
+typedef struct {
+  size_t n;                 /* points */
+  double *s;
+  double *d[3], *v[3];      /* NULL for an absent column (read as 0) */
+} shape_table;
+
+/* Parses len bytes of text (no terminating NUL needed).  0, or −1 with
+ * why ("line N: ..." or a whole-file reason) and nothing to free. */
+int shape_csv_parse(const char *text, size_t len, shape_table *t, char *why, size_t whylen);
+
+/* Column c (0..2 displacement, 3..5 velocity) at s by linear interpolation
+ * between the points (s within the first and last point's). */
+double shape_table_at(const shape_table *t, int c, double s);
+
+void shape_table_free(shape_table *t);
+
+#endif
