@@ -16,7 +16,7 @@ assert $rc == 0
 rows = list(csv.DictReader(open('$tmp/a/series.csv')))
 assert len(rows) == 33 and all(k in rows[0] for k in ('t', 'pe', 'r_max', 'lambda_max', 'energy', 'axis_crossings', 'distance')), rows[0]
 snaps = list(csv.DictReader(open('$tmp/a/snapshots.csv')))
-assert len(snaps) == 3 * 61 and set(snaps[0]) == {'t', 's', 'x', 'y', 'z', 'vx', 'vy', 'vz'}, len(snaps)
+assert len(snaps) == 3 * 61 and set(snaps[0]) == {'t', 's', 'x', 'y', 'z', 'vx', 'vy', 'vz', 'Lambda'}, len(snaps)
 r = json.load(open('$tmp/a/run.json'))
 assert r['complete'] and abs(abs(r['disturbance']['mode_im']) - 0.5617) < 1e-3 and r['start']['cost']['method'] == 'quadrature', r['disturbance']
 assert abs(r['energy_end'] - r['energy_start']) < 1e-7 * abs(r['energy_start']), (r['energy_start'], r['energy_end'])
@@ -201,13 +201,16 @@ check "simulate --animate with 3200 snapshots: exit 2 before integrating, naming
   --samples 4 --history --out "$tmp/hist" >/dev/null 2>&1
 "$balloon" simulate --pe 15 --delta0-guess -0.689 --b 0.527 --turns 1 --out "$tmp/eyelet" >/dev/null 2>"$tmp/eerr"
 rc=$?
-check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string; with Λ = λ_e: exit 0, Λ the discrete string's eyelet stretch (within 1e-4 of the shot's λ_e), the balloon at rest over a turn" \
+check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string, snapshots.csv's Lambda its largest at the end; with Λ = λ_e: exit 0, Λ the discrete string's eyelet stretch (within 1e-4 of the shot's λ_e), the balloon at rest over a turn" \
   bash -c "python3 -c \"
 import csv, json
 rows = list(csv.DictReader(open('$tmp/hist/series.csv')))
 L = [float(r['Lambda_max']) for r in rows]
 assert L[0] == 1.7 and all(b >= a for a, b in zip(L, L[1:])) and L[-1] >= max(float(r['lambda_max']) for r in rows) - 1e-12
 assert float(rows[-1]['front']) > 5.9, rows[-1]
+snaps = list(csv.DictReader(open('$tmp/hist/snapshots.csv')))
+last = [float(r['Lambda']) for r in snaps if r['t'] == snaps[-1]['t']]
+assert abs(max(last) - L[-1]) < 1e-15 and min(last) >= 1.7, (max(last), L[-1])
 j = json.load(open('$tmp/eyelet/run.json'))
 L, le = j['Lambda'], j['start']['lambda_e']
 rows = list(csv.DictReader(open('$tmp/eyelet/series.csv')))

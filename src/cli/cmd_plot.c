@@ -247,6 +247,8 @@ static const char *axis_title(const char *col)
   if (strcmp(col, "z") == 0) return "height z";
   if (strcmp(col, "x") == 0) return "x";
   if (strcmp(col, "gamma") == 0) return "#gg";
+  if (strcmp(col, "Lambda") == 0) return "#gL";
+  if (strcmp(col, "turns") == 0) return "turns";
   return col;
 }
 

@@ -64,7 +64,7 @@ static void usage(FILE *fp)
           "  --scene FILE [--curve NAME]  the options of a simulate scene's curve\n"
           "  --out DIR         series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
           "                    axis_crossings, distance, h, l0, Lambda_max, front, steps),\n"
-          "                    snapshots.csv (t, s, x, y, z, vx, vy, vz), events.csv\n"
+          "                    snapshots.csv (t, s, x, y, z, vx, vy, vz, Lambda), events.csv\n"
           "                    (passages through the axis, loop-count changes, located\n"
           "                    in time), run.json [simulate]\n"
           "%s",
@@ -365,9 +365,10 @@ static void snapshot_rows(FILE *fp, const balloon_motion *mo, double t, double *
 {
   balloon_motion_positions(mo, r);
   balloon_motion_velocities(mo, v);
+  /* Lambda: the law's Λ of the element ending at the node (node 0: the first's) */
   for (int i = 0; i < balloon_motion_nodes(mo); i++)
-    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, balloon_motion_s(mo, i), r[3 * i], r[3 * i + 1],
-            r[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, balloon_motion_s(mo, i), r[3 * i],
+            r[3 * i + 1], r[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2], balloon_motion_Lambda(mo, i > 0 ? i : 1));
 }
 
 /* a loop-count change for run.json */
@@ -587,7 +588,7 @@ static int simulate(const request *given)
     goto done;
   }
   fprintf(series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,Lambda_max,front,steps\n");
-  fprintf(snaps.fp, "t,s,x,y,z,vx,vy,vz\n");
+  fprintf(snaps.fp, "t,s,x,y,z,vx,vy,vz,Lambda\n");
   balloon_motion_info in;
   balloon_motion_info_of(mo, &in);
   series_row(series.fp, &in);
