@@ -267,36 +267,65 @@ static void frequency(void **state)
   balloon_motion_free(mo);
 }
 
-/* An unstable balloon leaves along its growing mode at its growth rate:
- * the two-loop balloon of p_e = 7 just past its fold in Δ0 (−0.1276, a
- * divergence: σ = ±0.0699 real), disturbed by 1e-5 along that mode; the
- * slope of log(distance) between t = 20 and 60 against σ, to 3 % at
- * N = 200 (σ² ∝ the distance to the fold, which the discretisation moves
- * by O(h²)) */
+/* An unstable balloon disturbed along its growing mode leaves along it at
+ * its spectrum's growth rate: drag-free, the two-loop balloon just past
+ * its fold in Δ0 (p_e = 7); with drag, the middle of the drag curve's S
+ * (p_e = 8, Δ0 = −0.1292, between its folds).  The rate from the distance
+ * between two times, and the displacement's shape at the end against the
+ * start's (the mode's, as it grows): their cosine near 1 */
 static void unstable_leaves(void **state)
 {
   (void)state;
-  balloon_model m;
-  balloon_model_default(&m);
-  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
-  balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0);
-  balloon_solution sol;
-  assert_ok(balloon_solve_pe_nearest(s, 7.0, 1, -0.2, &sol));
-  balloon_motion *mo = motion(&m, &sol.shot, 200, 1e-11, BALLOON_MOTION_KLU);
-  double re, im;
-  assert_ok(balloon_motion_disturb_mode(mo, s, &sol.shot, 1e-5, -1, &re, &im));   /* the leading: it grows */
-  balloon_solver_free(s);
-  assert_true(re > 0.05 && fabs(im) < 1e-9);
-  balloon_motion_info a, b;
-  assert_ok(balloon_motion_advance(mo, 20.0));
-  balloon_motion_info_of(mo, &a);
-  assert_ok(balloon_motion_advance(mo, 60.0));
-  balloon_motion_info_of(mo, &b);
-  const double rate = log(b.distance / a.distance) / 40.0;
-  print_message("# the two-loop balloon past its fold: grows at %.6f, its spectrum's %.6f (%.1e relative)\n", rate, re,
-                fabs(rate - re) / re);
-  assert_true(fabs(rate - re) < 0.03 * re);
-  balloon_motion_free(mo);
+  for (int drag = 0; drag < 2; drag++) {
+    balloon_model m;
+    balloon_model_default(&m);
+    if (drag) {
+      m.dn = 1.0;
+      m.lambda_mode = BALLOON_LAMBDA_FIXED;
+      m.Lambda = 2.0;
+    }
+    balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+    balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0);
+    balloon_solution sol;
+    assert_ok(balloon_solve_pe_nearest(s, drag ? 8.0 : 7.0, 1, drag ? -0.128 : -0.2, &sol));
+    const int N = 200;
+    balloon_motion *mo = motion(&m, &sol.shot, N, drag ? 1e-10 : 1e-11, BALLOON_MOTION_KLU);
+    double re, im;
+    const double A = drag ? 1e-6 : 1e-5;
+    double *r0 = malloc(sizeof(double) * 3 * (N + 1)), *r1 = malloc(sizeof(double) * 3 * (N + 1));
+    double *rs = malloc(sizeof(double) * 3 * (N + 1));
+    balloon_motion_positions(mo, rs);   /* the discrete steady state */
+    assert_ok(balloon_motion_disturb_mode(mo, s, &sol.shot, A, -1, &re, &im));   /* the leading: it grows */
+    balloon_solver_free(s);
+    assert_true(re > 0.01 && fabs(im) < 1e-9);
+    balloon_motion_positions(mo, r0);
+    const double t0 = drag ? 40.0 : 20.0, t1 = drag ? 120.0 : 60.0;
+    balloon_motion_info a, b;
+    assert_ok(balloon_motion_advance(mo, t0));
+    balloon_motion_info_of(mo, &a);
+    assert_ok(balloon_motion_advance(mo, t1));
+    balloon_motion_info_of(mo, &b);
+    balloon_motion_positions(mo, r1);
+    const double rate = log(b.distance / a.distance) / (t1 - t0);
+    double dot = 0.0, n0 = 0.0, n1 = 0.0;
+    for (int k = 0; k < 3 * (N + 1); k++) {
+      const double d0 = r0[k] - rs[k], d1 = r1[k] - rs[k];
+      dot += d0 * d1;
+      n0 += d0 * d0;
+      n1 += d1 * d1;
+    }
+    const double cosine = dot / sqrt(n0 * n1);
+    print_message("# %s: grows at %.6f, its spectrum's %.6f (%.1e relative), along its mode (cosine %.6f)\n",
+                  drag ? "drag, the middle of the S" : "the two-loop balloon past its fold", rate, re,
+                  fabs(rate - re) / re, cosine);
+    assert_true(fabs(rate - re) < 0.03 * re);
+    assert_true(cosine > 0.99);
+    assert_true(b.distance > 5.0 * a.distance);
+    free(r0);
+    free(r1);
+    free(rs);
+    balloon_motion_free(mo);
+  }
 }
 
 /* History (the Mullins effect in motion): a softened string with a fixed
