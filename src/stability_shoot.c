@@ -25,6 +25,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
+#include "cont/fastvec.h"
 #include "stability_internal.h"
 
 enum { NSTEADY = 6, NCOL = 3, NPER = 12, NY = NSTEADY + NCOL * NPER };   /* per column: φ, q complex: 12 reals */
@@ -108,7 +109,7 @@ int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *
   lin_ctx_init(&c.lin, m, shot->pe);
   SUNContext ctx;
   if (SUNContext_Create(NULL, &ctx) != 0) return BALLOON_ENOMEM;
-  N_Vector y = N_VNew_Serial(NY, ctx);
+  N_Vector y = cont_fastvec_new(NY, ctx);   /* (CVODE's vector arithmetic, compiled with the toolkit: the shots') */
   void *cv = CVodeCreate(CV_ADAMS, ctx);
   SUNNonlinearSolver nls = y ? SUNNonlinSol_FixedPoint(y, 0, ctx) : NULL;
   int rc = BALLOON_ENOMEM;
