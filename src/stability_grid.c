@@ -226,8 +226,9 @@ int discretise(const grid *g, discrete *d)
   double *xl = malloc(sizeof(double) * 4 * (size_t)ml), *DLG = malloc(sizeof(double) * (size_t)ml * ml);
   double *DGL = malloc(sizeof(double) * (size_t)ml * ml), *IGL = malloc(sizeof(double) * (size_t)ml * ml);
   double *W = malloc(sizeof(double) * 9 * (size_t)ml), *A = malloc(sizeof(double) * 9 * (size_t)ml);
+  double *DLGt = malloc(sizeof(double) * (size_t)ml * ml), *WD = malloc(sizeof(double) * 9 * (size_t)ml);
   int rc = BALLOON_ENOMEM;
-  if (!d->node || !d->inode || !d->Gp || !Kf || !xl || !DLG || !DGL || !IGL || !W || !A) goto done;
+  if (!d->node || !d->inode || !d->Gp || !Kf || !xl || !DLG || !DGL || !IGL || !W || !A || !DLGt || !WD) goto done;
   {
     int ib = 0, ii = nb;
     for (int j = 0; j < nl; j++) role[j] = -1;
@@ -263,6 +264,8 @@ int discretise(const grid *g, discrete *d)
       DLG[e] *= ds;
       DGL[e] *= ds;
     }
+    for (int j = 0; j < N; j++)
+      for (int jl = 0; jl < n1; jl++) DLGt[jl + (size_t)n1 * j] = DLG[j + (size_t)N * jl];
     /* A at the subdomain's Gauss points: g (I − t tᵀ) + (1/∂λ/∂p) t tᵀ */
     for (int j = 0; j < N; j++) {
       const lin_point *p = &g->gau[g->first_g[k] + j];
@@ -292,15 +295,22 @@ int discretise(const grid *g, discrete *d)
             W[9 * j + a + 3 * c] = w;
           }
       }
+      /* the row's blocks Σ_j W_j D_LG(j, jl): nine rows of Wᵀ D_LG, summed
+       * along contiguous rows of D_LG's transpose */
+      memset(WD, 0, sizeof(double) * 9 * (size_t)n1);
+      for (int j = 0; j < N; j++) {
+        const double *Wj = W + 9 * j, *Dj = DLGt + (size_t)n1 * j;
+        for (int e = 0; e < 9; e++) {
+          const double w = Wj[e];
+          double *out = WD + (size_t)n1 * e;
+          for (int jl = 0; jl < n1; jl++) out[jl] += w * Dj[jl];
+        }
+      }
       for (int jl = 0; jl < n1; jl++) {
         const int col = role[g->first_l[k] + jl];
         if (col < 0) continue;
         for (int a = 0; a < 3; a++)
-          for (int c = 0; c < 3; c++) {
-            double sum = 0.0;
-            for (int j = 0; j < N; j++) sum += W[9 * j + a + 3 * c] * DLG[j + (size_t)N * jl];
-            Kf[(3 * row + a) + (size_t)M * (3 * col + c)] += sum;
-          }
+          for (int c = 0; c < 3; c++) Kf[(3 * row + a) + (size_t)M * (3 * col + c)] += WD[(size_t)n1 * (a + 3 * c) + jl];
       }
       if (inside) {
         for (int a = 0; a < 3; a++)
@@ -352,6 +362,8 @@ done:
   free(IGL);
   free(W);
   free(A);
+  free(DLGt);
+  free(WD);
   return rc;
 }
 
