@@ -17,6 +17,17 @@
 
 static const double pi = 3.14159265358979323846;
 
+/* the balloon of model m at p_e (> 0) nearest the Δ0 guess, or else of
+ * length l0, solved at rtol */
+static void solve_at(const balloon_model *m, double pe, double guess, double l0, double rtol, balloon_solution *sol)
+{
+  balloon_solver *s = balloon_solver_create(m, BALLOON_SENS_AUTO);
+  assert_ok(balloon_solver_set_tolerances(s, rtol, 1e-2 * rtol, 0.0));
+  if (pe > 0.0) assert_ok(balloon_solve_pe_nearest(s, pe, 1, guess, sol));
+  else assert_ok(balloon_solve_l0(s, l0, sol));
+  balloon_solver_free(s);
+}
+
 /* the published virgin left balloon (p_e = 15) (kind 0); with drag and a
  * fixed Λ (1); softened with Λ = λ_e, the published b = 0.527 ones: left,
  * p_e = 15 (2), and of the two-loop family, p_e = 7 (3) */
@@ -33,12 +44,9 @@ static void steady(balloon_model *m, balloon_solution *sol, int kind)
     m->b = 0.527;
     m->lambda_mode = BALLOON_LAMBDA_EYELET;
   }
-  balloon_solver *s = balloon_solver_create(m, BALLOON_SENS_AUTO);
-  assert_ok(balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0));
-  if (kind == 1) assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(m, -0.5), sol));
-  else if (kind == 3) assert_ok(balloon_solve_pe_nearest(s, 7.0, 1, 0.231, sol));
-  else assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, kind == 2 ? -0.689 : -0.676, sol));
-  balloon_solver_free(s);
+  if (kind == 1) solve_at(m, 0.0, 0.0, balloon_l0_of_delta0(m, -0.5), 1e-11, sol);
+  else if (kind == 3) solve_at(m, 7.0, 0.231, 0.0, 1e-11, sol);
+  else solve_at(m, 15.0, kind == 2 ? -0.689 : -0.676, 0.0, 1e-11, sol);
 }
 
 static balloon_motion *motion(const balloon_model *m, const balloon_shot *shot, int N, double rtol,
@@ -342,11 +350,8 @@ static void history(void **state)
   m.b = 0.527;
   m.lambda_mode = BALLOON_LAMBDA_FIXED;
   m.Lambda = 1.7;
-  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
-  balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
   balloon_solution sol;
-  assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, -0.68, &sol));
-  balloon_solver_free(s);
+  solve_at(&m, 15.0, -0.68, 0.0, 1e-10, &sol);
   for (int with = 0; with < 2; with++) {
     balloon_motion_opts o = balloon_motion_defaults();
     o.elements = 60;
@@ -402,11 +407,8 @@ static void history_dissipates(void **state)
   m.b = 0.527;
   m.lambda_mode = BALLOON_LAMBDA_FIXED;
   m.Lambda = 1.7;
-  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
-  balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
   balloon_solution sol;
-  assert_ok(balloon_solve_pe_nearest(s, 15.0, 1, -0.68, &sol));
-  balloon_solver_free(s);
+  solve_at(&m, 15.0, -0.68, 0.0, 1e-10, &sol);
   balloon_motion_opts o = balloon_motion_defaults();
   o.elements = 60;
   o.history = 1;
@@ -521,11 +523,8 @@ static void events(void **state)
       o.l0_to = 8.95;
       o.ramp_time = 2 * pi * 40;
     }
-    balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
-    assert_ok(balloon_solver_set_tolerances(s, 1e-11, 1e-13, 0.0));
-    if (scene == 0) assert_ok(balloon_solve_pe_nearest(s, 7.0, 1, 0.238, &sol));
-    else assert_ok(balloon_solve_l0(s, 8.80, &sol));
-    balloon_solver_free(s);
+    if (scene == 0) solve_at(&m, 7.0, 0.238, 0.0, 1e-11, &sol);
+    else solve_at(&m, 0.0, 0.0, 8.80, 1e-11, &sol);
     const int N = scene == 0 ? 100 : 60;
     const double A = scene == 0 ? 0.01 : 0.0, t_end = 2 * pi * (scene == 0 ? 3 : 40);
     const balloon_motion_event_kind kind = scene == 0 ? BALLOON_EVENT_AXIS : BALLOON_EVENT_LOOPS;

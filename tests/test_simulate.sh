@@ -163,6 +163,15 @@ printf 's,dq\n0,1\n' >"$tmp/bad1.csv"
 printf 's,dy\n0,1\n3,2\n3,2\n' >"$tmp/bad2.csv"
 printf 's,dy\n0,1\n1,2\n' >"$tmp/bad3.csv"
 printf 's,dy\n0,1\n8,abc\n' >"$tmp/bad4.csv"
+# COMMAND refuses the arguments: exit 2, its message matching PATTERN
+expect_refusal() {
+  local command=$1 pattern=$2
+  shift 2
+  "$balloon" "$command" "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [[ $rc -eq 2 ]] && grep -q -- "$pattern" "$tmp/err"; then ok "$command $*: exit 2, '$pattern'"
+  else not_ok "$command $* -> exit $rc: $(cat "$tmp/err")"; fi
+}
 gifinfo=$(dirname "$0")/gifinfo.py
 "$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1 --nodes 40 --samples 4 --snapshots 2 \
   --animate --out "$tmp/an" >/dev/null 2>"$tmp/anerr"
@@ -180,18 +189,10 @@ for f in g['frames']:
     assert set(c) <= {0, 1, 2, 9} and c.get(2, 0) > 200 and c.get(1, 0) > 1000, c
 assert sorted(glob.glob('$tmp/an/frames/*')) == ['$tmp/an/frames/frame-%04d.csv' % k for k in range(3)]
 \""
-expect_plot() {
-  local pattern=$1
-  shift
-  "$balloon" plot "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  if [[ $rc -eq 2 ]] && grep -q -- "$pattern" "$tmp/err"; then ok "plot $*: exit 2, '$pattern'"
-  else not_ok "plot $* -> exit $rc: $(cat "$tmp/err")"; fi
-}
-expect_plot '--markers' --gif --markers --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
-expect_plot '--x2 and --y2' --gif --x x --y z --x2 x --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
-expect_plot '--x2' --x x --y z --x2 x --y2 y --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
-expect_plot '--delay' --gif --delay 0 --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_refusal plot '--markers' --gif --markers --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_refusal plot '--x2 and --y2' --gif --x x --y z --x2 x --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_refusal plot '--x2' --x x --y z --x2 x --y2 y --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
+expect_refusal plot '--delay' --gif --delay 0 --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
 "$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 200 --samples 16 --snapshots 1 --animate --out "$tmp/big" \
   >/dev/null 2>"$tmp/err"
 rc=$?
@@ -218,29 +219,21 @@ assert L != le and abs(L - le) < 1e-4 and abs(float(rows[0]['Lambda_max']) - L) 
 assert max(float(r['distance']) for r in rows) < 1e-6, [r['distance'] for r in rows]
 \" && [[ $rc -eq 0 ]]"
 
-expect_usage() {
-  local pattern=$1
-  shift
-  "$balloon" simulate "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  if [[ $rc -eq 2 ]] && grep -q -- "$pattern" "$tmp/err"; then ok "simulate $*: exit 2, '$pattern'"
-  else not_ok "simulate $* -> exit $rc: $(cat "$tmp/err")"; fi
-}
-expect_usage '--ramp' --ramp x:1:2:3 --out "$tmp/e"
-expect_usage '--ramp' --ramp h:1:2 --delta0 -0.5 --out "$tmp/e"
-expect_usage 'the balloon found has l0' --ramp l0:6:7:3 --pe 15 --out "$tmp/e"
-expect_usage '--nodes' --delta0 -0.5 --nodes 2 --out "$tmp/e"
-expect_usage '--solver' --delta0 -0.5 --solver lu --out "$tmp/e"
-expect_usage 'exactly one of' --out "$tmp/e"
-expect_usage '--turns' --delta0 -0.5 --turns 0 --out "$tmp/e"
-expect_usage "line 1: column 'dq'" --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad1.csv" --out "$tmp/e"
-expect_usage 'line 4: s = 3 does not increase' --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad2.csv" --out "$tmp/e"
-expect_usage 'not over the string' --pe 15 --delta0-guess -0.676 --disturb 0.01 --disturb-shape "$tmp/bad3.csv" --out "$tmp/e"
-expect_usage "line 3: field 2 (dy): 'abc'" --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad4.csv" --out "$tmp/e"
-expect_usage 'cannot read' --pe 15 --disturb 0.01 --disturb-shape "$tmp/none.csv" --out "$tmp/e"
-expect_usage 'give the amplitude' --pe 15 --disturb-shape "$tmp/shape.csv" --out "$tmp/e"
-expect_usage 'not both' --pe 15 --disturb 0.01 --disturb-shape "$tmp/shape.csv" --disturb-mode 1 --out "$tmp/e"
-expect_usage '--disturb-mode' --pe 15 --disturb 0.01 --disturb-mode 8 --out "$tmp/e"
+expect_refusal simulate '--ramp' --ramp x:1:2:3 --out "$tmp/e"
+expect_refusal simulate '--ramp' --ramp h:1:2 --delta0 -0.5 --out "$tmp/e"
+expect_refusal simulate 'the balloon found has l0' --ramp l0:6:7:3 --pe 15 --out "$tmp/e"
+expect_refusal simulate '--nodes' --delta0 -0.5 --nodes 2 --out "$tmp/e"
+expect_refusal simulate '--solver' --delta0 -0.5 --solver lu --out "$tmp/e"
+expect_refusal simulate 'exactly one of' --out "$tmp/e"
+expect_refusal simulate '--turns' --delta0 -0.5 --turns 0 --out "$tmp/e"
+expect_refusal simulate "line 1: column 'dq'" --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad1.csv" --out "$tmp/e"
+expect_refusal simulate 'line 4: s = 3 does not increase' --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad2.csv" --out "$tmp/e"
+expect_refusal simulate 'not over the string' --pe 15 --delta0-guess -0.676 --disturb 0.01 --disturb-shape "$tmp/bad3.csv" --out "$tmp/e"
+expect_refusal simulate "line 3: field 2 (dy): 'abc'" --pe 15 --disturb 0.01 --disturb-shape "$tmp/bad4.csv" --out "$tmp/e"
+expect_refusal simulate 'cannot read' --pe 15 --disturb 0.01 --disturb-shape "$tmp/none.csv" --out "$tmp/e"
+expect_refusal simulate 'give the amplitude' --pe 15 --disturb-shape "$tmp/shape.csv" --out "$tmp/e"
+expect_refusal simulate 'not both' --pe 15 --disturb 0.01 --disturb-shape "$tmp/shape.csv" --disturb-mode 1 --out "$tmp/e"
+expect_refusal simulate '--disturb-mode' --pe 15 --disturb 0.01 --disturb-mode 8 --out "$tmp/e"
 touch "$tmp/file"
 "$balloon" simulate --delta0 -0.5 --out "$tmp/file" >/dev/null 2>"$tmp/err"
 rc=$?
