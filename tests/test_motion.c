@@ -49,17 +49,26 @@ static void steady(balloon_model *m, balloon_solution *sol, int kind)
   else solve_at(m, 15.0, kind == 2 ? -0.689 : -0.676, 0.0, 1e-11, sol);
 }
 
-static balloon_motion *motion(const balloon_model *m, const balloon_shot *shot, int N, double rtol,
-                              balloon_motion_solver solver)
+/* the motion of the balloon shot with options base (NULL: the defaults),
+ * N elements, rtol = atol */
+static balloon_motion *motion_with(const balloon_model *m, const balloon_shot *shot, int N, double rtol,
+                                   const balloon_motion_opts *base)
 {
-  balloon_motion_opts o = balloon_motion_defaults();
+  balloon_motion_opts o = base ? *base : balloon_motion_defaults();
   o.elements = N;
   o.rtol = o.atol = rtol;
-  o.solver = solver;
   int st;
   balloon_motion *mo = balloon_motion_create(m, shot, &o, &st);
   if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
   return mo;
+}
+
+static balloon_motion *motion(const balloon_model *m, const balloon_shot *shot, int N, double rtol,
+                              balloon_motion_solver solver)
+{
+  balloon_motion_opts o = balloon_motion_defaults();
+  o.solver = solver;
+  return motion_with(m, shot, N, rtol, &o);
 }
 
 /* a smooth disturbance: out of the plane and in it, zero at the eyelets */
@@ -195,6 +204,21 @@ static void steady_state_order(void **state)
   }
 }
 
+/* the largest relative change of the energy from now over turns turns,
+ * looked at per_turn times a turn; the last info into *in */
+static double energy_drift(balloon_motion *mo, int turns, int per_turn, balloon_motion_info *in)
+{
+  balloon_motion_info_of(mo, in);
+  const double e0 = in->energy, t0 = in->t;
+  double worst = 0.0;
+  for (int k = 1; k <= turns * per_turn; k++) {
+    assert_ok(balloon_motion_advance(mo, t0 + 2 * pi * k / per_turn));
+    balloon_motion_info_of(mo, in);
+    worst = fmax(worst, fabs(in->energy - e0) / fabs(e0));
+  }
+  return worst;
+}
+
 /* Without drag the discrete energy is an invariant: over 100 turns of a
  * disturbed balloon it moves by no more than the integration's error */
 static void energy(void **state)
@@ -206,14 +230,7 @@ static void energy(void **state)
   balloon_motion *mo = motion(&m, &sol.shot, 60, 1e-8, BALLOON_MOTION_KLU);
   disturb(mo, 0.02);
   balloon_motion_info in;
-  balloon_motion_info_of(mo, &in);
-  const double e0 = in.energy;
-  double worst = 0.0;
-  for (int k = 1; k <= 100; k++) {
-    assert_ok(balloon_motion_advance(mo, 2 * pi * k));
-    balloon_motion_info_of(mo, &in);
-    worst = fmax(worst, fabs(in.energy - e0) / fabs(e0));
-  }
+  const double worst = energy_drift(mo, 100, 1, &in);
   print_message("# energy over 100 turns at rtol 1e-8: drift %.1e relative (%ld steps)\n", worst, in.steps);
   assert_true(worst < 1e-6);
   assert_true(in.distance > 1e-3);   /* it did move */
@@ -460,14 +477,7 @@ static void eyelet_softened(void **state)
   assert_true(fabs(Lambda - lambda_e) < 1e-3 && Lambda != lambda_e);
   disturb(mo, 0.005);
   balloon_motion_info in;
-  balloon_motion_info_of(mo, &in);
-  const double e0 = in.energy;
-  double worst = 0.0;
-  for (int k = 1; k <= 4; k++) {
-    assert_ok(balloon_motion_advance(mo, 2 * pi * k / 4));
-    balloon_motion_info_of(mo, &in);
-    worst = fmax(worst, fabs(in.energy - e0) / fabs(e0));
-  }
+  const double worst = energy_drift(mo, 1, 4, &in);
   print_message("# Lambda = lambda_e: energy over a turn at rtol 1e-8: drift %.1e relative (%ld steps), "
                 "moved %.1e\n", worst, in.steps, in.distance);
   assert_true(worst < 1e-6);
@@ -476,17 +486,13 @@ static void eyelet_softened(void **state)
   balloon_motion_free(mo);
 }
 
-/* the motion with events at rtol, advanced to t; its events' count */
+/* the motion with events on or off, disturbed by A (if not 0) */
 static balloon_motion *with_events(const balloon_model *m, const balloon_shot *shot, int N, double rtol, int events,
                                    const balloon_motion_opts *base, double A)
 {
-  balloon_motion_opts o = base ? *base : balloon_motion_defaults();
-  o.elements = N;
-  o.rtol = o.atol = rtol;
+  balloon_motion_opts o = *base;
   o.events = events;
-  int st;
-  balloon_motion *mo = balloon_motion_create(m, shot, &o, &st);
-  if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+  balloon_motion *mo = motion_with(m, shot, N, rtol, &o);
   if (A != 0.0) disturb(mo, A);
   return mo;
 }
