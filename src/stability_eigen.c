@@ -120,6 +120,12 @@ static int shift_invert_factor(shift_invert *op)
   return info;
 }
 
+/* (AVX2 where the machine has it, chosen when the program loads: its
+ * loops are axpys, so each element is the same product and difference
+ * either way, to the last bit) */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 static void shift_invert_apply(const shift_invert *op, const double *b, double *x)
 {
   const int m = op->d->m;
@@ -158,6 +164,9 @@ static void shift_invert_apply(const shift_invert *op, const double *b, double *
  * (classical Gram–Schmidt twice): V (n × (k + 1)), H ((k + 1) × k); w
  * (n) and h (k + 1) are scratch.  Returns the steps taken (fewer at an
  * invariant subspace). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))   /* (as shift_invert_apply) */
+#endif
 static int arnoldi(const shift_invert *op, int n, int k, double *V, double *H, double *w, double *h)
 {
   double nv = 0.0;

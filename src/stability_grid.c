@@ -205,6 +205,11 @@ void discrete_free(discrete *d)
   memset(d, 0, sizeof *d);
 }
 
+/* (AVX2 where the machine has it, chosen when the program loads: the
+ * sums are the same products added in the same order either way) */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 int discretise(const grid *g, discrete *d)
 {
   memset(d, 0, sizeof *d);
