@@ -42,6 +42,7 @@ struct balloon_stability_watch {
   int points;               /* with drag: ψ's collocation resolution */
   int failed;               /* a spectrum inside the locator failed */
   long noise;               /* count changes taken for noise */
+  int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
 };
 
 balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes)
@@ -441,13 +442,38 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   return rc;
 }
 
+/* The row's spectrum, from the last row's resolution: a neighbour along
+ * the curve needs about the same, and the levels below it (N, 1.5 N, …
+ * from o.points) would be computed only to be refused.  One level lower
+ * for the next row when every error at this one's first level is a
+ * thousandth of the tolerance (the need has fallen); any row that needs
+ * more climbs as before.  A row is then resolved at the same level as
+ * from o.points, or at one above (more accurate) where the need fell. */
+static int row_spectrum(balloon_stability_watch *w, const double *u, spectrum *sp)
+{
+  balloon_stability_opts o = w->o;
+  if (w->row_points > o.points && o.tol > 0.0) o.points = w->row_points;
+  balloon_shot shot;
+  const int rc = spectrum_at(w, u, &o, sp->md, &sp->in, &shot);
+  w->row_points = 0;
+  if (rc != BALLOON_OK || !(o.tol > 0.0)) return rc;
+  double worst = 0.0;
+  for (int k = 0; k < sp->in.count; k++)
+    worst = fmax(worst, sp->md[k].error / (1.0 + hypot(sp->md[k].re, sp->md[k].im)));
+  int start = sp->in.points;
+  if (start == o.points && worst < 1e-3 * o.tol)   /* the level below, on the sequence from w->o.points */
+    for (int N = w->o.points; N + N / 2 <= start; N += N / 2) start = N + N / 2 == sp->in.points ? N : start;
+  w->row_points = start;
+  return rc;
+}
+
 int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
                           double sigma_tol, balloon_row_stability *out, balloon_stability_change *changes, int max,
                           int *nchanges)
 {
   *nchanges = 0;
   spectrum *cur = &w->cur;
-  int rc = spectrum_into(w, pt->u, cur);
+  int rc = row_spectrum(w, pt->u, cur);
   if (rc != BALLOON_OK) {
     w->have_last_row = 0;
     return rc;
