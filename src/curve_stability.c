@@ -460,9 +460,10 @@ static int row_spectrum(balloon_stability_watch *w, const double *u, spectrum *s
   double worst = 0.0;
   for (int k = 0; k < sp->in.count; k++)
     worst = fmax(worst, sp->md[k].error / (1.0 + hypot(sp->md[k].re, sp->md[k].im)));
+  /* over-resolved at its first level: the level below, on the sequence N, N + N/2, … from w->o.points */
   int start = sp->in.points;
-  if (start == o.points && worst < 1e-3 * o.tol)   /* the level below, on the sequence from w->o.points */
-    for (int N = w->o.points; N + N / 2 <= start; N += N / 2) start = N + N / 2 == sp->in.points ? N : start;
+  if (start == o.points && worst < 1e-3 * o.tol)
+    for (int N = w->o.points; N + N / 2 <= sp->in.points; N += N / 2) start = N;
   w->row_points = start;
   return rc;
 }

@@ -306,21 +306,35 @@ static int loop_count(const double *r, int N, int at, double rho_at)
   return count;
 }
 
-/* The event functions at the positions r: for the segments e = 2..N
- * (segment 1 starts on the axis, at the fixed eyelet) the cross product
- * x_{e−1} y_e − y_{e−1} x_e, zero when the segment's projection lies on a
- * line through the axis, and the dot product x_{e−1} x_e + y_{e−1} y_e,
- * negative when the axis lies between its ends; then ρ_i − 1/2 for the
- * interior nodes.  g: 2 (N − 1) values, dot: N − 1. */
+/* The event functions at the positions r, K = 2 (N − 1) of them: for
+ * k < N − 1 segment e = k + 2's (segment 1 starts on the axis, at the
+ * fixed eyelet) cross product x_{e−1} y_e − y_{e−1} x_e, zero when its
+ * projection lies on a line through the axis; then ρ_i − 1/2 for the
+ * interior nodes i = k − (N − 2). */
+static double event_value(const double *r, int N, int k)
+{
+  if (k < N - 1) {
+    const double *a = r + 3 * (k + 1), *b = r + 3 * (k + 2);
+    return a[0] * b[1] - a[1] * b[0];
+  }
+  const int i = k - (N - 2);
+  return hypot(r[3 * i], r[3 * i + 1]) - 0.5;
+}
+
+/* segment e = k + 2's dot product x_{e−1} x_e + y_{e−1} y_e: negative
+ * when the axis lies between its ends' projections */
+static double segment_dot(const double *r, int k)
+{
+  const double *a = r + 3 * (k + 1), *b = r + 3 * (k + 2);
+  return a[0] * b[0] + a[1] * b[1];
+}
+
+/* all of them into g (K) and the segments' dot products into dot (N − 1) */
 static void event_functions(const balloon_motion *mo, const double *r, double *g, double *dot)
 {
   const int N = mo->N;
-  for (int e = 2; e <= N; e++) {
-    const double *a = r + 3 * (e - 1), *b = r + 3 * e;
-    g[e - 2] = a[0] * b[1] - a[1] * b[0];
-    if (dot) dot[e - 2] = a[0] * b[0] + a[1] * b[1];
-  }
-  for (int i = 1; i < N; i++) g[N - 2 + i] = hypot(r[3 * i], r[3 * i + 1]) - 0.5;
+  for (int k = 0; k < 2 * (N - 1); k++) g[k] = event_value(r, N, k);
+  for (int k = 0; k < N - 1; k++) dot[k] = segment_dot(r, k);
 }
 
 /* the positions at t (within the last step) from CVODE's dense output */
@@ -335,15 +349,7 @@ static int positions_at(balloon_motion *mo, double t)
 static int event_at(balloon_motion *mo, int k, double t, double *g)
 {
   if (positions_at(mo, t) != BALLOON_OK) return BALLOON_EINTEGRATE;
-  const double *r = mo->pos;
-  const int N = mo->N;
-  if (k < N - 1) {
-    const double *a = r + 3 * (k + 1), *b = r + 3 * (k + 2);
-    *g = a[0] * b[1] - a[1] * b[0];
-  } else {
-    const int i = k - (N - 2);
-    *g = hypot(r[3 * i], r[3 * i + 1]) - 0.5;
-  }
+  *g = event_value(mo->pos, mo->N, k);
   return BALLOON_OK;
 }
 
@@ -420,8 +426,8 @@ static int check_events(balloon_motion *mo, double t)
     const double *r = mo->pos;
     balloon_motion_event ev = {BALLOON_EVENT_AXIS, tr, 1, tr, 0.0, {0}, mo->loops, mo->loops};
     if (k < N - 1) {
+      if (!(segment_dot(r, k) < 0.0)) continue;   /* the line through the ends, not the segment */
       const double *a = r + 3 * (k + 1), *b = r + 3 * (k + 2);
-      if (!(a[0] * b[0] + a[1] * b[1] < 0.0)) continue;   /* the line through the ends, not the segment */
       const double ra = hypot(a[0], a[1]), rb = hypot(b[0], b[1]), f = ra / (ra + rb);
       ev.s = hs * (k + 1 + f);
       for (int c = 0; c < 3; c++) ev.r[c] = a[c] + f * (b[c] - a[c]);
@@ -788,8 +794,8 @@ static void raise_history(balloon_motion *mo)
   }
 }
 
-/* after an advance that ended at t_from..t: a loop-count change no root
- * explained, recorded unlocated */
+/* after an advance from t_from to mo->t: a loop-count change no root
+ * explained (without opts.events: any), recorded unlocated */
 static int unexplained_change(balloon_motion *mo, double t_from)
 {
   gather(mo, mo->t, N_VGetArrayPointer(mo->y));
@@ -808,7 +814,7 @@ int balloon_motion_advance(balloon_motion *mo, double t)
   if (!mo->emat && !mo->g_old) {
     const int flag = CVode(mo->cv, t, mo->y, &reached, CV_NORMAL);
     mo->t = reached;
-    return flag >= 0 ? BALLOON_OK : BALLOON_EINTEGRATE;
+    return flag < 0 ? BALLOON_EINTEGRATE : unexplained_change(mo, t_from);
   }
   /* history: step by step to t, Λ raised after each; events: step by step
    * (the steps CV_NORMAL takes: past t, then interpolated), each step's
@@ -829,7 +835,7 @@ int balloon_motion_advance(balloon_motion *mo, double t)
   }
   if (CVodeGetDky(mo->cv, t, 0, mo->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   mo->t = t;
-  return mo->g_old ? unexplained_change(mo, t_from) : BALLOON_OK;
+  return unexplained_change(mo, t_from);
 }
 
 double balloon_motion_Lambda(const balloon_motion *mo, int e)

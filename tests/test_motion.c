@@ -353,6 +353,17 @@ static void unstable_leaves(void **state)
   }
 }
 
+/* the published left balloon softened (b = 0.527) with a fixed Λ = 1.7,
+ * which its stretch just crosses (1.707 at the eyelet to 1.700) */
+static void softened_crossed(balloon_model *m, balloon_solution *sol)
+{
+  balloon_model_default(m);
+  m->b = 0.527;
+  m->lambda_mode = BALLOON_LAMBDA_FIXED;
+  m->Lambda = 1.7;
+  solve_at(m, 15.0, -0.68, 0.0, 1e-10, sol);
+}
+
 /* History (the Mullins effect in motion): a softened string with a fixed
  * Λ = 1.7 that its balloon just crosses (λ from 1.707 at the eyelet to
  * 1.700), stretched by raising the fixed eyelet from 10 to 10.4 over six
@@ -363,22 +374,15 @@ static void history(void **state)
 {
   (void)state;
   balloon_model m;
-  balloon_model_default(&m);
-  m.b = 0.527;
-  m.lambda_mode = BALLOON_LAMBDA_FIXED;
-  m.Lambda = 1.7;
   balloon_solution sol;
-  solve_at(&m, 15.0, -0.68, 0.0, 1e-10, &sol);
+  softened_crossed(&m, &sol);
   for (int with = 0; with < 2; with++) {
     balloon_motion_opts o = balloon_motion_defaults();
-    o.elements = 60;
     o.history = with;
     o.ramp_h = 1;
     o.h_to = 10.4;
     o.ramp_time = 2 * pi * 6;
-    int st;
-    balloon_motion *mo = balloon_motion_create(&m, &sol.shot, &o, &st);
-    if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+    balloon_motion *mo = motion_with(&m, &sol.shot, 60, o.rtol, &o);
     double last[61], seen = 0.0, r[3 * 61];
     for (int e = 1; e <= 60; e++) last[e] = balloon_motion_Lambda(mo, e);
     for (int k = 1; k <= 32; k++) {
@@ -420,19 +424,11 @@ static void history_dissipates(void **state)
 {
   (void)state;
   balloon_model m;
-  balloon_model_default(&m);
-  m.b = 0.527;
-  m.lambda_mode = BALLOON_LAMBDA_FIXED;
-  m.Lambda = 1.7;
   balloon_solution sol;
-  solve_at(&m, 15.0, -0.68, 0.0, 1e-10, &sol);
+  softened_crossed(&m, &sol);
   balloon_motion_opts o = balloon_motion_defaults();
-  o.elements = 60;
   o.history = 1;
-  o.rtol = o.atol = 1e-9;
-  int st;
-  balloon_motion *mo = balloon_motion_create(&m, &sol.shot, &o, &st);
-  if (!mo) fail_msg("balloon_motion_create: %s", balloon_strerror(st));
+  balloon_motion *mo = motion_with(&m, &sol.shot, 60, 1e-9, &o);
   disturb(mo, 0.05);
   balloon_motion_info in;
   balloon_motion_info_of(mo, &in);
@@ -497,6 +493,14 @@ static balloon_motion *with_events(const balloon_model *m, const balloon_shot *s
   return mo;
 }
 
+/* segment e's (nodes e − 1, e) projected cross and dot products */
+static void segment_products(const double *r, int e, double *cross, double *dot)
+{
+  const double *a = r + 3 * (e - 1), *b = r + 3 * e;
+  *cross = a[0] * b[1] - a[1] * b[0];
+  *dot = a[0] * b[0] + a[1] * b[1];
+}
+
 /* the distance from the axis of segment e's projection (nodes e − 1, e) */
 static double segment_from_axis(const double *r, int e)
 {
@@ -542,7 +546,7 @@ static void events(void **state)
       for (int k = 1; k <= 16; k++) assert_ok(balloon_motion_advance(mo, t_end * k / 16));
       const int n = balloon_motion_event_count(mo);
       int found = 0;
-      double *r = malloc(sizeof(double) * 3 * (N + 1));
+      double *r = malloc(sizeof(double) * 3 * (N + 1)), *r2 = malloc(sizeof(double) * 3 * (N + 1));
       for (int q = 0; q < n; q++) {
         const balloon_motion_event *ev = balloon_motion_event_at(mo, q);
         assert_non_null(ev);
@@ -556,13 +560,28 @@ static void events(void **state)
         balloon_motion_info_of(plain, &at);
         if (at.t == 0.0) assert_ok(balloon_motion_advance(plain, t_end / 16));
         assert_true(ev->t >= t_end / 16);
+        /* a bracket about it, δ on either side: the cross product changes
+         * sign with the axis between the segment's ends, or the loop count
+         * (balloon_motion_info's, not the events') goes from before to after */
+        const double delta = 1e-4 * (1.0 + ev->t);
+        balloon_motion_info before, in, after;
+        double cross[2], dot[2];
+        assert_ok(balloon_motion_advance(plain, ev->t - delta));
+        balloon_motion_info_of(plain, &before);
+        balloon_motion_positions(plain, r2);
+        const int e = (int)floor(ev->s / (before.l0 / N)) + 1;
+        segment_products(r2, e, &cross[0], &dot[0]);
         assert_ok(balloon_motion_advance(plain, ev->t));
-        balloon_motion_positions(plain, r);
-        balloon_motion_info in;
         balloon_motion_info_of(plain, &in);
+        balloon_motion_positions(plain, r);
+        assert_ok(balloon_motion_advance(plain, ev->t + delta));
+        balloon_motion_info_of(plain, &after);
+        balloon_motion_positions(plain, r2);
+        segment_products(r2, e, &cross[1], &dot[1]);
+        if (kind == BALLOON_EVENT_AXIS) assert_true(cross[0] * cross[1] < 0.0 && dot[0] < 0.0 && dot[1] < 0.0);
+        else assert_true(before.axis_crossings == ev->loops_before && after.axis_crossings == ev->loops_after);
         const double hs = in.l0 / N;
         if (kind == BALLOON_EVENT_AXIS) {
-          const int e = (int)floor(ev->s / hs) + 1;
           const double off = segment_from_axis(r, e);
           print_message("# rtol %.0e: the string through the axis at t = %.10f (turn %.4f), s = %.4f: the segment "
                         "%.1e from it\n", rtol, ev->t, ev->t / (2 * pi), ev->s, off);
@@ -584,6 +603,7 @@ static void events(void **state)
       const double *y1 = balloon_motion_state(mo), *y2 = balloon_motion_state(plain);
       assert_memory_equal(y1, y2, sizeof(double) * (size_t)balloon_motion_states(mo));
       free(r);
+      free(r2);
       balloon_motion_free(mo);
       balloon_motion_free(plain);
     }

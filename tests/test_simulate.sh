@@ -202,7 +202,7 @@ check "simulate --animate with 3200 snapshots: exit 2 before integrating, naming
   --samples 4 --history --out "$tmp/hist" >/dev/null 2>&1
 "$balloon" simulate --pe 15 --delta0-guess -0.689 --b 0.527 --turns 1 --out "$tmp/eyelet" >/dev/null 2>"$tmp/eerr"
 rc=$?
-check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string, snapshots.csv's Lambda its largest at the end; with Λ = λ_e: exit 0, Λ the discrete string's eyelet stretch (within 1e-4 of the shot's λ_e), the balloon at rest over a turn" \
+check "simulate --history: Lambda_max follows the largest stretch seen and never falls, the front over the string, snapshots.csv's Lambda at or above each element's stretch; with Λ = λ_e: exit 0, Λ the discrete string's eyelet stretch (within 1e-4 of the shot's λ_e), the balloon at rest over a turn" \
   bash -c "python3 -c \"
 import csv, json
 rows = list(csv.DictReader(open('$tmp/hist/series.csv')))
@@ -210,8 +210,11 @@ L = [float(r['Lambda_max']) for r in rows]
 assert L[0] == 1.7 and all(b >= a for a, b in zip(L, L[1:])) and L[-1] >= max(float(r['lambda_max']) for r in rows) - 1e-12
 assert float(rows[-1]['front']) > 5.9, rows[-1]
 snaps = list(csv.DictReader(open('$tmp/hist/snapshots.csv')))
-last = [float(r['Lambda']) for r in snaps if r['t'] == snaps[-1]['t']]
-assert abs(max(last) - L[-1]) < 1e-15 and min(last) >= 1.7, (max(last), L[-1])
+last = [r for r in snaps if r['t'] == snaps[-1]['t']]
+for a, b in zip(last, last[1:]):   # each element's Λ at or above its stretch, from the snapshot's positions
+    d = sum((float(b[c]) - float(a[c])) ** 2 for c in 'xyz') ** 0.5 / (float(b['s']) - float(a['s']))
+    assert float(b['Lambda']) >= 1.7 and float(b['Lambda']) >= d * (1 - 1e-12), (b['s'], b['Lambda'], d)
+assert max(float(r['Lambda']) for r in last) == L[-1]
 j = json.load(open('$tmp/eyelet/run.json'))
 L, le = j['Lambda'], j['start']['lambda_e']
 rows = list(csv.DictReader(open('$tmp/eyelet/series.csv')))

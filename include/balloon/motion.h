@@ -103,15 +103,16 @@ typedef struct {
 
 void balloon_motion_info_of(const balloon_motion *mo, balloon_motion_info *info);
 
-/* Events, with opts.events (motion.c):
+/* Events (motion.c), located with opts.events:
  *   BALLOON_EVENT_AXIS: the string passes through the axis (a segment's
  *     projection on the x–y plane sweeps over the origin): the root of
  *     x_{e−1} y_e − y_{e−1} x_e with the origin between the two ends;
  *   BALLOON_EVENT_LOOPS: the loop count (balloon_motion_info's
  *     axis_crossings) changes: located at the root of ρ_i − 1/2 that
  *     changes it.  A change no root explains (a new minimum of ρ growing
- *     below 1/2 between nodes) is recorded unlocated, at the end of the
- *     advance it was seen in (t_from: its start).
+ *     below 1/2 between nodes), and without opts.events every change, is
+ *     recorded unlocated, at the end of the advance it was seen in
+ *     (t_from: its start).
  * Located times are CVODE's roots of the dense output: the integration's
  * accuracy.  Every event since the start is kept, in the order of time. */
 typedef enum { BALLOON_EVENT_AXIS, BALLOON_EVENT_LOOPS } balloon_motion_event_kind;

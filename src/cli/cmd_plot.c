@@ -365,8 +365,9 @@ enum { PALETTE = sizeof palette / sizeof palette[0], FRAME_W = 900, FRAME_H = 65
 
 /* The picture on device into file, or with mem (FRAME_W × FRAME_H RGB,
  * white) into memory by PLplot's mem device */
-static void draw(const char *device, const char *file, unsigned char *mem, series *ss, int ns, const char *xs,
-                 const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
+/* The window of the curves ss: the given ranges, else the data's with a
+ * margin (3 % in x, 5 % in y) */
+static void window_of(const series *ss, int ns, range xr, range yr, double win[4])
 {
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int k = 0; k < ns; k++)
@@ -377,7 +378,17 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
   double dx = 0.03 * (xmax - xmin + 1e-12), dy = 0.05 * (ymax - ymin + 1e-12);
   if (xr.set) { xmin = xr.lo; xmax = xr.hi; dx = 0.0; }
   if (yr.set) { ymin = yr.lo; ymax = yr.hi; dy = 0.0; }
-  const double win[4] = {xmin - dx, xmax + dx, ymin - dy, ymax + dy};
+  win[0] = xmin - dx;
+  win[1] = xmax + dx;
+  win[2] = ymin - dy;
+  win[3] = ymax + dy;
+}
+
+static void draw(const char *device, const char *file, unsigned char *mem, series *ss, int ns, const char *xs,
+                 const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
+{
+  double win[4];
+  window_of(ss, ns, xr, yr, win);
   if (mem) {
     plsdev("mem");
     plsmem(FRAME_W, FRAME_H, mem);
@@ -525,7 +536,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
  * (its limits, or the range of them all with draw()'s margins) */
 typedef struct {
   series *ss;
-  int n, read;
+  int read;
   range xr, yr;
   int equal;
   int c0, c1;   /* the columns of its pictures kept: the first frame's ink and a margin */
@@ -538,18 +549,12 @@ static int view_read(view *v, char **paths, int n, const char *file, const char 
     cli_error(CMD, "out of memory");
     return EXIT_USAGE;
   }
-  v->n = n;
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (; v->read < n; v->read++) {
+  for (; v->read < n; v->read++)
     if (read_series(paths[v->read], file, xs, ys, NULL, &v->ss[v->read]) != 0) return EXIT_USAGE;
-    const series *sk = &v->ss[v->read];
-    for (size_t i = 0; i < sk->n; i++) {
-      x0 = fmin(x0, sk->x[i]); x1 = fmax(x1, sk->x[i]);
-      y0 = fmin(y0, sk->y[i]); y1 = fmax(y1, sk->y[i]);
-    }
-  }
-  if (!v->xr.set) v->xr = (range){x0 - 0.03 * (x1 - x0 + 1e-12), x1 + 0.03 * (x1 - x0 + 1e-12), 1};
-  if (!v->yr.set) v->yr = (range){y0 - 0.05 * (y1 - y0 + 1e-12), y1 + 0.05 * (y1 - y0 + 1e-12), 1};
+  double win[4];   /* the window of all the frames, fixed for each */
+  window_of(v->ss, n, v->xr, v->yr, win);
+  v->xr = (range){win[0], win[1], 1};
+  v->yr = (range){win[2], win[3], 1};
   return 0;
 }
 
@@ -630,14 +635,22 @@ static int animate(const char *out, char **paths, int n, const char *file, const
         row += 3 * w;
       }
     }
-    if (gif_frame(g, frame) != 0) rc = EXIT_IO;
+    if (gif_frame(g, frame) != 0) {
+      cli_error(CMD, "--out: cannot write '%s'", path);
+      rc = EXIT_IO;
+    }
   }
   const long unmatched = g ? gif_unmatched(g) : 0;
-  if (g && gif_close(g) != 0 && rc == 0) rc = EXIT_IO;
-  if (opened && (rc != 0 || atomic_commit(&af) != 0)) {
-    if (rc == 0 || rc == EXIT_IO) cli_error(CMD, "--out: cannot write '%s'", path);
+  /* the file: whole, or not at all */
+  if (g && gif_close(g) != 0 && rc == 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    rc = EXIT_IO;
+  }
+  if (opened && rc == 0 && atomic_commit(&af) != 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    rc = EXIT_IO;
+  } else if (opened && rc != 0) {
     atomic_abort(&af);
-    if (rc == 0) rc = EXIT_IO;
   }
   if (rc == 0)
     printf("plot: %s: %d frames of %d x %d (%d view%s), %.2f s each; %ld pixels off the palette (the nearest "

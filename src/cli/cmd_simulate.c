@@ -71,15 +71,12 @@ static void usage(FILE *fp)
           cli_common_usage);
 }
 
-enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
+enum { O_GUESS = 256, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
        O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_ANIMATE, O_HISTORY, O_NO_EVENTS, O_DISTURB_MODE, O_DISTURB_SHAPE, O_OUT, O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
-  {"delta0", required_argument, NULL, O_DELTA0},
-  {"l0", required_argument, NULL, O_L0},
-  {"pe", required_argument, NULL, O_PE},
-  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  CLI_TARGET_OPTIONS,
   {"guess", required_argument, NULL, O_GUESS},
   {"turns", required_argument, NULL, O_TURNS},
   {"nodes", required_argument, NULL, O_NODES},
@@ -252,7 +249,7 @@ static int parse(int argc, char **argv, request *rq)
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
       break;
-    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+    case CLI_TARGET:
       if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;
@@ -400,12 +397,24 @@ static int write_events(const char *path, const balloon_motion *mo)
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
+/* frame k's file in DIR/frames: NAME-NNNN followed by ext */
+static void frame_path(char *path, size_t size, const char *dir, const char *name, int k, const char *ext)
+{
+  snprintf(path, size, "%s/frames/%s-%04d%s", dir, name, k, ext);
+}
+
+/* frame k's title */
+static void frame_title(char *title, size_t size, double t)
+{
+  snprintf(title, size, "t = %.3f turns", t / (2.0 * pi));
+}
+
 /* --frames: the string at a snapshot into DIR/frames/frame-NNNN.csv, its
  * extent into *box (|x|, |y| max, z min and max) */
 static int write_frame(const char *dir, int k, const balloon_motion *mo, double *r, double box[4])
 {
   char path[4400];
-  snprintf(path, sizeof path, "%s/frames/frame-%04d.csv", dir, k);
+  frame_path(path, sizeof path, dir, "frame", k, ".csv");
   atomic_file af;
   if (atomic_open(&af, path) != 0) return -1;
   balloon_motion_positions(mo, r);
@@ -420,15 +429,14 @@ static int write_frame(const char *dir, int k, const balloon_motion *mo, double 
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-/* the windows of every frame: x and y in ±R, z over the run's range */
-typedef struct { char x[64], y[64], z[64]; } windows;
+/* the windows of every frame: x and y both in ±R, z over the run's range */
+typedef struct { char xy[64], z[64]; } windows;
 
 static windows windows_of(const double box[4])
 {
   windows w;
   const double R = 1.05 * fmax(box[0], box[1]);
-  snprintf(w.x, sizeof w.x, "%.6g:%.6g", -R, R);
-  snprintf(w.y, sizeof w.y, "%.6g:%.6g", -R, R);
+  snprintf(w.xy, sizeof w.xy, "%.6g:%.6g", -R, R);
   snprintf(w.z, sizeof w.z, "%.6g:%.6g", box[2] - 0.05 * R, box[3] + 0.05 * R);
   return w;
 }
@@ -436,38 +444,33 @@ static windows windows_of(const double box[4])
 enum { ANIMATE_MAX = 2000 };
 
 /* --animate: DIR/animation.gif, the frames' CSV side (x–z) and top (x–y)
- * by `balloon plot --gif` */
+ * by `balloon plot --gif`, each with its title */
 static int draw_animation(const char *dir, int n, const double *times, const double box[4])
 {
   windows w = windows_of(box);
-  enum { FIXED = 24 };
-  char **a = calloc((size_t)FIXED + 3 * (size_t)n + 1, sizeof *a);
-  char *text = malloc((size_t)n * (64 + 4400));
   char out[4400];
+  snprintf(out, sizeof out, "%s/animation", dir);
+  char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--x2", "x", "--y2", "y", "--xlim", w.xy,
+                   "--ylim", w.z, "--xlim2", w.xy, "--ylim2", w.xy, "--out", out};
+  const size_t nfixed = sizeof fixed / sizeof fixed[0];
+  enum { TITLE = 64, PATH = 4400 };
+  char **a = calloc(nfixed + 3 * (size_t)n + 1, sizeof *a);
+  char *text = malloc((size_t)n * (TITLE + PATH));
   if (!a || !text) {
     free(a);
     free(text);
     return -1;
   }
-  snprintf(out, sizeof out, "%s/animation", dir);
-  char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--x2", "x", "--y2", "y", "--xlim", w.x,
-                   "--ylim", w.z, "--xlim2", w.x, "--ylim2", w.y, "--out", out, NULL};
-  int m = 0;
-  while (fixed[m]) {
-    a[m] = fixed[m];
-    m++;
-  }
+  memcpy(a, fixed, sizeof fixed);
+  size_t m = nfixed;
   for (int k = 0; k < n; k++) {   /* each frame's title, then the frames */
-    char *label = text + (size_t)k * (64 + 4400);
-    snprintf(label, 64, "t = %.3f turns", times[k] / (2.0 * pi));
+    char *title = text + (size_t)k * (TITLE + PATH), *csv = title + TITLE;
+    frame_title(title, TITLE, times[k]);
+    frame_path(csv, PATH, dir, "frame", k, ".csv");
     a[m++] = "--label";
-    a[m++] = label;
+    a[m++] = title;
   }
-  for (int k = 0; k < n; k++) {
-    char *csv = text + (size_t)k * (64 + 4400) + 64;
-    snprintf(csv, 4400, "%s/frames/frame-%04d.csv", dir, k);
-    a[m++] = csv;
-  }
+  for (int k = 0; k < n; k++) a[m++] = text + (size_t)k * (TITLE + PATH) + TITLE;
   a[m] = NULL;
   const int rc = cli_run_plot(a, 1);
   free(a);
@@ -479,16 +482,15 @@ static int draw_animation(const char *dir, int n, const double *times, const dou
 static int draw_frames(const char *dir, int n, const double *times, const double box[4])
 {
   windows w = windows_of(box);
-  char *xl = w.x, *yl = w.y, *zl = w.z;
   for (int k = 0; k < n; k++) {
     char csv[4400], side[4400], top[4400], title[128];
-    snprintf(csv, sizeof csv, "%s/frames/frame-%04d.csv", dir, k);
-    snprintf(side, sizeof side, "%s/frames/side-%04d", dir, k);
-    snprintf(top, sizeof top, "%s/frames/top-%04d", dir, k);
-    snprintf(title, sizeof title, "t = %.3f turns", times[k] / (2.0 * pi));
-    char *a[] = {"balloon", "plot", "--x", "x", "--y", "z", "--xlim", xl, "--ylim", zl, "--legend", "none",
+    frame_path(csv, sizeof csv, dir, "frame", k, ".csv");
+    frame_path(side, sizeof side, dir, "side", k, "");
+    frame_path(top, sizeof top, dir, "top", k, "");
+    frame_title(title, sizeof title, times[k]);
+    char *a[] = {"balloon", "plot", "--x", "x", "--y", "z", "--xlim", w.xy, "--ylim", w.z, "--legend", "none",
                  "--title", title, "--out", side, csv, NULL};
-    char *b[] = {"balloon", "plot", "--x", "x", "--y", "y", "--xlim", xl, "--ylim", yl, "--legend", "none",
+    char *b[] = {"balloon", "plot", "--x", "x", "--y", "y", "--xlim", w.xy, "--ylim", w.xy, "--legend", "none",
                  "--title", title, "--out", top, csv, NULL};
     if (cli_run_plot(a, 1) != 0 || cli_run_plot(b, 1) != 0) return -1;
   }
@@ -616,13 +618,11 @@ static int simulate(const request *given)
     if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
   }
   const double e0 = in.energy;
-  int crossings = in.axis_crossings;
   json_t *events = json_array();
   const long rows = (long)ceil(rq.turns * rq.samples);
   const double t_integrate = cli_now();
   const double t_end = 2.0 * pi * rq.turns;
   long done_rows = 0;
-  double t_row = 0.0;
   for (long k = 1; k <= rows; k++) {
     const double t = k == rows ? t_end : 2.0 * pi * k / rq.samples;
     st = balloon_motion_advance(mo, t);
@@ -636,25 +636,20 @@ static int simulate(const request *given)
         if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
       }
     }
-    if (!rq.mo.events && in.axis_crossings != crossings) {   /* the loop count changed: to a row */
-      const balloon_motion_event ev = {BALLOON_EVENT_LOOPS, in.t, 0, t_row, 0.0, {0}, crossings, in.axis_crossings};
-      json_array_append_new(events, event_json(&ev));
-      crossings = in.axis_crossings;
-    }
-    t_row = in.t;
     done_rows = k;
   }
   const int complete = done_rows == rows;
   const double integration_seconds = cli_now() - t_integrate;
   if (!complete) cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", in.t,
                            in.t / (2.0 * pi));
+  /* the loop-count changes (without events, each to the row it was seen at) */
   long passages = 0;
+  for (int k = 0; k < balloon_motion_event_count(mo); k++) {
+    const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
+    if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
+    else passages++;
+  }
   if (rq.mo.events) {
-    for (int k = 0; k < balloon_motion_event_count(mo); k++) {
-      const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
-      if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
-      else passages++;
-    }
     snprintf(path, sizeof path, "%s/events.csv", rq.out_dir);
     if (write_events(path, mo) != 0) {
       cli_error(CMD, "cannot write '%s'", path);

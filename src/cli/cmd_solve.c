@@ -72,16 +72,13 @@ typedef struct {
 } request;
 
 enum {
-  O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_ALL, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
+  O_ALL = 256, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
   O_L0_MAX, O_CROSSINGS, O_SHOOTING, O_SEGMENTS, O_MAX_GROWTH, O_PROGRESS, O_HELP
 };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
-  {"delta0", required_argument, NULL, O_DELTA0},
-  {"l0", required_argument, NULL, O_L0},
-  {"pe", required_argument, NULL, O_PE},
-  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  CLI_TARGET_OPTIONS,
   {"all", no_argument, NULL, O_ALL},
   {"guess", required_argument, NULL, O_GUESS},
   {"shape", required_argument, NULL, O_SHAPE},
@@ -116,7 +113,7 @@ static int parse(int argc, char **argv, request *rq)
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
       break;
-    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+    case CLI_TARGET:
       if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
       break;
     case O_L0_MAX:

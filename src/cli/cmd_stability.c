@@ -56,15 +56,12 @@ static void usage(FILE *fp)
         "                        with the CSVs they are drawn from\n", fp);
 }
 
-enum { O_DELTA0 = 256, O_L0, O_PE, O_DELTA0_GUESS, O_GUESS, O_COUNT, O_POINTS, O_MODES, O_PLOT, O_METHOD, O_WINDOW,
+enum { O_GUESS = 256, O_COUNT, O_POINTS, O_MODES, O_PLOT, O_METHOD, O_WINDOW,
        O_HELP };
 
 static const struct option long_opts[] = {
   CLI_COMMON_OPTIONS,
-  {"delta0", required_argument, NULL, O_DELTA0},
-  {"l0", required_argument, NULL, O_L0},
-  {"pe", required_argument, NULL, O_PE},
-  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
+  CLI_TARGET_OPTIONS,
   {"guess", required_argument, NULL, O_GUESS},
   {"count", required_argument, NULL, O_COUNT},
   {"points", required_argument, NULL, O_POINTS},
@@ -101,7 +98,7 @@ static int parse(int argc, char **argv, request *rq)
     case CLI_COMMON:
       if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
       break;
-    case O_DELTA0: case O_L0: case O_PE: case O_DELTA0_GUESS:
+    case CLI_TARGET:
       if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
       break;
     case O_GUESS: rq->guess_path = optarg; break;

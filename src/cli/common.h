@@ -40,6 +40,15 @@ enum { CLI_COMMON = 200 };
   {"clock", required_argument, NULL, CLI_COMMON},                                \
   {"quadrature-nodes", required_argument, NULL, CLI_COMMON}
 
+/* getopt_long entries for the options that name the balloon (cli_target,
+ * options.h): --delta0, --l0, --pe, --delta0-guess, all with val = CLI_TARGET */
+enum { CLI_TARGET = 201 };
+#define CLI_TARGET_OPTIONS                                                       \
+  {"delta0", required_argument, NULL, CLI_TARGET},                               \
+  {"l0", required_argument, NULL, CLI_TARGET},                                   \
+  {"pe", required_argument, NULL, CLI_TARGET},                                   \
+  {"delta0-guess", required_argument, NULL, CLI_TARGET}
+
 /* usage text for them */
 extern const char cli_common_usage[];
 

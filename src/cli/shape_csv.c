@@ -84,8 +84,7 @@ int shape_csv_parse(const char *text, size_t len, shape_table *t, char *why, siz
     if (c == COLUMNS)
       return fail(why, whylen, "line %ld: column '%.*s' is not one of s, dx, dy, dz, vx, vy, vz", lineno,
                   (int)(k < FIELD ? k : FIELD), f);
-    if (seen[c]) return fail(why, whylen, "line %ld: column '%s' twice", lineno, names[c]);
-    if (ncol == COLUMNS) return fail(why, whylen, "line %ld: more than %d columns", lineno, COLUMNS);
+    if (seen[c]) return fail(why, whylen, "line %ld: column '%s' twice", lineno, names[c]);   /* (so ncol ≤ COLUMNS) */
     seen[c] = 1;
     col[ncol++] = c;
   }
