@@ -936,7 +936,11 @@ int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const bal
   balloon_spectrum_info in;
   int st = balloon_spectrum(s, shot, &o, md, 8, &in);
   if (st != BALLOON_OK) return st;
-  const int k = mode >= 0 ? (mode < in.count ? mode : in.count - 1) : in.leading >= 0 ? in.leading : 0;
+  if (mode >= in.count) {   /* (not silently another) */
+    balloon_modes_free(md, in.count);
+    return BALLOON_EINVAL;
+  }
+  const int k = mode >= 0 ? mode : in.leading >= 0 ? in.leading : 0;
   const balloon_mode *m = &md[k];
   const int N = mo->N, np = in.shape_points;
   double *dr = calloc(3 * (size_t)(N + 1), sizeof(double)), *dv = calloc(3 * (size_t)(N + 1), sizeof(double));

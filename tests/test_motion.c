@@ -613,6 +613,23 @@ static void events(void **state)
   }
 }
 
+/* A mode picked by index past the modes the spectrum gives is refused, not
+ * replaced by the last one */
+static void disturb_mode_range(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 0);
+  balloon_motion *mo = motion(&m, &sol.shot, 20, 1e-6, BALLOON_MOTION_KLU);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  double re, im;
+  assert_int_equal(balloon_motion_disturb_mode(mo, s, &sol.shot, 1e-3, 8, &re, &im), BALLOON_EINVAL);
+  assert_ok(balloon_motion_disturb_mode(mo, s, &sol.shot, 1e-3, 7, &re, &im));
+  balloon_solver_free(s);
+  balloon_motion_free(mo);
+}
+
 /* With drag a stable balloon returns to itself */
 static void drag_returns(void **state)
 {
@@ -645,6 +662,7 @@ int main(void)
     cmocka_unit_test(history_dissipates),
     cmocka_unit_test(eyelet_softened),
     cmocka_unit_test(events),
+    cmocka_unit_test(disturb_mode_range),
     cmocka_unit_test(drag_returns),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -79,7 +79,8 @@ int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *d
  * else the lowest; mode ≥ 0 picks by index among the lowest 8) to the
  * state: the displacement A Re φ(s_i) (max |φ| = 1, cubic interpolation
  * between its 128-point collocation), the velocity A Re(σ φ(s_i)); its
- * σ into *re, *im (if not NULL).  BALLOON_OK or the spectrum's status. */
+ * σ into *re, *im (if not NULL).  BALLOON_OK, the spectrum's status, or
+ * BALLOON_EINVAL for a mode index past the modes the spectrum returned. */
 int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const balloon_shot *shot, double A, int mode,
                                 double *re, double *im);
 
