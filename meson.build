@@ -50,7 +50,7 @@ balloon_src = files(
 libballoon = library('balloon', balloon_src,
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],
   include_directories: inc,
-  dependencies: [m_dep, cont_dep, lapack_dep] + sundials_deps,
+  dependencies: [m_dep, cont_dep, lapack_dep, thread_dep] + sundials_deps,
   version: meson.project_version(),
   install: true)
 

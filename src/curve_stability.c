@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
+#include "stability_internal.h"
 
 const char *balloon_change_kind_name(balloon_change_kind kind)
 {
@@ -19,6 +20,10 @@ const char *balloon_change_kind_name(balloon_change_kind kind)
   }
   return "?";
 }
+
+enum { SEEN = 64 };   /* the collocation-only stage's evaluations kept */
+struct chord;           /* (below: a change's bracket as a chord) */
+static double chord_tau(const struct chord *c, const cont_point *pt);
 
 /* A spectrum kept: the modes and their summary at one point. */
 typedef struct {
@@ -43,6 +48,14 @@ struct balloon_stability_watch {
   int failed;               /* a spectrum inside the locator failed */
   long noise;               /* count changes taken for noise */
   int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
+  double complex slope;     /* det M's slope at ψ's last refined eigenvalue (0: none) */
+  /* the collocation-only stage's ψ at the rows (Brent asks for them again) */
+  const cont_point *row_pt[2];
+  double row_psi[2], row_re[2], row_im[2];
+  /* the collocation-only stage's evaluations, for its slope at the zero */
+  const struct chord *chord;
+  int seen;
+  double seen_tau[SEEN], seen_psi[SEEN];
 };
 
 balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes)
@@ -104,6 +117,20 @@ static int leading(const balloon_mode *md, const balloon_spectrum_info *in)
   return best;
 }
 
+/* the mode of md[0 .. count) in the upper half plane nearest z, or −1 */
+static int nearest_upper(const balloon_mode *md, int count, double complex z)
+{
+  int best = -1;
+  for (int k = 0; k < count; k++)
+    if (md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&md[k]) - z) < cabs(sigma_of(&md[best]) - z))) best = k;
+  return best;
+}
+
+/* The refined eigenvalue's secant stops at steps below TRACK_TOL (1 + |σ|):
+ * ψ is then good to far better than the location needs (sigma_tol 1e-9
+ * in the chord parameter times ψ's slope, 1e-2 to 1 here). */
+#define TRACK_TOL 1e-11
+
 /* With drag, ψ = Re σ of the crossing eigenvalue, taken in one of three
  * ways (the watch's psi_mode):
  *   PSI_COLLOCATION  the collocation's eigenvalue nearest the crossing i ω,
@@ -124,6 +151,13 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
     if (!w->have_last) return NAN;
     balloon_curve_unpack(w->curve, pt->u, &shot);
   } else {
+    for (int k = 0; k < 2 && w->psi_mode == PSI_COLLOCATION; k++)
+      if (pt == w->row_pt[k]) {
+        w->last_re = w->row_re[k];
+        w->last_im = w->row_im[k];
+        w->have_last = 1;
+        return w->row_psi[k];
+      }
     balloon_stability_opts o = w->o;
     o.resolutions = 1;
     o.tol = 0.0;
@@ -132,30 +166,33 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
       w->failed = 1;
       return NAN;
     }
-    /* the eigenvalue nearest the crossing (upper half plane) */
-    const double complex target = I * w->omega;
-    int best = -1;
-    for (int k = 0; k < in.count; k++)
-      if (md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&md[k]) - target) < cabs(sigma_of(&md[best]) - target)))
-        best = k;
+    const int best = nearest_upper(md, in.count, I * w->omega);
     if (best < 0) return NAN;
     const double complex z = sigma_of(&md[best]);
     if (w->psi_mode == PSI_COLLOCATION || !w->have_last ||
         !(cabs(w->last_re + I * w->last_im - z) < 0.02 * (1.0 + w->omega))) {
       re = md[best].re;
       im = md[best].im;
+      w->slope = 0.0;   /* (not the last eigenvalue's) */
     }
     w->last_re = md[best].re;
     w->last_im = fabs(md[best].im);
     w->have_last = 1;
-    if (w->psi_mode == PSI_COLLOCATION) return md[best].re;
+    if (w->psi_mode == PSI_COLLOCATION) {
+      if (w->chord && w->seen < SEEN) {
+        w->seen_tau[w->seen] = chord_tau(w->chord, pt);
+        w->seen_psi[w->seen++] = md[best].re;
+      }
+      return md[best].re;
+    }
   }
   /* the refined value, kept when it is the one started from */
   const double complex start = w->last_re + I * w->last_im;
-  if (balloon_spectrum_shoot(s, &shot, &re, &im, NULL) == BALLOON_OK &&
+  if (spectrum_shoot(s, &shot, &re, &im, NULL, &w->slope, TRACK_TOL) == BALLOON_OK &&
       cabs(re + I * im - start) < 0.1 * (1.0 + w->omega)) {
     w->last_re = re;
     w->last_im = fabs(im);
+    if (im < 0.0) w->slope = 0.0;   /* (det M's slope at the conjugate) */
   } else if (w->psi_mode == PSI_TRACK) {
     w->failed = 1;
     return NAN;
@@ -260,7 +297,7 @@ static int others_growing(const spectrum *sp, double complex z)
 /* The chord a → b of a change's bracket: points on the curve by the chord
  * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
  * hyperplane through a + τ (b − a) normal to the chord, weighted). */
-typedef struct {
+typedef struct chord {
   cont_tracer *tr;
   const cont_point *a;
   int n;
@@ -283,7 +320,7 @@ static int chord_init(chord *c, cont_tracer *tr, const cont_point *a, const cont
   return BALLOON_OK;
 }
 
-static double chord_tau(const chord *c, const cont_point *pt)
+static double chord_tau(const struct chord *c, const cont_point *pt)
 {
   double t = 0.0;
   for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
@@ -296,45 +333,97 @@ static int chord_point(chord *c, double tau, cont_point *out)
   return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out) == CONT_OK ? BALLOON_OK : BALLOON_ENOCONV;
 }
 
-/* With drag, in two stages: Brent on ψ from the collocation alone (at the
- * rows' resolution, its eigenvalue within about 1e-6 of the true one),
- * then the secant method on ψ with its eigenvalue refined by shooting,
- * from that zero (a step or two: the two ψ differ by a smooth function of
- * the size of the collocation's error).  1 when located (ch->loc.at the
- * zero, lo and hi the secant's last two points, re and im the refined
- * eigenvalue there); 0 to fall back to Brent on the refined ψ throughout. */
-static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const cont_point *b,
-                       double sigma_tol, balloon_stability_change *ch)
+/* The collocation-only stage's ψ at an end pt of the bracket (the k-th),
+ * kept for Brent, which asks for it again: from the end's own spectrum
+ * sp when that is at the stage's resolution (its first resolution is
+ * then the very spectrum ψ would compute), else computed */
+static double psi_end(balloon_stability_watch *w, const cont_point *pt, const spectrum *sp, int k)
 {
-  w->psi_mode = PSI_COLLOCATION;
-  w->failed = 0;
-  w->have_last = 0;
-  const double pa = psi(a, w), pb = psi(b, w);
-  if (w->failed || !(pa * pb < 0.0)) return 0;
-  if (cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) != CONT_OK || w->failed) return 0;
-  const double omega = w->omega;
+  const int best = sp->in.points == w->points ? nearest_upper(sp->md, sp->in.count, I * w->omega) : -1;
+  if (best >= 0) {
+    w->last_re = sp->md[best].re;
+    w->last_im = fabs(sp->md[best].im);
+    w->have_last = 1;
+    if (w->seen < SEEN) {
+      w->seen_tau[w->seen] = chord_tau(w->chord, pt);
+      w->seen_psi[w->seen++] = w->last_re;
+    }
+  }
+  w->row_psi[k] = best >= 0 ? w->last_re : psi(pt, w);
+  w->row_pt[k] = pt;
+  w->row_re[k] = w->last_re;
+  w->row_im[k] = w->last_im;
+  return w->row_psi[k];
+}
+
+/* The collocation-only stage stops at COLLOCATION_TOL in the chord
+ * parameter: its zero is the collocation's, within about 1e-6 of the true
+ * one, so a finer one would be computed only to be moved by the secant. */
+#define COLLOCATION_TOL 1e-6
+
+/* the slope of the collocation's ψ between its two evaluations nearest
+ * t (the stage's final bracket), or NAN */
+static double seen_slope(const balloon_stability_watch *w, double t)
+{
+  int i = -1, j = -1;
+  for (int k = 0; k < w->seen; k++) {
+    if (i < 0 || fabs(w->seen_tau[k] - t) < fabs(w->seen_tau[i] - t)) {
+      j = i;
+      i = k;
+    } else if (j < 0 || fabs(w->seen_tau[k] - t) < fabs(w->seen_tau[j] - t)) {
+      j = k;
+    }
+  }
+  if (i < 0 || j < 0 || w->seen_tau[i] == w->seen_tau[j]) return NAN;
+  return (w->seen_psi[i] - w->seen_psi[j]) / (w->seen_tau[i] - w->seen_tau[j]);
+}
+
+/* With drag, in two stages: Brent on ψ from the collocation alone (at the
+ * rows' resolution, its eigenvalue within about 1e-6 of the true one), to
+ * COLLOCATION_TOL, then the secant method on ψ with its eigenvalue refined
+ * by shooting, from that zero with the collocation's slope there (a step
+ * or two: the two ψ differ by a smooth function of the size of the
+ * collocation's error).  1 when located (ch->loc.at the zero, lo and hi
+ * the secant's last two points, re and im the refined eigenvalue there);
+ * 0 to fall back to Brent on the refined ψ throughout. */
+static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const spectrum *A,
+                       const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *ch)
+{
   const cont_problem *p = cont_tracer_problem(tr);
   chord c;
   cont_point P0 = {0}, P1 = {0};
   int ok = 0, evaluations = 0;
+  const double omega = w->omega;
   if (chord_init(&c, tr, a, b) != BALLOON_OK || cont_point_init(&P0, p) || cont_point_init(&P1, p)) goto done;
-  /* the secant on the refined ψ, its first step with the rows' slope */
+  w->psi_mode = PSI_COLLOCATION;
+  w->failed = 0;
+  w->have_last = 0;
+  w->chord = &c;
+  w->seen = 0;
+  w->slope = 0.0;
+  const double pa = psi_end(w, a, A, 0), pb = psi_end(w, b, B, 1);
+  if (w->failed || !(pa * pb < 0.0)) goto done;
+  if (cont_locate(tr, a, b, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed) goto done;
+  /* the secant on the refined ψ, its first step with the collocation's slope */
   w->psi_mode = PSI_TRACK;   /* from the collocation's eigenvalue at the zero */
   cont_point_copy(&P0, &ch->loc.at);
   w->omega = w->last_im;   /* the crossing eigenvalue's frequency there */
-  double t0 = chord_tau(&c, &P0), f0 = psi(&P0, w);
-  double t1 = t0 - f0 / (pb - pa);
+  double t0 = chord_tau(&c, &P0);
+  const double slope = seen_slope(w, t0);
+  double f0 = psi(&P0, w);
+  double t1 = t0 - f0 / (isfinite(slope) && slope != 0.0 ? slope : pb - pa);
+  /* converged when the next step would be below sigma_tol (superlinear:
+   * t1 is then within about that step of the zero) */
   for (int it = 0; it < 8 && isfinite(f0) && !w->failed; it++) {
     if (!(t1 >= 0.0 && t1 <= 1.0) || chord_point(&c, t1, &P1) != BALLOON_OK) break;
     evaluations++;
     const double f1 = psi(&P1, w);
-    if (!isfinite(f1) || w->failed) break;
-    if (fabs(t1 - t0) <= sigma_tol || f1 == 0.0) {
+    if (!isfinite(f1) || w->failed || f1 == f0) break;
+    const double t2 = t1 - f1 * (t1 - t0) / (f1 - f0);
+    if (fabs(t2 - t1) <= sigma_tol || f1 == 0.0) {
       ok = 1;
       break;
     }
-    if (f1 == f0) break;
-    const double t2 = t1 - f1 * (t1 - t0) / (f1 - f0);
     t0 = t1;
     f0 = f1;
     cont_point_swap(&P0, &P1);
@@ -349,6 +438,8 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
     ch->loc.evaluations += evaluations;
   }
 done:
+  w->chord = NULL;
+  w->row_pt[0] = w->row_pt[1] = NULL;
   w->omega = omega;
   free(c.d);
   cont_point_free(&P0);
@@ -380,10 +471,11 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   classify_change(w, A, B, ch);
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   w->points = A->in.points > B->in.points ? A->in.points : B->in.points;
-  ch->located = drag && locate_drag(w, tr, a, b, sigma_tol, ch);
+  ch->located = drag && locate_drag(w, tr, a, A, b, B, sigma_tol, ch);
   w->psi_mode = PSI_REFINE;
   w->failed = 0;
   w->have_last = 0;
+  w->slope = 0.0;
   const double pa = ch->located ? 0.0 : psi(a, w), pb = ch->located ? 0.0 : psi(b, w);
   if (!ch->located && !w->failed && pa * pb < 0.0 && cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) == CONT_OK &&
       !w->failed) {
@@ -412,33 +504,32 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   }
   (*n)++;
   if (depth >= MAX_DEPTH || *n >= max) return BALLOON_OK;
-  /* the rest: at the bracket's ends the crossing mode is within the
-   * location's accuracy of the axis, so only the other modes are compared */
+  /* the rest: at the zero the crossing mode is within the location's
+   * accuracy of the axis, so only the other modes are compared, there
+   * with each row's */
   const double complex z = ch->re + I * ch->im;
-  spectrum L = {0}, H = {0};
+  spectrum X = {0};
   const cont_located *loc = &ch->loc;
   const cont_problem *p = balloon_curve_problem(w->curve);
   cont_point lo = {0}, hi = {0};
-  int rc = spectrum_keep(&L, w->modes);
-  if (rc == BALLOON_OK) rc = spectrum_keep(&H, w->modes);
+  int rc = spectrum_keep(&X, w->modes);
   if (rc == BALLOON_OK && (cont_point_init(&lo, p) || cont_point_init(&hi, p))) rc = BALLOON_ENOMEM;
   if (rc == BALLOON_OK) {
-    /* cont_locate's lo is its best point, on either side: the end on a's
-     * side by the projection on the chord a → b */
+    /* the bracket's end on a's side by the projection on the chord a → b
+     * (cont_locate's lo is its best point, on either side) */
     const double dlo = along(a, b, loc->lo.u), dhi = along(a, b, loc->hi.u);
     cont_point_copy(&lo, dlo <= dhi ? &loc->lo : &loc->hi);
     cont_point_copy(&hi, dlo <= dhi ? &loc->hi : &loc->lo);
   }
-  if (rc == BALLOON_OK && spectrum_into(w, lo.u, &L) == BALLOON_OK && spectrum_into(w, hi.u, &H) == BALLOON_OK) {
-    if (others_growing(&L, z) != others_growing(A, z))
-      rc = changes_between(w, tr, a, A, &lo, &L, sigma_tol, changes, max, n, depth + 1);
-    if (rc == BALLOON_OK && others_growing(&H, z) != others_growing(B, z))
-      rc = changes_between(w, tr, &hi, &H, b, B, sigma_tol, changes, max, n, depth + 1);
+  if (rc == BALLOON_OK && spectrum_into(w, loc->at.u, &X) == BALLOON_OK) {
+    const int others = others_growing(&X, z);
+    if (others != others_growing(A, z)) rc = changes_between(w, tr, a, A, &lo, &X, sigma_tol, changes, max, n, depth + 1);
+    if (rc == BALLOON_OK && others != others_growing(B, z))
+      rc = changes_between(w, tr, &hi, &X, b, B, sigma_tol, changes, max, n, depth + 1);
   }
   cont_point_free(&lo);
   cont_point_free(&hi);
-  free(L.md);
-  free(H.md);
+  free(X.md);
   return rc;
 }
 

@@ -8,6 +8,7 @@
 
 #include "balloon/status.h"
 #include "multishoot.h"
+#include "solver_twin.h"
 #include "cont/newton.h"
 #include "sundials_flag.h"
 
@@ -34,6 +35,7 @@ struct balloon_solver {
   double constraints[4];         /* KINSOL's, by active unknown: 2 (> 0) for p_e and l0 */
   int neq;
   int status;                    /* why the last residual evaluation failed */
+  balloon_solver *twin;          /* solver_twin.h, or NULL */
 };
 
 double balloon_delta0_of_l0(const balloon_model *m, double l0) { return (l0 - m->h) / l0; }
@@ -60,6 +62,7 @@ balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_metho
 void balloon_solver_free(balloon_solver *s)
 {
   if (!s) return;
+  balloon_solver_free(s->twin);
   for (int k = 0; k < 4; k++) cont_newton_free(s->newton[k]);
   balloon_shooter_free(s->sh);
   free(s);
@@ -78,6 +81,21 @@ balloon_solver *balloon_solver_clone(const balloon_solver *s)
   c->segments = s->segments;
   c->max_growth = s->max_growth;
   return c;
+}
+
+balloon_solver *balloon_solver_twin(balloon_solver *s)
+{
+  if (!s->twin && !(s->twin = balloon_solver_clone(s))) return NULL;
+  balloon_solver *t = s->twin;
+  t->model = s->model;   /* (its shooter reads t->model) */
+  balloon_shooter *from = s->sh, *to = t->sh;
+  if (balloon_shooter_integrator(to) != balloon_shooter_integrator(from))
+    balloon_shooter_set_integrator(to, balloon_shooter_integrator(from));
+  if (balloon_shooter_clock(to) != balloon_shooter_clock(from)) balloon_shooter_set_clock(to, balloon_shooter_clock(from));
+  if (balloon_shooter_quadrature_nodes(to) != balloon_shooter_quadrature_nodes(from))
+    balloon_shooter_set_quadrature_nodes(to, balloon_shooter_quadrature_nodes(from));
+  if (t->rtol != s->rtol || t->atol != s->atol || t->ftol != s->ftol) balloon_solver_set_tolerances(t, s->rtol, s->atol, s->ftol);
+  return t;
 }
 
 balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }

@@ -2,14 +2,18 @@
  * stability.h; docs/stability.md): the collocation at two resolutions
  * (stability_grid.c), their eigenvalues (stability_eigen.c), each one's
  * error from the other resolution, and what each mode moves. */
+#define _POSIX_C_SOURCE 200809L   /* sysconf */
 #include "balloon/stability.h"
 
 #include <complex.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "balloon/status.h"
+#include "solver_twin.h"
 #include "stability_internal.h"
 
 const char *balloon_mode_kind_name(balloon_mode_kind kind)
@@ -24,7 +28,7 @@ const char *balloon_mode_kind_name(balloon_mode_kind kind)
 
 balloon_stability_opts balloon_stability_defaults(void)
 {
-  balloon_stability_opts o = {32, 1e-7, BALLOON_SPECTRUM_LEADING, 0, 0.0, 400, 2};
+  balloon_stability_opts o = {32, 1e-7, BALLOON_SPECTRUM_LEADING, 0, 0.0, 400, 2, 0};
   return o;
 }
 
@@ -115,9 +119,9 @@ static int by_modulus(const void *a, const void *b)
 
 /* the eigenvalues of one resolution */
 static int resolve(balloon_solver *s, const balloon_shot *shot, int N, const balloon_stability_opts *o, int want,
-                   int vectors, grid *g, discrete *d, eigs *e)
+                   int vectors, grid_cuts *cuts, grid *g, discrete *d, eigs *e)
 {
-  int rc = grid_fill(s, shot, N, g);
+  int rc = grid_fill(s, shot, N, cuts, g);
   if (rc == BALLOON_OK) rc = discretise(g, d);
   if (rc == BALLOON_OK && d->m < 6) rc = BALLOON_EINVAL;
   if (rc == BALLOON_OK) {
@@ -128,6 +132,55 @@ static int resolve(balloon_solver *s, const balloon_shot *shot, int N, const bal
   return rc;
 }
 
+/* one resolution, as a thread's work */
+typedef struct {
+  balloon_solver *s;
+  const balloon_shot *shot;
+  int N;
+  const balloon_stability_opts *o;
+  int want, vectors;
+  grid_cuts *cuts;
+  grid *g;
+  discrete *d;
+  eigs *e;
+  int rc;
+} resolution;
+
+static void *resolve_job(void *arg)
+{
+  resolution *r = arg;
+  r->rc = resolve(r->s, r->shot, r->N, r->o, r->want, r->vectors, r->cuts, r->g, r->d, r->e);
+  return NULL;
+}
+
+static long cores;
+static void count_cores(void) { cores = sysconf(_SC_NPROCESSORS_ONLN); }
+
+/* the first two resolutions: at once, the second on s's twin, when
+ * o->threads allows (the cuts found first, which both share); else one
+ * after the other */
+static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N1, const balloon_stability_opts *o,
+                       int want, grid_cuts *cuts, grid *g, discrete *d, eigs *e)
+{
+  static pthread_once_t once = PTHREAD_ONCE_INIT;
+  pthread_once(&once, count_cores);
+  const int two = o->threads >= 2 || (o->threads == 0 && cores >= 2);
+  resolution first = {s, shot, N, o, want, 1, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
+  /* the second's vectors only if it may become the first */
+  resolution second = {NULL, shot, N1, o, want, o->tol > 0.0, cuts, &g[1], &d[1], &e[1], BALLOON_OK};
+  pthread_t thread;
+  if (two && (second.s = balloon_solver_twin(s)) && grid_find_cuts(s, shot, cuts) == BALLOON_OK &&
+      pthread_create(&thread, NULL, resolve_job, &second) == 0) {
+    resolve_job(&first);
+    pthread_join(thread, NULL);
+  } else {
+    second.s = s;
+    resolve_job(&first);
+    if (first.rc == BALLOON_OK) resolve_job(&second);
+  }
+  return first.rc != BALLOON_OK ? first.rc : second.rc;
+}
+
 int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *opts,
                      balloon_mode *modes, int max, balloon_spectrum_info *info)
 {
@@ -135,6 +188,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
   if (o.points < 8 || o.points > 400 || max < 1 || !(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
   if (o.method != BALLOON_SPECTRUM_LEADING && o.method != BALLOON_SPECTRUM_ALL) return BALLOON_EINVAL;
   if (!(o.tol >= 0.0) || o.resolutions < 1 || o.resolutions > 2 || o.max_points > 400) return BALLOON_EINVAL;
+  if (o.threads < 0 || o.threads > 2) return BALLOON_EINVAL;
   /* resolutions N, 1.5 N, 2.25 N, …: the first whose eigenvalues the next
    * confirms to o.tol (or the first, with tol 0), its errors from the next */
   grid g[2] = {{0}, {0}};
@@ -142,12 +196,16 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
   eigs e[2] = {{0}, {0}};
   eig *order = NULL;
   double complex *phi = NULL;
-  int N = o.points, rc = resolve(s, shot, N, &o, max, 1, &g[0], &d[0], &e[0]);
+  grid_cuts cuts = {0};
+  int N = o.points;
+  int rc = o.resolutions == 2 ? resolve_two(s, shot, N, N + N / 2, &o, max, &cuts, g, d, e)
+                              : resolve(s, shot, N, &o, max, 1, &cuts, &g[0], &d[0], &e[0]);
   balloon_spectrum_info in = {0};
-  for (;;) {
+  for (int level = 0;; level++) {
     const int N1 = N + N / 2;
-    /* its vectors only if it may become the first */
-    if (rc == BALLOON_OK && o.resolutions == 2) rc = resolve(s, shot, N1, &o, max, o.tol > 0.0, &g[1], &d[1], &e[1]);
+    /* (the first two resolve_two's; then its vectors only if it may become the first) */
+    if (rc == BALLOON_OK && o.resolutions == 2 && level > 0)
+      rc = resolve(s, shot, N1, &o, max, o.tol > 0.0, &cuts, &g[1], &d[1], &e[1]);
     free(order);
     free(phi);
     order = NULL;

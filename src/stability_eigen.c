@@ -18,6 +18,8 @@ extern void dhseqr_(const char *job, const char *compz, const int *n, const int 
                     const int *ldh, double *wr, double *wi, double *z, const int *ldz, double *work, const int *lwork,
                     int *info);
 extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
+                    const int *ipiv, double *b, const int *ldb, int *info);
 
 void eigs_free(eigs *e)
 {
@@ -68,9 +70,10 @@ static int hessenberg_eigen(double *Hm, int n, double *wr, double *wi)
 }
 
 /* Every eigenvalue: the companion matrix [[0, I], [K, −Gp]] by dgeev. */
-int all_eigen(const discrete *d, int vectors, eigs *e)
+int all_eigen(discrete *d, int vectors, eigs *e)
 {
   const int m = d->m, M2 = 2 * m;
+  if (discrete_condense(d) != BALLOON_OK) return BALLOON_ENOMEM;
   double *C = calloc((size_t)M2 * M2, sizeof(double));
   double *V = vectors ? malloc(sizeof(double) * (size_t)M2 * M2) : NULL;
   int rc = C && (!vectors || V) ? eigs_alloc(e, M2, m, vectors) : BALLOON_ENOMEM;
@@ -98,26 +101,135 @@ int all_eigen(const discrete *d, int vectors, eigs *e)
 }
 
 /* The shift-invert operator x = (C − τ)⁻¹ b of the companion C:
- *   x1 = (K − τ Gp − τ²)⁻¹ (b2 + (Gp + τ) b1),  x2 = b1 + τ x1. */
+ *   x1 = (K − τ Gp − τ²)⁻¹ (b2 + (Gp + τ) b1),  x2 = b1 + τ x1,
+ * with K = K_bb + K_bi R never formed: A = Kf shifted on its unknowns'
+ * diagonal blocks, and A [x1; xi] = [rhs; 0] solved by blocks.  Each
+ * subdomain's block B_k = (K_bb − τ Gp − τ²)_k is factored, with
+ * Z_k = B_k⁻¹ (K_bi)_k on its two interfaces; the interfaces' Schur
+ * complement S = K_ii − K_ib Z solves for xi, and x1 = B⁻¹ rhs − Z xi.
+ * (One subdomain: B_1 is the whole K − τ Gp − τ².) */
 typedef struct {
   const discrete *d;
   double tau;
-  double *LU;
-  int *piv;
+  double *LU;    /* B_k's LU, one after another (n_k² each) */
+  int *piv;      /* their pivots (n_k each, 1-based within the block) */
+  double *Z;     /* n_k × 6 each: the left interface's 3 columns, then the right one's */
+  double *W;     /* 6 × n_k each, by rows: K_ib's rows of the two interfaces on the block */
+  double *S;     /* mi × mi, its LU */
+  int *spiv;
+  double *xi;    /* mi */
 } shift_invert;
 
+static size_t block_squares(const discrete *d)
+{
+  size_t n2 = 0;
+  for (int k = 0; k < d->D; k++) {
+    const size_t n = (size_t)(d->first[k + 1] - d->first[k]);
+    n2 += n * n;
+  }
+  return n2;
+}
+
+static int shift_invert_init(shift_invert *op, const discrete *d)
+{
+  const size_t m = (size_t)d->m, mi = (size_t)d->mi;
+  *op = (shift_invert){d, 0.0, malloc(sizeof(double) * (block_squares(d) + 1)), malloc(sizeof(int) * (m + 1)),
+                       calloc(6 * m + 1, sizeof(double)), calloc(6 * m + 1, sizeof(double)),
+                       malloc(sizeof(double) * (mi * mi + 1)), malloc(sizeof(int) * (mi + 1)),
+                       malloc(sizeof(double) * (mi + 1))};
+  return op->LU && op->piv && op->Z && op->W && op->S && op->spiv && op->xi ? BALLOON_OK : BALLOON_ENOMEM;
+}
+
+static void shift_invert_free(shift_invert *op)
+{
+  free(op->LU);
+  free(op->piv);
+  free(op->Z);
+  free(op->W);
+  free(op->S);
+  free(op->spiv);
+  free(op->xi);
+}
+
+/* LAPACK's status, nonzero when a block or S is singular */
 static int shift_invert_factor(shift_invert *op)
 {
-  const int m = op->d->m;
-  memcpy(op->LU, op->d->K, sizeof(double) * (size_t)m * m);
+  const discrete *d = op->d;
+  const int m = d->m, mi = d->mi, M = m + mi;
   const double t = op->tau;
-  for (int i = 0; i < m / 3; i++)
-    for (int a = 0; a < 3; a++)
-      for (int c = 0; c < 3; c++)
-        op->LU[(3 * i + a) + (size_t)m * (3 * i + c)] -= t * op->d->Gp[9 * i + a + 3 * c] + (a == c ? t * t : 0.0);
+  double *LU = op->LU;
   int info = 0;
-  dgetrf_(&m, &m, op->LU, &m, op->piv, &info);
+  for (int j = 0; j < mi * mi; j++) op->S[j] = d->Kf[(m + j % mi) + (size_t)M * (m + j / mi)];
+  for (int k = 0; k < d->D && info == 0; k++) {
+    const int r0 = d->first[k], n = d->first[k + 1] - r0;
+    for (int c = 0; c < n; c++)
+      for (int r = 0; r < n; r++) LU[r + (size_t)n * c] = d->Kf[(r0 + r) + (size_t)M * (r0 + c)];
+    for (int i = 0; i < n / 3; i++) {
+      const double *Gp = d->Gp + 9 * (r0 / 3 + i);
+      for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) LU[(3 * i + a) + (size_t)n * (3 * i + c)] -= t * Gp[a + 3 * c] + (a == c ? t * t : 0.0);
+    }
+    dgetrf_(&n, &n, LU, &n, op->piv + r0, &info);
+    if (info != 0 || mi == 0) break;
+    /* Z_k and W_k on the interfaces k − 1 (left) and k (right) */
+    double *Z = op->Z + 6 * (size_t)r0, *W = op->W + 6 * (size_t)r0;
+    for (int side = 0; side < 2; side++) {
+      const int face = k - 1 + side;
+      if (face < 0 || face >= d->D - 1) continue;
+      for (int a = 0; a < 3; a++) {
+        const int col = m + 3 * face + a;
+        for (int r = 0; r < n; r++) {
+          Z[r + (size_t)n * (3 * side + a)] = d->Kf[(r0 + r) + (size_t)M * col];
+          W[(3 * side + a) * (size_t)n + r] = d->Kf[col + (size_t)M * (r0 + r)];
+        }
+      }
+    }
+    const int six = 6;
+    dgetrs_("N", &n, &six, LU, &n, op->piv + r0, Z, &n, &info);
+    /* S −= K_ib Z on the interfaces next to the block */
+    for (int rs = 0; rs < 2; rs++)
+      for (int cs = 0; cs < 2; cs++) {
+        const int rf = k - 1 + rs, cf = k - 1 + cs;
+        if (rf < 0 || rf >= d->D - 1 || cf < 0 || cf >= d->D - 1) continue;
+        for (int a = 0; a < 3; a++)
+          for (int b = 0; b < 3; b++) {
+            const double *w = W + (3 * rs + a) * (size_t)n, *z = Z + (size_t)n * (3 * cs + b);
+            double sum = 0.0;
+            for (int r = 0; r < n; r++) sum += w[r] * z[r];
+            op->S[(3 * rf + a) + (size_t)mi * (3 * cf + b)] -= sum;
+          }
+      }
+    LU += (size_t)n * n;
+  }
+  if (info == 0 && mi > 0) dgetrf_(&mi, &mi, op->S, &mi, op->spiv, &info);
   return info;
+}
+
+/* P L U x = x in place: one block's factors (n × n; dgetrs's general dtrsm
+ * is slow for one column) */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static void lu_solve(const double *LU, const int *piv, int n, double *x)
+{
+  for (int r = 0; r < n; r++) {
+    const int p = piv[r] - 1;
+    if (p != r) {
+      const double t = x[r];
+      x[r] = x[p];
+      x[p] = t;
+    }
+  }
+  for (int c = 0; c < n; c++) {            /* L, unit lower, by columns */
+    const double xc = x[c], *col = LU + (size_t)n * c;
+    for (int r = c + 1; r < n; r++) x[r] -= col[r] * xc;
+  }
+  for (int c = n - 1; c >= 0; c--) {       /* U, by columns */
+    const double *col = LU + (size_t)n * c;
+    x[c] /= col[c];
+    const double xc = x[c];
+    for (int r = 0; r < c; r++) x[r] -= col[r] * xc;
+  }
 }
 
 /* (AVX2 where the machine has it, chosen when the program loads: its
@@ -128,36 +240,65 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 static void shift_invert_apply(const shift_invert *op, const double *b, double *x)
 {
-  const int m = op->d->m;
+  const discrete *d = op->d;
+  const int m = d->m, mi = d->mi;
   const double *b1 = b, *b2 = b + m;
   double *x1 = x, *x2 = x + m;
   for (int i = 0; i < m / 3; i++)
     for (int a = 0; a < 3; a++) {
       double sum = b2[3 * i + a] + op->tau * b1[3 * i + a];
-      for (int c = 0; c < 3; c++) sum += op->d->Gp[9 * i + a + 3 * c] * b1[3 * i + c];
+      for (int c = 0; c < 3; c++) sum += d->Gp[9 * i + a + 3 * c] * b1[3 * i + c];
       x1[3 * i + a] = sum;
     }
-  /* P L U x1 = rhs by hand (dgetrs's general dtrsm is slow for one column) */
+  /* y = B⁻¹ rhs, block by block; xi = S⁻¹ (−K_ib y) */
   const double *LU = op->LU;
-  for (int r = 0; r < m; r++) {
-    const int p = op->piv[r] - 1;
-    if (p != r) {
-      const double t = x1[r];
-      x1[r] = x1[p];
-      x1[p] = t;
+  for (int j = 0; j < mi; j++) op->xi[j] = 0.0;
+  for (int k = 0; k < d->D; k++) {
+    const int r0 = d->first[k], n = d->first[k + 1] - r0;
+    lu_solve(LU, op->piv + r0, n, x1 + r0);
+    LU += (size_t)n * n;
+    const double *W = op->W + 6 * (size_t)r0;
+    for (int side = 0; side < 2 && mi > 0; side++) {
+      const int face = k - 1 + side;
+      if (face < 0 || face >= d->D - 1) continue;
+      for (int a = 0; a < 3; a++) {
+        const double *w = W + (3 * side + a) * (size_t)n;
+        double sum = 0.0;
+        for (int r = 0; r < n; r++) sum += w[r] * x1[r0 + r];
+        op->xi[3 * face + a] -= sum;
+      }
     }
   }
-  for (int c = 0; c < m; c++) {            /* L, unit lower, by columns */
-    const double xc = x1[c], *col = LU + (size_t)m * c;
-    for (int r = c + 1; r < m; r++) x1[r] -= col[r] * xc;
-  }
-  for (int c = m - 1; c >= 0; c--) {       /* U, by columns */
-    const double *col = LU + (size_t)m * c;
-    x1[c] /= col[c];
-    const double xc = x1[c];
-    for (int r = 0; r < c; r++) x1[r] -= col[r] * xc;
+  if (mi > 0) {
+    lu_solve(op->S, op->spiv, mi, op->xi);
+    /* x1 = y − Z xi */
+    for (int k = 0; k < d->D; k++) {
+      const int r0 = d->first[k], n = d->first[k + 1] - r0;
+      const double *Z = op->Z + 6 * (size_t)r0;
+      for (int side = 0; side < 2; side++) {
+        const int face = k - 1 + side;
+        if (face < 0 || face >= d->D - 1) continue;
+        for (int a = 0; a < 3; a++) {
+          const double xf = op->xi[3 * face + a], *z = Z + (size_t)n * (3 * side + a);
+          for (int r = 0; r < n; r++) x1[r0 + r] -= z[r] * xf;
+        }
+      }
+    }
   }
   for (int r = 0; r < m; r++) x2[r] = b1[r] + op->tau * x1[r];
+}
+
+/* x · y in eight partial sums (independent, so the compiler keeps them in
+ * vector registers; a single running sum is a chain it may not reorder) */
+static inline double dot(const double *x, const double *y, int n)
+{
+  double part[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  int r = 0;
+  for (; r + 8 <= n; r += 8)
+    for (int l = 0; l < 8; l++) part[l] += x[r + l] * y[r + l];
+  double sum = 0.0;
+  for (; r < n; r++) sum += x[r] * y[r];
+  return sum + ((part[0] + part[4]) + (part[1] + part[5])) + ((part[2] + part[6]) + (part[3] + part[7]));
 }
 
 /* k steps of Arnoldi on op (dimension n = 2m), re-orthogonalised
@@ -180,21 +321,14 @@ static int arnoldi(const shift_invert *op, int n, int k, double *V, double *H, d
     for (int i = 0; i <= k; i++) Hj[i] = 0.0;
     shift_invert_apply(op, V + (size_t)n * j, w);
     for (int pass = 0; pass < 2; pass++) {
-      for (int i = 0; i <= j; i++) {
-        const double *vi = V + (size_t)n * i;
-        double dot = 0.0;
-        for (int r = 0; r < n; r++) dot += vi[r] * w[r];
-        h[i] = dot;
-      }
+      for (int i = 0; i <= j; i++) h[i] = dot(V + (size_t)n * i, w, n);
       for (int i = 0; i <= j; i++) {
         const double *vi = V + (size_t)n * i;
         for (int r = 0; r < n; r++) w[r] -= h[i] * vi[r];
         Hj[i] += h[i];
       }
     }
-    double nw = 0.0;
-    for (int r = 0; r < n; r++) nw += w[r] * w[r];
-    nw = sqrt(nw);
+    const double nw = sqrt(dot(w, w, n));
     Hj[j + 1] = nw;
     if (!(nw > 1e-14 * fabs(Hj[j]) + 1e-300)) return j + 1;
     for (int r = 0; r < n; r++) V[r + (size_t)n * (j + 1)] = w[r] / nw;
@@ -266,8 +400,8 @@ static int by_mod_cmp(const void *a, const void *b)
 int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
 {
   const int m = d->m, n = 2 * m;
-  shift_invert op = {d, 0.0, malloc(sizeof(double) * (size_t)m * m), malloc(sizeof(int) * (size_t)m)};
-  int rc = op.LU && op.piv ? BALLOON_OK : BALLOON_ENOMEM;
+  shift_invert op;
+  int rc = shift_invert_init(&op, d);
   /* σ = 0 exactly an eigenvalue (a fold): shift off it */
   if (rc == BALLOON_OK && shift_invert_factor(&op) != 0) {
     op.tau = 1e-3;
@@ -340,8 +474,7 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
     k = 2 * k > n ? n : 2 * k;
   }
   free(V); free(H); free(Hk); free(tr); free(ti); free(w); free(h); free(y); free(work); free(order);
-  free(op.LU);
-  free(op.piv);
+  shift_invert_free(&op);
   return rc;
 }
 

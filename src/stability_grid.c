@@ -32,14 +32,6 @@ static double gauss_x(int N, int k) { return cos(pi * (2 * k + 1) / (2.0 * N)); 
 
 /* ---- the steady balloon at the points ------------------------------------- */
 
-enum { MAX_CROSSINGS = 64 };
-
-typedef struct {
-  double s[MAX_CROSSINGS];
-  int n;
-  int drag;
-} crossings;
-
 static int by_s(const void *a, const void *b)
 {
   const double x = *(const double *)a, y = *(const double *)b;
@@ -48,13 +40,15 @@ static int by_s(const void *a, const void *b)
 
 static int on_crossing(void *ctx, const balloon_sample *smp)
 {
-  crossings *c = ctx;
+  grid_cuts *c = ctx;
   /* with drag the string passes near the axis rather than through it:
    * |n| has a sharp minimum there, at a minimum of ρ */
-  if (c->n >= MAX_CROSSINGS) return 0;
-  if (c->drag && (smp->kind == BALLOON_SAMPLE_AXIS || smp->kind == BALLOON_SAMPLE_RHO_MIN) &&
-      hypot(smp->r[0], smp->r[1]) < 0.25)
-    c->s[c->n++] = smp->s;
+  if (c->n >= GRID_MAX_CUTS) return 0;
+  if (c->drag && (smp->kind == BALLOON_SAMPLE_AXIS || smp->kind == BALLOON_SAMPLE_RHO_MIN)) {
+    const double rho = hypot(smp->r[0], smp->r[1]);
+    if (rho < GRID_NEAR_AXIS) c->s[c->n++] = smp->s;
+    else if (rho < GRID_SOFT_AXIS && c->soft_n < GRID_MAX_CUTS) c->soft_s[c->soft_n++] = smp->s;
+  }
   /* the law's kink: the compliance jumps there (virgin to softened) */
   if (smp->kind == BALLOON_SAMPLE_KINK) c->s[c->n++] = smp->s;
   return 0;
@@ -90,7 +84,38 @@ void grid_free(grid *g)
   memset(g, 0, sizeof *g);
 }
 
-int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid *g)
+int grid_find_cuts(balloon_solver *sv, const balloon_shot *shot, grid_cuts *cuts)
+{
+  if (cuts->found) return BALLOON_OK;
+  const balloon_model *m = balloon_solver_model(sv);
+  cuts->n = cuts->soft_n = 0;
+  cuts->drag = m->dn != 0.0;
+  if (m->dn != 0.0 || (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_FIXED)) {
+    const double ends[2] = {0.0, shot->l0};
+    const int rc = balloon_shoot_at(balloon_solver_shooter(sv), shot, 2, ends, on_crossing, cuts);
+    if (rc != BALLOON_OK) return rc;
+    qsort(cuts->s, (size_t)cuts->n, sizeof cuts->s[0], by_s);
+    qsort(cuts->soft_s, (size_t)cuts->soft_n, sizeof cuts->soft_s[0], by_s);
+  }
+  cuts->found = 1;
+  return BALLOON_OK;
+}
+
+/* the intervals of a piece of length len of [0, l0] at about N in all */
+static int piece_points(int N, double len, double l0) { return (int)ceil(N * len / l0); }
+
+/* [a, b] of n intervals as the parts equal subdomains g->…[D …): the new D */
+static int equal_parts(grid *g, int D, double a, double b, int n, int parts)
+{
+  for (int q = 0; q < parts; q++, D++) {
+    g->a[D] = q == 0 ? a : g->b[D - 1];
+    g->b[D] = q + 1 == parts ? b : a + (b - a) * (q + 1) / parts;
+    g->N[D] = (n + parts - 1) / parts;
+  }
+  return D;
+}
+
+int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid_cuts *cuts, grid *g)
 {
   memset(g, 0, sizeof *g);
   const balloon_model *m = balloon_solver_model(sv);
@@ -100,32 +125,44 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid *g)
   /* the subdomains' ends: the near-axis passes (drag) and the crossings
    * of a fixed Λ (softened); one within 1e-6 l0 of an end or of the last
    * is no new subdomain */
-  crossings c = {.n = 0, .drag = m->dn != 0.0};
-  if (m->dn != 0.0 || (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_FIXED)) {
-    const double ends[2] = {0.0, l0};
-    const int rc = balloon_shoot_at(sh, shot, 2, ends, on_crossing, &c);
-    if (rc != BALLOON_OK) return rc;
-    qsort(c.s, (size_t)c.n, sizeof c.s[0], by_s);
-  }
-  double cut[MAX_CROSSINGS + 2];
-  int D = 0;
+  const int found = grid_find_cuts(sv, shot, cuts);
+  if (found != BALLOON_OK) return found;
+  double cut[GRID_MAX_CUTS + 2];
+  int C = 0;
   cut[0] = 0.0;
-  for (int k = 0; k < c.n; k++)
-    if (c.s[k] - cut[D] > 1e-6 * l0 && l0 - c.s[k] > 1e-6 * l0) cut[++D] = c.s[k];
-  cut[++D] = l0;
-  g->D = D;
-  g->N = malloc(sizeof(int) * (size_t)D);
-  g->first_l = malloc(sizeof(int) * (size_t)D);
-  g->first_g = malloc(sizeof(int) * (size_t)D);
-  g->a = malloc(sizeof(double) * (size_t)D);
-  g->b = malloc(sizeof(double) * (size_t)D);
+  for (int k = 0; k < cuts->n; k++)
+    if (cuts->s[k] - cut[C] > 1e-6 * l0 && l0 - cuts->s[k] > 1e-6 * l0) cut[++C] = cuts->s[k];
+  cut[++C] = l0;
+  /* each piece [cut_k, cut_k+1] of n_k = ⌈N len/l0⌉ intervals, if more
+   * than GRID_SPLIT_ABOVE, cut at the soft ends inside it, and each part
+   * of n intervals in ⌈n/P⌉ equal subdomains (P = GRID_SUBDOMAIN_POINTS) */
+  const int cap = 2 * (C + cuts->soft_n + 2) + N / GRID_SUBDOMAIN_POINTS + 2;
+  g->N = malloc(sizeof(int) * (size_t)cap);
+  g->first_l = malloc(sizeof(int) * (size_t)cap);
+  g->first_g = malloc(sizeof(int) * (size_t)cap);
+  g->a = malloc(sizeof(double) * (size_t)cap);
+  g->b = malloc(sizeof(double) * (size_t)cap);
   if (!g->N || !g->first_l || !g->first_g || !g->a || !g->b) return BALLOON_ENOMEM;
+  int D = 0;
+  for (int k = 0; k < C; k++) {
+    if (piece_points(N, cut[k + 1] - cut[k], l0) <= GRID_SPLIT_ABOVE) {
+      D = equal_parts(g, D, cut[k], cut[k + 1], piece_points(N, cut[k + 1] - cut[k], l0), 1);
+      continue;
+    }
+    double from = cut[k];
+    for (int q = 0; q <= cuts->soft_n; q++) {
+      const double to = q < cuts->soft_n ? cuts->soft_s[q] : cut[k + 1];
+      if (q < cuts->soft_n && !(to - from > 1e-6 * l0 && cut[k + 1] - to > 1e-6 * l0)) continue;
+      int n = piece_points(N, to - from, l0);
+      if (n < GRID_SOFT_MIN_POINTS) n = GRID_SOFT_MIN_POINTS;
+      D = equal_parts(g, D, from, to, n, (n + GRID_SUBDOMAIN_POINTS - 1) / GRID_SUBDOMAIN_POINTS);
+      from = to;
+    }
+  }
+  g->D = D;
   int nl = 1, ng = 0;
   for (int k = 0; k < D; k++) {
-    g->a[k] = cut[k];
-    g->b[k] = cut[k + 1];
-    const int Nk = (int)ceil(N * (g->b[k] - g->a[k]) / l0);
-    g->N[k] = Nk < 8 ? 8 : Nk;
+    if (g->N[k] < 8) g->N[k] = 8;
     g->first_l[k] = nl - 1;
     g->first_g[k] = ng;
     nl += g->N[k];
@@ -198,11 +235,29 @@ static void bary(int nx, const double *x, const double *w, int ny, const double 
 void discrete_free(discrete *d)
 {
   free(d->node);
-  free(d->K);
   free(d->Gp);
   free(d->inode);
   free(d->R);
+  free(d->first);
+  free(d->Kf);
+  free(d->K);
   memset(d, 0, sizeof *d);
+}
+
+int discrete_condense(discrete *d)
+{
+  if (d->K) return BALLOON_OK;
+  const int m = d->m, mi = d->mi, M = m + mi;
+  d->K = malloc(sizeof(double) * (size_t)(m > 0 ? m : 1) * (m > 0 ? m : 1));
+  if (!d->K) return BALLOON_ENOMEM;
+  /* K = K_bb + K_bi R */
+  for (int c = 0; c < m; c++)
+    for (int r = 0; r < m; r++) {
+      double sum = 0.0;
+      for (int q = 0; q < mi; q++) sum += d->Kf[r + (size_t)M * (m + q)] * d->R[q + (size_t)mi * c];
+      d->K[r + (size_t)m * c] = d->Kf[r + (size_t)M * c] + sum;
+    }
+  return BALLOON_OK;
 }
 
 /* (AVX2 where the machine has it, chosen when the program loads: the
@@ -325,13 +380,16 @@ int discretise(const grid *g, discrete *d)
       }
     }
   }
-  /* condense the interfaces: K = K_bb + K_bi R, R = −K_ii⁻¹ K_ib */
+  /* the interfaces' φ: R = −K_ii⁻¹ K_ib */
   const int m = d->m, mi = d->mi;
-  d->K = malloc(sizeof(double) * (size_t)(m > 0 ? m : 1) * (m > 0 ? m : 1));
+  d->Kf = Kf;
+  Kf = NULL;
+  d->D = g->D;
+  d->first = malloc(sizeof(int) * (size_t)(g->D + 1));
   d->R = malloc(sizeof(double) * (size_t)(mi > 0 ? mi : 1) * (m > 0 ? m : 1));
-  if (!d->K || !d->R) goto done;
-  for (int c = 0; c < m; c++)
-    for (int r = 0; r < m; r++) d->K[r + (size_t)m * c] = Kf[r + (size_t)M * c];
+  if (!d->first || !d->R) goto done;
+  d->first[0] = 0;
+  for (int k = 0; k < g->D; k++) d->first[k + 1] = d->first[k] + 3 * (g->N[k] - 1);
   rc = BALLOON_OK;
   if (mi > 0) {
     double *Kii = malloc(sizeof(double) * (size_t)mi * mi);
@@ -343,18 +401,12 @@ int discretise(const grid *g, discrete *d)
       goto done;
     }
     for (int c = 0; c < mi; c++)
-      for (int r = 0; r < mi; r++) Kii[r + (size_t)mi * c] = Kf[(m + r) + (size_t)M * (m + c)];
+      for (int r = 0; r < mi; r++) Kii[r + (size_t)mi * c] = d->Kf[(m + r) + (size_t)M * (m + c)];
     for (int c = 0; c < m; c++)
-      for (int r = 0; r < mi; r++) d->R[r + (size_t)mi * c] = -Kf[(m + r) + (size_t)M * c];
+      for (int r = 0; r < mi; r++) d->R[r + (size_t)mi * c] = -d->Kf[(m + r) + (size_t)M * c];
     dgetrf_(&mi, &mi, Kii, &mi, piv, &info);
     if (info == 0) dgetrs_("N", &mi, &m, Kii, &mi, piv, d->R, &mi, &info);
     if (info != 0) rc = BALLOON_ENOCONV;
-    for (int c = 0; c < m && rc == BALLOON_OK; c++)
-      for (int r = 0; r < m; r++) {
-        double sum = 0.0;
-        for (int q = 0; q < mi; q++) sum += Kf[r + (size_t)M * (m + q)] * d->R[q + (size_t)mi * c];
-        d->K[r + (size_t)m * c] += sum;
-      }
     free(Kii);
     free(piv);
   }

@@ -78,27 +78,77 @@ typedef struct {
   double l0;
 } grid;
 
+/* With drag, a minimum of ρ below GRID_NEAR_AXIS ends a subdomain. */
+#define GRID_NEAR_AXIS 0.25
+/* A piece between two such ends of more than GRID_SPLIT_ABOVE intervals
+ * is cut further: at the minima of ρ below GRID_SOFT_AXIS (with drag;
+ * each part at least GRID_SOFT_MIN_POINTS), and each part into equal
+ * subdomains of at most GRID_SUBDOMAIN_POINTS.  The operator's blocks
+ * stay small (its LU costs Σ N_k³, not N³); up to 64 intervals a smooth
+ * string keeps one polynomial's faster convergence (docs/stability.md,
+ * "Subdomains"). */
+#define GRID_SPLIT_ABOVE 64
+#define GRID_SOFT_AXIS 1.0
+#define GRID_SOFT_MIN_POINTS 16
+#define GRID_SUBDOMAIN_POINTS 36
+
+/* Where the string is cut into subdomains (before the equal cuts): found
+ * by a shot on the first grid_fill, the same at every resolution. */
+enum { GRID_MAX_CUTS = 64 };
+typedef struct {
+  int found;                /* 0: not yet (zero the struct before the first grid_fill) */
+  int drag;
+  int n;                    /* ends of subdomains at every resolution: near-axis passes, kinks */
+  double s[GRID_MAX_CUTS];
+  int soft_n;               /* with drag, the minima of ρ below GRID_SOFT_AXIS (and not below
+                               GRID_NEAR_AXIS): ends of subdomains in a piece cut anyway */
+  double soft_s[GRID_MAX_CUTS];
+} grid_cuts;
+
+/* cuts, unless found already */
+int grid_find_cuts(balloon_solver *sv, const balloon_shot *shot, grid_cuts *cuts);
+
 /* About N intervals in all (each subdomain at least 8) */
-int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid *g);
+int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid_cuts *cuts, grid *g);
 void grid_free(grid *g);
 
 /* The discrete problem σ² φ + σ Gp φ − K φ = 0 on the unknowns: φ at the
  * Lobatto points inside the subdomains (the ends are fixed, the
- * interfaces' φ follows from the continuity of q = δT there, φ_i = R φ). */
+ * interfaces' φ follows from the continuity of q = δT there, φ_i = R φ).
+ * K = K_bb + K_bi R is the operator condensed on the unknowns; Kf is the
+ * whole one, the unknowns first (subdomain by subdomain: K_bb is block
+ * diagonal), the interfaces after (K_ii block tridiagonal; interface j
+ * couples subdomains j and j + 1). */
 typedef struct {
   int m;                    /* 3 × the unknown points */
   int *node;                /* m/3: each unknown point's Lobatto index */
-  double *K, *Gp;           /* m × m; the 3 × 3 blocks of G + C1, one per unknown point */
+  double *Gp;               /* the 3 × 3 blocks of G + C1, one per unknown point */
   int mi;                   /* 3 × the interfaces */
   int *inode;               /* mi/3: their Lobatto indices */
   double *R;                /* mi × m */
+  int D;                    /* subdomains */
+  int *first;               /* D + 1: each subdomain's first unknown row (3 × its first point) */
+  double *Kf;               /* (m + mi) × (m + mi) */
+  double *K;                /* m × m, NULL until discrete_condense */
 } discrete;
 
 int discretise(const grid *g, discrete *d);
+/* d->K, the condensed operator (for dgeev; the shift-invert works on Kf's blocks) */
+int discrete_condense(discrete *d);
 void discrete_free(discrete *d);
 
 /* φ at every Lobatto point (0 at the two ends) from the unknowns' φ_b */
 void discrete_expand(const discrete *d, const grid *g, const double complex *phi_b, double complex *phi);
+
+/* ---- the second method (stability_shoot.c) ---------------------------------- */
+
+/* balloon_spectrum_shoot (which takes tol 1e-13), converged when the
+ * secant's next step is below tol (1 + |σ|); its first step Newton's with
+ * *slope ≈ f'(σ) if slope is not NULL and *slope finite and nonzero (a
+ * neighbouring point's: one shot fewer), and the last secant slope
+ * returned in *slope */
+int spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step,
+                   double complex *slope, double tol);
 
 /* ---- eigenvalues (stability_eigen.c) --------------------------------------- */
 
@@ -112,8 +162,8 @@ typedef struct {
 
 void eigs_free(eigs *e);
 
-/* every eigenvalue, by dgeev on the companion matrix */
-int all_eigen(const discrete *d, int vectors, eigs *e);
+/* every eigenvalue, by dgeev on the companion matrix (condenses d) */
+int all_eigen(discrete *d, int vectors, eigs *e);
 
 /* the want nearest σ = 0 (and the last one's conjugate), by shift-invert Arnoldi */
 int leading_eigen(const discrete *d, int want, int vectors, eigs *e);

@@ -102,6 +102,12 @@ static double complex characteristic(void *cv, N_Vector y, shot_ctx *c, const ba
 
 int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step)
 {
+  return spectrum_shoot(s, shot, re, im, step, NULL, 1e-13);
+}
+
+int spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step,
+                   double complex *slope, double tol)
+{
   const balloon_model *m = balloon_solver_model(s);
   if (!(shot->l0 > 0.0) || !(shot->pe > 0.0)) return BALLOON_EINVAL;
   shot_ctx c;
@@ -123,22 +129,28 @@ int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *
    * difference of products of the columns */
   const double rtol = fmin(1e-12, balloon_solver_rtol(s));
   CVodeSStolerances(cv, rtol, 1e-2 * rtol);
-  /* secant in complex σ from σ0 and σ0 (1 + 1e-6) */
-  double complex x0 = *re + I * *im, x1 = x0 + 1e-6 * (cabs(x0) + 1e-3);
-  double complex f0 = characteristic(cv, y, &c, shot, x0), f1 = characteristic(cv, y, &c, shot, x1);
+  /* secant in complex σ from σ0 and σ0 (1 + 1e-6), or from σ0 and its
+   * Newton step with the slope given */
+  double complex x0 = *re + I * *im, f0 = characteristic(cv, y, &c, shot, x0);
+  const int given = slope && isfinite(creal(*slope)) && isfinite(cimag(*slope)) && *slope != 0.0 && isfinite(creal(f0));
+  double complex x1 = given ? x0 - f0 / *slope : x0 + 1e-6 * (cabs(x0) + 1e-3);
+  if (given && !(cabs(x1 - x0) <= 1e-2 * (1.0 + cabs(x0)))) x1 = x0 + 1e-6 * (cabs(x0) + 1e-3);   /* a step too far */
+  double complex f1 = characteristic(cv, y, &c, shot, x1);
   rc = BALLOON_ENOCONV;
   double last = INFINITY;
   for (int it = 0; it < 40; it++) {
     if (!isfinite(creal(f0)) || !isfinite(creal(f1)) || f1 == f0) break;
     const double complex x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    if (slope) *slope = (f1 - f0) / (x1 - x0);
     const double before = last;
     last = cabs(x2 - x1);
     x0 = x1;
     f0 = f1;
     x1 = x2;
-    /* converged; or at the characteristic function's noise (the steps no
-     * longer fall, below 1e-10), as at σ ≈ 0 where 1e-13 is absolute */
-    if (last <= 1e-13 * (1.0 + cabs(x1)) || (last <= 1e-10 * (1.0 + cabs(x1)) && last >= 0.5 * before)) {
+    /* converged (the next step below tol relative); or at the
+     * characteristic function's noise (the steps no longer fall, below
+     * 1e-10), as at σ ≈ 0 where 1e-13 is absolute */
+    if (last <= tol * (1.0 + cabs(x1)) || (last <= 1e-10 * (1.0 + cabs(x1)) && last >= 0.5 * before)) {
       rc = BALLOON_OK;
       break;
     }

@@ -317,6 +317,79 @@ static void leading_is_the_lowest_of_all(void **state)
   balloon_solver_free(s);
 }
 
+/* A long looped drag balloon (the Fig. 3 curve's row at Δ0 = 0.359,
+ * l0 = 15.6, passing 0.3 from the axis at s = 5.39 and 10.78): above 64
+ * intervals the string is cut there and into subdomains of at most 36
+ * (5 at N = 108), and the shift-invert solves by blocks
+ * (stability_eigen.c).  Its lowest 20 are dgeev's on the
+ * condensed operator; the errors fall as N grows, each estimate (from
+ * 1.5 N) bounds the distance to N = 243; two threads give one thread's
+ * numbers to the last bit. */
+static void subdomains(void **state)
+{
+  (void)state;
+  balloon_solver *s = solver_of(1.0, 0.0, 2.0, 1.0);
+  balloon_solution sol;
+  assert_ok(balloon_solve_pe_nearest(s, 3.74023, 1, 0.359, &sol));
+  const double delta0 = balloon_delta0_of_l0(balloon_solver_model(s), sol.shot.l0);
+  assert_true(fabs(delta0 - 0.359) < 1e-3);
+  enum { K = 20, W = 12 };
+  balloon_mode lead[K], all[K], ref[K + 4];
+  balloon_stability_opts o = balloon_stability_defaults();
+  o.points = 108;
+  o.resolutions = 1;
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, lead, K, NULL));
+  o.method = BALLOON_SPECTRUM_ALL;
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, all, K, NULL));
+  double worst = 0.0;
+  for (int k = 0; k < K; k++) worst = fmax(worst, nearest(all, K, lead[k].re, lead[k].im));
+  print_message("# long drag balloon (l0 = %.2f), N = 108 in subdomains: block Arnoldi and dgeev within %.1e\n",
+                sol.shot.l0, worst);
+  assert_true(worst < 1e-11);
+  /* convergence, and the estimates against N = 243 */
+  o.method = BALLOON_SPECTRUM_LEADING;
+  o.points = 243;
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, ref, K + 4, NULL));
+  o.resolutions = 2;
+  const int Ns[3] = {72, 108, 162};
+  double last = INFINITY;
+  for (int i = 0; i < 3; i++) {
+    o.points = Ns[i];
+    balloon_mode md[W];
+    assert_ok(balloon_spectrum(s, &sol.shot, &o, md, W, NULL));
+    double err = 0.0, est = 0.0, ratio = 0.0;
+    for (int k = 0; k < W; k++) {
+      const double e = nearest(ref, K + 4, md[k].re, md[k].im);
+      err = fmax(err, e);
+      est = fmax(est, md[k].error);
+      ratio = fmax(ratio, e / (md[k].error + 1e-11));
+    }
+    print_message("#   N = %d: lowest %d within %.1e of N = 243, estimated %.1e (worst true/estimated %.2f)\n", Ns[i], W,
+                  err, est, ratio);
+    assert_true(err < last);
+    assert_true(ratio < 2.0);
+    last = err;
+  }
+  assert_true(last < 1e-7);
+  /* one thread or two: the same numbers */
+  balloon_mode one[W], two[W];
+  balloon_spectrum_info i1, i2;
+  o = balloon_stability_defaults();
+  o.points = 72;
+  o.tol = 1e-6;
+  o.max_points = 108;
+  o.threads = 1;
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, one, W, &i1));
+  o.threads = 2;
+  assert_ok(balloon_spectrum(s, &sol.shot, &o, two, W, &i2));
+  assert_int_equal(i1.points, i2.points);
+  for (int k = 0; k < W; k++) {
+    assert_true(one[k].re == two[k].re && one[k].im == two[k].im);
+    assert_true(one[k].error == two[k].error);
+  }
+  balloon_solver_free(s);
+}
+
 /* the straight string's first transverse mode is sin(π s/l0) in each
  * transverse component; shapes come with max |φ| = 1 */
 static void straight_string_shape(void **state)
@@ -400,6 +473,7 @@ int main(void)
     cmocka_unit_test(two_methods_agree),
     cmocka_unit_test(two_methods_agree_drag_and_softened),
     cmocka_unit_test(leading_is_the_lowest_of_all),
+    cmocka_unit_test(subdomains),
     cmocka_unit_test(straight_string_shape),
     cmocka_unit_test(straight_string_with_drag),
     cmocka_unit_test(refused),

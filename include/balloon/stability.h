@@ -66,6 +66,9 @@ typedef struct {
   int max_points;           /* [400] */
   int resolutions;          /* 2: each error from a second resolution [2]; 1: the eigensolver's
                                own estimate only (faster, and blind to the discretisation) */
+  int threads;              /* 2: the first two resolutions at once, on two threads (the same
+                               numbers); 1: one after the other; 0: 2 when the machine has
+                               two cores or more [0] */
 } balloon_stability_opts;
 
 balloon_stability_opts balloon_stability_defaults(void);

@@ -51,7 +51,9 @@ static void usage(FILE *fp)
         "                    [--rtol: the path is the rows]; 1e-5 to 1e-6 is fastest\n"
         "                    for --rtol below 1e-9, where the path still follows the curve\n"
         "  --threads N       rows corrected by N threads in all (N − 1 while the path\n"
-        "                    goes on); the rows are the same for any N [the cores, ≤ 8]\n"
+        "                    goes on); with --stability, N ≥ 2 computes each spectrum's\n"
+        "                    two resolutions at once; the rows are the same for any N\n"
+        "                    [the cores, ≤ 8]\n"
         "stability (docs/stability.md):\n"
         "  --stability       the leading spectrum of every row (branch.csv: stable,\n"
         "                    unstable_count, max_re, omega) and every change of stability\n"
@@ -761,6 +763,7 @@ static int set_up(trace_run *r)
     so.points = (int)rq->stability_points;
     so.tol = rq->stability_tol;
     so.max_points = (int)rq->stability_max_points;
+    so.threads = rq->threads >= 2 ? 2 : 1;   /* each row's two resolutions at once */
     r->t.watch = balloon_stability_watch_create(r->curve, &so, (int)rq->stability_modes);
     int ok = r->t.watch != NULL;
     for (int k = 0; k < MAX_CHANGES; k++) ok = balloon_stability_change_init(&r->t.changes[k], r->curve) == BALLOON_OK && ok;
