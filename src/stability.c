@@ -156,9 +156,9 @@ static void *resolve_job(void *arg)
 static long cores;
 static void count_cores(void) { cores = sysconf(_SC_NPROCESSORS_ONLN); }
 
-/* the first two resolutions: at once, the second on s's twin, when
- * o->threads allows (the cuts found first, which both share); else one
- * after the other */
+/* the first two resolutions: at once, the second on s's twin with its
+ * own copy of the cuts (the same shot on each thread), when o->threads
+ * allows; else one after the other */
 static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N1, const balloon_stability_opts *o,
                        int want, grid_cuts *cuts, grid *g, discrete *d, eigs *e)
 {
@@ -167,14 +167,15 @@ static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N
   const int two = o->threads >= 2 || (o->threads == 0 && cores >= 2);
   resolution first = {s, shot, N, o, want, 1, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
   /* the second's vectors only if it may become the first */
-  resolution second = {NULL, shot, N1, o, want, o->tol > 0.0, cuts, &g[1], &d[1], &e[1], BALLOON_OK};
+  grid_cuts own = *cuts;
+  resolution second = {NULL, shot, N1, o, want, o->tol > 0.0, &own, &g[1], &d[1], &e[1], BALLOON_OK};
   pthread_t thread;
-  if (two && (second.s = balloon_solver_twin(s)) && grid_find_cuts(s, shot, cuts) == BALLOON_OK &&
-      pthread_create(&thread, NULL, resolve_job, &second) == 0) {
+  if (two && (second.s = balloon_solver_twin(s)) && pthread_create(&thread, NULL, resolve_job, &second) == 0) {
     resolve_job(&first);
     pthread_join(thread, NULL);
   } else {
     second.s = s;
+    second.cuts = cuts;
     resolve_job(&first);
     if (first.rc == BALLOON_OK) resolve_job(&second);
   }

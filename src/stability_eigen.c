@@ -151,60 +151,6 @@ static void shift_invert_free(shift_invert *op)
   free(op->xi);
 }
 
-/* LAPACK's status, nonzero when a block or S is singular */
-static int shift_invert_factor(shift_invert *op)
-{
-  const discrete *d = op->d;
-  const int m = d->m, mi = d->mi, M = m + mi;
-  const double t = op->tau;
-  double *LU = op->LU;
-  int info = 0;
-  for (int j = 0; j < mi * mi; j++) op->S[j] = d->Kf[(m + j % mi) + (size_t)M * (m + j / mi)];
-  for (int k = 0; k < d->D && info == 0; k++) {
-    const int r0 = d->first[k], n = d->first[k + 1] - r0;
-    for (int c = 0; c < n; c++)
-      for (int r = 0; r < n; r++) LU[r + (size_t)n * c] = d->Kf[(r0 + r) + (size_t)M * (r0 + c)];
-    for (int i = 0; i < n / 3; i++) {
-      const double *Gp = d->Gp + 9 * (r0 / 3 + i);
-      for (int a = 0; a < 3; a++)
-        for (int c = 0; c < 3; c++) LU[(3 * i + a) + (size_t)n * (3 * i + c)] -= t * Gp[a + 3 * c] + (a == c ? t * t : 0.0);
-    }
-    dgetrf_(&n, &n, LU, &n, op->piv + r0, &info);
-    if (info != 0 || mi == 0) break;
-    /* Z_k and W_k on the interfaces k − 1 (left) and k (right) */
-    double *Z = op->Z + 6 * (size_t)r0, *W = op->W + 6 * (size_t)r0;
-    for (int side = 0; side < 2; side++) {
-      const int face = k - 1 + side;
-      if (face < 0 || face >= d->D - 1) continue;
-      for (int a = 0; a < 3; a++) {
-        const int col = m + 3 * face + a;
-        for (int r = 0; r < n; r++) {
-          Z[r + (size_t)n * (3 * side + a)] = d->Kf[(r0 + r) + (size_t)M * col];
-          W[(3 * side + a) * (size_t)n + r] = d->Kf[col + (size_t)M * (r0 + r)];
-        }
-      }
-    }
-    const int six = 6;
-    dgetrs_("N", &n, &six, LU, &n, op->piv + r0, Z, &n, &info);
-    /* S −= K_ib Z on the interfaces next to the block */
-    for (int rs = 0; rs < 2; rs++)
-      for (int cs = 0; cs < 2; cs++) {
-        const int rf = k - 1 + rs, cf = k - 1 + cs;
-        if (rf < 0 || rf >= d->D - 1 || cf < 0 || cf >= d->D - 1) continue;
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++) {
-            const double *w = W + (3 * rs + a) * (size_t)n, *z = Z + (size_t)n * (3 * cs + b);
-            double sum = 0.0;
-            for (int r = 0; r < n; r++) sum += w[r] * z[r];
-            op->S[(3 * rf + a) + (size_t)mi * (3 * cf + b)] -= sum;
-          }
-      }
-    LU += (size_t)n * n;
-  }
-  if (info == 0 && mi > 0) dgetrf_(&mi, &mi, op->S, &mi, op->spiv, &info);
-  return info;
-}
-
 /* P L U x = x in place: one block's factors (n × n; dgetrs's general dtrsm
  * is slow for one column) */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -230,6 +176,94 @@ static void lu_solve(const double *LU, const int *piv, int n, double *x)
     const double xc = x[c];
     for (int r = 0; r < c; r++) x[r] -= col[r] * xc;
   }
+}
+
+/* P A = L U in place, A n × n column-major, partial pivoting (piv
+ * 1-based, as dgetrf's): right-looking, each step a rank-one update by
+ * columns (axpys), for the blocks' small n where LAPACK's blocked
+ * dgetrf spends its time in calls.  1 + the step of a zero pivot, or 0. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static int lu_factor(double *A, int n, int *piv)
+{
+  for (int k = 0; k < n; k++) {
+    double *ck = A + (size_t)n * k;
+    int p = k;
+    for (int r = k + 1; r < n; r++)
+      if (fabs(ck[r]) > fabs(ck[p])) p = r;
+    piv[k] = p + 1;
+    if (ck[p] == 0.0) return k + 1;
+    if (p != k)
+      for (int c = 0; c < n; c++) {
+        double *col = A + (size_t)n * c;
+        const double t = col[k];
+        col[k] = col[p];
+        col[p] = t;
+      }
+    const double inv = 1.0 / ck[k];
+    for (int r = k + 1; r < n; r++) ck[r] *= inv;
+    for (int c = k + 1; c < n; c++) {
+      double *col = A + (size_t)n * c;
+      const double f = col[k];
+      if (f != 0.0)
+        for (int r = k + 1; r < n; r++) col[r] -= ck[r] * f;
+    }
+  }
+  return 0;
+}
+
+/* LAPACK's status, nonzero when a block or S is singular */
+static int shift_invert_factor(shift_invert *op)
+{
+  const discrete *d = op->d;
+  const int m = d->m, mi = d->mi, M = m + mi;
+  const double t = op->tau;
+  double *LU = op->LU;
+  int info = 0;
+  for (int j = 0; j < mi * mi; j++) op->S[j] = d->Kf[(m + j % mi) + (size_t)M * (m + j / mi)];
+  for (int k = 0; k < d->D && info == 0; k++) {
+    const int r0 = d->first[k], n = d->first[k + 1] - r0;
+    for (int c = 0; c < n; c++)
+      for (int r = 0; r < n; r++) LU[r + (size_t)n * c] = d->Kf[(r0 + r) + (size_t)M * (r0 + c)];
+    for (int i = 0; i < n / 3; i++) {
+      const double *Gp = d->Gp + 9 * (r0 / 3 + i);
+      for (int a = 0; a < 3; a++)
+        for (int c = 0; c < 3; c++) LU[(3 * i + a) + (size_t)n * (3 * i + c)] -= t * Gp[a + 3 * c] + (a == c ? t * t : 0.0);
+    }
+    info = lu_factor(LU, n, op->piv + r0);
+    if (info != 0 || mi == 0) break;
+    /* Z_k and W_k on the interfaces k − 1 (left) and k (right) */
+    double *Z = op->Z + 6 * (size_t)r0, *W = op->W + 6 * (size_t)r0;
+    for (int side = 0; side < 2; side++) {
+      const int face = k - 1 + side;
+      if (face < 0 || face >= d->D - 1) continue;
+      for (int a = 0; a < 3; a++) {
+        const int col = m + 3 * face + a;
+        for (int r = 0; r < n; r++) {
+          Z[r + (size_t)n * (3 * side + a)] = d->Kf[(r0 + r) + (size_t)M * col];
+          W[(3 * side + a) * (size_t)n + r] = d->Kf[col + (size_t)M * (r0 + r)];
+        }
+      }
+    }
+    for (int c = 0; c < 6; c++) lu_solve(LU, op->piv + r0, n, Z + (size_t)n * c);
+    /* S −= K_ib Z on the interfaces next to the block */
+    for (int rs = 0; rs < 2; rs++)
+      for (int cs = 0; cs < 2; cs++) {
+        const int rf = k - 1 + rs, cf = k - 1 + cs;
+        if (rf < 0 || rf >= d->D - 1 || cf < 0 || cf >= d->D - 1) continue;
+        for (int a = 0; a < 3; a++)
+          for (int b = 0; b < 3; b++) {
+            const double *w = W + (3 * rs + a) * (size_t)n, *z = Z + (size_t)n * (3 * cs + b);
+            double sum = 0.0;
+            for (int r = 0; r < n; r++) sum += w[r] * z[r];
+            op->S[(3 * rf + a) + (size_t)mi * (3 * cf + b)] -= sum;
+          }
+      }
+    LU += (size_t)n * n;
+  }
+  if (info == 0 && mi > 0) info = lu_factor(op->S, mi, op->spiv);
+  return info;
 }
 
 /* (AVX2 where the machine has it, chosen when the program loads: its
