@@ -5,10 +5,12 @@
 
 #include <complex.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "balloon/status.h"
+#include "solver_twin.h"
 #include "stability_internal.h"
 
 const char *balloon_change_kind_name(balloon_change_kind kind)
@@ -52,6 +54,15 @@ struct balloon_stability_watch {
   /* the collocation-only stage's ψ at the rows (Brent asks for them again) */
   const cont_point *row_pt[2];
   double row_psi[2], row_re[2], row_im[2];
+  /* the spectrum at a change, computed on another thread (on the curve
+   * solver's twin) while the secant refines the change */
+  spectrum ahead;
+  pthread_t ahead_thread;
+  int ahead_state;          /* 0 none, 1 running, 2 done (ahead_rc) */
+  int ahead_rc;
+  balloon_solver *ahead_solver;
+  balloon_shot ahead_shot;
+  balloon_stability_opts ahead_o;
   /* the collocation-only stage's evaluations, for its slope at the zero */
   const struct chord *chord;
   int seen;
@@ -70,7 +81,8 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->cur.md = calloc((size_t)modes, sizeof *w->cur.md);
   w->last.md = calloc((size_t)modes, sizeof *w->last.md);
   w->scratch = calloc((size_t)modes, sizeof *w->scratch);
-  if (!w->cur.md || !w->last.md || !w->scratch) {
+  w->ahead.md = calloc((size_t)modes, sizeof *w->ahead.md);
+  if (!w->cur.md || !w->last.md || !w->scratch || !w->ahead.md) {
     balloon_stability_watch_free(w);
     return NULL;
   }
@@ -83,6 +95,7 @@ void balloon_stability_watch_free(balloon_stability_watch *w)
   free(w->cur.md);
   free(w->last.md);
   free(w->scratch);
+  free(w->ahead.md);
   free(w);
 }
 
@@ -333,6 +346,35 @@ static int chord_point(chord *c, double tau, cont_point *out)
   return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out) == CONT_OK ? BALLOON_OK : BALLOON_ENOCONV;
 }
 
+static void *ahead_job(void *arg)
+{
+  balloon_stability_watch *w = arg;
+  w->ahead_rc = balloon_spectrum(w->ahead_solver, &w->ahead_shot, &w->ahead_o, w->ahead.md, w->modes, &w->ahead.in);
+  return NULL;
+}
+
+/* the row spectrum at u into w->ahead, on another thread when one can be
+ * had (the twin then holds u's model: the curve's solver is free to move) */
+static void ahead_start(balloon_stability_watch *w, const double *u)
+{
+  balloon_curve_unpack(w->curve, u, &w->ahead_shot);
+  w->ahead_o = w->o;
+  w->ahead_o.threads = 1;
+  w->ahead_solver = balloon_solver_twin(balloon_curve_solver(w->curve));
+  w->ahead_state = 0;
+  if (w->ahead_solver && pthread_create(&w->ahead_thread, NULL, ahead_job, w) == 0) w->ahead_state = 1;
+}
+
+/* BALLOON_OK when w->ahead holds the spectrum started */
+static int ahead_join(balloon_stability_watch *w)
+{
+  if (w->ahead_state == 1) {
+    pthread_join(w->ahead_thread, NULL);
+    w->ahead_state = 2;
+  }
+  return w->ahead_state == 2 ? w->ahead_rc : BALLOON_ENOTFOUND;
+}
+
 /* The collocation-only stage's ψ at an end pt of the bracket (the k-th),
  * kept for Brent, which asks for it again: from the end's own spectrum
  * sp when that is at the stage's resolution (its first resolution is
@@ -404,6 +446,10 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   const double pa = psi_end(w, a, A, 0), pb = psi_end(w, b, B, 1);
   if (w->failed || !(pa * pb < 0.0)) goto done;
   if (cont_locate(tr, a, b, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed) goto done;
+  /* the spectrum at the zero for the other modes (changes_between), beside
+   * the secant: the zero moves by about 1e-6, the crossing mode is left
+   * out there */
+  ahead_start(w, ch->loc.at.u);
   /* the secant on the refined ψ, its first step with the collocation's slope */
   w->psi_mode = PSI_TRACK;   /* from the collocation's eigenvalue at the zero */
   cont_point_copy(&P0, &ch->loc.at);
@@ -471,7 +517,9 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   classify_change(w, A, B, ch);
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   w->points = A->in.points > B->in.points ? A->in.points : B->in.points;
+  w->ahead_state = 0;
   ch->located = drag && locate_drag(w, tr, a, A, b, B, sigma_tol, ch);
+  const int ahead = ahead_join(w) == BALLOON_OK && ch->located;
   w->psi_mode = PSI_REFINE;
   w->failed = 0;
   w->have_last = 0;
@@ -521,7 +569,11 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
     cont_point_copy(&lo, dlo <= dhi ? &loc->lo : &loc->hi);
     cont_point_copy(&hi, dlo <= dhi ? &loc->hi : &loc->lo);
   }
-  if (rc == BALLOON_OK && spectrum_into(w, loc->at.u, &X) == BALLOON_OK) {
+  if (rc == BALLOON_OK && ahead) {
+    memcpy(X.md, w->ahead.md, sizeof *X.md * (size_t)w->modes);
+    X.in = w->ahead.in;
+  }
+  if (rc == BALLOON_OK && (ahead || spectrum_into(w, loc->at.u, &X) == BALLOON_OK)) {
     const int others = others_growing(&X, z);
     if (others != others_growing(A, z)) rc = changes_between(w, tr, a, A, &lo, &X, sigma_tol, changes, max, n, depth + 1);
     if (rc == BALLOON_OK && others != others_growing(B, z))
