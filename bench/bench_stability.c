@@ -1,12 +1,13 @@
 /* bench_stability.c — what the spectrum of one steady balloon costs.
  *
  * Run with `meson test -C build --benchmark` (or build/bench/bench_stability).
- * For four balloons (planar virgin, the two-loop family's unstable one,
- * drag with Λ = 2, softened with Λ = λ_e) it prints the median time of the
- * lowest 20 modes by shift-invert Arnoldi (the default) and by dgeev on the
- * whole companion matrix, at N = 32 (and N = 64 with drag), their largest
- * error estimate, and the cost of one eigenvalue by the second method
- * (shooting on det M(σ)).  It never fails on timing. */
+ * For five balloons (planar virgin, the two-loop family's unstable one,
+ * drag with Λ = 2, softened with Λ = λ_e, and a long looped drag balloon
+ * whose collocation is cut into subdomains) it prints the median time of
+ * the lowest 20 modes by shift-invert Arnoldi (the default) and by dgeev
+ * on the whole companion matrix, at N = 32 (N = 64 and 108 with drag),
+ * their largest error estimate, and the cost of one eigenvalue by the
+ * second method (shooting on det M(σ)).  It never fails on timing. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +42,7 @@ int main(void)
     {"drag d_n 1, Lambda 2, Delta0 -0.5", 1.0, 0.0, 2.0, 9.0, -0.5, 32},
     {"drag d_n 1, Lambda 2, Delta0 -0.5, N 64", 1.0, 0.0, 2.0, 9.0, -0.5, 64},
     {"softened b 0.527, Lambda = lambda_e, p_e 15", 0.0, 0.527, 0.0, 15.0, -0.689, 32},
+    {"drag, long looped (l0 15.6, Delta0 0.359), N 108", 1.0, 0.0, 2.0, 3.74023, 0.359, 108},
   };
   printf("# the lowest %d modes of one balloon (rtol 1e-10 steady state), median of %d\n", K, REPEAT);
   printf("%-46s %4s %12s %10s %12s %10s %12s\n", "balloon", "N", "Arnoldi_ms", "error", "dgeev_ms", "ratio", "shoot_ms/eig");

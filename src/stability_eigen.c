@@ -450,6 +450,7 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
   by_mod *order = NULL;
   if (!V || !w || !h) rc = BALLOON_ENOMEM;
   int steps = 0;
+  double last_worst = INFINITY;
   while (rc == BALLOON_OK) {
     free(H); free(Hk); free(tr); free(ti); free(y); free(work); free(order);
     H = malloc(sizeof(double) * (size_t)(k + 1) * k);
@@ -495,7 +496,13 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
       e->err[q] = beta * cabs(yq[steps - 1]) / t2;
       if (q < need) worst = fmax(worst, e->err[q] / (1e-11 * (1.0 + cabs(sigma))));
     }
-    if (worst <= 1.0 || steps < k || k == n) {
+    /* converged; or the space can grow no more; or doubling it gained
+     * less than ten (the residuals at their floor: a near-defective pair,
+     * as at a Krein collision, or the operator's round-off; the estimates
+     * then stand as the modes' errors) */
+    const int stalled = worst > 0.1 * last_worst;
+    last_worst = worst;
+    if (worst <= 1.0 || steps < k || k == n || stalled) {
       if (vectors)   /* Ritz vectors V_k y: their first m components */
         for (int q = 0; q < keep; q++)
           for (int r = 0; r < m; r++) {
