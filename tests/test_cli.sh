@@ -205,6 +205,24 @@ fold = [p for p in sp if p['type'] == 'fold' and p['parameter'] == 'delta0']
 assert sorted(p['kind'] for p in ch) == ['hopf', 'real'] and all(p['located'] for p in ch) and len(fold) == 1, sp
 r = [p for p in ch if p['kind'] == 'real'][0]
 assert abs(r['delta0'] - fold[0]['delta0']) < 1e-8 and all(abs(p['growth_rate']) < 1e-10 for p in ch), ch"
+# the issue's curve (Fig. 3, b = 0, the scene's rows): every change located, each crossing eigenvalue refined onto
+# the axis, no two the same change (a double Hopf crossing near delta0 0.1817 is where a duplicate would show),
+# and the changes account for the rows' counts (each row interval whose count moves has changes)
+"$balloon" trace --scene "$(dirname "$0")/../data/scenes/drag-gamma33.ini" --curve b0 --out "$tmp/stab4" >"$tmp/out" 2>"$tmp/err"
+check "trace --stability on the Fig. 3 drag curve: 16 changes, all located, |Re sigma| < 1e-9 at each, no two alike, every count change between rows explained" \
+  python3 -c "
+import csv, json
+sp = json.load(open('$tmp/stab4/special.json'))
+ch = [p for p in sp if p['type'] == 'stability_change']
+assert len(ch) == 16 and all(p['located'] for p in ch) and all(abs(p['growth_rate']) < 1e-9 for p in ch), ch
+for i, p in enumerate(ch):
+    for q in ch[i + 1:]:
+        assert not (p['kind'] == q['kind'] and abs(p['delta0'] - q['delta0']) < 1e-7 and abs(p['frequency'] - q['frequency']) < 1e-6), (p, q)
+rows = list(csv.DictReader(open('$tmp/stab4/branch.csv')))
+run = json.load(open('$tmp/stab4/run.json'))['stability']
+moves = [(int(a['unstable_count']), int(b['unstable_count'])) for a, b in zip(rows, rows[1:]) if a['unstable_count'] != b['unstable_count']]
+pairs = {(p['unstable_before'], p['unstable_after']) for p in ch}
+assert sum(1 for m in moves if m not in pairs) <= run['count_noise'] and run['rows_failed'] == 0, (moves, pairs, run)"
 "$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"
