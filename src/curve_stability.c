@@ -248,10 +248,29 @@ static double psi(const cont_point *pt, void *ctx)
   return creal(d * d);
 }
 
+/* the mode of sp nearest z, or −1 */
+static int nearest_mode(const spectrum *sp, double complex z)
+{
+  int best = -1;
+  for (int k = 0; k < sp->in.count; k++)
+    if (best < 0 || cabs(sigma_of(&sp->md[k]) - z) < cabs(sigma_of(&sp->md[best]) - z)) best = k;
+  return best;
+}
+
+/* whether mode j of sp is one of the changes' (the modes nearest each of
+ * z[0 .. nz) and its conjugate) */
+static int of_changes(const spectrum *sp, int j, const double complex *z, int nz)
+{
+  for (int e = 0; e < nz; e++)
+    if (j == nearest_mode(sp, z[e]) || j == nearest_mode(sp, conj(z[e]))) return 1;
+  return 0;
+}
+
 /* the change between spectra A and B (its kind and the test function's
- * target) */
+ * target), the modes nearest the excluded eigenvalues (changes located
+ * already at the bracket's ends, and their conjugates) left out */
 static void classify_change(balloon_stability_watch *w, const spectrum *A, const spectrum *B,
-                            balloon_stability_change *ch)
+                            const double complex *excluded, int nexcluded, balloon_stability_change *ch)
 {
   const int after = B->in.unstable > A->in.unstable;   /* the unstable side is B */
   const spectrum *U = after ? B : A, *S = after ? A : B;
@@ -262,6 +281,7 @@ static void classify_change(balloon_stability_watch *w, const spectrum *A, const
   for (int j = 0; j < U->in.count; j++) {
     const balloon_mode *m = &U->md[j];
     if (!m->growing) continue;
+    if (of_changes(U, j, excluded, nexcluded)) continue;
     if (k_any < 0 || m->re < U->md[k_any].re) k_any = j;
     int near = -1;
     for (int q = 0; q < S->in.count; q++)
@@ -292,18 +312,12 @@ static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *
   return spectrum_at(w, u, &w->o, sp->md, &sp->in, &shot);
 }
 
-/* growing modes of sp other than the crossing one: the modes nearest z
- * and z̄ (z = the crossing eigenvalue at the change) left out */
-static int others_growing(const spectrum *sp, double complex z)
+/* growing modes of sp other than the changes' (z: their eigenvalues at
+ * the changes) */
+static int others_growing(const spectrum *sp, const double complex *z, int nz)
 {
-  int a = -1, b = -1;
-  for (int k = 0; k < sp->in.count; k++) {
-    const double complex s = sigma_of(&sp->md[k]);
-    if (a < 0 || cabs(s - z) < cabs(sigma_of(&sp->md[a]) - z)) a = k;
-    if (b < 0 || cabs(s - conj(z)) < cabs(sigma_of(&sp->md[b]) - conj(z))) b = k;
-  }
   int n = 0;
-  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && k != a && k != b;
+  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !of_changes(sp, k, z, nz);
   return n;
 }
 
@@ -510,11 +524,11 @@ enum { MAX_DEPTH = 3 };
  * between the bracket's end and the row (to a depth of MAX_DEPTH). */
 static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const spectrum *A,
                            const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *changes,
-                           int max, int *n, int depth)
+                           int max, int *n, int depth, const double complex *excluded)
 {
   if (*n >= max) return BALLOON_OK;
   balloon_stability_change *ch = &changes[*n];
-  classify_change(w, A, B, ch);
+  classify_change(w, A, B, excluded, depth, ch);
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   w->points = A->in.points > B->in.points ? A->in.points : B->in.points;
   w->ahead_state = 0;
@@ -574,10 +588,15 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
     X.in = w->ahead.in;
   }
   if (rc == BALLOON_OK && (ahead || spectrum_into(w, loc->at.u, &X) == BALLOON_OK)) {
-    const int others = others_growing(&X, z);
-    if (others != others_growing(A, z)) rc = changes_between(w, tr, a, A, &lo, &X, sigma_tol, changes, max, n, depth + 1);
-    if (rc == BALLOON_OK && others != others_growing(B, z))
-      rc = changes_between(w, tr, &hi, &X, b, B, sigma_tol, changes, max, n, depth + 1);
+    /* the changes located so far at this bracket's ends, this one last */
+    double complex below[MAX_DEPTH + 1];
+    for (int e = 0; e < depth; e++) below[e] = excluded[e];
+    below[depth] = z;
+    const int others = others_growing(&X, below, depth + 1);
+    if (others != others_growing(A, below, depth + 1))
+      rc = changes_between(w, tr, a, A, &lo, &X, sigma_tol, changes, max, n, depth + 1, below);
+    if (rc == BALLOON_OK && others != others_growing(B, below, depth + 1))
+      rc = changes_between(w, tr, &hi, &X, b, B, sigma_tol, changes, max, n, depth + 1, below);
   }
   cont_point_free(&lo);
   cont_point_free(&hi);
@@ -626,7 +645,7 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
   *out = (balloon_row_stability){cur->in.stable, cur->in.unstable, cur->in.unresolved, cur->md[lead].re,
                                  fabs(cur->md[lead].im)};
   if (prev && w->have_last_row && cur->in.unstable != w->last.in.unstable && changes && max > 0 && tr) {
-    rc = changes_between(w, tr, prev, &w->last, pt, cur, sigma_tol, changes, max, nchanges, 0);
+    rc = changes_between(w, tr, prev, &w->last, pt, cur, sigma_tol, changes, max, nchanges, 0, NULL);
     if (rc != BALLOON_OK) return rc;
     /* in the order of the curve: by the projection on the chord prev → pt */
     for (int i = 1; i < *nchanges; i++)

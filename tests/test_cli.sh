@@ -206,23 +206,37 @@ assert sorted(p['kind'] for p in ch) == ['hopf', 'real'] and all(p['located'] fo
 r = [p for p in ch if p['kind'] == 'real'][0]
 assert abs(r['delta0'] - fold[0]['delta0']) < 1e-8 and all(abs(p['growth_rate']) < 1e-10 for p in ch), ch"
 # the issue's curve (Fig. 3, b = 0, the scene's rows): every change located, each crossing eigenvalue refined onto
-# the axis, no two the same change (a double Hopf crossing near delta0 0.1817 is where a duplicate would show),
-# and the changes account for the rows' counts (each row interval whose count moves has changes)
+# the axis, no two the same change, and between every two rows the changes found there account for the count's
+# move exactly (a real eigenvalue one mode, a Hopf pair two); near delta0 0.1817 two pairs cross between two rows
+# (frequencies 0.730 and 0.152), where a change was once missed and once reported twice
 "$balloon" trace --scene "$(dirname "$0")/../data/scenes/drag-gamma33.ini" --curve b0 --out "$tmp/stab4" >"$tmp/out" 2>"$tmp/err"
-check "trace --stability on the Fig. 3 drag curve: 16 changes, all located, |Re sigma| < 1e-9 at each, no two alike, every count change between rows explained" \
+check "trace --stability on the Fig. 3 drag curve: 17 changes, all located, |Re sigma| < 1e-9 at each, no two alike, each count move between rows accounted for by the changes there" \
   python3 -c "
 import csv, json
 sp = json.load(open('$tmp/stab4/special.json'))
 ch = [p for p in sp if p['type'] == 'stability_change']
-assert len(ch) == 16 and all(p['located'] for p in ch) and all(abs(p['growth_rate']) < 1e-9 for p in ch), ch
+assert len(ch) == 17 and all(p['located'] for p in ch) and all(abs(p['growth_rate']) < 1e-9 for p in ch), ch
 for i, p in enumerate(ch):
     for q in ch[i + 1:]:
         assert not (p['kind'] == q['kind'] and abs(p['delta0'] - q['delta0']) < 1e-7 and abs(p['frequency'] - q['frequency']) < 1e-6), (p, q)
-rows = list(csv.DictReader(open('$tmp/stab4/branch.csv')))
+rows = [(float(r['delta0']), float(r['pe']), int(r['unstable_count'])) for r in csv.DictReader(open('$tmp/stab4/branch.csv'))]
+def interval(p):   # the row interval whose segment (in delta0, p_e/20) passes nearest the change
+    best, at = None, None
+    for i in range(len(rows) - 1):
+        (x0, y0, _), (x1, y1, _) = rows[i], rows[i + 1]
+        dx, dy, px, py = x1 - x0, (y1 - y0) / 20, p['delta0'] - x0, (p['pe'] - y0) / 20
+        t = max(0.0, min(1.0, (px * dx + py * dy) / (dx * dx + dy * dy)))
+        d = (px - t * dx) ** 2 + (py - t * dy) ** 2
+        if best is None or d < best: best, at = d, i
+    return at
+moved = {}
+for p in ch:
+    step = (1 if p['kind'] == 'real' else 2) * (1 if p['unstable_after'] > p['unstable_before'] else -1)
+    moved[interval(p)] = moved.get(interval(p), 0) + step
+for i in range(len(rows) - 1):
+    assert moved.get(i, 0) == rows[i + 1][2] - rows[i][2], (i, rows[i], rows[i + 1], moved.get(i))
 run = json.load(open('$tmp/stab4/run.json'))['stability']
-moves = [(int(a['unstable_count']), int(b['unstable_count'])) for a, b in zip(rows, rows[1:]) if a['unstable_count'] != b['unstable_count']]
-pairs = {(p['unstable_before'], p['unstable_after']) for p in ch}
-assert sum(1 for m in moves if m not in pairs) <= run['count_noise'] and run['rows_failed'] == 0, (moves, pairs, run)"
+assert run['count_noise'] == 0 and run['rows_failed'] == 0, run"
 "$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"
