@@ -54,6 +54,8 @@ void cont_located_copy(cont_located *dst, const cont_located *src)
   cont_point_copy(&dst->lo, &src->lo);
   cont_point_copy(&dst->hi, &src->hi);
   memcpy(dst->chord, src->chord, sizeof(double) * (size_t)src->at.n);
+  dst->psi_lo = src->psi_lo;
+  dst->psi_hi = src->psi_hi;
   dst->evaluations = src->evaluations;
 }
 
@@ -85,12 +87,14 @@ static int point_at(chord *c, double sigma, cont_point *out)
   return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out);
 }
 
-/* Brent's zeroin on σ ∈ [0, 1], keeping the curve points with the σs
- * (pa, pb, pc initialised for the problem) */
-static int brent(chord *c, const cont_point *a, const cont_point *b, cont_test_fn psi, void *ctx,
-                 double sigma_tol, cont_point *pa, cont_point *pb, cont_point *pc)
+/* Brent's zeroin on σ ∈ [0, 1] from ψ(a) = fa and ψ(b) = fb, keeping the
+ * curve points with the σs (pa, pb, pc initialised for the problem); at
+ * the end ψ at pb and pc in *psi_b, *psi_c */
+static int brent(chord *c, const cont_point *a, const cont_point *b, double fa, double fb, cont_test_fn psi,
+                 void *ctx, double sigma_tol, cont_point *pa, cont_point *pb, cont_point *pc, double *psi_b,
+                 double *psi_c)
 {
-  double sa = 0.0, sb = 1.0, fa = psi(a, ctx), fb = psi(b, ctx);
+  double sa = 0.0, sb = 1.0;
   cont_point_copy(pa, a);
   cont_point_copy(pb, b);
   if ((fa > 0.0) == (fb > 0.0) && fa != 0.0 && fb != 0.0) return CONT_EINVAL;
@@ -137,11 +141,20 @@ static int brent(chord *c, const cont_point *a, const cont_point *b, cont_test_f
     if (rc != CONT_OK) return rc;
     fb = psi(pb, ctx);
   }
+  *psi_b = fb;
+  *psi_c = fc;
   return CONT_OK;
 }
 
 int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
                 void *ctx, double sigma_tol, cont_located *out)
+{
+  const double fa = psi(a, ctx), fb = psi(b, ctx);
+  return cont_locate_from(tr, a, b, fa, fb, psi, ctx, sigma_tol, out);
+}
+
+int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
+                     cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out)
 {
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n;
@@ -156,11 +169,14 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
       c.chord[j] = b->u[j] - a->u[j];
       c.normal[j] = c.chord[j] / weight(p, j);
     }
-    rc = brent(&c, a, b, psi, ctx, sigma_tol, &pa, &pb, &pc);
+    double fb = 0.0, fc = 0.0;
+    rc = brent(&c, a, b, psi_a, psi_b, psi, ctx, sigma_tol, &pa, &pb, &pc, &fb, &fc);
     if (rc == CONT_OK) {
       cont_point_copy(&out->at, &pb);
       cont_point_copy(&out->lo, &pb);
       cont_point_copy(&out->hi, &pc);
+      out->psi_lo = fb;
+      out->psi_hi = fc;
       unit_chord(p, a, b, out->chord);
       out->evaluations = c.evaluations;
     }

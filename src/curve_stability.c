@@ -23,10 +23,6 @@ const char *balloon_change_kind_name(balloon_change_kind kind)
   return "?";
 }
 
-enum { SEEN = 64 };   /* the collocation-only stage's evaluations kept */
-struct chord;           /* (below: a change's bracket as a chord) */
-static double chord_tau(const struct chord *c, const cont_point *pt);
-
 /* A spectrum kept: the modes and their summary at one point. */
 typedef struct {
   balloon_mode *md;
@@ -51,9 +47,6 @@ struct balloon_stability_watch {
   long noise;               /* count changes taken for noise */
   int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
   double complex slope;     /* det M's slope at ψ's last refined eigenvalue (0: none) */
-  /* the collocation-only stage's ψ at the rows (Brent asks for them again) */
-  const cont_point *row_pt[2];
-  double row_psi[2], row_re[2], row_im[2];
   /* the spectrum at a change, computed on another thread (on the curve
    * solver's twin) while the secant refines the change */
   spectrum ahead;
@@ -63,10 +56,6 @@ struct balloon_stability_watch {
   balloon_solver *ahead_solver;
   balloon_shot ahead_shot;
   balloon_stability_opts ahead_o;
-  /* the collocation-only stage's evaluations, for its slope at the zero */
-  const struct chord *chord;
-  int seen;
-  double seen_tau[SEEN], seen_psi[SEEN];
 };
 
 balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes)
@@ -164,13 +153,6 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
     if (!w->have_last) return NAN;
     balloon_curve_unpack(w->curve, pt->u, &shot);
   } else {
-    for (int k = 0; k < 2 && w->psi_mode == PSI_COLLOCATION; k++)
-      if (pt == w->row_pt[k]) {
-        w->last_re = w->row_re[k];
-        w->last_im = w->row_im[k];
-        w->have_last = 1;
-        return w->row_psi[k];
-      }
     balloon_stability_opts o = w->o;
     o.resolutions = 1;
     o.tol = 0.0;
@@ -191,13 +173,7 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
     w->last_re = md[best].re;
     w->last_im = fabs(md[best].im);
     w->have_last = 1;
-    if (w->psi_mode == PSI_COLLOCATION) {
-      if (w->chord && w->seen < SEEN) {
-        w->seen_tau[w->seen] = chord_tau(w->chord, pt);
-        w->seen_psi[w->seen++] = md[best].re;
-      }
-      return md[best].re;
-    }
+    if (w->psi_mode == PSI_COLLOCATION) return md[best].re;
   }
   /* the refined value, kept when it is the one started from */
   const double complex start = w->last_re + I * w->last_im;
@@ -324,7 +300,7 @@ static int others_growing(const spectrum *sp, const double complex *z, int nz)
 /* The chord a → b of a change's bracket: points on the curve by the chord
  * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
  * hyperplane through a + τ (b − a) normal to the chord, weighted). */
-typedef struct chord {
+typedef struct {
   cont_tracer *tr;
   const cont_point *a;
   int n;
@@ -347,7 +323,7 @@ static int chord_init(chord *c, cont_tracer *tr, const cont_point *a, const cont
   return BALLOON_OK;
 }
 
-static double chord_tau(const struct chord *c, const cont_point *pt)
+static double chord_tau(const chord *c, const cont_point *pt)
 {
   double t = 0.0;
   for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
@@ -375,7 +351,6 @@ static void ahead_start(balloon_stability_watch *w, const double *u)
   w->ahead_o = w->o;
   w->ahead_o.threads = 1;
   w->ahead_solver = balloon_solver_twin(balloon_curve_solver(w->curve));
-  w->ahead_state = 0;
   if (w->ahead_solver && pthread_create(&w->ahead_thread, NULL, ahead_job, w) == 0) w->ahead_state = 1;
 }
 
@@ -389,50 +364,23 @@ static int ahead_join(balloon_stability_watch *w)
   return w->ahead_state == 2 ? w->ahead_rc : BALLOON_ENOTFOUND;
 }
 
-/* The collocation-only stage's ψ at an end pt of the bracket (the k-th),
- * kept for Brent, which asks for it again: from the end's own spectrum
- * sp when that is at the stage's resolution (its first resolution is
- * then the very spectrum ψ would compute), else computed */
-static double psi_end(balloon_stability_watch *w, const cont_point *pt, const spectrum *sp, int k)
+/* The collocation-only stage's ψ at an end pt of the bracket: from the
+ * end's own spectrum sp when that is at the stage's resolution (its first
+ * resolution is then the very spectrum ψ would compute), else computed */
+static double psi_end(balloon_stability_watch *w, const cont_point *pt, const spectrum *sp)
 {
   const int best = sp->in.points == w->points ? nearest_upper(sp->md, sp->in.count, I * w->omega) : -1;
-  if (best >= 0) {
-    w->last_re = sp->md[best].re;
-    w->last_im = fabs(sp->md[best].im);
-    w->have_last = 1;
-    if (w->seen < SEEN) {
-      w->seen_tau[w->seen] = chord_tau(w->chord, pt);
-      w->seen_psi[w->seen++] = w->last_re;
-    }
-  }
-  w->row_psi[k] = best >= 0 ? w->last_re : psi(pt, w);
-  w->row_pt[k] = pt;
-  w->row_re[k] = w->last_re;
-  w->row_im[k] = w->last_im;
-  return w->row_psi[k];
+  if (best < 0) return psi(pt, w);
+  w->last_re = sp->md[best].re;
+  w->last_im = fabs(sp->md[best].im);
+  w->have_last = 1;
+  return w->last_re;
 }
 
 /* The collocation-only stage stops at COLLOCATION_TOL in the chord
  * parameter: its zero is the collocation's, within about 1e-6 of the true
  * one, so a finer one would be computed only to be moved by the secant. */
 #define COLLOCATION_TOL 1e-6
-
-/* the slope of the collocation's ψ between its two evaluations nearest
- * t (the stage's final bracket), or NAN */
-static double seen_slope(const balloon_stability_watch *w, double t)
-{
-  int i = -1, j = -1;
-  for (int k = 0; k < w->seen; k++) {
-    if (i < 0 || fabs(w->seen_tau[k] - t) < fabs(w->seen_tau[i] - t)) {
-      j = i;
-      i = k;
-    } else if (j < 0 || fabs(w->seen_tau[k] - t) < fabs(w->seen_tau[j] - t)) {
-      j = k;
-    }
-  }
-  if (i < 0 || j < 0 || w->seen_tau[i] == w->seen_tau[j]) return NAN;
-  return (w->seen_psi[i] - w->seen_psi[j]) / (w->seen_tau[i] - w->seen_tau[j]);
-}
 
 /* With drag, in two stages: Brent on ψ from the collocation alone (at the
  * rows' resolution, its eigenvalue within about 1e-6 of the true one), to
@@ -454,12 +402,11 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   w->psi_mode = PSI_COLLOCATION;
   w->failed = 0;
   w->have_last = 0;
-  w->chord = &c;
-  w->seen = 0;
   w->slope = 0.0;
-  const double pa = psi_end(w, a, A, 0), pb = psi_end(w, b, B, 1);
+  const double pa = psi_end(w, a, A), pb = psi_end(w, b, B);
   if (w->failed || !(pa * pb < 0.0)) goto done;
-  if (cont_locate(tr, a, b, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed) goto done;
+  if (cont_locate_from(tr, a, b, pa, pb, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed)
+    goto done;
   /* the spectrum at the zero for the other modes (changes_between), beside
    * the secant: the zero moves by about 1e-6, the crossing mode is left
    * out there */
@@ -469,7 +416,8 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   cont_point_copy(&P0, &ch->loc.at);
   w->omega = w->last_im;   /* the crossing eigenvalue's frequency there */
   double t0 = chord_tau(&c, &P0);
-  const double slope = seen_slope(w, t0);
+  /* (the collocation's slope across the stage's final bracket) */
+  const double slope = (ch->loc.psi_hi - ch->loc.psi_lo) / (chord_tau(&c, &ch->loc.hi) - t0);
   double f0 = psi(&P0, w);
   double t1 = t0 - f0 / (isfinite(slope) && slope != 0.0 ? slope : pb - pa);
   /* converged when the next step would be below sigma_tol (superlinear:
@@ -498,8 +446,6 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
     ch->loc.evaluations += evaluations;
   }
 done:
-  w->chord = NULL;
-  w->row_pt[0] = w->row_pt[1] = NULL;
   w->omega = omega;
   free(c.d);
   cont_point_free(&P0);
@@ -539,8 +485,8 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   w->have_last = 0;
   w->slope = 0.0;
   const double pa = ch->located ? 0.0 : psi(a, w), pb = ch->located ? 0.0 : psi(b, w);
-  if (!ch->located && !w->failed && pa * pb < 0.0 && cont_locate(tr, a, b, psi, w, sigma_tol, &ch->loc) == CONT_OK &&
-      !w->failed) {
+  if (!ch->located && !w->failed && pa * pb < 0.0 &&
+      cont_locate_from(tr, a, b, pa, pb, psi, w, sigma_tol, &ch->loc) == CONT_OK && !w->failed) {
     ch->located = 1;
     /* the eigenvalue at the change: ψ's at the zero */
     if (!isnan(psi(&ch->loc.at, w))) {

@@ -68,34 +68,38 @@ void balloon_solver_free(balloon_solver *s)
   free(s);
 }
 
+/* to's settings (shooter, tolerances, shooting) made from's, each set only
+ * where it differs */
+static void copy_settings(balloon_solver *to, const balloon_solver *from)
+{
+  const balloon_shooter *f = from->sh;
+  balloon_shooter *t = to->sh;
+  if (balloon_shooter_integrator(t) != balloon_shooter_integrator(f))
+    balloon_shooter_set_integrator(t, balloon_shooter_integrator(f));
+  if (balloon_shooter_clock(t) != balloon_shooter_clock(f)) balloon_shooter_set_clock(t, balloon_shooter_clock(f));
+  if (balloon_shooter_quadrature_nodes(t) != balloon_shooter_quadrature_nodes(f))
+    balloon_shooter_set_quadrature_nodes(t, balloon_shooter_quadrature_nodes(f));
+  if (to->rtol != from->rtol || to->atol != from->atol || to->ftol != from->ftol)
+    balloon_solver_set_tolerances(to, from->rtol, from->atol, from->ftol);
+  to->l0_max = from->l0_max;
+  to->shooting = from->shooting;
+  to->segments = from->segments;
+  to->max_growth = from->max_growth;
+}
+
 balloon_solver *balloon_solver_clone(const balloon_solver *s)
 {
   balloon_solver *c = balloon_solver_create(&s->model, s->method);
-  if (!c) return NULL;
-  balloon_shooter_set_integrator(c->sh, balloon_shooter_integrator(s->sh));
-  balloon_shooter_set_clock(c->sh, balloon_shooter_clock(s->sh));
-  balloon_shooter_set_quadrature_nodes(c->sh, balloon_shooter_quadrature_nodes(s->sh));
-  balloon_solver_set_tolerances(c, s->rtol, s->atol, s->ftol);
-  c->l0_max = s->l0_max;
-  c->shooting = s->shooting;
-  c->segments = s->segments;
-  c->max_growth = s->max_growth;
+  if (c) copy_settings(c, s);
   return c;
 }
 
 balloon_solver *balloon_solver_twin(balloon_solver *s)
 {
   if (!s->twin && !(s->twin = balloon_solver_clone(s))) return NULL;
-  balloon_solver *t = s->twin;
-  t->model = s->model;   /* (its shooter reads t->model) */
-  balloon_shooter *from = s->sh, *to = t->sh;
-  if (balloon_shooter_integrator(to) != balloon_shooter_integrator(from))
-    balloon_shooter_set_integrator(to, balloon_shooter_integrator(from));
-  if (balloon_shooter_clock(to) != balloon_shooter_clock(from)) balloon_shooter_set_clock(to, balloon_shooter_clock(from));
-  if (balloon_shooter_quadrature_nodes(to) != balloon_shooter_quadrature_nodes(from))
-    balloon_shooter_set_quadrature_nodes(to, balloon_shooter_quadrature_nodes(from));
-  if (t->rtol != s->rtol || t->atol != s->atol || t->ftol != s->ftol) balloon_solver_set_tolerances(t, s->rtol, s->atol, s->ftol);
-  return t;
+  s->twin->model = s->model;   /* (its shooter reads twin->model) */
+  copy_settings(s->twin, s);
+  return s->twin;
 }
 
 balloon_model *balloon_solver_model(balloon_solver *s) { return &s->model; }

@@ -17,9 +17,6 @@ extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a
 extern void dhseqr_(const char *job, const char *compz, const int *n, const int *ilo, const int *ihi, double *h,
                     const int *ldh, double *wr, double *wi, double *z, const int *ldz, double *work, const int *lwork,
                     int *info);
-extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
-extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
-                    const int *ipiv, double *b, const int *ldb, int *info);
 
 void eigs_free(eigs *e)
 {
@@ -213,7 +210,15 @@ static int lu_factor(double *A, int n, int *piv)
   return 0;
 }
 
-/* LAPACK's status, nonzero when a block or S is singular */
+/* Subdomain k's interface on its side (0 left, 1 right): its index, or −1
+ * at an end of the string. */
+static int face_of(const discrete *d, int k, int side)
+{
+  const int face = k - 1 + side;
+  return face >= 0 && face < d->D - 1 ? face : -1;
+}
+
+/* 0, or 1 + the step of a zero pivot when a block or S is singular */
 static int shift_invert_factor(shift_invert *op)
 {
   const discrete *d = op->d;
@@ -236,8 +241,8 @@ static int shift_invert_factor(shift_invert *op)
     /* Z_k and W_k on the interfaces k − 1 (left) and k (right) */
     double *Z = op->Z + 6 * (size_t)r0, *W = op->W + 6 * (size_t)r0;
     for (int side = 0; side < 2; side++) {
-      const int face = k - 1 + side;
-      if (face < 0 || face >= d->D - 1) continue;
+      const int face = face_of(d, k, side);
+      if (face < 0) continue;
       for (int a = 0; a < 3; a++) {
         const int col = m + 3 * face + a;
         for (int r = 0; r < n; r++) {
@@ -250,8 +255,8 @@ static int shift_invert_factor(shift_invert *op)
     /* S −= K_ib Z on the interfaces next to the block */
     for (int rs = 0; rs < 2; rs++)
       for (int cs = 0; cs < 2; cs++) {
-        const int rf = k - 1 + rs, cf = k - 1 + cs;
-        if (rf < 0 || rf >= d->D - 1 || cf < 0 || cf >= d->D - 1) continue;
+        const int rf = face_of(d, k, rs), cf = face_of(d, k, cs);
+        if (rf < 0 || cf < 0) continue;
         for (int a = 0; a < 3; a++)
           for (int b = 0; b < 3; b++) {
             const double *w = W + (3 * rs + a) * (size_t)n, *z = Z + (size_t)n * (3 * cs + b);
@@ -292,9 +297,9 @@ static void shift_invert_apply(const shift_invert *op, const double *b, double *
     lu_solve(LU, op->piv + r0, n, x1 + r0);
     LU += (size_t)n * n;
     const double *W = op->W + 6 * (size_t)r0;
-    for (int side = 0; side < 2 && mi > 0; side++) {
-      const int face = k - 1 + side;
-      if (face < 0 || face >= d->D - 1) continue;
+    for (int side = 0; side < 2; side++) {
+      const int face = face_of(d, k, side);
+      if (face < 0) continue;
       for (int a = 0; a < 3; a++) {
         const double *w = W + (3 * side + a) * (size_t)n;
         double sum = 0.0;
@@ -310,8 +315,8 @@ static void shift_invert_apply(const shift_invert *op, const double *b, double *
       const int r0 = d->first[k], n = d->first[k + 1] - r0;
       const double *Z = op->Z + 6 * (size_t)r0;
       for (int side = 0; side < 2; side++) {
-        const int face = k - 1 + side;
-        if (face < 0 || face >= d->D - 1) continue;
+        const int face = face_of(d, k, side);
+        if (face < 0) continue;
         for (int a = 0; a < 3; a++) {
           const double xf = op->xi[3 * face + a], *z = Z + (size_t)n * (3 * side + a);
           for (int r = 0; r < n; r++) x1[r0 + r] -= z[r] * xf;

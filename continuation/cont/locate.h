@@ -44,6 +44,8 @@ typedef struct {
   double *chord;            /* unit chord a → b (weighted): the branch's direction
                                through the zero, where at.t may be undefined (a
                                branch point makes the bordered matrix singular) */
+  double psi_lo, psi_hi;    /* the test function at lo and hi (set by cont_locate and
+                               cont_locate_from only) */
   int evaluations;          /* corrections spent */
 } cont_located;
 
@@ -57,6 +59,10 @@ void cont_located_copy(cont_located *dst, const cont_located *src);
  * sigma_tol in the chord parameter. */
 int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
                 void *ctx, double sigma_tol, cont_located *out);
+/* The same with psi(a) and psi(b) given (the caller has them already:
+ * psi is then evaluated only between a and b). */
+int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
+                     cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out);
 
 /* A fold in unknown k located by Newton on the minimally augmented system
  *   F(u) = 0,   g(u) = 0,
