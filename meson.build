@@ -44,11 +44,14 @@ cont_dep = declare_dependency(link_with: libcont, include_directories: cont_inc,
 inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/shoot_core.c', 'src/shoot_quadrature.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
+  'src/shoot_core.c', 'src/shoot_dense.c', 'src/shoot_quadrature.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
   'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c', 'src/motion.c')
 
 libballoon = library('balloon', balloon_src,
-  c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'],
+  # complex products inline (the finite case of C's rule, the same bits:
+  # C's recovery of NaN + iNaN is a libgcc call per product, most of the
+  # spectra's complex arithmetic), complex quotients still range-reduced
+  c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'] + cc.get_supported_arguments('-fcx-fortran-rules'),
   include_directories: inc,
   dependencies: [m_dep, cont_dep, lapack_dep, thread_dep] + sundials_deps,
   version: meson.project_version(),

@@ -29,6 +29,42 @@ typedef struct {
   balloon_spectrum_info in;
 } spectrum;
 
+/* The refined eigenvalue's secant stops at steps below TRACK_TOL (1 + |σ|):
+ * ψ is then good to far better than the location needs (sigma_tol 1e-9
+ * in the chord parameter times ψ's slope, 1e-2 to 1 here). */
+#define TRACK_TOL 1e-11
+/* The secant's first point is refined to START_TOL only: its secant step
+ * from the collocation's eigenvalue (within about 1e-7 of the true one,
+ * the step's own start 1e-6 off it) is then within about 1e-12, and only
+ * the next point's τ hangs on it; the change's own point is refined to
+ * TRACK_TOL */
+#define START_TOL 1e-5
+/* The collocation's eigenvalue in ψ with drag (a single resolution, its
+ * own error about 1e-7 of |σ|) needs Arnoldi's residuals no tighter */
+#define PSI_RITZ_TOL 1e-9
+
+/* The chord a → b of a change's bracket: points on the curve by the chord
+ * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
+ * hyperplane through a + τ (b − a) normal to the chord, weighted). */
+typedef struct {
+  cont_tracer *tr;
+  const cont_point *a;
+  int n;
+  double *d, *normal, *u;   /* b − a, the normal, scratch */
+  double dd;                /* d · normal */
+} chord;
+
+static double chord_tau(const chord *c, const cont_point *pt)
+{
+  double t = 0.0;
+  for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
+  return t / c->dd;
+}
+
+/* The collocation stage's evaluations kept (for the crossing eigenvalue's
+ * slope along the chord at its final bracket) */
+enum { SEEN = 8 };
+
 struct balloon_stability_watch {
   balloon_curve *curve;
   balloon_stability_opts o;
@@ -47,6 +83,12 @@ struct balloon_stability_watch {
   long noise;               /* count changes taken for noise */
   int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
   double complex slope;     /* det M's slope at ψ's last refined eigenvalue (0: none) */
+  double track_tol;         /* the refined eigenvalue's tolerance (TRACK_TOL, START_TOL) */
+  int have_start;           /* PSI_TRACK from start, not from the last eigenvalue */
+  double complex start;
+  const chord *stage;       /* the collocation stage's chord (its evaluations are kept), or NULL */
+  struct { double tau; double complex sigma; } seen[SEEN];
+  int nseen;
   /* the spectrum at a change, computed on another thread (on the curve
    * solver's twin) while the secant refines the change */
   spectrum ahead;
@@ -66,6 +108,7 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->curve = c;
   w->o = o ? *o : balloon_stability_defaults();
   w->o.shapes = 0;
+  w->track_tol = TRACK_TOL;
   w->modes = modes;
   w->cur.md = calloc((size_t)modes, sizeof *w->cur.md);
   w->last.md = calloc((size_t)modes, sizeof *w->last.md);
@@ -98,12 +141,13 @@ int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c
 
 void balloon_stability_change_free(balloon_stability_change *ch) { cont_located_free(&ch->loc); }
 
-/* the spectrum of the curve's balloon at u, with options o, into md and *in */
-static int spectrum_at(balloon_stability_watch *w, const double *u, const balloon_stability_opts *o,
+/* the spectrum of the curve's balloon at u, with options o (a single
+ * resolution converged by Arnoldi to ritz_tol), into md and *in */
+static int spectrum_at(balloon_stability_watch *w, const double *u, const balloon_stability_opts *o, double ritz_tol,
                        balloon_mode *md, balloon_spectrum_info *in, balloon_shot *shot)
 {
   balloon_curve_unpack(w->curve, u, shot);
-  return balloon_spectrum(balloon_curve_solver(w->curve), shot, o, md, w->modes, in);
+  return spectrum_compute(balloon_curve_solver(w->curve), shot, o, ritz_tol, md, w->modes, in);
 }
 
 static double complex sigma_of(const balloon_mode *m) { return m->re + I * m->im; }
@@ -128,10 +172,26 @@ static int nearest_upper(const balloon_mode *md, int count, double complex z)
   return best;
 }
 
-/* The refined eigenvalue's secant stops at steps below TRACK_TOL (1 + |σ|):
- * ψ is then good to far better than the location needs (sigma_tol 1e-9
- * in the chord parameter times ψ's slope, 1e-2 to 1 here). */
-#define TRACK_TOL 1e-11
+
+/* the collocation stage's eigenvalue at pt (w->last_re, last_im) kept */
+static void seen_keep(balloon_stability_watch *w, const cont_point *pt)
+{
+  if (!w->stage) return;
+  const int k = w->nseen++ % SEEN;
+  w->seen[k].tau = chord_tau(w->stage, pt);
+  w->seen[k].sigma = w->last_re + I * w->last_im;
+}
+
+/* the collocation stage's eigenvalue kept at chord parameter tau: 1, or 0 */
+static int seen_at(const balloon_stability_watch *w, double tau, double complex *sigma)
+{
+  for (int k = 0; k < w->nseen && k < SEEN; k++)
+    if (w->seen[k].tau == tau) {
+      *sigma = w->seen[k].sigma;
+      return 1;
+    }
+  return 0;
+}
 
 /* With drag, ψ = Re σ of the crossing eigenvalue, taken in one of three
  * ways (the watch's psi_mode):
@@ -152,12 +212,17 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
   if (w->psi_mode == PSI_TRACK) {
     if (!w->have_last) return NAN;
     balloon_curve_unpack(w->curve, pt->u, &shot);
+    if (w->have_start) {   /* (the last one's, moved along dσ/dτ) */
+      re = creal(w->start);
+      im = cimag(w->start);
+      w->have_start = 0;
+    }
   } else {
     balloon_stability_opts o = w->o;
     o.resolutions = 1;
     o.tol = 0.0;
     o.points = w->points;
-    if (spectrum_at(w, pt->u, &o, md, &in, &shot) != BALLOON_OK) {
+    if (spectrum_at(w, pt->u, &o, PSI_RITZ_TOL, md, &in, &shot) != BALLOON_OK) {
       w->failed = 1;
       return NAN;
     }
@@ -173,11 +238,14 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
     w->last_re = md[best].re;
     w->last_im = fabs(md[best].im);
     w->have_last = 1;
-    if (w->psi_mode == PSI_COLLOCATION) return md[best].re;
+    if (w->psi_mode == PSI_COLLOCATION) {
+      seen_keep(w, pt);
+      return md[best].re;
+    }
   }
   /* the refined value, kept when it is the one started from */
   const double complex start = w->last_re + I * w->last_im;
-  if (spectrum_shoot(s, &shot, &re, &im, NULL, &w->slope, TRACK_TOL) == BALLOON_OK &&
+  if (spectrum_shoot(s, &shot, &re, &im, NULL, &w->slope, w->track_tol) == BALLOON_OK &&
       cabs(re + I * im - start) < 0.1 * (1.0 + w->omega)) {
     w->last_re = re;
     w->last_im = fabs(im);
@@ -199,7 +267,7 @@ static double psi(const cont_point *pt, void *ctx)
   balloon_mode *md = w->scratch;
   balloon_spectrum_info in;
   balloon_shot shot;
-  if (spectrum_at(w, pt->u, &w->o, md, &in, &shot) != BALLOON_OK) {
+  if (spectrum_at(w, pt->u, &w->o, ARNOLDI_TOL, md, &in, &shot) != BALLOON_OK) {
     w->failed = 1;
     return NAN;
   }
@@ -285,7 +353,7 @@ static int spectrum_keep(spectrum *sp, int modes)
 static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *sp)
 {
   balloon_shot shot;
-  return spectrum_at(w, u, &w->o, sp->md, &sp->in, &shot);
+  return spectrum_at(w, u, &w->o, ARNOLDI_TOL, sp->md, &sp->in, &shot);
 }
 
 /* growing modes of sp other than the changes' (z: their eigenvalues at
@@ -296,17 +364,6 @@ static int others_growing(const spectrum *sp, const double complex *z, int nz)
   for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !of_changes(sp, k, z, nz);
   return n;
 }
-
-/* The chord a → b of a change's bracket: points on the curve by the chord
- * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
- * hyperplane through a + τ (b − a) normal to the chord, weighted). */
-typedef struct {
-  cont_tracer *tr;
-  const cont_point *a;
-  int n;
-  double *d, *normal, *u;   /* b − a, the normal, scratch */
-  double dd;                /* d · normal */
-} chord;
 
 static int chord_init(chord *c, cont_tracer *tr, const cont_point *a, const cont_point *b)
 {
@@ -321,13 +378,6 @@ static int chord_init(chord *c, cont_tracer *tr, const cont_point *a, const cont
     c->dd += c->d[j] * c->normal[j];
   }
   return BALLOON_OK;
-}
-
-static double chord_tau(const chord *c, const cont_point *pt)
-{
-  double t = 0.0;
-  for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
-  return t / c->dd;
 }
 
 static int chord_point(chord *c, double tau, cont_point *out)
@@ -374,7 +424,27 @@ static double psi_end(balloon_stability_watch *w, const cont_point *pt, const sp
   w->last_re = sp->md[best].re;
   w->last_im = fabs(sp->md[best].im);
   w->have_last = 1;
+  seen_keep(w, pt);
   return w->last_re;
+}
+
+/* A side of ψ's zero: its nearest point so far (chord parameter t, ψ = f,
+ * the refined eigenvalue sigma there) */
+typedef struct {
+  cont_point *pt;
+  double t, f;              /* f NAN: none yet */
+  double complex sigma;
+} side;
+
+/* pt kept as the nearest point on its side of the zero (n: ψ < 0, p: ψ > 0) when it is */
+static void bracket_keep(const cont_point *pt, double t, double f, double complex sigma, side *n, side *p)
+{
+  side *sd = f < 0.0 ? n : f > 0.0 ? p : NULL;
+  if (!sd || !(isnan(sd->f) || fabs(f) < fabs(sd->f))) return;
+  cont_point_copy(sd->pt, pt);
+  sd->t = t;
+  sd->f = f;
+  sd->sigma = sigma;
 }
 
 /* The collocation-only stage stops at COLLOCATION_TOL in the chord
@@ -395,45 +465,83 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
 {
   const cont_problem *p = cont_tracer_problem(tr);
   chord c;
-  cont_point P0 = {0}, P1 = {0};
+  cont_point P0 = {0}, P1 = {0}, Pn = {0}, Pp = {0};   /* the secant's last two; its best bracket's ends */
+  cont_located in_bracket = {0};
   int ok = 0, evaluations = 0;
   const double omega = w->omega;
-  if (chord_init(&c, tr, a, b) != BALLOON_OK || cont_point_init(&P0, p) || cont_point_init(&P1, p)) goto done;
+  if (chord_init(&c, tr, a, b) != BALLOON_OK || cont_point_init(&P0, p) || cont_point_init(&P1, p) ||
+      cont_point_init(&Pn, p) || cont_point_init(&Pp, p) || cont_located_init(&in_bracket, p))
+    goto done;
   w->psi_mode = PSI_COLLOCATION;
   w->failed = 0;
   w->have_last = 0;
   w->slope = 0.0;
+  w->stage = &c;
+  w->nseen = 0;
   const double pa = psi_end(w, a, A), pb = psi_end(w, b, B);
   if (w->failed || !(pa * pb < 0.0)) goto done;
   if (cont_locate_from(tr, a, b, pa, pb, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed)
     goto done;
+  w->stage = NULL;
   /* the spectrum at the zero for the other modes (changes_between), beside
    * the secant: the zero moves by about 1e-6, the crossing mode is left
    * out there */
   ahead_start(w, ch->loc.at.u);
-  /* the secant on the refined ψ, its first step with the collocation's slope */
-  w->psi_mode = PSI_TRACK;   /* from the collocation's eigenvalue at the zero */
+  /* the secant on the refined ψ, its first step with the collocation's
+   * slope across the stage's final bracket; each point's eigenvalue
+   * started from the last one's along dσ/dτ (the collocation's at first,
+   * then the refined ones'), in one shot when that start is within
+   * TRACK_TOL */
   cont_point_copy(&P0, &ch->loc.at);
-  w->omega = w->last_im;   /* the crossing eigenvalue's frequency there */
   double t0 = chord_tau(&c, &P0);
-  /* (the collocation's slope across the stage's final bracket) */
-  const double slope = (ch->loc.psi_hi - ch->loc.psi_lo) / (chord_tau(&c, &ch->loc.hi) - t0);
+  const double t_hi = chord_tau(&c, &ch->loc.hi);
+  const double slope = (ch->loc.psi_hi - ch->loc.psi_lo) / (t_hi - t0);
+  double complex s_at, s_hi, dsigma = isfinite(slope) ? slope : 0.0;
+  if (seen_at(w, t0, &s_at) && seen_at(w, t_hi, &s_hi)) {
+    w->last_re = creal(s_at);   /* the start: the collocation's at the zero */
+    w->last_im = cimag(s_at);
+    dsigma = (s_hi - s_at) / (t_hi - t0);
+  }
+  w->psi_mode = PSI_TRACK;
+  w->omega = w->last_im;   /* the crossing eigenvalue's frequency there */
+  w->track_tol = START_TOL;
   double f0 = psi(&P0, w);
+  w->track_tol = TRACK_TOL;
+  double complex sigma0 = w->last_re + I * w->last_im;
   double t1 = t0 - f0 / (isfinite(slope) && slope != 0.0 ? slope : pb - pa);
+  /* the nearest points on either side of the zero among the secant's; its
+   * first step's slope (far above ψ's noise) */
+  side neg = {&Pn, NAN, NAN, 0.0}, pos = {&Pp, NAN, NAN, 0.0};
+  double first_slope = NAN, noise = 0.0;
+  if (isfinite(f0)) bracket_keep(&P0, t0, f0, sigma0, &neg, &pos);
   /* converged when the next step would be below sigma_tol (superlinear:
    * t1 is then within about that step of the zero) */
   for (int it = 0; it < 8 && isfinite(f0) && !w->failed; it++) {
     if (!(t1 >= 0.0 && t1 <= 1.0) || chord_point(&c, t1, &P1) != BALLOON_OK) break;
     evaluations++;
+    w->start = sigma0 + dsigma * (t1 - t0);
+    w->have_start = 1;
     const double f1 = psi(&P1, w);
     if (!isfinite(f1) || w->failed || f1 == f0) break;
+    const double complex sigma1 = w->last_re + I * w->last_im;
+    bracket_keep(&P1, t1, f1, sigma1, &neg, &pos);
     const double t2 = t1 - f1 * (t1 - t0) / (f1 - f0);
+    if (it == 0) first_slope = (f1 - f0) / (t1 - t0);
     if (fabs(t2 - t1) <= sigma_tol || f1 == 0.0) {
       ok = 1;
       break;
     }
+    /* no longer converging, the zero bracketed, |ψ| within ten times the
+     * curve's tolerance: ψ at its noise, about |f1| */
+    if (fabs(f1) >= 0.5 * fabs(f0) && !isnan(neg.f) && !isnan(pos.f) &&
+        fabs(f1) <= 10.0 * balloon_solver_rtol(balloon_curve_solver(w->curve)) * (1.0 + cabs(sigma1))) {
+      noise = fabs(f1);
+      break;
+    }
+    dsigma = (sigma1 - sigma0) / (t1 - t0);
     t0 = t1;
     f0 = f1;
+    sigma0 = sigma1;
     cont_point_swap(&P0, &P1);
     t1 = t2;
   }
@@ -444,12 +552,47 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
     cont_point_copy(&ch->loc.lo, &P0);
     cont_point_copy(&ch->loc.hi, &P1);
     ch->loc.evaluations += evaluations;
+  } else if (!isnan(neg.f) && !isnan(pos.f) && !w->failed && pos.t != neg.t) {
+    /* ψ at the level of its noise (the curve's points, so the balloons and
+     * their eigenvalues, are as accurate as its tolerance: at 1e-8 ψ can
+     * wander by a few 1e-9, and where it crosses slowly that is 1e-7 in τ):
+     * the zero is known to the noise's width in τ, 2 |noise| / slope.  A
+     * bracket as narrow is the location (its end of smaller |ψ| the point);
+     * a wider one, Brent on the refined ψ inside it to that width */
+    const double width = fabs(pos.t - neg.t);
+    const double known = fmax(sigma_tol, isfinite(first_slope) ? 2.0 * noise / fabs(first_slope) : 0.0);
+    const side *best = fabs(neg.f) <= fabs(pos.f) ? &neg : &pos;
+    if (width <= known) {
+      ok = 1;
+      ch->re = creal(best->sigma);
+      ch->im = cimag(best->sigma);
+      cont_point_copy(&ch->loc.at, best->pt);
+      cont_point_copy(&ch->loc.lo, &Pn);
+      cont_point_copy(&ch->loc.hi, &Pp);
+      ch->loc.evaluations += evaluations;
+    } else if (cont_locate_from(tr, &Pn, &Pp, neg.f, pos.f, psi, w, fmin(0.5, known / width), &in_bracket) ==
+                   CONT_OK &&
+               !w->failed && !isnan(psi(&in_bracket.at, w))) {
+      ok = 1;
+      ch->re = w->last_re;
+      ch->im = w->last_im;
+      cont_point_copy(&ch->loc.at, &in_bracket.at);
+      cont_point_copy(&ch->loc.lo, &in_bracket.lo);
+      cont_point_copy(&ch->loc.hi, &in_bracket.hi);
+      ch->loc.evaluations += evaluations + in_bracket.evaluations + 1;
+    }
   }
 done:
   w->omega = omega;
+  w->stage = NULL;
+  w->have_start = 0;
+  w->track_tol = TRACK_TOL;
   free(c.d);
   cont_point_free(&P0);
   cont_point_free(&P1);
+  cont_point_free(&Pn);
+  cont_point_free(&Pp);
+  cont_located_free(&in_bracket);
   return ok;
 }
 
@@ -562,7 +705,7 @@ static int row_spectrum(balloon_stability_watch *w, const double *u, spectrum *s
   balloon_stability_opts o = w->o;
   if (w->row_points > o.points && o.tol > 0.0) o.points = w->row_points;
   balloon_shot shot;
-  const int rc = spectrum_at(w, u, &o, sp->md, &sp->in, &shot);
+  const int rc = spectrum_at(w, u, &o, ARNOLDI_TOL, sp->md, &sp->in, &shot);
   w->row_points = 0;
   if (rc != BALLOON_OK || !(o.tol > 0.0)) return rc;
   double worst = 0.0;

@@ -460,7 +460,13 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
 
   double s = 0.0, end_ds = 0.0;
   long steps = 0;
+  if (o->dense) {
+    shot_dense_start(o->dense, sh->n, in->clocked, in->y);
+    sh->dense = o->dense;
+    sh->dense_cv = in->cv;
+  }
   st = shoot_integrate(sh, in, l0, o, &s, &steps, &end_ds);
+  sh->dense = NULL;
   if (st != BALLOON_OK) return st;
   if (quad && o->l1) finish_length(sh, in, end_ds, o->l1);
   if (o->seg && (st = finish_segment(sh, in, steps, o->seg)) != BALLOON_OK) return st;
@@ -525,6 +531,22 @@ int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
   o.n_grid = n < 2 ? 2 : n;
   o.fn = fn;
   o.ctx = ctx;
+  return run(sh, shot, 0, &o, NULL);
+}
+
+int balloon_shoot_dense(balloon_shooter *sh, const balloon_shot *shot, balloon_sample_fn fn, void *ctx,
+                        shot_dense *d)
+{
+  const double ends[2] = {0.0, shot->l0};
+  d->nsteps = 0;
+  d->nc = 0;
+  run_opts o = {0};
+  o.n_grid = 2;
+  o.grid = ends;
+  o.kinks = 1;
+  o.fn = fn;
+  o.ctx = ctx;
+  o.dense = d;
   return run(sh, shot, 0, &o, NULL);
 }
 

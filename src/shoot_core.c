@@ -184,6 +184,7 @@ static int g_roots(sunrealtype s, N_Vector Y, sunrealtype *g, void *data)
 {
   (void)s;
   balloon_shooter *sh = data;
+  if (sh->dense) shot_dense_keep(sh->dense, sh->dense_cv);   /* (called after every step) */
   const double *y = N_VGetArrayPointer(Y);
   const bool planar = sh->n == 4;
   double x = y[0], yy = planar ? 0.0 : y[1], z = planar ? y[1] : y[2];
@@ -487,6 +488,7 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
             }
             st = shoot_restart(sh, in, t, s, in->clocked ? NULL : y, S, l0, quad, qv);
             if (st != BALLOON_OK) return st;
+            if (sh->dense) shot_dense_restart(sh->dense, t);
             last_kink = s;
           }
           break;

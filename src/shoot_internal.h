@@ -16,6 +16,7 @@
 
 #include "balloon/shoot.h"
 #include "rhs.h"
+#include "shoot_dense.h"
 
 enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 2 * (BALLOON_NSENS + 1),
        NINST = CLOCKED_L1 + 1 };
@@ -61,6 +62,8 @@ struct balloon_shooter {
   int l1_state;                           /* ... and carries l1 as state n + 1 */
   double inv_pe;                          /* 1/p_e: ds/dτ = p/p_e */
   double s_target;                        /* ROOT_TARGET: the next s to stop at */
+  shot_dense *dense;                      /* the shot's steps kept here (from the root function), or NULL */
+  void *dense_cv;                         /* (its CVODES instance) */
   double cache_y[MAX_STATES];             /* cvodes method: f and fS share loc */
   balloon_local cache_loc;
   int cache_valid;
@@ -102,6 +105,7 @@ typedef struct {
   const double (*seg_S0)[6];
   const double *seg_dLambda;
   balloon_segment_result *seg;   /* a segment: its outputs */
+  shot_dense *dense;             /* sampled mode: every step kept (shoot_dense.h) */
 } run_opts;
 
 /* ---- the quadrature method (shoot_quadrature.c) ----------------------------- */

@@ -117,9 +117,9 @@ static int by_modulus(const void *a, const void *b)
   return (x->re > y->re) - (x->re < y->re);
 }
 
-/* the eigenvalues of one resolution */
+/* the eigenvalues of one resolution, on cuts found */
 static int resolve(balloon_solver *s, const balloon_shot *shot, int N, const balloon_stability_opts *o, int want,
-                   int vectors, grid_cuts *cuts, grid *g, discrete *d, eigs *e)
+                   int vectors, double ritz_tol, const grid_cuts *cuts, grid *g, discrete *d, eigs *e)
 {
   int rc = grid_fill(s, shot, N, cuts, g);
   if (rc == BALLOON_OK) rc = discretise(g, d);
@@ -127,7 +127,7 @@ static int resolve(balloon_solver *s, const balloon_shot *shot, int N, const bal
   if (rc == BALLOON_OK) {
     if (want > 2 * d->m) want = 2 * d->m;
     eigs_free(e);
-    rc = o->method == BALLOON_SPECTRUM_ALL ? all_eigen(d, vectors, e) : leading_eigen(d, want, vectors, e);
+    rc = o->method == BALLOON_SPECTRUM_ALL ? all_eigen(d, vectors, e) : leading_eigen(d, want, vectors, ritz_tol, e);
   }
   return rc;
 }
@@ -139,7 +139,8 @@ typedef struct {
   int N;
   const balloon_stability_opts *o;
   int want, vectors;
-  grid_cuts *cuts;
+  double ritz_tol;
+  const grid_cuts *cuts;
   grid *g;
   discrete *d;
   eigs *e;
@@ -149,33 +150,45 @@ typedef struct {
 static void *resolve_job(void *arg)
 {
   resolution *r = arg;
-  r->rc = resolve(r->s, r->shot, r->N, r->o, r->want, r->vectors, r->cuts, r->g, r->d, r->e);
+  r->rc = resolve(r->s, r->shot, r->N, r->o, r->want, r->vectors, r->ritz_tol, r->cuts, r->g, r->d, r->e);
   return NULL;
 }
 
 static long cores;
 static void count_cores(void) { cores = sysconf(_SC_NPROCESSORS_ONLN); }
 
-/* the first two resolutions: at once, the second on s's twin with its
- * own copy of the cuts (the same shot on each thread), when o->threads
- * allows; else one after the other */
+/* whether resolution N1, the second, may become the first (its vectors
+ * are then needed): with a tolerance, unless the next is beyond the
+ * largest (the loop in balloon_spectrum stops there) */
+static int may_become_first(const balloon_stability_opts *o, int N1)
+{
+  return o->tol > 0.0 && N1 + N1 / 2 <= o->max_points;
+}
+
+/* Arnoldi's tolerance at resolution N1, the second: one that only checks
+ * the first's eigenvalues to o->tol needs them to a thousandth of it */
+static double check_tol(const balloon_stability_opts *o, int N1)
+{
+  return may_become_first(o, N1) ? ARNOLDI_TOL : fmax(ARNOLDI_TOL, 1e-3 * o->tol);
+}
+
+/* the first two resolutions (on cuts found): at once, the second on s's
+ * twin, when o->threads allows; else one after the other */
 static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N1, const balloon_stability_opts *o,
-                       int want, grid_cuts *cuts, grid *g, discrete *d, eigs *e)
+                       int want, const grid_cuts *cuts, grid *g, discrete *d, eigs *e)
 {
   static pthread_once_t once = PTHREAD_ONCE_INIT;
   pthread_once(&once, count_cores);
   const int two = o->threads >= 2 || (o->threads == 0 && cores >= 2);
-  resolution first = {s, shot, N, o, want, 1, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
-  /* the second's vectors only if it may become the first */
-  grid_cuts own = *cuts;
-  resolution second = {NULL, shot, N1, o, want, o->tol > 0.0, &own, &g[1], &d[1], &e[1], BALLOON_OK};
+  resolution first = {s, shot, N, o, want, 1, ARNOLDI_TOL, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
+  resolution second = {NULL, shot, N1, o, want, may_become_first(o, N1), check_tol(o, N1), cuts, &g[1], &d[1], &e[1],
+                       BALLOON_OK};
   pthread_t thread;
   if (two && (second.s = balloon_solver_twin(s)) && pthread_create(&thread, NULL, resolve_job, &second) == 0) {
     resolve_job(&first);
     pthread_join(thread, NULL);
   } else {
     second.s = s;
-    second.cuts = cuts;
     resolve_job(&first);
     if (first.rc == BALLOON_OK) resolve_job(&second);
   }
@@ -183,6 +196,12 @@ static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N
 }
 
 int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *opts,
+                     balloon_mode *modes, int max, balloon_spectrum_info *info)
+{
+  return spectrum_compute(s, shot, opts, ARNOLDI_TOL, modes, max, info);
+}
+
+int spectrum_compute(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *opts, double ritz_tol,
                      balloon_mode *modes, int max, balloon_spectrum_info *info)
 {
   const balloon_stability_opts o = opts ? *opts : balloon_stability_defaults();
@@ -199,14 +218,17 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
   double complex *phi = NULL;
   grid_cuts cuts = {0};
   int N = o.points;
-  int rc = o.resolutions == 2 ? resolve_two(s, shot, N, N + N / 2, &o, max, &cuts, g, d, e)
-                              : resolve(s, shot, N, &o, max, 1, &cuts, &g[0], &d[0], &e[0]);
+  /* the subdomains' ends and the steady balloon, one shot for every resolution */
+  int rc = grid_find_cuts(s, shot, &cuts);
+  if (rc == BALLOON_OK)
+    rc = o.resolutions == 2 ? resolve_two(s, shot, N, N + N / 2, &o, max, &cuts, g, d, e)
+                            : resolve(s, shot, N, &o, max, 1, ritz_tol, &cuts, &g[0], &d[0], &e[0]);
   balloon_spectrum_info in = {0};
   for (int level = 0;; level++) {
     const int N1 = N + N / 2;
-    /* (the first two resolve_two's; then its vectors only if it may become the first) */
+    /* (the first two resolve_two's) */
     if (rc == BALLOON_OK && o.resolutions == 2 && level > 0)
-      rc = resolve(s, shot, N1, &o, max, o.tol > 0.0, &cuts, &g[1], &d[1], &e[1]);
+      rc = resolve(s, shot, N1, &o, max, may_become_first(&o, N1), check_tol(&o, N1), &cuts, &g[1], &d[1], &e[1]);
     free(order);
     free(phi);
     order = NULL;
@@ -264,5 +286,6 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
     discrete_free(&d[r]);
     grid_free(&g[r]);
   }
+  grid_cuts_free(&cuts);
   return rc;
 }

@@ -340,24 +340,28 @@ static inline double dot(const double *x, const double *y, int n)
   return sum + ((part[0] + part[4]) + (part[1] + part[5])) + ((part[2] + part[6]) + (part[3] + part[7]));
 }
 
-/* k steps of Arnoldi on op (dimension n = 2m), re-orthogonalised
- * (classical Gram–Schmidt twice): V (n × (k + 1)), H ((k + 1) × k); w
- * (n) and h (k + 1) are scratch.  Returns the steps taken (fewer at an
- * invariant subspace). */
+/* Arnoldi on op (dimension n = 2m), re-orthogonalised (classical
+ * Gram–Schmidt twice), from step j0 (0: from the fixed start) to step k:
+ * V (n × (k + 1)), H (k + 1 rows of leading dimension ld, k columns; the
+ * first j0 columns of each as the steps before left them); w (n) and h
+ * (k + 1) are scratch.  Returns the steps taken in all (fewer than k at
+ * an invariant subspace). */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))   /* (as shift_invert_apply) */
 #endif
-static int arnoldi(const shift_invert *op, int n, int k, double *V, double *H, double *w, double *h)
+static int arnoldi(const shift_invert *op, int n, int j0, int k, int ld, double *V, double *H, double *w, double *h)
 {
-  double nv = 0.0;
-  for (int r = 0; r < n; r++) {   /* a fixed start: every component, no symmetry */
-    V[r] = 1.0 + 0.5 * sin(1.0 + 7.3 * r);
-    nv += V[r] * V[r];
+  if (j0 == 0) {
+    double nv = 0.0;
+    for (int r = 0; r < n; r++) {   /* a fixed start: every component, no symmetry */
+      V[r] = 1.0 + 0.5 * sin(1.0 + 7.3 * r);
+      nv += V[r] * V[r];
+    }
+    for (int r = 0; r < n; r++) V[r] /= sqrt(nv);
   }
-  for (int r = 0; r < n; r++) V[r] /= sqrt(nv);
-  for (int j = 0; j < k; j++) {
-    double *Hj = H + (size_t)(k + 1) * j;
-    for (int i = 0; i <= k; i++) Hj[i] = 0.0;
+  for (int j = j0; j < k; j++) {
+    double *Hj = H + (size_t)ld * j;
+    for (int i = 0; i < ld; i++) Hj[i] = 0.0;
     shift_invert_apply(op, V + (size_t)n * j, w);
     for (int pass = 0; pass < 2; pass++) {
       for (int i = 0; i <= j; i++) h[i] = dot(V + (size_t)n * i, w, n);
@@ -432,11 +436,29 @@ static int by_mod_cmp(const void *a, const void *b)
   return (x->mod > y->mod) - (x->mod < y->mod);
 }
 
+/* The Krylov space's first size for want eigenvalues to residual tol,
+ * and its next (Arnoldi goes on from the steps taken).  At ARNOLDI_TOL
+ * 2 want + 24, doubled; a looser tol (a resolution that only checks
+ * another, ten times or more looser) is met at want + 24 on most rows of
+ * the drag curves, and the space grows by 8 to 2 want + 24, then doubles
+ * (docs/stability.md, "Measured"). */
+static int first_steps(int want, int n, double tol)
+{
+  const int k = tol > ARNOLDI_TOL ? want + 24 : 2 * want + 24;
+  return k < n ? k : n;
+}
+
+static int more_steps(int k, int want, int n, double tol)
+{
+  const int next = tol > ARNOLDI_TOL && k < 2 * want + 24 ? k + 8 : 2 * k;
+  return next < n ? next : n;
+}
+
 /* The eigenvalues nearest τ (the want lowest by |σ − τ|, ± and conjugates
  * counted, and the partner of the last): shift-invert Arnoldi, the Krylov
- * space doubled until each of them is converged (Ritz residual below
- * 1e-11 (1 + |σ|)); σ = τ + 1/θ, error ≈ residual/|θ|². */
-int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
+ * space grown (the steps taken kept) until each of them is converged (Ritz
+ * residual below tol (1 + |σ|)); σ = τ + 1/θ, error ≈ residual/|θ|². */
+int leading_eigen(const discrete *d, int want, int vectors, double tol, eigs *e)
 {
   const int m = d->m, n = 2 * m;
   shift_invert op;
@@ -446,35 +468,49 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
     op.tau = 1e-3;
     if (shift_invert_factor(&op) != 0) rc = BALLOON_ENOCONV;
   }
-  int k = 2 * want + 24;
-  if (k > n) k = n;
-  const int kmax = n;
-  double *V = malloc(sizeof(double) * (size_t)n * (kmax + 1)), *H = NULL, *Hk = NULL, *tr = NULL, *ti = NULL;
-  double *w = malloc(sizeof(double) * (size_t)n), *h = malloc(sizeof(double) * (size_t)(kmax + 1));
+  int k = first_steps(want, n, tol);
+  double *V = NULL, *H = NULL, *Hk = NULL, *tr = NULL, *ti = NULL, *h = NULL;
+  double *w = malloc(sizeof(double) * (size_t)n);
   double complex *y = NULL, *work = NULL;
   by_mod *order = NULL;
-  if (!V || !w || !h) rc = BALLOON_ENOMEM;
-  int steps = 0;
-  double last_worst = INFINITY;
+  if (!w) rc = BALLOON_ENOMEM;
+  int steps = 0, ld = 0;
+  /* the worst scaled residual at each size of the space so far */
+  int tried_k[64], tried = 0;
+  double tried_worst[64];
   while (rc == BALLOON_OK) {
-    free(H); free(Hk); free(tr); free(ti); free(y); free(work); free(order);
-    H = malloc(sizeof(double) * (size_t)(k + 1) * k);
+    /* the space grown to k: V (allocated once for the whole space) and h
+     * kept, H moved to the leading dimension k + 1.  (V grown by realloc
+     * instead measured 15 times the page faults, 0.25 s of system time on
+     * the drag curve: glibc then returned the spectra's large buffers to
+     * the kernel between calls, where one allocation this size raises its
+     * threshold for doing so.) */
+    double *V1 = V ? V : malloc(sizeof(double) * (size_t)n * (n + 1)), *h1 = realloc(h, sizeof(double) * (size_t)(k + 1));
+    if (V1) V = V1;
+    if (h1) h = h1;
+    double *H1 = malloc(sizeof(double) * (size_t)(k + 1) * k);
+    if (H1)
+      for (int c = 0; c < steps; c++) memcpy(H1 + (size_t)(k + 1) * c, H + (size_t)ld * c, sizeof(double) * (size_t)ld);
+    free(H);
+    H = H1;
+    ld = k + 1;
+    free(Hk); free(tr); free(ti); free(y); free(work); free(order);
     Hk = malloc(sizeof(double) * (size_t)k * k);
     tr = malloc(sizeof(double) * (size_t)k);
     ti = malloc(sizeof(double) * (size_t)k);
     y = malloc(sizeof(double complex) * (size_t)k * (want + 2));
     work = malloc(sizeof(double complex) * ((size_t)k * k + (size_t)k) + sizeof(int) * (size_t)k);
     order = malloc(sizeof *order * (size_t)k);
-    if (!H || !Hk || !tr || !ti || !y || !work || !order) {
+    if (!V1 || !h1 || !H || !Hk || !tr || !ti || !y || !work || !order) {
       rc = BALLOON_ENOMEM;
       break;
     }
-    steps = arnoldi(&op, n, k, V, H, w, h);
+    steps = arnoldi(&op, n, steps, k, ld, V, H, w, h);
     for (int c = 0; c < steps; c++)
-      for (int r = 0; r < steps; r++) Hk[r + (size_t)steps * c] = H[r + (size_t)(k + 1) * c];
+      for (int r = 0; r < steps; r++) Hk[r + (size_t)steps * c] = H[r + (size_t)ld * c];
     rc = hessenberg_eigen(Hk, steps, tr, ti);
     if (rc != BALLOON_OK) break;
-    const double beta = steps < k || steps == n ? 0.0 : H[steps + (size_t)(k + 1) * (steps - 1)];
+    const double beta = steps < k || steps == n ? 0.0 : H[steps + (size_t)ld * (steps - 1)];
     for (int j = 0; j < steps; j++) {
       const double complex theta = tr[j] + I * ti[j];
       order[j] = (by_mod){theta != 0.0 ? cabs(1.0 / theta) : INFINITY, j};
@@ -494,30 +530,41 @@ int leading_eigen(const discrete *d, int want, int vectors, eigs *e)
       const int j = order[q].index;
       const double complex theta = tr[j] + I * ti[j], sigma = op.tau + 1.0 / theta;
       double complex *yq = y + (size_t)k * q;
-      hessenberg_vector(H, k + 1, steps, theta, yq, work);
+      hessenberg_vector(H, ld, steps, theta, yq, work);
       const double t2 = creal(theta * conj(theta));
       e->wr[q] = creal(sigma);
       e->wi[q] = cimag(sigma);
       e->err[q] = beta * cabs(yq[steps - 1]) / t2;
-      if (q < need) worst = fmax(worst, e->err[q] / (1e-11 * (1.0 + cabs(sigma))));
+      if (q < need) worst = fmax(worst, e->err[q] / (tol * (1.0 + cabs(sigma))));
     }
-    /* converged; or the space can grow no more; or doubling it gained
-     * less than ten (the residuals at their floor: a near-defective pair,
-     * as at a Krein collision, or the operator's round-off; the estimates
-     * then stand as the modes' errors) */
-    const int stalled = worst > 0.1 * last_worst;
-    last_worst = worst;
+    /* converged; or the space can grow no more; or at twice the size it
+     * had it gained less than ten (the residuals at their floor: a
+     * near-defective pair, as at a Krein collision, or the operator's
+     * round-off; the estimates then stand as the modes' errors) */
+    int stalled = 0;
+    for (int t = tried - 1; t >= 0; t--)
+      if (2 * tried_k[t] <= k) {
+        stalled = worst > 0.1 * tried_worst[t];
+        break;
+      }
+    if (tried < 64) {
+      tried_k[tried] = k;
+      tried_worst[tried++] = worst;
+    }
     if (worst <= 1.0 || steps < k || k == n || stalled) {
-      if (vectors)   /* Ritz vectors V_k y: their first m components */
-        for (int q = 0; q < keep; q++)
-          for (int r = 0; r < m; r++) {
-            double complex sum = 0.0;
-            for (int i = 0; i < steps; i++) sum += V[r + (size_t)n * i] * y[i + (size_t)k * q];
-            e->U[r + (size_t)m * q] = sum;
+      if (vectors) {   /* Ritz vectors V_k y: their first m components, V by columns */
+        for (size_t j = 0; j < (size_t)m * keep; j++) e->U[j] = 0.0;
+        for (int i = 0; i < steps; i++)
+          for (int q = 0; q < keep; q++) {
+            const double complex c = y[i + (size_t)k * q];
+            const double *vi = V + (size_t)n * i;
+            double complex *u = e->U + (size_t)m * q;
+            for (int r = 0; r < m; r++) u[r] += vi[r] * c;
           }
+      }
       break;
     }
-    k = 2 * k > n ? n : 2 * k;
+    k = more_steps(k, want, n, tol);
   }
   free(V); free(H); free(Hk); free(tr); free(ti); free(w); free(h); free(y); free(work); free(order);
   shift_invert_free(&op);

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
+#include "shoot_dense.h"
 #include "stability_internal.h"
 
 static const double pi = 3.14159265358979323846;
@@ -90,15 +91,21 @@ int grid_find_cuts(balloon_solver *sv, const balloon_shot *shot, grid_cuts *cuts
   const balloon_model *m = balloon_solver_model(sv);
   cuts->n = cuts->soft_n = 0;
   cuts->drag = m->dn != 0.0;
-  if (m->dn != 0.0 || (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_FIXED)) {
-    const double ends[2] = {0.0, shot->l0};
-    const int rc = balloon_shoot_at(balloon_solver_shooter(sv), shot, 2, ends, on_crossing, cuts);
-    if (rc != BALLOON_OK) return rc;
-    qsort(cuts->s, (size_t)cuts->n, sizeof cuts->s[0], by_s);
-    qsort(cuts->soft_s, (size_t)cuts->soft_n, sizeof cuts->soft_s[0], by_s);
-  }
+  if (!cuts->dense && !(cuts->dense = calloc(1, sizeof *cuts->dense))) return BALLOON_ENOMEM;
+  /* (the cuts from drag and a fixed Λ only: on_crossing) */
+  const int rc = balloon_shoot_dense(balloon_solver_shooter(sv), shot, on_crossing, cuts, cuts->dense);
+  if (rc != BALLOON_OK) return rc;
+  qsort(cuts->s, (size_t)cuts->n, sizeof cuts->s[0], by_s);
+  qsort(cuts->soft_s, (size_t)cuts->soft_n, sizeof cuts->soft_s[0], by_s);
   cuts->found = 1;
   return BALLOON_OK;
+}
+
+void grid_cuts_free(grid_cuts *cuts)
+{
+  if (cuts->dense) shot_dense_free(cuts->dense);
+  free(cuts->dense);
+  memset(cuts, 0, sizeof *cuts);
 }
 
 /* the intervals of a piece of length len of [0, l0] at about N in all */
@@ -115,7 +122,7 @@ static int equal_parts(grid *g, int D, double a, double b, int n, int parts)
   return D;
 }
 
-int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid_cuts *cuts, grid *g)
+int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, const grid_cuts *cuts, grid *g)
 {
   memset(g, 0, sizeof *g);
   const balloon_model *m = balloon_solver_model(sv);
@@ -125,8 +132,7 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid_cuts *cu
   /* the subdomains' ends: the near-axis passes (drag) and the crossings
    * of a fixed Λ (softened); one within 1e-6 l0 of an end or of the last
    * is no new subdomain */
-  const int found = grid_find_cuts(sv, shot, cuts);
-  if (found != BALLOON_OK) return found;
+  if (!cuts->found) return BALLOON_EINVAL;
   double cut[GRID_MAX_CUTS + 2];
   int C = 0;
   cut[0] = 0.0;
@@ -202,7 +208,17 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid_cuts *cu
     }
     filling f = {.g = g, .is_gauss = is_gauss, .index = index, .filled = 0};
     lin_ctx_init(&f.lin, m, shot->pe);
-    rc = balloon_shoot_at(sh, shot, np, s, on_point, &f);
+    /* from the cuts' shot's steps; without them (the quadrature method), by a shot landing on each */
+    if (cuts->dense && cuts->dense->nsteps > 0 && !cuts->dense->failed) {
+      rc = BALLOON_OK;
+      for (int q = 0; q < np && rc == BALLOON_OK; q++) {
+        balloon_sample smp = {.s = s[q], .kind = BALLOON_SAMPLE_GRID};
+        rc = shot_dense_at(cuts->dense, s[q], smp.r, smp.T);
+        if (rc == BALLOON_OK) rc = on_point(&f, &smp);
+      }
+    } else {
+      rc = balloon_shoot_at(sh, shot, np, s, on_point, &f);
+    }
     if (rc == BALLOON_OK && f.filled != np) rc = BALLOON_EINTEGRATE;
     /* the tension change is needed at the Gauss points: a finite slope there */
     for (int k = 0; rc == BALLOON_OK && k < ng; k++)

@@ -23,6 +23,7 @@
 
 #include "balloon/model.h"
 #include "balloon/solve.h"
+#include "balloon/stability.h"
 #include "rhs.h"
 
 typedef struct {
@@ -92,11 +93,14 @@ typedef struct {
 #define GRID_SOFT_MIN_POINTS 16
 #define GRID_SUBDOMAIN_POINTS 36
 
-/* Where the string is cut into subdomains (before the equal cuts): found
- * by a shot on the first grid_fill, the same at every resolution. */
+/* Where the string is cut into subdomains (before the equal cuts), and
+ * the steady balloon at every s: found by one shot whose steps are kept
+ * (shoot_dense.h), the same at every resolution. */
 enum { GRID_MAX_CUTS = 64 };
+typedef struct shot_dense shot_dense;
 typedef struct {
-  int found;                /* 0: not yet (zero the struct before the first grid_fill) */
+  int found;                /* 0: not yet (zero the struct before grid_find_cuts) */
+  shot_dense *dense;        /* the shot's steps (grid_cuts_free) */
   int drag;
   int n;                    /* ends of subdomains at every resolution: near-axis passes, kinks */
   double s[GRID_MAX_CUTS];
@@ -105,11 +109,12 @@ typedef struct {
   double soft_s[GRID_MAX_CUTS];
 } grid_cuts;
 
-/* cuts, unless found already */
+/* cuts, unless found already; the cuts are then read only (by any thread) */
 int grid_find_cuts(balloon_solver *sv, const balloon_shot *shot, grid_cuts *cuts);
+void grid_cuts_free(grid_cuts *cuts);
 
-/* About N intervals in all (each subdomain at least 8) */
-int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, grid_cuts *cuts, grid *g);
+/* About N intervals in all (each subdomain at least 8), on cuts found */
+int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, const grid_cuts *cuts, grid *g);
 void grid_free(grid *g);
 
 /* The discrete problem σ² φ + σ Gp φ − K φ = 0 on the unknowns: φ at the
@@ -165,7 +170,19 @@ void eigs_free(eigs *e);
 /* every eigenvalue, by dgeev on the companion matrix (condenses d) */
 int all_eigen(discrete *d, int vectors, eigs *e);
 
-/* the want nearest σ = 0 (and the last one's conjugate), by shift-invert Arnoldi */
-int leading_eigen(const discrete *d, int want, int vectors, eigs *e);
+/* Arnoldi's residual tolerance for eigenvalues reported (relative, 1 + |σ|) */
+#define ARNOLDI_TOL 1e-11
+
+/* the want nearest σ = 0 (and the last one's conjugate), by shift-invert
+ * Arnoldi, converged to Ritz residuals below tol (1 + |σ|): ARNOLDI_TOL,
+ * or looser for a resolution that only checks another */
+int leading_eigen(const discrete *d, int want, int vectors, double tol, eigs *e);
+
+/* ---- the spectrum (stability.c) ------------------------------------------------ */
+
+/* balloon_spectrum, its single resolution (opts->resolutions 1) converged
+ * by Arnoldi to ritz_tol (balloon_spectrum's: ARNOLDI_TOL) */
+int spectrum_compute(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *opts, double ritz_tol,
+                     balloon_mode *modes, int max, balloon_spectrum_info *info);
 
 #endif

@@ -134,9 +134,20 @@ int spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, doub
   double complex x0 = *re + I * *im, f0 = characteristic(cv, y, &c, shot, x0);
   const int given = slope && isfinite(creal(*slope)) && isfinite(cimag(*slope)) && *slope != 0.0 && isfinite(creal(f0));
   double complex x1 = given ? x0 - f0 / *slope : x0 + 1e-6 * (cabs(x0) + 1e-3);
-  if (given && !(cabs(x1 - x0) <= 1e-2 * (1.0 + cabs(x0)))) x1 = x0 + 1e-6 * (cabs(x0) + 1e-3);   /* a step too far */
-  double complex f1 = characteristic(cv, y, &c, shot, x1);
   rc = BALLOON_ENOCONV;
+  if (given && !(cabs(x1 - x0) <= 1e-2 * (1.0 + cabs(x0)))) {
+    x1 = x0 + 1e-6 * (cabs(x0) + 1e-3);   /* a step too far */
+  } else if (given && cabs(x1 - x0) <= tol * (1.0 + cabs(x1))) {
+    /* the start within tol: Newton's step with the slope given is the
+     * next step, below tol (a neighbouring point's slope, good to far
+     * more than the one digit this needs) */
+    *re = creal(x1);
+    *im = cimag(x1);
+    if (step) *step = cabs(x1 - x0);
+    rc = BALLOON_OK;
+    goto done;
+  }
+  double complex f1 = characteristic(cv, y, &c, shot, x1);
   double last = INFINITY;
   for (int it = 0; it < 40; it++) {
     if (!isfinite(creal(f0)) || !isfinite(creal(f1)) || f1 == f0) break;
