@@ -17,10 +17,20 @@
 
 #include <nvector/nvector_serial.h>
 
+/* The element-wise loops the integrators call most (linear sums: CVODE's
+ * predictor alone makes q(q + 1)/2 a step) in AVX2 where the machine has
+ * it, chosen when the library loads: each element is the same product and
+ * sum either way, to the last bit. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define WIDE __attribute__((target_clones("avx2", "default")))
+#else
+#define WIDE
+#endif
+
 static inline sunindextype len(N_Vector v) { return NV_LENGTH_S(v); }
 static inline double *dat(N_Vector v) { return NV_DATA_S(v); }
 
-static void linearsum(double a, N_Vector x, double b, N_Vector y, N_Vector z)
+WIDE static void linearsum(double a, N_Vector x, double b, N_Vector y, N_Vector z)
 {
   const double *xd = dat(x), *yd = dat(y);
   double *zd = dat(z);
@@ -47,7 +57,7 @@ static void divide(N_Vector x, N_Vector y, N_Vector z)
   for (sunindextype i = 0, n = len(x); i < n; i++) zd[i] = xd[i] / yd[i];
 }
 
-static void scale(double c, N_Vector x, N_Vector z)
+WIDE static void scale(double c, N_Vector x, N_Vector z)
 {
   const double *xd = dat(x);
   double *zd = dat(z);
@@ -184,7 +194,7 @@ static int linearcombination(int nv, double *c, N_Vector *X, N_Vector z)
 }
 
 /* Z_i = a_i x + Y_i; Z_i may be Y_i, and x is read once per element */
-static int scaleaddmulti(int nv, double *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+WIDE static int scaleaddmulti(int nv, double *a, N_Vector x, N_Vector *Y, N_Vector *Z)
 {
   const double *xd = dat(x);
   const sunindextype n = len(x);

@@ -43,6 +43,10 @@ typedef struct {
  * own error about 1e-7 of |σ|) needs Arnoldi's residuals no tighter */
 #define PSI_RITZ_TOL 1e-9
 
+/* A row's eigenvalues (to o->tol, their errors from a second resolution)
+ * need Arnoldi's residuals to a thousandth of it, no tighter */
+static double row_ritz_tol(const balloon_stability_opts *o) { return fmax(ARNOLDI_TOL, 1e-3 * o->tol); }
+
 /* The chord a → b of a change's bracket: points on the curve by the chord
  * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
  * hyperplane through a + τ (b − a) normal to the chord, weighted). */
@@ -353,7 +357,7 @@ static int spectrum_keep(spectrum *sp, int modes)
 static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *sp)
 {
   balloon_shot shot;
-  return spectrum_at(w, u, &w->o, ARNOLDI_TOL, sp->md, &sp->in, &shot);
+  return spectrum_at(w, u, &w->o, row_ritz_tol(&w->o), sp->md, &sp->in, &shot);
 }
 
 /* growing modes of sp other than the changes' (z: their eigenvalues at
@@ -389,7 +393,8 @@ static int chord_point(chord *c, double tau, cont_point *out)
 static void *ahead_job(void *arg)
 {
   balloon_stability_watch *w = arg;
-  w->ahead_rc = balloon_spectrum(w->ahead_solver, &w->ahead_shot, &w->ahead_o, w->ahead.md, w->modes, &w->ahead.in);
+  w->ahead_rc = spectrum_compute(w->ahead_solver, &w->ahead_shot, &w->ahead_o, row_ritz_tol(&w->ahead_o), w->ahead.md,
+                                 w->modes, &w->ahead.in);
   return NULL;
 }
 
@@ -705,7 +710,7 @@ static int row_spectrum(balloon_stability_watch *w, const double *u, spectrum *s
   balloon_stability_opts o = w->o;
   if (w->row_points > o.points && o.tol > 0.0) o.points = w->row_points;
   balloon_shot shot;
-  const int rc = spectrum_at(w, u, &o, ARNOLDI_TOL, sp->md, &sp->in, &shot);
+  const int rc = spectrum_at(w, u, &o, row_ritz_tol(&o), sp->md, &sp->in, &shot);
   w->row_points = 0;
   if (rc != BALLOON_OK || !(o.tol > 0.0)) return rc;
   double worst = 0.0;

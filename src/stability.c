@@ -167,22 +167,22 @@ static int may_become_first(const balloon_stability_opts *o, int N1)
 
 /* Arnoldi's tolerance at resolution N1, the second: one that only checks
  * the first's eigenvalues to o->tol needs them to a thousandth of it */
-static double check_tol(const balloon_stability_opts *o, int N1)
+static double check_tol(const balloon_stability_opts *o, int N1, double ritz_tol)
 {
-  return may_become_first(o, N1) ? ARNOLDI_TOL : fmax(ARNOLDI_TOL, 1e-3 * o->tol);
+  return may_become_first(o, N1) ? ritz_tol : fmax(ritz_tol, 1e-3 * o->tol);
 }
 
 /* the first two resolutions (on cuts found): at once, the second on s's
  * twin, when o->threads allows; else one after the other */
 static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N1, const balloon_stability_opts *o,
-                       int want, const grid_cuts *cuts, grid *g, discrete *d, eigs *e)
+                       int want, double ritz_tol, const grid_cuts *cuts, grid *g, discrete *d, eigs *e)
 {
   static pthread_once_t once = PTHREAD_ONCE_INIT;
   pthread_once(&once, count_cores);
   const int two = o->threads >= 2 || (o->threads == 0 && cores >= 2);
-  resolution first = {s, shot, N, o, want, 1, ARNOLDI_TOL, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
-  resolution second = {NULL, shot, N1, o, want, may_become_first(o, N1), check_tol(o, N1), cuts, &g[1], &d[1], &e[1],
-                       BALLOON_OK};
+  resolution first = {s, shot, N, o, want, 1, ritz_tol, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
+  resolution second = {NULL,    shot,  N1,    o,     want,  may_become_first(o, N1), check_tol(o, N1, ritz_tol),
+                       cuts,    &g[1], &d[1], &e[1], BALLOON_OK};
   pthread_t thread;
   if (two && (second.s = balloon_solver_twin(s)) && pthread_create(&thread, NULL, resolve_job, &second) == 0) {
     resolve_job(&first);
@@ -221,14 +221,15 @@ int spectrum_compute(balloon_solver *s, const balloon_shot *shot, const balloon_
   /* the subdomains' ends and the steady balloon, one shot for every resolution */
   int rc = grid_find_cuts(s, shot, &cuts);
   if (rc == BALLOON_OK)
-    rc = o.resolutions == 2 ? resolve_two(s, shot, N, N + N / 2, &o, max, &cuts, g, d, e)
+    rc = o.resolutions == 2 ? resolve_two(s, shot, N, N + N / 2, &o, max, ritz_tol, &cuts, g, d, e)
                             : resolve(s, shot, N, &o, max, 1, ritz_tol, &cuts, &g[0], &d[0], &e[0]);
   balloon_spectrum_info in = {0};
   for (int level = 0;; level++) {
     const int N1 = N + N / 2;
     /* (the first two resolve_two's) */
     if (rc == BALLOON_OK && o.resolutions == 2 && level > 0)
-      rc = resolve(s, shot, N1, &o, max, may_become_first(&o, N1), check_tol(&o, N1), &cuts, &g[1], &d[1], &e[1]);
+      rc = resolve(s, shot, N1, &o, max, may_become_first(&o, N1), check_tol(&o, N1, ritz_tol), &cuts, &g[1], &d[1],
+                   &e[1]);
     free(order);
     free(phi);
     order = NULL;

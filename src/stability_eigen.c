@@ -388,8 +388,9 @@ static void hessenberg_vector(const double *H, int ld, int k, double complex the
 {
   double complex *R = work, *mult = work + (size_t)k * k;   /* k × k, column-major; the multipliers */
   int *swapped = (int *)(mult + k);
+  /* (only the Hessenberg band: the elimination and the triangle read no more) */
   for (int j = 0; j < k; j++)
-    for (int i = 0; i < k; i++) R[i + (size_t)k * j] = (i <= j + 1 ? H[i + (size_t)ld * j] : 0.0) - (i == j ? theta : 0.0);
+    for (int i = 0; i <= j + 1 && i < k; i++) R[i + (size_t)k * j] = H[i + (size_t)ld * j] - (i == j ? theta : 0.0);
   /* eliminate the subdiagonal, row i + 1 against row i */
   for (int i = 0; i + 1 < k; i++) {
     const double complex a = R[i + (size_t)k * i], b = R[(i + 1) + (size_t)k * i];
@@ -415,11 +416,11 @@ static void hessenberg_vector(const double *H, int ld, int k, double complex the
       }
       y[i + 1] -= mult[i] * y[i];
     }
-    for (int i = k - 1; i >= 0; i--) {  /* back substitution */
-      double complex sum = y[i];
-      for (int j = i + 1; j < k; j++) sum -= R[i + (size_t)k * j] * y[j];
-      const double complex d = R[i + (size_t)k * i];
-      y[i] = sum / (cabs(d) > tiny ? d : tiny);
+    for (int j = k - 1; j >= 0; j--) {  /* back substitution, by columns of R */
+      const double complex d = R[j + (size_t)k * j], *col = R + (size_t)k * j;
+      y[j] /= cabs(d) > tiny ? d : tiny;
+      const double complex yj = y[j];
+      for (int i = 0; i < j; i++) y[i] -= col[i] * yj;
     }
     double ny = 0.0;
     for (int i = 0; i < k; i++) ny += creal(y[i] * conj(y[i]));

@@ -180,8 +180,9 @@ int leading_eigen(const discrete *d, int want, int vectors, double tol, eigs *e)
 
 /* ---- the spectrum (stability.c) ------------------------------------------------ */
 
-/* balloon_spectrum, its single resolution (opts->resolutions 1) converged
- * by Arnoldi to ritz_tol (balloon_spectrum's: ARNOLDI_TOL) */
+/* balloon_spectrum, the eigenvalues it reports converged by Arnoldi to
+ * ritz_tol (balloon_spectrum's: ARNOLDI_TOL), a resolution that only
+ * checks them to the looser of ritz_tol and a thousandth of opts->tol */
 int spectrum_compute(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *opts, double ritz_tol,
                      balloon_mode *modes, int max, balloon_spectrum_info *info);
 
