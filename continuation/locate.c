@@ -89,9 +89,11 @@ static int point_at(chord *c, double sigma, cont_point *out)
 
 /* Brent's zeroin on σ ∈ [0, 1] from ψ(a) = fa and ψ(b) = fb, keeping the
  * curve points with the σs (pa, pb, pc initialised for the problem); at
- * the end ψ at pb and pc in *psi_b, *psi_c */
+ * the end ψ at pb and pc in *psi_b, *psi_c.  With near, done as soon as an
+ * interpolation step would be below the tolerance, before the step of the
+ * tolerance that brackets the zero that closely. */
 static int brent(chord *c, const cont_point *a, const cont_point *b, double fa, double fb, cont_test_fn psi,
-                 void *ctx, double sigma_tol, cont_point *pa, cont_point *pb, cont_point *pc, double *psi_b,
+                 void *ctx, double sigma_tol, int near, cont_point *pa, cont_point *pb, cont_point *pc, double *psi_b,
                  double *psi_c)
 {
   double sa = 0.0, sb = 1.0;
@@ -127,6 +129,7 @@ static int brent(chord *c, const cont_point *a, const cont_point *b, double fa, 
       if (2.0 * pp < fmin(3.0 * xm * q - fabs(tol1 * q), fabs(e * q))) {
         e = d;
         d = pp / q;
+        if (near && fabs(d) <= tol1) break;
       } else {
         d = xm;
         e = d;
@@ -153,8 +156,8 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
   return cont_locate_from(tr, a, b, fa, fb, psi, ctx, sigma_tol, out);
 }
 
-int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
-                     cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out)
+static int locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
+                       cont_test_fn psi, void *ctx, double sigma_tol, int near, cont_located *out)
 {
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n;
@@ -170,7 +173,7 @@ int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, 
       c.normal[j] = c.chord[j] / weight(p, j);
     }
     double fb = 0.0, fc = 0.0;
-    rc = brent(&c, a, b, psi_a, psi_b, psi, ctx, sigma_tol, &pa, &pb, &pc, &fb, &fc);
+    rc = brent(&c, a, b, psi_a, psi_b, psi, ctx, sigma_tol, near, &pa, &pb, &pc, &fb, &fc);
     if (rc == CONT_OK) {
       cont_point_copy(&out->at, &pb);
       cont_point_copy(&out->lo, &pb);
@@ -186,6 +189,18 @@ int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, 
   cont_point_free(&pc);
   free(c.chord);
   return rc;
+}
+
+int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
+                     cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out)
+{
+  return locate_from(tr, a, b, psi_a, psi_b, psi, ctx, sigma_tol, 0, out);
+}
+
+int cont_locate_near(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
+                     cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out)
+{
+  return locate_from(tr, a, b, psi_a, psi_b, psi, ctx, sigma_tol, 1, out);
 }
 
 /* n·k doubles, zeroed; NULL without memory */

@@ -485,7 +485,7 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   w->nseen = 0;
   const double pa = psi_end(w, a, A), pb = psi_end(w, b, B);
   if (w->failed || !(pa * pb < 0.0)) goto done;
-  if (cont_locate_from(tr, a, b, pa, pb, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed)
+  if (cont_locate_near(tr, a, b, pa, pb, psi, w, fmax(sigma_tol, COLLOCATION_TOL), &ch->loc) != CONT_OK || w->failed)
     goto done;
   w->stage = NULL;
   /* the spectrum at the zero for the other modes (changes_between), beside

@@ -52,11 +52,154 @@ static int dense_eigen(double *Amat, int n, double *wr, double *wi, double *V)
   return info == 0 ? BALLOON_OK : BALLOON_ENOCONV;
 }
 
-/* the eigenvalues of an upper Hessenberg n × n matrix (overwritten): dhseqr */
+/* The eigenvalues of the upper Hessenberg n × n matrix h (leading
+ * dimension n, overwritten) by the Francis double-shift QR iteration on
+ * its active block (EISPACK's hqr: no Schur form, no vectors; exceptional
+ * shifts at the 10th and 20th iteration): 0, or −1 after 30 iterations on
+ * one eigenvalue.  A complex pair comes out as p ∓ iq, adjacent.  (For
+ * Arnoldi's Hessenberg matrices, 36 to 48 square, reference LAPACK's
+ * dhseqr spent two thirds of its time in its calls of dlarfg, dlamch and
+ * lsame: 10 % of a drag curve's stability work.) */
+static int francis_qr(double *h, int n, double *wr, double *wi)
+{
+#define A(i, j) h[((i) - 1) + (size_t)n * ((j) - 1)]   /* (1-based, as hqr is written) */
+  double anorm = 0.0, t = 0.0, p = 0.0, q = 0.0, r = 0.0, s, u, v, w, x, y, z;
+  for (int i = 1; i <= n; i++)
+    for (int j = i > 1 ? i - 1 : 1; j <= n; j++) anorm += fabs(A(i, j));
+  int nn = n;
+  while (nn >= 1) {
+    int its = 0, l;
+    do {
+      for (l = nn; l >= 2; l--) {   /* a negligible subdiagonal element splits the matrix */
+        s = fabs(A(l - 1, l - 1)) + fabs(A(l, l));
+        if (s == 0.0) s = anorm;
+        if (fabs(A(l, l - 1)) + s == s) {
+          A(l, l - 1) = 0.0;
+          break;
+        }
+      }
+      x = A(nn, nn);
+      if (l == nn) {                /* one root */
+        wr[nn - 1] = x + t;
+        wi[nn - 1] = 0.0;
+        nn--;
+      } else {
+        y = A(nn - 1, nn - 1);
+        w = A(nn, nn - 1) * A(nn - 1, nn);
+        if (l == nn - 1) {          /* two */
+          p = 0.5 * (y - x);
+          q = p * p + w;
+          z = sqrt(fabs(q));
+          x += t;
+          if (q >= 0.0) {
+            z = p + copysign(z, p);
+            wr[nn - 2] = wr[nn - 1] = x + z;
+            if (z != 0.0) wr[nn - 1] = x - w / z;
+            wi[nn - 2] = wi[nn - 1] = 0.0;
+          } else {
+            wr[nn - 2] = wr[nn - 1] = x + p;
+            wi[nn - 2] = -z;
+            wi[nn - 1] = z;
+          }
+          nn -= 2;
+        } else {
+          if (its == 30) return -1;
+          if (its == 10 || its == 20) {   /* an exceptional shift */
+            t += x;
+            for (int i = 1; i <= nn; i++) A(i, i) -= x;
+            s = fabs(A(nn, nn - 1)) + fabs(A(nn - 1, nn - 2));
+            y = x = 0.75 * s;
+            w = -0.4375 * s * s;
+          }
+          ++its;
+          int m;
+          for (m = nn - 2; m >= l; m--) {   /* where the double shift can start */
+            z = A(m, m);
+            r = x - z;
+            s = y - z;
+            p = (r * s - w) / A(m + 1, m) + A(m, m + 1);
+            q = A(m + 1, m + 1) - z - r - s;
+            r = A(m + 2, m + 1);
+            s = fabs(p) + fabs(q) + fabs(r);
+            p /= s;
+            q /= s;
+            r /= s;
+            if (m == l) break;
+            u = fabs(A(m, m - 1)) * (fabs(q) + fabs(r));
+            v = fabs(p) * (fabs(A(m - 1, m - 1)) + fabs(z) + fabs(A(m + 1, m + 1)));
+            if (u + v == v) break;
+          }
+          for (int i = m + 2; i <= nn; i++) {
+            A(i, i - 2) = 0.0;
+            if (i != m + 2) A(i, i - 3) = 0.0;
+          }
+          for (int k = m; k <= nn - 1; k++) {   /* the bulge chased down */
+            if (k != m) {
+              p = A(k, k - 1);
+              q = A(k + 1, k - 1);
+              r = k != nn - 1 ? A(k + 2, k - 1) : 0.0;
+              if ((x = fabs(p) + fabs(q) + fabs(r)) != 0.0) {
+                p /= x;
+                q /= x;
+                r /= x;
+              }
+            }
+            if ((s = copysign(sqrt(p * p + q * q + r * r), p)) != 0.0) {
+              if (k == m) {
+                if (l != m) A(k, k - 1) = -A(k, k - 1);
+              } else {
+                A(k, k - 1) = -s * x;
+              }
+              p += s;
+              x = p / s;
+              y = q / s;
+              z = r / s;
+              q /= p;
+              r /= p;
+              for (int j = k; j <= nn; j++) {   /* rows k, k + 1, k + 2 */
+                p = A(k, j) + q * A(k + 1, j);
+                if (k != nn - 1) {
+                  p += r * A(k + 2, j);
+                  A(k + 2, j) -= p * z;
+                }
+                A(k + 1, j) -= p * y;
+                A(k, j) -= p * x;
+              }
+              const int top = nn < k + 3 ? nn : k + 3;
+              for (int i = l; i <= top; i++) {   /* columns k, k + 1, k + 2 */
+                p = x * A(i, k) + y * A(i, k + 1);
+                if (k != nn - 1) {
+                  p += z * A(i, k + 2);
+                  A(i, k + 2) -= p * r;
+                }
+                A(i, k + 1) -= p * q;
+                A(i, k) -= p;
+              }
+            }
+          }
+        }
+      }
+    } while (l < nn - 1);
+  }
+  return 0;
+#undef A
+}
+
+/* the eigenvalues of an upper Hessenberg n × n matrix (overwritten): the
+ * Francis iteration, or LAPACK's dhseqr should it not converge */
 static int hessenberg_eigen(double *Hm, int n, double *wr, double *wi)
 {
   int info = 0, lwork = -1, one = 1;
   double q, z = 0.0;
+  double *copy = malloc(sizeof(double) * (size_t)n * n);
+  if (!copy) return BALLOON_ENOMEM;
+  memcpy(copy, Hm, sizeof(double) * (size_t)n * n);
+  if (francis_qr(Hm, n, wr, wi) == 0) {
+    free(copy);
+    return BALLOON_OK;
+  }
+  memcpy(Hm, copy, sizeof(double) * (size_t)n * n);
+  free(copy);
   dhseqr_("E", "N", &n, &one, &n, Hm, &n, wr, wi, &z, &one, &q, &lwork, &info);
   lwork = (int)q > n ? (int)q : n;
   double *work = malloc(sizeof(double) * (size_t)lwork);

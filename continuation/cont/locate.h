@@ -63,6 +63,14 @@ int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_
  * psi is then evaluated only between a and b). */
 int cont_locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
                      cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out);
+/* cont_locate_from, done as soon as an interpolation step from the best
+ * point would be below sigma_tol (converging superlinearly, the zero is
+ * then within about that step of it), where Brent would step by sigma_tol
+ * to bracket it that closely: one evaluation fewer, the final bracket (lo
+ * the zero, hi) then wider than sigma_tol.  For a first stage that only
+ * starts a finer method. */
+int cont_locate_near(cont_tracer *tr, const cont_point *a, const cont_point *b, double psi_a, double psi_b,
+                     cont_test_fn psi, void *ctx, double sigma_tol, cont_located *out);
 
 /* A fold in unknown k located by Newton on the minimally augmented system
  *   F(u) = 0,   g(u) = 0,
