@@ -459,12 +459,14 @@ static void bracket_keep(const cont_point *pt, double t, double f, double comple
 
 /* With drag, in two stages: Brent on ψ from the collocation alone (at the
  * rows' resolution, its eigenvalue within about 1e-6 of the true one), to
- * COLLOCATION_TOL, then the secant method on ψ with its eigenvalue refined
- * by shooting, from that zero with the collocation's slope there (a step
- * or two: the two ψ differ by a smooth function of the size of the
- * collocation's error).  1 when located (ch->loc.at the zero, lo and hi
- * the secant's last two points, re and im the refined eigenvalue there);
- * 0 to fall back to Brent on the refined ψ throughout. */
+ * COLLOCATION_TOL (cont_locate_near: no last step to bracket it), then the
+ * secant method on ψ with its eigenvalue refined by shooting, from that
+ * zero with the collocation's slope there (a step or two: the two ψ differ
+ * by a smooth function of the size of the collocation's error).  1 when
+ * located (ch->loc.at the zero; lo and hi the same point, the zero within
+ * the secant's next step, below sigma_tol, of it, or where ψ is at its
+ * noise the bracket's ends; re and im the refined eigenvalue there); 0 to
+ * fall back to Brent on the refined ψ throughout. */
 static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const spectrum *A,
                        const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *ch)
 {
@@ -551,10 +553,12 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
     t1 = t2;
   }
   if (ok) {
+    /* the zero within the next step, below sigma_tol, of P1: no bracket
+     * (the last two points are a step apart, far more than the error) */
     ch->re = w->last_re;
     ch->im = w->last_im;
     cont_point_copy(&ch->loc.at, &P1);
-    cont_point_copy(&ch->loc.lo, &P0);
+    cont_point_copy(&ch->loc.lo, &P1);
     cont_point_copy(&ch->loc.hi, &P1);
     ch->loc.evaluations += evaluations;
   } else if (!isnan(neg.f) && !isnan(pos.f) && !w->failed && pos.t != neg.t) {

@@ -208,14 +208,17 @@ assert abs(r['delta0'] - fold[0]['delta0']) < 1e-8 and all(abs(p['growth_rate'])
 # the issue's curve (Fig. 3, b = 0, the scene's rows): every change located, each crossing eigenvalue refined onto
 # the axis, no two the same change, and between every two rows the changes found there account for the count's
 # move exactly (a real eigenvalue one mode, a Hopf pair two); near delta0 0.1817 two pairs cross between two rows
-# (frequencies 0.730 and 0.152), where a change was once missed and once reported twice
+# (frequencies 0.730 and 0.152), where a change was once missed and once reported twice.  |Re sigma| at a change is
+# held to the curve's rtol 1e-8: its points, so the eigenvalues at them, are that accurate (where the 0.152 pair
+# crosses slowly, Re sigma wanders by a few 1e-9 from point to point); the same curve at rtol 1e-10 below checks
+# the location itself
 "$balloon" trace --scene "$(dirname "$0")/../data/scenes/drag-gamma33.ini" --curve b0 --out "$tmp/stab4" >"$tmp/out" 2>"$tmp/err"
-check "trace --stability on the Fig. 3 drag curve: 17 changes, all located, |Re sigma| < 1e-9 at each, no two alike, each count move between rows accounted for by the changes there" \
+check "trace --stability on the Fig. 3 drag curve: 17 changes, all located, |Re sigma| < 1e-8 (the rtol) at each, no two alike, each count move between rows accounted for by the changes there" \
   python3 -c "
 import csv, json
 sp = json.load(open('$tmp/stab4/special.json'))
 ch = [p for p in sp if p['type'] == 'stability_change']
-assert len(ch) == 17 and all(p['located'] for p in ch) and all(abs(p['growth_rate']) < 1e-9 for p in ch), ch
+assert len(ch) == 17 and all(p['located'] for p in ch) and all(abs(p['growth_rate']) < 1e-8 for p in ch), ch
 for i, p in enumerate(ch):
     for q in ch[i + 1:]:
         assert not (p['kind'] == q['kind'] and abs(p['delta0'] - q['delta0']) < 1e-7 and abs(p['frequency'] - q['frequency']) < 1e-6), (p, q)
@@ -237,6 +240,18 @@ for i in range(len(rows) - 1):
     assert moved.get(i, 0) == rows[i + 1][2] - rows[i][2], (i, rows[i], rows[i + 1], moved.get(i))
 run = json.load(open('$tmp/stab4/run.json'))['stability']
 assert run['count_noise'] == 0 and run['rows_failed'] == 0, run"
+"$balloon" trace --scene "$(dirname "$0")/../data/scenes/drag-gamma33.ini" --curve b0 --rtol 1e-10 --out "$tmp/stab5" \
+  >"$tmp/out" 2>"$tmp/err"
+check "the same curve at --rtol 1e-10: the same 17 changes, |Re sigma| < 1e-10 at each, and each of the rtol-1e-8 curve's within the error in delta0 it states of this one's" \
+  python3 -c "
+import json
+def changes(d): return [p for p in json.load(open(d + '/special.json')) if p['type'] == 'stability_change']
+coarse, fine = changes('$tmp/stab4'), changes('$tmp/stab5')
+assert len(fine) == 17 and all(p['located'] for p in fine) and all(abs(p['growth_rate']) < 1e-10 for p in fine), fine
+for p in coarse:
+    q = min(fine, key=lambda q: abs(q['delta0'] - p['delta0']) + abs(q['frequency'] - p['frequency']))
+    assert q['kind'] == p['kind'] and abs(q['frequency'] - p['frequency']) < 1e-6, (p, q)
+    assert abs(q['delta0'] - p['delta0']) < p['error'] and q['error'] < 1e-8, (p, q)"
 "$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"
