@@ -70,21 +70,50 @@ static void unit_chord(const cont_problem *p, const cont_point *a, const cont_po
   for (int j = 0; j < p->n; j++) chord[j] /= sqrt(norm);
 }
 
+int cont_chord_init(cont_chord *c, cont_tracer *tr, const cont_point *a, const cont_point *b)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  *c = (cont_chord){tr, a, p->n, calloc(3 * (size_t)p->n, sizeof(double)), NULL, NULL, 0.0};
+  if (!c->d) return CONT_ENOMEM;
+  c->normal = c->d + c->n;
+  c->u = c->normal + c->n;
+  for (int j = 0; j < c->n; j++) {
+    c->d[j] = b->u[j] - a->u[j];
+    c->normal[j] = c->d[j] / weight(p, j);
+    c->dd += c->d[j] * c->normal[j];
+  }
+  return CONT_OK;
+}
+
+void cont_chord_free(cont_chord *c)
+{
+  free(c->d);
+  c->d = c->normal = c->u = NULL;
+}
+
+int cont_chord_point(cont_chord *c, double sigma, cont_point *out)
+{
+  for (int j = 0; j < c->n; j++) c->u[j] = c->a->u[j] + sigma * c->d[j];
+  return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out);
+}
+
+double cont_chord_param(const cont_chord *c, const cont_point *pt)
+{
+  double t = 0.0;
+  for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
+  return t / c->dd;
+}
+
+/* Brent's chord, with its corrections counted */
 typedef struct {
-  cont_tracer *tr;
-  const cont_point *a;
-  int n;
-  double *chord;     /* b − a in the unknowns */
-  double *normal;    /* the chord in weighted units */
-  double *u;         /* scratch */
+  cont_chord ch;
   int evaluations;
 } chord;
 
 static int point_at(chord *c, double sigma, cont_point *out)
 {
-  for (int j = 0; j < c->n; j++) c->u[j] = c->a->u[j] + sigma * c->chord[j];
   c->evaluations++;
-  return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out);
+  return cont_chord_point(&c->ch, sigma, out);
 }
 
 /* Brent's zeroin on σ ∈ [0, 1] from ψ(a) = fa and ψ(b) = fb, keeping the
@@ -160,18 +189,12 @@ static int locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b
                        cont_test_fn psi, void *ctx, double sigma_tol, int near, cont_located *out)
 {
   const cont_problem *p = cont_tracer_problem(tr);
-  const int n = p->n;
-  chord c = {tr, a, n, calloc(3 * (size_t)n, sizeof(double)), NULL, NULL, 0};
+  chord c = {{0}, 0};
   cont_point pa, pb, pc;
   int rc = CONT_ENOMEM;
+  const int ic0 = cont_chord_init(&c.ch, tr, a, b);
   const int ia = cont_point_init(&pa, p), ib = cont_point_init(&pb, p), ic = cont_point_init(&pc, p);
-  if (c.chord && !ia && !ib && !ic) {
-    c.normal = c.chord + n;
-    c.u = c.normal + n;
-    for (int j = 0; j < n; j++) {
-      c.chord[j] = b->u[j] - a->u[j];
-      c.normal[j] = c.chord[j] / weight(p, j);
-    }
+  if (ic0 == CONT_OK && !ia && !ib && !ic) {
     double fb = 0.0, fc = 0.0;
     rc = brent(&c, a, b, psi_a, psi_b, psi, ctx, sigma_tol, near, &pa, &pb, &pc, &fb, &fc);
     if (rc == CONT_OK) {
@@ -187,7 +210,7 @@ static int locate_from(cont_tracer *tr, const cont_point *a, const cont_point *b
   cont_point_free(&pa);
   cont_point_free(&pb);
   cont_point_free(&pc);
-  free(c.chord);
+  cont_chord_free(&c.ch);
   return rc;
 }
 

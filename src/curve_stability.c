@@ -47,24 +47,6 @@ typedef struct {
  * need Arnoldi's residuals to a thousandth of it, no tighter */
 static double row_ritz_tol(const balloon_stability_opts *o) { return fmax(ARNOLDI_TOL, 1e-3 * o->tol); }
 
-/* The chord a → b of a change's bracket: points on the curve by the chord
- * parameter τ ∈ [0, 1], as cont_locate takes them (corrected on the
- * hyperplane through a + τ (b − a) normal to the chord, weighted). */
-typedef struct {
-  cont_tracer *tr;
-  const cont_point *a;
-  int n;
-  double *d, *normal, *u;   /* b − a, the normal, scratch */
-  double dd;                /* d · normal */
-} chord;
-
-static double chord_tau(const chord *c, const cont_point *pt)
-{
-  double t = 0.0;
-  for (int j = 0; j < c->n; j++) t += (pt->u[j] - c->a->u[j]) * c->normal[j];
-  return t / c->dd;
-}
-
 /* The collocation stage's evaluations kept (for the crossing eigenvalue's
  * slope along the chord at its final bracket) */
 enum { SEEN = 8 };
@@ -87,10 +69,7 @@ struct balloon_stability_watch {
   long noise;               /* count changes taken for noise */
   int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
   double complex slope;     /* det M's slope at ψ's last refined eigenvalue (0: none) */
-  double track_tol;         /* the refined eigenvalue's tolerance (TRACK_TOL, START_TOL) */
-  int have_start;           /* PSI_TRACK from start, not from the last eigenvalue */
-  double complex start;
-  const chord *stage;       /* the collocation stage's chord (its evaluations are kept), or NULL */
+  const cont_chord *stage;  /* the collocation stage's chord (its evaluations are kept), or NULL */
   struct { double tau; double complex sigma; } seen[SEEN];
   int nseen;
   /* the spectrum at a change, computed on another thread (on the curve
@@ -112,7 +91,6 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->curve = c;
   w->o = o ? *o : balloon_stability_defaults();
   w->o.shapes = 0;
-  w->track_tol = TRACK_TOL;
   w->modes = modes;
   w->cur.md = calloc((size_t)modes, sizeof *w->cur.md);
   w->last.md = calloc((size_t)modes, sizeof *w->last.md);
@@ -176,13 +154,12 @@ static int nearest_upper(const balloon_mode *md, int count, double complex z)
   return best;
 }
 
-
 /* the collocation stage's eigenvalue at pt (w->last_re, last_im) kept */
 static void seen_keep(balloon_stability_watch *w, const cont_point *pt)
 {
   if (!w->stage) return;
   const int k = w->nseen++ % SEEN;
-  w->seen[k].tau = chord_tau(w->stage, pt);
+  w->seen[k].tau = cont_chord_param(w->stage, pt);
   w->seen[k].sigma = w->last_re + I * w->last_im;
 }
 
@@ -201,63 +178,74 @@ static int seen_at(const balloon_stability_watch *w, double tau, double complex 
  * ways (the watch's psi_mode):
  *   PSI_COLLOCATION  the collocation's eigenvalue nearest the crossing i ω,
  *                    at a single resolution (the rows');
- *   PSI_TRACK        refined by shooting on det M(σ) (to 1e-10, whatever the
- *                    collocation's resolution) from ψ's last eigenvalue,
+ *   PSI_TRACK        refined by shooting on det M(σ) (to TRACK_TOL, whatever
+ *                    the collocation's resolution) from ψ's last eigenvalue,
  *                    no collocation: for points close together;
  *   PSI_REFINE       the collocation's, refined by shooting (from ψ's last
  *                    eigenvalue when the collocation's is near it). */
-static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
+/* ψ's eigenvalue at the balloon of shot refined by shooting on det M(σ)
+ * from (re, im), its secant's steps to tol (with det M's slope at ψ's last
+ * refined eigenvalue): kept, in last_re and last_im, when it lies near ψ's
+ * last eigenvalue (the same mode); 1, or 0 */
+static int refine(balloon_stability_watch *w, const balloon_shot *shot, double re, double im, double tol)
 {
-  balloon_mode *md = w->scratch;
-  balloon_spectrum_info in;
+  const double complex last = w->last_re + I * w->last_im;
+  if (spectrum_shoot(balloon_curve_solver(w->curve), shot, &re, &im, NULL, &w->slope, tol) != BALLOON_OK ||
+      !(cabs(re + I * im - last) < 0.1 * (1.0 + w->omega)))
+    return 0;
+  w->last_re = re;
+  w->last_im = fabs(im);
+  if (im < 0.0) w->slope = 0.0;   /* (det M's slope at the conjugate) */
+  return 1;
+}
+
+/* the refined ψ at pt from start, to tol (PSI_TRACK's, from a start of
+ * the caller's); NAN when it fails */
+static double refined_at(balloon_stability_watch *w, const cont_point *pt, double complex start, double tol)
+{
   balloon_shot shot;
-  balloon_solver *s = balloon_curve_solver(w->curve);
-  double re = w->last_re, im = w->last_im;
-  if (w->psi_mode == PSI_TRACK) {
-    if (!w->have_last) return NAN;
-    balloon_curve_unpack(w->curve, pt->u, &shot);
-    if (w->have_start) {   /* (the last one's, moved along dσ/dτ) */
-      re = creal(w->start);
-      im = cimag(w->start);
-      w->have_start = 0;
-    }
-  } else {
-    balloon_stability_opts o = w->o;
-    o.resolutions = 1;
-    o.tol = 0.0;
-    o.points = w->points;
-    if (spectrum_at(w, pt->u, &o, PSI_RITZ_TOL, md, &in, &shot) != BALLOON_OK) {
-      w->failed = 1;
-      return NAN;
-    }
-    const int best = nearest_upper(md, in.count, I * w->omega);
-    if (best < 0) return NAN;
-    const double complex z = sigma_of(&md[best]);
-    if (w->psi_mode == PSI_COLLOCATION || !w->have_last ||
-        !(cabs(w->last_re + I * w->last_im - z) < 0.02 * (1.0 + w->omega))) {
-      re = md[best].re;
-      im = md[best].im;
-      w->slope = 0.0;   /* (not the last eigenvalue's) */
-    }
-    w->last_re = md[best].re;
-    w->last_im = fabs(md[best].im);
-    w->have_last = 1;
-    if (w->psi_mode == PSI_COLLOCATION) {
-      seen_keep(w, pt);
-      return md[best].re;
-    }
-  }
-  /* the refined value, kept when it is the one started from */
-  const double complex start = w->last_re + I * w->last_im;
-  if (spectrum_shoot(s, &shot, &re, &im, NULL, &w->slope, w->track_tol) == BALLOON_OK &&
-      cabs(re + I * im - start) < 0.1 * (1.0 + w->omega)) {
-    w->last_re = re;
-    w->last_im = fabs(im);
-    if (im < 0.0) w->slope = 0.0;   /* (det M's slope at the conjugate) */
-  } else if (w->psi_mode == PSI_TRACK) {
+  balloon_curve_unpack(w->curve, pt->u, &shot);
+  if (!refine(w, &shot, creal(start), cimag(start), tol)) {
     w->failed = 1;
     return NAN;
   }
+  return w->last_re;
+}
+
+static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
+{
+  if (w->psi_mode == PSI_TRACK)
+    return w->have_last ? refined_at(w, pt, w->last_re + I * w->last_im, TRACK_TOL) : NAN;
+  balloon_mode *md = w->scratch;
+  balloon_spectrum_info in;
+  balloon_shot shot;
+  balloon_stability_opts o = w->o;
+  o.resolutions = 1;
+  o.tol = 0.0;
+  o.points = w->points;
+  if (spectrum_at(w, pt->u, &o, PSI_RITZ_TOL, md, &in, &shot) != BALLOON_OK) {
+    w->failed = 1;
+    return NAN;
+  }
+  const int best = nearest_upper(md, in.count, I * w->omega);
+  if (best < 0) return NAN;
+  const double complex z = sigma_of(&md[best]);
+  /* PSI_REFINE: from the last refined eigenvalue when the collocation's is near it */
+  double re = w->last_re, im = w->last_im;
+  if (w->psi_mode == PSI_COLLOCATION || !w->have_last ||
+      !(cabs(w->last_re + I * w->last_im - z) < 0.02 * (1.0 + w->omega))) {
+    re = md[best].re;
+    im = md[best].im;
+    w->slope = 0.0;   /* (not the last eigenvalue's) */
+  }
+  w->last_re = md[best].re;
+  w->last_im = fabs(md[best].im);
+  w->have_last = 1;
+  if (w->psi_mode == PSI_COLLOCATION) {
+    seen_keep(w, pt);
+    return md[best].re;
+  }
+  refine(w, &shot, re, im, TRACK_TOL);   /* (failing that, the collocation's stands) */
   return w->last_re;
 }
 
@@ -369,27 +357,6 @@ static int others_growing(const spectrum *sp, const double complex *z, int nz)
   return n;
 }
 
-static int chord_init(chord *c, cont_tracer *tr, const cont_point *a, const cont_point *b)
-{
-  const cont_problem *p = cont_tracer_problem(tr);
-  *c = (chord){tr, a, p->n, calloc(3 * (size_t)p->n, sizeof(double)), NULL, NULL, 0.0};
-  if (!c->d) return BALLOON_ENOMEM;
-  c->normal = c->d + c->n;
-  c->u = c->normal + c->n;
-  for (int j = 0; j < c->n; j++) {
-    c->d[j] = b->u[j] - a->u[j];
-    c->normal[j] = c->d[j] / (p->scale ? p->scale[j] : 1.0);
-    c->dd += c->d[j] * c->normal[j];
-  }
-  return BALLOON_OK;
-}
-
-static int chord_point(chord *c, double tau, cont_point *out)
-{
-  for (int j = 0; j < c->n; j++) c->u[j] = c->a->u[j] + tau * c->d[j];
-  return cont_tracer_correct(c->tr, c->u, c->normal, c->a->t, out) == CONT_OK ? BALLOON_OK : BALLOON_ENOCONV;
-}
-
 static void *ahead_job(void *arg)
 {
   balloon_stability_watch *w = arg;
@@ -452,6 +419,19 @@ static void bracket_keep(const cont_point *pt, double t, double f, double comple
   sd->sigma = sigma;
 }
 
+/* the change at at (its bracket lo, hi; the crossing eigenvalue sigma
+ * there), the evaluations more than the collocation stage's */
+static void located(balloon_stability_change *ch, const cont_point *at, const cont_point *lo, const cont_point *hi,
+                    double complex sigma, int evaluations)
+{
+  ch->re = creal(sigma);
+  ch->im = cimag(sigma);
+  cont_point_copy(&ch->loc.at, at);
+  cont_point_copy(&ch->loc.lo, lo);
+  cont_point_copy(&ch->loc.hi, hi);
+  ch->loc.evaluations += evaluations;
+}
+
 /* The collocation-only stage stops at COLLOCATION_TOL in the chord
  * parameter: its zero is the collocation's, within about 1e-6 of the true
  * one, so a finer one would be computed only to be moved by the secant. */
@@ -471,12 +451,12 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
                        const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *ch)
 {
   const cont_problem *p = cont_tracer_problem(tr);
-  chord c;
+  cont_chord c = {0};
   cont_point P0 = {0}, P1 = {0}, Pn = {0}, Pp = {0};   /* the secant's last two; its best bracket's ends */
   cont_located in_bracket = {0};
   int ok = 0, evaluations = 0;
   const double omega = w->omega;
-  if (chord_init(&c, tr, a, b) != BALLOON_OK || cont_point_init(&P0, p) || cont_point_init(&P1, p) ||
+  if (cont_chord_init(&c, tr, a, b) != CONT_OK || cont_point_init(&P0, p) || cont_point_init(&P1, p) ||
       cont_point_init(&Pn, p) || cont_point_init(&Pp, p) || cont_located_init(&in_bracket, p))
     goto done;
   w->psi_mode = PSI_COLLOCATION;
@@ -500,8 +480,8 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
    * then the refined ones'), in one shot when that start is within
    * TRACK_TOL */
   cont_point_copy(&P0, &ch->loc.at);
-  double t0 = chord_tau(&c, &P0);
-  const double t_hi = chord_tau(&c, &ch->loc.hi);
+  double t0 = cont_chord_param(&c, &P0);
+  const double t_hi = cont_chord_param(&c, &ch->loc.hi);
   const double slope = (ch->loc.psi_hi - ch->loc.psi_lo) / (t_hi - t0);
   double complex s_at, s_hi, dsigma = isfinite(slope) ? slope : 0.0;
   if (seen_at(w, t0, &s_at) && seen_at(w, t_hi, &s_hi)) {
@@ -511,9 +491,7 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   }
   w->psi_mode = PSI_TRACK;
   w->omega = w->last_im;   /* the crossing eigenvalue's frequency there */
-  w->track_tol = START_TOL;
-  double f0 = psi(&P0, w);
-  w->track_tol = TRACK_TOL;
+  double f0 = refined_at(w, &P0, w->last_re + I * w->last_im, START_TOL);
   double complex sigma0 = w->last_re + I * w->last_im;
   double t1 = t0 - f0 / (isfinite(slope) && slope != 0.0 ? slope : pb - pa);
   /* the nearest points on either side of the zero among the secant's; its
@@ -524,11 +502,9 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   /* converged when the next step would be below sigma_tol (superlinear:
    * t1 is then within about that step of the zero) */
   for (int it = 0; it < 8 && isfinite(f0) && !w->failed; it++) {
-    if (!(t1 >= 0.0 && t1 <= 1.0) || chord_point(&c, t1, &P1) != BALLOON_OK) break;
+    if (!(t1 >= 0.0 && t1 <= 1.0) || cont_chord_point(&c, t1, &P1) != CONT_OK) break;
     evaluations++;
-    w->start = sigma0 + dsigma * (t1 - t0);
-    w->have_start = 1;
-    const double f1 = psi(&P1, w);
+    const double f1 = refined_at(w, &P1, sigma0 + dsigma * (t1 - t0), TRACK_TOL);
     if (!isfinite(f1) || w->failed || f1 == f0) break;
     const double complex sigma1 = w->last_re + I * w->last_im;
     bracket_keep(&P1, t1, f1, sigma1, &neg, &pos);
@@ -555,12 +531,7 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
   if (ok) {
     /* the zero within the next step, below sigma_tol, of P1: no bracket
      * (the last two points are a step apart, far more than the error) */
-    ch->re = w->last_re;
-    ch->im = w->last_im;
-    cont_point_copy(&ch->loc.at, &P1);
-    cont_point_copy(&ch->loc.lo, &P1);
-    cont_point_copy(&ch->loc.hi, &P1);
-    ch->loc.evaluations += evaluations;
+    located(ch, &P1, &P1, &P1, w->last_re + I * w->last_im, evaluations);
   } else if (!isnan(neg.f) && !isnan(pos.f) && !w->failed && pos.t != neg.t) {
     /* ψ at the level of its noise (the curve's points, so the balloons and
      * their eigenvalues, are as accurate as its tolerance: at 1e-8 ψ can
@@ -573,30 +544,19 @@ static int locate_drag(balloon_stability_watch *w, cont_tracer *tr, const cont_p
     const side *best = fabs(neg.f) <= fabs(pos.f) ? &neg : &pos;
     if (width <= known) {
       ok = 1;
-      ch->re = creal(best->sigma);
-      ch->im = cimag(best->sigma);
-      cont_point_copy(&ch->loc.at, best->pt);
-      cont_point_copy(&ch->loc.lo, &Pn);
-      cont_point_copy(&ch->loc.hi, &Pp);
-      ch->loc.evaluations += evaluations;
+      located(ch, best->pt, &Pn, &Pp, best->sigma, evaluations);
     } else if (cont_locate_from(tr, &Pn, &Pp, neg.f, pos.f, psi, w, fmin(0.5, known / width), &in_bracket) ==
                    CONT_OK &&
                !w->failed && !isnan(psi(&in_bracket.at, w))) {
       ok = 1;
-      ch->re = w->last_re;
-      ch->im = w->last_im;
-      cont_point_copy(&ch->loc.at, &in_bracket.at);
-      cont_point_copy(&ch->loc.lo, &in_bracket.lo);
-      cont_point_copy(&ch->loc.hi, &in_bracket.hi);
-      ch->loc.evaluations += evaluations + in_bracket.evaluations + 1;
+      located(ch, &in_bracket.at, &in_bracket.lo, &in_bracket.hi, w->last_re + I * w->last_im,
+              evaluations + in_bracket.evaluations + 1);
     }
   }
 done:
   w->omega = omega;
   w->stage = NULL;
-  w->have_start = 0;
-  w->track_tol = TRACK_TOL;
-  free(c.d);
+  cont_chord_free(&c);
   cont_point_free(&P0);
   cont_point_free(&P1);
   cont_point_free(&Pn);

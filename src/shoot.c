@@ -412,14 +412,19 @@ static int finish_shot(balloon_shooter *sh, instance *in, const run_opts *o, int
   return BALLOON_OK;
 }
 
+/* whether sh's ordinary and sampled shots go by quadrature (first, with auto) */
+static bool by_quadrature(const balloon_shooter *sh)
+{
+  return sh->method == BALLOON_SENS_QUADRATURE || (sh->method == BALLOON_SENS_AUTO && balloon_model_planar(sh->model));
+}
+
 static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
                const run_opts *o, balloon_shot_result *out)
 {
   double y0[MAX_STATES], S0[BALLOON_NSENS][MAX_STATES];
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha) || !isfinite(shot->beta))
     return BALLOON_EINVAL;
-  const bool quadrature = sh->method == BALLOON_SENS_QUADRATURE
-                          || (sh->method == BALLOON_SENS_AUTO && balloon_model_planar(sh->model));
+  const bool quadrature = by_quadrature(sh);
   if (quadrature && !balloon_model_planar(sh->model)) return BALLOON_EINVAL;   /* (no quadrature with drag) */
   if (quadrature && !o->seg_y0 && !o->second) {
     if (!sh->quad && !(sh->quad = quadrature_create(sh->quad_nodes))) return BALLOON_ENOMEM;
@@ -533,6 +538,8 @@ int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
   o.ctx = ctx;
   return run(sh, shot, 0, &o, NULL);
 }
+
+int balloon_shoot_keeps_steps(const balloon_shooter *sh) { return !by_quadrature(sh); }
 
 int balloon_shoot_dense(balloon_shooter *sh, const balloon_shot *shot, balloon_sample_fn fn, void *ctx,
                         shot_dense *d)

@@ -43,6 +43,10 @@ void shot_dense_free(shot_dense *d);
 int balloon_shoot_dense(balloon_shooter *sh, const balloon_shot *shot, balloon_sample_fn fn, void *ctx,
                         shot_dense *d);
 
+/* whether sh's dense shots keep their steps (0: it shoots by quadrature,
+ * and a dense shot is only for its samples) */
+int balloon_shoot_keeps_steps(const balloon_shooter *sh);
+
 /* r and T at s along the string (0 ≤ s ≤ the shot's l0): BALLOON_OK, or
  * BALLOON_EINVAL where no step holds s or the steps are not all kept */
 int shot_dense_at(const shot_dense *d, double s, double r[3], double T[3]);

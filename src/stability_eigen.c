@@ -185,26 +185,21 @@ static int francis_qr(double *h, int n, double *wr, double *wi)
 #undef A
 }
 
-/* the eigenvalues of an upper Hessenberg n × n matrix (overwritten): the
- * Francis iteration, or LAPACK's dhseqr should it not converge */
-static int hessenberg_eigen(double *Hm, int n, double *wr, double *wi)
+/* the eigenvalues of the upper Hessenberg n × n matrix H (leading
+ * dimension ld, not changed) into wr, wi: the Francis iteration on a copy
+ * in hk (n × n), or LAPACK's dhseqr on a fresh copy should it not converge */
+static int hessenberg_eigen(const double *H, int ld, int n, double *hk, double *wr, double *wi)
 {
+  for (int c = 0; c < n; c++) memcpy(hk + (size_t)n * c, H + (size_t)ld * c, sizeof(double) * (size_t)n);
+  if (francis_qr(hk, n, wr, wi) == 0) return BALLOON_OK;
+  for (int c = 0; c < n; c++) memcpy(hk + (size_t)n * c, H + (size_t)ld * c, sizeof(double) * (size_t)n);
   int info = 0, lwork = -1, one = 1;
   double q, z = 0.0;
-  double *copy = malloc(sizeof(double) * (size_t)n * n);
-  if (!copy) return BALLOON_ENOMEM;
-  memcpy(copy, Hm, sizeof(double) * (size_t)n * n);
-  if (francis_qr(Hm, n, wr, wi) == 0) {
-    free(copy);
-    return BALLOON_OK;
-  }
-  memcpy(Hm, copy, sizeof(double) * (size_t)n * n);
-  free(copy);
-  dhseqr_("E", "N", &n, &one, &n, Hm, &n, wr, wi, &z, &one, &q, &lwork, &info);
+  dhseqr_("E", "N", &n, &one, &n, hk, &n, wr, wi, &z, &one, &q, &lwork, &info);
   lwork = (int)q > n ? (int)q : n;
   double *work = malloc(sizeof(double) * (size_t)lwork);
   if (!work) return BALLOON_ENOMEM;
-  dhseqr_("E", "N", &n, &one, &n, Hm, &n, wr, wi, &z, &one, work, &lwork, &info);
+  dhseqr_("E", "N", &n, &one, &n, hk, &n, wr, wi, &z, &one, work, &lwork, &info);
   free(work);
   return info == 0 ? BALLOON_OK : BALLOON_ENOCONV;
 }
@@ -613,25 +608,23 @@ int leading_eigen(const discrete *d, int want, int vectors, double tol, eigs *e)
     if (shift_invert_factor(&op) != 0) rc = BALLOON_ENOCONV;
   }
   int k = first_steps(want, n, tol);
-  double *V = NULL, *H = NULL, *Hk = NULL, *tr = NULL, *ti = NULL, *h = NULL;
+  /* V and h for the whole space, allocated once.  (V grown by realloc
+   * instead measured 15 times the page faults, 0.25 s of system time on
+   * the drag curve: glibc then returned the spectra's large buffers to the
+   * kernel between calls, where one allocation this size raises its
+   * threshold for doing so.) */
+  double *V = malloc(sizeof(double) * (size_t)n * (n + 1)), *h = malloc(sizeof(double) * (size_t)(n + 1));
+  double *H = NULL, *Hk = NULL, *tr = NULL, *ti = NULL;
   double *w = malloc(sizeof(double) * (size_t)n);
   double complex *y = NULL, *work = NULL;
   by_mod *order = NULL;
-  if (!w) rc = BALLOON_ENOMEM;
+  if (!V || !h || !w) rc = BALLOON_ENOMEM;
   int steps = 0, ld = 0;
   /* the worst scaled residual at each size of the space so far */
   int tried_k[64], tried = 0;
   double tried_worst[64];
   while (rc == BALLOON_OK) {
-    /* the space grown to k: V (allocated once for the whole space) and h
-     * kept, H moved to the leading dimension k + 1.  (V grown by realloc
-     * instead measured 15 times the page faults, 0.25 s of system time on
-     * the drag curve: glibc then returned the spectra's large buffers to
-     * the kernel between calls, where one allocation this size raises its
-     * threshold for doing so.) */
-    double *V1 = V ? V : malloc(sizeof(double) * (size_t)n * (n + 1)), *h1 = realloc(h, sizeof(double) * (size_t)(k + 1));
-    if (V1) V = V1;
-    if (h1) h = h1;
+    /* the space grown to k: the steps taken kept, H moved to the leading dimension k + 1 */
     double *H1 = malloc(sizeof(double) * (size_t)(k + 1) * k);
     if (H1)
       for (int c = 0; c < steps; c++) memcpy(H1 + (size_t)(k + 1) * c, H + (size_t)ld * c, sizeof(double) * (size_t)ld);
@@ -645,14 +638,12 @@ int leading_eigen(const discrete *d, int want, int vectors, double tol, eigs *e)
     y = malloc(sizeof(double complex) * (size_t)k * (want + 2));
     work = malloc(sizeof(double complex) * ((size_t)k * k + (size_t)k) + sizeof(int) * (size_t)k);
     order = malloc(sizeof *order * (size_t)k);
-    if (!V1 || !h1 || !H || !Hk || !tr || !ti || !y || !work || !order) {
+    if (!H || !Hk || !tr || !ti || !y || !work || !order) {
       rc = BALLOON_ENOMEM;
       break;
     }
     steps = arnoldi(&op, n, steps, k, ld, V, H, w, h);
-    for (int c = 0; c < steps; c++)
-      for (int r = 0; r < steps; r++) Hk[r + (size_t)steps * c] = H[r + (size_t)ld * c];
-    rc = hessenberg_eigen(Hk, steps, tr, ti);
+    rc = hessenberg_eigen(H, ld, steps, Hk, tr, ti);
     if (rc != BALLOON_OK) break;
     const double beta = steps < k || steps == n ? 0.0 : H[steps + (size_t)ld * (steps - 1)];
     for (int j = 0; j < steps; j++) {

@@ -92,11 +92,17 @@ int grid_find_cuts(balloon_solver *sv, const balloon_shot *shot, grid_cuts *cuts
   cuts->n = cuts->soft_n = 0;
   cuts->drag = m->dn != 0.0;
   if (!cuts->dense && !(cuts->dense = calloc(1, sizeof *cuts->dense))) return BALLOON_ENOMEM;
-  /* (the cuts from drag and a fixed Λ only: on_crossing) */
-  const int rc = balloon_shoot_dense(balloon_solver_shooter(sv), shot, on_crossing, cuts, cuts->dense);
-  if (rc != BALLOON_OK) return rc;
-  qsort(cuts->s, (size_t)cuts->n, sizeof cuts->s[0], by_s);
-  qsort(cuts->soft_s, (size_t)cuts->soft_n, sizeof cuts->soft_s[0], by_s);
+  /* the shot, for the cuts (from drag and a fixed Λ only: on_crossing) or
+   * for the steps it keeps; neither without drag and softening by a fixed
+   * Λ, shooting by quadrature (the grid is then filled by its own shot) */
+  balloon_shooter *sh = balloon_solver_shooter(sv);
+  const int cuts_wanted = m->dn != 0.0 || (m->b > 0.0 && m->lambda_mode == BALLOON_LAMBDA_FIXED);
+  if (cuts_wanted || balloon_shoot_keeps_steps(sh)) {
+    const int rc = balloon_shoot_dense(sh, shot, on_crossing, cuts, cuts->dense);
+    if (rc != BALLOON_OK) return rc;
+    qsort(cuts->s, (size_t)cuts->n, sizeof cuts->s[0], by_s);
+    qsort(cuts->soft_s, (size_t)cuts->soft_n, sizeof cuts->soft_s[0], by_s);
+  }
   cuts->found = 1;
   return BALLOON_OK;
 }

@@ -55,6 +55,25 @@ int cont_located_init(cont_located *loc, const cont_problem *p);
 void cont_located_free(cont_located *loc);
 void cont_located_copy(cont_located *dst, const cont_located *src);
 
+/* The chord a → b of a bracket: the curve's points by the chord parameter
+ * σ ∈ [0, 1], as cont_locate takes them, each corrected on the hyperplane
+ * (weighted) normal to b − a through a + σ (b − a), oriented by a's
+ * tangent.  For a locator of the caller's own on the same points. */
+typedef struct {
+  cont_tracer *tr;
+  const cont_point *a;
+  int n;
+  double *d, *normal, *u;   /* b − a, its weighted normal, scratch */
+  double dd;                /* d · normal */
+} cont_chord;
+
+int cont_chord_init(cont_chord *c, cont_tracer *tr, const cont_point *a, const cont_point *b);   /* CONT_OK, CONT_ENOMEM */
+void cont_chord_free(cont_chord *c);
+/* the curve's point at σ into out: CONT_OK or the corrector's status */
+int cont_chord_point(cont_chord *c, double sigma, cont_point *out);
+/* the chord parameter of a point: its projection on the chord, weighted */
+double cont_chord_param(const cont_chord *c, const cont_point *pt);
+
 /* Zero of psi between a and b (psi(a), psi(b) of opposite signs), to
  * sigma_tol in the chord parameter. */
 int cont_locate(cont_tracer *tr, const cont_point *a, const cont_point *b, cont_test_fn psi,
