@@ -33,10 +33,21 @@ subdir('continuation/cont')   # cont/version.h, made from the project's version
 cont_src = files('continuation/fastvec.c', 'continuation/newton.c', 'continuation/dense.c',
   'continuation/sparse.c', 'continuation/tracer.c', 'continuation/locate.c', 'continuation/refine.c',
   'continuation/pool.c', 'continuation/branch.c', 'continuation/foldcont.c')
+# From an install under a prefix of the user's own (not /usr, where the
+# loader looks anyway), the libraries and the programs built against them
+# find libcont and libballoon without LD_LIBRARY_PATH: the installed
+# libraries carry an rpath to the libdir, and the .pc files' Libs add one
+# for the programs linked with them.
+libdir_abs = get_option('prefix') / get_option('libdir')
+install_rpath = get_option('prefix') == '/usr' ? '' : libdir_abs
+pc_rpath = install_rpath == '' ? [] : ['-Wl,-rpath,' + install_rpath]
+
 libcont = library('cont', cont_src,
   include_directories: cont_inc,
   dependencies: [m_dep, thread_dep] + sundials_deps,
   version: meson.project_version(),
+  soversion: '0',
+  install_rpath: install_rpath,
   install: true)
 cont_dep = declare_dependency(link_with: libcont, include_directories: cont_inc,
   dependencies: [m_dep] + sundials_deps)
@@ -45,7 +56,7 @@ inc = [include_directories('include', 'src'), cont_inc]
 balloon_src = files(
   'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
   'src/shoot_core.c', 'src/shoot_dense.c', 'src/shoot_quadrature.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
-  'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c', 'src/motion.c')
+  'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c', 'src/motion.c', 'src/trace.c')
 
 libballoon = library('balloon', balloon_src,
   # complex products inline (the finite case of C's rule, the same bits:
@@ -55,6 +66,8 @@ libballoon = library('balloon', balloon_src,
   include_directories: inc,
   dependencies: [m_dep, cont_dep, lapack_dep, thread_dep] + sundials_deps,
   version: meson.project_version(),
+  soversion: '0',
+  install_rpath: install_rpath,
   install: true)
 
 balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc,
@@ -64,7 +77,7 @@ install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
   'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h', 'include/balloon/curve_stability.h',
-  'include/balloon/motion.h', subdir: 'balloon')
+  'include/balloon/motion.h', 'include/balloon/trace.h', subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',
   'continuation/cont/locate.h', 'continuation/cont/refine.h', 'continuation/cont/pool.h',
@@ -73,15 +86,15 @@ install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'conti
 
 pkg = import('pkgconfig')
 pkg.generate(libcont, name: 'cont', description: 'Pseudo-arclength continuation with exact Jacobians (libcont)',
-  subdirs: ['.'])
+  libraries: pc_rpath, subdirs: ['.'])
 pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rotating rubber string',
-  requires: ['cont'], subdirs: ['.'])
+  libraries: pc_rpath, requires: ['cont'], subdirs: ['.'])
 
 plplot_dep = dependency('plplot', required: get_option('plots'))
 inih_dep = dependency('inih')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/start.c', 'src/cli/options.c', 'src/cli/common.c',
-  'src/cli/report.c', 'src/cli/atomic.c')
+  'src/cli/report.c', 'src/cli/atomic.c', 'src/cli/optable.c')
 cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c', 'src/cli/shape_csv.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
   '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']

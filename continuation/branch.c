@@ -8,6 +8,24 @@
 #include <string.h>
 #include <time.h>
 
+/* A test the driver runs (branch.h): its own folds and branch points, or
+ * one of the caller's, with ψ at the last row kept. */
+typedef struct {
+  const cont_test *t;
+  cont_special_kind kind;     /* FOLD, BRANCH_POINT, or TEST */
+  int index;                  /* TEST: its index in opts.tests */
+  int at_row;                 /* on the step to the row (the caller's), or to the tracer's point */
+  double *psi_a, *psi_b, *slope_a, *slope_b;   /* dim each, in store (swapped row by row) */
+  double *store;
+  int *from;
+  int have_a;                 /* psi_a (and slope_a) are the last row's */
+} driven;
+
+struct cont_test_report {
+  cont_branch *br;
+  const driven *d;
+};
+
 struct cont_branch {
   const cont_problem *p;
   cont_branch_opts o;
@@ -32,6 +50,11 @@ struct cont_branch {
   cont_located *bps;
   int nbp, next_bp, next_side;
   cont_branch_stats stats;
+  /* the tests run on every step: folds, branch points, the caller's */
+  driven *tests;
+  int ntests;
+  cont_test fold_test, bp_test;
+  int *fold_unknowns;         /* the fold test's component j: unknown fold_unknowns[j] */
 };
 
 static const char *const end_names[] = {"none", "target", "max-points", "stopped", "stuck", "left", "edge"};
@@ -147,13 +170,24 @@ int cont_branch_check(const cont_branch_opts *o, const cont_problem *p, const ch
     w = "folds: more unknowns than CONT_MAX_WATCH";
   } else if (o->max_branch_points < 0) {
     w = "max_branch_points: must be >= 0";
+  } else if (o->ntests < 0 || (o->ntests > 0 && !o->tests)) {
+    w = "tests: ntests without tests";
   } else {
     for (int i = 0; i < o->nevents; i++)
       if (o->events[i].k < 0 || (p && o->events[i].k >= p->n)) w = "events: not an unknown of the problem";
+    for (int i = 0; i < o->ntests; i++) {
+      const cont_test *t = &o->tests[i];
+      if (t->dim < 0 || (t->dim > 0 && !t->eval) || (t->dim == 0 && !t->row))
+        w = "tests: a test needs dim >= 1 with eval, or row";
+      else if (!(t->floor >= 0.0) || !(t->tol >= 0.0))
+        w = "tests: floor and tol must be >= 0";
+    }
   }
   if (why) *why = w;
   return w ? CONT_EINVAL : CONT_OK;
 }
+
+static int tests_create(cont_branch *br);
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -181,6 +215,7 @@ cont_branch *cont_branch_create(const cont_problem *p, const cont_branch_opts *o
     goto fail;
   for (int i = 0; i < br->o.max_branch_points; i++)
     if (cont_located_init(&br->bps[i], p)) goto fail;
+  if (tests_create(br) != CONT_OK) goto fail;
   br->cur = br->tr;
   return br;
 fail:
@@ -203,6 +238,12 @@ void cont_branch_free(cont_branch *br)
     for (int i = 0; i < br->o.max_branch_points; i++) cont_located_free(&br->bps[i]);
   free(br->bps);
   free(br->ek);
+  for (int i = 0; br->tests && i < br->ntests; i++) {
+    free(br->tests[i].store);
+    free(br->tests[i].from);
+  }
+  free(br->tests);
+  free(br->fold_unknowns);
   free(br);
 }
 
@@ -255,31 +296,276 @@ static int locate_fold(cont_branch *br, const cont_point *a, const cont_point *b
 
 static int crossed(double a, double b, double value) { return (a - value > 0.0) != (b - value > 0.0); }
 
-/* The tests on one step a → b: folds, branch points, events and the
- * target.  Returns 1 when the target was reached (its point in br->end). */
-static int tests_on_step(cont_branch *br, const cont_point *a, const cont_point *b)
+/* ---- the tests ------------------------------------------------------------- */
+
+/* the driver's own: a fold in u_k where t_k changes sign, a simple
+ * branch point where det [J; tᵀ] does */
+static int fold_eval(void *ctx, const cont_point *pt, double *psi)
+{
+  const cont_branch *br = ctx;
+  for (int j = 0; j < br->fold_test.dim; j++) psi[j] = pt->t[br->fold_unknowns[j]];
+  return 0;
+}
+
+static int fold_locate(void *ctx, cont_tracer *tr, const cont_point *a, const cont_point *b, int j, double psi_a,
+                       double psi_b, cont_located *out)
+{
+  (void)tr;
+  (void)psi_a;
+  (void)psi_b;
+  cont_branch *br = ctx;
+  const double started = now();
+  const int located = locate_fold(br, a, b, br->fold_unknowns[j], out);
+  br->stats.fold_seconds += now() - started;
+  return located;
+}
+
+static int bp_eval(void *ctx, const cont_point *pt, double *psi)
+{
+  (void)ctx;
+  psi[0] = pt->det;
+  return 0;
+}
+
+static int bp_locate(void *ctx, cont_tracer *tr, const cont_point *a, const cont_point *b, int j, double psi_a,
+                     double psi_b, cont_located *out)
+{
+  (void)j;
+  (void)psi_a;
+  (void)psi_b;
+  const cont_branch *br = ctx;
+  return cont_locate(tr, a, b, cont_test_branch, NULL, br->o.branch_tol, out);
+}
+
+static int add_test(cont_branch *br, const cont_test *t, cont_special_kind kind, int index, int at_row)
+{
+  driven *d = &br->tests[br->ntests++];
+  *d = (driven){.t = t, .kind = kind, .index = index, .at_row = at_row};
+  const size_t dim = t->dim > 0 ? (size_t)t->dim : 0;
+  d->psi_a = d->store = calloc(4 * dim + 1, sizeof(double));
+  d->from = calloc(dim + 1, sizeof(int));
+  if (!d->store || !d->from) return CONT_ENOMEM;
+  d->psi_b = d->psi_a + dim;
+  d->slope_a = d->psi_b + dim;
+  d->slope_b = d->slope_a + dim;
+  return CONT_OK;
+}
+
+/* the driver's own tests first (folds, then branch points), the caller's after */
+static int tests_create(cont_branch *br)
 {
   const int n = br->p->n;
-  for (int k = 0; k < n; k++) {
-    if (!cont_unknowns_has(&br->o.folds, k)) continue;
-    if ((a->t[k] > 0.0) == (b->t[k] > 0.0)) continue;
-    /* a "sign change" to or from round-off is no fold: where u_k stops
-     * depending on the curve t_k is zero up to noise; a true fold has
-     * |t_k| of order h·curvature at both ends */
-    if (fabs(a->t[k]) < br->o.fold_floor || fabs(b->t[k]) < br->o.fold_floor) continue;
-    const double started = now();
-    const int located = locate_fold(br, a, b, k, &br->loc);
-    br->stats.fold_seconds += now() - started;
-    if (located != CONT_OK) continue;
-    br->stop |= special(br, CONT_SPECIAL_FOLD, k, -1, &br->loc);
+  br->tests = calloc((size_t)br->o.ntests + 2, sizeof *br->tests);
+  br->fold_unknowns = calloc((size_t)n + 1, sizeof(int));
+  if (!br->tests || !br->fold_unknowns) return CONT_ENOMEM;
+  int dim = 0;
+  for (int k = 0; k < n; k++)
+    if (cont_unknowns_has(&br->o.folds, k)) br->fold_unknowns[dim++] = k;
+  br->fold_test = (cont_test){.dim = dim, .eval = fold_eval, .locate = fold_locate, .floor = br->o.fold_floor,
+                              .ctx = br};
+  br->bp_test = (cont_test){.dim = 1, .eval = bp_eval, .locate = bp_locate, .ctx = br};
+  int rc = dim ? add_test(br, &br->fold_test, CONT_SPECIAL_FOLD, -1, 0) : CONT_OK;
+  if (rc == CONT_OK && br->o.branch_points) rc = add_test(br, &br->bp_test, CONT_SPECIAL_BRANCH_POINT, -1, 0);
+  for (int i = 0; rc == CONT_OK && i < br->o.ntests; i++) rc = add_test(br, &br->o.tests[i], CONT_SPECIAL_TEST, i, 1);
+  return rc;
+}
+
+/* a special point a test located: to the observer (a branch point also
+ * kept to switch at) */
+static void found(cont_branch *br, const driven *d, int j, const cont_located *loc)
+{
+  if (d->kind == CONT_SPECIAL_FOLD) {
+    br->stop |= special(br, CONT_SPECIAL_FOLD, br->fold_unknowns[j], -1, loc);
+  } else if (d->kind == CONT_SPECIAL_BRANCH_POINT) {
+    br->stop |= special(br, CONT_SPECIAL_BRANCH_POINT, -1, -1, loc);
+    if (br->branch == 0 && br->o.switch_branches && br->nbp < br->o.max_branch_points)
+      cont_located_copy(&br->bps[br->nbp++], loc);
+  } else {
+    br->stop |= special(br, CONT_SPECIAL_TEST, j, d->index, loc);
   }
-  if (br->o.branch_points && (a->det > 0.0) != (b->det > 0.0)) {
-    if (cont_locate(br->trf, a, b, cont_test_branch, NULL, br->o.branch_tol, &br->loc) == CONT_OK) {
-      br->stop |= special(br, CONT_SPECIAL_BRANCH_POINT, -1, -1, &br->loc);
-      if (br->branch == 0 && br->o.switch_branches && br->nbp < br->o.max_branch_points)
-        cont_located_copy(&br->bps[br->nbp++], &br->loc);
+}
+
+int cont_test_found(cont_test_report *rep, int component, const cont_located *loc)
+{
+  const int before = rep->br->stop;
+  rep->br->stop = 0;
+  found(rep->br, rep->d, component, loc);
+  const int wants = rep->br->stop;
+  rep->br->stop |= before;
+  return wants;
+}
+
+void cont_test_limit_step(cont_test_report *rep, double h) { cont_tracer_limit_step(rep->br->cur, h); }
+
+/* Brent's ψ: component j of a test at a point between two rows */
+typedef struct {
+  const driven *d;
+  int j;
+  double *scratch;
+  int failed;
+} component_at;
+
+static double psi_component(const cont_point *pt, void *ctx)
+{
+  component_at *c = ctx;
+  if (c->d->t->eval(c->d->t->ctx, pt, c->scratch) != 0) {
+    c->failed = 1;
+    return NAN;
+  }
+  return c->scratch[c->j];
+}
+
+static int locate_component(cont_branch *br, const driven *d, const cont_point *a, const cont_point *b, int j,
+                            double pa, double pb, cont_located *out)
+{
+  const cont_test *t = d->t;
+  if (t->locate) return t->locate(t->ctx, br->trf, a, b, j, pa, pb, out);
+  double *scratch = calloc((size_t)t->dim, sizeof(double));
+  if (!scratch) return CONT_ENOMEM;
+  component_at c = {d, j, scratch, 0};
+  int rc = cont_locate_from(br->trf, a, b, pa, pb, psi_component, &c, t->tol > 0.0 ? t->tol : 1e-12, out);
+  free(scratch);
+  return c.failed && rc == CONT_OK ? CONT_EFUNC : rc;
+}
+
+/* Two zeros of ψ_j between a and b, of the same sign at both: where its
+ * cubic Hermite interpolant in the chord parameter (slopes times the
+ * step's length) turns past zero, the curve's point there, and each half
+ * located when ψ_j there has the other sign.  The number found. */
+static int zero_pair(cont_branch *br, const driven *d, const cont_point *a, const cont_point *b, int j)
+{
+  const double pa = d->psi_a[j], pb = d->psi_b[j], len = b->h;
+  const double ma = d->slope_a[j] * len, mb = d->slope_b[j] * len;
+  /* p(σ) = h00 pa + h10 ma + h01 pb + h11 mb; p'(σ) = A σ² + B σ + C */
+  const double A = 6.0 * pa + 3.0 * ma - 6.0 * pb + 3.0 * mb, B = -6.0 * pa - 4.0 * ma + 6.0 * pb - 2.0 * mb, C = ma;
+  double roots[2];
+  int nr = 0;
+  if (fabs(A) < 1e-300) {
+    if (fabs(B) > 0.0) roots[nr++] = -C / B;
+  } else {
+    const double disc = B * B - 4.0 * A * C;
+    if (disc >= 0.0) {
+      const double q = -0.5 * (B + copysign(sqrt(disc), B));
+      roots[nr++] = q / A;
+      if (q != 0.0) roots[nr++] = C / q;
     }
   }
+  double best = NAN, value = 0.0;
+  for (int r = 0; r < nr; r++) {
+    const double x = roots[r];
+    if (!(x > 0.0 && x < 1.0)) continue;
+    const double x2 = x * x, x3 = x2 * x;
+    const double p = (2 * x3 - 3 * x2 + 1) * pa + (x3 - 2 * x2 + x) * ma + (-2 * x3 + 3 * x2) * pb + (x3 - x2) * mb;
+    if ((p > 0.0) != (pa > 0.0) && fabs(p) > value) {
+      best = x;
+      value = fabs(p);
+    }
+  }
+  if (isnan(best)) return 0;
+  const cont_problem *p = cont_tracer_problem(br->trf);
+  cont_chord ch;
+  cont_point m = {0};
+  double *psi_m = calloc((size_t)d->t->dim, sizeof(double));
+  int found_n = 0;
+  if (psi_m && cont_point_init(&m, p) == CONT_OK && cont_chord_init(&ch, br->trf, a, b) == CONT_OK) {
+    if (cont_chord_point(&ch, best, &m) == CONT_OK && d->t->eval(d->t->ctx, &m, psi_m) == 0 &&
+        (psi_m[j] > 0.0) != (pa > 0.0)) {
+      for (int half = 0; half < 2; half++) {
+        const cont_point *lo = half ? &m : a, *hi = half ? b : &m;
+        const double plo = half ? psi_m[j] : pa, phi = half ? pb : psi_m[j];
+        if (locate_component(br, d, lo, hi, j, plo, phi, &br->loc) == CONT_OK) {
+          found(br, d, j, &br->loc);
+          found_n++;
+        }
+      }
+    }
+    cont_chord_free(&ch);
+  }
+  cont_point_free(&m);
+  free(psi_m);
+  return found_n;
+}
+
+/* One test on the step a → b (b the new row, or the tracer's point):
+ * ψ at b, every sign change of a component located; the caller's row().
+ * CONT_OK, or a callback's failure. */
+static int run_test(cont_branch *br, driven *d, const cont_point *a, const cont_point *b)
+{
+  const cont_test *t = d->t;
+  if (t->dim > 0) {
+    if (!d->have_a || !d->at_row) {
+      if (t->eval(t->ctx, a, d->psi_a) != 0 || (t->slope && t->slope(t->ctx, a, d->slope_a) != 0)) return CONT_EFUNC;
+    }
+    if (t->eval(t->ctx, b, d->psi_b) != 0 || (t->slope && t->slope(t->ctx, b, d->slope_b) != 0)) return CONT_EFUNC;
+    for (int j = 0; j < t->dim; j++) d->from[j] = j;
+    if (t->match && t->match(t->ctx, d->from) != 0) return CONT_EFUNC;
+    for (int j = 0; j < t->dim; j++) {
+      const int i = d->from[j];
+      if (i < 0 || i >= t->dim) continue;
+      const double pa = d->psi_a[i], pb = d->psi_b[j];
+      if ((pa > 0.0) == (pb > 0.0)) {
+        if (t->slope && i == j) zero_pair(br, d, a, b, j);
+        continue;
+      }
+      /* a "sign change" to or from round-off is no zero (folds: where
+       * u_k stops depending on the curve t_k is zero up to noise; a true
+       * fold has |t_k| of order h·curvature at both ends) */
+      if (fabs(pa) < t->floor || fabs(pb) < t->floor) continue;
+      if (locate_component(br, d, a, b, j, pa, pb, &br->loc) == CONT_OK) found(br, d, j, &br->loc);
+    }
+  }
+  if (t->row) {
+    cont_test_report rep = {br, d};
+    if (t->row(t->ctx, br->trf, a, b, &rep) != 0) return CONT_EFUNC;
+  }
+  return CONT_OK;
+}
+
+/* ψ of the caller's tests at a row with no step before it (a branch's
+ * first, or its last on the target after a failed step), and their
+ * row() with prev NULL */
+static int tests_at_row(cont_branch *br, const cont_point *pt)
+{
+  for (int i = 0; i < br->ntests; i++) {
+    driven *d = &br->tests[i];
+    if (!d->at_row) continue;
+    const cont_test *t = d->t;
+    d->have_a = 0;
+    if (t->dim > 0) {
+      if (t->eval(t->ctx, pt, d->psi_a) != 0 || (t->slope && t->slope(t->ctx, pt, d->slope_a) != 0)) return CONT_EFUNC;
+      d->have_a = 1;
+    }
+    if (t->row) {
+      cont_test_report rep = {br, d};
+      if (t->row(t->ctx, br->trf, NULL, pt, &rep) != 0) return CONT_EFUNC;
+    }
+  }
+  return CONT_OK;
+}
+
+/* after a test's step: b's ψ becomes the last row's */
+static void tests_advance(cont_branch *br)
+{
+  for (int i = 0; i < br->ntests; i++) {
+    driven *d = &br->tests[i];
+    if (!d->at_row || d->t->dim <= 0) continue;
+    double *t = d->psi_a;
+    d->psi_a = d->psi_b;
+    d->psi_b = t;
+    t = d->slope_a;
+    d->slope_a = d->slope_b;
+    d->slope_b = t;
+    d->have_a = 1;
+  }
+}
+
+/* The tests on one step a → b: folds, branch points, events, the target,
+ * then the caller's tests on the step to the row.  1 when the target was
+ * reached (its point in br->end), 0, or −1 when a test failed. */
+static int tests_on_step(cont_branch *br, const cont_point *a, const cont_point *b)
+{
+  for (int i = 0; i < br->ntests; i++)
+    if (!br->tests[i].at_row) run_test(br, &br->tests[i], a, b);
   for (int e = 0; e < br->o.nevents; e++) {
     const cont_event_at *ev = &br->o.events[e];
     if (!crossed(a->u[ev->k], b->u[ev->k], ev->value)) continue;
@@ -287,12 +573,17 @@ static int tests_on_step(cont_branch *br, const cont_point *a, const cont_point 
       br->stop |= special(br, CONT_SPECIAL_EVENT, ev->k, e, &br->loc);
   }
   const int k = br->o.param;
+  int done = 0;
   if (k >= 0 && !isnan(br->o.target) && crossed(a->u[k], b->u[k], br->o.target)) {
     if (cont_locate_event(br->cur, a, b, k, br->o.target, &br->loc) == CONT_OK) cont_point_copy(&br->end, &br->loc.at);
     else cont_point_copy(&br->end, b);
-    return 1;
+    done = 1;
   }
-  return 0;
+  const cont_point *rowp = done ? &br->end : b;
+  for (int i = 0; i < br->ntests; i++)
+    if (br->tests[i].at_row && run_test(br, &br->tests[i], a, rowp) != CONT_OK) return -1;
+  tests_advance(br);
+  return done;
 }
 
 /* The last row, on the hyperplane u_param = value, by one correction on
@@ -301,6 +592,7 @@ static int finish_at(cont_branch *br, double value)
 {
   const cont_point *c = cont_tracer_point(br->cur);
   if (cont_tracer_correct_at(br->trf, c->u, br->o.param, value, c->t, &br->end) != CONT_OK) return -1;
+  if (tests_at_row(br, &br->end) != CONT_OK) return -1;
   return row(br, &br->end, NULL, cont_tracer_problem(br->trf), NULL, 1) < 0 ? -1 : 0;
 }
 
@@ -327,6 +619,10 @@ static int begin_branch(cont_branch *br, int branch)
   br->stats.branches++;
   const cont_point *first = cont_tracer_point(br->cur);
   const double *normal = branch == 0 && br->o.param >= 0 ? br->ek : first->t;
+  if (tests_at_row(br, first) != CONT_OK) {
+    end_branch(br, CONT_END_STUCK);
+    return CONT_OK;
+  }
   const int wants = row(br, first, NULL, br->p, normal, 0);
   if (wants < 0) {
     end_branch(br, CONT_END_STUCK);
@@ -418,6 +714,10 @@ int cont_branch_iterate(cont_branch *br)
   cont_point_copy(&br->a, cont_tracer_previous(br->cur));
   cont_point_copy(&br->b, cont_tracer_point(br->cur));
   const int done = tests_on_step(br, &br->a, &br->b);
+  if (done < 0) {
+    end_branch(br, CONT_END_STUCK);
+    return CONT_CONTINUE;
+  }
   /* a row is refined at its own u_param (the end at u_param = target),
    * so that its other columns are what a solve at that u_param gives;
    * near a fold in u_param, where that hyperplane meets the curve at a

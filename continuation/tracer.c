@@ -511,6 +511,13 @@ static int fold_pair_within(const cont_tracer *tr, const cont_point *a, const co
   return 0;
 }
 
+void cont_tracer_limit_step(cont_tracer *tr, double h)
+{
+  if (h < tr->h) tr->h = fmax(tr->o.h_min, h);
+}
+
+double cont_tracer_next_step(const cont_tracer *tr) { return tr->h; }
+
 int cont_tracer_step(cont_tracer *tr)
 {
   const cont_problem *p = tr->p;

@@ -575,6 +575,7 @@ static double along(const cont_point *from, const cont_point *to, const double *
 }
 
 enum { MAX_DEPTH = 3 };
+_Static_assert(BALLOON_STABILITY_ROW_CHANGES == (2 << MAX_DEPTH) - 1, "one change a level, two sides a level down");
 
 /* The changes between a and b (spectra A and B, counts different) into
  * changes[*n..max): one located by ψ's zero; then, on either side of it,

@@ -20,7 +20,8 @@ else
   notok "meson install to a temporary prefix"; echo "1..$n"; exit 1
 fi
 export PKG_CONFIG_PATH=$prefix/lib/pkgconfig
-export LD_LIBRARY_PATH=$prefix/lib
+# no LD_LIBRARY_PATH: the installed .pc files and libraries carry the rpath
+unset LD_LIBRARY_PATH
 for pc in cont balloon; do
   if pkg-config --exists "$pc" && [[ $(pkg-config --modversion "$pc") == $(sed -n "s/^  version: '\\(.*\\)',/\\1/p" "$top/meson.build") ]]; then
     ok "pkg-config knows $pc $(pkg-config --modversion "$pc")"
@@ -54,6 +55,7 @@ build_run() {   # name, compiler, source, package
   fi
 }
 build_run balloon_trace "cc -std=c17" balloon_trace.c balloon
+build_run balloon_fig3 "cc -std=c17" balloon_fig3.c balloon
 build_run balloon_stability "cc -std=c17" balloon_stability.c balloon
 build_run balloon_motion "cc -std=c17" balloon_motion.c balloon
 build_run bratu_sparse "cc -std=c17" bratu_sparse.c cont

@@ -561,6 +561,153 @@ static void api_statuses_and_setters(void **state)
   balloon_shooter_free(sh);
 }
 
+/* ---- test functions of the caller's own (cont_test) --------------------- */
+
+/* the line x = 0.2 λ, traced in λ from 0 to 1 in steps of 0.25 */
+static int line_fdf(const double *u, double *F, double *J, void *params)
+{
+  (void)params;
+  F[0] = u[1] - 0.2 * u[0];
+  if (J) {
+    J[0] = -0.2;
+    J[1] = 1.0;
+  }
+  return 0;
+}
+
+static const cont_problem line = {.n = 2, .fdf = line_fdf};
+
+typedef struct {
+  int count[4];             /* specials by component */
+  double at[4][4];          /* their λ */
+  int rows;
+  int parity_row, parity_last, have_parity;
+} line_seen;
+
+static int line_row(void *ctx, const cont_row *r)
+{
+  (void)r;
+  ((line_seen *)ctx)->rows++;
+  return 0;
+}
+
+static int line_special(void *ctx, const cont_special *sp)
+{
+  line_seen *s = ctx;
+  if (sp->kind == CONT_SPECIAL_TEST && sp->k >= 0 && sp->k < 4 && s->count[sp->k] < 4)
+    s->at[sp->k][s->count[sp->k]++] = sp->loc->at.u[0];
+  return 0;
+}
+
+/* two zeros, λ = 0.3 and 0.9, in components that change places past λ = 0.6 */
+static int two_eval(void *ctx, const cont_point *pt, double *psi)
+{
+  line_seen *s = ctx;
+  const int parity = pt->u[0] > 0.6;
+  s->parity_last = parity;
+  if (!s->have_parity) {
+    s->parity_row = parity;
+    s->have_parity = 1;
+  }
+  psi[parity] = pt->u[0] - 0.3;
+  psi[1 - parity] = pt->u[0] - 0.9;
+  return 0;
+}
+
+static int two_match(void *ctx, int *from)
+{
+  line_seen *s = ctx;
+  const int swapped = s->parity_last != s->parity_row;
+  from[0] = swapped ? 1 : 0;
+  from[1] = swapped ? 0 : 1;
+  s->parity_row = s->parity_last;
+  return 0;
+}
+
+/* ψ = (λ − 0.6)² − 0.01²: a pair of zeros inside one step */
+static int pair_eval(void *ctx, const cont_point *pt, double *psi)
+{
+  (void)ctx;
+  psi[0] = (pt->u[0] - 0.6) * (pt->u[0] - 0.6) - 1e-4;
+  return 0;
+}
+
+static int pair_slope(void *ctx, const cont_point *pt, double *dpsi)
+{
+  (void)ctx;
+  dpsi[0] = 2.0 * (pt->u[0] - 0.6) * pt->t[0];
+  return 0;
+}
+
+static int short_steps(void *ctx, cont_tracer *tr, const cont_point *prev, const cont_point *pt, cont_test_report *rep)
+{
+  (void)ctx;
+  (void)tr;
+  (void)prev;
+  (void)pt;
+  cont_test_limit_step(rep, 0.05);
+  return 0;
+}
+
+static line_seen trace_line(const cont_test *test, double h_max)
+{
+  line_seen seen = {0};
+  cont_test t = *test;
+  if (!t.ctx) t.ctx = &seen;
+  cont_branch_opts o = cont_branch_defaults();
+  o.param = 0;
+  o.target = 1.0;
+  o.tracer.h0 = o.tracer.h_max = h_max;
+  o.branch_points = 0;
+  o.folds = cont_unknowns_none();
+  o.tracer.folds = o.folds;
+  o.tests = &t;
+  o.ntests = 1;
+  const cont_observer obs = {line_row, line_special, &seen};
+  cont_branch *br = cont_branch_create(&line, &o, &obs);
+  assert_non_null(br);
+  const double u0[2] = {0, 0}, dir[2] = {1, 0};
+  assert_ok(cont_branch_start(br, u0, dir));
+  assert_ok(cont_branch_run(br));
+  assert_int_equal(cont_branch_end(br), CONT_END_TARGET);
+  cont_branch_free(br);
+  return seen;
+}
+
+static void test_functions(void **state)
+{
+  (void)state;
+  /* vector-valued, re-ordered between rows: with match, one zero each, where they are */
+  line_seen s = trace_line(&(cont_test){.dim = 2, .eval = two_eval, .match = two_match}, 0.25);
+  assert_int_equal(s.count[0] + s.count[1], 2);
+  assert_true(s.rows >= 5 && s.rows <= 7);
+  const double z0 = s.count[0] ? s.at[0][0] : s.at[1][0], z1 = s.count[1] ? s.at[1][s.count[1] - 1] : s.at[0][1];
+  assert_close(fmin(z0, z1), 0.3, 1e-10);
+  assert_close(fmax(z0, z1), 0.9, 1e-10);
+  /* without match, the swap past λ = 0.6 looks like two more sign changes */
+  s = trace_line(&(cont_test){.dim = 2, .eval = two_eval}, 0.25);
+  assert_true(s.count[0] + s.count[1] > 2);
+  /* a pair of zeros inside one step: missed by the signs at the rows alone, found with slopes */
+  s = trace_line(&(cont_test){.dim = 1, .eval = pair_eval}, 0.25);
+  assert_int_equal(s.count[0], 0);
+  s = trace_line(&(cont_test){.dim = 1, .eval = pair_eval, .slope = pair_slope}, 0.25);
+  assert_int_equal(s.count[0], 2);
+  assert_close(s.at[0][0], 0.59, 1e-10);
+  assert_close(s.at[0][1], 0.61, 1e-10);
+  /* a test that asks for shorter steps gets them */
+  const int coarse = trace_line(&(cont_test){.dim = 0, .row = short_steps}, 10.0).rows;
+  s = trace_line(&(cont_test){.dim = 0, .row = short_steps}, 0.25);
+  assert_true(s.rows >= 20 && coarse >= 20);
+  /* a test with nothing to run is refused */
+  cont_branch_opts o = cont_branch_defaults();
+  const cont_test none = {.dim = 0};
+  o.tests = &none;
+  o.ntests = 1;
+  const char *why = NULL;
+  assert_int_equal(cont_branch_check(&o, &line, &why), CONT_EINVAL);
+  assert_non_null(strstr(why, "tests"));
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -572,6 +719,7 @@ int main(void)
     cmocka_unit_test(curve_owns_model),
     cmocka_unit_test(multiple_shooting_curve),
     cmocka_unit_test(api_statuses_and_setters),
+    cmocka_unit_test(test_functions),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

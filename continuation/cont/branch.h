@@ -7,7 +7,9 @@
  *     round-off at either end), located by cont_locate_fold;
  *   - a simple branch point: det [J; tᵀ] changes sign, located by Brent;
  *   - each event u_k = value of opts.events, located by cont_locate_event;
- *   - the target: u_param = target ends the branch there.
+ *   - the target: u_param = target ends the branch there;
+ *   - the caller's test functions (opts.tests, cont_test below), of which
+ *     the folds and branch points are the driver's own two.
  * Each special point goes to the observer's special(); each accepted
  * point (a row) to its row(), which may ask the branch to stop.  A
  * branch ends at the target, after max_points rows, when the observer
@@ -50,12 +52,14 @@ typedef enum {
 /* "target", "max-points", "stopped", "stuck", "left", "edge" ("none"). */
 const char *cont_end_name(cont_end end);
 
-typedef enum { CONT_SPECIAL_FOLD, CONT_SPECIAL_BRANCH_POINT, CONT_SPECIAL_EVENT } cont_special_kind;
+typedef enum { CONT_SPECIAL_FOLD, CONT_SPECIAL_BRANCH_POINT, CONT_SPECIAL_EVENT, CONT_SPECIAL_TEST } cont_special_kind;
 
 typedef struct {
   cont_special_kind kind;
-  int k;                       /* the fold's or event's unknown (−1 for a branch point) */
-  int event;                   /* the event's index in opts.events (−1 otherwise) */
+  int k;                       /* the fold's or event's unknown (−1 for a branch point); a
+                                  test's component (the ψ_j that changed sign) */
+  int event;                   /* the event's index in opts.events, or the test's in
+                                  opts.tests (−1 otherwise) */
   int branch;                  /* 0: the first branch; 1, 2, …: switched ones */
   const cont_located *loc;     /* where, with its bracket */
   const cont_problem *on;      /* the problem it was located on (the fine one, if any) */
@@ -85,6 +89,57 @@ typedef struct {
   double value;
 } cont_event_at;
 
+/* ---- test functions ------------------------------------------------------
+ *
+ * A test function of the caller's own, run by the driver on every row, as
+ * it runs its own for folds (ψ = the tangent's components) and branch
+ * points (ψ = det [J; tᵀ]):
+ *   - ψ may be vector-valued (dim components: one per tracked mode, say),
+ *     evaluated at every row by eval(); match() (optional) says, after
+ *     each evaluation, which component of the last row's each one
+ *     continues, so that components may be re-ordered, born or lost
+ *     between rows;
+ *   - a component whose sign changes between two rows (neither end below
+ *     floor in modulus) is located by locate() (optional; by default
+ *     Brent on that component, cont_locate_from, to tol in the chord
+ *     parameter, on the fine side's curve when there is one) and handed
+ *     to the observer as CONT_SPECIAL_TEST (event: the test's index, k:
+ *     the component);
+ *   - with slope() (dψ/ds along the unit tangent), a component that keeps
+ *     its sign but whose cubic Hermite interpolant between the rows turns
+ *     and crosses zero is checked at the turn: two sign changes between
+ *     two rows (a mode going unstable and back) are both located;
+ *   - row() (optional) is called with the row and the one before it on
+ *     the branch (NULL at a branch's first row), for a test that does its
+ *     own detection and location: it reports what it found with
+ *     cont_test_found(), and may ask for a shorter next step with
+ *     cont_test_limit_step().
+ * Every test runs after the driver's own, before the row reaches the
+ * observer, on the step from the last row to this row (at the target:
+ * to the row on the target).  A non-zero status from any callback ends
+ * the branch as stuck. */
+typedef struct cont_test_report cont_test_report;
+
+/* From row(): a located special point (component: which ψ, the mode,
+ * say), handed to the observer now; its wish to stop. */
+int cont_test_found(cont_test_report *rep, int component, const cont_located *loc);
+/* From row(): the next step at most h (the tracer's weighted arclength;
+ * not below its h_min). */
+void cont_test_limit_step(cont_test_report *rep, double h);
+
+typedef struct {
+  int dim;                     /* ψ's components (0: none; only row()) */
+  int (*eval)(void *ctx, const cont_point *pt, double *psi);        /* psi[0..dim): 0 or a status */
+  int (*slope)(void *ctx, const cont_point *pt, double *dpsi);      /* dψ/ds, or NULL */
+  int (*match)(void *ctx, int *from);   /* from[j]: the last row's component that j continues (−1: new); NULL: j */
+  int (*locate)(void *ctx, cont_tracer *tr, const cont_point *a, const cont_point *b, int j, double psi_a,
+                double psi_b, cont_located *out);                  /* NULL: Brent on ψ_j */
+  double floor;                /* |ψ_j| below this at either end is round-off: no zero [0] */
+  double tol;                  /* Brent's tolerance in the chord parameter (0: 1e-12) */
+  int (*row)(void *ctx, cont_tracer *tr, const cont_point *prev, const cont_point *pt, cont_test_report *rep);
+  void *ctx;
+} cont_test;
+
 typedef struct {
   cont_tracer_opts tracer;     /* the path's steps and tolerances */
   int param;                   /* the unknown the branch runs in (−1: none; no target) */
@@ -102,6 +157,8 @@ typedef struct {
   double switch_eps;           /* distance along the other branch to start it [tracer.h0] */
   const cont_event_at *events; /* events located along the way (not ending it) */
   int nevents;
+  const cont_test *tests;      /* test functions of the caller's own (above) */
+  int ntests;
   /* the fine side: the same curve evaluated at the rows' accuracy, and
    * its tracer's options (NULL: the path is the rows) */
   const cont_problem *fine;

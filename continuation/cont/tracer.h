@@ -99,6 +99,11 @@ int cont_tracer_start(cont_tracer *tr, const double *u0, const double *direction
  * h_min without an acceptable point (the tracer stays where it was). */
 int cont_tracer_step(cont_tracer *tr);
 
+/* The next step at most h (not below h_min); the steps after it adapt
+ * from there as usual.  The size of the next step, before and after. */
+void cont_tracer_limit_step(cont_tracer *tr, double h);
+double cont_tracer_next_step(const cont_tracer *tr);
+
 const cont_point *cont_tracer_point(const cont_tracer *tr);     /* current */
 const cont_point *cont_tracer_previous(const cont_tracer *tr);  /* before it */
 

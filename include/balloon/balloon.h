@@ -32,6 +32,7 @@
 #include "balloon/motion.h"
 #include "balloon/stability.h"
 #include "balloon/curve_stability.h"
+#include "balloon/trace.h"
 
 #ifdef __cplusplus
 extern "C" {

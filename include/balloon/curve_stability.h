@@ -51,6 +51,11 @@ typedef struct {
   int unstable_before, unstable_after;   /* growing modes at the two rows */
 } balloon_stability_change;
 
+/* The most changes balloon_stability_row finds between two rows (one by
+ * ψ's zero, then on either side of it, three levels deep): a changes
+ * buffer of this size drops none. */
+enum { BALLOON_STABILITY_ROW_CHANGES = 15 };
+
 typedef struct balloon_stability_watch balloon_stability_watch;
 
 /* A watch over the rows of curve c (not owned), modes leading modes each

@@ -8,7 +8,6 @@
  * point where the fold curve itself turns back in q (a cusp). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,6 +19,7 @@
 #include "atomic.h"
 #include "balloon/curve.h"
 #include "balloon/status.h"
+#include "balloon/trace.h"
 #include "commands.h"
 #include "common.h"
 #include "cont/branch.h"
@@ -28,53 +28,6 @@
 #include "report.h"
 
 static const char *const CMD = "folds";
-
-static void usage(FILE *fp)
-{
-  fputs("usage: balloon folds [MODEL] --fold pe|delta0 --param NAME --from X --to Y [--out DIR]\n"
-        "\n", fp);
-  fputs(cli_common_usage, fp);
-  fputs("what to continue:\n"
-        "  --fold pe|delta0  the kind of fold: a minimum of p_e (where left and right\n"
-        "                    solutions meet) or a turning point in Δ0\n"
-        "  --param NAME      gamma | h | dn | b | Lambda | eyelet-radius\n"
-        "  --from X --to Y   the parameter's range (the model starts at X)\n"
-        "  --start-delta0 D  trace from the straight string at Δ0 = D [-0.7] to the first\n"
-        "                    such fold\n"
-        "  --start-pe P      or start from the balloon with p_e = P (the one nearest\n"
-        "                    --delta0-guess Y) and take the nearest such fold along its branch\n"
-        "  --guess FILE      or start from a solve's JSON, likewise\n"
-        "  --from-special FILE --index K   or continue fold K (from 0) of a trace's\n"
-        "                    special.json; the model, --fold and --from default to that\n"
-        "                    trace's (its run.json beside FILE); options given here override\n"
-        "  --steps N         parameter steps at most [400]\n"
-        "  --out DIR         write DIR/folds.csv and DIR/run.json [folds]\n"
-        "\n"
-        "exit: 0 the whole range; 2 bad input; 3 no starting fold, or the fold was lost\n"
-        "      (the rows up to there are written); 4 the output cannot be written;\n"
-        "      5 --steps ran out before --to (the rows up to there are written)\n", fp);
-}
-
-enum { O_FOLD = 256, O_PARAM, O_FROM, O_TO, O_START, O_STEPS, O_OUT, O_START_PE, O_DELTA0_GUESS, O_GUESS,
-       O_HELP };
-
-static const struct option long_opts[] = {
-  CLI_COMMON_OPTIONS,
-  {"fold", required_argument, NULL, O_FOLD},
-  {"param", required_argument, NULL, O_PARAM},
-  {"from", required_argument, NULL, O_FROM},
-  {"to", required_argument, NULL, O_TO},
-  {"start-delta0", required_argument, NULL, O_START},
-  {"steps", required_argument, NULL, O_STEPS},
-  {"out", required_argument, NULL, O_OUT},
-  {"start-pe", required_argument, NULL, O_START_PE},
-  {"delta0-guess", required_argument, NULL, O_DELTA0_GUESS},
-  {"guess", required_argument, NULL, O_GUESS},
-  {"help", no_argument, NULL, O_HELP},
-  {"from-special", required_argument, NULL, 1},   /* read before parsing (special_args) */
-  {"index", required_argument, NULL, 1},
-  {NULL, 0, NULL, 0},
-};
 
 typedef struct {
   cli_common c;
@@ -91,6 +44,65 @@ typedef struct {
   balloon_shot start_shot;  /* a fold of a trace (--from-special) */
 } request;
 
+/* --param NAME: a model parameter */
+static int param_option(const char *cmd, const char *name, const char *value, void *request_)
+{
+  (void)name;
+  request *rq = request_;
+  const int q = balloon_param_of(value);
+  if (q < 0) {
+    cli_bad_choice(cmd, "--param", value, (const char *const[]){"gamma", "h", "dn", "b", "Lambda", "eyelet-radius", NULL});
+    return -1;
+  }
+  rq->q = (balloon_param)q;
+  rq->param_name = value;
+  return 1;
+}
+
+static const char head[] = "usage: balloon folds [MODEL] --fold pe|delta0 --param NAME --from X --to Y [--out DIR]\n\n";
+static const char *const fold_kinds[] = {"pe", "delta0", NULL};
+static const int fold_pe_values[] = {1, 0};
+
+static const cli_opt folds_opts[] = {
+  CLI_HEADING("what to continue:"),
+  {CLI_OPT_CHOICE, "fold", offsetof(request, fold_pe), offsetof(request, has_fold), 0, 0, fold_kinds, fold_pe_values,
+   NULL, "pe|delta0", "the kind of fold: a minimum of p_e (where left and right\n"
+   "solutions meet) or a turning point in Δ0"},
+  CLI_CALL("param", param_option, "NAME", "gamma | h | dn | b | Lambda | eyelet-radius"),
+  CLI_NUMBER("from", request, from, CLI_GIVEN(request, has_from), -HUGE_VAL, HUGE_VAL, "X",
+             "the parameter's range from X (the model starts at X) ..."),
+  CLI_NUMBER("to", request, to, CLI_GIVEN(request, has_to), -HUGE_VAL, HUGE_VAL, "Y", "... to Y"),
+  CLI_DELTA0("start-delta0", request, start_delta0, CLI_NO_FLAG, "D",
+             "trace from the straight string at Δ0 = D [-0.7] to the first\nsuch fold"),
+  CLI_POSITIVE("start-pe", request, start_pe, CLI_GIVEN(request, has_start_pe), "P",
+               "or start from the balloon with p_e = P (the one nearest\n"
+               "--delta0-guess Y) and take the nearest such fold along its branch"),
+  CLI_STRING("guess", request, guess_path, "FILE", "or start from a solve's JSON, likewise"),
+  {CLI_OPT_IGNORE, "from-special", 0, CLI_NO_FLAG, 0, 0, NULL, NULL, NULL, "FILE",
+   "with --index K: or continue fold K (from 0) of a trace's\n"
+   "special.json; the model, --fold and --from default to that\n"
+   "trace's (its run.json beside FILE); options given here override"},
+  CLI_IGNORE("index"),   /* read before parsing, with --from-special (special_args) */
+  CLI_LONG("steps", request, steps, CLI_NO_FLAG, 1, 1000000, "N", "parameter steps at most [400]"),
+  CLI_STRING("out", request, out_dir, "DIR", "write DIR/folds.csv and DIR/run.json [folds]"),
+  CLI_HEADING("\nexit: 0 the whole range; 2 bad input; 3 no starting fold, or the fold was lost\n"
+              "      (the rows up to there are written); 4 the output cannot be written;\n"
+              "      5 --steps ran out before --to (the rows up to there are written)"),
+  CLI_END,
+};
+
+static const cli_opt guess_opts[] = {
+  CLI_CALL("delta0-guess", cli_target_call, "Y", NULL),
+  CLI_END,
+};
+
+static const cli_table tables[] = {
+  {cli_common_opts, offsetof(request, c)},
+  {folds_opts, 0},
+  {guess_opts, offsetof(request, t)},
+  {NULL, 0},
+};
+
 /* --from-special's fold, found before parsing */
 static int have_special;
 static balloon_shot special_shot;
@@ -102,65 +114,8 @@ static int parse(int argc, char **argv, request *rq)
   rq->start_delta0 = -0.7;
   rq->steps = 400;
   rq->out_dir = "folds";
-  opterr = 0;
-  optind = 1;
-  int c, idx;
-  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
-    switch (c) {
-    case CLI_COMMON:
-      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
-      break;
-    case O_FOLD:
-      if (strcmp(optarg, "pe") == 0) rq->fold_pe = 1;
-      else if (strcmp(optarg, "delta0") == 0) rq->fold_pe = 0;
-      else {
-        cli_bad_choice(CMD, "--fold", optarg, (const char *const[]){"pe", "delta0", NULL});
-        return -1;
-      }
-      rq->has_fold = 1;
-      break;
-    case O_PARAM: {
-      int q = balloon_param_of(optarg);
-      if (q < 0) {
-        cli_bad_choice(CMD, "--param", optarg,
-                       (const char *const[]){"gamma", "h", "dn", "b", "Lambda", "eyelet-radius", NULL});
-        return -1;
-      }
-      rq->q = (balloon_param)q;
-      rq->param_name = optarg;
-      break;
-    }
-    case O_FROM:
-      if (!cli_number(CMD, "--from", optarg, &rq->from)) return -1;
-      rq->has_from = 1;
-      break;
-    case O_TO:
-      if (!cli_number(CMD, "--to", optarg, &rq->to)) return -1;
-      rq->has_to = 1;
-      break;
-    case O_START:
-      if (!cli_delta0(CMD, "--start-delta0", optarg, &rq->start_delta0)) return -1;
-      break;
-    case O_STEPS:
-      if (!cli_int(CMD, "--steps", optarg, 1, 1000000, &rq->steps)) return -1;
-      break;
-    case O_OUT: rq->out_dir = optarg; break;
-    case O_START_PE:
-      if (!cli_positive(CMD, "--start-pe", optarg, &rq->start_pe)) return -1;
-      rq->has_start_pe = 1;
-      break;
-    case O_DELTA0_GUESS:
-      if (cli_target_option(CMD, "delta0-guess", optarg, &rq->t) < 0) return -1;
-      break;
-    case O_GUESS: rq->guess_path = optarg; break;
-    case 1: break;
-    case O_HELP: case 'h': usage(stdout); return 1;
-    default:
-      cli_bad_option(CMD, c, argv, long_opts);
-      return -1;
-    }
-  }
-  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
+  if (rc != 0) return rc;
   if (!rq->has_fold || !rq->param_name) { cli_error(CMD, "--fold and --param are required"); return -1; }
   if (!rq->has_from || !rq->has_to || rq->from == rq->to) {
     cli_error(CMD, "--from and --to are required and must differ");
@@ -448,7 +403,7 @@ static int write_fold(void *ctx, double qcur, const cont_located *cur)
   fprintf(fr->fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", qcur, (l0 - m->h) / l0,
           cur->at.u[at.pe], prof.lambda_e, l0, cur->at.u[at.alpha],
           at.beta >= 0 ? cur->at.u[at.beta] : 0.0,
-          report_location_error(spread, fr->rq->c.rtol, value,
+          balloon_location_error(spread, fr->rq->c.rtol, value,
                                 strcmp(balloon_sens_method_kind(fr->rq->c.method, m), "quadrature") == 0));
   fr->written++;
   memcpy(fr->last_u, cur->at.u, sizeof(double) * (size_t)cur->at.n);

@@ -3,7 +3,6 @@
  * its eyelet height or length; the time series and snapshots into a
  * folder. */
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,80 +24,6 @@
 
 static const double pi = 3.14159265358979323846;
 
-static void usage(FILE *fp)
-{
-  fprintf(fp,
-          "usage: balloon simulate (--delta0 X | --l0 X | --pe X [--delta0-guess X] | --guess FILE)\n"
-          "                        [options] --out DIR\n"
-          "\n"
-          "The steady balloon named as for `solve`, set in motion: the equation of\n"
-          "motion (MODEL.md) on N elements (docs/motion.md), CVODE BDF with the exact\n"
-          "sparse Jacobian (KLU). Time t = Ω t̃: one turn of the eyelet is 2π.\n"
-          "\n"
-          "  --turns T         how long [10]\n"
-          "  --nodes N         elements along the string [200]\n"
-          "  --samples K       rows of series.csv per turn [16]\n"
-          "  --snapshots K     a snapshot of r(s) every K rows [K = --samples: once a turn]\n"
-          "  --disturb A       add A times the leading mode (`balloon stability`: the one\n"
-          "                    that grows fastest, else the lowest), its velocity σ φ too\n"
-          "  --disturb-mode K  along the K-th lowest mode instead (0..7)\n"
-          "  --disturb-shape FILE  along a given shape instead: CSV with columns s and any\n"
-          "                    of dx, dy, dz, vx, vy, vz (s from 0 to l0; linear between\n"
-          "                    its points), scaled to a largest displacement of A\n"
-          "  --ramp NAME:FROM:TO:TURNS  move h or l0 linearly from FROM to TO over TURNS\n"
-          "                    turns: the balloon is found at h = FROM, or at l0 = FROM\n"
-          "                    (a target or --guess must name one of that length)\n"
-          "  --motion-rtol X   CVODE's relative tolerance [1e-6]\n"
-          "  --motion-atol X   and absolute (positions are O(1)) [the relative]\n"
-          "  --solver S        klu | dense [klu]: the Newton matrix's factorisation\n"
-          "  --no-events       do not locate events in time (the loop count is then\n"
-          "                    compared row by row)\n"
-          "  --history         with softening, each element's Λ the largest stretch it has\n"
-          "                    seen (the Mullins effect in motion) [Λ held at the start's]\n"
-          "  --plot            DIR/series.png: p_e against the turns\n"
-          "  --animate         an animated GIF, DIR/animation.gif: the string from the side\n"
-          "                    (x–z) and from above (x–y) at every snapshot, the axes fixed\n"
-          "                    (at most 2000 snapshots: raise --snapshots)\n"
-          "  --frames          an animation's frames at every snapshot: DIR/frames/side-NNNN\n"
-          "                    (x–z) and top-NNNN (x–y), PNG and SVG, the axes fixed\n"
-          "  --scene FILE [--curve NAME]  the options of a simulate scene's curve\n"
-          "  --out DIR         series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
-          "                    axis_crossings, distance, h, l0, Lambda_max, front, steps),\n"
-          "                    snapshots.csv (t, s, x, y, z, vx, vy, vz, Lambda), events.csv\n"
-          "                    (passages through the axis, loop-count changes, located\n"
-          "                    in time), run.json [simulate]\n"
-          "%s",
-          cli_common_usage);
-}
-
-enum { O_GUESS = 256, O_TURNS, O_NODES, O_SAMPLES, O_SNAPSHOTS, O_DISTURB,
-       O_RAMP, O_MRTOL, O_MATOL, O_SOLVER, O_PLOT, O_FRAMES, O_ANIMATE, O_HISTORY, O_NO_EVENTS, O_DISTURB_MODE, O_DISTURB_SHAPE, O_OUT, O_HELP };
-
-static const struct option long_opts[] = {
-  CLI_COMMON_OPTIONS,
-  CLI_TARGET_OPTIONS,
-  {"guess", required_argument, NULL, O_GUESS},
-  {"turns", required_argument, NULL, O_TURNS},
-  {"nodes", required_argument, NULL, O_NODES},
-  {"samples", required_argument, NULL, O_SAMPLES},
-  {"snapshots", required_argument, NULL, O_SNAPSHOTS},
-  {"disturb", required_argument, NULL, O_DISTURB},
-  {"ramp", required_argument, NULL, O_RAMP},
-  {"motion-rtol", required_argument, NULL, O_MRTOL},
-  {"motion-atol", required_argument, NULL, O_MATOL},
-  {"solver", required_argument, NULL, O_SOLVER},
-  {"plot", no_argument, NULL, O_PLOT},
-  {"frames", no_argument, NULL, O_FRAMES},
-  {"history", no_argument, NULL, O_HISTORY},
-  {"animate", no_argument, NULL, O_ANIMATE},
-  {"disturb-mode", required_argument, NULL, O_DISTURB_MODE},
-  {"disturb-shape", required_argument, NULL, O_DISTURB_SHAPE},
-  {"no-events", no_argument, NULL, O_NO_EVENTS},
-  {"out", required_argument, NULL, O_OUT},
-  {"help", no_argument, NULL, O_HELP},
-  {NULL, 0, NULL, 0},
-};
-
 typedef struct {
   cli_common c;
   cli_target t;
@@ -106,7 +31,7 @@ typedef struct {
   double turns, disturb;
   long nodes, samples, snapshots;
   balloon_motion_opts mo;
-  int has_atol, plot, frames, animate;
+  int has_atol, plot, frames, animate, no_events;
   long disturb_mode;        /* −1: the leading */
   const char *shape_path;   /* --disturb-shape */
   shape_table shape;
@@ -229,6 +154,97 @@ static int disturb_shape(balloon_motion *mo, const shape_table *t, double l0, do
   return rc;
 }
 
+static int ramp_option(const char *cmd, const char *name, const char *value, void *rq)
+{
+  (void)cmd;
+  (void)name;
+  return parse_ramp(value, rq) == 0 ? 1 : -1;
+}
+
+static int motion_rtol_option(const char *cmd, const char *name, const char *value, void *request_)
+{
+  (void)name;
+  request *rq = request_;
+  if (!cli_positive(cmd, "--motion-rtol", value, &rq->mo.rtol) || !(rq->mo.rtol < 1.0)) {
+    cli_error(cmd, "--motion-rtol: must lie in (0, 1), got '%s'", value);
+    return -1;
+  }
+  return 1;
+}
+
+static const char head[] =
+  "usage: balloon simulate (--delta0 X | --l0 X | --pe X [--delta0-guess X] | --guess FILE)\n"
+  "                        [options] --out DIR\n"
+  "\n"
+  "The steady balloon named as for `solve`, set in motion: the equation of\n"
+  "motion (docs/model.md) on N elements (docs/motion.md), CVODE BDF with the\n"
+  "exact sparse Jacobian (KLU). Time t = Ω t̃: one turn of the eyelet is 2π.\n"
+  "\n";
+
+static const char *const solvers[] = {"klu", "dense", NULL};
+static const int solver_values[] = {BALLOON_MOTION_KLU, BALLOON_MOTION_DENSE};
+
+static const cli_opt target_opts[] = {
+  CLI_HEADING("which balloon (as for `solve`):"),
+  CLI_CALL("delta0", cli_target_call, "X", "the one reached from the straight string at Δ0 = X"),
+  CLI_CALL("l0", cli_target_call, "X", "the same, giving l0"),
+  CLI_CALL("pe", cli_target_call, "X", "the one of that eyelet tension (nearest --delta0-guess)"),
+  CLI_CALL("delta0-guess", cli_target_call, "X", NULL),
+  CLI_END,
+};
+
+static const cli_opt simulate_opts[] = {
+  CLI_STRING("guess", request, guess_path, "FILE", "a solve's JSON"),
+  CLI_HEADING("the motion:"),
+  {CLI_OPT_POSITIVE, "turns", offsetof(request, turns), CLI_NO_FLAG, 0, 1e6, NULL, NULL, NULL, "T", "how long [10]"},
+  CLI_LONG("nodes", request, nodes, CLI_NO_FLAG, 4, 100000, "N", "elements along the string [200]"),
+  CLI_LONG("samples", request, samples, CLI_NO_FLAG, 1, 100000, "K", "rows of series.csv per turn [16]"),
+  CLI_LONG("snapshots", request, snapshots, CLI_NO_FLAG, 1, 100000000, "K",
+           "a snapshot of r(s) every K rows [K = --samples: once a turn]"),
+  CLI_NUMBER("disturb", request, disturb, CLI_NO_FLAG, -HUGE_VAL, HUGE_VAL, "A",
+             "add A times the leading mode (`balloon stability`: the one\n"
+             "that grows fastest, else the lowest), its velocity σ φ too"),
+  CLI_LONG("disturb-mode", request, disturb_mode, CLI_NO_FLAG, 0, 7, "K", "along the K-th lowest mode instead (0..7)"),
+  CLI_STRING("disturb-shape", request, shape_path, "FILE",
+             "along a given shape instead: CSV with columns s and any\n"
+             "of dx, dy, dz, vx, vy, vz (s from 0 to l0; linear between\n"
+             "its points), scaled to a largest displacement of A"),
+  CLI_CALL("ramp", ramp_option, "NAME:FROM:TO:TURNS",
+           "move h or l0 linearly from FROM to TO over TURNS\n"
+           "turns: the balloon is found at h = FROM, or at l0 = FROM\n"
+           "(a target or --guess must name one of that length)"),
+  CLI_CALL("motion-rtol", motion_rtol_option, "X", "CVODE's relative tolerance [1e-6]"),
+  CLI_POSITIVE("motion-atol", request, mo.atol, CLI_GIVEN(request, has_atol), "X",
+               "and absolute (positions are O(1)) [the relative]"),
+  CLI_CHOICE("solver", request, mo.solver, solvers, solver_values, "S",
+             "klu | dense [klu]: the Newton matrix's factorisation"),
+  CLI_FLAG("no-events", request, no_events, "do not locate events in time (the loop count is then\n"
+           "compared row by row)"),
+  CLI_FLAG("history", request, mo.history, "with softening, each element's Λ the largest stretch it has\n"
+           "seen (the Mullins effect in motion) [Λ held at the start's]"),
+  CLI_HEADING("output:"),
+  CLI_FLAG("plot", request, plot, "DIR/series.png: p_e against the turns"),
+  CLI_FLAG("animate", request, animate, "an animated GIF, DIR/animation.gif: the string from the side\n"
+           "(x–z) and from above (x–y) at every snapshot, the axes fixed\n"
+           "(at most 2000 snapshots: raise --snapshots)"),
+  CLI_FLAG("frames", request, frames, "an animation's frames at every snapshot: DIR/frames/side-NNNN\n"
+           "(x–z) and top-NNNN (x–y), PNG and SVG, the axes fixed"),
+  CLI_STRING("out", request, out_dir, "DIR", "series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
+             "axis_crossings, distance, h, l0, Lambda_max, front, steps),\n"
+             "snapshots.csv (t, s, x, y, z, vx, vy, vz, Lambda), events.csv\n"
+             "(passages through the axis, loop-count changes, located\n"
+             "in time), run.json [simulate]"),
+  CLI_END,
+};
+
+static const cli_table tables[] = {
+  {cli_common_opts, offsetof(request, c)},
+  {scene_opts, 0},
+  {target_opts, offsetof(request, t)},
+  {simulate_opts, 0},
+  {NULL, 0},
+};
+
 static int parse(int argc, char **argv, request *rq)
 {
   memset(rq, 0, sizeof *rq);
@@ -239,77 +255,10 @@ static int parse(int argc, char **argv, request *rq)
   rq->samples = 16;
   rq->snapshots = 0;
   rq->mo = balloon_motion_defaults();
-  rq->mo.events = 1;
   rq->disturb_mode = -1;
-  opterr = 0;
-  optind = 1;
-  int c, idx;
-  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
-    switch (c) {
-    case CLI_COMMON:
-      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
-      break;
-    case CLI_TARGET:
-      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
-      break;
-    case O_GUESS: rq->guess_path = optarg; break;
-    case O_TURNS:
-      if (!cli_positive(CMD, "--turns", optarg, &rq->turns)) return -1;
-      if (rq->turns > 1e6) {
-        cli_error(CMD, "--turns: at most 1e6, got '%s'", optarg);
-        return -1;
-      }
-      break;
-    case O_NODES:
-      if (!cli_int(CMD, "--nodes", optarg, 4, 100000, &rq->nodes)) return -1;
-      break;
-    case O_SAMPLES:
-      if (!cli_int(CMD, "--samples", optarg, 1, 100000, &rq->samples)) return -1;
-      break;
-    case O_SNAPSHOTS:
-      if (!cli_int(CMD, "--snapshots", optarg, 1, 100000000, &rq->snapshots)) return -1;
-      break;
-    case O_DISTURB:
-      if (!cli_number(CMD, "--disturb", optarg, &rq->disturb)) return -1;
-      break;
-    case O_RAMP:
-      if (parse_ramp(optarg, rq) != 0) return -1;
-      break;
-    case O_MRTOL:
-      if (!cli_positive(CMD, "--motion-rtol", optarg, &rq->mo.rtol) || !(rq->mo.rtol < 1.0)) {
-        cli_error(CMD, "--motion-rtol: must lie in (0, 1), got '%s'", optarg);
-        return -1;
-      }
-      break;
-    case O_MATOL:
-      if (!cli_positive(CMD, "--motion-atol", optarg, &rq->mo.atol)) return -1;
-      rq->has_atol = 1;
-      break;
-    case O_SOLVER:
-      if (strcmp(optarg, "klu") == 0) rq->mo.solver = BALLOON_MOTION_KLU;
-      else if (strcmp(optarg, "dense") == 0) rq->mo.solver = BALLOON_MOTION_DENSE;
-      else {
-        cli_bad_choice(CMD, "--solver", optarg, (const char *const[]){"klu", "dense", NULL});
-        return -1;
-      }
-      break;
-    case O_PLOT: rq->plot = 1; break;
-    case O_FRAMES: rq->frames = 1; break;
-    case O_ANIMATE: rq->animate = 1; break;
-    case O_DISTURB_MODE:
-      if (!cli_int(CMD, "--disturb-mode", optarg, 0, 7, &rq->disturb_mode)) return -1;
-      break;
-    case O_DISTURB_SHAPE: rq->shape_path = optarg; break;
-    case O_HISTORY: rq->mo.history = 1; break;
-    case O_NO_EVENTS: rq->mo.events = 0; break;
-    case O_OUT: rq->out_dir = optarg; break;
-    case O_HELP: case 'h': usage(stdout); return 1;
-    default:
-      cli_bad_option(CMD, c, argv, long_opts);
-      return -1;
-    }
-  }
-  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
+  if (rc != 0) return rc;
+  rq->mo.events = !rq->no_events;
   if ((rq->shape_path || rq->disturb_mode >= 0) && rq->disturb == 0.0) {
     cli_error(CMD, "%s: give the amplitude, --disturb A", rq->shape_path ? "--disturb-shape" : "--disturb-mode");
     return -1;

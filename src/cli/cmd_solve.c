@@ -2,7 +2,6 @@
  * balloon found) as JSON on stdout; errors on stderr with a non-zero exit. */
 #define _POSIX_C_SOURCE 200809L
 #include <float.h>
-#include <getopt.h>
 #include <unistd.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,42 +20,6 @@
 
 static const char *const CMD = "solve";
 
-static void usage(FILE *fp)
-{
-  fputs("usage: balloon solve [MODEL] (--delta0 X | --l0 X | --pe X [--delta0-guess Y] [--all])\n"
-        "                     [--guess FILE] [--rtol X] [--atol X] [--shape FILE]\n"
-        "\n", fp);
-  fputs(cli_common_usage, fp);
-  fputs(scene_usage, fp);
-  fputs("what to find:\n"
-        "  --delta0 X        undeformed length parameter Δ0 = (l0 − h)/l0 < 1: find p_e,\n"
-        "                    on the branch reached from the straight string by letting l0 out\n"
-        "  --l0 X            the same, giving l0 itself\n"
-        "  --pe X            eyelet tension: find l0 (all balloons by an angle scan)\n"
-        "  --delta0-guess Y  with --pe: report the balloon whose Δ0 is nearest Y\n"
-        "                    [default: the shortest string]\n"
-        "  --all             a JSON array of every balloon found: with --pe by the angle\n"
-        "                    scan; with --delta0/--l0 on the families that scan meets at\n"
-        "                    stretch 1.5 and 2, traced through their folds to λ_e = 4\n"
-        "  --crossings K     with --pe: only the family whose string crosses the axis K times\n"
-        "  --l0-max X        with --pe: longest string the scan explores [4h]\n"
-        "  --guess FILE      start Newton from a previous solve's JSON, then step to the target\n"
-        "shooting (the final Newton; the search itself shoots once over the string):\n"
-        "  --shooting S      single | multiple | auto [single]: auto cuts the string into\n"
-        "                    segments when single shooting's growth exceeds --max-growth\n"
-        "                    or its Newton does not converge\n"
-        "  --segments M      segments of multiple shooting, 2..256 [about 4 per loop, ≥ 4]\n"
-        "  --max-growth G    auto's limit on the growth of single shooting [100]\n"
-        "output:\n"
-        "  --shape FILE      write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)\n"
-        "  --shape-points N  uniform samples in the shape [201]\n"
-        "  --progress        progress of a long search on stderr [when stderr is a terminal]\n"
-        "\n"
-        "exit: 0 a balloon (JSON on stdout); 2 bad input; 3 no balloon, or no convergence\n"
-        "      (said on stderr with the residual reached, nothing on stdout); 4 --shape\n"
-        "      cannot be written\n", fp);
-}
-
 typedef struct {
   cli_common c;
   cli_target t;             /* --delta0, --l0, --pe, --delta0-guess */
@@ -65,34 +28,62 @@ typedef struct {
   const char *guess_path, *shape_path;
   long shape_points;
   long crossings;          /* with --pe: keep the family with this many axis crossings (−1: any) */
-  balloon_shooting shooting;
+  int shooting;            /* balloon_shooting */
   long segments;
   double max_growth;
   int progress;
 } request;
 
-enum {
-  O_ALL = 256, O_GUESS, O_SHAPE, O_SHAPE_POINTS,
-  O_L0_MAX, O_CROSSINGS, O_SHOOTING, O_SEGMENTS, O_MAX_GROWTH, O_PROGRESS, O_HELP
+static const char head[] =
+  "usage: balloon solve [MODEL] (--delta0 X | --l0 X | --pe X [--delta0-guess Y] [--all])\n"
+  "                     [--guess FILE] [--rtol X] [--atol X] [--shape FILE]\n"
+  "\n";
+
+static const cli_opt target_opts[] = {
+  CLI_HEADING("what to find:"),
+  CLI_CALL("delta0", cli_target_call, "X", "undeformed length parameter Δ0 = (l0 − h)/l0 < 1: find p_e,\n"
+           "on the branch reached from the straight string by letting l0 out"),
+  CLI_CALL("l0", cli_target_call, "X", "the same, giving l0 itself"),
+  CLI_CALL("pe", cli_target_call, "X", "eyelet tension: find l0 (all balloons by an angle scan)"),
+  CLI_CALL("delta0-guess", cli_target_call, "Y", "with --pe: report the balloon whose Δ0 is nearest Y\n"
+           "[default: the shortest string]"),
+  CLI_END,
 };
 
-static const struct option long_opts[] = {
-  CLI_COMMON_OPTIONS,
-  CLI_TARGET_OPTIONS,
-  {"all", no_argument, NULL, O_ALL},
-  {"guess", required_argument, NULL, O_GUESS},
-  {"shape", required_argument, NULL, O_SHAPE},
-  {"shape-points", required_argument, NULL, O_SHAPE_POINTS},
-  {"l0-max", required_argument, NULL, O_L0_MAX},
-  {"crossings", required_argument, NULL, O_CROSSINGS},
-  {"shooting", required_argument, NULL, O_SHOOTING},
-  {"segments", required_argument, NULL, O_SEGMENTS},
-  {"max-growth", required_argument, NULL, O_MAX_GROWTH},
-  {"progress", no_argument, NULL, O_PROGRESS},
-  {"help", no_argument, NULL, O_HELP},
-  {"scene", required_argument, NULL, 1},
-  {"curve", required_argument, NULL, 1},
-  {NULL, 0, NULL, 0},
+static const char *const shootings[] = {"single", "multiple", "auto", NULL};
+static const int shooting_values[] = {BALLOON_SHOOTING_SINGLE, BALLOON_SHOOTING_MULTIPLE, BALLOON_SHOOTING_AUTO};
+
+static const cli_opt solve_opts[] = {
+  CLI_FLAG("all", request, all, "a JSON array of every balloon found: with --pe by the angle\n"
+           "scan; with --delta0/--l0 on the families that scan meets at\n"
+           "stretch 1.5 and 2, traced through their folds to λ_e = 4"),
+  CLI_LONG("crossings", request, crossings, CLI_NO_FLAG, 0, 1000, "K",
+          "with --pe: only the family whose string crosses the axis K times"),
+  CLI_POSITIVE("l0-max", request, l0_max, CLI_NO_FLAG, "X", "with --pe: longest string the scan explores [4h]"),
+  CLI_STRING("guess", request, guess_path, "FILE", "start Newton from a previous solve's JSON, then step to the target"),
+  CLI_HEADING("shooting (the final Newton; the search itself shoots once over the string):"),
+  CLI_CHOICE("shooting", request, shooting, shootings, shooting_values, "S",
+             "single | multiple | auto [single]: auto cuts the string into\n"
+             "segments when single shooting's growth exceeds --max-growth\n"
+             "or its Newton does not converge"),
+  CLI_LONG("segments", request, segments, CLI_NO_FLAG, 2, 256, "M", "segments of multiple shooting, 2..256 [about 4 per loop, ≥ 4]"),
+  CLI_POSITIVE("max-growth", request, max_growth, CLI_NO_FLAG, "G", "auto's limit on the growth of single shooting [100]"),
+  CLI_HEADING("output:"),
+  CLI_STRING("shape", request, shape_path, "FILE", "write the shape as CSV s,x,y,z,r,lambda,p (with --all: FILE-K)"),
+  CLI_LONG("shape-points", request, shape_points, CLI_NO_FLAG, 2, 1000000, "N", "uniform samples in the shape [201]"),
+  CLI_FLAG("progress", request, progress, "progress of a long search on stderr [when stderr is a terminal]"),
+  CLI_HEADING("\nexit: 0 a balloon (JSON on stdout); 2 bad input; 3 no balloon, or no convergence\n"
+              "      (said on stderr with the residual reached, nothing on stdout); 4 --shape\n"
+              "      cannot be written"),
+  CLI_END,
+};
+
+static const cli_table tables[] = {
+  {cli_common_opts, offsetof(request, c)},
+  {scene_opts, 0},
+  {target_opts, offsetof(request, t)},
+  {solve_opts, 0},
+  {NULL, 0},
 };
 
 /* 0: parsed; 1: --help shown; -1: error printed */
@@ -105,54 +96,8 @@ static int parse(int argc, char **argv, request *rq)
   rq->segments = 0;
   rq->max_growth = 100.0;
   rq->progress = isatty(2);
-  opterr = 0;
-  optind = 1;
-  int c, idx;
-  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
-    switch (c) {
-    case CLI_COMMON:
-      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
-      break;
-    case CLI_TARGET:
-      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
-      break;
-    case O_L0_MAX:
-      if (!cli_positive(CMD, "--l0-max", optarg, &rq->l0_max)) return -1;
-      break;
-    case O_ALL: rq->all = 1; break;
-    case O_PROGRESS: rq->progress = 1; break;
-    case O_CROSSINGS:
-      if (!cli_int(CMD, "--crossings", optarg, 0, 1000, &rq->crossings)) return -1;
-      break;
-    case O_SHOOTING:
-      if (strcmp(optarg, "single") == 0) rq->shooting = BALLOON_SHOOTING_SINGLE;
-      else if (strcmp(optarg, "multiple") == 0) rq->shooting = BALLOON_SHOOTING_MULTIPLE;
-      else if (strcmp(optarg, "auto") == 0) rq->shooting = BALLOON_SHOOTING_AUTO;
-      else {
-        cli_bad_choice(CMD, "--shooting", optarg, (const char *const[]){"single", "multiple", "auto", NULL});
-        return -1;
-      }
-      break;
-    case O_SEGMENTS:
-      if (!cli_int(CMD, "--segments", optarg, 2, 256, &rq->segments)) return -1;
-      break;
-    case O_MAX_GROWTH:
-      if (!cli_positive(CMD, "--max-growth", optarg, &rq->max_growth)) return -1;
-      break;
-    case O_GUESS: rq->guess_path = optarg; break;
-    case O_SHAPE: rq->shape_path = optarg; break;
-    case O_SHAPE_POINTS:
-      if (!cli_int(CMD, "--shape-points", optarg, 2, 1000000, &rq->shape_points)) return -1;
-      break;
-    case O_HELP: case 'h':
-      usage(stdout);
-      return 1;
-    default:
-      cli_bad_option(CMD, c, argv, long_opts);
-      return -1;
-    }
-  }
-  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
+  if (rc != 0) return rc;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
   if (rq->c.method == BALLOON_SENS_QUADRATURE && (rq->shooting != BALLOON_SHOOTING_SINGLE || rq->segments)) {
     cli_error(CMD, "%s: --method quadrature integrates nothing to cut into segments; give one or the other",

@@ -1,7 +1,6 @@
 /* cmd_stability.c — `balloon stability`: the spectrum of one steady
  * balloon's small motions, as JSON on stdout (stability.h). */
 #define _POSIX_C_SOURCE 200809L
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,68 +19,80 @@
 
 static const char *const CMD = "stability";
 
-static void usage(FILE *fp)
-{
-  fputs("usage: balloon stability [MODEL] (--delta0 D | --l0 L | --pe P [--delta0-guess D] | --guess FILE)\n"
-        "                         [--count K] [--points N] [--modes FILE] [--plot FILE]\n"
-        "\n"
-        "The lowest K modes of the balloon's small motions (σ: growth rate re,\n"
-        "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
-        "nearest eigenvalue at 1.5 times the resolution), whether it is mainly\n"
-        "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows\n"
-        "and every one is resolved (`unresolved` counts those whose error is above\n"
-        "1e-6 (1 + |σ|): raise --points).\n"
-        "Every growing mode and the lowest pair are computed again by a second,\n"
-        "independent method (shooting on det M(σ) = 0): `shooting`, `confirmed`.\n"
-        "Drag and drag-free, virgin and softened balloons (Λ = λ_e or fixed).\n"
-        "\n", fp);
-  fputs(cli_common_usage, fp);
-  fputs("which balloon:\n"
-        "  --delta0 D | --l0 L   the one reached from the straight string at that length\n"
-        "  --pe P [--delta0-guess D]   the one of that eyelet tension nearest Δ0 = D\n"
-        "  --guess FILE          a solve's JSON (its p_e, α, l0), corrected at fixed l0\n"
-        "spectrum:\n"
-        "  --count K             how many, by increasing |σ| [20]\n"
-        "  --points N            Chebyshev intervals, 8..400 [32]\n"
-        "  --method M            leading (shift-invert Arnoldi) | all (dgeev, every eigenvalue\n"
-        "                        of the discretisation) [leading]\n"
-        "  --window EPS          also every resolved mode beyond the lowest K with Re σ > −EPS\n"
-        "                        (the whole discretisation's, by dgeev): `window`; a growing\n"
-        "                        one there makes the balloon unstable too\n"
-        "output:\n"
-        "  --modes FILE          every mode's shape (CSV: mode, re, im, kind, s, x_re, y_re,\n"
-        "                        z_re, x_im, y_im, z_im; max |φ| = 1)\n"
-        "  --plot FILE           pictures: FILE-spectrum (Im σ against Re σ) and FILE-mode\n"
-        "                        (the leading mode's main component along s), PNG and SVG,\n"
-        "                        with the CSVs they are drawn from\n", fp);
-}
-
-enum { O_GUESS = 256, O_COUNT, O_POINTS, O_MODES, O_PLOT, O_METHOD, O_WINDOW,
-       O_HELP };
-
-static const struct option long_opts[] = {
-  CLI_COMMON_OPTIONS,
-  CLI_TARGET_OPTIONS,
-  {"guess", required_argument, NULL, O_GUESS},
-  {"count", required_argument, NULL, O_COUNT},
-  {"points", required_argument, NULL, O_POINTS},
-  {"modes", required_argument, NULL, O_MODES},
-  {"plot", required_argument, NULL, O_PLOT},
-  {"method", required_argument, NULL, O_METHOD},
-  {"window", required_argument, NULL, O_WINDOW},
-  {"help", no_argument, NULL, O_HELP},
-  {NULL, 0, NULL, 0},
-};
-
 typedef struct {
   cli_common c;
   cli_target t;
   const char *guess_path;
   long modes, points;
   const char *modes_path, *plot_path;
-  balloon_spectrum_method method;
+  int method;               /* balloon_spectrum_method */
   double window;            /* --window EPS, or NAN */
 } request;
+
+static const char head[] =
+  "usage: balloon stability [MODEL] (--delta0 D | --l0 L | --pe P [--delta0-guess D] | --guess FILE)\n"
+  "                         [--count K] [--points N] [--modes FILE] [--plot FILE]\n"
+  "\n"
+  "The lowest K modes of the balloon's small motions (σ: growth rate re,\n"
+  "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
+  "nearest eigenvalue at 1.5 times the resolution), whether it is mainly\n"
+  "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows\n"
+  "and every one is resolved (`unresolved` counts those whose error is above\n"
+  "1e-6 (1 + |σ|): raise --points).\n"
+  "Every growing mode and the lowest pair are computed again by a second,\n"
+  "independent method (shooting on det M(σ) = 0): `shooting`, `confirmed`.\n"
+  "Drag and drag-free, virgin and softened balloons (Λ = λ_e or fixed).\n"
+  "\n";
+
+static const cli_opt target_opts[] = {
+  CLI_HEADING("which balloon:"),
+  CLI_CALL("delta0", cli_target_call, "D", "(or --l0 L) the one reached from the straight string at that length"),
+  CLI_CALL("l0", cli_target_call, "L", NULL),
+  CLI_CALL("pe", cli_target_call, "P", "(with --delta0-guess D) the one of that eyelet tension nearest Δ0 = D"),
+  CLI_CALL("delta0-guess", cli_target_call, "D", NULL),
+  CLI_END,
+};
+
+static const char *const spectra[] = {"leading", "all", NULL};
+static const int spectrum_values[] = {BALLOON_SPECTRUM_LEADING, BALLOON_SPECTRUM_ALL};
+
+static int window_option(const char *cmd, const char *name, const char *value, void *request_)
+{
+  (void)name;
+  request *rq = request_;
+  if (!cli_number(cmd, "--window", value, &rq->window) || !(rq->window >= 0.0)) {
+    cli_error(cmd, "--window: a damping rate ε >= 0, got '%s'", value);
+    return -1;
+  }
+  return 1;
+}
+
+static const cli_opt stability_opts[] = {
+  CLI_STRING("guess", request, guess_path, "FILE", "a solve's JSON (its p_e, α, l0), corrected at fixed l0"),
+  CLI_HEADING("spectrum:"),
+  CLI_LONG("count", request, modes, CLI_NO_FLAG, 1, 1000, "K", "how many, by increasing |σ| [20]"),
+  CLI_LONG("points", request, points, CLI_NO_FLAG, 8, 400, "N", "Chebyshev intervals, 8..400 [32]"),
+  CLI_CHOICE("spectrum", request, method, spectra, spectrum_values, "S",
+             "leading (shift-invert Arnoldi) | all (dgeev, every eigenvalue\n"
+             "of the discretisation) [leading]"),
+  CLI_CALL("window", window_option, "EPS", "also every resolved mode beyond the lowest K with Re σ > −EPS\n"
+           "(the whole discretisation's, by dgeev): `window`; a growing\n"
+           "one there makes the balloon unstable too"),
+  CLI_HEADING("output:"),
+  CLI_STRING("modes", request, modes_path, "FILE", "every mode's shape (CSV: mode, re, im, kind, s, x_re, y_re,\n"
+             "z_re, x_im, y_im, z_im; max |φ| = 1)"),
+  CLI_STRING("plot", request, plot_path, "FILE", "pictures: FILE-spectrum (Im σ against Re σ) and FILE-mode\n"
+             "(the leading mode's main component along s), PNG and SVG,\n"
+             "with the CSVs they are drawn from"),
+  CLI_END,
+};
+
+static const cli_table tables[] = {
+  {cli_common_opts, offsetof(request, c)},
+  {target_opts, offsetof(request, t)},
+  {stability_opts, 0},
+  {NULL, 0},
+};
 
 static int parse(int argc, char **argv, request *rq)
 {
@@ -90,47 +101,8 @@ static int parse(int argc, char **argv, request *rq)
   rq->modes = 20;
   rq->window = NAN;
   rq->points = 32;
-  opterr = 0;
-  optind = 1;
-  int c, idx;
-  while ((c = getopt_long(argc, argv, ":h", long_opts, &idx)) != -1) {
-    switch (c) {
-    case CLI_COMMON:
-      if (cli_common_option(CMD, long_opts[idx].name, optarg, &rq->c) < 0) return -1;
-      break;
-    case CLI_TARGET:
-      if (cli_target_option(CMD, long_opts[idx].name, optarg, &rq->t) < 0) return -1;
-      break;
-    case O_GUESS: rq->guess_path = optarg; break;
-    case O_COUNT:
-      if (!cli_int(CMD, "--count", optarg, 1, 1000, &rq->modes)) return -1;
-      break;
-    case O_MODES: rq->modes_path = optarg; break;
-    case O_WINDOW:
-      if (!cli_number(CMD, "--window", optarg, &rq->window) || !(rq->window >= 0.0)) {
-        cli_error(CMD, "--window: a damping rate ε >= 0, got '%s'", optarg);
-        return -1;
-      }
-      break;
-    case O_PLOT: rq->plot_path = optarg; break;
-    case O_METHOD:
-      if (strcmp(optarg, "leading") == 0) rq->method = BALLOON_SPECTRUM_LEADING;
-      else if (strcmp(optarg, "all") == 0) rq->method = BALLOON_SPECTRUM_ALL;
-      else {
-        cli_bad_choice(CMD, "--method", optarg, (const char *const[]){"leading", "all", NULL});
-        return -1;
-      }
-      break;
-    case O_POINTS:
-      if (!cli_int(CMD, "--points", optarg, 8, 400, &rq->points)) return -1;
-      break;
-    case O_HELP: case 'h': usage(stdout); return 1;
-    default:
-      cli_bad_option(CMD, c, argv, long_opts);
-      return -1;
-    }
-  }
-  if (cli_no_operands(CMD, argc, argv) != 0) return -1;
+  const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
+  if (rc != 0) return rc;
   if (cli_target_check(CMD, &rq->t, rq->guess_path) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
   if (rq->modes_path && cli_output_file(CMD, "--modes", rq->modes_path) != 0) return -1;

@@ -6,31 +6,51 @@
 
 #include "options.h"
 
-const char cli_common_usage[] =
-  "model (defaults in brackets):\n"
-  "  --gamma X         stiffness over inertia γ = Y/(ρa²Ω²) [33]\n"
-  "  --h X             eyelet height H/a [10]\n"
-  "  --dn X            drag coefficient d_n [0]; d_n > 0 selects the non-planar model\n"
-  "  --b X             softening parameter b [0 = virgin]\n"
-  "  --Lambda X|eyelet maximum previous stretch Λ [eyelet: Λ = λ_e]\n"
-  "  --eyelet-radius X radius of the rotating eyelet, units of a [1]\n"
-  "  --model M         auto | planar | drag [auto]\n"
-  "accuracy:\n"
-  "  --accuracy P      fast | default | high | max: rtol 1e-5, 1e-8, 1e-10, 1e-12, with\n"
-  "                    Newton and fold location set to match (--rtol/--atol override)\n"
-  "  --rtol X          integrator relative tolerance [1e-8]; Newton stops at rtol\n"
-  "  --atol X          integrator absolute tolerance [rtol/100]\n"
-  "  --method M        auto | variational | cvodes | quadrature [auto]: variational\n"
-  "                    and cvodes shoot (CVODES with sensitivities); quadrature\n"
-  "                    (drag-free only) takes the first integral's two\n"
-  "                    quadratures, no ODE; auto is quadrature without drag and\n"
-  "                    variational with it (JSON cost: method, chosen)\n"
-  "  --quadrature-nodes N  with --method quadrature: N Chebyshev intervals per piece\n"
-  "                    of the quarter loop (2..128) [doubled from 8 until the\n"
-  "                    interpolants' tails are below rtol/10]\n"
-  "  --integrator I    adams | bdf [adams]\n"
-  "  --clock C         what Adams steps in: tension (dτ = (p_e/p) ds, even steps\n"
-  "                    through the widest point) | s [tension]\n";
+static int common_call(const char *cmd, const char *name, const char *value, void *c)
+{
+  return cli_common_option(cmd, name, value, c);
+}
+
+int cli_target_call(const char *cmd, const char *name, const char *value, void *t)
+{
+  return cli_target_option(cmd, name, value, t);
+}
+
+const cli_opt cli_common_opts[] = {
+  CLI_HEADING("model (defaults in brackets):"),
+  CLI_CALL("gamma", common_call, "X", "stiffness over inertia γ = Y/(ρa²Ω²) [33]"),
+  CLI_CALL("h", common_call, "X", "eyelet height H/a [10]"),
+  CLI_CALL("dn", common_call, "X", "drag coefficient d_n [0]; d_n > 0 selects the non-planar model"),
+  CLI_CALL("b", common_call, "X", "softening parameter b [0 = virgin]"),
+  CLI_CALL("Lambda", common_call, "X|eyelet", "maximum previous stretch Λ [eyelet: Λ = λ_e]"),
+  CLI_CALL("eyelet-radius", common_call, "X", "radius of the rotating eyelet, units of a [1]"),
+  CLI_CALL("model", common_call, "M", "auto | planar | drag [auto]"),
+  CLI_HEADING("accuracy:"),
+  CLI_CALL("accuracy", common_call, "P", "fast | default | high | max: rtol 1e-5, 1e-8, 1e-10, 1e-12, with\n"
+           "Newton and fold location set to match (--rtol/--atol override)"),
+  CLI_CALL("rtol", common_call, "X", "integrator relative tolerance [1e-8]; Newton stops at rtol"),
+  CLI_CALL("atol", common_call, "X", "integrator absolute tolerance [rtol/100]"),
+  CLI_CALL("method", common_call, "M", "auto | variational | cvodes | quadrature [auto]: variational\n"
+           "and cvodes shoot (CVODES with sensitivities); quadrature\n"
+           "(drag-free only) takes the first integral's two\n"
+           "quadratures, no ODE; auto is quadrature without drag and\n"
+           "variational with it (JSON cost: method, chosen)"),
+  CLI_CALL("quadrature-nodes", common_call, "N", "with --method quadrature: N Chebyshev intervals per piece\n"
+           "of the quarter loop (2..128) [doubled from 8 until the\n"
+           "interpolants' tails are below rtol/10]"),
+  CLI_CALL("integrator", common_call, "I", "adams | bdf [adams]"),
+  CLI_CALL("clock", common_call, "C", "what Adams steps in: tension (dτ = (p_e/p) ds, even steps\n"
+           "through the widest point) | s [tension]"),
+  CLI_END,
+};
+
+const cli_opt cli_target_opts[] = {
+  CLI_CALL("delta0", cli_target_call, "X", NULL),
+  CLI_CALL("l0", cli_target_call, "X", NULL),
+  CLI_CALL("pe", cli_target_call, "X", NULL),
+  CLI_CALL("delta0-guess", cli_target_call, "Y", NULL),
+  CLI_END,
+};
 
 void cli_common_init(cli_common *c)
 {
@@ -119,7 +139,7 @@ int cli_common_finish(const char *cmd, cli_common *c)
   }
   /* a preset sets what was not given explicitly; Newton's tolerance
    * (rtol times the string's length) and the fold locator's (its error
-   * estimate includes 50 rtol, report_location_error) follow rtol */
+   * estimate includes 50 rtol, balloon_location_error, trace.h) follow rtol */
   if (c->method == BALLOON_SENS_QUADRATURE && !balloon_model_planar(&c->model)) {
     cli_error(cmd, "--method quadrature: drag-free models only (d_n = 0, --model planar or auto), got d_n = %g%s; "
               "with drag shoot (--method variational)", c->model.dn, c->model.kind == BALLOON_KIND_DRAG ? ", --model drag" : "");

@@ -4,11 +4,11 @@
 #ifndef BALLOON_CLI_COMMON_H
 #define BALLOON_CLI_COMMON_H
 
-#include <getopt.h>
 
 #include "balloon/model.h"
 #include "balloon/solve.h"
 #include "balloon/shoot.h"
+#include "optable.h"
 #include "options.h"
 
 typedef struct {
@@ -22,35 +22,16 @@ typedef struct {
   int quadrature_nodes;    /* --quadrature-nodes (0: adaptive) */
 } cli_common;
 
-/* getopt_long entries for the shared options, all with val = CLI_COMMON */
-enum { CLI_COMMON = 200 };
-#define CLI_COMMON_OPTIONS                                                       \
-  {"gamma", required_argument, NULL, CLI_COMMON},                                \
-  {"h", required_argument, NULL, CLI_COMMON},                                    \
-  {"dn", required_argument, NULL, CLI_COMMON},                                   \
-  {"b", required_argument, NULL, CLI_COMMON},                                    \
-  {"Lambda", required_argument, NULL, CLI_COMMON},                               \
-  {"model", required_argument, NULL, CLI_COMMON},                                \
-  {"eyelet-radius", required_argument, NULL, CLI_COMMON},                        \
-  {"rtol", required_argument, NULL, CLI_COMMON},                                 \
-  {"atol", required_argument, NULL, CLI_COMMON},                                 \
-  {"method", required_argument, NULL, CLI_COMMON},                               \
-  {"accuracy", required_argument, NULL, CLI_COMMON},                             \
-  {"integrator", required_argument, NULL, CLI_COMMON},                           \
-  {"clock", required_argument, NULL, CLI_COMMON},                                \
-  {"quadrature-nodes", required_argument, NULL, CLI_COMMON}
+/* The shared options' tables (optable.h): the model and accuracy, over a
+ * cli_common; the balloon named (--delta0, --l0, --pe, --delta0-guess),
+ * over a cli_target, without usage text (each command says what they
+ * mean to it). */
+extern const cli_opt cli_common_opts[];
+extern const cli_opt cli_target_opts[];
 
-/* getopt_long entries for the options that name the balloon (cli_target,
- * options.h): --delta0, --l0, --pe, --delta0-guess, all with val = CLI_TARGET */
-enum { CLI_TARGET = 201 };
-#define CLI_TARGET_OPTIONS                                                       \
-  {"delta0", required_argument, NULL, CLI_TARGET},                               \
-  {"l0", required_argument, NULL, CLI_TARGET},                                   \
-  {"pe", required_argument, NULL, CLI_TARGET},                                   \
-  {"delta0-guess", required_argument, NULL, CLI_TARGET}
-
-/* usage text for them */
-extern const char cli_common_usage[];
+/* The target options' parser, for a command's own table of them (with
+ * its own usage text; the table's offset is the cli_target's). */
+int cli_target_call(const char *cmd, const char *name, const char *value, void *target);
 
 void cli_common_init(cli_common *c);
 

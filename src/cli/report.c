@@ -169,8 +169,3 @@ int report_write_json(const char *path, json_t *j)
   fputc('\n', af.fp);
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
-
-double report_location_error(double spread, double rtol, double value, int quadrature)
-{
-  return spread + (quadrature ? 1.0 : 50.0) * rtol * fabs(value);
-}

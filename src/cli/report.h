@@ -41,14 +41,4 @@ int report_write_json(const char *path, json_t *j);
 /* Print JSON on stdout, 17 significant digits, then a newline. */
 int report_print(json_t *j);
 
-/* The error reported for a located fold or branch point: the locator's
- * own spread (Newton's estimate, or Brent's bracket) plus the
- * integration's share, 50 rtol |value|.  Measured against runs at
- * rtol/1000: 0–2.4 rtol on the drag curve's folds, 9 rtol on the planar
- * single-loop fold, 30 rtol on a fold in the eyelet radius.  By the
- * quadrature (quadrature != 0), whose shots are within rtol/10 (their
- * interpolants' tails), rtol |value|: measured 1e-15 relative on the
- * single-loop fold at rtol 1e-12. */
-double report_location_error(double spread, double rtol, double value, int quadrature);
-
 #endif

@@ -617,8 +617,10 @@ int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **))
   return rc;
 }
 
-const char scene_usage[] =
-  "scene:\n"
-  "  --scene FILE      take options from a scene file (data/scenes/); options given\n"
-  "                    here override it\n"
-  "  --curve NAME      which [curve NAME] of the scene [the first]\n";
+const cli_opt scene_opts[] = {
+  CLI_HEADING("scene:"),
+  {CLI_OPT_IGNORE, "scene", 0, CLI_NO_FLAG, 0, 0, NULL, NULL, NULL, "FILE",
+   "take options from a scene file (data/scenes/); options given\nhere override it"},
+  {CLI_OPT_IGNORE, "curve", 0, CLI_NO_FLAG, 0, 0, NULL, NULL, NULL, "NAME", "which [curve NAME] of the scene [the first]"},
+  CLI_END,
+};

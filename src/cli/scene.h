@@ -17,6 +17,7 @@
 #ifndef BALLOON_CLI_SCENE_H
 #define BALLOON_CLI_SCENE_H
 
+#include "optable.h"
 #include <stddef.h>
 #include <stdio.h>
 
@@ -89,7 +90,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
 void scene_free_args(int argc, char **argv);
 
 /* usage text for --scene and --curve */
-extern const char scene_usage[];
+extern const cli_opt scene_opts[];
 
 /* run(argc, argv) with a --scene's options put in front (see scene_args). */
 int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **));
