@@ -49,14 +49,27 @@ libcont = library('cont', cont_src,
   soversion: '0',
   install_rpath: install_rpath,
   install: true)
-cont_dep = declare_dependency(link_with: libcont, include_directories: cont_inc,
+# what a program of the tree sees of each library: its public headers
+# (<cont/...>, <balloon/...>), as from an install; the tests that check
+# internals add src/ and continuation/ themselves (tests/meson.build)
+cont_public_inc = [include_directories('continuation'), klu_inc]
+cont_dep = declare_dependency(link_with: libcont, include_directories: cont_public_inc,
   dependencies: [m_dep] + sundials_deps)
 
-inc = [include_directories('include', 'src'), cont_inc]
+# libballoon's rooms: each folder one capability, its private headers with it
+balloon_rooms = ['src/common', 'src/physics', 'src/steady', 'src/curve', 'src/stability', 'src/motion', 'src/engine']
+inc = [include_directories(['include'] + balloon_rooms), cont_inc]
 balloon_src = files(
-  'src/status.c', 'src/material.c', 'src/model.c', 'src/rhs.c', 'src/shoot.c',
-  'src/shoot_core.c', 'src/shoot_dense.c', 'src/shoot_quadrature.c', 'src/solve.c', 'src/solve_all.c', 'src/multishoot.c', 'src/profile.c', 'src/curve.c',
-  'src/curve_pool.c', 'src/curve_stability.c', 'src/stability.c', 'src/stability_eigen.c', 'src/stability_grid.c', 'src/stability_linear.c', 'src/stability_shoot.c', 'src/motion.c', 'src/trace.c')
+  'src/common/status.c',
+  'src/physics/material.c', 'src/physics/model.c', 'src/physics/rhs.c',
+  'src/steady/shoot.c', 'src/steady/shoot_core.c', 'src/steady/shoot_dense.c', 'src/steady/shoot_quadrature.c',
+  'src/steady/profile.c', 'src/steady/residual.c', 'src/steady/solve.c', 'src/steady/multishoot.c',
+  'src/curve/curve.c', 'src/curve/curve_pool.c', 'src/curve/solve_all.c',
+  'src/stability/stability.c', 'src/stability/stability_eigen.c', 'src/stability/stability_grid.c',
+  'src/stability/stability_linear.c', 'src/stability/stability_shoot.c', 'src/stability/stability_check.c',
+  'src/stability/curve_stability.c',
+  'src/motion/motion.c',
+  'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c')
 
 libballoon = library('balloon', balloon_src,
   # complex products inline (the finite case of C's rule, the same bits:
@@ -70,18 +83,18 @@ libballoon = library('balloon', balloon_src,
   install_rpath: install_rpath,
   install: true)
 
-balloon_dep = declare_dependency(link_with: libballoon, include_directories: inc,
+balloon_dep = declare_dependency(link_with: libballoon, include_directories: include_directories('include'),
   dependencies: [m_dep, cont_dep] + sundials_deps)
 
 install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
   'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h', 'include/balloon/curve_stability.h',
-  'include/balloon/motion.h', 'include/balloon/trace.h', subdir: 'balloon')
+  'include/balloon/motion.h', 'include/balloon/residual.h', 'include/balloon/trace.h', 'include/balloon/folds.h', 'include/balloon/find.h', subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',
   'continuation/cont/locate.h', 'continuation/cont/refine.h', 'continuation/cont/pool.h',
-  'continuation/cont/branch.h', 'continuation/cont/foldcont.h', 'continuation/cont/fastvec.h',
+  'continuation/cont/branch.h', 'continuation/cont/foldcont.h',
   cont_version_h, subdir: 'cont')
 
 pkg = import('pkgconfig')
@@ -105,7 +118,7 @@ if plplot_dep.found()
   cli_args += ['-DBALLOON_HAVE_PLOT=1']
   # animated GIFs (`balloon plot --gif`, `simulate --animate`): giflib
   gif_dep = dependency('libgif', required: false)
-  plot_src = files('src/cli/plot_main.c', 'src/cli/cmd_plot.c', 'src/cli/options.c', 'src/cli/atomic.c')
+  plot_src = files('src/cli/plot_main.c', 'src/cli/cmd_plot.c', 'src/cli/options.c', 'src/cli/atomic.c', 'src/cli/optable.c')
   plot_args = cli_args
   if gif_dep.found()
     plot_src += files('src/cli/gif.c')

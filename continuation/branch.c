@@ -64,6 +64,14 @@ const char *cont_end_name(cont_end end)
   return (unsigned)end < sizeof end_names / sizeof *end_names ? end_names[end] : "unknown";
 }
 
+cont_unknowns cont_folds_as_tracer(void)
+{
+  cont_unknowns s;
+  memset(&s, 0, sizeof s);
+  s.count = -2;
+  return s;
+}
+
 cont_branch_opts cont_branch_defaults(void)
 {
   cont_branch_opts o;
@@ -76,7 +84,7 @@ cont_branch_opts cont_branch_defaults(void)
   o.edge = NAN;
   o.end_tol = 0.0;
   o.max_points = 2000;
-  o.folds = o.tracer.folds;
+  o.folds = cont_folds_as_tracer();
   o.fold_floor = 1e-9;
   o.branch_points = 1;
   o.branch_tol = 1e-12;
@@ -198,6 +206,7 @@ cont_branch *cont_branch_create(const cont_problem *p, const cont_branch_opts *o
   cont_branch *br = calloc(1, sizeof *br);
   if (!br) return NULL;
   br->p = p;
+  if (opts.folds.count == -2) opts.folds = opts.tracer.folds;
   br->o = opts;
   if (obs) br->obs = *obs;
   if (br->o.switch_eps == 0.0) br->o.switch_eps = br->o.tracer.h0;
@@ -272,10 +281,18 @@ static int row(cont_branch *br, const cont_point *pt, const cont_point *prev, co
   return br->obs.row ? br->obs.row(br->obs.ctx, &r) != 0 : 0;
 }
 
+/* A special point located on tracer tr's problem, to the observer. */
+static int special_on(cont_branch *br, const cont_tracer *tr, cont_special_kind kind, int k, int event,
+                      const cont_located *loc)
+{
+  cont_special sp = {kind, k, event, br->branch, loc, cont_tracer_problem(tr)};
+  return br->obs.special ? br->obs.special(br->obs.ctx, &sp) != 0 : 0;
+}
+
+/* folds, branch points and tests are located on the fine side's tracer */
 static int special(cont_branch *br, cont_special_kind kind, int k, int event, const cont_located *loc)
 {
-  cont_special sp = {kind, k, event, br->branch, loc, cont_tracer_problem(br->trf)};
-  return br->obs.special ? br->obs.special(br->obs.ctx, &sp) != 0 : 0;
+  return special_on(br, br->trf, kind, k, event, loc);
 }
 
 /* A fold in u_k on the step a → b: on the path, then re-located from
@@ -570,7 +587,7 @@ static int tests_on_step(cont_branch *br, const cont_point *a, const cont_point 
     const cont_event_at *ev = &br->o.events[e];
     if (!crossed(a->u[ev->k], b->u[ev->k], ev->value)) continue;
     if (cont_locate_event(br->cur, a, b, ev->k, ev->value, &br->loc) == CONT_OK)
-      br->stop |= special(br, CONT_SPECIAL_EVENT, ev->k, e, &br->loc);
+      br->stop |= special_on(br, br->cur, CONT_SPECIAL_EVENT, ev->k, e, &br->loc);   /* located on the path */
   }
   const int k = br->o.param;
   int done = 0;

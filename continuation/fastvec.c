@@ -11,7 +11,7 @@
  * serial vector leaves off by default provided, so that CVODES makes one
  * call where it made one per vector.  Every operation keeps the semantics
  * the SUNDIALS documentation gives it (operands may alias, element-wise). */
-#include "cont/fastvec.h"
+#include "fastvec.h"
 
 #include <math.h>
 

@@ -8,7 +8,7 @@
  * analysis from one Jacobian to the next. */
 #include "cont/newton.h"
 
-#include "cont/fastvec.h"
+#include "fastvec.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -102,38 +102,57 @@ cont_unknowns cont_unknowns_none(void)
   return s;
 }
 
-int cont_unknowns_has(const cont_unknowns *set, int j)
+/* j among the listed */
+static int listed(const cont_unknowns *set, int j)
 {
-  if (set->count < 0) return j >= 0;
   for (int i = 0; i < set->count && i < CONT_MAX_WATCH; i++)
     if (set->k[i] == j) return 1;
   return 0;
 }
 
-int cont_unknowns_add(cont_unknowns *set, int k)
+/* the listed without j */
+static void unlist(cont_unknowns *set, int j)
 {
-  if (k < 0) return CONT_EINVAL;
-  if (cont_unknowns_has(set, k)) return CONT_OK;
+  int w = 0;
+  for (int i = 0; i < set->count; i++)
+    if (set->k[i] != j) set->k[w++] = set->k[i];
+  set->count = w;
+}
+
+static int list(cont_unknowns *set, int j)
+{
+  if (listed(set, j)) return CONT_OK;
   if (set->count >= CONT_MAX_WATCH) return CONT_EINVAL;
-  set->k[set->count++] = k;
+  set->k[set->count++] = j;
   return CONT_OK;
 }
 
-void cont_unknowns_remove(cont_unknowns *set, int k, int n)
+int cont_unknowns_has(const cont_unknowns *set, int j)
 {
-  if (set->count < 0) {
-    /* all n but k: listed only when they fit, else left as all */
-    if (n - 1 > CONT_MAX_WATCH) return;
-    cont_unknowns s = cont_unknowns_none();
-    for (int j = 0; j < n; j++)
-      if (j != k) cont_unknowns_add(&s, j);
-    *set = s;
-    return;
+  if (j < 0) return 0;
+  if (set->count < 0) return 1;
+  return set->except ? !listed(set, j) : listed(set, j);
+}
+
+int cont_unknowns_add(cont_unknowns *set, int k)
+{
+  if (k < 0) return CONT_EINVAL;
+  if (set->count < 0) return CONT_OK;
+  if (set->except) {
+    unlist(set, k);
+    return CONT_OK;
   }
-  int w = 0;
-  for (int i = 0; i < set->count; i++)
-    if (set->k[i] != k) set->k[w++] = set->k[i];
-  set->count = w;
+  return list(set, k);
+}
+
+int cont_unknowns_remove(cont_unknowns *set, int k, int n)
+{
+  (void)n;
+  if (k < 0) return CONT_EINVAL;
+  if (set->count < 0) *set = (cont_unknowns){.count = 0, .except = 1};
+  if (set->except) return list(set, k);
+  unlist(set, k);
+  return CONT_OK;
 }
 
 cont_tracer_opts cont_tracer_defaults(void)
@@ -192,7 +211,7 @@ int cont_tracer_check(const cont_tracer_opts *o, const char **why)
   else if (!(o->max_miss > 0.0)) w = "max_miss: must be > 0";
   else if (o->newton_target < 1 || o->newton_max < 1) w = "newton_target, newton_max: must be >= 1";
   else if (!(o->ftol > 0.0) || !(o->accept >= o->ftol)) w = "ftol, accept: need 0 < ftol <= accept";
-  else if (o->folds.count > CONT_MAX_WATCH) w = "folds: more unknowns than CONT_MAX_WATCH";
+  else if (o->folds.count > CONT_MAX_WATCH) w = "folds: a list of more unknowns than CONT_MAX_WATCH";
   if (why) *why = w;
   return w ? CONT_EINVAL : CONT_OK;
 }

@@ -7,6 +7,7 @@
 #include <balloon/balloon.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 typedef struct {
   balloon_stability_watch *watch;
@@ -63,10 +64,12 @@ int main(void)
   o.target = 9.0;
   const cont_observer obs = {on_row, NULL, &w};
   w.br = cont_branch_create(balloon_curve_problem(c), &o, &obs);
-  double u[BALLOON_CURVE_MAX_N] = {0}, dir[BALLOON_CURVE_MAX_N] = {0};
-  balloon_curve_pack(c, &sol.shot, u);
+  const int n = balloon_curve_problem(c)->n;   /* the curve's unknowns: size u from the problem */
+  double *u = calloc(2 * (size_t)n, sizeof(double)), *dir = u ? u + n : NULL;
+  if (!u || balloon_curve_pack(c, &sol.shot, u) != BALLOON_OK) return 1;
   dir[at.pe] = 1.0;
   if (!w.br || cont_branch_start(w.br, u, dir) != CONT_OK || cont_branch_run(w.br) != CONT_OK) return 1;
+  free(u);
   ok = ok && w.krein == 1 && w.real == 1;
   printf("%s: %d Krein collision, %d divergence\n", ok ? "ok" : "WRONG", w.krein, w.real);
   cont_branch_free(w.br);

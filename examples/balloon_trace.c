@@ -6,6 +6,7 @@
 #include <balloon/balloon.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 static double fold_pe = NAN;
 
@@ -30,16 +31,17 @@ int main(void)
   o.target = balloon_l0_of_delta0(&m, 0.0);
   o.tracer.ftol = 1e-8;                              /* the solver's rtol */
   o.tracer.accept = 1e-6;
-  o.folds = cont_unknowns_none();                    /* folds in p_e and l0 */
-  cont_unknowns_add(&o.folds, at.pe);
-  cont_unknowns_add(&o.folds, at.l0);
-  o.tracer.folds = o.folds;
+  o.tracer.folds = cont_unknowns_none();             /* folds in p_e and l0 (the driver locates */
+  cont_unknowns_add(&o.tracer.folds, at.pe);         /* the tracer's set unless told otherwise) */
+  cont_unknowns_add(&o.tracer.folds, at.l0);
   cont_observer obs = {NULL, on_special, &at};
   cont_branch *br = cont_branch_create(balloon_curve_problem(c), &o, &obs);
-  double u[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
-  balloon_curve_pack(c, &sol.shot, u);
+  const int n = balloon_curve_problem(c)->n;   /* the curve's unknowns: size u from the problem */
+  double *u = calloc(2 * (size_t)n, sizeof(double)), *dir = u ? u + n : NULL;
+  if (!u || balloon_curve_pack(c, &sol.shot, u) != BALLOON_OK) return 1;
   dir[at.l0] = 1.0;
   if (!br || cont_branch_start(br, u, dir) != CONT_OK || cont_branch_run(br) != CONT_OK) return 1;
+  free(u);
   printf("balloon %s: %ld rows, ended at the %s; fold in p_e at %.6f\n", BALLOON_VERSION_STRING,
          cont_branch_stats_of(br).rows, cont_end_name(cont_branch_end(br)), fold_pe);
   int ok = cont_branch_end(br) == CONT_END_TARGET && fabs(fold_pe - 11.724888) < 1e-5;

@@ -44,7 +44,6 @@ int main(void)
   o.tracer.h_max = 0.5;
   o.tracer.folds = cont_unknowns_none();
   cont_unknowns_add(&o.tracer.folds, N);
-  o.folds = o.tracer.folds;
   o.branch_points = 0;
   o.max_points = 500;
   cont_observer obs = {NULL, on_special, NULL};

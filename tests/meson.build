@@ -4,7 +4,7 @@ if not cmocka_dep.found()
   subdir_done()
 endif
 
-internal_inc = include_directories('../src', '../continuation')
+internal_inc = [include_directories('../continuation'), inc]
 foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot', 'fastvec', 'clock', 'library', 'stability', 'quadrature', 'motion', 'trace_object']
   exe = executable('test_' + t, 'test_' + t + '.c',
     dependencies: [balloon_dep, cmocka_dep], include_directories: internal_inc)

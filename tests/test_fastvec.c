@@ -7,7 +7,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
-#include "cont/fastvec.h"
+#include "fastvec.h"
 
 enum { NV = 4 };
 

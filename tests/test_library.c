@@ -708,6 +708,34 @@ static void test_functions(void **state)
   assert_non_null(strstr(why, "tests"));
 }
 
+/* sets of unknowns: "all but k" for any n, lists that say when they are full */
+static void unknown_sets(void **state)
+{
+  (void)state;
+  cont_unknowns s = cont_unknowns_all();
+  assert_ok(cont_unknowns_remove(&s, 150, 201));   /* the old set stayed "all" past 9 unknowns, silently */
+  assert_false(cont_unknowns_has(&s, 150));
+  assert_true(cont_unknowns_has(&s, 0) && cont_unknowns_has(&s, 200) && cont_unknowns_has(&s, 100000));
+  assert_ok(cont_unknowns_add(&s, 150));
+  assert_true(cont_unknowns_has(&s, 150));
+  for (int k = 0; k < CONT_MAX_WATCH; k++) assert_ok(cont_unknowns_remove(&s, k, 201));
+  assert_int_equal(cont_unknowns_remove(&s, 99, 201), CONT_EINVAL);   /* the list left out is full: said */
+  assert_true(cont_unknowns_has(&s, 99));
+  s = cont_unknowns_none();
+  for (int k = 0; k < CONT_MAX_WATCH; k++) assert_ok(cont_unknowns_add(&s, 10 * k));
+  assert_int_equal(cont_unknowns_add(&s, 7), CONT_EINVAL);
+  assert_false(cont_unknowns_has(&s, 7));
+  assert_ok(cont_unknowns_add(&s, 10));   /* already there */
+  assert_ok(cont_unknowns_remove(&s, 10, 0));
+  assert_false(cont_unknowns_has(&s, 10));
+  assert_int_equal(cont_unknowns_add(&s, -1), CONT_EINVAL);
+  const cont_unknowns all = cont_unknowns_all();
+  assert_false(cont_unknowns_has(&all, -1) || cont_unknowns_has(&s, -3));
+  /* the driver locates the tracer's folds unless told otherwise */
+  const cont_branch_opts o = cont_branch_defaults();
+  assert_int_equal(o.folds.count, CONT_FOLDS_AS_TRACER.count);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -720,6 +748,7 @@ int main(void)
     cmocka_unit_test(multiple_shooting_curve),
     cmocka_unit_test(api_statuses_and_setters),
     cmocka_unit_test(test_functions),
+    cmocka_unit_test(unknown_sets),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

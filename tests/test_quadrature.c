@@ -1,5 +1,5 @@
 /* test_quadrature.c — the quadrature method (drag-free balloons by the
- * first integral, src/shoot_quadrature.c) against CVODES shooting on the
+ * first integral, src/steady/shoot_quadrature.c) against CVODES shooting on the
  * published cases, against itself as its nodes double (self-convergence to
  * round-off), against the exact straight string on the axis and its branch
  * points, on long multi-loop strings, through the sampled shot (the shape

@@ -62,7 +62,8 @@ typedef struct {
                                   opts.tests (−1 otherwise) */
   int branch;                  /* 0: the first branch; 1, 2, …: switched ones */
   const cont_located *loc;     /* where, with its bracket */
-  const cont_problem *on;      /* the problem it was located on (the fine one, if any) */
+  const cont_problem *on;      /* the problem it was located on: the fine one, if any, for folds,
+                                  branch points and tests; the path's for events */
 } cont_special;
 
 typedef struct {
@@ -148,7 +149,8 @@ typedef struct {
   double edge;                 /* a closed end of u_param's domain (NaN: none) */
   double end_tol;              /* "within a hair" of target or edge (0: 1e-6 max(1, |target − from|)) */
   long max_points;             /* rows per branch [2000] */
-  cont_unknowns folds;         /* unknowns whose folds are located [all] */
+  cont_unknowns folds;         /* unknowns whose folds are located [CONT_FOLDS_AS_TRACER:
+                                  tracer.folds, the set that shapes the steps] */
   double fold_floor;           /* |t_k| below this at either end is round-off, no fold [1e-9] */
   int branch_points;           /* locate simple branch points [1] */
   double branch_tol;           /* Brent's tolerance in the chord parameter [1e-12] */
@@ -167,6 +169,11 @@ typedef struct {
 } cont_branch_opts;
 
 cont_branch_opts cont_branch_defaults(void);
+
+/* opts.folds as the tracer's own (tracer.folds): one set to set, unless
+ * the branch locates fewer folds than shape its steps. */
+cont_unknowns cont_folds_as_tracer(void);
+#define CONT_FOLDS_AS_TRACER cont_folds_as_tracer()
 
 /* Set an option by its name (the field's, e.g. "max_points", "h_max" for
  * tracer.h_max, "switch_branches"): CONT_OK, or CONT_EINVAL for a name it

@@ -14,7 +14,7 @@
 #ifndef CONT_CONT_H
 #define CONT_CONT_H
 
-#include "version.h"
+#include <cont/version.h>
 #include "system.h"
 #include "problem.h"
 #include "newton.h"

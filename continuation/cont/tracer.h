@@ -49,20 +49,26 @@ void cont_point_copy(cont_point *dst, const cont_point *src);
 /* Exchange two points' contents (and storage): no copy. */
 void cont_point_swap(cont_point *a, cont_point *b);
 
-/* A set of unknowns, by index: every unknown (count < 0), or the count
- * (≤ CONT_MAX_WATCH) listed in k.  A value, copied with the options. */
-enum { CONT_MAX_WATCH = 8 };
+/* A set of unknowns, by index: every unknown (count < 0); the count
+ * listed in k; or, with except, every unknown but the count listed.  So
+ * "all but a few" is a set for any number of unknowns; a list holds at
+ * most CONT_MAX_WATCH, and add and remove say when one would not fit.
+ * A value, copied with the options. */
+enum { CONT_MAX_WATCH = 16 };
 typedef struct {
   int count;
   int k[CONT_MAX_WATCH];
+  int except;               /* the listed are the ones left out */
 } cont_unknowns;
 
 cont_unknowns cont_unknowns_all(void);
 cont_unknowns cont_unknowns_none(void);
-/* Add k (CONT_OK; CONT_EINVAL when k < 0 or the set is full). */
+/* Add k: CONT_OK, or CONT_EINVAL when k < 0 or the list is full. */
 int cont_unknowns_add(cont_unknowns *set, int k);
-/* Take k out (the set "all" of n unknowns becomes the other n − 1). */
-void cont_unknowns_remove(cont_unknowns *set, int k, int n);
+/* Take k out ("all" becomes "all but k"): CONT_OK, or CONT_EINVAL when
+ * k < 0 or the list of those left out is full.  (n: unused, kept for
+ * the callers of 0.1.) */
+int cont_unknowns_remove(cont_unknowns *set, int k, int n);
 int cont_unknowns_has(const cont_unknowns *set, int j);
 
 typedef struct {

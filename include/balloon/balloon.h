@@ -33,6 +33,8 @@
 #include "balloon/stability.h"
 #include "balloon/curve_stability.h"
 #include "balloon/trace.h"
+#include "balloon/folds.h"
+#include "balloon/find.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -25,7 +25,9 @@
 extern "C" {
 #endif
 
-/* The most unknowns a balloon curve has: p_e, α, β, l0, q. */
+/* The most of a balloon's own unknowns a curve has: p_e, α, β, l0, q
+ * (balloon_curve_layout.n; a multiple-shooting curve has more after
+ * them: its problem's n). */
 enum { BALLOON_CURVE_MAX_N = 5 };
 
 /* The continued parameter q is one of balloon_param's model parameters
@@ -81,11 +83,15 @@ int balloon_curve_set(balloon_curve *c, balloon_param q, double value);
 typedef struct { int pe, alpha, beta, l0, q, held, n; } balloon_curve_layout;
 balloon_curve_layout balloon_curve_layout_of(const balloon_curve *c);
 
-/* shot (and q's current model value) → u, and back (u → shot, model q).
- * pack: BALLOON_OK, or why a multiple-shooting curve's sampled shot (its
- * interior states) failed. */
+/* shot (and q's current model value) → u, all balloon_curve_problem(c)->n
+ * unknowns of it (a multiple-shooting curve's interior states too: size u
+ * from the problem, not by BALLOON_CURVE_MAX_N); BALLOON_OK, or why a
+ * multiple-shooting curve's sampled shot (its interior states) failed.
+ * unpack: u → shot, nothing else changed; shot_at: the same, and the
+ * curve's own model set to u's q, for a shot of the curve's solver at u. */
 int balloon_curve_pack(const balloon_curve *c, const balloon_shot *shot, double *u);
-void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot);
+void balloon_curve_unpack(const balloon_curve *c, const double *u, balloon_shot *shot);
+void balloon_curve_shot_at(balloon_curve *c, const double *u, balloon_shot *shot);
 
 /* The tracer's options for this curve with shots at tolerance rtol: Newton
  * stops at max|F| ≤ rtol (times the residual scale) and accepts a stall
@@ -114,6 +120,12 @@ int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *ou
  * without memory or a thread. */
 cont_pool *balloon_curve_pool(const balloon_solver *fine, balloon_param q, balloon_fix fix, double fixed_value,
                               int threads);
+
+/* Every balloon found with undeformed length l0, sorted by p_e: the
+ * families met by the angle scan at the tensions of stretch 1.5 and 2, each traced
+ * both ways in l0 up to λ_e = 4 (src/curve/solve_all.c: curves of this header
+ * and the branch driver). */
+int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count);
 
 /* The shots and integrator steps a pool's workers have spent. */
 void balloon_curve_pool_counts(const cont_pool *pool, long *shots, long *steps);

@@ -25,6 +25,8 @@
 #ifndef BALLOON_MOTION_H
 #define BALLOON_MOTION_H
 
+#include <stddef.h>
+
 #include "balloon/model.h"
 #include "balloon/shoot.h"
 #include "balloon/solve.h"
@@ -73,6 +75,17 @@ void balloon_motion_velocities(const balloon_motion *mo, double *v);
 /* Add dr_i and dv_i ((N + 1) × 3, the eyelets' ignored) to the state and
  * restart the integrator there. */
 int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *dv);
+
+/* A disturbance given as a shape: n points s[0] < … < s[n−1] spanning
+ * the steady string's [0, l0] (to 1e-6 l0) and the columns dx, dy, dz, vx,
+ * vy, vz there (cols[c] NULL: zero), linear between the points, sampled
+ * at the nodes and scaled to a largest displacement of |A| (or, with no
+ * displacement, a largest velocity), then added as balloon_motion_disturb
+ * does.  BALLOON_OK; BALLOON_EINVAL with *why (static text) for s not over
+ * the string or a shape zero at every node; BALLOON_ENOMEM;
+ * BALLOON_EINTEGRATE when the integrator does not restart. */
+int balloon_motion_disturb_shape(balloon_motion *mo, double l0, size_t n, const double *s, const double *const cols[6],
+                                 double A, const char **why);
 
 /* Add A times a mode of the steady balloon shot (s's model, the motion's
  * start: `balloon stability`'s leading mode, the one that grows fastest,

@@ -51,7 +51,7 @@ typedef enum {
   BALLOON_SENS_QUADRATURE,  /* drag-free (planar) models only: no ODE, two
                                quadratures of the first integral in the phase
                                along the loop, the derivatives carried through
-                               them exactly (src/shoot_quadrature.c); second-order
+                               them exactly (src/steady/shoot_quadrature.c); second-order
                                shots and segments integrate the variational
                                equations; a model with drag gives BALLOON_EINVAL */
   BALLOON_SENS_AUTO         /* each shot by quadrature when the model is planar,
@@ -170,7 +170,7 @@ int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
 int balloon_shoot_at(balloon_shooter *sh, const balloon_shot *shot, int n, const double *s,
                      balloon_sample_fn fn, void *ctx);
 
-/* Multiple shooting's pieces (src/multishoot.c).  The state vector y is
+/* Multiple shooting's pieces (src/steady/multishoot.c).  The state vector y is
  * the model's own: (x, z, Tx, Tz) planar, (x, y, z, Tx, Ty, Tz) with drag. */
 
 /* The launch state y(0) of a shot and its derivatives dy[k] = ∂y(0)/∂u_k

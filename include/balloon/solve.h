@@ -19,50 +19,20 @@
  *
  * The strategies shoot once over the whole string (single shooting); the
  * final Newton of balloon_solver_newton may instead cut the string into
- * segments (multiple shooting, src/multishoot.c): on request, or
+ * segments (multiple shooting, src/steady/multishoot.c): on request, or
  * automatically when single shooting amplifies perturbations of the
  * launch too much or does not converge. */
 #ifndef BALLOON_SOLVE_H
 #define BALLOON_SOLVE_H
 
 #include "balloon/model.h"
+#include "balloon/residual.h"
 #include "balloon/shoot.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum {
-  BALLOON_FIX_L0,   /* l0 given; unknowns p_e, α (, β) */
-  BALLOON_FIX_PE    /* p_e given; unknowns α (, β), l0 */
-} balloon_fix;
-
-typedef enum {
-  BALLOON_SHOOTING_SINGLE,    /* one shot over the whole string */
-  BALLOON_SHOOTING_MULTIPLE,  /* always M segments */
-  BALLOON_SHOOTING_AUTO       /* single, unless ill-conditioned or not converging */
-} balloon_shooting;
-
-/* Why the final Newton used the shooting it did. */
-typedef enum {
-  BALLOON_WHY_SINGLE,         /* single shooting, well conditioned (or asked for) */
-  BALLOON_WHY_REQUESTED,      /* multiple shooting was asked for */
-  BALLOON_WHY_GROWTH,         /* auto: single shooting's growth exceeded the limit */
-  BALLOON_WHY_NOCONV          /* auto: single-shooting Newton did not converge */
-} balloon_shooting_why;
-
-typedef struct {
-  balloon_shot shot;       /* the balloon: p_e, α, β, l0 */
-  int newton_iterations;   /* of the final Newton solve */
-  double residual;         /* max |R_i| at the solution */
-  long shots, steps;       /* work spent on the whole solve */
-  /* how the final Newton shot (balloon_solver_newton) */
-  int segments;            /* 1: single shooting; M: multiple shooting */
-  balloon_shooting_why why;
-  double growth;           /* single shooting's amplification at the answer (NaN: not measured) */
-  double single_residual;  /* multiple shooting: one shot's end residual from the launch found */
-  double continuity;       /* multiple shooting: largest continuity defect */
-} balloon_solution;
 
 typedef struct balloon_solver balloon_solver;
 
@@ -118,6 +88,7 @@ enum { BALLOON_MAX_CROSSINGS = 1000 };
  * launch unknown moves the far end, relative to the string's length
  * (about 1 for a straight string; measured 1–3 on the paper's curves). */
 int balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth);
+balloon_shooting balloon_solver_shooting(const balloon_solver *s);
 const char *balloon_shooting_why_name(balloon_shooting_why why);
 
 /* The growth G at the balloon x (one shot with sensitivities); NaN if the
@@ -138,10 +109,6 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
 /* The balloon at undeformed length l0 reached from the straight string. */
 int balloon_solve_l0(balloon_solver *s, double l0, balloon_solution *sol);
 
-/* Every balloon found with undeformed length l0, sorted by p_e: the
- * families met by the angle scan at the tensions of stretch 1.5 and 2, each traced
- * both ways in l0 up to λ_e = 4 (src/solve_all.c). */
-int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count);
 
 /* Index of the balloon in list (sorted by l0) whose Δ0 is nearest delta0;
  * with use_delta0 = 0 the first, the shortest string. */
@@ -157,37 +124,8 @@ int balloon_solve_pe_nearest(balloon_solver *s, double pe, int use_delta0, doubl
  * up to max of them into list, their number into *count. */
 int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int max, int *count);
 
-/* Where p_e, α, β, l0 stand in the columns of a residual's Jacobian. */
-enum { BALLOON_U_PE, BALLOON_U_ALPHA, BALLOON_U_BETA, BALLOON_U_L0 };
-
-/* The launch unknowns of the shooting residual, in the one order every
- * solver lays them out in (Newton, multiple shooting, the curves):
- * p_e (unless held), α, β (with drag only), l0 (unless held), as
- * BALLOON_U_* into unknowns.  Returns their number. */
-typedef enum { BALLOON_HOLD_NONE, BALLOON_HOLD_L0, BALLOON_HOLD_PE } balloon_hold;
-int balloon_launch_unknowns(const balloon_model *m, balloon_hold hold, int unknowns[4]);
-
-/* Which components of r(l0) the residual holds: x, z planar; x, y, z with
- * drag.  Returns their number. */
-int balloon_residual_components(const balloon_model *m, int eq[3]);
-
-/* The residual R = r(l0) − (ρ_e, 0, 0) of a finished shot, in those
- * components, and (J not NULL) its derivatives by (p_e, α, β, l0) from the
- * shot's sensitivities (zero for any not asked of the shot) and r'(l0).
- * The one place a shot becomes a residual.  Returns the row count. */
-int balloon_residual_rows(const balloon_model *m, const balloon_shot_result *res, double R[3],
-                          double J[3][4]);
-
 /* Shoot, then balloon_residual_rows (for tests and continuation). */
 int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4]);
-
-/* (α, β) and (−α, β + π) launch the same string: with drag, rewrite a
- * shot with α ≥ 0 and β in (−π, π] (planar shots are left alone). */
-void balloon_shot_canonical(const balloon_model *m, balloon_shot *x);
-
-/* Δ0 = (l0 − h)/l0 and back. */
-double balloon_delta0_of_l0(const balloon_model *m, double l0);
-double balloon_l0_of_delta0(const balloon_model *m, double delta0);
 
 #ifdef __cplusplus
 }

@@ -93,7 +93,7 @@ int balloon_spectrum(balloon_solver *s, const balloon_shot *shot, const balloon_
 
 void balloon_modes_free(balloon_mode *modes, int count);
 
-/* The second, independent method (src/stability_shoot.c): the eigenvalue
+/* The second, independent method (src/stability/stability_shoot.c): the eigenvalue
  * σ = re + i im near the given start as a zero of the shooting
  * characteristic function det M(σ), the linearised motion integrated with
  * CVODES together with the steady balloon (rtol min(1e-12, the solver's)),
@@ -101,6 +101,33 @@ void balloon_modes_free(balloon_mode *modes, int count);
  * *step (if not NULL) the secant's last step; BALLOON_ENOCONV when the
  * steps did not settle.  Every model the collocation takes. */
 int balloon_spectrum_shoot(balloon_solver *s, const balloon_shot *shot, double *re, double *im, double *step);
+
+/* The second method on the modes that decide stability: every growing
+ * one and the lowest two of md[0 .. count) (by balloon_spectrum_shoot,
+ * from the collocation's value; the problem is real, so a mode whose
+ * conjugate was just shot takes that answer, conjugated).  A mode is
+ * confirmed when shooting converged within max(1e-6, 100 × its error) of
+ * the collocation.  out[k].checked says which were shot; the count of
+ * growing modes not confirmed into *unconfirmed.  Always BALLOON_OK (a
+ * failed shot is a mode not confirmed: out[k].status). */
+typedef struct {
+  int checked;              /* shot (a growing mode, or one of the lowest two) */
+  int status;               /* the shot's status */
+  double re, im;            /* what shooting gave */
+  double difference;        /* |σ_shot − σ| (NAN when the shot failed) */
+  int confirmed;
+} balloon_mode_check;
+
+int balloon_spectrum_confirm(balloon_solver *s, const balloon_shot *shot, const balloon_mode *md, int count,
+                             balloon_mode_check *out, int *unconfirmed);
+
+/* Past the lowest skip modes, every resolved mode of the whole
+ * discretisation (dgeev) with Re σ > −eps: *out (malloc'ed, *n of them;
+ * free with free()), *growing of them growing, *unresolved passed over
+ * (the top of a discretisation never is).  BALLOON_OK or the spectrum's
+ * status. */
+int balloon_spectrum_window(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o, int skip,
+                            double eps, balloon_mode **out, int *n, int *growing, int *unresolved);
 
 #ifdef __cplusplus
 }

@@ -34,6 +34,7 @@
 #include "commands.h"
 #include "options.h"
 #include "report.h"
+#include "optable.h"
 #include "scene.h"
 
 #ifdef BALLOON_HAVE_MPI
@@ -381,48 +382,34 @@ static int prepare_output(const char *out, const scene *scenes, int nsc, int sin
   return 0;
 }
 
-int cmd_batch(int argc, char **argv)
+/* ---- the command ------------------------------------------------------------ */
+
+typedef struct {
+  const char *out, *rtol_text;
+  double rtol;
+  int has_rtol, no_stability;
+  long jobs;
+} batch_request;
+
+static const char head[] = "usage: balloon batch [--out DIR] [--jobs N] [--rtol X] [--no-stability] [SCENE.ini...]\n\n"
+                           "  SCENE.ini...      scene files [every one in data/scenes/]\n";
+
+static const cli_opt batch_opts[] = {
+  CLI_STRING("out", batch_request, out, "DIR", "one sub-folder per scene [figures]; one batch at a time per DIR"),
+  CLI_LONG("jobs", batch_request, jobs, CLI_NO_FLAG, 1, 1024, "N", "curves computed at once [the number of cores]"),
+  CLI_NUMBER("rtol", batch_request, rtol, CLI_GIVEN(batch_request, has_rtol), 1e-14, 1e-2, "X",
+             "override every scene's accuracy (e.g. a fast check)"),
+  CLI_FLAG("no-stability", batch_request, no_stability,
+           "trace without the spectra even where a scene asks for them\n(stability = true): the curves alone, faster"),
+  CLI_HEADING("\nexit: 0 all done; 2 a bad scene or option; 3 a curve or picture failed;\n"
+              "      4 an output could not be written (or DIR is in use)"),
+  CLI_END,
+};
+
+/* The scene files named (or every one in data/scenes/), loaded; two of
+ * one name refused.  0, or EXIT_USAGE said. */
+static int load_scenes(const batch_request *rq, int argc, char **argv, scene **out, int *nsc, int *njobs)
 {
-  static const struct option opts[] = {
-    {"out", required_argument, NULL, 'o'}, {"jobs", required_argument, NULL, 'j'},
-    {"rtol", required_argument, NULL, 'r'}, {"no-stability", no_argument, NULL, 's'},
-    {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
-  const char *out = "figures", *rtol = NULL;
-  int with_stability = 1;
-  long jobs = sysconf(_SC_NPROCESSORS_ONLN);
-  int c, idx;
-  opterr = 0;
-  optind = 1;
-  while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
-    switch (c) {
-    case 'o': out = optarg; break;
-    case 'j': if (!cli_int(CMD, "--jobs", optarg, 1, 1024, &jobs)) return EXIT_USAGE; break;
-    case 'r': {
-      double v;
-      if (!cli_number(CMD, "--rtol", optarg, &v) || !(v >= 1e-14 && v <= 1e-2)) {
-        cli_error(CMD, "--rtol: must lie in [1e-14, 1e-2], got '%s'", optarg);
-        return EXIT_USAGE;
-      }
-      rtol = optarg;
-      break;
-    }
-    case 's': with_stability = 0; break;
-    case 'h':
-      puts("usage: balloon batch [--out DIR] [--jobs N] [--rtol X] [--no-stability] [SCENE.ini...]\n"
-           "\n"
-           "  SCENE.ini...  scene files [every one in data/scenes/]\n"
-           "  --out DIR     one sub-folder per scene [figures]; one batch at a time per DIR\n"
-           "  --jobs N      curves computed at once [the number of cores]\n"
-           "  --rtol X      override every scene's accuracy (e.g. a fast check)\n"
-           "  --no-stability  trace without the spectra even where a scene asks for them\n"
-           "                (stability = true): the curves alone, faster\n"
-           "\n"
-           "exit: 0 all done; 2 a bad scene or option; 3 a curve or picture failed;\n"
-           "      4 an output could not be written (or DIR is in use)");
-      return 0;
-    default: cli_bad_option(CMD, c, argv, opts); return EXIT_USAGE;
-    }
-  }
   argvec paths = {0};
   if (optind < argc) {
     for (int k = optind; k < argc; k++) push(&paths, strdup(argv[k]));
@@ -434,45 +421,228 @@ int cmd_batch(int argc, char **argv)
       return EXIT_USAGE;
     }
   }
-  const int nsc = paths.n;
-  scene *scenes = calloc((size_t)nsc, sizeof *scenes);
+  scene *scenes = calloc((size_t)paths.n, sizeof *scenes);
   if (!scenes) oom();
-  int njobs = 0;
-  for (int k = 0; k < nsc; k++) {
+  int rc = 0;
+  *njobs = 0;
+  for (int k = 0; k < paths.n && rc == 0; k++) {
     char err[1400];
     if (scene_load(paths.v[k], &scenes[k], err, sizeof err) != 0) {
       cli_error(CMD, "%s", err);
-      free(scenes);
-      argvec_free(&paths);
-      return EXIT_USAGE;
+      rc = EXIT_USAGE;
+      break;
     }
     /* one folder per scene name: two scenes of one name would mix */
-    for (int j = 0; j < k; j++)
+    for (int j = 0; j < k && rc == 0; j++)
       if (strcmp(scenes[j].name, scenes[k].name) == 0) {
         cli_error(CMD, "%s and %s are both scene '%s': they would share %s/%s; rename one", scenes[j].path,
-                  scenes[k].path, scenes[k].name, out, scenes[k].name);
-        free(scenes);
-        argvec_free(&paths);
-        return EXIT_USAGE;
+                  scenes[k].path, scenes[k].name, rq->out, scenes[k].name);
+        rc = EXIT_USAGE;
       }
-    njobs += scenes[k].ncurves;
+    *njobs += scenes[k].ncurves;
   }
+  *nsc = paths.n;
   argvec_free(&paths);
+  if (rc) free(scenes);
+  else *out = scenes;
+  return rc;
+}
+
+#ifdef BALLOON_HAVE_MPI
+/* Every job's outcome on every rank: its status, skipped or not, and its
+ * time (each job is one rank's, the others contribute zeros). */
+static void gather(queue *q)
+{
+  const int njobs = q->njobs;
+  int *mine = calloc((size_t)(2 * njobs), sizeof *mine), *all = calloc((size_t)(2 * njobs), sizeof *all);
+  double *secs = calloc((size_t)njobs, sizeof *secs), *secs_all = calloc((size_t)njobs, sizeof *secs_all);
+  if (!mine || !all || !secs || !secs_all) oom();
+  for (int j = 0; j < njobs; j++)
+    if (j % q->size == q->rank) {
+      mine[j] = q->jobs[j].status;
+      mine[njobs + j] = q->jobs[j].skipped;
+      secs[j] = q->jobs[j].seconds;
+    }
+  MPI_Allreduce(mine, all, 2 * njobs, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(secs, secs_all, njobs, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  for (int j = 0; j < njobs; j++)
+    if (j % q->size != q->rank) {
+      q->jobs[j].status = all[j];
+      q->jobs[j].skipped = all[njobs + j];
+      q->jobs[j].seconds = secs_all[j];
+    }
+  free(mine);
+  free(all);
+  free(secs);
+  free(secs_all);
+}
+#endif
+
+/* A failed curve, said: the scene's line, and why (the command's own
+ * first words, or what went wrong around it). */
+static void say_failed(const scene *sc, const job *jb)
+{
+  char logp[8300], first[512] = "";
+  snprintf(logp, sizeof logp, "%s.log", jb->dir);
+  FILE *lf = fopen(logp, "r");
+  if (lf) {
+    if (!fgets(first, sizeof first, lf)) first[0] = '\0';
+    fclose(lf);
+    first[strcspn(first, "\n")] = '\0';
+  }
+  if (jb->why[0] && !first[0])
+    cli_error(CMD, "%s:%d: [curve %s] failed: %s", sc->path, jb->cv->line, jb->cv->name, jb->why);
+  else
+    cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s", sc->path, jb->cv->line, jb->cv->name,
+              jb->status, first[0] ? ": " : "", first[0] ? first : jb->why, logp);
+}
+
+/* A curve's entry in run.json. */
+static json_t *curve_json(const job *jb, int rank)
+{
+  char hs[32];
+  snprintf(hs, sizeof hs, "%016llx", jb->hash);
+  json_t *o = json_object();
+  json_object_set_new(o, "name", json_string(jb->cv->name));
+  json_object_set_new(o, "label", json_string(jb->cv->label));
+  json_object_set_new(o, "hash", json_string(hs));
+  json_object_set_new(o, "status", json_integer(jb->status));
+  json_object_set_new(o, "skipped", json_boolean(jb->skipped));
+  json_object_set_new(o, "seconds", json_real(jb->seconds));
+  json_object_set_new(o, "rank", json_integer(rank));
+  json_t *args = json_array();
+  for (int a = 1; a < jb->args.n; a++) json_array_append_new(args, json_string(jb->args.v[a]));
+  json_object_set_new(o, "command", args);
+  return o;
+}
+
+/* The scene's picture, drawn unless it is current: its inputs (its
+ * command line and every curve's hash) hash to what was stored when it
+ * was drawn.  0, or 1 failed (said; *io_failed for a write). */
+static int draw_scene(const char *self, const scene *sc, const char *out, unsigned long long fig_hash, int redone,
+                      int *io_failed)
+{
+  argvec pa = {0};
+  plot_args(&pa, self, sc, out);
+  fig_hash = fnv(fig_hash ^ hash_args(&pa, 1), "figure");
+  char fig[8300], svg[8300], fig_hash_path[8300];
+  snprintf(fig, sizeof fig, "%s/%s/figure.png", out, sc->name);
+  snprintf(svg, sizeof svg, "%s/%s/figure.svg", out, sc->name);
+  snprintf(fig_hash_path, sizeof fig_hash_path, "%s/%s/.figure-hash", out, sc->name);
+  const int current = !redone && access(fig, F_OK) == 0 && access(svg, F_OK) == 0 && has_hash(fig_hash_path, fig_hash);
+  int failed = 0;
+  if (!current) {
+    char log[8300], why[512] = "";
+    snprintf(log, sizeof log, "%s/%s/plot.log", out, sc->name);
+    unlink(fig_hash_path);
+    const int prc = spawn_wait(pa.v, "", log, why, sizeof why);
+    if (prc != 0) {
+      if (why[0] && prc < 0) cli_error(CMD, "%s: the picture failed: %s", sc->path, why);
+      else cli_error(CMD, "%s: the picture failed (exit %d); see %s", sc->path, prc, log);
+      failed = 1;
+      *io_failed |= prc == EXIT_IO || prc < 0;
+    } else if (write_hash(fig_hash_path, fig_hash) != 0) {
+      cli_error(CMD, "--out: cannot write '%s': %s", fig_hash_path, strerror(errno));
+      failed = *io_failed = 1;
+    }
+  }
+  argvec_free(&pa);
+  return failed;
+}
+
+/* One scene's outcome (its curves from jobs[0 ..)): the failures said,
+ * the picture, run.json.  1 when anything of it failed. */
+static int finish_scene(const char *self, const scene *sc, const job *jobs, int first_job, const queue *q,
+                        const batch_request *rq, int *io_failed)
+{
+  int failed = 0, redone = 0;
+  json_t *curves = json_array();
+  unsigned long long fig_hash = 1469598103934665603ull;
+  for (int c = 0; c < sc->ncurves; c++) {
+    const job *jb = &jobs[c];
+    if (jb->status != 0) {
+      say_failed(sc, jb);
+      failed = 1;
+      *io_failed |= jb->status == EXIT_IO;
+    }
+    redone |= !jb->skipped;
+    char hs[32];
+    snprintf(hs, sizeof hs, "%016llx", jb->hash);
+    fig_hash = fnv(fig_hash, hs);
+    json_array_append_new(curves, curve_json(jb, (first_job + c) % q->size));
+  }
+  if (!failed) failed = draw_scene(self, sc, rq->out, fig_hash, redone, io_failed);
+  json_t *run = json_object();
+  json_object_set_new(run, "program", json_string("balloon " BALLOON_VERSION));
+  json_object_set_new(run, "scene", json_string(sc->path));
+  char hs[32];
+  snprintf(hs, sizeof hs, "%016llx", sc->hash);
+  json_object_set_new(run, "scene_hash", json_string(hs));
+  json_object_set_new(run, "title", json_string(sc->title));
+  json_object_set_new(run, "command", json_string(scene_command(sc)));
+  if (rq->has_rtol) json_object_set_new(run, "rtol_override", json_string(rq->rtol_text));
+  json_object_set_new(run, "curves", curves);
+  json_object_set_new(run, "ok", json_boolean(!failed));
+  char path[8300];
+  snprintf(path, sizeof path, "%s/%s/run.json", rq->out, sc->name);
+  if (report_write_json(path, run) != 0) {
+    cli_error(CMD, "--out: cannot write '%s': %s", path, strerror(errno));
+    failed = *io_failed = 1;
+  }
+  json_decref(run);
+  return failed;
+}
+
+/* the curves computed by the jobs' worker threads */
+static void run_jobs(queue *q, long jobs)
+{
+  for (int j = 0; j < q->njobs; j++) q->mine += j % q->size == q->rank;
+  const int nthreads = (int)jobs;
+  pthread_t *th = calloc((size_t)nthreads, sizeof *th);
+  if (!th) oom();
+  for (int k = 0; k < nthreads; k++) pthread_create(&th[k], NULL, worker, q);
+  for (int k = 0; k < nthreads; k++) pthread_join(th[k], NULL);
+  free(th);
+}
+
+/* the --rtol given, as the text the curves' commands take */
+static const char *rtol_text(int argc, char **argv)
+{
+  const char *t = NULL;
+  for (int k = 1; k < argc; k++) {
+    if (strcmp(argv[k], "--") == 0) break;
+    if (strcmp(argv[k], "--rtol") == 0 && k + 1 < argc) t = argv[++k];
+    else if (strncmp(argv[k], "--rtol=", 7) == 0) t = argv[k] + 7;
+  }
+  return t;
+}
+
+int cmd_batch(int argc, char **argv)
+{
+  batch_request rq = {.out = "figures", .jobs = sysconf(_SC_NPROCESSORS_ONLN)};
+  const cli_table tables[] = {{batch_opts, 0}, {NULL, 0}};
+  int first;
+  const int pr = cli_parse_operands(CMD, argc, argv, tables, &rq, head, &first);
+  if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+  optind = first;
+  rq.rtol_text = rq.has_rtol ? rtol_text(first, argv) : NULL;
+  scene *scenes = NULL;
+  int nsc = 0, njobs = 0;
+  int rc = load_scenes(&rq, argc, argv, &scenes, &nsc, &njobs);
+  if (rc) return rc;
   char self[4096];
-  ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+  const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
   if (len <= 0) {
     cli_error(CMD, "cannot find this program's own path");
     free(scenes);
     return EXIT_IO;
   }
   self[len] = '\0';
-
   queue q = {calloc((size_t)njobs, sizeof(job)), njobs, 0, 0, 0, 0, 1, isatty(2), PTHREAD_MUTEX_INITIALIZER};
   if (!q.jobs) oom();
 #ifdef BALLOON_HAVE_MPI
-  int mpi_on = 0;
+  int mpi_on = 0, provided;
   MPI_Initialized(&mpi_on);
-  int provided;
   /* worker threads never call MPI: the main thread does, after joining them */
   if (!mpi_on) MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &q.rank);
@@ -481,155 +651,32 @@ int cmd_batch(int argc, char **argv)
 #endif
   /* rank 0 checks and locks the output (and, alone, may remove every
    * temporary in it); the others wait for its word */
-  int lock_fd = -1, rc = q.rank == 0 ? prepare_output(out, scenes, nsc, q.size == 1, &lock_fd) : 0;
+  int lock_fd = -1;
+  rc = q.rank == 0 ? prepare_output(rq.out, scenes, nsc, q.size == 1, &lock_fd) : 0;
 #ifdef BALLOON_HAVE_MPI
   MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif
-  if (rc != 0) {
+  if (rc == 0) {
+    for (int k = 0, j = 0; k < nsc; k++)
+      for (int c = 0; c < scenes[k].ncurves; c++)
+        build_job(&q.jobs[j++], self, &scenes[k], &scenes[k].curves[c], rq.out, rq.rtol_text, !rq.no_stability);
+    const double t0 = cli_now();
+    run_jobs(&q, rq.jobs);
 #ifdef BALLOON_HAVE_MPI
-    if (!mpi_on) MPI_Finalize();
+    gather(&q);
 #endif
-    if (lock_fd >= 0) close(lock_fd);
-    free(q.jobs);
-    free(scenes);
-    return rc;
-  }
-  for (int k = 0, j = 0; k < nsc; k++)
-    for (int c2 = 0; c2 < scenes[k].ncurves; c2++)
-      build_job(&q.jobs[j++], self, &scenes[k], &scenes[k].curves[c2], out, rtol, with_stability);
-
-  for (int j = 0; j < njobs; j++) q.mine += j % q.size == q.rank;
-  double t0 = cli_now();
-  int nthreads = (int)jobs;
-  pthread_t *th = calloc((size_t)nthreads, sizeof *th);
-  if (!th) oom();
-  for (int k = 0; k < nthreads; k++) pthread_create(&th[k], NULL, worker, &q);
-  for (int k = 0; k < nthreads; k++) pthread_join(th[k], NULL);
-  free(th);
-
+    if (q.rank == 0) {
+      int io_failed = 0, failed_any = 0;
+      for (int k = 0, j = 0; k < nsc; j += scenes[k].ncurves, k++)
+        failed_any |= finish_scene(self, &scenes[k], &q.jobs[j], j, &q, &rq, &io_failed);
+      rc = io_failed ? EXIT_IO : failed_any ? EXIT_NOSOLVE : 0;
+      if (q.progress || rc) fprintf(stderr, "batch: %d scenes, %d curves, %.1f s\n", nsc, njobs, cli_now() - t0);
+    }
 #ifdef BALLOON_HAVE_MPI
-  /* gather every job's outcome on rank 0, which draws and writes run.json:
-   * its status, skipped or not, and its time (each job is one rank's,
-   * the others contribute zeros) */
-  int *mine = calloc((size_t)(2 * njobs), sizeof *mine), *all = calloc((size_t)(2 * njobs), sizeof *all);
-  double *secs = calloc((size_t)njobs, sizeof *secs), *secs_all = calloc((size_t)njobs, sizeof *secs_all);
-  for (int j = 0; j < njobs; j++)
-    if (j % q.size == q.rank) {
-      mine[j] = q.jobs[j].status;
-      mine[njobs + j] = q.jobs[j].skipped;
-      secs[j] = q.jobs[j].seconds;
-    }
-  MPI_Allreduce(mine, all, 2 * njobs, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Allreduce(secs, secs_all, njobs, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  for (int j = 0; j < njobs; j++) {
-    if (j % q.size != q.rank) {
-      q.jobs[j].status = all[j];
-      q.jobs[j].skipped = all[njobs + j];
-      q.jobs[j].seconds = secs_all[j];
-    }
-  }
-  free(mine);
-  free(all);
-  free(secs);
-  free(secs_all);
+    MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif
-  int io_failed = 0, failed_any = 0;
-  if (q.rank == 0) {
-    for (int k = 0, j = 0; k < nsc; k++) {
-      const scene *sc = &scenes[k];
-      int failed = 0, redone = 0;
-      json_t *curves = json_array();
-      unsigned long long fig_hash = 1469598103934665603ull;
-      for (int c2 = 0; c2 < sc->ncurves; c2++, j++) {
-        job *jb = &q.jobs[j];
-        if (jb->status != 0) {
-          /* name the scene's line, and why: the command's own first words,
-           * or what went wrong around it */
-          char logp[8300], first[512] = "";
-          snprintf(logp, sizeof logp, "%s.log", jb->dir);
-          FILE *lf = fopen(logp, "r");
-          if (lf) {
-            if (!fgets(first, sizeof first, lf)) first[0] = '\0';
-            fclose(lf);
-            first[strcspn(first, "\n")] = '\0';
-          }
-          if (jb->why[0] && !first[0])
-            cli_error(CMD, "%s:%d: [curve %s] failed: %s", sc->path, jb->cv->line, jb->cv->name, jb->why);
-          else
-            cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s", sc->path, jb->cv->line,
-                      jb->cv->name, jb->status, first[0] ? ": " : "", first[0] ? first : jb->why, logp);
-          failed = 1;
-          io_failed |= jb->status == EXIT_IO;
-        }
-        redone |= !jb->skipped;
-        char hs[32];
-        snprintf(hs, sizeof hs, "%016llx", jb->hash);
-        fig_hash = fnv(fig_hash, hs);
-        json_t *o = json_object();
-        json_object_set_new(o, "name", json_string(jb->cv->name));
-        json_object_set_new(o, "label", json_string(jb->cv->label));
-        json_object_set_new(o, "hash", json_string(hs));
-        json_object_set_new(o, "status", json_integer(jb->status));
-        json_object_set_new(o, "skipped", json_boolean(jb->skipped));
-        json_object_set_new(o, "seconds", json_real(jb->seconds));
-        json_object_set_new(o, "rank", json_integer(j % q.size));
-        json_t *args = json_array();
-        for (int a = 1; a < jb->args.n; a++) json_array_append_new(args, json_string(jb->args.v[a]));
-        json_object_set_new(o, "command", args);
-        json_array_append_new(curves, o);
-      }
-      /* the picture is current when its inputs (its command line and every
-       * curve's hash) hash to what was stored when it was drawn */
-      argvec pa = {0};
-      plot_args(&pa, self, sc, out);
-      fig_hash = fnv(fig_hash ^ hash_args(&pa, 1), "figure");
-      char fig[8300], svg[8300], fig_hash_path[8300];
-      snprintf(fig, sizeof fig, "%s/%s/figure.png", out, sc->name);
-      snprintf(svg, sizeof svg, "%s/%s/figure.svg", out, sc->name);
-      snprintf(fig_hash_path, sizeof fig_hash_path, "%s/%s/.figure-hash", out, sc->name);
-      const int current = !redone && access(fig, F_OK) == 0 && access(svg, F_OK) == 0
-                          && has_hash(fig_hash_path, fig_hash);
-      if (!failed && !current) {
-        char log[8300], why[512] = "";
-        snprintf(log, sizeof log, "%s/%s/plot.log", out, sc->name);
-        unlink(fig_hash_path);
-        int prc = spawn_wait(pa.v, "", log, why, sizeof why);
-        if (prc != 0) {
-          if (why[0] && prc < 0) cli_error(CMD, "%s: the picture failed: %s", sc->path, why);
-          else cli_error(CMD, "%s: the picture failed (exit %d); see %s", sc->path, prc, log);
-          failed = 1;
-          io_failed |= prc == EXIT_IO || prc < 0;
-        } else if (write_hash(fig_hash_path, fig_hash) != 0) {
-          cli_error(CMD, "--out: cannot write '%s': %s", fig_hash_path, strerror(errno));
-          failed = io_failed = 1;
-        }
-      }
-      argvec_free(&pa);
-      json_t *run = json_object();
-      json_object_set_new(run, "program", json_string("balloon " BALLOON_VERSION));
-      json_object_set_new(run, "scene", json_string(sc->path));
-      char hs[32];
-      snprintf(hs, sizeof hs, "%016llx", sc->hash);
-      json_object_set_new(run, "scene_hash", json_string(hs));
-      json_object_set_new(run, "title", json_string(sc->title));
-      json_object_set_new(run, "command", json_string(scene_command(sc)));
-      if (rtol) json_object_set_new(run, "rtol_override", json_string(rtol));
-      json_object_set_new(run, "curves", curves);
-      json_object_set_new(run, "ok", json_boolean(!failed));
-      char path[8300];
-      snprintf(path, sizeof path, "%s/%s/run.json", out, sc->name);
-      if (report_write_json(path, run) != 0) {
-        cli_error(CMD, "--out: cannot write '%s': %s", path, strerror(errno));
-        failed = io_failed = 1;
-      }
-      json_decref(run);
-      failed_any |= failed;
-    }
-    rc = io_failed ? EXIT_IO : failed_any ? EXIT_NOSOLVE : 0;
-    if (q.progress || rc) fprintf(stderr, "batch: %d scenes, %d curves, %.1f s\n", nsc, njobs, cli_now() - t0);
   }
 #ifdef BALLOON_HAVE_MPI
-  MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!mpi_on) MPI_Finalize();
 #endif
   if (lock_fd >= 0) close(lock_fd);

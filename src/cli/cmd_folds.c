@@ -19,7 +19,7 @@
 #include "atomic.h"
 #include "balloon/curve.h"
 #include "balloon/status.h"
-#include "balloon/trace.h"
+#include "balloon/folds.h"
 #include "commands.h"
 #include "common.h"
 #include "cont/branch.h"
@@ -267,146 +267,50 @@ int cmd_folds(int argc, char **argv)
   return rc;
 }
 
-/* The straight-string search: the branch driver up in l0 from the start,
- * stopping at the first fold in u_k it locates, or where the branch runs
- * off to unbounded tension (λ_e > 30). */
-typedef struct {
-  const balloon_curve *curve;
-  cont_located *fold;
-  int found;
-} first_search;
+/* ---- the fold curve, by the library --------------------------------------------- */
 
-static int search_row(void *ctx, const cont_row *r)
+/* Why there was no first fold, said. */
+static void say_no_start(const request *rq, const balloon_folds *f, int st)
 {
-  const first_search *f = ctx;
-  const balloon_curve_layout at = balloon_curve_layout_of(f->curve);
-  return r->index > 0 && balloon_model_eyelet_stretch(balloon_curve_model(f->curve), r->pt->u[at.pe]) > BALLOON_LAMBDA_RUNAWAY;
-}
-
-static int search_special(void *ctx, const cont_special *sp)
-{
-  first_search *f = ctx;
-  cont_located_copy(f->fold, sp->loc);
-  f->found = 1;
-  return 1;
-}
-
-/* The first fold of the request's kind: from its start (a trace's fold, a
- * tension, a guess: the nearest fold along the branch either way), or up
- * in Δ0 from the straight string at --start-delta0. */
-static int first_fold(const request *rq, balloon_solver *s, cont_tracer *tr, balloon_curve *curve, int k,
-                      cont_located *fold)
-{
-  const balloon_model *m = balloon_curve_model(curve);
-  const balloon_curve_layout at = balloon_curve_layout_of(curve);
-  balloon_solution sol;
-  memset(&sol, 0, sizeof sol);
-  int st;
-  double u[BALLOON_CURVE_MAX_N], dir[BALLOON_CURVE_MAX_N] = {0};
-  /* at (or near) a fold in u_k, u_k is a poor thing to hold or to step
-   * along: hold and step along the other of p_e and l0 */
-  dir[k == at.l0 ? at.pe : at.l0] = 1.0;
-  const balloon_fix hold = k == at.l0 ? BALLOON_FIX_PE : BALLOON_FIX_L0;
-  if (rq->has_start_shot || rq->guess_path || rq->has_start_pe) {
-    if (rq->has_start_shot) {
-      sol.shot = rq->start_shot;
-      st = balloon_solver_newton(s, hold, &sol);
-    } else if (rq->guess_path) {
-      char err[512];
-      if (report_read_guess(rq->guess_path, &sol.shot, err, sizeof err) != 0) {
-        cli_error(CMD, "--guess: %s", err);
-        return EXIT_USAGE;
-      }
-      st = balloon_solver_newton(s, hold, &sol);
-    } else {
-      st = balloon_solve_pe_nearest(s, rq->start_pe, rq->t.has_delta0_guess, rq->t.delta0_guess, &sol);
-    }
-    if (st != BALLOON_OK) {
+  const balloon_model *m = balloon_folds_model(f);
+  const balloon_shot *x = balloon_folds_start_shot(f);
+  const char *kind = rq->fold_pe ? "p_e" : "delta0";
+  switch (balloon_folds_why_of(f)) {
+  case BALLOON_FOLDS_NO_BALLOON:
+    if (rq->has_start_pe || rq->guess_path || rq->has_start_shot)
       cli_error(CMD, "no starting balloon at %s = %g: %s", rq->param_name, rq->from, balloon_strerror(st));
-      return EXIT_NOSOLVE;
-    }
-    balloon_curve_pack(curve, &sol.shot, u);
-    if (cont_fold_near(tr, u, dir, k, 60, fold) == CONT_OK) return 0;
-    cli_error(CMD, "no fold in %s near the starting balloon (p_e = %.6g, Δ0 = %.6g) at %s = %g",
-              rq->fold_pe ? "p_e" : "delta0", sol.shot.pe, balloon_delta0_of_l0(m, sol.shot.l0), rq->param_name,
-              rq->from);
-    return EXIT_NOSOLVE;
+    else
+      cli_error(CMD, "no starting balloon at Δ0 = %g: %s (start from a fold a trace found instead: --from-special "
+                "DIR/special.json --index K, or from --start-pe)", rq->start_delta0, balloon_strerror(st));
+    break;
+  case BALLOON_FOLDS_NO_FOLD_NEAR:
+    cli_error(CMD, "no fold in %s near the starting balloon (p_e = %.6g, Δ0 = %.6g) at %s = %g", kind, x->pe,
+              balloon_delta0_of_l0(m, x->l0), rq->param_name, rq->from);
+    break;
+  case BALLOON_FOLDS_NO_FOLD_ON_BRANCH:
+    cli_error(CMD, "no fold in %s on the branch from the straight string at %s = %g", kind, rq->param_name, rq->from);
+    break;
   }
-  memset(dir, 0, sizeof dir);
-  dir[at.l0] = 1.0;
-  st = balloon_solve_l0(s, balloon_l0_of_delta0(m, rq->start_delta0), &sol);
-  if (st != BALLOON_OK) {
-    cli_error(CMD, "no starting balloon at Δ0 = %g: %s (start from a fold a trace found instead: --from-special "
-              "DIR/special.json --index K, or from --start-pe)", rq->start_delta0, balloon_strerror(st));
-    return EXIT_NOSOLVE;
-  }
-  balloon_curve_pack(curve, &sol.shot, u);
-  cont_branch_opts bo = cont_branch_defaults();
-  bo.tracer = *cont_tracer_options(tr);
-  bo.folds = cont_unknowns_none();
-  cont_unknowns_add(&bo.folds, k);
-  bo.fold_floor = 0.0;        /* any sign change of t_k */
-  bo.branch_points = 0;
-  bo.max_points = 4001;       /* 4000 steps */
-  first_search f = {curve, fold, 0};
-  cont_observer obs = {search_row, search_special, &f};
-  cont_branch *br = cont_branch_create(cont_tracer_problem(tr), &bo, &obs);
-  if (br && cont_branch_start(br, u, dir) == CONT_OK) cont_branch_run(br);
-  cont_branch_free(br);
-  if (f.found) return 0;
-  cli_error(CMD, "no fold in %s on the branch from the straight string at %s = %g",
-            rq->fold_pe ? "p_e" : "delta0", rq->param_name, rq->from);
-  return EXIT_NOSOLVE;
 }
 
-/* The fold curve's rows, as the continuation finds them. */
-typedef struct {
-  const request *rq;
-  balloon_curve *curve;
-  FILE *fp;
-  int k, written;
-  double last_u[BALLOON_CURVE_MAX_N];
-} fold_rows;
-
-static void set_param(void *ctx, double value)
+static int write_csv(const char *path, const request *rq, const balloon_folds *f)
 {
-  fold_rows *fr = ctx;
-  balloon_curve_set(fr->curve, fr->rq->q, value);
-}
-
-/* the fold found from the prediction is the one followed, not a jump to
- * another: within 0.5 in l0, and 20 % (+ 0.5) in p_e */
-static int same_fold(void *ctx, const double *pred, const cont_located *fold)
-{
-  const fold_rows *fr = ctx;
-  const balloon_curve_layout at = balloon_curve_layout_of(fr->curve);
-  return fabs(fold->at.u[at.l0] - pred[at.l0]) < 0.5 && fabs(fold->at.u[at.pe] - pred[at.pe]) < 0.2 * pred[at.pe] + 0.5;
-}
-
-static int write_fold(void *ctx, double qcur, const cont_located *cur)
-{
-  fold_rows *fr = ctx;
-  const balloon_curve_layout at = balloon_curve_layout_of(fr->curve);
-  const balloon_model *m = balloon_curve_model(fr->curve);
-  const int k = fr->k;
-  balloon_profile prof;
-  if (balloon_curve_profile(fr->curve, cur->at.u, &prof) != BALLOON_OK) {
-    cli_error(CMD, "no profile of the fold at %s = %.6g", fr->rq->param_name, qcur);
-    return BALLOON_EINTEGRATE;
+  atomic_file af;
+  const int aerr = atomic_open(&af, path);
+  if (aerr != 0) {
+    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_strerror(aerr));
+    return EXIT_IO;
   }
-  double l0 = cur->at.u[at.l0], spread = fabs(cur->lo.u[k] - cur->hi.u[k]);
-  double value = cur->at.u[k];
-  if (!fr->rq->fold_pe) {
-    spread *= m->h / (l0 * l0);
-    value = (l0 - m->h) / l0;
+  fprintf(af.fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,error\n", rq->param_name);
+  for (size_t i = 0; i < balloon_folds_rows(f); i++) {
+    const balloon_fold_row *r = balloon_folds_row_at(f, i);
+    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
+            r->alpha, r->beta, r->error);
   }
-  fprintf(fr->fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", qcur, (l0 - m->h) / l0,
-          cur->at.u[at.pe], prof.lambda_e, l0, cur->at.u[at.alpha],
-          at.beta >= 0 ? cur->at.u[at.beta] : 0.0,
-          balloon_location_error(spread, fr->rq->c.rtol, value,
-                                strcmp(balloon_sens_method_kind(fr->rq->c.method, m), "quadrature") == 0));
-  fr->written++;
-  memcpy(fr->last_u, cur->at.u, sizeof(double) * (size_t)cur->at.n);
+  if (atomic_commit(&af) != 0) {
+    cli_error(CMD, "--out: cannot write '%s'", path);
+    return EXIT_IO;
+  }
   return 0;
 }
 
@@ -418,82 +322,78 @@ static int run(int argc, char **argv)
   static const char *const outputs[] = {"folds.csv", "run.json", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   const double t0 = cli_now();
+  balloon_folds_spec spec = balloon_folds_spec_default(rq.fold_pe ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
+                                                       rq.from, rq.to);
+  spec.start_delta0 = rq.start_delta0;
+  if (rq.has_start_shot || rq.guess_path) {
+    spec.start = BALLOON_FOLDS_FROM_SHOT;
+    spec.shot = rq.start_shot;
+    char err[512];
+    if (rq.guess_path && report_read_guess(rq.guess_path, &spec.shot, err, sizeof err) != 0) {
+      cli_error(CMD, "--guess: %s", err);
+      return EXIT_USAGE;
+    }
+  } else if (rq.has_start_pe) {
+    spec.start = BALLOON_FOLDS_FROM_PE;
+    spec.start_pe = rq.start_pe;
+    spec.has_delta0_guess = rq.t.has_delta0_guess;
+    spec.delta0_guess = rq.t.delta0_guess;
+  }
+  balloon_folds_opts o = balloon_folds_defaults();
+  o.max_steps = rq.steps;
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
-  balloon_curve *curve = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
-  cont_located fold = {0};
-  cont_tracer *tr = NULL;
-  int rc = EXIT_NOSOLVE;
-  if (!curve || cont_located_init(&fold, balloon_curve_problem(curve)) != CONT_OK) {
-    cli_error(CMD, "out of memory");
-    goto out;
+  int st;
+  const char *why;
+  balloon_folds *f = balloon_folds_create(s, &spec, &o, &st, &why);
+  balloon_solver_free(s);
+  if (!f) {
+    if (st == BALLOON_EINVAL) cli_error(CMD, "%s", why);
+    else cli_error(CMD, "out of memory");
+    return st == BALLOON_EINVAL ? EXIT_USAGE : EXIT_NOSOLVE;
   }
-  const balloon_model *m = balloon_curve_model(curve);
-  const balloon_curve_layout at = balloon_curve_layout_of(curve);
-  const cont_problem *prob = balloon_curve_problem(curve);
-  const int k = rq.fold_pe ? at.pe : at.l0;
-  const cont_tracer_opts o = balloon_curve_tracer_opts(curve, rq.c.rtol);
-  tr = cont_tracer_create(prob, &o);
-  if (!tr) {
-    cli_error(CMD, "out of memory");
-    goto out;
+  st = balloon_folds_run(f);
+  int rc = 0;
+  const double reached = balloon_folds_reached(f);
+  switch (balloon_folds_end_of(f)) {
+  case BALLOON_FOLDS_END_NO_START:
+    say_no_start(&rq, f, st);
+    balloon_folds_free(f);
+    return EXIT_NOSOLVE;
+  case BALLOON_FOLDS_END_STEPS:
+    cli_error(CMD, "incomplete: stopped after --steps %ld at %s = %.6g, before %s = %.6g (run.json: complete "
+              "false); raise --steps", rq.steps, rq.param_name, reached, rq.param_name, rq.to);
+    rc = EXIT_PARTIAL;
+    break;
+  case BALLOON_FOLDS_END_LOST:
+    cli_error(CMD, "lost the fold at %s = %.6g (the fold curve may turn back in %s here)", rq.param_name, reached,
+              rq.param_name);
+    rc = EXIT_NOSOLVE;
+    break;
+  case BALLOON_FOLDS_END_FAILED:
+    cli_error(CMD, "no profile of the fold at %s = %.6g: %s", rq.param_name, reached, balloon_strerror(st));
+    rc = EXIT_NOSOLVE;
+    break;
+  case BALLOON_FOLDS_END_COMPLETE: case BALLOON_FOLDS_END_NONE: break;
   }
-  if ((rc = first_fold(&rq, s, tr, curve, k, &fold)) != 0) goto out;
-  const double first_delta0 = (fold.at.u[at.l0] - m->h) / fold.at.u[at.l0], first_pe = fold.at.u[at.pe];
-
-  /* natural continuation of the fold in q */
   char path[4200];
   snprintf(path, sizeof path, "%s/folds.csv", rq.out_dir);
-  atomic_file af;
-  int aerr = atomic_open(&af, path);
-  if (aerr != 0) {
-    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_strerror(aerr));
-    rc = EXIT_IO;
-    goto out;
-  }
-  fprintf(af.fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,error\n", rq.param_name);
-  fold_rows fr = {&rq, curve, af.fp, k, 0, {0}};
-  cont_foldcont_opts fo = cont_foldcont_defaults();
-  fo.k = k;
-  fo.from = rq.from;
-  fo.to = rq.to;
-  fo.max_steps = rq.steps;
-  fo.set = set_param;
-  fo.accept = same_fold;
-  fo.fold = write_fold;
-  fo.ctx = &fr;
-  double qcur = rq.from;
-  const int fc = cont_foldcont_run(tr, &fold, &fo, &qcur);
-  rc = 0;
-  if (fc == CONT_CONTINUE) {
-    cli_error(CMD, "incomplete: stopped after --steps %ld at %s = %.6g, before %s = %.6g (run.json: complete "
-              "false); raise --steps", rq.steps, rq.param_name, qcur, rq.param_name, rq.to);
-    rc = EXIT_PARTIAL;
-  } else if (fc != CONT_OK) {
-    if (fc == CONT_ENOCONV)
-      cli_error(CMD, "lost the fold at %s = %.6g (the fold curve may turn back in %s here)",
-                rq.param_name, qcur, rq.param_name);
-    rc = EXIT_NOSOLVE;
-  }
-  if (atomic_commit(&af) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
-    rc = EXIT_IO;
-  }
+  const int wrote = write_csv(path, &rq, f);
+  if (wrote) rc = wrote;
+  const size_t n = balloon_folds_rows(f);
   json_t *meta = json_object();
   json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
   json_object_set_new(meta, "fold", json_string(rq.fold_pe ? "pe" : "delta0"));
   json_object_set_new(meta, "param", json_string(rq.param_name));
   json_object_set_new(meta, "from", json_real(rq.from));
   json_object_set_new(meta, "to", json_real(rq.to));
-  json_object_set_new(meta, "folds", json_integer(fr.written));
+  json_object_set_new(meta, "folds", json_integer((json_int_t)n));
   json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
-  json_object_set_new(meta, "evaluations", json_integer(cont_tracer_evals(tr)));
+  json_object_set_new(meta, "evaluations", json_integer(balloon_folds_evaluations(f)));
   json_object_set_new(meta, "complete", json_boolean(rc == 0));
-  json_object_set_new(meta, "reached", json_real(qcur));
+  json_object_set_new(meta, "reached", json_real(reached));
   json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
-  balloon_model started = *m;          /* the model the run started from */
-  *balloon_param_slot(&started, rq.q) = rq.from;
-  json_object_set_new(meta, "parameters", report_parameters(&started));
+  json_object_set_new(meta, "parameters", report_parameters(balloon_folds_model(f)));
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
   const int written = rc == 0 || rc == EXIT_NOSOLVE || rc == EXIT_PARTIAL;
   if (written && report_write_json(path, meta) != 0) {
@@ -501,15 +401,12 @@ static int run(int argc, char **argv)
     rc = EXIT_IO;
   }
   json_decref(meta);
+  const balloon_fold_row *first = balloon_folds_first(f), *last = n ? balloon_folds_row_at(f, n - 1) : first;
   if (written && rc != EXIT_IO)
-    printf("folds: %d folds in %s from %s = %.8g to %.8g%s, %.2f s; in %s/\n  first: delta0 = %.10g, pe = %.10g\n"
-           "  last:  delta0 = %.10g, pe = %.10g\n", fr.written, rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from,
-           qcur, rc == 0 ? "" : rc == EXIT_PARTIAL ? " (incomplete)" : " (lost there)", cli_now() - t0, rq.out_dir,
-           first_delta0, first_pe, (fr.last_u[at.l0] - m->h) / fr.last_u[at.l0], fr.last_u[at.pe]);
-out:
-  cont_located_free(&fold);
-  cont_tracer_free(tr);
-  balloon_curve_free(curve);
-  balloon_solver_free(s);
+    printf("folds: %zu folds in %s from %s = %.8g to %.8g%s, %.2f s; in %s/\n  first: delta0 = %.10g, pe = %.10g\n"
+           "  last:  delta0 = %.10g, pe = %.10g\n", n, rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from,
+           reached, rc == 0 ? "" : rc == EXIT_PARTIAL ? " (incomplete)" : " (lost there)", cli_now() - t0, rq.out_dir,
+           first->delta0, first->pe, last->delta0, last->pe);
+  balloon_folds_free(f);
   return rc;
 }

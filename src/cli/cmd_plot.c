@@ -10,7 +10,6 @@
  * run leaves no broken file. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,36 +22,13 @@
 
 #include "atomic.h"
 #include "commands.h"
+#include "optable.h"
 #include "options.h"
 #ifdef BALLOON_HAVE_GIF
 #include "gif.h"
 #endif
 
 static const char *const CMD = "plot";
-
-static void usage(FILE *fp)
-{
-  fputs("usage: balloon plot [--x COLUMN] [--y COLUMN] [--title T] [--label L]... --out FILE (DIR|CSV)...\n"
-        "\n"
-        "  DIR...          folders the tool wrote: trace (branch.csv, special.json), folds\n"
-        "                  (folds.csv) or a batch curve of shapes (shape.csv)\n"
-        "  CSV...          or CSV files themselves (a solve --shape, a branch.csv)\n"
-        "  --file NAME     the CSV in each folder [the first of branch.csv, folds.csv, shape.csv]\n"
-        "  --x, --y        its columns to plot [delta0, pe]\n"
-        "  --label L       legend entry for the next curve (empty, or none: from its run.json)\n"
-        "  --title T       title over the plot\n"
-        "  --xlim LO:HI, --ylim LO:HI   the window [the data's range]\n"
-        "  --legend WHERE  auto | top-left | top-right | bottom-left | bottom-right | outside |\n"
-        "                  none [auto: the corner that covers no data, else outside]\n"
-        "  --aspect A      equal | auto [equal when both columns are lengths: x, y, z, r]\n"
-        "  --markers       points, not lines (a spectrum, say)\n"
-        "  --out FILE      the picture without extension: writes FILE.png and FILE.svg\n"
-        "  --gif           each CSV a frame of an animated GIF, FILE.gif, on the axes of\n"
-        "                  them all (or --xlim/--ylim); --label L: a frame's title\n"
-        "  --x2, --y2      with --gif, a second view of each frame beside the first\n"
-        "  --xlim2, --ylim2  its window\n"
-        "  --delay CS      a GIF frame's time, hundredths of a second [10]\n", fp);
-}
 
 typedef struct {
   double *x, *y;
@@ -677,129 +653,99 @@ int cmd_plot(int argc, char **argv)
   return rc;
 }
 
-static int plot(int argc, char **argv, const char **labels)
+/* ---- the command ------------------------------------------------------------ */
+
+typedef struct {
+  const char *xs, *ys, *title, *out, *file, *xs2, *ys2;
+  const char **labels;
+  int nlabels, gif, markers, aspect;   /* aspect −1: by the columns */
+  int place;                /* legend_place */
+  long delay;
+  range xr, yr, xr2, yr2;
+} plot_request;
+
+static int label_option(const char *cmd, const char *name, const char *value, void *rq_)
 {
-  static const struct option opts[] = {
-    {"x", required_argument, NULL, 'x'}, {"y", required_argument, NULL, 'y'},
-    {"title", required_argument, NULL, 't'}, {"label", required_argument, NULL, 'l'},
-    {"out", required_argument, NULL, 'o'}, {"xlim", required_argument, NULL, 'X'},
-    {"ylim", required_argument, NULL, 'Y'}, {"file", required_argument, NULL, 'f'},
-    {"legend", required_argument, NULL, 'L'}, {"aspect", required_argument, NULL, 'A'},
-    {"markers", no_argument, NULL, 'M'}, {"gif", no_argument, NULL, 'G'}, {"delay", required_argument, NULL, 'D'},
-    {"x2", required_argument, NULL, 'u'}, {"y2", required_argument, NULL, 'v'},
-    {"xlim2", required_argument, NULL, 'U'}, {"ylim2", required_argument, NULL, 'V'},
-    {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
-  range xr = {0, 0, 0}, yr = {0, 0, 0}, xr2 = {0, 0, 0}, yr2 = {0, 0, 0};
-  legend_place place = LEG_AUTO;
-  int aspect = -1;          /* −1: by the columns */
-  int markers = 0;
-  const char *xs = "delta0", *ys = "pe", *title = NULL, *out = NULL, *file = NULL, *xs2 = NULL, *ys2 = NULL;
-  int nlabels = 0, c, idx, gif = 0;
-  long delay = 10;
-  opterr = 0;
-  optind = 1;
-  while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
-    switch (c) {
-    case 'x': xs = optarg; break;
-    case 'y': ys = optarg; break;
-    case 't': title = optarg; break;
-    case 'l': labels[nlabels++] = optarg; break;
-    case 'G': gif = 1; break;
-    case 'u': xs2 = optarg; break;
-    case 'U': if (parse_range("--xlim2", optarg, &xr2) != 0) return EXIT_USAGE; break;
-    case 'V': if (parse_range("--ylim2", optarg, &yr2) != 0) return EXIT_USAGE; break;
-    case 'v': ys2 = optarg; break;
-    case 'D': {
-      char *end;
-      errno = 0;
-      delay = strtol(optarg, &end, 10);
-      if (errno || end == optarg || *end || delay < 1 || delay > 65535) {
-        cli_error(CMD, "--delay: expected hundredths of a second, 1 to 65535, got '%s'", optarg);
-        return EXIT_USAGE;
-      }
-      break;
-    }
-    case 'L': {
-      int k = 0;
-      while (legend_names[k] && strcmp(legend_names[k], optarg) != 0) k++;
-      if (!legend_names[k]) {
-        cli_bad_choice(CMD, "--legend", optarg, legend_names);
-        return EXIT_USAGE;
-      }
-      place = (legend_place)k;
-      break;
-    }
-    case 'A':
-      if (strcmp(optarg, "equal") == 0) aspect = 1;
-      else if (strcmp(optarg, "auto") == 0) aspect = 0;
-      else {
-        cli_bad_choice(CMD, "--aspect", optarg, (const char *const[]){"equal", "auto", NULL});
-        return EXIT_USAGE;
-      }
-      break;
-    case 'o': out = optarg; break;
-    case 'M': markers = 1; break;
-    case 'f': file = optarg; break;
-    case 'X': if (parse_range("--xlim", optarg, &xr) != 0) return EXIT_USAGE; break;
-    case 'Y': if (parse_range("--ylim", optarg, &yr) != 0) return EXIT_USAGE; break;
-    case 'h': usage(stdout); return 0;
-    default: cli_bad_option(CMD, c, argv, opts); return EXIT_USAGE;
-    }
+  (void)cmd;
+  (void)name;
+  plot_request *rq = rq_;
+  rq->labels[rq->nlabels++] = value;
+  return 1;
+}
+
+#define RANGE_OPTION(fn, opt, field)                                                    \
+  static int fn(const char *cmd, const char *name, const char *value, void *rq_)        \
+  {                                                                                     \
+    (void)cmd;                                                                          \
+    (void)name;                                                                         \
+    return parse_range(opt, value, &((plot_request *)rq_)->field) == 0 ? 1 : -1;        \
   }
-  int ns = argc - optind;
-  if (!out || ns < 1) {
-    cli_error(CMD, "give --out FILE and at least one folder or CSV file");
-    return EXIT_USAGE;
-  }
-  if (nlabels > ns) {
-    cli_error(CMD, "--label: %d labels for %d %s", nlabels, ns, gif ? "frames" : "curves");
-    return EXIT_USAGE;
-  }
-  const int equal = aspect >= 0 ? aspect : is_length(xs) && is_length(ys);
-  if (gif) {
-#ifdef BALLOON_HAVE_GIF
-    if (markers) {
-      cli_error(CMD, "--gif: frames are drawn as lines (--markers is for pictures)");
-      return EXIT_USAGE;
-    }
-    if (!xs2 != !ys2) {
-      cli_error(CMD, "--gif: a second view needs both --x2 and --y2");
-      return EXIT_USAGE;
-    }
-    const range lim[4] = {xr, yr, xr2, yr2};
-    return animate(out, argv + optind, ns, file, xs, ys, xs2, ys2, labels, nlabels, title, lim, aspect, (int)delay);
-#else
-    cli_error(CMD, "--gif: this build has no GIF encoder (giflib, Debian's libgif-dev)");
-    return EXIT_USAGE;
-#endif
-  }
-  if (xs2 || ys2 || xr2.set || yr2.set) {
-    cli_error(CMD, "--x2/--y2/--xlim2/--ylim2: a second view is for --gif");
-    return EXIT_USAGE;
-  }
-  if (ns > 16) {
-    cli_error(CMD, "at most 16 curves in one picture, got %d", ns);
-    return EXIT_USAGE;
-  }
+RANGE_OPTION(xlim_option, "--xlim", xr)
+RANGE_OPTION(ylim_option, "--ylim", yr)
+RANGE_OPTION(xlim2_option, "--xlim2", xr2)
+RANGE_OPTION(ylim2_option, "--ylim2", yr2)
+
+static const char head[] =
+  "usage: balloon plot [--x COLUMN] [--y COLUMN] [--title T] [--label L]... --out FILE (DIR|CSV)...\n"
+  "\n"
+  "  DIR...            folders the tool wrote: trace (branch.csv, special.json), folds\n"
+  "                    (folds.csv) or a batch curve of shapes (shape.csv)\n"
+  "  CSV...            or CSV files themselves (a solve --shape, a branch.csv)\n";
+static const char *const aspects[] = {"equal", "auto", NULL};
+static const int aspect_values[] = {1, 0};
+static const int legend_values[] = {LEG_AUTO, LEG_TOP_LEFT, LEG_TOP_RIGHT, LEG_BOTTOM_LEFT, LEG_BOTTOM_RIGHT,
+                                    LEG_OUTSIDE, LEG_NONE};
+
+static const cli_opt plot_opts[] = {
+  CLI_STRING("file", plot_request, file, "NAME", "the CSV in each folder [the first of branch.csv, folds.csv, shape.csv]"),
+  CLI_STRING("x", plot_request, xs, "COLUMN", "its column along x [delta0]"),
+  CLI_STRING("y", plot_request, ys, "COLUMN", "and along y [pe]"),
+  CLI_CALL("label", label_option, "L", "legend entry for the next curve (empty, or none: from its run.json)"),
+  CLI_STRING("title", plot_request, title, "T", "title over the plot"),
+  CLI_CALL("xlim", xlim_option, "LO:HI", "the window in x [the data's range]"),
+  CLI_CALL("ylim", ylim_option, "LO:HI", "and in y"),
+  CLI_CHOICE("legend", plot_request, place, legend_names, legend_values, "WHERE",
+             "auto | top-left | top-right | bottom-left | bottom-right | outside |\n"
+             "none [auto: the corner that covers no data, else outside]"),
+  CLI_CHOICE("aspect", plot_request, aspect, aspects, aspect_values, "A",
+             "equal | auto [equal when both columns are lengths: x, y, z, r]"),
+  CLI_FLAG("markers", plot_request, markers, "points, not lines (a spectrum, say)"),
+  CLI_STRING("out", plot_request, out, "FILE", "the picture without extension: writes FILE.png and FILE.svg"),
+  CLI_FLAG("gif", plot_request, gif, "each CSV a frame of an animated GIF, FILE.gif, on the axes of\n"
+           "them all (or --xlim/--ylim); --label L: a frame's title"),
+  CLI_STRING("x2", plot_request, xs2, "COLUMN", "with --gif, a second view of each frame beside the first ..."),
+  CLI_STRING("y2", plot_request, ys2, "COLUMN", "... its y column"),
+  CLI_CALL("xlim2", xlim2_option, "LO:HI", "its window in x"),
+  CLI_CALL("ylim2", ylim2_option, "LO:HI", "and in y"),
+  CLI_LONG("delay", plot_request, delay, CLI_NO_FLAG, 1, 65535, "CS", "a GIF frame's time, hundredths of a second [10]"),
+  CLI_END,
+};
+
+/* The PNG and the SVG of the curves, written atomically; what was drawn said: 0 or an exit status. */
+static int pictures(const plot_request *rq, char **paths, int ns)
+{
+  const int equal = rq->aspect >= 0 ? rq->aspect : is_length(rq->xs) && is_length(rq->ys);
   /* the pictures can be written: found now, not by PLplot's exit */
   char png[4200];
-  snprintf(png, sizeof png, "%s.png", out);
+  snprintf(png, sizeof png, "%s.png", rq->out);
   if (cli_output_file(CMD, "--out", png) != 0) return EXIT_IO;
   series ss[16];
   for (int k = 0; k < ns; k++)
-    if (read_series(argv[optind + k], file, xs, ys, k < nlabels && labels[k][0] ? labels[k] : NULL, &ss[k]) != 0) {
+    if (read_series(paths[k], rq->file, rq->xs, rq->ys, k < rq->nlabels && rq->labels[k][0] ? rq->labels[k] : NULL,
+                    &ss[k]) != 0) {
       for (int j = 0; j < k; j++) free_series(&ss[j]);
       return EXIT_USAGE;
     }
   int rc = 0;
-  legend_info leg = {place, 0, 0, 0, 0};
+  legend_info leg = {(legend_place)rq->place, 0, 0, 0, 0};
   const char *ext[2] = {"png", "svg"}, *dev[2] = {"pngcairo", "svgcairo"};
   for (int f = 0; f < 2 && rc == 0; f++) {
     char final[4200], tmp[4300];
-    snprintf(final, sizeof final, "%s.%s", out, ext[f]);
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld.%s", out, (long)getpid(), ext[f]);
+    snprintf(final, sizeof final, "%s.%s", rq->out, ext[f]);
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld.%s", rq->out, (long)getpid(), ext[f]);
     atomic_pending(tmp);   /* an interrupt removes it */
-    draw(dev[f], tmp, NULL, ss, ns, xs, ys, title, xr, yr, equal, markers, &leg);   /* the second picture keeps the first's place */
+    /* the second picture keeps the first's place */
+    draw(dev[f], tmp, NULL, ss, ns, rq->xs, rq->ys, rq->title, rq->xr, rq->yr, equal, rq->markers, &leg);
     const int moved = access(tmp, F_OK) == 0 && rename(tmp, final) == 0;
     atomic_pending(NULL);
     if (!moved) {
@@ -810,9 +756,55 @@ static int plot(int argc, char **argv, const char **labels)
   }
   if (rc == 0)
     printf("plot: %s.png, %s.svg: %d curves, %s, legend %s (%.3f x %.3f of the axes) covering %ld of %ld data "
-           "points\n", out, out, ns, equal ? "equal scales" : "scales to fit", legend_names[leg.place], leg.lw,
+           "points\n", rq->out, rq->out, ns, equal ? "equal scales" : "scales to fit", legend_names[leg.place], leg.lw,
            leg.lh, leg.covered, leg.points);
   for (int k = 0; k < ns && rc == 0; k++) printf("  curve %d: %s\n", k + 1, ss[k].label);
   for (int k = 0; k < ns; k++) free_series(&ss[k]);
   return rc;
 }
+
+static int plot(int argc, char **argv, const char **labels)
+{
+  plot_request rq = {.xs = "delta0", .ys = "pe", .labels = labels, .aspect = -1, .place = LEG_AUTO, .delay = 10};
+  const cli_table tables[] = {{plot_opts, 0}, {NULL, 0}};
+  int first;
+  const int pr = cli_parse_operands(CMD, argc, argv, tables, &rq, head, &first);
+  if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
+  const int ns = argc - first;
+  if (!rq.out || ns < 1) {
+    cli_error(CMD, "give --out FILE and at least one folder or CSV file");
+    return EXIT_USAGE;
+  }
+  if (rq.nlabels > ns) {
+    cli_error(CMD, "--label: %d labels for %d %s", rq.nlabels, ns, rq.gif ? "frames" : "curves");
+    return EXIT_USAGE;
+  }
+  if (rq.gif) {
+#ifdef BALLOON_HAVE_GIF
+    if (rq.markers) {
+      cli_error(CMD, "--gif: frames are drawn as lines (--markers is for pictures)");
+      return EXIT_USAGE;
+    }
+    if (!rq.xs2 != !rq.ys2) {
+      cli_error(CMD, "--gif: a second view needs both --x2 and --y2");
+      return EXIT_USAGE;
+    }
+    const range lim[4] = {rq.xr, rq.yr, rq.xr2, rq.yr2};
+    return animate(rq.out, argv + first, ns, rq.file, rq.xs, rq.ys, rq.xs2, rq.ys2, labels, rq.nlabels, rq.title, lim,
+                   rq.aspect, (int)rq.delay);
+#else
+    cli_error(CMD, "--gif: this build has no GIF encoder (giflib, Debian's libgif-dev)");
+    return EXIT_USAGE;
+#endif
+  }
+  if (rq.xs2 || rq.ys2 || rq.xr2.set || rq.yr2.set) {
+    cli_error(CMD, "--x2/--y2/--xlim2/--ylim2: a second view is for --gif");
+    return EXIT_USAGE;
+  }
+  if (ns > 16) {
+    cli_error(CMD, "at most 16 curves in one picture, got %d", ns);
+    return EXIT_USAGE;
+  }
+  return pictures(&rq, argv + first, ns);
+}
+

@@ -107,51 +107,20 @@ static int read_shape(const char *path, shape_table *t)
   return rc;
 }
 
-/* the shape at the motion's nodes (s_i = l0 i/N on the steady string),
- * scaled to a largest displacement (or, without one, velocity) of A */
+/* --disturb-shape: the shape's columns added (balloon_motion_disturb_shape), or the reason said */
 static int disturb_shape(balloon_motion *mo, const shape_table *t, double l0, double A, const char *path)
 {
-  if (t->s[0] > 1e-6 * l0 || t->s[t->n - 1] < l0 * (1.0 - 1e-6)) {
+  const double *const cols[6] = {t->d[0], t->d[1], t->d[2], t->v[0], t->v[1], t->v[2]};
+  const char *why;
+  const int st = balloon_motion_disturb_shape(mo, l0, t->n, t->s, cols, A, &why);
+  if (st == BALLOON_OK) return 0;
+  if (st == BALLOON_EINVAL && why[0] == 's')
     cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]", path, t->s[0],
               t->s[t->n - 1], l0);
-    return -1;
-  }
-  const int N = balloon_motion_nodes(mo) - 1;
-  double *dr = calloc(3 * (size_t)(N + 1), sizeof(double)), *dv = calloc(3 * (size_t)(N + 1), sizeof(double));
-  if (!dr || !dv) {
-    free(dr);
-    free(dv);
-    cli_error(CMD, "out of memory");
-    return -1;
-  }
-  double most_d = 0.0, most_v = 0.0;
-  for (int i = 1; i < N; i++) {
-    const double si = l0 * i / N;
-    for (int c = 0; c < 3; c++) {
-      dr[3 * i + c] = shape_table_at(t, c, si);
-      dv[3 * i + c] = shape_table_at(t, 3 + c, si);
-    }
-    most_d = fmax(most_d, hypot(hypot(dr[3 * i], dr[3 * i + 1]), dr[3 * i + 2]));
-    most_v = fmax(most_v, hypot(hypot(dv[3 * i], dv[3 * i + 1]), dv[3 * i + 2]));
-  }
-  const double most = most_d > 0.0 ? most_d : most_v;
-  int rc = 0;
-  if (!(most > 0.0)) {
-    cli_error(CMD, "--disturb-shape: %s: the shape is zero at every node", path);
-    rc = -1;
-  } else {
-    for (size_t k = 0; k < 3 * (size_t)(N + 1); k++) {
-      dr[k] *= A / most;
-      dv[k] *= A / most;
-    }
-    if (balloon_motion_disturb(mo, dr, dv) != BALLOON_OK) {
-      cli_error(CMD, "--disturb-shape: the integrator did not restart");
-      rc = -1;
-    }
-  }
-  free(dr);
-  free(dv);
-  return rc;
+  else if (st == BALLOON_EINVAL) cli_error(CMD, "--disturb-shape: %s: %s", path, why);
+  else if (st == BALLOON_EINTEGRATE) cli_error(CMD, "--disturb-shape: the integrator did not restart");
+  else cli_error(CMD, "out of memory");
+  return -1;
 }
 
 static int ramp_option(const char *cmd, const char *name, const char *value, void *rq)
@@ -463,220 +432,289 @@ static int run(int argc, char **argv)
   return rc;
 }
 
-static int simulate(const request *given)
-{
-  request rq = *given;   /* (the shape's arrays stay the caller's) */
-  static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png",
-                                        "animation.gif", NULL};
-  if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
-  const double t0 = cli_now();
-  balloon_solver *s = cli_common_solver(CMD, &rq.c);
-  if (!s) return EXIT_NOSOLVE;
+/* One simulation's state: the request, the steady start, the motion,
+ * the open files and what the run found. */
+typedef struct {
+  request rq;               /* (the shape's arrays stay the caller's) */
+  balloon_solver *s;
   balloon_solution sol;
-  int st = cli_find_balloon(CMD, &rq.t, rq.guess_path, s, &sol);
-  if (st != BALLOON_OK) {
-    if (st != -2) cli_error(CMD, "no balloon to start from: %s", balloon_strerror(st));
-    balloon_solver_free(s);
-    return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
-  }
-  const balloon_model *m = balloon_solver_model(s);
-  if (rq.ramp == 2 && !(fabs(sol.shot.l0 - rq.ramp_from) <= 1e-9 * rq.ramp_from)) {
+  balloon_motion *mo;
+  double *r, *dv;           /* a snapshot's positions and velocities */
+  atomic_file series, snaps;
+  int files_open;
+  double *frame_t;          /* --frames, --animate: the frames' times */
+  double box[4];            /* their common window */
+  int nframes;
+  balloon_motion_info in;
+  double e0, t0, integration_seconds;
+  int complete;
+  json_t *dist;
+} sim;
+
+/* The balloon, the ramp's start checked, the discrete string: 0 or the exit status said. */
+static int start_motion(sim *m)
+{
+  const request *rq = &m->rq;
+  m->s = cli_common_solver(CMD, &rq->c);
+  if (!m->s) return EXIT_NOSOLVE;
+  const int found = cli_find_balloon(CMD, &rq->t, rq->guess_path, m->s, &m->sol, "no balloon to start from");
+  if (found != 0) return found;
+  if (rq->ramp == 2 && !(fabs(m->sol.shot.l0 - rq->ramp_from) <= 1e-9 * rq->ramp_from)) {
     cli_error(CMD, "--ramp l0:%.10g:…: the balloon found has l0 = %.10g; start the ramp there (or give no target: "
-              "the balloon of length FROM)", rq.ramp_from, sol.shot.l0);
-    balloon_solver_free(s);
+              "the balloon of length FROM)", rq->ramp_from, m->sol.shot.l0);
     return EXIT_USAGE;
   }
-  balloon_motion *mo = balloon_motion_create(m, &sol.shot, &rq.mo, &st);
-  if (!mo) {
-    cli_error(CMD, "the discrete string (--nodes %ld): %s", rq.nodes, balloon_strerror(st));
-    balloon_solver_free(s);
+  int st;
+  m->mo = balloon_motion_create(balloon_solver_model(m->s), &m->sol.shot, &rq->mo, &st);
+  if (!m->mo) {
+    cli_error(CMD, "the discrete string (--nodes %ld): %s", rq->nodes, balloon_strerror(st));
     return EXIT_NOSOLVE;
   }
-  json_t *run = json_object(), *dist = json_object();
-  double *frame_t = NULL;   /* --frames: their times */
-  const int N = balloon_motion_nodes(mo);
-  double *r = malloc(sizeof(double) * 3 * (size_t)N), *dv = malloc(sizeof(double) * 3 * (size_t)N);
-  int rc = 0;
-  if (!r || !dv) {
+  const int N = balloon_motion_nodes(m->mo);
+  m->r = malloc(sizeof(double) * 3 * (size_t)N);
+  m->dv = malloc(sizeof(double) * 3 * (size_t)N);
+  if (!m->r || !m->dv) {
     cli_error(CMD, "out of memory");
-    rc = EXIT_NOSOLVE;
-    goto done;
+    return EXIT_NOSOLVE;
   }
-  if (rq.disturb != 0.0 && rq.shape_path) {
-    json_object_set_new(dist, "amplitude", json_real(rq.disturb));
-    json_object_set_new(dist, "shape", json_string(rq.shape_path));
-    json_object_set_new(dist, "shape_points", json_integer((json_int_t)rq.shape.n));
-    if (disturb_shape(mo, &rq.shape, sol.shot.l0, rq.disturb, rq.shape_path) != 0) {
-      rc = EXIT_USAGE;
-      goto done;
-    }
-  } else if (rq.disturb != 0.0) {
-    double re = 0.0, im = 0.0;
-    st = balloon_motion_disturb_mode(mo, s, &sol.shot, rq.disturb, (int)rq.disturb_mode, &re, &im);
-    json_object_set_new(dist, "amplitude", json_real(rq.disturb));
-    if (rq.disturb_mode >= 0) json_object_set_new(dist, "mode", json_integer(rq.disturb_mode));
-    json_object_set_new(dist, "mode_re", json_real(re));
-    json_object_set_new(dist, "mode_im", json_real(im));
-    if (st != BALLOON_OK) {
-      cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
-      rc = EXIT_NOSOLVE;
-      goto done;
-    }
+  return 0;
+}
+
+/* The disturbance (a shape, or a mode), recorded in m->dist: 0 or the exit status said. */
+static int disturb(sim *m)
+{
+  const request *rq = &m->rq;
+  if (rq->disturb == 0.0) return 0;
+  json_object_set_new(m->dist, "amplitude", json_real(rq->disturb));
+  if (rq->shape_path) {
+    json_object_set_new(m->dist, "shape", json_string(rq->shape_path));
+    json_object_set_new(m->dist, "shape_points", json_integer((json_int_t)rq->shape.n));
+    return disturb_shape(m->mo, &rq->shape, m->sol.shot.l0, rq->disturb, rq->shape_path) != 0 ? EXIT_USAGE : 0;
   }
+  double re = 0.0, im = 0.0;
+  const int st = balloon_motion_disturb_mode(m->mo, m->s, &m->sol.shot, rq->disturb, (int)rq->disturb_mode, &re, &im);
+  if (rq->disturb_mode >= 0) json_object_set_new(m->dist, "mode", json_integer(rq->disturb_mode));
+  json_object_set_new(m->dist, "mode_re", json_real(re));
+  json_object_set_new(m->dist, "mode_im", json_real(im));
+  if (st != BALLOON_OK) {
+    cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
+    return EXIT_NOSOLVE;
+  }
+  return 0;
+}
+
+static void abort_files(sim *m)
+{
+  if (!m->files_open) return;
+  atomic_abort(&m->series);
+  atomic_abort(&m->snaps);
+  m->files_open = 0;
+}
+
+/* series.csv and snapshots.csv opened with their first rows; the frames'
+ * folder and first frame (--frames, --animate): 0 or the exit status said. */
+static int open_files(sim *m)
+{
+  request *rq = &m->rq;
   char path[4300];
-  atomic_file series, snaps;
-  snprintf(path, sizeof path, "%s/series.csv", rq.out_dir);
-  if (atomic_open(&series, path) != 0) {
+  snprintf(path, sizeof path, "%s/series.csv", rq->out_dir);
+  if (atomic_open(&m->series, path) != 0) {
     cli_error(CMD, "cannot write '%s'", path);
-    rc = EXIT_IO;
-    goto done;
+    return EXIT_IO;
   }
-  snprintf(path, sizeof path, "%s/snapshots.csv", rq.out_dir);
-  if (atomic_open(&snaps, path) != 0) {
+  snprintf(path, sizeof path, "%s/snapshots.csv", rq->out_dir);
+  if (atomic_open(&m->snaps, path) != 0) {
     cli_error(CMD, "cannot write '%s'", path);
-    atomic_abort(&series);
-    rc = EXIT_IO;
-    goto done;
+    atomic_abort(&m->series);
+    return EXIT_IO;
   }
-  fprintf(series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,Lambda_max,front,steps\n");
-  fprintf(snaps.fp, "t,s,x,y,z,vx,vy,vz,Lambda\n");
-  balloon_motion_info in;
-  balloon_motion_info_of(mo, &in);
-  series_row(series.fp, &in);
-  snapshot_rows(snaps.fp, mo, 0.0, r, dv);
-  /* --frames: one at every snapshot */
-  double box[4] = {0.0, 0.0, INFINITY, -INFINITY};
-  int nframes = 0;
-  if (rq.frames || rq.animate) {   /* the frames' CSV: --animate's too */
-    const long most = (long)ceil(rq.turns * rq.samples) / rq.snapshots + 2;
-    const long limit = rq.animate ? ANIMATE_MAX : 100000;
-    snprintf(path, sizeof path, "%s/frames", rq.out_dir);
-    if (most > limit || cli_make_dirs(path) != 0 || !(frame_t = malloc(sizeof(double) * (size_t)most))) {
-      if (most > limit)
-        cli_error(CMD, "%s: %ld snapshots, more than %ld: raise --snapshots", rq.animate ? "--animate" : "--frames",
-                  most - 1, limit);
-      else
-        cli_error(CMD, "--frames: cannot make '%s'", path);
-      atomic_abort(&series);
-      atomic_abort(&snaps);
-      rc = most > limit ? EXIT_USAGE : EXIT_IO;
-      goto done;
-    }
-    if (!rq.frames) rq.frames = 2;   /* the CSV only */
-    frame_t[nframes] = 0.0;
-    if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
+  m->files_open = 1;
+  fprintf(m->series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,Lambda_max,front,steps\n");
+  fprintf(m->snaps.fp, "t,s,x,y,z,vx,vy,vz,Lambda\n");
+  balloon_motion_info_of(m->mo, &m->in);
+  series_row(m->series.fp, &m->in);
+  snapshot_rows(m->snaps.fp, m->mo, 0.0, m->r, m->dv);
+  m->box[0] = m->box[1] = 0.0;
+  m->box[2] = INFINITY;
+  m->box[3] = -INFINITY;
+  if (!rq->frames && !rq->animate) return 0;
+  /* --frames: one at every snapshot (the frames' CSV: --animate's too) */
+  const long most = (long)ceil(rq->turns * rq->samples) / rq->snapshots + 2;
+  const long limit = rq->animate ? ANIMATE_MAX : 100000;
+  snprintf(path, sizeof path, "%s/frames", rq->out_dir);
+  if (most > limit || cli_make_dirs(path) != 0 || !(m->frame_t = malloc(sizeof(double) * (size_t)most))) {
+    if (most > limit)
+      cli_error(CMD, "%s: %ld snapshots, more than %ld: raise --snapshots", rq->animate ? "--animate" : "--frames",
+                most - 1, limit);
+    else
+      cli_error(CMD, "--frames: cannot make '%s'", path);
+    abort_files(m);
+    return most > limit ? EXIT_USAGE : EXIT_IO;
   }
-  const double e0 = in.energy;
-  json_t *events = json_array();
-  const long rows = (long)ceil(rq.turns * rq.samples);
-  const double t_integrate = cli_now();
-  const double t_end = 2.0 * pi * rq.turns;
+  if (!rq->frames) rq->frames = 2;   /* the CSV only */
+  m->frame_t[m->nframes] = 0.0;
+  if (write_frame(rq->out_dir, m->nframes++, m->mo, m->r, m->box) != 0) rq->frames = -1;
+  return 0;
+}
+
+/* The motion to --turns, a series row per sample, a snapshot (and frame)
+ * every --snapshots rows; where the integration fails it stops, said. */
+static void integrate(sim *m)
+{
+  request *rq = &m->rq;
+  m->e0 = m->in.energy;
+  const long rows = (long)ceil(rq->turns * rq->samples);
+  const double t_integrate = cli_now(), t_end = 2.0 * pi * rq->turns;
   long done_rows = 0;
   for (long k = 1; k <= rows; k++) {
-    const double t = k == rows ? t_end : 2.0 * pi * k / rq.samples;
-    st = balloon_motion_advance(mo, t);
-    balloon_motion_info_of(mo, &in);
+    const double t = k == rows ? t_end : 2.0 * pi * k / rq->samples;
+    const int st = balloon_motion_advance(m->mo, t);
+    balloon_motion_info_of(m->mo, &m->in);
     if (st != BALLOON_OK) break;
-    series_row(series.fp, &in);
-    if (k % rq.snapshots == 0 || k == rows) {
-      snapshot_rows(snaps.fp, mo, in.t, r, dv);
-      if (rq.frames > 0) {
-        frame_t[nframes] = in.t;
-        if (write_frame(rq.out_dir, nframes++, mo, r, box) != 0) rq.frames = -1;
+    series_row(m->series.fp, &m->in);
+    if (k % rq->snapshots == 0 || k == rows) {
+      snapshot_rows(m->snaps.fp, m->mo, m->in.t, m->r, m->dv);
+      if (rq->frames > 0) {
+        m->frame_t[m->nframes] = m->in.t;
+        if (write_frame(rq->out_dir, m->nframes++, m->mo, m->r, m->box) != 0) rq->frames = -1;
       }
     }
     done_rows = k;
   }
-  const int complete = done_rows == rows;
-  const double integration_seconds = cli_now() - t_integrate;
-  if (!complete) cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", in.t,
-                           in.t / (2.0 * pi));
-  /* the loop-count changes (without events, each to the row it was seen at) */
-  long passages = 0;
-  for (int k = 0; k < balloon_motion_event_count(mo); k++) {
-    const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
-    if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
-    else passages++;
+  m->complete = done_rows == rows;
+  m->integration_seconds = cli_now() - t_integrate;
+  if (!m->complete)
+    cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", m->in.t,
+              m->in.t / (2.0 * pi));
+}
+
+/* run.json's record: the start, the disturbance, the events, the energy
+ * and the cost; *passages the axis passages counted */
+static json_t *run_json(sim *m, json_t *events, long passages)
+{
+  const request *rq = &m->rq;
+  const balloon_model *md = balloon_solver_model(m->s);
+  json_t *run = json_object();
+  json_object_set_new(run, "complete", json_boolean(m->complete));
+  json_object_set_new(run, "t_end", json_real(m->in.t));
+  json_object_set_new(run, "turns", json_real(m->in.t / (2.0 * pi)));
+  json_object_set_new(run, "elements", json_integer(rq->nodes));
+  /* the law's Λ at the start (Λ = λ_e: the discrete string's first element's stretch) */
+  json_object_set_new(run, "Lambda", json_real(balloon_motion_Lambda(m->mo, 0)));
+  balloon_profile prof;
+  if (report_profile(balloon_solver_shooter(m->s), md, &m->sol.shot, 101, NULL, &prof) == BALLOON_OK) {
+    report_meta meta = {rq->c.rtol, rq->c.atol, rq->c.method, rq->c.integrator, rq->c.clock, 0.0, 0};
+    json_object_set_new(run, "start", report_solution(md, &m->sol, &prof, &meta));
   }
-  if (rq.mo.events) {
-    snprintf(path, sizeof path, "%s/events.csv", rq.out_dir);
-    if (write_events(path, mo) != 0) {
+  json_object_set_new(run, "disturbance", m->dist);
+  m->dist = NULL;
+  json_object_set_new(run, "events", events);
+  if (rq->mo.events) json_object_set_new(run, "axis_passages", json_integer(passages));
+  json_object_set_new(run, "energy_start", json_real(m->e0));
+  json_object_set_new(run, "energy_end", json_real(m->in.energy));
+  json_t *cost = json_object();
+  json_object_set_new(cost, "rtol", json_real(rq->mo.rtol));
+  json_object_set_new(cost, "atol", json_real(rq->mo.atol));
+  json_object_set_new(cost, "solver", json_string(rq->mo.solver == BALLOON_MOTION_DENSE ? "dense" : "klu"));
+  json_object_set_new(cost, "steps", json_integer(m->in.steps));
+  json_object_set_new(cost, "jacobians", json_integer(m->in.jacobians));
+  json_object_set_new(cost, "seconds", json_real(cli_now() - m->t0));
+  json_object_set_new(cost, "integration_seconds", json_real(m->integration_seconds));
+  json_object_set_new(run, "cost", cost);
+  return run;
+}
+
+/* events.csv, the series committed, run.json: 0 or EXIT_IO said; *run the record */
+static int write_results(sim *m, json_t **run, long *passages)
+{
+  const request *rq = &m->rq;
+  /* the loop-count changes (without events, each to the row it was seen at) */
+  json_t *events = json_array();
+  *passages = 0;
+  for (int k = 0; k < balloon_motion_event_count(m->mo); k++) {
+    const balloon_motion_event *ev = balloon_motion_event_at(m->mo, k);
+    if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
+    else ++*passages;
+  }
+  char path[4300];
+  if (rq->mo.events) {
+    snprintf(path, sizeof path, "%s/events.csv", rq->out_dir);
+    if (write_events(path, m->mo) != 0) {
       cli_error(CMD, "cannot write '%s'", path);
-      atomic_abort(&series);
-      atomic_abort(&snaps);
+      abort_files(m);
       json_decref(events);
-      rc = EXIT_IO;
-      goto done;
+      return EXIT_IO;
     }
   }
-  if (atomic_commit(&series) != 0 || atomic_commit(&snaps) != 0) {
-    cli_error(CMD, "cannot write the series in '%s'", rq.out_dir);
+  m->files_open = 0;
+  if (atomic_commit(&m->series) != 0 || atomic_commit(&m->snaps) != 0) {
+    cli_error(CMD, "cannot write the series in '%s'", rq->out_dir);
     json_decref(events);
-    rc = EXIT_IO;
-    goto done;
+    return EXIT_IO;
   }
-  json_object_set_new(run, "complete", json_boolean(complete));
-  json_object_set_new(run, "t_end", json_real(in.t));
-  json_object_set_new(run, "turns", json_real(in.t / (2.0 * pi)));
-  json_object_set_new(run, "elements", json_integer(rq.nodes));
-  /* the law's Λ at the start (Λ = λ_e: the discrete string's first element's stretch) */
-  json_object_set_new(run, "Lambda", json_real(balloon_motion_Lambda(mo, 0)));
-  balloon_profile prof;
-  if (report_profile(balloon_solver_shooter(s), m, &sol.shot, 101, NULL, &prof) == BALLOON_OK) {
-    report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, 0.0, 0};
-    json_object_set_new(run, "start", report_solution(m, &sol, &prof, &meta));
-  }
-  json_object_set_new(run, "disturbance", dist);
-  dist = NULL;
-  json_object_set_new(run, "events", events);
-  if (rq.mo.events) json_object_set_new(run, "axis_passages", json_integer(passages));
-  json_object_set_new(run, "energy_start", json_real(e0));
-  json_object_set_new(run, "energy_end", json_real(in.energy));
-  json_t *cost = json_object();
-  json_object_set_new(cost, "rtol", json_real(rq.mo.rtol));
-  json_object_set_new(cost, "atol", json_real(rq.mo.atol));
-  json_object_set_new(cost, "solver", json_string(rq.mo.solver == BALLOON_MOTION_DENSE ? "dense" : "klu"));
-  json_object_set_new(cost, "steps", json_integer(in.steps));
-  json_object_set_new(cost, "jacobians", json_integer(in.jacobians));
-  json_object_set_new(cost, "seconds", json_real(cli_now() - t0));
-  json_object_set_new(cost, "integration_seconds", json_real(integration_seconds));
-  json_object_set_new(run, "cost", cost);
-  snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
-  if (report_write_json(path, run) != 0) {
+  *run = run_json(m, events, *passages);
+  snprintf(path, sizeof path, "%s/run.json", rq->out_dir);
+  if (report_write_json(path, *run) != 0) {
     cli_error(CMD, "cannot write '%s'", path);
-    rc = EXIT_IO;
-    goto done;
+    return EXIT_IO;
   }
-  if (rq.plot) {
+  return 0;
+}
+
+/* --plot, --frames, --animate: 0, or EXIT_IO when the frames could not be written */
+static int pictures(const sim *m)
+{
+  const request *rq = &m->rq;
+  if (rq->plot) {
     char csv[4300], out[4300];
-    snprintf(csv, sizeof csv, "%s/series.csv", rq.out_dir);
-    snprintf(out, sizeof out, "%s/series", rq.out_dir);
+    snprintf(csv, sizeof csv, "%s/series.csv", rq->out_dir);
+    snprintf(out, sizeof out, "%s/series", rq->out_dir);
     char *a[] = {"balloon", "plot", "--x", "turns", "--y", "pe", "--aspect", "auto", "--legend", "none",
                  "--title", "eyelet tension in motion", "--out", out, csv, NULL};
     if (cli_run_plot(a, 0) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
   }
-  if (rq.frames < 0) {
-    cli_error(CMD, "--frames: cannot write the frames in '%s/frames'", rq.out_dir);
-    rc = EXIT_IO;
-    goto done;
+  if (rq->frames < 0) {
+    cli_error(CMD, "--frames: cannot write the frames in '%s/frames'", rq->out_dir);
+    return EXIT_IO;
   }
-  if (rq.frames == 1 && draw_frames(rq.out_dir, nframes, frame_t, box) != 0)
+  if (rq->frames == 1 && draw_frames(rq->out_dir, m->nframes, m->frame_t, m->box) != 0)
     cli_error(CMD, "warning: --frames: the pictures could not be drawn (the frames' CSV are there)");
-  if (rq.animate && rq.frames > 0 && draw_animation(rq.out_dir, nframes, frame_t, box) != 0)
+  if (rq->animate && rq->frames > 0 && draw_animation(rq->out_dir, m->nframes, m->frame_t, m->box) != 0)
     cli_error(CMD, "warning: --animate: the animation could not be drawn (the frames' CSV are there)");
-  printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes",
-         in.t / (2.0 * pi), (int)rq.nodes, in.steps, cli_now() - t0, e0, in.energy,
-         json_array_size(json_object_get(run, "events")));
-  if (rq.mo.events) printf(", %ld passages through the axis", passages);
-  printf(" -> %s\n", rq.out_dir);
-  if (!complete) rc = EXIT_NOSOLVE;
-done:
-  free(frame_t);
+  return 0;
+}
+
+static int simulate(const request *given)
+{
+  static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png",
+                                        "animation.gif", NULL};
+  if (cli_output_dir(CMD, "--out", given->out_dir, outputs) != 0) return EXIT_IO;
+  sim m = {.rq = *given, .t0 = cli_now(), .dist = json_object()};
+  json_t *run = NULL;
+  long passages = 0;
+  int rc = start_motion(&m);
+  if (rc == 0) rc = disturb(&m);
+  if (rc == 0) rc = open_files(&m);
+  if (rc == 0) {
+    integrate(&m);
+    rc = write_results(&m, &run, &passages);
+  }
+  if (rc == 0) rc = pictures(&m);
+  if (rc == 0) {
+    printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes",
+           m.in.t / (2.0 * pi), (int)m.rq.nodes, m.in.steps, cli_now() - m.t0, m.e0, m.in.energy,
+           json_array_size(json_object_get(run, "events")));
+    if (m.rq.mo.events) printf(", %ld passages through the axis", passages);
+    printf(" -> %s\n", m.rq.out_dir);
+    if (!m.complete) rc = EXIT_NOSOLVE;
+  }
+  abort_files(&m);
+  free(m.frame_t);
   json_decref(run);
-  json_decref(dist);
-  free(r);
-  free(dv);
-  balloon_motion_free(mo);
-  balloon_solver_free(s);
+  json_decref(m.dist);
+  free(m.r);
+  free(m.dv);
+  balloon_motion_free(m.mo);
+  balloon_solver_free(m.s);
   return rc;
 }

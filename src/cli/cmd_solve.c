@@ -9,10 +9,10 @@
 #include <string.h>
 
 #include "balloon/profile.h"
+#include "balloon/find.h"
 #include "balloon/solve.h"
 #include "balloon/status.h"
 #include "commands.h"
-#include "cont/dense.h"
 #include "common.h"
 #include "options.h"
 #include "report.h"
@@ -199,30 +199,6 @@ static void shape_name(const char *path, int k, char *out, size_t len)
     snprintf(out, len, "%s-%d", path, k);
 }
 
-/* One Newton step at x with the solver's tolerances: x += −J⁻¹R in the
- * unknowns fix leaves free. */
-static int newton_step(balloon_solver *s, balloon_fix fix, balloon_shot *x)
-{
-  double R[3], J[3][4];
-  if (balloon_residual(s, x, R, J) != BALLOON_OK) return -1;
-  const balloon_model *m = balloon_solver_model(s);
-  int eq[3], n = balloon_residual_components(m, eq), cols[3], nc = 0;
-  if (fix == BALLOON_FIX_L0) cols[nc++] = BALLOON_U_PE;
-  cols[nc++] = BALLOON_U_ALPHA;
-  if (!balloon_model_planar(m)) cols[nc++] = BALLOON_U_BETA;
-  if (fix == BALLOON_FIX_PE) cols[nc++] = BALLOON_U_L0;
-  if (nc != n) return -1;
-  double A[9], d[3];   /* column-major, as cont_lu_solve takes it */
-  for (int i = 0; i < n; i++) {
-    for (int j = 0; j < n; j++) A[i + n * j] = J[i][cols[j]];
-    d[i] = -R[i];
-  }
-  if (cont_lu_solve(n, A, d, NULL) != 0) return -1;
-  double *u[4] = {&x->pe, &x->alpha, &x->beta, &x->l0};
-  for (int j = 0; j < n; j++) *u[cols[j]] += d[j];
-  return 0;
-}
-
 /* progress of a long search: one line on stderr, rewritten, then erased */
 static void show_progress(void *ctx, const char *stage, double fraction)
 {
@@ -236,21 +212,37 @@ static int run(int argc, char **argv);
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
 int cmd_solve(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
 
+/* the error estimate in the JSON */
+static json_t *error_json(const balloon_error_estimate *e)
+{
+  json_t *err = json_object();
+  if (!e->have) return err;
+  json_object_set_new(err, "pe", json_real(e->pe));
+  json_object_set_new(err, "l0", json_real(e->l0));
+  json_object_set_new(err, "delta0", json_real(e->delta0));
+  json_object_set_new(err, "alpha", json_real(e->alpha));
+  json_object_set_new(err, "beta", json_real(e->beta));
+  return err;
+}
+
 static int run(int argc, char **argv)
 {
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-
-  balloon_shot guess = {0};
+  balloon_find_spec spec = rq.t.has_pe ? balloon_find_pe(rq.t.pe) : balloon_find_l0(rq.t.has_l0 ? rq.t.l0 : 0.0);
+  spec.all = rq.all;
+  spec.has_delta0_guess = rq.t.has_delta0_guess;
+  spec.delta0_guess = rq.t.delta0_guess;
+  spec.crossings = (int)rq.crossings;
   if (rq.guess_path) {
     char err[512];
-    if (report_read_guess(rq.guess_path, &guess, err, sizeof err) != 0) {
+    if (report_read_guess(rq.guess_path, &spec.guess, err, sizeof err) != 0) {
       cli_error(CMD, "--guess: %s", err);
       return EXIT_USAGE;
     }
+    spec.has_guess = 1;
   }
-
   /* the output can be written: found now, not after the solve */
   if (rq.shape_path && cli_output_file(CMD, "--shape", rq.shape_path) != 0) return EXIT_IO;
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
@@ -259,91 +251,21 @@ static int run(int argc, char **argv)
   balloon_solver_set_shooting(s, rq.shooting, (int)rq.segments, rq.max_growth);
   if (rq.l0_max > 0.0) balloon_solver_set_l0_max(s, rq.l0_max);
   const balloon_model *m = balloon_solver_model(s);
-
-  double t0 = cli_now();
-  enum { MAXSOL = 64 };
-  balloon_solution list[MAXSOL];
-  int nsol = 0, st;
-  memset(list, 0, sizeof list);
-  if (rq.guess_path) {
-    list[0].shot = guess;
-    balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
-    st = balloon_solver_newton(s, fix, &list[0]);
-    if (st == BALLOON_OK && rq.t.has_l0) st = balloon_solver_step(s, fix, rq.t.l0, &list[0]);
-    if (st == BALLOON_OK && rq.t.has_pe) st = balloon_solver_step(s, fix, rq.t.pe, &list[0]);
-    nsol = 1;
-  } else if (rq.t.has_l0 && rq.all) {
-    st = balloon_solve_l0_all(s, rq.t.l0, list, MAXSOL, &nsol);
-  } else if (rq.t.has_l0) {
-    st = balloon_solve_l0(s, rq.t.l0, &list[0]);
-    nsol = 1;
-  } else {
-    st = balloon_solve_pe(s, rq.t.pe, list, MAXSOL, &nsol);
-    if (st == BALLOON_OK && rq.crossings >= 0) {
-      int kept = 0;
-      for (int k = 0; k < nsol; k++) {
-        balloon_profile pr;
-        if (balloon_profile_of(balloon_solver_shooter(s), m, &list[k].shot, 2, &pr, NULL, NULL) == BALLOON_OK
-            && pr.axis_crossings == rq.crossings)
-          list[kept++] = list[k];
-      }
-      nsol = kept;
-      if (nsol == 0) st = BALLOON_ENOTFOUND;
-    }
-    if (st == BALLOON_OK && !rq.all) {
-      list[0] = list[balloon_nearest_delta0(m, list, nsol, rq.t.has_delta0_guess, rq.t.delta0_guess)];
-      nsol = 1;
-    }
-  }
-  /* the final Newton with the shooting asked for (the search shot once
-   * over the string; --guess has been through it already) */
-  const balloon_fix fix = rq.t.has_pe ? BALLOON_FIX_PE : BALLOON_FIX_L0;
-  for (int k = 0; k < nsol && st == BALLOON_OK && !rq.guess_path; k++) {
-    if (rq.shooting == BALLOON_SHOOTING_SINGLE) {
-      list[k].segments = 1;
-      list[k].why = BALLOON_WHY_SINGLE;
-      list[k].growth = balloon_solver_growth(s, fix, &list[k].shot);
-    } else {
-      balloon_solution x = list[k];
-      st = balloon_solver_newton(s, fix, &x);
-      x.shots += list[k].shots;
-      x.steps += list[k].steps;
-      list[k] = x;
-    }
-  }
-  double seconds = cli_now() - t0;
+  balloon_found found;
+  int st = balloon_find(s, &spec, &found);
   if (rq.progress) show_progress(NULL, "", -1.0);
   balloon_solver_set_progress(s, NULL, NULL);
   if (st != BALLOON_OK) {
-    explain(&rq, st, &list[0]);
+    if (found.solutions) explain(&rq, st, &found.solutions[0]);
+    else cli_error(CMD, "%s", balloon_strerror(st));
+    balloon_found_free(&found);
     balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
-
-  for (int k = 0; k < nsol; k++) balloon_shot_canonical(m, &list[k].shot);
-  /* error estimates: the same balloons re-converged at rtol/100 (Newton
-   * from the answer, a few shots); the change is the estimate */
-  balloon_shot tight[MAXSOL];
-  int have_tight[MAXSOL] = {0};
-  double rt = fmax(1e-2 * rq.c.rtol, 1e-14);
-  balloon_solver_set_tolerances(s, rt, 1e-2 * rt, 0.0);
-  for (int k = 0; k < nsol; k++) {
-    balloon_solution x = list[k];
-    if (balloon_solver_newton(s, fix, &x) == BALLOON_OK) {
-      /* already within the tight tolerance, Newton did not move: the first
-       * Newton step there is then the estimate */
-      if (x.newton_iterations == 0 && newton_step(s, fix, &x.shot) != 0) continue;
-      balloon_shot_canonical(m, &x.shot);
-      tight[k] = x.shot;
-      have_tight[k] = 1;
-    }
-  }
-  balloon_solver_set_tolerances(s, rq.c.rtol, rq.c.atol, 0.0);
-  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, seconds, 0};
-  balloon_shooter_quadrature_counts(balloon_solver_shooter(s), NULL, &meta.fallbacks);
+  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, found.seconds, found.fallbacks};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
-  for (int k = 0; k < nsol && rc == 0; k++) {
+  for (int k = 0; k < found.n && rc == 0; k++) {
     balloon_profile prof;
     char path[4200];
     const char *shape = rq.shape_path;
@@ -351,7 +273,7 @@ static int run(int argc, char **argv)
       shape_name(rq.shape_path, k + 1, path, sizeof path);
       shape = path;
     }
-    st = report_profile(balloon_solver_shooter(s), m, &list[k].shot, (int)rq.shape_points, shape, &prof);
+    st = report_profile(balloon_solver_shooter(s), m, &found.solutions[k].shot, (int)rq.shape_points, shape, &prof);
     if (st != BALLOON_OK) {
       if (st == BALLOON_EIO) {
         cli_error(CMD, "--shape: cannot write '%s'", shape);
@@ -362,33 +284,17 @@ static int run(int argc, char **argv)
       }
       break;
     }
-    json_t *j = report_solution(m, &list[k], &prof, &meta);
+    json_t *j = report_solution(m, &found.solutions[k], &prof, &meta);
     if (prof.outside_model)
       cli_error(CMD, "warning: %s outside the model's range 1 < λ <= 3 (λ_e = %.6g, least stretch %.6g): "
                 "an extrapolation", rq.all ? "a balloon is" : "the balloon is", prof.lambda_e, prof.lambda_min);
-    json_t *err = json_object();
-    if (have_tight[k]) {
-      /* the change when re-converged at rtol/100; never below the value's
-       * own round-off, a few ulps (an exact 0 would be no estimate: it means
-       * Newton found nothing to move at the tighter tolerance, as with the
-       * quadrature, whose balloons are at round-off at any rtol) */
-      const balloon_shot *a = &list[k].shot, *b = &tight[k];
-      const double da = balloon_delta0_of_l0(m, a->l0), db = balloon_delta0_of_l0(m, b->l0);
-      const double eps = 4.0 * DBL_EPSILON;
-      json_object_set_new(err, "pe", json_real(fmax(fabs(a->pe - b->pe), eps * fabs(a->pe))));
-      json_object_set_new(err, "l0", json_real(fmax(fabs(a->l0 - b->l0), eps * fabs(a->l0))));
-      json_object_set_new(err, "delta0", json_real(fmax(fabs(da - db), eps * fmax(fabs(da), m->h / a->l0))));
-      json_object_set_new(err, "alpha", json_real(fmax(fabs(a->alpha - b->alpha), eps * fmax(1.0, fabs(a->alpha)))));
-      /* planar, β ≡ 0 by symmetry: exactly */
-      json_object_set_new(err, "beta", json_real(balloon_model_planar(m) ? 0.0
-                                                 : fmax(fabs(a->beta - b->beta), eps * fmax(1.0, fabs(a->beta)))));
-    }
-    json_object_set_new(j, "error_estimate", err);
+    json_object_set_new(j, "error_estimate", error_json(&found.errors[k]));
     if (rq.all) json_array_append_new(out, j);
     else out = j;
   }
   if (rc == 0) report_print(out);
   json_decref(out);
+  balloon_found_free(&found);
   balloon_solver_free(s);
   return rc;
 }

@@ -181,6 +181,28 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
   return cli_run_plot(a2, 0);
 }
 
+/* --window EPS: the resolved modes past the lowest K with Re σ > −EPS
+ * (balloon_spectrum_window); a growing one there makes the balloon
+ * unstable too */
+static void window_json(json_t *j, balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
+                        const balloon_spectrum_info *in, double eps)
+{
+  balloon_mode *wm;
+  int n, grow, unres;
+  const int ws = balloon_spectrum_window(s, shot, o, in->count, eps, &wm, &n, &grow, &unres);
+  if (ws != BALLOON_OK) cli_error(CMD, "note: --window: no whole spectrum: %s", balloon_strerror(ws));
+  json_t *win = json_array();
+  for (int k = 0; k < n; k++) json_array_append_new(win, mode_json(&wm[k]));
+  json_object_set_new(j, "window", win);
+  json_object_set_new(j, "window_eps", json_real(eps));
+  json_object_set_new(j, "window_unresolved", json_integer(unres));
+  if (grow) {
+    json_object_set_new(j, "unstable_count", json_integer(in->unstable + grow));
+    json_object_set_new(j, "stable", json_false());
+  }
+  free(wm);
+}
+
 int cmd_stability(int argc, char **argv)
 {
   request rq;
@@ -190,11 +212,10 @@ int cmd_stability(int argc, char **argv)
   balloon_solver *s = cli_common_solver(CMD, &rq.c);
   if (!s) return EXIT_NOSOLVE;
   balloon_solution sol;
-  int st = cli_find_balloon(CMD, &rq.t, rq.guess_path, s, &sol);
-  if (st != BALLOON_OK) {
-    if (st != -2) cli_error(CMD, "no balloon: %s", balloon_strerror(st));
+  const int found = cli_find_balloon(CMD, &rq.t, rq.guess_path, s, &sol, "no balloon");
+  if (found != 0) {
     balloon_solver_free(s);
-    return st == -2 ? EXIT_USAGE : EXIT_NOSOLVE;
+    return found;
   }
   balloon_stability_opts o = balloon_stability_defaults();
   o.points = (int)rq.points;
@@ -202,7 +223,7 @@ int cmd_stability(int argc, char **argv)
   o.shapes = rq.modes_path || rq.plot_path;
   balloon_mode *md = calloc((size_t)rq.modes, sizeof *md);
   balloon_spectrum_info in = {0};
-  st = md ? balloon_spectrum(s, &sol.shot, &o, md, (int)rq.modes, &in) : BALLOON_ENOMEM;
+  int st = md ? balloon_spectrum(s, &sol.shot, &o, md, (int)rq.modes, &in) : BALLOON_ENOMEM;
   if (st != BALLOON_OK) {
     cli_error(CMD, "no spectrum: %s", balloon_strerror(st));
     free(md);
@@ -225,77 +246,26 @@ int cmd_stability(int argc, char **argv)
   const int lead = in.leading;   /* the mode that grows fastest, or −1 */
   json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));
   json_object_set_new(j, "frequency", lead >= 0 ? json_real(fabs(md[lead].im)) : json_null());
-  /* the second method on the modes that decide stability: every growing
-   * one and the lowest pair (balloon_spectrum_shoot: det M(σ) = 0 by
-   * shooting, from the collocation's value).  The problem is real: a
-   * mode whose conjugate was just confirmed takes that answer, conjugated */
-  json_t *ev = json_array();
+  /* the second method on the modes that decide stability (balloon_spectrum_confirm) */
+  balloon_mode_check *checks = calloc((size_t)(in.count > 0 ? in.count : 1), sizeof *checks);
   int unconfirmed = 0;
-  const balloon_mode *shot_mode = NULL;   /* the last mode shot, and what shooting gave for it */
-  double shot_re = 0.0, shot_im = 0.0;
-  int shot_st = BALLOON_OK;
+  if (checks) balloon_spectrum_confirm(s, &sol.shot, md, in.count, checks, &unconfirmed);
+  json_t *ev = json_array();
   for (int k = 0; k < in.count; k++) {
     json_t *e = mode_json(&md[k]);
-    const int growing = md[k].growing;
-    if (growing || k < 2) {
-      const int conjugate = shot_mode && md[k].im != 0.0 && md[k].re == shot_mode->re && md[k].im == -shot_mode->im;
-      double re = md[k].re, im = md[k].im;
-      int sh;
-      if (conjugate) {
-        re = shot_re;
-        im = -shot_im;
-        sh = shot_st;
-      } else {
-        sh = balloon_spectrum_shoot(s, &sol.shot, &re, &im, NULL);
-        shot_mode = &md[k];
-        shot_re = re;
-        shot_im = im;
-        shot_st = sh;
-      }
-      const double d = hypot(re - md[k].re, im - md[k].im);
-      const int confirmed = sh == BALLOON_OK && d <= fmax(1e-6, 100.0 * md[k].error);
+    if (checks && checks[k].checked) {
       json_t *c = json_object();
-      json_object_set_new(c, "re", json_real(re));
-      json_object_set_new(c, "im", json_real(im));
-      json_object_set_new(c, "difference", sh == BALLOON_OK ? json_real(d) : json_null());
+      json_object_set_new(c, "re", json_real(checks[k].re));
+      json_object_set_new(c, "im", json_real(checks[k].im));
+      json_object_set_new(c, "difference", checks[k].status == BALLOON_OK ? json_real(checks[k].difference) : json_null());
       json_object_set_new(e, "shooting", c);
-      json_object_set_new(e, "confirmed", json_boolean(confirmed));
-      if (growing && !confirmed) unconfirmed++;
+      json_object_set_new(e, "confirmed", json_boolean(checks[k].confirmed));
     }
     json_array_append_new(ev, e);
   }
+  free(checks);
   json_object_set_new(j, "unconfirmed", json_integer(unconfirmed));
-  if (!isnan(rq.window)) {
-    /* every eigenvalue of the discretisation: those past the lowest K with
-     * Re σ > −ε, resolved (the top of a discretisation never is) */
-    balloon_stability_opts wo = o;
-    wo.method = BALLOON_SPECTRUM_ALL;
-    wo.shapes = 0;
-    const int all = 6 * (int)rq.points;   /* the discretisation has 2·3(N − 1) */
-    balloon_mode *wm = calloc((size_t)all, sizeof *wm);
-    balloon_spectrum_info wi = {0};
-    const int ws = wm ? balloon_spectrum(s, &sol.shot, &wo, wm, all, &wi) : BALLOON_ENOMEM;
-    json_t *win = json_array();
-    int grow = 0, unres = 0;
-    for (int k = in.count; ws == BALLOON_OK && k < wi.count; k++) {
-      if (!(wm[k].re > -rq.window)) continue;
-      if (!balloon_mode_resolved(&wm[k])) {
-        unres++;
-        continue;
-      }
-      json_array_append_new(win, mode_json(&wm[k]));
-      grow += wm[k].growing;
-    }
-    if (ws != BALLOON_OK) cli_error(CMD, "note: --window: no whole spectrum: %s", balloon_strerror(ws));
-    json_object_set_new(j, "window", win);
-    json_object_set_new(j, "window_eps", json_real(rq.window));
-    json_object_set_new(j, "window_unresolved", json_integer(unres));
-    if (grow) {
-      json_object_set_new(j, "unstable_count", json_integer(in.unstable + grow));
-      json_object_set_new(j, "stable", json_false());
-    }
-    free(wm);
-  }
+  if (!isnan(rq.window)) window_json(j, s, &sol.shot, &o, &in, rq.window);
   json_object_set_new(j, "eigenvalues", ev);
   json_object_set_new(j, "points", json_integer(in.points));
   json_object_set_new(j, "rtol", json_real(rq.c.rtol));

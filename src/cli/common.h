@@ -51,9 +51,10 @@ int cli_common_finish(const char *cmd, cli_common *c);
 balloon_solver *cli_common_solver(const char *cmd, const cli_common *c);
 
 /* The balloon the target options (or a solve's JSON at guess_path) name,
- * by s: BALLOON_OK, a status, or −2 when the guess cannot be read (said). */
+ * by s: 0, or the exit status with the reason said (EXIT_USAGE: the guess
+ * cannot be read; EXIT_NOSOLVE: "FAILURE: the solve's status"). */
 int cli_find_balloon(const char *cmd, const cli_target *target, const char *guess_path, balloon_solver *s,
-                     balloon_solution *sol);
+                     balloon_solution *sol, const char *failure);
 
 /* The target options name exactly one balloon (one of --delta0, --l0,
  * --pe, --guess; --delta0-guess only with --pe): 0, or −1 said. */

@@ -105,6 +105,12 @@ static int take(const char *cmd, const entry *e, const char *value, char *reques
 
 int cli_parse(const char *cmd, int argc, char **argv, const cli_table *tables, void *request, const char *head)
 {
+  return cli_parse_operands(cmd, argc, argv, tables, request, head, NULL);
+}
+
+int cli_parse_operands(const char *cmd, int argc, char **argv, const cli_table *tables, void *request,
+                       const char *head, int *operands)
+{
   int n;
   entry *e = flatten(tables, &n);
   struct option *lo = e ? calloc((size_t)n + 2, sizeof *lo) : NULL;
@@ -132,7 +138,8 @@ int cli_parse(const char *cmd, int argc, char **argv, const cli_table *tables, v
       rc = -1;
     }
   }
-  if (rc == 0 && cli_no_operands(cmd, argc, argv) != 0) rc = -1;
+  if (operands) *operands = optind;   /* (getopt_long has moved them to the end) */
+  else if (rc == 0 && cli_no_operands(cmd, argc, argv) != 0) rc = -1;
   free(lo);
   free(e);
   return rc;

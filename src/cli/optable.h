@@ -81,6 +81,11 @@ typedef struct {
  * operand, said on stderr naming it. */
 int cli_parse(const char *cmd, int argc, char **argv, const cli_table *tables, void *request, const char *head);
 
+/* The same for a command with operands (batch's scene files): they are
+ * left at argv[*operands ..] (in order, after the options). */
+int cli_parse_operands(const char *cmd, int argc, char **argv, const cli_table *tables, void *request,
+                       const char *head, int *operands);
+
 /* The usage: head, then each table's entries, options padded to one
  * column. */
 void cli_usage(FILE *fp, const char *head, const cli_table *tables);

@@ -10,24 +10,31 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "balloon/status.h"
 #include "options.h"
 #include "report.h"
 
 int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_path, balloon_solver *s,
-                     balloon_solution *sol)
+                     balloon_solution *sol, const char *failure)
 {
   const balloon_model *m = balloon_solver_model(s);
   memset(sol, 0, sizeof *sol);
+  int st;
   if (guess_path) {
     char err[512];
     if (report_read_guess(guess_path, &sol->shot, err, sizeof err) != 0) {
       cli_error(cmd, "--guess: %s", err);
-      return -2;
+      return EXIT_USAGE;
     }
-    return balloon_solver_newton(s, BALLOON_FIX_L0, sol);
+    st = balloon_solver_newton(s, BALLOON_FIX_L0, sol);
+  } else if (t->has_pe) {
+    st = balloon_solve_pe_nearest(s, t->pe, t->has_delta0_guess, t->delta0_guess, sol);
+  } else {
+    st = balloon_solve_l0(s, t->has_l0 ? t->l0 : balloon_l0_of_delta0(m, t->delta0), sol);
   }
-  if (t->has_pe) return balloon_solve_pe_nearest(s, t->pe, t->has_delta0_guess, t->delta0_guess, sol);
-  return balloon_solve_l0(s, t->has_l0 ? t->l0 : balloon_l0_of_delta0(m, t->delta0), sol);
+  if (st == BALLOON_OK) return 0;
+  cli_error(cmd, "%s: %s", failure, balloon_strerror(st));
+  return EXIT_NOSOLVE;
 }
 
 int cli_target_check(const char *cmd, const cli_target *t, const char *guess_path)

@@ -27,7 +27,8 @@
 #include <string.h>
 
 #include "balloon/status.h"
-#include "shoot_internal.h"
+#include "shoot_core.h"
+#include "shoot_quadrature.h"
 
 const char *balloon_sens_method_name(balloon_sens_method m)
 {
@@ -359,15 +360,15 @@ static void finish_second(balloon_shooter *sh, const balloon_local *loc, const d
   memset(q->z, 0, sizeof q->z);
   memset(q->sdot, 0, sizeof q->sdot);
   for (int j = 0; j < np; j++) {
-    shoot_to_space(sh->n, S[np + j], q->z[sh->pidx[j]], tmp);
+    balloon_state_to_space(sh->n, S[np + j], q->z[sh->pidx[j]], tmp);
     balloon_rhs_direction(&sh->rhs, loc, y, S[j], &sh->term[j], d);
-    shoot_to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
+    balloon_state_to_space(sh->n, d, q->sdot[sh->pidx[j]], tmp);
   }
   const balloon_param_dir none = {0.0, 0.0, 0.0, 0.0};
   balloon_rhs_direction(&sh->rhs, loc, y, Sv, &sh->pv, d);
-  shoot_to_space(sh->n, d, q->svdot, tmp);
+  balloon_state_to_space(sh->n, d, q->svdot, tmp);
   balloon_rhs_direction(&sh->rhs, loc, y, yd, &none, d);
-  shoot_to_space(sh->n, d, q->fdot, tmp);
+  balloon_state_to_space(sh->n, d, q->fdot, tmp);
   sh->np2 = 0;
 }
 
@@ -380,7 +381,7 @@ static int finish_shot(balloon_shooter *sh, instance *in, const run_opts *o, int
 {
   double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES], yd[MAX_STATES];
   shoot_current(sh, in, y, S);
-  shoot_to_space(sh->n, y, out->r, out->T);
+  balloon_state_to_space(sh->n, y, out->r, out->T);
   balloon_local loc;
   const int st = balloon_rhs_eval(&sh->rhs, y, &loc, yd);
   if (st != BALLOON_OK) return st;
@@ -397,7 +398,7 @@ static int finish_shot(balloon_shooter *sh, instance *in, const run_opts *o, int
   memset(out->dr, 0, sizeof out->dr);
   for (int k = 0; k < (sh->np2 ? sh->np2 : sh->ns); k++) {
     double Tdummy[3];
-    shoot_to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
+    balloon_state_to_space(sh->n, S[k], out->dr[sh->q_of[k]], Tdummy);
   }
   if (beta_by_symmetry) {
     out->dr[BALLOON_BETA][0] = -out->r[1];

@@ -66,12 +66,17 @@ double *balloon_param_slot(balloon_model *m, balloon_param q)
  * moves the target) */
 static int sens_of_param(balloon_param q) { return q >= BALLOON_GAMMA && q < BALLOON_NSENS ? (int)q : -1; }
 
-void balloon_curve_unpack(balloon_curve *c, const double *u, balloon_shot *shot)
+void balloon_curve_unpack(const balloon_curve *c, const double *u, balloon_shot *shot)
 {
   shot->pe = u[c->at.pe];
   shot->alpha = u[c->at.alpha];
   shot->beta = c->at.beta >= 0 ? u[c->at.beta] : 0.0;
   shot->l0 = u[c->at.l0];
+}
+
+void balloon_curve_shot_at(balloon_curve *c, const double *u, balloon_shot *shot)
+{
+  balloon_curve_unpack(c, u, shot);
   if (c->at.q >= 0) *balloon_param_slot(balloon_solver_model(c->s), c->q) = u[c->at.q];
 }
 
@@ -102,7 +107,7 @@ static int curve_fdf(const double *u, double *F, double *J, void *params)
   balloon_curve *c = params;
   const int n = c->problem.n, m = n - 1;
   balloon_shot shot;
-  balloon_curve_unpack(c, u, &shot);
+  balloon_curve_shot_at(c, u, &shot);
   const balloon_model *model = balloon_solver_model(c->s);
   if (!(shot.pe > 0.0) || !(shot.l0 > 0.0) || balloon_model_check(model, NULL) != BALLOON_OK) return 1;
   unsigned mask = 0;
@@ -167,7 +172,7 @@ static int curve_fuu(const double *u, const double *v, double *H, void *params)
   if (c->at.q >= 0 && !curve_has_fuu(c->q, balloon_solver_model(c->s))) return 1;
   const int n = c->problem.n, m = n - 1;
   balloon_shot shot;
-  balloon_curve_unpack(c, u, &shot);
+  balloon_curve_shot_at(c, u, &shot);
   balloon_shot_second q;
   memset(&q, 0, sizeof q);
   q.v[0] = v[c->at.pe];
@@ -204,7 +209,7 @@ int balloon_curve_profile(balloon_curve *c, const double *u, balloon_profile *ou
     return BALLOON_OK;
   }
   balloon_shot shot;
-  balloon_curve_unpack(c, u, &shot);
+  balloon_curve_shot_at(c, u, &shot);
   int st = balloon_profile_of(balloon_solver_shooter(c->s), balloon_solver_model(c->s), &shot, 2,
                               &c->prof, NULL, NULL);
   c->prof_valid = st == BALLOON_OK;
@@ -258,7 +263,7 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   c->fixed_value = fixed_value;
   /* the launch unknowns as every solver lays them out, then q */
   int unknowns[4];
-  int n = balloon_launch_unknowns(model, BALLOON_HOLD_NONE, unknowns);
+  int n = balloon_launch_unknowns(model, BALLOON_FIX_NONE, unknowns);
   int *slot[4] = {&c->at.pe, &c->at.alpha, &c->at.beta, &c->at.l0};
   c->at.beta = -1;
   for (int j = 0; j < n; j++) *slot[unknowns[j]] = j;

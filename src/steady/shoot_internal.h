@@ -1,7 +1,9 @@
-/* shoot_internal.h — what shoot.c (the kinds of shot) and shoot_core.c
- * (the CVODES core) share: the shooter's state, a CVODES instance, the
- * options of one run, and the core's entry points.  Private to
- * libballoon. */
+/* shoot_internal.h — what the shot's files share: the shooter's state, a
+ * CVODES instance and the options of one run.  The entry points are each
+ * with its file: shoot_core.h (the CVODES core), shoot_quadrature.h (the
+ * drag-free quadrature), shoot_dense.h (a shot's steps kept); shoot.c
+ * (the kinds of shot) calls all three, the core calls the dense output,
+ * and none calls back.  Private to libballoon. */
 #ifndef BALLOON_SHOOT_INTERNAL_H
 #define BALLOON_SHOOT_INTERNAL_H
 
@@ -18,7 +20,7 @@
 #include "rhs.h"
 #include "shoot_dense.h"
 
-enum { MAX_STATES = 6, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 2 * (BALLOON_NSENS + 1),
+enum { MAX_STATES = BALLOON_MAX_STATES, MAX_ROOTS = 5, CLOCKED = BALLOON_NSENS + 1, CLOCKED_L1 = 2 * (BALLOON_NSENS + 1),
        NINST = CLOCKED_L1 + 1 };
 
 typedef enum { ROOT_KINK, ROOT_GROUND, ROOT_SIGMA, ROOT_AXIS, ROOT_TARGET } root_kind;
@@ -107,43 +109,5 @@ typedef struct {
   balloon_segment_result *seg;   /* a segment: its outputs */
   shot_dense *dense;             /* sampled mode: every step kept (shoot_dense.h) */
 } run_opts;
-
-/* ---- the quadrature method (shoot_quadrature.c) ----------------------------- */
-
-balloon_quadrature *quadrature_create(int nodes);
-void quadrature_free(balloon_quadrature *q);
-/* A shot of a planar model by quadrature: ordinary (sensitivities in
- * mask), to the ground, or sampled (o->n_grid, o->grid, o->kinks, o->fn,
- * o->l1); BALLOON_EINVAL with drag. */
-int quadrature_run(balloon_shooter *sh, balloon_quadrature *q, const balloon_shot *shot, unsigned mask,
-                   const run_opts *o, balloon_shot_result *out);
-/* the law's evaluations of q's last shot (the shooter's steps) */
-long quadrature_evals(const balloon_quadrature *q);
-
-/* ---- the CVODES core (shoot_core.c) ---------------------------------------- */
-
-/* CVODES's largest Adams order at rtol (docs/accuracy.md). */
-int shoot_adams_max_order(double rtol);
-
-/* An instance of the shot's kind (sensitivities, clock) from the cache,
- * made on first use. */
-int shoot_instance_get(balloon_shooter *sh, instance **out);
-void shoot_instance_free(instance *in);
-
-/* (Re)start in at t (s along the string) from y0 and S0 (y0 NULL: a
- * clocked vector restarts as it stands), to stop at s_stop, with the
- * quadrature of ∫ λ ds when quad (from q0). */
-int shoot_restart(balloon_shooter *sh, instance *in, double t, double s, const double *y0,
-                  double S0[][MAX_STATES], double s_stop, int quad, double q0);
-
-/* The shot's integration from the restart at s = 0 to its end. */
-int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts *o, double *s_end, long *steps_out,
-                    double *end_ds_out);
-
-/* The state and sensitivity columns now, in s. */
-void shoot_current(balloon_shooter *sh, instance *in, double *y, double S[][MAX_STATES]);
-
-/* A state vector's r and T in space (planar: y = 0). */
-void shoot_to_space(int n, const double *y, double *r, double *T);
 
 #endif

@@ -25,7 +25,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "balloon/status.h"
-#include "cont/fastvec.h"
+#include "fastvec.h"
 #include "stability_internal.h"
 
 enum { NSTEADY = 6, NCOL = 3, NPER = 12, NY = NSTEADY + NCOL * NPER };   /* per column: φ, q complex: 12 reals */

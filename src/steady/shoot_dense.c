@@ -19,7 +19,7 @@
 #include <nvector/nvector_serial.h>
 
 #include "balloon/status.h"
-#include "shoot_internal.h"
+#include "rhs.h"
 
 void shot_dense_free(shot_dense *d)
 {
@@ -151,8 +151,8 @@ int shot_dense_at(const shot_dense *d, double s, double r[3], double T[3])
       if (fabs(step) <= 4.0 * DBL_EPSILON * (fabs(t) + span)) break;
     }
   }
-  double y[MAX_STATES];
+  double y[BALLOON_MAX_STATES];
   for (int i = 0; i < d->n; i++) y[i] = poly(d, st, i, t, NULL);
-  shoot_to_space(d->n, y, r, T);
+  balloon_state_to_space(d->n, y, r, T);
   return BALLOON_OK;
 }

@@ -34,7 +34,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
-#include "shoot_internal.h"
+#include "shoot_quadrature.h"
 
 static const double pi = 3.14159265358979323846;
 

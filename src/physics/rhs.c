@@ -233,3 +233,13 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
     for (int i = 0; i < 6; i++) out[i] = r6[i];
   }
 }
+
+void balloon_state_to_space(int n, const double *y, double *r, double *T)
+{
+  if (n == 4) {
+    r[0] = y[0]; r[1] = 0.0; r[2] = y[1];
+    T[0] = y[2]; T[1] = 0.0; T[2] = y[3];
+  } else {
+    for (int i = 0; i < 3; i++) { r[i] = y[i]; T[i] = y[3 + i]; }
+  }
+}

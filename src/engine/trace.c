@@ -570,7 +570,6 @@ static int set_up(balloon_trace *t)
   bo->tracer.h0 = t->o.h0;
   bo->tracer.h_min = t->o.h_min;
   bo->tracer.h_max = t->o.h_max;
-  bo->folds = bo->tracer.folds;
   bo->fine_tracer = bo->tracer;
   bo->fine_tracer.ftol = t->rtol;
   bo->fine_tracer.accept = 100.0 * t->rtol;

@@ -61,4 +61,10 @@ void balloon_rhs_second(const balloon_rhs *rhs, const balloon_local *loc, const 
                         const double *a, balloon_param_dir a_q, const double *b, balloon_param_dir b_q,
                         double *out);
 
+/* The state's layout: the position r and the tension vector T of a
+ * state y of n = 4 (planar: x, z, Tx, Tz) or 6 (drag: x, y, z, Tx, Ty, Tz)
+ * components; y below is never longer than BALLOON_MAX_STATES. */
+enum { BALLOON_MAX_STATES = 6 };
+void balloon_state_to_space(int n, const double *y, double *r, double *T);
+
 #endif

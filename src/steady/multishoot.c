@@ -201,7 +201,7 @@ void balloon_multishoot_free(balloon_multishoot *h)
 /* The system of segments with the launch unknowns less the held ones:
  * square when one of p_e, l0 is held, a curve's (one more unknown than
  * rows) when neither is. */
-static balloon_multishoot *create(balloon_shooter *sh, const balloon_model *m, balloon_hold hold, int segments,
+static balloon_multishoot *create(balloon_shooter *sh, const balloon_model *m, balloon_fix hold, int segments,
                                   const balloon_shot *fixed)
 {
   if (segments < 2 || segments > BALLOON_MULTISHOOT_MAX) return NULL;
@@ -234,13 +234,13 @@ fail:
 balloon_multishoot *balloon_multishoot_create(balloon_shooter *sh, const balloon_model *m, balloon_fix fix,
                                               int segments, const balloon_shot *fixed)
 {
-  return create(sh, m, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, segments, fixed);
+  return create(sh, m, fix, segments, fixed);
 }
 
 balloon_multishoot *balloon_multishoot_create_curve(balloon_shooter *sh, const balloon_model *m, int segments)
 {
   const balloon_shot none = {0.0, 0.0, 0.0, 0.0};
-  return create(sh, m, BALLOON_HOLD_NONE, segments, &none);
+  return create(sh, m, BALLOON_FIX_NONE, segments, &none);
 }
 
 int balloon_multishoot_size(const balloon_multishoot *h) { return size_of(&h->sys); }

@@ -11,8 +11,8 @@
 #include <string.h>
 
 #include "balloon/status.h"
-#include "cont/fastvec.h"
-#include "shoot_internal.h"
+#include "fastvec.h"
+#include "shoot_core.h"
 #include "sundials_flag.h"
 
 static void quiet(int code, const char *module, const char *fn, char *msg, void *data)
@@ -376,23 +376,13 @@ void shoot_current(balloon_shooter *sh, instance *in, double *y, double S[][MAX_
   }
 }
 
-void shoot_to_space(int n, const double *y, double *r, double *T)
-{
-  if (n == 4) {
-    r[0] = y[0]; r[1] = 0.0; r[2] = y[1];
-    T[0] = y[2]; T[1] = 0.0; T[2] = y[3];
-  } else {
-    for (int i = 0; i < 3; i++) { r[i] = y[i]; T[i] = y[3 + i]; }
-  }
-}
-
 static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind kind,
                 const run_opts *o)
 {
   balloon_sample smp;
   double y[MAX_STATES];
   shoot_current(sh, in, y, NULL);
-  shoot_to_space(sh->n, y, smp.r, smp.T);
+  balloon_state_to_space(sh->n, y, smp.r, smp.T);
   smp.s = s;
   smp.kind = kind;
   balloon_local loc;

@@ -3,7 +3,7 @@
 #ifndef BALLOON_MULTISHOOT_H
 #define BALLOON_MULTISHOOT_H
 
-#include "balloon/solve.h"
+#include "balloon/residual.h"
 #include "cont/newton.h"
 
 enum { BALLOON_MULTISHOOT_MAX = 256 };   /* most segments */

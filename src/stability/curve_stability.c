@@ -128,7 +128,7 @@ void balloon_stability_change_free(balloon_stability_change *ch) { cont_located_
 static int spectrum_at(balloon_stability_watch *w, const double *u, const balloon_stability_opts *o, double ritz_tol,
                        balloon_mode *md, balloon_spectrum_info *in, balloon_shot *shot)
 {
-  balloon_curve_unpack(w->curve, u, shot);
+  balloon_curve_shot_at(w->curve, u, shot);
   return spectrum_compute(balloon_curve_solver(w->curve), shot, o, ritz_tol, md, w->modes, in);
 }
 
@@ -204,7 +204,7 @@ static int refine(balloon_stability_watch *w, const balloon_shot *shot, double r
 static double refined_at(balloon_stability_watch *w, const cont_point *pt, double complex start, double tol)
 {
   balloon_shot shot;
-  balloon_curve_unpack(w->curve, pt->u, &shot);
+  balloon_curve_shot_at(w->curve, pt->u, &shot);
   if (!refine(w, &shot, creal(start), cimag(start), tol)) {
     w->failed = 1;
     return NAN;
@@ -369,7 +369,7 @@ static void *ahead_job(void *arg)
  * had (the twin then holds u's model: the curve's solver is free to move) */
 static void ahead_start(balloon_stability_watch *w, const double *u)
 {
-  balloon_curve_unpack(w->curve, u, &w->ahead_shot);
+  balloon_curve_shot_at(w->curve, u, &w->ahead_shot);
   w->ahead_o = w->o;
   w->ahead_o.threads = 1;
   w->ahead_solver = balloon_solver_twin(balloon_curve_solver(w->curve));

@@ -54,7 +54,7 @@ static const cont_problem *worker_problem(void *state) { return balloon_curve_pr
 static double row_tightening(worker *w, const double *u)
 {
   balloon_shot shot;
-  balloon_curve_unpack(w->curve, u, &shot);
+  balloon_curve_shot_at(w->curve, u, &shot);
   const balloon_model *m = balloon_curve_model(w->curve);
   balloon_material mat = balloon_model_material(m, shot.pe);
   balloon_stretch st;

@@ -964,3 +964,66 @@ int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const bal
   balloon_modes_free(md, in.count);
   return st;
 }
+
+/* ---- a disturbance given as a shape ------------------------------------------ */
+
+/* column c at x, linear between the points (x within them; the ends beyond) */
+static double table_at(size_t n, const double *s, const double *v, double x)
+{
+  if (!v) return 0.0;
+  size_t lo = 0, hi = n - 1;
+  if (x <= s[0]) return v[0];
+  if (x >= s[hi]) return v[hi];
+  while (hi - lo > 1) {
+    const size_t mid = lo + (hi - lo) / 2;
+    if (s[mid] <= x) lo = mid;
+    else hi = mid;
+  }
+  const double f = (0.5 * x - 0.5 * s[lo]) / (0.5 * s[hi] - 0.5 * s[lo]);   /* (halves: no overflow) */
+  return (1.0 - f) * v[lo] + f * v[hi];   /* (no overflow for any finite values) */
+}
+
+int balloon_motion_disturb_shape(balloon_motion *mo, double l0, size_t n, const double *s, const double *const cols[6],
+                                 double A, const char **why)
+{
+  const char *dummy;
+  if (!why) why = &dummy;
+  *why = NULL;
+  if (n < 1 || !s || s[0] > 1e-6 * l0 || s[n - 1] < l0 * (1.0 - 1e-6)) {
+    *why = "s does not run over the string's [0, l0]";
+    return BALLOON_EINVAL;
+  }
+  const int N = balloon_motion_nodes(mo) - 1;
+  double *dr = calloc(3 * (size_t)(N + 1), sizeof(double)), *dv = calloc(3 * (size_t)(N + 1), sizeof(double));
+  if (!dr || !dv) {
+    free(dr);
+    free(dv);
+    return BALLOON_ENOMEM;
+  }
+  /* the nodes at s_i = l0 i/N on the steady string */
+  double most_d = 0.0, most_v = 0.0;
+  for (int i = 1; i < N; i++) {
+    const double si = l0 * i / N;
+    for (int c = 0; c < 3; c++) {
+      dr[3 * i + c] = table_at(n, s, cols[c], si);
+      dv[3 * i + c] = table_at(n, s, cols[3 + c], si);
+    }
+    most_d = fmax(most_d, hypot(hypot(dr[3 * i], dr[3 * i + 1]), dr[3 * i + 2]));
+    most_v = fmax(most_v, hypot(hypot(dv[3 * i], dv[3 * i + 1]), dv[3 * i + 2]));
+  }
+  const double most = most_d > 0.0 ? most_d : most_v;
+  int rc = BALLOON_OK;
+  if (!(most > 0.0)) {
+    *why = "the shape is zero at every node";
+    rc = BALLOON_EINVAL;
+  } else {
+    for (size_t k = 0; k < 3 * (size_t)(N + 1); k++) {
+      dr[k] *= A / most;
+      dv[k] *= A / most;
+    }
+    if (balloon_motion_disturb(mo, dr, dv) != BALLOON_OK) rc = BALLOON_EINTEGRATE;
+  }
+  free(dr);
+  free(dv);
+  return rc;
+}

@@ -38,8 +38,6 @@ struct balloon_solver {
   balloon_solver *twin;          /* solver_twin.h, or NULL */
 };
 
-double balloon_delta0_of_l0(const balloon_model *m, double l0) { return (l0 - m->h) / l0; }
-double balloon_l0_of_delta0(const balloon_model *m, double delta0) { return m->h / (1.0 - delta0); }
 
 balloon_solver *balloon_solver_create(const balloon_model *m, balloon_sens_method method)
 {
@@ -113,6 +111,7 @@ double balloon_solver_residual_scale(const balloon_solver *s, double pe, double 
   return balloon_model_residual_scale(&s->model, pe, l0);
 }
 double balloon_solver_atol(const balloon_solver *s) { return s->atol; }
+balloon_shooting balloon_solver_shooting(const balloon_solver *s) { return s->shooting; }
 
 int balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol)
 {
@@ -178,46 +177,8 @@ static balloon_shot shot_of(const balloon_solver *s, const double *full)
   return shot;
 }
 
-int balloon_launch_unknowns(const balloon_model *m, balloon_hold hold, int unknowns[4])
-{
-  int n = 0;
-  if (hold != BALLOON_HOLD_PE) unknowns[n++] = BALLOON_U_PE;
-  unknowns[n++] = BALLOON_U_ALPHA;
-  if (!balloon_model_planar(m)) unknowns[n++] = BALLOON_U_BETA;
-  if (hold != BALLOON_HOLD_L0) unknowns[n++] = BALLOON_U_L0;
-  return n;
-}
 
-int balloon_residual_components(const balloon_model *m, int eq[3])
-{
-  int n = 0;
-  eq[n++] = 0;
-  if (!balloon_model_planar(m)) eq[n++] = 1;
-  eq[n++] = 2;
-  return n;
-}
 
-int balloon_residual_rows(const balloon_model *m, const balloon_shot_result *res, double R[3],
-                          double J[3][4])
-{
-  int eq[3];
-  const int neq = balloon_residual_components(m, eq);
-  const double target[3] = {m->eyelet_radius, 0.0, 0.0};
-  for (int i = 0; i < neq; i++) {
-    R[i] = res->r[eq[i]] - target[eq[i]];
-    if (!J) continue;
-    J[i][U_PE] = res->dr[BALLOON_PE][eq[i]];
-    J[i][U_ALPHA] = res->dr[BALLOON_ALPHA][eq[i]];
-    J[i][U_BETA] = balloon_model_planar(m) ? 0.0 : res->dr[BALLOON_BETA][eq[i]];
-    J[i][U_L0] = res->slope[eq[i]];
-  }
-  for (int i = neq; i < 3; i++) {
-    R[i] = 0.0;
-    if (J)
-      for (int j = 0; j < 4; j++) J[i][j] = 0.0;
-  }
-  return neq;
-}
 
 int balloon_residual(balloon_solver *s, const balloon_shot *shot, double R[3], double J[3][4])
 {
@@ -272,7 +233,7 @@ static void setup_reduced(balloon_solver *s, balloon_fix fix, const balloon_shot
   s->full[U_ALPHA] = shot->alpha;
   s->full[U_BETA] = planar ? 0.0 : shot->beta;
   s->full[U_L0] = shot->l0;
-  s->nact = balloon_launch_unknowns(&s->model, fix == BALLOON_FIX_PE ? BALLOON_HOLD_PE : BALLOON_HOLD_L0, s->active);
+  s->nact = balloon_launch_unknowns(&s->model, fix, s->active);
   for (int j = 0; j < s->nact; j++) s->constraints[j] = s->active[j] == U_PE || s->active[j] == U_L0 ? 2.0 : 0.0;
   int eq[3];
   s->neq = balloon_residual_components(&s->model, eq);
@@ -604,19 +565,6 @@ static void scan_at(balloon_solver *s, double pe, double alpha, double l0_max, s
   }
 }
 
-/* (α, β) and (−α, β + π) launch the same string: with drag, report α ≥ 0
- * and β in (−π, π]. */
-void balloon_shot_canonical(const balloon_model *m, balloon_shot *x)
-{
-  if (balloon_model_planar(m)) return;
-  const double pi = 3.14159265358979323846;
-  if (x->alpha < 0.0) {
-    x->alpha = -x->alpha;
-    x->beta += pi;
-  }
-  x->beta = remainder(x->beta, 2.0 * pi);
-  if (x->beta <= -pi) x->beta += 2.0 * pi;
-}
 
 static int already_found(const balloon_solution *list, int count, const balloon_solution *x)
 {
