@@ -118,16 +118,18 @@ if plplot_dep.found()
   cli_args += ['-DBALLOON_HAVE_PLOT=1']
   # animated GIFs (`balloon plot --gif`, `simulate --animate`): giflib
   gif_dep = dependency('libgif', required: false)
-  plot_src = files('src/cli/plot_main.c', 'src/cli/cmd_plot.c', 'src/cli/options.c', 'src/cli/atomic.c', 'src/cli/optable.c')
+  # the picture program (src/plot/) shares the command line's option and file helpers
+  plot_src = files('src/plot/plot_main.c', 'src/plot/cmd_plot.c', 'src/cli/options.c', 'src/cli/atomic.c', 'src/cli/optable.c')
   plot_args = cli_args
   if gif_dep.found()
-    plot_src += files('src/cli/gif.c')
+    plot_src += files('src/plot/gif.c')
     plot_args += ['-DBALLOON_HAVE_GIF=1']
     cli_args += ['-DBALLOON_HAVE_GIF=1']
   endif
   # `balloon plot` execs balloon-plot (src/cli/plot_main.c): only it loads PLplot
   executable('balloon-plot', plot_src,
     c_args: plot_args,
+    include_directories: include_directories('src/cli'),
     dependencies: [balloon_dep, jansson_dep, plplot_dep, gif_dep],
     install: true)
 endif

@@ -87,6 +87,10 @@ int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *d
 int balloon_motion_disturb_shape(balloon_motion *mo, double l0, size_t n, const double *s, const double *const cols[6],
                                  double A, const char **why);
 
+/* A shape's column v (NULL: 0) at x, linear between the n points s
+ * (increasing); the end values beyond them.  Finite for finite input. */
+double balloon_shape_at(size_t n, const double *s, const double *v, double x);
+
 /* Add A times a mode of the steady balloon shot (s's model, the motion's
  * start: `balloon stability`'s leading mode, the one that grows fastest,
  * else the lowest; mode ≥ 0 picks by index among the lowest 8) to the

@@ -146,19 +146,3 @@ int shape_csv_parse(const char *text, size_t len, shape_table *t, char *why, siz
   if (rc != 0) shape_table_free(t);
   return rc;
 }
-
-double shape_table_at(const shape_table *t, int c, double s)
-{
-  const double *v = c < 3 ? t->d[c] : t->v[c - 3];
-  if (!v) return 0.0;
-  size_t lo = 0, hi = t->n - 1;
-  if (s <= t->s[0]) return v[0];
-  if (s >= t->s[hi]) return v[hi];
-  while (hi - lo > 1) {
-    const size_t mid = lo + (hi - lo) / 2;
-    if (t->s[mid] <= s) lo = mid;
-    else hi = mid;
-  }
-  const double f = (0.5 * s - 0.5 * t->s[lo]) / (0.5 * t->s[hi] - 0.5 * t->s[lo]);   /* (halves: no overflow) */
-  return (1.0 - f) * v[lo] + f * v[hi];   /* (no overflow for any finite values) */
-}

@@ -20,9 +20,7 @@ typedef struct {
  * why ("line N: ..." or a whole-file reason) and nothing to free. */
 int shape_csv_parse(const char *text, size_t len, shape_table *t, char *why, size_t whylen);
 
-/* Column c (0..2 displacement, 3..5 velocity) at s by linear interpolation
- * between the points (s within the first and last point's). */
-double shape_table_at(const shape_table *t, int c, double s);
+/* (a column's value between the points: balloon_shape_at, <balloon/motion.h>) */
 
 void shape_table_free(shape_table *t);
 

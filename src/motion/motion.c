@@ -967,8 +967,7 @@ int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const bal
 
 /* ---- a disturbance given as a shape ------------------------------------------ */
 
-/* column c at x, linear between the points (x within them; the ends beyond) */
-static double table_at(size_t n, const double *s, const double *v, double x)
+double balloon_shape_at(size_t n, const double *s, const double *v, double x)
 {
   if (!v) return 0.0;
   size_t lo = 0, hi = n - 1;
@@ -1005,8 +1004,8 @@ int balloon_motion_disturb_shape(balloon_motion *mo, double l0, size_t n, const 
   for (int i = 1; i < N; i++) {
     const double si = l0 * i / N;
     for (int c = 0; c < 3; c++) {
-      dr[3 * i + c] = table_at(n, s, cols[c], si);
-      dv[3 * i + c] = table_at(n, s, cols[3 + c], si);
+      dr[3 * i + c] = balloon_shape_at(n, s, cols[c], si);
+      dv[3 * i + c] = balloon_shape_at(n, s, cols[3 + c], si);
     }
     most_d = fmax(most_d, hypot(hypot(dr[3 * i], dr[3 * i + 1]), dr[3 * i + 2]));
     most_v = fmax(most_v, hypot(hypot(dv[3 * i], dv[3 * i + 1]), dv[3 * i + 2]));

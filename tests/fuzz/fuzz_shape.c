@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "balloon/motion.h"
 #include "shape_csv.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -38,7 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const double mid = 0.5 * (t.s[0] + t.s[t.n - 1]);
     for (int c = 0; c < 6; c++) {
       const double *v = c < 3 ? t.d[c] : t.v[c - 3];
-      const double at = shape_table_at(&t, c, mid);
+      const double at = balloon_shape_at(t.n, t.s, v, mid);
       if (!v) {
         if (at != 0.0) abort();
         continue;
