@@ -18,6 +18,8 @@ python = find_program('python3')
 test('trace', python, args: [files('test_trace.py'), balloon_exe], timeout: 900, protocol: 'tap')
 test('batch', find_program('bash'), args: [files('test_batch.sh'), balloon_exe,
   meson.project_source_root() / 'data' / 'scenes'], timeout: 1200, protocol: 'tap', is_parallel: false)
+# the same stability changes at any step (the drag curves of Fig. 3; the whole matrix: --full, by hand)
+test('stability-matrix', python, args: [files('stability_matrix.py'), balloon_exe], timeout: 900, protocol: 'tap')
 test('extremes', python, args: [files('test_extremes.py'), balloon_exe], timeout: 600, protocol: 'tap')
 test('robust', find_program('bash'), args: [files('test_robust.sh'), balloon_exe,
   meson.project_source_root() / 'data' / 'scenes'], timeout: 900, protocol: 'tap', is_parallel: false)

@@ -255,9 +255,16 @@ for p in coarse:
 "$balloon" trace --param pe --from 4.1 --to 9 --delta0-guess -0.07 --stability --path-rtol 1e-6 --out "$tmp/stab2" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "trace --stability with --path-rtol: refused, exit 2, naming both" bash -c "[[ $rc -eq 2 ]] && grep -q -- '--stability' '$tmp/err' && grep -q -- '--path-rtol' '$tmp/err'"
-"$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --count 4 >"$tmp/st3.json" 2>"$tmp/err"
-check "stability of a tense balloon at too few --points: not called stable, its modes counted unresolved, said" \
+"$balloon" stability --pe 33.3 --delta0-guess 0.495 --points 16 --tol 0 --count 4 >"$tmp/st3.json" 2>"$tmp/err"
+check "stability of a tense balloon at too few --points, kept (--tol 0): not called stable, its modes counted unresolved, said" \
   bash -c "python3 -c \"import json; j = json.load(open('$tmp/st3.json')); assert j['stable'] is False and j['unresolved'] > 0, j\" && grep -q 'raise --points' '$tmp/err'"
+# the README's own balloon: unresolved at 32 points, resolved by raising them (by itself), at 72
+"$balloon" stability --pe 7 --delta0-guess 0.23 --b 0.527 >"$tmp/st9.json" 2>"$tmp/err"
+check "stability raises its points by itself until every mode is resolved: the README's balloon stable at 72 points, no note" \
+  bash -c "python3 -c \"import json; j = json.load(open('$tmp/st9.json')); assert j['stable'] is True and j['unresolved'] == 0 and j['points'] > 32, j\" && ! [[ -s '$tmp/err' ]]"
+"$balloon" stability --pe 7 --delta0-guess 0.23 --b 0.527 --points-cap 32 >"$tmp/st10.json" 2>"$tmp/err"
+check "stability --points-cap 32: the cap reached, the modes counted unresolved, the note names --points-cap" \
+  bash -c "python3 -c \"import json; j = json.load(open('$tmp/st10.json')); assert j['stable'] is False and j['unresolved'] > 0 and j['points'] == 32, j\" && grep -q 'points-cap 32 reached' '$tmp/err'"
 "$balloon" stability --pe 7 --delta0-guess -0.2 --count 6 --modes "$tmp/modes.csv" >"$tmp/st6.json" 2>"$tmp/err"
 check "stability --modes FILE: every mode's shape, zero at both eyelets, max |phi| = 1" \
   python3 -c "

@@ -34,6 +34,7 @@ typedef struct {
   int unresolved;
   double max_re;            /* the leading mode's growth rate (the largest Re σ) */
   double omega;             /* its frequency |Im σ| */
+  balloon_mode_kind kind;   /* its shape: mainly in-plane, out-of-plane or axial */
 } balloon_row_stability;
 
 typedef enum { BALLOON_CHANGE_REAL, BALLOON_CHANGE_HOPF, BALLOON_CHANGE_KREIN } balloon_change_kind;
@@ -52,9 +53,10 @@ typedef struct {
 } balloon_stability_change;
 
 /* The most changes balloon_stability_row finds between two rows (one by
- * ψ's zero, then on either side of it, three levels deep): a changes
+ * ψ's zero, then on either side of it, three levels deep: 15; in each of
+ * the at most four parts of a step split by tracking, below): a changes
  * buffer of this size drops none. */
-enum { BALLOON_STABILITY_ROW_CHANGES = 15 };
+enum { BALLOON_STABILITY_ROW_CHANGES = 64 };
 
 typedef struct balloon_stability_watch balloon_stability_watch;
 
@@ -78,6 +80,15 @@ void balloon_stability_watch_free(balloon_stability_watch *w);
 int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
                           double sigma_tol, balloon_row_stability *out, balloon_stability_change *changes, int max,
                           int *nchanges);
+
+/* Tracking (on by default, with drag): a step whose counts agree but
+ * where a mode moved further than half its two distances to the axis
+ * (so that it could have crossed and come back) is split at its middle,
+ * twice at most, the spectrum taken there, and any changes in its parts
+ * located: two changes between two rows are not passed over.  The steps
+ * split so, counted. */
+void balloon_stability_watch_set_tracking(balloon_stability_watch *w, int on);
+long balloon_stability_watch_splits(const balloon_stability_watch *w);
 
 /* Count changes not taken for changes of stability: ψ kept its sign and
  * one of the two rows has modes it does not resolve (a mode at the edge

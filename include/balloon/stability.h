@@ -49,6 +49,11 @@ typedef struct {
 
 /* A mode is resolved when its error is at most BALLOON_MODE_RESOLVED (1 + |σ|). */
 #define BALLOON_MODE_RESOLVED 1e-6
+
+/* The most Chebyshev intervals a spectrum takes (its check included),
+ * and the command line's cap on the answer's (the first resolution; the
+ * check at 1.5 times it may pass the cap). */
+enum { BALLOON_MAX_POINTS = 400, BALLOON_POINTS_CAP = 108 };
 int balloon_mode_resolved(const balloon_mode *m);
 
 typedef enum {
@@ -63,7 +68,8 @@ typedef struct {
   int shapes;               /* fill balloon_mode.shape [0] */
   double tol;               /* > 0: raise the points (× 1.5, to max_points) until every mode's
                                error is below tol (1 + |σ|) [0: the points as given] */
-  int max_points;           /* [400] */
+  int max_points;           /* the cap on the first resolution, the answer's (its check, 1.5
+                               times finer, may pass it, not BALLOON_MAX_POINTS) [400] */
   int resolutions;          /* 2: each error from a second resolution [2]; 1: the eigensolver's
                                own estimate only (faster, and blind to the discretisation) */
   int threads;              /* 2: the first two resolutions at once, on two threads (the same
@@ -71,7 +77,13 @@ typedef struct {
                                two cores or more [0] */
 } balloon_stability_opts;
 
+/* The points as given (tol 0): a spectrum at one resolution, checked by
+ * a second. */
 balloon_stability_opts balloon_stability_defaults(void);
+/* The command line's (balloon stability, trace --stability): the points
+ * raised from 32 until every mode is resolved (tol BALLOON_MODE_RESOLVED),
+ * the first resolution at most BALLOON_POINTS_CAP. */
+balloon_stability_opts balloon_stability_resolved(void);
 
 typedef struct {
   int count;                /* modes returned, by increasing |σ| */

@@ -235,6 +235,21 @@ balloon_trace_cost balloon_trace_cost_of(const balloon_trace *t);
 /* The curve traced (its layout and model). */
 const balloon_curve *balloon_trace_curve(const balloon_trace *t);
 
+/* A stretch of the first branch where the balloons are stable: rows with
+ * every leading mode resolved and none growing, bounded by the located
+ * stability changes beside them where there are such (else by the rows
+ * themselves: the trace's ends, or a row not resolved). */
+typedef struct {
+  double from, to;          /* in the traced quantity (Δ0 for a Δ0 trace) */
+  double delta0_from, delta0_to, pe_from, pe_to;
+  int from_change, to_change;   /* the end is a located change (1), or a row (0) */
+  size_t rows;              /* stable rows in it */
+} balloon_stable_interval;
+
+/* The stable stretches of the first branch, in order along it, into
+ * out[0 .. max) (NULL: none); their number (with stability; 0 without). */
+size_t balloon_trace_stable_intervals(const balloon_trace *t, balloon_stable_interval *out, size_t max);
+
 /* "delta0", "l0", "pe", or the model parameter's name (balloon_param_name). */
 const char *balloon_trace_param_name(const balloon_trace *t);
 

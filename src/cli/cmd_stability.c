@@ -23,7 +23,8 @@ typedef struct {
   cli_common c;
   cli_target t;
   const char *guess_path;
-  long modes, points;
+  long modes, points, cap;
+  double tol;
   const char *modes_path, *plot_path;
   int method;               /* balloon_spectrum_method */
   double window;            /* --window EPS, or NAN */
@@ -37,8 +38,8 @@ static const char head[] =
   "frequency im, per unit t = Ω t̃), each with its error (its distance to the\n"
   "nearest eigenvalue at 1.5 times the resolution), whether it is mainly\n"
   "in-plane, out-of-plane or axial, and its nodes; `stable` when none grows\n"
-  "and every one is resolved (`unresolved` counts those whose error is above\n"
-  "1e-6 (1 + |σ|): raise --points).\n"
+  "and every one is resolved: the points are raised until each error is\n"
+  "below 1e-6 (1 + |σ|) (`unresolved` counts those above it at --points-cap).\n"
   "Every growing mode and the lowest pair are computed again by a second,\n"
   "independent method (shooting on det M(σ) = 0): `shooting`, `confirmed`.\n"
   "Drag and drag-free, virgin and softened balloons (Λ = λ_e or fixed).\n"
@@ -71,7 +72,13 @@ static const cli_opt stability_opts[] = {
   CLI_STRING("guess", request, guess_path, "FILE", "a solve's JSON (its p_e, α, l0), corrected at fixed l0"),
   CLI_HEADING("spectrum:"),
   CLI_LONG("count", request, modes, CLI_NO_FLAG, 1, 1000, "K", "how many, by increasing |σ| [20]"),
-  CLI_LONG("points", request, points, CLI_NO_FLAG, 8, 400, "N", "Chebyshev intervals, 8..400 [32]"),
+  CLI_LONG("points", request, points, CLI_NO_FLAG, 8, 400, "N", "Chebyshev intervals to start from, 8..400 [32]"),
+  CLI_NUMBER("tol", request, tol, CLI_NO_FLAG, 0, 1e-2, "X",
+             "raise them (× 1.5) until each mode's error is below X (1 + |σ|);\n"
+             "0: keep them [1e-6]"),
+  CLI_LONG("points-cap", request, cap, CLI_NO_FLAG, 8, 400, "N",
+           "but not past N [108] (the check, at 1.5 times, may pass it); a mode\n"
+           "still above X is counted unresolved"),
   CLI_CHOICE("spectrum", request, method, spectra, spectrum_values, "S",
              "leading (shift-invert Arnoldi) | all (dgeev, every eigenvalue\n"
              "of the discretisation) [leading]"),
@@ -100,7 +107,10 @@ static int parse(int argc, char **argv, request *rq)
   cli_common_init(&rq->c);
   rq->modes = 20;
   rq->window = NAN;
-  rq->points = 32;
+  const balloon_stability_opts d = balloon_stability_resolved();
+  rq->points = d.points;
+  rq->tol = d.tol;
+  rq->cap = d.max_points;
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
   if (cli_target_check(CMD, &rq->t, rq->guess_path) != 0) return -1;
@@ -217,8 +227,10 @@ int cmd_stability(int argc, char **argv)
     balloon_solver_free(s);
     return found;
   }
-  balloon_stability_opts o = balloon_stability_defaults();
+  balloon_stability_opts o = balloon_stability_resolved();
   o.points = (int)rq.points;
+  o.tol = rq.tol;
+  o.max_points = (int)rq.cap;
   o.method = rq.method;
   o.shapes = rq.modes_path || rq.plot_path;
   balloon_mode *md = calloc((size_t)rq.modes, sizeof *md);
@@ -239,9 +251,12 @@ int cmd_stability(int argc, char **argv)
   json_object_set_new(j, "stable", json_boolean(in.stable));
   json_object_set_new(j, "unstable_count", json_integer(in.unstable));
   json_object_set_new(j, "unresolved", json_integer(in.unresolved));
-  if (in.unresolved)
+  if (in.unresolved && rq.tol > 0.0)
+    cli_error(CMD, "note: %d of the %d modes are not resolved at %d points, --points-cap %ld reached (error above "
+              "1e-6 (1 + |sigma|)); not called stable: raise --points-cap", in.unresolved, in.count, in.points, rq.cap);
+  else if (in.unresolved)
     cli_error(CMD, "note: %d of the %d modes are not resolved at --points %ld (error above 1e-6 (1 + |sigma|)); "
-              "not called stable: raise --points", in.unresolved, in.count, rq.points);
+              "not called stable: raise --points, or give --tol", in.unresolved, in.count, rq.points);
   json_object_set_new(j, "max_re", json_real(in.max_re));
   const int lead = in.leading;   /* the mode that grows fastest, or −1 */
   json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));

@@ -108,16 +108,18 @@ static const cli_opt trace_opts[] = {
            "unstable_count, max_re, omega) and every change of stability\n"
            "located between rows (special.json: stability_change, kind\n"
            "real | hopf | krein); not with --path-rtol or --segments"),
-  CLI_INT("stability-modes", request, o.stability_modes, CLI_NO_FLAG, 2, 400, "K",
-          "leading modes per row, by |σ| [12]"),
+  CLI_INT("stability-count", request, o.stability_modes, CLI_NO_FLAG, 2, 400, "K",
+          "leading modes per row, by |σ| [12] (stability's --count)"),
+  CLI_INT("stability-modes", request, o.stability_modes, CLI_NO_FLAG, 2, 400, "K", NULL),   /* (its old name) */
   CLI_INT("stability-points", request, o.stability_points, CLI_NO_FLAG, 8, 400, "N",
           "Chebyshev intervals to start from [32]"),
   CLI_NUMBER("stability-tol", request, o.stability_tol, CLI_NO_FLAG, 0, 1e-2, "X",
              "raise them (× 1.5) until each mode's error is below\n"
              "X (1 + |σ|); 0: keep them [1e-6]"),
-  CLI_INT("stability-max-points", request, o.stability_max_points, CLI_NO_FLAG, 8, 400, "N",
-          "but not past N [108]; a row still above X has its\n"
-          "modes counted unresolved (stable 0)"),
+  CLI_INT("stability-points-cap", request, o.stability_max_points, CLI_NO_FLAG, 8, 400, "N",
+          "but not past N [108] (the check, at 1.5 times, may pass it); a row\n"
+          "still above X has its modes counted unresolved (stable 0)"),
+  CLI_INT("stability-max-points", request, o.stability_max_points, CLI_NO_FLAG, 8, 400, "N", NULL),   /* (old name) */
   CLI_HEADING("steps and output:"),
   CLI_LONG("max-points", request, o.max_points, CLI_NO_FLAG, 2, 10000000, "N", "point budget per branch [2000]"),
   CLI_POSITIVE("h0", request, o.h0, CLI_NO_FLAG, "X", "first arclength step [0.05]"),
@@ -274,7 +276,7 @@ static int write_csv(const char *path, const balloon_trace *t, const request *rq
   fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"
           "lambda_min,delta1");
   if (has_q) fprintf(fp, ",%s", rq->param_name);
-  if (rq->o.stability) fprintf(fp, ",stable,unstable_count,max_re,omega");
+  if (rq->o.stability) fprintf(fp, ",stable,unstable_count,max_re,omega,leading_mode");
   fputc('\n', fp);
   for (size_t i = 0; i < balloon_trace_rows(t); i++) {
     const balloon_trace_row *r = balloon_trace_row_at(t, i);
@@ -285,8 +287,9 @@ static int write_csv(const char *path, const balloon_trace *t, const request *rq
     if (rq->o.stability) {
       /* a row whose spectrum failed: unstable_count −1, no numbers */
       const balloon_row_stability *s = &r->stability;
-      if (s->unstable < 0) fprintf(fp, ",,-1,,");
-      else fprintf(fp, ",%d,%d,%.17g,%.17g", s->stable, s->unstable, s->max_re, s->omega);
+      if (s->unstable < 0) fprintf(fp, ",,-1,,,");
+      else fprintf(fp, ",%d,%d,%.17g,%.17g,%s", s->stable, s->unstable, s->max_re, s->omega,
+                   balloon_mode_kind_name(s->kind));
     }
     fputc('\n', fp);
   }
@@ -458,8 +461,30 @@ static void summary(const balloon_trace *t, const request *rq, double seconds)
     printf("  %-12s in %-13s delta0 = %-12.8g pe = %-12.8g", balloon_special_type_name(s->type), s->parameter,
            s->delta0, s->pe);
     if (rq->kind == P_MODEL && isfinite(s->q)) printf(" %s = %.8g", rq->param_name, s->q);
-    printf("  (error %.2g)\n", s->error);
+    printf("  (error %.2g)", s->error);
+    if (s->type == BALLOON_SPECIAL_STABILITY_CHANGE) {
+      printf(": %s, %d -> %d growing", balloon_change_kind_name(s->kind), s->unstable_before, s->unstable_after);
+      if (s->kind != BALLOON_CHANGE_REAL) printf(", frequency %.6g", s->frequency);
+      if (!s->located) printf(" (bracketed, not located)");
+    }
+    putchar('\n');
   }
+  /* where the balloons are stable */
+  const size_t ni = balloon_trace_stable_intervals(t, NULL, 0);
+  if (!rq->o.stability) return;
+  balloon_stable_interval *iv = ni ? calloc(ni, sizeof *iv) : NULL;
+  if (ni && !iv) return;
+  balloon_trace_stable_intervals(t, iv, ni);
+  printf("stable: %s\n", ni ? "" : "nowhere on the first branch");
+  for (size_t k = 0; k < ni; k++) {
+    printf("  %s from %.8g to %.8g (delta0 %.8g to %.8g, pe %.8g to %.8g)", rq->param_name, iv[k].from, iv[k].to,
+           iv[k].delta0_from, iv[k].delta0_to, iv[k].pe_from, iv[k].pe_to);
+    if (!iv[k].from_change || !iv[k].to_change)
+      printf(" [%s%s%s at a row]", iv[k].from_change ? "" : "start", !iv[k].from_change && !iv[k].to_change ? ", " : "",
+             iv[k].to_change ? "" : "end");
+    putchar('\n');
+  }
+  free(iv);
 }
 
 static int run(int argc, char **argv);

@@ -28,8 +28,8 @@ balloon_trace_opts balloon_trace_defaults(void)
   return (balloon_trace_opts){
     .path_rtol = 0.0, .h0 = 0.05, .h_min = 1e-7, .h_max = 1.0, .max_points = 2000,
     .switch_branches = 0, .threads = 0, .segments = 0,
-    .stability = 0, .stability_modes = 12, .stability_points = 32, .stability_tol = 1e-6,
-    .stability_max_points = 108, .sigma_tol = 1e-9,
+    .stability = 0, .stability_modes = 12, .stability_points = 32, .stability_tol = BALLOON_MODE_RESOLVED,
+    .stability_max_points = BALLOON_POINTS_CAP, .sigma_tol = 1e-9,
   };
 }
 
@@ -458,7 +458,7 @@ static int stability_row(void *ctx, cont_tracer *tr, const cont_point *prev, con
                                        BALLOON_STABILITY_ROW_CHANGES, &nchanges);
   t->cost.stability_seconds += now() - t0;
   if (st != BALLOON_OK) {
-    t->row_stability = (balloon_row_stability){0, -1, 0, NAN, NAN};
+    t->row_stability = (balloon_row_stability){0, -1, 0, NAN, NAN, BALLOON_MODE_IN_PLANE};
     t->cost.stability_failed++;
     return 0;
   }
@@ -584,7 +584,7 @@ static int set_up(balloon_trace *t)
   bo->switch_branches = t->o.switch_branches;
   bo->switch_eps = t->o.h0;
   if (t->o.stability) {
-    balloon_stability_opts so = balloon_stability_defaults();
+    balloon_stability_opts so = balloon_stability_resolved();
     so.points = t->o.stability_points;
     so.tol = t->o.stability_tol;
     so.max_points = t->o.stability_max_points;
@@ -795,3 +795,73 @@ const balloon_curve *balloon_trace_curve(const balloon_trace *t) { return t->cur
 const balloon_trace_spec *balloon_trace_spec_of(const balloon_trace *t) { return &t->spec; }
 const balloon_trace_opts *balloon_trace_opts_of(const balloon_trace *t) { return &t->o; }
 const char *balloon_trace_param_name(const balloon_trace *t) { return t->param_name; }
+
+/* ---- stable stretches ------------------------------------------------------------ */
+
+/* the traced quantity's value at a row or a special point */
+static double traced_row(const balloon_trace *t, const balloon_trace_row *r)
+{
+  switch (t->spec.axis) {
+  case BALLOON_TRACE_DELTA0: return r->delta0;
+  case BALLOON_TRACE_L0: return r->l0;
+  case BALLOON_TRACE_PE: return r->pe;
+  default: return r->q;
+  }
+}
+
+static double traced_special(const balloon_trace *t, const balloon_trace_special *sp)
+{
+  switch (t->spec.axis) {
+  case BALLOON_TRACE_DELTA0: return sp->delta0;
+  case BALLOON_TRACE_L0: return sp->l0;
+  case BALLOON_TRACE_PE: return sp->pe;
+  default: return sp->q;
+  }
+}
+
+/* the located stability change between rows i − 1 and i on the first
+ * branch into (entering) or out of (leaving) the stable balloons, or NULL */
+static const balloon_trace_special *change_at(const balloon_trace *t, size_t i, int entering)
+{
+  for (size_t k = 0; k < t->specials.n; k++) {
+    const balloon_trace_special *sp = (const balloon_trace_special *)t->specials.items + k;
+    if (sp->type != BALLOON_SPECIAL_STABILITY_CHANGE || !sp->located || sp->branch != 0) continue;
+    if (sp->row != i && sp->row + 1 != i) continue;
+    if (entering ? sp->unstable_after == 0 : sp->unstable_before == 0) return sp;
+  }
+  return NULL;
+}
+
+static int row_stable(const balloon_trace_row *r) { return r->branch == 0 && r->stability.stable; }
+
+size_t balloon_trace_stable_intervals(const balloon_trace *t, balloon_stable_interval *out, size_t max)
+{
+  if (!t->o.stability) return 0;
+  size_t n = 0, i = 0;
+  const size_t rows = t->rows.n;
+  while (i < rows) {
+    if (!row_stable(&row_at(t, i)->pub)) {
+      i++;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < rows && row_stable(&row_at(t, j + 1)->pub)) j++;
+    balloon_stable_interval v = {0};
+    const balloon_trace_row *a = &row_at(t, i)->pub, *b = &row_at(t, j)->pub;
+    const balloon_trace_special *enter = i > 0 ? change_at(t, i, 1) : NULL;
+    const balloon_trace_special *leave = j + 1 < rows ? change_at(t, j + 1, 0) : NULL;
+    v.from = enter ? traced_special(t, enter) : traced_row(t, a);
+    v.delta0_from = enter ? enter->delta0 : a->delta0;
+    v.pe_from = enter ? enter->pe : a->pe;
+    v.from_change = enter != NULL;
+    v.to = leave ? traced_special(t, leave) : traced_row(t, b);
+    v.delta0_to = leave ? leave->delta0 : b->delta0;
+    v.pe_to = leave ? leave->pe : b->pe;
+    v.to_change = leave != NULL;
+    v.rows = j - i + 1;
+    if (out && n < max) out[n] = v;
+    n++;
+    i = j + 1;
+  }
+  return n;
+}

@@ -67,6 +67,11 @@ struct balloon_stability_watch {
   int points;               /* with drag: ψ's collocation resolution */
   int failed;               /* a spectrum inside the locator failed */
   long noise;               /* count changes taken for noise */
+  int track;                /* split steps that could hide two changes (with drag) [1] */
+  cont_point last_pt;       /* a count change left for the next row to decide: the row before it */
+  spectrum pending_A;       /* and that row's spectrum */
+  int have_last_pt, pending;
+  long splits, failed_splits;   /* steps split so, and splits without a spectrum */
   int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
   double complex slope;     /* det M's slope at ψ's last refined eigenvalue (0: none) */
   const cont_chord *stage;  /* the collocation stage's chord (its evaluations are kept), or NULL */
@@ -92,6 +97,7 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->o = o ? *o : balloon_stability_defaults();
   w->o.shapes = 0;
   w->modes = modes;
+  w->track = 1;
   w->cur.md = calloc((size_t)modes, sizeof *w->cur.md);
   w->last.md = calloc((size_t)modes, sizeof *w->last.md);
   w->scratch = calloc((size_t)modes, sizeof *w->scratch);
@@ -106,6 +112,8 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
 void balloon_stability_watch_free(balloon_stability_watch *w)
 {
   if (!w) return;
+  if (w->have_last_pt) cont_point_free(&w->last_pt);
+  free(w->pending_A.md);
   free(w->cur.md);
   free(w->last.md);
   free(w->scratch);
@@ -114,6 +122,8 @@ void balloon_stability_watch_free(balloon_stability_watch *w)
 }
 
 long balloon_stability_watch_noise(const balloon_stability_watch *w) { return w->noise; }
+long balloon_stability_watch_splits(const balloon_stability_watch *w) { return w->splits; }
+void balloon_stability_watch_set_tracking(balloon_stability_watch *w, int on) { w->track = on != 0; }
 
 int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c)
 {
@@ -575,7 +585,8 @@ static double along(const cont_point *from, const cont_point *to, const double *
 }
 
 enum { MAX_DEPTH = 3 };
-_Static_assert(BALLOON_STABILITY_ROW_CHANGES == (2 << MAX_DEPTH) - 1, "one change a level, two sides a level down");
+/* one tree of changes_between: one change a level, two sides a level down */
+enum { TREE_CHANGES = (2 << MAX_DEPTH) - 1 };
 
 /* The changes between a and b (spectra A and B, counts different) into
  * changes[*n..max): one located by ψ's zero; then, on either side of it,
@@ -663,6 +674,79 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   return rc;
 }
 
+/* ---- tracking: two changes between two rows ----------------------------------
+
+   Counting the growing modes at the rows cannot see a mode that goes
+   unstable and comes back between them, nor one mode going unstable while
+   another comes back: the counts agree.  Each mode of
+   the later row is matched to the earlier row's nearest eigenvalue (in
+   the upper half plane: a pair by its upper member); one whose Re σ
+   changed sign (beyond the errors) while the count did not, or one that kept the
+   sign of its Re σ but moved further than half its two distances to the
+   axis could have crossed it and come back (to cross and return it must
+   travel at least |Re σ_a| + |Re σ_b|; the half is a safety factor on the
+   path's length against its chord).  Such a step is split at its chord's
+   midpoint, the spectrum taken there, and each half is a step of its own:
+   located as usual where the count moved, split again (SPLIT_DEPTH) where
+   it could still hide a pair.  With drag only: without it the stable
+   modes lie on the imaginary axis, and the changes are collisions there
+   (Krein), which the count sees. */
+enum { SPLIT_DEPTH = 2 };
+_Static_assert(BALLOON_STABILITY_ROW_CHANGES >= (1 << SPLIT_DEPTH) * TREE_CHANGES,
+               "every leaf of the splits one tree of changes");
+
+/* could a mode of B have crossed the axis and come back since A? */
+static int may_hide_pair(const spectrum *A, const spectrum *B)
+{
+  for (int k = 0; k < B->in.count; k++) {
+    const balloon_mode *b = &B->md[k];
+    if (b->im < 0.0 || !balloon_mode_resolved(b)) continue;
+    const int j = nearest_upper(A->md, A->in.count, sigma_of(b));
+    if (j < 0 || !balloon_mode_resolved(&A->md[j])) continue;
+    const double ra = A->md[j].re, rb = b->re;
+    const double margin = fmax(A->md[j].error, b->error);
+    /* crossed, and the counts agree: another mode crossed the other way */
+    if ((ra > 0.0) != (rb > 0.0)) {
+      if (fabs(ra) > margin && fabs(rb) > margin) return 1;
+      continue;
+    }
+    if (cabs(sigma_of(b) - sigma_of(&A->md[j])) > 0.5 * (fabs(ra) + fabs(rb)) + margin) return 1;
+  }
+  return 0;
+}
+
+/* The step a → b (spectra A and B, their counts equal), split where it
+ * could hide a pair of changes; the changes found into changes[*n ..). */
+static int split_step(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const spectrum *A,
+                      const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *changes,
+                      int max, int *n, int depth)
+{
+  if (depth >= SPLIT_DEPTH || *n >= max || !may_hide_pair(A, B)) return BALLOON_OK;
+  const cont_problem *p = balloon_curve_problem(w->curve);
+  cont_chord ch;
+  cont_point m = {0};
+  spectrum M = {0};
+  int rc = spectrum_keep(&M, w->modes);
+  if (rc == BALLOON_OK && cont_point_init(&m, p) != CONT_OK) rc = BALLOON_ENOMEM;
+  if (rc == BALLOON_OK && cont_chord_init(&ch, tr, a, b) != CONT_OK) rc = BALLOON_ENOMEM;
+  else if (rc == BALLOON_OK) {
+    w->splits++;
+    if (cont_chord_point(&ch, 0.5, &m) != CONT_OK || spectrum_into(w, m.u, &M) != BALLOON_OK) {
+      w->failed_splits++;   /* no point or no spectrum there: the step stands as the count says */
+    } else if (M.in.unstable != A->in.unstable) {
+      rc = changes_between(w, tr, a, A, &m, &M, sigma_tol, changes, max, n, 0, NULL);
+      if (rc == BALLOON_OK) rc = changes_between(w, tr, &m, &M, b, B, sigma_tol, changes, max, n, 0, NULL);
+    } else {
+      rc = split_step(w, tr, a, A, &m, &M, sigma_tol, changes, max, n, depth + 1);
+      if (rc == BALLOON_OK) rc = split_step(w, tr, &m, &M, b, B, sigma_tol, changes, max, n, depth + 1);
+    }
+    cont_chord_free(&ch);
+  }
+  cont_point_free(&m);
+  free(M.md);
+  return rc;
+}
+
 /* The row's spectrum, from the last row's resolution: a neighbour along
  * the curve needs about the same, and the levels below it (N, 1.5 N, …
  * from o.points) would be computed only to be refused.  One level lower
@@ -702,10 +786,42 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
   }
   const int lead = leading(cur->md, &cur->in);
   *out = (balloon_row_stability){cur->in.stable, cur->in.unstable, cur->in.unresolved, cur->md[lead].re,
-                                 fabs(cur->md[lead].im)};
-  if (prev && w->have_last_row && cur->in.unstable != w->last.in.unstable && changes && max > 0 && tr) {
-    rc = changes_between(w, tr, prev, &w->last, pt, cur, sigma_tol, changes, max, nchanges, 0, NULL);
+                                 fabs(cur->md[lead].im), cur->md[lead].kind};
+  const int drag = balloon_curve_model(w->curve)->dn != 0.0;
+  /* a count change taken for noise because this row does not resolve
+   * its modes (a row landing on a change, its crossing mode within its
+   * error of the axis) is decided at the next row: compared with the row
+   * before the noise, across both steps */
+  const spectrum *A = &w->last;
+  if (prev && w->pending) {
+    prev = &w->last_pt;
+    A = &w->pending_A;
+  }
+  /* the count came back: the row before was a flip of a mode at its error's edge after all */
+  if (w->pending && cur->in.unstable == A->in.unstable) w->noise++;
+  w->pending = 0;
+  const long noise_before = w->noise;
+  if (prev && w->have_last_row && changes && max > 0 && tr &&
+      (cur->in.unstable != A->in.unstable || (drag && w->track))) {
+    if (cur->in.unstable != A->in.unstable)
+      rc = changes_between(w, tr, prev, A, pt, cur, sigma_tol, changes, max, nchanges, 0, NULL);
+    else
+      rc = split_step(w, tr, prev, A, pt, cur, sigma_tol, changes, max, nchanges, 0);
     if (rc != BALLOON_OK) return rc;
+    if (w->noise > noise_before && *nchanges == 0 && cur->in.unresolved && A != &w->pending_A) {
+      /* kept for the next row (above): the row before, and its spectrum */
+      if (!w->have_last_pt) {
+        if (cont_point_init(&w->last_pt, balloon_curve_problem(w->curve)) != CONT_OK ||
+            spectrum_keep(&w->pending_A, w->modes) != BALLOON_OK)
+          return BALLOON_ENOMEM;
+        w->have_last_pt = 1;
+      }
+      cont_point_copy(&w->last_pt, prev);
+      memcpy(w->pending_A.md, A->md, sizeof *A->md * (size_t)w->modes);
+      w->pending_A.in = A->in;
+      w->pending = 1;
+      w->noise--;   /* (not noise yet: the next row decides) */
+    }
     /* in the order of the curve: by the projection on the chord prev → pt */
     for (int i = 1; i < *nchanges; i++)
       for (int j = i; j > 0; j--) {

@@ -28,7 +28,15 @@ const char *balloon_mode_kind_name(balloon_mode_kind kind)
 
 balloon_stability_opts balloon_stability_defaults(void)
 {
-  balloon_stability_opts o = {32, 1e-7, BALLOON_SPECTRUM_LEADING, 0, 0.0, 400, 2, 0};
+  balloon_stability_opts o = {32, 1e-7, BALLOON_SPECTRUM_LEADING, 0, 0.0, BALLOON_MAX_POINTS, 2, 0};
+  return o;
+}
+
+balloon_stability_opts balloon_stability_resolved(void)
+{
+  balloon_stability_opts o = balloon_stability_defaults();
+  o.tol = BALLOON_MODE_RESOLVED;
+  o.max_points = BALLOON_POINTS_CAP;
   return o;
 }
 
@@ -158,11 +166,13 @@ static long cores;
 static void count_cores(void) { cores = sysconf(_SC_NPROCESSORS_ONLN); }
 
 /* whether resolution N1, the second, may become the first (its vectors
- * are then needed): with a tolerance, unless the next is beyond the
- * largest (the loop in balloon_spectrum stops there) */
+ * are then needed): with a tolerance, unless it is beyond the cap, or its
+ * own check would pass the grid's limit (the loop in balloon_spectrum
+ * stops there).  The cap bounds the first resolution, the answer's; its
+ * check, 1.5 times finer, may pass it. */
 static int may_become_first(const balloon_stability_opts *o, int N1)
 {
-  return o->tol > 0.0 && N1 + N1 / 2 <= o->max_points;
+  return o->tol > 0.0 && N1 <= o->max_points && N1 + N1 / 2 <= BALLOON_MAX_POINTS;
 }
 
 /* Arnoldi's tolerance at resolution N1, the second: one that only checks
@@ -265,7 +275,7 @@ int spectrum_compute(balloon_solver *s, const balloon_shot *shot, const balloon_
       if (!balloon_mode_resolved(md)) in.unresolved++;
     }
     in.stable = in.unstable == 0 && in.unresolved == 0;
-    if (rc != BALLOON_OK || !(o.tol > 0.0) || o.resolutions == 1 || worst <= o.tol || N1 + N1 / 2 > o.max_points) break;
+    if (rc != BALLOON_OK || !(o.tol > 0.0) || o.resolutions == 1 || worst <= o.tol || !may_become_first(&o, N1)) break;
     /* the finer resolution becomes the first */
     eigs_free(&e[0]);
     discrete_free(&d[0]);
