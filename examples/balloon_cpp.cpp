@@ -1,5 +1,5 @@
 // balloon_cpp.cpp — the libraries from C++: the published drag-free balloon
-// at p_e = 15 (MODEL.md: Δ0 = −0.676) by the angle scan, and a problem of
+// at p_e = 15 (docs/model.md: Δ0 = −0.676) by the angle scan, and a problem of
 // the program's own (the circle x² + y² = 1, with a lambda as its residual)
 // traced with libcont's branch driver round through its two folds in y.
 //   c++ balloon_cpp.cpp $(pkg-config --cflags --libs balloon)
@@ -18,7 +18,7 @@ int main()
   balloon_solution sol;
   if (!s || balloon_solve_pe_nearest(s, 15.0, 1, -0.676, &sol) != BALLOON_OK) return 1;
   const double delta0 = balloon_delta0_of_l0(&m, sol.shot.l0);
-  std::printf("balloon %s from C++: p_e = 15, delta0 = %.6f (MODEL.md: -0.676)\n", BALLOON_VERSION_STRING, delta0);
+  std::printf("balloon %s from C++: p_e = 15, delta0 = %.6f (docs/model.md: -0.676)\n", BALLOON_VERSION_STRING, delta0);
   balloon_solver_free(s);
 
   cont_problem circle{};

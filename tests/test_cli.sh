@@ -242,12 +242,14 @@ run = json.load(open('$tmp/stab4/run.json'))['stability']
 assert run['count_noise'] == 0 and run['rows_failed'] == 0, run"
 "$balloon" trace --scene "$(dirname "$0")/../data/scenes/drag-gamma33.ini" --curve b0 --rtol 1e-10 --out "$tmp/stab5" \
   >"$tmp/out" 2>"$tmp/err"
-check "the same curve at --rtol 1e-10: the same 17 changes, |Re sigma| < 1e-10 at each, and each of the rtol-1e-8 curve's within the error in delta0 it states of this one's" \
+check "the same curve at --rtol 1e-10: the same 17 changes, |Re sigma| < 2 rtol at each, and each of the rtol-1e-8 curve's within the error in delta0 it states of this one's" \
   python3 -c "
 import json
 def changes(d): return [p for p in json.load(open(d + '/special.json')) if p['type'] == 'stability_change']
 coarse, fine = changes('$tmp/stab4'), changes('$tmp/stab5')
-assert len(fine) == 17 and all(p['located'] for p in fine) and all(abs(p['growth_rate']) < 1e-10 for p in fine), fine
+# |Re sigma| at a located change is the eigenvalue's accuracy there, about rtol (at most 1.1e-10: the
+# real one at the fold delta0 0.1807468, which crosses slowly)
+assert len(fine) == 17 and all(p['located'] for p in fine) and all(abs(p['growth_rate']) < 2e-10 for p in fine), fine
 for p in coarse:
     q = min(fine, key=lambda q: abs(q['delta0'] - p['delta0']) + abs(q['frequency'] - p['frequency']))
     assert q['kind'] == p['kind'] and abs(q['frequency'] - p['frequency']) < 1e-6, (p, q)
@@ -296,5 +298,26 @@ assert all(e['re'] > -0.05 and e['error'] <= 1e-6 * (1 + abs(complex(e['re'], e[
 assert all(abs(complex(e['re'], e['im'])) >= low - 1e-12 for e in w), w"
 "$balloon" help stability >"$tmp/help" 2>&1
 check "balloon help stability shows its options" grep -q -- '--count K' "$tmp/help"
+
+# errors that cannot be fooled: a softened two-loop balloon (Λ = 1.3 fixed) whose stretch crosses Λ
+# four times; at fixed floors its softened pieces sat at 8 intervals at N and 1.5 N alike, and the
+# estimate (6e-8) missed a quartet 2.5e-4 off.  Converged (N = 108, 162, 243 agree to 1e-8):
+# 0.01403894 ± 0.4902731i; the family's Krein change at delta0 0.349928537
+"$balloon" stability --b 0.527 --Lambda 1.3 --pe 15 --delta0-guess 0.4162 --count 4 >"$tmp/st11.json" 2>"$tmp/err"
+check "stability of the Lambda 1.3 balloon: its flutter quartet within its stated error of the converged one" \
+  python3 -c "
+import json; j = json.load(open('$tmp/st11.json'))
+q = [e for e in j['eigenvalues'] if abs(e['im']) > 0.4]
+assert q and j['unresolved'] == 0, j
+for e in q:
+    d = abs(complex(abs(e['re']), abs(e['im'])) - complex(0.01403894, 0.4902731))
+    assert d <= e['error'] + 2e-8 and e['error'] < 1e-5, (e, d)"
+"$balloon" trace --b 0.527 --Lambda 1.3 --start-pe 15 --delta0-guess 0.4162 --param pe --from 15 --to 8 --stability \
+  --out "$tmp/l13" >/dev/null 2>&1
+check "the Lambda 1.3 family's Krein change within its stated error (the discretisation's share in it) of the converged one" \
+  python3 -c "
+import json; c = [s for s in json.load(open('$tmp/l13/special.json')) if s['type'] == 'stability_change']
+assert len(c) == 1 and c[0]['kind'] == 'krein' and c[0]['located'], c
+assert abs(c[0]['delta0'] - 0.349928537) <= c[0]['error'] < 1e-6, c"
 
 tap_done

@@ -1,6 +1,6 @@
 /* test_clock.c — shots in the tension clock (dτ = (p_e/p) ds), and their
  * sensitivities, against shots in s and against an independent reference: classical RK4 in long
- * double on the planar virgin equations, written here from MODEL.md, with
+ * double on the planar virgin equations, written here from docs/model.md, with
  * one Richardson step (fifth order, ~1e-17 at the step counts used). */
 #include "check.h"
 

@@ -124,7 +124,7 @@ static void agrees_with_single_shooting(void **state)
   same_balloon(&m, BALLOON_FIX_PE, x, 4);
 }
 
-/* the published virgin two-loop balloon (MODEL.md) by multiple shooting */
+/* the published virgin two-loop balloon (docs/model.md) by multiple shooting */
 static void published_two_loop(void **state)
 {
   (void)state;

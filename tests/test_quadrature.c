@@ -40,7 +40,7 @@ static balloon_solver *solver(const balloon_model *m, balloon_sens_method method
   return s;
 }
 
-/* MODEL.md's four drag-free balloons */
+/* docs/model.md's four drag-free balloons */
 static const struct {
   double b, pe, delta0;
 } published[] = {{0.0, 15, -0.676}, {0.527, 15, -0.689}, {0.0, 7, 0.238}, {0.527, 7, 0.231}};
@@ -149,7 +149,7 @@ static void self_convergence(void **state)
 /* The straight string on the axis (eyelet radius 0, α = 0): x ≡ 0, z = h −
  * λ_e l0 exactly; the linearised transverse motion x'' = −(λ/p) x gives
  * ∂x(l0)/∂α = √(λ_e p_e) sin(√(λ_e/p_e) l0), which vanishes at the branch
- * points l0 = kπ √(p_e/λ_e) (MODEL.md) — to round-off. */
+ * points l0 = kπ √(p_e/λ_e) (docs/model.md) — to round-off. */
 static void straight_string(void **state)
 {
   (void)state;

@@ -294,4 +294,25 @@ rc=$?
 check "--segments with a model parameter is refused, exit 2, saying why" \
   bash -c "[[ $rc -eq 2 ]] && grep -q 'multiple shooting traces the p_e' '$tmp/err'"
 
+
+# -- issue 26: a word that is another option's value is not taken for --scene -----------------
+mkdir -p "$tmp/sv"
+(cd "$tmp/sv" && "$balloon" simulate --out --scene "$scenes/motion-release.ini" --aspect >/dev/null 2>"$tmp/err")
+rc=$?
+check "simulate --out --scene S --aspect: --scene is --out's value, not a scene: refused (exit 2), nothing written" \
+  bash -c "[[ $rc -eq 2 ]] && [[ -z \$(ls -A '$tmp/sv') ]] && grep -q -- '--aspect' '$tmp/err'"
+# a batch --out that starts with '-' reaches the picture as a path (the folders after --)
+(cd "$tmp" && "$balloon" batch --out -dash "$scenes/shapes-x.ini" >/dev/null 2>"$tmp/err")
+rc=$?
+check "batch --out -dash: the picture drawn there (a path that starts with '-' is no option to plot)" \
+  bash -c "[[ $rc -eq 0 ]] && test -s '$tmp/-dash/shapes-x/figure.png'"
+# a start past the fold: the fold's l0 and a hint, as solve says it
+"$balloon" simulate --dn 1 --Lambda 2 --l0 8.95 --turns 0.1 --out "$tmp/sf" >/dev/null 2>"$tmp/err"
+rc=$?
+check "simulate at an l0 past the fold: exit 3, the fold's l0 and the way round named" \
+  bash -c "[[ $rc -eq 3 ]] && grep -q 'folds back at l0 = 8.8854' '$tmp/err' && grep -q -- '--delta0-guess' '$tmp/err'"
+# the summary of an l0 trace gives each fold's l0 first
+"$balloon" trace --param l0 --from 5.9 --to 10.3 --out "$tmp/tl" >"$tmp/out" 2>"$tmp/err"
+check "trace --param l0: the summary gives each fold's l0 first" grep -q 'fold  *in pe  *l0 = ' "$tmp/out"
+
 tap_done

@@ -1,4 +1,4 @@
-/* test_solve.c — balloons against the published values (MODEL.md), against
+/* test_solve.c — balloons against the published values (docs/model.md), against
  * themselves as tolerances tighten, against the first integral, and across
  * models that must agree. */
 #include "check.h"

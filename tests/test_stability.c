@@ -1,5 +1,5 @@
 /* test_stability.c — the spectrum of a steady drag-free balloon against
- * exact answers (MODEL.md, "Motion"):
+ * exact answers (docs/model.md, "Motion"):
  *   - the straight string on the axis (eyelet radius 0): transverse
  *     σ = i(±1 ± kπ√(p/λ)/l0) and axial σ = ±i kπ√p'(λ)/l0, k = 1…5, to
  *     1e-10, and σ = 0 at its branch points kπ√(p/λ)/l0 = 1;
@@ -151,7 +151,7 @@ static double smallest_at_fold(balloon_solver *s, balloon_shot guess, int in_pe,
   return hypot(md[0].re, md[0].im);
 }
 
-/* σ = 0 at the folds in Δ0, not at those in p_e (MODEL.md, "Motion"):
+/* σ = 0 at the folds in Δ0, not at those in p_e (docs/model.md, "Motion"):
  * planar, the two-loop family's folds (balloon trace --param pe --from 7
  * --to 3 --delta0-guess 0.238), where σ² is linear in the distance from
  * the fold, so |σ| is about the square root of the fold's location error

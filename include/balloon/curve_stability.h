@@ -50,6 +50,10 @@ typedef struct {
   cont_located loc;         /* where (and the final bracket) */
   double re, im;            /* the crossing or colliding eigenvalue there (im ≥ 0) */
   int unstable_before, unstable_after;   /* growing modes at the two rows */
+  double discretisation_l0; /* drag-free: the discretisation's share of the location's error, in l0
+                               (ψ from 1.5 times the resolution at the zero, moved along ψ's
+                               slope); 0 with drag (located on the eigenvalue refined by
+                               shooting, independent of the collocation) */
 } balloon_stability_change;
 
 /* The most changes balloon_stability_row finds between two rows (one by

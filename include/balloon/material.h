@@ -1,4 +1,4 @@
-/* material.h — the string's constitutive law (MODEL.md, "Material law").
+/* material.h — the string's constitutive law (docs/model.md, "The string and its law").
  *
  * Neo-Hookean tension with Zuniga–Beatty exponential stress softening:
  *   p(λ) = (γ/3)(λ − λ⁻²) F(λ),   F = exp(−b √(Θ − θ(λ))) for λ < Λ, else 1,

@@ -1,4 +1,4 @@
-/* model.h — one balloon scene's physical parameters (MODEL.md), in one struct.
+/* model.h — one balloon scene's physical parameters (docs/model.md), in one struct.
  *
  * A parameter travels from the command line or a scene file into this
  * struct and from here into the right-hand side: nothing copies it.  The
@@ -69,7 +69,7 @@ double balloon_model_eyelet_stretch(const balloon_model *m, double pe);
 double balloon_model_residual_scale(const balloon_model *m, double pe, double l0);
 
 /* The least eyelet tension any balloon can have, from the first integral
- * (MODEL.md; drag included): Φ(λ) = λ p(λ) − ∫₁^λ p grows with λ from
+ * (docs/model.md; drag included): Φ(λ) = λ p(λ) − ∫₁^λ p grows with λ from
  * Φ(1) = 0, and Φ(λ) = Φ(λ_e) − ρ²/2 along the string, so the rotating
  * eyelet at ρ = ρ_e is reached with p ≥ 0 only if Φ(λ_e) ≥ ρ_e²/2.
  * 0 for an eyelet on the axis. */

@@ -1,4 +1,4 @@
-/* motion.h — the string in motion: MODEL.md's equation of motion in the
+/* motion.h — the string in motion: docs/model.md's equation of motion in the
  * rotating frame by the method of lines (docs/motion.md).
  *
  * The string is cut into N elements of reference length l0/N; its N − 1

@@ -2,7 +2,7 @@
  *
  * One sampled shot along the solution gives the deformed length
  * l1 = ∫ λ ds, the largest radius, the stretch range, the axis crossings
- * and the drift of the first integral (MODEL.md)
+ * and the drift of the first integral (docs/model.md)
  *   I(s) = λp − ∫_{λ_e}^{λ} p dξ − λ_e p_e + (x² + y²)/2,
  * which vanishes on an exact solution; the work integral is computed by
  * quadrature in ξ, independently of the ODE. */

@@ -1,5 +1,5 @@
 /* stability.h — the linear stability of a steady balloon: the spectrum of
- * its small motions (MODEL.md, "Motion"; docs/model.md, "Linear
+ * its small motions (docs/model.md, "Motion"; docs/model.md, "Linear
  * stability"; docs/stability.md).
  *
  * About a steady balloon r0(s), u = φ(s) e^{σt} with φ(0) = φ(l0) = 0 solves

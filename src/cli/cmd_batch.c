@@ -323,6 +323,7 @@ static void plot_args(argvec *a, const char *self, const scene *sc, const char *
   }
   push(a, strdup("--out"));
   push(a, str("%s/%s/figure", out, sc->name));
+  push(a, strdup("--"));   /* the folders after it: a path that starts with '-' is no option */
   for (int k = 0; k < sc->ncurves; k++) push(a, str("%s/%s/curves/%s", out, sc->name, sc->curves[k].name));
 }
 

@@ -417,7 +417,7 @@ static int draw_frames(const char *dir, int n, const double *times, const double
 
 static int run(int argc, char **argv);
 
-int cmd_simulate(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
+int cmd_simulate(int argc, char **argv) { return scene_run(CMD, argc, argv, run, tables); }
 
 static int simulate(const request *given);
 

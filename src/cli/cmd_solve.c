@@ -210,7 +210,7 @@ static void show_progress(void *ctx, const char *stage, double fraction)
 static int run(int argc, char **argv);
 
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
-int cmd_solve(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
+int cmd_solve(int argc, char **argv) { return scene_run(CMD, argc, argv, run, tables); }
 
 /* the error estimate in the JSON */
 static json_t *error_json(const balloon_error_estimate *e)

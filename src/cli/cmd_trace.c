@@ -458,9 +458,11 @@ static void summary(const balloon_trace *t, const request *rq, double seconds)
          balloon_trace_end_name(balloon_trace_end_of(t)), nsp, seconds, rq->out_dir);
   for (size_t i = 0; i < nsp; i++) {
     const balloon_trace_special *s = balloon_trace_special_at(t, i);
-    printf("  %-12s in %-13s delta0 = %-12.8g pe = %-12.8g", balloon_special_type_name(s->type), s->parameter,
-           s->delta0, s->pe);
-    if (rq->kind == P_MODEL && isfinite(s->q)) printf(" %s = %.8g", rq->param_name, s->q);
+    printf("  %-12s in %-13s", balloon_special_type_name(s->type), s->parameter);
+    /* the traced quantity first */
+    if (rq->kind == P_L0) printf(" l0 = %-12.8g", s->l0);
+    else if (rq->kind == P_MODEL && isfinite(s->q)) printf(" %s = %-12.8g", rq->param_name, s->q);
+    printf(" delta0 = %-12.8g pe = %-12.8g", s->delta0, s->pe);
     printf("  (error %.2g)", s->error);
     if (s->type == BALLOON_SPECIAL_STABILITY_CHANGE) {
       printf(": %s, %d -> %d growing", balloon_change_kind_name(s->kind), s->unstable_before, s->unstable_after);
@@ -490,7 +492,7 @@ static void summary(const balloon_trace *t, const request *rq, double seconds)
 static int run(int argc, char **argv);
 
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
-int cmd_trace(int argc, char **argv) { return scene_run(CMD, argc, argv, run); }
+int cmd_trace(int argc, char **argv) { return scene_run(CMD, argc, argv, run, tables); }
 
 static int run(int argc, char **argv)
 {

@@ -41,6 +41,14 @@ int cli_tables_know(const cli_table *tables, const char *name)
   return 0;
 }
 
+int cli_tables_value(const cli_table *tables, const char *name)
+{
+  for (const cli_table *t = tables; t->opts; t++)
+    for (const cli_opt *o = t->opts; o->kind != CLI_OPT_END; o++)
+      if (o->name && strcmp(o->name, name) == 0) return o->kind != CLI_OPT_FLAG;
+  return 0;
+}
+
 /* One option's value into the request: 1, or −1 said. */
 static int take(const char *cmd, const entry *e, const char *value, char *request)
 {

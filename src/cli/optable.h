@@ -94,4 +94,8 @@ void cli_usage(FILE *fp, const char *head, const cli_table *tables);
  * loader asks, to refuse a scene key no command knows). */
 int cli_tables_know(const cli_table *tables, const char *name);
 
+/* Whether the option of that long name takes a value (0 for a flag, or
+ * for a name no table knows). */
+int cli_tables_value(const cli_table *tables, const char *name);
+
 #endif

@@ -525,20 +525,55 @@ static void push_opt(char **v, int *n, const scene_kv *kv)
   if (!flag) v[(*n)++] = strdup(kv->value);
 }
 
-int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out)
+/* argv[k] is an option (of the tables) that takes the next word as its value */
+static int takes_value(const cli_table *tables, const char *arg)
+{
+  if (!tables || strncmp(arg, "--", 2) != 0 || strchr(arg, '=')) return 0;
+  return cli_tables_value(tables, arg + 2);
+}
+
+/* --scene or --curve at argv[k], as an option (not another option's value) */
+static int scene_word(char **argv, int k, const char *word, const int *is_value)
+{
+  return !is_value[k] && strcmp(argv[k], word) == 0;
+}
+
+int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out, const cli_table *tables)
 {
   *out = NULL;
   const char *path = NULL, *curve = NULL;
-  for (int k = 1; k + 1 < argc; k++) {
-    if (strcmp(argv[k], "--scene") == 0) path = argv[k + 1];
-    if (strcmp(argv[k], "--curve") == 0) curve = argv[k + 1];
-  }
-  for (int k = 1; k < argc; k++)
-    if ((strcmp(argv[k], "--scene") == 0 || strcmp(argv[k], "--curve") == 0) && k + 1 == argc) {
-      fprintf(stderr, "balloon %s: %s: needs a value\n", cmd, argv[k]);
-      return -1;
+  /* which words are an option's value (the word after --out is a path,
+   * even "--scene"), up to a "--" */
+  int *is_value = calloc((size_t)argc + 1, sizeof *is_value);
+  if (!is_value) return -1;
+  for (int k = 1; k < argc; k++) {
+    if (is_value[k]) continue;
+    if (strcmp(argv[k], "--") == 0) {
+      for (int j = k; j < argc; j++) is_value[j] = 1;
+      break;
     }
+    if ((strcmp(argv[k], "--scene") == 0 || strcmp(argv[k], "--curve") == 0 || takes_value(tables, argv[k])) &&
+        k + 1 < argc)
+      is_value[k + 1] = 1;
+  }
+  int rc = 0;
+  for (int k = 1; k < argc && rc == 0; k++) {
+    const int scene = scene_word(argv, k, "--scene", is_value), curve_word = scene_word(argv, k, "--curve", is_value);
+    if ((scene || curve_word) && k + 1 == argc) {
+      fprintf(stderr, "balloon %s: %s: needs a value\n", cmd, argv[k]);
+      rc = -1;
+    } else if (scene) {
+      path = argv[k + 1];
+    } else if (curve_word) {
+      curve = argv[k + 1];
+    }
+  }
+  if (rc) {
+    free(is_value);
+    return rc;
+  }
   if (!path) {
+    free(is_value);
     if (curve) {
       fprintf(stderr, "balloon %s: --curve needs --scene\n", cmd);
       return -1;
@@ -550,6 +585,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   if (!sc || scene_load(path, sc, err, sizeof err) != 0) {
     fprintf(stderr, "balloon %s: --scene: %s\n", cmd, sc ? err : "out of memory");
     free(sc);
+    free(is_value);
     return -1;
   }
   const scene_curve *c = &sc->curves[0];
@@ -560,6 +596,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
     if (!c) {
       fprintf(stderr, "balloon %s: --curve: no [curve %s] in %s\n", cmd, curve, path);
       free(sc);
+      free(is_value);
       return -1;
     }
   }
@@ -576,6 +613,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
               "not be used; give %s's own options, or run 'balloon %s --scene'\n", cmd, path, c->line, c->name,
               scene_command(sc), kind_name(sc->kind), keys, cmd, scene_command(sc));
       free(sc);
+      free(is_value);
       return -1;
     }
   }
@@ -586,7 +624,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   for (int k = 0; k < c->nkv; k++) push_opt(v, &n, &c->kv[k]);
   if (own && sc->kind == SCENE_TRACE && sc->stability) v[n++] = strdup("--stability");
   for (int k = 1; k < argc; k++) {
-    if (strcmp(argv[k], "--scene") == 0 || strcmp(argv[k], "--curve") == 0) {
+    if (scene_word(argv, k, "--scene", is_value) || scene_word(argv, k, "--curve", is_value)) {
       k++;
       continue;
     }
@@ -596,6 +634,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   *out_argc = n;
   *out = v;
   free(sc);
+  free(is_value);
   return 0;
 }
 
@@ -606,11 +645,11 @@ void scene_free_args(int argc, char **argv)
   free(argv);
 }
 
-int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **))
+int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **), const cli_table *tables)
 {
   int n;
   char **v;
-  if (scene_args(cmd, argc, argv, &n, &v) != 0) return EXIT_USAGE;
+  if (scene_args(cmd, argc, argv, &n, &v, tables) != 0) return EXIT_USAGE;
   if (!v) return run(argc, argv);
   int rc = run(n, v);
   scene_free_args(n, v);

@@ -85,14 +85,15 @@ const char *scene_output(const scene *sc);
  * model and accuracy; its own keys would be dropped, so that is an error
  * naming them.  Returns 0 and *out (malloc'ed, NULL-terminated; free with
  * scene_free_args) or −1 with the message printed.  Without --scene, *out
- * is NULL. */
-int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out);
+ * is NULL.  With the command's option tables (may be NULL), a word that
+ * is another option's value (`--out --scene`) is not taken for --scene. */
+int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out, const cli_table *tables);
 void scene_free_args(int argc, char **argv);
 
 /* usage text for --scene and --curve */
 extern const cli_opt scene_opts[];
 
 /* run(argc, argv) with a --scene's options put in front (see scene_args). */
-int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **));
+int scene_run(const char *cmd, int argc, char **argv, int (*run)(int, char **), const cli_table *tables);
 
 #endif

@@ -33,7 +33,12 @@ int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_pat
     st = balloon_solve_l0(s, t->has_l0 ? t->l0 : balloon_l0_of_delta0(m, t->delta0), sol);
   }
   if (st == BALLOON_OK) return 0;
-  cli_error(cmd, "%s: %s", failure, balloon_strerror(st));
+  if (st == BALLOON_EFOLD)
+    cli_error(cmd, "%s: the branch from the straight string folds back at l0 = %.6g (Δ0 = %.6g, p_e = %.6g) before "
+              "the target; try --pe with --delta0-guess, or --guess", failure, sol->shot.l0,
+              balloon_delta0_of_l0(m, sol->shot.l0), sol->shot.pe);
+  else
+    cli_error(cmd, "%s: %s", failure, balloon_strerror(st));
   return EXIT_NOSOLVE;
 }
 

@@ -369,7 +369,8 @@ static int add_row(balloon_trace *t, balloon_curve *c, const cont_point *pt, int
  * into the list, or the dropped list when its balloon has no profile.
  * component: the located unknown (−1: a branch point, all of them). */
 static balloon_trace_special *add_special(balloon_trace *t, balloon_curve *c, balloon_special_type type,
-                                          const char *parameter, const cont_located *loc, int component, int branch)
+                                          const char *parameter, const cont_located *loc, int component, int branch,
+                                          double extra_spread)
 {
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   balloon_shot shot;
@@ -397,7 +398,8 @@ static balloon_trace_special *add_special(balloon_trace *t, balloon_curve *c, ba
    * integration's share */
   double spread, value;
   if (component >= 0) {
-    spread = fabs(loc->lo.u[component] - loc->hi.u[component]);
+    /* (extra: a share of the error the bracket does not show, in the component) */
+    spread = fabs(loc->lo.u[component] - loc->hi.u[component]) + extra_spread;
     value = loc->at.u[component];
     if (component == at.l0 && strcmp(parameter, "delta0") == 0) {
       spread *= h / (value * value);
@@ -474,7 +476,8 @@ static int row_stability(balloon_trace *t, const cont_row *r)
   for (int i = 0; i < t->nfound; i++) {
     const balloon_stability_change *ch = &t->changes[t->found[i]];
     balloon_trace_special *j =
-      add_special(t, t->curve, BALLOON_SPECIAL_STABILITY_CHANGE, "delta0", &ch->loc, t->at.l0, r->branch);
+      add_special(t, t->curve, BALLOON_SPECIAL_STABILITY_CHANGE, "delta0", &ch->loc, t->at.l0, r->branch,
+                  ch->discretisation_l0);
     if (!j) continue;
     j->kind = ch->kind;
     j->located = ch->located;
@@ -523,9 +526,10 @@ static int on_special(void *ctx, const cont_special *sp)
     return 0;
   }
   if (sp->kind == CONT_SPECIAL_FOLD)
-    j = add_special(t, sp->on->params, BALLOON_SPECIAL_FOLD, component_name(t, sp->k), sp->loc, sp->k, sp->branch);
+    j = add_special(t, sp->on->params, BALLOON_SPECIAL_FOLD, component_name(t, sp->k), sp->loc, sp->k, sp->branch,
+                    0.0);
   else if (sp->kind == CONT_SPECIAL_BRANCH_POINT)
-    j = add_special(t, sp->on->params, BALLOON_SPECIAL_BRANCH_POINT, t->param_name, sp->loc, -1, sp->branch);
+    j = add_special(t, sp->on->params, BALLOON_SPECIAL_BRANCH_POINT, t->param_name, sp->loc, -1, sp->branch, 0.0);
   if (j && tell_special(t)) {
     t->user_stopped = 1;
     return 1;

@@ -502,7 +502,7 @@ static double acceleration_max(const balloon_motion *mo, const double *f)
 }
 
 /* With softening and Λ = λ_e the discrete string's Λ is its first
- * element's stretch (MODEL.md's Λ = λ_e, λ at the fixed eyelet: that
+ * element's stretch (docs/model.md's Λ = λ_e, λ at the fixed eyelet: that
  * element's stretch is λ(h/2) = λ_e + O(h²), λ' being 0 on the axis),
  * tied to the iterate while the steady state is sought and held after.
  * That element then sits on the virgin side of its kink, where its law

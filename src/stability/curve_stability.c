@@ -262,17 +262,18 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
 /* ψ at a point of the curve (see curve_stability.h): with drag psi_drag;
  * without drag the collocation converges fast, and the two colliding
  * eigenvalues are its */
-static double psi(const cont_point *pt, void *ctx)
+/* drag-free ψ with the spectrum's options o; the resolution it answered at into *points */
+static double psi_collision(balloon_stability_watch *w, const cont_point *pt, const balloon_stability_opts *o,
+                            int *points)
 {
-  balloon_stability_watch *w = ctx;
-  if (balloon_curve_model(w->curve)->dn != 0.0) return psi_drag(w, pt);
   balloon_mode *md = w->scratch;
   balloon_spectrum_info in;
   balloon_shot shot;
-  if (spectrum_at(w, pt->u, &w->o, ARNOLDI_TOL, md, &in, &shot) != BALLOON_OK) {
+  if (spectrum_at(w, pt->u, o, ARNOLDI_TOL, md, &in, &shot) != BALLOON_OK) {
     w->failed = 1;
     return NAN;
   }
+  if (points) *points = in.points;
   const double complex target = I * w->omega;
   /* drag-free: the two nearest the collision (in the upper half plane
    * for a Krein collision) */
@@ -292,6 +293,38 @@ static double psi(const cont_point *pt, void *ctx)
   w->last_re = fmax(md[a].re, md[b].re);
   w->last_im = 0.5 * fabs(md[a].im + md[b].im);
   return creal(d * d);
+}
+
+static double psi(const cont_point *pt, void *ctx)
+{
+  balloon_stability_watch *w = ctx;
+  if (balloon_curve_model(w->curve)->dn != 0.0) return psi_drag(w, pt);
+  return psi_collision(w, pt, &w->o, NULL);
+}
+
+/* Drag-free, a change located on the collocation's ψ (at the resolution
+ * that resolves its modes): the discretisation's share of its error, in
+ * l0.  ψ at the zero from 1.5 times that resolution, moved to zero along
+ * ψ's slope between the rows a and b (ψ = pa, pb there), twice: the
+ * difference of two resolutions underestimates the coarser's error
+ * (measured on the Λ = 1.3 family's Krein change: 1.5–2 times,
+ * docs/stability.md); at most the rows' bracket. */
+static double discretisation_share(balloon_stability_watch *w, const cont_located *loc, const cont_point *a,
+                                   const cont_point *b, double pa, double pb)
+{
+  const balloon_curve_layout at = balloon_curve_layout_of(w->curve);
+  int points = 0;
+  const double psi0 = psi_collision(w, &loc->at, &w->o, &points);
+  balloon_stability_opts fine = w->o;
+  fine.points = points + points / 2;
+  fine.tol = 0.0;
+  if (isnan(psi0) || fine.points > BALLOON_MAX_POINTS) return 0.0;
+  const double psi_fine = psi_collision(w, &loc->at, &fine, NULL);
+  w->failed = 0;
+  const double dpsi = fabs(pb - pa), dl0 = fabs(b->u[at.l0] - a->u[at.l0]);
+  if (!(dpsi > 0.0) || isnan(psi_fine)) return 0.0;
+  const double rows = fmax(fabs(a->u[at.l0] - loc->at.u[at.l0]), fabs(b->u[at.l0] - loc->at.u[at.l0]));
+  return fmin(2.0 * fabs(psi_fine - psi0) * dl0 / dpsi, rows);
 }
 
 /* the mode of sp nearest z, or −1 */
@@ -599,6 +632,7 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
   if (*n >= max) return BALLOON_OK;
   balloon_stability_change *ch = &changes[*n];
   classify_change(w, A, B, excluded, depth, ch);
+  ch->discretisation_l0 = 0.0;
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   w->points = A->in.points > B->in.points ? A->in.points : B->in.points;
   w->ahead_state = 0;
@@ -617,6 +651,7 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
       ch->re = w->last_re;
       ch->im = w->last_im;
     }
+    if (!drag) ch->discretisation_l0 = discretisation_share(w, &ch->loc, a, b, pa, pb);
   }
   if (!ch->located) {
     if (A->in.unresolved || B->in.unresolved) {

@@ -184,6 +184,14 @@ static double check_tol(const balloon_stability_opts *o, int N1, double ritz_tol
 
 /* the first two resolutions (on cuts found): at once, the second on s's
  * twin, when o->threads allows; else one after the other */
+/* The checking resolution computes a few modes more than asked: its
+ * eigenvalue nearest each of the first's is then found even where the
+ * finer discretisation orders the modes by |σ| otherwise (a spurious
+ * mode of it, or a neighbour, among the lowest), which left a mode of
+ * the first without its partner and its error at the distance to the
+ * next one (2.8e-2 on the Λ = 1.3 balloon's quartet with --count 4) */
+static int check_count(int want) { return want + 4; }
+
 static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N1, const balloon_stability_opts *o,
                        int want, double ritz_tol, const grid_cuts *cuts, grid *g, discrete *d, eigs *e)
 {
@@ -191,7 +199,7 @@ static int resolve_two(balloon_solver *s, const balloon_shot *shot, int N, int N
   pthread_once(&once, count_cores);
   const int two = o->threads >= 2 || (o->threads == 0 && cores >= 2);
   resolution first = {s, shot, N, o, want, 1, ritz_tol, cuts, &g[0], &d[0], &e[0], BALLOON_OK};
-  resolution second = {NULL,    shot,  N1,    o,     want,  may_become_first(o, N1), check_tol(o, N1, ritz_tol),
+  resolution second = {NULL,    shot,  N1,    o,     check_count(want), may_become_first(o, N1), check_tol(o, N1, ritz_tol),
                        cuts,    &g[1], &d[1], &e[1], BALLOON_OK};
   pthread_t thread;
   if (two && (second.s = balloon_solver_twin(s)) && pthread_create(&thread, NULL, resolve_job, &second) == 0) {
@@ -238,7 +246,7 @@ int spectrum_compute(balloon_solver *s, const balloon_shot *shot, const balloon_
     const int N1 = N + N / 2;
     /* (the first two resolve_two's) */
     if (rc == BALLOON_OK && o.resolutions == 2 && level > 0)
-      rc = resolve(s, shot, N1, &o, max, may_become_first(&o, N1), check_tol(&o, N1, ritz_tol), &cuts, &g[1], &d[1],
+      rc = resolve(s, shot, N1, &o, check_count(max), may_become_first(&o, N1), check_tol(&o, N1, ritz_tol), &cuts, &g[1], &d[1],
                    &e[1]);
     free(order);
     free(phi);

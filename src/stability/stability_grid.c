@@ -115,6 +115,14 @@ void grid_cuts_free(grid_cuts *cuts)
 }
 
 /* the intervals of a piece of length len of [0, l0] at about N in all */
+/* A floor of points, at resolution N: the floor at N ≤ 32, and in
+ * proportion above (so that the checking resolution 1.5 N refines a
+ * piece at the floor as it refines the rest: the two resolutions then
+ * differ everywhere, and their difference is an error estimate there
+ * too; at a fixed floor a softened piece sat at it at both, and its error
+ * went unseen). */
+static int floor_at(int floor, int N) { return N <= 32 ? floor : (floor * N + 31) / 32; }
+
 static int piece_points(int N, double len, double l0) { return (int)ceil(N * len / l0); }
 
 /* [a, b] of n intervals as the parts equal subdomains g->…[D …): the new D */
@@ -148,7 +156,10 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, const grid_cu
   /* each piece [cut_k, cut_k+1] of n_k = ⌈N len/l0⌉ intervals, if more
    * than GRID_SPLIT_ABOVE, cut at the soft ends inside it, and each part
    * of n intervals in ⌈n/P⌉ equal subdomains (P = GRID_SUBDOMAIN_POINTS) */
-  const int cap = 2 * (C + cuts->soft_n + 2) + N / GRID_SUBDOMAIN_POINTS + 2;
+  /* subdomains at most: each part ⌈n/P⌉ ≤ n/P + 1 of them, the parts at
+   * most C (soft_n + 1), their n adding to N and the floors at most */
+  const int parts = C * (cuts->soft_n + 1), floor = floor_at(GRID_SOFT_MIN_POINTS, N);
+  const int cap = 2 * (parts + C + 2) + (N + parts * floor) / GRID_SUBDOMAIN_POINTS + 2;
   g->N = malloc(sizeof(int) * (size_t)cap);
   g->first_l = malloc(sizeof(int) * (size_t)cap);
   g->first_g = malloc(sizeof(int) * (size_t)cap);
@@ -166,7 +177,7 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, const grid_cu
       const double to = q < cuts->soft_n ? cuts->soft_s[q] : cut[k + 1];
       if (q < cuts->soft_n && !(to - from > 1e-6 * l0 && cut[k + 1] - to > 1e-6 * l0)) continue;
       int n = piece_points(N, to - from, l0);
-      if (n < GRID_SOFT_MIN_POINTS) n = GRID_SOFT_MIN_POINTS;
+      if (n < floor_at(GRID_SOFT_MIN_POINTS, N)) n = floor_at(GRID_SOFT_MIN_POINTS, N);
       D = equal_parts(g, D, from, to, n, (n + GRID_SUBDOMAIN_POINTS - 1) / GRID_SUBDOMAIN_POINTS);
       from = to;
     }
@@ -174,7 +185,7 @@ int grid_fill(balloon_solver *sv, const balloon_shot *shot, int N, const grid_cu
   g->D = D;
   int nl = 1, ng = 0;
   for (int k = 0; k < D; k++) {
-    if (g->N[k] < 8) g->N[k] = 8;
+    if (g->N[k] < floor_at(8, N)) g->N[k] = floor_at(8, N);
     g->first_l[k] = nl - 1;
     g->first_g[k] = ng;
     nl += g->N[k];
