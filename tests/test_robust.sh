@@ -99,7 +99,7 @@ sleep 0.2
 rc=$?
 kill "$bpid" 2>/dev/null
 wait "$bpid" 2>/dev/null
-check "a second batch on a folder in use: exit 4, 'in use'" bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another batch' '$tmp/err'"
+check "a second batch on a folder in use: exit 4, 'in use'" bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another run' '$tmp/err'"
 
 # -- 9. unwritable outputs: said at once, exit 4 --------------------------------------------
 echo x >"$tmp/afile"
@@ -296,13 +296,14 @@ check "--segments with a model parameter is refused, exit 2, saying why" \
 
 
 # -- issue 26: a word that is another option's value is not taken for --scene -----------------
+abs_balloon="$(cd "$(dirname "$balloon")" && pwd)/$(basename "$balloon")"   # (for the tests that cd)
 mkdir -p "$tmp/sv"
-(cd "$tmp/sv" && "$balloon" simulate --out --scene "$scenes/motion-release.ini" --aspect >/dev/null 2>"$tmp/err")
+(cd "$tmp/sv" && "$abs_balloon" simulate --out --scene "$scenes/motion-release.ini" --aspect >/dev/null 2>"$tmp/err")
 rc=$?
 check "simulate --out --scene S --aspect: --scene is --out's value, not a scene: refused (exit 2), nothing written" \
   bash -c "[[ $rc -eq 2 ]] && [[ -z \$(ls -A '$tmp/sv') ]] && grep -q -- '--aspect' '$tmp/err'"
 # a batch --out that starts with '-' reaches the picture as a path (the folders after --)
-(cd "$tmp" && "$balloon" batch --out -dash "$scenes/shapes-x.ini" >/dev/null 2>"$tmp/err")
+(cd "$tmp" && "$abs_balloon" batch --out -dash "$scenes/shapes-x.ini" >/dev/null 2>"$tmp/err")
 rc=$?
 check "batch --out -dash: the picture drawn there (a path that starts with '-' is no option to plot)" \
   bash -c "[[ $rc -eq 0 ]] && test -s '$tmp/-dash/shapes-x/figure.png'"
@@ -314,5 +315,68 @@ check "simulate at an l0 past the fold: exit 3, the fold's l0 and the way round 
 # the summary of an l0 trace gives each fold's l0 first
 "$balloon" trace --param l0 --from 5.9 --to 10.3 --out "$tmp/tl" >"$tmp/out" 2>"$tmp/err"
 check "trace --param l0: the summary gives each fold's l0 first" grep -q 'fold  *in pe  *l0 = ' "$tmp/out"
+
+
+# -- issue 26: no write through a link at a name the command writes ---------------------------
+mkdir -p "$tmp/lk/out" && echo keep >"$tmp/lk/elsewhere.csv" && ln -s ../elsewhere.csv "$tmp/lk/out/series.csv"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 0.2 --nodes 20 --out "$tmp/lk/out" >/dev/null 2>"$tmp/err"
+rc=$?
+check "simulate --out DIR with DIR/series.csv a link outside: refused (exit 4), the file it points to untouched" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'symbolic link: not followed' '$tmp/err' && [[ \$(cat '$tmp/lk/elsewhere.csv') == keep ]]"
+rm "$tmp/lk/out/series.csv"
+mkdir -p "$tmp/lk/away" && ln -s ../away "$tmp/lk/out/frames"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 0.2 --nodes 20 --frames --out "$tmp/lk/out" >/dev/null 2>"$tmp/err"
+rc=$?
+check "simulate --frames with DIR/frames a link: refused (exit 4), no frame written through it" \
+  bash -c "[[ $rc -eq 4 ]] && [[ -z \$(ls -A '$tmp/lk/away') ]]"
+# -- every pending temporary removed on a signal (series and snapshots both) --------------------
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1000 --nodes 60 --snapshots 1 --out "$tmp/sg" \
+  >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 300); do [[ -n $(ls "$tmp/sg" 2>/dev/null | grep snapshots.csv.tmp) ]] && break; sleep 0.1; done
+kill -TERM $pid; wait $pid
+check "SIGTERM during simulate: both series.csv's and snapshots.csv's temporaries removed" \
+  bash -c "! ls '$tmp/sg' | grep -q tmp"
+# -- a picture child dies with its parent ------------------------------------------------------------
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 40 --nodes 60 --snapshots 1 --animate \
+  --out "$tmp/sk" >/dev/null 2>&1 &
+pid=$!
+child=
+for _ in $(seq 1200); do child=$(pgrep -f "plot.*--gif.*$tmp/sk" | head -1); [[ -n $child ]] && break; sleep 0.1; done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+sleep 3
+check "simulate --animate killed (SIGKILL) while drawing: its picture child gone with it, no animation.gif after it" \
+  bash -c "[[ -n '$child' ]] && ! kill -0 '$child' 2>/dev/null && ! test -e '$tmp/sk/animation.gif'"
+
+# -- never a non-finite number: a start refused, a shape too small to scale, a planned output too big --
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 1e200 --turns 0.5 --nodes 20 --out "$tmp/nan" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "simulate --disturb 1e200: refused (exit 2) naming why, nothing written, no nan on stdout" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'not finite' '$tmp/err' && ! grep -qi 'nan' '$tmp/out' && ! test -e '$tmp/nan/series.csv'"
+printf 's,dx\n0,4.9e-324\n100,4.9e-324\n' >"$tmp/subnormal.csv"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.01 --disturb-shape "$tmp/subnormal.csv" --turns 0.5 --nodes 20 \
+  --out "$tmp/nan2" >/dev/null 2>"$tmp/err"
+rc=$?
+check "a disturbance shape whose largest value is subnormal: refused (exit 2), as --disturb 4.9e-324 is" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'too small to scale' '$tmp/err'"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 1e6 --samples 10 --snapshots 1 --nodes 100000 --out "$tmp/huge" \
+  >/dev/null 2>"$tmp/err"
+rc=$?
+check "a planned output of 2e5 GB: refused up front (exit 2), the product of the options named, nothing written" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'more than --max-output 2 GB' '$tmp/err' && ! test -e '$tmp/huge/series.csv'"
+
+# -- a command owns its files: an earlier run's stale ones removed; one run at a time in a folder --
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 1 --nodes 20 --frames --out "$tmp/st" >/dev/null 2>&1
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 0.5 --nodes 20 --no-events --out "$tmp/st" >/dev/null 2>&1
+check "a re-run into the same --out (fewer turns, no events, no frames): the earlier run's events.csv and frames gone" \
+  bash -c "! test -e '$tmp/st/events.csv' && [[ -z \$(ls -A '$tmp/st/frames') ]] && test -s '$tmp/st/series.csv'"
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1000 --nodes 60 --out "$tmp/lock" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 300); do [[ -n $(ls "$tmp/lock" 2>/dev/null | grep series.csv.tmp) ]] && break; sleep 0.1; done
+"$balloon" simulate --pe 15 --delta0-guess -0.676 --turns 0.5 --nodes 20 --out "$tmp/lock" >/dev/null 2>"$tmp/err"
+rc=$?
+kill -TERM $pid; wait $pid
+check "a second simulate into a folder in use: refused (exit 4), the lock named" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another run' '$tmp/err'"
 
 tap_done

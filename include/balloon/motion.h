@@ -73,7 +73,9 @@ void balloon_motion_positions(const balloon_motion *mo, double *r);
 void balloon_motion_velocities(const balloon_motion *mo, double *v);
 
 /* Add dr_i and dv_i ((N + 1) × 3, the eyelets' ignored) to the state and
- * restart the integrator there. */
+ * restart the integrator there.  BALLOON_EINVAL (the state unchanged)
+ * when the result is not finite, or slackens or inverts an element
+ * (stretch ≤ 1). */
 int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *dv);
 
 /* A disturbance given as a shape: n points s[0] < … < s[n−1] spanning
@@ -102,7 +104,8 @@ int balloon_motion_disturb_mode(balloon_motion *mo, balloon_solver *s, const bal
                                 double *re, double *im);
 
 /* Integrate to t (> the current time).  BALLOON_OK, or BALLOON_EINTEGRATE
- * (the time reached is then the current one). */
+ * (the time reached is then the current one), also when the state leaves
+ * the finite numbers. */
 int balloon_motion_advance(balloon_motion *mo, double t);
 
 typedef struct {

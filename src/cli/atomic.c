@@ -12,13 +12,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* The temporary file the signal handler must remove (one at a time). */
-static char pending[4096 + 32];
-static volatile sig_atomic_t have_pending = 0;
+/* The temporary files the signal handler must remove: every one open (a
+ * simulation writes its series, its snapshots and a frame at once), and
+ * slot 0 for another's (atomic_pending).  Plain arrays and flags: the
+ * handler may read them at any moment. */
+enum { PENDING = 16 };
+static char pending[PENDING][4096 + 32];
+static volatile sig_atomic_t have_pending[PENDING];
 
 static void on_signal(int sig)
 {
-  if (have_pending) unlink(pending);
+  for (int k = 0; k < PENDING; k++)
+    if (have_pending[k]) unlink(pending[k]);
   signal(sig, SIG_DFL);
   raise(sig);
 }
@@ -37,21 +42,45 @@ static void install_handlers(void)
   sigaction(SIGHUP, &sa, NULL);
 }
 
+/* a free slot (1 ..) holding tmp, or −1 when every one is taken */
+static int pend(const char *tmp)
+{
+  install_handlers();
+  for (int k = 1; k < PENDING; k++)
+    if (!have_pending[k]) {
+      memcpy(pending[k], tmp, strlen(tmp) + 1);
+      have_pending[k] = 1;
+      return k;
+    }
+  return -1;
+}
+
+static void unpend(int slot)
+{
+  if (slot > 0 && slot < PENDING) have_pending[slot] = 0;
+}
+
 void atomic_pending(const char *tmp)
 {
-  if (!tmp || strlen(tmp) >= sizeof pending) {
-    have_pending = 0;
-    return;
-  }
+  have_pending[0] = 0;
+  if (!tmp || strlen(tmp) >= sizeof pending[0]) return;
   install_handlers();
-  have_pending = 0;
-  memcpy(pending, tmp, strlen(tmp) + 1);
-  have_pending = 1;
+  memcpy(pending[0], tmp, strlen(tmp) + 1);
+  have_pending[0] = 1;
 }
 
 const char *atomic_strerror(int err)
 {
-  return err == ATOMIC_ENOTREG ? "not a regular file (refusing to replace it)" : strerror(err);
+  if (err == ATOMIC_ENOTREG) return "not a regular file (refusing to replace it)";
+  if (err == ATOMIC_ELINK) return "a symbolic link (a name the command writes is not followed out of its folder)";
+  return strerror(err);
+}
+
+int atomic_open_here(atomic_file *af, const char *path)
+{
+  struct stat lst;
+  if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) return ATOMIC_ELINK;
+  return atomic_open(af, path);
 }
 
 int atomic_open(atomic_file *af, const char *path)
@@ -73,13 +102,12 @@ int atomic_open(atomic_file *af, const char *path)
   } else {
     strcpy(af->path, path);
   }
-  install_handlers();
   snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", af->path, (long)getpid());
-  memcpy(pending, af->tmp, sizeof pending);
-  have_pending = 1;
+  af->slot = pend(af->tmp);
+  if (af->slot < 0) return EMFILE;   /* more open at once than a signal could clean up: refused */
   af->fp = fopen(af->tmp, "w");
   if (!af->fp) {
-    have_pending = 0;
+    unpend(af->slot);
     return errno ? errno : EIO;
   }
   return 0;
@@ -94,7 +122,7 @@ int atomic_commit(atomic_file *af)
   af->fp = NULL;
   if (!err && rename(af->tmp, af->path) != 0) err = errno;
   if (err) unlink(af->tmp);
-  have_pending = 0;
+  unpend(af->slot);
   return err;
 }
 
@@ -103,7 +131,7 @@ void atomic_abort(atomic_file *af)
   if (af->fp) fclose(af->fp);
   af->fp = NULL;
   unlink(af->tmp);
-  have_pending = 0;
+  unpend(af->slot);
 }
 
 /* The PID in NAME.tmp.PID or NAME.tmp.PID.EXT, or 0 if name is not one. */

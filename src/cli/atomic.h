@@ -2,7 +2,7 @@
  *
  * atomic_open writes to a temporary file beside the target (NAME.tmp.PID);
  * atomic_commit flushes, syncs and renames it over the target; atomic_abort
- * removes it.  A SIGINT or SIGTERM while a file is open removes the
+ * removes it.  A SIGINT or SIGTERM while files are open removes every
  * temporary file before the program dies.  Only a regular file (or a new
  * path) is replaced: a directory, a device or a FIFO is refused; a symbolic
  * link to a regular file keeps the link and replaces what it points to.
@@ -17,12 +17,18 @@ typedef struct {
   FILE *fp;
   char path[4096];
   char tmp[4096 + 32];
+  int slot;                 /* its place among the temporaries a signal removes */
 } atomic_file;
 
-/* The error atomic_open returns for a path that is not a regular file. */
-enum { ATOMIC_ENOTREG = -1 };
+/* The errors atomic_open returns for a path that is not a regular file,
+ * and atomic_open_here for a link. */
+enum { ATOMIC_ENOTREG = -1, ATOMIC_ELINK = -2 };
 
 int atomic_open(atomic_file *af, const char *path);   /* 0, errno or ATOMIC_ENOTREG */
+/* The same for a name the command chose inside the user's folder
+ * (series.csv in --out DIR): a symbolic link there is refused, not
+ * followed (ATOMIC_ELINK), so that nothing lands outside the folder. */
+int atomic_open_here(atomic_file *af, const char *path);
 int atomic_commit(atomic_file *af);                   /* 0 or errno */
 void atomic_abort(atomic_file *af);
 

@@ -175,7 +175,7 @@ static int has_hash(const char *path, unsigned long long h)
 static int write_hash(const char *path, unsigned long long h)
 {
   atomic_file af;
-  if (atomic_open(&af, path) != 0) return -1;
+  if (atomic_open_here(&af, path) != 0) return -1;
   fprintf(af.fp, "%016llx\n", h);
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
@@ -353,18 +353,8 @@ static int list_scenes(const char *dir, argvec *paths)
 static int prepare_output(const char *out, const scene *scenes, int nsc, int single_process, int *lock_fd)
 {
   if (cli_output_dir(CMD, "--out", out, NULL) != 0) return EXIT_IO;
+  if (cli_lock_dir(CMD, "--out", out, lock_fd) != 0) return EXIT_IO;
   char path[8300];
-  snprintf(path, sizeof path, "%s/.lock", out);
-  *lock_fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (*lock_fd < 0) {
-    cli_error(CMD, "--out: cannot write '%s': %s", path, strerror(errno));
-    return EXIT_IO;
-  }
-  if (flock(*lock_fd, LOCK_EX | LOCK_NB) != 0) {
-    cli_error(CMD, "--out: '%s' is in use by another batch (its lock %s is held); wait for it, or give "
-              "another --out", out, path);
-    return EXIT_IO;
-  }
   for (int k = 0; k < nsc; k++) {
     snprintf(path, sizeof path, "%s/%s", out, scenes[k].name);
     for (int c = -1; c < scenes[k].ncurves; c++) {

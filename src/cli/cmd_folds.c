@@ -296,7 +296,7 @@ static void say_no_start(const request *rq, const balloon_folds *f, int st)
 static int write_csv(const char *path, const request *rq, const balloon_folds *f)
 {
   atomic_file af;
-  const int aerr = atomic_open(&af, path);
+  const int aerr = atomic_open_here(&af, path);
   if (aerr != 0) {
     cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_strerror(aerr));
     return EXIT_IO;

@@ -2,11 +2,15 @@
  * (motion.h): disturbed along its leading mode (stability.h) or ramped in
  * its eyelet height or length; the time series and snapshots into a
  * folder. */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <jansson.h>
 
@@ -32,6 +36,7 @@ typedef struct {
   long nodes, samples, snapshots;
   balloon_motion_opts mo;
   int has_atol, plot, frames, animate, no_events;
+  double max_output;        /* --max-output GB: the planned files' size at most */
   long disturb_mode;        /* −1: the leading */
   const char *shape_path;   /* --disturb-shape */
   shape_table shape;
@@ -114,10 +119,13 @@ static int disturb_shape(balloon_motion *mo, const shape_table *t, double l0, do
   const char *why;
   const int st = balloon_motion_disturb_shape(mo, l0, t->n, t->s, cols, A, &why);
   if (st == BALLOON_OK) return 0;
-  if (st == BALLOON_EINVAL && why[0] == 's')
+  if (st == BALLOON_EINVAL && why && why[0] == 's')
     cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]", path, t->s[0],
               t->s[t->n - 1], l0);
-  else if (st == BALLOON_EINVAL) cli_error(CMD, "--disturb-shape: %s: %s", path, why);
+  else if (st == BALLOON_EINVAL && why) cli_error(CMD, "--disturb-shape: %s: %s", path, why);
+  else if (st == BALLOON_EINVAL)
+    cli_error(CMD, "--disturb-shape: %s: the disturbed start is not finite or slackens or inverts an element (a "
+              "smaller amplitude)", path);
   else if (st == BALLOON_EINTEGRATE) cli_error(CMD, "--disturb-shape: the integrator did not restart");
   else cli_error(CMD, "out of memory");
   return -1;
@@ -196,6 +204,8 @@ static const cli_opt simulate_opts[] = {
   CLI_FLAG("animate", request, animate, "an animated GIF, DIR/animation.gif: the string from the side\n"
            "(x–z) and from above (x–y) at every snapshot, the axes fixed\n"
            "(at most 2000 snapshots: raise --snapshots)"),
+  CLI_POSITIVE("max-output", request, max_output, CLI_NO_FLAG, "GB",
+               "refuse a run whose files would be larger than GB gigabytes [2]"),
   CLI_FLAG("frames", request, frames, "an animation's frames at every snapshot: DIR/frames/side-NNNN\n"
            "(x–z) and top-NNNN (x–y), PNG and SVG, the axes fixed"),
   CLI_STRING("out", request, out_dir, "DIR", "series.csv (t, turns, pe, r_max, lambda_max, energy,\n"
@@ -225,6 +235,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->snapshots = 0;
   rq->mo = balloon_motion_defaults();
   rq->disturb_mode = -1;
+  rq->max_output = 2.0;
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
   rq->mo.events = !rq->no_events;
@@ -238,6 +249,17 @@ static int parse(int argc, char **argv, request *rq)
   }
   if (!rq->has_atol) rq->mo.atol = rq->mo.rtol;
   if (rq->snapshots == 0) rq->snapshots = rq->samples;
+  /* the planned output, refused up front past --max-output: series.csv's
+   * rows of 13 numbers, snapshots.csv's of 9 at every node (frames as
+   * many again), at about 24 bytes a number */
+  const double rows = ceil(rq->turns * rq->samples), shots = floor(rows / rq->snapshots) + 1;
+  const double bytes = 24.0 * (13.0 * rows + 9.0 * shots * (rq->nodes + 1) * (rq->frames || rq->animate ? 2 : 1));
+  if (bytes > rq->max_output * 1e9) {
+    cli_error(CMD, "the planned output is %.3g GB (--turns %g × --samples %ld rows, a snapshot of --nodes %ld every "
+              "--snapshots %ld rows), more than --max-output %g GB: raise it, or fewer of them", bytes / 1e9,
+              rq->turns, rq->samples, rq->nodes, rq->snapshots, rq->max_output);
+    return -1;
+  }
   /* the ramp's FROM is the start */
   if (rq->ramp == 1) {
     char v[64];
@@ -304,7 +326,7 @@ static json_t *event_json(const balloon_motion_event *ev)
 static int write_events(const char *path, const balloon_motion *mo)
 {
   atomic_file af;
-  if (atomic_open(&af, path) != 0) return -1;
+  if (atomic_open_here(&af, path) != 0) return -1;
   fprintf(af.fp, "kind,t,turns,located,t_from,s,x,y,z,axis_crossings_before,axis_crossings_after\n");
   for (int k = 0; k < balloon_motion_event_count(mo); k++) {
     const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
@@ -334,7 +356,7 @@ static int write_frame(const char *dir, int k, const balloon_motion *mo, double 
   char path[4400];
   frame_path(path, sizeof path, dir, "frame", k, ".csv");
   atomic_file af;
-  if (atomic_open(&af, path) != 0) return -1;
+  if (atomic_open_here(&af, path) != 0) return -1;
   balloon_motion_positions(mo, r);
   fprintf(af.fp, "s,x,y,z\n");
   for (int i = 0; i < balloon_motion_nodes(mo); i++) {
@@ -496,6 +518,14 @@ static int disturb(sim *m)
   if (rq->disturb_mode >= 0) json_object_set_new(m->dist, "mode", json_integer(rq->disturb_mode));
   json_object_set_new(m->dist, "mode_re", json_real(re));
   json_object_set_new(m->dist, "mode_im", json_real(im));
+  if (st == BALLOON_EINVAL) {
+    cli_error(CMD, "--disturb %g: refused: %s", rq->disturb,
+              rq->disturb_mode >= 0 ? "past the modes the spectrum found (--disturb-mode), or the disturbed start "
+                                      "is not finite or slackens or inverts an element (a smaller amplitude)"
+                                    : "the disturbed start is not finite or slackens or inverts an element (give a "
+                                      "smaller amplitude)");
+    return EXIT_USAGE;
+  }
   if (st != BALLOON_OK) {
     cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
     return EXIT_NOSOLVE;
@@ -518,12 +548,12 @@ static int open_files(sim *m)
   request *rq = &m->rq;
   char path[4300];
   snprintf(path, sizeof path, "%s/series.csv", rq->out_dir);
-  if (atomic_open(&m->series, path) != 0) {
+  if (atomic_open_here(&m->series, path) != 0) {
     cli_error(CMD, "cannot write '%s'", path);
     return EXIT_IO;
   }
   snprintf(path, sizeof path, "%s/snapshots.csv", rq->out_dir);
-  if (atomic_open(&m->snaps, path) != 0) {
+  if (atomic_open_here(&m->snaps, path) != 0) {
     cli_error(CMD, "cannot write '%s'", path);
     atomic_abort(&m->series);
     return EXIT_IO;
@@ -542,6 +572,12 @@ static int open_files(sim *m)
   const long most = (long)ceil(rq->turns * rq->samples) / rq->snapshots + 2;
   const long limit = rq->animate ? ANIMATE_MAX : 100000;
   snprintf(path, sizeof path, "%s/frames", rq->out_dir);
+  struct stat lst;
+  if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+    cli_error(CMD, "--frames: '%s' is a symbolic link: not followed (the frames go in --out only); remove it", path);
+    abort_files(m);
+    return EXIT_IO;
+  }
   if (most > limit || cli_make_dirs(path) != 0 || !(m->frame_t = malloc(sizeof(double) * (size_t)most))) {
     if (most > limit)
       cli_error(CMD, "%s: %ld snapshots, more than %ld: raise --snapshots", rq->animate ? "--animate" : "--frames",
@@ -684,11 +720,49 @@ static int pictures(const sim *m)
   return 0;
 }
 
+/* The files of an earlier run that this one will not write again: its
+ * own names only (events.csv without events, animation.gif without
+ * --animate, series.png without --plot, and every frame: a shorter run's
+ * frames would sit beside a longer one's) */
+static void remove_stale(const request *rq)
+{
+  char path[4300];
+  const char *unless[][2] = {{"events.csv", rq->mo.events ? "" : NULL}, {"animation.gif", rq->animate ? "" : NULL},
+                             {"series.png", rq->plot ? "" : NULL}, {"series.svg", rq->plot ? "" : NULL}};
+  for (size_t k = 0; k < sizeof unless / sizeof *unless; k++) {
+    if (unless[k][1]) continue;
+    snprintf(path, sizeof path, "%s/%s", rq->out_dir, unless[k][0]);
+    unlink(path);
+  }
+  snprintf(path, sizeof path, "%s/frames", rq->out_dir);
+  struct stat lst;
+  if (lstat(path, &lst) != 0 || !S_ISDIR(lst.st_mode)) return;   /* (a link there is refused later, never entered) */
+  DIR *d = opendir(path);
+  if (!d) return;
+  struct dirent *e;
+  while ((e = readdir(d))) {
+    const char *n = e->d_name;
+    int k;
+    char ext[8];
+    if (!((sscanf(n, "frame-%4d.%7s", &k, ext) == 2 && strcmp(ext, "csv") == 0) ||
+          (sscanf(n, "side-%4d.%7s", &k, ext) == 2 && (strcmp(ext, "png") == 0 || strcmp(ext, "svg") == 0)) ||
+          (sscanf(n, "top-%4d.%7s", &k, ext) == 2 && (strcmp(ext, "png") == 0 || strcmp(ext, "svg") == 0))))
+      continue;
+    char f[4600];
+    snprintf(f, sizeof f, "%s/%s", path, n);
+    unlink(f);
+  }
+  closedir(d);
+}
+
 static int simulate(const request *given)
 {
   static const char *const outputs[] = {"series.csv", "snapshots.csv", "events.csv", "run.json", "series.png",
                                         "animation.gif", NULL};
   if (cli_output_dir(CMD, "--out", given->out_dir, outputs) != 0) return EXIT_IO;
+  int lock = -1;
+  if (cli_lock_dir(CMD, "--out", given->out_dir, &lock) != 0) return EXIT_IO;
+  remove_stale(given);
   sim m = {.rq = *given, .t0 = cli_now(), .dist = json_object()};
   json_t *run = NULL;
   long passages = 0;
@@ -716,5 +790,6 @@ static int simulate(const request *given)
   free(m.dv);
   balloon_motion_free(m.mo);
   balloon_solver_free(m.s);
+  close(lock);
   return rc;
 }

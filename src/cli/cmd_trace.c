@@ -270,7 +270,7 @@ static int on_row(void *ctx, const balloon_trace *t, size_t i)
 static int write_csv(const char *path, const balloon_trace *t, const request *rq)
 {
   atomic_file af;
-  if (atomic_open(&af, path) != 0) return -1;
+  if (atomic_open_here(&af, path) != 0) return -1;
   const int has_q = balloon_curve_layout_of(balloon_trace_curve(t)).q >= 0;
   FILE *fp = af.fp;
   fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"

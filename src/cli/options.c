@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <getopt.h>
 #include <libgen.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -269,6 +270,13 @@ int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char
   for (; names && *names; names++) {
     char path[4300];
     snprintf(path, sizeof path, "%s/%s", dir, *names);
+    /* a name the command writes is not followed out of the folder */
+    struct stat lst;
+    if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+      cli_error(cmd, "%s: '%s' is a symbolic link: not followed (the command writes its own files in %s only); "
+                "remove it", opt, path, dir);
+      return -1;
+    }
     if (check_target(cmd, opt, path) != 0) return -1;
   }
   return 0;
@@ -334,4 +342,23 @@ void cli_bad_choice(const char *cmd, const char *opt, const char *value, const c
   const char *near = cli_suggest(value, choices);
   if (near) cli_error(cmd, "%s: expected %s, got '%s' (did you mean '%s'?)", opt, list, value, near);
   else cli_error(cmd, "%s: expected %s, got '%s'", opt, list, value);
+}
+
+int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd)
+{
+  char path[4300];
+  snprintf(path, sizeof path, "%s/.lock", dir);
+  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (*fd < 0) {
+    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, strerror(errno));
+    return -1;
+  }
+  if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+    cli_error(cmd, "%s: '%s' is in use by another run (its lock %s is held); wait for it, or give another %s", opt,
+              dir, path, opt);
+    close(*fd);
+    *fd = -1;
+    return -1;
+  }
+  return 0;
 }

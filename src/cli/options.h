@@ -56,6 +56,11 @@ int cli_make_dirs(const char *dir);
  * the path and the reason. */
 int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char *const *names);
 
+/* One run at a time in an output folder: flock on DIR/.lock, held until
+ * the process exits (or *fd is closed).  0, or −1 said (the folder in use
+ * by another run, named). */
+int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd);
+
 /* An output file, likewise: its folder writable, the path a regular file or
  * absent.  0 or −1 (said). */
 int cli_output_file(const char *cmd, const char *opt, const char *path);

@@ -161,7 +161,7 @@ int report_print(json_t *j)
 int report_write_json(const char *path, json_t *j)
 {
   atomic_file af;
-  if (atomic_open(&af, path) != 0) return -1;
+  if (atomic_open_here(&af, path) != 0) return -1;
   if (json_dumpf(j, af.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER) != 0) {
     atomic_abort(&af);
     return -1;

@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -61,6 +63,10 @@ int cli_run_plot(char *const *args, int quiet)
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
+    /* the picture dies with its parent: a killed simulate leaves no child
+     * to write animation.gif after it (and one orphaned already exits) */
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() == 1) _exit(127);
     /* its report on stdout would spoil the JSON: to stderr, or away */
     if (quiet) {
       const int null = open("/dev/null", O_WRONLY);

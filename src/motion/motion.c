@@ -768,14 +768,48 @@ void balloon_motion_velocities(const balloon_motion *mo, double *v)
   for (int i = 1; i < mo->N; i++) memcpy(v + 3 * i, y + 6 * (i - 1) + 3, 3 * sizeof(double));
 }
 
+/* every number of the state y finite */
+static int state_finite(const balloon_motion *mo, const double *y)
+{
+  for (int k = 0; k < 6 * (mo->N - 1); k++)
+    if (!isfinite(y[k])) return 0;
+  return 1;
+}
+
+/* every element of the state y stretched (λ > 1: none slack, none inverted) */
+static int state_taut(balloon_motion *mo, const double *y)
+{
+  const int N = mo->N;
+  const double hs = length_at(mo, mo->t) / N;
+  gather(mo, mo->t, y);
+  for (int e = 1; e <= N; e++)
+    if (!(element_stretch(mo->pos, e, hs) > 1.0)) return 0;
+  return 1;
+}
+
 int balloon_motion_disturb(balloon_motion *mo, const double *dr, const double *dv)
 {
   double *y = N_VGetArrayPointer(mo->y);
+  const size_t n = 6 * (size_t)(mo->N - 1);
+  double *was = malloc(sizeof(double) * (n ? n : 1));
+  if (!was) return BALLOON_ENOMEM;
+  memcpy(was, y, sizeof(double) * n);
   for (int i = 1; i < mo->N; i++)
     for (int a = 0; a < 3; a++) {
       if (dr) y[6 * (i - 1) + a] += dr[3 * i + a];
       if (dv) y[6 * (i - 1) + 3 + a] += dv[3 * i + a];
     }
+  /* a start that is not finite (its numbers, its energy, its tension), or
+   * slackens or inverts an element, is refused, the state left as it was */
+  int ok = state_finite(mo, y) && state_taut(mo, y);
+  if (ok) {
+    balloon_motion_info in;
+    balloon_motion_info_of(mo, &in);
+    ok = isfinite(in.energy) && isfinite(in.pe) && isfinite(in.lambda_max);   /* (the law's energy overflows past ~1e100) */
+  }
+  if (!ok) memcpy(y, was, sizeof(double) * n);
+  free(was);
+  if (!ok) return BALLOON_EINVAL;
   events_restart(mo);   /* (the disturbance's own change is no event) */
   return CVodeReInit(mo->cv, mo->t, mo->y) == CV_SUCCESS ? BALLOON_OK : BALLOON_EINTEGRATE;
 }
@@ -814,6 +848,7 @@ int balloon_motion_advance(balloon_motion *mo, double t)
   if (!mo->emat && !mo->g_old) {
     const int flag = CVode(mo->cv, t, mo->y, &reached, CV_NORMAL);
     mo->t = reached;
+    if (flag >= 0 && !state_finite(mo, N_VGetArrayPointer(mo->y))) return BALLOON_EINTEGRATE;
     return flag < 0 ? BALLOON_EINTEGRATE : unexplained_change(mo, t_from);
   }
   /* history: step by step to t, Λ raised after each; events: step by step
@@ -835,6 +870,7 @@ int balloon_motion_advance(balloon_motion *mo, double t)
   }
   if (CVodeGetDky(mo->cv, t, 0, mo->y) != CV_SUCCESS) return BALLOON_EINTEGRATE;
   mo->t = t;
+  if (!state_finite(mo, N_VGetArrayPointer(mo->y))) return BALLOON_EINTEGRATE;   /* left the finite numbers */
   return unexplained_change(mo, t_from);
 }
 
@@ -1015,12 +1051,15 @@ int balloon_motion_disturb_shape(balloon_motion *mo, double l0, size_t n, const 
   if (!(most > 0.0)) {
     *why = "the shape is zero at every node";
     rc = BALLOON_EINVAL;
+  } else if (!(most >= DBL_MIN) || !isfinite(A / most)) {
+    *why = "the shape's largest value is too small to scale (below the least normal number)";
+    rc = BALLOON_EINVAL;
   } else {
     for (size_t k = 0; k < 3 * (size_t)(N + 1); k++) {
       dr[k] *= A / most;
       dv[k] *= A / most;
     }
-    if (balloon_motion_disturb(mo, dr, dv) != BALLOON_OK) rc = BALLOON_EINTEGRATE;
+    rc = balloon_motion_disturb(mo, dr, dv);   /* (EINVAL, why NULL: the start refused) */
   }
   free(dr);
   free(dv);
