@@ -717,10 +717,11 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
    the later row is matched to the earlier row's nearest eigenvalue (in
    the upper half plane: a pair by its upper member); one whose Re σ
    changed sign (beyond the errors) while the count did not, or one that kept the
-   sign of its Re σ but moved further than half its two distances to the
-   axis could have crossed it and come back (to cross and return it must
-   travel at least |Re σ_a| + |Re σ_b|; the half is a safety factor on the
-   path's length against its chord).  Such a step is split at its chord's
+   sign of its Re σ but moved further than its two distances to the axis
+   together could have crossed it and come back (to cross and return it
+   must travel at least |Re σ_a| + |Re σ_b|; the path is taken as its
+   chord: half that threshold split 0.3 s more steps on the Fig. 3 curve
+   for the same changes on every curve of tests/stability_matrix.py).  Such a step is split at its chord's
    midpoint, the spectrum taken there, and each half is a step of its own:
    located as usual where the count moved, split again (SPLIT_DEPTH) where
    it could still hide a pair.  With drag only: without it the stable
@@ -745,7 +746,7 @@ static int may_hide_pair(const spectrum *A, const spectrum *B)
       if (fabs(ra) > margin && fabs(rb) > margin) return 1;
       continue;
     }
-    if (cabs(sigma_of(b) - sigma_of(&A->md[j])) > 0.5 * (fabs(ra) + fabs(rb)) + margin) return 1;
+    if (cabs(sigma_of(b) - sigma_of(&A->md[j])) > fabs(ra) + fabs(rb) + margin) return 1;
   }
   return 0;
 }
