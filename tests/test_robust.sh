@@ -379,4 +379,40 @@ kill -TERM $pid; wait $pid
 check "a second simulate into a folder in use: refused (exit 4), the lock named" \
   bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another run' '$tmp/err'"
 
+# -- plot's edges: the data validated before PLplot sees them, and PLplot never reads stdin ---------
+if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
+  printf 'delta0,pe,branch\n0,1,0\n0.1,2,1e308\n' >"$tmp/pb1.csv"
+  "$balloon" plot --out "$tmp/pp" "$tmp/pb1.csv" >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "plot: a branch column of 1e308: refused (exit 2) naming the line, no float-to-int" \
+    bash -c "[[ $rc -eq 2 ]] && grep -q 'pb1.csv:3:.*branch' '$tmp/err'"
+  printf 'delta0,pe,branch\n0,1,0\n0.1,2\n' >"$tmp/pb2.csv"
+  "$balloon" plot --out "$tmp/pp" "$tmp/pb2.csv" >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "plot: a short row (no branch value): refused (exit 2), not read unset" \
+    bash -c "[[ $rc -eq 2 ]] && grep -q 'pb2.csv:3: too few columns' '$tmp/err'"
+  printf 'delta0,pe\n0,1\n0.1,nan\n' >"$tmp/pb3.csv"
+  "$balloon" plot --out "$tmp/pp" "$tmp/pb3.csv" >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "plot: a nan in a plotted column: refused (exit 2) naming the line" \
+    bash -c "[[ $rc -eq 2 ]] && grep -q 'pb3.csv:3:.*finite' '$tmp/err'"
+  "$balloon" plot --out "$tmp/pp" --xlim=-1e308:1e308 "$tmp/pb3.csv" >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "plot --xlim -1e308:1e308: refused (exit 2), not a broken picture with exit 0" \
+    bash -c "[[ $rc -eq 2 ]] && grep -q -- '--xlim' '$tmp/err'"
+  long=$tmp/$(printf 'a%.0s' $(seq 244))
+  printf 'delta0,pe\n0,1\n0.1,2\n' >"$tmp/pb4.csv"
+  "$balloon" plot --out "$long" "$tmp/pb4.csv" </dev/null >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "plot --out with a 244-character name: refused (exit 2) naming PLplot's limit, stdin not read" \
+    bash -c "[[ $rc -eq 2 ]] && grep -q 'PLplot' '$tmp/err'"
+fi
+# -- refusals that do not take seconds: a target far beyond the branch from the straight string ----
+t0=$(date +%s.%N)
+"$balloon" stability --delta0 0.9999999999 >/dev/null 2>"$tmp/err"
+rc=$?
+t1=$(date +%s.%N)
+check "stability --delta0 0.9999999999: refused at once (under 2 s, 10 s before), exit 3, the runaway named" \
+  bash -c "[[ $rc -eq 3 ]] && grep -q 'unbounded tension near l0 = 10.38' '$tmp/err' && python3 -c 'import sys; sys.exit(0 if $t1 - $t0 < 2 else 1)'"
+
 tap_done

@@ -39,6 +39,10 @@ int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_pat
     cli_error(cmd, "%s: the branch from the straight string folds back at l0 = %.6g (Δ0 = %.6g, p_e = %.6g) before "
               "the target; try --pe with --delta0-guess, or --guess", failure, sol->shot.l0,
               balloon_delta0_of_l0(m, sol->shot.l0), sol->shot.pe);
+  else if (st == BALLOON_EUNBOUNDED)
+    cli_error(cmd, "%s: the branch from the straight string runs off to unbounded tension near l0 = %.6g "
+              "(Δ0 = %.6g) before the target; try --pe with --delta0-guess", failure, sol->shot.l0,
+              balloon_delta0_of_l0(m, sol->shot.l0));
   else
     cli_error(cmd, "%s: %s", failure, balloon_strerror(st));
   return EXIT_NOSOLVE;

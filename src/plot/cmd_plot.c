@@ -90,6 +90,8 @@ static int resolve(const char *arg, const char *file, char *path, size_t plen, c
   return -1;
 }
 
+static void free_series(series *s);
+
 static int read_series(const char *arg, const char *file, const char *xs, const char *ys,
                        const char *label, series *s)
 {
@@ -125,6 +127,12 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
       s->y = realloc(s->y, cap * sizeof *s->y);
       s->branch = realloc(s->branch, cap * sizeof *s->branch);
       s->stable = realloc(s->stable, cap * sizeof *s->stable);
+      if (!s->x || !s->y || !s->branch || !s->stable) {
+        cli_error(CMD, "%s: out of memory", path);
+        fclose(fp);
+        free_series(s);
+        return -1;
+      }
     }
     double v[64];
     int empty[64], k = 0;
@@ -136,9 +144,23 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
       v[k] = strtod(tok, NULL);
       tok = comma ? comma + 1 : NULL;
     }
-    if (k <= cx || k <= cy) {
+    if (k <= cx || k <= cy || (cb >= 0 && k <= cb)) {
       cli_error(CMD, "%s:%d: too few columns", path, lineno);
       fclose(fp);
+      free_series(s);
+      return -1;
+    }
+    /* the data before PLplot sees them: finite numbers, a branch a whole number */
+    if (!isfinite(v[cx]) || !isfinite(v[cy]) || empty[cx] || empty[cy]) {
+      cli_error(CMD, "%s:%d: '%s' and '%s' must be finite numbers", path, lineno, xs, ys);
+      fclose(fp);
+      free_series(s);
+      return -1;
+    }
+    if (cb >= 0 && !(v[cb] >= 0.0 && v[cb] <= 1e6 && v[cb] == floor(v[cb]))) {
+      cli_error(CMD, "%s:%d: 'branch' must be a whole number from 0 to 1e6", path, lineno);
+      fclose(fp);
+      free_series(s);
       return -1;
     }
     s->x[s->n] = v[cx];
@@ -237,11 +259,14 @@ static int parse_range(const char *opt, const char *text, range *r)
   if (*end != ':' || end == text) goto bad;
   const char *b = end + 1;
   r->hi = strtod(b, &end);
-  if (*end || end == b || !(r->hi > r->lo) || !isfinite(r->lo) || !isfinite(r->hi)) goto bad;
+  /* (PLplot refuses a window whose width is not a finite number: ±1e308) */
+  if (*end || end == b || !(r->hi > r->lo) || !isfinite(r->lo) || !isfinite(r->hi) || !isfinite(r->hi - r->lo) ||
+      !(r->hi - r->lo > 1e-300 * fmax(1.0, fmax(fabs(r->lo), fabs(r->hi)))))
+    goto bad;
   r->set = 1;
   return 0;
 bad:
-  cli_error(CMD, "%s: expected LO:HI with LO < HI, got '%s'", opt, text);
+  cli_error(CMD, "%s: expected LO:HI with LO < HI, both finite and HI − LO a finite width, got '%s'", opt, text);
   return -1;
 }
 
@@ -725,6 +750,13 @@ static const cli_opt plot_opts[] = {
 static int pictures(const plot_request *rq, char **paths, int ns)
 {
   const int equal = rq->aspect >= 0 ? rq->aspect : is_length(rq->xs) && is_length(rq->ys);
+  /* PLplot keeps a file name of at most 255 characters and asks for one
+   * on stdin past it: a name that long is refused here */
+  if (strlen(rq->out) + 32 > 255) {
+    cli_error(CMD, "--out: '%.40s…' is %zu characters; at most 223 (PLplot's limit, with the temporary's suffix)",
+              rq->out, strlen(rq->out));
+    return EXIT_USAGE;
+  }
   /* the pictures can be written: found now, not by PLplot's exit */
   char png[4200];
   snprintf(png, sizeof png, "%s.png", rq->out);

@@ -449,6 +449,11 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
       st = BALLOON_EFOLD;
       break;
     }
+    /* at most doubling the stepped quantity a step: a target far beyond it
+     * (Δ0 = 1 − 1e-10 is l0 = 1e11 h) is reached, or refused at its fold,
+     * by shots of strings near the last one's length, not by shooting a
+     * string of 5e9 first (10 s of a refusal before) */
+    h = fmin(h, fmax(fabs(q), 1e-3));
     double dq = fmin(h, fabs(target - q));
     double qn = fabs(target - q) - dq <= 1e-3 * hmin ? target : q + dir * dq;
     balloon_solution trial = cur;
@@ -487,7 +492,7 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
       }
     } else {
       h *= 0.4;
-      if (h < hmin) {
+      if (h < fmin(hmin, 1e-5 * fmax(fabs(q), 1e-3))) {   /* (relative to the span, or to q when that is less) */
         if (st == BALLOON_OK || st == BALLOON_ENOCONV) st = BALLOON_EFOLD;
         break;
       }
