@@ -415,4 +415,22 @@ t1=$(date +%s.%N)
 check "stability --delta0 0.9999999999: refused at once (under 2 s, 10 s before), exit 3, the runaway named" \
   bash -c "[[ $rc -eq 3 ]] && grep -q 'unbounded tension near l0 = 10.38' '$tmp/err' && python3 -c 'import sys; sys.exit(0 if $t1 - $t0 < 2 else 1)'"
 
+# -- messages that say what happened ------------------------------------------------------------------
+"$balloon" trace --param delta0 --from -2147483649 --to 0 --out "$tmp/tq1" >"$tmp/out" 2>"$tmp/err"
+check "trace from an absurd delta0: no '-inf' printed, the start named" \
+  bash -c "! grep -q inf '$tmp/out' '$tmp/err' && grep -q 'starting balloon found at delta0' '$tmp/err'"
+"$balloon" solve --Lambda 65536 --b 0.527 --delta0 -0.5 >/dev/null 2>"$tmp/err"
+rc=$?
+check "solve --Lambda 65536 --b 0.527: exit 3, the residual not finite and why, not 'residual inf after 0 iterations'" \
+  bash -c "[[ $rc -eq 3 ]] && grep -q 'not a finite number' '$tmp/err' && ! grep -q 'residual inf' '$tmp/err'"
+printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\nto = 0\nbogus\033[31m = 1\n' >"$tmp/ctl.ini"
+"$balloon" trace --scene "$tmp/ctl.ini" --out "$tmp/ctl" >/dev/null 2>"$tmp/err"
+check "a scene's control bytes reach stderr escaped (\\x1b), not raw" \
+  bash -c "grep -q 'x1b' '$tmp/err' && ! grep -q \$'\\033' '$tmp/err'"
+printf '[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = -0.5\n' >"$tmp/nofrom.ini"
+"$balloon" batch --out "$tmp/nf" "$tmp/nofrom.ini" >/dev/null 2>"$tmp/err"
+rc=$?
+check "a trace scene's curve without 'to': refused when read (exit 2, not 3 after the others), its line named" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q \"nofrom.ini:3: \\[curve a\\] has no 'to'\" '$tmp/err'"
+
 tap_done

@@ -181,8 +181,16 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
               BALLOON_MAX_CROSSINGS);
     break;
   case BALLOON_ENOCONV:
-    cli_error(CMD, "no convergence: Newton's method stopped with residual %.3e after %d iterations",
-              sol->residual, sol->newton_iterations);
+    if (!isfinite(sol->residual))
+      /* no number to converge from: the shot's end is not finite there */
+      cli_error(CMD, "no convergence: the residual is not a finite number at the start (p_e = %.6g, l0 = %.6g)%s",
+                sol->shot.pe, sol->shot.l0,
+                m->lambda_mode == BALLOON_LAMBDA_FIXED && m->Lambda > 3.0
+                  ? "; --Lambda is far outside the law's range 1 < λ <= 3, where the softened law overflows"
+                  : "; the model's numbers overflow there");
+    else
+      cli_error(CMD, "no convergence: Newton's method stopped with residual %.3e after %d iterations",
+                sol->residual, sol->newton_iterations);
     break;
   default:
     cli_error(CMD, "no convergence: %s", balloon_strerror(st));

@@ -441,6 +441,12 @@ static int say_end(const balloon_trace *t, const request *rq)
               rq->to);
     return 0;
   case BALLOON_TRACE_END_STUCK: case BALLOON_TRACE_END_STOPPED:
+    if (balloon_trace_rows(t) == 0) {
+      cli_error(CMD, "no convergence: the starting balloon found at %s = %.6g is not a point the curve's "
+                "corrector accepts (residual %.3e): branch.csv has no rows", rq->param_name, rq->from,
+                balloon_trace_last_residual(t));
+      return EXIT_NOSOLVE;
+    }
     cli_error(CMD, "no convergence: the step fell below --h-min at %s = %.6g (p_e = %.6g), "
               "residual %.3e; written so far: %zu points", rq->param_name, reached, pe,
               balloon_trace_last_residual(t), balloon_trace_rows(t));
@@ -453,6 +459,11 @@ static int say_end(const balloon_trace *t, const request *rq)
 static void summary(const balloon_trace *t, const request *rq, double seconds)
 {
   const size_t nsp = balloon_trace_specials(t);
+  if (balloon_trace_rows(t) == 0) {
+    printf("trace: 0 points, %s from %.6g (%s), nothing traced, %.2f s\n", rq->param_name, rq->from,
+           balloon_trace_end_name(balloon_trace_end_of(t)), seconds);
+    return;
+  }
   printf("trace: %zu points, %s from %.6g to %.6g (%s), %zu special points, %.2f s; in %s/\n",
          balloon_trace_rows(t), rq->param_name, rq->from, balloon_trace_reached(t),
          balloon_trace_end_name(balloon_trace_end_of(t)), nsp, seconds, rq->out_dir);

@@ -38,11 +38,26 @@ void cli_error(const char *cmd, const char *fmt, ...)
     va_end(ap);
     return;
   }
-  fprintf(stderr, "balloon %s: ", cmd);
+  /* the message whole (never cut), its control bytes shown as \xNN: a
+   * scene file's or an argument's own bytes do not reach the terminal raw */
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  const int n = vsnprintf(NULL, 0, fmt, ap);
   va_end(ap);
+  char small[1024], *msg = n >= 0 && (size_t)n < sizeof small ? small : malloc(n >= 0 ? (size_t)n + 1 : 1);
+  if (!msg || n < 0) {
+    fprintf(stderr, "balloon %s: (out of memory for the message)\n", cmd);
+    return;
+  }
+  va_start(ap, fmt);
+  vsnprintf(msg, (size_t)n + 1, fmt, ap);
+  va_end(ap);
+  fprintf(stderr, "balloon %s: ", cmd);
+  for (const unsigned char *c = (const unsigned char *)msg; *c; c++) {
+    if ((*c < 0x20 && *c != '\t') || *c == 0x7f) fprintf(stderr, "\\x%02x", *c);
+    else fputc(*c, stderr);
+  }
   fputc('\n', stderr);
+  if (msg != small) free(msg);
 }
 
 bool cli_number(const char *cmd, const char *opt, const char *text, double *out)

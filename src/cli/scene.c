@@ -406,6 +406,23 @@ static int scene_check(const scene *sc, const loader *L, char *err, size_t errle
         return -1;
       }
   }
+  /* what a curve cannot do without, refused when the scene is read (not
+   * found by the curve's command after the others are computed) */
+  static const char *const trace_needs[] = {"param", "from", "to", NULL};
+  static const char *const folds_needs[] = {"fold", "param", "from", "to", NULL};
+  const char *const *needs = sc->kind == SCENE_TRACE ? trace_needs : sc->kind == SCENE_FOLDS ? folds_needs : NULL;
+  for (int k = 0; needs && k < sc->ncurves; k++) {
+    const scene_curve *c = &sc->curves[k];
+    for (int q = 0; needs[q]; q++) {
+      int has = 0;
+      for (int i = 0; i < c->nkv; i++) has |= strcmp(c->kv[i].key, needs[q]) == 0;
+      if (!has) {
+        snprintf(err, errlen, "%s:%d: [curve %s] has no '%s': a %s curve needs %s", sc->path, c->line, c->name,
+                 needs[q], kind_name(sc->kind), sc->kind == SCENE_TRACE ? "param, from and to" : "fold, param, from and to");
+        return -1;
+      }
+    }
+  }
   for (int i = 0; i < sc->ncommon; i++)
     if (check_value(sc, &sc->common[i], err, errlen) != 0) return -1;
   for (int k = 0; k < sc->ncurves; k++)
@@ -560,7 +577,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   for (int k = 1; k < argc && rc == 0; k++) {
     const int scene = scene_word(argv, k, "--scene", is_value), curve_word = scene_word(argv, k, "--curve", is_value);
     if ((scene || curve_word) && k + 1 == argc) {
-      fprintf(stderr, "balloon %s: %s: needs a value\n", cmd, argv[k]);
+      cli_error(cmd, "%s: needs a value", argv[k]);
       rc = -1;
     } else if (scene) {
       path = argv[k + 1];
@@ -575,7 +592,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   if (!path) {
     free(is_value);
     if (curve) {
-      fprintf(stderr, "balloon %s: --curve needs --scene\n", cmd);
+      cli_error(cmd, "--curve needs --scene");
       return -1;
     }
     return 0;
@@ -583,7 +600,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   scene *sc = malloc(sizeof *sc);
   char err[1400];
   if (!sc || scene_load(path, sc, err, sizeof err) != 0) {
-    fprintf(stderr, "balloon %s: --scene: %s\n", cmd, sc ? err : "out of memory");
+    cli_error(cmd, "--scene: %s", sc ? err : "out of memory");
     free(sc);
     free(is_value);
     return -1;
@@ -594,7 +611,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
     for (int k = 0; k < sc->ncurves; k++)
       if (strcmp(sc->curves[k].name, curve) == 0) c = &sc->curves[k];
     if (!c) {
-      fprintf(stderr, "balloon %s: --curve: no [curve %s] in %s\n", cmd, curve, path);
+      cli_error(cmd, "--curve: no [curve %s] in %s", curve, path);
       free(sc);
       free(is_value);
       return -1;
@@ -609,9 +626,9 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
       if (!is_model_or_accuracy_key(c->kv[k].key) && n < sizeof keys)
         n += (size_t)snprintf(keys + n, sizeof keys - n, "%s%s", n ? ", " : "", c->kv[k].key);
     if (n) {
-      fprintf(stderr, "balloon %s: --scene: %s:%d: [curve %s] is for 'balloon %s' (a %s scene): its %s would "
-              "not be used; give %s's own options, or run 'balloon %s --scene'\n", cmd, path, c->line, c->name,
-              scene_command(sc), kind_name(sc->kind), keys, cmd, scene_command(sc));
+      cli_error(cmd, "--scene: %s:%d: [curve %s] is for 'balloon %s' (a %s scene): its %s would "
+                "not be used; give %s's own options, or run 'balloon %s --scene'", path, c->line, c->name,
+                scene_command(sc), kind_name(sc->kind), keys, cmd, scene_command(sc));
       free(sc);
       free(is_value);
       return -1;
