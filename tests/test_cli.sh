@@ -320,4 +320,15 @@ import json; c = [s for s in json.load(open('$tmp/l13/special.json')) if s['type
 assert len(c) == 1 and c[0]['kind'] == 'krein' and c[0]['located'], c
 assert abs(c[0]['delta0'] - 0.349928537) <= c[0]['error'] < 1e-6, c"
 
+# a zero between rows that do not resolve their modes is not called located (b = 0.75: rows at the cap)
+"$balloon" trace --param delta0 --from -0.8 --to 0.45 --dn 1 --Lambda 2 --b 0.75 --stability --out "$tmp/b75" >/dev/null 2>&1
+check "b = 0.75 drag curve: every change called located has its nearest row resolved; the others bracketed, not dropped" \
+  python3 -c "
+import csv, json
+rows = list(csv.DictReader(open('$tmp/b75/branch.csv')))
+ch = [s for s in json.load(open('$tmp/b75/special.json')) if s['type'] == 'stability_change']
+assert len(ch) == 22, len(ch)
+assert all(int(rows[c['row']]['unresolved']) == 0 for c in ch if c['located']), [c for c in ch if c['located'] and int(rows[c['row']]['unresolved'])]
+assert any(not c['located'] for c in ch)"
+
 tap_done

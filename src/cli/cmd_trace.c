@@ -276,7 +276,7 @@ static int write_csv(const char *path, const balloon_trace *t, const request *rq
   fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"
           "lambda_min,delta1");
   if (has_q) fprintf(fp, ",%s", rq->param_name);
-  if (rq->o.stability) fprintf(fp, ",stable,unstable_count,max_re,omega,leading_mode");
+  if (rq->o.stability) fprintf(fp, ",stable,unstable_count,max_re,omega,leading_mode,unresolved");
   fputc('\n', fp);
   for (size_t i = 0; i < balloon_trace_rows(t); i++) {
     const balloon_trace_row *r = balloon_trace_row_at(t, i);
@@ -287,9 +287,9 @@ static int write_csv(const char *path, const balloon_trace *t, const request *rq
     if (rq->o.stability) {
       /* a row whose spectrum failed: unstable_count −1, no numbers */
       const balloon_row_stability *s = &r->stability;
-      if (s->unstable < 0) fprintf(fp, ",,-1,,,");
-      else fprintf(fp, ",%d,%d,%.17g,%.17g,%s", s->stable, s->unstable, s->max_re, s->omega,
-                   balloon_mode_kind_name(s->kind));
+      if (s->unstable < 0) fprintf(fp, ",,-1,,,,");
+      else fprintf(fp, ",%d,%d,%.17g,%.17g,%s,%d", s->stable, s->unstable, s->max_re, s->omega,
+                   balloon_mode_kind_name(s->kind), s->unresolved);
     }
     fputc('\n', fp);
   }

@@ -670,6 +670,10 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
     return BALLOON_OK;
   }
   (*n)++;
+  /* a zero between rows that do not resolve their modes is not called
+   * located: the count it explains is as uncertain as they are (its point
+   * is kept, bracketed by them) */
+  if (A->in.unresolved || B->in.unresolved) ch->located = 0;
   if (depth >= MAX_DEPTH || *n >= max) return BALLOON_OK;
   /* the rest: at the zero the crossing mode is within the location's
    * accuracy of the axis, so only the other modes are compared, there
