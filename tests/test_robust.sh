@@ -381,31 +381,28 @@ check "a second simulate into a folder in use: refused (exit 4), the lock named"
 
 # -- plot's edges: the data validated before PLplot sees them, and PLplot never reads stdin ---------
 if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
+  # plot_refused DESC PATTERN ARGS...: plot ARGS exits 2 with PATTERN on stderr (stdin closed)
+  plot_refused() {
+    local desc=$1 pattern=$2
+    shift 2
+    "$balloon" plot "$@" </dev/null >/dev/null 2>"$tmp/err"
+    local rc=$?
+    check "$desc" bash -c "[[ $rc -eq 2 ]] && grep -q -- '$pattern' '$tmp/err'"
+  }
   printf 'delta0,pe,branch\n0,1,0\n0.1,2,1e308\n' >"$tmp/pb1.csv"
-  "$balloon" plot --out "$tmp/pp" "$tmp/pb1.csv" >/dev/null 2>"$tmp/err"
-  rc=$?
-  check "plot: a branch column of 1e308: refused (exit 2) naming the line, no float-to-int" \
-    bash -c "[[ $rc -eq 2 ]] && grep -q 'pb1.csv:3:.*branch' '$tmp/err'"
+  plot_refused "plot: a branch column of 1e308: refused (exit 2) naming the line, no float-to-int" \
+    'pb1.csv:3:.*branch' --out "$tmp/pp" "$tmp/pb1.csv"
   printf 'delta0,pe,branch\n0,1,0\n0.1,2\n' >"$tmp/pb2.csv"
-  "$balloon" plot --out "$tmp/pp" "$tmp/pb2.csv" >/dev/null 2>"$tmp/err"
-  rc=$?
-  check "plot: a short row (no branch value): refused (exit 2), not read unset" \
-    bash -c "[[ $rc -eq 2 ]] && grep -q 'pb2.csv:3: too few columns' '$tmp/err'"
+  plot_refused "plot: a short row (no branch value): refused (exit 2), not read unset" \
+    'pb2.csv:3: too few columns' --out "$tmp/pp" "$tmp/pb2.csv"
   printf 'delta0,pe\n0,1\n0.1,nan\n' >"$tmp/pb3.csv"
-  "$balloon" plot --out "$tmp/pp" "$tmp/pb3.csv" >/dev/null 2>"$tmp/err"
-  rc=$?
-  check "plot: a nan in a plotted column: refused (exit 2) naming the line" \
-    bash -c "[[ $rc -eq 2 ]] && grep -q 'pb3.csv:3:.*finite' '$tmp/err'"
-  "$balloon" plot --out "$tmp/pp" --xlim=-1e308:1e308 "$tmp/pb3.csv" >/dev/null 2>"$tmp/err"
-  rc=$?
-  check "plot --xlim -1e308:1e308: refused (exit 2), not a broken picture with exit 0" \
-    bash -c "[[ $rc -eq 2 ]] && grep -q -- '--xlim' '$tmp/err'"
-  long=$tmp/$(printf 'a%.0s' $(seq 244))
+  plot_refused "plot: a nan in a plotted column: refused (exit 2) naming the line" \
+    'pb3.csv:3:.*finite' --out "$tmp/pp" "$tmp/pb3.csv"
+  plot_refused "plot --xlim -1e308:1e308: refused (exit 2), not a broken picture with exit 0" \
+    '--xlim' --out "$tmp/pp" --xlim=-1e308:1e308 "$tmp/pb3.csv"
   printf 'delta0,pe\n0,1\n0.1,2\n' >"$tmp/pb4.csv"
-  "$balloon" plot --out "$long" "$tmp/pb4.csv" </dev/null >/dev/null 2>"$tmp/err"
-  rc=$?
-  check "plot --out with a 244-character name: refused (exit 2) naming PLplot's limit, stdin not read" \
-    bash -c "[[ $rc -eq 2 ]] && grep -q 'PLplot' '$tmp/err'"
+  plot_refused "plot --out with a 244-character name: refused (exit 2) naming PLplot's limit, stdin not read" \
+    'PLplot' --out "$tmp/$(printf 'a%.0s' $(seq 244))" "$tmp/pb4.csv"
 fi
 # -- refusals that do not take seconds: a target far beyond the branch from the straight string ----
 t0=$(date +%s.%N)
