@@ -787,6 +787,32 @@ static int split_step(balloon_stability_watch *w, cont_tracer *tr, const cont_po
   return rc;
 }
 
+/* Several changes between two rows, in the order of the curve: each
+ * one's counts those between the changes, not its bracket's (both of a
+ * pair crossing between two rows had been reported 0 -> 4): from the
+ * first row's count, each change moves it by its kind's size (1 real, 2
+ * a pair) in its own direction.  Where that does not end at the second
+ * row's count, or a change has no direction, the counts are left as
+ * found. */
+static void counts_between(balloon_stability_change *changes, int n, int first, int last)
+{
+  if (n < 2) return;
+  int c = first;
+  for (int k = 0; k < n; k++) {
+    const int d = changes[k].unstable_after - changes[k].unstable_before;
+    if (d == 0) return;
+    c += (d > 0 ? 1 : -1) * (changes[k].kind == BALLOON_CHANGE_REAL ? 1 : 2);
+  }
+  if (c != last) return;
+  c = first;
+  for (int k = 0; k < n; k++) {
+    const int d = changes[k].unstable_after - changes[k].unstable_before;
+    changes[k].unstable_before = c;
+    c += (d > 0 ? 1 : -1) * (changes[k].kind == BALLOON_CHANGE_REAL ? 1 : 2);
+    changes[k].unstable_after = c;
+  }
+}
+
 /* The row's spectrum, from the last row's resolution: a neighbour along
  * the curve needs about the same, and the levels below it (N, 1.5 N, …
  * from o.points) would be computed only to be refused.  One level lower
@@ -870,6 +896,7 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
         changes[j] = changes[j - 1];
         changes[j - 1] = t;
       }
+    counts_between(changes, *nchanges, A->in.unstable, cur->in.unstable);
   }
   /* this row becomes the last */
   const spectrum t = w->last;
