@@ -731,9 +731,30 @@ static void unknown_sets(void **state)
   assert_int_equal(cont_unknowns_add(&s, -1), CONT_EINVAL);
   const cont_unknowns all = cont_unknowns_all();
   assert_false(cont_unknowns_has(&all, -1) || cont_unknowns_has(&s, -3));
-  /* the driver locates the tracer's folds unless told otherwise */
-  const cont_branch_opts o = cont_branch_defaults();
-  assert_int_equal(o.folds.count, CONT_FOLDS_AS_TRACER.count);
+  /* the driver locates the tracer's folds unless told otherwise: the
+   * algebraic system's fold in alpha (u_2) with only tracer.folds set, none
+   * with the tracer watching u_0 alone */
+  for (int watch = 0; watch < 2; watch++) {
+    cont_branch_opts o = cont_branch_defaults();
+    o.tracer.ftol = 1e-14;
+    o.tracer.accept = 1e-12;
+    o.tracer.h_max = 0.2;
+    o.param = 0;
+    o.target = 4.0;
+    o.branch_points = 0;
+    o.tracer.folds = cont_unknowns_none();
+    cont_unknowns_add(&o.tracer.folds, watch ? 2 : 0);
+    const double u0[3] = {0, 0, 0}, dir[3] = {0, 0, 1};
+    alg_seen a = {0};
+    cont_observer obs = {alg_row, alg_special, &a};
+    cont_branch *br = cont_branch_create(&alg, &o, &obs);
+    assert_non_null(br);
+    assert_ok(cont_branch_start(br, u0, dir));
+    assert_ok(cont_branch_run(br));
+    assert_int_equal(a.folds, watch ? 1 : 0);
+    if (watch) assert_close(a.fold_alpha, exp(-1.0), 1e-12);
+    cont_branch_free(br);
+  }
 }
 
 int main(void)

@@ -84,7 +84,16 @@ static void drag_free_fold(void **state)
   assert_close(f->pe, 11.724888, 1e-6);
   assert_close(f->delta0, -0.3827, 1e-4);
   assert_true(f->error > 0.0 && f->error < 1e-8);
-  assert_close(f->value, f->pe, 0.0);
+  /* self-convergence: the fold at rtol 1e-8 within its own stated error of this one */
+  balloon_solver *s8 = solver(0.0, 1e-8);
+  balloon_trace *t8 = balloon_trace_create(s8, &drag_free, NULL, NULL, NULL, NULL);
+  assert_ok(balloon_trace_run(t8));
+  const balloon_trace_special *f8 = fold_in(t8, "pe");
+  assert_non_null(f8);
+  assert_close(f8->pe, f->pe, f8->error);
+  assert_true(f8->error > f->error);
+  balloon_trace_free(t8);
+  balloon_solver_free(s8);
   assert_true(isnan(f->q));
   assert_true(f->row < balloon_trace_rows(t));
   /* the row nearest it is near */

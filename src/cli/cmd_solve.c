@@ -149,16 +149,8 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
 {
   const balloon_model *m = &rq->c.model;
   switch (st) {
-  case BALLOON_EFOLD:
-    cli_error(CMD, "no convergence: the branch folds back at l0 = %.6g (Δ0 = %.6g, p_e = %.6g) "
-              "before reaching the target; try --pe with --delta0-guess, or --guess",
-              sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0), sol->shot.pe);
-    break;
-  case BALLOON_EUNBOUNDED:
-    cli_error(CMD, "no balloon: the branch from the straight string runs off to unbounded tension "
-              "near l0 = %.6g (Δ0 = %.6g) before reaching the target; try --pe with --delta0-guess",
-              sol->shot.l0, balloon_delta0_of_l0(m, sol->shot.l0));
-    break;
+  case BALLOON_EFOLD: cli_say_branch_end(CMD, "no convergence", st, m, sol); break;
+  case BALLOON_EUNBOUNDED: cli_say_branch_end(CMD, "no balloon", st, m, sol); break;
   case BALLOON_ENOTFOUND:
     if (!rq->t.has_pe)
       cli_error(CMD, "no balloon with l0 = %.6g (Δ0 = %.6g) and λ_e <= 4 found on the families met at "

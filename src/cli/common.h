@@ -56,6 +56,12 @@ balloon_solver *cli_common_solver(const char *cmd, const cli_common *c);
 int cli_find_balloon(const char *cmd, const cli_target *target, const char *guess_path, balloon_solver *s,
                      balloon_solution *sol, const char *failure);
 
+/* A search from the straight string that ended at its branch's fold or
+ * runaway (BALLOON_EFOLD, BALLOON_EUNBOUNDED), said as "PREFIX: where, and
+ * the way round": 1, or 0 for any other status (nothing said). */
+int cli_say_branch_end(const char *cmd, const char *prefix, int st, const balloon_model *m,
+                       const balloon_solution *sol);
+
 /* The target options name exactly one balloon (one of --delta0, --l0,
  * --pe, --guess; --delta0-guess only with --pe): 0, or −1 said. */
 int cli_target_check(const char *cmd, const cli_target *target, const char *guess_path);

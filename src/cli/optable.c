@@ -33,14 +33,6 @@ static entry *flatten(const cli_table *tables, int *n)
   return e;
 }
 
-int cli_tables_know(const cli_table *tables, const char *name)
-{
-  for (const cli_table *t = tables; t->opts; t++)
-    for (const cli_opt *o = t->opts; o->kind != CLI_OPT_END; o++)
-      if (o->name && strcmp(o->name, name) == 0) return 1;
-  return 0;
-}
-
 int cli_tables_value(const cli_table *tables, const char *name)
 {
   for (const cli_table *t = tables; t->opts; t++)

@@ -90,10 +90,6 @@ int cli_parse_operands(const char *cmd, int argc, char **argv, const cli_table *
  * column. */
 void cli_usage(FILE *fp, const char *head, const cli_table *tables);
 
-/* Whether an option of that long name is among the tables (the scene
- * loader asks, to refuse a scene key no command knows). */
-int cli_tables_know(const cli_table *tables, const char *name);
-
 /* Whether the option of that long name takes a value (0 for a flag, or
  * for a name no table knows). */
 int cli_tables_value(const cli_table *tables, const char *name);

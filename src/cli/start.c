@@ -35,17 +35,23 @@ int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_pat
     st = balloon_solve_l0(s, t->has_l0 ? t->l0 : balloon_l0_of_delta0(m, t->delta0), sol);
   }
   if (st == BALLOON_OK) return 0;
+  if (!cli_say_branch_end(cmd, failure, st, m, sol)) cli_error(cmd, "%s: %s", failure, balloon_strerror(st));
+  return EXIT_NOSOLVE;
+}
+
+int cli_say_branch_end(const char *cmd, const char *prefix, int st, const balloon_model *m, const balloon_solution *sol)
+{
   if (st == BALLOON_EFOLD)
     cli_error(cmd, "%s: the branch from the straight string folds back at l0 = %.6g (Δ0 = %.6g, p_e = %.6g) before "
-              "the target; try --pe with --delta0-guess, or --guess", failure, sol->shot.l0,
+              "reaching the target; try --pe with --delta0-guess, or --guess", prefix, sol->shot.l0,
               balloon_delta0_of_l0(m, sol->shot.l0), sol->shot.pe);
   else if (st == BALLOON_EUNBOUNDED)
     cli_error(cmd, "%s: the branch from the straight string runs off to unbounded tension near l0 = %.6g "
-              "(Δ0 = %.6g) before the target; try --pe with --delta0-guess", failure, sol->shot.l0,
+              "(Δ0 = %.6g) before reaching the target; try --pe with --delta0-guess", prefix, sol->shot.l0,
               balloon_delta0_of_l0(m, sol->shot.l0));
   else
-    cli_error(cmd, "%s: %s", failure, balloon_strerror(st));
-  return EXIT_NOSOLVE;
+    return 0;
+  return 1;
 }
 
 int cli_target_check(const char *cmd, const cli_target *t, const char *guess_path)

@@ -71,6 +71,7 @@ struct balloon_stability_watch {
   cont_point last_pt;       /* a count change left for the next row to decide: the row before it */
   spectrum pending_A;       /* and that row's spectrum */
   int have_last_pt, pending;
+  int psi_points;           /* drag-free ψ's last evaluation: the resolution it answered at */
   long splits, failed_splits;   /* steps split so, and splits without a spectrum */
   int row_points;           /* the rows' starting resolution: the last row's (0: o.points) */
   double complex slope;     /* det M's slope at ψ's last refined eigenvalue (0: none) */
@@ -263,8 +264,7 @@ static double psi_drag(balloon_stability_watch *w, const cont_point *pt)
  * without drag the collocation converges fast, and the two colliding
  * eigenvalues are its */
 /* drag-free ψ with the spectrum's options o; the resolution it answered at into *points */
-static double psi_collision(balloon_stability_watch *w, const cont_point *pt, const balloon_stability_opts *o,
-                            int *points)
+static double psi_collision(balloon_stability_watch *w, const cont_point *pt, const balloon_stability_opts *o)
 {
   balloon_mode *md = w->scratch;
   balloon_spectrum_info in;
@@ -273,7 +273,7 @@ static double psi_collision(balloon_stability_watch *w, const cont_point *pt, co
     w->failed = 1;
     return NAN;
   }
-  if (points) *points = in.points;
+  w->psi_points = in.points;
   const double complex target = I * w->omega;
   /* drag-free: the two nearest the collision (in the upper half plane
    * for a Krein collision) */
@@ -299,27 +299,26 @@ static double psi(const cont_point *pt, void *ctx)
 {
   balloon_stability_watch *w = ctx;
   if (balloon_curve_model(w->curve)->dn != 0.0) return psi_drag(w, pt);
-  return psi_collision(w, pt, &w->o, NULL);
+  return psi_collision(w, pt, &w->o);
 }
 
-/* Drag-free, a change located on the collocation's ψ (at the resolution
- * that resolves its modes): the discretisation's share of its error, in
- * l0.  ψ at the zero from 1.5 times that resolution, moved to zero along
+/* Drag-free, a change located on the collocation's ψ (psi0 at the zero,
+ * at the resolution `points` that resolved its modes): the
+ * discretisation's share of its error, in l0.  ψ at the zero from 1.5
+ * times that resolution, moved to zero along
  * ψ's slope between the rows a and b (ψ = pa, pb there), twice: the
  * difference of two resolutions underestimates the coarser's error
  * (measured on the Λ = 1.3 family's Krein change: 1.5–2 times,
  * docs/stability.md); at most the rows' bracket. */
-static double discretisation_share(balloon_stability_watch *w, const cont_located *loc, const cont_point *a,
-                                   const cont_point *b, double pa, double pb)
+static double discretisation_share(balloon_stability_watch *w, const cont_located *loc, double psi0, int points,
+                                   const cont_point *a, const cont_point *b, double pa, double pb)
 {
   const balloon_curve_layout at = balloon_curve_layout_of(w->curve);
-  int points = 0;
-  const double psi0 = psi_collision(w, &loc->at, &w->o, &points);
   balloon_stability_opts fine = w->o;
   fine.points = points + points / 2;
   fine.tol = 0.0;
   if (isnan(psi0) || fine.points > BALLOON_MAX_POINTS) return 0.0;
-  const double psi_fine = psi_collision(w, &loc->at, &fine, NULL);
+  const double psi_fine = psi_collision(w, &loc->at, &fine);
   w->failed = 0;
   const double dpsi = fabs(pb - pa), dl0 = fabs(b->u[at.l0] - a->u[at.l0]);
   if (!(dpsi > 0.0) || isnan(psi_fine)) return 0.0;
@@ -647,11 +646,13 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
       cont_locate_from(tr, a, b, pa, pb, psi, w, sigma_tol, &ch->loc) == CONT_OK && !w->failed) {
     ch->located = 1;
     /* the eigenvalue at the change: ψ's at the zero */
-    if (!isnan(psi(&ch->loc.at, w))) {
+    const double psi0 = psi(&ch->loc.at, w);
+    if (!isnan(psi0)) {
       ch->re = w->last_re;
       ch->im = w->last_im;
     }
-    if (!drag) ch->discretisation_l0 = discretisation_share(w, &ch->loc, a, b, pa, pb);
+    /* (ψ and its resolution at the zero, just taken) */
+    if (!drag) ch->discretisation_l0 = discretisation_share(w, &ch->loc, psi0, w->psi_points, a, b, pa, pb);
   }
   if (!ch->located) {
     if (A->in.unresolved || B->in.unresolved) {
