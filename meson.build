@@ -39,6 +39,9 @@ cont_src = files('continuation/fastvec.c', 'continuation/newton.c', 'continuatio
 # libraries carry an rpath to the libdir, and the .pc files' Libs add one
 # for the programs linked with them.
 libdir_abs = get_option('prefix') / get_option('libdir')
+# -Dwheel=true (pyproject.toml's, for meson-python): install the Python
+# module alone; the libraries, headers and programs are built, not installed
+install_c = not get_option('wheel')
 install_rpath = get_option('prefix') == '/usr' ? '' : libdir_abs
 pc_rpath = install_rpath == '' ? [] : ['-Wl,-rpath,' + install_rpath]
 
@@ -48,7 +51,7 @@ libcont = library('cont', cont_src,
   version: meson.project_version(),
   soversion: '0',
   install_rpath: install_rpath,
-  install: true)
+  install: install_c)
 # what a program of the tree sees of each library: its public headers
 # (<cont/...>, <balloon/...>), as from an install; the tests that check
 # internals add src/ and continuation/ themselves (tests/meson.build)
@@ -57,7 +60,7 @@ cont_dep = declare_dependency(link_with: libcont, include_directories: cont_publ
   dependencies: [m_dep] + sundials_deps)
 
 # libballoon's rooms: each folder one capability, its private headers with it
-balloon_rooms = ['src/common', 'src/physics', 'src/steady', 'src/curve', 'src/stability', 'src/motion', 'src/engine']
+balloon_rooms = ['src/common', 'src/physics', 'src/steady', 'src/curve', 'src/stability', 'src/motion', 'src/engine', 'src/record']
 inc = [include_directories(['include'] + balloon_rooms), cont_inc]
 balloon_src = files(
   'src/common/status.c',
@@ -69,7 +72,8 @@ balloon_src = files(
   'src/stability/stability_linear.c', 'src/stability/stability_shoot.c', 'src/stability/stability_check.c',
   'src/stability/curve_stability.c',
   'src/motion/motion.c',
-  'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c')
+  'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c',
+  'src/record/record.c')
 
 libballoon = library('balloon', balloon_src,
   # complex products inline (the finite case of C's rule, the same bits:
@@ -77,15 +81,16 @@ libballoon = library('balloon', balloon_src,
   # spectra's complex arithmetic), complex quotients still range-reduced
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'] + cc.get_supported_arguments('-fcx-fortran-rules'),
   include_directories: inc,
-  dependencies: [m_dep, cont_dep, lapack_dep, thread_dep] + sundials_deps,
+  dependencies: [m_dep, cont_dep, lapack_dep, thread_dep, jansson_dep] + sundials_deps,
   version: meson.project_version(),
   soversion: '0',
   install_rpath: install_rpath,
-  install: true)
+  install: install_c)
 
 balloon_dep = declare_dependency(link_with: libballoon, include_directories: include_directories('include'),
   dependencies: [m_dep, cont_dep] + sundials_deps)
 
+if install_c
 install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
@@ -97,11 +102,15 @@ install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'conti
   'continuation/cont/branch.h', 'continuation/cont/foldcont.h',
   cont_version_h, subdir: 'cont')
 
+endif
+
 pkg = import('pkgconfig')
+if install_c
 pkg.generate(libcont, name: 'cont', description: 'Pseudo-arclength continuation with exact Jacobians (libcont)',
   libraries: pc_rpath, subdirs: ['.'])
 pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rotating rubber string',
   libraries: pc_rpath, requires: ['cont'], subdirs: ['.'])
+endif
 
 plplot_dep = dependency('plplot', required: get_option('plots'))
 inih_dep = dependency('inih')
@@ -131,7 +140,7 @@ if plplot_dep.found()
     c_args: plot_args,
     include_directories: include_directories('src/cli'),
     dependencies: [balloon_dep, jansson_dep, plplot_dep, gif_dep],
-    install: true)
+    install: install_c)
 endif
 # The program links the library's objects and, where Debian ships them, the
 # static SUNDIALS and KLU archives: a command starts without loading a
@@ -157,8 +166,12 @@ balloon_exe = executable('balloon', cli_src,
   objects: [libballoon.extract_all_objects(recursive: true), libcont.extract_all_objects(recursive: true)],
   include_directories: inc,
   dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep, lapack_dep] + exe_sundials,
-  install: true)
+  install: install_c)
 
-subdir('tests')
-subdir('bench')
-subdir('examples')
+# the Python module (python/): libballoon's objects linked into it
+subdir('python')
+if not get_option('wheel')
+  subdir('tests')
+  subdir('bench')
+  subdir('examples')
+endif

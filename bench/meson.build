@@ -13,3 +13,11 @@ bench_stability = executable('bench_stability', 'bench_stability.c', dependencie
 benchmark('stability', bench_stability, timeout: 600, verbose: true)
 bench_motion = executable('bench_motion', 'bench_motion.c', dependencies: [balloon_dep, m_dep])
 benchmark('motion', bench_motion, timeout: 600, verbose: true)
+bench_find = executable('bench_find', 'bench_find.c', dependencies: [balloon_dep, m_dep])
+benchmark('find', bench_find, timeout: 600, verbose: true)
+# a solve from Python against the same in C (the Python module's cost)
+if is_variable('balloon_ext')
+  benchmark('python', py, args: [files('bench_python.py'), bench_find],
+    env: {'PYTHONPATH': meson.project_build_root() / 'python'}, timeout: 1200, verbose: true,
+    depends: [balloon_ext])
+endif

@@ -32,3 +32,22 @@ test('fuzz-parsers', find_program('bash'), args: [meson.project_source_root() / 
 test('fuzz-cli', python, args: [meson.project_source_root() / 'tests' / 'fuzz' / 'fuzz_cli.py', balloon_exe, '300', '1'],
   timeout: 600, protocol: 'tap')
 test('simulate', find_program('bash'), args: [files('test_simulate.sh'), balloon_exe], timeout: 300, protocol: 'tap')
+# the Python module (python/): pytest under the module's interpreter, one
+# TAP line a test (tests/python/conftest.py); under the sanitizers the
+# interpreter, not built with them, loads ASan's runtime first
+if is_variable('balloon_ext')
+  py_env = environment()
+  py_env.set('PYTHONPATH', meson.project_build_root() / 'python')
+  py_env.set('PYTHONDONTWRITEBYTECODE', '1')
+  py_env.set('BALLOON_EXE', balloon_exe.full_path())
+  if get_option('b_sanitize').contains('address')
+    libasan = run_command(cc.cmd_array() + ['-print-file-name=libasan.so'], check: true).stdout().strip()
+    py_env.set('LD_PRELOAD', libasan)
+    # CPython keeps its own allocations to the end: no leak check of the
+    # interpreter (the RSS test checks ours); no quarantine, so that RSS
+    # measures what is held, not what ASan holds back
+    py_env.set('ASAN_OPTIONS', 'detect_leaks=0:abort_on_error=1:quarantine_size_mb=0:thread_local_quarantine_size_kb=0')
+  endif
+  test('python', py, args: ['-m', 'pytest', '-p', 'no:cacheprovider', '-p', 'no:terminal',
+    meson.current_source_dir() / 'python'], env: py_env, timeout: 600, protocol: 'tap', depends: [balloon_ext])
+endif

@@ -393,7 +393,7 @@ static int run(int argc, char **argv)
   json_object_set_new(meta, "complete", json_boolean(rc == 0));
   json_object_set_new(meta, "reached", json_real(reached));
   json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
-  json_object_set_new(meta, "parameters", report_parameters(balloon_folds_model(f)));
+  json_object_set_new(meta, "parameters", balloon_record_parameters(balloon_folds_model(f)));
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
   const int written = rc == 0 || rc == EXIT_NOSOLVE || rc == EXIT_PARTIAL;
   if (written && report_write_json(path, meta) != 0) {

@@ -639,8 +639,7 @@ static json_t *run_json(sim *m, json_t *events, long passages)
   json_object_set_new(run, "Lambda", json_real(balloon_motion_Lambda(m->mo, 0)));
   balloon_profile prof;
   if (report_profile(balloon_solver_shooter(m->s), md, &m->sol.shot, 101, NULL, &prof) == BALLOON_OK) {
-    report_meta meta = {rq->c.rtol, rq->c.atol, rq->c.method, rq->c.integrator, rq->c.clock, 0.0, 0};
-    json_object_set_new(run, "start", report_solution(md, &m->sol, &prof, &meta));
+    json_object_set_new(run, "start", balloon_record_solution(m->s, &m->sol, &prof, 0.0, 0));
   }
   json_object_set_new(run, "disturbance", m->dist);
   m->dist = NULL;

@@ -212,19 +212,6 @@ static int run(int argc, char **argv);
 /* --scene FILE [--curve NAME]: the scene's options first, the user's after */
 int cmd_solve(int argc, char **argv) { return scene_run(CMD, argc, argv, run, tables); }
 
-/* the error estimate in the JSON */
-static json_t *error_json(const balloon_error_estimate *e)
-{
-  json_t *err = json_object();
-  if (!e->have) return err;
-  json_object_set_new(err, "pe", json_real(e->pe));
-  json_object_set_new(err, "l0", json_real(e->l0));
-  json_object_set_new(err, "delta0", json_real(e->delta0));
-  json_object_set_new(err, "alpha", json_real(e->alpha));
-  json_object_set_new(err, "beta", json_real(e->beta));
-  return err;
-}
-
 static int run(int argc, char **argv)
 {
   request rq;
@@ -262,7 +249,6 @@ static int run(int argc, char **argv)
     balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
-  report_meta meta = {rq.c.rtol, rq.c.atol, rq.c.method, rq.c.integrator, rq.c.clock, found.seconds, found.fallbacks};
   json_t *out = rq.all ? json_array() : NULL;
   int rc = 0;
   for (int k = 0; k < found.n && rc == 0; k++) {
@@ -284,11 +270,11 @@ static int run(int argc, char **argv)
       }
       break;
     }
-    json_t *j = report_solution(m, &found.solutions[k], &prof, &meta);
+    json_t *j = balloon_record_solution(s, &found.solutions[k], &prof, found.seconds, found.fallbacks);
     if (prof.outside_model)
       cli_error(CMD, "warning: %s outside the model's range 1 < λ <= 3 (λ_e = %.6g, least stretch %.6g): "
                 "an extrapolation", rq.all ? "a balloon is" : "the balloon is", prof.lambda_e, prof.lambda_min);
-    json_object_set_new(j, "error_estimate", error_json(&found.errors[k]));
+    json_object_set_new(j, "error_estimate", balloon_record_error(&found.errors[k]));
     if (rq.all) json_array_append_new(out, j);
     else out = j;
   }

@@ -124,18 +124,6 @@ static int parse(int argc, char **argv, request *rq)
   return 0;
 }
 
-/* a mode in the JSON: σ, its error, kind and nodes */
-static json_t *mode_json(const balloon_mode *m)
-{
-  json_t *e = json_object();
-  json_object_set_new(e, "re", json_real(m->re));
-  json_object_set_new(e, "im", json_real(m->im));
-  json_object_set_new(e, "error", json_real(m->error));
-  json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(m->kind)));
-  json_object_set_new(e, "nodes", json_integer(m->nodes));
-  return e;
-}
-
 /* --modes: every mode's shape, one row per mode and point */
 static int write_modes(const char *path, const balloon_mode *md, const balloon_spectrum_info *in)
 {
@@ -191,28 +179,6 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
   return cli_run_plot(a2, 0);
 }
 
-/* --window EPS: the resolved modes past the lowest K with Re σ > −EPS
- * (balloon_spectrum_window); a growing one there makes the balloon
- * unstable too */
-static void window_json(json_t *j, balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
-                        const balloon_spectrum_info *in, double eps)
-{
-  balloon_mode *wm;
-  int n, grow, unres;
-  const int ws = balloon_spectrum_window(s, shot, o, in->count, eps, &wm, &n, &grow, &unres);
-  if (ws != BALLOON_OK) cli_error(CMD, "note: --window: no whole spectrum: %s", balloon_strerror(ws));
-  json_t *win = json_array();
-  for (int k = 0; k < n; k++) json_array_append_new(win, mode_json(&wm[k]));
-  json_object_set_new(j, "window", win);
-  json_object_set_new(j, "window_eps", json_real(eps));
-  json_object_set_new(j, "window_unresolved", json_integer(unres));
-  if (grow) {
-    json_object_set_new(j, "unstable_count", json_integer(in->unstable + grow));
-    json_object_set_new(j, "stable", json_false());
-  }
-  free(wm);
-}
-
 int cmd_stability(int argc, char **argv)
 {
   request rq;
@@ -242,49 +208,15 @@ int cmd_stability(int argc, char **argv)
     balloon_solver_free(s);
     return EXIT_NOSOLVE;
   }
-  const balloon_model *m = balloon_solver_model(s);
-  json_t *j = json_object();
-  json_object_set_new(j, "pe", json_real(sol.shot.pe));
-  json_object_set_new(j, "delta0", json_real(balloon_delta0_of_l0(m, sol.shot.l0)));
-  json_object_set_new(j, "l0", json_real(sol.shot.l0));
-  json_object_set_new(j, "alpha", json_real(sol.shot.alpha));
-  json_object_set_new(j, "stable", json_boolean(in.stable));
-  json_object_set_new(j, "unstable_count", json_integer(in.unstable));
-  json_object_set_new(j, "unresolved", json_integer(in.unresolved));
+  int ws;
+  json_t *j = balloon_record_stability(s, &sol.shot, &o, md, &in, rq.window, &ws);
   if (in.unresolved && rq.tol > 0.0)
     cli_error(CMD, "note: %d of the %d modes are not resolved at %d points, --points-cap %ld reached (error above "
               "1e-6 (1 + |sigma|)); not called stable: raise --points-cap", in.unresolved, in.count, in.points, rq.cap);
   else if (in.unresolved)
     cli_error(CMD, "note: %d of the %d modes are not resolved at --points %ld (error above 1e-6 (1 + |sigma|)); "
               "not called stable: raise --points, or give --tol", in.unresolved, in.count, rq.points);
-  json_object_set_new(j, "max_re", json_real(in.max_re));
-  const int lead = in.leading;   /* the mode that grows fastest, or −1 */
-  json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));
-  json_object_set_new(j, "frequency", lead >= 0 ? json_real(fabs(md[lead].im)) : json_null());
-  /* the second method on the modes that decide stability (balloon_spectrum_confirm) */
-  balloon_mode_check *checks = calloc((size_t)(in.count > 0 ? in.count : 1), sizeof *checks);
-  int unconfirmed = 0;
-  if (checks) balloon_spectrum_confirm(s, &sol.shot, md, in.count, checks, &unconfirmed);
-  json_t *ev = json_array();
-  for (int k = 0; k < in.count; k++) {
-    json_t *e = mode_json(&md[k]);
-    if (checks && checks[k].checked) {
-      json_t *c = json_object();
-      json_object_set_new(c, "re", json_real(checks[k].re));
-      json_object_set_new(c, "im", json_real(checks[k].im));
-      json_object_set_new(c, "difference", checks[k].status == BALLOON_OK ? json_real(checks[k].difference) : json_null());
-      json_object_set_new(e, "shooting", c);
-      json_object_set_new(e, "confirmed", json_boolean(checks[k].confirmed));
-    }
-    json_array_append_new(ev, e);
-  }
-  free(checks);
-  json_object_set_new(j, "unconfirmed", json_integer(unconfirmed));
-  if (!isnan(rq.window)) window_json(j, s, &sol.shot, &o, &in, rq.window);
-  json_object_set_new(j, "eigenvalues", ev);
-  json_object_set_new(j, "points", json_integer(in.points));
-  json_object_set_new(j, "rtol", json_real(rq.c.rtol));
-  json_object_set_new(j, "parameters", report_parameters(m));
+  if (ws != BALLOON_OK) cli_error(CMD, "note: --window: no whole spectrum: %s", balloon_strerror(ws));
   json_object_set_new(j, "seconds", json_real(cli_now() - t0));
   /* the shapes and pictures before the JSON: a failure to write them is the answer's */
   int rc = 0;

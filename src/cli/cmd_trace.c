@@ -296,42 +296,6 @@ static int write_csv(const char *path, const balloon_trace *t, const request *rq
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-/* special.json: one object per special point */
-static json_t *special_json(const balloon_trace *t, const request *rq)
-{
-  const int has_q = balloon_curve_layout_of(balloon_trace_curve(t)).q >= 0;
-  json_t *list = json_array();
-  for (size_t i = 0; i < balloon_trace_specials(t); i++) {
-    const balloon_trace_special *s = balloon_trace_special_at(t, i);
-    json_t *j = json_object();
-    json_object_set_new(j, "type", json_string(balloon_special_type_name(s->type)));
-    json_object_set_new(j, "parameter", json_string(s->parameter));
-    json_object_set_new(j, "delta0", json_real(s->delta0));
-    json_object_set_new(j, "pe", json_real(s->pe));
-    json_object_set_new(j, "lambda_e", json_real(s->lambda_e));
-    json_object_set_new(j, "l0", json_real(s->l0));
-    json_object_set_new(j, "alpha", json_real(s->alpha));
-    json_object_set_new(j, "beta", json_real(s->beta));
-    if (has_q) json_object_set_new(j, rq->param_name, json_real(s->q));
-    json_object_set_new(j, "value", json_real(s->value));
-    json_object_set_new(j, "error", json_real(s->error));
-    json_object_set_new(j, "row", json_integer((json_int_t)s->row));
-    json_object_set_new(j, "branch", json_integer(s->branch));
-    json_object_set_new(j, "axis_crossings", json_integer(s->axis_crossings));
-    json_object_set_new(j, "evaluations", json_integer(s->evaluations));
-    if (s->type == BALLOON_SPECIAL_STABILITY_CHANGE) {
-      json_object_set_new(j, "kind", json_string(balloon_change_kind_name(s->kind)));
-      json_object_set_new(j, "located", json_boolean(s->located));
-      json_object_set_new(j, "frequency", json_real(s->frequency));
-      json_object_set_new(j, "growth_rate", json_real(s->growth_rate));
-      json_object_set_new(j, "unstable_before", json_integer(s->unstable_before));
-      json_object_set_new(j, "unstable_after", json_integer(s->unstable_after));
-    }
-    json_array_append_new(list, j);
-  }
-  return list;
-}
-
 /* run.json: how the trace ended, where the time and the shots went, the
  * tolerances and the model. */
 static json_t *run_json(const balloon_trace *t, const request *rq)
@@ -387,7 +351,7 @@ static json_t *run_json(const balloon_trace *t, const request *rq)
     json_object_set_new(st, "seconds", json_real(c.stability_seconds));
     json_object_set_new(meta, "stability", st);
   }
-  json_object_set_new(meta, "parameters", report_parameters(&rq->c.model));
+  json_object_set_new(meta, "parameters", balloon_record_parameters(&rq->c.model));
   return meta;
 }
 
@@ -399,7 +363,7 @@ static int write_outputs(const balloon_trace *t, const request *rq)
   snprintf(path, sizeof path, "%s/branch.csv", rq->out_dir);
   if (write_csv(path, t, rq) != 0) rc = EXIT_IO;
   if (rc == 0) {
-    json_t *sp = special_json(t, rq);
+    json_t *sp = balloon_record_specials(t);
     snprintf(path, sizeof path, "%s/special.json", rq->out_dir);
     if (report_write_json(path, sp) != 0) rc = EXIT_IO;
     json_decref(sp);

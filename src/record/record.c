@@ -1,0 +1,239 @@
+/* record.c — a solution, a spectrum and a trace's special points as the
+ * JSON records of solve, stability and special.json (record.h). */
+#include "record.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "balloon/curve.h"
+#include "balloon/status.h"
+
+json_t *balloon_record_parameters(const balloon_model *m)
+{
+  json_t *par = json_object();
+  json_object_set_new(par, "gamma", json_real(m->gamma));
+  json_object_set_new(par, "h", json_real(m->h));
+  json_object_set_new(par, "dn", json_real(m->dn));
+  json_object_set_new(par, "b", json_real(m->b));
+  if (m->lambda_mode == BALLOON_LAMBDA_EYELET)
+    json_object_set_new(par, "Lambda", json_string("eyelet"));
+  else
+    json_object_set_new(par, "Lambda", json_real(m->Lambda));
+  json_object_set_new(par, "eyelet_radius", json_real(m->eyelet_radius));
+  return par;
+}
+
+/* how the final Newton shot: once over the string, or over segments */
+static json_t *shooting_json(const balloon_solution *sol)
+{
+  json_t *sh = json_object();
+  json_object_set_new(sh, "method", json_string(sol->segments > 1 ? "multiple" : "single"));
+  json_object_set_new(sh, "segments", json_integer(sol->segments > 1 ? sol->segments : 1));
+  json_object_set_new(sh, "reason", json_string(balloon_shooting_why_name(sol->why)));
+  if (isfinite(sol->growth)) json_object_set_new(sh, "growth", json_real(sol->growth));
+  if (sol->segments > 1) {
+    if (isfinite(sol->continuity)) json_object_set_new(sh, "continuity", json_real(sol->continuity));
+    if (isfinite(sol->single_residual))
+      json_object_set_new(sh, "single_shot_residual", json_real(sol->single_residual));
+  }
+  return sh;
+}
+
+/* how the shots were made: quadrature of the first integral (no ODE), or
+ * CVODES with sensitivities; with auto, the choice for this model and the
+ * shots that fell back */
+static json_t *cost_json(balloon_solver *s, const balloon_solution *sol, double seconds, long fallbacks)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  const balloon_sens_method method = balloon_solver_method(s);
+  const balloon_shooter *sh = balloon_solver_shooter(s);
+  const char *kind = balloon_sens_method_kind(method, m);
+  const int quad = strcmp(kind, "quadrature") == 0;
+  json_t *cost = json_object();
+  json_object_set_new(cost, "rtol", json_real(balloon_solver_rtol(s)));
+  json_object_set_new(cost, "atol", json_real(balloon_solver_atol(s)));
+  json_object_set_new(cost, "method", json_string(kind));
+  json_object_set_new(cost, "chosen", json_string(method == BALLOON_SENS_AUTO
+                                                     ? (quad ? "auto: drag-free, quadrature" : "auto: drag, shooting")
+                                                     : "given (--method)"));
+  if (fallbacks > 0) json_object_set_new(cost, "fallbacks", json_integer(fallbacks));
+  json_object_set_new(cost, "sensitivities",
+                      json_string(quad ? "quadrature" : method == BALLOON_SENS_CVODES ? "cvodes" : "variational"));
+  json_object_set_new(cost, "integrator", json_string(balloon_integrator_name(balloon_shooter_integrator(sh))));
+  json_object_set_new(cost, "clock", json_string(balloon_clock_name(balloon_shooter_clock(sh))));
+  json_object_set_new(cost, "shots", json_integer(sol->shots));
+  json_object_set_new(cost, "steps", json_integer(sol->steps));
+  json_object_set_new(cost, "seconds", json_real(seconds));
+  return cost;
+}
+
+json_t *balloon_record_solution(balloon_solver *s, const balloon_solution *sol, const balloon_profile *pr,
+                                double seconds, long fallbacks)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  const balloon_shot *x = &sol->shot;
+  const bool planar = balloon_model_planar(m);
+  json_t *j = json_object();
+  json_object_set_new(j, "pe", json_real(x->pe));
+  json_object_set_new(j, "lambda_e", json_real(pr->lambda_e));
+  json_object_set_new(j, "l0", json_real(x->l0));
+  json_object_set_new(j, "delta0", json_real(balloon_delta0_of_l0(m, x->l0)));
+  json_object_set_new(j, "l1", json_real(pr->l1));
+  json_object_set_new(j, "delta1", json_real(pr->delta1));
+  json_object_set_new(j, "alpha", json_real(x->alpha));
+  json_object_set_new(j, "beta", json_real(planar ? 0.0 : x->beta));
+  json_object_set_new(j, "r_max", json_real(pr->r_max));
+  json_object_set_new(j, "lambda_min", json_real(pr->lambda_min));
+  json_object_set_new(j, "lambda_max", json_real(pr->lambda_max));
+  json_object_set_new(j, "axis_crossings", json_integer(pr->axis_crossings));
+  json_object_set_new(j, "newton_iterations", json_integer(sol->newton_iterations));
+  json_object_set_new(j, "residual", json_real(sol->residual));
+  json_object_set_new(j, "first_integral_drift", json_real(pr->first_integral_drift));
+  json_object_set_new(j, "model", json_string(planar ? "planar" : "drag"));
+  json_object_set_new(j, "outside_model_range", json_boolean(pr->outside_model));
+  json_object_set_new(j, "parameters", balloon_record_parameters(m));
+  json_object_set_new(j, "shooting", shooting_json(sol));
+  json_object_set_new(j, "cost", cost_json(s, sol, seconds, fallbacks));
+  return j;
+}
+
+json_t *balloon_record_error(const balloon_error_estimate *e)
+{
+  json_t *err = json_object();
+  if (!e->have) return err;
+  json_object_set_new(err, "pe", json_real(e->pe));
+  json_object_set_new(err, "l0", json_real(e->l0));
+  json_object_set_new(err, "delta0", json_real(e->delta0));
+  json_object_set_new(err, "alpha", json_real(e->alpha));
+  json_object_set_new(err, "beta", json_real(e->beta));
+  return err;
+}
+
+json_t *balloon_record_mode(const balloon_mode *m)
+{
+  json_t *e = json_object();
+  json_object_set_new(e, "re", json_real(m->re));
+  json_object_set_new(e, "im", json_real(m->im));
+  json_object_set_new(e, "error", json_real(m->error));
+  json_object_set_new(e, "kind", json_string(balloon_mode_kind_name(m->kind)));
+  json_object_set_new(e, "nodes", json_integer(m->nodes));
+  return e;
+}
+
+/* the modes, each with the second method's answer where it was asked */
+static json_t *eigenvalues_json(const balloon_mode *md, int count, const balloon_mode_check *checks)
+{
+  json_t *ev = json_array();
+  for (int k = 0; k < count; k++) {
+    json_t *e = balloon_record_mode(&md[k]);
+    if (checks && checks[k].checked) {
+      json_t *c = json_object();
+      json_object_set_new(c, "re", json_real(checks[k].re));
+      json_object_set_new(c, "im", json_real(checks[k].im));
+      json_object_set_new(c, "difference", checks[k].status == BALLOON_OK ? json_real(checks[k].difference) : json_null());
+      json_object_set_new(e, "shooting", c);
+      json_object_set_new(e, "confirmed", json_boolean(checks[k].confirmed));
+    }
+    json_array_append_new(ev, e);
+  }
+  return ev;
+}
+
+/* the resolved modes past the lowest with Re σ > −eps; a growing one there
+ * makes the balloon unstable too */
+static int window_json(json_t *j, balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
+                       const balloon_spectrum_info *in, double eps)
+{
+  balloon_mode *wm = NULL;
+  int n = 0, grow = 0, unres = 0;
+  const int ws = balloon_spectrum_window(s, shot, o, in->count, eps, &wm, &n, &grow, &unres);
+  json_t *win = json_array();
+  for (int k = 0; k < n; k++) json_array_append_new(win, balloon_record_mode(&wm[k]));
+  json_object_set_new(j, "window", win);
+  json_object_set_new(j, "window_eps", json_real(eps));
+  json_object_set_new(j, "window_unresolved", json_integer(unres));
+  if (grow) {
+    json_object_set_new(j, "unstable_count", json_integer(in->unstable + grow));
+    json_object_set_new(j, "stable", json_false());
+  }
+  free(wm);
+  return ws;
+}
+
+json_t *balloon_record_stability(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
+                                 const balloon_mode *md, const balloon_spectrum_info *in, double window_eps,
+                                 int *window_status)
+{
+  const balloon_model *m = balloon_solver_model(s);
+  json_t *j = json_object();
+  json_object_set_new(j, "pe", json_real(shot->pe));
+  json_object_set_new(j, "delta0", json_real(balloon_delta0_of_l0(m, shot->l0)));
+  json_object_set_new(j, "l0", json_real(shot->l0));
+  json_object_set_new(j, "alpha", json_real(shot->alpha));
+  json_object_set_new(j, "stable", json_boolean(in->stable));
+  json_object_set_new(j, "unstable_count", json_integer(in->unstable));
+  json_object_set_new(j, "unresolved", json_integer(in->unresolved));
+  json_object_set_new(j, "max_re", json_real(in->max_re));
+  const int lead = in->leading;   /* the mode that grows fastest, or −1 */
+  json_object_set_new(j, "growth_rate", lead >= 0 ? json_real(md[lead].re) : json_real(0.0));
+  json_object_set_new(j, "frequency", lead >= 0 ? json_real(fabs(md[lead].im)) : json_null());
+  balloon_mode_check *checks = calloc((size_t)(in->count > 0 ? in->count : 1), sizeof *checks);
+  int unconfirmed = 0;
+  if (checks) balloon_spectrum_confirm(s, shot, md, in->count, checks, &unconfirmed);
+  json_t *ev = eigenvalues_json(md, in->count, checks);
+  free(checks);
+  json_object_set_new(j, "unconfirmed", json_integer(unconfirmed));
+  const int ws = isnan(window_eps) ? BALLOON_OK : window_json(j, s, shot, o, in, window_eps);
+  if (window_status) *window_status = ws;
+  json_object_set_new(j, "eigenvalues", ev);
+  json_object_set_new(j, "points", json_integer(in->points));
+  json_object_set_new(j, "rtol", json_real(balloon_solver_rtol(s)));
+  json_object_set_new(j, "parameters", balloon_record_parameters(m));
+  return j;
+}
+
+/* a stability change's own fields */
+static void change_json(json_t *j, const balloon_trace_special *s)
+{
+  json_object_set_new(j, "kind", json_string(balloon_change_kind_name(s->kind)));
+  json_object_set_new(j, "located", json_boolean(s->located));
+  json_object_set_new(j, "frequency", json_real(s->frequency));
+  json_object_set_new(j, "growth_rate", json_real(s->growth_rate));
+  json_object_set_new(j, "unstable_before", json_integer(s->unstable_before));
+  json_object_set_new(j, "unstable_after", json_integer(s->unstable_after));
+}
+
+json_t *balloon_record_specials(const balloon_trace *t)
+{
+  const int has_q = balloon_curve_layout_of(balloon_trace_curve(t)).q >= 0;
+  const char *name = balloon_trace_param_name(t);
+  json_t *list = json_array();
+  for (size_t i = 0; i < balloon_trace_specials(t); i++) {
+    const balloon_trace_special *s = balloon_trace_special_at(t, i);
+    json_t *j = json_object();
+    json_object_set_new(j, "type", json_string(balloon_special_type_name(s->type)));
+    json_object_set_new(j, "parameter", json_string(s->parameter));
+    json_object_set_new(j, "delta0", json_real(s->delta0));
+    json_object_set_new(j, "pe", json_real(s->pe));
+    json_object_set_new(j, "lambda_e", json_real(s->lambda_e));
+    json_object_set_new(j, "l0", json_real(s->l0));
+    json_object_set_new(j, "alpha", json_real(s->alpha));
+    json_object_set_new(j, "beta", json_real(s->beta));
+    if (has_q) json_object_set_new(j, name, json_real(s->q));
+    json_object_set_new(j, "value", json_real(s->value));
+    json_object_set_new(j, "error", json_real(s->error));
+    json_object_set_new(j, "row", json_integer((json_int_t)s->row));
+    json_object_set_new(j, "branch", json_integer(s->branch));
+    json_object_set_new(j, "axis_crossings", json_integer(s->axis_crossings));
+    json_object_set_new(j, "evaluations", json_integer(s->evaluations));
+    if (s->type == BALLOON_SPECIAL_STABILITY_CHANGE) change_json(j, s);
+    json_array_append_new(list, j);
+  }
+  return list;
+}
+
+char *balloon_record_text(const json_t *j)
+{
+  return json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+}

@@ -1,0 +1,59 @@
+/* record.h — libballoon's answers as the records every face writes: a
+ * solution, a spectrum and a trace's special points as JSON objects with
+ * the field names and order of `balloon solve`, `balloon stability` and
+ * special.json (docs/guide.md).  The command line prints them; the Python
+ * module hands them to the user as dicts.  Not installed: its types are
+ * jansson's. */
+#ifndef BALLOON_RECORD_H
+#define BALLOON_RECORD_H
+
+#include <jansson.h>
+
+#include "balloon/find.h"
+#include "balloon/profile.h"
+#include "balloon/solve.h"
+#include "balloon/stability.h"
+#include "balloon/trace.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The model's parameters (gamma, h, dn, b, Lambda — "eyelet" or a number
+ * — and eyelet_radius). */
+json_t *balloon_record_parameters(const balloon_model *m);
+
+/* One balloon found by s (its model, tolerances, method, integrator and
+ * clock), with its profile pr: solve's JSON object; seconds and fallbacks
+ * go into its cost. */
+json_t *balloon_record_solution(balloon_solver *s, const balloon_solution *sol, const balloon_profile *pr,
+                                double seconds, long fallbacks);
+
+/* A balloon's error estimate (empty when there is none). */
+json_t *balloon_record_error(const balloon_error_estimate *e);
+
+/* One mode: re, im, error, kind, nodes. */
+json_t *balloon_record_mode(const balloon_mode *m);
+
+/* The spectrum md[0 .. in->count) of the balloon shot, found with o by s:
+ * `balloon stability`'s JSON without its "seconds".  The modes that
+ * decide stability are checked by the second method
+ * (balloon_spectrum_confirm); with window_eps ≥ 0 (NAN: not) the resolved
+ * modes past them with Re σ > −window_eps are added
+ * (balloon_spectrum_window), *window_status (if not NULL) its status. */
+json_t *balloon_record_stability(balloon_solver *s, const balloon_shot *shot, const balloon_stability_opts *o,
+                                 const balloon_mode *md, const balloon_spectrum_info *in, double window_eps,
+                                 int *window_status);
+
+/* special.json: one object per special point of the trace. */
+json_t *balloon_record_specials(const balloon_trace *t);
+
+/* Dump j as text: 2-space indent, 17 significant digits, keys in order
+ * (free() it). */
+char *balloon_record_text(const json_t *j);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

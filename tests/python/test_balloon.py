@@ -1,0 +1,261 @@
+"""test_balloon.py — the Python module against the command line, the
+published balloons and its own promises: exceptions for every status,
+the GIL released, interruption, no leak."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import balloon
+
+DRAG = dict(dn=1, Lambda=2)            # the Fig. 3 drag curve's model (b = 0)
+
+
+def run(exe, *args):
+    out = subprocess.run([exe, *map(str, args)], capture_output=True, text=True, check=True)
+    return out.stdout
+
+
+# ---- the published balloons (docs/model.md) ------------------------------------
+
+@pytest.mark.parametrize("b,pe,delta0,l0,l1,guess", [
+    (0.0, 15, -0.676, 5.9665, 10.1, -0.676),
+    (0.527, 15, -0.689, 5.9206, 10.1, -0.689),
+    (0.0, 7, 0.238, 13.123, 15.587, 0.238),
+    (0.527, 7, 0.231, 13.004, 15.723, 0.231),
+])
+def test_published(b, pe, delta0, l0, l1, guess):
+    s = balloon.solve(b=b, pe=pe, delta0_guess=guess)
+    assert abs(s.delta0 - delta0) < 0.002
+    assert abs(s.l0 - l0) < 0.005 * l0
+    assert abs(s.l1 - l1) < 0.005 * l1
+    assert s.first_integral_drift < 1e-6
+    assert s.error_estimate.l0 < 1e-6 * s.l0
+
+
+# ---- the same answers as the command line ----------------------------------------
+
+def test_solve_equals_cli(exe):
+    cli = json.loads(run(exe, "solve", "--pe", 7, "--delta0-guess", 0.23, "--dn", 1, "--Lambda", 2))
+    s = balloon.solve(balloon.Model(**DRAG), pe=7, delta0_guess=0.23).to_dict()
+    for d in (cli, s):
+        d["cost"].pop("seconds")
+    assert s == cli
+
+
+def test_solve_all_and_shape(exe, tmp_path):
+    cli = json.loads(run(exe, "solve", "--pe", 15, "--all", "--shape", tmp_path / "s.csv"))
+    py = balloon.solve(pe=15, all=True)
+    assert [p.l0 for p in py] == [c["l0"] for c in cli]
+    csv = np.loadtxt(tmp_path / "s-1.csv", delimiter=",", skiprows=1)
+    for k, c in enumerate(("s", "x", "y", "z", "r", "lambda", "p")):
+        assert np.array_equal(py[0].shape[c], csv[:, k]), c
+    assert np.array_equal(py[0].lambda_, csv[:, 5])
+
+
+def test_trace_equals_cli(exe, tmp_path):
+    run(exe, "trace", "--param", "delta0", "--from", -0.8, "--to", 0.45, "--dn", 1, "--Lambda", 2, "--b", 0.527,
+        "--stability", "--out", tmp_path)
+    br = balloon.trace(balloon.Model(b=0.527, **DRAG), param="delta0", span=(-0.8, 0.45), stability=True)
+    cli = json.load(open(tmp_path / "special.json"))
+    assert [s.dict for s in br.special] == cli
+    assert br.end == "target" and br.complete
+    csv = np.genfromtxt(tmp_path / "branch.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert len(br.rows) == len(csv)
+    for name in csv.dtype.names:
+        if name == "leading_mode":
+            assert list(br.rows[name]) == list(csv[name])
+        else:
+            assert np.array_equal(br.rows[name], csv[name]), name
+    assert br.stable and all(iv["from"] < iv["to"] for iv in br.stable)
+
+
+def test_trace_model_parameter(exe, tmp_path):
+    run(exe, "trace", "--param", "gamma", "--from", 33, "--to", 50, "--delta0", -0.5, "--out", tmp_path)
+    br = balloon.trace(param="gamma", span=(33, 50), delta0=-0.5)
+    assert br.end == "target" and len(br.rows) > 10
+    assert [s.dict for s in br.special] == json.load(open(tmp_path / "special.json"))
+    assert np.array_equal(br.rows["gamma"],
+                          np.genfromtxt(tmp_path / "branch.csv", delimiter=",", names=True)["gamma"])
+
+
+def test_tracing_yields_rows_and_stops():
+    tr = balloon.tracing(param="delta0", span=(-0.8, 0.2))
+    rows = []
+    for row in tr:
+        rows.append(row)
+        if len(rows) == 5:
+            break
+    assert len(rows) == 5 and rows[0]["delta0"] == pytest.approx(-0.8)
+    assert all(a["delta0"] < b["delta0"] for a, b in zip(rows, rows[1:]))
+    whole = balloon.trace(param="delta0", span=(-0.8, 0.2))
+    assert [r["pe"] for r in rows] == list(whole.rows["pe"][:5])
+    assert len(tr.branch().rows) >= 5
+
+
+def test_stability_equals_cli(exe):
+    cli = json.loads(run(exe, "stability", "--delta0", 0.1, "--dn", 1, "--b", 0.527, "--Lambda", 2, "--count", 8))
+    sp = balloon.stability(balloon.solve(balloon.Model(b=0.527, **DRAG), delta0=0.1), count=8)
+    d = sp.to_dict()
+    cli.pop("seconds")
+    assert d == cli
+    assert np.array_equal(sp.sigma.real, [e["re"] for e in cli["eigenvalues"]])
+    assert sp.stable == cli["stable"]
+
+
+def test_stability_modes():
+    sp = balloon.stability(delta0=-0.5, count=4, modes=True)
+    assert len(sp.modes) == 4 and sp.modes[0].shape[1] == 7
+    assert np.max(np.hypot(sp.modes[0][:, 1:4], sp.modes[0][:, 4:7])) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_simulate_equals_cli(exe, tmp_path):
+    run(exe, "simulate", "--pe", 15, "--delta0-guess", -0.676, "--disturb", 0.02, "--turns", 1, "--nodes", 40,
+        "--out", tmp_path)
+    mo = balloon.simulate({"pe": 15, "delta0_guess": -0.676}, disturb=0.02, turns=1, nodes=40)
+    csv = np.genfromtxt(tmp_path / "series.csv", delimiter=",", names=True)
+    for name in csv.dtype.names:
+        assert np.array_equal(mo.series[name], csv[name]), name
+    snaps = np.loadtxt(tmp_path / "snapshots.csv", delimiter=",", skiprows=1)
+    assert np.array_equal(mo.snapshots.reshape(-1, 8), snaps[:, 1:])
+    assert np.array_equal(np.unique(snaps[:, 0]), mo.snapshot_t)
+    run_json = json.load(open(tmp_path / "run.json"))
+    assert mo.energy_end == run_json["energy_end"] and mo.complete
+
+
+def test_folds_equals_cli(exe, tmp_path):
+    run(exe, "folds", "--fold", "pe", "--param", "gamma", "--from", 33, "--to", 40, "--out", tmp_path)
+    f = balloon.folds(fold="pe", param="gamma", span=(33, 40))
+    csv = np.genfromtxt(tmp_path / "folds.csv", delimiter=",", names=True)
+    for name in csv.dtype.names:
+        if name == "error":     # folds.csv writes it to 4 digits
+            assert np.allclose(f.rows[name], csv[name], rtol=1e-3, atol=0), name
+        else:
+            assert np.array_equal(f.rows[name], csv[name]), name
+    assert f.end == "complete"
+
+
+# ---- errors --------------------------------------------------------------------
+
+@pytest.mark.parametrize("kw,exc,word", [
+    (dict(gamma=-1, delta0=-0.5), ValueError, "gamma"),
+    (dict(gamma="x", delta0=-0.5), TypeError, "gamma"),
+    (dict(Lambda="eyelets", delta0=-0.5), ValueError, "Lambda"),
+    (dict(Lambda=0.5, delta0=-0.5), ValueError, "Lambda"),
+    (dict(rtol=1, delta0=-0.5), ValueError, "rtol"),
+    (dict(delta0=1.5), ValueError, "delta0"),
+    (dict(delta0=-0.5, l0=12), ValueError, "only one"),
+    (dict(delta0=-0.5, delta0_guess=0.1), ValueError, "delta0_guess"),
+    (dict(delta0=-0.5, method="quadrature", dn=1), ValueError, "method"),
+    (dict(delta0=-0.5, shooting="double"), ValueError, "shooting"),
+    (dict(delta0=-0.5, rtoll=1e-8), TypeError, "rtol"),
+    (dict(), ValueError, "nothing to solve"),
+])
+def test_bad_input(kw, exc, word):
+    with pytest.raises(exc, match=word):
+        balloon.solve(**kw)
+
+
+def test_library_statuses():
+    with pytest.raises(balloon.ImpossibleError) as e:
+        balloon.solve(pe=0.1)
+    assert isinstance(e.value, balloon.NotFoundError) and e.value.status == 109
+    with pytest.raises(balloon.ConvergenceError, match="residual 4.722e-01 after 22 iterations") as e:
+        balloon.solve(delta0=-0.5, rtol=1e-14, Lambda=5, b=1)
+    assert isinstance(e.value, balloon.BalloonError) and e.value.status == 104
+    assert e.value.residual == pytest.approx(0.4722, rel=1e-3)
+    with pytest.raises(balloon.UnboundedError):
+        balloon.solve(delta0=0.9999999999)
+    with pytest.raises(balloon.TooManyCrossingsError):
+        balloon.solve(pe=1, h=1e4)
+    for status, cls in [(100, balloon.InvalidError), (101, balloon.BalloonMemoryError), (102, balloon.SlackError),
+                        (103, balloon.IntegrationError), (104, balloon.ConvergenceError), (105, balloon.FoldError),
+                        (106, balloon.UnboundedError), (107, balloon.NotFoundError), (108, balloon.BalloonIOError),
+                        (109, balloon.ImpossibleError), (110, balloon.TooManyCrossingsError),
+                        (1, balloon.FunctionError), (2, balloon.ConvergenceError), (4, balloon.InvalidError)]:
+        assert balloon.exception_for(status) is cls
+    assert issubclass(balloon.InvalidError, ValueError) and issubclass(balloon.BalloonIOError, OSError)
+
+
+def test_trace_bad_input():
+    with pytest.raises(ValueError, match="span"):
+        balloon.trace(param="delta0", span=(0.2, 0.2))
+    with pytest.raises(ValueError, match="param"):
+        balloon.trace(param="speed", span=(0, 1), l0=12)
+    with pytest.raises(ValueError, match="hold exactly one"):
+        balloon.trace(param="gamma", span=(33, 40))
+    with pytest.raises(ValueError, match="stability"):
+        balloon.trace(param="delta0", span=(-0.8, 0.2), stability=True, path_rtol=1e-6)
+    with pytest.raises(ValueError, match="span"):
+        balloon.trace(param="dn", span=(1, -1), l0=12)
+
+
+# ---- threads, interruption, memory ------------------------------------------------
+
+def test_gil_released_and_threads_agree():
+    kw = dict(param="delta0", span=(-0.8, 0.45), **DRAG)
+    alone = balloon.trace(**kw)
+    results = []
+    ticks = [0]
+    done = threading.Event()
+
+    def work():
+        results.append(balloon.trace(**kw))
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for t in threads:
+        t.start()
+    while any(t.is_alive() for t in threads):
+        ticks[0] += 1
+        time.sleep(0.001)
+    for t in threads:
+        t.join()
+    done.set()
+    assert ticks[0] > 20          # the main thread ran while the traces computed
+    for r in results:
+        assert [s.dict for s in r.special] == [s.dict for s in alone.special]
+        assert np.array_equal(r.rows["pe"], alone.rows["pe"])
+
+
+def test_interrupt_stops_a_trace():
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.time()
+    with pytest.raises(KeyboardInterrupt):
+        balloon.trace(param="delta0", span=(-0.8, 0.45), stability=True, **DRAG)
+    assert time.time() - t0 < 10
+    timer.cancel()
+    assert balloon.solve(delta0=-0.5).pe > 0   # the module still works
+
+
+def test_interrupt_stops_a_simulation():
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        balloon.simulate({"pe": 15, "delta0_guess": -0.676}, disturb=0.02, turns=1000, nodes=40)
+    timer.cancel()
+
+
+def rss_kb():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    return 0
+
+
+def test_no_leak_over_many_solves():
+    for _ in range(100):
+        balloon.solve(delta0=-0.5, shape_points=20)
+    before = rss_kb()
+    for _ in range(1000):
+        balloon.solve(delta0=-0.5, shape_points=20)
+    grown = rss_kb() - before
+    assert grown < 4096, f"RSS grew by {grown} kB over 1000 solves"
