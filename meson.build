@@ -22,6 +22,7 @@ if not cc.has_header('cvodes/cvodes.h') or not cc.has_header('kinsol/kinsol.h')
   error('SUNDIALS headers not found: apt-get install libsundials-dev')
 endif
 jansson_dep = dependency('jansson')
+inih_dep = dependency('inih')   # the scene files (src/scene/)
 lapack_dep = cc.find_library('lapack', required: true)   # the spectrum's eigenvalues (dgeev)
 
 # libcont: the generic continuation layer (continuation/), its own library
@@ -60,7 +61,7 @@ cont_dep = declare_dependency(link_with: libcont, include_directories: cont_publ
   dependencies: [m_dep] + sundials_deps)
 
 # libballoon's rooms: each folder one capability, its private headers with it
-balloon_rooms = ['src/common', 'src/physics', 'src/steady', 'src/curve', 'src/stability', 'src/motion', 'src/engine', 'src/record']
+balloon_rooms = ['src/common', 'src/physics', 'src/steady', 'src/curve', 'src/stability', 'src/motion', 'src/engine', 'src/record', 'src/config', 'src/scene']
 inc = [include_directories(['include'] + balloon_rooms), cont_inc]
 balloon_src = files(
   'src/common/status.c',
@@ -73,7 +74,8 @@ balloon_src = files(
   'src/stability/curve_stability.c',
   'src/motion/motion.c',
   'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c',
-  'src/record/record.c')
+  'src/record/record.c', 'src/config/settings.c',
+  'src/scene/scene_file.c')
 
 libballoon = library('balloon', balloon_src,
   # complex products inline (the finite case of C's rule, the same bits:
@@ -81,7 +83,7 @@ libballoon = library('balloon', balloon_src,
   # spectra's complex arithmetic), complex quotients still range-reduced
   c_args: ['-DBALLOON_LIB_VERSION="' + meson.project_version() + '"'] + cc.get_supported_arguments('-fcx-fortran-rules'),
   include_directories: inc,
-  dependencies: [m_dep, cont_dep, lapack_dep, thread_dep, jansson_dep] + sundials_deps,
+  dependencies: [m_dep, cont_dep, lapack_dep, thread_dep, jansson_dep, inih_dep] + sundials_deps,
   version: meson.project_version(),
   soversion: '0',
   install_rpath: install_rpath,
@@ -95,7 +97,8 @@ install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
   'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h', 'include/balloon/curve_stability.h',
-  'include/balloon/motion.h', 'include/balloon/residual.h', 'include/balloon/trace.h', 'include/balloon/folds.h', 'include/balloon/find.h', subdir: 'balloon')
+  'include/balloon/motion.h', 'include/balloon/residual.h', 'include/balloon/trace.h', 'include/balloon/folds.h', 'include/balloon/find.h',
+  'include/balloon/settings.h', subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',
   'continuation/cont/locate.h', 'continuation/cont/refine.h', 'continuation/cont/pool.h',
@@ -113,7 +116,6 @@ pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rot
 endif
 
 plplot_dep = dependency('plplot', required: get_option('plots'))
-inih_dep = dependency('inih')
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/start.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c', 'src/cli/optable.c')

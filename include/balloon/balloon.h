@@ -35,6 +35,7 @@
 #include "balloon/trace.h"
 #include "balloon/folds.h"
 #include "balloon/find.h"
+#include "balloon/settings.h"
 
 #ifdef __cplusplus
 extern "C" {

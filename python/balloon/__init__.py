@@ -27,7 +27,7 @@ from ._errors import (BalloonError, BalloonIOError, BalloonMemoryError, Converge
                       TooManyCrossingsError, UnboundedError, exception_for, _factory)
 from ._results import Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum
 
-__all__ = ["Model", "solve", "trace", "tracing", "stability", "simulate", "folds", "Solution", "Branch",
+__all__ = ["Model", "solve", "trace", "tracing", "stability", "simulate", "folds", "run_scene", "Scene", "Solution", "Branch",
            "Special", "Spectrum", "Motion", "FoldCurve", "Rows", "Record", "BalloonError", "InvalidError",
            "ConvergenceError", "FoldError", "UnboundedError", "NotFoundError", "ImpossibleError",
            "TooManyCrossingsError", "SlackError", "IntegrationError", "BalloonIOError", "BalloonMemoryError",
@@ -50,8 +50,6 @@ class Model:
                                   "eyelet_radius": eyelet_radius, "kind": kind})
         for k, v in values.items():
             object.__setattr__(self, k, v)
-        if kind == "planar" and dn > 0:
-            raise ValueError(f"kind: 'planar' has no drag, got dn = {dn:g}")
 
     def __setattr__(self, name, value):
         raise AttributeError("a Model does not change: make another (Model.replace)")
@@ -518,3 +516,79 @@ def folds(model=None, **kw):
     _o.no_more(kw, "folds")
     rows, end, _status = _balloon.folds(cfg, spec)
     return FoldCurve(rows, end, param)
+
+
+# ---- scenes (docs/batch.md): a scene file's curves run here ----------------------
+
+_SCENE_NUMBERS = {"gamma", "h", "dn", "b", "eyelet-radius", "rtol", "atol", "from", "to", "delta0", "l0", "pe",
+                  "delta0-guess", "start-pe", "h0", "h-min", "h-max", "start-delta0", "l0-max", "turns", "disturb",
+                  "motion-rtol", "motion-atol"}
+_SCENE_INTEGERS = {"max-points", "steps", "shape-points", "crossings", "nodes", "samples", "snapshots",
+                   "quadrature-nodes"}
+_SCENE_FLAGS = {"switch", "history", "animate"}
+_SCENE_RENAMED = {"model": "kind", "steps": "max_steps"}
+
+
+def _scene_keywords(keys):
+    """A scene's keys (already checked by libballoon's reader) as keywords."""
+    kw = {}
+    for key, value, _line in keys:
+        if key in _SCENE_FLAGS:
+            if key != "animate":         # a picture: the command line's, not the module's
+                kw[key] = value not in ("false", "0")
+            continue
+        if key == "Lambda":
+            v = value if value == "eyelet" else float(value)
+        elif key in _SCENE_NUMBERS:
+            v = float(value)
+        elif key in _SCENE_INTEGERS:
+            v = int(value)
+        else:
+            v = value
+        kw[_SCENE_RENAMED.get(key, key.replace("-", "_"))] = v
+    if "from" in kw or "to" in kw:
+        kw["span"] = (kw.pop("from"), kw.pop("to"))
+    return kw
+
+
+class Scene:
+    """A scene run from Python: .results (each curve's name to what its
+    command returns: a Branch, a FoldCurve, a Solution or a Motion, in
+    the file's order), .labels, and the scene's .name, .title, .kind,
+    .x and .y (the columns its picture plots)."""
+
+    def __init__(self, info, results):
+        self.name, self.title, self.kind = info["name"], info["title"], info["kind"]
+        self.x, self.y, self.path = info["x"], info["y"], info["path"]
+        self.results = results
+        self.labels = {c["name"]: c["label"] for c in info["curves"]}
+
+    def __getitem__(self, curve):
+        return self.results[curve]
+
+    def __repr__(self):
+        return f"Scene({self.name!r}, {self.kind}, curves: {', '.join(self.results)})"
+
+
+def run_scene(path, curves=None):
+    """Run a scene file's curves (data/scenes/; docs/batch.md) as `balloon
+    batch` runs them, one after the other here: a trace scene's by
+    trace() (with stability when the scene says so), folds by folds(),
+    shapes by solve(), simulate by simulate().  curves: the names to run
+    [every one].  The file is read by libballoon's reader, with its
+    checks: a bad scene raises InvalidError naming its file and line."""
+    info = _balloon.scene(str(path))
+    run = {"trace": trace, "folds": folds, "shapes": solve, "simulate": simulate}[info["kind"]]
+    names = [c["name"] for c in info["curves"]]
+    for c in curves or ():
+        if c not in names:
+            raise ValueError(f"curves: no [curve {c}] in {path} (its curves: {', '.join(names)})")
+    results = {}
+    for c in info["curves"]:
+        if curves is not None and c["name"] not in curves:
+            continue
+        kw = _scene_keywords(info["common"] + c["keys"])
+        if info["kind"] == "trace" and info["stability"]:
+            kw["stability"] = True
+        results[c["name"]] = run(**kw)
+    return Scene(info, results)

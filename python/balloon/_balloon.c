@@ -22,9 +22,11 @@
 #include "balloon/find.h"
 #include "balloon/folds.h"
 #include "balloon/motion.h"
+#include "balloon/settings.h"
 #include "balloon/stability.h"
 #include "balloon/trace.h"
 #include "record.h"
+#include "scene_file.h"
 
 static const double two_pi = 6.28318530717958647692;
 
@@ -864,6 +866,90 @@ done:
   return out;
 }
 
+/* ---- scenes ---------------------------------------------------------------------- */
+
+static PyObject *kv_list(const scene_kv *kv, int n)
+{
+  PyObject *l = PyList_New(0);
+  for (int k = 0; l && k < n; k++) {
+    PyObject *e = Py_BuildValue("(ssi)", kv[k].key, kv[k].value, kv[k].line);
+    if (!e || PyList_Append(l, e) != 0) Py_CLEAR(l);
+    Py_XDECREF(e);
+  }
+  return l;
+}
+
+/* scene(path) -> dict: the scene file read by libballoon's reader (its
+ * checks and messages: InvalidError "FILE:LINE: ...") */
+static PyObject *py_scene(PyObject *self, PyObject *args)
+{
+  (void)self;
+  const char *path;
+  if (!PyArg_ParseTuple(args, "s", &path)) return NULL;
+  scene *sc = malloc(sizeof *sc);
+  if (!sc) return PyErr_NoMemory();
+  char err[1400];
+  int rc;
+  Py_BEGIN_ALLOW_THREADS
+  rc = balloon_scene_load(path, sc, err, sizeof err);
+  Py_END_ALLOW_THREADS
+  if (rc != 0) {
+    free(sc);
+    return raise_status(BALLOON_EINVAL, err, NULL);
+  }
+  PyObject *curves = PyList_New(0);
+  for (int k = 0; curves && k < sc->ncurves; k++) {
+    const scene_curve *c = &sc->curves[k];
+    PyObject *e = Py_BuildValue("{s:s,s:s,s:i,s:N}", "name", c->name, "label", c->label, "line", c->line, "keys",
+                                kv_list(c->kv, c->nkv));
+    if (!e || PyList_Append(curves, e) != 0) Py_CLEAR(curves);
+    Py_XDECREF(e);
+  }
+  PyObject *out = curves ? Py_BuildValue("{s:s,s:s,s:s,s:s,s:s,s:s,s:s,s:s,s:s,s:O,s:N,s:N}", "path", sc->path,
+                                         "name", sc->name, "title", sc->title, "kind", balloon_scene_kind_name(sc->kind),
+                                         "command", balloon_scene_command(sc), "x", sc->x, "y", sc->y, "xlim", sc->xlim,
+                                         "ylim", sc->ylim, "stability", sc->stability ? Py_True : Py_False, "common",
+                                         kv_list(sc->common, sc->ncommon), "curves", curves)
+                         : NULL;
+  free(sc);
+  return out;
+}
+
+/* ---- settings -------------------------------------------------------------------- */
+
+/* settings([(name, text), ...]) -> cfg: the model and accuracy by
+ * libballoon's rules (settings.h), finished; InvalidError with the
+ * library's message for a value it refuses */
+static PyObject *py_settings(PyObject *self, PyObject *list)
+{
+  (void)self;
+  PyObject *seq = PySequence_Fast(list, "settings: a list of (name, text)");
+  if (!seq) return NULL;
+  balloon_settings c;
+  balloon_settings_init(&c);
+  char why[1200];
+  int st = BALLOON_OK;
+  for (Py_ssize_t k = 0; st == BALLOON_OK && k < PySequence_Fast_GET_SIZE(seq); k++) {
+    const char *name, *text;
+    if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, k), "ss", &name, &text)) {
+      Py_DECREF(seq);
+      return NULL;
+    }
+    st = balloon_settings_set(&c, name, text, why, sizeof why);
+    if (st == BALLOON_ENOTFOUND) snprintf(why, sizeof why, "--%s: not a setting", name);
+  }
+  Py_DECREF(seq);
+  if (st == BALLOON_OK) st = balloon_settings_finish(&c, why, sizeof why);
+  if (st != BALLOON_OK) return raise_status(BALLOON_EINVAL, why, NULL);
+  const balloon_model *m = &c.model;
+  PyObject *lambda = m->lambda_mode == BALLOON_LAMBDA_FIXED ? PyFloat_FromDouble(m->Lambda) : (Py_INCREF(Py_None), Py_None);
+  return Py_BuildValue("{s:d,s:d,s:d,s:d,s:N,s:d,s:i,s:d,s:d,s:i,s:i,s:i,s:i,s:O}", "gamma", m->gamma, "h", m->h, "dn",
+                       m->dn, "b", m->b, "Lambda", lambda, "eyelet_radius", m->eyelet_radius, "kind", (int)m->kind,
+                       "rtol", c.rtol, "atol", c.atol, "method", (int)c.method, "integrator", (int)c.integrator,
+                       "clock", (int)c.clock, "quadrature_nodes", c.quadrature_nodes, "planar",
+                       balloon_model_planar(m) ? Py_True : Py_False);
+}
+
 /* ---- small things ------------------------------------------------------------------ */
 
 static PyObject *py_strerror(PyObject *self, PyObject *args)
@@ -899,6 +985,8 @@ static PyMethodDef methods[] = {
   {"stability", py_stability, METH_VARARGS, "balloon_spectrum: (record, shapes)"},
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
   {"simulate", py_simulate, METH_VARARGS, "balloon_motion: the series and snapshots"},
+  {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
+  {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},
   {"strerror", py_strerror, METH_VARARGS, "balloon_strerror"},
   {"param_of", py_param_of, METH_VARARGS, "balloon_param_of"},
   {"model_check", py_model_check, METH_O, "check a configuration; the least eyelet tension"},

@@ -1,20 +1,19 @@
 """_options.py — keywords to the C half's dicts, with the command line's
-names, defaults and checks (docs/guide.md): a bad value raises
+names, defaults and checks: the model and the accuracy by libballoon's
+own rules (balloon/settings.h), the rest here; a bad value raises
 ValueError or TypeError naming the keyword."""
 
 import math
 import numbers
+import re
 
-from . import _errors
+from . import _balloon, _errors
 
 # the model (balloon_model_default) and the accuracy (the command line's)
 MODEL_DEFAULTS = {"gamma": 33.0, "h": 10.0, "dn": 0.0, "b": 0.0, "Lambda": "eyelet",
                   "eyelet_radius": 1.0, "kind": "auto"}
-ACCURACY_PRESETS = {"fast": 1e-5, "default": 1e-8, "high": 1e-10, "max": 1e-12}
 KINDS = {"auto": 0, "planar": 1, "drag": 2}
 METHODS = {"variational": 0, "cvodes": 1, "quadrature": 2, "auto": 3}
-INTEGRATORS = {"adams": 0, "bdf": 1}
-CLOCKS = {"s": 0, "tension": 1}
 ACCURACY_KEYS = ("accuracy", "rtol", "atol", "method", "integrator", "clock", "quadrature_nodes")
 
 
@@ -55,21 +54,50 @@ def flag(name, value):
     return int(bool(value))
 
 
+# keyword → the library's setting (settings.h names the options as the command line does)
+_SETTING = {"kind": "model", "eyelet_radius": "eyelet-radius", "quadrature_nodes": "quadrature-nodes"}
+_NUMERIC = {"gamma", "h", "dn", "b", "eyelet_radius", "rtol", "atol"}
+_NAMES = {"kind", "accuracy", "method", "integrator", "clock"}
+
+
+def python_words(message):
+    """The library's message in the module's words: --eyelet-radius is
+    eyelet_radius, --model is kind."""
+    return re.sub(r"--([A-Za-z][A-Za-z-]*)",
+                  lambda m: {"model": "kind"}.get(m.group(1), m.group(1).replace("-", "_")), message)
+
+
+def _text(name, value):
+    """A keyword's value as the text the library reads (types checked here)."""
+    if name == "Lambda" and isinstance(value, str):
+        return value
+    if name in _NAMES:
+        if not isinstance(value, str):
+            raise TypeError(f"{name}: a name, got {type(value).__name__} {value!r}")
+        return value
+    if name == "quadrature_nodes":
+        return str(integer(name, value, -2**62, 2**62))
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name}: a number, got {type(value).__name__} {value!r}")
+    return str(int(value)) if isinstance(value, numbers.Integral) else repr(float(value))
+
+
+def settings(values):
+    """The C half's cfg from model and accuracy keywords, by libballoon's
+    rules (balloon_settings): InvalidError (a ValueError) in the module's
+    words for a value it refuses."""
+    pairs = [(_SETTING.get(k, k), _text(k, v)) for k, v in values.items()]
+    try:
+        return _balloon.settings(pairs)
+    except _errors.InvalidError as e:
+        raise _errors.InvalidError(python_words(str(e)), e.status, e.info) from None
+
+
 def model_values(values):
     """Checked model keywords (gamma, h, dn, b, Lambda, eyelet_radius, kind)."""
-    out = {}
-    for key in ("gamma", "h"):
-        out[key] = number(key, values[key], 0.0, lo_open=True)
-    for key in ("dn", "b", "eyelet_radius"):
-        out[key] = number(key, values[key], 0.0)
-    lam = values["Lambda"]
-    if isinstance(lam, str):
-        if lam != "eyelet":
-            raise ValueError(f"Lambda: 'eyelet' or a number >= 1, got {lam!r}")
-        out["Lambda"] = "eyelet"
-    else:
-        out["Lambda"] = number("Lambda", lam, 1.0)
-    choice("kind", values["kind"], KINDS)
+    cfg = settings({k: values[k] for k in MODEL_DEFAULTS})
+    out = {k: cfg[k] for k in ("gamma", "h", "dn", "b", "eyelet_radius")}
+    out["Lambda"] = "eyelet" if cfg["Lambda"] is None else cfg["Lambda"]
     out["kind"] = values["kind"]
     return out
 
@@ -81,32 +109,10 @@ def config(model, kw, command):
     for key in MODEL_DEFAULTS:
         if key in kw:
             values[key] = kw.pop(key)
-    m = model_values(values)
-    acc = {k: kw.pop(k) for k in ACCURACY_KEYS if k in kw}
-    rtol = 1e-8
-    if "accuracy" in acc:
-        rtol = ACCURACY_PRESETS[_choice_name("accuracy", acc["accuracy"], ACCURACY_PRESETS)]
-    if "rtol" in acc:
-        rtol = number("rtol", acc["rtol"], 1e-14, 1e-2)
-    atol = number("atol", acc["atol"], 0.0, 1e-2, lo_open=True) if "atol" in acc else 1e-2 * rtol
-    method = choice("method", acc.get("method", "auto"), METHODS)
-    planar = m["kind"] == "planar" or (m["kind"] == "auto" and m["dn"] == 0.0)
-    if method == METHODS["quadrature"] and not planar:
-        raise ValueError(f"method: 'quadrature' is for drag-free models only (dn = 0), got dn = {m['dn']:g}; "
-                         "with drag shoot (method='variational')")
-    nodes = acc.get("quadrature_nodes", 0)
-    nodes = 0 if nodes == 0 else integer("quadrature_nodes", nodes, 2, 128)
-    cfg = {"gamma": m["gamma"], "h": m["h"], "dn": m["dn"], "b": m["b"],
-           "Lambda": None if m["Lambda"] == "eyelet" else m["Lambda"], "eyelet_radius": m["eyelet_radius"],
-           "kind": KINDS[m["kind"]], "rtol": rtol, "atol": atol, "method": method,
-           "integrator": choice("integrator", acc.get("integrator", "adams"), INTEGRATORS),
-           "clock": choice("clock", acc.get("clock", "tension"), CLOCKS), "quadrature_nodes": nodes}
-    return cfg
-
-
-def _choice_name(name, value, choices):
-    choice(name, value, {k: k for k in choices})
-    return value
+    for key in ACCURACY_KEYS:
+        if key in kw:
+            values[key] = kw.pop(key)
+    return settings(values)
 
 
 def no_more(kw, command):

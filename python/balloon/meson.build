@@ -8,7 +8,7 @@ fs = import('fs')
 balloon_ext = py.extension_module('_balloon', '_balloon.c',
   objects: [libballoon.extract_all_objects(recursive: true), libcont.extract_all_objects(recursive: true)],
   include_directories: [inc, numpy_inc],
-  dependencies: [py.dependency(), m_dep, jansson_dep, lapack_dep, thread_dep] + sundials_deps,
+  dependencies: [py.dependency(), m_dep, jansson_dep, inih_dep, lapack_dep, thread_dep] + sundials_deps,
   install: true,
   subdir: 'balloon')
 balloon_py = ['__init__.py', '_options.py', '_results.py', '_errors.py']

@@ -112,8 +112,8 @@ static void argvec_free(argvec *a)
 
 static void push_kv(argvec *a, const scene_kv *kv)
 {
-  if (scene_flag_key(kv->key)) {
-    if (scene_flag_on(kv)) push(a, cli_option_name(kv->key));
+  if (balloon_scene_flag_key(kv->key)) {
+    if (balloon_scene_flag_on(kv)) push(a, cli_option_name(kv->key));
     return;
   }
   push(a, cli_option_name(kv->key));
@@ -142,7 +142,7 @@ static void build_job(job *j, const char *self, const scene *sc, const scene_cur
   j->dir = str("%s/%s/curves/%s", out, sc->name, cv->name);
   if (!j->dir) oom();
   push(&j->args, strdup(self));
-  push(&j->args, strdup(scene_command(sc)));
+  push(&j->args, strdup(balloon_scene_command(sc)));
   for (int k = 0; k < sc->ncommon; k++) push_kv(&j->args, &sc->common[k]);
   for (int k = 0; k < cv->nkv; k++) push_kv(&j->args, &cv->kv[k]);
   if (sc->kind == SCENE_TRACE && sc->stability && with_stability) push(&j->args, strdup("--stability"));
@@ -183,7 +183,7 @@ static int write_hash(const char *path, unsigned long long h)
 static int is_current(const job *j)
 {
   char path[8300];
-  snprintf(path, sizeof path, "%s/%s", j->dir, scene_output(j->sc));
+  snprintf(path, sizeof path, "%s/%s", j->dir, balloon_scene_output(j->sc));
   if (access(path, F_OK) != 0) return 0;
   snprintf(path, sizeof path, "%s/.hash", j->dir);
   return has_hash(path, j->hash);
@@ -306,7 +306,7 @@ static void plot_args(argvec *a, const char *self, const scene *sc, const char *
   push(a, strdup(self));
   push(a, strdup("plot"));
   push(a, strdup("--file"));
-  push(a, strdup(scene_output(sc)));
+  push(a, strdup(balloon_scene_output(sc)));
   push(a, strdup("--x"));
   push(a, strdup(sc->x));
   push(a, strdup("--y"));
@@ -418,7 +418,7 @@ static int load_scenes(const batch_request *rq, int argc, char **argv, scene **o
   *njobs = 0;
   for (int k = 0; k < paths.n && rc == 0; k++) {
     char err[1400];
-    if (scene_load(paths.v[k], &scenes[k], err, sizeof err) != 0) {
+    if (balloon_scene_load(paths.v[k], &scenes[k], err, sizeof err) != 0) {
       cli_error(CMD, "%s", err);
       rc = EXIT_USAGE;
       break;
@@ -570,7 +570,7 @@ static int finish_scene(const char *self, const scene *sc, const job *jobs, int 
   snprintf(hs, sizeof hs, "%016llx", sc->hash);
   json_object_set_new(run, "scene_hash", json_string(hs));
   json_object_set_new(run, "title", json_string(sc->title));
-  json_object_set_new(run, "command", json_string(scene_command(sc)));
+  json_object_set_new(run, "command", json_string(balloon_scene_command(sc)));
   if (rq->has_rtol) json_object_set_new(run, "rtol_override", json_string(rq->rtol_text));
   json_object_set_new(run, "curves", curves);
   json_object_set_new(run, "ok", json_boolean(!failed));

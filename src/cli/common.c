@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "options.h"
+#include "balloon/status.h"
 
 static int common_call(const char *cmd, const char *name, const char *value, void *c)
 {
@@ -52,102 +53,22 @@ const cli_opt cli_target_opts[] = {
   CLI_END,
 };
 
-void cli_common_init(cli_common *c)
-{
-  memset(c, 0, sizeof *c);
-  balloon_model_default(&c->model);
-  c->rtol = 1e-8;
-  c->method = BALLOON_SENS_AUTO;
-  c->clock = BALLOON_CLOCK_TENSION;
-}
+void cli_common_init(cli_common *c) { balloon_settings_init(c); }
 
 int cli_common_option(const char *cmd, const char *name, const char *value, cli_common *c)
 {
-  if (strcmp(name, "accuracy") == 0) {
-    static const struct { const char *name; double rtol; } presets[] = {
-      {"fast", 1e-5}, {"default", 1e-8}, {"high", 1e-10}, {"max", 1e-12}};
-    for (size_t k = 0; k < sizeof presets / sizeof *presets; k++)
-      if (strcmp(value, presets[k].name) == 0) {
-        c->preset_rtol = presets[k].rtol;
-        return 1;
-      }
-    cli_bad_choice(cmd, "--accuracy", value, (const char *const[]){"fast", "default", "high", "max", NULL});
-    return -1;
-  }
-  if (strcmp(name, "rtol") == 0) {
-    c->has_rtol = 1;
-    if (!cli_number(cmd, "--rtol", value, &c->rtol)) return -1;
-    if (!(c->rtol >= 1e-14 && c->rtol <= 1e-2)) {
-      cli_error(cmd, "--rtol: must lie in [1e-14, 1e-2], got '%s'", value);
-      return -1;
-    }
-    return 1;
-  }
-  if (strcmp(name, "atol") == 0) {
-    if (!cli_number(cmd, "--atol", value, &c->atol)) return -1;
-    if (!(c->atol > 0.0 && c->atol <= 1e-2)) {
-      cli_error(cmd, "--atol: must lie in (0, 1e-2], got '%s'", value);
-      return -1;
-    }
-    c->has_atol = 1;
-    return 1;
-  }
-  if (strcmp(name, "integrator") == 0) {
-    if (strcmp(value, "adams") == 0) c->integrator = BALLOON_ADAMS;
-    else if (strcmp(value, "bdf") == 0) c->integrator = BALLOON_BDF;
-    else {
-      cli_bad_choice(cmd, "--integrator", value, (const char *const[]){"adams", "bdf", NULL});
-      return -1;
-    }
-    return 1;
-  }
-  if (strcmp(name, "quadrature-nodes") == 0) {
-    long n;
-    if (!cli_int(cmd, "--quadrature-nodes", value, 2, 128, &n)) return -1;
-    c->quadrature_nodes = (int)n;
-    return 1;
-  }
-  if (strcmp(name, "clock") == 0) {
-    if (strcmp(value, "tension") == 0) c->clock = BALLOON_CLOCK_TENSION;
-    else if (strcmp(value, "s") == 0) c->clock = BALLOON_CLOCK_ARCLENGTH;
-    else {
-      cli_bad_choice(cmd, "--clock", value, (const char *const[]){"tension", "s", NULL});
-      return -1;
-    }
-    return 1;
-  }
-  if (strcmp(name, "method") == 0) {
-    if (strcmp(value, "variational") == 0) c->method = BALLOON_SENS_VARIATIONAL;
-    else if (strcmp(value, "cvodes") == 0) c->method = BALLOON_SENS_CVODES;
-    else if (strcmp(value, "quadrature") == 0) c->method = BALLOON_SENS_QUADRATURE;
-    else if (strcmp(value, "auto") == 0) c->method = BALLOON_SENS_AUTO;
-    else {
-      cli_bad_choice(cmd, "--method", value, (const char *const[]){"auto", "variational", "cvodes", "quadrature", NULL});
-      return -1;
-    }
-    return 1;
-  }
-  return cli_model_option(cmd, name, value, &c->model) == 1 ? 1 : -1;
+  char why[1200];
+  const int st = balloon_settings_set(c, name, value, why, sizeof why);
+  if (st == BALLOON_EINVAL) cli_error(cmd, "%s", why);
+  return st == BALLOON_OK ? 1 : -1;
 }
 
 int cli_common_finish(const char *cmd, cli_common *c)
 {
-  const char *why;
-  if (balloon_model_check(&c->model, &why) != 0) {
-    cli_error(cmd, "%s", why);
-    return -1;
-  }
-  /* a preset sets what was not given explicitly; Newton's tolerance
-   * (rtol times the string's length) and the fold locator's (its error
-   * estimate includes 50 rtol, balloon_location_error, trace.h) follow rtol */
-  if (c->method == BALLOON_SENS_QUADRATURE && !balloon_model_planar(&c->model)) {
-    cli_error(cmd, "--method quadrature: drag-free models only (d_n = 0, --model planar or auto), got d_n = %g%s; "
-              "with drag shoot (--method variational)", c->model.dn, c->model.kind == BALLOON_KIND_DRAG ? ", --model drag" : "");
-    return -1;
-  }
-  if (c->preset_rtol > 0.0 && !c->has_rtol) c->rtol = c->preset_rtol;
-  if (!c->has_atol) c->atol = 1e-2 * c->rtol;
-  return 0;
+  char why[1200];
+  if (balloon_settings_finish(c, why, sizeof why) == BALLOON_OK) return 0;
+  cli_error(cmd, "%s", why);
+  return -1;
 }
 
 int cli_common_param_range(const char *cmd, const char *name, double from, double to, cli_common *c)
@@ -171,14 +92,7 @@ int cli_common_param_range(const char *cmd, const char *name, double from, doubl
 
 balloon_solver *cli_common_solver(const char *cmd, const cli_common *c)
 {
-  balloon_solver *s = balloon_solver_create(&c->model, c->method);
-  if (!s) {
-    cli_error(cmd, "out of memory");
-    return NULL;
-  }
-  balloon_shooter_set_integrator(balloon_solver_shooter(s), c->integrator);
-  balloon_shooter_set_clock(balloon_solver_shooter(s), c->clock);
-  balloon_shooter_set_quadrature_nodes(balloon_solver_shooter(s), c->quadrature_nodes);
-  balloon_solver_set_tolerances(s, c->rtol, c->atol, 0.0);
+  balloon_solver *s = balloon_settings_solver(c);
+  if (!s) cli_error(cmd, "out of memory");
   return s;
 }

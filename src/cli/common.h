@@ -6,21 +6,16 @@
 
 
 #include "balloon/model.h"
+#include "balloon/settings.h"
 #include "balloon/solve.h"
 #include "balloon/shoot.h"
 #include "optable.h"
 #include "options.h"
 
-typedef struct {
-  balloon_model model;
-  double rtol, atol;
-  int has_rtol, has_atol;
-  double preset_rtol;      /* from --accuracy (0: none) */
-  balloon_sens_method method;
-  balloon_integrator integrator;
-  balloon_clock clock;
-  int quadrature_nodes;    /* --quadrature-nodes (0: adaptive) */
-} cli_common;
+/* The model and accuracy options, libballoon's settings (settings.h):
+ * their rules and messages are the library's, shared with scenes and the
+ * Python module. */
+typedef balloon_settings cli_common;
 
 /* The shared options' tables (optable.h): the model and accuracy, over a
  * cli_common; the balloon named (--delta0, --l0, --pe, --delta0-guess),

@@ -19,6 +19,8 @@
 #include <string.h>
 
 #include "atomic.h"
+#include "balloon/settings.h"
+#include "balloon/status.h"
 
 static char *capture;
 static size_t capture_len;
@@ -62,15 +64,10 @@ void cli_error(const char *cmd, const char *fmt, ...)
 
 bool cli_number(const char *cmd, const char *opt, const char *text, double *out)
 {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
-    cli_error(cmd, "%s: expected a number, got '%s'", opt, text);
-    return false;
-  }
-  *out = v;
-  return true;
+  char why[600];
+  if (balloon_text_number(opt, text, out, why, sizeof why) == BALLOON_OK) return true;
+  cli_error(cmd, "%s", why);
+  return false;
 }
 
 bool cli_positive(const char *cmd, const char *opt, const char *text, double *out)
@@ -91,74 +88,10 @@ bool cli_delta0(const char *cmd, const char *opt, const char *text, double *out)
 
 bool cli_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out)
 {
-  char *end;
-  errno = 0;
-  long v = strtol(text, &end, 10);
-  if (end == text || *end != '\0' || errno == ERANGE || v < lo || v > hi) {
-    cli_error(cmd, "%s: expected a whole number from %ld to %ld, got '%s'", opt, lo, hi, text);
-    return false;
-  }
-  *out = v;
-  return true;
-}
-
-int cli_model_option(const char *cmd, const char *name, const char *value, balloon_model *m)
-{
-  double v;
-  if (strcmp(name, "Lambda") == 0) {
-    if (strcmp(value, "eyelet") == 0) {
-      m->lambda_mode = BALLOON_LAMBDA_EYELET;
-      return 1;
-    }
-    char *end;
-    strtod(value, &end);
-    if (end == value || *end) {
-      cli_bad_choice(cmd, "--Lambda", value, (const char *const[]){"eyelet", "a number >= 1", NULL});
-      return -1;
-    }
-    if (!cli_number(cmd, "--Lambda", value, &v)) return -1;
-    if (!(v >= 1.0)) {
-      cli_error(cmd, "--Lambda: must be 'eyelet' or a number >= 1, got '%s'", value);
-      return -1;
-    }
-    m->lambda_mode = BALLOON_LAMBDA_FIXED;
-    m->Lambda = v;
-    return 1;
-  }
-  if (strcmp(name, "model") == 0) {
-    if (strcmp(value, "auto") == 0) m->kind = BALLOON_KIND_AUTO;
-    else if (strcmp(value, "planar") == 0) m->kind = BALLOON_KIND_PLANAR;
-    else if (strcmp(value, "drag") == 0) m->kind = BALLOON_KIND_DRAG;
-    else {
-      cli_bad_choice(cmd, "--model", value, (const char *const[]){"auto", "planar", "drag", NULL});
-      return -1;
-    }
-    return 1;
-  }
-  static const struct {
-    const char *name;
-    size_t offset;
-    bool positive;   /* > 0, else ≥ 0 */
-  } table[] = {
-    {"gamma", offsetof(balloon_model, gamma), true},
-    {"h", offsetof(balloon_model, h), true},
-    {"dn", offsetof(balloon_model, dn), false},
-    {"b", offsetof(balloon_model, b), false},
-    {"eyelet-radius", offsetof(balloon_model, eyelet_radius), false},
-  };
-  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
-    if (strcmp(name, table[i].name) != 0) continue;
-    char opt[40];
-    snprintf(opt, sizeof opt, "--%s", name);
-    if (!cli_number(cmd, opt, value, &v)) return -1;
-    if (table[i].positive ? !(v > 0.0) : !(v >= 0.0)) {
-      cli_error(cmd, "%s: must be a number %s 0, got '%s'", opt, table[i].positive ? ">" : ">=", value);
-      return -1;
-    }
-    *(double *)((char *)m + table[i].offset) = v;
-    return 1;
-  }
-  return 0;
+  char why[600];
+  if (balloon_text_integer(opt, text, lo, hi, out, why, sizeof why) == BALLOON_OK) return true;
+  cli_error(cmd, "%s", why);
+  return false;
 }
 
 void cli_bad_option(const char *cmd, int c, char **argv, const struct option *opts)
@@ -314,49 +247,13 @@ char *cli_option_name(const char *key)
   return opt;
 }
 
-static size_t edit_distance(const char *a, const char *b)
-{
-  size_t la = strlen(a), lb = strlen(b);
-  if (la > 60 || lb > 60) return 99;
-  size_t d[61][61];
-  for (size_t i = 0; i <= la; i++) d[i][0] = i;
-  for (size_t j = 0; j <= lb; j++) d[0][j] = j;
-  for (size_t i = 1; i <= la; i++)
-    for (size_t j = 1; j <= lb; j++) {
-      size_t sub = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
-      size_t del = d[i - 1][j] + 1, ins = d[i][j - 1] + 1;
-      d[i][j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
-    }
-  return d[la][lb];
-}
-
-const char *cli_suggest(const char *word, const char *const *words)
-{
-  const char *best = NULL;
-  size_t bd = 3, n = strlen(word);
-  for (; *words; words++) {
-    size_t d = edit_distance(word, *words);
-    if (n >= 3 && strncmp(word, *words, n) == 0) d = 1;   /* a prefix */
-    if (d < bd) {
-      bd = d;
-      best = *words;
-    }
-  }
-  return best;
-}
+const char *cli_suggest(const char *word, const char *const *words) { return balloon_text_suggest(word, words); }
 
 void cli_bad_choice(const char *cmd, const char *opt, const char *value, const char *const *choices)
 {
-  char list[512];
-  size_t n = 0;
-  int count = 0;
-  while (choices[count]) count++;
-  list[0] = '\0';
-  for (int k = 0; k < count && n < sizeof list; k++)
-    n += (size_t)snprintf(list + n, sizeof list - n, "%s%s", k == 0 ? "" : k == count - 1 ? " or " : ", ", choices[k]);
-  const char *near = cli_suggest(value, choices);
-  if (near) cli_error(cmd, "%s: expected %s, got '%s' (did you mean '%s'?)", opt, list, value, near);
-  else cli_error(cmd, "%s: expected %s, got '%s'", opt, list, value);
+  char why[1200];
+  int k;
+  if (balloon_text_choice(opt, value, choices, &k, why, sizeof why) != BALLOON_OK) cli_error(cmd, "%s", why);
 }
 
 int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd)

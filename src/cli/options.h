@@ -80,10 +80,3 @@ double cli_now(void);
 enum { EXIT_USAGE = 2, EXIT_NOSOLVE = 3, EXIT_IO = 4, EXIT_PARTIAL = 5 };
 
 #endif
-
-#include "balloon/model.h"
-
-/* Model options shared by the subcommands: --gamma --h --dn --b --Lambda
- * --model.  Returns 1 if name was a model option and value was valid, 0 if
- * name is not a model option, -1 (message printed) if value was invalid. */
-int cli_model_option(const char *cmd, const char *name, const char *value, balloon_model *m);

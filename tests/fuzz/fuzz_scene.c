@@ -1,4 +1,4 @@
-/* fuzz_scene.c — libFuzzer harness for the scene loader (src/cli/scene.c).
+/* fuzz_scene.c — libFuzzer harness for the scene loader (src/scene/scene_file.c).
  *
  * Every input is a scene file, read from memory through fmemopen.  The
  * loader must never crash, leak or read out of bounds (ASan, UBSan), and
@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "scene.h"
+#include "scene_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -19,7 +19,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   if (!fp) return 0;
   static scene sc;
   char err[1400] = "";
-  if (scene_load_stream(fp, "fuzz.ini", &sc, err, sizeof err) != 0 && strncmp(err, "fuzz.ini:", 9) != 0) {
+  if (balloon_scene_load_stream(fp, "fuzz.ini", &sc, err, sizeof err) != 0 && strncmp(err, "fuzz.ini:", 9) != 0) {
     fprintf(stderr, "an error without its place: %s\n", err);
     abort();
   }

@@ -259,3 +259,36 @@ def test_no_leak_over_many_solves():
         balloon.solve(delta0=-0.5, shape_points=20)
     grown = rss_kb() - before
     assert grown < 4096, f"RSS grew by {grown} kB over 1000 solves"
+
+
+# ---- scenes ------------------------------------------------------------------------
+
+def test_run_scene_equals_batch(exe, tmp_path):
+    scenes = os.path.join(os.path.dirname(__file__), "..", "..", "data", "scenes")
+    for name in ("mullins", "pe18-r", "motion-release"):
+        subprocess.run([exe, "batch", os.path.join(scenes, name + ".ini"), "--out", tmp_path], check=True,
+                       capture_output=True)
+        sc = balloon.run_scene(os.path.join(scenes, name + ".ini"))
+        assert sc.name == name and sc.results
+        for curve, res in sc.results.items():
+            d = tmp_path / name / "curves" / curve
+            if sc.kind == "trace":
+                assert [s.dict for s in res.special] == json.load(open(d / "special.json")), curve
+                csv = np.genfromtxt(d / "branch.csv", delimiter=",", names=True)
+                assert np.array_equal(res.rows["pe"], csv["pe"]), curve
+            elif sc.kind == "shapes":
+                csv = np.loadtxt(d / "shape.csv", delimiter=",", skiprows=1)
+                assert np.array_equal(res.x, csv[:, 1]), curve
+            else:
+                csv = np.genfromtxt(d / "series.csv", delimiter=",", names=True)
+                assert np.array_equal(res.series["distance"], csv["distance"]), curve
+
+
+def test_run_scene_refuses_a_bad_scene(tmp_path):
+    bad = tmp_path / "bad.ini"
+    bad.write_text("[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = 0\nto = 1\nrtol = 5\n")
+    with pytest.raises(balloon.InvalidError, match=r"bad.ini:7: --rtol: must lie in"):
+        balloon.run_scene(bad)
+    good = os.path.join(os.path.dirname(__file__), "..", "..", "data", "scenes", "pe18-r.ini")
+    with pytest.raises(ValueError, match="no \\[curve nope\\]"):
+        balloon.run_scene(good, curves=["nope"])
