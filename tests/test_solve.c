@@ -289,6 +289,49 @@ static void residual_jacobian(void **state)
   balloon_solver_free(s);
 }
 
+/* the interrupt hook: asked between the scan's steps, a stop says so at
+ * once; without it (or when it never asks to stop) the same balloons */
+static int stop_after(void *ctx)
+{
+  int *calls = ctx;
+  return ++*calls > 10;
+}
+
+static int never(void *ctx)
+{
+  ++*(int *)ctx;
+  return 0;
+}
+
+static void interrupt_stops_a_search(void **state)
+{
+  (void)state;
+  balloon_model m = virgin();
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
+  balloon_solution list[64], again[64];
+  int n = 0, calls = 0;
+  balloon_solver_set_interrupt(s, stop_after, &calls);
+  assert_int_equal(balloon_solve_pe(s, 15.0, list, 64, &n), BALLOON_EINTERRUPTED);
+  assert_int_equal(calls, 11);
+  assert_int_equal(balloon_solver_interrupted(s), 1);
+  calls = 0;
+  balloon_solver_set_interrupt(s, never, &calls);
+  assert_ok(balloon_solve_pe(s, 15.0, list, 64, &n));
+  assert_true(calls > 200);    /* asked at every sample of the scan */
+  balloon_solver_set_interrupt(s, NULL, NULL);
+  int n2 = 0;
+  assert_ok(balloon_solve_pe(s, 15.0, again, 64, &n2));
+  assert_int_equal(n, n2);
+  for (int k = 0; k < n; k++) assert_true(list[k].shot.l0 == again[k].shot.l0);
+  /* and the steps toward a target */
+  balloon_solution sol;
+  calls = 0;
+  balloon_solver_set_interrupt(s, stop_after, &calls);
+  calls = 11;
+  assert_int_equal(balloon_solve_l0(s, 6.0, &sol), BALLOON_EINTERRUPTED);
+  balloon_solver_free(s);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -305,6 +348,7 @@ int main(void)
     cmocka_unit_test(runaway_is_reported),
     cmocka_unit_test(residual_jacobian),
     cmocka_unit_test(integrators_agree),
+    cmocka_unit_test(interrupt_stops_a_search),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

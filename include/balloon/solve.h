@@ -72,6 +72,16 @@ typedef void (*balloon_progress_fn)(void *ctx, const char *stage, double fractio
 void balloon_solver_set_progress(balloon_solver *s, balloon_progress_fn fn, void *ctx);
 void balloon_solver_report(balloon_solver *s, const char *stage, double fraction);
 
+/* A long search (the angle scan, the families of balloon_solve_l0_all,
+ * the steps toward a target) asks fn between its steps whether to stop
+ * (the caller's Ctrl-C, say); once it says so (non-zero) the search
+ * returns BALLOON_EINTERRUPTED.  balloon_solver_interrupted asks fn
+ * (latched: 1 from then on, until the next set_interrupt).  A clone has
+ * no hook. */
+typedef int (*balloon_interrupt_fn)(void *ctx);
+void balloon_solver_set_interrupt(balloon_solver *s, balloon_interrupt_fn fn, void *ctx);
+int balloon_solver_interrupted(balloon_solver *s);
+
 /* The most axis crossings the p_e scan looks for: a tension whose
  * balloons must cross more often (balloon_model_crossings_min) is refused
  * at once with BALLOON_ETOOMANY.  Below p_e's least value

@@ -23,7 +23,8 @@ typedef enum {
   BALLOON_ENOTFOUND,   /* a search found no solution */
   BALLOON_EIO,         /* a file could not be read or written */
   BALLOON_EIMPOSSIBLE, /* the model allows no balloon here (below p_e's least value) */
-  BALLOON_ETOOMANY     /* the balloon would cross the axis more often than a search follows */
+  BALLOON_ETOOMANY,    /* the balloon would cross the axis more often than a search follows */
+  BALLOON_EINTERRUPTED /* the caller asked a long search to stop (balloon_solver_set_interrupt) */
 } balloon_status;
 
 /* The phrase for a balloon_status or a cont_status. */

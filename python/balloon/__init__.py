@@ -23,7 +23,8 @@ import math
 from . import _balloon
 from . import _options as _o
 from ._errors import (BalloonError, BalloonIOError, BalloonMemoryError, ConvergenceError, FoldError,
-                      FunctionError, ImpossibleError, IntegrationError, InvalidError, NotFoundError, SlackError,
+                      FunctionError, ImpossibleError, IntegrationError, InterruptedSearch, InvalidError,
+                      NotFoundError, SlackError,
                       TooManyCrossingsError, UnboundedError, exception_for, _factory)
 from ._results import Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum
 
@@ -31,7 +32,7 @@ __all__ = ["Model", "solve", "trace", "tracing", "stability", "simulate", "folds
            "Special", "Spectrum", "Motion", "FoldCurve", "Rows", "Record", "BalloonError", "InvalidError",
            "ConvergenceError", "FoldError", "UnboundedError", "NotFoundError", "ImpossibleError",
            "TooManyCrossingsError", "SlackError", "IntegrationError", "BalloonIOError", "BalloonMemoryError",
-           "FunctionError", "exception_for", "__version__"]
+           "FunctionError", "InterruptedSearch", "exception_for", "__version__"]
 
 __version__ = _balloon.version
 _balloon.set_error_factory(_factory)

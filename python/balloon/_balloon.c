@@ -216,6 +216,18 @@ static PyObject *reached_info(const balloon_model *m, const balloon_solution *so
                        balloon_delta0_of_l0(m, sol->shot.l0), "alpha", sol->shot.alpha);
 }
 
+/* A long search's interrupt hook (balloon_solver_set_interrupt): the GIL
+ * taken a moment to run Python's signal handlers; Ctrl-C leaves its
+ * KeyboardInterrupt set and stops the search. */
+static int python_interrupt(void *ctx)
+{
+  (void)ctx;
+  PyGILState_STATE g = PyGILState_Ensure();
+  const int stop = PyErr_CheckSignals() != 0;
+  PyGILState_Release(g);
+  return stop;
+}
+
 /* solve(cfg, spec) -> [(record text, shape array), ...] */
 static PyObject *py_solve(PyObject *self, PyObject *args)
 {
@@ -246,12 +258,14 @@ static PyObject *py_solve(PyObject *self, PyObject *args)
   if (!s) return NULL;
   balloon_solver_set_shooting(s, (balloon_shooting)shooting, segments, max_growth);
   if (l0_max > 0.0) balloon_solver_set_l0_max(s, l0_max);
+  balloon_solver_set_interrupt(s, python_interrupt, NULL);
   balloon_found found;
   int st;
   Py_BEGIN_ALLOW_THREADS
   st = balloon_find(s, &spec, &found);
   Py_END_ALLOW_THREADS
   PyObject *out = NULL;
+  if (st == BALLOON_EINTERRUPTED && PyErr_Occurred()) goto done;   /* the KeyboardInterrupt */
   if (st != BALLOON_OK) {
     raise_status(st, balloon_strerror(st), reached_info(balloon_solver_model(s), found.solutions));
     goto done;

@@ -66,6 +66,11 @@ class BalloonIOError(BalloonError, OSError):
     """BALLOON_EIO: a file could not be read or written."""
 
 
+class InterruptedSearch(BalloonError):
+    """BALLOON_EINTERRUPTED: a long search was asked to stop (Ctrl-C
+    raises KeyboardInterrupt itself; this is the status without it)."""
+
+
 class FunctionError(BalloonError):
     """CONT_EFUNC: the problem's residual failed at a requested point."""
 
@@ -75,7 +80,7 @@ _BY_STATUS = {
     1: FunctionError, 2: ConvergenceError, 3: BalloonMemoryError, 4: InvalidError,
     100: InvalidError, 101: BalloonMemoryError, 102: SlackError, 103: IntegrationError,
     104: ConvergenceError, 105: FoldError, 106: UnboundedError, 107: NotFoundError,
-    108: BalloonIOError, 109: ImpossibleError, 110: TooManyCrossingsError,
+    108: BalloonIOError, 109: ImpossibleError, 110: TooManyCrossingsError, 111: InterruptedSearch,
 }
 
 

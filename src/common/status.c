@@ -24,6 +24,7 @@ const char *balloon_strerror(int status)
   case BALLOON_EIO: return "input/output error";
   case BALLOON_EIMPOSSIBLE: return "the model allows no balloon here";
   case BALLOON_ETOOMANY: return "the balloon would cross the axis too often to search for";
+  case BALLOON_EINTERRUPTED: return "interrupted";
   }
   return "unknown status";
 }

@@ -71,6 +71,7 @@ static int at_length(void *ctx, const cont_special *sp)
 static int family_row(void *ctx, const cont_row *r)
 {
   families *f = ctx;
+  if (balloon_solver_interrupted(f->s)) return 1;   /* stops the branch */
   if (!r->prev) return 0;
   const balloon_curve_layout at = balloon_curve_layout_of(f->curve);
   const cont_point *a = r->prev, *b = r->pt;
@@ -131,7 +132,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   for (int t = 0; t < 2; t++) {
     int nseed = 0;
     if (balloon_solve_pe(s, pe_scan[t], seeds, MAXSEED, &nseed) != BALLOON_OK) continue;
-    for (int k = 0; k < nseed; k++) {
+    for (int k = 0; k < nseed && !balloon_solver_interrupted(s); k++) {
       balloon_solver_report(s, "tracing the families", 0.5 * (t + (double)k / nseed));
       int visited = 0;
       for (int j = 0; j < f->nseen && !visited; j++)
@@ -149,6 +150,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   cont_branch_free(br);
   free(f);
   balloon_curve_free(curve);
+  if (balloon_solver_interrupted(s)) return BALLOON_EINTERRUPTED;
   qsort(list, (size_t)*count, sizeof *list, by_pe);
   return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;
 }

@@ -25,6 +25,9 @@ struct balloon_solver {
   double l0_max;
   balloon_progress_fn progress;  /* told how far a long search has come */
   void *progress_ctx;
+  balloon_interrupt_fn interrupt;   /* asked between a long search's steps whether to stop */
+  void *interrupt_ctx;
+  int interrupted;                  /* it said so */
   balloon_shooting shooting;
   int segments;
   double max_growth;
@@ -144,6 +147,19 @@ void balloon_solver_set_progress(balloon_solver *s, balloon_progress_fn fn, void
 void balloon_solver_report(balloon_solver *s, const char *stage, double fraction)
 {
   if (s->progress) s->progress(s->progress_ctx, stage, fraction);
+}
+
+void balloon_solver_set_interrupt(balloon_solver *s, balloon_interrupt_fn fn, void *ctx)
+{
+  s->interrupt = fn;
+  s->interrupt_ctx = ctx;
+  s->interrupted = 0;
+}
+
+int balloon_solver_interrupted(balloon_solver *s)
+{
+  if (!s->interrupted && s->interrupt && s->interrupt(s->interrupt_ctx)) s->interrupted = 1;
+  return s->interrupted;
 }
 
 int balloon_solver_set_shooting(balloon_solver *s, balloon_shooting mode, int segments, double max_growth)
@@ -449,6 +465,10 @@ int balloon_solver_step(balloon_solver *s, balloon_fix fix, double target, ballo
       st = BALLOON_EFOLD;
       break;
     }
+    if (balloon_solver_interrupted(s)) {
+      st = BALLOON_EINTERRUPTED;
+      break;
+    }
     /* at most doubling the stepped quantity a step: a target far beyond it
      * (Δ0 = 1 − 1e-10 is l0 = 1e11 h) is reached, or refused at its fold,
      * by shots of strings near the last one's length, not by shooting a
@@ -610,12 +630,13 @@ static void angle_roots(balloon_solver *s, double pe, balloon_solution *list, in
   double l0_max = s->l0_max > 0.0 ? s->l0_max : 4.0 * s->model.h;
   scan_point pts[N];
   for (int i = 0; i < N; i++) {
+    if (balloon_solver_interrupted(s)) return;
     scan_at(s, pe, amin + (amax - amin) * i / (N - 1), l0_max, &pts[i]);
     if (i % 8 == 0) balloon_solver_report(s, "scanning the launch angle", (double)i / N);
   }
 
   int found = 0;
-  for (int i = 0; i + 1 < N; i++) {
+  for (int i = 0; i + 1 < N && !balloon_solver_interrupted(s); i++) {
     const scan_point *a = &pts[i], *b = &pts[i + 1];
     if (!a->ok || !b->ok) continue;
     if ((a->miss > 0.0) != (b->miss > 0.0)) {
@@ -647,6 +668,7 @@ int balloon_solve_pe(balloon_solver *s, double pe, balloon_solution *list, int m
   if (pe < balloon_model_pe_min(&s->model)) return BALLOON_EIMPOSSIBLE;
   if (balloon_model_crossings_min(&s->model, pe) > BALLOON_MAX_CROSSINGS) return BALLOON_ETOOMANY;
   angle_roots(s, pe, list, max, count);
+  if (balloon_solver_interrupted(s)) return BALLOON_EINTERRUPTED;
   qsort(list, (size_t)*count, sizeof *list, by_l0);
   return *count > 0 ? BALLOON_OK : BALLOON_ENOTFOUND;
 }

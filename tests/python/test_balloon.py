@@ -235,6 +235,18 @@ def test_interrupt_stops_a_trace():
     assert balloon.solve(delta0=-0.5).pe > 0   # the module still works
 
 
+def test_interrupt_stops_a_long_solve():
+    # every balloon of a length with drag: tens of seconds of scans and families
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.time()
+    with pytest.raises(KeyboardInterrupt):
+        balloon.solve(delta0=-0.3, all=True, **DRAG)
+    assert time.time() - t0 < 5
+    timer.cancel()
+    assert balloon.exception_for(111) is balloon.InterruptedSearch
+
+
 def test_interrupt_stops_a_simulation():
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
