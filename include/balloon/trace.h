@@ -257,6 +257,10 @@ const char *balloon_trace_param_name(const balloon_trace *t);
 const balloon_trace_spec *balloon_trace_spec_of(const balloon_trace *t);
 const balloon_trace_opts *balloon_trace_opts_of(const balloon_trace *t);
 
+/* The configuration it was made with (its clone of the caller's solver:
+ * model, method, tolerances, integrator, clock): to read, not to use. */
+const balloon_solver *balloon_trace_config(const balloon_trace *t);
+
 /* The closed end of a continued parameter's domain (0 for d_n, b and the
  * eyelet radius; 1 for Λ); NAN where there is none. */
 double balloon_param_edge(balloon_param q);

@@ -136,7 +136,7 @@ def solve(model=None, **kw):
     _o.no_more(kw, "solve")
     found = _balloon.solve(cfg, spec)
     m = _model_of(cfg)
-    out = [Solution(_json(text), shape, m, cfg) for text, shape in found]
+    out = [Solution(_json(text), shape, m, cfg, text) for text, shape in found]
     return out if every else out[0]
 
 
@@ -335,7 +335,7 @@ class tracing:
         return self.branch()
 
     def branch(self):
-        return Branch(self._t.columns(0), _json(self._t.specials()), self._t.info(), self._stability)
+        return Branch(self._t.columns(0), _json(self._t.specials()), self._t.info(), self._stability, self._t)
 
 
 def _branch_cols(cols, param, stability):

@@ -548,6 +548,29 @@ static PyObject *trace_specials(TraceObject *self, PyObject *unused)
   return record_str(balloon_record_specials(self->t));
 }
 
+/* run_record() -> run.json's text; branch_csv() -> branch.csv's (libballoon's records) */
+static PyObject *trace_run_record(TraceObject *self, PyObject *unused)
+{
+  (void)unused;
+  if (!self->t) Py_RETURN_NONE;
+  return record_str(balloon_record_trace_run(self->t));
+}
+
+static PyObject *trace_branch_csv(TraceObject *self, PyObject *unused)
+{
+  (void)unused;
+  if (!self->t) Py_RETURN_NONE;
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *fp = open_memstream(&buf, &len);
+  if (!fp) return PyErr_NoMemory();
+  const int rc = balloon_record_branch_csv(self->t, fp);
+  fclose(fp);
+  PyObject *text = rc == 0 && buf ? PyUnicode_FromStringAndSize(buf, (Py_ssize_t)len) : PyErr_NoMemory();
+  free(buf);
+  return text;
+}
+
 /* info() -> dict: end, complete, reached, param, dropped, cost, stable intervals */
 static PyObject *trace_info(TraceObject *self, PyObject *unused)
 {
@@ -602,6 +625,8 @@ static PyMethodDef trace_methods[] = {
   {"columns", (PyCFunction)trace_columns_of, METH_VARARGS, "branch.csv's columns from row first on, as arrays"},
   {"specials", (PyCFunction)trace_specials, METH_NOARGS, "special.json's text"},
   {"info", (PyCFunction)trace_info, METH_NOARGS, "the end, the cost and the stable stretches"},
+  {"run_record", (PyCFunction)trace_run_record, METH_NOARGS, "run.json's text"},
+  {"branch_csv", (PyCFunction)trace_branch_csv, METH_NOARGS, "branch.csv's text"},
   {NULL, NULL, 0, NULL},
 };
 

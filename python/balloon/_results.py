@@ -43,17 +43,51 @@ class Record:
 SHAPE_COLUMNS = ("s", "x", "y", "z", "r", "lambda", "p")
 
 
+def write_files(folder, files):
+    """Each file's text into folder, whole or not at all (a temporary
+    beside it, then renamed); nothing is written outside folder."""
+    import os
+    import tempfile
+    os.makedirs(folder, exist_ok=True)
+    for name, text in files.items():
+        path = os.path.join(folder, name)
+        if os.path.islink(path):
+            raise OSError(f"{path} is a symbolic link: not followed (the files go in {folder} only)")
+        fd, tmp = tempfile.mkstemp(prefix=name + ".tmp.", dir=folder)
+        try:
+            with os.fdopen(fd, "w") as f:
+                f.write(text)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+
+
 class Solution(Record):
     """A steady balloon: solve's JSON fields (pe, lambda_e, l0, delta0, l1,
     alpha, beta, r_max, ..., parameters, shooting, cost, error_estimate)
     as attributes; .shape the profile's columns s, x, y, z, r, lambda, p as
     arrays (also .s, .x, .y, .z, .r, .p and .lambda_); .model the Model."""
 
-    def __init__(self, fields, shape, model, cfg):
+    def __init__(self, fields, shape, model, cfg, text=None):
         super().__init__(fields)
+        self._text = text
         self.shape = {c: np.ascontiguousarray(shape[:, k]) for k, c in enumerate(SHAPE_COLUMNS)}
         self.model = model
         self._cfg = cfg
+
+    def save(self, json_path=None, shape_path=None):
+        """The JSON `balloon solve` prints (the same text), and the shape as
+        its --shape CSV (s,x,y,z,r,lambda,p, 17 digits), each written whole."""
+        import os
+        if json_path is not None:
+            write_files(os.path.dirname(os.path.abspath(json_path)), {os.path.basename(json_path): self._text + "\n"})
+        if shape_path is not None:
+            cols = [self.shape[c] for c in SHAPE_COLUMNS]
+            lines = ["s,x,y,z,r,lambda,p\n"] + [",".join("%.17g" % v for v in row) + "\n" for row in zip(*cols)]
+            write_files(os.path.dirname(os.path.abspath(shape_path)), {os.path.basename(shape_path): "".join(lines)})
 
     @property
     def shot(self):
@@ -137,7 +171,8 @@ class Branch:
     "runaway", "stuck", "left", "edge", "stopped"), .complete, .reached,
     .param, .cost, .stable (the stable stretches, with stability), .dropped."""
 
-    def __init__(self, columns, specials, info, stability):
+    def __init__(self, columns, specials, info, stability, trace=None):
+        self._trace = trace
         self.param = info["param"]
         self.rows = Rows(branch_columns(columns, self.param, stability))
         self.special = [Special(s) for s in specials]
@@ -147,6 +182,19 @@ class Branch:
         self.cost = info["cost"]
         self.stable = info["stable"]
         self.dropped = info["dropped"]
+
+    @property
+    def run(self):
+        """run.json's record: how it ended, the cost, the tolerances, the model."""
+        return Record(json.loads(self._trace.run_record()))
+
+    def save(self, folder):
+        """branch.csv, special.json and run.json into folder (made if need
+        be), each written whole or not at all: the files `balloon trace
+        --out` writes, from the same code (libballoon's records)."""
+        files = {"branch.csv": self._trace.branch_csv(), "special.json": self._trace.specials() + "\n",
+                 "run.json": self._trace.run_record() + "\n"}
+        write_files(folder, files)
 
     def folds(self):
         return [s for s in self.special if s.type == "fold"]

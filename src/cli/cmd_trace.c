@@ -267,92 +267,15 @@ static int on_row(void *ctx, const balloon_trace *t, size_t i)
 
 /* ---- output ------------------------------------------------------------------ */
 
-static int write_csv(const char *path, const balloon_trace *t, const request *rq)
+static int write_csv(const char *path, const balloon_trace *t)
 {
   atomic_file af;
   if (atomic_open_here(&af, path) != 0) return -1;
-  const int has_q = balloon_curve_layout_of(balloon_trace_curve(t)).q >= 0;
-  FILE *fp = af.fp;
-  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"
-          "lambda_min,delta1");
-  if (has_q) fprintf(fp, ",%s", rq->param_name);
-  if (rq->o.stability) fprintf(fp, ",stable,unstable_count,max_re,omega,leading_mode,unresolved");
-  fputc('\n', fp);
-  for (size_t i = 0; i < balloon_trace_rows(t); i++) {
-    const balloon_trace_row *r = balloon_trace_row_at(t, i);
-    fprintf(fp, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,%.17g", r->branch,
-            r->delta0, r->pe, r->lambda_e, r->l0, r->l1, r->alpha, r->beta, r->r_max, r->lambda_max,
-            r->axis_crossings, r->newton_iterations, r->pe_error, r->lambda_min, r->delta1);
-    if (has_q) fprintf(fp, ",%.17g", r->q);
-    if (rq->o.stability) {
-      /* a row whose spectrum failed: unstable_count −1, no numbers */
-      const balloon_row_stability *s = &r->stability;
-      if (s->unstable < 0) fprintf(fp, ",,-1,,,,");
-      else fprintf(fp, ",%d,%d,%.17g,%.17g,%s,%d", s->stable, s->unstable, s->max_re, s->omega,
-                   balloon_mode_kind_name(s->kind), s->unresolved);
-    }
-    fputc('\n', fp);
+  if (balloon_record_branch_csv(t, af.fp) != 0) {
+    atomic_abort(&af);
+    return -1;
   }
   return atomic_commit(&af) == 0 ? 0 : -1;
-}
-
-/* run.json: how the trace ended, where the time and the shots went, the
- * tolerances and the model. */
-static json_t *run_json(const balloon_trace *t, const request *rq)
-{
-  const balloon_trace_end end = balloon_trace_end_of(t);
-  const balloon_trace_cost c = balloon_trace_cost_of(t);
-  json_t *meta = json_object();
-  json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
-  json_object_set_new(meta, "complete", json_boolean(balloon_trace_end_complete(end)));
-  json_object_set_new(meta, "end", json_string(balloon_trace_end_name(end)));
-  json_object_set_new(meta, "reached", json_real(balloon_trace_reached(t)));
-  json_object_set_new(meta, "param", json_string(rq->param_name));
-  json_object_set_new(meta, "from", json_real(rq->from));
-  json_object_set_new(meta, "to", json_real(rq->to));
-  json_object_set_new(meta, "points", json_integer((json_int_t)balloon_trace_rows(t)));
-  json_object_set_new(meta, "evaluations", json_integer(c.evaluations));
-  json_object_set_new(meta, "seconds", json_real(c.seconds));
-  /* where the time went: the starting solve, the path (folds and branches
-   * included, and the folds alone), and the wait for the rows after it */
-  json_t *tm = json_object();
-  json_object_set_new(tm, "start", json_real(c.start_seconds));
-  json_object_set_new(tm, "path", json_real(c.path_seconds));
-  json_object_set_new(tm, "folds", json_real(c.fold_seconds));
-  json_object_set_new(tm, "rows_after_path", json_real(c.rows_seconds));
-  json_object_set_new(meta, "timing", tm);
-  json_object_set_new(meta, "shots", json_integer(c.shots));
-  json_object_set_new(meta, "steps", json_integer(c.steps));
-  json_object_set_new(meta, "rtol", json_real(rq->c.rtol));
-  json_object_set_new(meta, "atol", json_real(rq->c.atol));
-  json_object_set_new(meta, "path_rtol", json_real(c.path_rtol));
-  if (c.lost_path_rtol > 0.0) json_object_set_new(meta, "path_rtol_given_up", json_real(c.lost_path_rtol));
-  if (c.path_rtol > rq->c.rtol) {
-    json_t *rf = json_object();
-    json_object_set_new(rf, "threads", json_integer(balloon_trace_opts_of(t)->threads));
-    json_object_set_new(rf, "rows", json_integer((json_int_t)balloon_trace_rows(t)));
-    json_object_set_new(rf, "evaluations", json_integer(c.refine_evaluations));
-    json_object_set_new(rf, "shots", json_integer(c.refine_shots));
-    json_object_set_new(meta, "refine", rf);
-  }
-  json_object_set_new(meta, "method",
-                      json_string(rq->o.segments ? "shooting" : balloon_sens_method_kind(rq->c.method, &rq->c.model)));
-  json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(rq->c.method)));
-  json_object_set_new(meta, "clock", json_string(balloon_clock_name(rq->c.clock)));
-  /* the continuation shoots once over the string, or over --segments */
-  json_object_set_new(meta, "shooting", json_string(rq->o.segments ? "multiple" : "single"));
-  json_object_set_new(meta, "segments", json_integer(rq->o.segments ? rq->o.segments : 1));
-  if (rq->o.stability) {
-    json_t *st = json_object();
-    json_object_set_new(st, "modes", json_integer(rq->o.stability_modes));
-    json_object_set_new(st, "points", json_integer(rq->o.stability_points));
-    json_object_set_new(st, "rows_failed", json_integer(c.stability_failed));
-    json_object_set_new(st, "count_noise", json_integer(c.stability_noise));
-    json_object_set_new(st, "seconds", json_real(c.stability_seconds));
-    json_object_set_new(meta, "stability", st);
-  }
-  json_object_set_new(meta, "parameters", balloon_record_parameters(&rq->c.model));
-  return meta;
 }
 
 /* branch.csv, special.json and run.json: 0 or EXIT_IO with the message said. */
@@ -361,7 +284,7 @@ static int write_outputs(const balloon_trace *t, const request *rq)
   char path[4200];
   int rc = 0;
   snprintf(path, sizeof path, "%s/branch.csv", rq->out_dir);
-  if (write_csv(path, t, rq) != 0) rc = EXIT_IO;
+  if (write_csv(path, t) != 0) rc = EXIT_IO;
   if (rc == 0) {
     json_t *sp = balloon_record_specials(t);
     snprintf(path, sizeof path, "%s/special.json", rq->out_dir);
@@ -369,7 +292,7 @@ static int write_outputs(const balloon_trace *t, const request *rq)
     json_decref(sp);
   }
   if (rc == 0) {
-    json_t *meta = run_json(t, rq);
+    json_t *meta = balloon_record_trace_run(t);
     snprintf(path, sizeof path, "%s/run.json", rq->out_dir);
     if (report_write_json(path, meta) != 0) rc = EXIT_IO;
     json_decref(meta);

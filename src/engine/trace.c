@@ -798,6 +798,8 @@ balloon_trace_cost balloon_trace_cost_of(const balloon_trace *t) { return t->cos
 const balloon_curve *balloon_trace_curve(const balloon_trace *t) { return t->curve; }
 const balloon_trace_spec *balloon_trace_spec_of(const balloon_trace *t) { return &t->spec; }
 const balloon_trace_opts *balloon_trace_opts_of(const balloon_trace *t) { return &t->o; }
+
+const balloon_solver *balloon_trace_config(const balloon_trace *t) { return t->tmpl; }
 const char *balloon_trace_param_name(const balloon_trace *t) { return t->param_name; }
 
 /* ---- stable stretches ------------------------------------------------------------ */

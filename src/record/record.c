@@ -3,6 +3,7 @@
 #include "record.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -236,4 +237,104 @@ json_t *balloon_record_specials(const balloon_trace *t)
 char *balloon_record_text(const json_t *j)
 {
   return json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+}
+
+/* the trace's configuration's getters (they read, do not change, it) */
+static balloon_solver *config_of(const balloon_trace *t) { return (balloon_solver *)balloon_trace_config(t); }
+
+/* where the time went: the starting solve, the path (folds and branches
+ * included, and the folds alone), and the wait for the rows after it */
+static json_t *timing_json(const balloon_trace_cost *c)
+{
+  json_t *tm = json_object();
+  json_object_set_new(tm, "start", json_real(c->start_seconds));
+  json_object_set_new(tm, "path", json_real(c->path_seconds));
+  json_object_set_new(tm, "folds", json_real(c->fold_seconds));
+  json_object_set_new(tm, "rows_after_path", json_real(c->rows_seconds));
+  return tm;
+}
+
+static json_t *stability_json(const balloon_trace_opts *o, const balloon_trace_cost *c)
+{
+  json_t *st = json_object();
+  json_object_set_new(st, "modes", json_integer(o->stability_modes));
+  json_object_set_new(st, "points", json_integer(o->stability_points));
+  json_object_set_new(st, "rows_failed", json_integer(c->stability_failed));
+  json_object_set_new(st, "count_noise", json_integer(c->stability_noise));
+  json_object_set_new(st, "seconds", json_real(c->stability_seconds));
+  return st;
+}
+
+json_t *balloon_record_trace_run(const balloon_trace *t)
+{
+  const balloon_trace_end end = balloon_trace_end_of(t);
+  const balloon_trace_cost c = balloon_trace_cost_of(t);
+  const balloon_trace_spec *sp = balloon_trace_spec_of(t);
+  const balloon_trace_opts *o = balloon_trace_opts_of(t);
+  balloon_solver *s = config_of(t);
+  const balloon_model *m = balloon_solver_model(s);
+  const balloon_sens_method method = balloon_solver_method(s);
+  const double rtol = balloon_solver_rtol(s);
+  json_t *meta = json_object();
+  json_object_set_new(meta, "program", json_string("balloon " BALLOON_LIB_VERSION));
+  json_object_set_new(meta, "complete", json_boolean(balloon_trace_end_complete(end)));
+  json_object_set_new(meta, "end", json_string(balloon_trace_end_name(end)));
+  json_object_set_new(meta, "reached", json_real(balloon_trace_reached(t)));
+  json_object_set_new(meta, "param", json_string(balloon_trace_param_name(t)));
+  json_object_set_new(meta, "from", json_real(sp->from));
+  json_object_set_new(meta, "to", json_real(sp->to));
+  json_object_set_new(meta, "points", json_integer((json_int_t)balloon_trace_rows(t)));
+  json_object_set_new(meta, "evaluations", json_integer(c.evaluations));
+  json_object_set_new(meta, "seconds", json_real(c.seconds));
+  json_object_set_new(meta, "timing", timing_json(&c));
+  json_object_set_new(meta, "shots", json_integer(c.shots));
+  json_object_set_new(meta, "steps", json_integer(c.steps));
+  json_object_set_new(meta, "rtol", json_real(rtol));
+  json_object_set_new(meta, "atol", json_real(balloon_solver_atol(s)));
+  json_object_set_new(meta, "path_rtol", json_real(c.path_rtol));
+  if (c.lost_path_rtol > 0.0) json_object_set_new(meta, "path_rtol_given_up", json_real(c.lost_path_rtol));
+  if (c.path_rtol > rtol) {
+    json_t *rf = json_object();
+    json_object_set_new(rf, "threads", json_integer(o->threads));
+    json_object_set_new(rf, "rows", json_integer((json_int_t)balloon_trace_rows(t)));
+    json_object_set_new(rf, "evaluations", json_integer(c.refine_evaluations));
+    json_object_set_new(rf, "shots", json_integer(c.refine_shots));
+    json_object_set_new(meta, "refine", rf);
+  }
+  json_object_set_new(meta, "method", json_string(o->segments ? "shooting" : balloon_sens_method_kind(method, m)));
+  json_object_set_new(meta, "sensitivities", json_string(balloon_sens_method_name(method)));
+  json_object_set_new(meta, "clock", json_string(balloon_clock_name(balloon_shooter_clock(balloon_solver_shooter(s)))));
+  /* the continuation shoots once over the string, or over segments */
+  json_object_set_new(meta, "shooting", json_string(o->segments ? "multiple" : "single"));
+  json_object_set_new(meta, "segments", json_integer(o->segments ? o->segments : 1));
+  if (o->stability) json_object_set_new(meta, "stability", stability_json(o, &c));
+  json_object_set_new(meta, "parameters", balloon_record_parameters(m));
+  return meta;
+}
+
+int balloon_record_branch_csv(const balloon_trace *t, FILE *fp)
+{
+  const int has_q = balloon_curve_layout_of(balloon_trace_curve(t)).q >= 0;
+  const int stability = balloon_trace_opts_of(t)->stability;
+  fprintf(fp, "branch,delta0,pe,lambda_e,l0,l1,alpha,beta,r_max,lambda_max,axis_crossings,newton_iterations,pe_error,"
+          "lambda_min,delta1");
+  if (has_q) fprintf(fp, ",%s", balloon_trace_param_name(t));
+  if (stability) fprintf(fp, ",stable,unstable_count,max_re,omega,leading_mode,unresolved");
+  fputc('\n', fp);
+  for (size_t i = 0; i < balloon_trace_rows(t); i++) {
+    const balloon_trace_row *r = balloon_trace_row_at(t, i);
+    fprintf(fp, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,%.17g", r->branch,
+            r->delta0, r->pe, r->lambda_e, r->l0, r->l1, r->alpha, r->beta, r->r_max, r->lambda_max,
+            r->axis_crossings, r->newton_iterations, r->pe_error, r->lambda_min, r->delta1);
+    if (has_q) fprintf(fp, ",%.17g", r->q);
+    if (stability) {
+      /* a row whose spectrum failed: unstable_count −1, no numbers */
+      const balloon_row_stability *st = &r->stability;
+      if (st->unstable < 0) fprintf(fp, ",,-1,,,,");
+      else fprintf(fp, ",%d,%d,%.17g,%.17g,%s,%d", st->stable, st->unstable, st->max_re, st->omega,
+                   balloon_mode_kind_name(st->kind), st->unresolved);
+    }
+    fputc('\n', fp);
+  }
+  return ferror(fp) ? -1 : 0;
 }

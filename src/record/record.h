@@ -48,6 +48,14 @@ json_t *balloon_record_stability(balloon_solver *s, const balloon_shot *shot, co
 /* special.json: one object per special point of the trace. */
 json_t *balloon_record_specials(const balloon_trace *t);
 
+/* run.json of a trace: how it ended, where the time and the shots went,
+ * the tolerances and the model it started from. */
+json_t *balloon_record_trace_run(const balloon_trace *t);
+
+/* branch.csv: its header and a line per row (17 digits), into fp.  0, or
+ * −1 when fp reports a write error. */
+int balloon_record_branch_csv(const balloon_trace *t, FILE *fp);
+
 /* Dump j as text: 2-space indent, 17 significant digits, keys in order
  * (free() it). */
 char *balloon_record_text(const json_t *j);

@@ -58,6 +58,11 @@ def test_solve_all_and_shape(exe, tmp_path):
     for k, c in enumerate(("s", "x", "y", "z", "r", "lambda", "p")):
         assert np.array_equal(py[0].shape[c], csv[:, k]), c
     assert np.array_equal(py[0].lambda_, csv[:, 5])
+    py[0].save(tmp_path / "py.json", tmp_path / "py.csv")
+    assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "s-1.csv").read_bytes()
+    saved = json.load(open(tmp_path / "py.json"))
+    saved["cost"].pop("seconds"), cli[0]["cost"].pop("seconds")
+    assert saved == cli[0]
 
 
 def test_trace_equals_cli(exe, tmp_path):
@@ -75,6 +80,16 @@ def test_trace_equals_cli(exe, tmp_path):
         else:
             assert np.array_equal(br.rows[name], csv[name]), name
     assert br.stable and all(iv["from"] < iv["to"] for iv in br.stable)
+    # saved: the same files, byte for byte (run.json but for its clock)
+    br.save(tmp_path / "py")
+    for name in ("branch.csv", "special.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / name).read_bytes(), name
+    run_py, run_cli = json.load(open(tmp_path / "py" / "run.json")), json.load(open(tmp_path / "run.json"))
+    for d in (run_py, run_cli):
+        for k in ("seconds", "timing"):
+            d.pop(k)
+        d["stability"].pop("seconds")
+    assert run_py == run_cli and br.run.end == "target"
 
 
 def test_trace_model_parameter(exe, tmp_path):
