@@ -36,6 +36,7 @@
 #include "balloon/folds.h"
 #include "balloon/find.h"
 #include "balloon/settings.h"
+#include "balloon/simulation.h"
 
 #ifdef __cplusplus
 extern "C" {

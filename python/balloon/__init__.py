@@ -463,13 +463,16 @@ def simulate(result=None, model=None, **kw):
         raise ValueError(f"ramp: h starts at {ramp[1]:g}, but the balloon given has h = {sol.model.h:g}")
     if ramp and ramp[0] == "l0" and not abs(sol.l0 - ramp[1]) <= 1e-9 * ramp[1]:
         raise ValueError(f"ramp: l0 starts at {ramp[1]:.10g}; the balloon found has l0 = {sol.l0:.10g}")
-    raw = _balloon.simulate(sol._cfg, sol.shot, opts)
-    dist = {"amplitude": amplitude}
+    import time
+    t0 = time.perf_counter()
+    sim = _balloon.Simulation(sol._cfg, sol.shot, opts)
+    raw = sim.run()
+    dist = {"amplitude": amplitude} if amplitude else {}
     if amplitude and shape is None:
         dist.update({"mode_re": raw["mode_re"], "mode_im": raw["mode_im"]})
         if mode is not None:
             dist["mode"] = mode
-    return Motion(raw, sol, dist)
+    return Motion(raw, sol, dist, sim, time.perf_counter() - t0)
 
 
 _FOLDS = {"pe": 0, "delta0": 1}

@@ -23,12 +23,11 @@
 #include "balloon/folds.h"
 #include "balloon/motion.h"
 #include "balloon/settings.h"
+#include "balloon/simulation.h"
 #include "balloon/stability.h"
 #include "balloon/trace.h"
 #include "record.h"
 #include "scene_file.h"
-
-static const double two_pi = 6.28318530717958647692;
 
 /* ---- errors ------------------------------------------------------------------ */
 
@@ -167,6 +166,20 @@ static PyObject *record_str(json_t *j)
   PyObject *s = PyUnicode_FromString(text);
   free(text);
   return s;
+}
+
+/* what write(ctx, fp) writes, as a str (a FILE* into memory) */
+static PyObject *text_written(int (*write)(void *ctx, FILE *fp), void *ctx)
+{
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *fp = open_memstream(&buf, &len);
+  if (!fp) return PyErr_NoMemory();
+  const int rc = write(ctx, fp);
+  fclose(fp);
+  PyObject *text = rc == 0 && buf ? PyUnicode_FromStringAndSize(buf, (Py_ssize_t)len) : PyErr_NoMemory();
+  free(buf);
+  return text;
 }
 
 /* ---- solve ------------------------------------------------------------------- */
@@ -556,19 +569,13 @@ static PyObject *trace_run_record(TraceObject *self, PyObject *unused)
   return record_str(balloon_record_trace_run(self->t));
 }
 
+static int write_branch_csv(void *t, FILE *fp) { return balloon_record_branch_csv(t, fp); }
+
 static PyObject *trace_branch_csv(TraceObject *self, PyObject *unused)
 {
   (void)unused;
   if (!self->t) Py_RETURN_NONE;
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *fp = open_memstream(&buf, &len);
-  if (!fp) return PyErr_NoMemory();
-  const int rc = balloon_record_branch_csv(self->t, fp);
-  fclose(fp);
-  PyObject *text = rc == 0 && buf ? PyUnicode_FromStringAndSize(buf, (Py_ssize_t)len) : PyErr_NoMemory();
-  free(buf);
-  return text;
+  return text_written(write_branch_csv, self->t);
 }
 
 /* info() -> dict: end, complete, reached, param, dropped, cost, stable intervals */
@@ -702,39 +709,26 @@ static PyObject *py_folds(PyObject *self, PyObject *args)
 
 /* ---- simulate -------------------------------------------------------------------- */
 
-/* the series' columns, as series.csv's */
-enum { SERIES_COLUMNS = 13, SNAP_COLUMNS = 8 };   /* snapshots: s, x, y, z, vx, vy, vz, Lambda */
-
-static void series_values(const balloon_motion_info *in, double *v)
-{
-  const double row[SERIES_COLUMNS] = {in->t, in->t / two_pi, in->pe, in->r_max, in->lambda_max, in->energy,
-                                      in->axis_crossings, in->distance, in->h, in->l0, in->Lambda_max, in->front,
-                                      (double)in->steps};
-  memcpy(v, row, sizeof row);
-}
-
-static void snapshot_values(const balloon_motion *mo, double *r, double *v, double *out)
-{
-  const int n = balloon_motion_nodes(mo);
-  balloon_motion_positions(mo, r);
-  balloon_motion_velocities(mo, v);
-  for (int i = 0; i < n; i++) {
-    double *o = out + (size_t)SNAP_COLUMNS * (size_t)i;
-    o[0] = balloon_motion_s(mo, i);
-    memcpy(o + 1, r + 3 * i, 3 * sizeof(double));
-    memcpy(o + 4, v + 3 * i, 3 * sizeof(double));
-    o[7] = balloon_motion_Lambda(mo, i == 0 ? 1 : i);   /* the element ending at the node (node 0: the first's) */
-  }
-}
-
 typedef struct {
-  balloon_motion_opts mo;
-  double turns, amplitude;
-  long samples, snapshots;
-  int mode;
-  size_t shape_n;
-  double *shape[7];         /* s, dx, dy, dz, vx, vy, vz (NULL: zero) */
-} sim_request;
+  PyObject_HEAD
+  balloon_simulation *sim;
+  balloon_solver *s;
+  double *shape[7];         /* the disturbance shape's arrays: s, dx, dy, dz, vx, vy, vz (the spec points at them) */
+  double *series, *snaps, *snap_t;   /* the rows and snapshots so far */
+  long nseries, nsnap, cap_series, cap_snap;
+  int busy;
+} SimulationObject;
+
+static void simulation_dealloc(SimulationObject *self)
+{
+  balloon_simulation_free(self->sim);
+  balloon_solver_free(self->s);
+  for (int c = 0; c < 7; c++) free(self->shape[c]);
+  free(self->series);
+  free(self->snaps);
+  free(self->snap_t);
+  Py_TYPE(self)->tp_free((PyObject *)self);
+}
 
 static int get_array(PyObject *d, const char *key, size_t *n, double **out)
 {
@@ -747,126 +741,121 @@ static int get_array(PyObject *d, const char *key, size_t *n, double **out)
   *out = malloc(sizeof(double) * (*n ? *n : 1));
   if (*out) memcpy(*out, PyArray_DATA(a), sizeof(double) * *n);
   Py_DECREF(a);
+  if (!*out) PyErr_NoMemory();
   return *out ? 0 : -1;
 }
 
-static int sim_request_of(PyObject *od, sim_request *rq)
+/* the spec from the Python half's dict; the shape's arrays kept in self */
+static int simulation_spec_of(SimulationObject *self, PyObject *od, balloon_simulation_spec *sp)
 {
-  memset(rq, 0, sizeof *rq);
-  rq->mo = balloon_motion_defaults();
-  if (get_int(od, "nodes", &rq->mo.elements) || get_double(od, "motion_rtol", &rq->mo.rtol) ||
-      get_double(od, "motion_atol", &rq->mo.atol) || get_int(od, "solver", (int *)&rq->mo.solver) ||
-      get_int(od, "history", &rq->mo.history) || get_int(od, "events", &rq->mo.events) ||
-      get_int(od, "ramp_h", &rq->mo.ramp_h) || get_int(od, "ramp_l0", &rq->mo.ramp_l0) ||
-      get_double(od, "h_to", &rq->mo.h_to) || get_double(od, "l0_to", &rq->mo.l0_to) ||
-      get_double(od, "ramp_time", &rq->mo.ramp_time) || get_double(od, "turns", &rq->turns) ||
-      get_double(od, "disturb", &rq->amplitude) || get_long(od, "samples", &rq->samples) ||
-      get_long(od, "snapshots", &rq->snapshots) || get_int(od, "disturb_mode", &rq->mode))
+  *sp = balloon_simulation_defaults();
+  balloon_motion_opts *mo = &sp->motion;
+  int solver;
+  if (get_int(od, "nodes", &mo->elements) || get_double(od, "motion_rtol", &mo->rtol) ||
+      get_double(od, "motion_atol", &mo->atol) || get_int(od, "solver", &solver) ||
+      get_int(od, "history", &mo->history) || get_int(od, "events", &mo->events) || get_int(od, "ramp_h", &mo->ramp_h) ||
+      get_int(od, "ramp_l0", &mo->ramp_l0) || get_double(od, "h_to", &mo->h_to) || get_double(od, "l0_to", &mo->l0_to) ||
+      get_double(od, "ramp_time", &mo->ramp_time) || get_double(od, "turns", &sp->turns) ||
+      get_double(od, "disturb", &sp->amplitude) || get_long(od, "samples", &sp->samples) ||
+      get_long(od, "snapshots", &sp->snapshots) || get_int(od, "disturb_mode", &sp->mode))
     return -1;
+  mo->solver = (balloon_motion_solver)solver;
   static const char *const cols[7] = {"shape_s", "dx", "dy", "dz", "vx", "vy", "vz"};
   for (int c = 0; c < 7; c++) {
     size_t n = 0;
-    if (get_array(od, cols[c], &n, &rq->shape[c]) != 0) return -1;
-    if (c == 0) rq->shape_n = n;
-    else if (rq->shape[c] && n != rq->shape_n) {
-      PyErr_Format(PyExc_ValueError, "disturb_shape: column %s has %zu values, s has %zu", cols[c], n, rq->shape_n);
+    if (get_array(od, cols[c], &n, &self->shape[c]) != 0) return -1;
+    if (c == 0) sp->shape_n = n;
+    else if (self->shape[c] && n != sp->shape_n) {
+      PyErr_Format(PyExc_ValueError, "disturb_shape: column %s has %zu values, s has %zu", cols[c], n, sp->shape_n);
       return -1;
     }
+  }
+  sp->shape_s = self->shape[0];
+  for (int c = 0; c < 6; c++) sp->shape_cols[c] = self->shape[c + 1];
+  return 0;
+}
+
+/* Simulation(cfg, shot, opts): the discrete string at the balloon, disturbed */
+static int simulation_init(SimulationObject *self, PyObject *args, PyObject *kw)
+{
+  (void)kw;
+  PyObject *cfg, *shot_t, *od;
+  if (!PyArg_ParseTuple(args, "O!OO!", &PyDict_Type, &cfg, &shot_t, &PyDict_Type, &od)) return -1;
+  if (self->sim) {
+    PyErr_SetString(PyExc_RuntimeError, "a Simulation is made once");
+    return -1;
+  }
+  balloon_shot shot;
+  balloon_simulation_spec sp;
+  if (get_shot(shot_t, &shot) != 0 || simulation_spec_of(self, od, &sp) != 0) return -1;
+  if (!(self->s = solver_of(cfg))) return -1;
+  int st = BALLOON_OK;
+  const char *why = NULL;
+  Py_BEGIN_ALLOW_THREADS
+  self->sim = balloon_simulation_create(self->s, &shot, &sp, &st);
+  if (self->sim) st = balloon_simulation_disturb(self->sim, &why);
+  Py_END_ALLOW_THREADS
+  if (st != BALLOON_OK) {
+    raise_status(st, why ? why : !self->sim ? "the discrete string" : "the disturbance", NULL);
+    return -1;
   }
   return 0;
 }
 
-static void sim_request_free(sim_request *rq)
+/* the row just made (and its snapshot when due) kept */
+static int simulation_keep(SimulationObject *self)
 {
-  for (int c = 0; c < 7; c++) free(rq->shape[c]);
+  const int n = balloon_simulation_nodes(self->sim);
+  if (self->nseries == self->cap_series) {
+    const long cap = self->cap_series ? 2 * self->cap_series : 256;
+    double *g = realloc(self->series, sizeof(double) * BALLOON_SERIES_COLUMNS * (size_t)cap);
+    if (!g) return -1;
+    self->series = g;
+    self->cap_series = cap;
+  }
+  balloon_simulation_series(self->sim, self->series + BALLOON_SERIES_COLUMNS * self->nseries++);
+  if (!balloon_simulation_snapshot_due(self->sim)) return 0;
+  if (self->nsnap == self->cap_snap) {
+    const long cap = self->cap_snap ? 2 * self->cap_snap : 16;
+    double *g = realloc(self->snaps, sizeof(double) * BALLOON_SNAPSHOT_COLUMNS * (size_t)n * (size_t)cap);
+    double *t = g ? realloc(self->snap_t, sizeof(double) * (size_t)cap) : NULL;
+    if (g) self->snaps = g;
+    if (!t) return -1;
+    self->snap_t = t;
+    self->cap_snap = cap;
+  }
+  balloon_simulation_snapshot(self->sim, self->snaps + (size_t)BALLOON_SNAPSHOT_COLUMNS * (size_t)n * (size_t)self->nsnap);
+  self->snap_t[self->nsnap++] = balloon_simulation_info(self->sim)->t;
+  return 0;
 }
 
-/* the disturbance: BALLOON_OK or a status with *why */
-static int sim_disturb(balloon_motion *mo, balloon_solver *s, const balloon_shot *shot, const sim_request *rq,
-                       double *re, double *im, const char **why)
+/* run() -> dict: series (rows × 13), snapshot_t, snapshots (k × nodes × 8), events, and what the run found;
+ * Ctrl-C stops it between rows (KeyboardInterrupt) */
+static PyObject *simulation_run(SimulationObject *self, PyObject *unused)
 {
-  *why = NULL;
-  if (rq->amplitude == 0.0) return BALLOON_OK;
-  if (rq->shape[0]) {
-    const double *const cols[6] = {rq->shape[1], rq->shape[2], rq->shape[3], rq->shape[4], rq->shape[5], rq->shape[6]};
-    return balloon_motion_disturb_shape(mo, shot->l0, rq->shape_n, rq->shape[0], cols, rq->amplitude, why);
-  }
-  return balloon_motion_disturb_mode(mo, s, shot, rq->amplitude, rq->mode, re, im);
-}
-
-/* simulate(cfg, shot, opts) -> dict: series (rows × 13), snapshot_t, snapshots (k × nodes × 8),
- * events, energy_start, complete, mode_re, mode_im, Lambda, steps, jacobians */
-static PyObject *py_simulate(PyObject *self, PyObject *args)
-{
-  (void)self;
-  PyObject *cfg, *shot_t, *od;
-  if (!PyArg_ParseTuple(args, "O!OO!", &PyDict_Type, &cfg, &shot_t, &PyDict_Type, &od)) return NULL;
-  balloon_shot shot;
-  sim_request rq;
-  if (get_shot(shot_t, &shot) != 0) return NULL;
-  if (sim_request_of(od, &rq) != 0) {
-    sim_request_free(&rq);
+  (void)unused;
+  if (!self->sim || self->busy || self->nseries) {
+    PyErr_SetString(PyExc_RuntimeError, "a Simulation runs once, in one thread");
     return NULL;
   }
-  balloon_solver *s = solver_of(cfg);
-  if (!s) {
-    sim_request_free(&rq);
-    return NULL;
-  }
-  PyObject *out = NULL;
+  self->busy = 1;
   int st = BALLOON_OK;
-  balloon_motion *mo = NULL;
-  double re = 0.0, im = 0.0;
-  const char *why = NULL;
-  Py_BEGIN_ALLOW_THREADS
-  mo = balloon_motion_create(balloon_solver_model(s), &shot, &rq.mo, &st);
-  if (mo) st = sim_disturb(mo, s, &shot, &rq, &re, &im, &why);
-  Py_END_ALLOW_THREADS
-  const long rows = (long)ceil(rq.turns * (double)rq.samples);
-  const long nsnap = rows / rq.snapshots + 2;
-  const int N = mo ? balloon_motion_nodes(mo) : 0;
-  double *series = NULL, *snaps = NULL, *snap_t = NULL, *r = NULL, *v = NULL;
-  if (!mo || st != BALLOON_OK) {
-    raise_status(st, why ? why : !mo ? "the discrete string" : "the disturbance", NULL);
-    goto done;
-  }
-  series = malloc(sizeof(double) * SERIES_COLUMNS * (size_t)(rows + 1));
-  snaps = malloc(sizeof(double) * SNAP_COLUMNS * (size_t)N * (size_t)nsnap);
-  snap_t = malloc(sizeof(double) * (size_t)nsnap);
-  r = malloc(sizeof(double) * 3 * (size_t)N);
-  v = malloc(sizeof(double) * 3 * (size_t)N);
-  if (!series || !snaps || !snap_t || !r || !v) {
-    PyErr_NoMemory();
-    goto done;
-  }
-  balloon_motion_info in;
-  balloon_motion_info_of(mo, &in);
-  const double e0 = in.energy;
-  series_values(&in, series);
-  snapshot_values(mo, r, v, snaps);
-  snap_t[0] = 0.0;
-  long done_rows = 0, k_snap = 1;
-  const double t_end = two_pi * rq.turns;
-  int interrupted = 0;
-  for (long k = 1; k <= rows; k++) {
-    const double t = k == rows ? t_end : two_pi * (double)k / (double)rq.samples;
+  if (simulation_keep(self) != 0) goto nomem;
+  while (balloon_simulation_row(self->sim) < balloon_simulation_rows(self->sim)) {
     Py_BEGIN_ALLOW_THREADS
-    st = balloon_motion_advance(mo, t);
+    st = balloon_simulation_step(self->sim);
     Py_END_ALLOW_THREADS
-    balloon_motion_info_of(mo, &in);
-    if (st != BALLOON_OK) break;
-    series_values(&in, series + SERIES_COLUMNS * k);
-    if (k % rq.snapshots == 0 || k == rows) {
-      snapshot_values(mo, r, v, snaps + (size_t)SNAP_COLUMNS * (size_t)N * (size_t)k_snap);
-      snap_t[k_snap++] = in.t;
-    }
-    done_rows = k;
+    if (st == BALLOON_EINTEGRATE) break;
+    if (simulation_keep(self) != 0) goto nomem;
     if (PyErr_CheckSignals() != 0) {
-      interrupted = 1;
-      break;
+      self->busy = 0;
+      return NULL;
     }
   }
-  if (interrupted) goto done;
+  self->busy = 0;
+  balloon_motion *mo = balloon_simulation_motion(self->sim);
+  const balloon_motion_info *in = balloon_simulation_info(self->sim);
+  const int n = balloon_simulation_nodes(self->sim);
   PyObject *events = PyList_New(0);
   for (int k = 0; events && k < balloon_motion_event_count(mo); k++) {
     const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
@@ -877,33 +866,92 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     if (!e || PyList_Append(events, e) != 0) Py_CLEAR(events);
     Py_XDECREF(e);
   }
-  npy_intp sdims[3] = {k_snap, N, SNAP_COLUMNS};
+  npy_intp sdims[3] = {self->nsnap, n, BALLOON_SNAPSHOT_COLUMNS};
   PyObject *snap_a = PyArray_SimpleNew(3, sdims, NPY_DOUBLE);
-  if (snap_a) memcpy(PyArray_DATA((PyArrayObject *)snap_a), snaps, sizeof(double) * SNAP_COLUMNS * (size_t)N * (size_t)k_snap);
-  PyObject *series_a = array_of(series, done_rows + 1, SERIES_COLUMNS), *t_a = array_of(snap_t, k_snap, 0);
+  if (snap_a)
+    memcpy(PyArray_DATA((PyArrayObject *)snap_a), self->snaps,
+           sizeof(double) * BALLOON_SNAPSHOT_COLUMNS * (size_t)n * (size_t)self->nsnap);
+  PyObject *series_a = array_of(self->series, self->nseries, BALLOON_SERIES_COLUMNS);
+  PyObject *t_a = array_of(self->snap_t, self->nsnap, 0);
+  double re, im;
+  balloon_simulation_mode_sigma(self->sim, &re, &im);
   if (events && snap_a && series_a && t_a)
-    out = Py_BuildValue("{s:N,s:N,s:N,s:N,s:d,s:O,s:d,s:d,s:d,s:l,s:l,s:i,s:s}", "series", series_a, "snapshot_t", t_a,
-                        "snapshots", snap_a, "events", events, "energy_start", e0, "complete",
-                        done_rows == rows ? Py_True : Py_False, "mode_re", re, "mode_im", im, "Lambda",
-                        balloon_motion_Lambda(mo, 0), "steps", in.steps, "jacobians", in.jacobians, "elements",
-                        rq.mo.elements, "failure", st == BALLOON_OK ? "" : balloon_strerror(st));
-  else {
-    Py_XDECREF(events);
-    Py_XDECREF(snap_a);
-    Py_XDECREF(series_a);
-    Py_XDECREF(t_a);
-  }
-done:
-  free(series);
-  free(snaps);
-  free(snap_t);
-  free(r);
-  free(v);
-  balloon_motion_free(mo);
-  balloon_solver_free(s);
-  sim_request_free(&rq);
-  return out;
+    return Py_BuildValue("{s:N,s:N,s:N,s:N,s:d,s:O,s:d,s:d,s:d,s:l,s:l,s:i,s:s}", "series", series_a, "snapshot_t", t_a,
+                         "snapshots", snap_a, "events", events, "energy_start",
+                         balloon_simulation_energy_start(self->sim), "complete",
+                         balloon_simulation_complete(self->sim) ? Py_True : Py_False, "mode_re", re, "mode_im", im,
+                         "Lambda", balloon_motion_Lambda(mo, 0), "steps", in->steps, "jacobians", in->jacobians,
+                         "elements", balloon_simulation_spec_of(self->sim)->motion.elements, "failure",
+                         st == BALLOON_EINTEGRATE ? balloon_strerror(st) : "");
+  Py_XDECREF(events);
+  Py_XDECREF(snap_a);
+  Py_XDECREF(series_a);
+  Py_XDECREF(t_a);
+  return NULL;
+nomem:
+  self->busy = 0;
+  return PyErr_NoMemory();
 }
+
+static int write_series(void *ctx, FILE *fp)
+{
+  SimulationObject *self = ctx;
+  balloon_record_series_header(fp);
+  for (long k = 0; k < self->nseries; k++) balloon_record_series_row(fp, self->series + BALLOON_SERIES_COLUMNS * k);
+  return ferror(fp) ? -1 : 0;
+}
+
+static int write_snapshots(void *ctx, FILE *fp)
+{
+  SimulationObject *self = ctx;
+  const int n = balloon_simulation_nodes(self->sim);
+  balloon_record_snapshots_header(fp);
+  for (long k = 0; k < self->nsnap; k++)
+    balloon_record_snapshot_rows(fp, self->snap_t[k], n, self->snaps + (size_t)BALLOON_SNAPSHOT_COLUMNS * (size_t)n * (size_t)k);
+  return ferror(fp) ? -1 : 0;
+}
+
+static int write_events_csv(void *ctx, FILE *fp)
+{
+  return balloon_record_events_csv(balloon_simulation_motion(((SimulationObject *)ctx)->sim), fp);
+}
+
+/* files() -> (series.csv, snapshots.csv, events.csv) as `balloon simulate` writes them */
+static PyObject *simulation_files(SimulationObject *self, PyObject *unused)
+{
+  (void)unused;
+  if (!self->sim) Py_RETURN_NONE;
+  return Py_BuildValue("(NNN)", text_written(write_series, self), text_written(write_snapshots, self),
+                       text_written(write_events_csv, self));
+}
+
+/* run_record(seconds) -> run.json's text without its "start" (the Python half adds the Solution's) */
+static PyObject *simulation_run_record(SimulationObject *self, PyObject *args)
+{
+  double seconds;
+  if (!PyArg_ParseTuple(args, "d", &seconds)) return NULL;
+  if (!self->sim) Py_RETURN_NONE;
+  return record_str(balloon_record_simulation_run(self->sim, self->s, NULL, NULL, seconds));
+}
+
+static PyMethodDef simulation_methods[] = {
+  {"run", (PyCFunction)simulation_run, METH_NOARGS, "integrate to the end: the series and snapshots"},
+  {"files", (PyCFunction)simulation_files, METH_NOARGS, "series.csv, snapshots.csv, events.csv"},
+  {"run_record", (PyCFunction)simulation_run_record, METH_VARARGS, "run.json's text, without the start"},
+  {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject SimulationType = {
+  PyVarObject_HEAD_INIT(NULL, 0)
+  .tp_name = "balloon._balloon.Simulation",
+  .tp_basicsize = sizeof(SimulationObject),
+  .tp_dealloc = (destructor)simulation_dealloc,
+  .tp_flags = Py_TPFLAGS_DEFAULT,
+  .tp_doc = "libballoon's simulation object (balloon_simulation_*): use balloon.simulate",
+  .tp_methods = simulation_methods,
+  .tp_init = (initproc)simulation_init,
+  .tp_new = PyType_GenericNew,
+};
 
 /* ---- scenes ---------------------------------------------------------------------- */
 
@@ -1023,7 +1071,6 @@ static PyMethodDef methods[] = {
   {"solve", py_solve, METH_VARARGS, "balloon_find: [(record, shape)]"},
   {"stability", py_stability, METH_VARARGS, "balloon_spectrum: (record, shapes)"},
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
-  {"simulate", py_simulate, METH_VARARGS, "balloon_motion: the series and snapshots"},
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},
   {"strerror", py_strerror, METH_VARARGS, "balloon_strerror"},
@@ -1038,12 +1085,18 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_balloon", "libballo
 PyMODINIT_FUNC PyInit__balloon(void)
 {
   import_array();
-  if (PyType_Ready(&TraceType) < 0) return NULL;
+  if (PyType_Ready(&TraceType) < 0 || PyType_Ready(&SimulationType) < 0) return NULL;
   PyObject *m = PyModule_Create(&module);
   if (!m) return NULL;
   Py_INCREF(&TraceType);
   if (PyModule_AddObject(m, "Trace", (PyObject *)&TraceType) < 0) {
     Py_DECREF(&TraceType);
+    Py_DECREF(m);
+    return NULL;
+  }
+  Py_INCREF(&SimulationType);
+  if (PyModule_AddObject(m, "Simulation", (PyObject *)&SimulationType) < 0) {
+    Py_DECREF(&SimulationType);
     Py_DECREF(m);
     return NULL;
   }

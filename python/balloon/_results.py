@@ -234,7 +234,9 @@ class Motion:
     (the loop-count changes and axis passages), .complete, .energy_start,
     .energy_end, .steps, .disturbance, .start (the steady balloon)."""
 
-    def __init__(self, raw, start, disturbance):
+    def __init__(self, raw, start, disturbance, sim=None, seconds=0.0):
+        self._sim = sim
+        self._seconds = seconds
         series = raw["series"]
         self.series = {c: np.ascontiguousarray(series[:, k]) for k, c in enumerate(SERIES_COLUMNS)}
         for c in ("axis_crossings", "steps"):
@@ -252,6 +254,31 @@ class Motion:
         self.failure = raw["failure"]
         self.start = start
         self.disturbance = disturbance
+        self._events_on = "axis_passages" in json.loads(sim.run_record(0.0)) if sim else False
+
+    @property
+    def run(self):
+        """run.json's record: the command line's fields, its start the Solution's record."""
+        d = json.loads(self._sim.run_record(self._seconds))
+        start = {k: v for k, v in self.start.to_dict().items() if k != "error_estimate"}
+        start["cost"]["seconds"] = 0.0
+        ordered = {}
+        for k, v in d.items():
+            ordered[k] = v
+            if k == "Lambda":
+                ordered["start"] = start
+        return Record(ordered)
+
+    def save(self, folder):
+        """series.csv, snapshots.csv, events.csv (with events) and run.json
+        into folder, each written whole: the CSVs are the bytes `balloon
+        simulate --out` writes (libballoon's records)."""
+        series, snaps, events = self._sim.files()
+        files = {"series.csv": series, "snapshots.csv": snaps}
+        if self.events is not None and self._events_on:
+            files["events.csv"] = events
+        files["run.json"] = json.dumps(self.run.dict, indent=2) + "\n"
+        write_files(folder, files)
 
     def __repr__(self):
         return (f"Motion({self.series['turns'][-1]:.4g} turns, {self.elements} elements, {self.steps} steps, "

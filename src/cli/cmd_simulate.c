@@ -17,6 +17,7 @@
 #include "atomic.h"
 #include "shape_csv.h"
 #include "balloon/motion.h"
+#include "balloon/simulation.h"
 #include "balloon/status.h"
 #include "commands.h"
 #include "common.h"
@@ -110,25 +111,6 @@ static int read_shape(const char *path, shape_table *t)
   }
   free(text);
   return rc;
-}
-
-/* --disturb-shape: the shape's columns added (balloon_motion_disturb_shape), or the reason said */
-static int disturb_shape(balloon_motion *mo, const shape_table *t, double l0, double A, const char *path)
-{
-  const double *const cols[6] = {t->d[0], t->d[1], t->d[2], t->v[0], t->v[1], t->v[2]};
-  const char *why;
-  const int st = balloon_motion_disturb_shape(mo, l0, t->n, t->s, cols, A, &why);
-  if (st == BALLOON_OK) return 0;
-  if (st == BALLOON_EINVAL && why && why[0] == 's')
-    cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]", path, t->s[0],
-              t->s[t->n - 1], l0);
-  else if (st == BALLOON_EINVAL && why) cli_error(CMD, "--disturb-shape: %s: %s", path, why);
-  else if (st == BALLOON_EINVAL)
-    cli_error(CMD, "--disturb-shape: %s: the disturbed start is not finite or slackens or inverts an element (a "
-              "smaller amplitude)", path);
-  else if (st == BALLOON_EINTEGRATE) cli_error(CMD, "--disturb-shape: the integrator did not restart");
-  else cli_error(CMD, "out of memory");
-  return -1;
 }
 
 static int ramp_option(const char *cmd, const char *name, const char *value, void *rq)
@@ -291,35 +273,18 @@ static int parse(int argc, char **argv, request *rq)
   return 0;
 }
 
-static void series_row(FILE *fp, const balloon_motion_info *in)
+/* a series row and a snapshot of the simulation now (libballoon's records) */
+static void series_row(FILE *fp, const balloon_simulation *sim)
 {
-  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", in->t, in->t / (2.0 * pi),
-          in->pe, in->r_max, in->lambda_max, in->energy, in->axis_crossings, in->distance, in->h, in->l0, in->Lambda_max,
-          in->front, in->steps);
+  double v[BALLOON_SERIES_COLUMNS];
+  balloon_simulation_series(sim, v);
+  balloon_record_series_row(fp, v);
 }
 
-static void snapshot_rows(FILE *fp, const balloon_motion *mo, double t, double *r, double *v)
+static void snapshot_rows(FILE *fp, const balloon_simulation *sim, double *nodes8)
 {
-  balloon_motion_positions(mo, r);
-  balloon_motion_velocities(mo, v);
-  /* Lambda: the law's Λ of the element ending at the node (node 0: the first's) */
-  for (int i = 0; i < balloon_motion_nodes(mo); i++)
-    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, balloon_motion_s(mo, i), r[3 * i],
-            r[3 * i + 1], r[3 * i + 2], v[3 * i], v[3 * i + 1], v[3 * i + 2], balloon_motion_Lambda(mo, i > 0 ? i : 1));
-}
-
-/* a loop-count change for run.json */
-static json_t *event_json(const balloon_motion_event *ev)
-{
-  json_t *j = json_object();
-  json_object_set_new(j, "t", json_real(ev->t));
-  json_object_set_new(j, "turns", json_real(ev->t / (2.0 * pi)));
-  json_object_set_new(j, "located", json_boolean(ev->located));
-  if (ev->located) json_object_set_new(j, "s", json_real(ev->s));
-  else json_object_set_new(j, "t_from", json_real(ev->t_from));
-  json_object_set_new(j, "axis_crossings_before", json_integer(ev->loops_before));
-  json_object_set_new(j, "axis_crossings_after", json_integer(ev->loops_after));
-  return j;
+  balloon_simulation_snapshot(sim, nodes8);
+  balloon_record_snapshot_rows(fp, balloon_simulation_info(sim)->t, balloon_simulation_nodes(sim), nodes8);
 }
 
 /* every event, in the order of time, into path (CSV, atomically) */
@@ -327,12 +292,9 @@ static int write_events(const char *path, const balloon_motion *mo)
 {
   atomic_file af;
   if (atomic_open_here(&af, path) != 0) return -1;
-  fprintf(af.fp, "kind,t,turns,located,t_from,s,x,y,z,axis_crossings_before,axis_crossings_after\n");
-  for (int k = 0; k < balloon_motion_event_count(mo); k++) {
-    const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
-    fprintf(af.fp, "%s,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", balloon_motion_event_kind_name(ev->kind),
-            ev->t, ev->t / (2.0 * pi), ev->located, ev->t_from, ev->s, ev->r[0], ev->r[1], ev->r[2], ev->loops_before,
-            ev->loops_after);
+  if (balloon_record_events_csv(mo, af.fp) != 0) {
+    atomic_abort(&af);
+    return -1;
   }
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
@@ -349,22 +311,23 @@ static void frame_title(char *title, size_t size, double t)
   snprintf(title, size, "t = %.3f turns", t / (2.0 * pi));
 }
 
-/* --frames: the string at a snapshot into DIR/frames/frame-NNNN.csv, its
- * extent into *box (|x|, |y| max, z min and max) */
-static int write_frame(const char *dir, int k, const balloon_motion *mo, double *r, double box[4])
+/* --frames: the string at a snapshot (nodes8, just taken) into
+ * DIR/frames/frame-NNNN.csv, its extent into *box (|x|, |y| max, z min
+ * and max) */
+static int write_frame(const char *dir, int k, int nodes, const double *nodes8, double box[4])
 {
   char path[4400];
   frame_path(path, sizeof path, dir, "frame", k, ".csv");
   atomic_file af;
   if (atomic_open_here(&af, path) != 0) return -1;
-  balloon_motion_positions(mo, r);
   fprintf(af.fp, "s,x,y,z\n");
-  for (int i = 0; i < balloon_motion_nodes(mo); i++) {
-    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g\n", balloon_motion_s(mo, i), r[3 * i], r[3 * i + 1], r[3 * i + 2]);
-    box[0] = fmax(box[0], fabs(r[3 * i]));
-    box[1] = fmax(box[1], fabs(r[3 * i + 1]));
-    box[2] = fmin(box[2], r[3 * i + 2]);
-    box[3] = fmax(box[3], r[3 * i + 2]);
+  for (int i = 0; i < nodes; i++) {
+    const double *o = nodes8 + (size_t)BALLOON_SNAPSHOT_COLUMNS * (size_t)i;
+    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g\n", o[0], o[1], o[2], o[3]);
+    box[0] = fmax(box[0], fabs(o[1]));
+    box[1] = fmax(box[1], fabs(o[2]));
+    box[2] = fmin(box[2], o[3]);
+    box[3] = fmax(box[3], o[3]);
   }
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
@@ -454,23 +417,20 @@ static int run(int argc, char **argv)
   return rc;
 }
 
-/* One simulation's state: the request, the steady start, the motion,
- * the open files and what the run found. */
+/* One simulation's state: the request, the steady start, libballoon's
+ * simulation, the open files and the frames. */
 typedef struct {
   request rq;               /* (the shape's arrays stay the caller's) */
   balloon_solver *s;
   balloon_solution sol;
-  balloon_motion *mo;
-  double *r, *dv;           /* a snapshot's positions and velocities */
+  balloon_simulation *sim;
+  double *nodes8;           /* a snapshot */
   atomic_file series, snaps;
   int files_open;
   double *frame_t;          /* --frames, --animate: the frames' times */
   double box[4];            /* their common window */
   int nframes;
-  balloon_motion_info in;
-  double e0, t0, integration_seconds;
-  int complete;
-  json_t *dist;
+  double t0;
 } sim;
 
 /* The balloon, the ramp's start checked, the discrete string: 0 or the exit status said. */
@@ -486,38 +446,55 @@ static int start_motion(sim *m)
               "the balloon of length FROM)", rq->ramp_from, m->sol.shot.l0);
     return EXIT_USAGE;
   }
+  balloon_simulation_spec sp = balloon_simulation_defaults();
+  sp.turns = rq->turns;
+  sp.samples = rq->samples;
+  sp.snapshots = rq->snapshots;
+  sp.motion = rq->mo;
+  sp.amplitude = rq->disturb;
+  sp.mode = (int)rq->disturb_mode;
+  if (rq->shape_path) {
+    sp.shape_n = rq->shape.n;
+    sp.shape_s = rq->shape.s;
+    for (int c = 0; c < 3; c++) {
+      sp.shape_cols[c] = rq->shape.d[c];
+      sp.shape_cols[3 + c] = rq->shape.v[c];
+    }
+  }
   int st;
-  m->mo = balloon_motion_create(balloon_solver_model(m->s), &m->sol.shot, &rq->mo, &st);
-  if (!m->mo) {
+  m->sim = balloon_simulation_create(m->s, &m->sol.shot, &sp, &st);
+  if (!m->sim) {
     cli_error(CMD, "the discrete string (--nodes %ld): %s", rq->nodes, balloon_strerror(st));
     return EXIT_NOSOLVE;
   }
-  const int N = balloon_motion_nodes(m->mo);
-  m->r = malloc(sizeof(double) * 3 * (size_t)N);
-  m->dv = malloc(sizeof(double) * 3 * (size_t)N);
-  if (!m->r || !m->dv) {
+  m->nodes8 = malloc(sizeof(double) * BALLOON_SNAPSHOT_COLUMNS * (size_t)balloon_simulation_nodes(m->sim));
+  if (!m->nodes8) {
     cli_error(CMD, "out of memory");
     return EXIT_NOSOLVE;
   }
   return 0;
 }
 
-/* The disturbance (a shape, or a mode), recorded in m->dist: 0 or the exit status said. */
+/* The disturbance (a shape, or a mode): 0 or the exit status said. */
 static int disturb(sim *m)
 {
   const request *rq = &m->rq;
-  if (rq->disturb == 0.0) return 0;
-  json_object_set_new(m->dist, "amplitude", json_real(rq->disturb));
+  const char *why;
+  const int st = balloon_simulation_disturb(m->sim, &why);
+  if (st == BALLOON_OK) return 0;
   if (rq->shape_path) {
-    json_object_set_new(m->dist, "shape", json_string(rq->shape_path));
-    json_object_set_new(m->dist, "shape_points", json_integer((json_int_t)rq->shape.n));
-    return disturb_shape(m->mo, &rq->shape, m->sol.shot.l0, rq->disturb, rq->shape_path) != 0 ? EXIT_USAGE : 0;
+    const shape_table *t = &rq->shape;
+    if (st == BALLOON_EINVAL && why && why[0] == 's')
+      cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]",
+                rq->shape_path, t->s[0], t->s[t->n - 1], m->sol.shot.l0);
+    else if (st == BALLOON_EINVAL && why) cli_error(CMD, "--disturb-shape: %s: %s", rq->shape_path, why);
+    else if (st == BALLOON_EINVAL)
+      cli_error(CMD, "--disturb-shape: %s: the disturbed start is not finite or slackens or inverts an element (a "
+                "smaller amplitude)", rq->shape_path);
+    else if (st == BALLOON_EINTEGRATE) cli_error(CMD, "--disturb-shape: the integrator did not restart");
+    else cli_error(CMD, "out of memory");
+    return EXIT_USAGE;
   }
-  double re = 0.0, im = 0.0;
-  const int st = balloon_motion_disturb_mode(m->mo, m->s, &m->sol.shot, rq->disturb, (int)rq->disturb_mode, &re, &im);
-  if (rq->disturb_mode >= 0) json_object_set_new(m->dist, "mode", json_integer(rq->disturb_mode));
-  json_object_set_new(m->dist, "mode_re", json_real(re));
-  json_object_set_new(m->dist, "mode_im", json_real(im));
   if (st == BALLOON_EINVAL) {
     cli_error(CMD, "--disturb %g: refused: %s", rq->disturb,
               rq->disturb_mode >= 0 ? "past the modes the spectrum found (--disturb-mode), or the disturbed start "
@@ -526,11 +503,8 @@ static int disturb(sim *m)
                                       "smaller amplitude)");
     return EXIT_USAGE;
   }
-  if (st != BALLOON_OK) {
-    cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
-    return EXIT_NOSOLVE;
-  }
-  return 0;
+  cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
+  return EXIT_NOSOLVE;
 }
 
 static void abort_files(sim *m)
@@ -559,11 +533,10 @@ static int open_files(sim *m)
     return EXIT_IO;
   }
   m->files_open = 1;
-  fprintf(m->series.fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,Lambda_max,front,steps\n");
-  fprintf(m->snaps.fp, "t,s,x,y,z,vx,vy,vz,Lambda\n");
-  balloon_motion_info_of(m->mo, &m->in);
-  series_row(m->series.fp, &m->in);
-  snapshot_rows(m->snaps.fp, m->mo, 0.0, m->r, m->dv);
+  balloon_record_series_header(m->series.fp);
+  balloon_record_snapshots_header(m->snaps.fp);
+  series_row(m->series.fp, m->sim);
+  snapshot_rows(m->snaps.fp, m->sim, m->nodes8);
   m->box[0] = m->box[1] = 0.0;
   m->box[2] = INFINITY;
   m->box[3] = -INFINITY;
@@ -589,7 +562,8 @@ static int open_files(sim *m)
   }
   if (!rq->frames) rq->frames = 2;   /* the CSV only */
   m->frame_t[m->nframes] = 0.0;
-  if (write_frame(rq->out_dir, m->nframes++, m->mo, m->r, m->box) != 0) rq->frames = -1;
+  if (write_frame(rq->out_dir, m->nframes++, balloon_simulation_nodes(m->sim), m->nodes8, m->box) != 0)
+    rq->frames = -1;
   return 0;
 }
 
@@ -598,96 +572,43 @@ static int open_files(sim *m)
 static void integrate(sim *m)
 {
   request *rq = &m->rq;
-  m->e0 = m->in.energy;
-  const long rows = (long)ceil(rq->turns * rq->samples);
-  const double t_integrate = cli_now(), t_end = 2.0 * pi * rq->turns;
-  long done_rows = 0;
-  for (long k = 1; k <= rows; k++) {
-    const double t = k == rows ? t_end : 2.0 * pi * k / rq->samples;
-    const int st = balloon_motion_advance(m->mo, t);
-    balloon_motion_info_of(m->mo, &m->in);
-    if (st != BALLOON_OK) break;
-    series_row(m->series.fp, &m->in);
-    if (k % rq->snapshots == 0 || k == rows) {
-      snapshot_rows(m->snaps.fp, m->mo, m->in.t, m->r, m->dv);
+  while (balloon_simulation_step(m->sim) != BALLOON_EINTEGRATE) {
+    series_row(m->series.fp, m->sim);
+    if (balloon_simulation_snapshot_due(m->sim)) {
+      snapshot_rows(m->snaps.fp, m->sim, m->nodes8);
       if (rq->frames > 0) {
-        m->frame_t[m->nframes] = m->in.t;
-        if (write_frame(rq->out_dir, m->nframes++, m->mo, m->r, m->box) != 0) rq->frames = -1;
+        m->frame_t[m->nframes] = balloon_simulation_info(m->sim)->t;
+        if (write_frame(rq->out_dir, m->nframes++, balloon_simulation_nodes(m->sim), m->nodes8, m->box) != 0)
+          rq->frames = -1;
       }
     }
-    done_rows = k;
+    if (balloon_simulation_row(m->sim) == balloon_simulation_rows(m->sim)) break;
   }
-  m->complete = done_rows == rows;
-  m->integration_seconds = cli_now() - t_integrate;
-  if (!m->complete)
-    cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", m->in.t,
-              m->in.t / (2.0 * pi));
-}
-
-/* run.json's record: the start, the disturbance, the events, the energy
- * and the cost; *passages the axis passages counted */
-static json_t *run_json(sim *m, json_t *events, long passages)
-{
-  const request *rq = &m->rq;
-  const balloon_model *md = balloon_solver_model(m->s);
-  json_t *run = json_object();
-  json_object_set_new(run, "complete", json_boolean(m->complete));
-  json_object_set_new(run, "t_end", json_real(m->in.t));
-  json_object_set_new(run, "turns", json_real(m->in.t / (2.0 * pi)));
-  json_object_set_new(run, "elements", json_integer(rq->nodes));
-  /* the law's Λ at the start (Λ = λ_e: the discrete string's first element's stretch) */
-  json_object_set_new(run, "Lambda", json_real(balloon_motion_Lambda(m->mo, 0)));
-  balloon_profile prof;
-  if (report_profile(balloon_solver_shooter(m->s), md, &m->sol.shot, 101, NULL, &prof) == BALLOON_OK) {
-    json_object_set_new(run, "start", balloon_record_solution(m->s, &m->sol, &prof, 0.0, 0));
+  if (!balloon_simulation_complete(m->sim)) {
+    const double t = balloon_simulation_info(m->sim)->t;
+    cli_error(CMD, "the integration failed at t = %.6g (turn %.4g): series.csv ends there", t, t / (2.0 * pi));
   }
-  json_object_set_new(run, "disturbance", m->dist);
-  m->dist = NULL;
-  json_object_set_new(run, "events", events);
-  if (rq->mo.events) json_object_set_new(run, "axis_passages", json_integer(passages));
-  json_object_set_new(run, "energy_start", json_real(m->e0));
-  json_object_set_new(run, "energy_end", json_real(m->in.energy));
-  json_t *cost = json_object();
-  json_object_set_new(cost, "rtol", json_real(rq->mo.rtol));
-  json_object_set_new(cost, "atol", json_real(rq->mo.atol));
-  json_object_set_new(cost, "solver", json_string(rq->mo.solver == BALLOON_MOTION_DENSE ? "dense" : "klu"));
-  json_object_set_new(cost, "steps", json_integer(m->in.steps));
-  json_object_set_new(cost, "jacobians", json_integer(m->in.jacobians));
-  json_object_set_new(cost, "seconds", json_real(cli_now() - m->t0));
-  json_object_set_new(cost, "integration_seconds", json_real(m->integration_seconds));
-  json_object_set_new(run, "cost", cost);
-  return run;
 }
 
 /* events.csv, the series committed, run.json: 0 or EXIT_IO said; *run the record */
-static int write_results(sim *m, json_t **run, long *passages)
+static int write_results(sim *m, json_t **run)
 {
   const request *rq = &m->rq;
-  /* the loop-count changes (without events, each to the row it was seen at) */
-  json_t *events = json_array();
-  *passages = 0;
-  for (int k = 0; k < balloon_motion_event_count(m->mo); k++) {
-    const balloon_motion_event *ev = balloon_motion_event_at(m->mo, k);
-    if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
-    else ++*passages;
-  }
   char path[4300];
   if (rq->mo.events) {
     snprintf(path, sizeof path, "%s/events.csv", rq->out_dir);
-    if (write_events(path, m->mo) != 0) {
+    if (write_events(path, balloon_simulation_motion(m->sim)) != 0) {
       cli_error(CMD, "cannot write '%s'", path);
       abort_files(m);
-      json_decref(events);
       return EXIT_IO;
     }
   }
   m->files_open = 0;
   if (atomic_commit(&m->series) != 0 || atomic_commit(&m->snaps) != 0) {
     cli_error(CMD, "cannot write the series in '%s'", rq->out_dir);
-    json_decref(events);
     return EXIT_IO;
   }
-  *run = run_json(m, events, *passages);
+  *run = balloon_record_simulation_run(m->sim, m->s, &m->sol, rq->shape_path, cli_now() - m->t0);
   snprintf(path, sizeof path, "%s/run.json", rq->out_dir);
   if (report_write_json(path, *run) != 0) {
     cli_error(CMD, "cannot write '%s'", path);
@@ -762,32 +683,31 @@ static int simulate(const request *given)
   int lock = -1;
   if (cli_lock_dir(CMD, "--out", given->out_dir, &lock) != 0) return EXIT_IO;
   remove_stale(given);
-  sim m = {.rq = *given, .t0 = cli_now(), .dist = json_object()};
+  sim m = {.rq = *given, .t0 = cli_now()};
   json_t *run = NULL;
-  long passages = 0;
   int rc = start_motion(&m);
   if (rc == 0) rc = disturb(&m);
   if (rc == 0) rc = open_files(&m);
   if (rc == 0) {
     integrate(&m);
-    rc = write_results(&m, &run, &passages);
+    rc = write_results(&m, &run);
   }
   if (rc == 0) rc = pictures(&m);
   if (rc == 0) {
+    const balloon_motion_info *in = balloon_simulation_info(m.sim);
     printf("simulate: %.4g turns, %d elements, %ld steps, %.3g s; energy %.10g -> %.10g; %zu loop-count changes",
-           m.in.t / (2.0 * pi), (int)m.rq.nodes, m.in.steps, cli_now() - m.t0, m.e0, m.in.energy,
-           json_array_size(json_object_get(run, "events")));
-    if (m.rq.mo.events) printf(", %ld passages through the axis", passages);
+           in->t / (2.0 * pi), (int)m.rq.nodes, in->steps, cli_now() - m.t0, balloon_simulation_energy_start(m.sim),
+           in->energy, json_array_size(json_object_get(run, "events")));
+    if (m.rq.mo.events)
+      printf(", %lld passages through the axis", (long long)json_integer_value(json_object_get(run, "axis_passages")));
     printf(" -> %s\n", m.rq.out_dir);
-    if (!m.complete) rc = EXIT_NOSOLVE;
+    if (!balloon_simulation_complete(m.sim)) rc = EXIT_NOSOLVE;
   }
   abort_files(&m);
   free(m.frame_t);
   json_decref(run);
-  json_decref(m.dist);
-  free(m.r);
-  free(m.dv);
-  balloon_motion_free(m.mo);
+  free(m.nodes8);
+  balloon_simulation_free(m.sim);
   balloon_solver_free(m.s);
   close(lock);
   return rc;

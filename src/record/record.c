@@ -338,3 +338,117 @@ int balloon_record_branch_csv(const balloon_trace *t, FILE *fp)
   }
   return ferror(fp) ? -1 : 0;
 }
+
+/* ---- a simulation ---------------------------------------------------------------- */
+
+static const double two_pi = 6.28318530717958647692;
+
+void balloon_record_series_header(FILE *fp)
+{
+  fprintf(fp, "t,turns,pe,r_max,lambda_max,energy,axis_crossings,distance,h,l0,Lambda_max,front,steps\n");
+}
+
+void balloon_record_series_row(FILE *fp, const double v[BALLOON_SERIES_COLUMNS])
+{
+  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", v[0], v[1], v[2], v[3],
+          v[4], v[5], (int)v[6], v[7], v[8], v[9], v[10], v[11], (long)v[12]);
+}
+
+void balloon_record_snapshots_header(FILE *fp) { fprintf(fp, "t,s,x,y,z,vx,vy,vz,Lambda\n"); }
+
+void balloon_record_snapshot_rows(FILE *fp, double t, int nodes, const double *nodes8)
+{
+  for (int i = 0; i < nodes; i++) {
+    const double *o = nodes8 + (size_t)BALLOON_SNAPSHOT_COLUMNS * (size_t)i;
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, o[0], o[1], o[2], o[3], o[4], o[5], o[6],
+            o[7]);
+  }
+}
+
+int balloon_record_events_csv(const balloon_motion *mo, FILE *fp)
+{
+  fprintf(fp, "kind,t,turns,located,t_from,s,x,y,z,axis_crossings_before,axis_crossings_after\n");
+  for (int k = 0; k < balloon_motion_event_count(mo); k++) {
+    const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
+    fprintf(fp, "%s,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", balloon_motion_event_kind_name(ev->kind),
+            ev->t, ev->t / two_pi, ev->located, ev->t_from, ev->s, ev->r[0], ev->r[1], ev->r[2], ev->loops_before,
+            ev->loops_after);
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
+/* a loop-count change for run.json */
+static json_t *event_json(const balloon_motion_event *ev)
+{
+  json_t *j = json_object();
+  json_object_set_new(j, "t", json_real(ev->t));
+  json_object_set_new(j, "turns", json_real(ev->t / two_pi));
+  json_object_set_new(j, "located", json_boolean(ev->located));
+  if (ev->located) json_object_set_new(j, "s", json_real(ev->s));
+  else json_object_set_new(j, "t_from", json_real(ev->t_from));
+  json_object_set_new(j, "axis_crossings_before", json_integer(ev->loops_before));
+  json_object_set_new(j, "axis_crossings_after", json_integer(ev->loops_after));
+  return j;
+}
+
+/* what the string was disturbed by: the amplitude, and the shape or the mode */
+static json_t *disturbance_json(const balloon_simulation *sim, const char *shape_name)
+{
+  const balloon_simulation_spec *sp = balloon_simulation_spec_of(sim);
+  json_t *d = json_object();
+  if (sp->amplitude == 0.0) return d;
+  json_object_set_new(d, "amplitude", json_real(sp->amplitude));
+  if (sp->shape_s) {
+    if (shape_name) json_object_set_new(d, "shape", json_string(shape_name));
+    json_object_set_new(d, "shape_points", json_integer((json_int_t)sp->shape_n));
+    return d;
+  }
+  double re, im;
+  balloon_simulation_mode_sigma(sim, &re, &im);
+  if (sp->mode >= 0) json_object_set_new(d, "mode", json_integer(sp->mode));
+  json_object_set_new(d, "mode_re", json_real(re));
+  json_object_set_new(d, "mode_im", json_real(im));
+  return d;
+}
+
+json_t *balloon_record_simulation_run(balloon_simulation *sim, balloon_solver *s, const balloon_solution *start,
+                                      const char *shape_name, double seconds)
+{
+  balloon_motion *mo = balloon_simulation_motion(sim);
+  const balloon_simulation_spec *sp = balloon_simulation_spec_of(sim);
+  const balloon_motion_info *in = balloon_simulation_info(sim);
+  json_t *run = json_object();
+  json_object_set_new(run, "complete", json_boolean(balloon_simulation_complete(sim)));
+  json_object_set_new(run, "t_end", json_real(in->t));
+  json_object_set_new(run, "turns", json_real(in->t / two_pi));
+  json_object_set_new(run, "elements", json_integer(sp->motion.elements));
+  /* the law's Λ at the start (Λ = λ_e: the discrete string's first element's stretch) */
+  json_object_set_new(run, "Lambda", json_real(balloon_motion_Lambda(mo, 0)));
+  balloon_profile prof;
+  if (start && balloon_profile_of(balloon_solver_shooter(s), balloon_solver_model(s), &start->shot, 101, &prof, NULL,
+                                  NULL) == BALLOON_OK)
+    json_object_set_new(run, "start", balloon_record_solution(s, start, &prof, 0.0, 0));
+  json_object_set_new(run, "disturbance", disturbance_json(sim, shape_name));
+  /* the loop-count changes (without events, each to the row it was seen at) */
+  json_t *events = json_array();
+  long passages = 0;
+  for (int k = 0; k < balloon_motion_event_count(mo); k++) {
+    const balloon_motion_event *ev = balloon_motion_event_at(mo, k);
+    if (ev->kind == BALLOON_EVENT_LOOPS) json_array_append_new(events, event_json(ev));
+    else ++passages;
+  }
+  json_object_set_new(run, "events", events);
+  if (sp->motion.events) json_object_set_new(run, "axis_passages", json_integer(passages));
+  json_object_set_new(run, "energy_start", json_real(balloon_simulation_energy_start(sim)));
+  json_object_set_new(run, "energy_end", json_real(in->energy));
+  json_t *cost = json_object();
+  json_object_set_new(cost, "rtol", json_real(sp->motion.rtol));
+  json_object_set_new(cost, "atol", json_real(sp->motion.atol));
+  json_object_set_new(cost, "solver", json_string(sp->motion.solver == BALLOON_MOTION_DENSE ? "dense" : "klu"));
+  json_object_set_new(cost, "steps", json_integer(in->steps));
+  json_object_set_new(cost, "jacobians", json_integer(in->jacobians));
+  json_object_set_new(cost, "seconds", json_real(seconds));
+  json_object_set_new(cost, "integration_seconds", json_real(balloon_simulation_integration_seconds(sim)));
+  json_object_set_new(run, "cost", cost);
+  return run;
+}

@@ -13,6 +13,7 @@
 #include "balloon/profile.h"
 #include "balloon/solve.h"
 #include "balloon/stability.h"
+#include "balloon/simulation.h"
 #include "balloon/trace.h"
 
 #ifdef __cplusplus
@@ -55,6 +56,22 @@ json_t *balloon_record_trace_run(const balloon_trace *t);
 /* branch.csv: its header and a line per row (17 digits), into fp.  0, or
  * −1 when fp reports a write error. */
 int balloon_record_branch_csv(const balloon_trace *t, FILE *fp);
+
+/* A simulation's files: series.csv (its header, a row of
+ * balloon_simulation_series' values), snapshots.csv (its header, a
+ * snapshot's nodes at time t), events.csv (every event of the motion). */
+void balloon_record_series_header(FILE *fp);
+void balloon_record_series_row(FILE *fp, const double v[BALLOON_SERIES_COLUMNS]);
+void balloon_record_snapshots_header(FILE *fp);
+void balloon_record_snapshot_rows(FILE *fp, double t, int nodes, const double *nodes8);
+int balloon_record_events_csv(const balloon_motion *mo, FILE *fp);   /* 0, or −1 on a write error */
+
+/* run.json of a simulation: complete, t_end, turns, elements, Lambda, the
+ * start (s's record of it; start NULL: none), the disturbance (shape_name: the shape's
+ * file, NULL for a mode), the loop-count changes, the axis passages (with
+ * events), the energies and the cost (seconds: the whole run's). */
+json_t *balloon_record_simulation_run(balloon_simulation *sim, balloon_solver *s, const balloon_solution *start,
+                                      const char *shape_name, double seconds);
 
 /* Dump j as text: 2-space indent, 17 significant digits, keys in order
  * (free() it). */

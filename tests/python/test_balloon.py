@@ -143,6 +143,18 @@ def test_simulate_equals_cli(exe, tmp_path):
     assert np.array_equal(np.unique(snaps[:, 0]), mo.snapshot_t)
     run_json = json.load(open(tmp_path / "run.json"))
     assert mo.energy_end == run_json["energy_end"] and mo.complete
+    # saved: the CSVs byte for byte, run.json's fields (but the clock, and the start's own profile sampling)
+    mo.save(tmp_path / "py")
+    for name in ("series.csv", "snapshots.csv", "events.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / name).read_bytes(), name
+    saved = json.load(open(tmp_path / "py" / "run.json"))
+    assert list(saved) == list(run_json)
+    for d in (saved, run_json):
+        for k in ("seconds", "integration_seconds"):
+            d["cost"].pop(k)
+        start = d.pop("start")
+        assert start["pe"] == 15 and start["cost"]["seconds"] == 0
+    assert saved == run_json
 
 
 def test_folds_equals_cli(exe, tmp_path):
