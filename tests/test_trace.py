@@ -3,7 +3,7 @@
 itself: the fold of the single-loop family against the p_e scan of `solve`,
 branch points against their scalar equation, forward against backward, and the
 fold counts of the drag curves. Prints TAP."""
-import csv, json, math, os, subprocess, sys, tempfile
+import csv, json, math, os, subprocess, sys, tempfile, time
 
 balloon = sys.argv[1]
 tmp = tempfile.mkdtemp()
@@ -257,6 +257,16 @@ one = solve(["--delta0", "-0.2", "--all"]) or []
 ref = solve(["--delta0", "-0.2"])
 check(len(one) == 1 and ref and abs(one[0]["pe"] - ref["pe"]) < 1e-7 * ref["pe"],
       "at Δ0 = -0.2 only the single-loop balloon, the one the straight-string start finds")
+# with drag the families join into one curve winding on to longer strings: followed to --l0-max
+# (4h), a few seconds (43 s when it was followed to lambda_e = 4, past l0 = 80, for the same balloon)
+t0 = time.time()
+drag = solve(["--l0", "8.95", "--all", "--dn", "1", "--Lambda", "2"]) or []
+took = time.time() - t0
+check(len(drag) == 1 and abs(drag[0]["l0"] - 8.95) < 1e-9 and drag[0]["axis_crossings"] == 1 and took < 20,
+      f"solve --l0 8.95 --all with drag: its one balloon (p_e {drag[0]['pe'] if drag else 'none'}) in {took:.1f} s")
+short = solve(["--l0", "8.95", "--all", "--dn", "1", "--Lambda", "2", "--l0-max", "12"]) or []
+check([round(b["pe"], 9) for b in short] == [round(b["pe"], 9) for b in drag],
+      "--l0-max bounds the families of --all too (the same balloon with 12)")
 
 # -- pictures ---------------------------------------------------------------------
 pic = os.path.join(tmp, "fig")

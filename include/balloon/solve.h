@@ -63,8 +63,10 @@ double balloon_solver_atol(const balloon_solver *s);
  * value out of range: 0 < rtol < 1, atol > 0, ftol ≥ 0. */
 int balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, double ftol);
 
-/* Largest undeformed length the p_e scan explores (default 4h). */
+/* Largest undeformed length the p_e scan explores (default 4h; 0: the
+ * default), and the families of balloon_solve_l0_all are followed to. */
 int balloon_solver_set_l0_max(balloon_solver *s, double l0_max);
+double balloon_solver_l0_max(const balloon_solver *s);
 
 /* A long search (the angle scan, the families of balloon_solve_l0_all)
  * tells fn how far it has come: a stage's name and the fraction done. */

@@ -117,8 +117,9 @@ def solve(model=None, **kw):
             raise ValueError("crossings: picks a family among the balloons of one eyelet tension: it needs pe")
         crossings = _o.integer("crossings", crossings, 0, 1000)
     if l0_max is not None:
-        if which != "pe":
-            raise ValueError("l0_max: bounds the scan over one eyelet tension: it needs pe")
+        if which != "pe" and not every:
+            raise ValueError("l0_max: bounds the scan over one eyelet tension, and the families of all=True: "
+                             "it needs pe or all")
         l0_max = _o.number("l0_max", l0_max, 0.0, lo_open=True)
     shooting = _o.choice("shooting", kw.pop("shooting", "single"), _SHOOTINGS)
     segments = kw.pop("segments", 0)

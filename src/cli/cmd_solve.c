@@ -59,7 +59,8 @@ static const cli_opt solve_opts[] = {
            "stretch 1.5 and 2, traced through their folds to λ_e = 4"),
   CLI_LONG("crossings", request, crossings, CLI_NO_FLAG, 0, 1000, "K",
           "with --pe: only the family whose string crosses the axis K times"),
-  CLI_POSITIVE("l0-max", request, l0_max, CLI_NO_FLAG, "X", "with --pe: longest string the scan explores [4h]"),
+  CLI_POSITIVE("l0-max", request, l0_max, CLI_NO_FLAG, "X", "with --pe: longest string the scan explores; with --all:\n"
+               "and the families are followed to [4h]"),
   CLI_STRING("guess", request, guess_path, "FILE", "start Newton from a previous solve's JSON, then step to the target"),
   CLI_HEADING("shooting (the final Newton; the search itself shoots once over the string):"),
   CLI_CHOICE("shooting", request, shooting, shootings, shooting_values, "S",
@@ -125,8 +126,9 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--crossings picks a family among the balloons of one eyelet tension: it needs --pe");
     return -1;
   }
-  if (rq->l0_max > 0.0 && !rq->t.has_pe) {
-    cli_error(CMD, "--l0-max bounds the scan over one eyelet tension: it needs --pe");
+  if (rq->l0_max > 0.0 && !rq->t.has_pe && !rq->all) {
+    cli_error(CMD, "--l0-max bounds the scan over one eyelet tension, and the families of --all: it needs --pe "
+              "or --all");
     return -1;
   }
   if (rq->all && rq->t.has_delta0_guess) {

@@ -6,7 +6,11 @@
  * crossings; with drag they join.  Either way a family that has a balloon
  * with one of the scan's tensions (those of stretch 1.5 and 2) is followed through all its folds, up to λ_e = 4 on
  * each arm (beyond the model's range of 3; the arms climb on toward
- * asymptotes of infinite tension).  A seed that a trace has already passed
+ * asymptotes of infinite tension), or to the longest string the scan
+ * explores (l0_max, 4h by default): with drag the families join into one
+ * curve that winds on to ever longer strings of ever more loops (measured
+ * at γ = 33, d_n = 1, Λ = 2: past l0 = 80 in 2,000 rows, 40 s of shots of
+ * strings no balloon of a length below l0_max needs).  A seed that a trace has already passed
  * through is not traced again. */
 #include <math.h>
 #include <stdlib.h>
@@ -52,6 +56,7 @@ typedef struct {
   int max, *count;
   struct { int t; double l0, alpha; } seen[MAXSEEN];
   int nseen;
+  double l0_max;            /* an arm stops past the longest string the scan explores */
 } families;
 
 static int at_length(void *ctx, const cont_special *sp)
@@ -85,7 +90,8 @@ static int family_row(void *ctx, const cont_row *r)
       f->nseen++;
     }
   const double lambda_stop = 4.0;
-  return balloon_model_eyelet_stretch(balloon_curve_model(f->curve), b->u[at.pe]) > lambda_stop;
+  return balloon_model_eyelet_stretch(balloon_curve_model(f->curve), b->u[at.pe]) > lambda_stop ||
+         b->u[at.l0] > f->l0_max;
 }
 
 int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, int max, int *count)
@@ -124,6 +130,7 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   }
   f->s = s;
   f->curve = curve;
+  f->l0_max = balloon_solver_l0_max(s);
   f->l0 = l0;
   f->pe_scan = pe_scan;
   f->list = list;

@@ -131,6 +131,8 @@ int balloon_solver_set_tolerances(balloon_solver *s, double rtol, double atol, d
   return balloon_shooter_set_tolerances(s->sh, rtol, atol);
 }
 
+double balloon_solver_l0_max(const balloon_solver *s) { return s->l0_max > 0.0 ? s->l0_max : 4.0 * s->model.h; }
+
 int balloon_solver_set_l0_max(balloon_solver *s, double l0_max)
 {
   if (!(l0_max >= 0.0 && isfinite(l0_max))) return BALLOON_EINVAL;
@@ -627,7 +629,7 @@ static void angle_roots(balloon_solver *s, double pe, balloon_solution *list, in
   enum { N = 241 };
   const bool planar = balloon_model_planar(&s->model);
   const double amax = 1.5, amin = planar ? -amax : 0.0;
-  double l0_max = s->l0_max > 0.0 ? s->l0_max : 4.0 * s->model.h;
+  const double l0_max = balloon_solver_l0_max(s);
   scan_point pts[N];
   for (int i = 0; i < N; i++) {
     if (balloon_solver_interrupted(s)) return;
