@@ -115,6 +115,8 @@ pkg.generate(libballoon, name: 'balloon', description: 'Steady balloons of a rot
   libraries: pc_rpath, requires: ['cont'], subdirs: ['.'])
 endif
 
+# the programs (not in a wheel: meson-python builds the module alone)
+if not get_option('wheel')
 plplot_dep = dependency('plplot', required: get_option('plots'))
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/start.c', 'src/cli/options.c', 'src/cli/common.c',
@@ -169,6 +171,7 @@ balloon_exe = executable('balloon', cli_src,
   include_directories: inc,
   dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep, lapack_dep] + exe_sundials,
   install: install_c)
+endif
 
 # the Python module (python/): libballoon's objects linked into it
 subdir('python')

@@ -61,4 +61,29 @@ build_run balloon_motion "cc -std=c17" balloon_motion.c balloon
 build_run bratu_sparse "cc -std=c17" bratu_sparse.c cont
 build_run elastica "cc -std=c17" elastica.c cont
 build_run balloon_cpp "c++ -std=c++17" balloon_cpp.cpp balloon
+# the Python module as a wheel, by the route docs/python.md gives: a venv
+# that sees Debian's numpy, pip with the installed meson-python, no index
+# (a copy of the tree: meson-python writes its native file into the source)
+py=/usr/bin/python3
+if [[ -x $py ]] && $py -c 'import mesonpy, venv, ensurepip' 2>/dev/null; then
+  rm -rf "$work/src" "$work/venv"
+  mkdir -p "$work/src"
+  if git -C "$top" rev-parse >/dev/null 2>&1; then
+    git -C "$top" ls-files -z --cached --others --exclude-standard | (cd "$top" && tar --null -T - -cf -) | tar -C "$work/src" -xf -
+  else
+    tar -C "$top" --exclude='./build*' -cf - . | tar -C "$work/src" -xf -
+  fi
+  if $py -m venv --system-site-packages "$work/venv" >"$work/log" 2>&1 &&
+     (cd "$work/src" && "$work/venv/bin/pip" install --no-build-isolation --no-index . >>"$work/log" 2>&1) &&
+     (cd "$work" && "$work/venv/bin/python" -c 'import balloon, sys
+s = balloon.solve(pe=15, delta0_guess=-0.676)
+assert "site-packages" in balloon.__file__ and abs(s.l0 - 5.9665) < 0.03, (balloon.__file__, s.l0)
+print("balloon", balloon.__version__, "from", balloon.__file__, ": l0 =", s.l0)' >>"$work/log" 2>&1); then
+    ok "the Python module as a wheel into a venv (pip install --no-build-isolation .): $(tail -1 "$work/log")"
+  else
+    notok "the Python module as a wheel into a venv (pip install --no-build-isolation .)"
+  fi
+else
+  echo "ok $((n += 1)) - the Python module as a wheel # SKIP no /usr/bin/python3 with meson-python and venv"
+fi
 echo "1..$n"
