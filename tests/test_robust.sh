@@ -403,6 +403,16 @@ if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
   printf 'delta0,pe\n0,1\n0.1,2\n' >"$tmp/pb4.csv"
   plot_refused "plot --out with a 244-character name: refused (exit 2) naming PLplot's limit, stdin not read" \
     'PLplot' --out "$tmp/$(printf 'a%.0s' $(seq 244))" "$tmp/pb4.csv"
+  # data PLplot cannot scale, and nothing at all: refused before PLplot sees them (were exit 0 and a broken picture)
+  printf 'delta0,pe\n0,1\n1e308,2\n' >"$tmp/pb5.csv"
+  plot_refused "plot: data up to 1e308 (window past ±1e300): refused (exit 2) naming the column and --xlim" \
+    '.delta0. runs from .* too wide to draw.*--xlim' --out "$tmp/pp" "$tmp/pb5.csv"
+  printf 'delta0,pe\n' >"$tmp/pb6.csv"
+  plot_refused "plot: a file with no rows: refused (exit 2), nothing to draw" \
+    'nothing to draw: .*pb6.csv has no rows' --out "$tmp/pp" "$tmp/pb6.csv"
+  printf 's,x,y,z\n0,0,0,0\n1,1e308,0,1\n' >"$tmp/pb7.csv"
+  plot_refused "plot --gif: a frame up to 1e308: refused (exit 2) naming the column" \
+    '.x. runs from .* too wide' --gif --x x --y z --out "$tmp/pg" "$tmp/pb7.csv" "$tmp/pb7.csv"
 fi
 # -- refusals that do not take seconds: a target far beyond the branch from the straight string ----
 t0=$(date +%s.%N)

@@ -385,6 +385,32 @@ static void window_of(const series *ss, int ns, range xr, range yr, double win[4
   win[3] = ymax + dy;
 }
 
+/* Whether the curves ss can be drawn in their window (the given ranges,
+ * else the data's): some point to draw, and a window PLplot can scale (a
+ * finite width, within ±1e300: PLplot's own arithmetic overflows past it
+ * and draws a broken picture).  0, or EXIT_USAGE with the column said. */
+static int drawable(const series *ss, int ns, range xr, range yr, const char *xs, const char *ys)
+{
+  size_t points = 0;
+  for (int k = 0; k < ns; k++) points += ss[k].n;
+  if (points == 0) {
+    cli_error(CMD, "nothing to draw: %s %s no rows of data", ns > 1 ? "the files" : ss[0].label,
+              ns > 1 ? "have" : "has");
+    return EXIT_USAGE;
+  }
+  double win[4];
+  window_of(ss, ns, xr, yr, win);
+  for (int a = 0; a < 2; a++) {
+    const double lo = win[2 * a], hi = win[2 * a + 1];
+    if (!(isfinite(hi - lo) && fabs(lo) <= 1e300 && fabs(hi) <= 1e300)) {
+      cli_error(CMD, "'%s' runs from %g to %g: too wide to draw (a window within ±1e300 of finite width); "
+                "give --%s", a ? ys : xs, lo, hi, a ? "ylim" : "xlim");
+      return EXIT_USAGE;
+    }
+  }
+  return 0;
+}
+
 static void draw(const char *device, const char *file, unsigned char *mem, series *ss, int ns, const char *xs,
                  const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
 {
@@ -552,6 +578,7 @@ static int view_read(view *v, char **paths, int n, const char *file, const char 
   }
   for (; v->read < n; v->read++)
     if (read_series(paths[v->read], file, xs, ys, NULL, &v->ss[v->read]) != 0) return EXIT_USAGE;
+  if (drawable(v->ss, n, v->xr, v->yr, xs, ys) != 0) return EXIT_USAGE;
   double win[4];   /* the window of all the frames, fixed for each */
   window_of(v->ss, n, v->xr, v->yr, win);
   v->xr = (range){win[0], win[1], 1};
@@ -768,7 +795,11 @@ static int pictures(const plot_request *rq, char **paths, int ns)
       for (int j = 0; j < k; j++) free_series(&ss[j]);
       return EXIT_USAGE;
     }
-  int rc = 0;
+  int rc = drawable(ss, ns, rq->xr, rq->yr, rq->xs, rq->ys);
+  if (rc != 0) {
+    for (int k = 0; k < ns; k++) free_series(&ss[k]);
+    return rc;
+  }
   legend_info leg = {(legend_place)rq->place, 0, 0, 0, 0};
   const char *ext[2] = {"png", "svg"}, *dev[2] = {"pngcairo", "svgcairo"};
   for (int f = 0; f < 2 && rc == 0; f++) {
