@@ -440,4 +440,29 @@ rc=$?
 check "a trace scene's curve without 'to': refused when read (exit 2, not 3 after the others), its line named" \
   bash -c "[[ $rc -eq 2 ]] && grep -q \"nofrom.ini:3: \\[curve a\\] has no 'to'\" '$tmp/err'"
 
+# -- a full disk: the system's reason said (simulate, trace), the real cause (batch) --------------
+full=$tmp/full
+mkdir -p "$full"
+if [[ $(id -u) -eq 0 ]] && mount -t tmpfs -o size=64k tmpfs "$full" 2>/dev/null; then
+  trap 'umount "$full" 2>/dev/null; rm -rf "$tmp"' EXIT
+  "$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 2 --nodes 100 --out "$full/s" \
+    >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "simulate onto a full disk: exit 4, the file and the system's reason named" \
+    bash -c "[[ $rc -eq 4 ]] && grep -q 'snapshots.csv.: No space left on device' '$tmp/err'"
+  rm -rf "${full:?}"/*
+  "$balloon" trace --param delta0 --from -0.8 --to 0.45 --out "$full/t" >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "trace onto a full disk: exit 4 with the system's reason (was 'cannot write' alone)" \
+    bash -c "[[ $rc -eq 4 ]] && grep -q 'branch.csv.: No space left on device' '$tmp/err'"
+  rm -rf "${full:?}"/*
+  "$balloon" batch "$scenes/pe18-r.ini" --out "$full/b" >/dev/null 2>"$tmp/err"
+  rc=$?
+  check "batch onto a full disk: each failed curve's cause is the full file system (its log empty), not a bare exit 4" \
+    bash -c "[[ $rc -ne 0 ]] && grep -q 'no space left on the file system of' '$tmp/err'"
+  umount "$full"
+else
+  ok "onto a full disk # SKIP no small tmpfs can be mounted here (not root, or not allowed)"
+fi
+
 tap_done

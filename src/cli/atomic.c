@@ -76,14 +76,29 @@ const char *atomic_strerror(int err)
   return strerror(err);
 }
 
+/* the last failure of an open or a commit, for the message that follows it */
+static int last_error;
+
+static int failed(int err)
+{
+  if (err) last_error = err;
+  return err;
+}
+
+const char *atomic_last_reason(void) { return last_error ? atomic_strerror(last_error) : "unknown error"; }
+
+static int open_file(atomic_file *af, const char *path);
+
 int atomic_open_here(atomic_file *af, const char *path)
 {
   struct stat lst;
-  if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) return ATOMIC_ELINK;
+  if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) return failed(ATOMIC_ELINK);
   return atomic_open(af, path);
 }
 
-int atomic_open(atomic_file *af, const char *path)
+int atomic_open(atomic_file *af, const char *path) { return failed(open_file(af, path)); }
+
+static int open_file(atomic_file *af, const char *path)
 {
   if (strlen(path) >= sizeof af->path) return ENAMETOOLONG;
   struct stat st, lst;
@@ -123,7 +138,7 @@ int atomic_commit(atomic_file *af)
   if (!err && rename(af->tmp, af->path) != 0) err = errno;
   if (err) unlink(af->tmp);
   unpend(af->slot);
-  return err;
+  return failed(err);
 }
 
 void atomic_abort(atomic_file *af)

@@ -39,6 +39,10 @@ void atomic_pending(const char *tmp);
 /* strerror, and ATOMIC_ENOTREG's own words. */
 const char *atomic_strerror(int err);
 
+/* The words of the last open's or commit's failure ("No space left on
+ * device"): for the message of a writer that returns only −1. */
+const char *atomic_last_reason(void);
+
 /* Remove the temporaries (NAME.tmp.PID, NAME.tmp.PID.EXT) that killed runs
  * left in dir: those whose process is gone, or all of them when all is set
  * (the caller holds the folder's lock).  Returns how many it removed. */

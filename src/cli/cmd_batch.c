@@ -25,6 +25,7 @@
 #include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -471,16 +472,36 @@ static void gather(queue *q)
 
 /* A failed curve, said: the scene's line, and why (the command's own
  * first words, or what went wrong around it). */
-static void say_failed(const scene *sc, const job *jb)
+/* The cause a curve's log gives: its last line of the program's own
+ * ("balloon CMD: ...") that is not a warning or a note, else its first
+ * line; with an empty log from a child that could not write (exit 4) on
+ * a file system with no room left, that, said. */
+static void failure_cause(const char *logp, const char *dir, int status, char *out, size_t len)
 {
-  char logp[8300], first[512] = "";
-  snprintf(logp, sizeof logp, "%s.log", jb->dir);
+  char line[512];
+  out[0] = '\0';
   FILE *lf = fopen(logp, "r");
   if (lf) {
-    if (!fgets(first, sizeof first, lf)) first[0] = '\0';
+    for (int k = 0; fgets(line, sizeof line, lf); k++) {
+      line[strcspn(line, "\n")] = '\0';
+      const int own = strncmp(line, "balloon ", 8) == 0 && !strstr(line, ": warning:") && !strstr(line, ": note:");
+      if (own || (k == 0 && line[0])) snprintf(out, len, "%s", line);
+    }
     fclose(lf);
-    first[strcspn(first, "\n")] = '\0';
   }
+  struct statvfs fs;
+  if (!out[0] && status == EXIT_IO && statvfs(dir, &fs) == 0 && (double)fs.f_bavail * (double)fs.f_frsize < 65536.0)
+    snprintf(out, len, "no space left on the file system of '%s' (the log could not be written either)", dir);
+}
+
+static void say_failed(const scene *sc, const job *jb)
+{
+  char logp[8300], first[9000] = "", parent[8300];
+  snprintf(logp, sizeof logp, "%s.log", jb->dir);
+  snprintf(parent, sizeof parent, "%s", jb->dir);
+  char *slash = strrchr(parent, '/');
+  if (slash) *slash = '\0';
+  failure_cause(logp, parent, jb->status, first, sizeof first);
   if (jb->why[0] && !first[0])
     cli_error(CMD, "%s:%d: [curve %s] failed: %s", sc->path, jb->cv->line, jb->cv->name, jb->why);
   else

@@ -308,7 +308,7 @@ static int write_csv(const char *path, const request *rq, const balloon_folds *f
             r->alpha, r->beta, r->error);
   }
   if (atomic_commit(&af) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
+    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_last_reason());
     return EXIT_IO;
   }
   return 0;
@@ -397,7 +397,7 @@ static int run(int argc, char **argv)
   snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
   const int written = rc == 0 || rc == EXIT_NOSOLVE || rc == EXIT_PARTIAL;
   if (written && report_write_json(path, meta) != 0) {
-    cli_error(CMD, "--out: cannot write '%s'", path);
+    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_last_reason());
     rc = EXIT_IO;
   }
   json_decref(meta);

@@ -292,10 +292,7 @@ static int write_events(const char *path, const balloon_motion *mo)
 {
   atomic_file af;
   if (atomic_open_here(&af, path) != 0) return -1;
-  if (balloon_record_events_csv(mo, af.fp) != 0) {
-    atomic_abort(&af);
-    return -1;
-  }
+  balloon_record_events_csv(mo, af.fp);   /* a write error: the commit finds it, and its reason */
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
@@ -523,12 +520,12 @@ static int open_files(sim *m)
   char path[4300];
   snprintf(path, sizeof path, "%s/series.csv", rq->out_dir);
   if (atomic_open_here(&m->series, path) != 0) {
-    cli_error(CMD, "cannot write '%s'", path);
+    cli_error(CMD, "cannot write '%s': %s", path, atomic_last_reason());
     return EXIT_IO;
   }
   snprintf(path, sizeof path, "%s/snapshots.csv", rq->out_dir);
   if (atomic_open_here(&m->snaps, path) != 0) {
-    cli_error(CMD, "cannot write '%s'", path);
+    cli_error(CMD, "cannot write '%s': %s", path, atomic_last_reason());
     atomic_abort(&m->series);
     return EXIT_IO;
   }
@@ -598,20 +595,25 @@ static int write_results(sim *m, json_t **run)
   if (rq->mo.events) {
     snprintf(path, sizeof path, "%s/events.csv", rq->out_dir);
     if (write_events(path, balloon_simulation_motion(m->sim)) != 0) {
-      cli_error(CMD, "cannot write '%s'", path);
+      cli_error(CMD, "cannot write '%s': %s", path, atomic_last_reason());
       abort_files(m);
       return EXIT_IO;
     }
   }
   m->files_open = 0;
-  if (atomic_commit(&m->series) != 0 || atomic_commit(&m->snaps) != 0) {
-    cli_error(CMD, "cannot write the series in '%s'", rq->out_dir);
+  if (atomic_commit(&m->series) != 0) {
+    atomic_abort(&m->snaps);
+    cli_error(CMD, "cannot write '%s/series.csv': %s", rq->out_dir, atomic_last_reason());
+    return EXIT_IO;
+  }
+  if (atomic_commit(&m->snaps) != 0) {
+    cli_error(CMD, "cannot write '%s/snapshots.csv': %s", rq->out_dir, atomic_last_reason());
     return EXIT_IO;
   }
   *run = balloon_record_simulation_run(m->sim, m->s, &m->sol, rq->shape_path, cli_now() - m->t0);
   snprintf(path, sizeof path, "%s/run.json", rq->out_dir);
   if (report_write_json(path, *run) != 0) {
-    cli_error(CMD, "cannot write '%s'", path);
+    cli_error(CMD, "cannot write '%s': %s", path, atomic_last_reason());
     return EXIT_IO;
   }
   return 0;
@@ -630,7 +632,7 @@ static int pictures(const sim *m)
     if (cli_run_plot(a, 0) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
   }
   if (rq->frames < 0) {
-    cli_error(CMD, "--frames: cannot write the frames in '%s/frames'", rq->out_dir);
+    cli_error(CMD, "--frames: cannot write the frames in '%s/frames': %s", rq->out_dir, atomic_last_reason());
     return EXIT_IO;
   }
   if (rq->frames == 1 && draw_frames(rq->out_dir, m->nframes, m->frame_t, m->box) != 0)

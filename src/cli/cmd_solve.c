@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic.h"
 #include "balloon/profile.h"
 #include "balloon/find.h"
 #include "balloon/solve.h"
@@ -264,7 +265,7 @@ static int run(int argc, char **argv)
     st = report_profile(balloon_solver_shooter(s), m, &found.solutions[k].shot, (int)rq.shape_points, shape, &prof);
     if (st != BALLOON_OK) {
       if (st == BALLOON_EIO) {
-        cli_error(CMD, "--shape: cannot write '%s'", shape);
+        cli_error(CMD, "--shape: cannot write '%s': %s", shape, atomic_last_reason());
         rc = EXIT_IO;
       } else {
         cli_error(CMD, "profile of the solution failed: %s", balloon_strerror(st));

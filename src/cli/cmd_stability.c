@@ -221,7 +221,7 @@ int cmd_stability(int argc, char **argv)
   /* the shapes and pictures before the JSON: a failure to write them is the answer's */
   int rc = 0;
   if (rq.modes_path && write_modes(rq.modes_path, md, &in) != 0) {
-    cli_error(CMD, "--modes: cannot write '%s'", rq.modes_path);
+    cli_error(CMD, "--modes: cannot write '%s': %s", rq.modes_path, atomic_last_reason());
     rc = EXIT_IO;
   }
   if (rc == 0 && rq.plot_path && write_plots(rq.plot_path, md, &in) != 0) {

@@ -271,10 +271,7 @@ static int write_csv(const char *path, const balloon_trace *t)
 {
   atomic_file af;
   if (atomic_open_here(&af, path) != 0) return -1;
-  if (balloon_record_branch_csv(t, af.fp) != 0) {
-    atomic_abort(&af);
-    return -1;
-  }
+  balloon_record_branch_csv(t, af.fp);   /* a write error: the commit finds it, and its reason */
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
@@ -297,7 +294,7 @@ static int write_outputs(const balloon_trace *t, const request *rq)
     if (report_write_json(path, meta) != 0) rc = EXIT_IO;
     json_decref(meta);
   }
-  if (rc) cli_error(CMD, "--out: cannot write '%s'", path);
+  if (rc) cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_last_reason());
   return rc;
 }
 
