@@ -176,7 +176,7 @@ gifinfo=$(dirname "$0")/gifinfo.py
 "$balloon" simulate --pe 15 --delta0-guess -0.676 --disturb 0.02 --turns 1 --nodes 40 --samples 4 --snapshots 2 \
   --animate --out "$tmp/an" >/dev/null 2>"$tmp/anerr"
 rc=$?
-check "simulate --animate: exit 0, quiet, animation.gif (read by the test's own decoder): GIF89a, looping for ever, three frames (every snapshot) of 0.1 s, the side and top views side by side (650 pixels high), every pixel of the plot palette, the string (blue) and the axes (black) in each; the frames' CSV, no per-frame pictures" \
+check "simulate --animate: exit 0, quiet, animation.gif (read by the test's own decoder): GIF89a, looping for ever, three frames (every snapshot) of 0.1 s, the side and top views side by side (650 pixels high), every pixel of the plot palette or a tint of its colour (antialiased), the string (blue) and the axes (black) in each; the frames' CSV, no per-frame pictures" \
   bash -c "[[ $rc -eq 0 && ! -s '$tmp/anerr' ]] && python3 '$gifinfo' '$tmp/an/animation.gif' >'$tmp/an.json' && python3 -c \"
 import json, glob
 g = json.load(open('$tmp/an.json'))
@@ -186,7 +186,11 @@ assert len(g['frames']) == 3, len(g['frames'])
 for f in g['frames']:
     assert f['delay'] == 10 and (f['w'], f['h']) == (g['width'], g['height']), f
     c = {int(k): v for k, v in f['colours'].items()}
-    assert set(c) <= {0, 1, 2, 9} and c.get(2, 0) > 200 and c.get(1, 0) > 1000, c
+    # the plot's colours and their tints toward white (cairo's antialiased edges): index 10 + 24 (c - 1) + t - 1
+    tint = lambda base: {base} | set(range(10 + 24 * (base - 1), 10 + 24 * base))
+    # (an edge of blue over the grey grid may land nearest a tint of another colour: a handful of pixels)
+    assert sum(v for k, v in c.items() if k not in {0} | tint(1) | tint(2) | tint(9)) < 100, c
+    assert sum(c.get(k, 0) for k in tint(2)) > 200 and sum(c.get(k, 0) for k in tint(1)) > 1000, c
 assert sorted(glob.glob('$tmp/an/frames/*')) == ['$tmp/an/frames/frame-%04d.csv' % k for k in range(3)]
 \""
 expect_refusal plot '--markers' --gif --markers --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"

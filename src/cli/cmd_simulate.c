@@ -350,9 +350,12 @@ static int draw_animation(const char *dir, int n, const double *times, const dou
   windows w = windows_of(box);
   char out[4400];
   snprintf(out, sizeof out, "%s/animation", dir);
-  char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--x2", "x", "--y2", "y", "--xlim", w.xy,
-                   "--ylim", w.z, "--xlim2", w.xy, "--ylim2", w.xy, "--out", out};
-  const size_t nfixed = sizeof fixed / sizeof fixed[0];
+  /* the view from above, unless the string never leaves its plane (a
+   * drag-free balloon moved in its plane: a flat line there) */
+  const int flat = !(box[1] > 1e-9 * fmax(1.0, box[0]));
+  char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--xlim", w.xy, "--ylim", w.z, "--out", out,
+                   "--x2", "x", "--y2", "y", "--xlim2", w.xy, "--ylim2", w.xy};
+  const size_t nfixed = sizeof fixed / sizeof fixed[0] - (flat ? 8 : 0);
   enum { TITLE = 64, PATH = 4400 };
   char **a = calloc(nfixed + 3 * (size_t)n + 1, sizeof *a);
   char *text = malloc((size_t)n * (TITLE + PATH));

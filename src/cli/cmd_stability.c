@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 
 #include <jansson.h>
@@ -145,17 +146,29 @@ static int write_modes(const char *path, const balloon_mode *md, const balloon_s
  * that the largest value is real) */
 static int write_plots(const char *base, const balloon_mode *md, const balloon_spectrum_info *in)
 {
-  char csv[4200], out[4200], title[256];
+  char csv[4200], grow[4200], out[4200], title[256];
   snprintf(csv, sizeof csv, "%s-spectrum.csv", base);
+  snprintf(grow, sizeof grow, "%s-spectrum-growing.csv", base);
+  /* every mode, and the growing ones again in a file of their own: drawn
+   * in a colour of their own */
   atomic_file af;
-  if (atomic_open(&af, csv) != 0) return -1;
-  fprintf(af.fp, "re,im,error\n");
-  for (int k = 0; k < in->count; k++) fprintf(af.fp, "%.17g,%.17g,%.17g\n", md[k].re, md[k].im, md[k].error);
-  if (atomic_commit(&af) != 0) return -1;
+  for (int f = 0; f < 2; f++) {
+    if (f == 1 && in->unstable == 0) break;
+    if (atomic_open(&af, f ? grow : csv) != 0) return -1;
+    fprintf(af.fp, "re,im,error\n");
+    for (int k = 0; k < in->count; k++)
+      if (!f || md[k].growing) fprintf(af.fp, "%.17g,%.17g,%.17g\n", md[k].re, md[k].im, md[k].error);
+    if (atomic_commit(&af) != 0) return -1;
+  }
+  if (in->unstable == 0) unlink(grow);   /* an earlier run's */
   snprintf(out, sizeof out, "%s-spectrum", base);
   snprintf(title, sizeof title, "the lowest %d modes: %d growing", in->count, in->unstable);
-  char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--legend", "none",
-                "--title", title, "--out", out, csv, NULL};
+  char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--title", title, "--out",
+                out, "--legend", "none", csv, NULL, NULL, NULL, NULL, NULL, NULL};
+  if (in->unstable) {   /* the legend says which are which */
+    char *with[] = {"auto", "--label", "modes", "--label", "growing", csv, grow};
+    memcpy(a1 + 14, with, sizeof with);
+  }
   if (cli_run_plot(a1, 0) != 0) return -1;
   const int k = in->leading >= 0 ? in->leading : 0;
   const balloon_mode *m = &md[k];

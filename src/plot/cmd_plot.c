@@ -36,8 +36,12 @@ typedef struct {
   int *stable;       /* 1 stable, 0 unstable (a mode grows), 2 unresolved (none shown to grow, some
                         mode not resolved), −1 unknown (no such column, or its spectrum failed) */
   size_t n;
-  double *cx, *cy;   /* stability changes */
+  double *cx, *cy;   /* stability changes: real (a real eigenvalue through 0) ... */
   size_t nc;
+  double *hx, *hy;   /* ... Hopf (a pair across the imaginary axis) ... */
+  size_t nh;
+  double *kx, *ky;   /* ... and Krein (two pairs colliding on it, drag-free) */
+  size_t nk;
   double *fx, *fy;   /* folds */
   size_t nf;
   double *bx, *by;   /* branch points */
@@ -185,8 +189,11 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
     if (!json_is_number(jx) || !json_is_number(jy)) continue;
     const char *type = json_string_value(json_object_get(o, "type"));
     const int bp = type && strcmp(type, "branch_point") == 0, sc = type && strcmp(type, "stability_change") == 0;
-    double **px = bp ? &s->bx : sc ? &s->cx : &s->fx, **py = bp ? &s->by : sc ? &s->cy : &s->fy;
-    size_t *cnt = bp ? &s->nb : sc ? &s->nc : &s->nf;
+    const char *kind = sc ? json_string_value(json_object_get(o, "kind")) : NULL;
+    const int hopf = kind && strcmp(kind, "hopf") == 0, krein = kind && strcmp(kind, "krein") == 0;
+    double **px = bp ? &s->bx : hopf ? &s->hx : krein ? &s->kx : sc ? &s->cx : &s->fx;
+    double **py = bp ? &s->by : hopf ? &s->hy : krein ? &s->ky : sc ? &s->cy : &s->fy;
+    size_t *cnt = bp ? &s->nb : hopf ? &s->nh : krein ? &s->nk : sc ? &s->nc : &s->nf;
     *px = realloc(*px, (*cnt + 1) * sizeof **px);
     *py = realloc(*py, (*cnt + 1) * sizeof **py);
     (*px)[*cnt] = json_number_value(jx);
@@ -225,7 +232,7 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
 static void free_series(series *s)
 {
   free(s->x); free(s->y); free(s->branch); free(s->stable); free(s->fx); free(s->fy); free(s->bx); free(s->by);
-  free(s->cx); free(s->cy);
+  free(s->cx); free(s->cy); free(s->hx); free(s->hy); free(s->kx); free(s->ky);
 }
 
 /* axis titles in PLplot's escape syntax for the usual columns */
@@ -242,6 +249,9 @@ static const char *axis_title(const char *col)
   if (strcmp(col, "lambda") == 0) return "stretch #gl";
   if (strcmp(col, "r") == 0) return "radial distance r";
   if (strcmp(col, "s") == 0) return "s";
+  if (strcmp(col, "re") == 0) return "growth rate Re #gs";
+  if (strcmp(col, "im") == 0) return "frequency Im #gs";
+  if (strcmp(col, "phi") == 0) return "mode shape #gf";
   if (strcmp(col, "z") == 0) return "height z";
   if (strcmp(col, "x") == 0) return "x";
   if (strcmp(col, "gamma") == 0) return "#gg";
@@ -330,13 +340,15 @@ static int is_length(const char *col)
   return strcmp(col, "x") == 0 || strcmp(col, "y") == 0 || strcmp(col, "z") == 0 || strcmp(col, "r") == 0;
 }
 
-/* PLplot's Hershey markers: open circle (points), asterisk (fold),
- * filled square (branch point), open triangle (stability change) */
-static const char SYM_POINT[] = "#(840)", SYM_FOLD[] = "#(728)", SYM_BRANCH[] = "#(841)", SYM_CHANGE[] = "#(842)";
+/* PLplot's Hershey markers: open circle (points), asterisk (fold), open
+ * square (branch point), open triangle (a real stability change), open
+ * diamond (a Hopf point), open star (a Krein collision) */
+static const char SYM_POINT[] = "#(840)", SYM_FOLD[] = "#(728)", SYM_BRANCH[] = "#(841)", SYM_CHANGE[] = "#(842)",
+                  SYM_HOPF[] = "#(843)", SYM_KREIN[] = "#(844)";
 
 /* The legend's entries: one per curve (at most 16) and the styles' and
- * markers' (at most 5), each in its colour for line and marker. */
-enum { MAX_LEGEND = 16 + 5 };
+ * markers' (at most 7), each in its colour for line and marker. */
+enum { MAX_LEGEND = 16 + 7 };
 typedef struct {
   PLINT opts[MAX_LEGEND], colors[MAX_LEGEND], lstyles[MAX_LEGEND], symnum[MAX_LEGEND];
   PLFLT widths[MAX_LEGEND], symscales[MAX_LEGEND];
@@ -363,6 +375,24 @@ static const unsigned char palette[][3] = {{255, 255, 255}, {0, 0, 0}, {31, 119,
                                            {148, 103, 189}, {255, 127, 14}, {140, 86, 75}, {227, 119, 194},
                                            {215, 215, 215}};
 enum { PALETTE = sizeof palette / sizeof palette[0], FRAME_W = 900, FRAME_H = 650 };
+
+/* A GIF's palette: the plot's colours first, then TINTS blends of each
+ * with the white ground, for cairo's antialiased edges (matched to the
+ * nearest, a line's edge takes a paler shade of its own colour, not a
+ * neighbouring hue) */
+enum { TINTS = 24, GIF_COLOURS = PALETTE + (PALETTE - 1) * TINTS };
+
+static void gif_palette(unsigned char out[GIF_COLOURS][3])
+{
+  memcpy(out, palette, sizeof palette);
+  int k = PALETTE;
+  for (int c = 1; c < PALETTE; c++)
+    for (int t = 1; t <= TINTS; t++) {
+      const double w = (double)t / (TINTS + 1);   /* the colour's share */
+      for (int a = 0; a < 3; a++) out[k][a] = (unsigned char)lround(w * palette[c][a] + (1.0 - w) * 255.0);
+      k++;
+    }
+}
 
 /* The picture on device into file, or with mem (FRAME_W × FRAME_H RGB,
  * white) into memory by PLplot's mem device */
@@ -411,13 +441,20 @@ static int drawable(const series *ss, int ns, range xr, range yr, const char *xs
   return 0;
 }
 
+/* the step of 1, 2 or 5 times a power of ten at or above x */
+static double nice_step(double x)
+{
+  const double p = pow(10.0, floor(log10(x)));
+  return x <= p ? p : x <= 2.0 * p ? 2.0 * p : x <= 5.0 * p ? 5.0 * p : 10.0 * p;
+}
+
 static void draw(const char *device, const char *file, unsigned char *mem, series *ss, int ns, const char *xs,
                  const char *ys, const char *title, range xr, range yr, int equal, int markers, legend_info *leg)
 {
   double win[4];
   window_of(ss, ns, xr, yr, win);
   if (mem) {
-    plsdev("mem");
+    plsdev("memcairo");   /* cairo's antialiased text and lines, as the PNGs have */
     plsmem(FRAME_W, FRAME_H, mem);
   } else {
     plsdev(device);
@@ -434,7 +471,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
    * measured on this geometry: pllegend reports the true size after) */
   legend lg = {.n = 0};
   size_t longest = 0;
-  int any_bp = 0, any_fold = 0, any_unstable = 0, any_unresolved = 0, any_change = 0;
+  int any_bp = 0, any_fold = 0, any_unstable = 0, any_unresolved = 0, any_change = 0, any_hopf = 0, any_krein = 0;
   for (int k = 0; k < ns; k++) {
     legend_add(&lg, markers ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE, 2 + k % 7, 1, 2.0, markers ? SYM_POINT : "",
                ss[k].label);
@@ -448,6 +485,8 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     any_bp |= ss[k].nb > 0;
     any_fold |= ss[k].nf > 0;
     any_change |= ss[k].nc > 0;
+    any_hopf |= ss[k].nh > 0;
+    any_krein |= ss[k].nk > 0;
     for (size_t i = 0; i < ss[k].n; i++) {
       any_unstable |= ss[k].stable[i] == 0;
       any_unresolved |= ss[k].stable[i] == 2;
@@ -458,7 +497,9 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
   if (any_unresolved) legend_add(&lg, PL_LEGEND_LINE, 1, 1, 0.6, "", "stability unresolved");
   if (any_fold) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_FOLD, "fold");
   if (any_bp) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_BRANCH, "branch point");
-  if (any_change) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_CHANGE, "stability change");
+  if (any_change) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_CHANGE, "real stability change");
+  if (any_hopf) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_HOPF, "Hopf point");
+  if (any_krein) legend_add(&lg, PL_LEGEND_SYMBOL, 1, 1, 1.0, SYM_KREIN, "Krein collision");
   const int nl = lg.n;
   /* measured on the standard viewport of 900x650: 0.19 + 0.011 per
    * character wide, 0.071 per entry high; 10 % to spare */
@@ -471,6 +512,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
   plgvpd(&vx0, &vx1, &vy0, &vy1);
   sw = vx1 - vx0;
   sh = vy1 - vy0;
+  const PLFLT std_x0 = vx0, std_y0 = vy0, std_y1 = vy1;   /* its margins hold the axes' labels */
   if (equal) {
     plvpas(vx0, vx1, vy0, vy1, (win[3] - win[2]) / (win[1] - win[0]));
     plgvpd(&vx0, &vx1, &vy0, &vy1);
@@ -492,19 +534,25 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     }
     if (best > 0 || fit_w > 0.96 || fit_h > 0.96) leg->place = LEG_OUTSIDE;
   }
-  if (leg->place == LEG_OUTSIDE) {   /* narrowed on the right for it: its estimated width and a margin */
-    const double right = fmin(0.68, fmax(0.45, 0.97 - 0.03 - est_w * sw));
-    plvpor(0.1, right, 0.1, 0.9);
+  if (leg->place == LEG_OUTSIDE) {   /* narrowed on the right for it: its estimated width and a margin; the
+                                        standard viewport's left and bottom margins kept for the labels */
+    const double right = fmin(0.68, fmax(0.5, 0.97 - 0.03 - est_w * sw));
+    plvpor(std_x0, right, std_y0, std_y1);
     if (equal) {
       plgvpd(&vx0, &vx1, &vy0, &vy1);
       plvpas(vx0, vx1, vy0, vy1, (win[3] - win[2]) / (win[1] - win[0]));
     }
   }
   plwind(win[0], win[1], win[2], win[3]);
+  /* a narrow panel (an equal-scale side view) takes fewer x labels than
+   * PLplot's own choice, which would run into each other: about one a
+   * 25th of the page's width, at least two intervals */
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  const double xtick = vx1 - vx0 < 0.3 ? nice_step((win[1] - win[0]) / fmax(2.0, (vx1 - vx0) / 0.04)) : 0.0;
   plcol0(9);
-  plbox("g", 0.0, 0, "g", 0.0, 0);   /* a light grid under the curves */
+  plbox("g", xtick, 0, "g", 0.0, 0);   /* a light grid under the curves */
   plcol0(1);
-  plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+  plbox("bcnst", xtick, 0, "bcnstv", 0.0, 0);
   pllab(axis_title(xs), axis_title(ys), title ? title : "");
   for (int k = 0; k < ns; k++) {
     plcol0(2 + k % 7);
@@ -530,6 +578,8 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, SYM_FOLD);
     if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, SYM_BRANCH);
     if (ss[k].nc) plstring((PLINT)ss[k].nc, ss[k].cx, ss[k].cy, SYM_CHANGE);
+    if (ss[k].nh) plstring((PLINT)ss[k].nh, ss[k].hx, ss[k].hy, SYM_HOPF);
+    if (ss[k].nk) plstring((PLINT)ss[k].nk, ss[k].kx, ss[k].ky, SYM_KREIN);
   }
   leg->lw = leg->lh = 0.0;
   leg->covered = 0;
@@ -543,7 +593,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
                 | (leg->place == LEG_BOTTOM_LEFT || leg->place == LEG_BOTTOM_RIGHT ? PL_POSITION_BOTTOM : PL_POSITION_TOP)
                 | PL_POSITION_INSIDE;
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, two ? 0.05 : 0.1, 0, 1, 1,
-             two ? (nl + 1) / 2 : 0, two ? 2 : 0, nl, lg.opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 1.0, lg.colors,
+             two ? (nl + 1) / 2 : 0, two ? 2 : 0, nl, lg.opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 0.0, lg.colors,
              lg.texts, lg.colors, NULL, NULL, NULL, lg.colors, lg.lstyles, lg.widths, lg.colors, lg.symscales,
              lg.symnum, lg.symbols);
     leg->lw = lw;
@@ -638,7 +688,15 @@ static int animate(const char *out, char **paths, int n, const char *file, const
     const char *t = k < nlabels && labels[k][0] ? labels[k] : title;
     for (int q = 0; q < nv; q++) {
       memset(rgb[q], 255, 3 * (size_t)FRAME_W * FRAME_H);
-      draw(NULL, NULL, rgb[q], &v[q].ss[k], 1, q ? xs2 : xs, q ? ys2 : ys, t, v[q].xr, v[q].yr, v[q].equal, 0, &leg);
+      /* two views: each its own name after the frame's title */
+      char named[512];
+      const char *vx = q ? xs2 : xs, *vy = q ? ys2 : ys;
+      const char *view_name = strcmp(vx, "x") == 0 && strcmp(vy, "z") == 0   ? "side"
+                              : strcmp(vx, "x") == 0 && strcmp(vy, "y") == 0 ? "from above"
+                                                                             : NULL;
+      if (nv == 2 && view_name) snprintf(named, sizeof named, "%s%s%s", t ? t : "", t && t[0] ? ", " : "", view_name);
+      else if (nv == 2) snprintf(named, sizeof named, "%s%s%s against %s", t ? t : "", t && t[0] ? ", " : "", vy, vx);
+      draw(NULL, NULL, rgb[q], &v[q].ss[k], 1, vx, vy, nv == 2 ? named : t, v[q].xr, v[q].yr, v[q].equal, 0, &leg);
       if (k == 0) ink_columns(rgb[q], &v[q].c0, &v[q].c1);
     }
     if (k == 0) {
@@ -649,7 +707,9 @@ static int animate(const char *out, char **paths, int n, const char *file, const
         break;
       }
       opened = 1;
-      if (!(g = gif_open(af.fp, W, FRAME_H, &palette[0][0], PALETTE, delay, why, sizeof why))) {
+      unsigned char colours[GIF_COLOURS][3];
+      gif_palette(colours);
+      if (!(g = gif_open(af.fp, W, FRAME_H, &colours[0][0], GIF_COLOURS, delay, why, sizeof why))) {
         cli_error(CMD, "--gif: %s", why);
         rc = EXIT_IO;
         break;
