@@ -440,6 +440,16 @@ rc=$?
 check "a trace scene's curve without 'to': refused when read (exit 2, not 3 after the others), its line named" \
   bash -c "[[ $rc -eq 2 ]] && grep -q \"nofrom.ini:3: \\[curve a\\] has no 'to'\" '$tmp/err'"
 
+# -- the steps not given fit the ones given -----------------------------------------------------------
+"$balloon" trace --param delta0 --from -0.8 --to -0.5 --h-max 0.02 --out "$tmp/hs" >/dev/null 2>"$tmp/err"
+rc=$?
+check "trace --h-max 0.02 alone: accepted (h0 follows it), was refused until --h0 was given" \
+  bash -c "[[ $rc -eq 0 ]] && python3 -c \"import json; d = json.load(open('$tmp/hs/run.json')); assert d['end'] == 'target', d\""
+"$balloon" trace --param delta0 --from -0.8 --to -0.5 --h0 0.5 --h-max 0.02 --out "$tmp/hs2" >/dev/null 2>"$tmp/err"
+rc=$?
+check "trace --h0 0.5 --h-max 0.02: the steps given out of order, refused (exit 2)" \
+  bash -c "[[ $rc -eq 2 ]] && grep -q 'h-min <= --h0 <= --h-max' '$tmp/err'"
+
 # -- a full disk: the system's reason said (simulate, trace), the real cause (batch) --------------
 full=$tmp/full
 mkdir -p "$full"

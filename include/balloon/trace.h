@@ -93,6 +93,13 @@ typedef struct {
 
 balloon_trace_opts balloon_trace_defaults(void);
 
+/* The steps a caller gave (given_h0, given_h_min, given_h_max) kept, the
+ * others fitted around them: h0 into [h_min, h_max], then h_max up to h0
+ * and h_min down to it (`--h-max 0.02` alone takes h0 0.02, not a refusal
+ * of the default h0 0.05).  BALLOON_OK, or BALLOON_EINVAL when the given
+ * ones themselves are out of order (h_min ≤ h0 ≤ h_max). */
+int balloon_trace_fit_steps(balloon_trace_opts *o, int given_h0, int given_h_min, int given_h_max);
+
 /* How the first branch ended. */
 typedef enum {
   BALLOON_TRACE_END_NONE = -1,   /* not ended (yet) */

@@ -269,6 +269,7 @@ def _trace_object(model, kw):
     if stability_on and (segments or loose):
         raise ValueError(f"stability: the spectrum is taken on the rows as traced; not with "
                          f"{'segments' if segments else 'path_rtol'}")
+    given = {k: k in kw for k in ("h0", "h_min", "h_max")}
     opts = {"path_rtol": path_rtol,
             "h0": _o.number("h0", kw.pop("h0", 0.05), 0.0, lo_open=True),
             "h_min": _o.number("h_min", kw.pop("h_min", 1e-7), 0.0, lo_open=True),
@@ -281,8 +282,8 @@ def _trace_object(model, kw):
             "stability_points": _o.integer("stability_points", kw.pop("stability_points", 32), 8, 400),
             "stability_tol": _o.number("stability_tol", kw.pop("stability_tol", 1e-6), 0.0, 1e-2),
             "stability_points_cap": _o.integer("stability_points_cap", kw.pop("stability_points_cap", 108), 8, 400)}
-    if not opts["h_min"] <= opts["h0"] <= opts["h_max"]:
-        raise ValueError("h0: steps need h_min <= h0 <= h_max")
+    # the steps not given fit the ones given (libballoon's balloon_trace_fit_steps)
+    opts.update({"given_" + k: int(v) for k, v in given.items()})
     _o.no_more(kw, "trace")
     return _balloon.Trace(cfg, spec, opts), bool(stability_on)
 

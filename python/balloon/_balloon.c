@@ -427,6 +427,14 @@ static int trace_init(TraceObject *self, PyObject *args, PyObject *kw)
       get_int(od, "stability_points_cap", &o.stability_max_points))
     return -1;
   o.max_points = max_points;
+  int given_h0, given_h_min, given_h_max;
+  if (get_int(od, "given_h0", &given_h0) || get_int(od, "given_h_min", &given_h_min) ||
+      get_int(od, "given_h_max", &given_h_max))
+    return -1;
+  if (balloon_trace_fit_steps(&o, given_h0, given_h_min, given_h_max) != BALLOON_OK) {
+    raise_status(BALLOON_EINVAL, "h0: steps need h_min <= h0 <= h_max", NULL);
+    return -1;
+  }
   balloon_solver *s = solver_of(cfg);
   if (!s) return -1;
   int st = BALLOON_OK;

@@ -33,6 +33,7 @@ typedef struct {
   const char *param_name;
   double from, to;
   int has_from, has_to;
+  int has_h0, has_h_min, has_h_max;
   int has_start_pe;
   double start_pe;
   const char *guess_path, *out_dir;
@@ -122,9 +123,10 @@ static const cli_opt trace_opts[] = {
   CLI_INT("stability-max-points", request, o.stability_max_points, CLI_NO_FLAG, 8, 400, "N", NULL),   /* (old name) */
   CLI_HEADING("steps and output:"),
   CLI_LONG("max-points", request, o.max_points, CLI_NO_FLAG, 2, 10000000, "N", "point budget per branch [2000]"),
-  CLI_POSITIVE("h0", request, o.h0, CLI_NO_FLAG, "X", "first arclength step [0.05]"),
-  CLI_POSITIVE("h-min", request, o.h_min, CLI_NO_FLAG, "X", "least arclength step [1e-7]"),
-  CLI_POSITIVE("h-max", request, o.h_max, CLI_NO_FLAG, "X", "largest arclength step [1]"),
+  CLI_POSITIVE("h0", request, o.h0, CLI_GIVEN(request, has_h0), "X", "first arclength step [0.05]"),
+  CLI_POSITIVE("h-min", request, o.h_min, CLI_GIVEN(request, has_h_min), "X", "least arclength step [1e-7]"),
+  CLI_POSITIVE("h-max", request, o.h_max, CLI_GIVEN(request, has_h_max), "X",
+               "largest arclength step [1] (the steps not given fit the ones given)"),
   CLI_STRING("out", request, out_dir, "DIR", "write DIR/branch.csv and DIR/special.json [trace]"),
   CLI_FLAG("progress", request, progress, "progress on stderr (default: when stderr is a terminal)"),
   CLI_END,
@@ -151,7 +153,7 @@ static int parse(int argc, char **argv, request *rq)
   if (!rq->param_name) { cli_error(CMD, "--param is required"); return -1; }
   if (!rq->has_from || !rq->has_to) { cli_error(CMD, "--from and --to are required"); return -1; }
   if (rq->from == rq->to) { cli_error(CMD, "--from and --to must differ"); return -1; }
-  if (rq->o.h_min > rq->o.h0 || rq->o.h0 > rq->o.h_max) {
+  if (balloon_trace_fit_steps(&rq->o, rq->has_h0, rq->has_h_min, rq->has_h_max) != BALLOON_OK) {
     cli_error(CMD, "steps: need --h-min <= --h0 <= --h-max");
     return -1;
   }

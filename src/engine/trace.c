@@ -33,6 +33,17 @@ balloon_trace_opts balloon_trace_defaults(void)
   };
 }
 
+int balloon_trace_fit_steps(balloon_trace_opts *o, int given_h0, int given_h_min, int given_h_max)
+{
+  if (!given_h0) {
+    if (given_h_max && o->h0 > o->h_max) o->h0 = o->h_max;
+    if (given_h_min && o->h0 < o->h_min) o->h0 = o->h_min;
+  }
+  if (!given_h_max && o->h_max < o->h0) o->h_max = o->h0;
+  if (!given_h_min && o->h_min > o->h0) o->h_min = o->h0;
+  return o->h_min <= o->h0 && o->h0 <= o->h_max ? BALLOON_OK : BALLOON_EINVAL;
+}
+
 static const char *const end_names[] = {"target", "max-points", "runaway", "stuck", "left", "edge", "stopped"};
 
 const char *balloon_trace_end_name(balloon_trace_end end)

@@ -211,6 +211,15 @@ def test_library_statuses():
     assert issubclass(balloon.InvalidError, ValueError) and issubclass(balloon.BalloonIOError, OSError)
 
 
+def test_steps_fit_the_given_ones(exe, tmp_path):
+    # h_max alone below the default h0: h0 follows it, as the command line's --h-max does
+    run(exe, "trace", "--param", "delta0", "--from", -0.8, "--to", -0.5, "--h-max", 0.02, "--out", tmp_path)
+    br = balloon.trace(param="delta0", span=(-0.8, -0.5), h_max=0.02)
+    assert np.array_equal(br.rows["pe"], np.genfromtxt(tmp_path / "branch.csv", delimiter=",", names=True)["pe"])
+    with pytest.raises(ValueError, match="h0"):
+        balloon.trace(param="delta0", span=(-0.8, -0.5), h0=0.5, h_max=0.02)
+
+
 def test_trace_bad_input():
     with pytest.raises(ValueError, match="span"):
         balloon.trace(param="delta0", span=(0.2, 0.2))
