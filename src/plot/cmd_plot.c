@@ -441,6 +441,72 @@ static int drawable(const series *ss, int ns, range xr, range yr, const char *xs
   return 0;
 }
 
+/* The rows start..end−1 of a branch lo..hi−1 drawn as a smooth curve
+ * through them (branch.csv's rows unchanged): a centripetal Catmull–Rom
+ * spline in the window's own proportions, each row's tangent from its
+ * neighbours on the branch (beyond the run too, so that the runs of one
+ * branch join smoothly), SMOOTH pieces between rows; it passes through
+ * every row and, centripetal, never loops or overshoots into a cusp.
+ * Straight where two rows coincide. */
+enum { SMOOTH = 8 };
+
+static void smooth_line(const double *x, const double *y, size_t lo, size_t hi, size_t start, size_t end,
+                        const double win[4])
+{
+  const size_t n = end - start;
+  if (n < 3 && hi - lo < 3) {
+    plline((PLINT)n, (PLFLT *)x + start, (PLFLT *)y + start);
+    return;
+  }
+  const double sx = 1.0 / (win[1] - win[0]), sy = 1.0 / (win[3] - win[2]);
+  double *px = malloc(sizeof(double) * (SMOOTH * n + 1)), *py = malloc(sizeof(double) * (SMOOTH * n + 1));
+  if (!px || !py) {
+    free(px);
+    free(py);
+    plline((PLINT)n, (PLFLT *)x + start, (PLFLT *)y + start);
+    return;
+  }
+  size_t m = 0;
+  for (size_t i = start; i + 1 < end; i++) {
+    /* P0 P1 P2 P3 around the piece P1 → P2, the ends mirrored */
+    const size_t i1 = i, i2 = i + 1;
+    double P[4][2] = {{x[i1], y[i1]}, {x[i1], y[i1]}, {x[i2], y[i2]}, {x[i2], y[i2]}};
+    if (i1 > lo) P[0][0] = x[i1 - 1], P[0][1] = y[i1 - 1];
+    else P[0][0] = 2 * x[i1] - x[i2], P[0][1] = 2 * y[i1] - y[i2];
+    if (i2 + 1 < hi) P[3][0] = x[i2 + 1], P[3][1] = y[i2 + 1];
+    else P[3][0] = 2 * x[i2] - x[i1], P[3][1] = 2 * y[i2] - y[i1];
+    double t[4] = {0.0};
+    int degenerate = 0;
+    for (int j = 1; j < 4; j++) {
+      const double d = hypot((P[j][0] - P[j - 1][0]) * sx, (P[j][1] - P[j - 1][1]) * sy);
+      t[j] = t[j - 1] + sqrt(d);
+      degenerate |= !(d > 0.0) || !isfinite(d);
+    }
+    px[m] = x[i1];
+    py[m++] = y[i1];
+    if (degenerate) continue;   /* a straight piece */
+    for (int k = 1; k < SMOOTH; k++) {
+      const double tt = t[1] + (t[2] - t[1]) * k / SMOOTH;
+      double out[2];
+      for (int a = 0; a < 2; a++) {   /* Barry and Goldman's pyramid */
+        const double A1 = ((t[1] - tt) * P[0][a] + (tt - t[0]) * P[1][a]) / (t[1] - t[0]);
+        const double A2 = ((t[2] - tt) * P[1][a] + (tt - t[1]) * P[2][a]) / (t[2] - t[1]);
+        const double A3 = ((t[3] - tt) * P[2][a] + (tt - t[2]) * P[3][a]) / (t[3] - t[2]);
+        const double B1 = ((t[2] - tt) * A1 + (tt - t[0]) * A2) / (t[2] - t[0]);
+        const double B2 = ((t[3] - tt) * A2 + (tt - t[1]) * A3) / (t[3] - t[1]);
+        out[a] = ((t[2] - tt) * B1 + (tt - t[1]) * B2) / (t[2] - t[1]);
+      }
+      px[m] = out[0];
+      py[m++] = out[1];
+    }
+  }
+  px[m] = x[end - 1];
+  py[m++] = y[end - 1];
+  plline((PLINT)m, px, py);
+  free(px);
+  free(py);
+}
+
 /* the step of 1, 2 or 5 times a power of ten at or above x */
 static double nice_step(double x)
 {
@@ -562,15 +628,18 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
      * a mode grows, thin where unresolved; a run reaches the first point
      * of the next */
     if (markers) plstring((PLINT)ss[k].n, ss[k].x, ss[k].y, SYM_POINT);
-    size_t start = 0;
+    size_t start = 0, branch_lo = 0;
     for (size_t i = 1; i <= ss[k].n && !markers; i++) {
       const int new_branch = i == ss[k].n || ss[k].branch[i] != ss[k].branch[start];
       const int new_style = !new_branch && ss[k].stable[i] != ss[k].stable[start];
       if (!new_branch && !new_style) continue;
       const size_t end = new_style ? i + 1 : i;
+      size_t branch_hi = end;   /* the branch's own end, for the tangents at the run's */
+      while (branch_hi < ss[k].n && ss[k].branch[branch_hi] == ss[k].branch[start]) branch_hi++;
       pllsty(ss[k].stable[start] == 0 ? 2 : 1);
       plwidth(ss[k].stable[start] == 2 ? 0.6 : 2.0);
-      plline((PLINT)(end - start), ss[k].x + start, ss[k].y + start);
+      smooth_line(ss[k].x, ss[k].y, branch_lo, branch_hi, start, end, win);
+      if (new_branch) branch_lo = i;
       start = i;
     }
     pllsty(1);
