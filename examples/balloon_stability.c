@@ -51,10 +51,10 @@ int main(void)
   int ok = in.unstable == 1 && fabs(md[in.leading].re - 0.0699) < 1e-3;
   /* the family from p_e 4.1 to 9, a watch on every row */
   if (balloon_solve_pe_nearest(s, 4.1, 1, -0.07, &sol) != BALLOON_OK) return 1;
-  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   watching w = {0};
-  w.watch = balloon_stability_watch_create(c, NULL, 12);
+  w.watch = balloon_stability_watch_create(c, NULL, 12, NULL, NULL);
   if (!w.watch) return 1;
   for (int k = 0; k < 4; k++)
     if (balloon_stability_change_init(&w.change[k], c) != BALLOON_OK) return 1;

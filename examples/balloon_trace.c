@@ -24,7 +24,7 @@ int main(void)
   balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
   balloon_solution sol;
   if (!s || balloon_solve_l0(s, balloon_l0_of_delta0(&m, -0.7), &sol) != BALLOON_OK) return 1;
-  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
   balloon_curve_layout at = balloon_curve_layout_of(c);
   cont_branch_opts o = cont_branch_defaults();
   o.param = at.l0;                                   /* run in l0, to Δ0 = 0 */

@@ -50,7 +50,7 @@ static void second_derivatives(void **state)
     if (qs[iq] == BALLOON_DN && !(scenes[c].dn > 0)) continue;
     if (qs[iq] == BALLOON_B && !(scenes[c].b > 0)) continue;     /* b ≥ 0: no central difference at 0 */
     balloon_solver *s = solver_of(&scenes[c], 1e-12);
-    balloon_curve *cv = balloon_curve_create(s, qs[iq], BALLOON_FIX_L0, 8.0);
+    balloon_curve *cv = balloon_curve_create(s, qs[iq], BALLOON_FIX_L0, 8.0, NULL, NULL);
     const cont_problem *p = balloon_curve_problem(cv);
     assert_non_null(p->fuu);
     const int n = p->n, m = n - 1;
@@ -94,7 +94,7 @@ static void folds_by_newton(void **state)
     balloon_model *m = balloon_solver_model(s);
     balloon_solution sol;
     assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(m, scenes[c].delta0), &sol));
-    balloon_curve *cv = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+    balloon_curve *cv = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
     const balloon_curve_layout at = balloon_curve_layout_of(cv);
     cont_tracer_opts o = cont_tracer_defaults();
     o.ftol = 1e-10;

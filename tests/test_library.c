@@ -397,7 +397,7 @@ static void curve_owns_model(void **state)
   balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_VARIATIONAL);
   balloon_solution sol;
   assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(&m, 0.0), &sol));
-  balloon_curve *c = balloon_curve_create(s, BALLOON_DN, BALLOON_FIX_L0, sol.shot.l0);
+  balloon_curve *c = balloon_curve_create(s, BALLOON_DN, BALLOON_FIX_L0, sol.shot.l0, NULL, NULL);
   assert_non_null(c);
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   assert_true(at.beta >= 0 && at.q >= 0);
@@ -432,9 +432,20 @@ static void curve_owns_model(void **state)
   cont_branch_free(br);
   balloon_curve_free(c);
   /* Λ is no parameter when Λ = λ_e; d_n none of the planar kind */
-  assert_null(balloon_curve_create(s, BALLOON_LAMBDA, BALLOON_FIX_L0, 8.0));
+  /* refused, and said why: the one constructor style (status, why) */
+  int st = BALLOON_OK;
+  const char *why = NULL;
+  assert_null(balloon_curve_create(s, BALLOON_LAMBDA, BALLOON_FIX_L0, 8.0, &st, &why));
+  assert_int_equal(st, BALLOON_EINVAL);
+  assert_non_null(strstr(why, "Lambda"));
   balloon_solver_model(s)->kind = BALLOON_KIND_PLANAR;
-  assert_null(balloon_curve_create(s, BALLOON_DN, BALLOON_FIX_L0, 8.0));
+  assert_null(balloon_curve_create(s, BALLOON_DN, BALLOON_FIX_L0, 8.0, &st, &why));
+  assert_non_null(strstr(why, "planar"));
+  assert_null(balloon_curve_create_multiple(s, 1, &st, &why));
+  assert_int_equal(st, BALLOON_EINVAL);
+  assert_non_null(strstr(why, "segments"));
+  assert_null(balloon_stability_watch_create(NULL, NULL, 12, &st, &why));
+  assert_int_equal(st, BALLOON_EINVAL);
   balloon_solver_free(s);
 }
 
@@ -453,7 +464,7 @@ static void multiple_shooting_curve(void **state)
     balloon_solver_set_tolerances(s, 1e-10, 1e-12, 0.0);
     balloon_solution sol;
     assert_ok(balloon_solve_l0(s, balloon_l0_of_delta0(&m, -0.45), &sol));
-    balloon_curve *c = balloon_curve_create_multiple(s, 6);
+    balloon_curve *c = balloon_curve_create_multiple(s, 6, NULL, NULL);
     assert_non_null(c);
     assert_int_equal(balloon_curve_segments(c), 6);
     const cont_problem *p = balloon_curve_problem(c);
@@ -487,7 +498,7 @@ static void multiple_shooting_curve(void **state)
     /* the fold in p_e, single and multiple shooting */
     double fold[2];
     for (int multiple = 0; multiple <= 1; multiple++) {
-      balloon_curve *cv = multiple ? c : balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+      balloon_curve *cv = multiple ? c : balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
       const balloon_curve_layout at = balloon_curve_layout_of(cv);
       cont_branch_opts o = cont_branch_defaults();
       o.tracer = balloon_curve_tracer_opts(cv, 1e-10);

@@ -124,7 +124,7 @@ static void bent_balloon_symmetric_and_converged(void **state)
  * guess, the fold in u_k located by Newton (cont_fold_near) */
 static double smallest_at_fold(balloon_solver *s, balloon_shot guess, int in_pe, double *fold_value)
 {
-  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
   const balloon_curve_layout at = balloon_curve_layout_of(c);
   const int k = in_pe ? at.pe : at.l0;
   cont_tracer_opts o = balloon_curve_tracer_opts(c, 1e-12);

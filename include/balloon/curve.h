@@ -46,11 +46,13 @@ double *balloon_param_slot(balloon_model *m, balloon_param q);
 typedef struct balloon_curve balloon_curve;
 
 /* The curve of s's model (copied; see above).  fix says which of l0, p_e
- * the extra equation holds (only with a q).  NULL if q is not a parameter
- * of the model (Λ when Λ = λ_e; d_n with the planar kind) or without
- * memory. */
+ * the extra equation holds (only with a q).  NULL on failure, with
+ * *status (if not NULL) BALLOON_EINVAL and *why (if not NULL; static
+ * text) naming the argument at fault — q not a parameter of the model (Λ
+ * when Λ = λ_e; d_n with the planar kind), fix neither l0 nor p_e — or
+ * BALLOON_ENOMEM. */
 balloon_curve *balloon_curve_create(const balloon_solver *s, balloon_param q, balloon_fix fix,
-                                    double fixed_value);
+                                    double fixed_value, int *status, const char **why);
 void balloon_curve_free(balloon_curve *c);
 
 /* The p_e–Δ0 curve by multiple shooting over segments (2..256) of equal
@@ -59,8 +61,9 @@ void balloon_curve_free(balloon_curve *c);
  * problem: the tracer factors with KLU); no second derivatives (folds are
  * located by Brent).  Where single shooting amplifies perturbations of the
  * launch too much (long strings, strong drag) each segment's do not.
- * NULL for bad segments or without memory. */
-balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segments);
+ * NULL on failure, with *status and *why as balloon_curve_create's
+ * (BALLOON_EINVAL: segments out of 2..256). */
+balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segments, int *status, const char **why);
 
 /* Its segments (1: single shooting). */
 int balloon_curve_segments(const balloon_curve *c);

@@ -65,9 +65,11 @@ enum { BALLOON_STABILITY_ROW_CHANGES = 64 };
 typedef struct balloon_stability_watch balloon_stability_watch;
 
 /* A watch over the rows of curve c (not owned), modes leading modes each
- * (2..400), the spectrum's options o (NULL: the defaults).  NULL without
- * memory or for bad arguments. */
-balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes);
+ * (2..400), the spectrum's options o (NULL: the defaults).  NULL on
+ * failure, with *status (if not NULL) BALLOON_EINVAL and *why (if not
+ * NULL; static text) naming the argument, or BALLOON_ENOMEM. */
+balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes,
+                                                        int *status, const char **why);
 void balloon_stability_watch_free(balloon_stability_watch *w);
 
 /* The stability of row pt (on the watch's curve) into *out.  With prev

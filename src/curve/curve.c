@@ -235,18 +235,27 @@ static int curve_invariant(const double *u, void *params)
   return pr.axis_crossings;
 }
 
-balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q, balloon_fix fix,
-                                    double fixed_value)
+/* NULL, with the constructors' status and reason said */
+static void *refuse(int *status, const char **why, int st, const char *reason)
 {
-  if ((q != BALLOON_NONE && (q < BALLOON_GAMMA || q > BALLOON_EYELET_RADIUS))
-      || (fix != BALLOON_FIX_L0 && fix != BALLOON_FIX_PE))
-    return NULL;
+  if (status) *status = st;
+  if (why) *why = reason;
+  return NULL;
+}
+
+balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q, balloon_fix fix,
+                                    double fixed_value, int *status, const char **why)
+{
+  if (q != BALLOON_NONE && (q < BALLOON_GAMMA || q > BALLOON_EYELET_RADIUS))
+    return refuse(status, why, BALLOON_EINVAL, "q: not a model parameter");
+  if (fix != BALLOON_FIX_L0 && fix != BALLOON_FIX_PE)
+    return refuse(status, why, BALLOON_EINVAL, "fix: neither l0 nor p_e");
   balloon_curve *c = calloc(1, sizeof *c);
-  if (!c) return NULL;
+  if (!c) return refuse(status, why, BALLOON_ENOMEM, "out of memory");
   c->s = balloon_solver_clone(from);
   if (!c->s) {
     free(c);
-    return NULL;
+    return refuse(status, why, BALLOON_ENOMEM, "out of memory");
   }
   balloon_solver *s = c->s;
   balloon_model *model = balloon_solver_model(s);
@@ -256,8 +265,10 @@ balloon_curve *balloon_curve_create(const balloon_solver *from, balloon_param q,
   if ((q == BALLOON_DN && model->kind == BALLOON_KIND_PLANAR)
       || (q == BALLOON_LAMBDA && model->lambda_mode != BALLOON_LAMBDA_FIXED)) {
     balloon_curve_free(c);
-    return NULL;
+    return refuse(status, why, BALLOON_EINVAL,
+                  q == BALLOON_DN ? "q: d_n is not free in the planar model" : "q: Lambda is not free when Lambda = lambda_e");
   }
+  if (status) *status = BALLOON_OK;
   c->q = q;
   c->fix = fix;
   c->fixed_value = fixed_value;
@@ -300,15 +311,16 @@ static int curve_fdf_multiple(const double *u, double *F, double *J, void *param
   return balloon_multishoot_eval(c->ms, u, F, J) == BALLOON_OK ? 0 : 1;
 }
 
-balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segments)
+balloon_curve *balloon_curve_create_multiple(const balloon_solver *s, int segments, int *status, const char **why)
 {
-  if (segments < 2 || segments > BALLOON_MULTISHOOT_MAX) return NULL;
-  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+  if (segments < 2 || segments > BALLOON_MULTISHOOT_MAX)
+    return refuse(status, why, BALLOON_EINVAL, "segments: out of 2..256");
+  balloon_curve *c = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, status, why);
   if (!c) return NULL;
   c->ms = balloon_multishoot_create_curve(balloon_solver_shooter(c->s), balloon_solver_model(c->s), segments);
   if (!c->ms) {
     balloon_curve_free(c);
-    return NULL;
+    return refuse(status, why, BALLOON_ENOMEM, "out of memory");
   }
   c->pattern = balloon_multishoot_pattern(c->ms);
   c->problem.n = balloon_multishoot_size(c->ms);

@@ -25,7 +25,7 @@ static void *worker_create(void *ctx, int k)
   const pool_ctx *pc = ctx;
   worker *w = calloc(1, sizeof *w);
   if (!w) return NULL;
-  w->curve = balloon_curve_create(pc->fine, pc->q, pc->fix, pc->fixed_value);
+  w->curve = balloon_curve_create(pc->fine, pc->q, pc->fix, pc->fixed_value, NULL, NULL);
   if (!w->curve) {
     free(w);
     return NULL;

@@ -101,8 +101,9 @@ int balloon_solve_l0_all(balloon_solver *s, double l0, balloon_solution *list, i
   balloon_model *m = balloon_solver_model(s);
   enum { MAXSEED = 64 };
   balloon_solution seeds[MAXSEED];
-  balloon_curve *curve = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
-  if (!curve) return BALLOON_ENOMEM;
+  int cst;
+  balloon_curve *curve = balloon_curve_create(s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, &cst, NULL);
+  if (!curve) return cst;
   const balloon_curve_layout at = balloon_curve_layout_of(curve);
   /* seeds: the balloons at the tensions of stretch 1.5 and 2 (every
    * drag-free family dips below one of them: the single-loop minimum is

@@ -86,7 +86,7 @@ balloon_folds *balloon_folds_create(const balloon_solver *s, const balloon_folds
   f->started = *m;
   f->rtol = balloon_solver_rtol(s);
   f->quadrature = strcmp(balloon_sens_method_kind(balloon_solver_method(s), m), "quadrature") == 0;
-  f->curve = balloon_curve_create(f->s, BALLOON_NONE, BALLOON_FIX_L0, 0.0);
+  f->curve = balloon_curve_create(f->s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
   if (!f->curve || cont_located_init(&f->fold, balloon_curve_problem(f->curve)) != CONT_OK) {
     balloon_folds_free(f);
     *status = BALLOON_ENOMEM;

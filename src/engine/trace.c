@@ -559,12 +559,13 @@ static int set_up(balloon_trace *t)
   const balloon_fix fix = model && sp->hold == BALLOON_FIX_PE ? BALLOON_FIX_PE : BALLOON_FIX_L0;
   const balloon_param q = model ? sp->q : BALLOON_NONE;
   const double fixed_value = model ? sp->held : 0.0;
-  t->curve = t->o.segments ? balloon_curve_create_multiple(t->s, t->o.segments)
-                           : balloon_curve_create(t->s, q, fix, fixed_value);
-  if (!t->curve) return BALLOON_ENOMEM;
+  int st;
+  t->curve = t->o.segments ? balloon_curve_create_multiple(t->s, t->o.segments, &st, NULL)
+                           : balloon_curve_create(t->s, q, fix, fixed_value, &st, NULL);
+  if (!t->curve) return st;
   if (t->refine) {
     t->sf = solver_at(t, t->rtol, t->atol);
-    t->fine = t->sf ? balloon_curve_create(t->sf, q, fix, fixed_value) : NULL;
+    t->fine = t->sf ? balloon_curve_create(t->sf, q, fix, fixed_value, NULL, NULL) : NULL;
     /* rows are corrected by shots without sensitivities in the tension
      * clock (curve_pool.c).  At rtol/10 the planar branch's rows land
      * within 1.5e-12 of an independent reference at rtol 1e-13, where the
@@ -604,7 +605,7 @@ static int set_up(balloon_trace *t)
     so.tol = t->o.stability_tol;
     so.max_points = t->o.stability_max_points;
     so.threads = t->o.threads >= 2 ? 2 : 1;   /* each row's two resolutions at once */
-    t->watch = balloon_stability_watch_create(t->curve, &so, t->o.stability_modes);
+    t->watch = balloon_stability_watch_create(t->curve, &so, t->o.stability_modes, NULL, NULL);
     t->have_changes = 1;
     int ok = t->watch != NULL;
     for (int k = 0; k < BALLOON_STABILITY_ROW_CHANGES; k++)

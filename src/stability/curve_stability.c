@@ -89,10 +89,16 @@ struct balloon_stability_watch {
   balloon_stability_opts ahead_o;
 };
 
-balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes)
+balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const balloon_stability_opts *o, int modes,
+                                                        int *status, const char **why)
 {
-  if (!c || modes < 2 || modes > 400) return NULL;
+  int st = !c || modes < 2 || modes > 400 ? BALLOON_EINVAL : BALLOON_OK;
+  if (status) *status = st;
+  if (why) *why = !c ? "c: no curve" : st ? "modes: out of 2..400" : NULL;
+  if (st) return NULL;
   balloon_stability_watch *w = calloc(1, sizeof *w);
+  if (status && !w) *status = BALLOON_ENOMEM;
+  if (why && !w) *why = "out of memory";
   if (!w) return NULL;
   w->curve = c;
   w->o = o ? *o : balloon_stability_defaults();
@@ -105,6 +111,8 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->ahead.md = calloc((size_t)modes, sizeof *w->ahead.md);
   if (!w->cur.md || !w->last.md || !w->scratch || !w->ahead.md) {
     balloon_stability_watch_free(w);
+    if (status) *status = BALLOON_ENOMEM;
+    if (why) *why = "out of memory";
     return NULL;
   }
   return w;
