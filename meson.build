@@ -75,7 +75,7 @@ balloon_src = files(
   'src/motion/motion.c', 'src/motion/simulation.c',
   'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c',
   'src/record/record.c', 'src/config/settings.c',
-  'src/scene/scene_file.c')
+  'src/scene/scene_file.c', 'src/scene/shape_file.c')
 
 libballoon = library('balloon', balloon_src,
   # complex products inline (the finite case of C's rule, the same bits:
@@ -121,7 +121,7 @@ plplot_dep = dependency('plplot', required: get_option('plots'))
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/start.c', 'src/cli/options.c', 'src/cli/common.c',
   'src/cli/report.c', 'src/cli/atomic.c', 'src/cli/optable.c')
-cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c', 'src/cli/shape_csv.c')
+cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c')
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
   '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']
 if mpi_dep.found()

@@ -19,6 +19,7 @@ stops at Ctrl-C (KeyboardInterrupt) after the step it is in.  docs/python.md
 is the guide."""
 
 import math
+import os
 
 from . import _balloon
 from . import _options as _o
@@ -149,6 +150,8 @@ def _json(text):
 def _shot_of(value, name):
     if isinstance(value, Solution):
         return value.shot
+    if isinstance(value, (str, os.PathLike)):   # a solve's JSON, as --guess reads it
+        return _balloon.read_guess(os.fspath(value))
     if isinstance(value, dict):
         return (float(value["pe"]), float(value["alpha"]), float(value.get("beta", 0.0)), float(value["l0"]))
     try:
@@ -165,6 +168,9 @@ def _start_solution(start, model, kw, command):
     if isinstance(start, dict):
         acc = {k: kw[k] for k in _o.ACCURACY_KEYS + tuple(_o.MODEL_DEFAULTS) if k in kw}
         return solve(model, **{**acc, **start})
+    if isinstance(start, (str, os.PathLike)):   # a solve's JSON: corrected at its l0, as --guess is
+        acc = {k: kw[k] for k in _o.ACCURACY_KEYS + tuple(_o.MODEL_DEFAULTS) if k in kw}
+        return solve(model, guess=start, **acc)
     raise TypeError(f"{command}: start is a Solution or a dict of solve's keywords, got {type(start).__name__}")
 
 
@@ -451,6 +457,8 @@ def simulate(result=None, model=None, **kw):
             kw["h"] = frm
         elif result is None and not any(kw.get(k) is not None for k in ("delta0", "l0", "pe", "guess")):
             kw["l0"] = frm
+    if isinstance(shape, (str, os.PathLike)):   # the --disturb-shape CSV, by libballoon's reader
+        shape = _balloon.shape_file(os.fspath(shape))
     if shape is not None:
         if not isinstance(shape, dict) or "s" not in shape:
             raise TypeError("disturb_shape: a dict of arrays with 's' and any of dx, dy, dz, vx, vy, vz")

@@ -28,6 +28,7 @@
 #include "balloon/trace.h"
 #include "record.h"
 #include "scene_file.h"
+#include "shape_file.h"
 
 /* ---- errors ------------------------------------------------------------------ */
 
@@ -1045,6 +1046,46 @@ static PyObject *py_settings(PyObject *self, PyObject *list)
                        balloon_model_planar(m) ? Py_True : Py_False);
 }
 
+/* ---- files the command line reads: a solve's JSON, a disturbance's shape ------------ */
+
+/* read_guess(path) -> (pe, alpha, beta, l0) (libballoon's reader) */
+static PyObject *py_read_guess(PyObject *self, PyObject *args)
+{
+  (void)self;
+  const char *path;
+  if (!PyArg_ParseTuple(args, "s", &path)) return NULL;
+  balloon_shot shot;
+  char err[1200];
+  if (balloon_record_read_guess(path, &shot, err, sizeof err) != 0) return raise_status(BALLOON_EINVAL, err, NULL);
+  return Py_BuildValue("(dddd)", shot.pe, shot.alpha, shot.beta, shot.l0);
+}
+
+/* shape_file(path) -> {"s": array, "dx": ..., ...} (the columns present) */
+static PyObject *py_shape_file(PyObject *self, PyObject *args)
+{
+  (void)self;
+  const char *path;
+  if (!PyArg_ParseTuple(args, "s", &path)) return NULL;
+  balloon_shape_table t;
+  char why[4600];
+  int rc;
+  Py_BEGIN_ALLOW_THREADS
+  rc = balloon_shape_read(path, &t, why, sizeof why);
+  Py_END_ALLOW_THREADS
+  if (rc != 0) return raise_status(BALLOON_EINVAL, why, NULL);
+  static const char *const names[7] = {"s", "dx", "dy", "dz", "vx", "vy", "vz"};
+  const double *cols[7] = {t.s, t.d[0], t.d[1], t.d[2], t.v[0], t.v[1], t.v[2]};
+  PyObject *d = PyDict_New();
+  for (int c = 0; d && c < 7; c++) {
+    if (!cols[c]) continue;
+    PyObject *a = array_of(cols[c], (npy_intp)t.n, 0);
+    if (!a || PyDict_SetItemString(d, names[c], a) != 0) Py_CLEAR(d);
+    Py_XDECREF(a);
+  }
+  balloon_shape_table_free(&t);
+  return d;
+}
+
 /* ---- small things ------------------------------------------------------------------ */
 
 static PyObject *py_strerror(PyObject *self, PyObject *args)
@@ -1081,6 +1122,8 @@ static PyMethodDef methods[] = {
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},
+  {"read_guess", py_read_guess, METH_VARARGS, "a solve's JSON read back: its shot"},
+  {"shape_file", py_shape_file, METH_VARARGS, "a disturbance shape's CSV: its columns"},
   {"strerror", py_strerror, METH_VARARGS, "balloon_strerror"},
   {"param_of", py_param_of, METH_VARARGS, "balloon_param_of"},
   {"model_check", py_model_check, METH_O, "check a configuration; the least eyelet tension"},

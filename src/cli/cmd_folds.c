@@ -329,7 +329,7 @@ static int run(int argc, char **argv)
     spec.start = BALLOON_FOLDS_FROM_SHOT;
     spec.shot = rq.start_shot;
     char err[512];
-    if (rq.guess_path && report_read_guess(rq.guess_path, &spec.shot, err, sizeof err) != 0) {
+    if (rq.guess_path && balloon_record_read_guess(rq.guess_path, &spec.shot, err, sizeof err) != 0) {
       cli_error(CMD, "--guess: %s", err);
       return EXIT_USAGE;
     }

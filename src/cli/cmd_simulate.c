@@ -15,7 +15,7 @@
 #include <jansson.h>
 
 #include "atomic.h"
-#include "shape_csv.h"
+#include "shape_file.h"
 #include "balloon/motion.h"
 #include "balloon/simulation.h"
 #include "balloon/status.h"
@@ -40,7 +40,7 @@ typedef struct {
   double max_output;        /* --max-output GB: the planned files' size at most */
   long disturb_mode;        /* −1: the leading */
   const char *shape_path;   /* --disturb-shape */
-  shape_table shape;
+  balloon_shape_table shape;
   /* --ramp */
   int ramp;                 /* 0 none, 1 h, 2 l0 */
   double ramp_from, ramp_to, ramp_turns;
@@ -71,46 +71,13 @@ static int parse_ramp(const char *text, request *rq)
   return 0;
 }
 
-/* --disturb-shape FILE: read whole (at most 64 MB) and parsed */
-static int read_shape(const char *path, shape_table *t)
+/* --disturb-shape FILE: read whole (at most 64 MB) and parsed (libballoon's reader) */
+static int read_shape(const char *path, balloon_shape_table *t)
 {
-  FILE *fp = fopen(path, "rb");
-  if (!fp) {
-    cli_error(CMD, "--disturb-shape: cannot read '%s': %s", path, strerror(errno));
-    return -1;
-  }
-  size_t cap = 1 << 16, len = 0;
-  char *text = malloc(cap);
-  int rc = text ? 0 : -1;
-  while (rc == 0) {
-    if (len == cap) {
-      char *grown = cap < ((size_t)64 << 20) ? realloc(text, 2 * cap) : NULL;
-      if (!grown) {
-        cli_error(CMD, "--disturb-shape: '%s' is larger than 64 MB", path);
-        rc = -1;
-        break;
-      }
-      text = grown;
-      cap *= 2;
-    }
-    const size_t got = fread(text + len, 1, cap - len, fp);
-    len += got;
-    if (got == 0) {
-      if (ferror(fp)) {
-        cli_error(CMD, "--disturb-shape: cannot read '%s'", path);
-        rc = -1;
-      }
-      break;
-    }
-  }
-  fclose(fp);
-  char why[256];
-  if (rc == 0 && shape_csv_parse(text, len, t, why, sizeof why) != 0) {
-    cli_error(CMD, "--disturb-shape: %s: %s", path, why);
-    rc = -1;
-  }
-  free(text);
-  return rc;
+  char why[4600];
+  if (balloon_shape_read(path, t, why, sizeof why) == 0) return 0;
+  cli_error(CMD, "--disturb-shape: %s", why);
+  return -1;
 }
 
 static int ramp_option(const char *cmd, const char *name, const char *value, void *rq)
@@ -413,7 +380,7 @@ static int run(int argc, char **argv)
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
   if (rq.shape_path && read_shape(rq.shape_path, &rq.shape) != 0) return EXIT_USAGE;
   const int rc = simulate(&rq);
-  shape_table_free(&rq.shape);
+  balloon_shape_table_free(&rq.shape);
   return rc;
 }
 
@@ -483,7 +450,7 @@ static int disturb(sim *m)
   const int st = balloon_simulation_disturb(m->sim, &why);
   if (st == BALLOON_OK) return 0;
   if (rq->shape_path) {
-    const shape_table *t = &rq->shape;
+    const balloon_shape_table *t = &rq->shape;
     if (st == BALLOON_EINVAL && why && why[0] == 's')
       cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]",
                 rq->shape_path, t->s[0], t->s[t->n - 1], m->sol.shot.l0);

@@ -227,7 +227,7 @@ static int run(int argc, char **argv)
   spec.crossings = (int)rq.crossings;
   if (rq.guess_path) {
     char err[512];
-    if (report_read_guess(rq.guess_path, &spec.guess, err, sizeof err) != 0) {
+    if (balloon_record_read_guess(rq.guess_path, &spec.guess, err, sizeof err) != 0) {
       cli_error(CMD, "--guess: %s", err);
       return EXIT_USAGE;
     }

@@ -403,7 +403,7 @@ static int run(int argc, char **argv)
   balloon_shot guess;
   if (rq.guess_path) {
     char err[512];
-    if (report_read_guess(rq.guess_path, &guess, err, sizeof err) != 0) {
+    if (balloon_record_read_guess(rq.guess_path, &guess, err, sizeof err) != 0) {
       cli_error(CMD, "--guess: %s", err);
       return EXIT_USAGE;
     }

@@ -38,43 +38,6 @@ int report_profile(balloon_shooter *sh, const balloon_model *m, const balloon_sh
   return atomic_commit(&af) == 0 ? BALLOON_OK : BALLOON_EIO;
 }
 
-static int get_number(json_t *obj, const char *key, double *out)
-{
-  json_t *v = json_object_get(obj, key);
-  if (!json_is_number(v)) return -1;
-  *out = json_number_value(v);
-  return isfinite(*out) ? 0 : -1;
-}
-
-int report_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen)
-{
-  json_error_t je;
-  json_t *root = json_load_file(path, 0, &je);
-  if (!root) {
-    if (je.line > 0)
-      snprintf(err, errlen, "%s:%d: %s", path, je.line, je.text);
-    else
-      snprintf(err, errlen, "%s: %s", path, je.text);
-    return -1;
-  }
-  json_t *obj = json_is_array(root) ? json_array_get(root, 0) : root;
-  int rc = 0;
-  const char *missing = NULL;
-  if (!json_is_object(obj)) {
-    snprintf(err, errlen, "%s: expected a JSON object written by 'balloon solve'", path);
-    rc = -1;
-  } else if (get_number(obj, "pe", &shot->pe)) missing = "pe";
-  else if (get_number(obj, "alpha", &shot->alpha)) missing = "alpha";
-  else if (get_number(obj, "l0", &shot->l0)) missing = "l0";
-  else if (get_number(obj, "beta", &shot->beta)) shot->beta = 0.0;
-  if (missing) {
-    snprintf(err, errlen, "%s: no number '%s' in the guess", path, missing);
-    rc = -1;
-  }
-  json_decref(root);
-  return rc;
-}
-
 int report_print(json_t *j)
 {
   int rc = json_dumpf(j, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);

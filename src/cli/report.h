@@ -16,10 +16,6 @@
 int report_profile(balloon_shooter *sh, const balloon_model *m, const balloon_shot *shot,
                    int points, const char *shape_path, balloon_profile *out);
 
-/* Read pe, alpha, beta, l0 from a JSON object (or the first of an array)
- * written by `balloon solve`.  0 on success, else a message in err. */
-int report_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen);
-
 /* Write JSON to path atomically (17 significant digits). 0 or −1. */
 int report_write_json(const char *path, json_t *j);
 

@@ -24,7 +24,7 @@ int cli_find_balloon(const char *cmd, const cli_target *t, const char *guess_pat
   int st;
   if (guess_path) {
     char err[512];
-    if (report_read_guess(guess_path, &sol->shot, err, sizeof err) != 0) {
+    if (balloon_record_read_guess(guess_path, &sol->shot, err, sizeof err) != 0) {
       cli_error(cmd, "--guess: %s", err);
       return EXIT_USAGE;
     }

@@ -73,6 +73,12 @@ int balloon_record_events_csv(const balloon_motion *mo, FILE *fp);   /* 0, or âˆ
 json_t *balloon_record_simulation_run(balloon_simulation *sim, balloon_solver *s, const balloon_solution *start,
                                       const char *shape_name, double seconds);
 
+/* A solve's record read back as a start: pe, alpha, beta (0 when absent)
+ * and l0 from the JSON object at path (or the first of an array), as
+ * `balloon solve` writes it.  0, or âˆ’1 with the reason in err
+ * ("PATH:LINE: ...", "PATH: no number 'pe' in the guess"). */
+int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen);
+
 /* Dump j as text: 2-space indent, 17 significant digits, keys in order
  * (free() it). */
 char *balloon_record_text(const json_t *j);

@@ -1,5 +1,5 @@
 /* fuzz_shape.c — libFuzzer harness for the disturbance-shape reader
- * (src/cli/shape_csv.c, `simulate --disturb-shape`).
+ * (src/scene/shape_file.c, `simulate --disturb-shape`).
  *
  * Every input is a CSV file's bytes, handed over without a terminating
  * NUL.  The reader must never crash, leak or read out of bounds (ASan,
@@ -13,16 +13,16 @@
 #include <string.h>
 
 #include "balloon/motion.h"
-#include "shape_csv.h"
+#include "shape_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
   char *copy = malloc(size ? size : 1);   /* exactly size bytes: a read past them is ASan's */
   if (!copy) return 0;
   memcpy(copy, data, size);
-  shape_table t;
+  balloon_shape_table t;
   char why[256] = "";
-  if (shape_csv_parse(copy, size, &t, why, sizeof why) != 0) {
+  if (balloon_shape_parse(copy, size, &t, why, sizeof why) != 0) {
     if (!why[0]) {
       fprintf(stderr, "a refusal without a reason\n");
       abort();
@@ -51,7 +51,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
       }
       if (!(at >= lo - 1e-12 * fabs(lo) && at <= hi + 1e-12 * fabs(hi))) abort();
     }
-    shape_table_free(&t);
+    balloon_shape_table_free(&t);
   }
   free(copy);
   return 0;

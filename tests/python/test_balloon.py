@@ -340,3 +340,26 @@ def test_run_scene_refuses_a_bad_scene(tmp_path):
     good = os.path.join(os.path.dirname(__file__), "..", "..", "data", "scenes", "pe18-r.ini")
     with pytest.raises(ValueError, match="no \\[curve nope\\]"):
         balloon.run_scene(good, curves=["nope"])
+
+
+# ---- the files the command line reads: a solve's JSON, a disturbance's shape --------------
+
+def test_files_read_as_the_command_line_reads_them(exe, tmp_path):
+    guess = tmp_path / "g.json"
+    guess.write_text(run(exe, "solve", "--pe", 15, "--delta0-guess", -0.676))
+    shape = tmp_path / "shape.csv"
+    shape.write_text("s,dy\n0,0\n3,1\n5.9658279137,0\n")
+    run(exe, "simulate", "--guess", guess, "--disturb", 0.01, "--disturb-shape", shape, "--turns", 0.5, "--nodes", 30,
+        "--out", tmp_path / "cli")
+    mo = balloon.simulate(str(guess), disturb=0.01, disturb_shape=shape, turns=0.5, nodes=30)
+    csv = np.genfromtxt(tmp_path / "cli" / "series.csv", delimiter=",", names=True)
+    assert np.array_equal(mo.series["distance"], csv["distance"])
+    cli = json.loads(run(exe, "solve", "--guess", guess, "--l0", 6))
+    py = balloon.solve(guess=guess, l0=6)
+    assert py.pe == cli["pe"] and py.l0 == 6
+    with pytest.raises(ValueError, match="nope.csv"):
+        balloon.simulate(str(guess), disturb=0.01, disturb_shape=tmp_path / "nope.csv")
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"alpha": 1}')
+    with pytest.raises(balloon.InvalidError, match="no number 'pe'"):
+        balloon.solve(guess=bad, l0=6)

@@ -1,8 +1,9 @@
-/* shape_csv.c — a disturbance's shape from CSV (see shape_csv.h): the
+/* shape_file.c — a disturbance's shape from CSV (see shape_csv.h): the
  * header's columns, then each line's fields, parsed from a buffer that
  * need not end in NUL (each field copied out, bounded, for strtod). */
-#include "shape_csv.h"
+#include "shape_file.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -53,7 +54,7 @@ static int blank(const char *line, size_t n)
   return 1;
 }
 
-void shape_table_free(shape_table *t)
+void balloon_shape_table_free(balloon_shape_table *t)
 {
   free(t->s);
   for (int a = 0; a < 3; a++) {
@@ -63,7 +64,7 @@ void shape_table_free(shape_table *t)
   memset(t, 0, sizeof *t);
 }
 
-int shape_csv_parse(const char *text, size_t len, shape_table *t, char *why, size_t whylen)
+int balloon_shape_parse(const char *text, size_t len, balloon_shape_table *t, char *why, size_t whylen)
 {
   memset(t, 0, sizeof *t);
   size_t at = 0, n = 0;
@@ -143,6 +144,51 @@ int shape_csv_parse(const char *text, size_t len, shape_table *t, char *why, siz
     t->d[a] = val[1 + a];
     t->v[a] = val[4 + a];
   }
-  if (rc != 0) shape_table_free(t);
+  if (rc != 0) balloon_shape_table_free(t);
+  return rc;
+}
+
+int balloon_shape_read(const char *path, balloon_shape_table *t, char *why, size_t whylen)
+{
+  FILE *fp = fopen(path, "rb");
+  if (!fp) {
+    snprintf(why, whylen, "cannot read '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  size_t cap = 1 << 16, len = 0;
+  char *text = malloc(cap);
+  int rc = 0;
+  if (!text) {
+    snprintf(why, whylen, "out of memory for '%s'", path);
+    rc = -1;
+  }
+  while (rc == 0) {
+    if (len == cap) {
+      char *grown = cap < ((size_t)64 << 20) ? realloc(text, 2 * cap) : NULL;
+      if (!grown) {
+        snprintf(why, whylen, "'%s' is larger than 64 MB", path);
+        rc = -1;
+        break;
+      }
+      text = grown;
+      cap *= 2;
+    }
+    const size_t got = fread(text + len, 1, cap - len, fp);
+    len += got;
+    if (got == 0) {
+      if (ferror(fp)) {
+        snprintf(why, whylen, "cannot read '%s'", path);
+        rc = -1;
+      }
+      break;
+    }
+  }
+  fclose(fp);
+  char parse_why[256];
+  if (rc == 0 && balloon_shape_parse(text, len, t, parse_why, sizeof parse_why) != 0) {
+    snprintf(why, whylen, "%s: %s", path, parse_why);
+    rc = -1;
+  }
+  free(text);
   return rc;
 }
