@@ -193,6 +193,17 @@ for f in g['frames']:
     assert sum(c.get(k, 0) for k in tint(2)) > 200 and sum(c.get(k, 0) for k in tint(1)) > 1000, c
 assert sorted(glob.glob('$tmp/an/frames/*')) == ['$tmp/an/frames/frame-%04d.csv' % k for k in range(3)]
 \""
+# a string that leaves its plane by a hair (a drag-free ramp: the Coriolis force): its view from above magnified
+"$balloon" simulate --ramp h:10:10.5:1 --pe 15 --delta0-guess -0.676 --turns 1 --nodes 30 --snapshots 8 --animate \
+  --out "$tmp/thin" >/dev/null 2>"$tmp/thinerr"
+rc=$?
+check "simulate --animate of a nearly planar motion: exit 0, two views, the top one magnified in y (plot --aspect2 auto)" \
+  bash -c "[[ $rc -eq 0 && ! -s '$tmp/thinerr' ]] && python3 '$gifinfo' '$tmp/thin/animation.gif' >'$tmp/thin.json' && python3 -c \"
+import json
+g = json.load(open('$tmp/thin.json'))
+assert len(g['frames']) == 3 and g['width'] > 900, (len(g['frames']), g['width'])
+\""
+expect_refusal plot '--aspect2' --aspect2 auto --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
 expect_refusal plot '--markers' --gif --markers --x x --y z --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
 expect_refusal plot '--x2 and --y2' --gif --x x --y z --x2 x --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"
 expect_refusal plot '--x2' --x x --y z --x2 x --y2 y --out "$tmp/g" "$tmp/an/frames/frame-0000.csv"

@@ -318,11 +318,17 @@ static int draw_animation(const char *dir, int n, const double *times, const dou
   char out[4400];
   snprintf(out, sizeof out, "%s/animation", dir);
   /* the view from above, unless the string never leaves its plane (a
-   * drag-free balloon moved in its plane: a flat line there) */
+   * drag-free balloon moved in its plane: a flat line there); one that
+   * leaves it by less than a twentieth of its width, y magnified to fit
+   * (the view's title says its scales are unequal) */
   const int flat = !(box[1] > 1e-9 * fmax(1.0, box[0]));
+  const double R = 1.05 * fmax(box[0], box[1]);
+  const int thin = !flat && box[1] < 0.05 * R;
+  char y2[64];
+  snprintf(y2, sizeof y2, "%.6g:%.6g", -1.1 * box[1], 1.1 * box[1]);
   char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--xlim", w.xy, "--ylim", w.z, "--out", out,
-                   "--x2", "x", "--y2", "y", "--xlim2", w.xy, "--ylim2", w.xy};
-  const size_t nfixed = sizeof fixed / sizeof fixed[0] - (flat ? 8 : 0);
+                   "--x2", "x", "--y2", "y", "--xlim2", w.xy, "--ylim2", thin ? y2 : w.xy, "--aspect2", "auto"};
+  const size_t nfixed = sizeof fixed / sizeof fixed[0] - (flat ? 10 : thin ? 0 : 2);
   enum { TITLE = 64, PATH = 4400 };
   char **a = calloc(nfixed + 3 * (size_t)n + 1, sizeof *a);
   char *text = malloc((size_t)n * (TITLE + PATH));

@@ -732,7 +732,7 @@ static void ink_columns(const unsigned char *rgb, int *c0, int *c1)
  * views' inked columns side by side, into FILE.gif */
 static int animate(const char *out, char **paths, int n, const char *file, const char *xs, const char *ys,
                    const char *xs2, const char *ys2, const char **labels, int nlabels, const char *title,
-                   const range lim[4], int aspect, int delay)
+                   const range lim[4], int aspect, int aspect2, int delay)
 {
   char path[4200], why[256];
   snprintf(path, sizeof path, "%s.gif", out);
@@ -740,7 +740,7 @@ static int animate(const char *out, char **paths, int n, const char *file, const
   const int nv = xs2 ? 2 : 1;
   view v[2] = {{.xr = lim[0], .yr = lim[1]}, {.xr = lim[2], .yr = lim[3]}};
   v[0].equal = aspect >= 0 ? aspect : is_length(xs) && is_length(ys);
-  if (nv == 2) v[1].equal = aspect >= 0 ? aspect : is_length(xs2) && is_length(ys2);
+  if (nv == 2) v[1].equal = aspect2 >= 0 ? aspect2 : aspect >= 0 ? aspect : is_length(xs2) && is_length(ys2);
   int rc = view_read(&v[0], paths, n, file, xs, ys);
   if (rc == 0 && nv == 2) rc = view_read(&v[1], paths, n, file, xs2, ys2);
   unsigned char *rgb[2] = {malloc(3 * (size_t)FRAME_W * FRAME_H), malloc(3 * (size_t)FRAME_W * FRAME_H)};
@@ -763,7 +763,10 @@ static int animate(const char *out, char **paths, int n, const char *file, const
       const char *view_name = strcmp(vx, "x") == 0 && strcmp(vy, "z") == 0   ? "side"
                               : strcmp(vx, "x") == 0 && strcmp(vy, "y") == 0 ? "from above"
                                                                              : NULL;
-      if (nv == 2 && view_name) snprintf(named, sizeof named, "%s%s%s", t ? t : "", t && t[0] ? ", " : "", view_name);
+      /* lengths at unequal scales: said, not passed off as the shape */
+      const char *scales = is_length(vx) && is_length(vy) && !v[q].equal ? " (scales unequal)" : "";
+      if (nv == 2 && view_name)
+        snprintf(named, sizeof named, "%s%s%s%s", t ? t : "", t && t[0] ? ", " : "", view_name, scales);
       else if (nv == 2) snprintf(named, sizeof named, "%s%s%s against %s", t ? t : "", t && t[0] ? ", " : "", vy, vx);
       draw(NULL, NULL, rgb[q], &v[q].ss[k], 1, vx, vy, nv == 2 ? named : t, v[q].xr, v[q].yr, v[q].equal, 0, &leg);
       if (k == 0) ink_columns(rgb[q], &v[q].c0, &v[q].c1);
@@ -840,6 +843,7 @@ typedef struct {
   const char *xs, *ys, *title, *out, *file, *xs2, *ys2;
   const char **labels;
   int nlabels, gif, markers, aspect;   /* aspect −1: by the columns */
+  int aspect2;                         /* --gif's second view's (−1: as aspect) */
   int place;                /* legend_place */
   long delay;
   range xr, yr, xr2, yr2;
@@ -890,6 +894,9 @@ static const cli_opt plot_opts[] = {
              "none [auto: the corner that covers no data, else outside]"),
   CLI_CHOICE("aspect", plot_request, aspect, aspects, aspect_values, "A",
              "equal | auto [equal when both columns are lengths: x, y, z, r]"),
+  CLI_CHOICE("aspect2", plot_request, aspect2, aspects, aspect_values, "A",
+             "--gif's second view's [as --aspect]: auto with --ylim2 magnifies\n"
+             "a view that would be a flat line (its title says so)"),
   CLI_FLAG("markers", plot_request, markers, "points, not lines (a spectrum, say)"),
   CLI_STRING("out", plot_request, out, "FILE", "the picture without extension: writes FILE.png and FILE.svg"),
   CLI_FLAG("gif", plot_request, gif, "each CSV a frame of an animated GIF, FILE.gif, on the axes of\n"
@@ -957,7 +964,8 @@ static int pictures(const plot_request *rq, char **paths, int ns)
 
 static int plot(int argc, char **argv, const char **labels)
 {
-  plot_request rq = {.xs = "delta0", .ys = "pe", .labels = labels, .aspect = -1, .place = LEG_AUTO, .delay = 10};
+  plot_request rq = {.xs = "delta0", .ys = "pe", .labels = labels, .aspect = -1, .aspect2 = -1, .place = LEG_AUTO,
+                     .delay = 10};
   const cli_table tables[] = {{plot_opts, 0}, {NULL, 0}};
   int first;
   const int pr = cli_parse_operands(CMD, argc, argv, tables, &rq, head, &first);
@@ -983,14 +991,14 @@ static int plot(int argc, char **argv, const char **labels)
     }
     const range lim[4] = {rq.xr, rq.yr, rq.xr2, rq.yr2};
     return animate(rq.out, argv + first, ns, rq.file, rq.xs, rq.ys, rq.xs2, rq.ys2, labels, rq.nlabels, rq.title, lim,
-                   rq.aspect, (int)rq.delay);
+                   rq.aspect, rq.aspect2, (int)rq.delay);
 #else
     cli_error(CMD, "--gif: this build has no GIF encoder (giflib, Debian's libgif-dev)");
     return EXIT_USAGE;
 #endif
   }
-  if (rq.xs2 || rq.ys2 || rq.xr2.set || rq.yr2.set) {
-    cli_error(CMD, "--x2/--y2/--xlim2/--ylim2: a second view is for --gif");
+  if (rq.xs2 || rq.ys2 || rq.xr2.set || rq.yr2.set || rq.aspect2 >= 0) {
+    cli_error(CMD, "--x2/--y2/--xlim2/--ylim2/--aspect2: a second view is for --gif");
     return EXIT_USAGE;
   }
   if (ns > 16) {
