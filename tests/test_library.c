@@ -52,15 +52,22 @@ static int alg_special(void *ctx, const cont_special *sp)
  * x₁ = 4, locating the fold at α = 1/e and the pitchfork at α = 3e⁻³, and
  * follows both halves of the asymmetric branch through it; driven by
  * cont_branch_iterate, it gives the same as cont_branch_run */
-static void driver_fold_and_pitchfork(void **state)
+/* the driver on the algebraic system, tight: u_0 from 0 to 4 */
+static cont_branch_opts alg_opts(void)
 {
-  (void)state;
   cont_branch_opts o = cont_branch_defaults();
   o.tracer.ftol = 1e-14;
   o.tracer.accept = 1e-12;
   o.tracer.h_max = 0.2;
   o.param = 0;
   o.target = 4.0;
+  return o;
+}
+
+static void driver_fold_and_pitchfork(void **state)
+{
+  (void)state;
+  cont_branch_opts o = alg_opts();
   o.switch_branches = 1;
   o.folds = cont_unknowns_none();
   cont_unknowns_add(&o.folds, 2);
@@ -746,12 +753,7 @@ static void unknown_sets(void **state)
    * algebraic system's fold in alpha (u_2) with only tracer.folds set, none
    * with the tracer watching u_0 alone */
   for (int watch = 0; watch < 2; watch++) {
-    cont_branch_opts o = cont_branch_defaults();
-    o.tracer.ftol = 1e-14;
-    o.tracer.accept = 1e-12;
-    o.tracer.h_max = 0.2;
-    o.param = 0;
-    o.target = 4.0;
+    cont_branch_opts o = alg_opts();
     o.branch_points = 0;
     o.tracer.folds = cont_unknowns_none();
     cont_unknowns_add(&o.tracer.folds, watch ? 2 : 0);

@@ -27,7 +27,7 @@ from ._errors import (BalloonError, BalloonIOError, BalloonMemoryError, Converge
                       FunctionError, ImpossibleError, IntegrationError, InterruptedSearch, InvalidError,
                       NotFoundError, SlackError,
                       TooManyCrossingsError, UnboundedError, exception_for, _factory)
-from ._results import Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum
+from ._results import Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum, branch_columns
 
 __all__ = ["Model", "solve", "trace", "tracing", "stability", "simulate", "folds", "run_scene", "Scene", "Solution", "Branch",
            "Special", "Spectrum", "Motion", "FoldCurve", "Rows", "Record", "BalloonError", "InvalidError",
@@ -316,6 +316,7 @@ class tracing:
         self._t, self._stability = _trace_object(model, kw)
         self._seen = 0
         self._done = False
+        self._param = None
 
     def __iter__(self):
         return self
@@ -327,8 +328,9 @@ class tracing:
         if self._t.nrows() <= self._seen:
             raise StopIteration
         cols = self._t.columns(self._seen)
-        info = {"param": self._t.info()["param"]}
-        rows = Rows(_branch_cols(cols, info["param"], self._stability))
+        if self._param is None:   # (info() builds the stable stretches over every row: once, not per row)
+            self._param = self._t.info()["param"]
+        rows = Rows(branch_columns(cols, self._param, self._stability))
         row = {k: rows[k][0].item() if hasattr(rows[k][0], "item") else rows[k][0] for k in rows}
         self._seen += 1
         return row
@@ -344,11 +346,6 @@ class tracing:
 
     def branch(self):
         return Branch(self._t.columns(0), _json(self._t.specials()), self._t.info(), self._stability, self._t)
-
-
-def _branch_cols(cols, param, stability):
-    from ._results import branch_columns
-    return branch_columns(cols, param, stability)
 
 
 _SPECTRA = {"leading": 0, "all": 1}
@@ -482,7 +479,7 @@ def simulate(result=None, model=None, **kw):
         dist.update({"mode_re": raw["mode_re"], "mode_im": raw["mode_im"]})
         if mode is not None:
             dist["mode"] = mode
-    return Motion(raw, sol, dist, sim, time.perf_counter() - t0)
+    return Motion(raw, sol, dist, sim, time.perf_counter() - t0, bool(opts["events"]))
 
 
 _FOLDS = {"pe": 0, "delta0": 1}

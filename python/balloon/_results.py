@@ -234,7 +234,7 @@ class Motion:
     (the loop-count changes and axis passages), .complete, .energy_start,
     .energy_end, .steps, .disturbance, .start (the steady balloon)."""
 
-    def __init__(self, raw, start, disturbance, sim=None, seconds=0.0):
+    def __init__(self, raw, start, disturbance, sim=None, seconds=0.0, events_on=True):
         self._sim = sim
         self._seconds = seconds
         series = raw["series"]
@@ -254,7 +254,7 @@ class Motion:
         self.failure = raw["failure"]
         self.start = start
         self.disturbance = disturbance
-        self._events_on = "axis_passages" in json.loads(sim.run_record(0.0)) if sim else False
+        self._events_on = events_on
 
     @property
     def run(self):
@@ -275,7 +275,7 @@ class Motion:
         simulate --out` writes (libballoon's records)."""
         series, snaps, events = self._sim.files()
         files = {"series.csv": series, "snapshots.csv": snaps}
-        if self.events is not None and self._events_on:
+        if self._events_on:
             files["events.csv"] = events
         files["run.json"] = json.dumps(self.run.dict, indent=2) + "\n"
         write_files(folder, files)

@@ -545,7 +545,8 @@ static int open_files(sim *m)
 static void integrate(sim *m)
 {
   request *rq = &m->rq;
-  while (balloon_simulation_step(m->sim) != BALLOON_EINTEGRATE) {
+  int st = CONT_CONTINUE;
+  while (st == CONT_CONTINUE && (st = balloon_simulation_step(m->sim)) != BALLOON_EINTEGRATE) {
     series_row(m->series.fp, m->sim);
     if (balloon_simulation_snapshot_due(m->sim)) {
       snapshot_rows(m->snaps.fp, m->sim, m->nodes8);
@@ -555,7 +556,6 @@ static void integrate(sim *m)
           rq->frames = -1;
       }
     }
-    if (balloon_simulation_row(m->sim) == balloon_simulation_rows(m->sim)) break;
   }
   if (!balloon_simulation_complete(m->sim)) {
     const double t = balloon_simulation_info(m->sim)->t;

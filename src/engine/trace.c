@@ -816,24 +816,14 @@ const char *balloon_trace_param_name(const balloon_trace *t) { return t->param_n
 
 /* ---- stable stretches ------------------------------------------------------------ */
 
-/* the traced quantity's value at a row or a special point */
-static double traced_row(const balloon_trace *t, const balloon_trace_row *r)
+/* the traced quantity's value among a row's or a special point's */
+static double traced(const balloon_trace *t, double delta0, double l0, double pe, double q)
 {
   switch (t->spec.axis) {
-  case BALLOON_TRACE_DELTA0: return r->delta0;
-  case BALLOON_TRACE_L0: return r->l0;
-  case BALLOON_TRACE_PE: return r->pe;
-  default: return r->q;
-  }
-}
-
-static double traced_special(const balloon_trace *t, const balloon_trace_special *sp)
-{
-  switch (t->spec.axis) {
-  case BALLOON_TRACE_DELTA0: return sp->delta0;
-  case BALLOON_TRACE_L0: return sp->l0;
-  case BALLOON_TRACE_PE: return sp->pe;
-  default: return sp->q;
+  case BALLOON_TRACE_DELTA0: return delta0;
+  case BALLOON_TRACE_L0: return l0;
+  case BALLOON_TRACE_PE: return pe;
+  default: return q;
   }
 }
 
@@ -868,11 +858,11 @@ size_t balloon_trace_stable_intervals(const balloon_trace *t, balloon_stable_int
     const balloon_trace_row *a = &row_at(t, i)->pub, *b = &row_at(t, j)->pub;
     const balloon_trace_special *enter = i > 0 ? change_at(t, i, 1) : NULL;
     const balloon_trace_special *leave = j + 1 < rows ? change_at(t, j + 1, 0) : NULL;
-    v.from = enter ? traced_special(t, enter) : traced_row(t, a);
+    v.from = enter ? traced(t, enter->delta0, enter->l0, enter->pe, enter->q) : traced(t, a->delta0, a->l0, a->pe, a->q);
     v.delta0_from = enter ? enter->delta0 : a->delta0;
     v.pe_from = enter ? enter->pe : a->pe;
     v.from_change = enter != NULL;
-    v.to = leave ? traced_special(t, leave) : traced_row(t, b);
+    v.to = leave ? traced(t, leave->delta0, leave->l0, leave->pe, leave->q) : traced(t, b->delta0, b->l0, b->pe, b->q);
     v.delta0_to = leave ? leave->delta0 : b->delta0;
     v.pe_to = leave ? leave->pe : b->pe;
     v.to_change = leave != NULL;

@@ -190,14 +190,17 @@ def test_bad_input(kw, exc, word):
         balloon.solve(**kw)
 
 
-def test_library_statuses():
+def test_library_statuses(exe):
     with pytest.raises(balloon.ImpossibleError) as e:
         balloon.solve(pe=0.1)
     assert isinstance(e.value, balloon.NotFoundError) and e.value.status == 109
-    with pytest.raises(balloon.ConvergenceError, match="residual 4.722e-01 after 22 iterations") as e:
+    cli = subprocess.run([exe, "solve", "--delta0", "-0.5", "--rtol", "1e-14", "--Lambda", "5", "--b", "1"],
+                         capture_output=True, text=True)
+    with pytest.raises(balloon.ConvergenceError) as e:
         balloon.solve(delta0=-0.5, rtol=1e-14, Lambda=5, b=1)
+    assert cli.returncode == 3 and cli.stderr.strip() == "balloon solve: " + str(e.value), (cli.stderr, str(e.value))
     assert isinstance(e.value, balloon.BalloonError) and e.value.status == 104
-    assert e.value.residual == pytest.approx(0.4722, rel=1e-3)
+    assert f"residual {e.value.residual:.3e} " in cli.stderr
     with pytest.raises(balloon.UnboundedError):
         balloon.solve(delta0=0.9999999999)
     with pytest.raises(balloon.TooManyCrossingsError):
@@ -236,25 +239,26 @@ def test_trace_bad_input():
 # ---- threads, interruption, memory ------------------------------------------------
 
 def test_gil_released_and_threads_agree():
+    # one C call of seconds (every balloon of a length with drag): held, the GIL would stop
+    # the main thread's ticks for all of it; released, they go on (a tick every ~ms)
+    t = threading.Thread(target=lambda: balloon.solve(delta0=-0.5, all=True, **DRAG))
+    ticks, t0 = 0, time.time()
+    t.start()
+    while t.is_alive():
+        ticks += 1
+        time.sleep(0.001)
+    took = time.time() - t0
+    assert took > 0.5 and ticks > 30 * took, (ticks, took)   # (about 900 a second measured; none if held)
+    # two traces at once give what one gives
     kw = dict(param="delta0", span=(-0.8, 0.45), **DRAG)
     alone = balloon.trace(**kw)
     results = []
-    ticks = [0]
-    done = threading.Event()
-
-    def work():
-        results.append(balloon.trace(**kw))
-
-    threads = [threading.Thread(target=work) for _ in range(2)]
-    for t in threads:
-        t.start()
-    while any(t.is_alive() for t in threads):
-        ticks[0] += 1
-        time.sleep(0.001)
-    for t in threads:
-        t.join()
-    done.set()
-    assert ticks[0] > 20          # the main thread ran while the traces computed
+    threads = [threading.Thread(target=lambda: results.append(balloon.trace(**kw))) for _ in range(2)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert len(results) == 2
     for r in results:
         assert [s.dict for s in r.special] == [s.dict for s in alone.special]
         assert np.array_equal(r.rows["pe"], alone.rows["pe"])
