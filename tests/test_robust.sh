@@ -237,6 +237,19 @@ if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
     bash -c "grep -q '^  curve 1: a$' '$tmp/lab/lab/plot.log' && grep -q '^  curve 2: B$' '$tmp/lab/lab/plot.log'"
   "$balloon" plot --out "$tmp/pic4" "$tmp/t40" >"$tmp/out" 2>&1
   check "the legend of the γ = 40 drag curve covers none of its 9 folds or curve" grep -q 'covering 0 of' "$tmp/out"
+  # axes_at_least DESC W H ARGS...: plot ARGS prints axes at least W x H of the page
+  axes_at_least() {
+    local d=$1 w=$2 h=$3; shift 3
+    "$balloon" plot "$@" >"$tmp/out" 2>&1
+    check "$d" python3 -c "
+import re, sys; m = re.search(r'axes ([0-9.]+) x ([0-9.]+) of the page', open('$tmp/out').read())
+sys.exit(not (m and float(m[1]) >= $w and float(m[2]) >= $h))"
+  }
+  axes_at_least "a long label's legend outside goes below: the axes keep 0.7 x 0.5 of the page (were a strip 0.35 wide)" \
+    0.7 0.5 --legend outside --label 'gamma = 33, b = 0.527, d#dn#u = 1, #gL = 2' --out "$tmp/pic5" "$tmp/t40"
+  check "... and says it is below" grep -q 'legend outside below' "$tmp/out"
+  axes_at_least "a short label's legend outside goes on the right: the axes keep half the page's width" \
+    0.5 0.7 --legend outside --label 'a' --out "$tmp/pic6" "$tmp/t40"
 fi
 
 # -- 18. progress stops at --to -------------------------------------------------------------

@@ -290,6 +290,8 @@ typedef struct {
   legend_place place;
   double lw, lh;           /* its size, from pllegend */
   long covered, points;    /* data points (sampled along the curves) under it */
+  int below;               /* outside, below the axes (else outside on the right) */
+  double ax_w, ax_h;       /* the axes' size (fractions of the page) */
 } legend_info;
 
 /* the corner box in world coordinates of a w × h legend (viewport fractions) */
@@ -600,16 +602,36 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     }
     if (best > 0 || fit_w > 0.96 || fit_h > 0.96) leg->place = LEG_OUTSIDE;
   }
-  if (leg->place == LEG_OUTSIDE) {   /* narrowed on the right for it: its estimated width and a margin; the
-                                        standard viewport's left and bottom margins kept for the labels */
-    const double right = fmin(0.68, fmax(0.5, 0.97 - 0.03 - est_w * sw));
-    plvpor(std_x0, right, std_y0, std_y1);
+  /* outside: on the right, the axes narrowed by its estimated width and a
+   * margin, where that leaves them at least half the page wide; a wider one
+   * (a long label) goes below the x axis's title, in as many columns as
+   * fit, the axes raised by its height. The standard viewport's margins
+   * are kept for the labels either way. */
+  int below = 0, below_cols = 1;
+  double below_off = 0.0;
+  if (leg->place == LEG_OUTSIDE) {
+    const double right = fmin(0.8, 0.97 - 0.03 - est_w * sw);
+    if (right - std_x0 >= 0.5) {
+      plvpor(std_x0, right, std_y0, std_y1);
+    } else {
+      below = 1;
+      below_cols = (int)fmax(1.0, fmin((double)nl, floor(0.97 / (1.4 * est_w * sw))));   /* columns spaced wider than the estimate */
+      const int rows = (nl + below_cols - 1) / below_cols;
+      const double leg_h = 1.1 * (0.01 + 0.071 * rows) * sh;
+      const double y0 = fmin(std_y0 + leg_h + 0.02, 0.5 * (std_y0 + std_y1));
+      plvpor(std_x0, vx1, y0, std_y1);
+      below_off = (std_y0 - 0.01) / (std_y1 - y0);   /* the x axis's labels, in the axes' heights */
+    }
     if (equal) {
       plgvpd(&vx0, &vx1, &vy0, &vy1);
       plvpas(vx0, vx1, vy0, vy1, (win[3] - win[2]) / (win[1] - win[0]));
     }
   }
   plwind(win[0], win[1], win[2], win[3]);
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  leg->below = below;
+  leg->ax_w = vx1 - vx0;
+  leg->ax_h = vy1 - vy0;
   /* a narrow panel (an equal-scale side view) takes fewer x labels than
    * PLplot's own choice, which would run into each other: about one a
    * 25th of the page's width, at least two intervals */
@@ -657,12 +679,15 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     PLFLT lw, lh;
     plcol0(1);
     const int two = nl > 7;   /* many curves: two smaller columns */
-    PLINT pos = leg->place == LEG_OUTSIDE ? PL_POSITION_OUTSIDE | PL_POSITION_RIGHT
+    PLINT pos = below ? PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM
+              : leg->place == LEG_OUTSIDE ? PL_POSITION_OUTSIDE | PL_POSITION_RIGHT
               : (leg->place == LEG_TOP_LEFT || leg->place == LEG_BOTTOM_LEFT ? PL_POSITION_LEFT : PL_POSITION_RIGHT)
                 | (leg->place == LEG_BOTTOM_LEFT || leg->place == LEG_BOTTOM_RIGHT ? PL_POSITION_BOTTOM : PL_POSITION_TOP)
                 | PL_POSITION_INSIDE;
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, two ? 0.05 : 0.1, 0, 1, 1,
-             two ? (nl + 1) / 2 : 0, two ? 2 : 0, nl, lg.opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 0.0, lg.colors,
+    const int nrow = below ? (nl + below_cols - 1) / below_cols : two ? (nl + 1) / 2 : 0;
+    const int ncol = below ? below_cols : two ? 2 : 0;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, below ? 0.0 : 0.02,
+             below ? below_off : 0.02, two ? 0.05 : 0.1, 0, 1, 1, nrow, ncol, nl, lg.opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 0.0, lg.colors,
              lg.texts, lg.colors, NULL, NULL, NULL, lg.colors, lg.lstyles, lg.widths, lg.colors, lg.symscales,
              lg.symnum, lg.symbols);
     leg->lw = lw;
@@ -752,7 +777,7 @@ static int animate(const char *out, char **paths, int n, const char *file, const
   atomic_file af;
   int opened = 0, W = 0;
   gif_writer *g = NULL;
-  legend_info leg = {LEG_NONE, 0, 0, 0, 0};
+  legend_info leg = {.place = LEG_NONE};
   for (int k = 0; k < n && rc == 0; k++) {
     const char *t = k < nlabels && labels[k][0] ? labels[k] : title;
     for (int q = 0; q < nv; q++) {
@@ -936,7 +961,7 @@ static int pictures(const plot_request *rq, char **paths, int ns)
     for (int k = 0; k < ns; k++) free_series(&ss[k]);
     return rc;
   }
-  legend_info leg = {(legend_place)rq->place, 0, 0, 0, 0};
+  legend_info leg = {.place = (legend_place)rq->place};
   const char *ext[2] = {"png", "svg"}, *dev[2] = {"pngcairo", "svgcairo"};
   for (int f = 0; f < 2 && rc == 0; f++) {
     char final[4200], tmp[4300];
@@ -954,9 +979,10 @@ static int pictures(const plot_request *rq, char **paths, int ns)
     }
   }
   if (rc == 0)
-    printf("plot: %s.png, %s.svg: %d curves, %s, legend %s (%.3f x %.3f of the axes) covering %ld of %ld data "
-           "points\n", rq->out, rq->out, ns, equal ? "equal scales" : "scales to fit", legend_names[leg.place], leg.lw,
-           leg.lh, leg.covered, leg.points);
+    printf("plot: %s.png, %s.svg: %d curves, %s, legend %s%s (%.3f x %.3f of the axes) covering %ld of %ld data "
+           "points; axes %.2f x %.2f of the page\n", rq->out, rq->out, ns, equal ? "equal scales" : "scales to fit",
+           legend_names[leg.place], leg.below ? " below" : "", leg.lw, leg.lh, leg.covered, leg.points, leg.ax_w,
+           leg.ax_h);
   for (int k = 0; k < ns && rc == 0; k++) printf("  curve %d: %s\n", k + 1, ss[k].label);
   for (int k = 0; k < ns; k++) free_series(&ss[k]);
   return rc;
