@@ -611,7 +611,8 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
   double below_off = 0.0;
   if (leg->place == LEG_OUTSIDE) {
     const double right = fmin(0.8, 0.97 - 0.03 - est_w * sw);
-    if (right - std_x0 >= 0.5) {
+    /* (axes at equal scales narrower than the page keep their width beside it) */
+    if (right - std_x0 >= 0.5 || (equal && vx1 - vx0 <= right - std_x0)) {
       plvpor(std_x0, right, std_y0, std_y1);
     } else {
       below = 1;
@@ -619,7 +620,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
       const int rows = (nl + below_cols - 1) / below_cols;
       const double leg_h = 1.1 * (0.01 + 0.071 * rows) * sh;
       const double y0 = fmin(std_y0 + leg_h + 0.02, 0.5 * (std_y0 + std_y1));
-      plvpor(std_x0, vx1, y0, std_y1);
+      plvpor(std_x0, std_x0 + sw, y0, std_y1);
       below_off = (std_y0 - 0.01) / (std_y1 - y0);   /* the x axis's labels, in the axes' heights */
     }
     if (equal) {
