@@ -488,4 +488,21 @@ else
   ok "onto a full disk # SKIP no small tmpfs can be mounted here (not root, or not allowed)"
 fi
 
+# -- stdout that cannot take the answer; a curve's error after its warning ----------------------
+"$balloon" solve --pe 15 >/dev/full 2>"$tmp/err"
+rc=$?
+check "solve >/dev/full: exit 4, stdout and the reason named (was exit 0 with the JSON lost)" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'cannot write the JSON to stdout: No space left on device' '$tmp/err'"
+"$balloon" stability --pe 15 --delta0-guess -0.676 >/dev/full 2>"$tmp/err"
+rc=$?
+check "stability >/dev/full: exit 4, the reason named" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'cannot write the JSON to stdout' '$tmp/err'"
+# a balloon past the model's range (a warning), its solution.json past a file-size limit of 1 KiB (an error)
+printf '[scene]\nkind = shapes\n[curve a]\ndelta0 = -5\nshape-points = 5\n' >"$tmp/S/warned.ini"
+bash -c "trap '' XFSZ; ulimit -f 1; '$balloon' batch --out '$tmp/warned' '$tmp/S/warned.ini'" >/dev/null 2>"$tmp/err"
+rc=$?
+check "batch: a curve that warned and then failed is quoted by its error, not its warning (exit 4)" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'failed (exit 4): balloon solve: cannot write the JSON to stdout: File too large' '$tmp/err' \
+           && grep -q 'warning: the balloon is outside' '$tmp/warned/warned/curves/a.log'"
+
 tap_done

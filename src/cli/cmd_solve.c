@@ -281,7 +281,7 @@ static int run(int argc, char **argv)
     if (rq.all) json_array_append_new(out, j);
     else out = j;
   }
-  if (rc == 0) report_print(out);
+  if (rc == 0 && report_print(CMD, out) != 0) rc = EXIT_IO;
   json_decref(out);
   balloon_found_free(&found);
   balloon_solver_free(s);

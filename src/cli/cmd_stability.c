@@ -242,7 +242,7 @@ int cmd_stability(int argc, char **argv)
               rq.plot_path, rq.plot_path);
     rc = EXIT_IO;
   }
-  if (rc == 0) rc = report_print(j) == 0 ? 0 : EXIT_IO;
+  if (rc == 0) rc = report_print(CMD, j) == 0 ? 0 : EXIT_IO;
   json_decref(j);
   balloon_modes_free(md, in.count);
   free(md);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "atomic.h"
+#include "common.h"
 #include "balloon/status.h"
 
 typedef struct {
@@ -38,10 +39,14 @@ int report_profile(balloon_shooter *sh, const balloon_model *m, const balloon_sh
   return atomic_commit(&af) == 0 ? BALLOON_OK : BALLOON_EIO;
 }
 
-int report_print(json_t *j)
+int report_print(const char *cmd, json_t *j)
 {
   int rc = json_dumpf(j, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
-  fputc('\n', stdout);
+  if (fputc('\n', stdout) == EOF || fflush(stdout) != 0 || ferror(stdout)) rc = -1;
+  if (rc != 0) {   /* a full disk or a closed pipe: said, never a truncated answer taken for one */
+    const int e = errno;
+    cli_error(cmd, "cannot write the JSON to stdout: %s", e ? strerror(e) : "write error");
+  }
   return rc;
 }
 

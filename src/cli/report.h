@@ -19,7 +19,8 @@ int report_profile(balloon_shooter *sh, const balloon_model *m, const balloon_sh
 /* Write JSON to path atomically (17 significant digits). 0 or −1. */
 int report_write_json(const char *path, json_t *j);
 
-/* Print JSON on stdout, 17 significant digits, then a newline. */
-int report_print(json_t *j);
+/* Print JSON on stdout, 17 significant digits, then a newline: 0, or −1
+ * when it could not all be written (said on stderr in cmd's name). */
+int report_print(const char *cmd, json_t *j);
 
 #endif
