@@ -28,7 +28,7 @@ if full:
                                                 "--delta0-guess", "0.4162", "--b", "0.527", "--Lambda", "1.3"]),
                ("Mullins scene, Lambda 2", ["--param", "delta0", "--from", "0.2", "--to", "-0.2", "--start-pe", "7",
                                             "--delta0-guess", "0.24", "--b", "0.527", "--Lambda", "2",
-                                            "--max-points", "20000"])]
+                                            "--max-points", "20000", "--stability-points-cap", "243"])]
 runs = [("default step", []), ("--h-max 0.25", ["--h-max", "0.25"]), ("--h-max 0.05", ["--h-max", "0.05"])]
 only = [a[7:] for a in sys.argv[2:] if a.startswith("--only=")]
 if only:

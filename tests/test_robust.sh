@@ -426,6 +426,20 @@ if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
   printf 's,x,y,z\n0,0,0,0\n1,1e308,0,1\n' >"$tmp/pb7.csv"
   plot_refused "plot --gif: a frame up to 1e308: refused (exit 2) naming the column" \
     '.x. runs from .* too wide' --gif --x x --y z --out "$tmp/pg" "$tmp/pb7.csv" "$tmp/pb7.csv"
+  # --gif's error paths with two views: under the sanitizers, exit 2 and no leak of ours (LeakSanitizer's
+  # exit would not be 2; fontconfig's and libltdl's caches are suppressed, tests/lsan.supp)
+  printf 's,x,y,z\n0,0,0,0\n1,1,0,1\n' >"$tmp/pg1.csv"
+  printf 's,x,y,z\n0,0,0,0\n1,1\n' >"$tmp/pg2.csv"
+  printf 's,x,y\n0,0,0\n1,1,0\n' >"$tmp/pg3.csv"
+  two=(--gif --x x --y z --x2 x --y2 y --out "$tmp/pg")
+  plot_refused "plot --gif, two views, a ragged frame: exit 2, no leak" 'pg2.csv:3: too few columns' \
+    "${two[@]}" "$tmp/pg1.csv" "$tmp/pg2.csv"
+  plot_refused "plot --gif, two views, a frame without the second view's column: exit 2, no leak" 'no column .z.' \
+    "${two[@]}" "$tmp/pg1.csv" "$tmp/pg3.csv"
+  plot_refused "plot --gif, two views, a frame that is not there: exit 2, no leak" 'No such file' \
+    "${two[@]}" "$tmp/pg1.csv" "$tmp/nothing.csv"
+  plot_refused "plot --gif, two views, --xlim2 out of order: exit 2, no leak" '--xlim2' \
+    "${two[@]}" --xlim2 3:1 "$tmp/pg1.csv" "$tmp/pg1.csv"
 fi
 # -- refusals that do not take seconds: a target far beyond the branch from the straight string ----
 t0=$(date +%s.%N)
