@@ -240,6 +240,22 @@ for i in range(len(rows) - 1):
     assert moved.get(i, 0) == rows[i + 1][2] - rows[i][2], (i, rows[i], rows[i + 1], moved.get(i))
 run = json.load(open('$tmp/stab4/run.json'))['stability']
 assert run['count_noise'] == 0 and run['rows_failed'] == 0, run"
+check "... each change with the track of its mode: from the stable first row, every mode's changes along the curve go out, back, out, … (its own growing count 0 or its kind's size between them), one kind a mode, and the modes' counts at the end add up to the last row's" \
+  python3 -c "
+import csv, json
+ch = [p for p in json.load(open('$tmp/stab4/special.json')) if p['type'] == 'stability_change']
+rows = list(csv.DictReader(open('$tmp/stab4/branch.csv')))
+assert int(rows[0]['unstable_count']) == 0
+assert all(p['mode'] > 0 and p['mode_shape'] in ('in-plane', 'out-of-plane', 'axial') for p in ch), ch
+own, kind = {}, {}
+for p in ch:   # special.json is in the order of the curve
+    size = 1 if p['kind'] == 'real' else 2
+    up = p['unstable_after'] > p['unstable_before']
+    assert kind.setdefault(p['mode'], p['kind'] == 'real') == (p['kind'] == 'real'), (p, kind)
+    own[p['mode']] = own.get(p['mode'], 0) + (size if up else -size)
+    assert own[p['mode']] in (0, size), ('mode', p['mode'], 'not out and back in turn', p)
+assert sum(own.values()) == int(rows[-1]['unstable_count']), (own, rows[-1]['unstable_count'])
+assert sum(1 for m in own if own[m] == 0) >= 7, own   # modes that went out and came back"
 "$balloon" trace --scene "$(dirname "$0")/../data/scenes/drag-gamma33.ini" --curve b0 --rtol 1e-10 --out "$tmp/stab5" \
   >"$tmp/out" 2>"$tmp/err"
 check "the same curve at --rtol 1e-10: the same 17 changes, |Re sigma| < 2 rtol at each, and each of the rtol-1e-8 curve's within the error in delta0 it states of this one's" \

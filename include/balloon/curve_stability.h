@@ -35,6 +35,7 @@ typedef struct {
   double max_re;            /* the leading mode's growth rate (the largest Re σ) */
   double omega;             /* its frequency |Im σ| */
   balloon_mode_kind kind;   /* its shape: mainly in-plane, out-of-plane or axial */
+  int mode;                 /* its track: the number a mode keeps from row to row (from 1) */
 } balloon_row_stability;
 
 typedef enum { BALLOON_CHANGE_REAL, BALLOON_CHANGE_HOPF, BALLOON_CHANGE_KREIN } balloon_change_kind;
@@ -50,6 +51,9 @@ typedef struct {
   cont_located loc;         /* where (and the final bracket) */
   double re, im;            /* the crossing or colliding eigenvalue there (im ≥ 0) */
   int unstable_before, unstable_after;   /* growing modes at the two rows */
+  int mode;                 /* the crossing mode's track (balloon_row_stability's mode): two changes of
+                               one mode (out and back) share it; 0 when no row holds the mode */
+  balloon_mode_kind mode_kind;   /* its shape */
   double discretisation_l0; /* drag-free: the discretisation's share of the location's error, in l0
                                (ψ from 1.5 times the resolution at the zero, moved along ψ's
                                slope); 0 with drag (located on the eigenvalue refined by

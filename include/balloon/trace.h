@@ -161,6 +161,8 @@ typedef struct {
   int located;
   double frequency, growth_rate;
   int unstable_before, unstable_after;
+  int mode;                 /* the crossing mode's track (balloon_stability_change's mode) */
+  balloon_mode_kind mode_kind;   /* its shape */
 } balloon_trace_special;
 
 /* Where the time and the shots went. */

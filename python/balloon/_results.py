@@ -107,7 +107,8 @@ class Special(Record):
     """One entry of special.json: .type ("fold", "branch_point",
     "stability_change"), .parameter, .delta0, .pe, .lambda_e, .l0, .alpha,
     .beta, .value, .error, .row, .branch, ...; a change's .kind, .located,
-    .frequency, .growth_rate, .unstable_before, .unstable_after."""
+    .frequency, .growth_rate, .unstable_before, .unstable_after, .mode (the
+    crossing mode's track within the trace) and .mode_shape."""
 
 
 class Rows:

@@ -364,6 +364,7 @@ static void summary(const balloon_trace *t, const request *rq, double seconds)
     if (s->type == BALLOON_SPECIAL_STABILITY_CHANGE) {
       printf(": %s, %d -> %d growing", balloon_change_kind_name(s->kind), s->unstable_before, s->unstable_after);
       if (s->kind != BALLOON_CHANGE_REAL) printf(", frequency %.6g", s->frequency);
+      if (s->mode) printf(", mode %d (%s)", s->mode, balloon_mode_kind_name(s->mode_kind));
       if (!s->located) printf(" (bracketed, not located)");
     }
     putchar('\n');

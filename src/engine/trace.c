@@ -471,7 +471,7 @@ static int stability_row(void *ctx, cont_tracer *tr, const cont_point *prev, con
                                        BALLOON_STABILITY_ROW_CHANGES, &nchanges);
   t->cost.stability_seconds += now() - t0;
   if (st != BALLOON_OK) {
-    t->row_stability = (balloon_row_stability){0, -1, 0, NAN, NAN, BALLOON_MODE_IN_PLANE};
+    t->row_stability = (balloon_row_stability){0, -1, 0, NAN, NAN, BALLOON_MODE_IN_PLANE, 0};
     t->cost.stability_failed++;
     return 0;
   }
@@ -496,6 +496,8 @@ static int row_stability(balloon_trace *t, const cont_row *r)
     j->growth_rate = ch->re;
     j->unstable_before = ch->unstable_before;
     j->unstable_after = ch->unstable_after;
+    j->mode = ch->mode;
+    j->mode_kind = ch->mode_kind;
     stop |= tell_special(t);
   }
   t->nfound = 0;

@@ -27,6 +27,7 @@ const char *balloon_change_kind_name(balloon_change_kind kind)
 typedef struct {
   balloon_mode *md;
   balloon_spectrum_info in;
+  int *id;                  /* the rows' (cur, last): each mode's track, a pair's shared (else NULL) */
 } spectrum;
 
 /* The refined eigenvalue's secant stops at steps below TRACK_TOL (1 + |σ|):
@@ -57,6 +58,7 @@ struct balloon_stability_watch {
   int modes;
   spectrum cur, last;       /* this row's and the last row's */
   int have_last_row;
+  int next_id;              /* the next new mode track's number (from 1) */
   balloon_mode *scratch;    /* the test function's spectra */
   /* the test function's target: the collision point i omega (or 0) */
   balloon_change_kind kind;
@@ -109,7 +111,10 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->last.md = calloc((size_t)modes, sizeof *w->last.md);
   w->scratch = calloc((size_t)modes, sizeof *w->scratch);
   w->ahead.md = calloc((size_t)modes, sizeof *w->ahead.md);
-  if (!w->cur.md || !w->last.md || !w->scratch || !w->ahead.md) {
+  w->cur.id = calloc((size_t)modes, sizeof *w->cur.id);
+  w->last.id = calloc((size_t)modes, sizeof *w->last.id);
+  w->next_id = 1;
+  if (!w->cur.md || !w->last.md || !w->scratch || !w->ahead.md || !w->cur.id || !w->last.id) {
     balloon_stability_watch_free(w);
     if (status) *status = BALLOON_ENOMEM;
     if (why) *why = "out of memory";
@@ -125,6 +130,8 @@ void balloon_stability_watch_free(balloon_stability_watch *w)
   free(w->pending_A.md);
   free(w->cur.md);
   free(w->last.md);
+  free(w->cur.id);
+  free(w->last.id);
   free(w->scratch);
   free(w->ahead.md);
   free(w);
@@ -848,6 +855,75 @@ static int row_spectrum(balloon_stability_watch *w, const double *u, spectrum *s
   return rc;
 }
 
+/* ---- mode tracks: which mode is which from row to row ----------------------
+
+   Each mode of a row takes the track of the last row's mode it continues:
+   the pairs (this row's mode, the last row's) are taken nearest first,
+   one to one, among the modes in the closed upper half plane (a pair's
+   lower member shares its upper member's track), a pair kept when the
+   eigenvalue moved less than half way to the last row's next mode (so
+   that no other mode could as well be the one continued) and the mode
+   kept its shape (in-plane, out-of-plane, axial); a mode none continues
+   (entered the leading set, or moved too far to tell) starts a new
+   track.  A change is then reported with the track of the crossing
+   mode: the one of either row nearest its eigenvalue there. */
+static double separation(const spectrum *sp, int j)
+{
+  double sep = INFINITY;
+  const double complex z = sigma_of(&sp->md[j]);
+  for (int q = 0; q < sp->in.count; q++) {
+    if (q == j || sp->md[q].im < 0.0) continue;
+    sep = fmin(sep, cabs(sigma_of(&sp->md[q]) - z));
+  }
+  return sep;
+}
+
+static void track_modes(balloon_stability_watch *w, const spectrum *A, spectrum *B, int continued)
+{
+  const int nb = B->in.count, na = continued ? A->in.count : 0;
+  for (int k = 0; k < nb; k++) B->id[k] = 0;
+  unsigned char used_a[400] = {0};
+  for (;;) {   /* the nearest unmatched pair, until none is close enough */
+    int bk = -1, bj = -1;
+    double best = INFINITY;
+    for (int k = 0; k < nb; k++) {
+      if (B->id[k] || B->md[k].im < 0.0) continue;
+      for (int j = 0; j < na; j++) {
+        if (used_a[j] || A->md[j].im < 0.0) continue;
+        const double d = cabs(sigma_of(&B->md[k]) - sigma_of(&A->md[j]));
+        if (d < best && d < 0.5 * separation(A, j)) best = d, bk = k, bj = j;
+      }
+    }
+    if (bk < 0) break;
+    B->id[bk] = A->id[bj];
+    used_a[bj] = 1;
+  }
+  for (int k = 0; k < nb; k++)
+    if (!B->id[k] && B->md[k].im >= 0.0) B->id[k] = w->next_id++;
+  for (int k = 0; k < nb; k++)   /* a lower member: its conjugate's */
+    if (B->md[k].im < 0.0) {
+      const int j = nearest_upper(B->md, nb, conj(sigma_of(&B->md[k])));
+      B->id[k] = j >= 0 ? B->id[j] : w->next_id++;
+    }
+}
+
+/* the track of change ch's mode: the mode of either row nearest its eigenvalue */
+static void change_track(const spectrum *A, const spectrum *B, balloon_stability_change *ch)
+{
+  const double complex z = ch->re + I * ch->im;
+  const spectrum *best_sp = NULL;
+  int best = -1;
+  for (int s = 0; s < 2; s++) {
+    const spectrum *sp = s ? B : A;
+    if (!sp->id) continue;
+    const int j = nearest_upper(sp->md, sp->in.count, z);
+    if (j >= 0 && (best < 0 || cabs(sigma_of(&sp->md[j]) - z) < cabs(sigma_of(&best_sp->md[best]) - z)))
+      best = j, best_sp = sp;
+  }
+  ch->mode = best >= 0 ? best_sp->id[best] : 0;
+  ch->mode_kind = best >= 0 ? best_sp->md[best].kind : BALLOON_MODE_IN_PLANE;
+}
+
 int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
                           double sigma_tol, balloon_row_stability *out, balloon_stability_change *changes, int max,
                           int *nchanges)
@@ -859,9 +935,10 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
     w->have_last_row = 0;
     return rc;
   }
+  track_modes(w, &w->last, cur, prev && w->have_last_row);
   const int lead = leading(cur->md, &cur->in);
   *out = (balloon_row_stability){cur->in.stable, cur->in.unstable, cur->in.unresolved, cur->md[lead].re,
-                                 fabs(cur->md[lead].im), cur->md[lead].kind};
+                                 fabs(cur->md[lead].im), cur->md[lead].kind, cur->id[lead]};
   const int drag = balloon_curve_model(w->curve)->dn != 0.0;
   /* a count change taken for noise because this row does not resolve
    * its modes (a row landing on a change, its crossing mode within its
@@ -906,6 +983,7 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
         changes[j - 1] = t;
       }
     counts_between(changes, *nchanges, A->in.unstable, cur->in.unstable);
+    for (int i = 0; i < *nchanges; i++) change_track(&w->last, cur, &changes[i]);
   }
   /* this row becomes the last */
   const spectrum t = w->last;
