@@ -229,10 +229,11 @@ static void prepare_segment(balloon_shooter *sh, double pe, const double *y, con
 {
   prepare_material(sh, pe, false);
   memcpy(y0, y, sizeof(double) * sh->n);
-  sh->ns = o->seg_ncols;
+  const run_segment *seg = &o->u.seg;
+  sh->ns = seg->ncols;
   for (int k = 0; k < sh->ns; k++) {
-    memcpy(S0[k], o->seg_S0[k], sizeof(double) * sh->n);
-    balloon_param_dir t = {.Lambda = o->seg_dLambda ? o->seg_dLambda[k] : 0.0};
+    memcpy(S0[k], seg->S0[k], sizeof(double) * sh->n);
+    balloon_param_dir t = {.Lambda = seg->dLambda ? seg->dLambda[k] : 0.0};
     sh->term[k] = t;
   }
 }
@@ -308,11 +309,11 @@ static void second_order_setup(balloon_shooter *sh, const balloon_shot *shot, co
 static void choose_clock_and_roots(balloon_shooter *sh, const balloon_shot *shot, const run_opts *o)
 {
   sh->clocked = sh->clock == BALLOON_CLOCK_TENSION && sh->integrator == BALLOON_ADAMS
-             && (sh->ns == 0 || shoot_variational(sh)) && !o->seg_y0 && !o->second;
+             && (sh->ns == 0 || shoot_variational(sh)) && o->kind != RUN_SEGMENT && o->kind != RUN_SECOND;
   sh->inv_pe = 1.0 / shot->pe;
-  sh->l1_state = sh->clocked && o->n_grid > 0 && sh->ns == 0;
-  if (o->stop_at_ground) sh->roots[sh->nroots++] = ROOT_GROUND;
-  if (o->n_grid) {
+  sh->l1_state = sh->clocked && o->kind == RUN_SAMPLED && sh->ns == 0;
+  if (o->kind == RUN_TO_GROUND) sh->roots[sh->nroots++] = ROOT_GROUND;
+  if (o->kind == RUN_SAMPLED) {
     sh->roots[sh->nroots++] = ROOT_SIGMA;
     if (sh->n == 4) sh->roots[sh->nroots++] = ROOT_AXIS;
   }
@@ -407,8 +408,8 @@ static int finish_shot(balloon_shooter *sh, instance *in, const run_opts *o, int
   }
   out->s_end = s;
   out->steps = steps;
-  if (o->second) finish_second(sh, &loc, y, S, yd, o->second);
-  if (o->stop_at_ground && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
+  if (o->kind == RUN_SECOND) finish_second(sh, &loc, y, S, yd, o->u.second);
+  if (o->kind == RUN_TO_GROUND && !(y[sh->n == 4 ? 1 : 2] <= 0.0 || fabs(y[sh->n == 4 ? 1 : 2]) < 1e-9))
     return BALLOON_ENOTFOUND;
   return BALLOON_OK;
 }
@@ -427,7 +428,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
     return BALLOON_EINVAL;
   const bool quadrature = by_quadrature(sh);
   if (quadrature && !balloon_model_planar(sh->model)) return BALLOON_EINVAL;   /* (no quadrature with drag) */
-  if (quadrature && !o->seg_y0 && !o->second) {
+  if (quadrature && o->kind != RUN_SEGMENT && o->kind != RUN_SECOND) {
     if (!sh->quad && !(sh->quad = quadrature_create(sh->quad_nodes))) return BALLOON_ENOMEM;
     balloon_shot_result scratch;
     const int st = quadrature_run(sh, sh->quad, shot, mask, o, out ? out : &scratch);
@@ -445,37 +446,38 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
    * azimuth 0 turned by β, so ∂y/∂β = e_z × y exactly, for r and T alike.
    * An ordinary shot takes that column from the end state instead of
    * integrating it (a quarter of the variational system). */
-  const int beta_by_symmetry = !o->seg_y0 && !o->second && !balloon_model_planar(sh->model)
+  const int beta_by_symmetry = o->kind != RUN_SEGMENT && o->kind != RUN_SECOND && !balloon_model_planar(sh->model)
                             && (mask & BALLOON_SENS_BIT(BALLOON_BETA));
   if (beta_by_symmetry) mask &= ~BALLOON_SENS_BIT(BALLOON_BETA);
-  if (o->seg_y0)
-    prepare_segment(sh, shot->pe, o->seg_y0, o, y0, S0);
+  if (o->kind == RUN_SEGMENT)
+    prepare_segment(sh, shot->pe, o->u.seg.y0, o, y0, S0);
   else
     prepare(sh, shot, mask, y0, S0);
   sh->np2 = 0;
-  if (o->second) second_order_setup(sh, shot, o->second, S0);
+  if (o->kind == RUN_SECOND) second_order_setup(sh, shot, o->u.second, S0);
   choose_clock_and_roots(sh, shot, o);
   instance *in;
   int st = shoot_instance_get(sh, &in);
   if (st != BALLOON_OK) return st;
   const double l0 = shot->l0;
-  const int quad = o->n_grid > 0;
+  const run_samples *smp = run_sampling(o);
+  const int quad = smp != NULL;
   st = shoot_restart(sh, in, 0.0, 0.0, y0, S0, l0, quad, 0.0);
   if (st != BALLOON_OK) return st;
   sh->shots++;
 
   double s = 0.0, end_ds = 0.0;
   long steps = 0;
-  if (o->dense) {
-    shot_dense_start(o->dense, sh->n, in->clocked, in->y);
-    sh->dense = o->dense;
+  if (smp && smp->dense) {
+    shot_dense_start(smp->dense, sh->n, in->clocked, in->y);
+    sh->dense = smp->dense;
     sh->dense_cv = in->cv;
   }
   st = shoot_integrate(sh, in, l0, o, &s, &steps, &end_ds);
   sh->dense = NULL;
   if (st != BALLOON_OK) return st;
-  if (quad && o->l1) finish_length(sh, in, end_ds, o->l1);
-  if (o->seg && (st = finish_segment(sh, in, steps, o->seg)) != BALLOON_OK) return st;
+  if (smp && smp->l1) finish_length(sh, in, end_ds, smp->l1);
+  if (o->kind == RUN_SEGMENT && (st = finish_segment(sh, in, steps, o->u.seg.out)) != BALLOON_OK) return st;
 
   return out ? finish_shot(sh, in, o, beta_by_symmetry, s, steps, out) : BALLOON_OK;
 }
@@ -483,7 +485,7 @@ static int run(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
 int balloon_shoot(balloon_shooter *sh, const balloon_shot *shot, unsigned mask,
                   balloon_shot_result *out)
 {
-  run_opts o = {0};
+  run_opts o = {.kind = RUN_ENDS};
   return run(sh, shot, mask, &o, out);
 }
 
@@ -496,8 +498,7 @@ int balloon_shoot_second(balloon_shooter *sh, const balloon_shot *shot, balloon_
            || (second->q == BALLOON_DN && !balloon_model_planar(sh->model))
            || (second->q == BALLOON_LAMBDA && sh->model->lambda_mode == BALLOON_LAMBDA_FIXED)))
     return BALLOON_EINVAL;
-  run_opts o = {0};
-  o.second = second;
+  run_opts o = {.kind = RUN_SECOND, .u.second = second};
   unsigned mask = BALLOON_SENS_BIT(BALLOON_PE) | BALLOON_SENS_BIT(BALLOON_ALPHA) | BALLOON_SENS_BIT(BALLOON_BETA);
   if (second->q != BALLOON_PE) mask |= BALLOON_SENS_BIT(second->q);
   int st = run(sh, shot, mask, &o, out);
@@ -512,31 +513,21 @@ int balloon_shoot_segment(balloon_shooter *sh, double pe, const double *y0, doub
   for (int i = 0; i < balloon_model_states(sh->model); i++)
     if (!isfinite(y0[i])) return BALLOON_EINVAL;
   balloon_shot shot = {pe, 0.0, 0.0, length};
-  run_opts o = {0};
-  o.seg_y0 = y0;
-  o.seg_ncols = ncols;
-  o.seg_S0 = S0;
-  o.seg_dLambda = dLambda;
-  o.seg = out;
+  run_opts o = {.kind = RUN_SEGMENT, .u.seg = {y0, ncols, S0, dLambda, out}};
   return run(sh, &shot, 0, &o, NULL);
 }
 
 int balloon_shoot_to_ground(balloon_shooter *sh, const balloon_shot *shot,
                             balloon_shot_result *out)
 {
-  run_opts o = {0};
-  o.stop_at_ground = 1;
+  run_opts o = {.kind = RUN_TO_GROUND};
   return run(sh, shot, 0, &o, out);
 }
 
 int balloon_shoot_sampled(balloon_shooter *sh, const balloon_shot *shot, int n,
                           balloon_sample_fn fn, void *ctx, double *l1)
 {
-  run_opts o = {0};
-  o.l1 = l1;
-  o.n_grid = n < 2 ? 2 : n;
-  o.fn = fn;
-  o.ctx = ctx;
+  run_opts o = {.kind = RUN_SAMPLED, .u.samples = {.n = n < 2 ? 2 : n, .fn = fn, .ctx = ctx, .l1 = l1}};
   return run(sh, shot, 0, &o, NULL);
 }
 
@@ -548,13 +539,7 @@ int balloon_shoot_dense(balloon_shooter *sh, const balloon_shot *shot, balloon_s
   const double ends[2] = {0.0, shot->l0};
   d->nsteps = 0;
   d->nc = 0;
-  run_opts o = {0};
-  o.n_grid = 2;
-  o.grid = ends;
-  o.kinks = 1;
-  o.fn = fn;
-  o.ctx = ctx;
-  o.dense = d;
+  run_opts o = {.kind = RUN_SAMPLED, .u.samples = {.n = 2, .grid = ends, .kinks = 1, .fn = fn, .ctx = ctx, .dense = d}};
   return run(sh, shot, 0, &o, NULL);
 }
 
@@ -564,11 +549,6 @@ int balloon_shoot_at(balloon_shooter *sh, const balloon_shot *shot, int n, const
   if (n < 2 || s[0] != 0.0 || s[n - 1] != shot->l0) return BALLOON_EINVAL;
   for (int i = 1; i < n; i++)
     if (!(s[i] > s[i - 1])) return BALLOON_EINVAL;
-  run_opts o = {0};
-  o.n_grid = n;
-  o.grid = s;
-  o.kinks = 1;
-  o.fn = fn;
-  o.ctx = ctx;
+  run_opts o = {.kind = RUN_SAMPLED, .u.samples = {.n = n, .grid = s, .kinks = 1, .fn = fn, .ctx = ctx}};
   return run(sh, shot, 0, &o, NULL);
 }

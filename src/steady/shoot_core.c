@@ -351,11 +351,10 @@ static double land_on_target(balloon_shooter *sh, instance *in)
 
 /* The s of grid point i of a sampled shot (the end if none): uniform, or
  * the caller's points. */
-static double grid_s(const run_opts *o, int i, double l0)
+static double grid_s(const run_samples *smp, int i, double l0)
 {
-  const int n = o->n_grid;
-  if (n == 0 || i >= n - 1) return l0;
-  return o->grid ? o->grid[i] : l0 * i / (n - 1);
+  if (!smp || i >= smp->n - 1) return l0;
+  return smp->grid ? smp->grid[i] : l0 * i / (smp->n - 1);
 }
 
 /* Current state and sensitivities out of the instance. */
@@ -377,7 +376,7 @@ void shoot_current(balloon_shooter *sh, instance *in, double *y, double S[][MAX_
 }
 
 static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind kind,
-                const run_opts *o)
+                const run_samples *to)
 {
   balloon_sample smp;
   double y[MAX_STATES];
@@ -390,7 +389,7 @@ static int emit(balloon_shooter *sh, instance *in, double s, balloon_sample_kind
   if (st != BALLOON_OK) return st;
   smp.p = loc.p;
   smp.lambda = loc.st.lambda;
-  return o->fn(o->ctx, &smp);
+  return to->fn(to->ctx, &smp);
 }
 
 /* The CVODES core of a shot, from the restart at s = 0 to s = l0 (or the
@@ -403,7 +402,8 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
                      double *end_ds_out)
 {
   long steps = 0, nst;
-  const int quad = o->n_grid > 0;
+  const run_samples *smp = run_sampling(o);
+  const int quad = smp != NULL;
   int st;
   /* t is CVODE's variable: s itself, or τ in a clocked shot (τ ≥ s, as
    * p ≤ p_e along the string).  t_far, where CVODE is told to go, is
@@ -411,14 +411,14 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
    * equal l0 take the same steps in τ (CVODE's first step depends on it) */
   double t = 0.0, s = 0.0, last_kink = -1.0, t_far = exp2(ceil(log2(2.0 * l0))), end_ds = 0.0;
   int grid_i = 0, finished = 0;
-  if (o->n_grid) {
-    st = emit(sh, in, 0.0, BALLOON_SAMPLE_GRID, o);
+  if (smp) {
+    st = emit(sh, in, 0.0, BALLOON_SAMPLE_GRID, smp);
     if (st) return st;
     grid_i = 1;
   }
-  sh->s_target = grid_s(o, grid_i, l0);
+  sh->s_target = grid_s(smp, grid_i, l0);
   while (!finished) {
-    double tout = sh->clocked ? t_far : grid_s(o, grid_i, l0);
+    double tout = sh->clocked ? t_far : grid_s(smp, grid_i, l0);
     int flag = CVode(in->cv, tout, in->y, &t, CV_NORMAL);
     s = sh->clocked ? NV_Ith_S(in->y, sh->n) : t;
     if (flag < 0) {
@@ -438,32 +438,32 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
         switch (sh->roots[i]) {
         case ROOT_GROUND: finished = 1; break;
         case ROOT_SIGMA:
-          st = emit(sh, in, s, info[i] > 0 ? BALLOON_SAMPLE_RHO_MIN : BALLOON_SAMPLE_RHO_MAX, o);
+          st = emit(sh, in, s, info[i] > 0 ? BALLOON_SAMPLE_RHO_MIN : BALLOON_SAMPLE_RHO_MAX, smp);
           if (st) return st;
           break;
         case ROOT_AXIS:
           if (s > 1e-9 * l0) {   /* not the start, where x = 0 and leaves it */
-            st = emit(sh, in, s, BALLOON_SAMPLE_AXIS, o);
+            st = emit(sh, in, s, BALLOON_SAMPLE_AXIS, smp);
             if (st) return st;
           }
           break;
         case ROOT_TARGET:
           end_ds = land_on_target(sh, in);
           s = sh->s_target;
-          if (o->n_grid) {
-            st = emit(sh, in, s, BALLOON_SAMPLE_GRID, o);
+          if (smp) {
+            st = emit(sh, in, s, BALLOON_SAMPLE_GRID, smp);
             if (st) return st;
             grid_i++;
           }
           if (s >= l0) finished = 1;
-          else sh->s_target = grid_s(o, grid_i, l0);
+          else sh->s_target = grid_s(smp, grid_i, l0);
           break;
         case ROOT_KINK:
           /* restart past the kink of the law; a root re-found within
            * round-off of the last restart is the same crossing */
           if (s - last_kink > 1e-12 * l0) {
-            if (o->kinks && o->n_grid) {
-              st = emit(sh, in, s, BALLOON_SAMPLE_KINK, o);
+            if (smp && smp->kinks) {
+              st = emit(sh, in, s, BALLOON_SAMPLE_KINK, smp);
               if (st) return st;
             }
             double y[MAX_STATES], S[BALLOON_NSENS][MAX_STATES];
@@ -490,8 +490,8 @@ int shoot_integrate(balloon_shooter *sh, instance *in, double l0, const run_opts
       t_far *= 2.0;
       continue;
     }
-    if (o->n_grid && s >= tout) {
-      st = emit(sh, in, s, BALLOON_SAMPLE_GRID, o);
+    if (smp && s >= tout) {
+      st = emit(sh, in, s, BALLOON_SAMPLE_GRID, smp);
       if (st) return st;
       grid_i++;
     }

@@ -93,21 +93,47 @@ struct balloon_shooter {
  * and segments are variational). */
 static inline bool shoot_variational(const balloon_shooter *sh) { return sh->method != BALLOON_SENS_CVODES; }
 
-typedef struct {
-  int n_grid;              /* sampled mode: grid points, else 0 */
-  const double *grid;      /* its points when not uniform (first 0, last l0), or NULL */
-  int kinks;               /* sampled mode: a sample at each crossing of Λ too */
+/* What a shot is run for: exactly one kind, each with its own fields (a
+ * tagged union: no combination of flags that no caller asks for). */
+typedef enum {
+  RUN_ENDS,                /* the end state and the first-order sensitivities asked */
+  RUN_SECOND,              /* and a second-order directional derivative */
+  RUN_SEGMENT,             /* a segment from a given state and sensitivity columns */
+  RUN_TO_GROUND,           /* on to the ground (z = 0) */
+  RUN_SAMPLED              /* samples along the string */
+} run_kind;
+
+typedef struct {           /* RUN_SAMPLED */
+  int n;                   /* grid points (at least 2) */
+  const double *grid;      /* their values of s when not uniform (first 0, last l0), or NULL */
+  int kinks;               /* a sample at each crossing of Λ too */
   balloon_sample_fn fn;
   void *ctx;
-  int stop_at_ground;
-  double *l1;              /* sampled mode: deformed length ∫ λ ds */
-  balloon_shot_second *second;   /* second-order shot: v and its outputs */
-  const double *seg_y0;          /* a segment: its start state (shot->l0 is its length) */
-  int seg_ncols;                 /* a segment: its sensitivity columns */
-  const double (*seg_S0)[6];
-  const double *seg_dLambda;
-  balloon_segment_result *seg;   /* a segment: its outputs */
-  shot_dense *dense;             /* sampled mode: every step kept (shoot_dense.h) */
+  double *l1;              /* the deformed length ∫ λ ds, or NULL */
+  shot_dense *dense;       /* every step kept (shoot_dense.h), or NULL */
+} run_samples;
+
+typedef struct {           /* RUN_SEGMENT (the shot's l0 is its length) */
+  const double *y0;        /* its start state */
+  int ncols;               /* its sensitivity columns */
+  const double (*S0)[6];
+  const double *dLambda;
+  balloon_segment_result *out;
+} run_segment;
+
+typedef struct {
+  run_kind kind;
+  union {
+    balloon_shot_second *second;   /* RUN_SECOND: v and its outputs */
+    run_segment seg;
+    run_samples samples;
+  } u;
 } run_opts;
+
+/* the samples a shot takes, or NULL (not RUN_SAMPLED) */
+static inline const run_samples *run_sampling(const run_opts *o)
+{
+  return o->kind == RUN_SAMPLED ? &o->u.samples : NULL;
+}
 
 #endif

@@ -871,13 +871,14 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
                    const run_opts *o, balloon_shot_result *out)
 {
   const balloon_model *m = sh->model;
+  const run_samples *to = run_sampling(o);
   if (!balloon_model_planar(m)) return BALLOON_EINVAL;
   if (!(shot->pe > 0.0) || !(shot->l0 > 0.0) || !isfinite(shot->alpha)) return BALLOON_EINVAL;
-  int rc = prepare(Q, m, shot, (mask & BALLOON_SENS_BIT(BALLOON_B)) != 0, sh->rtol, o->n_grid > 0 && o->l1);
+  int rc = prepare(Q, m, shot, (mask & BALLOON_SENS_BIT(BALLOON_B)) != 0, sh->rtol, to && to->l1);
   if (rc != BALLOON_OK) return rc;
   const double l0 = shot->l0;
   const double theta_end = global_solve(Q, G_S, l0);
-  if (o->stop_at_ground) {
+  if (o->kind == RUN_TO_GROUND) {
     /* z falls only while T_z < 0 */
     double theta = theta_end, s = l0;
     if (Q->Tz.v < 0.0) {
@@ -891,7 +892,7 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
     if (rc != BALLOON_OK) return rc;
     return out->r[2] <= 0.0 || fabs(out->r[2]) < 1e-9 ? BALLOON_OK : BALLOON_ENOTFOUND;
   }
-  if (o->n_grid > 0) {
+  if (to) {
     /* the grid, the extrema of ρ (θ = π/2 + kπ), the axis crossings
      * (θ = kπ, k ≥ 1) and the kinks (on request), in order of θ */
     const double theta_kink = Q->kink ? Q->pc[0].b.v : -1.0;
@@ -901,38 +902,38 @@ int quadrature_run(balloon_shooter *sh, balloon_quadrature *Q, const balloon_sho
     int event_k = 1;   /* the events' counter: odd π/2 (ρ max), even π/2 (axis) */
     int kink_k = 0, solved = -1;
     double s_grid = 0.0, th_grid = 0.0;
-    while (gi < o->n_grid) {
+    while (gi < to->n) {
       if (solved != gi) {   /* the grid point's phase, once */
-        s_grid = gi == o->n_grid - 1 ? l0 : o->grid ? o->grid[gi] : l0 * gi / (o->n_grid - 1);
-        th_grid = gi == 0 ? 0.0 : gi == o->n_grid - 1 ? theta_end : global_solve(Q, G_S, s_grid);
+        s_grid = gi == to->n - 1 ? l0 : to->grid ? to->grid[gi] : l0 * gi / (to->n - 1);
+        th_grid = gi == 0 ? 0.0 : gi == to->n - 1 ? theta_end : global_solve(Q, G_S, s_grid);
         solved = gi;
       }
       balloon_sample smp;
-      if (loops && next_event < th_grid && (!o->kinks || !Q->kink || next_event <= next_kink)) {
+      if (loops && next_event < th_grid && (!to->kinks || !Q->kink || next_event <= next_kink)) {
         const double s = global_value(Q, G_S, next_event);
         if (event_k % 2) {
-          if ((rc = sample_at(Q, next_event, s, BALLOON_SAMPLE_RHO_MAX, &smp)) || (rc = o->fn(o->ctx, &smp))) break;
+          if ((rc = sample_at(Q, next_event, s, BALLOON_SAMPLE_RHO_MAX, &smp)) || (rc = to->fn(to->ctx, &smp))) break;
         } else {
-          if ((rc = sample_at(Q, next_event, s, BALLOON_SAMPLE_RHO_MIN, &smp)) || (rc = o->fn(o->ctx, &smp))) break;
+          if ((rc = sample_at(Q, next_event, s, BALLOON_SAMPLE_RHO_MIN, &smp)) || (rc = to->fn(to->ctx, &smp))) break;
           smp.kind = BALLOON_SAMPLE_AXIS;
-          if ((rc = o->fn(o->ctx, &smp))) break;
+          if ((rc = to->fn(to->ctx, &smp))) break;
         }
         event_k++;
         next_event = 0.5 * pi * event_k;
         continue;
       }
-      if (o->kinks && Q->kink && next_kink < th_grid) {
+      if (to->kinks && Q->kink && next_kink < th_grid) {
         if ((rc = sample_at(Q, next_kink, global_value(Q, G_S, next_kink), BALLOON_SAMPLE_KINK, &smp)) ||
-            (rc = o->fn(o->ctx, &smp)))
+            (rc = to->fn(to->ctx, &smp)))
           break;
         kink_k++;   /* θ_Λ, π − θ_Λ, π + θ_Λ, 2π − θ_Λ, … */
         next_kink = (kink_k / 2 + (kink_k % 2)) * pi + (kink_k % 2 ? -theta_kink : theta_kink);
         continue;
       }
-      if ((rc = sample_at(Q, th_grid, s_grid, BALLOON_SAMPLE_GRID, &smp)) || (rc = o->fn(o->ctx, &smp))) break;
+      if ((rc = sample_at(Q, th_grid, s_grid, BALLOON_SAMPLE_GRID, &smp)) || (rc = to->fn(to->ctx, &smp))) break;
       gi++;
     }
-    if (rc == BALLOON_OK && o->l1) *o->l1 = global_value(Q, G_L, theta_end);
+    if (rc == BALLOON_OK && to->l1) *to->l1 = global_value(Q, G_L, theta_end);
     return rc;
   }
   return finish_at(Q, theta_end, l0, mask, out);

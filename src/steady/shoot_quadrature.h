@@ -7,9 +7,9 @@
 
 balloon_quadrature *quadrature_create(int nodes);
 void quadrature_free(balloon_quadrature *q);
-/* A shot of a planar model by quadrature: ordinary (sensitivities in
- * mask), to the ground, or sampled (o->n_grid, o->grid, o->kinks, o->fn,
- * o->l1); BALLOON_EINVAL with drag. */
+/* A shot of a planar model by quadrature: RUN_ENDS (sensitivities in
+ * mask), RUN_TO_GROUND or RUN_SAMPLED (its n, grid, kinks, fn and l1; no
+ * dense steps); BALLOON_EINVAL with drag. */
 int quadrature_run(balloon_shooter *sh, balloon_quadrature *q, const balloon_shot *shot, unsigned mask,
                    const run_opts *o, balloon_shot_result *out);
 /* the law's evaluations of q's last shot (the shooter's steps) */
