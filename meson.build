@@ -72,6 +72,7 @@ balloon_src = files(
   'src/stability/stability.c', 'src/stability/stability_eigen.c', 'src/stability/stability_grid.c',
   'src/stability/stability_linear.c', 'src/stability/stability_shoot.c', 'src/stability/stability_check.c',
   'src/stability/curve_stability.c',
+  'src/stability/mode_tracks.c',
   'src/motion/motion.c', 'src/motion/simulation.c',
   'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c',
   'src/record/record.c', 'src/config/settings.c',

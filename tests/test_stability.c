@@ -13,6 +13,7 @@
 #include <stdlib.h>
 
 #include "balloon/balloon.h"
+#include "mode_tracks.h"
 
 static const double pi = 3.14159265358979323846;
 
@@ -464,6 +465,74 @@ static void refused(void **state)
   balloon_solver_free(s);
 }
 
+/* a mode for the track tests: resolved (error 1e-9) unless given one */
+static balloon_mode mode(double re, double im, double error)
+{
+  return (balloon_mode){.re = re, .im = im, .error = error, .kind = BALLOON_MODE_IN_PLANE};
+}
+
+/* Tracks: modes matched nearest first, one to one, a pair sharing its
+ * track, a mode that moved past half way to its neighbour or entered the
+ * set a new one; a point between rows names no new track. */
+static void tracks_follow_modes(void **state)
+{
+  (void)state;
+  balloon_mode a[5] = {mode(-0.1, 1.0, 1e-9), mode(-0.1, -1.0, 1e-9), mode(-0.2, 2.0, 1e-9), mode(-0.2, -2.0, 1e-9),
+                       mode(0.05, 0.0, 1e-9)};
+  int ida[5] = {0}, next = 1;
+  spectrum A = {a, {.count = 5}, ida};
+  tracks_match(NULL, &A, 0, &next);
+  assert_int_equal(ida[0], ida[1]);   /* a pair, one track */
+  assert_int_equal(ida[2], ida[3]);
+  assert_true(ida[0] != ida[2] && ida[0] != ida[4] && ida[2] != ida[4] && next == 4);
+  /* moved a little and reordered; the real one far off (past half its separation 1.02): a new track */
+  balloon_mode b[5] = {mode(-0.19, 2.01, 1e-9), mode(-0.19, -2.01, 1e-9), mode(-0.09, -1.0, 1e-9),
+                       mode(-0.09, 1.0, 1e-9), mode(0.05, 0.9, 1e-9)};
+  int idb[5];
+  spectrum B = {b, {.count = 5}, idb};
+  tracks_match(&A, &B, 1, &next);
+  assert_int_equal(idb[0], ida[2]);
+  assert_int_equal(idb[1], ida[2]);
+  assert_int_equal(idb[2], ida[0]);
+  assert_int_equal(idb[3], ida[0]);
+  assert_int_equal(idb[4], 4);         /* 0.05 → 0.05 + 0.9i: 0.9 > half of 1.02 (its distance to −0.1 + i) */
+  /* a point between rows: an unmatched mode gets no track */
+  int idm[5];
+  spectrum M = {b, {.count = 5}, idm};
+  tracks_match(&A, &M, 1, NULL);
+  assert_int_equal(idm[4], 0);
+  int m;
+  balloon_mode_kind kind;
+  tracks_of(&A, &B, -0.095, 1.0, &m, &kind);
+  assert_int_equal(m, ida[0]);
+}
+
+/* A track's Re σ through three points by its quadratic: a vertex between
+ * the last two across the axis, or within the errors of it, is seen;
+ * one that stays clear of it, or lies outside the interval, is not. */
+static void tracks_see_a_vertex_at_the_axis(void **state)
+{
+  (void)state;
+  /* Re σ(x) = 0.01 (x − 0.5)² − c at x = −1, 0, 1 */
+  const double x[3] = {-1.0, 0.0, 1.0};
+  const double cs[4] = {0.002, -0.002, -1e-7, 1e-7};
+  const int seen[4] = {1, 0, 1, 1};   /* crosses; stays clear; within the error 1e-6 of it, each side */
+  for (int t = 0; t < 4; t++) {
+    balloon_mode md[3][2];
+    int id[3][2];
+    spectrum P[3];
+    for (int p = 0; p < 3; p++) {
+      const double re = 0.01 * (x[p] - 0.5) * (x[p] - 0.5) - cs[t];
+      md[p][0] = mode(re, 0.7, 1e-6);
+      md[p][1] = mode(re, -0.7, 1e-6);
+      id[p][0] = id[p][1] = 1;
+      P[p] = (spectrum){md[p], {.count = 2}, id[p]};
+    }
+    assert_int_equal(tracks_tangent_within(&P[0], x[0], &P[1], x[1], &P[2], x[2], x[1], x[2]), seen[t]);
+    assert_int_equal(tracks_tangent_within(&P[0], x[0], &P[1], x[1], &P[2], x[2], x[0], x[1]), 0);   /* not there */
+  }
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -477,6 +546,8 @@ int main(void)
     cmocka_unit_test(straight_string_shape),
     cmocka_unit_test(straight_string_with_drag),
     cmocka_unit_test(refused),
+    cmocka_unit_test(tracks_follow_modes),
+    cmocka_unit_test(tracks_see_a_vertex_at_the_axis),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -99,6 +99,14 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
  * split so, counted. */
 void balloon_stability_watch_set_tracking(balloon_stability_watch *w, int on);
 long balloon_stability_watch_splits(const balloon_stability_watch *w);
+/* Steps split because a mode's Re σ, interpolated through the last three
+ * rows (the quadratic through them, the mode followed by its track), has
+ * its vertex inside the step on the axis's other side or within the
+ * modes' errors of it: a change out and back the rows may have stepped
+ * over, or a tangency.  Into *unresolved (if not NULL): those still so at
+ * the splits' last depth (a pair the step cannot separate, or a mode
+ * touching the axis; no change reported for it). */
+long balloon_stability_watch_tangencies(const balloon_stability_watch *w, long *unresolved);
 
 /* Count changes not taken for changes of stability: ψ kept its sign and
  * one of the two rows has modes it does not resolve (a mode at the edge

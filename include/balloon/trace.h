@@ -178,6 +178,8 @@ typedef struct {
   double stability_seconds;
   long stability_failed;    /* rows whose spectrum failed */
   long stability_noise;     /* count changes taken for noise (curve_stability.h) */
+  long stability_splits;    /* steps split by tracking (balloon_stability_watch_splits) */
+  long stability_tangencies, stability_tangencies_unresolved;   /* (balloon_stability_watch_tangencies) */
   double path_rtol;         /* the path's tolerance as traced */
   double lost_path_rtol;    /* a first path's, given up (0: none) */
 } balloon_trace_cost;

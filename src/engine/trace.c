@@ -724,6 +724,9 @@ static int finish(balloon_trace *t)
     t->cost.steps += b;
   }
   t->cost.stability_noise = t->watch ? balloon_stability_watch_noise(t->watch) : 0;
+  t->cost.stability_splits = t->watch ? balloon_stability_watch_splits(t->watch) : 0;
+  t->cost.stability_tangencies =
+    t->watch ? balloon_stability_watch_tangencies(t->watch, &t->cost.stability_tangencies_unresolved) : 0;
   t->cost.path_rtol = t->path_rtol;
   t->cost.seconds = now() - t->t0;
   return BALLOON_OK;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "balloon/status.h"
+#include "mode_tracks.h"
 #include "solver_twin.h"
 #include "stability_internal.h"
 
@@ -23,12 +24,6 @@ const char *balloon_change_kind_name(balloon_change_kind kind)
   return "?";
 }
 
-/* A spectrum kept: the modes and their summary at one point. */
-typedef struct {
-  balloon_mode *md;
-  balloon_spectrum_info in;
-  int *id;                  /* the rows' (cur, last): each mode's track, a pair's shared (else NULL) */
-} spectrum;
 
 /* The refined eigenvalue's secant stops at steps below TRACK_TOL (1 + |σ|):
  * ψ is then good to far better than the location needs (sigma_tol 1e-9
@@ -58,6 +53,10 @@ struct balloon_stability_watch {
   int modes;
   spectrum cur, last;       /* this row's and the last row's */
   int have_last_row;
+  spectrum last2;           /* the row before the last (its tracks), and where it lies */
+  double *last2_u;
+  int have_last2;
+  long tangencies, tangencies_unresolved;   /* steps split for a track's vertex near the axis; left so */
   int next_id;              /* the next new mode track's number (from 1) */
   balloon_mode *scratch;    /* the test function's spectra */
   /* the test function's target: the collision point i omega (or 0) */
@@ -113,8 +112,12 @@ balloon_stability_watch *balloon_stability_watch_create(balloon_curve *c, const 
   w->ahead.md = calloc((size_t)modes, sizeof *w->ahead.md);
   w->cur.id = calloc((size_t)modes, sizeof *w->cur.id);
   w->last.id = calloc((size_t)modes, sizeof *w->last.id);
+  w->last2.md = calloc((size_t)modes, sizeof *w->last2.md);
+  w->last2.id = calloc((size_t)modes, sizeof *w->last2.id);
+  w->last2_u = calloc((size_t)balloon_curve_problem(c)->n, sizeof *w->last2_u);
   w->next_id = 1;
-  if (!w->cur.md || !w->last.md || !w->scratch || !w->ahead.md || !w->cur.id || !w->last.id) {
+  if (!w->cur.md || !w->last.md || !w->scratch || !w->ahead.md || !w->cur.id || !w->last.id || !w->last2.md ||
+      !w->last2.id || !w->last2_u) {
     balloon_stability_watch_free(w);
     if (status) *status = BALLOON_ENOMEM;
     if (why) *why = "out of memory";
@@ -132,6 +135,9 @@ void balloon_stability_watch_free(balloon_stability_watch *w)
   free(w->last.md);
   free(w->cur.id);
   free(w->last.id);
+  free(w->last2.md);
+  free(w->last2.id);
+  free(w->last2_u);
   free(w->scratch);
   free(w->ahead.md);
   free(w);
@@ -139,6 +145,11 @@ void balloon_stability_watch_free(balloon_stability_watch *w)
 
 long balloon_stability_watch_noise(const balloon_stability_watch *w) { return w->noise; }
 long balloon_stability_watch_splits(const balloon_stability_watch *w) { return w->splits; }
+long balloon_stability_watch_tangencies(const balloon_stability_watch *w, long *unresolved)
+{
+  if (unresolved) *unresolved = w->tangencies_unresolved;
+  return w->tangencies;
+}
 void balloon_stability_watch_set_tracking(balloon_stability_watch *w, int on) { w->track = on != 0; }
 
 int balloon_stability_change_init(balloon_stability_change *ch, balloon_curve *c)
@@ -158,7 +169,6 @@ static int spectrum_at(balloon_stability_watch *w, const double *u, const balloo
   return spectrum_compute(balloon_curve_solver(w->curve), shot, o, ritz_tol, md, w->modes, in);
 }
 
-static double complex sigma_of(const balloon_mode *m) { return m->re + I * m->im; }
 
 /* the leading mode: the growing one that grows fastest, else the one of
  * largest Re σ (beyond the errors; the lowest |σ| among equals) */
@@ -171,14 +181,6 @@ static int leading(const balloon_mode *md, const balloon_spectrum_info *in)
   return best;
 }
 
-/* the mode of md[0 .. count) in the upper half plane nearest z, or −1 */
-static int nearest_upper(const balloon_mode *md, int count, double complex z)
-{
-  int best = -1;
-  for (int k = 0; k < count; k++)
-    if (md[k].im >= 0.0 && (best < 0 || cabs(sigma_of(&md[k]) - z) < cabs(sigma_of(&md[best]) - z))) best = k;
-  return best;
-}
 
 /* the collocation stage's eigenvalue at pt (w->last_re, last_im) kept */
 static void seen_keep(balloon_stability_watch *w, const cont_point *pt)
@@ -771,18 +773,33 @@ static int may_hide_pair(const spectrum *A, const spectrum *B)
   return 0;
 }
 
+
+
+static double distance(const cont_point *a, const double *u)
+{
+  double d = 0.0;
+  for (int c = 0; c < a->n; c++) d += (u[c] - a->u[c]) * (u[c] - a->u[c]);
+  return sqrt(d);
+}
+
 /* The step a → b (spectra A and B, their counts equal), split where it
- * could hide a pair of changes; the changes found into changes[*n ..). */
+ * could hide a pair of changes (or, with force, where the tracks' Re σ
+ * through the rows may touch the axis); the changes found into
+ * changes[*n ..). */
 static int split_step(balloon_stability_watch *w, cont_tracer *tr, const cont_point *a, const spectrum *A,
                       const cont_point *b, const spectrum *B, double sigma_tol, balloon_stability_change *changes,
-                      int max, int *n, int depth)
+                      int max, int *n, int depth, int force)
 {
-  if (depth >= SPLIT_DEPTH || *n >= max || !may_hide_pair(A, B)) return BALLOON_OK;
+  if (depth >= SPLIT_DEPTH || *n >= max || !(force || may_hide_pair(A, B))) {
+    if (force && depth >= SPLIT_DEPTH) w->tangencies_unresolved++;   /* still near the axis at the last split */
+    return BALLOON_OK;
+  }
   const cont_problem *p = balloon_curve_problem(w->curve);
   cont_chord ch;
   cont_point m = {0};
   spectrum M = {0};
   int rc = spectrum_keep(&M, w->modes);
+  if (rc == BALLOON_OK && A->id && B->id && !(M.id = calloc((size_t)w->modes, sizeof *M.id))) rc = BALLOON_ENOMEM;
   if (rc == BALLOON_OK && cont_point_init(&m, p) != CONT_OK) rc = BALLOON_ENOMEM;
   if (rc == BALLOON_OK && cont_chord_init(&ch, tr, a, b) != CONT_OK) rc = BALLOON_ENOMEM;
   else if (rc == BALLOON_OK) {
@@ -793,13 +810,22 @@ static int split_step(balloon_stability_watch *w, cont_tracer *tr, const cont_po
       rc = changes_between(w, tr, a, A, &m, &M, sigma_tol, changes, max, n, 0, NULL);
       if (rc == BALLOON_OK) rc = changes_between(w, tr, &m, &M, b, B, sigma_tol, changes, max, n, 0, NULL);
     } else {
-      rc = split_step(w, tr, a, A, &m, &M, sigma_tol, changes, max, n, depth + 1);
-      if (rc == BALLOON_OK) rc = split_step(w, tr, &m, &M, b, B, sigma_tol, changes, max, n, depth + 1);
+      /* the halves: where the tracks' quadratic through a, m, b has its vertex near the axis */
+      int near1 = 0, near2 = 0;
+      if (M.id) {
+        tracks_match(A, &M, 1, NULL);
+        const double xm = distance(a, m.u), xb = xm + distance(&m, b->u);
+        near1 = tracks_tangent_within(A, 0.0, &M, xm, B, xb, 0.0, xm);
+        near2 = tracks_tangent_within(A, 0.0, &M, xm, B, xb, xm, xb);
+      }
+      rc = split_step(w, tr, a, A, &m, &M, sigma_tol, changes, max, n, depth + 1, near1);
+      if (rc == BALLOON_OK) rc = split_step(w, tr, &m, &M, b, B, sigma_tol, changes, max, n, depth + 1, near2);
     }
     cont_chord_free(&ch);
   }
   cont_point_free(&m);
   free(M.md);
+  free(M.id);
   return rc;
 }
 
@@ -855,75 +881,6 @@ static int row_spectrum(balloon_stability_watch *w, const double *u, spectrum *s
   return rc;
 }
 
-/* ---- mode tracks: which mode is which from row to row ----------------------
-
-   Each mode of a row takes the track of the last row's mode it continues:
-   the pairs (this row's mode, the last row's) are taken nearest first,
-   one to one, among the modes in the closed upper half plane (a pair's
-   lower member shares its upper member's track), a pair kept when the
-   eigenvalue moved less than half way to the last row's next mode (so
-   that no other mode could as well be the one continued) and the mode
-   kept its shape (in-plane, out-of-plane, axial); a mode none continues
-   (entered the leading set, or moved too far to tell) starts a new
-   track.  A change is then reported with the track of the crossing
-   mode: the one of either row nearest its eigenvalue there. */
-static double separation(const spectrum *sp, int j)
-{
-  double sep = INFINITY;
-  const double complex z = sigma_of(&sp->md[j]);
-  for (int q = 0; q < sp->in.count; q++) {
-    if (q == j || sp->md[q].im < 0.0) continue;
-    sep = fmin(sep, cabs(sigma_of(&sp->md[q]) - z));
-  }
-  return sep;
-}
-
-static void track_modes(balloon_stability_watch *w, const spectrum *A, spectrum *B, int continued)
-{
-  const int nb = B->in.count, na = continued ? A->in.count : 0;
-  for (int k = 0; k < nb; k++) B->id[k] = 0;
-  unsigned char used_a[400] = {0};
-  for (;;) {   /* the nearest unmatched pair, until none is close enough */
-    int bk = -1, bj = -1;
-    double best = INFINITY;
-    for (int k = 0; k < nb; k++) {
-      if (B->id[k] || B->md[k].im < 0.0) continue;
-      for (int j = 0; j < na; j++) {
-        if (used_a[j] || A->md[j].im < 0.0) continue;
-        const double d = cabs(sigma_of(&B->md[k]) - sigma_of(&A->md[j]));
-        if (d < best && d < 0.5 * separation(A, j)) best = d, bk = k, bj = j;
-      }
-    }
-    if (bk < 0) break;
-    B->id[bk] = A->id[bj];
-    used_a[bj] = 1;
-  }
-  for (int k = 0; k < nb; k++)
-    if (!B->id[k] && B->md[k].im >= 0.0) B->id[k] = w->next_id++;
-  for (int k = 0; k < nb; k++)   /* a lower member: its conjugate's */
-    if (B->md[k].im < 0.0) {
-      const int j = nearest_upper(B->md, nb, conj(sigma_of(&B->md[k])));
-      B->id[k] = j >= 0 ? B->id[j] : w->next_id++;
-    }
-}
-
-/* the track of change ch's mode: the mode of either row nearest its eigenvalue */
-static void change_track(const spectrum *A, const spectrum *B, balloon_stability_change *ch)
-{
-  const double complex z = ch->re + I * ch->im;
-  const spectrum *best_sp = NULL;
-  int best = -1;
-  for (int s = 0; s < 2; s++) {
-    const spectrum *sp = s ? B : A;
-    if (!sp->id) continue;
-    const int j = nearest_upper(sp->md, sp->in.count, z);
-    if (j >= 0 && (best < 0 || cabs(sigma_of(&sp->md[j]) - z) < cabs(sigma_of(&best_sp->md[best]) - z)))
-      best = j, best_sp = sp;
-  }
-  ch->mode = best >= 0 ? best_sp->id[best] : 0;
-  ch->mode_kind = best >= 0 ? best_sp->md[best].kind : BALLOON_MODE_IN_PLANE;
-}
-
 int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const cont_point *prev, const cont_point *pt,
                           double sigma_tol, balloon_row_stability *out, balloon_stability_change *changes, int max,
                           int *nchanges)
@@ -935,7 +892,7 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
     w->have_last_row = 0;
     return rc;
   }
-  track_modes(w, &w->last, cur, prev && w->have_last_row);
+  tracks_match(&w->last, cur, prev && w->have_last_row, &w->next_id);
   const int lead = leading(cur->md, &cur->in);
   *out = (balloon_row_stability){cur->in.stable, cur->in.unstable, cur->in.unresolved, cur->md[lead].re,
                                  fabs(cur->md[lead].im), cur->md[lead].kind, cur->id[lead]};
@@ -945,6 +902,7 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
    * error of the axis) is decided at the next row: compared with the row
    * before the noise, across both steps */
   const spectrum *A = &w->last;
+  const cont_point *row_before = prev;   /* (prev may stand for the row before an unresolved one, below) */
   if (prev && w->pending) {
     prev = &w->last_pt;
     A = &w->pending_A;
@@ -957,8 +915,16 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
       (cur->in.unstable != A->in.unstable || (drag && w->track))) {
     if (cur->in.unstable != A->in.unstable)
       rc = changes_between(w, tr, prev, A, pt, cur, sigma_tol, changes, max, nchanges, 0, NULL);
-    else
-      rc = split_step(w, tr, prev, A, pt, cur, sigma_tol, changes, max, nchanges, 0);
+    else {
+      /* a track's Re σ through the last three rows with its vertex in this step near the axis */
+      int near = 0;
+      if (A == &w->last && w->have_last2) {
+        const double x0 = -distance(prev, w->last2_u), x2 = distance(prev, pt->u);
+        near = tracks_tangent_within(&w->last2, x0, A, 0.0, cur, x2, 0.0, x2);
+      }
+      w->tangencies += near;
+      rc = split_step(w, tr, prev, A, pt, cur, sigma_tol, changes, max, nchanges, 0, near);
+    }
     if (rc != BALLOON_OK) return rc;
     if (w->noise > noise_before && *nchanges == 0 && cur->in.unresolved && A != &w->pending_A) {
       /* kept for the next row (above): the row before, and its spectrum */
@@ -983,9 +949,19 @@ int balloon_stability_row(balloon_stability_watch *w, cont_tracer *tr, const con
         changes[j - 1] = t;
       }
     counts_between(changes, *nchanges, A->in.unstable, cur->in.unstable);
-    for (int i = 0; i < *nchanges; i++) change_track(&w->last, cur, &changes[i]);
+    for (int i = 0; i < *nchanges; i++)
+      tracks_of(&w->last, cur, changes[i].re, changes[i].im, &changes[i].mode, &changes[i].mode_kind);
   }
-  /* this row becomes the last */
+  /* this row becomes the last, the last the one before */
+  if (row_before && w->have_last_row) {
+    const spectrum t2 = w->last2;
+    w->last2 = w->last;
+    w->last = t2;
+    memcpy(w->last2_u, row_before->u, sizeof *w->last2_u * (size_t)row_before->n);
+    w->have_last2 = 1;
+  } else {
+    w->have_last2 = 0;
+  }
   const spectrum t = w->last;
   w->last = *cur;
   *cur = t;
