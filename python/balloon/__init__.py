@@ -490,8 +490,32 @@ def folds(model=None, **kw):
     `balloon folds`: fold "pe" | "delta0", param (gamma, h, dn, b, Lambda,
     eyelet_radius), span=(from, to); the first fold up from the straight
     string at start_delta0 [−0.7], or nearest start (a Solution) or the
-    balloon of tension start_pe (nearest delta0_guess); max_steps [400].
-    Returns a FoldCurve."""
+    balloon of tension start_pe (nearest delta0_guess), or a fold a trace
+    found: from_special=PATH (its special.json) and index=K (the entry),
+    the trace's model there (its run.json) under the keywords given, the
+    fold's kind, and span=(None, to) from the fold's own value of param;
+    max_steps [400].  Returns a FoldCurve."""
+    from_special, index = kw.pop("from_special", None), kw.pop("index", None)
+    special = None
+    if (from_special is None) != (index is None):
+        raise ValueError("folds: from_special=PATH and index=K (which of its entries) go together")
+    if from_special is not None:
+        if "start" in kw or "start_pe" in kw:
+            raise ValueError("folds: give only one of start, start_pe and from_special")
+        shot, kind, settings = _balloon.read_fold(os.fspath(from_special), _o.integer("index", index, 0, 1000000))
+        special = {"shot": shot}
+        kw.setdefault("fold", kind)
+        for name, value in settings:
+            key = name.replace("-", "_")
+            try:
+                special[key] = float(value)
+            except ValueError:
+                special[key] = value   # Lambda = "eyelet"
+            kw.setdefault(key, special[key])
+        span = kw.get("span")
+        param_key = (kw.get("param") or "").replace("-", "_")
+        if isinstance(span, (tuple, list)) and len(span) == 2 and span[0] is None and param_key in special:
+            kw["span"] = (special[param_key], span[1])
     fold = _o.choice("fold", kw.pop("fold", None) or "", _FOLDS) if "fold" in kw else None
     if fold is None:
         raise ValueError("folds: fold='pe' or fold='delta0' is required")
@@ -524,6 +548,9 @@ def folds(model=None, **kw):
         if start_pe is None:
             raise ValueError("delta0_guess: picks the balloon of start_pe: it needs start_pe")
         spec["delta0_guess"] = _o.number("delta0_guess", dg, hi=1.0, hi_open=True)
+    if special is not None:   # the fold's own balloon: the fold nearest it is itself
+        spec["start"] = 1
+        spec["shot"] = special["shot"]
     _o.no_more(kw, "folds")
     rows, end, _status = _balloon.folds(cfg, spec)
     return FoldCurve(rows, end, param)

@@ -1060,6 +1060,34 @@ static PyObject *py_read_guess(PyObject *self, PyObject *args)
   return Py_BuildValue("(dddd)", shot.pe, shot.alpha, shot.beta, shot.l0);
 }
 
+/* read_fold(path, index) -> ((pe, alpha, beta, l0), fold, ((name, value), ...)): a trace's fold
+ * and the trace's model there (libballoon's reader); its errors name from_special or index */
+static PyObject *py_read_fold(PyObject *self, PyObject *args)
+{
+  (void)self;
+  const char *path;
+  long index;
+  if (!PyArg_ParseTuple(args, "sl", &path, &index)) return NULL;
+  balloon_fold_start fs;
+  char err[4400], msg[4500];
+  int which;
+  if (balloon_record_read_fold(path, index, &fs, &which, err, sizeof err) != 0) {
+    snprintf(msg, sizeof msg, "%s: %s", which ? "index" : "from_special", err);
+    return raise_status(BALLOON_EINVAL, msg, NULL);
+  }
+  PyObject *settings = PyTuple_New(fs.n);
+  if (!settings) return NULL;
+  for (int j = 0; j < fs.n; j++) {
+    PyObject *pair = Py_BuildValue("(ss)", fs.name[j], fs.value[j]);
+    if (!pair) {
+      Py_DECREF(settings);
+      return NULL;
+    }
+    PyTuple_SET_ITEM(settings, j, pair);
+  }
+  return Py_BuildValue("((dddd)sN)", fs.shot.pe, fs.shot.alpha, fs.shot.beta, fs.shot.l0, fs.fold, settings);
+}
+
 /* shape_file(path) -> {"s": array, "dx": ..., ...} (the columns present) */
 static PyObject *py_shape_file(PyObject *self, PyObject *args)
 {
@@ -1123,6 +1151,7 @@ static PyMethodDef methods[] = {
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},
   {"read_guess", py_read_guess, METH_VARARGS, "a solve's JSON read back: its shot"},
+  {"read_fold", py_read_fold, METH_VARARGS, "a trace's fold read back: its shot, kind and the trace's model"},
   {"shape_file", py_shape_file, METH_VARARGS, "a disturbance shape's CSV: its columns"},
   {"strerror", py_strerror, METH_VARARGS, "balloon_strerror"},
   {"param_of", py_param_of, METH_VARARGS, "balloon_param_of"},

@@ -140,13 +140,6 @@ static int parse(int argc, char **argv, request *rq)
   return cli_common_finish(CMD, &rq->c);
 }
 
-static char *dup_num(double v)
-{
-  char buf[64];
-  snprintf(buf, sizeof buf, "%.17g", v);
-  return strdup(buf);
-}
-
 /* --from-special FILE --index K: the trace's model (its run.json beside
  * FILE), the fold's kind and --from as options put before the user's,
  * which override them; the fold's balloon kept as the start.  0 with *out
@@ -178,78 +171,39 @@ static int special_args(int argc, char **argv, int *out_argc, char ***out)
   }
   long K;
   if (!cli_int(CMD, "--index", index, 0, 1000000, &K)) return -1;
-  json_error_t je;
-  json_t *sp = json_load_file(file, 0, &je);
-  if (!sp) {
-    cli_error(CMD, "--from-special: %s:%d: %s", file, je.line, je.text);
+  balloon_fold_start fs;
+  char why[4400];
+  int which;
+  if (balloon_record_read_fold(file, K, &fs, &which, why, sizeof why) != 0) {
+    if (which) cli_error(CMD, "--index %ld: %s", K, why);
+    else cli_error(CMD, "--from-special: %s", why);
     return -1;
   }
-  int rc = -1;
-  json_t *run = NULL;
-  json_t *e = json_is_array(sp) ? json_array_get(sp, (size_t)K) : NULL;
-  const char *type = json_string_value(json_object_get(e, "type"));
-  const char *kind = json_string_value(json_object_get(e, "parameter"));
-  double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
-  if (!json_is_array(sp)) {
-    cli_error(CMD, "--from-special: %s: expected the JSON array of a trace's special.json", file);
-  } else if (!e) {
-    if (json_array_size(sp) == 0) cli_error(CMD, "--index %ld: %s has no special points", K, file);
-    else cli_error(CMD, "--index %ld: %s has %zu special points (0 to %zu)", K, file, json_array_size(sp),
-                   json_array_size(sp) - 1);
-  } else if (!type || strcmp(type, "fold") != 0 || !kind || (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0)) {
-    cli_error(CMD, "--index %ld: entry %ld of %s is a %s%s%s: folds continues a fold in pe or delta0", K, K, file,
-              type ? type : "thing without a type", kind && type && strcmp(type, "fold") == 0 ? " in " : "",
-              kind && type && strcmp(type, "fold") == 0 ? kind : "");
-  } else if (!(pe > 0.0) || !(l0 > 0.0) || !json_is_number(json_object_get(e, "alpha"))) {
-    cli_error(CMD, "--index %ld: entry %ld of %s has no balloon (pe, l0, alpha)", K, K, file);
-  } else {
-    char dir[4200];
-    snprintf(dir, sizeof dir, "%s", file);
-    char *slash = strrchr(dir, '/');
-    snprintf(slash ? slash + 1 : dir, sizeof dir - (size_t)(slash ? slash + 1 - dir : 0), "run.json");
-    run = json_load_file(dir, 0, &je);
-    json_t *par = json_object_get(run, "parameters");
-    if (!json_is_object(par)) {
-      cli_error(CMD, "--from-special: %s: no trace run.json with its parameters beside %s", dir, file);
-    } else {
-      /* the model at the fold: the trace's, with its continued parameter at the fold's value */
-      const char *traced = json_string_value(json_object_get(run, "param"));
-      static const char *const names[] = {"gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
-      static const char *const keys[] = {"gamma", "h", "dn", "b", "Lambda", "eyelet_radius"};
-      char **v = calloc((size_t)argc + 20, sizeof *v);
-      int n = 0;
-      v[n++] = strdup(argv[0]);
-      double from = NAN;
-      for (int j = 0; j < 6; j++) {
-        json_t *x = json_object_get(par, keys[j]);
-        if (traced && strcmp(traced, names[j]) == 0 && json_is_number(json_object_get(e, traced)))
-          x = json_object_get(e, traced);
-        if (!x) continue;
-        v[n++] = cli_option_name(names[j]);
-        v[n++] = json_is_string(x) ? strdup(json_string_value(x)) : dup_num(json_number_value(x));
-        if (param && strcmp(param, names[j]) == 0 && json_is_number(x)) from = json_number_value(x);
-      }
-      v[n++] = strdup("--fold");
-      v[n++] = strdup(kind);
-      if (!has_from && isfinite(from)) {
-        v[n++] = strdup("--from");
-        v[n++] = dup_num(from);
-      }
-      for (int k = 1; k < argc; k++) v[n++] = strdup(argv[k]);
-      v[n] = NULL;
-      *out = v;
-      *out_argc = n;
-      have_special = 1;
-      special_shot.pe = pe;
-      special_shot.l0 = l0;
-      special_shot.alpha = json_number_value(json_object_get(e, "alpha"));
-      special_shot.beta = json_number_value(json_object_get(e, "beta"));
-      rc = 0;
-    }
+  char **v = calloc((size_t)argc + 2 * BALLOON_FOLD_SETTINGS + 8, sizeof *v);
+  if (!v) return -1;
+  int n = 0;
+  v[n++] = strdup(argv[0]);
+  const char *from = NULL;
+  for (int j = 0; j < fs.n; j++) {
+    v[n++] = cli_option_name(fs.name[j]);
+    v[n++] = strdup(fs.value[j]);
+    if (param && strcmp(param, fs.name[j]) == 0) from = fs.value[j];
   }
-  json_decref(run);
-  json_decref(sp);
-  return rc;
+  v[n++] = strdup("--fold");
+  v[n++] = strdup(fs.fold);
+  char *end = NULL;
+  const double from_value = from ? strtod(from, &end) : NAN;
+  if (!has_from && from && end != from && *end == '\0' && isfinite(from_value)) {   /* a number (Λ may be "eyelet") */
+    v[n++] = strdup("--from");
+    v[n++] = strdup(from);
+  }
+  for (int k = 1; k < argc; k++) v[n++] = strdup(argv[k]);
+  v[n] = NULL;
+  *out = v;
+  *out_argc = n;
+  have_special = 1;
+  special_shot = fs.shot;
+  return 0;
 }
 
 static int run(int argc, char **argv);

@@ -468,6 +468,71 @@ static int get_number(json_t *obj, const char *key, double *out)
   return isfinite(*out) ? 0 : -1;
 }
 
+int balloon_record_read_fold(const char *path, long index, balloon_fold_start *out, int *which, char *err,
+                             size_t errlen)
+{
+  memset(out, 0, sizeof *out);
+  *which = 0;
+  json_error_t je;
+  json_t *sp = json_load_file(path, 0, &je), *run = NULL;
+  if (!sp) {
+    snprintf(err, errlen, "%s:%d: %s", path, je.line, je.text);
+    return -1;
+  }
+  int rc = -1;
+  json_t *e = json_is_array(sp) && index >= 0 ? json_array_get(sp, (size_t)index) : NULL;
+  const char *type = json_string_value(json_object_get(e, "type"));
+  const char *kind = json_string_value(json_object_get(e, "parameter"));
+  const int fold = type && strcmp(type, "fold") == 0;
+  double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
+  if (!json_is_array(sp)) {
+    snprintf(err, errlen, "%s: expected the JSON array of a trace's special.json", path);
+  } else if (!e) {
+    *which = 1;
+    if (json_array_size(sp) == 0) snprintf(err, errlen, "%s has no special points", path);
+    else snprintf(err, errlen, "%s has %zu special points (0 to %zu)", path, json_array_size(sp), json_array_size(sp) - 1);
+  } else if (!fold || !kind || (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0)) {
+    *which = 1;
+    snprintf(err, errlen, "entry %ld of %s is a %s%s%s: a fold in pe or delta0 is continued", index, path,
+             type ? type : "thing without a type", kind && fold ? " in " : "", kind && fold ? kind : "");
+  } else if (!(pe > 0.0) || !(l0 > 0.0) || !json_is_number(json_object_get(e, "alpha"))) {
+    *which = 1;
+    snprintf(err, errlen, "entry %ld of %s has no balloon (pe, l0, alpha)", index, path);
+  } else {
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    snprintf(slash ? slash + 1 : dir, sizeof dir - (size_t)(slash ? slash + 1 - dir : 0), "run.json");
+    run = json_load_file(dir, 0, &je);
+    json_t *par = json_object_get(run, "parameters");
+    if (!json_is_object(par)) {
+      snprintf(err, errlen, "%s: no trace run.json with its parameters beside %s", dir, path);
+    } else {
+      /* the model at the fold: the trace's, with its traced parameter at the fold's value */
+      const char *traced = json_string_value(json_object_get(run, "param"));
+      static const char *const names[BALLOON_FOLD_SETTINGS] = {"gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
+      static const char *const keys[BALLOON_FOLD_SETTINGS] = {"gamma", "h", "dn", "b", "Lambda", "eyelet_radius"};
+      for (int j = 0; j < BALLOON_FOLD_SETTINGS; j++) {
+        json_t *x = json_object_get(par, keys[j]);
+        if (traced && strcmp(traced, names[j]) == 0 && json_is_number(json_object_get(e, traced)))
+          x = json_object_get(e, traced);
+        if (!x) continue;
+        snprintf(out->name[out->n], sizeof out->name[0], "%s", names[j]);
+        if (json_is_string(x)) snprintf(out->value[out->n], sizeof out->value[0], "%s", json_string_value(x));
+        else snprintf(out->value[out->n], sizeof out->value[0], "%.17g", json_number_value(x));
+        out->n++;
+      }
+      snprintf(out->fold, sizeof out->fold, "%s", kind);
+      out->shot = (balloon_shot){pe, json_number_value(json_object_get(e, "alpha")),
+                                 json_number_value(json_object_get(e, "beta")), l0};
+      rc = 0;
+    }
+  }
+  json_decref(run);
+  json_decref(sp);
+  return rc;
+}
+
 int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen)
 {
   json_error_t je;

@@ -79,6 +79,27 @@ json_t *balloon_record_simulation_run(balloon_simulation *sim, balloon_solver *s
  * ("PATH:LINE: ...", "PATH: no number 'pe' in the guess"). */
 int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, size_t errlen);
 
+/* A fold of a trace read back as the start of its continuation in a
+ * second parameter: entry index of the trace's special.json at path (a
+ * fold in pe or delta0), and the model the trace had there (its run.json
+ * beside path, the traced parameter at the fold's value).  Each setting
+ * by its option's name, its value as text (17 significant digits, or a
+ * choice such as "eyelet"), for balloon_settings. */
+enum { BALLOON_FOLD_SETTINGS = 6 };
+typedef struct {
+  balloon_shot shot;        /* the fold's balloon */
+  char fold[8];             /* its kind: "pe" or "delta0" */
+  int n;                    /* settings */
+  char name[BALLOON_FOLD_SETTINGS][16];   /* "gamma", "h", "dn", "b", "Lambda", "eyelet-radius" */
+  char value[BALLOON_FOLD_SETTINGS][40];
+} balloon_fold_start;
+
+/* 0; or −1 with the reason in err and in *which what it concerns: 0 the
+ * file (its JSON, or no run.json beside it), 1 the index (no such entry,
+ * not a fold in pe or delta0, no balloon). */
+int balloon_record_read_fold(const char *path, long index, balloon_fold_start *out, int *which, char *err,
+                             size_t errlen);
+
 /* Dump j as text: 2-space indent, 17 significant digits, keys in order
  * (free() it). */
 char *balloon_record_text(const json_t *j);

@@ -169,6 +169,25 @@ def test_folds_equals_cli(exe, tmp_path):
     assert f.end == "complete"
 
 
+def test_folds_from_a_traced_fold_equals_cli(exe, tmp_path):
+    """folds(from_special=, index=): the trace's model there and the fold's kind, as --from-special."""
+    trace = tmp_path / "t"
+    run(exe, "trace", "--gamma", 40, "--b", 0.6, "--Lambda", 2, "--dn", 0.5, "--param", "delta0",
+        "--from", -0.7, "--to", 0.4, "--out", trace)
+    for k in (1, 2):   # a fold in p_e, one in delta0
+        out = tmp_path / f"f{k}"
+        run(exe, "folds", "--from-special", trace / "special.json", "--index", k, "--param", "gamma",
+            "--to", 40.5, "--out", out)
+        f = balloon.folds(from_special=trace / "special.json", index=k, param="gamma", span=(None, 40.5))
+        csv = np.genfromtxt(out / "folds.csv", delimiter=",", names=True)
+        for name in ("gamma", "pe", "delta0", "l0"):
+            assert np.array_equal(f.rows[name], csv[name]), (k, name)
+    with pytest.raises(balloon.InvalidError, match="index: .* has 9 special points"):
+        balloon.folds(from_special=trace / "special.json", index=9, param="gamma", span=(None, 41))
+    with pytest.raises(ValueError, match="go together"):
+        balloon.folds(from_special=trace / "special.json", param="gamma", span=(None, 41))
+
+
 # ---- errors --------------------------------------------------------------------
 
 @pytest.mark.parametrize("kw,exc,word", [
