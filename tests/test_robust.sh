@@ -391,6 +391,18 @@ rc=$?
 kill -TERM $pid; wait $pid
 check "a second simulate into a folder in use: refused (exit 4), the lock named" \
   bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another run' '$tmp/err'"
+mkdir -p "$tmp/lock2"
+flock "$tmp/lock2/.lock" sleep 30 &
+holder=$!
+for _ in $(seq 100); do flock -n "$tmp/lock2/.lock" true 2>/dev/null || break; sleep 0.05; done
+"$balloon" trace --param delta0 --from -0.8 --to -0.5 --out "$tmp/lock2" >/dev/null 2>"$tmp/err"
+rc=$?
+check "a trace into a folder in use: refused (exit 4), the lock named (trace held none)" \
+  bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another run' '$tmp/err' && ! test -e '$tmp/lock2/branch.csv'"
+"$balloon" folds --fold pe --param gamma --from 33 --to 34 --out "$tmp/lock2" >/dev/null 2>"$tmp/err"
+rc=$?
+check "so is folds" bash -c "[[ $rc -eq 4 ]] && grep -q 'in use by another run' '$tmp/err'"
+kill $holder; wait $holder 2>/dev/null
 
 # -- plot's edges: the data validated before PLplot sees them, and PLplot never reads stdin ---------
 if [[ -x $(dirname "$balloon")/balloon-plot ]]; then

@@ -275,6 +275,7 @@ static int run(int argc, char **argv)
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
   static const char *const outputs[] = {"folds.csv", "run.json", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
+  if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   const double t0 = cli_now();
   balloon_folds_spec spec = balloon_folds_spec_default(rq.fold_pe ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
                                                        rq.from, rq.to);

@@ -401,6 +401,7 @@ static int run(int argc, char **argv)
   /* the output can be written: found now, not after the curve */
   static const char *const outputs[] = {"branch.csv", "special.json", "run.json", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
+  if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   balloon_shot guess;
   if (rq.guess_path) {
     char err[512];

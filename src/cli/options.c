@@ -256,6 +256,12 @@ void cli_bad_choice(const char *cmd, const char *opt, const char *value, const c
   if (balloon_text_choice(opt, value, choices, &k, why, sizeof why) != BALLOON_OK) cli_error(cmd, "%s", why);
 }
 
+int cli_hold_dir(const char *cmd, const char *opt, const char *dir)
+{
+  int fd;   /* held until the program ends (the kernel releases it then) */
+  return cli_lock_dir(cmd, opt, dir, &fd);
+}
+
 int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd)
 {
   char path[4300];

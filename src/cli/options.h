@@ -60,6 +60,8 @@ int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char
  * the process exits (or *fd is closed).  0, or −1 said (the folder in use
  * by another run, named). */
 int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd);
+/* The same lock held until the program ends (a command's whole run). */
+int cli_hold_dir(const char *cmd, const char *opt, const char *dir);
 
 /* An output file, likewise: its folder writable, the path a regular file or
  * absent.  0 or −1 (said). */
