@@ -178,12 +178,13 @@ static int parse(int argc, char **argv, request *rq)
   memset(rq, 0, sizeof *rq);
   cli_common_init(&rq->c);
   rq->out_dir = "simulate";
-  rq->turns = 10.0;
+  const balloon_simulation_spec d = balloon_simulation_defaults();   /* the library's defaults */
+  rq->turns = d.turns;
+  rq->samples = d.samples;
+  rq->snapshots = d.snapshots;
+  rq->mo = d.motion;
+  rq->disturb_mode = d.mode;
   rq->nodes = 200;
-  rq->samples = 16;
-  rq->snapshots = 0;
-  rq->mo = balloon_motion_defaults();
-  rq->disturb_mode = -1;
   rq->max_output = 2.0;
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;

@@ -96,7 +96,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->shape_points = 201;
   rq->crossings = -1;
   rq->segments = 0;
-  rq->max_growth = 100.0;
+  rq->max_growth = 0.0;   /* the library's [100] */
   rq->progress = isatty(2);
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
@@ -148,7 +148,7 @@ static int parse(int argc, char **argv, request *rq)
 }
 
 /* Explain a failed solve on stderr: the cause, and what was reached. */
-static void explain(const request *rq, int st, const balloon_solution *sol)
+static void explain(const request *rq, int st, const balloon_solution *sol, double l0_max)
 {
   const balloon_model *m = &rq->c.model;
   switch (st) {
@@ -160,10 +160,10 @@ static void explain(const request *rq, int st, const balloon_solution *sol)
                 "stretch 1.5 and 2", rq->t.l0, balloon_delta0_of_l0(m, rq->t.l0));
     else if (rq->crossings >= 0)
       cli_error(CMD, "no balloon with p_e = %.6g and %ld axis crossings found for l0 <= %.6g", rq->t.pe,
-                rq->crossings, rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
+                rq->crossings, l0_max);
     else
       cli_error(CMD, "no balloon with p_e = %.6g found for l0 <= %.6g", rq->t.pe,
-                rq->l0_max > 0.0 ? rq->l0_max : 4.0 * m->h);
+                l0_max);
     break;
   case BALLOON_EIMPOSSIBLE:
     cli_error(CMD, "no balloon: with p_e = %.6g the tension would vanish before the string reaches the rotating "
@@ -246,7 +246,7 @@ static int run(int argc, char **argv)
   if (rq.progress) show_progress(NULL, "", -1.0);
   balloon_solver_set_progress(s, NULL, NULL);
   if (st != BALLOON_OK) {
-    if (found.solutions) explain(&rq, st, &found.solutions[0]);
+    if (found.solutions) explain(&rq, st, &found.solutions[0], balloon_solver_l0_max(s));
     else cli_error(CMD, "%s", balloon_strerror(st));
     balloon_found_free(&found);
     balloon_solver_free(s);
