@@ -343,21 +343,33 @@ static double discretisation_share(balloon_stability_watch *w, const cont_locate
   return fmin(2.0 * fabs(psi_fine - psi0) * dl0 / dpsi, rows);
 }
 
-/* the mode of sp nearest z, or −1 */
-static int nearest_mode(const spectrum *sp, double complex z)
+/* the modes a change moves on each side of the axis: with drag one (a
+ * real eigenvalue, a Hopf pair's member in each half plane), without two
+ * (the spectrum is symmetric under σ → −σ) */
+static int change_members(const balloon_stability_watch *w) { return balloon_curve_model(w->curve)->dn != 0.0 ? 1 : 2; }
+
+/* whether mode j of sp is among the members modes of sp nearest z */
+static int among_nearest(const spectrum *sp, int j, double complex z, int members)
 {
-  int best = -1;
-  for (int k = 0; k < sp->in.count; k++)
-    if (best < 0 || cabs(sigma_of(&sp->md[k]) - z) < cabs(sigma_of(&sp->md[best]) - z)) best = k;
-  return best;
+  const double d = cabs(sigma_of(&sp->md[j]) - z);
+  int nearer = 0;   /* modes nearer z than j (the earlier of equals first) */
+  for (int k = 0; k < sp->in.count; k++) {
+    const double dk = cabs(sigma_of(&sp->md[k]) - z);
+    nearer += dk < d || (dk == d && k < j);
+  }
+  return nearer < members;
 }
 
-/* whether mode j of sp is one of the changes' (the modes nearest each of
- * z[0 .. nz) and its conjugate) */
-static int of_changes(const spectrum *sp, int j, const double complex *z, int nz)
+/* whether mode j of sp is one of the changes' (at each of z[0 .. nz) and
+ * its conjugate, the members modes nearest it: with drag one (a real
+ * eigenvalue, or a Hopf pair's member), without two (the ± pair meeting
+ * at 0, or the two eigenvalues colliding at i omega: a mode's Hamiltonian
+ * partner is as near the axis as it is, and one of them would otherwise
+ * be counted as another change's) */
+static int of_changes(const spectrum *sp, int j, const double complex *z, int nz, int members)
 {
   for (int e = 0; e < nz; e++)
-    if (j == nearest_mode(sp, z[e]) || j == nearest_mode(sp, conj(z[e]))) return 1;
+    if (among_nearest(sp, j, z[e], members) || among_nearest(sp, j, conj(z[e]), members)) return 1;
   return 0;
 }
 
@@ -376,7 +388,7 @@ static void classify_change(balloon_stability_watch *w, const spectrum *A, const
   for (int j = 0; j < U->in.count; j++) {
     const balloon_mode *m = &U->md[j];
     if (!m->growing) continue;
-    if (of_changes(U, j, excluded, nexcluded)) continue;
+    if (of_changes(U, j, excluded, nexcluded, change_members(w))) continue;
     if (k_any < 0 || m->re < U->md[k_any].re) k_any = j;
     int near = -1;
     for (int q = 0; q < S->in.count; q++)
@@ -408,11 +420,11 @@ static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *
 }
 
 /* growing modes of sp other than the changes' (z: their eigenvalues at
- * the changes) */
-static int others_growing(const spectrum *sp, const double complex *z, int nz)
+ * the changes; members: of_changes') */
+static int others_growing(const spectrum *sp, const double complex *z, int nz, int members)
 {
   int n = 0;
-  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !of_changes(sp, k, z, nz);
+  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !of_changes(sp, k, z, nz, members);
   return n;
 }
 
@@ -719,10 +731,11 @@ static int changes_between(balloon_stability_watch *w, cont_tracer *tr, const co
     double complex below[MAX_DEPTH + 1];
     for (int e = 0; e < depth; e++) below[e] = excluded[e];
     below[depth] = z;
-    const int others = others_growing(&X, below, depth + 1);
-    if (others != others_growing(A, below, depth + 1))
+    const int members = change_members(w);
+    const int others = others_growing(&X, below, depth + 1, members);
+    if (others != others_growing(A, below, depth + 1, members))
       rc = changes_between(w, tr, a, A, &lo, &X, sigma_tol, changes, max, n, depth + 1, below);
-    if (rc == BALLOON_OK && others != others_growing(B, below, depth + 1))
+    if (rc == BALLOON_OK && others != others_growing(B, below, depth + 1, members))
       rc = changes_between(w, tr, &hi, &X, b, B, sigma_tol, changes, max, n, depth + 1, below);
   }
   cont_point_free(&lo);
