@@ -533,6 +533,27 @@ static void tracks_see_a_vertex_at_the_axis(void **state)
   }
 }
 
+/* A change's modes: without drag both members of the colliding pair (a
+ * Krein quartet just off the axis, its decaying member the one recorded)
+ * and the ± pair at a fold; with drag the one nearest and its conjugate. */
+static void tracks_know_a_changes_partners(void **state)
+{
+  (void)state;
+  balloon_mode q[5] = {mode(1e-5, 0.6, 1e-9), mode(-1e-5, 0.6, 1e-9), mode(1e-5, -0.6, 1e-9), mode(-1e-5, -0.6, 1e-9),
+                       mode(0.02, 1.3, 1e-9)};
+  spectrum S = {q, {.count = 5}, NULL};
+  const double complex z = -1e-5 + 0.6 * I;   /* the quartet's decaying member */
+  for (int k = 0; k < 4; k++) assert_true(tracks_of_changes(&S, k, &z, 1, 2));
+  assert_false(tracks_of_changes(&S, 4, &z, 1, 2));
+  assert_false(tracks_of_changes(&S, 0, &z, 1, 1));   /* one member only: the growing partner left out */
+  assert_true(tracks_of_changes(&S, 1, &z, 1, 1) && tracks_of_changes(&S, 3, &z, 1, 1));
+  balloon_mode f[3] = {mode(3e-5, 0.0, 1e-9), mode(-3e-5, 0.0, 1e-9), mode(-0.01, 0.9, 1e-9)};
+  spectrum F = {f, {.count = 3}, NULL};
+  const double complex zero = 0.0;
+  assert_true(tracks_of_changes(&F, 0, &zero, 1, 2) && tracks_of_changes(&F, 1, &zero, 1, 2));
+  assert_false(tracks_of_changes(&F, 2, &zero, 1, 2));
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -548,6 +569,7 @@ int main(void)
     cmocka_unit_test(refused),
     cmocka_unit_test(tracks_follow_modes),
     cmocka_unit_test(tracks_see_a_vertex_at_the_axis),
+    cmocka_unit_test(tracks_know_a_changes_partners),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

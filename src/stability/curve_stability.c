@@ -348,30 +348,6 @@ static double discretisation_share(balloon_stability_watch *w, const cont_locate
  * (the spectrum is symmetric under σ → −σ) */
 static int change_members(const balloon_stability_watch *w) { return balloon_curve_model(w->curve)->dn != 0.0 ? 1 : 2; }
 
-/* whether mode j of sp is among the members modes of sp nearest z */
-static int among_nearest(const spectrum *sp, int j, double complex z, int members)
-{
-  const double d = cabs(sigma_of(&sp->md[j]) - z);
-  int nearer = 0;   /* modes nearer z than j (the earlier of equals first) */
-  for (int k = 0; k < sp->in.count; k++) {
-    const double dk = cabs(sigma_of(&sp->md[k]) - z);
-    nearer += dk < d || (dk == d && k < j);
-  }
-  return nearer < members;
-}
-
-/* whether mode j of sp is one of the changes' (at each of z[0 .. nz) and
- * its conjugate, the members modes nearest it: with drag one (a real
- * eigenvalue, or a Hopf pair's member), without two (the ± pair meeting
- * at 0, or the two eigenvalues colliding at i omega: a mode's Hamiltonian
- * partner is as near the axis as it is, and one of them would otherwise
- * be counted as another change's) */
-static int of_changes(const spectrum *sp, int j, const double complex *z, int nz, int members)
-{
-  for (int e = 0; e < nz; e++)
-    if (among_nearest(sp, j, z[e], members) || among_nearest(sp, j, conj(z[e]), members)) return 1;
-  return 0;
-}
 
 /* the change between spectra A and B (its kind and the test function's
  * target), the modes nearest the excluded eigenvalues (changes located
@@ -388,7 +364,7 @@ static void classify_change(balloon_stability_watch *w, const spectrum *A, const
   for (int j = 0; j < U->in.count; j++) {
     const balloon_mode *m = &U->md[j];
     if (!m->growing) continue;
-    if (of_changes(U, j, excluded, nexcluded, change_members(w))) continue;
+    if (tracks_of_changes(U, j, excluded, nexcluded, change_members(w))) continue;
     if (k_any < 0 || m->re < U->md[k_any].re) k_any = j;
     int near = -1;
     for (int q = 0; q < S->in.count; q++)
@@ -424,7 +400,7 @@ static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *
 static int others_growing(const spectrum *sp, const double complex *z, int nz, int members)
 {
   int n = 0;
-  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !of_changes(sp, k, z, nz, members);
+  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !tracks_of_changes(sp, k, z, nz, members);
   return n;
 }
 

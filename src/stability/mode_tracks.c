@@ -108,3 +108,22 @@ int tracks_tangent_within(const spectrum *P0, double x0, const spectrum *P1, dou
   }
   return 0;
 }
+
+/* whether mode j of sp is among the members modes of sp nearest z (the earlier of equals first) */
+static int among_nearest(const spectrum *sp, int j, double complex z, int members)
+{
+  const double d = cabs(sigma_of(&sp->md[j]) - z);
+  int nearer = 0;
+  for (int k = 0; k < sp->in.count; k++) {
+    const double dk = cabs(sigma_of(&sp->md[k]) - z);
+    nearer += dk < d || (dk == d && k < j);
+  }
+  return nearer < members;
+}
+
+int tracks_of_changes(const spectrum *sp, int j, const double complex *z, int nz, int members)
+{
+  for (int e = 0; e < nz; e++)
+    if (among_nearest(sp, j, z[e], members) || among_nearest(sp, j, conj(z[e]), members)) return 1;
+  return 0;
+}

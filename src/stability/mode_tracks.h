@@ -45,4 +45,13 @@ void tracks_of(const spectrum *A, const spectrum *B, double re, double im, int *
 int tracks_tangent_within(const spectrum *P0, double x0, const spectrum *P1, double x1, const spectrum *P2, double x2,
                           double lo, double hi);
 
+/* Whether mode j of sp is one of the changes': at each of z[0 .. nz) (a
+ * change's eigenvalue) and at its conjugate, the members modes of sp
+ * nearest it.  members: 1 with drag (a real eigenvalue, a Hopf pair's
+ * member in each half plane), 2 without (the spectrum is symmetric under
+ * σ → −σ: the ± pair meeting at 0 at a fold in delta0, the two
+ * eigenvalues colliding at i omega; a mode's Hamiltonian partner, as near
+ * the axis as it is, is the change's too). */
+int tracks_of_changes(const spectrum *sp, int j, const double complex *z, int nz, int members);
+
 #endif
