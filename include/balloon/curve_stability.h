@@ -51,6 +51,7 @@ typedef struct {
   cont_located loc;         /* where (and the final bracket) */
   double re, im;            /* the crossing or colliding eigenvalue there (im ≥ 0) */
   int unstable_before, unstable_after;   /* growing modes at the two rows */
+  int direction;            /* +1: its mode starts to grow there; −1: it stops */
   int mode;                 /* the crossing mode's track (balloon_row_stability's mode): two changes of
                                one mode (out and back) share it; 0 when no row holds the mode */
   balloon_mode_kind mode_kind;   /* its shape */

@@ -349,13 +349,30 @@ static double discretisation_share(balloon_stability_watch *w, const cont_locate
 static int change_members(const balloon_stability_watch *w) { return balloon_curve_model(w->curve)->dn != 0.0 ? 1 : 2; }
 
 
+/* growing modes of sp other than the changes' (z: their eigenvalues at
+ * the changes; members: of_changes') */
+static int others_growing(const spectrum *sp, const double complex *z, int nz, int members)
+{
+  int n = 0;
+  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !tracks_of_changes(sp, k, z, nz, members);
+  return n;
+}
+
 /* the change between spectra A and B (its kind and the test function's
  * target), the modes nearest the excluded eigenvalues (changes located
  * already at the bracket's ends, and their conjugates) left out */
 static void classify_change(balloon_stability_watch *w, const spectrum *A, const spectrum *B,
                             const double complex *excluded, int nexcluded, balloon_stability_change *ch)
 {
-  const int after = B->in.unstable > A->in.unstable;   /* the unstable side is B */
+  /* which side is unstable: the rows' counts; for a change beside ones
+   * located already (excluded), the growing modes other than theirs, which
+   * is this change's own direction where theirs move the counts too */
+  int after = B->in.unstable > A->in.unstable;
+  if (nexcluded > 0) {
+    const int members = change_members(w);
+    const int oa = others_growing(A, excluded, nexcluded, members), ob = others_growing(B, excluded, nexcluded, members);
+    if (oa != ob) after = ob > oa;
+  }
   const spectrum *U = after ? B : A, *S = after ? A : B;
   /* the mode that crossed: a growing one on the unstable side whose
    * nearest mode on the other side does not grow (the one nearest the
@@ -378,6 +395,7 @@ static void classify_change(balloon_stability_watch *w, const spectrum *A, const
   ch->kind = im <= 1e-6 * (1.0 + fabs(re)) ? BALLOON_CHANGE_REAL : drag ? BALLOON_CHANGE_HOPF : BALLOON_CHANGE_KREIN;
   ch->unstable_before = A->in.unstable;
   ch->unstable_after = B->in.unstable;
+  ch->direction = after ? 1 : -1;
   w->kind = ch->kind;
   w->omega = ch->kind == BALLOON_CHANGE_REAL ? 0.0 : im;
 }
@@ -395,14 +413,6 @@ static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *
   return spectrum_at(w, u, &w->o, row_ritz_tol(&w->o), sp->md, &sp->in, &shot);
 }
 
-/* growing modes of sp other than the changes' (z: their eigenvalues at
- * the changes; members: of_changes') */
-static int others_growing(const spectrum *sp, const double complex *z, int nz, int members)
-{
-  int n = 0;
-  for (int k = 0; k < sp->in.count; k++) n += sp->md[k].growing && !tracks_of_changes(sp, k, z, nz, members);
-  return n;
-}
 
 static void *ahead_job(void *arg)
 {
@@ -829,17 +839,12 @@ static void counts_between(balloon_stability_change *changes, int n, int first, 
 {
   if (n < 2) return;
   int c = first;
-  for (int k = 0; k < n; k++) {
-    const int d = changes[k].unstable_after - changes[k].unstable_before;
-    if (d == 0) return;
-    c += (d > 0 ? 1 : -1) * (changes[k].kind == BALLOON_CHANGE_REAL ? 1 : 2);
-  }
+  for (int k = 0; k < n; k++) c += changes[k].direction * (changes[k].kind == BALLOON_CHANGE_REAL ? 1 : 2);
   if (c != last) return;
   c = first;
   for (int k = 0; k < n; k++) {
-    const int d = changes[k].unstable_after - changes[k].unstable_before;
     changes[k].unstable_before = c;
-    c += (d > 0 ? 1 : -1) * (changes[k].kind == BALLOON_CHANGE_REAL ? 1 : 2);
+    c += changes[k].direction * (changes[k].kind == BALLOON_CHANGE_REAL ? 1 : 2);
     changes[k].unstable_after = c;
   }
 }
