@@ -7,7 +7,6 @@
 #include <string.h>
 #include <unistd.h>
 
-
 #include <jansson.h>
 
 #include "atomic.h"

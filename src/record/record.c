@@ -204,7 +204,7 @@ static void change_json(json_t *j, const balloon_trace_special *s)
   json_object_set_new(j, "unstable_before", json_integer(s->unstable_before));
   json_object_set_new(j, "unstable_after", json_integer(s->unstable_after));
   json_object_set_new(j, "mode", json_integer(s->mode));
-  json_object_set_new(j, "mode_shape", json_string(balloon_mode_kind_name(s->mode_kind)));
+  json_object_set_new(j, "mode_shape", s->mode ? json_string(balloon_mode_kind_name(s->mode_kind)) : json_null());
 }
 
 json_t *balloon_record_specials(const balloon_trace *t)

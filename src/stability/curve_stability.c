@@ -24,7 +24,6 @@ const char *balloon_change_kind_name(balloon_change_kind kind)
   return "?";
 }
 
-
 /* The refined eigenvalue's secant stops at steps below TRACK_TOL (1 + |σ|):
  * ψ is then good to far better than the location needs (sigma_tol 1e-9
  * in the chord parameter times ψ's slope, 1e-2 to 1 here). */
@@ -169,7 +168,6 @@ static int spectrum_at(balloon_stability_watch *w, const double *u, const balloo
   return spectrum_compute(balloon_curve_solver(w->curve), shot, o, ritz_tol, md, w->modes, in);
 }
 
-
 /* the leading mode: the growing one that grows fastest, else the one of
  * largest Re σ (beyond the errors; the lowest |σ| among equals) */
 static int leading(const balloon_mode *md, const balloon_spectrum_info *in)
@@ -180,7 +178,6 @@ static int leading(const balloon_mode *md, const balloon_spectrum_info *in)
     if (md[k].re > md[best].re + fmax(1e-12, fmax(md[k].error, md[best].error))) best = k;
   return best;
 }
-
 
 /* the collocation stage's eigenvalue at pt (w->last_re, last_im) kept */
 static void seen_keep(balloon_stability_watch *w, const cont_point *pt)
@@ -348,7 +345,6 @@ static double discretisation_share(balloon_stability_watch *w, const cont_locate
  * (the spectrum is symmetric under σ → −σ) */
 static int change_members(const balloon_stability_watch *w) { return balloon_curve_model(w->curve)->dn != 0.0 ? 1 : 2; }
 
-
 /* growing modes of sp other than the changes' (z: their eigenvalues at
  * the changes; members: of_changes') */
 static int others_growing(const spectrum *sp, const double complex *z, int nz, int members)
@@ -412,7 +408,6 @@ static int spectrum_into(balloon_stability_watch *w, const double *u, spectrum *
   balloon_shot shot;
   return spectrum_at(w, u, &w->o, row_ritz_tol(&w->o), sp->md, &sp->in, &shot);
 }
-
 
 static void *ahead_job(void *arg)
 {
@@ -771,8 +766,6 @@ static int may_hide_pair(const spectrum *A, const spectrum *B)
   }
   return 0;
 }
-
-
 
 static double distance(const cont_point *a, const double *u)
 {
