@@ -221,6 +221,30 @@ check "and says what it found on stdout" grep -q '^folds: [0-9]* folds in p_e fr
 check "folds --start-pe starts from the nearest fold along that balloon's branch" test $? -eq 0
 "$balloon" folds --from-special "$tmp/two/special.json" --index 9 --param gamma --to 36 --out "$tmp/fx" >/dev/null 2>"$tmp/err"
 check "--index past the end names how many there are" grep -q 'has 3 special points (0 to 2)' "$tmp/err"
+# a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point refused
+"$balloon" trace --param delta0 --from -0.2 --to -0.05 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9), a Hopf point refused naming why (exit 2)" \
+  python3 - "$balloon" "$tmp" <<'PY'
+import csv, json, subprocess, sys
+balloon, tmp = sys.argv[1], sys.argv[2]
+sp = json.load(open(f"{tmp}/rt/special.json"))
+fold = next(k for k, e in enumerate(sp) if e["type"] == "fold" and e["parameter"] == "delta0")
+real = next(k for k, e in enumerate(sp) if e["type"] == "stability_change" and e["kind"] == "real")
+hopf = next(k for k, e in enumerate(sp) if e["type"] == "stability_change" and e["kind"] == "hopf")
+assert abs(sp[fold]["delta0"] - sp[real]["delta0"]) < 1e-7, (sp[fold], sp[real])
+curves = []
+for k in (fold, real):
+    out = f"{tmp}/rf{k}"
+    r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/rt/special.json", "--index", str(k), "--param",
+                        "gamma", "--to", "33.2", "--out", out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    curves.append(list(csv.DictReader(open(f"{out}/folds.csv"))))
+a, b = curves
+assert len(a) == len(b) > 2 and all(abs(float(x["delta0"]) - float(y["delta0"])) < 1e-9 for x, y in zip(a, b)), (a, b)
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/rt/special.json", "--index", str(hopf), "--param",
+                    "gamma", "--to", "33.2", "--out", f"{tmp}/rh"], capture_output=True, text=True)
+assert r.returncode == 2 and "hopf stability change" in r.stderr and "not built" in r.stderr, r.stderr
+PY
 
 # -- 16, 17. plot takes files and every folder; the legend hides no data ---------------------
 if [[ -x $(dirname "$balloon")/balloon-plot ]]; then

@@ -484,6 +484,12 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
   const char *type = json_string_value(json_object_get(e, "type"));
   const char *kind = json_string_value(json_object_get(e, "parameter"));
   const int fold = type && strcmp(type, "fold") == 0;
+  /* a real stability change: a zero eigenvalue of the motion about the
+   * balloon, so a singular steady Jacobian at its fixed l0: the fold in
+   * delta0 (l0) there, continued as one */
+  const char *change = type && strcmp(type, "stability_change") == 0 ? json_string_value(json_object_get(e, "kind")) : NULL;
+  const int real_change = change && strcmp(change, "real") == 0;
+  if (real_change) kind = "delta0";
   double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
   if (!json_is_array(sp)) {
     snprintf(err, errlen, "%s: expected the JSON array of a trace's special.json", path);
@@ -491,10 +497,15 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
     *which = 1;
     if (json_array_size(sp) == 0) snprintf(err, errlen, "%s has no special points", path);
     else snprintf(err, errlen, "%s has %zu special points (0 to %zu)", path, json_array_size(sp), json_array_size(sp) - 1);
-  } else if (!fold || !kind || (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0)) {
+  } else if (change && !real_change) {
     *which = 1;
-    snprintf(err, errlen, "entry %ld of %s is a %s%s%s: a fold in pe or delta0 is continued", index, path,
-             type ? type : "thing without a type", kind && fold ? " in " : "", kind && fold ? kind : "");
+    snprintf(err, errlen, "entry %ld of %s is a %s stability change: a fold, or a real stability change (a fold in "
+             "delta0), is continued; a %s point's continuation (its frequency held on the axis) is not built",
+             index, path, change, change);
+  } else if (!(fold || real_change) || !kind || (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0)) {
+    *which = 1;
+    snprintf(err, errlen, "entry %ld of %s is a %s%s%s: a fold in pe or delta0, or a real stability change, is continued",
+             index, path, type ? type : "thing without a type", kind && fold ? " in " : "", kind && fold ? kind : "");
   } else if (!(pe > 0.0) || !(l0 > 0.0) || !json_is_number(json_object_get(e, "alpha"))) {
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s has no balloon (pe, l0, alpha)", index, path);
