@@ -283,6 +283,15 @@ check "stability raises its points by itself until every mode is resolved: the R
 "$balloon" stability --pe 7 --delta0-guess 0.23 --b 0.527 --points-cap 32 >"$tmp/st10.json" 2>"$tmp/err"
 check "stability --points-cap 32: the cap reached, the modes counted unresolved, the note names --points-cap" \
   bash -c "python3 -c \"import json; j = json.load(open('$tmp/st10.json')); assert j['stable'] is False and j['unresolved'] > 0 and j['points'] == 32, j\" && grep -q 'points-cap 32 reached' '$tmp/err'"
+"$balloon" trace --param pe --from 7 --to 6.5 --delta0-guess 0.23 --b 0.527 --stability --stability-points-cap 32 \
+  --out "$tmp/ucap" >/dev/null 2>"$tmp/err"
+check "trace --stability-points-cap 32: the rows unresolved there said (a note naming the cap and how many), in run.json as in branch.csv (nothing was said before)" \
+  python3 -c "
+import csv, json, re
+n = sum(int(r['unresolved']) > 0 for r in csv.DictReader(open('$tmp/ucap/branch.csv')))
+st = json.load(open('$tmp/ucap/run.json'))['stability']
+m = re.search(r'note: (\d+) of the (\d+) rows have modes not resolved at --stability-points-cap 32', open('$tmp/err').read())
+assert n > 0 and st['rows_unresolved'] == n and st['points_cap'] == 32 and m and int(m[1]) == n, (n, st, m)"
 "$balloon" stability --pe 7 --delta0-guess -0.2 --count 6 --modes "$tmp/modes.csv" >"$tmp/st6.json" 2>"$tmp/err"
 check "stability --modes FILE: every mode's shape, zero at both eyelets, max |phi| = 1" \
   python3 -c "

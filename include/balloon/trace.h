@@ -177,6 +177,7 @@ typedef struct {
   long refine_evaluations, refine_shots;   /* the row pool's (loose path) */
   double stability_seconds;
   long stability_failed;    /* rows whose spectrum failed */
+  long stability_rows_unresolved;   /* rows with modes unresolved at the points cap */
   long stability_noise;     /* count changes taken for noise (curve_stability.h) */
   long stability_splits;    /* steps split by tracking (balloon_stability_watch_splits) */
   long stability_tangencies, stability_tangencies_unresolved;   /* (balloon_stability_watch_tangencies) */

@@ -483,6 +483,7 @@ static int stability_row(void *ctx, cont_tracer *tr, const cont_point *prev, con
 static int row_stability(balloon_trace *t, const cont_row *r)
 {
   row_at(t, t->rows.n - 1)->pub.stability = t->row_stability;
+  t->cost.stability_rows_unresolved += t->row_stability.unresolved > 0;
   int stop = 0;
   for (int i = 0; i < t->nfound; i++) {
     const balloon_stability_change *ch = &t->changes[t->found[i]];

@@ -262,6 +262,8 @@ static json_t *stability_json(const balloon_trace_opts *o, const balloon_trace_c
   json_object_set_new(st, "modes", json_integer(o->stability_modes));
   json_object_set_new(st, "points", json_integer(o->stability_points));
   json_object_set_new(st, "rows_failed", json_integer(c->stability_failed));
+  json_object_set_new(st, "rows_unresolved", json_integer(c->stability_rows_unresolved));
+  json_object_set_new(st, "points_cap", json_integer(o->stability_max_points));
   json_object_set_new(st, "count_noise", json_integer(c->stability_noise));
   json_object_set_new(st, "splits", json_integer(c->stability_splits));
   json_object_set_new(st, "tangencies", json_integer(c->stability_tangencies));
