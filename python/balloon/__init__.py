@@ -561,7 +561,7 @@ def folds(model=None, **kw):
 _SCENE_NUMBERS = {"gamma", "h", "dn", "b", "eyelet-radius", "rtol", "atol", "from", "to", "delta0", "l0", "pe",
                   "delta0-guess", "start-pe", "h0", "h-min", "h-max", "start-delta0", "l0-max", "turns", "disturb",
                   "motion-rtol", "motion-atol"}
-_SCENE_INTEGERS = {"max-points", "steps", "shape-points", "crossings", "nodes", "samples", "snapshots",
+_SCENE_INTEGERS = {"max-points", "stability-points-cap", "steps", "shape-points", "crossings", "nodes", "samples", "snapshots",
                    "quadrature-nodes"}
 _SCENE_FLAGS = {"switch", "history", "animate"}
 _SCENE_RENAMED = {"model": "kind", "steps": "max_steps"}

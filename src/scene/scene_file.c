@@ -45,7 +45,8 @@ typedef struct {
 static const char *const *const model_keys = balloon_model_setting_names;
 static const char *const *const accuracy_keys = balloon_accuracy_setting_names;
 static const char *const trace_keys[] = {"param", "from", "to", "delta0", "l0", "pe", "delta0-guess",
-                                         "start-pe", "switch", "max-points", "h0", "h-min", "h-max", NULL};
+                                         "start-pe", "switch", "max-points", "h0", "h-min", "h-max",
+                                         "stability-points-cap", NULL};
 static const char *const folds_keys[] = {"fold", "param", "from", "to", "start-delta0", "start-pe",
                                          "delta0-guess", "steps", NULL};
 static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", "l0-max", "shape-points",

@@ -355,6 +355,22 @@ def test_run_scene_equals_batch(exe, tmp_path):
                 assert np.array_equal(res.series["distance"], csv["distance"]), curve
 
 
+def test_scene_sets_the_stability_points_cap(exe, tmp_path):
+    """stability-points-cap in a trace scene's curve: batch and run_scene both trace with it."""
+    ini = tmp_path / "cap.ini"
+    ini.write_text("[scene]\nkind = trace\nstability = true\n[curve a]\nb = 0.527\nLambda = 2\nparam = pe\n"
+                   "from = 7\nto = 6.5\ndelta0-guess = 0.23\nstability-points-cap = 32\n")
+    subprocess.run([exe, "batch", ini, "--out", tmp_path / "o"], check=True, capture_output=True)
+    d = tmp_path / "o" / "cap" / "curves" / "a"
+    assert json.load(open(d / "run.json"))["stability"]["points_cap"] == 32
+    csv = np.genfromtxt(d / "branch.csv", delimiter=",", names=True)
+    res = balloon.run_scene(ini).results["a"]
+    assert np.array_equal(res.rows["unresolved"], csv["unresolved"]) and csv["unresolved"].min() > 0
+    # at the default cap the same rows resolve (the README's balloon needs 72 points)
+    free = balloon.trace(b=0.527, Lambda=2, param="pe", span=(7, 6.5), delta0_guess=0.23, stability=True)
+    assert free.rows["unresolved"].max() == 0
+
+
 def test_run_scene_refuses_a_bad_scene(tmp_path):
     bad = tmp_path / "bad.ini"
     bad.write_text("[scene]\nkind = trace\n[curve a]\nparam = delta0\nfrom = 0\nto = 1\nrtol = 5\n")
