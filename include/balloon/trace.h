@@ -177,7 +177,6 @@ typedef struct {
   long refine_evaluations, refine_shots;   /* the row pool's (loose path) */
   double stability_seconds;
   long stability_failed;    /* rows whose spectrum failed */
-  long stability_rows_unresolved;   /* rows with modes unresolved at the points cap */
   long stability_noise;     /* count changes taken for noise (curve_stability.h) */
   long stability_splits;    /* steps split by tracking (balloon_stability_watch_splits) */
   long stability_tangencies, stability_tangencies_unresolved;   /* (balloon_stability_watch_tangencies) */
@@ -222,6 +221,8 @@ int balloon_trace_run(balloon_trace *t);
 
 size_t balloon_trace_rows(const balloon_trace *t);
 const balloon_trace_row *balloon_trace_row_at(const balloon_trace *t, size_t i);
+/* rows with modes unresolved at the stability points cap (0 without stability) */
+size_t balloon_trace_unresolved_rows(const balloon_trace *t);
 size_t balloon_trace_specials(const balloon_trace *t);
 const balloon_trace_special *balloon_trace_special_at(const balloon_trace *t, size_t i);
 

@@ -441,10 +441,11 @@ static int run(int argc, char **argv)
   if (c.lost_path_rtol > 0.0)
     cli_error(CMD, "note: a row could not be corrected from the path at --path-rtol %g (it strayed from "
               "the curve); traced again at --rtol %g throughout", c.lost_path_rtol, rq.c.rtol);
-  if (c.stability_rows_unresolved > 0)
-    cli_error(CMD, "note: %ld of the %zu rows have modes not resolved at --stability-points-cap %d (errors above "
+  const size_t unresolved = balloon_trace_unresolved_rows(t);
+  if (unresolved > 0)
+    cli_error(CMD, "note: %zu of the %zu rows have modes not resolved at --stability-points-cap %d (errors above "
               "%g (1 + |sigma|)): not called stable, and a change among them is bracketed at best (branch.csv: "
-              "unresolved); raise --stability-points-cap", c.stability_rows_unresolved, balloon_trace_rows(t),
+              "unresolved); raise --stability-points-cap", unresolved, balloon_trace_rows(t),
               rq.o.stability_max_points, rq.o.stability_tol);
   for (size_t i = 0; i < balloon_trace_dropped(t); i++) {
     const balloon_trace_special *d = balloon_trace_dropped_at(t, i);

@@ -483,7 +483,6 @@ static int stability_row(void *ctx, cont_tracer *tr, const cont_point *prev, con
 static int row_stability(balloon_trace *t, const cont_row *r)
 {
   row_at(t, t->rows.n - 1)->pub.stability = t->row_stability;
-  t->cost.stability_rows_unresolved += t->row_stability.unresolved > 0;
   int stop = 0;
   for (int i = 0; i < t->nfound; i++) {
     const balloon_stability_change *ch = &t->changes[t->found[i]];
@@ -789,6 +788,12 @@ size_t balloon_trace_rows(const balloon_trace *t) { return t->rows.n; }
 const balloon_trace_row *balloon_trace_row_at(const balloon_trace *t, size_t i)
 {
   return i < t->rows.n ? &row_at(t, i)->pub : NULL;
+}
+size_t balloon_trace_unresolved_rows(const balloon_trace *t)
+{
+  size_t n = 0;
+  for (size_t i = 0; i < t->rows.n; i++) n += row_at(t, i)->pub.stability.unresolved > 0;
+  return n;
 }
 size_t balloon_trace_specials(const balloon_trace *t) { return t->specials.n; }
 const balloon_trace_special *balloon_trace_special_at(const balloon_trace *t, size_t i)

@@ -607,7 +607,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
    * (a long label) goes below the x axis's title, in as many columns as
    * fit, the axes raised by its height. The standard viewport's margins
    * are kept for the labels either way. */
-  int below = 0, below_cols = 1;
+  int below = 0, below_cols = 1, below_rows = 1;
   double below_off = 0.0;
   if (leg->place == LEG_OUTSIDE) {
     const double right = fmin(0.8, 0.97 - 0.03 - est_w * sw);
@@ -617,8 +617,8 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     } else {
       below = 1;
       below_cols = (int)fmax(1.0, fmin((double)nl, floor(0.97 / (1.4 * est_w * sw))));   /* columns spaced wider than the estimate */
-      const int rows = (nl + below_cols - 1) / below_cols;
-      const double leg_h = 1.1 * (0.01 + 0.071 * rows) * sh;
+      below_rows = (nl + below_cols - 1) / below_cols;
+      const double leg_h = 1.1 * (0.01 + 0.071 * below_rows) * sh;
       const double y0 = fmin(std_y0 + leg_h + 0.02, 0.5 * (std_y0 + std_y1));
       plvpor(std_x0, std_x0 + sw, y0, std_y1);
       below_off = (std_y0 - 0.01) / (std_y1 - y0);   /* the x axis's labels, in the axes' heights */
@@ -685,7 +685,7 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
               : (leg->place == LEG_TOP_LEFT || leg->place == LEG_BOTTOM_LEFT ? PL_POSITION_LEFT : PL_POSITION_RIGHT)
                 | (leg->place == LEG_BOTTOM_LEFT || leg->place == LEG_BOTTOM_RIGHT ? PL_POSITION_BOTTOM : PL_POSITION_TOP)
                 | PL_POSITION_INSIDE;
-    const int nrow = below ? (nl + below_cols - 1) / below_cols : two ? (nl + 1) / 2 : 0;
+    const int nrow = below ? below_rows : two ? (nl + 1) / 2 : 0;
     const int ncol = below ? below_cols : two ? 2 : 0;
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, below ? 0.0 : 0.02,
              below ? below_off : 0.02, two ? 0.05 : 0.1, 0, 1, 1, nrow, ncol, nl, lg.opts, 1.0, two ? 0.6 : 0.9, two ? 1.6 : 2.0, 0.0, lg.colors,

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "balloon/curve.h"
+#include "balloon/settings.h"
 #include "balloon/status.h"
 
 json_t *balloon_record_parameters(const balloon_model *m)
@@ -256,13 +257,13 @@ static json_t *timing_json(const balloon_trace_cost *c)
   return tm;
 }
 
-static json_t *stability_json(const balloon_trace_opts *o, const balloon_trace_cost *c)
+static json_t *stability_json(const balloon_trace *t, const balloon_trace_opts *o, const balloon_trace_cost *c)
 {
   json_t *st = json_object();
   json_object_set_new(st, "modes", json_integer(o->stability_modes));
   json_object_set_new(st, "points", json_integer(o->stability_points));
   json_object_set_new(st, "rows_failed", json_integer(c->stability_failed));
-  json_object_set_new(st, "rows_unresolved", json_integer(c->stability_rows_unresolved));
+  json_object_set_new(st, "rows_unresolved", json_integer((json_int_t)balloon_trace_unresolved_rows(t)));
   json_object_set_new(st, "points_cap", json_integer(o->stability_max_points));
   json_object_set_new(st, "count_noise", json_integer(c->stability_noise));
   json_object_set_new(st, "splits", json_integer(c->stability_splits));
@@ -314,7 +315,7 @@ json_t *balloon_record_trace_run(const balloon_trace *t)
   /* the continuation shoots once over the string, or over segments */
   json_object_set_new(meta, "shooting", json_string(o->segments ? "multiple" : "single"));
   json_object_set_new(meta, "segments", json_integer(o->segments ? o->segments : 1));
-  if (o->stability) json_object_set_new(meta, "stability", stability_json(o, &c));
+  if (o->stability) json_object_set_new(meta, "stability", stability_json(t, o, &c));
   json_object_set_new(meta, "parameters", balloon_record_parameters(m));
   return meta;
 }
@@ -512,25 +513,33 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s has no balloon (pe, l0, alpha)", index, path);
   } else {
+    /* run.json beside it (a path too long for that is said, not cut) */
     char dir[4200];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    snprintf(slash ? slash + 1 : dir, sizeof dir - (size_t)(slash ? slash + 1 - dir : 0), "run.json");
+    const char *slash = strrchr(path, '/');
+    const int base = slash ? (int)(slash + 1 - path) : 0;
+    if (snprintf(dir, sizeof dir, "%.*srun.json", base, path) >= (int)sizeof dir) {
+      snprintf(err, errlen, "%s: a path too long to look for run.json beside it", path);
+      json_decref(sp);
+      return -1;
+    }
     run = json_load_file(dir, 0, &je);
     json_t *par = json_object_get(run, "parameters");
     if (!json_is_object(par)) {
       snprintf(err, errlen, "%s: no trace run.json with its parameters beside %s", dir, path);
     } else {
-      /* the model at the fold: the trace's, with its traced parameter at the fold's value */
+      /* the model at the fold: the trace's (run.json's parameters, by the
+       * settings' names with '_' for '-'), its traced parameter at the fold's value */
       const char *traced = json_string_value(json_object_get(run, "param"));
-      static const char *const names[BALLOON_FOLD_SETTINGS] = {"gamma", "h", "dn", "b", "Lambda", "eyelet-radius"};
-      static const char *const keys[BALLOON_FOLD_SETTINGS] = {"gamma", "h", "dn", "b", "Lambda", "eyelet_radius"};
-      for (int j = 0; j < BALLOON_FOLD_SETTINGS; j++) {
-        json_t *x = json_object_get(par, keys[j]);
-        if (traced && strcmp(traced, names[j]) == 0 && json_is_number(json_object_get(e, traced)))
+      for (const char *const *name = balloon_model_setting_names; *name && out->n < BALLOON_FOLD_SETTINGS; name++) {
+        char key[sizeof out->name[0]];
+        snprintf(key, sizeof key, "%s", *name);
+        for (char *c = key; *c; c++)
+          if (*c == '-') *c = '_';
+        json_t *x = json_object_get(par, key);
+        if (traced && strcmp(traced, *name) == 0 && json_is_number(json_object_get(e, traced)))
           x = json_object_get(e, traced);
         if (!x) continue;
-        snprintf(out->name[out->n], sizeof out->name[0], "%s", names[j]);
+        snprintf(out->name[out->n], sizeof out->name[0], "%s", *name);
         if (json_is_string(x)) snprintf(out->value[out->n], sizeof out->value[0], "%s", json_string_value(x));
         else snprintf(out->value[out->n], sizeof out->value[0], "%.17g", json_number_value(x));
         out->n++;

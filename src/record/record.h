@@ -85,12 +85,12 @@ int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, s
  * beside path, the traced parameter at the fold's value).  Each setting
  * by its option's name, its value as text (17 significant digits, or a
  * choice such as "eyelet"), for balloon_settings. */
-enum { BALLOON_FOLD_SETTINGS = 6 };
+enum { BALLOON_FOLD_SETTINGS = 8 };   /* at least balloon_model_setting_names' */
 typedef struct {
   balloon_shot shot;        /* the fold's balloon */
   char fold[8];             /* its kind: "pe" or "delta0" */
   int n;                    /* settings */
-  char name[BALLOON_FOLD_SETTINGS][16];   /* "gamma", "h", "dn", "b", "Lambda", "eyelet-radius" */
+  char name[BALLOON_FOLD_SETTINGS][16];   /* balloon_model_setting_names': "gamma", "Lambda", "eyelet-radius", … */
   char value[BALLOON_FOLD_SETTINGS][40];
 } balloon_fold_start;
 

@@ -32,6 +32,8 @@ void tracks_match(const spectrum *A, spectrum *B, int continued, int *next_id)
   const int nb = B->in.count, na = continued && A->id ? A->in.count : 0;
   for (int k = 0; k < nb; k++) B->id[k] = 0;
   unsigned char used_a[MAX_MODES] = {0};
+  double reach[MAX_MODES];   /* how far each of A's modes may move and still be told from its neighbours */
+  for (int j = 0; j < na && j < MAX_MODES; j++) reach[j] = 0.5 * separation(A, j);
   for (;;) {   /* the nearest unmatched pair, until none is close enough */
     int bk = -1, bj = -1;
     double best = INFINITY;
@@ -40,7 +42,7 @@ void tracks_match(const spectrum *A, spectrum *B, int continued, int *next_id)
       for (int j = 0; j < na && j < MAX_MODES; j++) {
         if (used_a[j] || A->md[j].im < 0.0 || !A->id[j]) continue;
         const double d = cabs(sigma_of(&B->md[k]) - sigma_of(&A->md[j]));
-        if (d < best && d < 0.5 * separation(A, j)) {
+        if (d < best && d < reach[j]) {
           best = d;
           bk = k;
           bj = j;
