@@ -121,8 +121,13 @@ if not get_option('wheel')
 plplot_dep = dependency('plplot', required: get_option('plots'))
 mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
 cli_src = files('src/cli/main.c', 'src/cli/cmd_solve.c', 'src/cli/cmd_trace.c', 'src/cli/cmd_folds.c', 'src/cli/cmd_simulate.c', 'src/cli/start.c', 'src/cli/options.c', 'src/cli/common.c',
-  'src/cli/report.c', 'src/cli/atomic.c', 'src/cli/optable.c')
+  'src/cli/report.c', 'src/cli/optable.c')
 cli_src += files('src/cli/cmd_batch.c', 'src/cli/scene.c', 'src/cli/cmd_stability.c')
+# the program's rooms beside its command line: files written whole in
+# checked folders (src/files/, shared with balloon-plot), commands run as
+# jobs (src/jobs/, under batch), the pictures asked of balloon-plot
+cli_src += files('src/files/atomic.c', 'src/files/outdir.c', 'src/jobs/jobs.c', 'src/plot/pictures.c')
+cli_inc = [inc, include_directories('src/cli', 'src/files', 'src/jobs', 'src/plot')]
 cli_args = ['-DBALLOON_VERSION="' + meson.project_version() + '"',
   '-DBALLOON_SCENES_DIR="' + meson.project_source_root() / 'data' / 'scenes' + '"']
 if mpi_dep.found()
@@ -133,7 +138,8 @@ if plplot_dep.found()
   # animated GIFs (`balloon plot --gif`, `simulate --animate`): giflib
   gif_dep = dependency('libgif', required: false)
   # the picture program (src/plot/) shares the command line's option and file helpers
-  plot_src = files('src/plot/plot_main.c', 'src/plot/cmd_plot.c', 'src/cli/options.c', 'src/cli/atomic.c', 'src/cli/optable.c')
+  plot_src = files('src/plot/plot_main.c', 'src/plot/cmd_plot.c', 'src/cli/options.c', 'src/files/atomic.c',
+    'src/files/outdir.c', 'src/cli/optable.c')
   plot_args = cli_args
   if gif_dep.found()
     plot_src += files('src/plot/gif.c')
@@ -143,7 +149,7 @@ if plplot_dep.found()
   # `balloon plot` execs balloon-plot (src/cli/plot_main.c): only it loads PLplot
   executable('balloon-plot', plot_src,
     c_args: plot_args,
-    include_directories: include_directories('src/cli'),
+    include_directories: include_directories('src/cli', 'src/files'),
     dependencies: [balloon_dep, jansson_dep, plplot_dep, gif_dep],
     install: install_c)
 endif
@@ -169,7 +175,7 @@ endif
 balloon_exe = executable('balloon', cli_src,
   c_args: cli_args,
   objects: [libballoon.extract_all_objects(recursive: true), libcont.extract_all_objects(recursive: true)],
-  include_directories: inc,
+  include_directories: cli_inc,
   dependencies: [m_dep, jansson_dep, inih_dep, thread_dep, mpi_dep, lapack_dep] + exe_sundials,
   install: install_c)
 endif

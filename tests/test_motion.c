@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "balloon/motion.h"
+#include "balloon/simulation.h"
 #include "balloon/solve.h"
 #include "balloon/stability.h"
 #include "balloon/status.h"
@@ -649,6 +650,57 @@ static void drag_returns(void **state)
   balloon_motion_free(mo);
 }
 
+/* The simulation's plan, said by the library: its ranges refused with
+ * the field named, its snapshots and planned bytes counted as the files
+ * hold them, atol following rtol unless given, a refused disturbance's
+ * reason in words */
+static void simulation_plan(void **state)
+{
+  (void)state;
+  balloon_simulation_spec sp = balloon_simulation_defaults();
+  char why[200];
+  assert_int_equal(balloon_simulation_check(&sp, why, sizeof why), BALLOON_OK);
+  sp.turns = 1e6;
+  sp.samples = 11;
+  assert_int_equal(balloon_simulation_check(&sp, why, sizeof why), BALLOON_EINVAL);
+  assert_non_null(strstr(why, "turns × samples: at most 1e7 rows"));
+  sp = balloon_simulation_defaults();
+  sp.mode = 8;
+  assert_int_equal(balloon_simulation_check(&sp, NULL, 0), BALLOON_EINVAL);
+  /* 10 turns of 16 rows, a snapshot every 5 rows: rows 0, 5, ..., 160 → 33 */
+  sp = balloon_simulation_defaults();
+  sp.snapshots = 5;
+  sp.motion.elements = 10;
+  assert_int_equal(balloon_simulation_snapshot_count(&sp), 33);
+  assert_close(balloon_simulation_output_bytes(&sp, 0), 24.0 * (13.0 * 160 + 9.0 * 33 * 11), 0.0);
+  assert_close(balloon_simulation_output_bytes(&sp, 1), 24.0 * (13.0 * 160 + 2 * 9.0 * 33 * 11), 0.0);
+  sp.snapshots = 0;   /* once a turn: 11 */
+  assert_int_equal(balloon_simulation_snapshot_count(&sp), 11);
+  /* atol 0 is the rtol; a shape off the string refused with its numbers */
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 0);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  sp = balloon_simulation_defaults();
+  assert_true(sp.motion.atol == 0.0);
+  sp.motion.elements = 20;
+  sp.motion.rtol = 1e-8;
+  const double shape_s[] = {0.0, 0.2, 0.4}, dy[] = {0.0, 0.1, 0.0};   /* (l0 ≈ 6) */
+  sp.amplitude = 1e-3;
+  sp.shape_n = 3;
+  sp.shape_s = shape_s;
+  sp.shape_cols[1] = dy;
+  int st;
+  balloon_simulation *sim = balloon_simulation_create(s, &sol.shot, &sp, &st);
+  assert_non_null(sim);
+  const char *reason;
+  assert_int_equal(balloon_simulation_disturb(sim, &reason), BALLOON_EINVAL);
+  assert_non_null(strstr(reason, "s runs from 0 to 0.4, not over the string's [0, "));
+  assert_close(balloon_simulation_spec_of(sim)->motion.atol, 1e-8, 0.0);   /* (as run.json says it) */
+  balloon_simulation_free(sim);
+  balloon_solver_free(s);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -664,6 +716,7 @@ int main(void)
     cmocka_unit_test(events),
     cmocka_unit_test(disturb_mode_range),
     cmocka_unit_test(drag_returns),
+    cmocka_unit_test(simulation_plan),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

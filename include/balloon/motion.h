@@ -39,7 +39,7 @@ typedef enum { BALLOON_MOTION_KLU, BALLOON_MOTION_DENSE } balloon_motion_solver;
 
 typedef struct {
   int elements;             /* N (4..100000) [200] */
-  double rtol, atol;        /* CVODE's [1e-6, 1e-6: positions are O(1)] */
+  double rtol, atol;        /* CVODE's [1e-6; atol 0: the rtol, positions being O(1)] */
   balloon_motion_solver solver;   /* [KLU] */
   int max_order;            /* BDF's (1..5) [2: A-stable; the string's modes are undamped] */
   int history;              /* with softening, each element's Λ the largest stretch it has seen

@@ -36,6 +36,20 @@ typedef struct {
 
 balloon_simulation_spec balloon_simulation_defaults(void);
 
+/* Whether spec can run: BALLOON_OK, or BALLOON_EINVAL with one line in why
+ * (may be NULL) naming the field at fault and its range: turns in
+ * (0, 1e6], samples ≥ 1, snapshots ≥ 0, turns × samples at most 1e7
+ * rows, mode −1..7. */
+int balloon_simulation_check(const balloon_simulation_spec *spec, char *why, size_t len);
+
+/* The snapshots a run of spec takes, the start's and the end's included. */
+long balloon_simulation_snapshot_count(const balloon_simulation_spec *spec);
+
+/* The files a run of spec on `elements` elements writes, in bytes, about:
+ * the series' rows of 13 numbers and the snapshots' 9 at every node (the
+ * frames' as many again when frames is set), at 24 bytes a number. */
+double balloon_simulation_output_bytes(const balloon_simulation_spec *spec, int frames);
+
 /* The columns of a series row and of a snapshot's node (the files'). */
 enum { BALLOON_SERIES_COLUMNS = 13, BALLOON_SNAPSHOT_COLUMNS = 8 };
 
@@ -51,8 +65,10 @@ balloon_simulation *balloon_simulation_create(balloon_solver *s, const balloon_s
 void balloon_simulation_free(balloon_simulation *sim);
 
 /* The spec's disturbance added (none when its amplitude is 0): along a
- * shape (balloon_motion_disturb_shape; *why its reason) or a mode
- * (balloon_motion_disturb_mode).  BALLOON_OK or their status. */
+ * shape (balloon_motion_disturb_shape) or a mode (balloon_motion_disturb_mode).
+ * BALLOON_OK, or their status with *why (may be NULL) its reason in words,
+ * valid until sim is freed: BALLOON_EINVAL a shape or amplitude refused
+ * (the user's to change), another an integrator or spectrum failure. */
 int balloon_simulation_disturb(balloon_simulation *sim, const char **why);
 
 /* The next row: CONT_CONTINUE while there are more, BALLOON_OK after the

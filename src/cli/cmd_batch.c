@@ -1,10 +1,10 @@
 /* cmd_batch.c — `balloon batch`: the paper's figures from scene files.
  *
- * Every curve of every scene is a job: a child process of this program
- * running the curve's command (trace, folds or solve --shape), so that
- * getopt's and PLplot's global state never meet.  Worker threads, one per
- * core unless --jobs says otherwise, take jobs from a shared queue.  A
- * job whose command line (and the program version) hashes to the value
+ * Every curve of every scene is a job (src/jobs/): a child process of
+ * this program running the curve's command (trace, folds or solve
+ * --shape), so that getopt's and PLplot's global state never meet, run
+ * by worker threads, one per core unless --jobs says otherwise.  A job
+ * whose command line (and the program version) hashes to the value
  * stored beside its outputs is current and skipped: re-running a batch,
  * or resuming an interrupted one, redoes only what is missing or stale.
  * Each scene then gets its picture (`balloon plot`), redrawn whenever its
@@ -14,76 +14,33 @@
 #define _GNU_SOURCE
 #include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <getopt.h>
-#include <pthread.h>
-#include <signal.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
-#include <sys/prctl.h>
-#include <sys/stat.h>
-#include <sys/statvfs.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <jansson.h>
 
 #include "atomic.h"
 #include "commands.h"
-#include "options.h"
-#include "report.h"
+#include "jobs.h"
 #include "optable.h"
+#include "options.h"
+#include "outdir.h"
+#include "pictures.h"
+#include "report.h"
 #include "scene.h"
-
-#ifdef BALLOON_HAVE_MPI
-#include <mpi.h>
-#endif
 
 static const char *const CMD = "batch";
 
-/* A growing, NULL-terminated argument vector of malloc'ed strings. */
-typedef struct {
-  char **v;
-  int n, cap;
-} argvec;
+typedef jobs_argv argvec;
 
+/* a scene's curve, the job that computes it */
 typedef struct {
   const scene *sc;
   const scene_curve *cv;
-  char *dir;               /* the curve's output folder */
-  argvec args;
-  unsigned long long hash;
-  int skipped, status;     /* status: 0 ok, else the child's exit code (128 + signal if killed) */
-  char why[9000];          /* what went wrong before or around the child, if anything */
-  double seconds;
-} job;
-
-typedef struct {
-  job *jobs;
-  int njobs, next, done, mine;   /* mine: jobs of this rank */
-  int rank, size;          /* MPI: this process runs jobs j ≡ rank (mod size) */
-  int progress;
-  pthread_mutex_t lock;
-} queue;
-
-/* printf into a new string; NULL only when memory runs out */
-static char *str(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static char *str(const char *fmt, ...)
-{
-  va_list ap;
-  va_start(ap, fmt);
-  int n = vsnprintf(NULL, 0, fmt, ap);
-  va_end(ap);
-  char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-  if (!s) return NULL;
-  va_start(ap, fmt);
-  vsnprintf(s, (size_t)n + 1, fmt, ap);
-  va_end(ap);
-  return s;
-}
+} curve_job;
 
 static void oom(void)
 {
@@ -93,239 +50,31 @@ static void oom(void)
 
 static void push(argvec *a, char *s)
 {
-  if (!s) oom();
-  if (a->n + 2 > a->cap) {
-    int cap = a->cap ? 2 * a->cap : 32;
-    char **v = realloc(a->v, (size_t)cap * sizeof *v);
-    if (!v) oom();
-    a->v = v;
-    a->cap = cap;
-  }
-  a->v[a->n++] = s;
-  a->v[a->n] = NULL;
+  if (jobs_argv_push(a, s) != 0) oom();
 }
 
-static void argvec_free(argvec *a)
+static void build_job(jobs_job *j, curve_job *cj, const char *self, const char *out, const char *rtol,
+                      int with_stability)
 {
-  for (int k = 0; k < a->n; k++) free(a->v[k]);
-  free(a->v);
-}
-
-static void push_kv(argvec *a, const scene_kv *kv)
-{
-  if (balloon_scene_flag_key(kv->key)) {
-    if (balloon_scene_flag_on(kv)) push(a, cli_option_name(kv->key));
-    return;
-  }
-  push(a, cli_option_name(kv->key));
-  push(a, strdup(kv->value));
-}
-
-static unsigned long long fnv(unsigned long long h, const char *s)
-{
-  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ull;
-  return (h ^ 0xff) * 1099511628211ull;
-}
-
-static unsigned long long hash_args(const argvec *a, int from)
-{
-  unsigned long long h = fnv(1469598103934665603ull, BALLOON_VERSION);
-  for (int k = from; k < a->n; k++) h = fnv(h, a->v[k]);
-  return h;
-}
-
-static void build_job(job *j, const char *self, const scene *sc, const scene_curve *cv,
-                      const char *out, const char *rtol, int with_stability)
-{
+  const scene *sc = cj->sc;
+  const scene_curve *cv = cj->cv;
   memset(j, 0, sizeof *j);
-  j->sc = sc;
-  j->cv = cv;
-  j->dir = str("%s/%s/curves/%s", out, sc->name, cv->name);
+  j->user = cj;
+  j->exit_io = EXIT_IO;
+  j->output = balloon_scene_output(sc);
+  j->dir = jobs_str("%s/%s/curves/%s", out, sc->name, cv->name);
   if (!j->dir) oom();
-  push(&j->args, strdup(self));
-  push(&j->args, strdup(balloon_scene_command(sc)));
-  for (int k = 0; k < sc->ncommon; k++) push_kv(&j->args, &sc->common[k]);
-  for (int k = 0; k < cv->nkv; k++) push_kv(&j->args, &cv->kv[k]);
-  if (sc->kind == SCENE_TRACE && sc->stability && with_stability) push(&j->args, strdup("--stability"));
-  if (rtol) {
-    push(&j->args, strdup("--rtol"));
-    push(&j->args, strdup(rtol));
-  }
-  if (sc->kind == SCENE_SHAPES) {
-    push(&j->args, strdup("--shape"));
-    push(&j->args, str("%s/shape.csv", j->dir));
-  } else {
-    push(&j->args, strdup("--out"));
-    push(&j->args, strdup(j->dir));
-  }
-  j->hash = hash_args(&j->args, 1);
-}
-
-
-/* whether path holds the hash h (as written by write_hash) */
-static int has_hash(const char *path, unsigned long long h)
-{
-  char buf[64];
-  FILE *fp = fopen(path, "r");
-  if (!fp) return 0;
-  int ok = fgets(buf, sizeof buf, fp) && strtoull(buf, NULL, 16) == h;
-  fclose(fp);
-  return ok;
-}
-
-static int write_hash(const char *path, unsigned long long h)
-{
-  atomic_file af;
-  if (atomic_open_here(&af, path) != 0) return -1;
-  fprintf(af.fp, "%016llx\n", h);
-  return atomic_commit(&af) == 0 ? 0 : -1;
-}
-
-static int is_current(const job *j)
-{
-  char path[8300];
-  snprintf(path, sizeof path, "%s/%s", j->dir, balloon_scene_output(j->sc));
-  if (access(path, F_OK) != 0) return 0;
-  snprintf(path, sizeof path, "%s/.hash", j->dir);
-  return has_hash(path, j->hash);
-}
-
-/* Run argv with stdout to out_path (NULL: /dev/null; "" : the log too)
- * and stderr to log_path, and wait.  The child dies with this process
- * (PR_SET_PDEATHSIG: a killed batch leaves no curve running on).
- * Returns the exit code, 128 + the signal that killed it, or −1 with
- * why said. */
-static int spawn_wait(char **argv, const char *out_path, const char *log_path, char *why, size_t whylen)
-{
-  int log = open(log_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (log < 0) {
-    snprintf(why, whylen, "cannot write its log '%s': %s", log_path, strerror(errno));
-    return -1;
-  }
-  int out = out_path && !*out_path ? log : open(out_path ? out_path : "/dev/null", O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (out < 0) {
-    snprintf(why, whylen, "cannot write '%s': %s", out_path, strerror(errno));
-    close(log);
-    return -1;
-  }
-  const pid_t parent = getpid();
-  pid_t pid = fork();
-  if (pid == 0) {           /* only async-signal-safe calls until exec */
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    dup2(out, 1);
-    dup2(log, 2);
-    execv(argv[0], argv);
-    _exit(127);
-  }
-  int err = errno;
-  close(log);
-  if (out != log) close(out);
-  if (pid < 0) {
-    snprintf(why, whylen, "cannot start '%s': %s", argv[0], strerror(err));
-    return -1;
-  }
-  int status;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) {
-      snprintf(why, whylen, "lost its process: %s", strerror(errno));
-      return -1;
-    }
-  if (WIFSIGNALED(status)) {
-    snprintf(why, whylen, "killed by signal %d (%s)", WTERMSIG(status), strsignal(WTERMSIG(status)));
-    return 128 + WTERMSIG(status);
-  }
-  return WEXITSTATUS(status);
-}
-
-static void run_job(job *j)
-{
-  if (is_current(j)) {
-    j->skipped = 1;
-    return;
-  }
-  char log[8300], out[8300], tmp[8400], hashfile[8300];
-  snprintf(log, sizeof log, "%s.log", j->dir);
-  snprintf(out, sizeof out, "%s/solution.json", j->dir);
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
-  const int shapes = j->sc->kind == SCENE_SHAPES;
-  double t0 = cli_now();
-  int rc = spawn_wait(j->args.v, shapes ? tmp : NULL, log, j->why, sizeof j->why);
-  j->seconds = cli_now() - t0;
-  if (shapes) {
-    if (rc == 0 && rename(tmp, out) != 0) {
-      snprintf(j->why, sizeof j->why, "cannot write '%s': %s", out, strerror(errno));
-      rc = EXIT_IO;
-    }
-    if (rc != 0) unlink(tmp);
-  }
-  if (rc == 0) {
-    snprintf(hashfile, sizeof hashfile, "%s/.hash", j->dir);
-    if (write_hash(hashfile, j->hash) != 0) {
-      snprintf(j->why, sizeof j->why, "cannot write '%s': %s", hashfile, strerror(errno));
-      rc = EXIT_IO;
-    }
-  }
-  j->status = rc < 0 ? EXIT_IO : rc;
-}
-
-static void show_progress(queue *q)
-{
-  if (!q->progress) return;
-  int width = 40, filled = q->mine ? q->done * width / q->mine : width;
-  char bar[64];
-  for (int k = 0; k < width; k++) bar[k] = k < filled ? '#' : '.';
-  bar[width] = '\0';
-  fprintf(stderr, "\rbatch: [%s] %d/%d curves", bar, q->done, q->mine);
-  if (q->done == q->mine) fputc('\n', stderr);
-}
-
-static void *worker(void *arg)
-{
-  queue *q = arg;
-  for (;;) {
-    pthread_mutex_lock(&q->lock);
-    int k = -1;
-    while (q->next < q->njobs && k < 0) {
-      int j = q->next++;
-      if (j % q->size == q->rank) k = j;
-    }
-    pthread_mutex_unlock(&q->lock);
-    if (k < 0) return NULL;
-    run_job(&q->jobs[k]);
-    pthread_mutex_lock(&q->lock);
-    q->done++;
-    show_progress(q);
-    pthread_mutex_unlock(&q->lock);
-  }
-}
-
-/* The picture's command line; its hash, with the curves', decides whether
- * the picture is current. */
-static void plot_args(argvec *a, const char *self, const scene *sc, const char *out)
-{
-  push(a, strdup(self));
-  push(a, strdup("plot"));
-  push(a, strdup("--file"));
-  push(a, strdup(balloon_scene_output(sc)));
-  push(a, strdup("--x"));
-  push(a, strdup(sc->x));
-  push(a, strdup("--y"));
-  push(a, strdup(sc->y));
-  if (sc->title[0]) { push(a, strdup("--title")); push(a, strdup(sc->title)); }
-  if (sc->xlim[0]) { push(a, strdup("--xlim")); push(a, strdup(sc->xlim)); }
-  if (sc->ylim[0]) { push(a, strdup("--ylim")); push(a, strdup(sc->ylim)); }
-  if (sc->legend[0]) { push(a, strdup("--legend")); push(a, strdup(sc->legend)); }
-  /* a label for every curve, in order (plot pairs them by position; an
-   * empty one is the curve's default) */
-  for (int k = 0; k < sc->ncurves; k++) {
-    push(a, strdup("--label"));
-    push(a, strdup(sc->curves[k].label));
-  }
-  push(a, strdup("--out"));
-  push(a, str("%s/%s/figure", out, sc->name));
-  push(a, strdup("--"));   /* the folders after it: a path that starts with '-' is no option */
-  for (int k = 0; k < sc->ncurves; k++) push(a, str("%s/%s/curves/%s", out, sc->name, sc->curves[k].name));
+  jobs_argv *a = &j->args;
+  int bad = jobs_argv_push(a, strdup(self)) | jobs_argv_push(a, strdup(balloon_scene_command(sc)));
+  for (int k = 0; k < sc->ncommon; k++) bad |= scene_push_kv(a, &sc->common[k]);
+  for (int k = 0; k < cv->nkv; k++) bad |= scene_push_kv(a, &cv->kv[k]);
+  if (sc->kind == SCENE_TRACE && sc->stability && with_stability) bad |= jobs_argv_push(a, strdup("--stability"));
+  if (rtol) bad |= jobs_argv_push(a, strdup("--rtol")) | jobs_argv_push(a, strdup(rtol));
+  if (sc->kind == SCENE_SHAPES) j->capture = "solution.json";
+  bad |= jobs_argv_push(a, strdup(j->capture ? "--shape" : "--out"));
+  bad |= jobs_argv_push(a, j->capture ? jobs_str("%s/shape.csv", j->dir) : strdup(j->dir));
+  if (bad) oom();
+  j->hash = jobs_hash(&j->args, 1, BALLOON_VERSION);
 }
 
 static int by_name(const void *a, const void *b)
@@ -341,7 +90,7 @@ static int list_scenes(const char *dir, argvec *paths)
   struct dirent *e;
   while ((e = readdir(d))) {
     size_t l = strlen(e->d_name);
-    if (l > 4 && strcmp(e->d_name + l - 4, ".ini") == 0) push(paths, str("%s/%s", dir, e->d_name));
+    if (l > 4 && strcmp(e->d_name + l - 4, ".ini") == 0) push(paths, jobs_str("%s/%s", dir, e->d_name));
   }
   closedir(d);
   qsort(paths->v, (size_t)paths->n, sizeof *paths->v, by_name);
@@ -362,7 +111,7 @@ static int prepare_output(const char *out, const scene *scenes, int nsc, int sin
       char dir[8400];
       if (c < 0) snprintf(dir, sizeof dir, "%s", path);
       else snprintf(dir, sizeof dir, "%s/curves/%s", path, scenes[k].curves[c].name);
-      if (cli_make_dirs(dir) != 0) {
+      if (outdir_make(dir) != 0) {
         cli_error(CMD, "--out: cannot create '%s': %s", dir, strerror(errno));
         return EXIT_IO;
       }
@@ -409,7 +158,7 @@ static int load_scenes(const batch_request *rq, int argc, char **argv, scene **o
     const char *dir = access("data/scenes", F_OK) == 0 ? "data/scenes" : BALLOON_SCENES_DIR;
     if (list_scenes(dir, &paths) <= 0) {
       cli_error(CMD, "no scene files in '%s'", dir);
-      argvec_free(&paths);
+      jobs_argv_free(&paths);
       return EXIT_USAGE;
     }
   }
@@ -434,89 +183,35 @@ static int load_scenes(const batch_request *rq, int argc, char **argv, scene **o
     *njobs += scenes[k].ncurves;
   }
   *nsc = paths.n;
-  argvec_free(&paths);
+  jobs_argv_free(&paths);
   if (rc) free(scenes);
   else *out = scenes;
   return rc;
 }
 
-#ifdef BALLOON_HAVE_MPI
-/* Every job's outcome on every rank: its status, skipped or not, and its
- * time (each job is one rank's, the others contribute zeros). */
-static void gather(queue *q)
-{
-  const int njobs = q->njobs;
-  int *mine = calloc((size_t)(2 * njobs), sizeof *mine), *all = calloc((size_t)(2 * njobs), sizeof *all);
-  double *secs = calloc((size_t)njobs, sizeof *secs), *secs_all = calloc((size_t)njobs, sizeof *secs_all);
-  if (!mine || !all || !secs || !secs_all) oom();
-  for (int j = 0; j < njobs; j++)
-    if (j % q->size == q->rank) {
-      mine[j] = q->jobs[j].status;
-      mine[njobs + j] = q->jobs[j].skipped;
-      secs[j] = q->jobs[j].seconds;
-    }
-  MPI_Allreduce(mine, all, 2 * njobs, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Allreduce(secs, secs_all, njobs, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  for (int j = 0; j < njobs; j++)
-    if (j % q->size != q->rank) {
-      q->jobs[j].status = all[j];
-      q->jobs[j].skipped = all[njobs + j];
-      q->jobs[j].seconds = secs_all[j];
-    }
-  free(mine);
-  free(all);
-  free(secs);
-  free(secs_all);
-}
-#endif
-
 /* A failed curve, said: the scene's line, and why (the command's own
  * first words, or what went wrong around it). */
-/* The cause a curve's log gives: its last line of the program's own
- * ("balloon CMD: ...") that is not a warning or a note, else its first
- * line; with an empty log from a child that could not write (exit 4) on
- * a file system with no room left, that, said. */
-static void failure_cause(const char *logp, const char *dir, int status, char *out, size_t len)
+static void say_failed(const jobs_job *jb)
 {
-  char line[512];
-  out[0] = '\0';
-  FILE *lf = fopen(logp, "r");
-  if (lf) {
-    for (int k = 0; fgets(line, sizeof line, lf); k++) {
-      line[strcspn(line, "\n")] = '\0';
-      const int own = strncmp(line, "balloon ", 8) == 0 && !strstr(line, ": warning:") && !strstr(line, ": note:");
-      if (own || (k == 0 && line[0])) snprintf(out, len, "%s", line);
-    }
-    fclose(lf);
-  }
-  struct statvfs fs;
-  if (!out[0] && status == EXIT_IO && statvfs(dir, &fs) == 0 && (double)fs.f_bavail * (double)fs.f_frsize < 65536.0)
-    snprintf(out, len, "no space left on the file system of '%s' (the log could not be written either)", dir);
-}
-
-static void say_failed(const scene *sc, const job *jb)
-{
-  char logp[8300], first[9000] = "", parent[8300];
-  snprintf(logp, sizeof logp, "%s.log", jb->dir);
-  snprintf(parent, sizeof parent, "%s", jb->dir);
-  char *slash = strrchr(parent, '/');
-  if (slash) *slash = '\0';
-  failure_cause(logp, parent, jb->status, first, sizeof first);
+  const curve_job *cj = jb->user;
+  char first[9000];
+  jobs_failure_cause(jb, first, sizeof first);
   if (jb->why[0] && !first[0])
-    cli_error(CMD, "%s:%d: [curve %s] failed: %s", sc->path, jb->cv->line, jb->cv->name, jb->why);
+    cli_error(CMD, "%s:%d: [curve %s] failed: %s", cj->sc->path, cj->cv->line, cj->cv->name, jb->why);
   else
-    cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s", sc->path, jb->cv->line, jb->cv->name,
-              jb->status, first[0] ? ": " : "", first[0] ? first : jb->why, logp);
+    cli_error(CMD, "%s:%d: [curve %s] failed (exit %d)%s%s; log: %s.log", cj->sc->path, cj->cv->line, cj->cv->name,
+              jb->status, first[0] ? ": " : "", first[0] ? first : jb->why, jb->dir);
 }
 
 /* A curve's entry in run.json. */
-static json_t *curve_json(const job *jb, int rank)
+static json_t *curve_json(const jobs_job *jb, int rank)
 {
+  const scene_curve *cv = ((const curve_job *)jb->user)->cv;
   char hs[32];
   snprintf(hs, sizeof hs, "%016llx", jb->hash);
   json_t *o = json_object();
-  json_object_set_new(o, "name", json_string(jb->cv->name));
-  json_object_set_new(o, "label", json_string(jb->cv->label));
+  json_object_set_new(o, "name", json_string(cv->name));
+  json_object_set_new(o, "label", json_string(cv->label));
   json_object_set_new(o, "hash", json_string(hs));
   json_object_set_new(o, "status", json_integer(jb->status));
   json_object_set_new(o, "skipped", json_boolean(jb->skipped));
@@ -535,53 +230,54 @@ static int draw_scene(const char *self, const scene *sc, const char *out, unsign
                       int *io_failed)
 {
   argvec pa = {0};
-  plot_args(&pa, self, sc, out);
-  fig_hash = fnv(fig_hash ^ hash_args(&pa, 1), "figure");
+  if (pictures_scene_args(&pa, self, sc, out) != 0) oom();
+  fig_hash = jobs_hash_word(fig_hash ^ jobs_hash(&pa, 1, BALLOON_VERSION), "figure");
   char fig[8300], svg[8300], fig_hash_path[8300];
   snprintf(fig, sizeof fig, "%s/%s/figure.png", out, sc->name);
   snprintf(svg, sizeof svg, "%s/%s/figure.svg", out, sc->name);
   snprintf(fig_hash_path, sizeof fig_hash_path, "%s/%s/.figure-hash", out, sc->name);
-  const int current = !redone && access(fig, F_OK) == 0 && access(svg, F_OK) == 0 && has_hash(fig_hash_path, fig_hash);
+  const int current =
+    !redone && access(fig, F_OK) == 0 && access(svg, F_OK) == 0 && jobs_has_hash(fig_hash_path, fig_hash);
   int failed = 0;
   if (!current) {
     char log[8300], why[512] = "";
     snprintf(log, sizeof log, "%s/%s/plot.log", out, sc->name);
     unlink(fig_hash_path);
-    const int prc = spawn_wait(pa.v, "", log, why, sizeof why);
+    const int prc = jobs_spawn(pa.v[0], pa.v, JOBS_TO_LOG, log, why, sizeof why);
     if (prc != 0) {
       if (why[0] && prc < 0) cli_error(CMD, "%s: the picture failed: %s", sc->path, why);
       else cli_error(CMD, "%s: the picture failed (exit %d); see %s", sc->path, prc, log);
       failed = 1;
       *io_failed |= prc == EXIT_IO || prc < 0;
-    } else if (write_hash(fig_hash_path, fig_hash) != 0) {
+    } else if (jobs_write_hash(fig_hash_path, fig_hash) != 0) {
       cli_error(CMD, "--out: cannot write '%s': %s", fig_hash_path, strerror(errno));
       failed = *io_failed = 1;
     }
   }
-  argvec_free(&pa);
+  jobs_argv_free(&pa);
   return failed;
 }
 
 /* One scene's outcome (its curves from jobs[0 ..)): the failures said,
  * the picture, run.json.  1 when anything of it failed. */
-static int finish_scene(const char *self, const scene *sc, const job *jobs, int first_job, const queue *q,
+static int finish_scene(const char *self, const scene *sc, const jobs_job *jobs, int first_job, int ranks,
                         const batch_request *rq, int *io_failed)
 {
   int failed = 0, redone = 0;
   json_t *curves = json_array();
-  unsigned long long fig_hash = 1469598103934665603ull;
+  unsigned long long fig_hash = JOBS_HASH_SEED;
   for (int c = 0; c < sc->ncurves; c++) {
-    const job *jb = &jobs[c];
+    const jobs_job *jb = &jobs[c];
     if (jb->status != 0) {
-      say_failed(sc, jb);
+      say_failed(jb);
       failed = 1;
       *io_failed |= jb->status == EXIT_IO;
     }
     redone |= !jb->skipped;
     char hs[32];
     snprintf(hs, sizeof hs, "%016llx", jb->hash);
-    fig_hash = fnv(fig_hash, hs);
-    json_array_append_new(curves, curve_json(jb, (first_job + c) % q->size));
+    fig_hash = jobs_hash_word(fig_hash, hs);
+    json_array_append_new(curves, curve_json(jb, (first_job + c) % ranks));
   }
   if (!failed) failed = draw_scene(self, sc, rq->out, fig_hash, redone, io_failed);
   json_t *run = json_object();
@@ -605,18 +301,6 @@ static int finish_scene(const char *self, const scene *sc, const job *jobs, int 
   return failed;
 }
 
-/* the curves computed by the jobs' worker threads */
-static void run_jobs(queue *q, long jobs)
-{
-  for (int j = 0; j < q->njobs; j++) q->mine += j % q->size == q->rank;
-  const int nthreads = (int)jobs;
-  pthread_t *th = calloc((size_t)nthreads, sizeof *th);
-  if (!th) oom();
-  for (int k = 0; k < nthreads; k++) pthread_create(&th[k], NULL, worker, q);
-  for (int k = 0; k < nthreads; k++) pthread_join(th[k], NULL);
-  free(th);
-}
-
 /* the --rtol given, as the text the curves' commands take */
 static const char *rtol_text(int argc, char **argv)
 {
@@ -627,6 +311,38 @@ static const char *rtol_text(int argc, char **argv)
     else if (strncmp(argv[k], "--rtol=", 7) == 0) t = argv[k] + 7;
   }
   return t;
+}
+
+/* The curves computed, then (on rank 0) every scene's outcome: the exit status. */
+static int run_scenes(const batch_request *rq, const char *self, scene *scenes, int nsc, int njobs, int rank,
+                      int ranks)
+{
+  jobs_job *jobs = calloc((size_t)njobs, sizeof *jobs);
+  curve_job *cj = calloc((size_t)njobs, sizeof *cj);
+  if (!jobs || !cj) oom();
+  for (int k = 0, j = 0; k < nsc; k++)
+    for (int c = 0; c < scenes[k].ncurves; c++, j++) {
+      cj[j] = (curve_job){&scenes[k], &scenes[k].curves[c]};
+      build_job(&jobs[j], &cj[j], self, rq->out, rq->rtol_text, !rq->no_stability);
+    }
+  const double t0 = cli_now();
+  const int progress = isatty(2);
+  if (jobs_run(jobs, njobs, (int)rq->jobs, progress, CMD) != 0) oom();
+  int rc = 0;
+  if (rank == 0) {
+    int io_failed = 0, failed_any = 0;
+    for (int k = 0, j = 0; k < nsc; j += scenes[k].ncurves, k++)
+      failed_any |= finish_scene(self, &scenes[k], &jobs[j], j, ranks, rq, &io_failed);
+    rc = io_failed ? EXIT_IO : failed_any ? EXIT_NOSOLVE : 0;
+    if (progress || rc) fprintf(stderr, "batch: %d scenes, %d curves, %.1f s\n", nsc, njobs, cli_now() - t0);
+  }
+  for (int j = 0; j < njobs; j++) {
+    jobs_argv_free(&jobs[j].args);
+    free(jobs[j].dir);
+  }
+  free(jobs);
+  free(cj);
+  return rc;
 }
 
 int cmd_batch(int argc, char **argv)
@@ -650,53 +366,19 @@ int cmd_batch(int argc, char **argv)
     return EXIT_IO;
   }
   self[len] = '\0';
-  queue q = {calloc((size_t)njobs, sizeof(job)), njobs, 0, 0, 0, 0, 1, isatty(2), PTHREAD_MUTEX_INITIALIZER};
-  if (!q.jobs) oom();
-#ifdef BALLOON_HAVE_MPI
-  int mpi_on = 0, provided;
-  MPI_Initialized(&mpi_on);
-  /* worker threads never call MPI: the main thread does, after joining them */
-  if (!mpi_on) MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided);
-  MPI_Comm_rank(MPI_COMM_WORLD, &q.rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &q.size);
-  if (q.rank != 0) q.progress = 0;
-#endif
+  int rank, ranks;
+  jobs_begin(&rank, &ranks);
   /* rank 0 checks and locks the output (and, alone, may remove every
    * temporary in it); the others wait for its word */
   int lock_fd = -1;
-  rc = q.rank == 0 ? prepare_output(rq.out, scenes, nsc, q.size == 1, &lock_fd) : 0;
-#ifdef BALLOON_HAVE_MPI
-  MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-#endif
+  rc = rank == 0 ? prepare_output(rq.out, scenes, nsc, ranks == 1, &lock_fd) : 0;
+  jobs_share(&rc);
   if (rc == 0) {
-    for (int k = 0, j = 0; k < nsc; k++)
-      for (int c = 0; c < scenes[k].ncurves; c++)
-        build_job(&q.jobs[j++], self, &scenes[k], &scenes[k].curves[c], rq.out, rq.rtol_text, !rq.no_stability);
-    const double t0 = cli_now();
-    run_jobs(&q, rq.jobs);
-#ifdef BALLOON_HAVE_MPI
-    gather(&q);
-#endif
-    if (q.rank == 0) {
-      int io_failed = 0, failed_any = 0;
-      for (int k = 0, j = 0; k < nsc; j += scenes[k].ncurves, k++)
-        failed_any |= finish_scene(self, &scenes[k], &q.jobs[j], j, &q, &rq, &io_failed);
-      rc = io_failed ? EXIT_IO : failed_any ? EXIT_NOSOLVE : 0;
-      if (q.progress || rc) fprintf(stderr, "batch: %d scenes, %d curves, %.1f s\n", nsc, njobs, cli_now() - t0);
-    }
-#ifdef BALLOON_HAVE_MPI
-    MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-#endif
+    rc = run_scenes(&rq, self, scenes, nsc, njobs, rank, ranks);
+    jobs_share(&rc);
   }
-#ifdef BALLOON_HAVE_MPI
-  if (!mpi_on) MPI_Finalize();
-#endif
+  jobs_end();
   if (lock_fd >= 0) close(lock_fd);
-  for (int j = 0; j < njobs; j++) {
-    argvec_free(&q.jobs[j].args);
-    free(q.jobs[j].dir);
-  }
-  free(q.jobs);
   free(scenes);
   return rc;
 }

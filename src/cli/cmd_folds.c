@@ -24,8 +24,10 @@
 #include "common.h"
 #include "cont/branch.h"
 #include "cont/foldcont.h"
+#include "jobs.h"
 #include "options.h"
 #include "report.h"
+#include "scene.h"
 
 static const char *const CMD = "folds";
 
@@ -179,28 +181,26 @@ static int special_args(int argc, char **argv, int *out_argc, char ***out)
     else cli_error(CMD, "--from-special: %s", why);
     return -1;
   }
-  char **v = calloc((size_t)argc + 2 * BALLOON_FOLD_SETTINGS + 8, sizeof *v);
-  if (!v) return -1;
-  int n = 0;
-  v[n++] = strdup(argv[0]);
+  jobs_argv a = {0};
+  int bad = jobs_argv_push(&a, strdup(argv[0]));
   const char *from = NULL;
   for (int j = 0; j < fs.n; j++) {
-    v[n++] = cli_option_name(fs.name[j]);
-    v[n++] = strdup(fs.value[j]);
+    bad |= jobs_argv_push(&a, cli_option_name(fs.name[j])) | jobs_argv_push(&a, strdup(fs.value[j]));
     if (param && strcmp(param, fs.name[j]) == 0) from = fs.value[j];
   }
-  v[n++] = strdup("--fold");
-  v[n++] = strdup(fs.fold);
+  bad |= jobs_argv_push(&a, strdup("--fold")) | jobs_argv_push(&a, strdup(fs.fold));
   char *end = NULL;
   const double from_value = from ? strtod(from, &end) : NAN;
-  if (!has_from && from && end != from && *end == '\0' && isfinite(from_value)) {   /* a number (Λ may be "eyelet") */
-    v[n++] = strdup("--from");
-    v[n++] = strdup(from);
+  if (!has_from && from && end != from && *end == '\0' && isfinite(from_value))   /* a number (Λ may be "eyelet") */
+    bad |= jobs_argv_push(&a, strdup("--from")) | jobs_argv_push(&a, strdup(from));
+  for (int k = 1; k < argc; k++) bad |= jobs_argv_push(&a, strdup(argv[k]));
+  if (bad) {
+    cli_error(CMD, "out of memory");
+    jobs_argv_free(&a);
+    return -1;
   }
-  for (int k = 1; k < argc; k++) v[n++] = strdup(argv[k]);
-  v[n] = NULL;
-  *out = v;
-  *out_argc = n;
+  *out = a.v;
+  *out_argc = a.n;
   have_special = 1;
   special_shot = fs.shot;
   return 0;
@@ -215,9 +215,8 @@ int cmd_folds(int argc, char **argv)
   have_special = 0;
   if (special_args(argc, argv, &n, &v) != 0) return EXIT_USAGE;
   if (!v) return run(argc, argv);
-  int rc = run(n, v);
-  for (int k = 0; k < n; k++) free(v[k]);
-  free(v);
+  const int rc = run(n, v);
+  scene_free_args(n, v);
   return rc;
 }
 

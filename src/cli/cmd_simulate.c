@@ -3,7 +3,6 @@
  * its eyelet height or length; the time series and snapshots into a
  * folder. */
 #define _POSIX_C_SOURCE 200809L
-#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +14,8 @@
 #include <jansson.h>
 
 #include "atomic.h"
+#include "outdir.h"
+#include "pictures.h"
 #include "shape_file.h"
 #include "balloon/motion.h"
 #include "balloon/simulation.h"
@@ -36,7 +37,7 @@ typedef struct {
   double turns, disturb;
   long nodes, samples, snapshots;
   balloon_motion_opts mo;
-  int has_atol, plot, frames, animate, no_events;
+  int plot, frames, animate, no_events;
   double max_output;        /* --max-output GB: the planned files' size at most */
   long disturb_mode;        /* −1: the leading */
   const char *shape_path;   /* --disturb-shape */
@@ -140,7 +141,7 @@ static const cli_opt simulate_opts[] = {
            "turns: the balloon is found at h = FROM, or at l0 = FROM\n"
            "(a target or --guess must name one of that length)"),
   CLI_CALL("motion-rtol", motion_rtol_option, "X", "CVODE's relative tolerance [1e-6]"),
-  CLI_POSITIVE("motion-atol", request, mo.atol, CLI_GIVEN(request, has_atol), "X",
+  CLI_POSITIVE("motion-atol", request, mo.atol, CLI_NO_FLAG, "X",
                "and absolute (positions are O(1)) [the relative]"),
   CLI_CHOICE("solver", request, mo.solver, solvers, solver_values, "S",
              "klu | dense [klu]: the Newton matrix's factorisation"),
@@ -173,6 +174,27 @@ static const cli_table tables[] = {
   {NULL, 0},
 };
 
+/* The library's spec of the request (the shape's arrays stay the request's). */
+static balloon_simulation_spec spec_of(const request *rq)
+{
+  balloon_simulation_spec sp = balloon_simulation_defaults();
+  sp.turns = rq->turns;
+  sp.samples = rq->samples;
+  sp.snapshots = rq->snapshots;
+  sp.motion = rq->mo;
+  sp.amplitude = rq->disturb;
+  sp.mode = (int)rq->disturb_mode;
+  if (rq->shape_path) {
+    sp.shape_n = rq->shape.n;
+    sp.shape_s = rq->shape.s;
+    for (int c = 0; c < 3; c++) {
+      sp.shape_cols[c] = rq->shape.d[c];
+      sp.shape_cols[3 + c] = rq->shape.v[c];
+    }
+  }
+  return sp;
+}
+
 static int parse(int argc, char **argv, request *rq)
 {
   memset(rq, 0, sizeof *rq);
@@ -197,19 +219,6 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--disturb-shape and --disturb-mode: one disturbance, not both");
     return -1;
   }
-  if (!rq->has_atol) rq->mo.atol = rq->mo.rtol;
-  if (rq->snapshots == 0) rq->snapshots = rq->samples;
-  /* the planned output, refused up front past --max-output: series.csv's
-   * rows of 13 numbers, snapshots.csv's of 9 at every node (frames as
-   * many again), at about 24 bytes a number */
-  const double rows = ceil(rq->turns * rq->samples), shots = floor(rows / rq->snapshots) + 1;
-  const double bytes = 24.0 * (13.0 * rows + 9.0 * shots * (rq->nodes + 1) * (rq->frames || rq->animate ? 2 : 1));
-  if (bytes > rq->max_output * 1e9) {
-    cli_error(CMD, "the planned output is %.3g GB (--turns %g × --samples %ld rows, a snapshot of --nodes %ld every "
-              "--snapshots %ld rows), more than --max-output %g GB: raise it, or fewer of them", bytes / 1e9,
-              rq->turns, rq->samples, rq->nodes, rq->snapshots, rq->max_output);
-    return -1;
-  }
   /* the ramp's FROM is the start */
   if (rq->ramp == 1) {
     char v[64];
@@ -223,10 +232,6 @@ static int parse(int argc, char **argv, request *rq)
   }
   if (cli_target_check(CMD, &rq->t, rq->guess_path) != 0) return -1;
   if (cli_common_finish(CMD, &rq->c) != 0) return -1;
-  if (rq->turns * rq->samples > 1e7) {
-    cli_error(CMD, "--turns × --samples: at most 1e7 rows, got %.3g", rq->turns * rq->samples);
-    return -1;
-  }
   rq->mo.elements = (int)rq->nodes;
   if (rq->ramp) {
     rq->mo.ramp_time = 2.0 * pi * rq->ramp_turns;
@@ -238,7 +243,19 @@ static int parse(int argc, char **argv, request *rq)
       rq->mo.l0_to = rq->ramp_to;
     }
   }
-  return 0;
+  /* the planned output refused up front past --max-output, then the run's own ranges */
+  const balloon_simulation_spec sp = spec_of(rq);
+  const double bytes = balloon_simulation_output_bytes(&sp, rq->frames || rq->animate);
+  char why[200];
+  if (bytes > rq->max_output * 1e9)
+    cli_error(CMD, "the planned output is %.3g GB (--turns %g × --samples %ld rows, a snapshot of --nodes %ld every "
+              "--snapshots %ld rows), more than --max-output %g GB: raise it, or fewer of them", bytes / 1e9,
+              rq->turns, rq->samples, rq->nodes, rq->snapshots ? rq->snapshots : rq->samples, rq->max_output);
+  else if (balloon_simulation_check(&sp, why, sizeof why) != BALLOON_OK)
+    cli_error(CMD, "%s", why);
+  else
+    return 0;
+  return -1;
 }
 
 /* a series row and a snapshot of the simulation now (libballoon's records) */
@@ -262,116 +279,6 @@ static int write_events(const char *path, const balloon_motion *mo)
   if (atomic_open_here(&af, path) != 0) return -1;
   balloon_record_events_csv(mo, af.fp);   /* a write error: the commit finds it, and its reason */
   return atomic_commit(&af) == 0 ? 0 : -1;
-}
-
-/* frame k's file in DIR/frames: NAME-NNNN followed by ext */
-static void frame_path(char *path, size_t size, const char *dir, const char *name, int k, const char *ext)
-{
-  snprintf(path, size, "%s/frames/%s-%04d%s", dir, name, k, ext);
-}
-
-/* frame k's title */
-static void frame_title(char *title, size_t size, double t)
-{
-  snprintf(title, size, "t = %.3f turns", t / (2.0 * pi));
-}
-
-/* --frames: the string at a snapshot (nodes8, just taken) into
- * DIR/frames/frame-NNNN.csv, its extent into *box (|x|, |y| max, z min
- * and max) */
-static int write_frame(const char *dir, int k, int nodes, const double *nodes8, double box[4])
-{
-  char path[4400];
-  frame_path(path, sizeof path, dir, "frame", k, ".csv");
-  atomic_file af;
-  if (atomic_open_here(&af, path) != 0) return -1;
-  fprintf(af.fp, "s,x,y,z\n");
-  for (int i = 0; i < nodes; i++) {
-    const double *o = nodes8 + (size_t)BALLOON_SNAPSHOT_COLUMNS * (size_t)i;
-    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g\n", o[0], o[1], o[2], o[3]);
-    box[0] = fmax(box[0], fabs(o[1]));
-    box[1] = fmax(box[1], fabs(o[2]));
-    box[2] = fmin(box[2], o[3]);
-    box[3] = fmax(box[3], o[3]);
-  }
-  return atomic_commit(&af) == 0 ? 0 : -1;
-}
-
-/* the windows of every frame: x and y both in ±R, z over the run's range */
-typedef struct { char xy[64], z[64]; } windows;
-
-static windows windows_of(const double box[4])
-{
-  windows w;
-  const double R = 1.05 * fmax(box[0], box[1]);
-  snprintf(w.xy, sizeof w.xy, "%.6g:%.6g", -R, R);
-  snprintf(w.z, sizeof w.z, "%.6g:%.6g", box[2] - 0.05 * R, box[3] + 0.05 * R);
-  return w;
-}
-
-enum { ANIMATE_MAX = 2000 };
-
-/* --animate: DIR/animation.gif, the frames' CSV side (x–z) and top (x–y)
- * by `balloon plot --gif`, each with its title */
-static int draw_animation(const char *dir, int n, const double *times, const double box[4])
-{
-  windows w = windows_of(box);
-  char out[4400];
-  snprintf(out, sizeof out, "%s/animation", dir);
-  /* the view from above, unless the string never leaves its plane (a
-   * drag-free balloon moved in its plane: a flat line there); one that
-   * leaves it by less than a twentieth of its width, y magnified to fit
-   * (the view's title says its scales are unequal) */
-  const int flat = !(box[1] > 1e-9 * fmax(1.0, box[0]));
-  const double R = 1.05 * fmax(box[0], box[1]);
-  const int thin = !flat && box[1] < 0.05 * R;
-  char y2[64];
-  snprintf(y2, sizeof y2, "%.6g:%.6g", -1.1 * box[1], 1.1 * box[1]);
-  char *fixed[] = {"balloon", "plot", "--gif", "--x", "x", "--y", "z", "--xlim", w.xy, "--ylim", w.z, "--out", out,
-                   "--x2", "x", "--y2", "y", "--xlim2", w.xy, "--ylim2", thin ? y2 : w.xy, "--aspect2", "auto"};
-  const size_t nfixed = sizeof fixed / sizeof fixed[0] - (flat ? 10 : thin ? 0 : 2);
-  enum { TITLE = 64, PATH = 4400 };
-  char **a = calloc(nfixed + 3 * (size_t)n + 1, sizeof *a);
-  char *text = malloc((size_t)n * (TITLE + PATH));
-  if (!a || !text) {
-    free(a);
-    free(text);
-    return -1;
-  }
-  memcpy(a, fixed, sizeof fixed);
-  size_t m = nfixed;
-  for (int k = 0; k < n; k++) {   /* each frame's title, then the frames */
-    char *title = text + (size_t)k * (TITLE + PATH), *csv = title + TITLE;
-    frame_title(title, TITLE, times[k]);
-    frame_path(csv, PATH, dir, "frame", k, ".csv");
-    a[m++] = "--label";
-    a[m++] = title;
-  }
-  for (int k = 0; k < n; k++) a[m++] = text + (size_t)k * (TITLE + PATH) + TITLE;
-  a[m] = NULL;
-  const int rc = cli_run_plot(a, 1);
-  free(a);
-  free(text);
-  return rc;
-}
-
-/* the frames' pictures, every one on the same axes */
-static int draw_frames(const char *dir, int n, const double *times, const double box[4])
-{
-  windows w = windows_of(box);
-  for (int k = 0; k < n; k++) {
-    char csv[4400], side[4400], top[4400], title[128];
-    frame_path(csv, sizeof csv, dir, "frame", k, ".csv");
-    frame_path(side, sizeof side, dir, "side", k, "");
-    frame_path(top, sizeof top, dir, "top", k, "");
-    frame_title(title, sizeof title, times[k]);
-    char *a[] = {"balloon", "plot", "--x", "x", "--y", "z", "--xlim", w.xy, "--ylim", w.z, "--legend", "none",
-                 "--title", title, "--out", side, csv, NULL};
-    char *b[] = {"balloon", "plot", "--x", "x", "--y", "y", "--xlim", w.xy, "--ylim", w.xy, "--legend", "none",
-                 "--title", title, "--out", top, csv, NULL};
-    if (cli_run_plot(a, 1) != 0 || cli_run_plot(b, 1) != 0) return -1;
-  }
-  return 0;
 }
 
 static int run(int argc, char **argv);
@@ -402,8 +309,7 @@ typedef struct {
   atomic_file series, snaps;
   int files_open;
   double *frame_t;          /* --frames, --animate: the frames' times */
-  double box[4];            /* their common window */
-  int nframes;
+  pictures_frames frames;   /* their files and common window */
   double t0;
 } sim;
 
@@ -420,21 +326,7 @@ static int start_motion(sim *m)
               "the balloon of length FROM)", rq->ramp_from, m->sol.shot.l0);
     return EXIT_USAGE;
   }
-  balloon_simulation_spec sp = balloon_simulation_defaults();
-  sp.turns = rq->turns;
-  sp.samples = rq->samples;
-  sp.snapshots = rq->snapshots;
-  sp.motion = rq->mo;
-  sp.amplitude = rq->disturb;
-  sp.mode = (int)rq->disturb_mode;
-  if (rq->shape_path) {
-    sp.shape_n = rq->shape.n;
-    sp.shape_s = rq->shape.s;
-    for (int c = 0; c < 3; c++) {
-      sp.shape_cols[c] = rq->shape.d[c];
-      sp.shape_cols[3 + c] = rq->shape.v[c];
-    }
-  }
+  const balloon_simulation_spec sp = spec_of(rq);
   int st;
   m->sim = balloon_simulation_create(m->s, &m->sol.shot, &sp, &st);
   if (!m->sim) {
@@ -452,33 +344,12 @@ static int start_motion(sim *m)
 /* The disturbance (a shape, or a mode): 0 or the exit status said. */
 static int disturb(sim *m)
 {
-  const request *rq = &m->rq;
   const char *why;
   const int st = balloon_simulation_disturb(m->sim, &why);
   if (st == BALLOON_OK) return 0;
-  if (rq->shape_path) {
-    const balloon_shape_table *t = &rq->shape;
-    if (st == BALLOON_EINVAL && why && why[0] == 's')
-      cli_error(CMD, "--disturb-shape: %s: s runs from %.10g to %.10g, not over the string's [0, %.10g]",
-                rq->shape_path, t->s[0], t->s[t->n - 1], m->sol.shot.l0);
-    else if (st == BALLOON_EINVAL && why) cli_error(CMD, "--disturb-shape: %s: %s", rq->shape_path, why);
-    else if (st == BALLOON_EINVAL)
-      cli_error(CMD, "--disturb-shape: %s: the disturbed start is not finite or slackens or inverts an element (a "
-                "smaller amplitude)", rq->shape_path);
-    else if (st == BALLOON_EINTEGRATE) cli_error(CMD, "--disturb-shape: the integrator did not restart");
-    else cli_error(CMD, "out of memory");
-    return EXIT_USAGE;
-  }
-  if (st == BALLOON_EINVAL) {
-    cli_error(CMD, "--disturb %g: refused: %s", rq->disturb,
-              rq->disturb_mode >= 0 ? "past the modes the spectrum found (--disturb-mode), or the disturbed start "
-                                      "is not finite or slackens or inverts an element (a smaller amplitude)"
-                                    : "the disturbed start is not finite or slackens or inverts an element (give a "
-                                      "smaller amplitude)");
-    return EXIT_USAGE;
-  }
-  cli_error(CMD, "--disturb: no mode to disturb along: %s", balloon_strerror(st));
-  return EXIT_NOSOLVE;
+  if (m->rq.shape_path) cli_error(CMD, "--disturb-shape: %s: %s", m->rq.shape_path, why);
+  else cli_error(CMD, "--disturb %g: %s", m->rq.disturb, why);
+  return st == BALLOON_EINVAL || m->rq.shape_path ? EXIT_USAGE : EXIT_NOSOLVE;
 }
 
 static void abort_files(sim *m)
@@ -511,13 +382,12 @@ static int open_files(sim *m)
   balloon_record_snapshots_header(m->snaps.fp);
   series_row(m->series.fp, m->sim);
   snapshot_rows(m->snaps.fp, m->sim, m->nodes8);
-  m->box[0] = m->box[1] = 0.0;
-  m->box[2] = INFINITY;
-  m->box[3] = -INFINITY;
+  pictures_frames_init(&m->frames);
   if (!rq->frames && !rq->animate) return 0;
   /* --frames: one at every snapshot (the frames' CSV: --animate's too) */
-  const long most = (long)ceil(rq->turns * rq->samples) / rq->snapshots + 2;
-  const long limit = rq->animate ? ANIMATE_MAX : 100000;
+  const balloon_simulation_spec sp = spec_of(rq);
+  const long most = balloon_simulation_snapshot_count(&sp) + 1;
+  const long limit = rq->animate ? PICTURES_ANIMATE_MAX : 100000;
   snprintf(path, sizeof path, "%s/frames", rq->out_dir);
   struct stat lst;
   if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
@@ -525,7 +395,7 @@ static int open_files(sim *m)
     abort_files(m);
     return EXIT_IO;
   }
-  if (most > limit || cli_make_dirs(path) != 0 || !(m->frame_t = malloc(sizeof(double) * (size_t)most))) {
+  if (most > limit || outdir_make(path) != 0 || !(m->frame_t = malloc(sizeof(double) * (size_t)most))) {
     if (most > limit)
       cli_error(CMD, "%s: %ld snapshots, more than %ld: raise --snapshots", rq->animate ? "--animate" : "--frames",
                 most - 1, limit);
@@ -535,9 +405,8 @@ static int open_files(sim *m)
     return most > limit ? EXIT_USAGE : EXIT_IO;
   }
   if (!rq->frames) rq->frames = 2;   /* the CSV only */
-  m->frame_t[m->nframes] = 0.0;
-  if (write_frame(rq->out_dir, m->nframes++, balloon_simulation_nodes(m->sim), m->nodes8, m->box) != 0)
-    rq->frames = -1;
+  m->frame_t[m->frames.n] = 0.0;
+  if (pictures_frame_csv(&m->frames, rq->out_dir, balloon_simulation_nodes(m->sim), m->nodes8) != 0) rq->frames = -1;
   return 0;
 }
 
@@ -552,8 +421,8 @@ static void integrate(sim *m)
     if (balloon_simulation_snapshot_due(m->sim)) {
       snapshot_rows(m->snaps.fp, m->sim, m->nodes8);
       if (rq->frames > 0) {
-        m->frame_t[m->nframes] = balloon_simulation_info(m->sim)->t;
-        if (write_frame(rq->out_dir, m->nframes++, balloon_simulation_nodes(m->sim), m->nodes8, m->box) != 0)
+        m->frame_t[m->frames.n] = balloon_simulation_info(m->sim)->t;
+        if (pictures_frame_csv(&m->frames, rq->out_dir, balloon_simulation_nodes(m->sim), m->nodes8) != 0)
           rq->frames = -1;
       }
     }
@@ -600,21 +469,14 @@ static int write_results(sim *m, json_t **run)
 static int pictures(const sim *m)
 {
   const request *rq = &m->rq;
-  if (rq->plot) {
-    char csv[4300], out[4300];
-    snprintf(csv, sizeof csv, "%s/series.csv", rq->out_dir);
-    snprintf(out, sizeof out, "%s/series", rq->out_dir);
-    char *a[] = {"balloon", "plot", "--x", "turns", "--y", "pe", "--aspect", "auto", "--legend", "none",
-                 "--title", "eyelet tension in motion", "--out", out, csv, NULL};
-    if (cli_run_plot(a, 0) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
-  }
+  if (rq->plot && pictures_series(rq->out_dir) != 0) cli_error(CMD, "warning: --plot: the picture could not be drawn");
   if (rq->frames < 0) {
     cli_error(CMD, "--frames: cannot write the frames in '%s/frames': %s", rq->out_dir, atomic_last_reason());
     return EXIT_IO;
   }
-  if (rq->frames == 1 && draw_frames(rq->out_dir, m->nframes, m->frame_t, m->box) != 0)
+  if (rq->frames == 1 && pictures_frame_views(&m->frames, rq->out_dir, m->frame_t) != 0)
     cli_error(CMD, "warning: --frames: the pictures could not be drawn (the frames' CSV are there)");
-  if (rq->animate && rq->frames > 0 && draw_animation(rq->out_dir, m->nframes, m->frame_t, m->box) != 0)
+  if (rq->animate && rq->frames > 0 && pictures_animation(&m->frames, rq->out_dir, m->frame_t) != 0)
     cli_error(CMD, "warning: --animate: the animation could not be drawn (the frames' CSV are there)");
   return 0;
 }
@@ -633,25 +495,7 @@ static void remove_stale(const request *rq)
     snprintf(path, sizeof path, "%s/%s", rq->out_dir, unless[k][0]);
     unlink(path);
   }
-  snprintf(path, sizeof path, "%s/frames", rq->out_dir);
-  struct stat lst;
-  if (lstat(path, &lst) != 0 || !S_ISDIR(lst.st_mode)) return;   /* (a link there is refused later, never entered) */
-  DIR *d = opendir(path);
-  if (!d) return;
-  struct dirent *e;
-  while ((e = readdir(d))) {
-    const char *n = e->d_name;
-    int k;
-    char ext[8];
-    if (!((sscanf(n, "frame-%4d.%7s", &k, ext) == 2 && strcmp(ext, "csv") == 0) ||
-          (sscanf(n, "side-%4d.%7s", &k, ext) == 2 && (strcmp(ext, "png") == 0 || strcmp(ext, "svg") == 0)) ||
-          (sscanf(n, "top-%4d.%7s", &k, ext) == 2 && (strcmp(ext, "png") == 0 || strcmp(ext, "svg") == 0))))
-      continue;
-    char f[4600];
-    snprintf(f, sizeof f, "%s/%s", path, n);
-    unlink(f);
-  }
-  closedir(d);
+  pictures_remove_frames(rq->out_dir);
 }
 
 static int simulate(const request *given)

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "common.h"
 #include "options.h"
+#include "pictures.h"
 #include "report.h"
 
 static const char *const CMD = "stability";
@@ -168,7 +169,7 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
     char *with[] = {"auto", "--label", "modes", "--label", "growing", csv, grow};
     memcpy(a1 + 14, with, sizeof with);
   }
-  if (cli_run_plot(a1, 0) != 0) return -1;
+  if (pictures_draw(a1, 0) != 0) return -1;
   const int k = in->leading >= 0 ? in->leading : 0;
   const balloon_mode *m = &md[k];
   /* the main component: the largest in modulus */
@@ -188,7 +189,7 @@ static int write_plots(const char *base, const balloon_mode *md, const balloon_s
            balloon_mode_kind_name(m->kind), m->nodes, "xyz"[comp]);
   char *a2[] = {"balloon", "plot", "--x", "s", "--y", "phi", "--aspect", "auto", "--legend", "none",
                 "--title", title, "--out", out, csv, NULL};
-  return cli_run_plot(a2, 0);
+  return pictures_draw(a2, 0);
 }
 
 int cmd_stability(int argc, char **argv)

@@ -61,9 +61,4 @@ int cli_say_branch_end(const char *cmd, const char *prefix, int st, const balloo
  * --pe, --guess; --delta0-guess only with --pe): 0, or −1 said. */
 int cli_target_check(const char *cmd, const cli_target *target, const char *guess_path);
 
-/* Run `balloon ARGS…` (args[0] the program's name, NULL-terminated) as a
- * child, its report on stderr (quiet: nowhere, its errors still on
- * stderr): 0 when it exits 0 (the pictures). */
-int cli_run_plot(char *const *args, int quiet);
-
 #endif

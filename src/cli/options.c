@@ -3,11 +3,7 @@
 #include "options.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <getopt.h>
-#include <libgen.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -18,7 +14,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "atomic.h"
+#include "outdir.h"
 #include "balloon/settings.h"
 #include "balloon/status.h"
 
@@ -130,33 +126,6 @@ double cli_now(void)
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-int cli_make_dirs(const char *dir)
-{
-  char buf[4200];
-  if (strlen(dir) >= sizeof buf) {
-    errno = ENAMETOOLONG;
-    return -1;
-  }
-  strcpy(buf, dir);
-  /* each prefix made, or already a folder (a file in the way is ENOTDIR) */
-  struct stat st;
-  for (char *p = buf + 1;; p++)
-    if (*p == '/' || *p == '\0') {
-      const char c = *p;
-      *p = '\0';
-      if (mkdir(buf, 0777) != 0) {
-        if (errno != EEXIST) return -1;
-        if (stat(buf, &st) != 0) return -1;
-        if (!S_ISDIR(st.st_mode)) {
-          errno = ENOTDIR;
-          return -1;
-        }
-      }
-      if (!c) return 0;
-      *p = c;
-    }
-}
-
 int cli_target_option(const char *cmd, const char *name, const char *value, cli_target *t)
 {
   if (strcmp(name, "delta0") == 0) {
@@ -177,66 +146,23 @@ int cli_target_option(const char *cmd, const char *name, const char *value, cli_
   return 1;
 }
 
-/* dir can be written in (a probe file, made and removed), and what killed
- * runs left in it is removed; otherwise say "OPT: cannot write TARGET:
- * reason" (TARGET as the caller names it) and −1 */
-static int writable(const char *cmd, const char *opt, const char *dir, const char *target)
+/* a check of outdir.h said: its status */
+static int said(const char *cmd, int rc, const char *why)
 {
-  char probe[4300];
-  snprintf(probe, sizeof probe, "%s/.balloon-probe.%ld", dir, (long)getpid());
-  int fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0600);
-  if (fd < 0) {
-    cli_error(cmd, "%s: cannot write %s: %s", opt, target, strerror(errno));
-    return -1;
-  }
-  close(fd);
-  unlink(probe);
-  atomic_clean_dir(dir, 0);
-  return 0;
-}
-
-/* path is a regular file or absent (a link to one counts as one) */
-static int check_target(const char *cmd, const char *opt, const char *path)
-{
-  struct stat st;
-  if (stat(path, &st) == 0 ? !S_ISREG(st.st_mode) : lstat(path, &st) == 0) {
-    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, atomic_strerror(ATOMIC_ENOTREG));
-    return -1;
-  }
-  return 0;
+  if (rc != 0) cli_error(cmd, "%s", why);
+  return rc;
 }
 
 int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char *const *names)
 {
-  if (cli_make_dirs(dir) != 0) {
-    cli_error(cmd, "%s: cannot create '%s': %s", opt, dir, strerror(errno));
-    return -1;
-  }
-  char target[4300];
-  snprintf(target, sizeof target, "in '%s'", dir);
-  if (writable(cmd, opt, dir, target) != 0) return -1;
-  for (; names && *names; names++) {
-    char path[4300];
-    snprintf(path, sizeof path, "%s/%s", dir, *names);
-    /* a name the command writes is not followed out of the folder */
-    struct stat lst;
-    if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
-      cli_error(cmd, "%s: '%s' is a symbolic link: not followed (the command writes its own files in %s only); "
-                "remove it", opt, path, dir);
-      return -1;
-    }
-    if (check_target(cmd, opt, path) != 0) return -1;
-  }
-  return 0;
+  char why[9000];
+  return said(cmd, outdir_check(opt, dir, names, why, sizeof why), why);
 }
 
 int cli_output_file(const char *cmd, const char *opt, const char *path)
 {
-  if (check_target(cmd, opt, path) != 0) return -1;
-  char copy[4300], target[4300];
-  snprintf(copy, sizeof copy, "%s", path);
-  snprintf(target, sizeof target, "'%s'", path);
-  return writable(cmd, opt, dirname(copy), target);
+  char why[9000];
+  return said(cmd, outdir_check_file(opt, path, why, sizeof why), why);
 }
 
 char *cli_option_name(const char *key)
@@ -264,19 +190,6 @@ int cli_hold_dir(const char *cmd, const char *opt, const char *dir)
 
 int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd)
 {
-  char path[4300];
-  snprintf(path, sizeof path, "%s/.lock", dir);
-  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (*fd < 0) {
-    cli_error(cmd, "%s: cannot write '%s': %s", opt, path, strerror(errno));
-    return -1;
-  }
-  if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
-    cli_error(cmd, "%s: '%s' is in use by another run (its lock %s is held); wait for it, or give another %s", opt,
-              dir, path, opt);
-    close(*fd);
-    *fd = -1;
-    return -1;
-  }
-  return 0;
+  char why[9000];
+  return said(cmd, outdir_lock(opt, dir, fd, why, sizeof why), why);
 }

@@ -45,26 +45,16 @@ void cli_bad_choice(const char *cmd, const char *opt, const char *value, const c
 /* 0 when getopt left no operands, else print the first and return −1. */
 int cli_no_operands(const char *cmd, int argc, char **argv);
 
-/* mkdir -p: 0, or −1 with errno set. */
-int cli_make_dirs(const char *dir);
-
-/* An output folder, checked before any work: made if missing, written to
- * (a probe file, so a read-only file system or a file in the way is found
- * now, not after the computation), stale temporaries of killed runs
- * removed, and each of the NULL-terminated names it will hold (may be
- * NULL) a regular file or absent.  0, or −1 with one line said naming opt,
- * the path and the reason. */
+/* The checks of outdir.h (src/files/), their line said: an output folder
+ * made, writable and its names regular files or absent; 0 or −1. */
 int cli_output_dir(const char *cmd, const char *opt, const char *dir, const char *const *names);
 
-/* One run at a time in an output folder: flock on DIR/.lock, held until
- * the process exits (or *fd is closed).  0, or −1 said (the folder in use
- * by another run, named). */
+/* One run at a time in an output folder (outdir_lock): 0, or −1 said. */
 int cli_lock_dir(const char *cmd, const char *opt, const char *dir, int *fd);
 /* The same lock held until the program ends (a command's whole run). */
 int cli_hold_dir(const char *cmd, const char *opt, const char *dir);
 
-/* An output file, likewise: its folder writable, the path a regular file or
- * absent.  0 or −1 (said). */
+/* An output file, likewise (outdir_check_file). */
 int cli_output_file(const char *cmd, const char *opt, const char *path);
 
 /* "--KEY", malloc'ed (NULL if memory runs out): a scene's key as the

@@ -9,13 +9,12 @@
 
 #include "options.h"
 
-static void push_opt(char **v, int *n, const scene_kv *kv)
+int scene_push_kv(jobs_argv *a, const scene_kv *kv)
 {
   /* a flag: KEY = false (or 0) gives nothing, anything else the bare option */
   const int flag = balloon_scene_flag_key(kv->key);
-  if (flag && !balloon_scene_flag_on(kv)) return;
-  v[(*n)++] = cli_option_name(kv->key);
-  if (!flag) v[(*n)++] = strdup(kv->value);
+  if (flag && !balloon_scene_flag_on(kv)) return 0;
+  return jobs_argv_push(a, cli_option_name(kv->key)) | (flag ? 0 : jobs_argv_push(a, strdup(kv->value)));
 }
 
 /* argv[k] is an option (of the tables) that takes the next word as its value */
@@ -75,60 +74,52 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   }
   scene *sc = malloc(sizeof *sc);
   char err[1400];
+  const scene_curve *c = NULL;
+  rc = -1;
   if (!sc || balloon_scene_load(path, sc, err, sizeof err) != 0) {
     cli_error(cmd, "--scene: %s", sc ? err : "out of memory");
-    free(sc);
-    free(is_value);
-    return -1;
+    goto done;
   }
-  const scene_curve *c = &sc->curves[0];
-  if (curve) {
-    c = NULL;
-    for (int k = 0; k < sc->ncurves; k++)
-      if (strcmp(sc->curves[k].name, curve) == 0) c = &sc->curves[k];
-    if (!c) {
-      cli_error(cmd, "--curve: no [curve %s] in %s", curve, path);
-      free(sc);
-      free(is_value);
-      return -1;
-    }
+  for (int k = 0; k < sc->ncurves && !c; k++)
+    if (!curve || strcmp(sc->curves[k].name, curve) == 0) c = &sc->curves[k];
+  if (!c) {
+    cli_error(cmd, "--curve: no [curve %s] in %s", curve, path);
+    goto done;
   }
   const int own = strcmp(balloon_scene_command(sc), cmd) == 0;
-  if (!own) {
-    /* the curve's own keys are another command's: refuse, naming them */
-    char keys[600] = "";
-    size_t n = 0;
-    for (int k = 0; k < c->nkv; k++)
-      if (!balloon_scene_common_key(c->kv[k].key) && n < sizeof keys)
-        n += (size_t)snprintf(keys + n, sizeof keys - n, "%s%s", n ? ", " : "", c->kv[k].key);
-    if (n) {
-      cli_error(cmd, "--scene: %s:%d: [curve %s] is for 'balloon %s' (a %s scene): its %s would "
-                "not be used; give %s's own options, or run 'balloon %s --scene'", path, c->line, c->name,
-                balloon_scene_command(sc), balloon_scene_kind_name(sc->kind), keys, cmd, balloon_scene_command(sc));
-      free(sc);
-      free(is_value);
-      return -1;
-    }
+  /* a curve of another command's scene: its own keys refused, named */
+  char keys[600] = "";
+  size_t n = 0;
+  for (int k = 0; k < c->nkv && !own; k++)
+    if (!balloon_scene_common_key(c->kv[k].key) && n < sizeof keys)
+      n += (size_t)snprintf(keys + n, sizeof keys - n, "%s%s", n ? ", " : "", c->kv[k].key);
+  if (n) {
+    cli_error(cmd, "--scene: %s:%d: [curve %s] is for 'balloon %s' (a %s scene): its %s would "
+              "not be used; give %s's own options, or run 'balloon %s --scene'", path, c->line, c->name,
+              balloon_scene_command(sc), balloon_scene_kind_name(sc->kind), keys, cmd, balloon_scene_command(sc));
+    goto done;
   }
-  char **v = calloc((size_t)(argc + 2 * (sc->ncommon + c->nkv) + 2), sizeof *v);
-  int n = 0;
-  v[n++] = strdup(argv[0]);
-  for (int k = 0; k < sc->ncommon; k++) push_opt(v, &n, &sc->common[k]);
-  for (int k = 0; k < c->nkv; k++) push_opt(v, &n, &c->kv[k]);
-  if (own && sc->kind == SCENE_TRACE && sc->stability) v[n++] = strdup("--stability");
+  jobs_argv a = {0};
+  int bad = jobs_argv_push(&a, strdup(argv[0]));
+  for (int k = 0; k < sc->ncommon; k++) bad |= scene_push_kv(&a, &sc->common[k]);
+  for (int k = 0; k < c->nkv; k++) bad |= scene_push_kv(&a, &c->kv[k]);
+  if (own && sc->kind == SCENE_TRACE && sc->stability) bad |= jobs_argv_push(&a, strdup("--stability"));
   for (int k = 1; k < argc; k++) {
-    if (scene_word(argv, k, "--scene", is_value) || scene_word(argv, k, "--curve", is_value)) {
-      k++;
-      continue;
-    }
-    v[n++] = strdup(argv[k]);
+    if (scene_word(argv, k, "--scene", is_value) || scene_word(argv, k, "--curve", is_value)) k++;
+    else bad |= jobs_argv_push(&a, strdup(argv[k]));
   }
-  v[n] = NULL;
-  *out_argc = n;
-  *out = v;
+  if (bad) {
+    cli_error(cmd, "out of memory");
+    jobs_argv_free(&a);
+    goto done;
+  }
+  *out_argc = a.n;
+  *out = a.v;
+  rc = 0;
+done:
   free(sc);
   free(is_value);
-  return 0;
+  return rc;
 }
 
 void scene_free_args(int argc, char **argv)

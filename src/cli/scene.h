@@ -4,6 +4,7 @@
 #ifndef BALLOON_CLI_SCENE_H
 #define BALLOON_CLI_SCENE_H
 
+#include "jobs.h"
 #include "optable.h"
 #include "scene_file.h"
 
@@ -19,6 +20,10 @@
  * is another option's value (`--out --scene`) is not taken for --scene. */
 int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***out, const cli_table *tables);
 void scene_free_args(int argc, char **argv);
+
+/* A scene's KEY = VALUE as options pushed on a: "--KEY VALUE", a flag's
+ * bare "--KEY" (nothing when it is off).  0, or −1 when memory ran out. */
+int scene_push_kv(jobs_argv *a, const scene_kv *kv);
 
 /* usage text for --scene and --curve */
 extern const cli_opt scene_opts[];

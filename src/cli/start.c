@@ -1,16 +1,9 @@
 /* start.c — what the commands that start from one balloon share (see
- * common.h): the balloon the target options or a solve's JSON name, and a
- * picture drawn by `balloon plot` in a child process. */
+ * common.h): the balloon the target options or a solve's JSON name. */
 #include "common.h"
 
 #include <stdio.h>
 #include <string.h>
-
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "balloon/status.h"
 #include "options.h"
@@ -65,29 +58,4 @@ int cli_target_check(const char *cmd, const cli_target *t, const char *guess_pat
     return -1;
   }
   return 0;
-}
-
-int cli_run_plot(char *const *args, int quiet)
-{
-  fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    /* the picture dies with its parent: a killed simulate leaves no child
-     * to write animation.gif after it (and one orphaned already exits) */
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() == 1) _exit(127);
-    /* its report on stdout would spoil the JSON: to stderr, or away */
-    if (quiet) {
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) dup2(null, 1);
-    } else {
-      dup2(2, 1);
-    }
-    execv("/proc/self/exe", args);
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }

@@ -24,7 +24,7 @@ balloon_motion_opts balloon_motion_defaults(void)
   balloon_motion_opts o = {0};
   o.elements = 200;
   o.rtol = 1e-6;
-  o.atol = 1e-6;
+  o.atol = 0.0;   /* the rtol */
   o.solver = BALLOON_MOTION_KLU;
   o.max_order = 2;
   return o;
@@ -646,7 +646,8 @@ void balloon_motion_free(balloon_motion *mo)
 balloon_motion *balloon_motion_create(const balloon_model *m, const balloon_shot *steady, const balloon_motion_opts *opts,
                                       int *status)
 {
-  const balloon_motion_opts o = opts ? *opts : balloon_motion_defaults();
+  balloon_motion_opts o = opts ? *opts : balloon_motion_defaults();
+  if (o.atol == 0.0) o.atol = o.rtol;
   *status = BALLOON_EINVAL;
   if (o.elements < 4 || o.elements > 100000 || !(o.rtol > 0.0 && o.rtol < 1.0) || !(o.atol > 0.0) || o.max_order < 1 ||
       o.max_order > 5)

@@ -4,6 +4,7 @@
 #include "balloon/simulation.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -16,6 +17,7 @@ static const double two_pi = 6.28318530717958647692;
 
 struct balloon_simulation {
   balloon_simulation_spec spec;
+  char why[256];            /* a refused disturbance's reason, with its numbers */
   balloon_solver *s;        /* the caller's (the spectrum of a mode disturbance) */
   balloon_shot start;
   balloon_motion *mo;
@@ -44,13 +46,45 @@ static double now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+int balloon_simulation_check(const balloon_simulation_spec *sp, char *why, size_t len)
+{
+  char buf[160];
+  if (!why) {
+    why = buf;
+    len = sizeof buf;
+  }
+  if (!(sp->turns > 0.0 && sp->turns <= 1e6))
+    snprintf(why, len, "turns: in (0, 1e6], got %g", sp->turns);
+  else if (sp->samples < 1 || sp->snapshots < 0)
+    snprintf(why, len, "%s: at least %d, got %ld", sp->samples < 1 ? "samples" : "snapshots", sp->samples < 1,
+             sp->samples < 1 ? sp->samples : sp->snapshots);
+  else if (sp->turns * (double)sp->samples > 1e7)
+    snprintf(why, len, "turns × samples: at most 1e7 rows, got %.3g", sp->turns * (double)sp->samples);
+  else if (sp->mode < -1 || sp->mode > 7)
+    snprintf(why, len, "mode: −1 (the leading) or 0..7, got %d", sp->mode);
+  else
+    return BALLOON_OK;
+  return BALLOON_EINVAL;
+}
+
+long balloon_simulation_snapshot_count(const balloon_simulation_spec *sp)
+{
+  const long every = sp->snapshots ? sp->snapshots : sp->samples;
+  return every > 0 ? (long)(floor(ceil(sp->turns * (double)sp->samples) / (double)every) + 1) : 1;
+}
+
+double balloon_simulation_output_bytes(const balloon_simulation_spec *sp, int frames)
+{
+  const double rows = ceil(sp->turns * (double)sp->samples), shots = (double)balloon_simulation_snapshot_count(sp);
+  return 24.0 * (13.0 * rows + 9.0 * shots * (sp->motion.elements + 1) * (frames ? 2 : 1));
+}
+
 balloon_simulation *balloon_simulation_create(balloon_solver *s, const balloon_shot *start,
                                               const balloon_simulation_spec *spec, int *status)
 {
   int st = BALLOON_OK;
   balloon_simulation *sim = NULL;
-  if (!(spec->turns > 0.0 && spec->turns <= 1e6) || spec->samples < 1 || spec->snapshots < 0 ||
-      spec->turns * (double)spec->samples > 1e7 || spec->mode < -1 || spec->mode > 7) {
+  if (balloon_simulation_check(spec, NULL, 0) != BALLOON_OK) {
     st = BALLOON_EINVAL;
     goto out;
   }
@@ -61,6 +95,7 @@ balloon_simulation *balloon_simulation_create(balloon_solver *s, const balloon_s
   }
   sim->spec = *spec;
   if (sim->spec.snapshots == 0) sim->spec.snapshots = sim->spec.samples;
+  if (sim->spec.motion.atol == 0.0) sim->spec.motion.atol = sim->spec.motion.rtol;   /* (run.json says which) */
   sim->s = s;
   sim->start = *start;
   sim->rows = (long)ceil(spec->turns * (double)spec->samples);
@@ -93,20 +128,45 @@ void balloon_simulation_free(balloon_simulation *sim)
   free(sim);
 }
 
+/* Why the disturbance was refused (status st; motion's own reason why,
+ * if it gave one), in words a user can act on. */
+static const char *refusal(balloon_simulation *sim, int st, const char *why)
+{
+  const balloon_simulation_spec *sp = &sim->spec;
+  const char *unfit = "the disturbed start is not finite or slackens or inverts an element (give a smaller amplitude)";
+  if (sp->shape_s && st == BALLOON_EINVAL && why && why[0] == 's') {
+    snprintf(sim->why, sizeof sim->why, "s runs from %.10g to %.10g, not over the string's [0, %.10g]",
+             sp->shape_s[0], sp->shape_s[sp->shape_n - 1], sim->start.l0);
+    return sim->why;
+  }
+  if (st == BALLOON_EINVAL && why) return why;
+  if (st == BALLOON_EINVAL && sp->shape_s) return unfit;
+  if (st == BALLOON_EINVAL && sp->mode >= 0)
+    return "refused: past the modes the spectrum found (--disturb-mode), or the disturbed start is not finite or "
+           "slackens or inverts an element (a smaller amplitude)";
+  if (st == BALLOON_EINVAL) return "refused: the disturbed start is not finite or slackens or inverts an element "
+                                   "(give a smaller amplitude)";
+  if (st == BALLOON_EINTEGRATE) return "the integrator did not restart";
+  snprintf(sim->why, sizeof sim->why, "%s%s", sp->shape_s ? "" : "no mode to disturb along: ", balloon_strerror(st));
+  return sim->why;
+}
+
 int balloon_simulation_disturb(balloon_simulation *sim, const char **why)
 {
   const balloon_simulation_spec *sp = &sim->spec;
+  const char *reason = NULL;
   if (why) *why = NULL;
   int st = BALLOON_OK;
   if (sp->amplitude == 0.0) return BALLOON_OK;
   if (sp->shape_s)
     st = balloon_motion_disturb_shape(sim->mo, sim->start.l0, sp->shape_n, sp->shape_s, sp->shape_cols,
-                                      sp->amplitude, why);
+                                      sp->amplitude, &reason);
   else
     st = balloon_motion_disturb_mode(sim->mo, sim->s, &sim->start, sp->amplitude, sp->mode, &sim->mode_re,
                                      &sim->mode_im);
   balloon_motion_info_of(sim->mo, &sim->in);
   sim->e0 = sim->in.energy;
+  if (st != BALLOON_OK && why) *why = refusal(sim, st, reason);
   return st;
 }
 

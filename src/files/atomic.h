@@ -8,8 +8,8 @@
  * link to a regular file keeps the link and replaces what it points to.
  * What a kill -9 leaves behind, the next run of that output removes
  * (atomic_clean_dir). */
-#ifndef BALLOON_CLI_ATOMIC_H
-#define BALLOON_CLI_ATOMIC_H
+#ifndef BALLOON_FILES_ATOMIC_H
+#define BALLOON_FILES_ATOMIC_H
 
 #include <stdio.h>
 
