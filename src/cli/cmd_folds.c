@@ -114,7 +114,7 @@ static int parse(int argc, char **argv, request *rq)
   memset(rq, 0, sizeof *rq);
   cli_common_init(&rq->c);
   rq->start_delta0 = balloon_folds_spec_default(BALLOON_FOLD_IN_PE, BALLOON_GAMMA, 0.0, 1.0).start_delta0;
-  rq->steps = 400;
+  rq->steps = balloon_folds_defaults().max_steps;
   rq->out_dir = "folds";
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;

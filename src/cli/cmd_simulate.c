@@ -206,7 +206,7 @@ static int parse(int argc, char **argv, request *rq)
   rq->snapshots = d.snapshots;
   rq->mo = d.motion;
   rq->disturb_mode = d.mode;
-  rq->nodes = 200;
+  rq->nodes = d.motion.elements;
   rq->max_output = 2.0;
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
