@@ -12,6 +12,7 @@ cont_foldcont_opts cont_foldcont_defaults(void)
   o.k = -1;
   o.max_steps = 400;
   o.search_steps = 60;
+  o.psi_tol = 1e-9;
   return o;
 }
 
@@ -19,7 +20,8 @@ int cont_foldcont_run(cont_tracer *tr, const cont_located *first, const cont_fol
 {
   const cont_problem *p = cont_tracer_problem(tr);
   const int n = p->n, k = o->k;
-  if (k < 0 || k >= n || !o->set || !(o->from != o->to) || o->max_steps < 0 || o->search_steps < 1)
+  if ((!o->psi && (k < 0 || k >= n)) || !o->set || !(o->from != o->to) || o->max_steps < 0 || o->search_steps < 1 ||
+      !(o->psi_tol > 0.0))
     return CONT_EINVAL;
   double *us = calloc(3 * (size_t)n, sizeof(double));
   cont_located cur, fold;
@@ -54,8 +56,9 @@ int cont_foldcont_run(cont_tracer *tr, const cont_located *first, const cont_fol
       const double qn = span > 0 ? fmin(qcur + dq, o->to) : fmax(qcur + dq, o->to);
       for (int j = 0; j < n; j++) pred[j] = have >= 2 ? u1[j] + (u1[j] - u0[j]) * (qn - q1) / (q1 - q0) : u1[j];
       o->set(o->ctx, qn);
-      if (cont_fold_near(tr, pred, cur.chord, k, o->search_steps, &fold) == CONT_OK
-          && (!o->accept || o->accept(o->ctx, pred, &fold))) {
+      const int found = o->psi ? cont_zero_near(tr, pred, cur.chord, o->psi, o->ctx, o->psi_tol, o->search_steps, &fold)
+                               : cont_fold_near(tr, pred, cur.chord, k, o->search_steps, &fold);
+      if (found == CONT_OK && (!o->accept || o->accept(o->ctx, pred, &fold))) {
         ok = 1;
         cont_located_copy(&cur, &fold);
         qcur = qn;

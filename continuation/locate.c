@@ -669,3 +669,46 @@ int cont_fold_near(cont_tracer *tr, const double *u, const double *dir, int k, i
   free(d);
   return rc;
 }
+
+int cont_zero_near(cont_tracer *tr, const double *u, const double *dir, cont_test_fn psi, void *ctx,
+                   double sigma_tol, int max_steps, cont_located *out)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  const int n = p->n;
+  double *d = scratch(2 * (size_t)n), *ua = d ? d + n : NULL;
+  if (!d) return CONT_ENOMEM;
+  int rc = CONT_ENOCONV;
+  for (int way = 1; way >= -1 && rc == CONT_ENOCONV; way -= 2) {
+    for (int j = 0; j < n; j++) d[j] = way * dir[j];
+    if (cont_tracer_start(tr, u, d) != CONT_OK) break;
+    double fa = psi(cont_tracer_point(tr), ctx);
+    const double f0 = fabs(fa);
+    int shrinks = 0;
+    for (int step = 0; step < max_steps && !isnan(fa); step++) {
+      const double h = cont_tracer_next_step(tr);
+      if (cont_tracer_step(tr) != CONT_OK) break;
+      const cont_point *a = cont_tracer_previous(tr), *b = cont_tracer_point(tr);
+      const double fb = psi(b, ctx);
+      if (isnan(fb)) {
+        /* psi could not follow so long a step: from a again, a quarter of it */
+        if (++shrinks > 6) break;
+        for (int j = 0; j < n; j++) {
+          d[j] = b->u[j] - a->u[j];
+          ua[j] = a->u[j];
+        }
+        if (cont_tracer_start(tr, ua, d) != CONT_OK) break;
+        cont_tracer_limit_step(tr, 0.25 * h);
+        continue;
+      }
+      if ((fa > 0.0) != (fb > 0.0)) {
+        rc = cont_locate_from(tr, a, b, fa, fb, psi, ctx, sigma_tol, out);
+        way = -3;   /* located or not, no other way */
+        break;
+      }
+      if (step == 1 && fabs(fb) > f0) break;   /* going away from it: turn round */
+      fa = fb;
+    }
+  }
+  free(d);
+  return rc;
+}

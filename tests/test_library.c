@@ -378,6 +378,69 @@ static void fold_continuation(void **state)
   cont_tracer_free(tr);
 }
 
+/* A zero of a test function followed in q: ψ = x − c q on the quartic's
+ * curve, zero at x = c q, λ = q x² − x⁴ exactly.  ψ is NaN when asked at
+ * a point further than 0.05 in x from the last it answered at (as a
+ * tracked eigenvalue that cannot follow a long step): cont_zero_near
+ * steps shorter there rather than give up. */
+typedef struct { double c, last_x, worst; int n, nans; } zero_check;
+
+static double psi_line(const cont_point *pt, void *ctx)
+{
+  zero_check *z = ctx;
+  if (fabs(pt->u[0] - z->last_x) > 0.05) {
+    z->nans++;
+    return NAN;
+  }
+  z->last_x = pt->u[0];
+  return pt->u[0] - z->c * q_now;
+}
+
+static int check_zero(void *ctx, double q, const cont_located *f)
+{
+  zero_check *z = ctx;
+  const double x = z->c * q;
+  z->n++;
+  z->worst = fmax(z->worst, fmax(fabs(f->at.u[0] - x), fabs(f->at.u[1] - (q * x * x - x * x * x * x))));
+  return 0;
+}
+
+static void zero_continuation(void **state)
+{
+  (void)state;
+  cont_problem p = {.n = 2, .fdf = quartic_fdf};
+  cont_tracer_opts o = cont_tracer_defaults();
+  o.ftol = 1e-14;
+  o.accept = 1e-13;
+  o.h_max = 0.3;
+  cont_tracer *tr = cont_tracer_create(&p, &o);
+  q_now = 1.0;
+  zero_check z = {0.3, 0.1, 0.0, 0, 0};
+  const double x0 = 0.1, u0[2] = {x0, x0 * x0 - x0 * x0 * x0 * x0}, dir[2] = {1.0, 0.0};
+  cont_located first;
+  assert_ok(cont_located_init(&first, &p));
+  assert_ok(cont_zero_near(tr, u0, dir, psi_line, &z, 1e-12, 60, &first));
+  assert_close(first.at.u[0], 0.3, 1e-10);
+  cont_foldcont_opts fo = cont_foldcont_defaults();
+  fo.psi = psi_line;
+  fo.psi_tol = 1e-12;
+  fo.from = 1.0;
+  fo.to = 3.0;
+  fo.set = set_q;
+  fo.fold = check_zero;
+  fo.ctx = &z;
+  double reached = 0.0;
+  assert_ok(cont_foldcont_run(tr, &first, &fo, &reached));
+  print_message("# zero of x - 0.3 q on lambda = q x^2 - x^4 followed from q = 1 to %g: %d points, largest miss "
+                "%.1e, %d steps too long for psi\n", reached, z.n, z.worst, z.nans);
+  assert_close(reached, 3.0, 0.0);
+  assert_true(z.n >= 10);
+  assert_true(z.worst < 1e-9);
+  assert_true(z.nans > 0);   /* (the retries were needed, and they sufficed) */
+  cont_located_free(&first);
+  cont_tracer_free(tr);
+}
+
 /* ---- the balloon API -------------------------------------------------------- */
 
 /* continuing in d_n from 0 with the default (AUTO) kind: the curve fixes the
@@ -778,6 +841,7 @@ int main(void)
     cmocka_unit_test(options_checked),
     cmocka_unit_test(sparse_equals_dense),
     cmocka_unit_test(fold_continuation),
+    cmocka_unit_test(zero_continuation),
     cmocka_unit_test(curve_owns_model),
     cmocka_unit_test(multiple_shooting_curve),
     cmocka_unit_test(api_statuses_and_setters),

@@ -221,9 +221,10 @@ check "and says what it found on stdout" grep -q '^folds: [0-9]* folds in p_e fr
 check "folds --start-pe starts from the nearest fold along that balloon's branch" test $? -eq 0
 "$balloon" folds --from-special "$tmp/two/special.json" --index 9 --param gamma --to 36 --out "$tmp/fx" >/dev/null 2>"$tmp/err"
 check "--index past the end names how many there are" grep -q 'has 3 special points (0 to 2)' "$tmp/err"
-# a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point refused
+# a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
+# followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to -0.05 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9), a Hopf point refused naming why (exit 2)" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6)" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -242,8 +243,22 @@ for k in (fold, real):
 a, b = curves
 assert len(a) == len(b) > 2 and all(abs(float(x["delta0"]) - float(y["delta0"])) < 1e-9 for x, y in zip(a, b)), (a, b)
 r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/rt/special.json", "--index", str(hopf), "--param",
-                    "gamma", "--to", "33.2", "--out", f"{tmp}/rh"], capture_output=True, text=True)
-assert r.returncode == 2 and "hopf stability change" in r.stderr and "not built" in r.stderr, r.stderr
+                    "gamma", "--to", "34", "--out", f"{tmp}/rh"], capture_output=True, text=True)
+assert r.returncode == 0 and "Hopf points from gamma = 33 to 34" in r.stdout, r.stderr
+rows = list(csv.DictReader(open(f"{tmp}/rh/boundary.csv")))
+assert len(rows) > 5 and float(rows[0]["gamma"]) == 33 and float(rows[-1]["gamma"]) == 34, rows
+assert abs(float(rows[0]["delta0"]) - sp[hopf]["delta0"]) < sp[hopf]["error"] + float(rows[0]["error"]), (rows[0], sp[hopf])
+run = json.load(open(f"{tmp}/rh/run.json"))
+assert run["fold"] == "hopf" and run["complete"] and run["folds"] == len(rows), run
+subprocess.run([balloon, "trace", "--param", "delta0", "--from", "-0.2", "--to", "-0.05", "--dn", "1", "--Lambda", "2",
+                "--gamma", "34", "--stability", "--out", f"{tmp}/rt34"], capture_output=True, check=True)
+h34 = next(e for e in json.load(open(f"{tmp}/rt34/special.json")) if e.get("kind") == "hopf")
+end = rows[-1]
+assert abs(float(end["delta0"]) - h34["delta0"]) < h34["error"] + float(end["error"]), (end, h34)
+assert abs(float(end["omega"]) - h34["frequency"]) < 1e-6, (end, h34)
+r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
+                    "--out", f"{tmp}/rh2"], capture_output=True, text=True)
+assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr
 PY
 
 # -- 16, 17. plot takes files and every folder; the legend hides no data ---------------------
@@ -313,7 +328,7 @@ check "folds with no fold near its start: exit 3, said, and (under LeakSanitizer
 "$balloon" folds --fold pe --param gamma --from 33 --to 35 --steps 2 --out "$tmp/fst" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "folds that runs out of --steps: exit 5, 'incomplete', run.json complete false, the rows written" \
-  bash -c "[[ $rc -eq 5 ]] && grep -q '^balloon folds: incomplete: stopped after --steps 2' '$tmp/err' \
+  bash -c "[[ $rc -eq 5 ]] && grep -q '^balloon folds: incomplete: stopped after 2 steps.*raise --steps' '$tmp/err' \
     && [[ \$(python3 -c \"import json; print(json.load(open('$tmp/fst/run.json'))['complete'])\") == False ]] \
     && [[ \$(wc -l <'$tmp/fst/folds.csv') -eq 4 ]]"
 "$balloon" trace --param delta0 --from -0.7 --to 0.0 --segments 8 --out "$tmp/ms8" >/dev/null 2>&1

@@ -1,4 +1,5 @@
-/* foldcont.h — a fold of a curve followed as a second parameter q moves.
+/* foldcont.h — a fold of a curve (or a zero of a test function on it)
+ * followed as a second parameter q moves.
  *
  * Natural continuation in q: at each new q the fold is predicted by
  * extrapolating the last two, put on the curve, and located again there
@@ -21,7 +22,11 @@ extern "C" {
 #endif
 
 typedef struct {
-  int k;                       /* the unknown the fold is in */
+  int k;                       /* the unknown the fold is in (unused with psi) */
+  /* optional: follow a zero of psi along the curve instead of a fold
+   * (cont_zero_near, located to psi_tol in the chord parameter) */
+  cont_test_fn psi;
+  double psi_tol;              /* [1e-9] */
   double from, to;             /* q's range; the first fold is at q = from */
   long max_steps;              /* steps in q at most [400] */
   int search_steps;            /* tracer steps each way looking for the fold [60] */

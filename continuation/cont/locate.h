@@ -153,6 +153,17 @@ int cont_locate_event(cont_tracer *tr, const cont_point *a, const cont_point *b,
 int cont_fold_near(cont_tracer *tr, const double *u, const double *dir, int k, int max_steps,
                    cont_located *out);
 
+/* The same for a zero of a test function psi(pt, ctx): from u, step along
+ * dir (then against it) until psi changes sign, and locate that zero by
+ * cont_locate_from to sigma_tol; at most max_steps steps each way,
+ * turning round when |psi| grows over the first two.  A point where psi
+ * is NaN (it could not follow so long a step: a tracked eigenvalue, say)
+ * is stepped to again from the last, in a quarter of the step (six
+ * times at most).  CONT_ENOCONV when there is none within reach. */
+int cont_zero_near(cont_tracer *tr, const double *u, const double *dir, cont_test_fn psi, void *ctx,
+                   double sigma_tol, int max_steps,
+                   cont_located *out);
+
 #ifdef __cplusplus
 }
 #endif

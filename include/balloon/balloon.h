@@ -34,6 +34,7 @@
 #include "balloon/curve_stability.h"
 #include "balloon/trace.h"
 #include "balloon/folds.h"
+#include "balloon/boundary.h"
 #include "balloon/find.h"
 #include "balloon/settings.h"
 #include "balloon/simulation.h"

@@ -103,6 +103,11 @@ const balloon_fold_row *balloon_folds_first(const balloon_folds *f);
 double balloon_folds_reached(const balloon_folds *f);
 long balloon_folds_evaluations(const balloon_folds *f);
 /* the model the fold curve started from (q at from) */
+const balloon_folds_spec *balloon_folds_spec_of(const balloon_folds *f);
+
+/* How it ended, in words naming q and where, with st (balloon_folds_run's
+ * status) where it says more ("" when it got to q = to). */
+const char *balloon_folds_why_text(const balloon_folds *f, int st);
 const balloon_model *balloon_folds_model(const balloon_folds *f);
 
 #ifdef __cplusplus

@@ -33,7 +33,7 @@ static const char *const CMD = "folds";
 
 typedef struct {
   cli_common c;
-  int fold_pe;              /* 1: fold in p_e; 0: in Δ0 */
+  int fold;                 /* FOLD_PE, FOLD_DELTA0 or FOLD_HOPF */
   const char *param_name, *out_dir;
   balloon_param q;
   double from, to, start_delta0;
@@ -62,14 +62,16 @@ static int param_option(const char *cmd, const char *name, const char *value, vo
 }
 
 static const char head[] = "usage: balloon folds [MODEL] --fold pe|delta0 --param NAME --from X --to Y [--out DIR]\n\n";
-static const char *const fold_kinds[] = {"pe", "delta0", NULL};
-static const int fold_pe_values[] = {1, 0};
+enum { FOLD_DELTA0, FOLD_PE, FOLD_HOPF };
+static const char *const fold_kinds[] = {"pe", "delta0", "hopf", NULL};
+static const int fold_values[] = {FOLD_PE, FOLD_DELTA0, FOLD_HOPF};
 
 static const cli_opt folds_opts[] = {
   CLI_HEADING("what to continue:"),
-  {CLI_OPT_CHOICE, "fold", offsetof(request, fold_pe), offsetof(request, has_fold), 0, 0, fold_kinds, fold_pe_values,
-   NULL, "pe|delta0", "the kind of fold: a minimum of p_e (where left and right\n"
-   "solutions meet) or a turning point in Δ0"},
+  {CLI_OPT_CHOICE, "fold", offsetof(request, fold), offsetof(request, has_fold), 0, 0, fold_kinds, fold_values,
+   NULL, "pe|delta0|hopf", "the kind of fold: a minimum of p_e (where left and right\n"
+   "solutions meet) or a turning point in Δ0; or a Hopf point of a\n"
+   "trace --stability (with --from-special): its stability boundary"},
   CLI_CALL("param", param_option, "NAME", "gamma | h | dn | b | Lambda | eyelet-radius"),
   CLI_NUMBER("from", request, from, CLI_GIVEN(request, has_from), -HUGE_VAL, HUGE_VAL, "X",
              "the parameter's range from X (the model starts at X) ..."),
@@ -105,9 +107,10 @@ static const cli_table tables[] = {
   {NULL, 0},
 };
 
-/* --from-special's fold, found before parsing */
+/* --from-special's fold, found before parsing (a Hopf point's frequency) */
 static int have_special;
 static balloon_shot special_shot;
+static double special_omega;
 
 static int parse(int argc, char **argv, request *rq)
 {
@@ -133,6 +136,10 @@ static int parse(int argc, char **argv, request *rq)
   }
   if (rq->t.has_delta0_guess && !rq->has_start_pe) {
     cli_error(CMD, "--delta0-guess picks among the balloons of --start-pe: it needs --start-pe");
+    return -1;
+  }
+  if (rq->fold == FOLD_HOPF && !have_special) {
+    cli_error(CMD, "--fold hopf: the Hopf point of a trace --stability, --from-special FILE --index K");
     return -1;
   }
   rq->has_start_shot = have_special;
@@ -203,6 +210,7 @@ static int special_args(int argc, char **argv, int *out_argc, char ***out)
   *out_argc = a.n;
   have_special = 1;
   special_shot = fs.shot;
+  special_omega = fs.omega;
   return 0;
 }
 
@@ -222,49 +230,62 @@ int cmd_folds(int argc, char **argv)
 
 /* ---- the fold curve, by the library --------------------------------------------- */
 
-/* Why there was no first fold, said. */
-static void say_no_start(const request *rq, const balloon_folds *f, int st)
+/* DIR/NAME written by the record's writer (NAME.csv) or as JSON: 0, or EXIT_IO said */
+static int write_out(const request *rq, const char *name, int (*csv)(const void *, const char *, FILE *),
+                     const void *obj, json_t *json)
 {
-  const balloon_model *m = balloon_folds_model(f);
-  const balloon_shot *x = balloon_folds_start_shot(f);
-  const char *kind = rq->fold_pe ? "p_e" : "delta0";
-  switch (balloon_folds_why_of(f)) {
-  case BALLOON_FOLDS_NO_BALLOON:
-    if (rq->has_start_pe || rq->guess_path || rq->has_start_shot)
-      cli_error(CMD, "no starting balloon at %s = %g: %s", rq->param_name, rq->from, balloon_strerror(st));
-    else
-      cli_error(CMD, "no starting balloon at Δ0 = %g: %s (start from a fold a trace found instead: --from-special "
-                "DIR/special.json --index K, or from --start-pe)", rq->start_delta0, balloon_strerror(st));
-    break;
-  case BALLOON_FOLDS_NO_FOLD_NEAR:
-    cli_error(CMD, "no fold in %s near the starting balloon (p_e = %.6g, Δ0 = %.6g) at %s = %g", kind, x->pe,
-              balloon_delta0_of_l0(m, x->l0), rq->param_name, rq->from);
-    break;
-  case BALLOON_FOLDS_NO_FOLD_ON_BRANCH:
-    cli_error(CMD, "no fold in %s on the branch from the straight string at %s = %g", kind, rq->param_name, rq->from);
-    break;
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", rq->out_dir, name);
+  atomic_file af;
+  int rc = json ? report_write_json(path, json) : atomic_open_here(&af, path);
+  if (!json && rc == 0) {
+    csv(obj, rq->param_name, af.fp);
+    rc = atomic_commit(&af);
   }
+  if (rc != 0) cli_error(CMD, "--out: cannot write '%s': %s", path, json || rc != ATOMIC_ELINK ? atomic_last_reason()
+                                                                                          : atomic_strerror(rc));
+  return rc ? EXIT_IO : 0;
 }
 
-static int write_csv(const char *path, const request *rq, const balloon_folds *f)
+static int folds_csv(const void *f, const char *param, FILE *fp) { return balloon_record_folds_csv(f, param, fp); }
+static int boundary_csv(const void *b, const char *param, FILE *fp)
 {
-  atomic_file af;
-  const int aerr = atomic_open_here(&af, path);
-  if (aerr != 0) {
-    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_strerror(aerr));
-    return EXIT_IO;
+  return balloon_record_boundary_csv(b, param, fp);
+}
+
+/* A Hopf point's stability boundary (--fold hopf), by the library: the exit status */
+static int run_boundary(const request *rq, double t0)
+{
+  const balloon_boundary_spec spec = {rq->q, rq->from, rq->to, rq->start_shot, special_omega};
+  balloon_boundary_opts o = balloon_boundary_defaults();
+  o.max_steps = rq->steps;
+  balloon_solver *s = cli_common_solver(CMD, &rq->c);
+  if (!s) return EXIT_NOSOLVE;
+  int st;
+  const char *why;
+  balloon_boundary *b = balloon_boundary_create(s, &spec, &o, &st, &why);
+  balloon_solver_free(s);
+  if (!b) {
+    cli_error(CMD, "%s", st == BALLOON_EINVAL ? why : "out of memory");
+    return st == BALLOON_EINVAL ? EXIT_USAGE : EXIT_NOSOLVE;
   }
-  fprintf(af.fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,error\n", rq->param_name);
-  for (size_t i = 0; i < balloon_folds_rows(f); i++) {
-    const balloon_fold_row *r = balloon_folds_row_at(f, i);
-    fprintf(af.fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
-            r->alpha, r->beta, r->error);
+  st = balloon_boundary_run(b);
+  const size_t n = balloon_boundary_rows(b);
+  const balloon_boundary_end end = balloon_boundary_end_of(b);
+  int rc = end == BALLOON_BOUNDARY_END_COMPLETE ? 0 : end == BALLOON_BOUNDARY_END_STEPS ? EXIT_PARTIAL : EXIT_NOSOLVE;
+  if (rc) cli_error(CMD, "%s%s%s", balloon_boundary_why(b), st ? ": " : "", st ? balloon_strerror(st) : "");
+  json_t *meta = balloon_record_boundary_run(b, rq->param_name, rq->from, rq->to, rq->c.rtol, rc == 0, cli_now() - t0);
+  if (n && (write_out(rq, "boundary.csv", boundary_csv, b, NULL) || write_out(rq, "run.json", NULL, NULL, meta)))
+    rc = EXIT_IO;
+  json_decref(meta);
+  for (size_t k = 0; n && rc != EXIT_IO && k < 2; k++) {   /* the first point and the last */
+    const balloon_boundary_row *r = balloon_boundary_row_at(b, k ? n - 1 : 0);
+    if (!k) printf("folds: %zu Hopf points from %s = %.8g to %.8g%s, %.2f s; in %s/\n", n, rq->param_name, rq->from,
+                   balloon_boundary_reached(b), rc ? " (not to --to)" : "", cli_now() - t0, rq->out_dir);
+    printf("  %s delta0 = %.10g, pe = %.10g, omega = %.8g\n", k ? "last: " : "first:", r->delta0, r->pe, r->omega);
   }
-  if (atomic_commit(&af) != 0) {
-    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_last_reason());
-    return EXIT_IO;
-  }
-  return 0;
+  balloon_boundary_free(b);
+  return rc;
 }
 
 static int run(int argc, char **argv)
@@ -272,11 +293,12 @@ static int run(int argc, char **argv)
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  static const char *const outputs[] = {"folds.csv", "run.json", NULL};
+  static const char *const outputs[] = {"folds.csv", "boundary.csv", "run.json", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   const double t0 = cli_now();
-  balloon_folds_spec spec = balloon_folds_spec_default(rq.fold_pe ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
+  if (rq.fold == FOLD_HOPF) return run_boundary(&rq, t0);
+  balloon_folds_spec spec = balloon_folds_spec_default(rq.fold == FOLD_PE ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
                                                        rq.from, rq.to);
   spec.start_delta0 = rq.start_delta0;
   if (rq.has_start_shot || rq.guess_path) {
@@ -307,58 +329,32 @@ static int run(int argc, char **argv)
     return st == BALLOON_EINVAL ? EXIT_USAGE : EXIT_NOSOLVE;
   }
   st = balloon_folds_run(f);
-  int rc = 0;
   const double reached = balloon_folds_reached(f);
-  switch (balloon_folds_end_of(f)) {
-  case BALLOON_FOLDS_END_NO_START:
-    say_no_start(&rq, f, st);
+  const balloon_folds_end end = balloon_folds_end_of(f);
+  if (end == BALLOON_FOLDS_END_NO_START || end == BALLOON_FOLDS_END_STEPS || end == BALLOON_FOLDS_END_LOST ||
+      end == BALLOON_FOLDS_END_FAILED)
+    cli_error(CMD, "%s%s", balloon_folds_why_text(f, st),
+              end == BALLOON_FOLDS_END_STEPS ? "; raise --steps"
+              : end == BALLOON_FOLDS_END_NO_START && balloon_folds_why_of(f) == BALLOON_FOLDS_NO_BALLOON &&
+                  !(rq.has_start_pe || rq.guess_path || rq.has_start_shot)
+                ? " (--from-special DIR/special.json --index K, or --start-pe)" : "");
+  if (end == BALLOON_FOLDS_END_NO_START) {
     balloon_folds_free(f);
     return EXIT_NOSOLVE;
-  case BALLOON_FOLDS_END_STEPS:
-    cli_error(CMD, "incomplete: stopped after --steps %ld at %s = %.6g, before %s = %.6g (run.json: complete "
-              "false); raise --steps", rq.steps, rq.param_name, reached, rq.param_name, rq.to);
-    rc = EXIT_PARTIAL;
-    break;
-  case BALLOON_FOLDS_END_LOST:
-    cli_error(CMD, "lost the fold at %s = %.6g (the fold curve may turn back in %s here)", rq.param_name, reached,
-              rq.param_name);
-    rc = EXIT_NOSOLVE;
-    break;
-  case BALLOON_FOLDS_END_FAILED:
-    cli_error(CMD, "no profile of the fold at %s = %.6g: %s", rq.param_name, reached, balloon_strerror(st));
-    rc = EXIT_NOSOLVE;
-    break;
-  case BALLOON_FOLDS_END_COMPLETE: case BALLOON_FOLDS_END_NONE: break;
   }
-  char path[4200];
-  snprintf(path, sizeof path, "%s/folds.csv", rq.out_dir);
-  const int wrote = write_csv(path, &rq, f);
+  int rc = end == BALLOON_FOLDS_END_STEPS ? EXIT_PARTIAL : end == BALLOON_FOLDS_END_LOST || end ==
+           BALLOON_FOLDS_END_FAILED ? EXIT_NOSOLVE : 0;
+  const int wrote = write_out(&rq, "folds.csv", folds_csv, f, NULL);
   if (wrote) rc = wrote;
   const size_t n = balloon_folds_rows(f);
-  json_t *meta = json_object();
-  json_object_set_new(meta, "program", json_string("balloon " BALLOON_VERSION));
-  json_object_set_new(meta, "fold", json_string(rq.fold_pe ? "pe" : "delta0"));
-  json_object_set_new(meta, "param", json_string(rq.param_name));
-  json_object_set_new(meta, "from", json_real(rq.from));
-  json_object_set_new(meta, "to", json_real(rq.to));
-  json_object_set_new(meta, "folds", json_integer((json_int_t)n));
-  json_object_set_new(meta, "rtol", json_real(rq.c.rtol));
-  json_object_set_new(meta, "evaluations", json_integer(balloon_folds_evaluations(f)));
-  json_object_set_new(meta, "complete", json_boolean(rc == 0));
-  json_object_set_new(meta, "reached", json_real(reached));
-  json_object_set_new(meta, "seconds", json_real(cli_now() - t0));
-  json_object_set_new(meta, "parameters", balloon_record_parameters(balloon_folds_model(f)));
-  snprintf(path, sizeof path, "%s/run.json", rq.out_dir);
+  json_t *meta = balloon_record_folds_run(f, rq.param_name, rq.from, rq.to, rq.c.rtol, rc == 0, cli_now() - t0);
   const int written = rc == 0 || rc == EXIT_NOSOLVE || rc == EXIT_PARTIAL;
-  if (written && report_write_json(path, meta) != 0) {
-    cli_error(CMD, "--out: cannot write '%s': %s", path, atomic_last_reason());
-    rc = EXIT_IO;
-  }
+  if (written && write_out(&rq, "run.json", NULL, NULL, meta) != 0) rc = EXIT_IO;
   json_decref(meta);
   const balloon_fold_row *first = balloon_folds_first(f), *last = n ? balloon_folds_row_at(f, n - 1) : first;
   if (written && rc != EXIT_IO)
     printf("folds: %zu folds in %s from %s = %.8g to %.8g%s, %.2f s; in %s/\n  first: delta0 = %.10g, pe = %.10g\n"
-           "  last:  delta0 = %.10g, pe = %.10g\n", n, rq.fold_pe ? "p_e" : "delta0", rq.param_name, rq.from,
+           "  last:  delta0 = %.10g, pe = %.10g\n", n, rq.fold == FOLD_PE ? "p_e" : "delta0", rq.param_name, rq.from,
            reached, rc == 0 ? "" : rc == EXIT_PARTIAL ? " (incomplete)" : " (lost there)", cli_now() - t0, rq.out_dir,
            first->delta0, first->pe, last->delta0, last->pe);
   balloon_folds_free(f);

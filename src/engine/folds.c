@@ -4,6 +4,7 @@
 #include "balloon/folds.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -40,6 +41,7 @@ struct balloon_folds {
   double reached;
   int quadrature;
   double rtol;
+  char words[400];          /* balloon_folds_why_text's */
 };
 
 balloon_folds *balloon_folds_create(const balloon_solver *s, const balloon_folds_spec *spec,
@@ -289,3 +291,33 @@ const balloon_fold_row *balloon_folds_first(const balloon_folds *f) { return &f-
 double balloon_folds_reached(const balloon_folds *f) { return f->reached; }
 long balloon_folds_evaluations(const balloon_folds *f) { return cont_tracer_evals(f->tr); }
 const balloon_model *balloon_folds_model(const balloon_folds *f) { return &f->started; }
+const balloon_folds_spec *balloon_folds_spec_of(const balloon_folds *f) { return &f->spec; }
+
+const char *balloon_folds_why_text(const balloon_folds *f, int st)
+{
+  char *w = ((balloon_folds *)f)->words;   /* (its words, made here) */
+  const size_t len = sizeof f->words;
+  const char *q = balloon_param_name(f->spec.q), *kind = f->spec.fold == BALLOON_FOLD_IN_PE ? "p_e" : "delta0";
+  const balloon_shot *x = &f->start_shot;
+  w[0] = '\0';
+  if (f->end == BALLOON_FOLDS_END_NO_START && f->why == BALLOON_FOLDS_NO_BALLOON) {
+    if (f->spec.start != BALLOON_FOLDS_FROM_STRAIGHT)
+      snprintf(w, len, "no starting balloon at %s = %g: %s", q, f->spec.from, balloon_strerror(st));
+    else
+      snprintf(w, len, "no starting balloon at Δ0 = %g: %s; start from a fold a trace found instead, or from a "
+               "tension", f->spec.start_delta0, balloon_strerror(st));
+  } else if (f->end == BALLOON_FOLDS_END_NO_START && f->why == BALLOON_FOLDS_NO_FOLD_NEAR) {
+    snprintf(w, len, "no fold in %s near the starting balloon (p_e = %.6g, Δ0 = %.6g) at %s = %g", kind, x->pe,
+             balloon_delta0_of_l0(&f->started, x->l0), q, f->spec.from);
+  } else if (f->end == BALLOON_FOLDS_END_NO_START) {
+    snprintf(w, len, "no fold in %s on the branch from the straight string at %s = %g", kind, q, f->spec.from);
+  } else if (f->end == BALLOON_FOLDS_END_STEPS) {
+    snprintf(w, len, "incomplete: stopped after %ld steps at %s = %.6g, before %s = %.6g (run.json: complete false)",
+             f->o.max_steps, q, f->reached, q, f->spec.to);
+  } else if (f->end == BALLOON_FOLDS_END_LOST) {
+    snprintf(w, len, "lost the fold at %s = %.6g (the fold curve may turn back in %s here)", q, f->reached, q);
+  } else if (f->end == BALLOON_FOLDS_END_FAILED) {
+    snprintf(w, len, "no profile of the fold at %s = %.6g: %s", q, f->reached, balloon_strerror(st));
+  }
+  return w;
+}

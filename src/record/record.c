@@ -491,8 +491,10 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
    * balloon, so a singular steady Jacobian at its fixed l0: the fold in
    * delta0 (l0) there, continued as one */
   const char *change = type && strcmp(type, "stability_change") == 0 ? json_string_value(json_object_get(e, "kind")) : NULL;
-  const int real_change = change && strcmp(change, "real") == 0;
+  const int real_change = change && strcmp(change, "real") == 0, hopf = change && strcmp(change, "hopf") == 0;
   if (real_change) kind = "delta0";
+  if (hopf) kind = "hopf";
+  const double omega = json_number_value(json_object_get(e, "frequency"));
   double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
   if (!json_is_array(sp)) {
     snprintf(err, errlen, "%s: expected the JSON array of a trace's special.json", path);
@@ -500,12 +502,16 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
     *which = 1;
     if (json_array_size(sp) == 0) snprintf(err, errlen, "%s has no special points", path);
     else snprintf(err, errlen, "%s has %zu special points (0 to %zu)", path, json_array_size(sp), json_array_size(sp) - 1);
-  } else if (change && !real_change) {
+  } else if (change && !real_change && !hopf) {
     *which = 1;
-    snprintf(err, errlen, "entry %ld of %s is a %s stability change: a fold, or a real stability change (a fold in "
-             "delta0), is continued; a %s point's continuation (its frequency held on the axis) is not built",
-             index, path, change, change);
-  } else if (!(fold || real_change) || !kind || (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0)) {
+    snprintf(err, errlen, "entry %ld of %s is a %s stability change: a fold, a real stability change (a fold in "
+             "delta0) or a Hopf point is continued; a %s point's continuation (its collision held on the axis) is "
+             "not built", index, path, change, change);
+  } else if (hopf && !(omega > 0.0)) {
+    *which = 1;
+    snprintf(err, errlen, "entry %ld of %s is a Hopf point without its frequency", index, path);
+  } else if (!(fold || real_change || hopf) || !kind ||
+             (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0 && !hopf)) {
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s is a %s%s%s: a fold in pe or delta0, or a real stability change, is continued",
              index, path, type ? type : "thing without a type", kind && fold ? " in " : "", kind && fold ? kind : "");
@@ -545,6 +551,7 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
         out->n++;
       }
       snprintf(out->fold, sizeof out->fold, "%s", kind);
+      out->omega = hopf ? omega : 0.0;
       out->shot = (balloon_shot){pe, json_number_value(json_object_get(e, "alpha")),
                                  json_number_value(json_object_get(e, "beta")), l0};
       rc = 0;
@@ -584,3 +591,65 @@ int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, s
   return rc;
 }
 
+
+/* ---- a fold or a Hopf point followed in a second parameter --------------- */
+
+int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp)
+{
+  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,error\n", param);
+  for (size_t i = 0; i < balloon_folds_rows(f); i++) {
+    const balloon_fold_row *r = balloon_folds_row_at(f, i);
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
+            r->alpha, r->beta, r->error);
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
+int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp)
+{
+  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error\n", param);
+  for (size_t i = 0; i < balloon_boundary_rows(b); i++) {
+    const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
+            r->alpha, r->beta, r->omega, r->error);
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
+/* the fields a fold's and a boundary's run.json share */
+static json_t *continued_run(const char *fold, const char *param, double from, double to, size_t points, double rtol,
+                             long evaluations, int complete, double reached, double seconds, const balloon_model *m)
+{
+  json_t *meta = json_object();
+  json_object_set_new(meta, "program", json_string("balloon " BALLOON_LIB_VERSION));
+  json_object_set_new(meta, "fold", json_string(fold));
+  json_object_set_new(meta, "param", json_string(param));
+  json_object_set_new(meta, "from", json_real(from));
+  json_object_set_new(meta, "to", json_real(to));
+  json_object_set_new(meta, "folds", json_integer((json_int_t)points));
+  json_object_set_new(meta, "rtol", json_real(rtol));
+  json_object_set_new(meta, "evaluations", json_integer(evaluations));
+  json_object_set_new(meta, "complete", json_boolean(complete));
+  json_object_set_new(meta, "reached", json_real(reached));
+  json_object_set_new(meta, "seconds", json_real(seconds));
+  json_object_set_new(meta, "parameters", balloon_record_parameters(m));
+  return meta;
+}
+
+json_t *balloon_record_folds_run(const balloon_folds *f, const char *param, double from, double to, double rtol,
+                                 int complete, double seconds)
+{
+  const char *fold = balloon_folds_spec_of(f)->fold == BALLOON_FOLD_IN_PE ? "pe" : "delta0";
+  return continued_run(fold, param, from, to, balloon_folds_rows(f), rtol, balloon_folds_evaluations(f), complete,
+                       balloon_folds_reached(f), seconds, balloon_folds_model(f));
+}
+
+json_t *balloon_record_boundary_run(const balloon_boundary *b, const char *param, double from, double to,
+                                    double rtol, int complete, double seconds)
+{
+  json_t *meta = continued_run("hopf", param, from, to, balloon_boundary_rows(b), rtol,
+                               balloon_boundary_evaluations(b), complete, balloon_boundary_reached(b), seconds,
+                               balloon_boundary_model(b));
+  json_object_set_new(meta, "shots", json_integer(balloon_boundary_shots(b)));
+  return meta;
+}

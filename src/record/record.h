@@ -9,7 +9,9 @@
 
 #include <jansson.h>
 
+#include "balloon/boundary.h"
 #include "balloon/find.h"
+#include "balloon/folds.h"
 #include "balloon/profile.h"
 #include "balloon/solve.h"
 #include "balloon/stability.h"
@@ -81,14 +83,16 @@ int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, s
 
 /* A fold of a trace read back as the start of its continuation in a
  * second parameter: entry index of the trace's special.json at path (a
- * fold in pe or delta0), and the model the trace had there (its run.json
+ * fold in pe or delta0, a real stability change as the fold in delta0 it
+ * sits on, or a Hopf point), and the model the trace had there (its run.json
  * beside path, the traced parameter at the fold's value).  Each setting
  * by its option's name, its value as text (17 significant digits, or a
  * choice such as "eyelet"), for balloon_settings. */
 enum { BALLOON_FOLD_SETTINGS = 8 };   /* at least balloon_model_setting_names' */
 typedef struct {
   balloon_shot shot;        /* the fold's balloon */
-  char fold[8];             /* its kind: "pe" or "delta0" */
+  char fold[8];             /* its kind: "pe", "delta0" or "hopf" */
+  double omega;             /* a Hopf point's frequency */
   int n;                    /* settings */
   char name[BALLOON_FOLD_SETTINGS][16];   /* balloon_model_setting_names': "gamma", "Lambda", "eyelet-radius", … */
   char value[BALLOON_FOLD_SETTINGS][40];
@@ -96,9 +100,24 @@ typedef struct {
 
 /* 0; or −1 with the reason in err and in *which what it concerns: 0 the
  * file (its JSON, or no run.json beside it), 1 the index (no such entry,
- * not a fold in pe or delta0, no balloon). */
+ * not a fold in pe or delta0 or a stability change that can be followed,
+ * no balloon). */
 int balloon_record_read_fold(const char *path, long index, balloon_fold_start *out, int *which, char *err,
                              size_t errlen);
+
+/* A fold continuation's folds.csv (a column named param, then delta0, pe,
+ * lambda_e, l0, alpha, beta, error) and a Hopf boundary's boundary.csv
+ * (the same, omega before error): 0, or −1 on a write error. */
+int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp);
+int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp);
+
+/* Their run.json: what was followed ("fold": "pe", "delta0" or "hopf"),
+ * param, from, to, the points, rtol, evaluations, complete, reached,
+ * seconds, and the model at q = from. */
+json_t *balloon_record_folds_run(const balloon_folds *f, const char *param, double from, double to, double rtol,
+                                 int complete, double seconds);
+json_t *balloon_record_boundary_run(const balloon_boundary *b, const char *param, double from, double to,
+                                    double rtol, int complete, double seconds);
 
 /* Dump j as text: 2-space indent, 17 significant digits, keys in order
  * (free() it). */

@@ -1,0 +1,90 @@
+/* boundary.h — a stability boundary in two parameters: a Hopf point of the
+ * p_e–Δ0 curve (with drag: a pair of eigenvalues σ = ±iω crossing the
+ * axis) followed as a second parameter q moves, with the command line's
+ * policy: the object under `balloon folds --from-special` given a Hopf
+ * point.  (A real stability change is a fold in Δ0: balloon_folds
+ * follows it.)
+ *
+ * The method: natural continuation in q (<cont/foldcont.h>).  At each new
+ * q the Hopf point (its balloon and ω) is predicted by extrapolating the
+ * last two, put on that q's p_e–Δ0 curve, and located again on it as the
+ * zero of ψ = Re σ of the crossing eigenvalue, tracked from point to point
+ * and refined at each by shooting the linear motion on det M(σ) = 0
+ * (docs/stability.md), to the curve's tolerance; a point is accepted only
+ * near its prediction (not a jump to another Hopf point).  It cannot pass
+ * a point where the boundary turns back in q, nor one where ω falls to
+ * zero (a Bogdanov–Takens point, where it meets a real change): there it
+ * ends, said.
+ *
+ * Life cycle: create, run, read the rows and how it ended, free. */
+#ifndef BALLOON_BOUNDARY_H
+#define BALLOON_BOUNDARY_H
+
+#include <stddef.h>
+
+#include "balloon/curve.h"
+#include "balloon/solve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+  balloon_param q;          /* the second parameter (a model parameter) */
+  double from, to;          /* its range; the model starts at from */
+  balloon_shot shot;        /* the Hopf point's balloon at q = from (a trace's special.json) */
+  double omega;             /* its frequency there (> 0) */
+} balloon_boundary_spec;
+
+typedef struct {
+  long max_steps;           /* parameter steps at most [400] */
+} balloon_boundary_opts;
+
+balloon_boundary_opts balloon_boundary_defaults(void);
+
+/* One Hopf point on the boundary (boundary.csv's columns). */
+typedef struct {
+  double q, delta0, pe, lambda_e, l0, alpha, beta;
+  double omega;             /* the crossing pair's frequency */
+  double error;             /* Δ0's error bound (balloon_location_error) */
+} balloon_boundary_row;
+
+typedef enum {
+  BALLOON_BOUNDARY_END_NONE = -1,
+  BALLOON_BOUNDARY_END_COMPLETE,   /* q reached to */
+  BALLOON_BOUNDARY_END_STEPS,      /* max_steps ran out first */
+  BALLOON_BOUNDARY_END_LOST,       /* the point was lost: the boundary turns back in q, or ω → 0 */
+  BALLOON_BOUNDARY_END_NO_START,   /* no Hopf point near the start at q = from */
+  BALLOON_BOUNDARY_END_FAILED      /* a point without a profile, or no memory */
+} balloon_boundary_end;
+
+typedef struct balloon_boundary balloon_boundary;
+
+/* NULL with *status BALLOON_EINVAL and *why the field at fault ("q", "from,
+ * to", "shot", "omega", "max_steps", or the model's), or BALLOON_ENOMEM.
+ * A model without drag has no Hopf points: "q" … refused ("the model has
+ * no drag"). */
+balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon_boundary_spec *spec,
+                                          const balloon_boundary_opts *opts, int *status, const char **why);
+void balloon_boundary_free(balloon_boundary *b);
+
+/* The first point located at q = from, then the boundary followed to
+ * q = to: BALLOON_OK (how it ended: balloon_boundary_end_of), or a failure. */
+int balloon_boundary_run(balloon_boundary *b);
+
+/* How it ended, in words naming q and where ("" when it got to q = to). */
+const char *balloon_boundary_why(const balloon_boundary *b);
+
+size_t balloon_boundary_rows(const balloon_boundary *b);
+const balloon_boundary_row *balloon_boundary_row_at(const balloon_boundary *b, size_t i);
+balloon_boundary_end balloon_boundary_end_of(const balloon_boundary *b);
+double balloon_boundary_reached(const balloon_boundary *b);   /* the last q with a point */
+long balloon_boundary_evaluations(const balloon_boundary *b);   /* curve corrections */
+long balloon_boundary_shots(const balloon_boundary *b);   /* refinements of ψ's eigenvalue by shooting */
+const balloon_model *balloon_boundary_model(const balloon_boundary *b);   /* at q = from */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
