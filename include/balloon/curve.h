@@ -43,6 +43,14 @@ const char *balloon_param_name(balloon_param q);
 /* Where q lives in the model (NULL for BALLOON_NONE and the shot's p_e, α, β). */
 double *balloon_param_slot(balloon_model *m, balloon_param q);
 
+/* A continuation in the model parameter q over [from, to]: q a model
+ * parameter and the range finite and not empty ("q", "from, to" in *why
+ * otherwise: balloon_param_range_check), then m at its start (q = from;
+ * the drag system, with β, all along when q is d_n, even at d_n = 0),
+ * checked (*why the model's field at fault).  BALLOON_OK or BALLOON_EINVAL. */
+int balloon_param_range_check(balloon_param q, double from, double to, const char **why);
+int balloon_model_continued(balloon_model *m, balloon_param q, double from, const char **why);
+
 typedef struct balloon_curve balloon_curve;
 
 /* The curve of s's model (copied; see above).  fix says which of l0, p_e

@@ -41,6 +41,22 @@ int balloon_param_of(const char *name)
   return BALLOON_NONE;
 }
 
+int balloon_param_range_check(balloon_param q, double from, double to, const char **why)
+{
+  if (!*balloon_param_name(q)) *why = "q";
+  else if (!(isfinite(from) && isfinite(to)) || from == to) *why = "from, to";
+  else return BALLOON_OK;
+  return BALLOON_EINVAL;
+}
+
+int balloon_model_continued(balloon_model *m, balloon_param q, double from, const char **why)
+{
+  if (q == BALLOON_DN) m->kind = BALLOON_KIND_DRAG;   /* the 6-state model all along */
+  double *slot = balloon_param_slot(m, q);
+  if (slot) *slot = from;
+  return balloon_model_check(m, why);
+}
+
 const char *balloon_param_name(balloon_param q)
 {
   for (size_t k = 0; k < sizeof param_names / sizeof *param_names; k++)

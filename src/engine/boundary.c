@@ -72,9 +72,8 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
     *why = s ? "spec" : "solver";
     return NULL;
   }
-  if (!*balloon_param_name(spec->q)) *why = "q";
-  else if (!(isfinite(spec->from) && isfinite(spec->to)) || spec->from == spec->to) *why = "from, to";
-  else if (!(spec->shot.pe > 0.0 && spec->shot.l0 > 0.0 && isfinite(spec->shot.alpha))) *why = "shot";
+  if (balloon_param_range_check(spec->q, spec->from, spec->to, why) != BALLOON_OK) return NULL;
+  if (!(spec->shot.pe > 0.0 && spec->shot.l0 > 0.0 && isfinite(spec->shot.alpha))) *why = "shot";
   else if (!(spec->omega > 0.0 && isfinite(spec->omega))) *why = "omega";
   else if (o.max_steps < 1) *why = "max_steps";
   if (*why) return NULL;
@@ -88,12 +87,8 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   b->o = o;
   b->end = BALLOON_BOUNDARY_END_NONE;
   balloon_model *m = balloon_solver_model(b->s);
-  if (spec->q == BALLOON_DN) m->kind = BALLOON_KIND_DRAG;   /* the 6-state model all along */
-  double *slot = balloon_param_slot(m, spec->q);
-  if (slot) *slot = spec->from;
-  const char *bad;
-  if (balloon_model_check(m, &bad) != BALLOON_OK) *why = bad;
-  else if (!(m->dn > 0.0)) *why = "dn (the model has no drag: no Hopf points)";
+  if (balloon_model_continued(m, spec->q, spec->from, why) == BALLOON_OK && !(m->dn > 0.0))
+    *why = "dn (the model has no drag: no Hopf points)";
   if (*why) {
     balloon_boundary_free(b);
     return NULL;

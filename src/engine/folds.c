@@ -58,9 +58,8 @@ balloon_folds *balloon_folds_create(const balloon_solver *s, const balloon_folds
     *why = s ? "spec" : "solver";
     return NULL;
   }
-  if (!*balloon_param_name(spec->q)) *why = "q";
-  else if (!(isfinite(spec->from) && isfinite(spec->to)) || spec->from == spec->to) *why = "from, to";
-  else if (spec->fold != BALLOON_FOLD_IN_PE && spec->fold != BALLOON_FOLD_IN_DELTA0) *why = "fold";
+  if (balloon_param_range_check(spec->q, spec->from, spec->to, why) != BALLOON_OK) return NULL;
+  if (spec->fold != BALLOON_FOLD_IN_PE && spec->fold != BALLOON_FOLD_IN_DELTA0) *why = "fold";
   else if (spec->start == BALLOON_FOLDS_FROM_STRAIGHT && !(spec->start_delta0 < 1.0)) *why = "start_delta0";
   else if (spec->start == BALLOON_FOLDS_FROM_PE && !(spec->start_pe > 0.0 && isfinite(spec->start_pe)))
     *why = "start_pe";
@@ -76,13 +75,8 @@ balloon_folds *balloon_folds_create(const balloon_solver *s, const balloon_folds
   f->o = o;
   f->end = BALLOON_FOLDS_END_NONE;
   balloon_model *m = balloon_solver_model(f->s);
-  if (spec->q == BALLOON_DN) m->kind = BALLOON_KIND_DRAG;   /* the 6-state model all along */
-  double *slot = balloon_param_slot(m, spec->q);
-  if (slot) *slot = spec->from;
-  const char *bad;
-  if (balloon_model_check(m, &bad) != BALLOON_OK) {
+  if (balloon_model_continued(m, spec->q, spec->from, why) != BALLOON_OK) {
     balloon_folds_free(f);
-    *why = bad;
     return NULL;
   }
   f->started = *m;
