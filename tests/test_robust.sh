@@ -223,8 +223,8 @@ check "folds --start-pe starts from the nearest fold along that balloon's branch
 check "--index past the end names how many there are" grep -q 'has 3 special points (0 to 2)' "$tmp/err"
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
-"$balloon" trace --param delta0 --from -0.2 --to -0.05 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6)" \
+"$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors)" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -256,6 +256,15 @@ h34 = next(e for e in json.load(open(f"{tmp}/rt34/special.json")) if e.get("kind
 end = rows[-1]
 assert abs(float(end["delta0"]) - h34["delta0"]) < h34["error"] + float(end["error"]), (end, h34)
 assert abs(float(end["omega"]) - h34["frequency"]) < 1e-6, (end, h34)
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/rt/special.json", "--index", str(hopf), "--param",
+                    "gamma", "--to", "20", "--out", f"{tmp}/rh20"], capture_output=True, text=True)
+assert r.returncode == 0 and "turned back in gamma and returned to gamma = 33" in r.stderr, (r.stdout, r.stderr)
+rows = list(csv.DictReader(open(f"{tmp}/rh20/boundary.csv")))
+turn = min(float(x["gamma"]) for x in rows)
+other = [e for e in sp if e.get("kind") == "hopf"][1]
+assert 22.7 < turn < 22.8 and float(rows[-1]["gamma"]) == 33, (turn, rows[-1])
+assert abs(float(rows[-1]["delta0"]) - other["delta0"]) < other["error"] + float(rows[-1]["error"]), (rows[-1], other)
+assert abs(float(rows[-1]["omega"]) - other["frequency"]) < 1e-6, (rows[-1], other)
 r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr

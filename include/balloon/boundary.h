@@ -5,16 +5,20 @@
  * point.  (A real stability change is a fold in Δ0: balloon_folds
  * follows it.)
  *
- * The method: natural continuation in q (<cont/foldcont.h>).  At each new
- * q the Hopf point (its balloon and ω) is predicted by extrapolating the
- * last two, put on that q's p_e–Δ0 curve, and located again on it as the
- * zero of ψ = Re σ of the crossing eigenvalue, tracked from point to point
- * and refined at each by shooting the linear motion on det M(σ) = 0
- * (docs/stability.md), to the curve's tolerance; a point is accepted only
- * near its prediction (not a jump to another Hopf point).  It cannot pass
- * a point where the boundary turns back in q, nor one where ω falls to
- * zero (a Bogdanov–Takens point, where it meets a real change): there it
- * ends, said.
+ * The method: steps along the boundary in the plane of q and Δ0 (scaled,
+ * q by its range and Δ0 by a quarter), each Hopf point (its balloon and
+ * ω) predicted from the last two and put on the boundary by one of two
+ * correctors: at the predicted q, on that q's p_e–Δ0 curve, where the
+ * boundary runs more along q than along Δ0; else at the predicted l0, on
+ * the curve along which q moves at that length — so it passes the points
+ * where the boundary turns back in q.  Either way the point is the zero
+ * of ψ = Re σ of the crossing eigenvalue (cont_zero_near), tracked from
+ * point to point and refined at each by shooting the linear motion on
+ * det M(σ) = 0 (docs/stability.md), to the curve's tolerance; a point is
+ * accepted only near its prediction (not a jump to another Hopf point).
+ * It ends at q = to, back at q = from when the boundary turns back and
+ * returns there, or lost where ω falls to zero (a Bogdanov–Takens point,
+ * where it meets a real change) or a point cannot be found again.
  *
  * Life cycle: create, run, read the rows and how it ended, free. */
 #ifndef BALLOON_BOUNDARY_H
@@ -47,15 +51,17 @@ typedef struct {
   double q, delta0, pe, lambda_e, l0, alpha, beta;
   double omega;             /* the crossing pair's frequency */
   double error;             /* Δ0's error bound (balloon_location_error) */
+  double q_error;           /* q's (0 where the point was put on at its q) */
 } balloon_boundary_row;
 
 typedef enum {
   BALLOON_BOUNDARY_END_NONE = -1,
   BALLOON_BOUNDARY_END_COMPLETE,   /* q reached to */
   BALLOON_BOUNDARY_END_STEPS,      /* max_steps ran out first */
-  BALLOON_BOUNDARY_END_LOST,       /* the point was lost: the boundary turns back in q, or ω → 0 */
+  BALLOON_BOUNDARY_END_LOST,       /* the point was lost: ω → 0, a model's edge */
   BALLOON_BOUNDARY_END_NO_START,   /* no Hopf point near the start at q = from */
-  BALLOON_BOUNDARY_END_FAILED      /* a point without a profile, or no memory */
+  BALLOON_BOUNDARY_END_FAILED,     /* a point without a profile, or no memory */
+  BALLOON_BOUNDARY_END_BACK        /* the boundary turned back in q and returned to q = from */
 } balloon_boundary_end;
 
 typedef struct balloon_boundary balloon_boundary;

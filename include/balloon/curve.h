@@ -87,6 +87,9 @@ balloon_solver *balloon_curve_solver(balloon_curve *c);
  * or a value the model refuses: the model is left as it was). */
 int balloon_curve_set(balloon_curve *c, balloon_param q, double value);
 
+/* The value a curve with a q holds fixed (its l0 or p_e: fix at create). */
+void balloon_curve_set_held(balloon_curve *c, double value);
+
 /* Where each quantity sits in u (−1 when absent); held: with a continued
  * q, the one of l0 and p_e that an equation holds fixed (it cannot fold);
  * n: how many these are, first in u (≤ BALLOON_CURVE_MAX_N; a

@@ -272,8 +272,10 @@ static int run_boundary(const request *rq, double t0)
   st = balloon_boundary_run(b);
   const size_t n = balloon_boundary_rows(b);
   const balloon_boundary_end end = balloon_boundary_end_of(b);
-  int rc = end == BALLOON_BOUNDARY_END_COMPLETE ? 0 : end == BALLOON_BOUNDARY_END_STEPS ? EXIT_PARTIAL : EXIT_NOSOLVE;
-  if (rc) cli_error(CMD, "%s%s%s", balloon_boundary_why(b), st ? ": " : "", st ? balloon_strerror(st) : "");
+  const int whole = end == BALLOON_BOUNDARY_END_COMPLETE || end == BALLOON_BOUNDARY_END_BACK;
+  int rc = whole ? 0 : end == BALLOON_BOUNDARY_END_STEPS ? EXIT_PARTIAL : EXIT_NOSOLVE;
+  if (end != BALLOON_BOUNDARY_END_COMPLETE)
+    cli_error(CMD, "%s%s%s%s", rc ? "" : "note: ", balloon_boundary_why(b), st ? ": " : "", st ? balloon_strerror(st) : "");
   json_t *meta = balloon_record_boundary_run(b, rq->param_name, rq->from, rq->to, rq->c.rtol, rc == 0, cli_now() - t0);
   if (n && (write_out(rq, "boundary.csv", boundary_csv, b, NULL) || write_out(rq, "run.json", NULL, NULL, meta)))
     rc = EXIT_IO;
@@ -281,7 +283,7 @@ static int run_boundary(const request *rq, double t0)
   for (size_t k = 0; n && rc != EXIT_IO && k < 2; k++) {   /* the first point and the last */
     const balloon_boundary_row *r = balloon_boundary_row_at(b, k ? n - 1 : 0);
     if (!k) printf("folds: %zu Hopf points from %s = %.8g to %.8g%s, %.2f s; in %s/\n", n, rq->param_name, rq->from,
-                   balloon_boundary_reached(b), rc ? " (not to --to)" : "", cli_now() - t0, rq->out_dir);
+                   balloon_boundary_reached(b), whole ? "" : " (not to --to)", cli_now() - t0, rq->out_dir);
     printf("  %s delta0 = %.10g, pe = %.10g, omega = %.8g\n", k ? "last: " : "first:", r->delta0, r->pe, r->omega);
   }
   balloon_boundary_free(b);

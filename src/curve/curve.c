@@ -252,6 +252,8 @@ static int curve_invariant(const double *u, void *params)
 }
 
 /* NULL, with the constructors' status and reason said */
+void balloon_curve_set_held(balloon_curve *c, double value) { c->fixed_value = value; }
+
 static void *refuse(int *status, const char **why, int st, const char *reason)
 {
   if (status) *status = st;

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cont/foldcont.h>
 #include <cont/locate.h>
 
 #include "balloon/profile.h"
@@ -22,35 +21,48 @@
  * for another mode's (the modes of a drag curve lie 0.07 apart and less):
  * ψ is not evaluated there, and the search steps shorter */
 #define SAME_MODE 0.02
-/* the eigenvalues ψ has refined in the current search, by l0 */
-enum { SEEN = 64 };
+
 /* the crossing pair at ω below this has met its conjugate: a
  * Bogdanov–Takens point, where the natural continuation ends */
 #define OMEGA_MIN 1e-3
 /* ψ's zero to this in the chord parameter (the trace's sigma_tol) */
 #define PSI_TOL 1e-9
+/* the eigenvalues ψ has refined in the current search, by the curve's coordinate */
+enum { SEEN = 64 };
 
 balloon_boundary_opts balloon_boundary_defaults(void) { return (balloon_boundary_opts){.max_steps = 400}; }
+
+/* A point of the boundary: q, the balloon, the crossing eigenvalue */
+typedef struct {
+  double q, delta0, lambda_e;
+  balloon_shot shot;
+  double complex sigma;
+} point;
+
+/* How a point is put on the boundary: at a fixed q on that q's p_e–Δ0
+ * curve, or at a fixed l0 on the curve along which q moves (where the
+ * boundary runs steeply in Δ0, or turns back in q) */
+typedef enum { AT_Q, AT_L0 } corrector;
 
 struct balloon_boundary {
   balloon_boundary_spec spec;
   balloon_boundary_opts o;
   balloon_solver *s;
-  balloon_curve *curve;
-  cont_tracer *tr;
   balloon_model started;    /* the model at q = from */
   double rtol;
+  balloon_curve *cd, *cq;   /* the p_e–Δ0 curve at a q; the curve in q at an l0 */
+  cont_tracer *td, *tq;
+  balloon_curve *cur;       /* the one ψ is evaluated on, and its coordinate: l0 (cd) or q (cq) */
   /* the crossing eigenvalue: tracked from point to point (sigma, with
-   * det M's slope there), at the last zero located (at), and at the last
-   * two points kept (their q), for the prediction */
+   * det M's slope there), at the last zero located (at), and refined in
+   * the current search (by the curve's coordinate) */
   double complex sigma, slope, at;
-  double seen_l0[SEEN];
+  double seen_x[SEEN];
   double complex seen_sigma[SEEN];
   int nseen;
-  double complex hist_sigma[2];
-  double hist_q[2];
-  int nhist;
   long shots;
+  point last[2];            /* the last two points kept */
+  int npoints;
   balloon_boundary_row *rows;
   size_t n, cap;
   balloon_boundary_end end;
@@ -95,9 +107,18 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   }
   b->started = *m;
   b->rtol = balloon_solver_rtol(s);
-  b->curve = balloon_curve_create(b->s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
-  const cont_tracer_opts to = b->curve ? balloon_curve_tracer_opts(b->curve, b->rtol) : cont_tracer_defaults();
-  if (!b->curve || !(b->tr = cont_tracer_create(balloon_curve_problem(b->curve), &to))) {
+  b->cd = balloon_curve_create(b->s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
+  b->cq = balloon_curve_create(b->s, spec->q, BALLOON_FIX_L0, spec->shot.l0, status, why);
+  if (!b->cq && *status == BALLOON_EINVAL) {
+    balloon_boundary_free(b);
+    return NULL;
+  }
+  if (b->cd && b->cq) {
+    const cont_tracer_opts od = balloon_curve_tracer_opts(b->cd, b->rtol), oq = balloon_curve_tracer_opts(b->cq, b->rtol);
+    b->td = cont_tracer_create(balloon_curve_problem(b->cd), &od);
+    b->tq = cont_tracer_create(balloon_curve_problem(b->cq), &oq);
+  }
+  if (!b->td || !b->tq) {
     balloon_boundary_free(b);
     *status = BALLOON_ENOMEM;
     return NULL;
@@ -109,39 +130,45 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
 void balloon_boundary_free(balloon_boundary *b)
 {
   if (!b) return;
-  cont_tracer_free(b->tr);
-  balloon_curve_free(b->curve);
+  cont_tracer_free(b->td);
+  cont_tracer_free(b->tq);
+  balloon_curve_free(b->cd);
+  balloon_curve_free(b->cq);
   balloon_solver_free(b->s);
   free(b->rows);
   free(b);
 }
 
-/* ψ's start at l0: the eigenvalue refined nearest it in this search
- * (interpolated between the nearest on either side), else sigma */
-static double complex start_at(const balloon_boundary *b, double l0)
+/* ψ's start at x (the curve's coordinate): the eigenvalue refined nearest
+ * it in this search (interpolated between the nearest on either side),
+ * else sigma */
+static double complex start_at(const balloon_boundary *b, double x)
 {
   int lo = -1, hi = -1;
   for (int k = 0; k < b->nseen && k < SEEN; k++) {
-    if (b->seen_l0[k] <= l0 && (lo < 0 || b->seen_l0[k] > b->seen_l0[lo])) lo = k;
-    if (b->seen_l0[k] >= l0 && (hi < 0 || b->seen_l0[k] < b->seen_l0[hi])) hi = k;
+    if (b->seen_x[k] <= x && (lo < 0 || b->seen_x[k] > b->seen_x[lo])) lo = k;
+    if (b->seen_x[k] >= x && (hi < 0 || b->seen_x[k] < b->seen_x[hi])) hi = k;
   }
-  if (lo >= 0 && hi >= 0 && b->seen_l0[hi] > b->seen_l0[lo])
+  if (lo >= 0 && hi >= 0 && b->seen_x[hi] > b->seen_x[lo])
     return b->seen_sigma[lo] +
-           (b->seen_sigma[hi] - b->seen_sigma[lo]) * (l0 - b->seen_l0[lo]) / (b->seen_l0[hi] - b->seen_l0[lo]);
+           (b->seen_sigma[hi] - b->seen_sigma[lo]) * (x - b->seen_x[lo]) / (b->seen_x[hi] - b->seen_x[lo]);
   return lo >= 0 ? b->seen_sigma[lo] : hi >= 0 ? b->seen_sigma[hi] : b->sigma;
 }
 
-/* ψ = Re σ of the tracked eigenvalue at pt, refined by shooting from its
- * start there; NAN where the shooting fails or lands on another mode */
+/* ψ = Re σ of the tracked eigenvalue at pt of the current curve, refined
+ * by shooting from its start there; NAN where the shooting fails or lands
+ * on another mode */
 static double psi(const cont_point *pt, void *ctx)
 {
   balloon_boundary *b = ctx;
   balloon_shot shot;
-  balloon_curve_shot_at(b->curve, pt->u, &shot);
-  const double complex start = start_at(b, shot.l0);
+  balloon_curve_shot_at(b->cur, pt->u, &shot);
+  const int q_at = balloon_curve_layout_of(b->cur).q;
+  const double x = q_at >= 0 ? pt->u[q_at] : shot.l0;
+  const double complex start = start_at(b, x);
   double re = creal(start), im = cimag(start);
   b->shots++;
-  if (spectrum_shoot(balloon_curve_solver(b->curve), &shot, &re, &im, NULL, &b->slope, TRACK_TOL) != BALLOON_OK)
+  if (spectrum_shoot(balloon_curve_solver(b->cur), &shot, &re, &im, NULL, &b->slope, TRACK_TOL) != BALLOON_OK)
     return NAN;
   const double complex z = re + I * fabs(im);
   if (!(cabs(z - start) < SAME_MODE * (1.0 + cimag(start)))) {
@@ -151,49 +178,59 @@ static double psi(const cont_point *pt, void *ctx)
   if (im < 0.0) b->slope = 0.0;   /* (det M's slope at the conjugate) */
   b->sigma = z;
   const int k = b->nseen++ % SEEN;
-  b->seen_l0[k] = shot.l0;
+  b->seen_x[k] = x;
   b->seen_sigma[k] = z;
   return re;
 }
 
-/* q into the curve's model, and the crossing eigenvalue predicted there
- * from the last two points kept (the last one's after one) */
-static void set_param(void *ctx, double q)
+/* The Hopf point nearest the prediction (q, shot, sigma) by corrector c:
+ * 0 with *out (its q, balloon, eigenvalue) and the bracket's width in the
+ * curve's coordinate (l0 or q) in *spread; −1 none near it */
+static int put_on(balloon_boundary *b, corrector c, double q, const balloon_shot *shot, double complex sigma,
+                  point *out, double *spread)
 {
-  balloon_boundary *b = ctx;
-  balloon_curve_set(b->curve, b->spec.q, q);
-  if (b->nhist >= 2)
-    b->sigma = b->hist_sigma[1] + (b->hist_sigma[1] - b->hist_sigma[0]) * (q - b->hist_q[1]) /
-                                      (b->hist_q[1] - b->hist_q[0]);
-  else if (b->nhist == 1)
-    b->sigma = b->hist_sigma[1];
-  b->slope = 0.0;
-  b->nseen = 0;   /* a new curve: its own search */
+  balloon_curve *cv = c == AT_Q ? b->cd : b->cq;
+  cont_tracer *tr = c == AT_Q ? b->td : b->tq;
+  if (c == AT_Q && balloon_curve_set(cv, b->spec.q, q) != BALLOON_OK) return -1;   /* past the model's range */
+  if (c == AT_L0) balloon_curve_set_held(cv, shot->l0);
+  const balloon_curve_layout at = balloon_curve_layout_of(cv);
+  const int n = cont_tracer_problem(tr)->n;
+  double *u = calloc(2 * (size_t)n, sizeof *u), *dir = u ? u + n : NULL;
+  cont_located loc;
+  if (!u || cont_located_init(&loc, cont_tracer_problem(tr)) != CONT_OK) {
+    free(u);
+    return -1;
+  }
+  int rc = -1;
+  if (balloon_curve_pack(cv, shot, u) == BALLOON_OK) {
+    if (c == AT_L0) u[at.q] = q;
+    dir[c == AT_Q ? at.l0 : at.q] = 1.0;
+    b->cur = cv;
+    b->sigma = sigma;
+    b->slope = 0.0;
+    b->nseen = 0;
+    if (cont_zero_near(tr, u, dir, psi, b, PSI_TOL, 60, &loc) == CONT_OK && !isnan(psi(&loc.at, b))) {
+      out->sigma = b->sigma;
+      balloon_curve_unpack(cv, loc.at.u, &out->shot);
+      out->q = c == AT_Q ? q : loc.at.u[at.q];
+      out->delta0 = balloon_delta0_of_l0(balloon_curve_model(cv), out->shot.l0);   /* (the model at its q: psi's shot) */
+      const int k = c == AT_Q ? at.l0 : at.q;
+      *spread = fabs(loc.lo.u[k] - loc.hi.u[k]);
+      balloon_profile prof;
+      if (balloon_curve_profile(cv, loc.at.u, &prof) == BALLOON_OK) {
+        out->lambda_e = prof.lambda_e;
+        rc = 0;
+      }
+    }
+  }
+  cont_located_free(&loc);
+  free(u);
+  return rc;
 }
 
-/* the eigenvalue at a located zero (ψ evaluated there last), into b->at: 0, or −1 */
-static int sigma_at(balloon_boundary *b, const cont_located *loc)
+/* a point kept as a row, its errors from its corrector's bracket */
+static int keep(balloon_boundary *b, corrector c, const point *p, double spread)
 {
-  return isnan(psi(&loc->at, b)) ? -1 : (b->at = b->sigma, 0);
-}
-
-/* the point found from the prediction is the one followed: within 0.5 in
- * l0 and 20 % (+ 0.5) in p_e of it, its ω within 20 % (+ 0.05) of the
- * last point's, and ω not fallen to zero */
-static int same_point(void *ctx, const double *pred, const cont_located *loc)
-{
-  balloon_boundary *b = ctx;
-  const balloon_curve_layout at = balloon_curve_layout_of(b->curve);
-  if (!(fabs(loc->at.u[at.l0] - pred[at.l0]) < 0.5 && fabs(loc->at.u[at.pe] - pred[at.pe]) < 0.2 * pred[at.pe] + 0.5))
-    return 0;
-  const double last = cimag(b->hist_sigma[1]);
-  return sigma_at(b, loc) == 0 && fabs(cimag(b->at) - last) < 0.2 * last + 0.05 && cimag(b->at) > OMEGA_MIN;
-}
-
-/* a located point kept as a row (its eigenvalue in b->at) */
-static int keep_point(void *ctx, double q, const cont_located *loc)
-{
-  balloon_boundary *b = ctx;
   if (b->n == b->cap) {
     const size_t cap = b->cap ? 2 * b->cap : 64;
     balloon_boundary_row *r = realloc(b->rows, cap * sizeof *r);
@@ -201,75 +238,125 @@ static int keep_point(void *ctx, double q, const cont_located *loc)
     b->rows = r;
     b->cap = cap;
   }
-  const balloon_curve_layout at = balloon_curve_layout_of(b->curve);
-  const balloon_model *m = balloon_curve_model(b->curve);
-  balloon_profile prof;
-  if (balloon_curve_profile(b->curve, loc->at.u, &prof) != BALLOON_OK) return BALLOON_EINTEGRATE;
-  const double l0 = loc->at.u[at.l0], delta0 = (l0 - m->h) / l0;
-  const double spread = fabs(loc->lo.u[at.l0] - loc->hi.u[at.l0]) * m->h / (l0 * l0);
-  b->rows[b->n++] = (balloon_boundary_row){q, delta0, loc->at.u[at.pe], prof.lambda_e, l0, loc->at.u[at.alpha],
-                                           at.beta >= 0 ? loc->at.u[at.beta] : 0.0, cimag(b->at),
-                                           balloon_location_error(spread, b->rtol, delta0, 0)};
-  b->hist_sigma[0] = b->hist_sigma[1];
-  b->hist_q[0] = b->hist_q[1];
-  b->hist_sigma[1] = b->at;
-  b->hist_q[1] = q;
-  b->nhist++;
-  b->reached = q;
-  return 0;
+  balloon_curve *cv = c == AT_Q ? b->cd : b->cq;
+  const double h = balloon_curve_model(cv)->h, l0 = p->shot.l0;
+  const double delta0_spread = c == AT_Q ? spread * h / (l0 * l0) : 0.0;
+  b->rows[b->n++] = (balloon_boundary_row){
+    p->q, p->delta0, p->shot.pe, p->lambda_e, l0, p->shot.alpha, p->shot.beta, cimag(p->sigma),
+    balloon_location_error(delta0_spread, b->rtol, p->delta0, 0),
+    c == AT_L0 ? balloon_location_error(spread, b->rtol, p->q, 0) : 0.0};
+  b->last[0] = b->last[1];
+  b->last[1] = *p;
+  b->npoints++;
+  b->reached = p->q;
+  return BALLOON_OK;
+}
+
+/* the boundary's coordinates, scaled: q over its range, Δ0 over a quarter */
+static double scaled_q(const balloon_boundary *b, double q) { return q / fabs(b->spec.to - b->spec.from); }
+static double scaled_delta0(double delta0) { return delta0 / 0.25; }
+
+/* n, found from the prediction (q, Δ0) a step from p1, is the boundary
+ * followed: within `near` of the prediction (scaled), its ω within 20 %
+ * (+ 0.05) of p1's and not fallen to zero */
+static int accepted(const balloon_boundary *b, const point *n, const point *p1, double q, double delta0, double near)
+{
+  const double omega = cimag(n->sigma), last = cimag(p1->sigma);
+  return fabs(omega - last) < 0.2 * last + 0.05 && omega > OMEGA_MIN &&
+         hypot(scaled_q(b, n->q - q), scaled_delta0(n->delta0 - delta0)) < near;
 }
 
 int balloon_boundary_run(balloon_boundary *b)
 {
-  const balloon_curve_layout at = balloon_curve_layout_of(b->curve);
+  const balloon_boundary_spec *sp = &b->spec;
   b->n = 0;
-  b->nhist = 0;
+  b->npoints = 0;
   b->end = BALLOON_BOUNDARY_END_NO_START;
-  b->reached = b->spec.from;
+  b->reached = sp->from;
   /* the first point: the balloon given, on the curve at q = from, and the
    * zero of ψ nearest it along the curve */
   balloon_solution sol;
   memset(&sol, 0, sizeof sol);
-  sol.shot = b->spec.shot;
+  sol.shot = sp->shot;
   if (balloon_solver_newton(b->s, BALLOON_FIX_L0, &sol) != BALLOON_OK) return BALLOON_OK;
-  balloon_curve_set(b->curve, b->spec.q, b->spec.from);
-  const int n = cont_tracer_problem(b->tr)->n;
-  double *u = calloc(2 * (size_t)n, sizeof *u), *dir = u ? u + n : NULL;
-  cont_located first;
-  if (!u || cont_located_init(&first, cont_tracer_problem(b->tr)) != CONT_OK) {
-    free(u);
+  point p;
+  double spread;
+  if (put_on(b, AT_Q, sp->from, &sol.shot, I * sp->omega, &p, &spread) != 0) return BALLOON_OK;
+  int st = keep(b, AT_Q, &p, spread);
+  if (st != BALLOON_OK) {
     b->end = BALLOON_BOUNDARY_END_FAILED;
-    return BALLOON_ENOMEM;
+    return st;
   }
-  balloon_curve_pack(b->curve, &sol.shot, u);
-  dir[at.l0] = 1.0;
-  b->sigma = I * b->spec.omega;
-  b->slope = 0.0;
-  b->nseen = 0;
-  int st = BALLOON_OK;
-  if (cont_zero_near(b->tr, u, dir, psi, b, PSI_TOL, 60, &first) == CONT_OK && sigma_at(b, &first) == 0) {
-    cont_foldcont_opts fo = cont_foldcont_defaults();
-    fo.psi = psi;
-    fo.psi_tol = PSI_TOL;
-    fo.from = b->spec.from;
-    fo.to = b->spec.to;
-    fo.max_steps = b->o.max_steps;
-    fo.set = set_param;
-    fo.accept = same_point;
-    fo.fold = keep_point;
-    fo.ctx = b;
-    double reached;
-    const int fc = cont_foldcont_run(b->tr, &first, &fo, &reached);
-    switch (fc) {
-    case CONT_OK: b->end = BALLOON_BOUNDARY_END_COMPLETE; break;
-    case CONT_CONTINUE: b->end = BALLOON_BOUNDARY_END_STEPS; break;
-    case CONT_ENOCONV: b->end = BALLOON_BOUNDARY_END_LOST; break;
-    default: b->end = BALLOON_BOUNDARY_END_FAILED; st = fc; break;
+  /* then steps along the boundary in (q, Δ0), scaled: each predicted from
+   * the last two points (the first along q), put on at the predicted q
+   * where the boundary runs more along q than along Δ0, else at the
+   * predicted l0; the step grows by 1.3 after a success (to 0.1) and
+   * halves after a failure (to 1e-6) */
+  const double toward = sp->to > sp->from ? 1.0 : -1.0;
+  double h = 0.02;
+  b->end = BALLOON_BOUNDARY_END_NONE;
+  for (long step = 0; b->end == BALLOON_BOUNDARY_END_NONE; step++) {
+    if (step >= b->o.max_steps) {
+      b->end = BALLOON_BOUNDARY_END_STEPS;
+      break;
     }
+    const point *p1 = &b->last[1], *p0 = &b->last[0];
+    double tq = toward, td = 0.0, dist = 0.0;
+    if (b->npoints >= 2) {
+      tq = scaled_q(b, p1->q - p0->q);
+      td = scaled_delta0(p1->delta0 - p0->delta0);
+      dist = hypot(tq, td);
+      tq /= dist;
+      td /= dist;
+    }
+    int ok = 0;
+    while (!ok && h >= 1e-6) {
+      const double r = b->npoints >= 2 ? h / dist : 0.0;
+      double q = p1->q + h * tq * fabs(sp->to - sp->from);
+      const int past_to = (q - sp->to) * toward >= 0.0, past_from = (q - sp->from) * toward <= 0.0;
+      corrector c = fabs(tq) >= fabs(td) ? AT_Q : AT_L0;
+      double rr = r;
+      if (past_to || past_from) {   /* the range's end: there, at that q */
+        const double qe = past_to ? sp->to : sp->from;
+        rr = r * (qe - p1->q) / (q - p1->q);
+        q = qe;
+        c = AT_Q;
+      }
+      balloon_shot pred = p1->shot;
+      double complex sigma = p1->sigma;
+      if (b->npoints >= 2) {
+        pred.pe += rr * (p1->shot.pe - p0->shot.pe);
+        pred.alpha += rr * (p1->shot.alpha - p0->shot.alpha);
+        pred.beta += rr * (p1->shot.beta - p0->shot.beta);
+        pred.l0 += rr * (p1->shot.l0 - p0->shot.l0);
+        sigma += rr * (p1->sigma - p0->sigma);
+        if (c == AT_L0) q = p1->q + rr * (p1->q - p0->q);
+      }
+      /* the corrector the direction asks for, then (not at the range's
+       * end) the other: near a turn in q the predicted q may lie past it,
+       * where only the predicted l0 finds the boundary */
+      const double delta0_pred = p1->delta0 + (b->npoints >= 2 ? rr * (p1->delta0 - p0->delta0) : 0.0);
+      point n;
+      for (int k = 0; k < (past_to || past_from ? 1 : 2) && !ok; k++) {
+        const corrector ck = k ? (c == AT_Q ? AT_L0 : AT_Q) : c;
+        ok = put_on(b, ck, q, &pred, sigma, &n, &spread) == 0 && accepted(b, &n, p1, q, delta0_pred, 2.0 * h);
+        if (ok) c = ck;
+      }
+      if (ok) {
+        if ((st = keep(b, c, &n, spread)) != BALLOON_OK) {
+          b->end = BALLOON_BOUNDARY_END_FAILED;
+          return st;
+        }
+        if (past_to) b->end = BALLOON_BOUNDARY_END_COMPLETE;
+        else if (past_from) b->end = BALLOON_BOUNDARY_END_BACK;
+        h = fmin(1.3 * h, 0.1);
+      } else {
+        h *= 0.5;
+      }
+    }
+    if (!ok) b->end = BALLOON_BOUNDARY_END_LOST;
   }
-  cont_located_free(&first);
-  free(u);
-  return st;
+  return BALLOON_OK;
 }
 
 size_t balloon_boundary_rows(const balloon_boundary *b) { return b->n; }
@@ -279,7 +366,7 @@ const balloon_boundary_row *balloon_boundary_row_at(const balloon_boundary *b, s
 }
 balloon_boundary_end balloon_boundary_end_of(const balloon_boundary *b) { return b->end; }
 double balloon_boundary_reached(const balloon_boundary *b) { return b->reached; }
-long balloon_boundary_evaluations(const balloon_boundary *b) { return cont_tracer_evals(b->tr); }
+long balloon_boundary_evaluations(const balloon_boundary *b) { return cont_tracer_evals(b->td) + cont_tracer_evals(b->tq); }
 long balloon_boundary_shots(const balloon_boundary *b) { return b->shots; }
 const balloon_model *balloon_boundary_model(const balloon_boundary *b) { return &b->started; }
 
@@ -296,9 +383,13 @@ const char *balloon_boundary_why(const balloon_boundary *b)
   case BALLOON_BOUNDARY_END_STEPS:
     snprintf(w->why, sizeof w->why, "incomplete: max_steps ran out at %s = %.6g", q, b->reached);
     break;
+  case BALLOON_BOUNDARY_END_BACK:
+    snprintf(w->why, sizeof w->why, "the boundary turned back in %s and returned to %s = %g (Δ0 = %.8g)", q, q,
+             b->spec.from, b->n ? b->rows[b->n - 1].delta0 : 0.0);
+    break;
   case BALLOON_BOUNDARY_END_LOST: case BALLOON_BOUNDARY_END_FAILED:
-    snprintf(w->why, sizeof w->why, "lost the Hopf point at %s = %.6g, ω = %.4g (the boundary may turn back in %s "
-             "here, or ω fall to zero: a Bogdanov–Takens point)", q, b->reached, omega, q);
+    snprintf(w->why, sizeof w->why, "lost the Hopf point at %s = %.6g, ω = %.4g (ω falling to zero, a "
+             "Bogdanov–Takens point, or a model's edge)", q, b->reached, omega);
     break;
   default: w->why[0] = '\0';
   }

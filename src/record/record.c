@@ -607,11 +607,11 @@ int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp
 
 int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp)
 {
-  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error\n", param);
+  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error,%s_error\n", param, param);
   for (size_t i = 0; i < balloon_boundary_rows(b); i++) {
     const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
-    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
-            r->alpha, r->beta, r->omega, r->error);
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e,
+            r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error);
   }
   return ferror(fp) ? -1 : 0;
 }

@@ -107,7 +107,8 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
 
 /* A fold continuation's folds.csv (a column named param, then delta0, pe,
  * lambda_e, l0, alpha, beta, error) and a Hopf boundary's boundary.csv
- * (the same, omega before error): 0, or −1 on a write error. */
+ * (the same, omega before error, PARAM_error after it): 0, or −1 on a
+ * write error. */
 int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp);
 int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp);
 
