@@ -6,6 +6,8 @@ benchmark('trace', find_program('python3'), args: [files('bench_trace.py'), ball
   timeout: 1200, verbose: true)
 benchmark('work-precision', find_program('python3'), args: [files('work_precision.py'), balloon_exe],
   timeout: 3600, verbose: true)
+benchmark('boundary', find_program('python3'), args: [files('bench_boundary.py'), balloon_exe],
+  timeout: 600, verbose: true)
 bench_sparse = executable('bench_sparse', 'bench_sparse.c', dependencies: [cont_dep, m_dep],
   include_directories: include_directories('../examples'))
 benchmark('sparse', bench_sparse, timeout: 600, verbose: true)

@@ -41,7 +41,8 @@ typedef struct {
 } balloon_boundary_spec;
 
 typedef struct {
-  long max_steps;           /* parameter steps at most [400] */
+  long max_steps;           /* steps at most [400] */
+  double max_step;          /* a step at most, in the plane of q over its range and Δ0 over 0.25 [0.1] */
 } balloon_boundary_opts;
 
 balloon_boundary_opts balloon_boundary_defaults(void);

@@ -39,6 +39,8 @@ typedef struct {
   double from, to, start_delta0;
   int has_from, has_to, has_fold;
   long steps;
+  double max_step;          /* --fold hopf's */
+  int has_max_step;
   int has_start_pe, has_start_shot;
   double start_pe;
   cli_target t;             /* --delta0-guess */
@@ -88,6 +90,8 @@ static const cli_opt folds_opts[] = {
    "trace's (its run.json beside FILE); options given here override"},
   CLI_IGNORE("index"),   /* read before parsing, with --from-special (special_args) */
   CLI_LONG("steps", request, steps, CLI_NO_FLAG, 1, 1000000, "N", "parameter steps at most [400]"),
+  CLI_NUMBER("max-step", request, max_step, CLI_GIVEN(request, has_max_step), 1e-4, 1.0, "H", "--fold hopf: a step at most, in the plane of the\n"
+             "parameter over its range and Δ0 over 0.25 [0.1]"),
   CLI_STRING("out", request, out_dir, "DIR", "write DIR/folds.csv and DIR/run.json [folds]"),
   CLI_HEADING("\nexit: 0 the whole range; 2 bad input; 3 no starting fold, or the fold was lost\n"
               "      (the rows up to there are written); 4 the output cannot be written;\n"
@@ -118,6 +122,7 @@ static int parse(int argc, char **argv, request *rq)
   cli_common_init(&rq->c);
   rq->start_delta0 = balloon_folds_spec_default(BALLOON_FOLD_IN_PE, BALLOON_GAMMA, 0.0, 1.0).start_delta0;
   rq->steps = balloon_folds_defaults().max_steps;
+  rq->max_step = balloon_boundary_defaults().max_step;
   rq->out_dir = "folds";
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
@@ -138,6 +143,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--delta0-guess picks among the balloons of --start-pe: it needs --start-pe");
     return -1;
   }
+  if (rq->has_max_step && rq->fold != FOLD_HOPF) { cli_error(CMD, "--max-step: a Hopf boundary's, not a fold's"); return -1; }
   if (rq->fold == FOLD_HOPF && !have_special) {
     cli_error(CMD, "--fold hopf: the Hopf point of a trace --stability, --from-special FILE --index K");
     return -1;
@@ -259,6 +265,7 @@ static int run_boundary(const request *rq, double t0)
   const balloon_boundary_spec spec = {rq->q, rq->from, rq->to, rq->start_shot, special_omega};
   balloon_boundary_opts o = balloon_boundary_defaults();
   o.max_steps = rq->steps;
+  o.max_step = rq->max_step;
   balloon_solver *s = cli_common_solver(CMD, &rq->c);
   if (!s) return EXIT_NOSOLVE;
   int st;

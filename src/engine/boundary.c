@@ -27,10 +27,16 @@
 #define OMEGA_MIN 1e-3
 /* ψ's zero to this in the chord parameter (the trace's sigma_tol) */
 #define PSI_TOL 1e-9
+/* the tracer's steps each way looking for the zero where the secant fails
+ * (a point further is no longer near its prediction) */
+#define SEARCH_STEPS 8
 /* the eigenvalues ψ has refined in the current search, by the curve's coordinate */
 enum { SEEN = 64 };
 
-balloon_boundary_opts balloon_boundary_defaults(void) { return (balloon_boundary_opts){.max_steps = 400}; }
+balloon_boundary_opts balloon_boundary_defaults(void)
+{
+  return (balloon_boundary_opts){.max_steps = 400, .max_step = 0.1};
+}
 
 /* A point of the boundary: q, the balloon, the crossing eigenvalue */
 typedef struct {
@@ -61,6 +67,7 @@ struct balloon_boundary {
   double complex seen_sigma[SEEN];
   int nseen;
   long shots;
+  double psi_slope[2];      /* dψ/d(coordinate) at the last point of each corrector (NAN: none) */
   point last[2];            /* the last two points kept */
   int npoints;
   balloon_boundary_row *rows;
@@ -88,6 +95,7 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   if (!(spec->shot.pe > 0.0 && spec->shot.l0 > 0.0 && isfinite(spec->shot.alpha))) *why = "shot";
   else if (!(spec->omega > 0.0 && isfinite(spec->omega))) *why = "omega";
   else if (o.max_steps < 1) *why = "max_steps";
+  else if (!(o.max_step >= 1e-4 && o.max_step <= 1.0)) *why = "max_step (1e-4 to 1)";
   if (*why) return NULL;
   balloon_boundary *b = calloc(1, sizeof *b);
   if (!b || !(b->s = balloon_solver_clone(s))) {
@@ -186,6 +194,56 @@ static double psi(const cont_point *pt, void *ctx)
 /* The Hopf point nearest the prediction (q, shot, sigma) by corrector c:
  * 0 with *out (its q, balloon, eigenvalue) and the bracket's width in the
  * curve's coordinate (l0 or q) in *spread; −1 none near it */
+/* The secant method on ψ in the curve's coordinate u_k, from u (each
+ * point put on the curve at its u_k by one correction): 0 with *at the
+ * point it converged at (ψ evaluated there last: b->sigma its eigenvalue)
+ * and *width its last step, below PSI_TOL (1 + |u_k|); −1 when it fails
+ * or strays further than 5 % from its start (the caller falls back to
+ * stepping along the curve) */
+static int secant_zero(balloon_boundary *b, cont_tracer *tr, const double *u, int k, const double *dir,
+                       double *slope, cont_point *at, double *width)
+{
+  const cont_problem *p = cont_tracer_problem(tr);
+  const int n = p->n;
+  cont_point P0 = {0}, P1 = {0};
+  double *v = calloc((size_t)n, sizeof *v);
+  int rc = -1;
+  if (!v || cont_point_init(&P0, p) != CONT_OK || cont_point_init(&P1, p) != CONT_OK) goto done;
+  const double x0 = u[k], reach = 0.05 * (1.0 + fabs(x0));
+  double xa = x0, xb = x0 + 1e-4 * (1.0 + fabs(x0));
+  if (cont_tracer_correct_at(tr, u, k, xa, dir, &P0) != CONT_OK) goto done;
+  double fa = psi(&P0, b);
+  /* the first step with the slope of the last point's secant (the same
+   * corrector's), where it is small enough to trust */
+  if (isfinite(*slope) && *slope != 0.0 && fabs(fa / *slope) < 0.1 * reach) xb = xa - fa / *slope;
+  if (xb == xa) xb = xa + 1e-4 * (1.0 + fabs(x0));
+  if (isnan(fa) || cont_tracer_correct_at(tr, P0.u, k, xb, dir, &P1) != CONT_OK) goto done;
+  double fb = psi(&P1, b);
+  for (int it = 0; it < 12 && !isnan(fb) && fb != fa; it++) {
+    const double xc = xb - fb * (xb - xa) / (fb - fa);
+    if (!(fabs(xc - x0) <= reach)) break;
+    if (fabs(xc - xb) <= PSI_TOL * (1.0 + fabs(xb)) || fb == 0.0) {
+      cont_point_copy(at, &P1);
+      *width = fabs(xc - xb);
+      *slope = (fb - fa) / (xb - xa);
+      rc = 0;
+      break;
+    }
+    for (int j = 0; j < n; j++) v[j] = P1.u[j] + (P1.u[j] - P0.u[j]) * (xc - xb) / (xb - xa);
+    cont_point_swap(&P0, &P1);
+    xa = xb;
+    fa = fb;
+    xb = xc;
+    if (cont_tracer_correct_at(tr, v, k, xb, dir, &P1) != CONT_OK) break;
+    fb = psi(&P1, b);
+  }
+done:
+  cont_point_free(&P0);
+  cont_point_free(&P1);
+  free(v);
+  return rc;
+}
+
 static int put_on(balloon_boundary *b, corrector c, double q, const balloon_shot *shot, double complex sigma,
                   point *out, double *spread)
 {
@@ -209,13 +267,22 @@ static int put_on(balloon_boundary *b, corrector c, double q, const balloon_shot
     b->sigma = sigma;
     b->slope = 0.0;
     b->nseen = 0;
-    if (cont_zero_near(tr, u, dir, psi, b, PSI_TOL, 60, &loc) == CONT_OK && !isnan(psi(&loc.at, b))) {
+    const int k = c == AT_Q ? at.l0 : at.q;
+    /* the secant from the prediction (a few ψ), else the tracer's steps
+     * along the curve to ψ's sign change and Brent */
+    int found = secant_zero(b, tr, u, k, dir, &b->psi_slope[c], &loc.at, spread) == 0;
+    if (!found) {
+      b->sigma = sigma;
+      b->slope = 0.0;
+      b->nseen = 0;
+      found = cont_zero_near(tr, u, dir, psi, b, PSI_TOL, SEARCH_STEPS, &loc) == CONT_OK && !isnan(psi(&loc.at, b));
+      if (found) *spread = fabs(loc.lo.u[k] - loc.hi.u[k]);
+    }
+    if (found) {
       out->sigma = b->sigma;
       balloon_curve_unpack(cv, loc.at.u, &out->shot);
       out->q = c == AT_Q ? q : loc.at.u[at.q];
       out->delta0 = balloon_delta0_of_l0(balloon_curve_model(cv), out->shot.l0);   /* (the model at its q: psi's shot) */
-      const int k = c == AT_Q ? at.l0 : at.q;
-      *spread = fabs(loc.lo.u[k] - loc.hi.u[k]);
       balloon_profile prof;
       if (balloon_curve_profile(cv, loc.at.u, &prof) == BALLOON_OK) {
         out->lambda_e = prof.lambda_e;
@@ -271,6 +338,7 @@ int balloon_boundary_run(balloon_boundary *b)
   const balloon_boundary_spec *sp = &b->spec;
   b->n = 0;
   b->npoints = 0;
+  b->psi_slope[AT_Q] = b->psi_slope[AT_L0] = NAN;
   b->end = BALLOON_BOUNDARY_END_NO_START;
   b->reached = sp->from;
   /* the first point: the balloon given, on the curve at q = from, and the
@@ -290,10 +358,10 @@ int balloon_boundary_run(balloon_boundary *b)
   /* then steps along the boundary in (q, Δ0), scaled: each predicted from
    * the last two points (the first along q), put on at the predicted q
    * where the boundary runs more along q than along Δ0, else at the
-   * predicted l0; the step grows by 1.3 after a success (to 0.1) and
+   * predicted l0; the step grows by 1.3 after a success (to max_step) and
    * halves after a failure (to 1e-6) */
   const double toward = sp->to > sp->from ? 1.0 : -1.0;
-  double h = 0.02;
+  double h = fmin(0.02, b->o.max_step);
   b->end = BALLOON_BOUNDARY_END_NONE;
   for (long step = 0; b->end == BALLOON_BOUNDARY_END_NONE; step++) {
     if (step >= b->o.max_steps) {
@@ -349,7 +417,7 @@ int balloon_boundary_run(balloon_boundary *b)
         }
         if (past_to) b->end = BALLOON_BOUNDARY_END_COMPLETE;
         else if (past_from) b->end = BALLOON_BOUNDARY_END_BACK;
-        h = fmin(1.3 * h, 0.1);
+        h = fmin(1.3 * h, b->o.max_step);
       } else {
         h *= 0.5;
       }
