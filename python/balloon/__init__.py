@@ -27,10 +27,10 @@ from ._errors import (BalloonError, BalloonIOError, BalloonMemoryError, Converge
                       FunctionError, ImpossibleError, IntegrationError, InterruptedSearch, InvalidError,
                       NotFoundError, SlackError,
                       TooManyCrossingsError, UnboundedError, exception_for, _factory)
-from ._results import Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum, branch_columns
+from ._results import BoundaryCurve, Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum, branch_columns
 
 __all__ = ["Model", "solve", "trace", "tracing", "stability", "simulate", "folds", "run_scene", "Scene", "Solution", "Branch",
-           "Special", "Spectrum", "Motion", "FoldCurve", "Rows", "Record", "BalloonError", "InvalidError",
+           "Special", "Spectrum", "Motion", "FoldCurve", "BoundaryCurve", "Rows", "Record", "BalloonError", "InvalidError",
            "ConvergenceError", "FoldError", "UnboundedError", "NotFoundError", "ImpossibleError",
            "TooManyCrossingsError", "SlackError", "IntegrationError", "BalloonIOError", "BalloonMemoryError",
            "FunctionError", "InterruptedSearch", "exception_for", "__version__"]
@@ -502,8 +502,9 @@ def folds(model=None, **kw):
     if from_special is not None:
         if "start" in kw or "start_pe" in kw:
             raise ValueError("folds: give only one of start, start_pe and from_special")
-        shot, kind, settings = _balloon.read_fold(os.fspath(from_special), _o.integer("index", index, 0, 1000000))
-        special = {"shot": shot}
+        shot, kind, settings, omega = _balloon.read_fold(os.fspath(from_special),
+                                                         _o.integer("index", index, 0, 1000000))
+        special = {"shot": shot, "omega": omega}
         kw.setdefault("fold", kind)
         for name, value in settings:
             key = name.replace("-", "_")
@@ -516,6 +517,8 @@ def folds(model=None, **kw):
         param_key = (kw.get("param") or "").replace("-", "_")
         if isinstance(span, (tuple, list)) and len(span) == 2 and span[0] is None and param_key in special:
             kw["span"] = (special[param_key], span[1])
+    if kw.get("fold") == "hopf":
+        return _boundary(model, special, kw)
     fold = _o.choice("fold", kw.pop("fold", None) or "", _FOLDS) if "fold" in kw else None
     if fold is None:
         raise ValueError("folds: fold='pe' or fold='delta0' is required")
@@ -554,6 +557,30 @@ def folds(model=None, **kw):
     _o.no_more(kw, "folds")
     rows, end, _status = _balloon.folds(cfg, spec)
     return FoldCurve(rows, end, param)
+
+
+def _boundary(model, special, kw):
+    """folds() of a Hopf point (from_special's entry, or fold="hopf" with
+    it): its stability boundary, as `balloon folds --from-special` with a
+    Hopf entry; max_steps [400], max_step [0.1].  Returns a BoundaryCurve."""
+    kw.pop("fold")
+    if special is None:
+        raise ValueError("folds: fold='hopf' follows the Hopf point of a trace: from_special=PATH and index=K")
+    param = kw.pop("param", None)
+    if param is None:
+        raise ValueError("folds: param is required")
+    q = _param_id(param, "folds")
+    frm, to = _span(kw, "folds")
+    key = _param_range(model, kw, param, frm, to)
+    if key == "dn":
+        kw["kind"] = "drag"
+    spec = {"q": q, "from": frm, "to": to, "shot": special["shot"], "omega": special["omega"],
+            "max_steps": _o.integer("max_steps", kw.pop("max_steps", 400), 1, 1000000),
+            "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
+    cfg = _o.config(model, kw, "folds")
+    _o.no_more(kw, "folds")
+    rows, end, _status, why = _balloon.boundary(cfg, spec)
+    return BoundaryCurve(rows, end, param, why)
 
 
 # ---- scenes (docs/batch.md): a scene file's curves run here ----------------------

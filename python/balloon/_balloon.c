@@ -21,6 +21,7 @@
 #include "balloon/balloon.h"
 #include "balloon/find.h"
 #include "balloon/folds.h"
+#include "balloon/boundary.h"
 #include "balloon/motion.h"
 #include "balloon/settings.h"
 #include "balloon/simulation.h"
@@ -716,6 +717,50 @@ static PyObject *py_folds(PyObject *self, PyObject *args)
   return out;
 }
 
+/* boundary(cfg, spec) -> (rows array (n × 10: q, delta0, pe, lambda_e, l0, alpha, beta, omega, error,
+ * q_error), end, status, why): a Hopf point's stability boundary (balloon_boundary) */
+static PyObject *py_boundary(PyObject *self, PyObject *args)
+{
+  (void)self;
+  PyObject *cfg, *sd;
+  if (!PyArg_ParseTuple(args, "O!O!", &PyDict_Type, &cfg, &PyDict_Type, &sd)) return NULL;
+  int q;
+  balloon_boundary_spec sp;
+  balloon_boundary_opts o = balloon_boundary_defaults();
+  if (get_int(sd, "q", &q) || get_double(sd, "from", &sp.from) || get_double(sd, "to", &sp.to) ||
+      get_double(sd, "omega", &sp.omega) || get_long(sd, "max_steps", &o.max_steps) ||
+      get_double(sd, "max_step", &o.max_step) || get_shot(PyDict_GetItemString(sd, "shot"), &sp.shot) != 0)
+    return NULL;
+  sp.q = (balloon_param)q;
+  balloon_solver *s = solver_of(cfg);
+  if (!s) return NULL;
+  int st = BALLOON_OK;
+  const char *why = NULL;
+  balloon_boundary *b = balloon_boundary_create(s, &sp, &o, &st, &why);
+  balloon_solver_free(s);
+  if (!b) return st == BALLOON_EINVAL ? raise_status(st, why ? why : "invalid", NULL) : PyErr_NoMemory();
+  Py_BEGIN_ALLOW_THREADS
+  st = balloon_boundary_run(b);
+  Py_END_ALLOW_THREADS
+  PyObject *out = NULL;
+  const size_t n = balloon_boundary_rows(b);
+  if (n == 0) {
+    raise_status(st != BALLOON_OK ? st : BALLOON_ENOTFOUND, balloon_boundary_why(b), NULL);
+  } else {
+    double *rows = malloc(sizeof(double) * 10 * n);
+    for (size_t i = 0; rows && i < n; i++) {
+      const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
+      const double v[10] = {r->q, r->delta0, r->pe, r->lambda_e, r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error};
+      memcpy(rows + 10 * i, v, sizeof v);
+    }
+    PyObject *a = rows ? array_of(rows, (npy_intp)n, 10) : PyErr_NoMemory();
+    free(rows);
+    if (a) out = Py_BuildValue("(Niis)", a, (int)balloon_boundary_end_of(b), st, balloon_boundary_why(b));
+  }
+  balloon_boundary_free(b);
+  return out;
+}
+
 /* ---- simulate -------------------------------------------------------------------- */
 
 typedef struct {
@@ -1060,7 +1105,8 @@ static PyObject *py_read_guess(PyObject *self, PyObject *args)
   return Py_BuildValue("(dddd)", shot.pe, shot.alpha, shot.beta, shot.l0);
 }
 
-/* read_fold(path, index) -> ((pe, alpha, beta, l0), fold, ((name, value), ...)): a trace's fold
+/* read_fold(path, index) -> ((pe, alpha, beta, l0), fold, ((name, value), ...), omega): a trace's fold
+ * (or Hopf point, fold "hopf" with its frequency)
  * and the trace's model there (libballoon's reader); its errors name from_special or index */
 static PyObject *py_read_fold(PyObject *self, PyObject *args)
 {
@@ -1085,7 +1131,7 @@ static PyObject *py_read_fold(PyObject *self, PyObject *args)
     }
     PyTuple_SET_ITEM(settings, j, pair);
   }
-  return Py_BuildValue("((dddd)sN)", fs.shot.pe, fs.shot.alpha, fs.shot.beta, fs.shot.l0, fs.fold, settings);
+  return Py_BuildValue("((dddd)sNd)", fs.shot.pe, fs.shot.alpha, fs.shot.beta, fs.shot.l0, fs.fold, settings, fs.omega);
 }
 
 /* shape_file(path) -> {"s": array, "dx": ..., ...} (the columns present) */
@@ -1148,6 +1194,7 @@ static PyMethodDef methods[] = {
   {"solve", py_solve, METH_VARARGS, "balloon_find: [(record, shape)]"},
   {"stability", py_stability, METH_VARARGS, "balloon_spectrum: (record, shapes)"},
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
+  {"boundary", py_boundary, METH_VARARGS, "balloon_boundary: (rows, end, status, why)"},
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},
   {"read_guess", py_read_guess, METH_VARARGS, "a solve's JSON read back: its shot"},

@@ -306,3 +306,29 @@ class FoldCurve:
 
     def __repr__(self):
         return f"FoldCurve({len(self.rows)} folds in {self.param}, end={self.end!r})"
+
+
+BOUNDARY_COLUMNS = ("delta0", "pe", "lambda_e", "l0", "alpha", "beta", "omega", "error")
+
+
+class BoundaryCurve:
+    """A Hopf point's stability boundary in a second parameter: .rows
+    (boundary.csv's columns: the parameter by its name, delta0, pe,
+    lambda_e, l0, alpha, beta, omega, error, then PARAM_error), .end
+    ("complete", "steps", "lost", "failed", "back": turned back to the
+    parameter's start), .why (how it ended, in words), .param."""
+
+    _ENDS = {0: "complete", 1: "steps", 2: "lost", 3: "no-start", 4: "failed", 5: "back"}
+
+    def __init__(self, rows, end, param, why):
+        self.param = param
+        cols = {param: np.ascontiguousarray(rows[:, 0])}
+        for k, c in enumerate(BOUNDARY_COLUMNS):
+            cols[c] = np.ascontiguousarray(rows[:, k + 1])
+        cols[f"{param}_error"] = np.ascontiguousarray(rows[:, 9])
+        self.rows = Rows(cols)
+        self.end = self._ENDS.get(end, str(end))
+        self.why = why
+
+    def __repr__(self):
+        return f"BoundaryCurve({len(self.rows)} Hopf points in {self.param}, end={self.end!r})"

@@ -188,6 +188,27 @@ def test_folds_from_a_traced_fold_equals_cli(exe, tmp_path):
         balloon.folds(from_special=trace / "special.json", param="gamma", span=(None, 41))
 
 
+def test_hopf_boundary_equals_cli(exe, tmp_path):
+    """folds(from_special=, index=) of a Hopf point: its stability boundary, as --from-special."""
+    trace = tmp_path / "t"
+    run(exe, "trace", "--param", "delta0", "--from", -0.2, "--to", -0.05, "--dn", 1, "--Lambda", 2, "--stability",
+        "--out", trace)
+    sp = json.load(open(trace / "special.json"))
+    k = next(i for i, e in enumerate(sp) if e.get("kind") == "hopf")
+    run(exe, "folds", "--from-special", trace / "special.json", "--index", k, "--param", "gamma", "--to", 34,
+        "--out", tmp_path / "b")
+    b = balloon.folds(from_special=trace / "special.json", index=k, param="gamma", span=(None, 34))
+    csv = np.genfromtxt(tmp_path / "b" / "boundary.csv", delimiter=",", names=True)
+    for name in csv.dtype.names:
+        if name.endswith("error"):   # boundary.csv writes them to 4 digits
+            assert np.allclose(b.rows[name], csv[name], rtol=1e-3, atol=0), name
+        else:
+            assert np.array_equal(b.rows[name], csv[name]), name
+    assert b.end == "complete" and b.why == "" and len(b.rows) > 5
+    with pytest.raises(ValueError, match="from_special"):
+        balloon.folds(fold="hopf", param="gamma", span=(33, 34), dn=1)
+
+
 # ---- errors --------------------------------------------------------------------
 
 @pytest.mark.parametrize("kw,exc,word", [
