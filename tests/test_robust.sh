@@ -224,7 +224,7 @@ check "--index past the end names how many there are" grep -q 'has 3 special poi
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors)" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -265,6 +265,20 @@ other = [e for e in sp if e.get("kind") == "hopf"][1]
 assert 22.7 < turn < 22.8 and float(rows[-1]["gamma"]) == 33, (turn, rows[-1])
 assert abs(float(rows[-1]["delta0"]) - other["delta0"]) < other["error"] + float(rows[-1]["error"]), (rows[-1], other)
 assert abs(float(rows[-1]["omega"]) - other["frequency"]) < 1e-6, (rows[-1], other)
+# in d_n: up, the tongue closes near d_n 1.49 and returns to d_n 1 at the other Hopf point; down to 0.001 the
+# Hopf point ends on a drag-free balloon that is stable (its frequency the limit of omega)
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/rt/special.json", "--index", str(hopf), "--param",
+                    "dn", "--to", "5", "--out", f"{tmp}/rdn"], capture_output=True, text=True)
+rows = list(csv.DictReader(open(f"{tmp}/rdn/boundary.csv")))
+assert r.returncode == 0 and 1.45 < max(float(x["dn"]) for x in rows) < 1.55, (r.stderr, rows)
+assert all(float(x["dn"]) >= 1 for x in rows) and abs(float(rows[-1]["delta0"]) - other["delta0"]) < 1e-7, rows
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/rt/special.json", "--index", str(hopf), "--param",
+                    "dn", "--to", "0.001", "--out", f"{tmp}/rd0"], capture_output=True, text=True)
+end = list(csv.DictReader(open(f"{tmp}/rd0/boundary.csv")))[-1]
+s0 = json.loads(subprocess.run([balloon, "stability", "--pe", end["pe"], "--delta0-guess", end["delta0"], "--Lambda",
+                                "2", "--count", "4"], capture_output=True, text=True, check=True).stdout)
+assert r.returncode == 0 and float(end["dn"]) == 0.001 and s0["stable"], (r.stderr, end, s0)
+assert min(abs(abs(e["im"]) - float(end["omega"])) for e in s0["eigenvalues"]) < 1e-4, (end, s0["eigenvalues"])
 r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr

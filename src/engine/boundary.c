@@ -381,7 +381,7 @@ int balloon_boundary_run(balloon_boundary *b)
     while (!ok && h >= 1e-6) {
       const double r = b->npoints >= 2 ? h / dist : 0.0;
       double q = p1->q + h * tq * fabs(sp->to - sp->from);
-      const int past_to = (q - sp->to) * toward >= 0.0, past_from = (q - sp->from) * toward <= 0.0;
+      int past_to = (q - sp->to) * toward >= 0.0, past_from = (q - sp->from) * toward <= 0.0;
       corrector c = fabs(tq) >= fabs(td) ? AT_Q : AT_L0;
       double rr = r;
       if (past_to || past_from) {   /* the range's end: there, at that q */
@@ -409,6 +409,15 @@ int balloon_boundary_run(balloon_boundary *b)
         const corrector ck = k ? (c == AT_Q ? AT_L0 : AT_Q) : c;
         ok = put_on(b, ck, q, &pred, sigma, &n, &spread) == 0 && accepted(b, &n, p1, q, delta0_pred, 2.0 * h);
         if (ok) c = ck;
+        /* put on at an l0 past an end of the range: that end, at its q, instead */
+        const int beyond = ok && ck == AT_L0 ? (n.q - sp->to) * toward > 0.0 ? 1 : (n.q - sp->from) * toward < 0.0 ? -1 : 0 : 0;
+        if (beyond) {
+          past_to = beyond > 0;
+          past_from = beyond < 0;
+          const double qe = past_to ? sp->to : sp->from;
+          ok = put_on(b, AT_Q, qe, &pred, sigma, &n, &spread) == 0 && accepted(b, &n, p1, qe, n.delta0, 2.0 * h);
+          c = AT_Q;
+        }
       }
       if (ok) {
         if ((st = keep(b, c, &n, spread)) != BALLOON_OK) {
