@@ -140,58 +140,6 @@ static int write_modes(const char *path, const balloon_mode *md, const balloon_s
   return atomic_commit(&af) == 0 ? 0 : -1;
 }
 
-/* balloon plot ARGS… (this program's plot command), waited for: 0 or −1 */
-/* --plot: FILE-spectrum.{csv,png,svg} and FILE-mode.{csv,png,svg} (the
- * leading mode, or the lowest: its main component, the phase turned so
- * that the largest value is real) */
-static int write_plots(const char *base, const balloon_mode *md, const balloon_spectrum_info *in)
-{
-  char csv[4200], grow[4200], out[4200], title[256];
-  snprintf(csv, sizeof csv, "%s-spectrum.csv", base);
-  snprintf(grow, sizeof grow, "%s-spectrum-growing.csv", base);
-  /* every mode, and the growing ones again in a file of their own: drawn
-   * in a colour of their own */
-  atomic_file af;
-  for (int f = 0; f < 2; f++) {
-    if (f == 1 && in->unstable == 0) break;
-    if (atomic_open(&af, f ? grow : csv) != 0) return -1;
-    fprintf(af.fp, "re,im,error\n");
-    for (int k = 0; k < in->count; k++)
-      if (!f || md[k].growing) fprintf(af.fp, "%.17g,%.17g,%.17g\n", md[k].re, md[k].im, md[k].error);
-    if (atomic_commit(&af) != 0) return -1;
-  }
-  if (in->unstable == 0) unlink(grow);   /* an earlier run's */
-  snprintf(out, sizeof out, "%s-spectrum", base);
-  snprintf(title, sizeof title, "the lowest %d modes: %d growing", in->count, in->unstable);
-  char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--title", title, "--out",
-                out, "--legend", "none", csv, NULL, NULL, NULL, NULL, NULL, NULL};
-  if (in->unstable) {   /* the legend says which are which */
-    char *with[] = {"auto", "--label", "modes", "--label", "growing", csv, grow};
-    memcpy(a1 + 14, with, sizeof with);
-  }
-  if (pictures_draw(a1, 0) != 0) return -1;
-  const int k = in->leading >= 0 ? in->leading : 0;
-  const balloon_mode *m = &md[k];
-  /* the main component: the largest in modulus */
-  int comp = 0;
-  double big[3] = {0.0, 0.0, 0.0};
-  for (int j = 0; j < in->shape_points; j++)
-    for (int a = 0; a < 3; a++) big[a] = fmax(big[a], hypot(m->shape[7 * j + 1 + a], m->shape[7 * j + 4 + a]));
-  for (int a = 1; a < 3; a++)
-    if (big[a] > big[comp]) comp = a;
-  snprintf(csv, sizeof csv, "%s-mode.csv", base);
-  if (atomic_open(&af, csv) != 0) return -1;
-  fprintf(af.fp, "s,phi\n");
-  for (int j = 0; j < in->shape_points; j++) fprintf(af.fp, "%.17g,%.17g\n", m->shape[7 * j], m->shape[7 * j + 1 + comp]);
-  if (atomic_commit(&af) != 0) return -1;
-  snprintf(out, sizeof out, "%s-mode", base);
-  snprintf(title, sizeof title, "mode %d: #gs = %.6g %+.6gi, %s, %d nodes (its %c component)", k, m->re, m->im,
-           balloon_mode_kind_name(m->kind), m->nodes, "xyz"[comp]);
-  char *a2[] = {"balloon", "plot", "--x", "s", "--y", "phi", "--aspect", "auto", "--legend", "none",
-                "--title", title, "--out", out, csv, NULL};
-  return pictures_draw(a2, 0);
-}
-
 int cmd_stability(int argc, char **argv)
 {
   request rq;
@@ -237,7 +185,7 @@ int cmd_stability(int argc, char **argv)
     cli_error(CMD, "--modes: cannot write '%s': %s", rq.modes_path, atomic_last_reason());
     rc = EXIT_IO;
   }
-  if (rc == 0 && rq.plot_path && write_plots(rq.plot_path, md, &in) != 0) {
+  if (rc == 0 && rq.plot_path && pictures_spectrum(rq.plot_path, md, &in) != 0) {
     cli_error(CMD, "--plot: cannot draw '%s-spectrum' and '%s-mode' (balloon plot failed, or no PLplot)",
               rq.plot_path, rq.plot_path);
     rc = EXIT_IO;

@@ -12,6 +12,7 @@
 
 #include "atomic.h"
 #include "balloon/simulation.h"
+#include "balloon/stability.h"
 
 static const double pi = 3.14159265358979323846;
 
@@ -200,3 +201,52 @@ int pictures_scene_args(jobs_argv *a, const char *self, const scene *sc, const c
     bad |= jobs_argv_push(a, jobs_str("%s/%s/curves/%s", out, sc->name, sc->curves[k].name));
   return bad ? -1 : 0;
 }
+
+int pictures_spectrum(const char *base, const balloon_mode *md, const balloon_spectrum_info *in)
+{
+  char csv[4200], grow[4200], out[4200], title[256];
+  snprintf(csv, sizeof csv, "%s-spectrum.csv", base);
+  snprintf(grow, sizeof grow, "%s-spectrum-growing.csv", base);
+  /* every mode, and the growing ones again in a file of their own: drawn
+   * in a colour of their own */
+  atomic_file af;
+  for (int f = 0; f < 2; f++) {
+    if (f == 1 && in->unstable == 0) break;
+    if (atomic_open(&af, f ? grow : csv) != 0) return -1;
+    fprintf(af.fp, "re,im,error\n");
+    for (int k = 0; k < in->count; k++)
+      if (!f || md[k].growing) fprintf(af.fp, "%.17g,%.17g,%.17g\n", md[k].re, md[k].im, md[k].error);
+    if (atomic_commit(&af) != 0) return -1;
+  }
+  if (in->unstable == 0) unlink(grow);   /* an earlier run's */
+  snprintf(out, sizeof out, "%s-spectrum", base);
+  snprintf(title, sizeof title, "the lowest %d modes: %d growing", in->count, in->unstable);
+  char *a1[] = {"balloon", "plot", "--x", "re", "--y", "im", "--markers", "--aspect", "auto", "--title", title, "--out",
+                out, "--legend", "none", csv, NULL, NULL, NULL, NULL, NULL, NULL};
+  if (in->unstable) {   /* the legend says which are which */
+    char *with[] = {"auto", "--label", "modes", "--label", "growing", csv, grow};
+    memcpy(a1 + 14, with, sizeof with);
+  }
+  if (pictures_draw(a1, 0) != 0) return -1;
+  const int k = in->leading >= 0 ? in->leading : 0;
+  const balloon_mode *m = &md[k];
+  /* the main component: the largest in modulus */
+  int comp = 0;
+  double big[3] = {0.0, 0.0, 0.0};
+  for (int j = 0; j < in->shape_points; j++)
+    for (int a = 0; a < 3; a++) big[a] = fmax(big[a], hypot(m->shape[7 * j + 1 + a], m->shape[7 * j + 4 + a]));
+  for (int a = 1; a < 3; a++)
+    if (big[a] > big[comp]) comp = a;
+  snprintf(csv, sizeof csv, "%s-mode.csv", base);
+  if (atomic_open(&af, csv) != 0) return -1;
+  fprintf(af.fp, "s,phi\n");
+  for (int j = 0; j < in->shape_points; j++) fprintf(af.fp, "%.17g,%.17g\n", m->shape[7 * j], m->shape[7 * j + 1 + comp]);
+  if (atomic_commit(&af) != 0) return -1;
+  snprintf(out, sizeof out, "%s-mode", base);
+  snprintf(title, sizeof title, "mode %d: #gs = %.6g %+.6gi, %s, %d nodes (its %c component)", k, m->re, m->im,
+           balloon_mode_kind_name(m->kind), m->nodes, "xyz"[comp]);
+  char *a2[] = {"balloon", "plot", "--x", "s", "--y", "phi", "--aspect", "auto", "--legend", "none",
+                "--title", title, "--out", out, csv, NULL};
+  return pictures_draw(a2, 0);
+}
+

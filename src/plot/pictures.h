@@ -2,11 +2,12 @@
  * drawn by a child running this program's `plot` (only that child loads
  * PLplot).  A motion's frames (the string at every snapshot, as CSV, then
  * side and top views on common axes), its animation (one GIF of both
- * views), the eyelet tension's series, and a scene's figure's command
- * line for batch. */
+ * views), the eyelet tension's series, a spectrum and its leading mode,
+ * and a scene's figure's command line for batch. */
 #ifndef BALLOON_PLOT_PICTURES_H
 #define BALLOON_PLOT_PICTURES_H
 
+#include "balloon/stability.h"
 #include "jobs.h"
 #include "scene_file.h"
 
@@ -46,6 +47,12 @@ int pictures_series(const char *dir);
  * side-NNNN and top-NNNN pictures): a shorter run's would sit beside a
  * longer one's.  Nothing else there is touched. */
 void pictures_remove_frames(const char *dir);
+
+/* `stability --plot BASE`: BASE-spectrum.{csv,png,svg} (every mode, the
+ * growing ones in a colour of their own) and BASE-mode.{csv,png,svg} (the
+ * leading mode, or the lowest: its main component, the phase turned so
+ * that the largest value is real); md with their shapes.  0 or −1. */
+int pictures_spectrum(const char *base, const balloon_mode *md, const balloon_spectrum_info *in);
 
 /* A scene's figure: `SELF plot` with the scene's axes, limits, legend and
  * a label per curve, drawing OUT/NAME/figure from every curve's folder.
