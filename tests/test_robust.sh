@@ -224,7 +224,7 @@ check "--index past the end names how many there are" grep -q 'has 3 special poi
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -279,6 +279,25 @@ s0 = json.loads(subprocess.run([balloon, "stability", "--pe", end["pe"], "--delt
                                 "2", "--count", "4"], capture_output=True, text=True, check=True).stdout)
 assert r.returncode == 0 and float(end["dn"]) == 0.001 and s0["stable"], (r.stderr, end, s0)
 assert min(abs(abs(e["im"]) - float(end["omega"])) for e in s0["eigenvalues"]) < 1e-4, (end, s0["eigenvalues"])
+# --map: every fold and Hopf point of the seed followed, each Hopf curve the one --from-special gives
+r = subprocess.run([balloon, "folds", "--map", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1", "--Lambda",
+                    "2", "--seed-from", "-0.2", "--seed-to", "0.0", "--out", f"{tmp}/map"], capture_output=True, text=True)
+assert r.returncode == 0 and "a map of" in r.stdout, r.stderr
+mrun, mrows = json.load(open(f"{tmp}/map/run.json")), list(csv.DictReader(open(f"{tmp}/map/map.csv")))
+seed = json.load(open(f"{tmp}/map/special.json"))
+want = [k for k, e in enumerate(seed) if (e["type"] == "fold" and e["parameter"] in ("pe", "delta0"))
+        or (e.get("kind") == "hopf" and e["located"])]
+assert [c["entry"] for c in mrun["curves"]] == want, (mrun["curves"], want)
+for k, c in enumerate(mrun["curves"]):
+    pts = [x for x in mrows if int(x["branch"]) == k]
+    e = seed[c["entry"]]
+    assert len(pts) == c["points"] > 2 and float(pts[0]["gamma"]) == 33 and float(pts[-1]["gamma"]) == 34, (c, pts[:1])
+    assert abs(float(pts[0]["delta0"]) - e["delta0"]) < 1e-6, (c, pts[0], e)
+    assert c["kind"] == ("hopf" if e["type"] == "stability_change" else "fold-" + e["parameter"]), c
+h = next(k for k, c in enumerate(mrun["curves"]) if c["kind"] == "hopf")
+mine = [x for x in mrows if int(x["branch"]) == h]
+single = list(csv.DictReader(open(f"{tmp}/rh/boundary.csv")))
+assert [x["delta0"] for x in mine] == [x["delta0"] for x in single] and [x["omega"] for x in mine] == [x["omega"] for x in single]
 r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr

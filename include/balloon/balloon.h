@@ -35,6 +35,7 @@
 #include "balloon/trace.h"
 #include "balloon/folds.h"
 #include "balloon/boundary.h"
+#include "balloon/map.h"
 #include "balloon/find.h"
 #include "balloon/settings.h"
 #include "balloon/simulation.h"

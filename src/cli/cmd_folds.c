@@ -27,6 +27,7 @@
 #include "jobs.h"
 #include "options.h"
 #include "report.h"
+#include "pictures.h"
 #include "scene.h"
 
 static const char *const CMD = "folds";
@@ -40,7 +41,9 @@ typedef struct {
   int has_from, has_to, has_fold;
   long steps;
   double max_step;          /* --fold hopf's */
-  int has_max_step;
+  int has_max_step, map;
+  double seed_from, seed_to, seed;   /* --map's */
+  int has_seed;
   int has_start_pe, has_start_shot;
   double start_pe;
   cli_target t;             /* --delta0-guess */
@@ -90,6 +93,12 @@ static const cli_opt folds_opts[] = {
    "trace's (its run.json beside FILE); options given here override"},
   CLI_IGNORE("index"),   /* read before parsing, with --from-special (special_args) */
   CLI_LONG("steps", request, steps, CLI_NO_FLAG, 1, 1000000, "N", "parameter steps at most [400]"),
+  CLI_FLAG("map", request, map, "or every fold and Hopf point of the curve at --from (traced\n"
+           "with --stability over --seed-from to --seed-to): DIR/map.csv, map.png"),
+  CLI_NUMBER("seed", request, seed, CLI_GIVEN(request, has_seed), -HUGE_VAL, HUGE_VAL, "Q",
+             "--map: the seed curve at NAME = Q [--from], followed both ways"),
+  CLI_DELTA0("seed-from", request, seed_from, CLI_NO_FLAG, "D", "--map: the seed curve from Δ0 = D [-0.8] ..."),
+  CLI_DELTA0("seed-to", request, seed_to, CLI_NO_FLAG, "D", "... to D [0.45]"),
   CLI_NUMBER("max-step", request, max_step, CLI_GIVEN(request, has_max_step), 1e-4, 1.0, "H", "--fold hopf: a step at most, in the plane of the\n"
              "parameter over its range and Δ0 over 0.25 [0.1]"),
   CLI_STRING("out", request, out_dir, "DIR", "write DIR/folds.csv and DIR/run.json [folds]"),
@@ -123,10 +132,14 @@ static int parse(int argc, char **argv, request *rq)
   rq->start_delta0 = balloon_folds_spec_default(BALLOON_FOLD_IN_PE, BALLOON_GAMMA, 0.0, 1.0).start_delta0;
   rq->steps = balloon_folds_defaults().max_steps;
   rq->max_step = balloon_boundary_defaults().max_step;
+  const balloon_map_spec ms = balloon_map_spec_default(BALLOON_GAMMA, 0.0, 1.0);
+  rq->seed_from = ms.delta0_from;
+  rq->seed_to = ms.delta0_to;
   rq->out_dir = "folds";
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
-  if (!rq->has_fold || !rq->param_name) { cli_error(CMD, "--fold and --param are required"); return -1; }
+  if (!(rq->has_fold || rq->map) || !rq->param_name) { cli_error(CMD, "--fold (or --map) and --param are required"); return -1; }
+  if (rq->map && (rq->has_fold || have_special)) { cli_error(CMD, "--map: every fold of the seed, not --fold or --from-special"); return -1; }
   if (!rq->has_from || !rq->has_to || rq->from == rq->to) {
     cli_error(CMD, "--from and --to are required and must differ");
     return -1;
@@ -143,7 +156,7 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--delta0-guess picks among the balloons of --start-pe: it needs --start-pe");
     return -1;
   }
-  if (rq->has_max_step && rq->fold != FOLD_HOPF) { cli_error(CMD, "--max-step: a Hopf boundary's, not a fold's"); return -1; }
+  if (rq->has_max_step && rq->fold != FOLD_HOPF && !rq->map) { cli_error(CMD, "--max-step: a Hopf boundary's, not a fold's"); return -1; }
   if (rq->fold == FOLD_HOPF && !have_special) {
     cli_error(CMD, "--fold hopf: the Hopf point of a trace --stability, --from-special FILE --index K");
     return -1;
@@ -259,13 +272,51 @@ static int boundary_csv(const void *b, const char *param, FILE *fp)
   return balloon_record_boundary_csv(b, param, fp);
 }
 
+static int map_all(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, -1, fp); }
+static int map_folds(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 0, fp); }
+static int map_hopf(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 1, fp); }
+
+/* --map: every fold and Hopf point of the seed curve followed, by the library: the exit status */
+static int run_map(const request *rq)
+{
+  balloon_map_spec spec = balloon_map_spec_default(rq->q, rq->from, rq->to);
+  spec.seed = rq->has_seed ? rq->seed : rq->from;
+  spec.delta0_from = rq->seed_from;
+  spec.delta0_to = rq->seed_to;
+  const balloon_map_opts o = {.max_steps = rq->steps, .max_step = rq->max_step};   /* (threads: the cores) */
+  balloon_solver *s = cli_common_solver(CMD, &rq->c);
+  int st = s ? BALLOON_OK : BALLOON_ENOMEM;
+  const char *why = "out of memory";
+  balloon_map *m = s ? balloon_map_create(s, &spec, &o, &st, &why) : NULL;
+  balloon_solver_free(s);
+  if (m && (st = balloon_map_run(m)) != BALLOON_OK) why = balloon_strerror(st);
+  int rc = !m && st == BALLOON_EINVAL ? EXIT_USAGE : st != BALLOON_OK ? EXIT_NOSOLVE : 0;
+  if (rc) cli_error(CMD, "%s%s", m ? "the seed curve: " : "", why);
+  json_t *meta = rc ? NULL : balloon_record_map_run(m, rq->param_name, rq->c.rtol), *seed = NULL;
+  if (!rc && (write_out(rq, "map.csv", map_all, m, NULL) || write_out(rq, "map-folds.csv", map_folds, m, NULL) ||
+              write_out(rq, "map-hopf.csv", map_hopf, m, NULL) ||
+              write_out(rq, "special.json", NULL, NULL, seed = balloon_record_specials(balloon_map_seed(m))) ||
+              write_out(rq, "run.json", NULL, NULL, meta)))
+    rc = EXIT_IO;
+  json_decref(meta);
+  json_decref(seed);
+  if (!rc && pictures_map(rq->out_dir, rq->param_name) != 0) cli_error(CMD, "warning: the map's picture could not be drawn");
+  for (size_t k = 0; !rc && k < balloon_map_curves(m); k++) {
+    const balloon_map_curve *c = balloon_map_curve_at(m, k);
+    if (!k) printf("folds: a map of %zu curves in %s from %g to %g, %.1f s; in %s/\n", balloon_map_curves(m),
+                   rq->param_name, rq->from, rq->to, balloon_map_seconds(m), rq->out_dir);
+    printf("  %-11s (entry %zu): %zu points%s%s\n", balloon_map_kind_name(c->kind), c->entry, c->count, *c->why ? "; " : "",
+           c->why);
+  }
+  balloon_map_free(m);
+  return rc;
+}
+
 /* A Hopf point's stability boundary (--fold hopf), by the library: the exit status */
 static int run_boundary(const request *rq, double t0)
 {
   const balloon_boundary_spec spec = {rq->q, rq->from, rq->to, rq->start_shot, special_omega};
-  balloon_boundary_opts o = balloon_boundary_defaults();
-  o.max_steps = rq->steps;
-  o.max_step = rq->max_step;
+  const balloon_boundary_opts o = {.max_steps = rq->steps, .max_step = rq->max_step};
   balloon_solver *s = cli_common_solver(CMD, &rq->c);
   if (!s) return EXIT_NOSOLVE;
   int st;
@@ -302,11 +353,13 @@ static int run(int argc, char **argv)
   request rq;
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
-  static const char *const outputs[] = {"folds.csv", "boundary.csv", "run.json", NULL};
+  static const char *const outputs[] = {"folds.csv", "boundary.csv", "run.json", "map.csv", "map-folds.csv",
+                                        "map-hopf.csv", "special.json", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   const double t0 = cli_now();
   if (rq.fold == FOLD_HOPF) return run_boundary(&rq, t0);
+  if (rq.map) return run_map(&rq);
   balloon_folds_spec spec = balloon_folds_spec_default(rq.fold == FOLD_PE ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
                                                        rq.from, rq.to);
   spec.start_delta0 = rq.start_delta0;

@@ -250,3 +250,17 @@ int pictures_spectrum(const char *base, const balloon_mode *md, const balloon_sp
   return pictures_draw(a2, 0);
 }
 
+
+int pictures_map(const char *dir, const char *param)
+{
+  char folds[4300], hopf[4300], out[4300], title[160];
+  snprintf(folds, sizeof folds, "%s/map-folds.csv", dir);
+  snprintf(hopf, sizeof hopf, "%s/map-hopf.csv", dir);
+  snprintf(out, sizeof out, "%s/map", dir);
+  snprintf(title, sizeof title, "folds and Hopf boundaries in the (%s, #gD#d0#u) plane", param);
+  char p[64];
+  snprintf(p, sizeof p, "%s", param);
+  char *a[] = {"balloon", "plot", "--x", p, "--y", "delta0", "--aspect", "auto", "--title", title, "--label", "folds",
+               "--label", "Hopf boundaries", "--out", out, "--", folds, hopf, NULL};
+  return pictures_draw(a, 0);
+}

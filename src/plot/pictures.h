@@ -54,6 +54,11 @@ void pictures_remove_frames(const char *dir);
  * that the largest value is real); md with their shapes.  0 or −1. */
 int pictures_spectrum(const char *base, const balloon_mode *md, const balloon_spectrum_info *in);
 
+/* `folds --map`'s DIR/map.{png,svg}: delta0 against the parameter, the
+ * folds' curves (DIR/map-folds.csv) and the Hopf boundaries'
+ * (DIR/map-hopf.csv) each in a colour, a line per curve.  0 or −1. */
+int pictures_map(const char *dir, const char *param);
+
 /* A scene's figure: `SELF plot` with the scene's axes, limits, legend and
  * a label per curve, drawing OUT/NAME/figure from every curve's folder.
  * 0, or −1 when memory ran out. */

@@ -653,3 +653,48 @@ json_t *balloon_record_boundary_run(const balloon_boundary *b, const char *param
   json_object_set_new(meta, "shots", json_integer(balloon_boundary_shots(b)));
   return meta;
 }
+
+/* ---- a map: every fold and Hopf point of a seed followed ------------------ */
+
+int balloon_record_map_csv(const balloon_map *m, const char *param, int which, FILE *fp)
+{
+  fprintf(fp, "branch,kind,%s,delta0,pe,omega,error\n", param);
+  for (size_t i = 0; i < balloon_map_rows(m); i++) {
+    const balloon_map_row *r = balloon_map_row_at(m, i);
+    const balloon_map_kind kind = balloon_map_curve_at(m, r->curve)->kind;
+    if (which >= 0 && (kind == BALLOON_MAP_HOPF) != (which == 1)) continue;
+    fprintf(fp, "%zu,%s,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->curve, balloon_map_kind_name(kind), r->q, r->delta0, r->pe,
+            r->omega, r->error);
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
+json_t *balloon_record_map_run(const balloon_map *m, const char *param, double rtol)
+{
+  json_t *meta = json_object(), *curves = json_array();
+  json_object_set_new(meta, "program", json_string("balloon " BALLOON_LIB_VERSION));
+  const balloon_map_spec *sp = balloon_map_spec_of(m);
+  json_object_set_new(meta, "map", json_string(param));
+  json_object_set_new(meta, "from", json_real(sp->from));
+  json_object_set_new(meta, "to", json_real(sp->to));
+  json_object_set_new(meta, "seed", json_real(sp->seed));
+  json_object_set_new(meta, "seed_delta0", json_pack("[ff]", sp->delta0_from, sp->delta0_to));
+  for (size_t i = 0; i < balloon_map_curves(m); i++) {
+    const balloon_map_curve *c = balloon_map_curve_at(m, i);
+    json_t *o = json_object();
+    json_object_set_new(o, "kind", json_string(balloon_map_kind_name(c->kind)));
+    json_object_set_new(o, "entry", json_integer((json_int_t)c->entry));
+    json_object_set_new(o, "to", json_real(c->to));
+    json_object_set_new(o, "points", json_integer((json_int_t)c->count));
+    json_object_set_new(o, "reached", c->count ? json_real(balloon_map_row_at(m, c->first + c->count - 1)->q)
+                                               : json_null());
+    json_object_set_new(o, "why", json_string(c->why));
+    json_array_append_new(curves, o);
+  }
+  json_object_set_new(meta, "curves", curves);
+  json_object_set_new(meta, "seed_points", json_integer((json_int_t)balloon_trace_rows(balloon_map_seed(m))));
+  json_object_set_new(meta, "rtol", json_real(rtol));
+  json_object_set_new(meta, "seconds", json_real(balloon_map_seconds(m)));
+  json_object_set_new(meta, "parameters", balloon_record_parameters(balloon_map_model(m)));
+  return meta;
+}

@@ -12,6 +12,7 @@
 #include "balloon/boundary.h"
 #include "balloon/find.h"
 #include "balloon/folds.h"
+#include "balloon/map.h"
 #include "balloon/profile.h"
 #include "balloon/solve.h"
 #include "balloon/stability.h"
@@ -119,6 +120,17 @@ json_t *balloon_record_folds_run(const balloon_folds *f, const char *param, doub
                                  int complete, double seconds);
 json_t *balloon_record_boundary_run(const balloon_boundary *b, const char *param, double from, double to,
                                     double rtol, int complete, double seconds);
+
+/* A map's map.csv: branch (the curve's index), kind (balloon_map_kind_name),
+ * a column named param, delta0, pe, omega, error; only the folds' curves
+ * (which 0), the Hopf boundaries' (1), or all (−1).  0, or −1 on a write
+ * error. */
+int balloon_record_map_csv(const balloon_map *m, const char *param, int which, FILE *fp);
+
+/* Its run.json: the range, the seed's Δ0 range and its points, every curve
+ * (kind, the seed's entry, its points, how it ended, why), rtol, seconds,
+ * and the model at q = from. */
+json_t *balloon_record_map_run(const balloon_map *m, const char *param, double rtol);
 
 /* Dump j as text: 2-space indent, 17 significant digits, keys in order
  * (free() it). */

@@ -1,0 +1,281 @@
+/* map.c — every fold and Hopf point of a seed curve followed in a second
+ * parameter (see map.h). */
+#include "balloon/map.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "balloon/boundary.h"
+#include "balloon/folds.h"
+#include "balloon/status.h"
+
+balloon_map_spec balloon_map_spec_default(balloon_param q, double from, double to)
+{
+  return (balloon_map_spec){q, from, to, from, -0.8, 0.45};
+}
+
+balloon_map_opts balloon_map_defaults(void) { return (balloon_map_opts){.max_steps = 400, .max_step = 0.1}; }
+
+const char *balloon_map_kind_name(balloon_map_kind kind)
+{
+  return kind == BALLOON_MAP_HOPF ? "hopf" : kind == BALLOON_MAP_FOLD_PE ? "fold-pe" : "fold-delta0";
+}
+
+/* one curve's work and what it found */
+typedef struct {
+  balloon_map_curve pub;
+  const balloon_trace_special *sp;
+  balloon_solver *s;        /* its own clone of the seed's solver */
+  balloon_map_row *rows;
+  size_t n;
+  int skipped;              /* the same curve as another's (a Hopf boundary's return) */
+} job;
+
+struct balloon_map {
+  balloon_map_spec spec;
+  balloon_map_opts o;
+  balloon_solver *s;        /* the model at q = from */
+  balloon_trace *seed;
+  job *jobs;
+  size_t njobs, next;
+  pthread_mutex_t lock;
+  balloon_map_curve *curves;
+  size_t ncurves;
+  balloon_map_row *rows;
+  size_t nrows;
+  double seconds;
+};
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec *spec, const balloon_map_opts *opts,
+                                int *status, const char **why)
+{
+  int st_local;
+  const char *why_local;
+  if (!status) status = &st_local;
+  if (!why) why = &why_local;
+  *why = NULL;
+  *status = BALLOON_EINVAL;
+  const balloon_map_opts o = opts ? *opts : balloon_map_defaults();
+  if (!s || !spec) {
+    *why = s ? "spec" : "solver";
+    return NULL;
+  }
+  if (balloon_param_range_check(spec->q, spec->from, spec->to, why) != BALLOON_OK) return NULL;
+  if (!((spec->seed - spec->from) * (spec->seed - spec->to) <= 0.0)) *why = "seed (inside from, to)";
+  else if (!(spec->delta0_from < 1.0 && spec->delta0_to < 1.0) || spec->delta0_from == spec->delta0_to)
+    *why = "delta0_from, delta0_to";
+  else if (o.max_steps < 1) *why = "max_steps";
+  else if (!(o.max_step >= 1e-4 && o.max_step <= 1.0)) *why = "max_step (1e-4 to 1)";
+  else if (o.threads < 0 || o.threads > 64) *why = "threads";
+  if (*why) return NULL;
+  balloon_map *m = calloc(1, sizeof *m);
+  if (!m || !(m->s = balloon_solver_clone(s))) {
+    free(m);
+    *status = BALLOON_ENOMEM;
+    return NULL;
+  }
+  m->spec = *spec;
+  m->o = o;
+  if (m->o.threads == 0) {
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    m->o.threads = cores < 1 ? 1 : cores > 8 ? 8 : (int)cores;
+  }
+  pthread_mutex_init(&m->lock, NULL);
+  if (balloon_model_continued(balloon_solver_model(m->s), spec->q, spec->seed, why) != BALLOON_OK) {
+    balloon_map_free(m);
+    return NULL;
+  }
+  *status = BALLOON_OK;
+  return m;
+}
+
+void balloon_map_free(balloon_map *m)
+{
+  if (!m) return;
+  for (size_t j = 0; j < m->njobs; j++) {
+    balloon_solver_free(m->jobs[j].s);
+    free(m->jobs[j].rows);
+  }
+  free(m->jobs);
+  free(m->curves);
+  free(m->rows);
+  balloon_trace_free(m->seed);
+  balloon_solver_free(m->s);
+  pthread_mutex_destroy(&m->lock);
+  free(m);
+}
+
+/* the special point's balloon */
+static balloon_shot shot_of(const balloon_trace_special *sp) { return (balloon_shot){sp->pe, sp->alpha, sp->beta, sp->l0}; }
+
+/* a fold followed: its rows into j */
+static void follow_fold(const balloon_map *m, job *j)
+{
+  const int in_pe = strcmp(j->sp->parameter, "pe") == 0;
+  balloon_folds_spec fs = balloon_folds_spec_default(in_pe ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, m->spec.q,
+                                                     m->spec.seed, j->pub.to);
+  fs.start = BALLOON_FOLDS_FROM_SHOT;
+  fs.shot = shot_of(j->sp);
+  balloon_folds_opts fo = balloon_folds_defaults();
+  fo.max_steps = m->o.max_steps;
+  int st;
+  balloon_folds *f = balloon_folds_create(j->s, &fs, &fo, &st, NULL);
+  if (!f) {
+    j->pub.end = BALLOON_FOLDS_END_FAILED;
+    return;
+  }
+  st = balloon_folds_run(f);
+  j->pub.end = balloon_folds_end_of(f);
+  snprintf(j->pub.why, sizeof j->pub.why, "%s", balloon_folds_why_text(f, st));
+  const size_t n = balloon_folds_rows(f);
+  if (n && (j->rows = malloc(n * sizeof *j->rows)))
+    for (size_t i = 0; i < n; i++) {
+      const balloon_fold_row *r = balloon_folds_row_at(f, i);
+      j->rows[j->n++] = (balloon_map_row){0, r->q, r->delta0, r->pe, 0.0, r->error};
+    }
+  balloon_folds_free(f);
+}
+
+/* a Hopf point followed: its rows into j */
+static void follow_hopf(const balloon_map *m, job *j)
+{
+  const balloon_boundary_spec bs = {m->spec.q, m->spec.seed, j->pub.to, shot_of(j->sp), j->sp->frequency};
+  balloon_boundary_opts bo = balloon_boundary_defaults();
+  bo.max_steps = m->o.max_steps;
+  bo.max_step = m->o.max_step;
+  int st;
+  balloon_boundary *b = balloon_boundary_create(j->s, &bs, &bo, &st, NULL);
+  if (!b) {
+    j->pub.end = BALLOON_BOUNDARY_END_FAILED;
+    return;
+  }
+  balloon_boundary_run(b);
+  j->pub.end = balloon_boundary_end_of(b);
+  snprintf(j->pub.why, sizeof j->pub.why, "%s", balloon_boundary_why(b));
+  const size_t n = balloon_boundary_rows(b);
+  if (n && (j->rows = malloc(n * sizeof *j->rows)))
+    for (size_t i = 0; i < n; i++) {
+      const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
+      j->rows[j->n++] = (balloon_map_row){0, r->q, r->delta0, r->pe, r->omega, r->error};
+    }
+  balloon_boundary_free(b);
+}
+
+static void *worker(void *arg)
+{
+  balloon_map *m = arg;
+  for (;;) {
+    pthread_mutex_lock(&m->lock);
+    const size_t k = m->next++;
+    pthread_mutex_unlock(&m->lock);
+    if (k >= m->njobs) return NULL;
+    job *j = &m->jobs[k];
+    if (j->pub.kind == BALLOON_MAP_HOPF) follow_hopf(m, j);
+    else follow_fold(m, j);
+  }
+}
+
+/* A Hopf boundary that returned to q = seed at another Hopf point of the
+ * seed (within 1e-6 in Δ0) is that point's too, that way: that one is
+ * skipped. */
+static void skip_returns(balloon_map *m)
+{
+  for (size_t a = 0; a < m->njobs; a++) {
+    const job *ja = &m->jobs[a];
+    if (ja->pub.kind != BALLOON_MAP_HOPF || ja->skipped || ja->pub.end != BALLOON_BOUNDARY_END_BACK || !ja->n) continue;
+    for (size_t b = 0; b < m->njobs; b++)
+      if (b != a && m->jobs[b].pub.kind == BALLOON_MAP_HOPF && m->jobs[b].pub.to == ja->pub.to &&
+          fabs(m->jobs[b].sp->delta0 - ja->rows[ja->n - 1].delta0) < 1e-6)
+        m->jobs[b].skipped = 1;
+  }
+}
+
+int balloon_map_run(balloon_map *m)
+{
+  const double t0 = now();
+  /* the seed, with its stability */
+  balloon_trace_spec ts = {0};
+  ts.axis = BALLOON_TRACE_DELTA0;
+  ts.from = m->spec.delta0_from;
+  ts.to = m->spec.delta0_to;
+  ts.start = BALLOON_START_AT_FROM;
+  balloon_trace_opts to = balloon_trace_defaults();
+  to.stability = 1;
+  int st;
+  const char *why;
+  m->seed = balloon_trace_create(m->s, &ts, &to, NULL, &st, &why);
+  if (!m->seed) return st;
+  if ((st = balloon_trace_run(m->seed)) != BALLOON_OK) return st;
+  /* a job a fold or a located Hopf point */
+  const size_t ns = balloon_trace_specials(m->seed);
+  const double ends[2] = {m->spec.to, m->spec.from};
+  const int ways = m->spec.seed == m->spec.from || m->spec.seed == m->spec.to ? 1 : 2;
+  if (!(m->jobs = calloc(2 * ns + 1, sizeof *m->jobs))) return BALLOON_ENOMEM;
+  for (size_t i = 0; i < 2 * ns; i++) {
+    const int way = (int)(i / ns);
+    if (way >= ways) break;
+    const balloon_trace_special *sp = balloon_trace_special_at(m->seed, i % ns);
+    const int fold = sp->type == BALLOON_SPECIAL_FOLD && sp->parameter &&
+                     (strcmp(sp->parameter, "pe") == 0 || strcmp(sp->parameter, "delta0") == 0);
+    const int hopf = sp->type == BALLOON_SPECIAL_STABILITY_CHANGE && sp->kind == BALLOON_CHANGE_HOPF && sp->located;
+    if (!fold && !hopf) continue;
+    job *j = &m->jobs[m->njobs++];
+    j->sp = sp;
+    j->pub.entry = i % ns;
+    j->pub.to = ends[way] == m->spec.seed ? ends[1 - way] : ends[way];
+    j->pub.kind = hopf ? BALLOON_MAP_HOPF : strcmp(sp->parameter, "pe") == 0 ? BALLOON_MAP_FOLD_PE : BALLOON_MAP_FOLD_DELTA0;
+    if (!(j->s = balloon_solver_clone(m->s))) return BALLOON_ENOMEM;
+  }
+  /* followed on the threads */
+  const int nt = m->o.threads < (int)m->njobs ? m->o.threads : (int)m->njobs;
+  pthread_t th[64];
+  int started = 0;
+  for (int k = 1; k < nt; k++)
+    if (pthread_create(&th[started], NULL, worker, m) == 0) started++;
+  worker(m);
+  for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
+  skip_returns(m);
+  /* the curves and their rows, in the seed's order */
+  size_t total = 0;
+  for (size_t j = 0; j < m->njobs; j++) total += m->jobs[j].skipped ? 0 : m->jobs[j].n;
+  m->curves = calloc(m->njobs ? m->njobs : 1, sizeof *m->curves);
+  m->rows = calloc(total ? total : 1, sizeof *m->rows);
+  if (!m->curves || !m->rows) return BALLOON_ENOMEM;
+  for (size_t j = 0; j < m->njobs; j++) {
+    job *jb = &m->jobs[j];
+    if (jb->skipped) continue;
+    jb->pub.first = m->nrows;
+    jb->pub.count = jb->n;
+    for (size_t i = 0; i < jb->n; i++) {
+      m->rows[m->nrows] = jb->rows[i];
+      m->rows[m->nrows++].curve = m->ncurves;
+    }
+    m->curves[m->ncurves++] = jb->pub;
+  }
+  m->seconds = now() - t0;
+  return BALLOON_OK;
+}
+
+const balloon_trace *balloon_map_seed(const balloon_map *m) { return m->seed; }
+size_t balloon_map_curves(const balloon_map *m) { return m->ncurves; }
+const balloon_map_curve *balloon_map_curve_at(const balloon_map *m, size_t i)
+{
+  return i < m->ncurves ? &m->curves[i] : NULL;
+}
+size_t balloon_map_rows(const balloon_map *m) { return m->nrows; }
+const balloon_map_row *balloon_map_row_at(const balloon_map *m, size_t i) { return i < m->nrows ? &m->rows[i] : NULL; }
+const balloon_model *balloon_map_model(const balloon_map *m) { return balloon_solver_model(m->s); }
+double balloon_map_seconds(const balloon_map *m) { return m->seconds; }
+const balloon_map_spec *balloon_map_spec_of(const balloon_map *m) { return &m->spec; }
