@@ -8,11 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "balloon/boundary.h"
 #include "balloon/folds.h"
 #include "balloon/status.h"
+#include "cores.h"
 
 balloon_map_spec balloon_map_spec_default(balloon_param q, double from, double to)
 {
@@ -88,10 +88,7 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
   }
   m->spec = *spec;
   m->o = o;
-  if (m->o.threads == 0) {
-    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    m->o.threads = cores < 1 ? 1 : cores > 8 ? 8 : (int)cores;
-  }
+  m->o.threads = balloon_threads_or_cores(m->o.threads);
   pthread_mutex_init(&m->lock, NULL);
   if (balloon_model_continued(balloon_solver_model(m->s), spec->q, spec->seed, why) != BALLOON_OK) {
     balloon_map_free(m);

@@ -5,6 +5,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "balloon/trace.h"
 
+#include "cores.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -254,11 +256,7 @@ balloon_trace *balloon_trace_create(const balloon_solver *s, const balloon_trace
   t->spec = *spec;
   t->o = o;
   if (obs) t->obs = *obs;
-  if (t->o.threads == 0) {
-    /* every core online, up to 8 */
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    t->o.threads = cores < 1 ? 1 : cores > 8 ? 8 : (int)cores;
-  }
+  t->o.threads = balloon_threads_or_cores(t->o.threads);
   t->rows.size = sizeof(row);
   t->specials.size = t->dropped.size = sizeof(balloon_trace_special);
   t->end = BALLOON_TRACE_END_NONE;
