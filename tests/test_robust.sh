@@ -224,7 +224,7 @@ check "--index past the end names how many there are" grep -q 'has 3 special poi
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there)" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -298,6 +298,19 @@ h = next(k for k, c in enumerate(mrun["curves"]) if c["kind"] == "hopf")
 mine = [x for x in mrows if int(x["branch"]) == h]
 single = list(csv.DictReader(open(f"{tmp}/rh/boundary.csv")))
 assert [x["delta0"] for x in mine] == [x["delta0"] for x in single] and [x["omega"] for x in mine] == [x["omega"] for x in single]
+# the map of the whole Fig. 3 curve to gamma 40: the two Hopf boundaries of the pair at delta0 0.213 and 0.220
+# cross near gamma 38.35 (a double Hopf point); there both pairs are on the axis
+r = subprocess.run([balloon, "folds", "--map", "--param", "gamma", "--from", "33", "--to", "40", "--dn", "1", "--Lambda",
+                    "2", "--out", f"{tmp}/map40"], capture_output=True, text=True)
+dh = [p for p in json.load(open(f"{tmp}/map40/run.json"))["points"] if p["type"] == "double-hopf"]
+assert r.returncode == 0 and len(dh) == 1 and 38.2 < dh[0]["gamma"] < 38.5, (r.stderr, dh)
+p = dh[0]
+st = json.loads(subprocess.run([balloon, "stability", "--pe", repr(p["pe"]), "--delta0-guess", repr(p["delta0"]), "--dn",
+                                "1", "--Lambda", "2", "--gamma", repr(p["gamma"]), "--count", "12"],
+                               capture_output=True, text=True, check=True).stdout)
+for w in (p["omega"], p["omega2"]):
+    e = min(st["eigenvalues"], key=lambda e: abs(e["im"] - w))
+    assert abs(e["im"] - w) < 1e-3 and abs(e["re"]) < 1e-4, (w, e)
 r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr

@@ -70,7 +70,31 @@ typedef struct {
   double error;             /* the located value's error (a fold's in p_e or Δ0; a Hopf point's in Δ0) */
 } balloon_map_row;
 
+/* A point of codimension two where two curves of one sheet meet (the same
+ * balloon on both, p_e within 1e-3 relative): two Hopf boundaries
+ * crossing (a double Hopf point: two pairs on the axis at once, omega and
+ * omega2), or a Hopf boundary crossing a fold in Δ0 (a fold–Hopf point: a
+ * zero eigenvalue and a pair at once), found where their polylines cross
+ * and interpolated there, not located; or two folds of a kind ending
+ * together (a cusp, where they meet and vanish: their last points).
+ * resolution: the longer of the two segments in Δ0 (the interpolation's
+ * scale; a cusp's, the distance between the two ends). */
+typedef enum { BALLOON_MAP_DOUBLE_HOPF, BALLOON_MAP_FOLD_HOPF, BALLOON_MAP_CUSP } balloon_map_point_kind;
+
+/* "double-hopf", "fold-hopf", "cusp". */
+const char *balloon_map_point_kind_name(balloon_map_point_kind kind);
+
+typedef struct {
+  balloon_map_point_kind kind;
+  size_t curve, curve2;     /* the two curves */
+  double q, delta0, pe, omega, omega2;
+  double resolution;
+} balloon_map_point;
+
 typedef struct balloon_map balloon_map;
+
+size_t balloon_map_points(const balloon_map *m);
+const balloon_map_point *balloon_map_point_at(const balloon_map *m, size_t i);
 
 /* NULL with *status BALLOON_EINVAL and *why the field at fault ("q", "from,
  * to", "seed", "delta0_from, delta0_to", "max_steps", "max_step", "threads", or the

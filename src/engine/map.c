@@ -48,6 +48,8 @@ struct balloon_map {
   size_t ncurves;
   balloon_map_row *rows;
   size_t nrows;
+  balloon_map_point *points;
+  size_t npoints, cap_points;
   double seconds;
 };
 
@@ -108,6 +110,7 @@ void balloon_map_free(balloon_map *m)
   free(m->jobs);
   free(m->curves);
   free(m->rows);
+  free(m->points);
   balloon_trace_free(m->seed);
   balloon_solver_free(m->s);
   pthread_mutex_destroy(&m->lock);
@@ -199,6 +202,92 @@ static void skip_returns(balloon_map *m)
   }
 }
 
+const char *balloon_map_point_kind_name(balloon_map_point_kind kind)
+{
+  return kind == BALLOON_MAP_DOUBLE_HOPF ? "double-hopf" : kind == BALLOON_MAP_FOLD_HOPF ? "fold-hopf" : "cusp";
+}
+
+static int add_point(balloon_map *m, const balloon_map_point *p)
+{
+  if (m->npoints == m->cap_points) {
+    const size_t cap = m->cap_points ? 2 * m->cap_points : 16;
+    balloon_map_point *v = realloc(m->points, cap * sizeof *v);
+    if (!v) return BALLOON_ENOMEM;
+    m->points = v;
+    m->cap_points = cap;
+  }
+  m->points[m->npoints++] = *p;
+  return BALLOON_OK;
+}
+
+/* Where the segments a0–a1 and b0–b1 cross in (q, Δ0): 1 with the
+ * parameters along each in *s, *t (in [0, 1]) */
+static int crossing(const balloon_map_row *a0, const balloon_map_row *a1, const balloon_map_row *b0,
+                    const balloon_map_row *b1, double *s, double *t)
+{
+  const double ax = a1->q - a0->q, ay = a1->delta0 - a0->delta0, bx = b1->q - b0->q, by = b1->delta0 - b0->delta0;
+  const double det = ax * by - ay * bx;
+  if (det == 0.0) return 0;
+  const double cx = b0->q - a0->q, cy = b0->delta0 - a0->delta0;
+  *s = (cx * by - cy * bx) / det;
+  *t = (cx * ay - cy * ax) / det;
+  return *s >= 0.0 && *s <= 1.0 && *t >= 0.0 && *t <= 1.0;
+}
+
+static double lerp(double x0, double x1, double s) { return x0 + s * (x1 - x0); }
+
+/* the double Hopf and fold–Hopf points: every crossing of a Hopf curve's
+ * polyline with another Hopf curve's or a fold in Δ0's, on one sheet */
+static int find_crossings(balloon_map *m)
+{
+  for (size_t a = 0; a < m->ncurves; a++) {
+    const balloon_map_curve *ca = &m->curves[a];
+    if (ca->kind != BALLOON_MAP_HOPF) continue;
+    for (size_t b = 0; b < m->ncurves; b++) {
+      const balloon_map_curve *cb = &m->curves[b];
+      if (b == a || (cb->kind == BALLOON_MAP_HOPF && b < a) || cb->kind == BALLOON_MAP_FOLD_PE) continue;
+      for (size_t i = ca->first; i + 1 < ca->first + ca->count; i++)
+        for (size_t j = cb->first; j + 1 < cb->first + cb->count; j++) {
+          const balloon_map_row *a0 = &m->rows[i], *a1 = a0 + 1, *b0 = &m->rows[j], *b1 = b0 + 1;
+          double s, t;
+          if (!crossing(a0, a1, b0, b1, &s, &t)) continue;
+          const double pa = lerp(a0->pe, a1->pe, s), pb = lerp(b0->pe, b1->pe, t);
+          const double wa = lerp(a0->omega, a1->omega, s), wb = lerp(b0->omega, b1->omega, t);
+          if (!(fabs(pa - pb) < 1e-3 * pa)) continue;   /* another sheet */
+          if (cb->kind == BALLOON_MAP_HOPF && fabs(wa - wb) < 1e-3 * (1.0 + wa)) continue;   /* one pair */
+          const balloon_map_point p = {cb->kind == BALLOON_MAP_HOPF ? BALLOON_MAP_DOUBLE_HOPF : BALLOON_MAP_FOLD_HOPF,
+                                       a, b, lerp(a0->q, a1->q, s), lerp(a0->delta0, a1->delta0, s), 0.5 * (pa + pb), wa,
+                                       cb->kind == BALLOON_MAP_HOPF ? wb : 0.0,
+                                       fmax(fabs(a1->delta0 - a0->delta0), fabs(b1->delta0 - b0->delta0))};
+          if (add_point(m, &p) != BALLOON_OK) return BALLOON_ENOMEM;
+        }
+    }
+  }
+  return BALLOON_OK;
+}
+
+/* two folds of a kind lost together (their ends within 1e-3 of the range
+ * in q and 1e-3 in Δ0, p_e within 1e-2): a cusp, at their last points */
+static int find_cusps(balloon_map *m)
+{
+  const double span = fabs(m->spec.to - m->spec.from);
+  for (size_t a = 0; a < m->ncurves; a++)
+    for (size_t b = a + 1; b < m->ncurves; b++) {
+      const balloon_map_curve *ca = &m->curves[a], *cb = &m->curves[b];
+      if (ca->kind == BALLOON_MAP_HOPF || ca->kind != cb->kind || ca->to != cb->to || !ca->count || !cb->count ||
+          ca->end != BALLOON_FOLDS_END_LOST || cb->end != BALLOON_FOLDS_END_LOST)
+        continue;
+      const balloon_map_row *ea = &m->rows[ca->first + ca->count - 1], *eb = &m->rows[cb->first + cb->count - 1];
+      if (!(fabs(ea->q - eb->q) < 1e-3 * span && fabs(ea->delta0 - eb->delta0) < 1e-3 &&
+            fabs(ea->pe - eb->pe) < 1e-2 * ea->pe))
+        continue;
+      const balloon_map_point p = {BALLOON_MAP_CUSP, a, b, 0.5 * (ea->q + eb->q), 0.5 * (ea->delta0 + eb->delta0),
+                                   0.5 * (ea->pe + eb->pe), 0.0, 0.0, hypot(ea->q - eb->q, ea->delta0 - eb->delta0)};
+      if (add_point(m, &p) != BALLOON_OK) return BALLOON_ENOMEM;
+    }
+  return BALLOON_OK;
+}
+
 int balloon_map_run(balloon_map *m)
 {
   const double t0 = now();
@@ -261,8 +350,9 @@ int balloon_map_run(balloon_map *m)
     }
     m->curves[m->ncurves++] = jb->pub;
   }
+  const int st2 = find_crossings(m) == BALLOON_OK ? find_cusps(m) : BALLOON_ENOMEM;
   m->seconds = now() - t0;
-  return BALLOON_OK;
+  return st2;
 }
 
 const balloon_trace *balloon_map_seed(const balloon_map *m) { return m->seed; }
@@ -276,3 +366,8 @@ const balloon_map_row *balloon_map_row_at(const balloon_map *m, size_t i) { retu
 const balloon_model *balloon_map_model(const balloon_map *m) { return balloon_solver_model(m->s); }
 double balloon_map_seconds(const balloon_map *m) { return m->seconds; }
 const balloon_map_spec *balloon_map_spec_of(const balloon_map *m) { return &m->spec; }
+size_t balloon_map_points(const balloon_map *m) { return m->npoints; }
+const balloon_map_point *balloon_map_point_at(const balloon_map *m, size_t i)
+{
+  return i < m->npoints ? &m->points[i] : NULL;
+}

@@ -692,6 +692,22 @@ json_t *balloon_record_map_run(const balloon_map *m, const char *param, double r
     json_array_append_new(curves, o);
   }
   json_object_set_new(meta, "curves", curves);
+  json_t *points = json_array();
+  for (size_t i = 0; i < balloon_map_points(m); i++) {
+    const balloon_map_point *p = balloon_map_point_at(m, i);
+    json_t *o = json_object();
+    json_object_set_new(o, "type", json_string(balloon_map_point_kind_name(p->kind)));
+    json_object_set_new(o, "curves", json_pack("[II]", (json_int_t)p->curve, (json_int_t)p->curve2));
+    json_object_set_new(o, param, json_real(p->q));
+    json_object_set_new(o, "delta0", json_real(p->delta0));
+    json_object_set_new(o, "pe", json_real(p->pe));
+    if (p->kind != BALLOON_MAP_CUSP) json_object_set_new(o, "omega", json_real(p->omega));
+    if (p->kind == BALLOON_MAP_DOUBLE_HOPF) json_object_set_new(o, "omega2", json_real(p->omega2));
+    json_object_set_new(o, "located", json_false());
+    json_object_set_new(o, "resolution", json_real(p->resolution));
+    json_array_append_new(points, o);
+  }
+  json_object_set_new(meta, "points", points);
   json_object_set_new(meta, "seed_points", json_integer((json_int_t)balloon_trace_rows(balloon_map_seed(m))));
   json_object_set_new(meta, "rtol", json_real(rtol));
   json_object_set_new(meta, "seconds", json_real(balloon_map_seconds(m)));
