@@ -27,10 +27,10 @@ from ._errors import (BalloonError, BalloonIOError, BalloonMemoryError, Converge
                       FunctionError, ImpossibleError, IntegrationError, InterruptedSearch, InvalidError,
                       NotFoundError, SlackError,
                       TooManyCrossingsError, UnboundedError, exception_for, _factory)
-from ._results import BoundaryCurve, Branch, FoldCurve, Motion, Record, Rows, Solution, Special, Spectrum, branch_columns
+from ._results import BoundaryCurve, Branch, FoldCurve, MapResult, Motion, Record, Rows, Solution, Special, Spectrum, branch_columns
 
 __all__ = ["Model", "solve", "trace", "tracing", "stability", "simulate", "folds", "run_scene", "Scene", "Solution", "Branch",
-           "Special", "Spectrum", "Motion", "FoldCurve", "BoundaryCurve", "Rows", "Record", "BalloonError", "InvalidError",
+           "Special", "Spectrum", "Motion", "FoldCurve", "BoundaryCurve", "MapResult", "Rows", "Record", "BalloonError", "InvalidError",
            "ConvergenceError", "FoldError", "UnboundedError", "NotFoundError", "ImpossibleError",
            "TooManyCrossingsError", "SlackError", "IntegrationError", "BalloonIOError", "BalloonMemoryError",
            "FunctionError", "InterruptedSearch", "exception_for", "__version__"]
@@ -583,9 +583,38 @@ def _boundary(model, special, kw):
     return BoundaryCurve(rows, end, param, why)
 
 
+def map(model=None, **kw):
+    """Every fold and Hopf point of a seed curve followed in a second
+    parameter, as `balloon folds --map`: param (gamma, h, dn, b, Lambda,
+    eyelet_radius), span=(from, to), seed [from] (the seed curve's value
+    of param, followed both ways when inside), seed_span=(d0, d1) (the
+    seed's delta0 range [(-0.8, 0.45)]), max_steps [400], max_step [0.1],
+    and the model's keywords.  Returns a MapResult."""
+    param = kw.pop("param", None)
+    if param is None:
+        raise ValueError("map: param is required")
+    q = _param_id(param, "map")
+    frm, to = _span(kw, "map")
+    seed = _o.number("seed", kw.pop("seed", frm))
+    d0, d1 = kw.pop("seed_span", (-0.8, 0.45))
+    key = _param_range(model, kw, param, frm, to)
+    if key == "dn":
+        kw["kind"] = "drag"
+    spec = {"q": q, "from": frm, "to": to, "seed": seed,
+            "delta0_from": _o.number("seed_span", d0, hi=1.0, hi_open=True),
+            "delta0_to": _o.number("seed_span", d1, hi=1.0, hi_open=True),
+            "max_steps": _o.integer("max_steps", kw.pop("max_steps", 400), 1, 1000000),
+            "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
+    cfg = _o.config(model, kw, "map")
+    _o.no_more(kw, "map")
+    rows, curves, points = _balloon.map(cfg, spec)
+    return MapResult(rows, curves, points, param)
+
+
 # ---- scenes (docs/batch.md): a scene file's curves run here ----------------------
 
-_SCENE_NUMBERS = {"gamma", "h", "dn", "b", "eyelet-radius", "rtol", "atol", "from", "to", "delta0", "l0", "pe",
+_SCENE_NUMBERS = {"gamma", "h", "dn", "b", "eyelet-radius", "rtol", "atol", "from", "to", "delta0", "l0", "pe", "seed",
+                  "seed-from", "seed-to", "max-step",
                   "delta0-guess", "start-pe", "h0", "h-min", "h-max", "start-delta0", "l0-max", "turns", "disturb",
                   "motion-rtol", "motion-atol"}
 _SCENE_INTEGERS = {"max-points", "stability-points-cap", "steps", "shape-points", "crossings", "nodes", "samples", "snapshots",
@@ -613,6 +642,8 @@ def _scene_keywords(keys):
         kw[_SCENE_RENAMED.get(key, key.replace("-", "_"))] = v
     if "from" in kw or "to" in kw:
         kw["span"] = (kw.pop("from"), kw.pop("to"))
+    if "seed_from" in kw or "seed_to" in kw:
+        kw["seed_span"] = (kw.pop("seed_from", -0.8), kw.pop("seed_to", 0.45))
     return kw
 
 
@@ -643,7 +674,7 @@ def run_scene(path, curves=None):
     [every one].  The file is read by libballoon's reader, with its
     checks: a bad scene raises InvalidError naming its file and line."""
     info = _balloon.scene(str(path))
-    run = {"trace": trace, "folds": folds, "shapes": solve, "simulate": simulate}[info["kind"]]
+    run = {"trace": trace, "folds": folds, "shapes": solve, "simulate": simulate, "map": map}[info["kind"]]
     names = [c["name"] for c in info["curves"]]
     for c in curves or ():
         if c not in names:

@@ -279,10 +279,7 @@ static int map_hopf(const void *m, const char *param, FILE *fp) { return balloon
 /* --map: every fold and Hopf point of the seed curve followed, by the library: the exit status */
 static int run_map(const request *rq)
 {
-  balloon_map_spec spec = balloon_map_spec_default(rq->q, rq->from, rq->to);
-  spec.seed = rq->has_seed ? rq->seed : rq->from;
-  spec.delta0_from = rq->seed_from;
-  spec.delta0_to = rq->seed_to;
+  const balloon_map_spec spec = {rq->q, rq->from, rq->to, rq->has_seed ? rq->seed : rq->from, rq->seed_from, rq->seed_to};
   const balloon_map_opts o = {.max_steps = rq->steps, .max_step = rq->max_step};   /* (threads: the cores) */
   balloon_solver *s = cli_common_solver(CMD, &rq->c);
   int st = s ? BALLOON_OK : BALLOON_ENOMEM;

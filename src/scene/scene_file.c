@@ -54,6 +54,7 @@ static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", 
 static const char *const simulate_keys[] = {"delta0", "l0", "pe", "delta0-guess", "turns", "nodes", "samples",
                                             "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver", "history", "animate",
                                             NULL};
+static const char *const map_keys[] = {"param", "from", "to", "seed", "seed-from", "seed-to", "steps", "max-step", NULL};
 static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", "stability", NULL};
 static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
                                             "outside", "none", NULL};
@@ -65,6 +66,7 @@ static const char *const branch_columns[] = {"branch", "delta0", "pe", "lambda_e
                                              "pe_error", "lambda_min", "delta1", NULL};
 static const char *const stability_columns[] = {"stable", "unstable_count", "max_re", "omega", NULL};
 static const char *const folds_columns[] = {"delta0", "pe", "lambda_e", "l0", "alpha", "beta", "error", NULL};
+static const char *const map_columns[] = {"branch", "delta0", "pe", "omega", "error", NULL};
 static const char *const shape_columns[] = {"s", "x", "y", "z", "r", "lambda", "p", NULL};
 static const char *const series_columns[] = {"t", "turns", "pe", "r_max", "lambda_max", "energy", "axis_crossings",
                                              "distance", "h", "l0", "Lambda_max", "front", "steps", NULL};
@@ -79,6 +81,7 @@ static const struct {
   [SCENE_FOLDS] = {"folds", "folds", "folds.csv", folds_keys, folds_columns},
   [SCENE_SHAPES] = {"shapes", "solve", "shape.csv", shapes_keys, shape_columns},
   [SCENE_SIMULATE] = {"simulate", "simulate", "series.csv", simulate_keys, series_columns},
+  [SCENE_MAP] = {"map", "folds", "map.csv", map_keys, map_columns},   /* folds --map */
 };
 
 static int member(const char *key, const char *const *set)
@@ -237,7 +240,7 @@ static int scene_key(loader *L, const char *key, const char *value)
         sc->kind = (scene_kind)k;
         return 1;
       }
-    return fail(L, L->lineno, "kind must be trace, folds, shapes or simulate, not '%s'", value);
+    return fail(L, L->lineno, "kind must be trace, folds, shapes, simulate or map, not '%s'", value);
   case 2: sc->x_line = L->lineno; return keep(L, sc->x, sizeof sc->x, value, "the column name");
   case 3: sc->y_line = L->lineno; return keep(L, sc->y, sizeof sc->y, value, "the column name");
   case 4: return keep(L, sc->xlim, sizeof sc->xlim, value, "xlim");
@@ -356,7 +359,7 @@ static int check_column(const scene *sc, const char *col, int line, const char *
   if (sc->kind == SCENE_TRACE && sc->stability && member(col, stability_columns)) return 0;
   /* the continued parameter's column, when every curve continues it */
   const char *param = NULL;
-  int every = (sc->kind == SCENE_TRACE || sc->kind == SCENE_FOLDS) && sc->ncurves > 0;
+  int every = (sc->kind == SCENE_TRACE || sc->kind == SCENE_FOLDS || sc->kind == SCENE_MAP) && sc->ncurves > 0;
   for (int k = 0; k < sc->ncurves && every; k++) {
     const scene_kv *p = find_kv(&sc->curves[k], "param");
     if (!p || (param && strcmp(p->value, param) != 0)) every = 0;
@@ -407,7 +410,9 @@ static int scene_check(const scene *sc, const loader *L, char *err, size_t errle
    * found by the curve's command after the others are computed) */
   static const char *const trace_needs[] = {"param", "from", "to", NULL};
   static const char *const folds_needs[] = {"fold", "param", "from", "to", NULL};
-  const char *const *needs = sc->kind == SCENE_TRACE ? trace_needs : sc->kind == SCENE_FOLDS ? folds_needs : NULL;
+  const char *const *needs = sc->kind == SCENE_TRACE || sc->kind == SCENE_MAP ? trace_needs
+                             : sc->kind == SCENE_FOLDS                       ? folds_needs
+                                                                             : NULL;
   for (int k = 0; needs && k < sc->ncurves; k++) {
     const scene_curve *c = &sc->curves[k];
     for (int q = 0; needs[q]; q++) {
@@ -415,7 +420,7 @@ static int scene_check(const scene *sc, const loader *L, char *err, size_t errle
       for (int i = 0; i < c->nkv; i++) has |= strcmp(c->kv[i].key, needs[q]) == 0;
       if (!has) {
         snprintf(err, errlen, "%s:%d: [curve %s] has no '%s': a %s curve needs %s", sc->path, c->line, c->name,
-                 needs[q], balloon_scene_kind_name(sc->kind), sc->kind == SCENE_TRACE ? "param, from and to" : "fold, param, from and to");
+                 needs[q], balloon_scene_kind_name(sc->kind), sc->kind == SCENE_FOLDS ? "fold, param, from and to" : "param, from and to");
         return -1;
       }
     }
@@ -493,7 +498,8 @@ int balloon_scene_load_stream(FILE *fp, const char *path, scene *sc, char *err, 
     if (!sc->x_line && sc->kind == SCENE_SHAPES) strcpy(sc->x, "x");
     if (!sc->y_line && sc->kind == SCENE_SHAPES) strcpy(sc->y, "z");
     if (!sc->x_line && sc->kind == SCENE_SIMULATE) strcpy(sc->x, "turns");
-    if (!sc->x_line && sc->kind == SCENE_FOLDS) {
+    if (!sc->y_line && sc->kind == SCENE_MAP) strcpy(sc->y, "delta0");
+    if (!sc->x_line && (sc->kind == SCENE_FOLDS || sc->kind == SCENE_MAP)) {
         const scene_kv *p = find_kv(&sc->curves[0], "param");
         if (p && strlen(p->value) < sizeof sc->x) strcpy(sc->x, p->value);
     }

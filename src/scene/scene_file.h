@@ -2,7 +2,7 @@
  * (libballoon's reader, shared by `balloon batch`, `--scene` and the
  * Python module's run_scene; not installed).
  *
- *   [scene]     title, kind (trace | folds | shapes | simulate), x, y, xlim, ylim, legend,
+ *   [scene]     title, kind (trace | folds | shapes | simulate | map), x, y, xlim, ylim, legend,
  *               stability (true | false: a trace scene's curves with --stability)
  *   [model]     gamma h dn b Lambda model eyelet-radius   (defaults for every curve)
  *   [accuracy]  rtol atol method accuracy integrator clock
@@ -38,7 +38,7 @@ typedef struct {
   int nkv;
 } scene_curve;
 
-typedef enum { SCENE_TRACE, SCENE_FOLDS, SCENE_SHAPES, SCENE_SIMULATE } scene_kind;
+typedef enum { SCENE_TRACE, SCENE_FOLDS, SCENE_SHAPES, SCENE_SIMULATE, SCENE_MAP } scene_kind;
 
 typedef struct {
   char path[1024];

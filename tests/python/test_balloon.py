@@ -376,6 +376,25 @@ def test_run_scene_equals_batch(exe, tmp_path):
                 assert np.array_equal(res.series["distance"], csv["distance"]), curve
 
 
+def test_map_equals_cli_and_batch(exe, tmp_path):
+    """map(): every fold and Hopf point of a seed followed, as `folds --map` and a map scene in batch."""
+    ini = tmp_path / "m.ini"
+    ini.write_text("[scene]\nkind = map\n[model]\ndn = 1\nLambda = 2\n[curve a]\nparam = gamma\nfrom = 33\n"
+                   "to = 34\nseed-from = -0.2\nseed-to = 0.0\n")
+    subprocess.run([exe, "batch", ini, "--out", tmp_path / "out"], check=True, capture_output=True)
+    run(exe, "folds", "--map", "--param", "gamma", "--from", 33, "--to", 34, "--dn", 1, "--Lambda", 2,
+        "--seed-from", -0.2, "--seed-to", 0.0, "--out", tmp_path / "cli")
+    m = balloon.map(param="gamma", span=(33, 34), dn=1, Lambda=2, seed_span=(-0.2, 0.0))
+    sc = balloon.run_scene(ini).results["a"]
+    for d in (tmp_path / "cli", tmp_path / "out" / "m" / "curves" / "a"):
+        csv = np.genfromtxt(d / "map.csv", delimiter=",", names=True, dtype=None, encoding="utf-8")
+        for res in (m, sc):
+            for name in ("branch", "gamma", "delta0", "pe", "omega"):
+                assert np.array_equal(res.rows[name], csv[name]), (d, name)
+        assert [c["entry"] for c in json.load(open(d / "run.json"))["curves"]] == [c["entry"] for c in m.curves]
+    assert {c["kind"] for c in m.curves} == {"fold-pe", "fold-delta0", "hopf"} and all(c["why"] == "" for c in m.curves)
+
+
 def test_scene_sets_the_stability_points_cap(exe, tmp_path):
     """stability-points-cap in a trace scene's curve: batch and run_scene both trace with it."""
     ini = tmp_path / "cap.ini"
