@@ -811,9 +811,9 @@ static PyObject *py_map(PyObject *self, PyObject *args)
   }
   for (size_t k = 0; points && k < balloon_map_points(m); k++) {
     const balloon_map_point *p = balloon_map_point_at(m, k);
-    PyTuple_SET_ITEM(points, (Py_ssize_t)k, Py_BuildValue("(snnddddddd)", balloon_map_point_kind_name(p->kind),
+    PyTuple_SET_ITEM(points, (Py_ssize_t)k, Py_BuildValue("(snndddddd)", balloon_map_point_kind_name(p->kind),
                                                           (Py_ssize_t)p->curve, (Py_ssize_t)p->curve2, p->q, p->delta0,
-                                                          p->pe, p->omega, p->omega2, p->resolution, 0.0));
+                                                          p->pe, p->omega, p->omega2, p->resolution));
   }
   if (a && curves && points) out = Py_BuildValue("(NNN)", a, curves, points);
   else {
