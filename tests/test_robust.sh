@@ -224,7 +224,7 @@ check "--index past the end names how many there are" grep -q 'has 3 special poi
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there)" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there); a Krein collision without drag followed in b ends where the trace at that b locates it" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -311,6 +311,20 @@ st = json.loads(subprocess.run([balloon, "stability", "--pe", repr(p["pe"]), "--
 for w in (p["omega"], p["omega2"]):
     e = min(st["eigenvalues"], key=lambda e: abs(e["im"] - w))
     assert abs(e["im"] - w) < 1e-3 and abs(e["re"]) < 1e-4, (w, e)
+# a Krein collision without drag (the b = 0.527, Lambda = 1.3 two-loop family) followed in b to 0.6: where a
+# trace of that family at b = 0.6 locates it
+fam = ["--Lambda", "1.3", "--start-pe", "15", "--delta0-guess", "0.4162", "--param", "pe", "--from", "15", "--to", "8",
+       "--stability"]
+subprocess.run([balloon, "trace", "--b", "0.527", *fam, "--out", f"{tmp}/kr"], capture_output=True, check=True)
+subprocess.run([balloon, "trace", "--b", "0.6", *fam, "--out", f"{tmp}/kr6"], capture_output=True, check=True)
+kr = [k for k, e in enumerate(json.load(open(f"{tmp}/kr/special.json"))) if e.get("kind") == "krein"]
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/kr/special.json", "--index", str(kr[0]), "--param", "b",
+                    "--to", "0.6", "--out", f"{tmp}/krb"], capture_output=True, text=True)
+end = list(csv.DictReader(open(f"{tmp}/krb/boundary.csv")))[-1]
+k6 = next(e for e in json.load(open(f"{tmp}/kr6/special.json")) if e.get("kind") == "krein")
+assert r.returncode == 0 and "Krein points" in r.stdout and json.load(open(f"{tmp}/krb/run.json"))["fold"] == "krein", r
+assert float(end["b"]) == 0.6 and abs(float(end["delta0"]) - k6["delta0"]) < k6["error"] + float(end["error"]), (end, k6)
+assert abs(float(end["omega"]) - k6["frequency"]) < 1e-5, (end, k6)
 r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr

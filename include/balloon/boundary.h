@@ -38,6 +38,10 @@ typedef struct {
   double from, to;          /* its range; the model starts at from */
   balloon_shot shot;        /* the Hopf point's balloon at q = from (a trace's special.json) */
   double omega;             /* its frequency there (> 0) */
+  int krein;                /* 1: a Krein collision without drag instead (two pairs meeting on
+                               the imaginary axis at ±iω and leaving it as a quartet): ψ is
+                               Re (σ_a − σ_b)² of the two nearest iω, from the collocation
+                               (balloon_stability_resolved's options) [0] */
 } balloon_boundary_spec;
 
 typedef struct {
@@ -69,8 +73,8 @@ typedef struct balloon_boundary balloon_boundary;
 
 /* NULL with *status BALLOON_EINVAL and *why the field at fault ("q", "from,
  * to", "shot", "omega", "max_steps", or the model's), or BALLOON_ENOMEM.
- * A model without drag has no Hopf points: "q" … refused ("the model has
- * no drag"). */
+ * A model without drag has no Hopf points and one with drag no Krein
+ * collisions: "dn" … refused. */
 balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon_boundary_spec *spec,
                                           const balloon_boundary_opts *opts, int *status, const char **why);
 void balloon_boundary_free(balloon_boundary *b);
@@ -82,6 +86,7 @@ int balloon_boundary_run(balloon_boundary *b);
 /* How it ended, in words naming q and where ("" when it got to q = to). */
 const char *balloon_boundary_why(const balloon_boundary *b);
 
+const balloon_boundary_spec *balloon_boundary_spec_of(const balloon_boundary *b);
 size_t balloon_boundary_rows(const balloon_boundary *b);
 const balloon_boundary_row *balloon_boundary_row_at(const balloon_boundary *b, size_t i);
 balloon_boundary_end balloon_boundary_end_of(const balloon_boundary *b);

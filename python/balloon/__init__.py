@@ -517,7 +517,7 @@ def folds(model=None, **kw):
         param_key = (kw.get("param") or "").replace("-", "_")
         if isinstance(span, (tuple, list)) and len(span) == 2 and span[0] is None and param_key in special:
             kw["span"] = (special[param_key], span[1])
-    if kw.get("fold") == "hopf":
+    if kw.get("fold") in ("hopf", "krein"):
         return _boundary(model, special, kw)
     fold = _o.choice("fold", kw.pop("fold", None) or "", _FOLDS) if "fold" in kw else None
     if fold is None:
@@ -560,12 +560,13 @@ def folds(model=None, **kw):
 
 
 def _boundary(model, special, kw):
-    """folds() of a Hopf point (from_special's entry, or fold="hopf" with
-    it): its stability boundary, as `balloon folds --from-special` with a
-    Hopf entry; max_steps [400], max_step [0.1].  Returns a BoundaryCurve."""
-    kw.pop("fold")
+    """folds() of a Hopf point or a Krein collision (from_special's entry,
+    or fold="hopf" | "krein" with it): its stability boundary, as `balloon
+    folds --from-special` with such an entry; max_steps [400], max_step
+    [0.1].  Returns a BoundaryCurve."""
+    kind = kw.pop("fold")
     if special is None:
-        raise ValueError("folds: fold='hopf' follows the Hopf point of a trace: from_special=PATH and index=K")
+        raise ValueError(f"folds: fold='{kind}' follows a stability change of a trace: from_special=PATH and index=K")
     param = kw.pop("param", None)
     if param is None:
         raise ValueError("folds: param is required")
@@ -574,7 +575,7 @@ def _boundary(model, special, kw):
     key = _param_range(model, kw, param, frm, to)
     if key == "dn":
         kw["kind"] = "drag"
-    spec = {"q": q, "from": frm, "to": to, "shot": special["shot"], "omega": special["omega"],
+    spec = {"q": q, "from": frm, "to": to, "shot": special["shot"], "omega": special["omega"], "krein": int(kind == "krein"),
             "max_steps": _o.integer("max_steps", kw.pop("max_steps", 400), 1, 1000000),
             "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
     cfg = _o.config(model, kw, "folds")

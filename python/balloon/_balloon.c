@@ -730,7 +730,8 @@ static PyObject *py_boundary(PyObject *self, PyObject *args)
   balloon_boundary_opts o = balloon_boundary_defaults();
   if (get_int(sd, "q", &q) || get_double(sd, "from", &sp.from) || get_double(sd, "to", &sp.to) ||
       get_double(sd, "omega", &sp.omega) || get_long(sd, "max_steps", &o.max_steps) ||
-      get_double(sd, "max_step", &o.max_step) || get_shot(PyDict_GetItemString(sd, "shot"), &sp.shot) != 0)
+      get_double(sd, "max_step", &o.max_step) || get_int(sd, "krein", &sp.krein) ||
+      get_shot(PyDict_GetItemString(sd, "shot"), &sp.shot) != 0)
     return NULL;
   sp.q = (balloon_param)q;
   balloon_solver *s = solver_of(cfg);

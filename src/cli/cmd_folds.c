@@ -67,16 +67,17 @@ static int param_option(const char *cmd, const char *name, const char *value, vo
 }
 
 static const char head[] = "usage: balloon folds [MODEL] --fold pe|delta0 --param NAME --from X --to Y [--out DIR]\n\n";
-enum { FOLD_DELTA0, FOLD_PE, FOLD_HOPF };
-static const char *const fold_kinds[] = {"pe", "delta0", "hopf", NULL};
-static const int fold_values[] = {FOLD_PE, FOLD_DELTA0, FOLD_HOPF};
+enum { FOLD_DELTA0, FOLD_PE, FOLD_HOPF, FOLD_KREIN };
+static const char *const fold_kinds[] = {"pe", "delta0", "hopf", "krein", NULL};
+static const int fold_values[] = {FOLD_PE, FOLD_DELTA0, FOLD_HOPF, FOLD_KREIN};
 
 static const cli_opt folds_opts[] = {
   CLI_HEADING("what to continue:"),
   {CLI_OPT_CHOICE, "fold", offsetof(request, fold), offsetof(request, has_fold), 0, 0, fold_kinds, fold_values,
-   NULL, "pe|delta0|hopf", "the kind of fold: a minimum of p_e (where left and right\n"
-   "solutions meet) or a turning point in Δ0; or a Hopf point of a\n"
-   "trace --stability (with --from-special): its stability boundary"},
+   NULL, "pe|delta0|hopf|krein", "the kind of fold: a minimum of p_e (where left and right\n"
+   "solutions meet) or a turning point in Δ0; or a Hopf point or Krein\n"
+   "collision of a trace --stability (with --from-special): its\n"
+   "stability boundary"},
   CLI_CALL("param", param_option, "NAME", "gamma | h | dn | b | Lambda | eyelet-radius"),
   CLI_NUMBER("from", request, from, CLI_GIVEN(request, has_from), -HUGE_VAL, HUGE_VAL, "X",
              "the parameter's range from X (the model starts at X) ..."),
@@ -156,9 +157,10 @@ static int parse(int argc, char **argv, request *rq)
     cli_error(CMD, "--delta0-guess picks among the balloons of --start-pe: it needs --start-pe");
     return -1;
   }
-  if (rq->has_max_step && rq->fold != FOLD_HOPF && !rq->map) { cli_error(CMD, "--max-step: a Hopf boundary's, not a fold's"); return -1; }
-  if (rq->fold == FOLD_HOPF && !have_special) {
-    cli_error(CMD, "--fold hopf: the Hopf point of a trace --stability, --from-special FILE --index K");
+  const int change = rq->fold == FOLD_HOPF || rq->fold == FOLD_KREIN;
+  if (rq->has_max_step && !change && !rq->map) { cli_error(CMD, "--max-step: a stability boundary's, not a fold's"); return -1; }
+  if (change && !have_special) {
+    cli_error(CMD, "--fold %s: a stability change of a trace --stability, --from-special FILE --index K", fold_kinds[rq->fold]);
     return -1;
   }
   rq->has_start_shot = have_special;
@@ -267,10 +269,7 @@ static int write_out(const request *rq, const char *name, int (*csv)(const void 
 }
 
 static int folds_csv(const void *f, const char *param, FILE *fp) { return balloon_record_folds_csv(f, param, fp); }
-static int boundary_csv(const void *b, const char *param, FILE *fp)
-{
-  return balloon_record_boundary_csv(b, param, fp);
-}
+static int boundary_csv(const void *b, const char *param, FILE *fp) { return balloon_record_boundary_csv(b, param, fp); }
 
 static int map_all(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, -1, fp); }
 static int map_folds(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 0, fp); }
@@ -312,7 +311,7 @@ static int run_map(const request *rq)
 /* A Hopf point's stability boundary (--fold hopf), by the library: the exit status */
 static int run_boundary(const request *rq, double t0)
 {
-  const balloon_boundary_spec spec = {rq->q, rq->from, rq->to, rq->start_shot, special_omega};
+  const balloon_boundary_spec spec = {rq->q, rq->from, rq->to, rq->start_shot, special_omega, rq->fold == FOLD_KREIN};
   const balloon_boundary_opts o = {.max_steps = rq->steps, .max_step = rq->max_step};
   balloon_solver *s = cli_common_solver(CMD, &rq->c);
   if (!s) return EXIT_NOSOLVE;
@@ -337,7 +336,8 @@ static int run_boundary(const request *rq, double t0)
   json_decref(meta);
   for (size_t k = 0; n && rc != EXIT_IO && k < 2; k++) {   /* the first point and the last */
     const balloon_boundary_row *r = balloon_boundary_row_at(b, k ? n - 1 : 0);
-    if (!k) printf("folds: %zu Hopf points from %s = %.8g to %.8g%s, %.2f s; in %s/\n", n, rq->param_name, rq->from,
+    if (!k) printf("folds: %zu %s points from %s = %.8g to %.8g%s, %.2f s; in %s/\n", n, spec.krein ? "Krein" : "Hopf",
+                   rq->param_name, rq->from,
                    balloon_boundary_reached(b), whole ? "" : " (not to --to)", cli_now() - t0, rq->out_dir);
     printf("  %s delta0 = %.10g, pe = %.10g, omega = %.8g\n", k ? "last: " : "first:", r->delta0, r->pe, r->omega);
   }
@@ -355,7 +355,7 @@ static int run(int argc, char **argv)
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   const double t0 = cli_now();
-  if (rq.fold == FOLD_HOPF) return run_boundary(&rq, t0);
+  if (rq.fold == FOLD_HOPF || rq.fold == FOLD_KREIN) return run_boundary(&rq, t0);
   if (rq.map) return run_map(&rq);
   balloon_folds_spec spec = balloon_folds_spec_default(rq.fold == FOLD_PE ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
                                                        rq.from, rq.to);

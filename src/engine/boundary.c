@@ -10,6 +10,7 @@
 #include <cont/locate.h>
 
 #include "balloon/profile.h"
+#include "balloon/stability.h"
 #include "balloon/status.h"
 #include "balloon/trace.h"
 #include "stability_internal.h"
@@ -30,6 +31,8 @@
 /* the tracer's steps each way looking for the zero where the secant fails
  * (a point further is no longer near its prediction) */
 #define SEARCH_STEPS 8
+/* a Krein ψ's leading modes */
+enum { KREIN_MODES = 12 };
 /* the eigenvalues ψ has refined in the current search, by the curve's coordinate */
 enum { SEEN = 64 };
 
@@ -67,6 +70,8 @@ struct balloon_boundary {
   double complex seen_sigma[SEEN];
   int nseen;
   long shots;
+  balloon_stability_opts krein_o;   /* a Krein ψ's spectra */
+  balloon_mode modes[KREIN_MODES];
   double psi_slope[2];      /* dψ/d(coordinate) at the last point of each corrector (NAN: none) */
   point last[2];            /* the last two points kept */
   int npoints;
@@ -94,6 +99,7 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   if (balloon_param_range_check(spec->q, spec->from, spec->to, why) != BALLOON_OK) return NULL;
   if (!(spec->shot.pe > 0.0 && spec->shot.l0 > 0.0 && isfinite(spec->shot.alpha))) *why = "shot";
   else if (!(spec->omega > 0.0 && isfinite(spec->omega))) *why = "omega";
+  else if (spec->krein != 0 && spec->krein != 1) *why = "krein";
   else if (o.max_steps < 1) *why = "max_steps";
   else if (!(o.max_step >= 1e-4 && o.max_step <= 1.0)) *why = "max_step (1e-4 to 1)";
   if (*why) return NULL;
@@ -107,14 +113,18 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   b->o = o;
   b->end = BALLOON_BOUNDARY_END_NONE;
   balloon_model *m = balloon_solver_model(b->s);
-  if (balloon_model_continued(m, spec->q, spec->from, why) == BALLOON_OK && !(m->dn > 0.0))
+  if (balloon_model_continued(m, spec->q, spec->from, why) == BALLOON_OK && !spec->krein && !(m->dn > 0.0))
     *why = "dn (the model has no drag: no Hopf points)";
+  else if (!*why && spec->krein && (m->dn != 0.0 || spec->q == BALLOON_DN))
+    *why = "dn (a Krein collision is the drag-free string's: d_n = 0, not continued)";
   if (*why) {
     balloon_boundary_free(b);
     return NULL;
   }
   b->started = *m;
   b->rtol = balloon_solver_rtol(s);
+  b->krein_o = balloon_stability_resolved();
+  b->krein_o.threads = 1;
   b->cd = balloon_curve_create(b->s, BALLOON_NONE, BALLOON_FIX_L0, 0.0, NULL, NULL);
   b->cq = balloon_curve_create(b->s, spec->q, BALLOON_FIX_L0, spec->shot.l0, status, why);
   if (!b->cq && *status == BALLOON_EINVAL) {
@@ -163,9 +173,36 @@ static double complex start_at(const balloon_boundary *b, double x)
   return lo >= 0 ? b->seen_sigma[lo] : hi >= 0 ? b->seen_sigma[hi] : b->sigma;
 }
 
-/* ψ = Re σ of the tracked eigenvalue at pt of the current curve, refined
- * by shooting from its start there; NAN where the shooting fails or lands
- * on another mode */
+/* A Krein ψ at shot: Re (σ_a − σ_b)² of the two eigenvalues nearest
+ * start (in the upper half plane), negative while they are apart on the
+ * imaginary axis and positive once they form a quartet; into *z their
+ * mean (the larger real part).  NAN when the spectrum fails */
+static double psi_krein(balloon_boundary *b, const balloon_shot *shot, double complex start, double complex *z)
+{
+  balloon_spectrum_info in;
+  if (spectrum_compute(balloon_curve_solver(b->cur), shot, &b->krein_o, ARNOLDI_TOL, b->modes, KREIN_MODES, &in) !=
+      BALLOON_OK)
+    return NAN;
+  int a = -1, c = -1;
+  for (int k = 0; k < in.count; k++) {
+    if (b->modes[k].im < 0.0) continue;
+    const double d = cabs(b->modes[k].re + I * b->modes[k].im - start);
+    if (a < 0 || d < cabs(b->modes[a].re + I * b->modes[a].im - start)) {
+      c = a;
+      a = k;
+    } else if (c < 0 || d < cabs(b->modes[c].re + I * b->modes[c].im - start)) {
+      c = k;
+    }
+  }
+  if (a < 0 || c < 0) return NAN;
+  const double complex sa = b->modes[a].re + I * b->modes[a].im, sc = b->modes[c].re + I * b->modes[c].im;
+  *z = fmax(creal(sa), creal(sc)) + I * 0.5 * (cimag(sa) + cimag(sc));
+  return creal((sa - sc) * (sa - sc));
+}
+
+/* ψ at pt of the current curve: a Hopf point's Re σ of the tracked
+ * eigenvalue, refined by shooting from its start there; a Krein
+ * collision's psi_krein; NAN where it fails or lands on another mode */
 static double psi(const cont_point *pt, void *ctx)
 {
   balloon_boundary *b = ctx;
@@ -176,9 +213,19 @@ static double psi(const cont_point *pt, void *ctx)
   const double complex start = start_at(b, x);
   double re = creal(start), im = cimag(start);
   b->shots++;
+  double complex z;
+  if (b->spec.krein) {
+    re = psi_krein(b, &shot, start, &z);
+    if (isnan(re) || !(fabs(cimag(z) - cimag(start)) < SAME_MODE * (1.0 + cimag(start)))) return NAN;
+    b->sigma = z;
+    const int k = b->nseen++ % SEEN;
+    b->seen_x[k] = x;
+    b->seen_sigma[k] = z;
+    return re;
+  }
   if (spectrum_shoot(balloon_curve_solver(b->cur), &shot, &re, &im, NULL, &b->slope, TRACK_TOL) != BALLOON_OK)
     return NAN;
-  const double complex z = re + I * fabs(im);
+  z = re + I * fabs(im);
   if (!(cabs(z - start) < SAME_MODE * (1.0 + cimag(start)))) {
     b->slope = 0.0;
     return NAN;
@@ -454,8 +501,9 @@ const char *balloon_boundary_why(const balloon_boundary *b)
   const double omega = b->n ? b->rows[b->n - 1].omega : b->spec.omega;
   switch (b->end) {
   case BALLOON_BOUNDARY_END_NO_START:
-    snprintf(w->why, sizeof w->why, "no Hopf point near the balloon given (Δ0 = %.8g, ω = %.6g) at %s = %g",
-             balloon_delta0_of_l0(&b->started, b->spec.shot.l0), b->spec.omega, q, b->spec.from);
+    snprintf(w->why, sizeof w->why, "no %s near the balloon given (Δ0 = %.8g, ω = %.6g) at %s = %g",
+             b->spec.krein ? "Krein collision" : "Hopf point", balloon_delta0_of_l0(&b->started, b->spec.shot.l0),
+             b->spec.omega, q, b->spec.from);
     break;
   case BALLOON_BOUNDARY_END_STEPS:
     snprintf(w->why, sizeof w->why, "incomplete: max_steps ran out at %s = %.6g", q, b->reached);
@@ -465,10 +513,12 @@ const char *balloon_boundary_why(const balloon_boundary *b)
              b->spec.from, b->n ? b->rows[b->n - 1].delta0 : 0.0);
     break;
   case BALLOON_BOUNDARY_END_LOST: case BALLOON_BOUNDARY_END_FAILED:
-    snprintf(w->why, sizeof w->why, "lost the Hopf point at %s = %.6g, ω = %.4g (ω falling to zero, a "
-             "Bogdanov–Takens point, or a model's edge)", q, b->reached, omega);
+    snprintf(w->why, sizeof w->why, "lost the %s at %s = %.6g, ω = %.4g (ω falling to zero, a "
+             "Bogdanov–Takens point, or a model's edge)", b->spec.krein ? "Krein collision" : "Hopf point", q, b->reached,
+             omega);
     break;
   default: w->why[0] = '\0';
   }
   return b->why;
 }
+const balloon_boundary_spec *balloon_boundary_spec_of(const balloon_boundary *b) { return &b->spec; }

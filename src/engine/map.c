@@ -151,7 +151,8 @@ static void follow_fold(const balloon_map *m, job *j)
 /* a Hopf point followed: its rows into j */
 static void follow_hopf(const balloon_map *m, job *j)
 {
-  const balloon_boundary_spec bs = {m->spec.q, m->spec.seed, j->pub.to, shot_of(j->sp), j->sp->frequency};
+  const balloon_boundary_spec bs = {m->spec.q, m->spec.seed, j->pub.to, shot_of(j->sp), j->sp->frequency,
+                                    j->sp->kind == BALLOON_CHANGE_KREIN};
   balloon_boundary_opts bo = balloon_boundary_defaults();
   bo.max_steps = m->o.max_steps;
   bo.max_step = m->o.max_step;
@@ -315,7 +316,8 @@ int balloon_map_run(balloon_map *m)
     const balloon_trace_special *sp = balloon_trace_special_at(m->seed, i % ns);
     const int fold = sp->type == BALLOON_SPECIAL_FOLD && sp->parameter &&
                      (strcmp(sp->parameter, "pe") == 0 || strcmp(sp->parameter, "delta0") == 0);
-    const int hopf = sp->type == BALLOON_SPECIAL_STABILITY_CHANGE && sp->kind == BALLOON_CHANGE_HOPF && sp->located;
+    const int hopf = sp->type == BALLOON_SPECIAL_STABILITY_CHANGE && sp->located &&
+                     (sp->kind == BALLOON_CHANGE_HOPF || sp->kind == BALLOON_CHANGE_KREIN);
     if (!fold && !hopf) continue;
     job *j = &m->jobs[m->njobs++];
     j->sp = sp;

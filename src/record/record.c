@@ -491,9 +491,10 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
    * balloon, so a singular steady Jacobian at its fixed l0: the fold in
    * delta0 (l0) there, continued as one */
   const char *change = type && strcmp(type, "stability_change") == 0 ? json_string_value(json_object_get(e, "kind")) : NULL;
-  const int real_change = change && strcmp(change, "real") == 0, hopf = change && strcmp(change, "hopf") == 0;
+  const int real_change = change && strcmp(change, "real") == 0;
+  const int hopf = change && (strcmp(change, "hopf") == 0 || strcmp(change, "krein") == 0);   /* (a boundary either way) */
   if (real_change) kind = "delta0";
-  if (hopf) kind = "hopf";
+  if (hopf) kind = change;
   const double omega = json_number_value(json_object_get(e, "frequency"));
   double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
   if (!json_is_array(sp)) {
@@ -505,11 +506,10 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
   } else if (change && !real_change && !hopf) {
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s is a %s stability change: a fold, a real stability change (a fold in "
-             "delta0) or a Hopf point is continued; a %s point's continuation (its collision held on the axis) is "
-             "not built", index, path, change, change);
+             "delta0), a Hopf point or a Krein collision is continued", index, path, change);
   } else if (hopf && !(omega > 0.0)) {
     *which = 1;
-    snprintf(err, errlen, "entry %ld of %s is a Hopf point without its frequency", index, path);
+    snprintf(err, errlen, "entry %ld of %s is a %s point without its frequency", index, path, change);
   } else if (!(fold || real_change || hopf) || !kind ||
              (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0 && !hopf)) {
     *which = 1;
@@ -647,7 +647,7 @@ json_t *balloon_record_folds_run(const balloon_folds *f, const char *param, doub
 json_t *balloon_record_boundary_run(const balloon_boundary *b, const char *param, double from, double to,
                                     double rtol, int complete, double seconds)
 {
-  json_t *meta = continued_run("hopf", param, from, to, balloon_boundary_rows(b), rtol,
+  json_t *meta = continued_run(balloon_boundary_spec_of(b)->krein ? "krein" : "hopf", param, from, to, balloon_boundary_rows(b), rtol,
                                balloon_boundary_evaluations(b), complete, balloon_boundary_reached(b), seconds,
                                balloon_boundary_model(b));
   json_object_set_new(meta, "shots", json_integer(balloon_boundary_shots(b)));

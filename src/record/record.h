@@ -92,8 +92,8 @@ int balloon_record_read_guess(const char *path, balloon_shot *shot, char *err, s
 enum { BALLOON_FOLD_SETTINGS = 8 };   /* at least balloon_model_setting_names' */
 typedef struct {
   balloon_shot shot;        /* the fold's balloon */
-  char fold[8];             /* its kind: "pe", "delta0" or "hopf" */
-  double omega;             /* a Hopf point's frequency */
+  char fold[8];             /* its kind: "pe", "delta0", "hopf" or "krein" */
+  double omega;             /* a Hopf point's (a Krein collision's) frequency */
   int n;                    /* settings */
   char name[BALLOON_FOLD_SETTINGS][16];   /* balloon_model_setting_names': "gamma", "Lambda", "eyelet-radius", … */
   char value[BALLOON_FOLD_SETTINGS][40];
