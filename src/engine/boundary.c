@@ -380,6 +380,65 @@ static int accepted(const balloon_boundary *b, const point *n, const point *p1, 
          hypot(scaled_q(b, n->q - q), scaled_delta0(n->delta0 - delta0)) < near;
 }
 
+/* One step of length h along the unit direction (tq, td) (dist: the last
+ * two points' distance, 0 with one point), predicted from the last two
+ * and put on the boundary: 1 with the point in *n, its corrector in *c
+ * and its bracket's width in *spread, and in *end how the step ends the
+ * boundary (at q = to, back at q = from, or not); 0 when it failed */
+static int attempt(balloon_boundary *b, double h, double tq, double td, double dist, point *n, corrector *cor,
+                   double *spread, balloon_boundary_end *end)
+{
+  const balloon_boundary_spec *sp = &b->spec;
+  const double toward = sp->to > sp->from ? 1.0 : -1.0;
+  const point *p1 = &b->last[1], *p0 = &b->last[0];
+  int ok = 0;
+  const double r = b->npoints >= 2 ? h / dist : 0.0;
+  double q = p1->q + h * tq * fabs(sp->to - sp->from);
+  int past_to = (q - sp->to) * toward >= 0.0, past_from = (q - sp->from) * toward <= 0.0;
+  corrector c = fabs(tq) >= fabs(td) ? AT_Q : AT_L0;
+  double rr = r;
+  if (past_to || past_from) {   /* the range's end: there, at that q */
+    const double qe = past_to ? sp->to : sp->from;
+    rr = r * (qe - p1->q) / (q - p1->q);
+    q = qe;
+    c = AT_Q;
+  }
+  balloon_shot pred = p1->shot;
+  double complex sigma = p1->sigma;
+  if (b->npoints >= 2) {
+    pred.pe += rr * (p1->shot.pe - p0->shot.pe);
+    pred.alpha += rr * (p1->shot.alpha - p0->shot.alpha);
+    pred.beta += rr * (p1->shot.beta - p0->shot.beta);
+    pred.l0 += rr * (p1->shot.l0 - p0->shot.l0);
+    sigma += rr * (p1->sigma - p0->sigma);
+    if (c == AT_L0) q = p1->q + rr * (p1->q - p0->q);
+  }
+  /* the corrector the direction asks for, then (not at the range's
+   * end) the other: near a turn in q the predicted q may lie past it,
+   * where only the predicted l0 finds the boundary */
+  const double delta0_pred = p1->delta0 + (b->npoints >= 2 ? rr * (p1->delta0 - p0->delta0) : 0.0);
+  for (int k = 0; k < (past_to || past_from ? 1 : 2) && !ok; k++) {
+    const corrector ck = k ? (c == AT_Q ? AT_L0 : AT_Q) : c;
+    ok = put_on(b, ck, q, &pred, sigma, n, spread) == 0 && accepted(b, n, p1, q, delta0_pred, 2.0 * h);
+    if (ok) c = ck;
+    /* put on at an l0 past an end of the range: that end, at its q, instead */
+    const int beyond = ok && ck == AT_L0 ? (n->q - sp->to) * toward > 0.0 ? 1 : (n->q - sp->from) * toward < 0.0 ? -1 : 0 : 0;
+    if (beyond) {
+      past_to = beyond > 0;
+      past_from = beyond < 0;
+      const double qe = past_to ? sp->to : sp->from;
+      ok = put_on(b, AT_Q, qe, &pred, sigma, n, spread) == 0 && accepted(b, n, p1, qe, n->delta0, 2.0 * h);
+      c = AT_Q;
+    }
+  }
+  *cor = c;
+  *end = !ok ? BALLOON_BOUNDARY_END_NONE
+         : past_to ? BALLOON_BOUNDARY_END_COMPLETE
+         : past_from ? BALLOON_BOUNDARY_END_BACK
+                     : BALLOON_BOUNDARY_END_NONE;
+  return ok;
+}
+
 int balloon_boundary_run(balloon_boundary *b)
 {
   const balloon_boundary_spec *sp = &b->spec;
@@ -426,53 +485,16 @@ int balloon_boundary_run(balloon_boundary *b)
     }
     int ok = 0;
     while (!ok && h >= 1e-6) {
-      const double r = b->npoints >= 2 ? h / dist : 0.0;
-      double q = p1->q + h * tq * fabs(sp->to - sp->from);
-      int past_to = (q - sp->to) * toward >= 0.0, past_from = (q - sp->from) * toward <= 0.0;
-      corrector c = fabs(tq) >= fabs(td) ? AT_Q : AT_L0;
-      double rr = r;
-      if (past_to || past_from) {   /* the range's end: there, at that q */
-        const double qe = past_to ? sp->to : sp->from;
-        rr = r * (qe - p1->q) / (q - p1->q);
-        q = qe;
-        c = AT_Q;
-      }
-      balloon_shot pred = p1->shot;
-      double complex sigma = p1->sigma;
-      if (b->npoints >= 2) {
-        pred.pe += rr * (p1->shot.pe - p0->shot.pe);
-        pred.alpha += rr * (p1->shot.alpha - p0->shot.alpha);
-        pred.beta += rr * (p1->shot.beta - p0->shot.beta);
-        pred.l0 += rr * (p1->shot.l0 - p0->shot.l0);
-        sigma += rr * (p1->sigma - p0->sigma);
-        if (c == AT_L0) q = p1->q + rr * (p1->q - p0->q);
-      }
-      /* the corrector the direction asks for, then (not at the range's
-       * end) the other: near a turn in q the predicted q may lie past it,
-       * where only the predicted l0 finds the boundary */
-      const double delta0_pred = p1->delta0 + (b->npoints >= 2 ? rr * (p1->delta0 - p0->delta0) : 0.0);
       point n;
-      for (int k = 0; k < (past_to || past_from ? 1 : 2) && !ok; k++) {
-        const corrector ck = k ? (c == AT_Q ? AT_L0 : AT_Q) : c;
-        ok = put_on(b, ck, q, &pred, sigma, &n, &spread) == 0 && accepted(b, &n, p1, q, delta0_pred, 2.0 * h);
-        if (ok) c = ck;
-        /* put on at an l0 past an end of the range: that end, at its q, instead */
-        const int beyond = ok && ck == AT_L0 ? (n.q - sp->to) * toward > 0.0 ? 1 : (n.q - sp->from) * toward < 0.0 ? -1 : 0 : 0;
-        if (beyond) {
-          past_to = beyond > 0;
-          past_from = beyond < 0;
-          const double qe = past_to ? sp->to : sp->from;
-          ok = put_on(b, AT_Q, qe, &pred, sigma, &n, &spread) == 0 && accepted(b, &n, p1, qe, n.delta0, 2.0 * h);
-          c = AT_Q;
-        }
-      }
+      corrector c;
+      balloon_boundary_end end;
+      ok = attempt(b, h, tq, td, dist, &n, &c, &spread, &end);
       if (ok) {
         if ((st = keep(b, c, &n, spread)) != BALLOON_OK) {
           b->end = BALLOON_BOUNDARY_END_FAILED;
           return st;
         }
-        if (past_to) b->end = BALLOON_BOUNDARY_END_COMPLETE;
-        else if (past_from) b->end = BALLOON_BOUNDARY_END_BACK;
+        b->end = end;
         h = fmin(1.3 * h, b->o.max_step);
       } else {
         h *= 0.5;
