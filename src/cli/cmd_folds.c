@@ -66,7 +66,7 @@ static int param_option(const char *cmd, const char *name, const char *value, vo
   return 1;
 }
 
-static const char head[] = "usage: balloon folds [MODEL] --fold pe|delta0 --param NAME --from X --to Y [--out DIR]\n\n";
+static const char head[] = "usage: balloon folds [MODEL] (--fold pe|delta0 | --from-special F --index K | --map) --param NAME --from X --to Y [--out DIR]\n\n";
 enum { FOLD_DELTA0, FOLD_PE, FOLD_HOPF, FOLD_KREIN };
 static const char *const fold_kinds[] = {"pe", "delta0", "hopf", "krein", NULL};
 static const int fold_values[] = {FOLD_PE, FOLD_DELTA0, FOLD_HOPF, FOLD_KREIN};
@@ -94,15 +94,15 @@ static const cli_opt folds_opts[] = {
    "trace's (its run.json beside FILE); options given here override"},
   CLI_IGNORE("index"),   /* read before parsing, with --from-special (special_args) */
   CLI_LONG("steps", request, steps, CLI_NO_FLAG, 1, 1000000, "N", "parameter steps at most [400]"),
-  CLI_FLAG("map", request, map, "or every fold and Hopf point of the curve at --from (traced\n"
-           "with --stability over --seed-from to --seed-to): DIR/map.csv, map.png"),
+  CLI_FLAG("map", request, map, "or every fold and stability change of the curve at --seed\n"
+           "(traced with --stability over --seed-from .. --seed-to): DIR/map.csv, map.png"),
   CLI_NUMBER("seed", request, seed, CLI_GIVEN(request, has_seed), -HUGE_VAL, HUGE_VAL, "Q",
              "--map: the seed curve at NAME = Q [--from], followed both ways"),
   CLI_DELTA0("seed-from", request, seed_from, CLI_NO_FLAG, "D", "--map: the seed curve from Δ0 = D [-0.8] ..."),
   CLI_DELTA0("seed-to", request, seed_to, CLI_NO_FLAG, "D", "... to D [0.45]"),
-  CLI_NUMBER("max-step", request, max_step, CLI_GIVEN(request, has_max_step), 1e-4, 1.0, "H", "--fold hopf: a step at most, in the plane of the\n"
+  CLI_NUMBER("max-step", request, max_step, CLI_GIVEN(request, has_max_step), 1e-4, 1.0, "H", "--fold hopf|krein, --map: a step at most, in the plane of the\n"
              "parameter over its range and Δ0 over 0.25 [0.1]"),
-  CLI_STRING("out", request, out_dir, "DIR", "write DIR/folds.csv and DIR/run.json [folds]"),
+  CLI_STRING("out", request, out_dir, "DIR", "write DIR/folds.csv (boundary.csv, map.csv) and DIR/run.json [folds]"),
   CLI_HEADING("\nexit: 0 the whole range; 2 bad input; 3 no starting fold, or the fold was lost\n"
               "      (the rows up to there are written); 4 the output cannot be written;\n"
               "      5 --steps ran out before --to (the rows up to there are written)"),

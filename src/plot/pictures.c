@@ -185,9 +185,34 @@ static int push_set(jobs_argv *a, const char *name, const char *value)
   return value[0] ? push_pair(a, name, value) : 0;
 }
 
+/* A map scene's figure: each curve's folds and stability boundaries in
+ * colours of their own (its map-folds.csv and map-hopf.csv), labelled so */
+static int map_scene_args(jobs_argv *a, const scene *sc, const char *out)
+{
+  int bad = 0;
+  for (int k = 0; k < sc->ncurves; k++) {
+    const char *l = sc->curves[k].label;
+    bad |= jobs_argv_push(a, strdup("--label")) | jobs_argv_push(a, jobs_str("%s%sfolds", l, *l ? ": " : ""));
+    bad |= jobs_argv_push(a, strdup("--label")) |
+           jobs_argv_push(a, jobs_str("%s%sstability boundaries", l, *l ? ": " : ""));
+  }
+  bad |= jobs_argv_push(a, strdup("--out")) | jobs_argv_push(a, jobs_str("%s/%s/figure", out, sc->name));
+  bad |= jobs_argv_push(a, strdup("--"));
+  for (int k = 0; k < sc->ncurves; k++)
+    for (int f = 0; f < 2; f++)
+      bad |= jobs_argv_push(a, jobs_str("%s/%s/curves/%s/map-%s.csv", out, sc->name, sc->curves[k].name,
+                                        f ? "hopf" : "folds"));
+  return bad;
+}
+
 int pictures_scene_args(jobs_argv *a, const char *self, const scene *sc, const char *out)
 {
   int bad = jobs_argv_push(a, strdup(self)) | jobs_argv_push(a, strdup("plot"));
+  if (sc->kind == SCENE_MAP) {
+    bad |= push_pair(a, "--x", sc->x) | push_pair(a, "--y", sc->y) | push_set(a, "--title", sc->title);
+    bad |= push_set(a, "--xlim", sc->xlim) | push_set(a, "--ylim", sc->ylim) | push_set(a, "--legend", sc->legend);
+    return bad | map_scene_args(a, sc, out) ? -1 : 0;
+  }
   bad |= push_pair(a, "--file", balloon_scene_output(sc)) | push_pair(a, "--x", sc->x) | push_pair(a, "--y", sc->y);
   bad |= push_set(a, "--title", sc->title) | push_set(a, "--xlim", sc->xlim) | push_set(a, "--ylim", sc->ylim);
   bad |= push_set(a, "--legend", sc->legend);
@@ -257,10 +282,10 @@ int pictures_map(const char *dir, const char *param)
   snprintf(folds, sizeof folds, "%s/map-folds.csv", dir);
   snprintf(hopf, sizeof hopf, "%s/map-hopf.csv", dir);
   snprintf(out, sizeof out, "%s/map", dir);
-  snprintf(title, sizeof title, "folds and Hopf boundaries in the (%s, #gD#d0#u) plane", param);
+  snprintf(title, sizeof title, "folds and stability boundaries in the (%s, #gD#d0#u) plane", param);
   char p[64];
   snprintf(p, sizeof p, "%s", param);
   char *a[] = {"balloon", "plot", "--x", p, "--y", "delta0", "--aspect", "auto", "--title", title, "--label", "folds",
-               "--label", "Hopf boundaries", "--out", out, "--", folds, hopf, NULL};
+               "--label", "stability boundaries", "--out", out, "--", folds, hopf, NULL};
   return pictures_draw(a, 0);
 }
