@@ -13,7 +13,7 @@ endforeach
 
 # the program's job runner and output folders (src/jobs/, src/files/), compiled in here
 jobs_test = executable('test_jobs', 'test_jobs.c', '../src/jobs/jobs.c', '../src/files/atomic.c', '../src/files/outdir.c',
-  dependencies: [cmocka_dep, thread_dep], include_directories: include_directories('../src/jobs', '../src/files'))
+  dependencies: [cmocka_dep, thread_dep], include_directories: include_directories('../src/jobs', '../src/files', '../src/common'))
 test('jobs', jobs_test, timeout: 60, protocol: 'tap', env: ['CMOCKA_MESSAGE_OUTPUT=TAP'])
 
 test('cli', find_program('bash'), args: [files('test_cli.sh'), balloon_exe], timeout: 300,

@@ -5,13 +5,16 @@
  * conserved without drag (also softened with Λ = λ_e), small oscillations
  * at the frequency `balloon stability` computes, and with drag a stable
  * balloon returning to itself. */
+#define _GNU_SOURCE
 #include "check.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "balloon/motion.h"
 #include "balloon/simulation.h"
+#include "record.h"
 #include "balloon/solve.h"
 #include "balloon/stability.h"
 #include "balloon/status.h"
@@ -667,13 +670,12 @@ static void simulation_plan(void **state)
   sp = balloon_simulation_defaults();
   sp.mode = 8;
   assert_int_equal(balloon_simulation_check(&sp, NULL, 0), BALLOON_EINVAL);
-  /* 10 turns of 16 rows, a snapshot every 5 rows: rows 0, 5, ..., 160 → 33 */
+  /* 10 turns of 16 rows, a snapshot every 5 rows: rows 0, 5, ..., 160 → 33
+   * (the bytes they plan: planned_bytes, against what is written) */
   sp = balloon_simulation_defaults();
   sp.snapshots = 5;
   sp.motion.elements = 10;
   assert_int_equal(balloon_simulation_snapshot_count(&sp), 33);
-  assert_close(balloon_simulation_output_bytes(&sp, 0), 24.0 * (13.0 * 160 + 9.0 * 33 * 11), 0.0);
-  assert_close(balloon_simulation_output_bytes(&sp, 1), 24.0 * (13.0 * 160 + 2 * 9.0 * 33 * 11), 0.0);
   sp.snapshots = 0;   /* once a turn: 11 */
   assert_int_equal(balloon_simulation_snapshot_count(&sp), 11);
   /* atol 0 is the rtol; a shape off the string refused with its numbers */
@@ -701,6 +703,53 @@ static void simulation_plan(void **state)
   balloon_solver_free(s);
 }
 
+/* The planned output is what the writers write: a disturbed string's
+ * series.csv and snapshots.csv (libballoon's records, as simulate writes
+ * them) for a turn, against balloon_simulation_output_bytes */
+static void planned_bytes(void **state)
+{
+  (void)state;
+  balloon_model m;
+  balloon_solution sol;
+  steady(&m, &sol, 0);
+  balloon_solver *s = balloon_solver_create(&m, BALLOON_SENS_AUTO);
+  balloon_simulation_spec sp = balloon_simulation_defaults();
+  sp.turns = 1;
+  sp.snapshots = 4;
+  sp.motion.elements = 20;
+  sp.amplitude = 1e-3;
+  int st;
+  balloon_simulation *sim = balloon_simulation_create(s, &sol.shot, &sp, &st);
+  assert_non_null(sim);
+  assert_ok(balloon_simulation_disturb(sim, NULL));
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *fp = open_memstream(&buf, &len);
+  double *nodes8 = malloc(sizeof(double) * BALLOON_SNAPSHOT_COLUMNS * (size_t)balloon_simulation_nodes(sim));
+  balloon_record_series_header(fp);
+  balloon_record_snapshots_header(fp);
+  /* the start, then every row, a snapshot where due (simulate's loop) */
+  double v[BALLOON_SERIES_COLUMNS];
+  int st2 = CONT_CONTINUE;
+  do {
+    balloon_simulation_series(sim, v);
+    balloon_record_series_row(fp, v);
+    if (balloon_simulation_row(sim) == 0 || balloon_simulation_snapshot_due(sim)) {
+      balloon_simulation_snapshot(sim, nodes8);
+      balloon_record_snapshot_rows(fp, balloon_simulation_info(sim)->t, balloon_simulation_nodes(sim), nodes8);
+    }
+  } while (st2 == CONT_CONTINUE && (st2 = balloon_simulation_step(sim)) != BALLOON_EINTEGRATE);
+  assert_true(balloon_simulation_complete(sim));
+  fclose(fp);
+  const double planned = balloon_simulation_output_bytes(&sp, 0), ratio = (double)len / planned;
+  print_message("# one turn of 20 elements: %zu bytes written, %.0f planned (%.2f)\n", len, planned, ratio);
+  assert_true(ratio > 0.7 && ratio < 1.2);
+  free(buf);
+  free(nodes8);
+  balloon_simulation_free(sim);
+  balloon_solver_free(s);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -717,6 +766,7 @@ int main(void)
     cmocka_unit_test(disturb_mode_range),
     cmocka_unit_test(drag_returns),
     cmocka_unit_test(simulation_plan),
+    cmocka_unit_test(planned_bytes),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -522,14 +522,7 @@ def folds(model=None, **kw):
     fold = _o.choice("fold", kw.pop("fold", None) or "", _FOLDS) if "fold" in kw else None
     if fold is None:
         raise ValueError("folds: fold='pe' or fold='delta0' is required")
-    param = kw.pop("param", None)
-    if param is None:
-        raise ValueError("folds: param is required")
-    q = _param_id(param, "folds")
-    frm, to = _span(kw, "folds")
-    key = _param_range(model, kw, param, frm, to)
-    if key == "dn":
-        kw["kind"] = "drag"
+    param, q, frm, to = _continued(model, kw, "folds")
     start = kw.pop("start", None)
     start_pe = kw.pop("start_pe", None)
     dg = kw.pop("delta0_guess", None)
@@ -559,6 +552,20 @@ def folds(model=None, **kw):
     return FoldCurve(rows, end, param)
 
 
+def _continued(model, kw, who):
+    """A continuation's second parameter from the keywords: its name, its
+    id, its range (span), the model set to start there (the drag system
+    when it is dn)."""
+    param = kw.pop("param", None)
+    if param is None:
+        raise ValueError(f"{who}: param is required")
+    q = _param_id(param, who)
+    frm, to = _span(kw, who)
+    if _param_range(model, kw, param, frm, to) == "dn":
+        kw["kind"] = "drag"
+    return param, q, frm, to
+
+
 def _boundary(model, special, kw):
     """folds() of a Hopf point or a Krein collision (from_special's entry,
     or fold="hopf" | "krein" with it): its stability boundary, as `balloon
@@ -567,14 +574,7 @@ def _boundary(model, special, kw):
     kind = kw.pop("fold")
     if special is None:
         raise ValueError(f"folds: fold='{kind}' follows a stability change of a trace: from_special=PATH and index=K")
-    param = kw.pop("param", None)
-    if param is None:
-        raise ValueError("folds: param is required")
-    q = _param_id(param, "folds")
-    frm, to = _span(kw, "folds")
-    key = _param_range(model, kw, param, frm, to)
-    if key == "dn":
-        kw["kind"] = "drag"
+    param, q, frm, to = _continued(model, kw, "folds")
     spec = {"q": q, "from": frm, "to": to, "shot": special["shot"], "omega": special["omega"], "krein": int(kind == "krein"),
             "max_steps": _o.integer("max_steps", kw.pop("max_steps", 400), 1, 1000000),
             "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
@@ -591,16 +591,9 @@ def map(model=None, **kw):
     of param, followed both ways when inside), seed_span=(d0, d1) (the
     seed's delta0 range [(-0.8, 0.45)]), max_steps [400], max_step [0.1],
     and the model's keywords.  Returns a MapResult."""
-    param = kw.pop("param", None)
-    if param is None:
-        raise ValueError("map: param is required")
-    q = _param_id(param, "map")
-    frm, to = _span(kw, "map")
-    seed = _o.number("seed", kw.pop("seed", frm))
-    d0, d1 = kw.pop("seed_span", (-0.8, 0.45))
-    key = _param_range(model, kw, param, frm, to)
-    if key == "dn":
-        kw["kind"] = "drag"
+    seed, (d0, d1) = kw.pop("seed", None), kw.pop("seed_span", (-0.8, 0.45))
+    param, q, frm, to = _continued(model, kw, "map")
+    seed = _o.number("seed", frm if seed is None else seed)
     spec = {"q": q, "from": frm, "to": to, "seed": seed,
             "delta0_from": _o.number("seed_span", d0, hi=1.0, hi_open=True),
             "delta0_to": _o.number("seed_span", d1, hi=1.0, hi_open=True),
@@ -608,8 +601,8 @@ def map(model=None, **kw):
             "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
     cfg = _o.config(model, kw, "map")
     _o.no_more(kw, "map")
-    rows, curves, points = _balloon.map(cfg, spec)
-    return MapResult(rows, curves, points, param)
+    rows, run = _balloon.map(cfg, spec, param)
+    return MapResult(rows, run, param)
 
 
 # ---- scenes (docs/batch.md): a scene file's curves run here ----------------------

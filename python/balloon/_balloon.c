@@ -763,13 +763,14 @@ static PyObject *py_boundary(PyObject *self, PyObject *args)
   return out;
 }
 
-/* map(cfg, spec) -> (rows array (n × 6: curve, q, delta0, pe, omega, error), curves ((kind, entry, to, points,
- * why), ...), points ((kind, curve, curve2, q, delta0, pe, omega, omega2, resolution), ...)): balloon_map */
+/* map(cfg, spec) -> (rows array (n × 6: curve, q, delta0, pe, omega, error), run): balloon_map; run its
+ * run.json as the command line writes it (libballoon's record: the curves and the points of codimension two) */
 static PyObject *py_map(PyObject *self, PyObject *args)
 {
   (void)self;
   PyObject *cfg, *sd;
-  if (!PyArg_ParseTuple(args, "O!O!", &PyDict_Type, &cfg, &PyDict_Type, &sd)) return NULL;
+  const char *param;
+  if (!PyArg_ParseTuple(args, "O!O!s", &PyDict_Type, &cfg, &PyDict_Type, &sd, &param)) return NULL;
   int q;
   balloon_map_spec sp;
   balloon_map_opts o = balloon_map_defaults();
@@ -781,6 +782,7 @@ static PyObject *py_map(PyObject *self, PyObject *args)
   sp.q = (balloon_param)q;
   balloon_solver *s = solver_of(cfg);
   if (!s) return NULL;
+  const double rtol = balloon_solver_rtol(s);
   int st = BALLOON_OK;
   const char *why = NULL;
   balloon_map *m = balloon_map_create(s, &sp, &o, &st, &why);
@@ -789,40 +791,23 @@ static PyObject *py_map(PyObject *self, PyObject *args)
   Py_BEGIN_ALLOW_THREADS
   st = balloon_map_run(m);
   Py_END_ALLOW_THREADS
-  PyObject *out = NULL, *curves = NULL, *points = NULL;
+  PyObject *out = NULL;
   if (st != BALLOON_OK) {
     raise_status(st, "the seed curve", NULL);
-    goto done;
+  } else {
+    const size_t n = balloon_map_rows(m);
+    double *rows = malloc(sizeof(double) * 6 * (n ? n : 1));
+    for (size_t i = 0; rows && i < n; i++) {
+      const balloon_map_row *r = balloon_map_row_at(m, i);
+      const double v[6] = {(double)r->curve, r->q, r->delta0, r->pe, r->omega, r->error};
+      memcpy(rows + 6 * i, v, sizeof v);
+    }
+    PyObject *a = rows ? array_of(rows, (npy_intp)n, 6) : PyErr_NoMemory();
+    free(rows);
+    PyObject *run = a ? record_str(balloon_record_map_run(m, param, rtol)) : NULL;
+    if (a && run) out = Py_BuildValue("(NN)", a, run);
+    else Py_XDECREF(a);
   }
-  const size_t n = balloon_map_rows(m);
-  double *rows = malloc(sizeof(double) * 6 * (n ? n : 1));
-  for (size_t i = 0; rows && i < n; i++) {
-    const balloon_map_row *r = balloon_map_row_at(m, i);
-    const double v[6] = {(double)r->curve, r->q, r->delta0, r->pe, r->omega, r->error};
-    memcpy(rows + 6 * i, v, sizeof v);
-  }
-  PyObject *a = rows ? array_of(rows, (npy_intp)n, 6) : PyErr_NoMemory();
-  free(rows);
-  curves = PyTuple_New((Py_ssize_t)balloon_map_curves(m));
-  points = PyTuple_New((Py_ssize_t)balloon_map_points(m));
-  for (size_t k = 0; curves && k < balloon_map_curves(m); k++) {
-    const balloon_map_curve *c = balloon_map_curve_at(m, k);
-    PyTuple_SET_ITEM(curves, (Py_ssize_t)k, Py_BuildValue("(sndns)", balloon_map_kind_name(c->kind), (Py_ssize_t)c->entry,
-                                                          c->to, (Py_ssize_t)c->count, c->why));
-  }
-  for (size_t k = 0; points && k < balloon_map_points(m); k++) {
-    const balloon_map_point *p = balloon_map_point_at(m, k);
-    PyTuple_SET_ITEM(points, (Py_ssize_t)k, Py_BuildValue("(snndddddd)", balloon_map_point_kind_name(p->kind),
-                                                          (Py_ssize_t)p->curve, (Py_ssize_t)p->curve2, p->q, p->delta0,
-                                                          p->pe, p->omega, p->omega2, p->resolution));
-  }
-  if (a && curves && points) out = Py_BuildValue("(NNN)", a, curves, points);
-  else {
-    Py_XDECREF(a);
-    Py_XDECREF(curves);
-    Py_XDECREF(points);
-  }
-done:
   balloon_map_free(m);
   return out;
 }
@@ -1261,7 +1246,7 @@ static PyMethodDef methods[] = {
   {"stability", py_stability, METH_VARARGS, "balloon_spectrum: (record, shapes)"},
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
   {"boundary", py_boundary, METH_VARARGS, "balloon_boundary: (rows, end, status, why)"},
-  {"map", py_map, METH_VARARGS, "balloon_map: (rows, curves, points)"},
+  {"map", py_map, METH_VARARGS, "balloon_map: (rows, run.json's text)"},
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},
   {"read_guess", py_read_guess, METH_VARARGS, "a solve's JSON read back: its shot"},

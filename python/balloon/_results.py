@@ -338,21 +338,18 @@ class MapResult:
     """Every fold and Hopf point of a seed curve followed in a second
     parameter (`balloon folds --map`): .rows (map.csv's columns: branch
     (the curve), the parameter by its name, delta0, pe, omega, error),
-    .curves (each a dict: kind "fold-pe" | "fold-delta0" | "hopf", entry
-    (the seed's special point), to, points, why), .points (the points of
-    codimension two: type "double-hopf" | "fold-hopf" | "cusp", curves,
-    the parameter, delta0, pe, omega, omega2, resolution), .param."""
+    .curves and .points (run.json's: each curve's kind, entry, to, points,
+    reached, why; the points of codimension two), .run (the whole of
+    run.json), .param."""
 
-    def __init__(self, rows, curves, points, param):
+    def __init__(self, rows, run, param):
         self.param = param
         cols = {"branch": np.ascontiguousarray(rows[:, 0]).astype(int), param: np.ascontiguousarray(rows[:, 1])}
         for k, c in enumerate(("delta0", "pe", "omega", "error")):
             cols[c] = np.ascontiguousarray(rows[:, k + 2])
         self.rows = Rows(cols)
-        self.curves = [dict(kind=c[0], entry=c[1], to=c[2], points=c[3], why=c[4]) for c in curves]
-        self.points = [{"type": p[0], "curves": [p[1], p[2]], param: p[3], "delta0": p[4], "pe": p[5],
-                        **({"omega": p[6]} if p[0] != "cusp" else {}), **({"omega2": p[7]} if p[0] == "double-hopf" else {}),
-                        "located": False, "resolution": p[8]} for p in points]
+        self.run = json.loads(run)
+        self.curves, self.points = self.run["curves"], self.run["points"]
 
     def __repr__(self):
         return f"MapResult({len(self.curves)} curves in {self.param}, {len(self.points)} points)"

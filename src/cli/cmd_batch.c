@@ -68,8 +68,8 @@ static void build_job(jobs_job *j, curve_job *cj, const char *self, const char *
   int bad = jobs_argv_push(a, strdup(self)) | jobs_argv_push(a, strdup(balloon_scene_command(sc)));
   for (int k = 0; k < sc->ncommon; k++) bad |= scene_push_kv(a, &sc->common[k]);
   for (int k = 0; k < cv->nkv; k++) bad |= scene_push_kv(a, &cv->kv[k]);
-  if (sc->kind == SCENE_TRACE && sc->stability && with_stability) bad |= jobs_argv_push(a, strdup("--stability"));
-  if (sc->kind == SCENE_MAP) bad |= jobs_argv_push(a, strdup("--map"));
+  const char *own = balloon_scene_option(sc);   /* (--no-stability: a trace scene's left out) */
+  if (own && (with_stability || strcmp(own, "--stability") != 0)) bad |= jobs_argv_push(a, strdup(own));
   if (rtol) bad |= jobs_argv_push(a, strdup("--rtol")) | jobs_argv_push(a, strdup(rtol));
   if (sc->kind == SCENE_SHAPES) j->capture = "solution.json";
   bad |= jobs_argv_push(a, strdup(j->capture ? "--shape" : "--out"));

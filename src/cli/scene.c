@@ -103,8 +103,7 @@ int scene_args(const char *cmd, int argc, char **argv, int *out_argc, char ***ou
   int bad = jobs_argv_push(&a, strdup(argv[0]));
   for (int k = 0; k < sc->ncommon; k++) bad |= scene_push_kv(&a, &sc->common[k]);
   for (int k = 0; k < c->nkv; k++) bad |= scene_push_kv(&a, &c->kv[k]);
-  if (own && (sc->kind == SCENE_MAP || (sc->kind == SCENE_TRACE && sc->stability)))   /* the kind's own flag */
-    bad |= jobs_argv_push(&a, strdup(sc->kind == SCENE_MAP ? "--map" : "--stability"));
+  if (own && balloon_scene_option(sc)) bad |= jobs_argv_push(&a, strdup(balloon_scene_option(sc)));
   for (int k = 1; k < argc; k++) {
     if (scene_word(argv, k, "--scene", is_value) || scene_word(argv, k, "--curve", is_value)) k++;
     else bad |= jobs_argv_push(&a, strdup(argv[k]));

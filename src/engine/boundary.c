@@ -13,7 +13,9 @@
 #include "balloon/stability.h"
 #include "balloon/status.h"
 #include "balloon/trace.h"
+#include "mode_tracks.h"
 #include "stability_internal.h"
+#include "vec.h"
 
 /* ψ's eigenvalue refined by shooting to TRACK_TOL (1 + |σ|): far better
  * than the location needs (ψ's slope is of order 1 in the chord parameter) */
@@ -63,9 +65,9 @@ struct balloon_boundary {
   cont_tracer *td, *tq;
   balloon_curve *cur;       /* the one ψ is evaluated on, and its coordinate: l0 (cd) or q (cq) */
   /* the crossing eigenvalue: tracked from point to point (sigma, with
-   * det M's slope there), at the last zero located (at), and refined in
-   * the current search (by the curve's coordinate) */
-  double complex sigma, slope, at;
+   * det M's slope there), and refined in the current search (by the
+   * curve's coordinate) */
+  double complex sigma, slope;
   double seen_x[SEEN];
   double complex seen_sigma[SEEN];
   int nseen;
@@ -75,8 +77,7 @@ struct balloon_boundary {
   double psi_slope[2];      /* dψ/d(coordinate) at the last point of each corrector (NAN: none) */
   point last[2];            /* the last two points kept */
   int npoints;
-  balloon_boundary_row *rows;
-  size_t n, cap;
+  vec rows;                 /* balloon_boundary_row */
   balloon_boundary_end end;
   double reached;
   char why[256];
@@ -112,6 +113,7 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   b->spec = *spec;
   b->o = o;
   b->end = BALLOON_BOUNDARY_END_NONE;
+  b->rows.size = sizeof(balloon_boundary_row);
   balloon_model *m = balloon_solver_model(b->s);
   if (balloon_model_continued(m, spec->q, spec->from, why) == BALLOON_OK && !spec->krein && !(m->dn > 0.0))
     *why = "dn (the model has no drag: no Hopf points)";
@@ -153,7 +155,7 @@ void balloon_boundary_free(balloon_boundary *b)
   balloon_curve_free(b->cd);
   balloon_curve_free(b->cq);
   balloon_solver_free(b->s);
-  free(b->rows);
+  free(b->rows.items);
   free(b);
 }
 
@@ -173,31 +175,25 @@ static double complex start_at(const balloon_boundary *b, double x)
   return lo >= 0 ? b->seen_sigma[lo] : hi >= 0 ? b->seen_sigma[hi] : b->sigma;
 }
 
-/* A Krein ψ at shot: Re (σ_a − σ_b)² of the two eigenvalues nearest
- * start (in the upper half plane), negative while they are apart on the
- * imaginary axis and positive once they form a quartet; into *z their
- * mean (the larger real part).  NAN when the spectrum fails */
+/* A Krein ψ at shot (collision_psi of the two eigenvalues nearest
+ * start in the upper half plane), their mean into *z; NAN when the
+ * spectrum fails */
 static double psi_krein(balloon_boundary *b, const balloon_shot *shot, double complex start, double complex *z)
 {
   balloon_spectrum_info in;
   if (spectrum_compute(balloon_curve_solver(b->cur), shot, &b->krein_o, ARNOLDI_TOL, b->modes, KREIN_MODES, &in) !=
       BALLOON_OK)
     return NAN;
-  int a = -1, c = -1;
-  for (int k = 0; k < in.count; k++) {
-    if (b->modes[k].im < 0.0) continue;
-    const double d = cabs(b->modes[k].re + I * b->modes[k].im - start);
-    if (a < 0 || d < cabs(b->modes[a].re + I * b->modes[a].im - start)) {
-      c = a;
-      a = k;
-    } else if (c < 0 || d < cabs(b->modes[c].re + I * b->modes[c].im - start)) {
-      c = k;
-    }
-  }
-  if (a < 0 || c < 0) return NAN;
-  const double complex sa = b->modes[a].re + I * b->modes[a].im, sc = b->modes[c].re + I * b->modes[c].im;
-  *z = fmax(creal(sa), creal(sc)) + I * 0.5 * (cimag(sa) + cimag(sc));
-  return creal((sa - sc) * (sa - sc));
+  return collision_psi(b->modes, in.count, start, 1, z);
+}
+
+/* the refined eigenvalue z kept as ψ's at x, the curve's coordinate */
+static void seen_keep(balloon_boundary *b, double x, double complex z)
+{
+  b->sigma = z;
+  const int k = b->nseen++ % SEEN;
+  b->seen_x[k] = x;
+  b->seen_sigma[k] = z;
 }
 
 /* ψ at pt of the current curve: a Hopf point's Re σ of the tracked
@@ -217,10 +213,7 @@ static double psi(const cont_point *pt, void *ctx)
   if (b->spec.krein) {
     re = psi_krein(b, &shot, start, &z);
     if (isnan(re) || !(fabs(cimag(z) - cimag(start)) < SAME_MODE * (1.0 + cimag(start)))) return NAN;
-    b->sigma = z;
-    const int k = b->nseen++ % SEEN;
-    b->seen_x[k] = x;
-    b->seen_sigma[k] = z;
+    seen_keep(b, x, z);
     return re;
   }
   if (spectrum_shoot(balloon_curve_solver(b->cur), &shot, &re, &im, NULL, &b->slope, TRACK_TOL) != BALLOON_OK)
@@ -231,16 +224,10 @@ static double psi(const cont_point *pt, void *ctx)
     return NAN;
   }
   if (im < 0.0) b->slope = 0.0;   /* (det M's slope at the conjugate) */
-  b->sigma = z;
-  const int k = b->nseen++ % SEEN;
-  b->seen_x[k] = x;
-  b->seen_sigma[k] = z;
+  seen_keep(b, x, z);
   return re;
 }
 
-/* The Hopf point nearest the prediction (q, shot, sigma) by corrector c:
- * 0 with *out (its q, balloon, eigenvalue) and the bracket's width in the
- * curve's coordinate (l0 or q) in *spread; −1 none near it */
 /* The secant method on ψ in the curve's coordinate u_k, from u (each
  * point put on the curve at its u_k by one correction): 0 with *at the
  * point it converged at (ψ evaluated there last: b->sigma its eigenvalue)
@@ -291,6 +278,17 @@ done:
   return rc;
 }
 
+/* a new search for ψ's zero on the current curve, from the eigenvalue sigma */
+static void search_from(balloon_boundary *b, double complex sigma)
+{
+  b->sigma = sigma;
+  b->slope = 0.0;
+  b->nseen = 0;
+}
+
+/* The boundary's point nearest the prediction (q, shot, sigma) by
+ * corrector c: 0 with *out (its q, balloon, eigenvalue) and the bracket's
+ * width in the curve's coordinate (l0 or q) in *spread; −1 none near it */
 static int put_on(balloon_boundary *b, corrector c, double q, const balloon_shot *shot, double complex sigma,
                   point *out, double *spread)
 {
@@ -311,17 +309,13 @@ static int put_on(balloon_boundary *b, corrector c, double q, const balloon_shot
     if (c == AT_L0) u[at.q] = q;
     dir[c == AT_Q ? at.l0 : at.q] = 1.0;
     b->cur = cv;
-    b->sigma = sigma;
-    b->slope = 0.0;
-    b->nseen = 0;
+    search_from(b, sigma);
     const int k = c == AT_Q ? at.l0 : at.q;
     /* the secant from the prediction (a few ψ), else the tracer's steps
      * along the curve to ψ's sign change and Brent */
     int found = secant_zero(b, tr, u, k, dir, &b->psi_slope[c], &loc.at, spread) == 0;
     if (!found) {
-      b->sigma = sigma;
-      b->slope = 0.0;
-      b->nseen = 0;
+      search_from(b, sigma);
       found = cont_zero_near(tr, u, dir, psi, b, PSI_TOL, SEARCH_STEPS, &loc) == CONT_OK && !isnan(psi(&loc.at, b));
       if (found) *spread = fabs(loc.lo.u[k] - loc.hi.u[k]);
     }
@@ -345,20 +339,16 @@ static int put_on(balloon_boundary *b, corrector c, double q, const balloon_shot
 /* a point kept as a row, its errors from its corrector's bracket */
 static int keep(balloon_boundary *b, corrector c, const point *p, double spread)
 {
-  if (b->n == b->cap) {
-    const size_t cap = b->cap ? 2 * b->cap : 64;
-    balloon_boundary_row *r = realloc(b->rows, cap * sizeof *r);
-    if (!r) return BALLOON_ENOMEM;
-    b->rows = r;
-    b->cap = cap;
-  }
+  balloon_boundary_row *r = vec_push(&b->rows);
+  if (!r) return BALLOON_ENOMEM;
   balloon_curve *cv = c == AT_Q ? b->cd : b->cq;
   const double h = balloon_curve_model(cv)->h, l0 = p->shot.l0;
   const double delta0_spread = c == AT_Q ? spread * h / (l0 * l0) : 0.0;
-  b->rows[b->n++] = (balloon_boundary_row){
+  *r = (balloon_boundary_row){
     p->q, p->delta0, p->shot.pe, p->lambda_e, l0, p->shot.alpha, p->shot.beta, cimag(p->sigma),
     balloon_location_error(delta0_spread, b->rtol, p->delta0, 0),
     c == AT_L0 ? balloon_location_error(spread, b->rtol, p->q, 0) : 0.0};
+  b->rows.n++;
   b->last[0] = b->last[1];
   b->last[1] = *p;
   b->npoints++;
@@ -442,7 +432,7 @@ static int attempt(balloon_boundary *b, double h, double tq, double td, double d
 int balloon_boundary_run(balloon_boundary *b)
 {
   const balloon_boundary_spec *sp = &b->spec;
-  b->n = 0;
+  b->rows.n = 0;
   b->npoints = 0;
   b->psi_slope[AT_Q] = b->psi_slope[AT_L0] = NAN;
   b->end = BALLOON_BOUNDARY_END_NO_START;
@@ -505,10 +495,10 @@ int balloon_boundary_run(balloon_boundary *b)
   return BALLOON_OK;
 }
 
-size_t balloon_boundary_rows(const balloon_boundary *b) { return b->n; }
+size_t balloon_boundary_rows(const balloon_boundary *b) { return b->rows.n; }
 const balloon_boundary_row *balloon_boundary_row_at(const balloon_boundary *b, size_t i)
 {
-  return i < b->n ? &b->rows[i] : NULL;
+  return i < b->rows.n ? (const balloon_boundary_row *)b->rows.items + i : NULL;
 }
 balloon_boundary_end balloon_boundary_end_of(const balloon_boundary *b) { return b->end; }
 double balloon_boundary_reached(const balloon_boundary *b) { return b->reached; }
@@ -520,7 +510,8 @@ const char *balloon_boundary_why(const balloon_boundary *b)
 {
   balloon_boundary *w = (balloon_boundary *)b;   /* (its words, made here) */
   const char *q = balloon_param_name(b->spec.q);
-  const double omega = b->n ? b->rows[b->n - 1].omega : b->spec.omega;
+  const balloon_boundary_row *last = balloon_boundary_row_at(b, b->rows.n - 1);
+  const double omega = last ? last->omega : b->spec.omega;
   switch (b->end) {
   case BALLOON_BOUNDARY_END_NO_START:
     snprintf(w->why, sizeof w->why, "no %s near the balloon given (Δ0 = %.8g, ω = %.6g) at %s = %g",
@@ -532,7 +523,7 @@ const char *balloon_boundary_why(const balloon_boundary *b)
     break;
   case BALLOON_BOUNDARY_END_BACK:
     snprintf(w->why, sizeof w->why, "the boundary turned back in %s and returned to %s = %g (Δ0 = %.8g)", q, q,
-             b->spec.from, b->n ? b->rows[b->n - 1].delta0 : 0.0);
+             b->spec.from, last ? last->delta0 : 0.0);
     break;
   case BALLOON_BOUNDARY_END_LOST: case BALLOON_BOUNDARY_END_FAILED:
     snprintf(w->why, sizeof w->why, "lost the %s at %s = %.6g, ω = %.4g (ω falling to zero, a "

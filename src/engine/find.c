@@ -16,6 +16,7 @@
 #include "balloon/model.h"
 #include "balloon/profile.h"
 #include "balloon/status.h"
+#include "clock.h"
 
 balloon_find_spec balloon_find_l0(double l0)
 {
@@ -35,12 +36,6 @@ void balloon_found_free(balloon_found *f)
   memset(f, 0, sizeof *f);
 }
 
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* One Newton step at x with the solver's tolerances: x += −J⁻¹R in the
  * unknowns fix leaves free. */
@@ -154,7 +149,7 @@ int balloon_find(balloon_solver *s, const balloon_find_spec *sp, balloon_found *
   f->solutions = calloc(BALLOON_FIND_MAX, sizeof *f->solutions);
   f->errors = calloc(BALLOON_FIND_MAX, sizeof *f->errors);
   if (!f->solutions || !f->errors) return BALLOON_ENOMEM;
-  const double t0 = now();
+  const double t0 = balloon_now();
   int st = search(s, sp, f);
   /* the final Newton with the shooting asked for (the search shot once
    * over the string; a guess has been through it already) */
@@ -173,7 +168,7 @@ int balloon_find(balloon_solver *s, const balloon_find_spec *sp, balloon_found *
       *x = y;
     }
   }
-  f->seconds = now() - t0;
+  f->seconds = balloon_now() - t0;
   if (st != BALLOON_OK) return st;
   const balloon_model *m = balloon_solver_model(s);
   for (int k = 0; k < f->n; k++) balloon_shot_canonical(m, &f->solutions[k].shot);

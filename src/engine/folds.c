@@ -15,6 +15,7 @@
 #include "balloon/profile.h"
 #include "balloon/status.h"
 #include "balloon/trace.h"
+#include "vec.h"
 
 balloon_folds_spec balloon_folds_spec_default(balloon_fold_kind fold, balloon_param q, double from, double to)
 {
@@ -33,8 +34,8 @@ struct balloon_folds {
   cont_located fold;        /* the first */
   int k;                    /* the fold's unknown: p_e or l0 */
   balloon_model started;    /* the model at q = from */
-  balloon_fold_row *rows, first;
-  size_t n, cap;
+  vec rows;                 /* balloon_fold_row */
+  balloon_fold_row first;
   balloon_folds_end end;
   balloon_folds_why why;
   balloon_shot start_shot;
@@ -74,6 +75,7 @@ balloon_folds *balloon_folds_create(const balloon_solver *s, const balloon_folds
   f->spec = *spec;
   f->o = o;
   f->end = BALLOON_FOLDS_END_NONE;
+  f->rows.size = sizeof(balloon_fold_row);
   balloon_model *m = balloon_solver_model(f->s);
   if (balloon_model_continued(m, spec->q, spec->from, why) != BALLOON_OK) {
     balloon_folds_free(f);
@@ -108,7 +110,7 @@ void balloon_folds_free(balloon_folds *f)
   cont_tracer_free(f->tr);
   balloon_curve_free(f->curve);
   balloon_solver_free(f->s);
-  free(f->rows);
+  free(f->rows.items);
   free(f);
 }
 
@@ -167,7 +169,7 @@ int balloon_folds_start_run(balloon_folds *f)
   const int k = f->k;
   balloon_solution sol;
   memset(&sol, 0, sizeof sol);
-  f->n = 0;
+  f->rows.n = 0;
   f->end = BALLOON_FOLDS_END_NO_START;
   f->why = BALLOON_FOLDS_NO_BALLOON;
   int st;
@@ -240,16 +242,11 @@ static int same_fold(void *ctx, const double *pred, const cont_located *fold)
 static int keep_fold(void *ctx, double q, const cont_located *loc)
 {
   balloon_folds *f = ctx;
-  if (f->n == f->cap) {
-    const size_t cap = f->cap ? 2 * f->cap : 64;
-    balloon_fold_row *r = realloc(f->rows, cap * sizeof *r);
-    if (!r) return BALLOON_ENOMEM;
-    f->rows = r;
-    f->cap = cap;
-  }
-  const int st = fold_row(f, q, loc, &f->rows[f->n]);
+  balloon_fold_row *r = vec_push(&f->rows);
+  if (!r) return BALLOON_ENOMEM;
+  const int st = fold_row(f, q, loc, r);
   if (st != BALLOON_OK) return st;
-  f->n++;
+  f->rows.n++;
   return 0;
 }
 
@@ -276,8 +273,11 @@ int balloon_folds_run(balloon_folds *f)
   }
 }
 
-size_t balloon_folds_rows(const balloon_folds *f) { return f->n; }
-const balloon_fold_row *balloon_folds_row_at(const balloon_folds *f, size_t i) { return i < f->n ? &f->rows[i] : NULL; }
+size_t balloon_folds_rows(const balloon_folds *f) { return f->rows.n; }
+const balloon_fold_row *balloon_folds_row_at(const balloon_folds *f, size_t i)
+{
+  return i < f->rows.n ? (const balloon_fold_row *)f->rows.items + i : NULL;
+}
 balloon_folds_end balloon_folds_end_of(const balloon_folds *f) { return f->end; }
 balloon_folds_why balloon_folds_why_of(const balloon_folds *f) { return f->why; }
 const balloon_shot *balloon_folds_start_shot(const balloon_folds *f) { return &f->start_shot; }

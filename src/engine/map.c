@@ -13,6 +13,8 @@
 #include "balloon/folds.h"
 #include "balloon/status.h"
 #include "cores.h"
+#include "clock.h"
+#include "vec.h"
 
 balloon_map_spec balloon_map_spec_default(balloon_param q, double from, double to)
 {
@@ -30,7 +32,6 @@ const char *balloon_map_kind_name(balloon_map_kind kind)
 typedef struct {
   balloon_map_curve pub;
   const balloon_trace_special *sp;
-  balloon_solver *s;        /* its own clone of the seed's solver */
   balloon_map_row *rows;
   size_t n;
   int skipped;              /* the same curve as another's (a Hopf boundary's return) */
@@ -48,17 +49,10 @@ struct balloon_map {
   size_t ncurves;
   balloon_map_row *rows;
   size_t nrows;
-  balloon_map_point *points;
-  size_t npoints, cap_points;
+  vec points;               /* balloon_map_point */
   double seconds;
 };
 
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec *spec, const balloon_map_opts *opts,
                                 int *status, const char **why)
@@ -91,6 +85,7 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
   m->spec = *spec;
   m->o = o;
   m->o.threads = balloon_threads_or_cores(m->o.threads);
+  m->points.size = sizeof(balloon_map_point);
   pthread_mutex_init(&m->lock, NULL);
   if (balloon_model_continued(balloon_solver_model(m->s), spec->q, spec->seed, why) != BALLOON_OK) {
     balloon_map_free(m);
@@ -103,14 +98,11 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
 void balloon_map_free(balloon_map *m)
 {
   if (!m) return;
-  for (size_t j = 0; j < m->njobs; j++) {
-    balloon_solver_free(m->jobs[j].s);
-    free(m->jobs[j].rows);
-  }
+  for (size_t j = 0; j < m->njobs; j++) free(m->jobs[j].rows);
   free(m->jobs);
   free(m->curves);
   free(m->rows);
-  free(m->points);
+  free(m->points.items);
   balloon_trace_free(m->seed);
   balloon_solver_free(m->s);
   pthread_mutex_destroy(&m->lock);
@@ -131,7 +123,7 @@ static void follow_fold(const balloon_map *m, job *j)
   balloon_folds_opts fo = balloon_folds_defaults();
   fo.max_steps = m->o.max_steps;
   int st;
-  balloon_folds *f = balloon_folds_create(j->s, &fs, &fo, &st, NULL);
+  balloon_folds *f = balloon_folds_create(m->s, &fs, &fo, &st, NULL);   /* (each object its own clone of m->s) */
   if (!f) {
     j->pub.end = BALLOON_FOLDS_END_FAILED;
     return;
@@ -157,7 +149,7 @@ static void follow_hopf(const balloon_map *m, job *j)
   bo.max_steps = m->o.max_steps;
   bo.max_step = m->o.max_step;
   int st;
-  balloon_boundary *b = balloon_boundary_create(j->s, &bs, &bo, &st, NULL);
+  balloon_boundary *b = balloon_boundary_create(m->s, &bs, &bo, &st, NULL);
   if (!b) {
     j->pub.end = BALLOON_BOUNDARY_END_FAILED;
     return;
@@ -210,14 +202,10 @@ const char *balloon_map_point_kind_name(balloon_map_point_kind kind)
 
 static int add_point(balloon_map *m, const balloon_map_point *p)
 {
-  if (m->npoints == m->cap_points) {
-    const size_t cap = m->cap_points ? 2 * m->cap_points : 16;
-    balloon_map_point *v = realloc(m->points, cap * sizeof *v);
-    if (!v) return BALLOON_ENOMEM;
-    m->points = v;
-    m->cap_points = cap;
-  }
-  m->points[m->npoints++] = *p;
+  balloon_map_point *slot = vec_push(&m->points);
+  if (!slot) return BALLOON_ENOMEM;
+  *slot = *p;
+  m->points.n++;
   return BALLOON_OK;
 }
 
@@ -291,7 +279,7 @@ static int find_cusps(balloon_map *m)
 
 int balloon_map_run(balloon_map *m)
 {
-  const double t0 = now();
+  const double t0 = balloon_now();
   /* the seed, with its stability */
   balloon_trace_spec ts = {0};
   ts.axis = BALLOON_TRACE_DELTA0;
@@ -324,7 +312,6 @@ int balloon_map_run(balloon_map *m)
     j->pub.entry = i % ns;
     j->pub.to = ends[way] == m->spec.seed ? ends[1 - way] : ends[way];
     j->pub.kind = hopf ? BALLOON_MAP_HOPF : strcmp(sp->parameter, "pe") == 0 ? BALLOON_MAP_FOLD_PE : BALLOON_MAP_FOLD_DELTA0;
-    if (!(j->s = balloon_solver_clone(m->s))) return BALLOON_ENOMEM;
   }
   /* followed on the threads */
   const int nt = m->o.threads < (int)m->njobs ? m->o.threads : (int)m->njobs;
@@ -353,7 +340,7 @@ int balloon_map_run(balloon_map *m)
     m->curves[m->ncurves++] = jb->pub;
   }
   const int st2 = find_crossings(m) == BALLOON_OK ? find_cusps(m) : BALLOON_ENOMEM;
-  m->seconds = now() - t0;
+  m->seconds = balloon_now() - t0;
   return st2;
 }
 
@@ -368,8 +355,8 @@ const balloon_map_row *balloon_map_row_at(const balloon_map *m, size_t i) { retu
 const balloon_model *balloon_map_model(const balloon_map *m) { return balloon_solver_model(m->s); }
 double balloon_map_seconds(const balloon_map *m) { return m->seconds; }
 const balloon_map_spec *balloon_map_spec_of(const balloon_map *m) { return &m->spec; }
-size_t balloon_map_points(const balloon_map *m) { return m->npoints; }
+size_t balloon_map_points(const balloon_map *m) { return m->points.n; }
 const balloon_map_point *balloon_map_point_at(const balloon_map *m, size_t i)
 {
-  return i < m->npoints ? &m->points[i] : NULL;
+  return i < m->points.n ? (const balloon_map_point *)m->points.items + i : NULL;
 }

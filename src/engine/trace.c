@@ -6,6 +6,8 @@
 #include "balloon/trace.h"
 
 #include "cores.h"
+#include "clock.h"
+#include "vec.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -18,12 +20,6 @@
 #include "balloon/model.h"
 #include "balloon/status.h"
 
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 balloon_trace_opts balloon_trace_defaults(void)
 {
@@ -94,24 +90,6 @@ typedef struct {
   double pe_correction;     /* |the refinement's last correction of p_e| */
 } row;
 
-typedef struct {
-  void *items;
-  size_t n, cap, size;
-} vec;
-
-static void *vec_push(vec *v)
-{
-  if (v->n == v->cap) {
-    size_t cap = v->cap ? 2 * v->cap : 64;
-    void *p = realloc(v->items, cap * v->size);
-    if (!p) return NULL;
-    v->items = p;
-    v->cap = cap;
-  }
-  void *slot = (char *)v->items + v->n * v->size;
-  memset(slot, 0, v->size);
-  return slot;
-}
 
 struct balloon_trace {
   balloon_trace_spec spec;
@@ -463,11 +441,11 @@ static int stability_row(void *ctx, cont_tracer *tr, const cont_point *prev, con
 {
   balloon_trace *t = ctx;
   int nchanges = 0;
-  const double t0 = now();
+  const double t0 = balloon_now();
   t->nfound = 0;
   const int st = balloon_stability_row(t->watch, tr, prev, pt, t->o.sigma_tol, &t->row_stability, t->changes,
                                        BALLOON_STABILITY_ROW_CHANGES, &nchanges);
-  t->cost.stability_seconds += now() - t0;
+  t->cost.stability_seconds += balloon_now() - t0;
   if (st != BALLOON_OK) {
     t->row_stability = (balloon_row_stability){0, -1, 0, NAN, NAN, BALLOON_MODE_IN_PLANE, 0};
     t->cost.stability_failed++;
@@ -638,7 +616,7 @@ static int attempt_start(balloon_trace *t)
   rc = balloon_curve_pack(t->curve, &sol.shot, u0);
   if (rc == BALLOON_OK) {
     dir[k] = t->bo.target > u0[k] ? 1.0 : -1.0;
-    t->t_start = now();
+    t->t_start = balloon_now();
     if (cont_branch_start(t->br, u0, dir) != CONT_OK) t->started = 2;   /* ended at once (stuck) */
     else t->started = 1;
   }
@@ -692,11 +670,11 @@ static int finish(balloon_trace *t)
   case CONT_END_EDGE: t->end = BALLOON_TRACE_END_EDGE; break;
   case CONT_END_STUCK: case CONT_END_NONE: t->end = BALLOON_TRACE_END_STUCK; break;
   }
-  t->t_path = now();
+  t->t_path = balloon_now();
   t->cost.path_seconds = t->t_path - t->t_start;
   const int rc = take_rows(t);
   if (rc != BALLOON_OK) return rc;
-  t->cost.rows_seconds = now() - t->t_path;
+  t->cost.rows_seconds = balloon_now() - t->t_path;
   /* the first branch's last row (the tracer's own last point may lie past
    * the target, which the last row was corrected back onto) */
   const int k = t->bo.param;
@@ -726,7 +704,7 @@ static int finish(balloon_trace *t)
   t->cost.stability_tangencies =
     t->watch ? balloon_stability_watch_tangencies(t->watch, &t->cost.stability_tangencies_unresolved) : 0;
   t->cost.path_rtol = t->path_rtol;
-  t->cost.seconds = now() - t->t0;
+  t->cost.seconds = balloon_now() - t->t0;
   return BALLOON_OK;
 }
 
@@ -734,12 +712,12 @@ static int to_end(balloon_trace *t);
 
 int balloon_trace_start_run(balloon_trace *t)
 {
-  t->t0 = now();
+  t->t0 = balloon_now();
   const double lost = t->cost.lost_path_rtol;
   t->cost = (balloon_trace_cost){.lost_path_rtol = lost};
   t->started = 0;
   const int rc = attempt_start(t);
-  t->cost.start_seconds = now() - t->t0;
+  t->cost.start_seconds = balloon_now() - t->t0;
   return rc;
 }
 

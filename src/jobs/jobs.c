@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "atomic.h"
+#include "clock.h"
 
 #ifdef BALLOON_HAVE_MPI
 #include <mpi.h>
@@ -149,12 +150,6 @@ int jobs_spawn(const char *program, char *const *argv, const char *out_path, con
   return WEXITSTATUS(status);
 }
 
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* One job: skipped if current; else its command, its stdout captured
  * whole (a temporary, renamed), its hash stored when it succeeded. */
@@ -172,9 +167,9 @@ static void run_one(jobs_job *j)
   snprintf(log, sizeof log, "%s.log", j->dir);
   snprintf(out, sizeof out, "%s/%s", j->dir, j->capture ? j->capture : "");
   snprintf(tmp, sizeof tmp, "%s.tmp.%ld", out, (long)getpid());
-  const double t0 = now();
+  const double t0 = balloon_now();
   int rc = jobs_spawn(j->args.v[0], j->args.v, j->capture ? tmp : JOBS_TO_NULL, log, j->why, sizeof j->why);
-  j->seconds = now() - t0;
+  j->seconds = balloon_now() - t0;
   if (j->capture) {
     if (rc == 0 && rename(tmp, out) != 0) {
       snprintf(j->why, sizeof j->why, "cannot write '%s': %s", out, strerror(errno));

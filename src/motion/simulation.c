@@ -12,6 +12,7 @@
 #include <cont/system.h>
 
 #include "balloon/status.h"
+#include "clock.h"
 
 static const double two_pi = 6.28318530717958647692;
 
@@ -39,12 +40,6 @@ balloon_simulation_spec balloon_simulation_defaults(void)
   return sp;
 }
 
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int balloon_simulation_check(const balloon_simulation_spec *sp, char *why, size_t len)
 {
@@ -176,9 +171,9 @@ int balloon_simulation_step(balloon_simulation *sim)
   if (sim->row >= sim->rows) return BALLOON_OK;
   const long k = sim->row + 1;
   const double t = k == sim->rows ? two_pi * sim->spec.turns : two_pi * (double)k / (double)sim->spec.samples;
-  const double t0 = now();
+  const double t0 = balloon_now();
   const int st = balloon_motion_advance(sim->mo, t);
-  sim->seconds += now() - t0;
+  sim->seconds += balloon_now() - t0;
   balloon_motion_info_of(sim->mo, &sim->in);
   if (st != BALLOON_OK) {
     sim->failed = 1;

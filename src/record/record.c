@@ -492,9 +492,9 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
    * delta0 (l0) there, continued as one */
   const char *change = type && strcmp(type, "stability_change") == 0 ? json_string_value(json_object_get(e, "kind")) : NULL;
   const int real_change = change && strcmp(change, "real") == 0;
-  const int hopf = change && (strcmp(change, "hopf") == 0 || strcmp(change, "krein") == 0);   /* (a boundary either way) */
+  const int boundary = change && (strcmp(change, "hopf") == 0 || strcmp(change, "krein") == 0);
   if (real_change) kind = "delta0";
-  if (hopf) kind = change;
+  if (boundary) kind = change;
   const double omega = json_number_value(json_object_get(e, "frequency"));
   double pe = json_number_value(json_object_get(e, "pe")), l0 = json_number_value(json_object_get(e, "l0"));
   if (!json_is_array(sp)) {
@@ -503,15 +503,15 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
     *which = 1;
     if (json_array_size(sp) == 0) snprintf(err, errlen, "%s has no special points", path);
     else snprintf(err, errlen, "%s has %zu special points (0 to %zu)", path, json_array_size(sp), json_array_size(sp) - 1);
-  } else if (change && !real_change && !hopf) {
+  } else if (change && !real_change && !boundary) {
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s is a %s stability change: a fold, a real stability change (a fold in "
              "delta0), a Hopf point or a Krein collision is continued", index, path, change);
-  } else if (hopf && !(omega > 0.0)) {
+  } else if (boundary && !(omega > 0.0)) {
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s is a %s point without its frequency", index, path, change);
-  } else if (!(fold || real_change || hopf) || !kind ||
-             (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0 && !hopf)) {
+  } else if (!(fold || real_change || boundary) || !kind ||
+             (strcmp(kind, "pe") != 0 && strcmp(kind, "delta0") != 0 && !boundary)) {
     *which = 1;
     snprintf(err, errlen, "entry %ld of %s is a %s%s%s: a fold in pe or delta0, or a real stability change, is continued",
              index, path, type ? type : "thing without a type", kind && fold ? " in " : "", kind && fold ? kind : "");
@@ -551,7 +551,7 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
         out->n++;
       }
       snprintf(out->fold, sizeof out->fold, "%s", kind);
-      out->omega = hopf ? omega : 0.0;
+      out->omega = boundary ? omega : 0.0;
       out->shot = (balloon_shot){pe, json_number_value(json_object_get(e, "alpha")),
                                  json_number_value(json_object_get(e, "beta")), l0};
       rc = 0;

@@ -526,6 +526,11 @@ const char *balloon_scene_command(const scene *sc) { return kinds[sc->kind].comm
 
 const char *balloon_scene_output(const scene *sc) { return kinds[sc->kind].output; }
 
+const char *balloon_scene_option(const scene *sc)
+{
+  return sc->kind == SCENE_MAP ? "--map" : sc->kind == SCENE_TRACE && sc->stability ? "--stability" : NULL;
+}
+
 int balloon_scene_flag_on(const scene_kv *kv)
 {
   return strcmp(kv->value, "false") != 0 && strcmp(kv->value, "0") != 0;

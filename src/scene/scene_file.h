@@ -77,6 +77,10 @@ int balloon_scene_flag_key(const char *key);
  * its folder: branch.csv, folds.csv, shape.csv or series.csv). */
 const char *balloon_scene_command(const scene *sc);
 const char *balloon_scene_output(const scene *sc);
+/* The option the scene itself adds to its curves' command lines, or NULL:
+ * "--stability" for a trace scene with stability = true, "--map" for a map
+ * scene (its command is folds). */
+const char *balloon_scene_option(const scene *sc);
 
 /* Whether key is a [model] or [accuracy] key (balloon/settings.h's names);
  * the name of a kind in a scene file (trace, folds, shapes, simulate). */

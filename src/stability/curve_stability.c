@@ -288,25 +288,13 @@ static double psi_collision(balloon_stability_watch *w, const cont_point *pt, co
     return NAN;
   }
   w->psi_points = in.points;
-  const double complex target = I * w->omega;
   /* drag-free: the two nearest the collision (in the upper half plane
    * for a Krein collision) */
-  int a = -1, b = -1;
-  for (int k = 0; k < in.count; k++) {
-    if (w->kind == BALLOON_CHANGE_KREIN && md[k].im < 0.0) continue;
-    const double d = cabs(sigma_of(&md[k]) - target);
-    if (a < 0 || d < cabs(sigma_of(&md[a]) - target)) {
-      b = a;
-      a = k;
-    } else if (b < 0 || d < cabs(sigma_of(&md[b]) - target)) {
-      b = k;
-    }
-  }
-  if (a < 0 || b < 0) return NAN;
-  const double complex d = sigma_of(&md[a]) - sigma_of(&md[b]);
-  w->last_re = fmax(md[a].re, md[b].re);
-  w->last_im = 0.5 * fabs(md[a].im + md[b].im);
-  return creal(d * d);
+  double complex mean = 0.0;
+  const double psi = collision_psi(md, in.count, I * w->omega, w->kind == BALLOON_CHANGE_KREIN, &mean);
+  w->last_re = creal(mean);
+  w->last_im = cimag(mean);
+  return psi;
 }
 
 static double psi(const cont_point *pt, void *ctx)

@@ -129,3 +129,22 @@ int tracks_of_changes(const spectrum *sp, int j, const double complex *z, int nz
     if (among_nearest(sp, j, z[e], members) || among_nearest(sp, j, conj(z[e]), members)) return 1;
   return 0;
 }
+
+double collision_psi(const balloon_mode *md, int count, double complex target, int upper, double complex *mean)
+{
+  int a = -1, b = -1;
+  for (int k = 0; k < count; k++) {
+    if (upper && md[k].im < 0.0) continue;
+    const double d = cabs(sigma_of(&md[k]) - target);
+    if (a < 0 || d < cabs(sigma_of(&md[a]) - target)) {
+      b = a;
+      a = k;
+    } else if (b < 0 || d < cabs(sigma_of(&md[b]) - target)) {
+      b = k;
+    }
+  }
+  if (a < 0 || b < 0) return NAN;
+  const double complex d = sigma_of(&md[a]) - sigma_of(&md[b]);
+  *mean = fmax(md[a].re, md[b].re) + I * 0.5 * fabs(md[a].im + md[b].im);
+  return creal(d * d);
+}

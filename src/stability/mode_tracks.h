@@ -21,6 +21,15 @@ static inline double complex sigma_of(const balloon_mode *m) { return m->re + I 
 /* the mode of md[0 .. count) in the closed upper half plane nearest z, or −1 */
 int nearest_upper(const balloon_mode *md, int count, double complex z);
 
+/* A collision's test function: of md[0 .. count) the two eigenvalues
+ * nearest target (only those in the closed upper half plane when upper
+ * is set: a Krein collision's), ψ = Re (σ_a − σ_b)² — negative while
+ * they lie apart on the imaginary axis, zero where they meet, positive
+ * once they leave it as a pair of opposite real parts.  Into *mean the
+ * larger real part and the mean |Im| (the tracked eigenvalue); NAN with
+ * fewer than two. */
+double collision_psi(const balloon_mode *md, int count, double complex target, int upper, double complex *mean);
+
 /* B's tracks from A's (continued: A is the point before B on the same
  * branch; else every mode starts a new one): the pairs (B's mode, A's)
  * nearest first, one to one, among the modes in the closed upper half
