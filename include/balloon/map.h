@@ -45,10 +45,16 @@ typedef struct {
 
 balloon_map_opts balloon_map_defaults(void);
 
-typedef enum { BALLOON_MAP_FOLD_PE, BALLOON_MAP_FOLD_DELTA0, BALLOON_MAP_HOPF } balloon_map_kind;
+typedef enum { BALLOON_MAP_FOLD_PE, BALLOON_MAP_FOLD_DELTA0, BALLOON_MAP_HOPF, BALLOON_MAP_KREIN } balloon_map_kind;
 
-/* "fold-pe", "fold-delta0", "hopf". */
+/* "fold-pe", "fold-delta0", "hopf", "krein". */
 const char *balloon_map_kind_name(balloon_map_kind kind);
+
+/* A Hopf or Krein curve: a stability boundary (not a fold). */
+static inline int balloon_map_boundary(balloon_map_kind kind)
+{
+  return kind == BALLOON_MAP_HOPF || kind == BALLOON_MAP_KREIN;
+}
 
 /* One curve: what it follows (the seed's special point `entry`, its
  * index in the seed's special.json), its rows (first .. first + count of

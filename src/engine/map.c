@@ -25,7 +25,8 @@ balloon_map_opts balloon_map_defaults(void) { return (balloon_map_opts){.max_ste
 
 const char *balloon_map_kind_name(balloon_map_kind kind)
 {
-  return kind == BALLOON_MAP_HOPF ? "hopf" : kind == BALLOON_MAP_FOLD_PE ? "fold-pe" : "fold-delta0";
+  static const char *const names[] = {"fold-pe", "fold-delta0", "hopf", "krein"};
+  return names[kind];
 }
 
 /* one curve's work and what it found */
@@ -140,11 +141,11 @@ static void follow_fold(const balloon_map *m, job *j)
   balloon_folds_free(f);
 }
 
-/* a Hopf point followed: its rows into j */
-static void follow_hopf(const balloon_map *m, job *j)
+/* a Hopf point or Krein collision followed: its rows into j */
+static void follow_boundary(const balloon_map *m, job *j)
 {
   const balloon_boundary_spec bs = {m->spec.q, m->spec.seed, j->pub.to, shot_of(j->sp), j->sp->frequency,
-                                    j->sp->kind == BALLOON_CHANGE_KREIN};
+                                    j->pub.kind == BALLOON_MAP_KREIN};
   balloon_boundary_opts bo = balloon_boundary_defaults();
   bo.max_steps = m->o.max_steps;
   bo.max_step = m->o.max_step;
@@ -175,7 +176,7 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&m->lock);
     if (k >= m->njobs) return NULL;
     job *j = &m->jobs[k];
-    if (j->pub.kind == BALLOON_MAP_HOPF) follow_hopf(m, j);
+    if (balloon_map_boundary(j->pub.kind)) follow_boundary(m, j);
     else follow_fold(m, j);
   }
 }
@@ -187,9 +188,9 @@ static void skip_returns(balloon_map *m)
 {
   for (size_t a = 0; a < m->njobs; a++) {
     const job *ja = &m->jobs[a];
-    if (ja->pub.kind != BALLOON_MAP_HOPF || ja->skipped || ja->pub.end != BALLOON_BOUNDARY_END_BACK || !ja->n) continue;
+    if (!balloon_map_boundary(ja->pub.kind) || ja->skipped || ja->pub.end != BALLOON_BOUNDARY_END_BACK || !ja->n) continue;
     for (size_t b = 0; b < m->njobs; b++)
-      if (b != a && m->jobs[b].pub.kind == BALLOON_MAP_HOPF && m->jobs[b].pub.to == ja->pub.to &&
+      if (b != a && m->jobs[b].pub.kind == ja->pub.kind && m->jobs[b].pub.to == ja->pub.to &&
           fabs(m->jobs[b].sp->delta0 - ja->rows[ja->n - 1].delta0) < 1e-6)
         m->jobs[b].skipped = 1;
   }
@@ -231,10 +232,11 @@ static int find_crossings(balloon_map *m)
 {
   for (size_t a = 0; a < m->ncurves; a++) {
     const balloon_map_curve *ca = &m->curves[a];
-    if (ca->kind != BALLOON_MAP_HOPF) continue;
+    if (!balloon_map_boundary(ca->kind)) continue;
     for (size_t b = 0; b < m->ncurves; b++) {
       const balloon_map_curve *cb = &m->curves[b];
-      if (b == a || (cb->kind == BALLOON_MAP_HOPF && b < a) || cb->kind == BALLOON_MAP_FOLD_PE) continue;
+      const int two = balloon_map_boundary(cb->kind);   /* two boundaries; else a fold in Δ0 */
+      if (b == a || (two && b < a) || cb->kind == BALLOON_MAP_FOLD_PE) continue;
       for (size_t i = ca->first; i + 1 < ca->first + ca->count; i++)
         for (size_t j = cb->first; j + 1 < cb->first + cb->count; j++) {
           const balloon_map_row *a0 = &m->rows[i], *a1 = a0 + 1, *b0 = &m->rows[j], *b1 = b0 + 1;
@@ -243,10 +245,10 @@ static int find_crossings(balloon_map *m)
           const double pa = lerp(a0->pe, a1->pe, s), pb = lerp(b0->pe, b1->pe, t);
           const double wa = lerp(a0->omega, a1->omega, s), wb = lerp(b0->omega, b1->omega, t);
           if (!(fabs(pa - pb) < 1e-3 * pa)) continue;   /* another sheet */
-          if (cb->kind == BALLOON_MAP_HOPF && fabs(wa - wb) < 1e-3 * (1.0 + wa)) continue;   /* one pair */
-          const balloon_map_point p = {cb->kind == BALLOON_MAP_HOPF ? BALLOON_MAP_DOUBLE_HOPF : BALLOON_MAP_FOLD_HOPF,
+          if (two && fabs(wa - wb) < 1e-3 * (1.0 + wa)) continue;   /* one pair */
+          const balloon_map_point p = {two ? BALLOON_MAP_DOUBLE_HOPF : BALLOON_MAP_FOLD_HOPF,
                                        a, b, lerp(a0->q, a1->q, s), lerp(a0->delta0, a1->delta0, s), 0.5 * (pa + pb), wa,
-                                       cb->kind == BALLOON_MAP_HOPF ? wb : 0.0,
+                                       two ? wb : 0.0,
                                        fmax(fabs(a1->delta0 - a0->delta0), fabs(b1->delta0 - b0->delta0))};
           if (add_point(m, &p) != BALLOON_OK) return BALLOON_ENOMEM;
         }
@@ -263,7 +265,7 @@ static int find_cusps(balloon_map *m)
   for (size_t a = 0; a < m->ncurves; a++)
     for (size_t b = a + 1; b < m->ncurves; b++) {
       const balloon_map_curve *ca = &m->curves[a], *cb = &m->curves[b];
-      if (ca->kind == BALLOON_MAP_HOPF || ca->kind != cb->kind || ca->to != cb->to || !ca->count || !cb->count ||
+      if (balloon_map_boundary(ca->kind) || ca->kind != cb->kind || ca->to != cb->to || !ca->count || !cb->count ||
           ca->end != BALLOON_FOLDS_END_LOST || cb->end != BALLOON_FOLDS_END_LOST)
         continue;
       const balloon_map_row *ea = &m->rows[ca->first + ca->count - 1], *eb = &m->rows[cb->first + cb->count - 1];
@@ -304,14 +306,16 @@ int balloon_map_run(balloon_map *m)
     const balloon_trace_special *sp = balloon_trace_special_at(m->seed, i % ns);
     const int fold = sp->type == BALLOON_SPECIAL_FOLD && sp->parameter &&
                      (strcmp(sp->parameter, "pe") == 0 || strcmp(sp->parameter, "delta0") == 0);
-    const int hopf = sp->type == BALLOON_SPECIAL_STABILITY_CHANGE && sp->located &&
+    const int boundary = sp->type == BALLOON_SPECIAL_STABILITY_CHANGE && sp->located &&
                      (sp->kind == BALLOON_CHANGE_HOPF || sp->kind == BALLOON_CHANGE_KREIN);
-    if (!fold && !hopf) continue;
+    if (!fold && !boundary) continue;
     job *j = &m->jobs[m->njobs++];
     j->sp = sp;
     j->pub.entry = i % ns;
     j->pub.to = ends[way] == m->spec.seed ? ends[1 - way] : ends[way];
-    j->pub.kind = hopf ? BALLOON_MAP_HOPF : strcmp(sp->parameter, "pe") == 0 ? BALLOON_MAP_FOLD_PE : BALLOON_MAP_FOLD_DELTA0;
+    j->pub.kind = !boundary ? strcmp(sp->parameter, "pe") == 0 ? BALLOON_MAP_FOLD_PE : BALLOON_MAP_FOLD_DELTA0
+                  : sp->kind == BALLOON_CHANGE_KREIN ? BALLOON_MAP_KREIN
+                                                      : BALLOON_MAP_HOPF;
   }
   /* followed on the threads */
   const int nt = m->o.threads < (int)m->njobs ? m->o.threads : (int)m->njobs;

@@ -662,7 +662,7 @@ int balloon_record_map_csv(const balloon_map *m, const char *param, int which, F
   for (size_t i = 0; i < balloon_map_rows(m); i++) {
     const balloon_map_row *r = balloon_map_row_at(m, i);
     const balloon_map_kind kind = balloon_map_curve_at(m, r->curve)->kind;
-    if (which >= 0 && (kind == BALLOON_MAP_HOPF) != (which == 1)) continue;
+    if (which >= 0 && balloon_map_boundary(kind) != (which == 1)) continue;
     fprintf(fp, "%zu,%s,%.17g,%.17g,%.17g,%.17g,%.3e\n", r->curve, balloon_map_kind_name(kind), r->q, r->delta0, r->pe,
             r->omega, r->error);
   }
