@@ -73,7 +73,7 @@ balloon_src = files(
   'src/stability/stability_linear.c', 'src/stability/stability_shoot.c', 'src/stability/stability_check.c',
   'src/stability/curve_stability.c',
   'src/stability/mode_tracks.c',
-  'src/motion/motion.c', 'src/motion/simulation.c',
+  'src/motion/motion.c', 'src/motion/simulation.c', 'src/motion/hopf_form.c', 'src/motion/criticality.c',
   'src/engine/trace.c', 'src/engine/folds.c', 'src/engine/find.c', 'src/engine/boundary.c', 'src/engine/map.c',
   'src/record/record.c', 'src/config/settings.c',
   'src/scene/scene_file.c', 'src/scene/shape_file.c')
@@ -98,7 +98,7 @@ install_headers(
   'include/balloon/balloon.h', 'include/balloon/status.h', 'include/balloon/material.h',
   'include/balloon/model.h', 'include/balloon/shoot.h', 'include/balloon/solve.h',
   'include/balloon/profile.h', 'include/balloon/curve.h', 'include/balloon/stability.h', 'include/balloon/curve_stability.h',
-  'include/balloon/motion.h', 'include/balloon/residual.h', 'include/balloon/trace.h', 'include/balloon/folds.h', 'include/balloon/boundary.h', 'include/balloon/map.h', 'include/balloon/find.h',
+  'include/balloon/motion.h', 'include/balloon/criticality.h', 'include/balloon/residual.h', 'include/balloon/trace.h', 'include/balloon/folds.h', 'include/balloon/boundary.h', 'include/balloon/map.h', 'include/balloon/find.h',
   'include/balloon/settings.h', 'include/balloon/simulation.h', subdir: 'balloon')
 install_headers('continuation/cont/cont.h', 'continuation/cont/system.h', 'continuation/cont/newton.h',
   'continuation/cont/problem.h', 'continuation/cont/dense.h', 'continuation/cont/tracer.h',

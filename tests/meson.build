@@ -5,7 +5,7 @@ if not cmocka_dep.found()
 endif
 
 internal_inc = [include_directories('../continuation'), inc]
-foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot', 'fastvec', 'clock', 'library', 'stability', 'quadrature', 'motion', 'trace_object']
+foreach t : ['material', 'jacobian', 'solve', 'continuation', 'folds', 'multishoot', 'fastvec', 'clock', 'library', 'stability', 'quadrature', 'motion', 'criticality', 'trace_object']
   exe = executable('test_' + t, 'test_' + t + '.c',
     dependencies: [balloon_dep, cmocka_dep], include_directories: internal_inc)
   test(t, exe, timeout: 300, protocol: 'tap', env: ['CMOCKA_MESSAGE_OUTPUT=TAP'])

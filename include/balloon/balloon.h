@@ -8,6 +8,7 @@
  *   profile.h            what a balloon looks like (stretch, radius, crossings)
  *   stability.h          the spectrum of its small motions
  *   motion.h             the string in motion (method of lines, CVODE BDF, KLU)
+ *   criticality.h        whether a Hopf point is gentle or violent (first Lyapunov coefficient)
  *   status.h             the status codes and their words
  * Compile with `pkg-config --cflags --libs balloon`; docs/library.md. */
 #ifndef BALLOON_BALLOON_H
@@ -30,6 +31,7 @@
 #include "balloon/profile.h"
 #include "balloon/curve.h"
 #include "balloon/motion.h"
+#include "balloon/criticality.h"
 #include "balloon/stability.h"
 #include "balloon/curve_stability.h"
 #include "balloon/trace.h"

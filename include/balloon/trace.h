@@ -35,6 +35,7 @@
 #include <stddef.h>
 
 #include "balloon/curve.h"
+#include "balloon/criticality.h"
 #include "balloon/curve_stability.h"
 #include "balloon/solve.h"
 
@@ -89,6 +90,8 @@ typedef struct {
                                tol (1 + |σ|); 0: keep them [1e-6] */
   int stability_max_points; /* but not past this [108] */
   double sigma_tol;         /* a change's location in the chord parameter [1e-9] */
+  int criticality;          /* with stability: each located Hopf point's first Lyapunov
+                               coefficient, on the motion model (criticality.h) [1] */
 } balloon_trace_opts;
 
 balloon_trace_opts balloon_trace_defaults(void);
@@ -163,6 +166,11 @@ typedef struct {
   int unstable_before, unstable_after;
   int mode;                 /* the crossing mode's track (balloon_stability_change's mode) */
   balloon_mode_kind mode_kind;   /* its shape */
+  /* a located Hopf point's, with opts.criticality: criticality_status
+   * BALLOON_OK and criticality its answer, or the status that stopped it
+   * (−1: not asked) */
+  int criticality_status;
+  balloon_criticality criticality;
 } balloon_trace_special;
 
 /* Where the time and the shots went. */
@@ -176,6 +184,7 @@ typedef struct {
   long shots, steps;        /* every solver's */
   long refine_evaluations, refine_shots;   /* the row pool's (loose path) */
   double stability_seconds;
+  double criticality_seconds;   /* the Hopf points' Lyapunov coefficients (opts.criticality) */
   long stability_failed;    /* rows whose spectrum failed */
   long stability_noise;     /* count changes taken for noise (curve_stability.h) */
   long stability_splits;    /* steps split by tracking (balloon_stability_watch_splits) */

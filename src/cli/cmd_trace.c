@@ -101,8 +101,7 @@ static const cli_opt trace_opts[] = {
   CLI_INT("threads", request, o.threads, CLI_NO_FLAG, 1, 64, "N",
           "rows corrected by N threads in all (N − 1 while the path\n"
           "goes on); with --stability, N ≥ 2 computes each spectrum's\n"
-          "two resolutions at once; the rows are the same for any N\n"
-          "[the cores, ≤ 8]"),
+          "two resolutions at once; the same rows for any N [the cores, ≤ 8]"),
   CLI_HEADING("stability (docs/stability.md):"),
   CLI_FLAG("stability", request, o.stability,
            "the leading spectrum of every row (branch.csv: stable,\n"
@@ -121,6 +120,8 @@ static const cli_opt trace_opts[] = {
           "but not past N [108] (the check, at 1.5 times, may pass it); a row\n"
           "still above X has its modes counted unresolved (stable 0)"),
   CLI_INT("stability-max-points", request, o.stability_max_points, CLI_NO_FLAG, 8, 400, "N", NULL),   /* (old name) */
+  CLI_INT("criticality", request, o.criticality, CLI_NO_FLAG, 0, 1, "0|1",
+          "each Hopf point's first Lyapunov coefficient, on the motion model [1]"),
   CLI_HEADING("steps and output:"),
   CLI_LONG("max-points", request, o.max_points, CLI_NO_FLAG, 2, 10000000, "N", "point budget per branch [2000]"),
   CLI_POSITIVE("h0", request, o.h0, CLI_GIVEN(request, has_h0), "X", "first arclength step [0.05]"),
@@ -356,16 +357,18 @@ static void summary(const balloon_trace *t, const request *rq, double seconds)
   for (size_t i = 0; i < nsp; i++) {
     const balloon_trace_special *s = balloon_trace_special_at(t, i);
     printf("  %-12s in %-13s", balloon_special_type_name(s->type), s->parameter);
-    /* the traced quantity first */
-    if (rq->kind == P_L0) printf(" l0 = %-12.8g", s->l0);
+    if (rq->kind == P_L0) printf(" l0 = %-12.8g", s->l0);   /* the traced quantity first */
     else if (rq->kind == P_MODEL && isfinite(s->q)) printf(" %s = %-12.8g", rq->param_name, s->q);
-    printf(" delta0 = %-12.8g pe = %-12.8g", s->delta0, s->pe);
-    printf("  (error %.2g)", s->error);
+    printf(" delta0 = %-12.8g pe = %-12.8g  (error %.2g)", s->delta0, s->pe, s->error);
     if (s->type == BALLOON_SPECIAL_STABILITY_CHANGE) {
       printf(": %s, %d -> %d growing", balloon_change_kind_name(s->kind), s->unstable_before, s->unstable_after);
       if (s->kind != BALLOON_CHANGE_REAL) printf(", frequency %.6g", s->frequency);
       if (s->mode) printf(", mode %d (%s)", s->mode, balloon_mode_kind_name(s->mode_kind));
       if (!s->located) printf(" (bracketed, not located)");
+      const balloon_criticality *c = &s->criticality;   /* (nonsmooth: no l1) */
+      if (s->kind == BALLOON_CHANGE_HOPF && s->criticality_status == BALLOON_OK)
+        printf(c->kind == BALLOON_CRITICALITY_NONSMOOTH ? ", %s" : ", %s (l1 %.4g +- %.1g)",
+               balloon_criticality_name(c->kind), c->lyapunov, c->error);
     }
     putchar('\n');
   }

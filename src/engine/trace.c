@@ -27,7 +27,7 @@ balloon_trace_opts balloon_trace_defaults(void)
     .path_rtol = 0.0, .h0 = 0.05, .h_min = 1e-7, .h_max = 1.0, .max_points = 2000,
     .switch_branches = 0, .threads = 0, .segments = 0,
     .stability = 0, .stability_modes = 12, .stability_points = 32, .stability_tol = BALLOON_MODE_RESOLVED,
-    .stability_max_points = BALLOON_POINTS_CAP, .sigma_tol = 1e-9,
+    .stability_max_points = BALLOON_POINTS_CAP, .sigma_tol = 1e-9, .criticality = 1,
   };
 }
 
@@ -474,6 +474,7 @@ static int row_stability(balloon_trace *t, const cont_row *r)
     j->unstable_after = ch->unstable_after;
     j->mode = ch->mode;
     j->mode_kind = ch->mode_kind;
+    j->criticality_status = -1;
     stop |= tell_special(t);
   }
   t->nfound = 0;
@@ -655,6 +656,47 @@ static int take_rows(balloon_trace *t)
   return BALLOON_OK;
 }
 
+/* Every located Hopf point's criticality, on threads: the model at the
+ * point's parameter, the pair there (Re σ ≈ 0). */
+static int hopf_criticality(balloon_trace *t)
+{
+  const balloon_param q = t->spec.axis == BALLOON_TRACE_MODEL ? t->spec.q : BALLOON_NONE;
+  const size_t n = t->specials.n;
+  balloon_model *m = malloc(sizeof *m * (n ? n : 1));
+  balloon_shot *shots = malloc(sizeof *shots * (n ? n : 1));
+  double *re = malloc(sizeof(double) * 2 * (n ? n : 1)), *im = re ? re + n : NULL;
+  size_t *which = malloc(sizeof(size_t) * (n ? n : 1));
+  balloon_criticality *out = malloc(sizeof *out * (n ? n : 1));
+  int *st = malloc(sizeof(int) * (n ? n : 1)), count = 0;
+  int rc = m && shots && re && which && out && st ? BALLOON_OK : BALLOON_ENOMEM;
+  for (size_t i = 0; rc == BALLOON_OK && i < n; i++) {
+    const balloon_trace_special *j = (const balloon_trace_special *)t->specials.items + i;
+    if (j->type != BALLOON_SPECIAL_STABILITY_CHANGE || j->kind != BALLOON_CHANGE_HOPF || !j->located) continue;
+    m[count] = *balloon_curve_model(t->curve);
+    double *slot = q != BALLOON_NONE ? balloon_param_slot(&m[count], q) : NULL;
+    if (slot) *slot = j->q;
+    shots[count] = (balloon_shot){j->pe, j->alpha, j->beta, j->l0};
+    re[count] = j->growth_rate;
+    im[count] = j->frequency;
+    which[count++] = i;
+  }
+  if (rc == BALLOON_OK && count > 0) {
+    balloon_criticality_many(count, m, shots, re, im, NULL, t->o.threads, out, st);
+    for (int k = 0; k < count; k++) {
+      balloon_trace_special *j = (balloon_trace_special *)t->specials.items + which[k];
+      j->criticality_status = st[k];
+      j->criticality = out[k];
+    }
+  }
+  free(m);
+  free(shots);
+  free(re);
+  free(which);
+  free(out);
+  free(st);
+  return rc;
+}
+
 /* After the driver: the end, the refined rows, where it got to, the cost. */
 static int finish(balloon_trace *t)
 {
@@ -672,9 +714,15 @@ static int finish(balloon_trace *t)
   }
   t->t_path = balloon_now();
   t->cost.path_seconds = t->t_path - t->t_start;
-  const int rc = take_rows(t);
+  int rc = take_rows(t);
   if (rc != BALLOON_OK) return rc;
   t->cost.rows_seconds = balloon_now() - t->t_path;
+  if (t->watch && t->o.criticality) {
+    const double t0 = balloon_now();
+    rc = hopf_criticality(t);
+    t->cost.criticality_seconds = balloon_now() - t0;
+    if (rc != BALLOON_OK) return rc;
+  }
   /* the first branch's last row (the tracer's own last point may lie past
    * the target, which the last row was corrected back onto) */
   const int k = t->bo.param;

@@ -18,6 +18,7 @@
 
 #include "balloon/stability.h"
 #include "balloon/status.h"
+#include "motion_internal.h"
 
 balloon_motion_opts balloon_motion_defaults(void)
 {
@@ -938,6 +939,47 @@ int balloon_motion_jacobian(balloon_motion *mo, double t, const double *y, doubl
   evaluate(mo, t, y, NULL, 1);
   fill_dense(mo, J);
   return BALLOON_OK;
+}
+
+void motion_jacobian_band(balloon_motion *mo, const double *y, double *ab, int ldab, int off)
+{
+  evaluate(mo, mo->t, y, NULL, 1);
+  for (int j = 1; j < mo->N; j++)
+    for (int k = j - 1; k <= j + 1; k++) {
+      if (k < 1 || k > mo->N - 1) continue;
+      for (int a = 0; a < 6; a++)
+        for (int c = 0; c < 6; c++) {
+          const int row = 6 * (j - 1) + a, col = 6 * (k - 1) + c;
+          ab[off + row - col + (size_t)col * ldab] = block_entry(mo, j, k, a, c);
+        }
+    }
+}
+
+const char *motion_nonsmooth(balloon_motion *mo, const double *y)
+{
+  const int N = mo->N;
+  const double hs = length_at(mo, mo->t) / N;
+  gather(mo, mo->t, y);
+  const double *r = mo->pos;
+  if (Lambda_tied(mo)) return "softened with Lambda = lambda_e: the string's first element sits at the law's kink";
+  double last = 0.0;
+  for (int e = 1; e <= N; e++) {
+    const double lambda = element_stretch(r, e, hs);
+    if (!(lambda > 1.0)) return "an element is slack: the law's kink at stretch 1";
+    const double side = lambda - element_law(mo, e)->Lambda;
+    if (mo->model.b > 0.0 && e > 1 && (side == 0.0 || (side > 0.0) != (last > 0.0)))
+      return "the stretch crosses the fixed Lambda inside the string: elements beside the law's kink";
+    last = side;
+  }
+  for (int i = 1; mo->model.dn > 0.0 && i < N; i++) {
+    const double *ri = r + 3 * i, *v = y + 6 * (i - 1) + 3;
+    double rp[3], w[3] = {v[0] - ri[1], v[1] + ri[0], v[2]}, n[3];
+    for (int a = 0; a < 3; a++) rp[a] = (r[3 * (i + 1) + a] - r[3 * (i - 1) + a]) / (2.0 * hs);
+    const double l2 = rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2], rw = rp[0] * w[0] + rp[1] * w[1] + rp[2] * w[2];
+    for (int a = 0; a < 3; a++) n[a] = l2 * w[a] - rw * rp[a];
+    if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) return "the drag |n| n at a node where n = 0 (not twice differentiable)";
+  }
+  return NULL;
 }
 
 /* φ's component c (0..5: Re x, y, z, Im x, y, z) at s by cubic Lagrange

@@ -206,6 +206,21 @@ static void change_json(json_t *j, const balloon_trace_special *s)
   json_object_set_new(j, "unstable_after", json_integer(s->unstable_after));
   json_object_set_new(j, "mode", json_integer(s->mode));
   json_object_set_new(j, "mode_shape", s->mode ? json_string(balloon_mode_kind_name(s->mode_kind)) : json_null());
+  if (s->kind != BALLOON_CHANGE_HOPF || s->criticality_status < 0) return;
+  const balloon_criticality *c = &s->criticality;
+  if (s->criticality_status != BALLOON_OK) {
+    json_object_set_new(j, "criticality", json_null());
+    json_object_set_new(j, "criticality_why", json_string(balloon_strerror(s->criticality_status)));
+    return;
+  }
+  json_object_set_new(j, "criticality", json_string(balloon_criticality_name(c->kind)));
+  if (c->kind == BALLOON_CRITICALITY_NONSMOOTH) {
+    json_object_set_new(j, "criticality_why", json_string(c->why));
+    return;
+  }
+  json_object_set_new(j, "lyapunov", json_real(c->lyapunov));
+  json_object_set_new(j, "lyapunov_error", json_real(c->error));
+  json_object_set_new(j, "lyapunov_elements", json_integer(c->elements));
 }
 
 json_t *balloon_record_specials(const balloon_trace *t)
@@ -270,6 +285,8 @@ static json_t *stability_json(const balloon_trace *t, const balloon_trace_opts *
   json_object_set_new(st, "tangencies", json_integer(c->stability_tangencies));
   json_object_set_new(st, "tangencies_unresolved", json_integer(c->stability_tangencies_unresolved));
   json_object_set_new(st, "seconds", json_real(c->stability_seconds));
+  json_object_set_new(st, "criticality", json_boolean(o->criticality));
+  json_object_set_new(st, "criticality_seconds", json_real(c->criticality_seconds));
   return st;
 }
 
