@@ -27,6 +27,7 @@
 #include <stddef.h>
 
 #include "balloon/curve.h"
+#include "balloon/criticality.h"
 #include "balloon/solve.h"
 
 #ifdef __cplusplus
@@ -47,6 +48,9 @@ typedef struct {
 typedef struct {
   long max_steps;           /* steps at most [400] */
   double max_step;          /* a step at most, in the plane of q over its range and Δ0 over 0.25 [0.1] */
+  int criticality;          /* a Hopf boundary: each point's first Lyapunov coefficient
+                               (criticality.h), and where it changes sign, generalised Hopf
+                               points [1] */
 } balloon_boundary_opts;
 
 balloon_boundary_opts balloon_boundary_defaults(void);
@@ -57,7 +61,22 @@ typedef struct {
   double omega;             /* the crossing pair's frequency */
   double error;             /* Δ0's error bound (balloon_location_error) */
   double q_error;           /* q's (0 where the point was put on at its q) */
+  /* with opts.criticality (a Hopf boundary): BALLOON_OK and the answer, or
+   * the status that stopped it (−1: not asked) */
+  int criticality_status;
+  balloon_criticality criticality;
 } balloon_boundary_row;
+
+/* A point of codimension two along the boundary: a generalised Hopf
+ * point, where the first Lyapunov coefficient changes sign (between rows
+ * row − 1 and row, supercritical on one side and subcritical on the
+ * other; placed by linear interpolation of l1 there, not located:
+ * resolution is that segment's length in Δ0). */
+typedef struct {
+  size_t row;
+  double q, delta0, pe, omega;
+  double resolution;
+} balloon_boundary_point;
 
 typedef enum {
   BALLOON_BOUNDARY_END_NONE = -1,
@@ -94,6 +113,8 @@ double balloon_boundary_reached(const balloon_boundary *b);   /* the last q with
 long balloon_boundary_evaluations(const balloon_boundary *b);   /* curve corrections */
 long balloon_boundary_shots(const balloon_boundary *b);   /* refinements of ψ's eigenvalue by shooting */
 const balloon_model *balloon_boundary_model(const balloon_boundary *b);   /* at q = from */
+size_t balloon_boundary_points(const balloon_boundary *b);   /* generalised Hopf points */
+const balloon_boundary_point *balloon_boundary_point_at(const balloon_boundary *b, size_t i);
 
 #ifdef __cplusplus
 }

@@ -580,8 +580,8 @@ def _boundary(model, special, kw):
             "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
     cfg = _o.config(model, kw, "folds")
     _o.no_more(kw, "folds")
-    rows, end, _status, why = _balloon.boundary(cfg, spec)
-    return BoundaryCurve(rows, end, param, why)
+    rows, end, _status, why, points = _balloon.boundary(cfg, spec)
+    return BoundaryCurve(rows, end, param, why, points)
 
 
 def map(model=None, **kw):

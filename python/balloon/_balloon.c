@@ -718,8 +718,9 @@ static PyObject *py_folds(PyObject *self, PyObject *args)
   return out;
 }
 
-/* boundary(cfg, spec) -> (rows array (n × 10: q, delta0, pe, lambda_e, l0, alpha, beta, omega, error,
- * q_error), end, status, why): a Hopf point's stability boundary (balloon_boundary) */
+/* boundary(cfg, spec) -> (rows array (n × 12: q, delta0, pe, lambda_e, l0, alpha, beta, omega, error,
+ * q_error, lyapunov, lyapunov_error), end, status, why, generalised Hopf points): a Hopf point's
+ * stability boundary (balloon_boundary) */
 static PyObject *py_boundary(PyObject *self, PyObject *args)
 {
   (void)self;
@@ -749,15 +750,26 @@ static PyObject *py_boundary(PyObject *self, PyObject *args)
   if (n == 0) {
     raise_status(st != BALLOON_OK ? st : BALLOON_ENOTFOUND, balloon_boundary_why(b), NULL);
   } else {
-    double *rows = malloc(sizeof(double) * 10 * n);
+    double *rows = malloc(sizeof(double) * 12 * n);
     for (size_t i = 0; rows && i < n; i++) {
       const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
-      const double v[10] = {r->q, r->delta0, r->pe, r->lambda_e, r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error};
-      memcpy(rows + 10 * i, v, sizeof v);
+      const balloon_criticality *c = &r->criticality;
+      const int has = r->criticality_status == BALLOON_OK && c->kind != BALLOON_CRITICALITY_NONSMOOTH;
+      const double v[12] = {r->q, r->delta0, r->pe, r->lambda_e, r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error,
+                            has ? c->lyapunov : NAN, has ? c->error : NAN};
+      memcpy(rows + 12 * i, v, sizeof v);
     }
-    PyObject *a = rows ? array_of(rows, (npy_intp)n, 10) : PyErr_NoMemory();
+    PyObject *a = rows ? array_of(rows, (npy_intp)n, 12) : PyErr_NoMemory();
     free(rows);
-    if (a) out = Py_BuildValue("(Niis)", a, (int)balloon_boundary_end_of(b), st, balloon_boundary_why(b));
+    PyObject *gh = a ? PyList_New(0) : NULL;   /* the generalised Hopf points: (q, delta0, pe, omega, row, resolution) */
+    for (size_t k = 0; gh && k < balloon_boundary_points(b); k++) {
+      const balloon_boundary_point *g = balloon_boundary_point_at(b, k);
+      PyObject *t = Py_BuildValue("(ddddnd)", g->q, g->delta0, g->pe, g->omega, (Py_ssize_t)g->row, g->resolution);
+      if (!t || PyList_Append(gh, t) != 0) Py_CLEAR(gh);
+      Py_XDECREF(t);
+    }
+    if (a && gh) out = Py_BuildValue("(NiisN)", a, (int)balloon_boundary_end_of(b), st, balloon_boundary_why(b), gh);
+    else Py_XDECREF(a);
   }
   balloon_boundary_free(b);
   return out;
@@ -1245,7 +1257,7 @@ static PyMethodDef methods[] = {
   {"solve", py_solve, METH_VARARGS, "balloon_find: [(record, shape)]"},
   {"stability", py_stability, METH_VARARGS, "balloon_spectrum: (record, shapes)"},
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
-  {"boundary", py_boundary, METH_VARARGS, "balloon_boundary: (rows, end, status, why)"},
+  {"boundary", py_boundary, METH_VARARGS, "balloon_boundary: (rows, end, status, why, points)"},
   {"map", py_map, METH_VARARGS, "balloon_map: (rows, run.json's text)"},
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},

@@ -108,7 +108,10 @@ class Special(Record):
     "stability_change"), .parameter, .delta0, .pe, .lambda_e, .l0, .alpha,
     .beta, .value, .error, .row, .branch, ...; a change's .kind, .located,
     .frequency, .growth_rate, .unstable_before, .unstable_after, .mode (the
-    crossing mode's track within the trace) and .mode_shape."""
+    crossing mode's track within the trace) and .mode_shape; a located Hopf
+    point's .criticality ("supercritical", "subcritical", "undecided",
+    "nonsmooth" with .criticality_why), .lyapunov, .lyapunov_error and
+    .lyapunov_elements (docs/stability.md, "Criticality")."""
 
 
 class Rows:
@@ -314,19 +317,26 @@ BOUNDARY_COLUMNS = ("delta0", "pe", "lambda_e", "l0", "alpha", "beta", "omega", 
 class BoundaryCurve:
     """A Hopf point's stability boundary in a second parameter: .rows
     (boundary.csv's columns: the parameter by its name, delta0, pe,
-    lambda_e, l0, alpha, beta, omega, error, then PARAM_error), .end
-    ("complete", "steps", "lost", "failed", "back": turned back to the
-    parameter's start), .why (how it ended, in words), .param."""
+    lambda_e, l0, alpha, beta, omega, error, PARAM_error, then lyapunov
+    and lyapunov_error: each point's first Lyapunov coefficient, NaN where
+    not computed or not smooth), .points (the generalised Hopf points,
+    where lyapunov changes sign: dicts of the parameter, delta0, pe,
+    omega, row and resolution, interpolated), .end ("complete", "steps",
+    "lost", "failed", "back": turned back to the parameter's start), .why
+    (how it ended, in words), .param."""
 
     _ENDS = {0: "complete", 1: "steps", 2: "lost", 3: "no-start", 4: "failed", 5: "back"}
 
-    def __init__(self, rows, end, param, why):
+    def __init__(self, rows, end, param, why, points=()):
         self.param = param
         cols = {param: np.ascontiguousarray(rows[:, 0])}
         for k, c in enumerate(BOUNDARY_COLUMNS):
             cols[c] = np.ascontiguousarray(rows[:, k + 1])
         cols[f"{param}_error"] = np.ascontiguousarray(rows[:, 9])
+        cols["lyapunov"] = np.ascontiguousarray(rows[:, 10])
+        cols["lyapunov_error"] = np.ascontiguousarray(rows[:, 11])
         self.rows = Rows(cols)
+        self.points = [dict(zip((param, "delta0", "pe", "omega", "row", "resolution"), p)) for p in points]
         self.end = self._ENDS.get(end, str(end))
         self.why = why
 

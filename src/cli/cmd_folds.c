@@ -270,7 +270,6 @@ static int write_out(const request *rq, const char *name, int (*csv)(const void 
 
 static int folds_csv(const void *f, const char *param, FILE *fp) { return balloon_record_folds_csv(f, param, fp); }
 static int boundary_csv(const void *b, const char *param, FILE *fp) { return balloon_record_boundary_csv(b, param, fp); }
-
 static int map_all(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, -1, fp); }
 static int map_folds(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 0, fp); }
 static int map_hopf(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 1, fp); }
@@ -312,7 +311,8 @@ static int run_map(const request *rq)
 static int run_boundary(const request *rq, double t0)
 {
   const balloon_boundary_spec spec = {rq->q, rq->from, rq->to, rq->start_shot, special_omega, rq->fold == FOLD_KREIN};
-  const balloon_boundary_opts o = {.max_steps = rq->steps, .max_step = rq->max_step};
+  balloon_boundary_opts o = balloon_boundary_defaults();   /* (criticality too: the library's) */
+  o.max_steps = rq->steps, o.max_step = rq->max_step;
   balloon_solver *s = cli_common_solver(CMD, &rq->c);
   if (!s) return EXIT_NOSOLVE;
   int st;
@@ -330,17 +330,20 @@ static int run_boundary(const request *rq, double t0)
   int rc = whole ? 0 : end == BALLOON_BOUNDARY_END_STEPS ? EXIT_PARTIAL : EXIT_NOSOLVE;
   if (end != BALLOON_BOUNDARY_END_COMPLETE)
     cli_error(CMD, "%s%s%s%s", rc ? "" : "note: ", balloon_boundary_why(b), st ? ": " : "", st ? balloon_strerror(st) : "");
-  json_t *meta = balloon_record_boundary_run(b, rq->param_name, rq->from, rq->to, rq->c.rtol, rc == 0, cli_now() - t0);
-  if (n && (write_out(rq, "boundary.csv", boundary_csv, b, NULL) || write_out(rq, "run.json", NULL, NULL, meta)))
+  json_t *meta = balloon_record_boundary_run(b, rq->param_name, rq->from, rq->to, rq->c.rtol, rc == 0, cli_now() - t0),
+         *sp = balloon_record_boundary_specials(b, rq->param_name);
+  if (n && (write_out(rq, "boundary.csv", boundary_csv, b, NULL) || write_out(rq, "special.json", NULL, NULL, sp) ||
+            write_out(rq, "run.json", NULL, NULL, meta)))
     rc = EXIT_IO;
-  json_decref(meta);
+  json_decref(meta), json_decref(sp);
   for (size_t k = 0; n && rc != EXIT_IO && k < 2; k++) {   /* the first point and the last */
     const balloon_boundary_row *r = balloon_boundary_row_at(b, k ? n - 1 : 0);
     if (!k) printf("folds: %zu %s points from %s = %.8g to %.8g%s, %.2f s; in %s/\n", n, spec.krein ? "Krein" : "Hopf",
-                   rq->param_name, rq->from,
-                   balloon_boundary_reached(b), whole ? "" : " (not to --to)", cli_now() - t0, rq->out_dir);
+                   rq->param_name, rq->from, balloon_boundary_reached(b), whole ? "" : " (not to --to)", cli_now() - t0, rq->out_dir);
     printf("  %s delta0 = %.10g, pe = %.10g, omega = %.8g\n", k ? "last: " : "first:", r->delta0, r->pe, r->omega);
   }
+  for (size_t k = 0; rc != EXIT_IO && k < balloon_boundary_points(b); k++)   /* (special.json has them) */
+    printf("  generalised Hopf (l1 changes sign) near %s = %.6g, delta0 = %.6g\n", rq->param_name, balloon_boundary_point_at(b, k)->q, balloon_boundary_point_at(b, k)->delta0);
   balloon_boundary_free(b);
   return rc;
 }

@@ -40,7 +40,7 @@ enum { SEEN = 64 };
 
 balloon_boundary_opts balloon_boundary_defaults(void)
 {
-  return (balloon_boundary_opts){.max_steps = 400, .max_step = 0.1};
+  return (balloon_boundary_opts){.max_steps = 400, .max_step = 0.1, .criticality = 1};
 }
 
 /* A point of the boundary: q, the balloon, the crossing eigenvalue */
@@ -78,6 +78,7 @@ struct balloon_boundary {
   point last[2];            /* the last two points kept */
   int npoints;
   vec rows;                 /* balloon_boundary_row */
+  vec points;               /* balloon_boundary_point */
   balloon_boundary_end end;
   double reached;
   char why[256];
@@ -114,6 +115,7 @@ balloon_boundary *balloon_boundary_create(const balloon_solver *s, const balloon
   b->o = o;
   b->end = BALLOON_BOUNDARY_END_NONE;
   b->rows.size = sizeof(balloon_boundary_row);
+  b->points.size = sizeof(balloon_boundary_point);
   balloon_model *m = balloon_solver_model(b->s);
   if (balloon_model_continued(m, spec->q, spec->from, why) == BALLOON_OK && !spec->krein && !(m->dn > 0.0))
     *why = "dn (the model has no drag: no Hopf points)";
@@ -156,6 +158,7 @@ void balloon_boundary_free(balloon_boundary *b)
   balloon_curve_free(b->cq);
   balloon_solver_free(b->s);
   free(b->rows.items);
+  free(b->points.items);
   free(b);
 }
 
@@ -347,7 +350,7 @@ static int keep(balloon_boundary *b, corrector c, const point *p, double spread)
   *r = (balloon_boundary_row){
     p->q, p->delta0, p->shot.pe, p->lambda_e, l0, p->shot.alpha, p->shot.beta, cimag(p->sigma),
     balloon_location_error(delta0_spread, b->rtol, p->delta0, 0),
-    c == AT_L0 ? balloon_location_error(spread, b->rtol, p->q, 0) : 0.0};
+    c == AT_L0 ? balloon_location_error(spread, b->rtol, p->q, 0) : 0.0, -1, {0}};
   b->rows.n++;
   b->last[0] = b->last[1];
   b->last[1] = *p;
@@ -429,7 +432,7 @@ static int attempt(balloon_boundary *b, double h, double tq, double td, double d
   return ok;
 }
 
-int balloon_boundary_run(balloon_boundary *b)
+static int follow(balloon_boundary *b)
 {
   const balloon_boundary_spec *sp = &b->spec;
   b->rows.n = 0;
@@ -493,6 +496,70 @@ int balloon_boundary_run(balloon_boundary *b)
     if (!ok) b->end = BALLOON_BOUNDARY_END_LOST;
   }
   return BALLOON_OK;
+}
+
+/* Each point's criticality (on threads), and the generalised Hopf points
+ * between rows of opposite criticality */
+static int criticality_along(balloon_boundary *b)
+{
+  const size_t n = b->rows.n;
+  balloon_model *m = malloc(sizeof *m * n);
+  balloon_shot *shots = malloc(sizeof *shots * n);
+  double *re = calloc(2 * n, sizeof(double));
+  balloon_criticality *out = malloc(sizeof *out * n);
+  int *st = malloc(sizeof(int) * n);
+  int rc = m && shots && re && out && st ? BALLOON_OK : BALLOON_ENOMEM;
+  if (rc == BALLOON_OK) {
+    for (size_t i = 0; i < n; i++) {
+      const balloon_boundary_row *r = (const balloon_boundary_row *)b->rows.items + i;
+      m[i] = b->started;
+      *balloon_param_slot(&m[i], b->spec.q) = r->q;
+      shots[i] = (balloon_shot){r->pe, r->alpha, r->beta, r->l0};
+      re[n + i] = r->omega;
+    }
+    balloon_criticality_many((int)n, m, shots, re, re + n, NULL, 0, out, st);
+  }
+  for (size_t i = 0; rc == BALLOON_OK && i < n; i++) {
+    balloon_boundary_row *r = (balloon_boundary_row *)b->rows.items + i;
+    r->criticality_status = st[i];
+    r->criticality = out[i];
+    const balloon_boundary_row *a = r - 1;
+    const int decided = st[i] == BALLOON_OK && (out[i].kind == BALLOON_SUPERCRITICAL || out[i].kind == BALLOON_SUBCRITICAL);
+    if (i == 0 || !decided || a->criticality_status != BALLOON_OK || a->criticality.kind == out[i].kind ||
+        (a->criticality.kind != BALLOON_SUPERCRITICAL && a->criticality.kind != BALLOON_SUBCRITICAL))
+      continue;
+    balloon_boundary_point *g = vec_push(&b->points);
+    if (!g) {
+      rc = BALLOON_ENOMEM;
+      break;
+    }
+    const double f = a->criticality.lyapunov / (a->criticality.lyapunov - out[i].lyapunov);
+    *g = (balloon_boundary_point){i, a->q + f * (r->q - a->q), a->delta0 + f * (r->delta0 - a->delta0),
+                                  a->pe + f * (r->pe - a->pe), a->omega + f * (r->omega - a->omega),
+                                  fabs(r->delta0 - a->delta0)};
+    b->points.n++;
+  }
+  free(m);
+  free(shots);
+  free(re);
+  free(out);
+  free(st);
+  return rc;
+}
+
+int balloon_boundary_run(balloon_boundary *b)
+{
+  b->points.n = 0;
+  const int rc = follow(b);
+  for (size_t i = 0; i < b->rows.n; i++) ((balloon_boundary_row *)b->rows.items)[i].criticality_status = -1;
+  if (rc != BALLOON_OK || !b->o.criticality || b->spec.krein || b->rows.n == 0) return rc;
+  return criticality_along(b);
+}
+
+size_t balloon_boundary_points(const balloon_boundary *b) { return b->points.n; }
+const balloon_boundary_point *balloon_boundary_point_at(const balloon_boundary *b, size_t i)
+{
+  return i < b->points.n ? (const balloon_boundary_point *)b->points.items + i : NULL;
 }
 
 size_t balloon_boundary_rows(const balloon_boundary *b) { return b->rows.n; }

@@ -149,6 +149,7 @@ static void follow_boundary(const balloon_map *m, job *j)
   balloon_boundary_opts bo = balloon_boundary_defaults();
   bo.max_steps = m->o.max_steps;
   bo.max_step = m->o.max_step;
+  bo.criticality = 0;   /* (the seed's Hopf points have theirs; along every boundary it would double the map) */
   int st;
   balloon_boundary *b = balloon_boundary_create(m->s, &bs, &bo, &st, NULL);
   if (!b) {

@@ -624,13 +624,52 @@ int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp
 
 int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp)
 {
-  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error,%s_error\n", param, param);
+  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error,%s_error,lyapunov,lyapunov_error,criticality\n", param,
+          param);
   for (size_t i = 0; i < balloon_boundary_rows(b); i++) {
     const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
-    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e,%.3e\n", r->q, r->delta0, r->pe, r->lambda_e,
-            r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error);
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e,%.3e", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
+            r->alpha, r->beta, r->omega, r->error, r->q_error);
+    const balloon_criticality *c = &r->criticality;
+    if (r->criticality_status < 0) fputs(",,,\n", fp);   /* not asked */
+    else if (r->criticality_status != BALLOON_OK) fputs(",,,failed\n", fp);
+    else if (c->kind == BALLOON_CRITICALITY_NONSMOOTH) fputs(",,,nonsmooth\n", fp);
+    else fprintf(fp, ",%.17g,%.3e,%s\n", c->lyapunov, c->error, balloon_criticality_name(c->kind));
   }
   return ferror(fp) ? -1 : 0;
+}
+
+json_t *balloon_record_boundary_specials(const balloon_boundary *b, const char *param)
+{
+  json_t *list = json_array();
+  for (size_t i = 0; i < balloon_boundary_points(b); i++) {
+    const balloon_boundary_point *g = balloon_boundary_point_at(b, i);
+    json_t *j = json_object();
+    json_object_set_new(j, "type", json_string("generalised_hopf"));
+    json_object_set_new(j, param, json_real(g->q));
+    json_object_set_new(j, "delta0", json_real(g->delta0));
+    json_object_set_new(j, "pe", json_real(g->pe));
+    json_object_set_new(j, "omega", json_real(g->omega));
+    json_object_set_new(j, "row", json_integer((json_int_t)g->row));
+    json_object_set_new(j, "located", json_false());
+    json_object_set_new(j, "resolution", json_real(g->resolution));
+    json_array_append_new(list, j);
+  }
+  const size_t n = balloon_boundary_rows(b);
+  if (n > 0) {   /* where it ends, and why (a domain's edge, ω → 0, turned back) */
+    const balloon_boundary_row *r = balloon_boundary_row_at(b, n - 1);
+    const char *why = balloon_boundary_why(b);
+    json_t *j = json_object();
+    json_object_set_new(j, "type", json_string("end"));
+    json_object_set_new(j, param, json_real(r->q));
+    json_object_set_new(j, "delta0", json_real(r->delta0));
+    json_object_set_new(j, "pe", json_real(r->pe));
+    json_object_set_new(j, "omega", json_real(r->omega));
+    json_object_set_new(j, "complete", json_boolean(balloon_boundary_end_of(b) == BALLOON_BOUNDARY_END_COMPLETE));
+    json_object_set_new(j, "why", json_string(why[0] ? why : "reached the end of the range"));
+    json_array_append_new(list, j);
+  }
+  return list;
 }
 
 /* the fields a fold's and a boundary's run.json share */

@@ -113,6 +113,11 @@ int balloon_record_read_fold(const char *path, long index, balloon_fold_start *o
 int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp);
 int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp);
 
+/* A Hopf boundary's special.json: its generalised Hopf points (where the
+ * first Lyapunov coefficient changes sign; interpolated, "located": false)
+ * and its end ("type": "end", complete, why). */
+json_t *balloon_record_boundary_specials(const balloon_boundary *b, const char *param);
+
 /* Their run.json: what was followed ("fold": "pe", "delta0" or "hopf"),
  * param, from, to, the points, rtol, evaluations, complete, reached,
  * seconds, and the model at q = from. */

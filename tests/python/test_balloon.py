@@ -200,11 +200,13 @@ def test_hopf_boundary_equals_cli(exe, tmp_path):
     b = balloon.folds(from_special=trace / "special.json", index=k, param="gamma", span=(None, 34))
     csv = np.genfromtxt(tmp_path / "b" / "boundary.csv", delimiter=",", names=True)
     for name in csv.dtype.names:
-        if name.endswith("error"):   # boundary.csv writes them to 4 digits
+        if name == "criticality":   # words: the sign of lyapunov (the Hopf points of this tongue are supercritical)
+            assert (b.rows["lyapunov"] < 0).all()
+        elif name.endswith("error"):   # boundary.csv writes them to 4 digits
             assert np.allclose(b.rows[name], csv[name], rtol=1e-3, atol=0), name
         else:
             assert np.array_equal(b.rows[name], csv[name]), name
-    assert b.end == "complete" and b.why == "" and len(b.rows) > 5
+    assert b.end == "complete" and b.why == "" and len(b.rows) > 5 and b.points == []
     with pytest.raises(ValueError, match="from_special"):
         balloon.folds(fold="hopf", param="gamma", span=(33, 34), dn=1)
 
