@@ -329,6 +329,38 @@ r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--f
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr
 PY
+# the criticality of Hopf points (docs/stability.md, "Criticality"): in special.json; along a boundary, where it
+# changes sign, a generalised Hopf point, checked by a trace at a gamma beside it
+"$balloon" trace --param delta0 --from -0.8 --to 0.26 --dn 1 --Lambda 2 --b 0.527 --stability --out "$tmp/gh" >"$tmp/ghout" 2>&1
+"$balloon" trace --param delta0 --from 0.15 --to 0.26 --gamma 46 --dn 1 --Lambda 2 --b 0.527 --stability --out "$tmp/gh46" >/dev/null 2>&1
+check "trace --stability gives each located Hopf point's criticality (the b = 0.527 curve's point at delta0 0.2098684 subcritical, l1 +0.00113), the summary says it; its boundary in gamma has a generalised Hopf point (special.json) near gamma 46.35, where the trace at gamma 46 has the tongue's two Hopf points of opposite criticality on either side of it in delta0, the boundary's l1 there as the trace's (to both errors); --criticality 0 leaves it out" \
+  python3 - "$balloon" "$tmp" <<'PY'
+import csv, json, subprocess, sys
+balloon, tmp = sys.argv[1], sys.argv[2]
+sp = json.load(open(f"{tmp}/gh/special.json"))
+hopf = [e for e in sp if e.get("kind") == "hopf"]
+assert hopf and all(e["located"] and e["criticality"] in ("supercritical", "subcritical") for e in hopf), hopf
+k, e = next((k, e) for k, e in enumerate(sp) if e.get("kind") == "hopf" and abs(e["delta0"] - 0.2098684) < 1e-6)
+assert e["criticality"] == "subcritical" and abs(e["lyapunov"] - 0.00113) < 2e-5 and e["lyapunov_error"] < 1e-5, e
+assert "subcritical (l1 0.00113" in open(f"{tmp}/ghout").read()
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/gh/special.json", "--index", str(k), "--param", "gamma",
+                    "--to", "50", "--out", f"{tmp}/ghb"], capture_output=True, text=True)
+assert "generalised Hopf" in r.stdout, (r.stdout, r.stderr)
+gh = [g for g in json.load(open(f"{tmp}/ghb/special.json")) if g["type"] == "generalised_hopf"]
+assert len(gh) == 1 and 45.5 < gh[0]["gamma"] < 46.6 and not gh[0]["located"], gh
+at46 = sorted((h for h in json.load(open(f"{tmp}/gh46/special.json")) if h.get("kind") == "hopf"
+               and 0.2 < h["delta0"] < 0.24), key=lambda h: h["delta0"])
+assert [h["criticality"] for h in at46] == ["supercritical", "subcritical"], at46
+assert at46[0]["delta0"] < gh[0]["delta0"] < at46[1]["delta0"], (at46, gh)
+rows = list(csv.DictReader(open(f"{tmp}/ghb/boundary.csv")))
+near = min(rows, key=lambda w: abs(float(w["gamma"]) - 46) + abs(float(w["delta0"]) - at46[1]["delta0"]))
+assert abs(float(near["gamma"]) - 46) < 0.01 and near["criticality"] == "subcritical", near
+assert abs(float(near["lyapunov"]) - at46[1]["lyapunov"]) < float(near["lyapunov_error"]) + at46[1]["lyapunov_error"] + 2e-6, (near, at46[1])
+r = subprocess.run([balloon, "trace", "--param", "delta0", "--from", "-0.2", "--to", "0.0", "--dn", "1", "--Lambda", "2",
+                    "--stability", "--criticality", "0", "--out", f"{tmp}/gh0"], capture_output=True, text=True)
+assert r.returncode == 0 and "hopf" in r.stdout and "critical" not in r.stdout, r.stdout
+assert all("lyapunov" not in h for h in json.load(open(f"{tmp}/gh0/special.json")))
+PY
 
 # -- 16, 17. plot takes files and every folder; the legend hides no data ---------------------
 if [[ -x $(dirname "$balloon")/balloon-plot ]]; then
