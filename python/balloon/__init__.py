@@ -287,7 +287,8 @@ def _trace_object(model, kw):
             "stability_count": _o.integer("stability_count", kw.pop("stability_count", 12), 2, 400),
             "stability_points": _o.integer("stability_points", kw.pop("stability_points", 32), 8, 400),
             "stability_tol": _o.number("stability_tol", kw.pop("stability_tol", 1e-6), 0.0, 1e-2),
-            "stability_points_cap": _o.integer("stability_points_cap", kw.pop("stability_points_cap", 108), 8, 400)}
+            "stability_points_cap": _o.integer("stability_points_cap", kw.pop("stability_points_cap", 108), 8, 400),
+            "criticality": _o.flag("criticality", kw.pop("criticality", True))}
     # the steps not given fit the ones given (libballoon's balloon_trace_fit_steps)
     opts.update({"given_" + k: int(v) for k, v in given.items()})
     _o.no_more(kw, "trace")
@@ -302,8 +303,9 @@ def trace(model=None, **kw):
     `from`) or start_pe; stability=True for every row's leading spectrum
     and every change of stability located; the trace keywords of the
     command line (h0, h_min, h_max, max_points, switch, threads,
-    path_rtol, segments, stability_count, ...).  Returns a Branch; the
-    rows' arrays come straight from the C structs."""
+    path_rtol, segments, stability_count, criticality (each located Hopf
+    point's first Lyapunov coefficient, in its Special [True]), ...).
+    Returns a Branch; the rows' arrays come straight from the C structs."""
     return tracing(model, **kw).run()
 
 

@@ -427,7 +427,7 @@ static int trace_init(TraceObject *self, PyObject *args, PyObject *kw)
       get_int(od, "segments", &o.segments) || get_int(od, "stability", &o.stability) ||
       get_int(od, "stability_count", &o.stability_modes) || get_int(od, "stability_points", &o.stability_points) ||
       get_double(od, "stability_tol", &o.stability_tol) ||
-      get_int(od, "stability_points_cap", &o.stability_max_points))
+      get_int(od, "stability_points_cap", &o.stability_max_points) || get_int(od, "criticality", &o.criticality))
     return -1;
   o.max_points = max_points;
   int given_h0, given_h_min, given_h_max;

@@ -132,7 +132,7 @@ _KNOWN = {
                         "segments", "max_growth", "shape_points"),
     "trace": _COMMON + ("param", "span", "start", "stability", "delta0", "l0", "pe", "delta0_guess", "start_pe",
                         "switch", "segments", "path_rtol", "threads", "stability_count", "stability_points",
-                        "stability_tol", "stability_points_cap", "max_points", "h0", "h_min", "h_max"),
+                        "stability_tol", "stability_points_cap", "criticality", "max_points", "h0", "h_min", "h_max"),
     "stability": _COMMON + ("count", "points", "tol", "points_cap", "spectrum", "window", "modes"),
     "simulate": _COMMON + ("turns", "disturb", "disturb_mode", "disturb_shape", "ramp", "nodes", "samples",
                            "snapshots", "motion_rtol", "motion_atol", "solver", "history", "events"),
