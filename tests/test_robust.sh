@@ -224,7 +224,7 @@ check "--index past the end names how many there are" grep -q 'has 3 special poi
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there); a Krein collision without drag followed in b ends where the trace at that b locates it" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there); its region labels (stretches of one unstable count on one sheet of five sample curves) each agree with a spectrum at their middle balloon, three of them with balloon stability, and two sheets over one delta0 carry different counts; a Krein collision without drag followed in b ends where the trace at that b locates it" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -311,6 +311,22 @@ st = json.loads(subprocess.run([balloon, "stability", "--pe", repr(p["pe"]), "--
 for w in (p["omega"], p["omega2"]):
     e = min(st["eigenvalues"], key=lambda e: abs(e["im"] - w))
     assert abs(e["im"] - w) < 1e-3 and abs(e["re"]) < 1e-4, (w, e)
+# its regions' labels: every one checked, and some by `balloon stability` here, at their middle balloon;
+# the plane is many-sheeted: at one (gamma, delta0) two sheets with different counts
+m40 = json.load(open(f"{tmp}/map40/run.json"))
+labels = list(csv.DictReader(open(f"{tmp}/map40/map-labels.csv")))
+assert len(labels) == m40["labels"] == m40["labels_checked_agree"] > 20 and len(m40["samples"]) == 5, m40["samples"]
+assert all(sm["status"] == "ok" and sm["end"] == "target" for sm in m40["samples"]), m40["samples"]
+pick = [labels[0], next(l for l in labels if int(l["unstable"]) >= 2), next(l for l in labels if int(l["sheet"]) >= 3)]
+for l in pick:
+    st = json.loads(subprocess.run([balloon, "stability", "--pe", l["pe"], "--delta0-guess", l["delta0"], "--dn", "1",
+                                    "--Lambda", "2", "--gamma", l["gamma"], "--count", "12"],
+                                   capture_output=True, text=True, check=True).stdout)
+    assert st["unstable_count"] == int(l["unstable"]) and st["unresolved"] == 0 and abs(st["delta0"] - float(l["delta0"])) < 1e-6, (l, st)
+span = lambda l: sorted((float(l["delta0_from"]), float(l["delta0_to"])))
+over = [(a, b) for a in labels for b in labels if a["sample"] == b["sample"] and a["sheet"] != b["sheet"]
+        and a["unstable"] != b["unstable"] and max(span(a)[0], span(b)[0]) + 1e-3 < min(span(a)[1], span(b)[1])]
+assert over, "no two sheets over one delta0"
 # a Krein collision without drag (the b = 0.527, Lambda = 1.3 two-loop family) followed in b to 0.6: where a
 # trace of that family at b = 0.6 locates it
 fam = ["--Lambda", "1.3", "--start-pe", "15", "--delta0-guess", "0.4162", "--param", "pe", "--from", "15", "--to", "8",

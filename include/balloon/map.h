@@ -41,6 +41,9 @@ typedef struct {
   long max_steps;           /* each curve's steps at most [400] */
   double max_step;          /* a boundary's step at most (balloon_boundary_opts) [0.1] */
   int threads;              /* curves followed at once [0: the cores online, at most 8] */
+  int samples;              /* the plane's regions labelled from this many sample curves (the
+                               seed's p_e–Δ0 curve traced with stability at q evenly inside the
+                               range) [5; 0: none] */
 } balloon_map_opts;
 
 balloon_map_opts balloon_map_defaults(void);
@@ -97,7 +100,53 @@ typedef struct {
   double resolution;
 } balloon_map_point;
 
+/* A region's label: a stretch of one sample curve (at q) on one sheet
+ * where every row has the same number of growing modes, every mode
+ * resolved.  The sheets are the curve's pieces between its folds in Δ0
+ * (sheet 0 from the seed range's delta0_from end; one (q, Δ0) may lie on
+ * several sheets), so a label holds on its sheet only.  It is checked at
+ * the stretch's middle row by a spectrum of that balloon with `balloon
+ * stability`'s options (balloon_stability_resolved): check_unstable its
+ * count (−1: failed), check_resolved whether every mode was resolved. */
+typedef struct {
+  size_t sample;            /* which sample curve (0 .. samples − 1) */
+  double q;
+  int sheet;
+  double delta0_from, delta0_to;   /* the stretch's first and last rows */
+  size_t rows;
+  int unstable;
+  double delta0, pe;        /* the middle row's balloon */
+  int check_unstable, check_resolved;
+} balloon_map_label;
+
+/* The sample curves: each one's q, and how its trace ended (status
+ * BALLOON_OK and end; else the status that stopped it). */
+typedef struct {
+  double q;
+  int status;
+  balloon_trace_end end;
+  size_t rows, labels;
+} balloon_map_sample;
+
+/* The check found the label's count, every mode resolved. */
+static inline int balloon_map_label_agrees(const balloon_map_label *l)
+{
+  return l->check_unstable == l->unstable && l->check_resolved;
+}
+
+/* In the map's picture each sheet k of a sample is drawn k times this
+ * fraction of the range to the right of its q (sheets of one q side by
+ * side). */
+#define BALLOON_MAP_SHEET_SHIFT 0.005
+/* and the count is written on a stretch at least this fraction of the seed's Δ0 range long */
+#define BALLOON_MAP_TEXT_SPAN 0.015
+
 typedef struct balloon_map balloon_map;
+
+size_t balloon_map_labels(const balloon_map *m);
+const balloon_map_label *balloon_map_label_at(const balloon_map *m, size_t i);
+size_t balloon_map_samples(const balloon_map *m);
+const balloon_map_sample *balloon_map_sample_at(const balloon_map *m, size_t i);
 
 size_t balloon_map_points(const balloon_map *m);
 const balloon_map_point *balloon_map_point_at(const balloon_map *m, size_t i);
@@ -109,8 +158,9 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
                                 int *status, const char **why);
 void balloon_map_free(balloon_map *m);
 
-/* The seed traced, then every curve followed: BALLOON_OK (a curve that
- * failed says so in its end), or the seed's failure (its status). */
+/* The seed traced, then every curve followed and the sample curves
+ * traced and labelled: BALLOON_OK (a curve that failed says so in its
+ * end, a sample in its status), or the seed's failure (its status). */
 int balloon_map_run(balloon_map *m);
 
 const balloon_trace *balloon_map_seed(const balloon_map *m);   /* after run: the seed's rows and special points */

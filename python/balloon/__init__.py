@@ -592,7 +592,8 @@ def map(model=None, **kw):
     eyelet_radius), span=(from, to), seed [from] (the seed curve's value
     of param, followed both ways when inside), seed_span=(d0, d1) (the
     seed's delta0 range [(-0.8, 0.45)]), max_steps [400], max_step [0.1],
-    and the model's keywords.  Returns a MapResult."""
+    samples [5] (the sample curves that label the plane's regions), and
+    the model's keywords.  Returns a MapResult."""
     seed, (d0, d1) = kw.pop("seed", None), kw.pop("seed_span", (-0.8, 0.45))
     param, q, frm, to = _continued(model, kw, "map")
     seed = _o.number("seed", frm if seed is None else seed)
@@ -600,11 +601,12 @@ def map(model=None, **kw):
             "delta0_from": _o.number("seed_span", d0, hi=1.0, hi_open=True),
             "delta0_to": _o.number("seed_span", d1, hi=1.0, hi_open=True),
             "max_steps": _o.integer("max_steps", kw.pop("max_steps", 400), 1, 1000000),
-            "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0)}
+            "max_step": _o.number("max_step", kw.pop("max_step", 0.1), 1e-4, 1.0),
+            "samples": _o.integer("samples", kw.pop("samples", 5), 0, 64)}
     cfg = _o.config(model, kw, "map")
     _o.no_more(kw, "map")
-    rows, run = _balloon.map(cfg, spec, param)
-    return MapResult(rows, run, param)
+    rows, run, labels = _balloon.map(cfg, spec, param)
+    return MapResult(rows, run, param, labels)
 
 
 # ---- scenes (docs/batch.md): a scene file's curves run here ----------------------

@@ -789,7 +789,7 @@ static PyObject *py_map(PyObject *self, PyObject *args)
   if (get_int(sd, "q", &q) || get_double(sd, "from", &sp.from) || get_double(sd, "to", &sp.to) ||
       get_double(sd, "seed", &sp.seed) || get_double(sd, "delta0_from", &sp.delta0_from) ||
       get_double(sd, "delta0_to", &sp.delta0_to) || get_long(sd, "max_steps", &o.max_steps) ||
-      get_double(sd, "max_step", &o.max_step))
+      get_double(sd, "max_step", &o.max_step) || get_int(sd, "samples", &o.samples))
     return NULL;
   sp.q = (balloon_param)q;
   balloon_solver *s = solver_of(cfg);
@@ -817,8 +817,22 @@ static PyObject *py_map(PyObject *self, PyObject *args)
     PyObject *a = rows ? array_of(rows, (npy_intp)n, 6) : PyErr_NoMemory();
     free(rows);
     PyObject *run = a ? record_str(balloon_record_map_run(m, param, rtol)) : NULL;
-    if (a && run) out = Py_BuildValue("(NN)", a, run);
-    else Py_XDECREF(a);
+    const size_t nl = balloon_map_labels(m);   /* map-labels.csv's columns */
+    double *lab = malloc(sizeof(double) * 12 * (nl ? nl : 1));
+    for (size_t i = 0; lab && i < nl; i++) {
+      const balloon_map_label *l = balloon_map_label_at(m, i);
+      const double v[12] = {(double)l->sample, l->q, l->sheet, l->delta0_from, l->delta0_to, (double)l->rows,
+                            l->unstable, l->delta0, l->pe, l->check_unstable, l->check_resolved,
+                            balloon_map_label_agrees(l)};
+      memcpy(lab + 12 * i, v, sizeof v);
+    }
+    PyObject *la = a && run ? (lab ? array_of(lab, (npy_intp)nl, 12) : PyErr_NoMemory()) : NULL;
+    free(lab);
+    if (a && run && la) out = Py_BuildValue("(NNN)", a, run, la);
+    else {
+      Py_XDECREF(a);
+      Py_XDECREF(run);
+    }
   }
   balloon_map_free(m);
   return out;

@@ -349,15 +349,23 @@ class MapResult:
     parameter (`balloon folds --map`): .rows (map.csv's columns: branch
     (the curve), the parameter by its name, delta0, pe, omega, error),
     .curves and .points (run.json's: each curve's kind, entry, to, points,
-    reached, why; the points of codimension two), .run (the whole of
-    run.json), .param."""
+    reached, why; the points of codimension two), .labels (map-labels.csv's
+    columns: each region label, a stretch of one unstable count on one
+    sheet of a sample curve, and its check), .run (the whole of run.json),
+    .param."""
 
-    def __init__(self, rows, run, param):
+    def __init__(self, rows, run, param, labels=None):
         self.param = param
         cols = {"branch": np.ascontiguousarray(rows[:, 0]).astype(int), param: np.ascontiguousarray(rows[:, 1])}
         for k, c in enumerate(("delta0", "pe", "omega", "error")):
             cols[c] = np.ascontiguousarray(rows[:, k + 2])
         self.rows = Rows(cols)
+        names = ("sample", param, "sheet", "delta0_from", "delta0_to", "rows", "unstable", "delta0", "pe",
+                 "check_unstable", "check_resolved", "agrees")
+        whole = ("sample", "sheet", "rows", "unstable", "check_unstable", "check_resolved", "agrees")
+        labels = np.zeros((0, len(names))) if labels is None else labels
+        self.labels = Rows({c: np.ascontiguousarray(labels[:, k]).astype(int) if c in whole
+                            else np.ascontiguousarray(labels[:, k]) for k, c in enumerate(names)})
         self.run = json.loads(run)
         self.curves, self.points = self.run["curves"], self.run["points"]
 

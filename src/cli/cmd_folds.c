@@ -43,7 +43,7 @@ typedef struct {
   double max_step;          /* --fold hopf's */
   int has_max_step, map;
   double seed_from, seed_to, seed;   /* --map's */
-  int has_seed;
+  int has_seed, samples;
   int has_start_pe, has_start_shot;
   double start_pe;
   cli_target t;             /* --delta0-guess */
@@ -100,6 +100,7 @@ static const cli_opt folds_opts[] = {
              "--map: the seed curve at NAME = Q [--from], followed both ways"),
   CLI_DELTA0("seed-from", request, seed_from, CLI_NO_FLAG, "D", "--map: the seed curve from Δ0 = D [-0.8] ..."),
   CLI_DELTA0("seed-to", request, seed_to, CLI_NO_FLAG, "D", "... to D [0.45]"),
+  CLI_INT("samples", request, samples, CLI_NO_FLAG, 0, 64, "K", "--map: its regions labelled from K sample curves [5]"),
   CLI_NUMBER("max-step", request, max_step, CLI_GIVEN(request, has_max_step), 1e-4, 1.0, "H", "--fold hopf|krein, --map: a step at most, in the plane of the\n"
              "parameter over its range and Δ0 over 0.25 [0.1]"),
   CLI_STRING("out", request, out_dir, "DIR", "write DIR/folds.csv (boundary.csv, map.csv) and DIR/run.json [folds]"),
@@ -136,6 +137,7 @@ static int parse(int argc, char **argv, request *rq)
   const balloon_map_spec ms = balloon_map_spec_default(BALLOON_GAMMA, 0.0, 1.0);
   rq->seed_from = ms.delta0_from;
   rq->seed_to = ms.delta0_to;
+  rq->samples = balloon_map_defaults().samples;
   rq->out_dir = "folds";
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
@@ -273,12 +275,15 @@ static int boundary_csv(const void *b, const char *param, FILE *fp) { return bal
 static int map_all(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, -1, fp); }
 static int map_folds(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 0, fp); }
 static int map_hopf(const void *m, const char *param, FILE *fp) { return balloon_record_map_csv(m, param, 1, fp); }
+static int map_labels(const void *m, const char *param, FILE *fp) { return balloon_record_map_labels_csv(m, param, fp); }
+static int map_regions(const void *m, const char *param, FILE *fp) { return balloon_record_map_regions_csv(m, param, fp); }
 
 /* --map: every fold and Hopf point of the seed curve followed, by the library: the exit status */
 static int run_map(const request *rq)
 {
   const balloon_map_spec spec = {rq->q, rq->from, rq->to, rq->has_seed ? rq->seed : rq->from, rq->seed_from, rq->seed_to};
-  const balloon_map_opts o = {.max_steps = rq->steps, .max_step = rq->max_step};   /* (threads: the cores) */
+  balloon_map_opts o = balloon_map_defaults();   /* (threads: the cores; samples: the library's) */
+  o.max_steps = rq->steps, o.max_step = rq->max_step, o.samples = rq->samples;
   balloon_solver *s = cli_common_solver(CMD, &rq->c);
   int st = s ? BALLOON_OK : BALLOON_ENOMEM;
   const char *why = "out of memory";
@@ -289,7 +294,8 @@ static int run_map(const request *rq)
   if (rc) cli_error(CMD, "%s%s", m ? "the seed curve: " : "", why);
   json_t *meta = rc ? NULL : balloon_record_map_run(m, rq->param_name, rq->c.rtol), *seed = NULL;
   if (!rc && (write_out(rq, "map.csv", map_all, m, NULL) || write_out(rq, "map-folds.csv", map_folds, m, NULL) ||
-              write_out(rq, "map-hopf.csv", map_hopf, m, NULL) ||
+              write_out(rq, "map-hopf.csv", map_hopf, m, NULL) || write_out(rq, "map-labels.csv", map_labels, m, NULL) ||
+              write_out(rq, "map-regions.csv", map_regions, m, NULL) ||
               write_out(rq, "special.json", NULL, NULL, seed = balloon_record_specials(balloon_map_seed(m))) ||
               write_out(rq, "run.json", NULL, NULL, meta)))
     rc = EXIT_IO;
@@ -354,7 +360,7 @@ static int run(int argc, char **argv)
   int pr = parse(argc, argv, &rq);
   if (pr != 0) return pr > 0 ? 0 : EXIT_USAGE;
   static const char *const outputs[] = {"folds.csv", "boundary.csv", "run.json", "map.csv", "map-folds.csv",
-                                        "map-hopf.csv", "special.json", NULL};
+                                        "map-hopf.csv", "map-labels.csv", "map-regions.csv", "special.json", NULL};
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   const double t0 = cli_now();

@@ -21,7 +21,10 @@ balloon_map_spec balloon_map_spec_default(balloon_param q, double from, double t
   return (balloon_map_spec){q, from, to, from, -0.8, 0.45};
 }
 
-balloon_map_opts balloon_map_defaults(void) { return (balloon_map_opts){.max_steps = 400, .max_step = 0.1}; }
+balloon_map_opts balloon_map_defaults(void)
+{
+  return (balloon_map_opts){.max_steps = 400, .max_step = 0.1, .samples = 5};
+}
 
 const char *balloon_map_kind_name(balloon_map_kind kind)
 {
@@ -51,6 +54,9 @@ struct balloon_map {
   balloon_map_row *rows;
   size_t nrows;
   vec points;               /* balloon_map_point */
+  balloon_map_sample *samples;
+  vec *sample_labels;       /* per sample: balloon_map_label */
+  vec labels;               /* all of them, in the samples' order */
   double seconds;
 };
 
@@ -76,6 +82,7 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
   else if (o.max_steps < 1) *why = "max_steps";
   else if (!(o.max_step >= 1e-4 && o.max_step <= 1.0)) *why = "max_step (1e-4 to 1)";
   else if (o.threads < 0 || o.threads > 64) *why = "threads";
+  else if (o.samples < 0 || o.samples > 64) *why = "samples (0 to 64)";
   if (*why) return NULL;
   balloon_map *m = calloc(1, sizeof *m);
   if (!m || !(m->s = balloon_solver_clone(s))) {
@@ -87,6 +94,7 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
   m->o = o;
   m->o.threads = balloon_threads_or_cores(m->o.threads);
   m->points.size = sizeof(balloon_map_point);
+  m->labels.size = sizeof(balloon_map_label);
   pthread_mutex_init(&m->lock, NULL);
   if (balloon_model_continued(balloon_solver_model(m->s), spec->q, spec->seed, why) != BALLOON_OK) {
     balloon_map_free(m);
@@ -104,6 +112,10 @@ void balloon_map_free(balloon_map *m)
   free(m->curves);
   free(m->rows);
   free(m->points.items);
+  free(m->labels.items);
+  for (int k = 0; m->sample_labels && k < m->o.samples; k++) free(m->sample_labels[k].items);
+  free(m->sample_labels);
+  free(m->samples);
   balloon_trace_free(m->seed);
   balloon_solver_free(m->s);
   pthread_mutex_destroy(&m->lock);
@@ -168,6 +180,97 @@ static void follow_boundary(const balloon_map *m, job *j)
   balloon_boundary_free(b);
 }
 
+/* ---- the regions' labels, from sample curves ---------------------------------------- */
+
+/* each row's sheet: 0 from the first row, one more at each turn of Δ0 (a fold in Δ0) */
+static int *sheets_of(const balloon_trace *t, size_t n)
+{
+  int *sheet = malloc(sizeof(int) * (n ? n : 1)), dir = 0;
+  for (size_t i = 0; sheet && i < n; i++) {
+    const double d = i ? balloon_trace_row_at(t, i)->delta0 - balloon_trace_row_at(t, i - 1)->delta0 : 0.0;
+    const int now = d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
+    sheet[i] = i ? sheet[i - 1] + (dir && now && now != dir) : 0;
+    if (now) dir = now;
+  }
+  return sheet;
+}
+
+/* the stretch of rows a..b (of one sheet and count), checked at its middle row */
+static int add_label(const balloon_trace *t, balloon_solver *s, size_t sample, double q, int sheet, size_t a, size_t b,
+                     vec *out)
+{
+  const balloon_trace_row *r = balloon_trace_row_at(t, (a + b) / 2);
+  balloon_map_label *l = vec_push(out);
+  if (!l) return BALLOON_ENOMEM;
+  *l = (balloon_map_label){sample, q, sheet, balloon_trace_row_at(t, a)->delta0, balloon_trace_row_at(t, b)->delta0,
+                           b - a + 1, balloon_trace_row_at(t, a)->stability.unstable, r->delta0, r->pe, -1, 0};
+  const int modes = balloon_trace_opts_of(t)->stability_modes;
+  balloon_mode *md = malloc(sizeof *md * (size_t)modes);
+  const balloon_stability_opts o = balloon_stability_resolved();
+  balloon_spectrum_info in;
+  const balloon_shot shot = {r->pe, r->alpha, r->beta, r->l0};
+  if (md && balloon_spectrum(s, &shot, &o, md, modes, &in) == BALLOON_OK) {
+    l->check_unstable = in.unstable;
+    l->check_resolved = in.unresolved == 0;
+    balloon_modes_free(md, in.count);
+  }
+  free(md);
+  out->n++;
+  return BALLOON_OK;
+}
+
+/* the stretches of one sheet and one count of resolved rows (the first branch's) */
+static int label_stretches(const balloon_trace *t, balloon_solver *s, size_t sample, double q, vec *out)
+{
+  size_t n = 0;
+  while (n < balloon_trace_rows(t) && balloon_trace_row_at(t, n)->branch == 0) n++;
+  int *sheet = sheets_of(t, n);
+  if (!sheet) return BALLOON_ENOMEM;
+  int rc = BALLOON_OK;
+  size_t a = 0;
+  for (size_t i = 0; rc == BALLOON_OK && i <= n; i++) {
+    const balloon_row_stability *st = i < n ? &balloon_trace_row_at(t, i)->stability : NULL;
+    const int ok = st && st->unstable >= 0 && st->unresolved == 0;
+    const balloon_row_stability *sa = a < n ? &balloon_trace_row_at(t, a)->stability : NULL;
+    const int same = ok && a < i && sheet[i] == sheet[a] && st->unstable == sa->unstable;
+    if (same) continue;
+    if (a < i && sa && sa->unstable >= 0 && sa->unresolved == 0) rc = add_label(t, s, sample, q, sheet[a], a, i - 1, out);
+    a = i;
+  }
+  free(sheet);
+  return rc;
+}
+
+/* sample k: the seed's curve at its q, traced with stability, labelled */
+static void trace_sample(const balloon_map *m, int k)
+{
+  balloon_map_sample *info = &m->samples[k];
+  info->q = m->spec.from + (k + 0.5) / m->o.samples * (m->spec.to - m->spec.from);
+  balloon_solver *s = balloon_solver_clone(m->s);
+  info->status = s ? BALLOON_OK : BALLOON_ENOMEM;
+  if (!s) return;
+  *balloon_param_slot(balloon_solver_model(s), m->spec.q) = info->q;
+  balloon_trace_spec ts = {0};
+  ts.axis = BALLOON_TRACE_DELTA0;
+  ts.from = m->spec.delta0_from;
+  ts.to = m->spec.delta0_to;
+  ts.start = BALLOON_START_AT_FROM;
+  balloon_trace_opts to = balloon_trace_defaults();
+  to.stability = 1;
+  to.criticality = 0;
+  to.threads = 1;   /* (the samples and curves share the map's threads) */
+  const char *why;
+  balloon_trace *t = balloon_trace_create(s, &ts, &to, NULL, &info->status, &why);
+  if (t && (info->status = balloon_trace_run(t)) == BALLOON_OK) {
+    info->end = balloon_trace_end_of(t);
+    info->rows = balloon_trace_rows(t);
+    info->status = label_stretches(t, s, (size_t)k, info->q, &m->sample_labels[k]);
+    info->labels = m->sample_labels[k].n;
+  }
+  balloon_trace_free(t);
+  balloon_solver_free(s);
+}
+
 static void *worker(void *arg)
 {
   balloon_map *m = arg;
@@ -175,8 +278,12 @@ static void *worker(void *arg)
     pthread_mutex_lock(&m->lock);
     const size_t k = m->next++;
     pthread_mutex_unlock(&m->lock);
-    if (k >= m->njobs) return NULL;
-    job *j = &m->jobs[k];
+    if (k >= m->njobs + (size_t)m->o.samples) return NULL;
+    if (k < (size_t)m->o.samples) {   /* (the samples first: each is a whole trace) */
+      trace_sample(m, (int)k);
+      continue;
+    }
+    job *j = &m->jobs[k - (size_t)m->o.samples];
     if (balloon_map_boundary(j->pub.kind)) follow_boundary(m, j);
     else follow_fold(m, j);
   }
@@ -318,8 +425,14 @@ int balloon_map_run(balloon_map *m)
                   : sp->kind == BALLOON_CHANGE_KREIN ? BALLOON_MAP_KREIN
                                                       : BALLOON_MAP_HOPF;
   }
+  /* the sample curves */
+  m->samples = calloc((size_t)m->o.samples + 1, sizeof *m->samples);
+  m->sample_labels = calloc((size_t)m->o.samples + 1, sizeof *m->sample_labels);
+  if (!m->samples || !m->sample_labels) return BALLOON_ENOMEM;
+  for (int k = 0; k < m->o.samples; k++) m->sample_labels[k].size = sizeof(balloon_map_label);
   /* followed on the threads */
-  const int nt = m->o.threads < (int)m->njobs ? m->o.threads : (int)m->njobs;
+  const int work = (int)m->njobs + m->o.samples;
+  const int nt = m->o.threads < work ? m->o.threads : work;
   pthread_t th[64];
   int started = 0;
   for (int k = 1; k < nt; k++)
@@ -344,6 +457,13 @@ int balloon_map_run(balloon_map *m)
     }
     m->curves[m->ncurves++] = jb->pub;
   }
+  for (int k = 0; k < m->o.samples; k++)
+    for (size_t i = 0; i < m->sample_labels[k].n; i++) {
+      balloon_map_label *l = vec_push(&m->labels);
+      if (!l) return BALLOON_ENOMEM;
+      *l = ((const balloon_map_label *)m->sample_labels[k].items)[i];
+      m->labels.n++;
+    }
   const int st2 = find_crossings(m) == BALLOON_OK ? find_cusps(m) : BALLOON_ENOMEM;
   m->seconds = balloon_now() - t0;
   return st2;
@@ -364,4 +484,14 @@ size_t balloon_map_points(const balloon_map *m) { return m->points.n; }
 const balloon_map_point *balloon_map_point_at(const balloon_map *m, size_t i)
 {
   return i < m->points.n ? (const balloon_map_point *)m->points.items + i : NULL;
+}
+size_t balloon_map_labels(const balloon_map *m) { return m->labels.n; }
+const balloon_map_label *balloon_map_label_at(const balloon_map *m, size_t i)
+{
+  return i < m->labels.n ? (const balloon_map_label *)m->labels.items + i : NULL;
+}
+size_t balloon_map_samples(const balloon_map *m) { return m->samples ? (size_t)m->o.samples : 0; }
+const balloon_map_sample *balloon_map_sample_at(const balloon_map *m, size_t i)
+{
+  return m->samples && i < (size_t)m->o.samples ? &m->samples[i] : NULL;
 }

@@ -46,8 +46,11 @@ typedef struct {
   size_t nf;
   double *bx, *by;   /* branch points */
   size_t nb;
+  char *text;        /* with a column "text": each row's (TEXT_LEN each, "" for none), written at its point */
   char label[256];
 } series;
+
+enum { TEXT_LEN = 16 };
 
 static int column_of(const char *header, const char *name)
 {
@@ -114,7 +117,7 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
     return -1;
   }
   int cx = column_of(line, xs), cy = column_of(line, ys), cb = column_of(line, "branch");
-  const int cs = column_of(line, "stable"), cu = column_of(line, "unstable_count");
+  const int cs = column_of(line, "stable"), cu = column_of(line, "unstable_count"), ct = column_of(line, "text");
   if (cx < 0 || cy < 0) {
     line[strcspn(line, "\r\n")] = '\0';
     cli_error(CMD, "%s: no column '%s'; its columns: %s", path, cx < 0 ? xs : ys, line);
@@ -131,7 +134,8 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
       s->y = realloc(s->y, cap * sizeof *s->y);
       s->branch = realloc(s->branch, cap * sizeof *s->branch);
       s->stable = realloc(s->stable, cap * sizeof *s->stable);
-      if (!s->x || !s->y || !s->branch || !s->stable) {
+      if (ct >= 0) s->text = realloc(s->text, cap * TEXT_LEN);
+      if (!s->x || !s->y || !s->branch || !s->stable || (ct >= 0 && !s->text)) {
         cli_error(CMD, "%s: out of memory", path);
         fclose(fp);
         free_series(s);
@@ -146,6 +150,7 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
       if (comma) *comma = '\0';
       empty[k] = tok[strspn(tok, " \r\n")] == '\0';
       v[k] = strtod(tok, NULL);
+      if (k == ct) snprintf(s->text + s->n * TEXT_LEN, TEXT_LEN, "%.*s", (int)strcspn(tok, "\r\n"), tok);
       tok = comma ? comma + 1 : NULL;
     }
     if (k <= cx || k <= cy || (cb >= 0 && k <= cb)) {
@@ -232,7 +237,7 @@ static int read_series(const char *arg, const char *file, const char *xs, const 
 static void free_series(series *s)
 {
   free(s->x); free(s->y); free(s->branch); free(s->stable); free(s->fx); free(s->fy); free(s->bx); free(s->by);
-  free(s->cx); free(s->cy); free(s->hx); free(s->hy); free(s->kx); free(s->ky);
+  free(s->cx); free(s->cy); free(s->hx); free(s->hy); free(s->kx); free(s->ky); free(s->text);
 }
 
 /* axis titles in PLplot's escape syntax for the usual columns */
@@ -667,6 +672,13 @@ static void draw(const char *device, const char *file, unsigned char *mem, serie
     }
     pllsty(1);
     plwidth(1.0);
+    for (size_t i = 0; ss[k].text && i < ss[k].n; i++)   /* a row's text beside its point */
+      if (ss[k].text[i * TEXT_LEN] && ss[k].x[i] >= win[0] && ss[k].x[i] <= win[1] && ss[k].y[i] >= win[2] &&
+          ss[k].y[i] <= win[3]) {
+        plschr(0.0, 0.7);
+        plptex(ss[k].x[i], ss[k].y[i], 1.0, 0.0, -0.15, ss[k].text + i * TEXT_LEN);
+        plschr(0.0, 1.1);
+      }
     if (ss[k].nf) plstring((PLINT)ss[k].nf, ss[k].fx, ss[k].fy, SYM_FOLD);
     if (ss[k].nb) plstring((PLINT)ss[k].nb, ss[k].bx, ss[k].by, SYM_BRANCH);
     if (ss[k].nc) plstring((PLINT)ss[k].nc, ss[k].cx, ss[k].cy, SYM_CHANGE);

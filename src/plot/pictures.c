@@ -185,8 +185,13 @@ static int push_set(jobs_argv *a, const char *name, const char *value)
   return value[0] ? push_pair(a, name, value) : 0;
 }
 
+/* A map's region labels in its legend: sample curves' stretches, the
+ * number of growing modes written on each, a sheet beside the last */
+#define REGIONS_LABEL "growing modes on sample curves (dashed: unstable; sheets side by side)"
+
 /* A map scene's figure: each curve's folds and stability boundaries in
- * colours of their own (its map-folds.csv and map-hopf.csv), labelled so */
+ * colours of their own (its map-folds.csv and map-hopf.csv), labelled so,
+ * and its region labels (map-regions.csv) */
 static int map_scene_args(jobs_argv *a, const scene *sc, const char *out)
 {
   int bad = 0;
@@ -195,13 +200,14 @@ static int map_scene_args(jobs_argv *a, const scene *sc, const char *out)
     bad |= jobs_argv_push(a, strdup("--label")) | jobs_argv_push(a, jobs_str("%s%sfolds", l, *l ? ": " : ""));
     bad |= jobs_argv_push(a, strdup("--label")) |
            jobs_argv_push(a, jobs_str("%s%sstability boundaries", l, *l ? ": " : ""));
+    bad |= jobs_argv_push(a, strdup("--label")) | jobs_argv_push(a, jobs_str("%s%s" REGIONS_LABEL, l, *l ? ": " : ""));
   }
   bad |= jobs_argv_push(a, strdup("--out")) | jobs_argv_push(a, jobs_str("%s/%s/figure", out, sc->name));
   bad |= jobs_argv_push(a, strdup("--"));
   for (int k = 0; k < sc->ncurves; k++)
-    for (int f = 0; f < 2; f++)
+    for (int f = 0; f < 3; f++)
       bad |= jobs_argv_push(a, jobs_str("%s/%s/curves/%s/map-%s.csv", out, sc->name, sc->curves[k].name,
-                                        f ? "hopf" : "folds"));
+                                        f == 2 ? "regions" : f ? "hopf" : "folds"));
   return bad;
 }
 
@@ -278,14 +284,16 @@ int pictures_spectrum(const char *base, const balloon_mode *md, const balloon_sp
 
 int pictures_map(const char *dir, const char *param)
 {
-  char folds[4300], hopf[4300], out[4300], title[160];
+  char folds[4300], hopf[4300], regions[4300], out[4300], title[160];
   snprintf(folds, sizeof folds, "%s/map-folds.csv", dir);
   snprintf(hopf, sizeof hopf, "%s/map-hopf.csv", dir);
+  snprintf(regions, sizeof regions, "%s/map-regions.csv", dir);
   snprintf(out, sizeof out, "%s/map", dir);
   snprintf(title, sizeof title, "folds and stability boundaries in the (%s, #gD#d0#u) plane", param);
   char p[64];
   snprintf(p, sizeof p, "%s", param);
   char *a[] = {"balloon", "plot", "--x", p, "--y", "delta0", "--aspect", "auto", "--title", title, "--label", "folds",
-               "--label", "stability boundaries", "--out", out, "--", folds, hopf, NULL};
+               "--label", "stability boundaries", "--label", REGIONS_LABEL, "--out", out, "--", folds, hopf, regions,
+               NULL};
   return pictures_draw(a, 0);
 }

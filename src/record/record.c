@@ -764,9 +764,56 @@ json_t *balloon_record_map_run(const balloon_map *m, const char *param, double r
     json_array_append_new(points, o);
   }
   json_object_set_new(meta, "points", points);
+  json_t *samples = json_array();
+  size_t agree = 0;
+  for (size_t i = 0; i < balloon_map_labels(m); i++) agree += balloon_map_label_agrees(balloon_map_label_at(m, i));
+  for (size_t i = 0; i < balloon_map_samples(m); i++) {
+    const balloon_map_sample *sm = balloon_map_sample_at(m, i);
+    json_t *o = json_object();
+    json_object_set_new(o, param, json_real(sm->q));
+    json_object_set_new(o, "status", json_string(sm->status == BALLOON_OK ? "ok" : balloon_strerror(sm->status)));
+    if (sm->status == BALLOON_OK) json_object_set_new(o, "end", json_string(balloon_trace_end_name(sm->end)));
+    json_object_set_new(o, "rows", json_integer((json_int_t)sm->rows));
+    json_object_set_new(o, "labels", json_integer((json_int_t)sm->labels));
+    json_array_append_new(samples, o);
+  }
+  json_object_set_new(meta, "samples", samples);
+  json_object_set_new(meta, "labels", json_integer((json_int_t)balloon_map_labels(m)));
+  json_object_set_new(meta, "labels_checked_agree", json_integer((json_int_t)agree));
   json_object_set_new(meta, "seed_points", json_integer((json_int_t)balloon_trace_rows(balloon_map_seed(m))));
   json_object_set_new(meta, "rtol", json_real(rtol));
   json_object_set_new(meta, "seconds", json_real(balloon_map_seconds(m)));
   json_object_set_new(meta, "parameters", balloon_record_parameters(balloon_map_model(m)));
   return meta;
+}
+
+int balloon_record_map_labels_csv(const balloon_map *m, const char *param, FILE *fp)
+{
+  fprintf(fp, "sample,%s,sheet,delta0_from,delta0_to,rows,unstable,delta0,pe,check_unstable,check_resolved,agrees\n",
+          param);
+  for (size_t i = 0; i < balloon_map_labels(m); i++) {
+    const balloon_map_label *l = balloon_map_label_at(m, i);
+    fprintf(fp, "%zu,%.17g,%d,%.17g,%.17g,%zu,%d,%.17g,%.17g,%d,%d,%d\n", l->sample, l->q, l->sheet, l->delta0_from,
+            l->delta0_to, l->rows, l->unstable, l->delta0, l->pe, l->check_unstable, l->check_resolved,
+            balloon_map_label_agrees(l));
+  }
+  return ferror(fp) ? -1 : 0;
+}
+
+int balloon_record_map_regions_csv(const balloon_map *m, const char *param, FILE *fp)
+{
+  const balloon_map_spec *sp = balloon_map_spec_of(m);
+  const double shift = BALLOON_MAP_SHEET_SHIFT * fabs(sp->to - sp->from);
+  fprintf(fp, "%s,delta0,branch,stable,unstable_count,sheet,text\n", param);
+  for (size_t i = 0; i < balloon_map_labels(m); i++) {
+    const balloon_map_label *l = balloon_map_label_at(m, i);
+    const double x = l->q + l->sheet * shift, y[3] = {l->delta0_from, 0.5 * (l->delta0_from + l->delta0_to), l->delta0_to};
+    for (int k = 0; k < 3; k++) {
+      fprintf(fp, "%.17g,%.17g,%zu,%d,%d,%d,", x, y[k], i, l->unstable == 0, l->unstable, l->sheet);
+      if (k == 1 && fabs(l->delta0_to - l->delta0_from) >= BALLOON_MAP_TEXT_SPAN * fabs(sp->delta0_to - sp->delta0_from))
+        fprintf(fp, "%d", l->unstable);   /* (on a stretch long enough to hold it) */
+      fputc('\n', fp);
+    }
+  }
+  return ferror(fp) ? -1 : 0;
 }

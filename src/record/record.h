@@ -126,6 +126,16 @@ json_t *balloon_record_folds_run(const balloon_folds *f, const char *param, doub
 json_t *balloon_record_boundary_run(const balloon_boundary *b, const char *param, double from, double to,
                                     double rtol, int complete, double seconds);
 
+/* A map's labels: map-labels.csv, a row per label (balloon_map_label's
+ * fields, agrees: the check's count the label's, every mode resolved);
+ * map-regions.csv, each label as a segment for the picture (x: its q,
+ * sheet k moved k BALLOON_MAP_SHEET_SHIFT of the range to the right;
+ * Δ0 over the stretch; branch its index, stable, unstable_count, sheet,
+ * and text, the count, at its middle where the stretch is at least
+ * BALLOON_MAP_TEXT_SPAN of the seed's Δ0 range long). */
+int balloon_record_map_labels_csv(const balloon_map *m, const char *param, FILE *fp);
+int balloon_record_map_regions_csv(const balloon_map *m, const char *param, FILE *fp);
+
 /* A map's map.csv: branch (the curve's index), kind (balloon_map_kind_name),
  * a column named param, delta0, pe, omega, error; only the folds' curves
  * (which 0), the Hopf boundaries' (1), or all (−1).  0, or −1 on a write

@@ -89,6 +89,7 @@ def test_trace_equals_cli(exe, tmp_path):
         for k in ("seconds", "timing"):
             d.pop(k)
         d["stability"].pop("seconds")
+        d["stability"].pop("criticality_seconds")
     assert run_py == run_cli and br.run.end == "target"
 
 
@@ -395,6 +396,11 @@ def test_map_equals_cli_and_batch(exe, tmp_path):
                 assert np.array_equal(res.rows[name], csv[name]), (d, name)
         assert [c["entry"] for c in json.load(open(d / "run.json"))["curves"]] == [c["entry"] for c in m.curves]
     assert {c["kind"] for c in m.curves} == {"fold-pe", "fold-delta0", "hopf"} and all(c["why"] == "" for c in m.curves)
+    # the region labels: map-labels.csv's, each checked by a spectrum of its middle balloon
+    lab = np.genfromtxt(tmp_path / "cli" / "map-labels.csv", delimiter=",", names=True)
+    for name in lab.dtype.names:
+        assert np.array_equal(m.labels[name], lab[name]), name
+    assert len(m.labels["sample"]) >= 5 and m.labels["agrees"].all() and set(m.labels["unstable"]) >= {0, 2}
 
 
 def test_scene_sets_the_stability_points_cap(exe, tmp_path):
