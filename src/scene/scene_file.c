@@ -54,7 +54,8 @@ static const char *const shapes_keys[] = {"delta0", "l0", "pe", "delta0-guess", 
 static const char *const simulate_keys[] = {"delta0", "l0", "pe", "delta0-guess", "turns", "nodes", "samples",
                                             "snapshots", "disturb", "ramp", "motion-rtol", "motion-atol", "solver", "history", "animate",
                                             NULL};
-static const char *const map_keys[] = {"param", "from", "to", "seed", "seed-from", "seed-to", "steps", "max-step", NULL};
+static const char *const map_keys[] = {"param", "from", "to", "seed", "seed-from", "seed-to", "steps", "max-step", "samples",
+                                       NULL};
 static const char *const scene_keys[] = {"title", "kind", "x", "y", "xlim", "ylim", "legend", "stability", NULL};
 static const char *const legend_places[] = {"auto", "top-left", "top-right", "bottom-left", "bottom-right",
                                             "outside", "none", NULL};
