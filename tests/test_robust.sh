@@ -345,6 +345,25 @@ r = subprocess.run([balloon, "folds", "--fold", "hopf", "--param", "gamma", "--f
                     "--out", f"{tmp}/rh2"], capture_output=True, text=True)
 assert r.returncode == 2 and "--from-special" in r.stderr, r.stderr
 PY
+# a stability boundary from a balloon and one of its modes: the same curve as from the trace's Hopf point
+"$balloon" solve --pe 4.39 --delta0-guess -0.084 --dn 1 --Lambda 2 >"$tmp/g.json" 2>/dev/null
+"$balloon" folds --guess "$tmp/g.json" --mode-index 1 --param gamma --from 33 --to 34 --dn 1 --Lambda 2 --out "$tmp/gm" >/dev/null 2>&1
+check "folds --guess FILE --mode-index K: that balloon's mode's stability boundary, the one --from-special gives (delta0 within both errors, omega to 1e-8); a real mode or none refused, named" \
+  python3 - "$balloon" "$tmp" <<'PY'
+import csv, json, subprocess, sys
+balloon, tmp = sys.argv[1], sys.argv[2]
+a, b = list(csv.DictReader(open(f"{tmp}/gm/boundary.csv"))), list(csv.DictReader(open(f"{tmp}/rh/boundary.csv")))
+assert len(a) > 5 and float(a[-1]["gamma"]) == 34, a
+for x, y in ((a[0], b[0]), (a[-1], b[-1])):
+    assert abs(float(x["delta0"]) - float(y["delta0"])) < float(x["error"]) + float(y["error"]), (x, y)
+    assert abs(float(x["omega"]) - float(y["omega"])) < 1e-8, (x, y)
+st = json.loads(subprocess.run([balloon, "stability", "--guess", f"{tmp}/g.json", "--dn", "1", "--Lambda", "2"],
+                               capture_output=True, text=True, check=True).stdout)
+assert abs(st["eigenvalues"][1]["im"] - float(a[0]["omega"])) < 1e-3, st["eigenvalues"][:2]
+r = subprocess.run([balloon, "folds", "--mode-index", "1", "--param", "gamma", "--from", "33", "--to", "34", "--dn", "1",
+                    "--out", f"{tmp}/gm2"], capture_output=True, text=True)
+assert r.returncode == 2 and "--mode-index: with --guess FILE" in r.stderr, r.stderr
+PY
 # the criticality of Hopf points (docs/stability.md, "Criticality"): in special.json; along a boundary, where it
 # changes sign, a generalised Hopf point, checked by a trace at a gamma beside it
 "$balloon" trace --param delta0 --from -0.8 --to 0.26 --dn 1 --Lambda 2 --b 0.527 --stability --out "$tmp/gh" >"$tmp/ghout" 2>&1

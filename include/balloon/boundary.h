@@ -45,6 +45,18 @@ typedef struct {
                                (balloon_stability_resolved's options) [0] */
 } balloon_boundary_spec;
 
+/* A boundary's start from a balloon and one of its modes: the balloon
+ * shot (a solution of s's model) and its mode k (from 0, by |σ| among the
+ * leading 12 of balloon_spectrum with balloon_stability_resolved's
+ * options, as `balloon stability` lists them): spec's shot, omega (the
+ * mode's |Im σ|) and krein (without drag); q, from and to are left as
+ * they are.  The first point is then the zero of that pair's test
+ * function nearest the balloon along its p_e–Δ0 curve.  BALLOON_OK,
+ * BALLOON_EINVAL with *why (k past the modes; a real mode: its change
+ * is a fold in Δ0), or the spectrum's status. */
+int balloon_boundary_spec_from_mode(balloon_solver *s, const balloon_shot *shot, int k, balloon_boundary_spec *spec,
+                                    const char **why);
+
 typedef struct {
   long max_steps;           /* steps at most [400] */
   double max_step;          /* a step at most, in the plane of q over its range and Δ0 over 0.25 [0.1] */

@@ -43,7 +43,7 @@ typedef struct {
   double max_step;          /* --fold hopf's */
   int has_max_step, map;
   double seed_from, seed_to, seed;   /* --map's */
-  int has_seed, samples;
+  int has_seed, samples, mode_index, has_mode;
   int has_start_pe, has_start_shot;
   double start_pe;
   cli_target t;             /* --delta0-guess */
@@ -88,6 +88,8 @@ static const cli_opt folds_opts[] = {
                "or start from the balloon with p_e = P (the one nearest\n"
                "--delta0-guess Y) and take the nearest such fold along its branch"),
   CLI_STRING("guess", request, guess_path, "FILE", "or start from a solve's JSON, likewise"),
+  CLI_INT("mode-index", request, mode_index, CLI_GIVEN(request, has_mode), 0, 11, "K",
+          "with --guess: the stability boundary of that balloon's mode K (stability's order)"),
   {CLI_OPT_IGNORE, "from-special", 0, CLI_NO_FLAG, 0, 0, NULL, NULL, NULL, "FILE",
    "with --index K: or continue fold K (from 0) of a trace's\n"
    "special.json; the model, --fold and --from default to that\n"
@@ -141,7 +143,8 @@ static int parse(int argc, char **argv, request *rq)
   rq->out_dir = "folds";
   const int rc = cli_parse(CMD, argc, argv, tables, rq, head);
   if (rc != 0) return rc;
-  if (!(rq->has_fold || rq->map) || !rq->param_name) { cli_error(CMD, "--fold (or --map) and --param are required"); return -1; }
+  if (rq->has_mode && (!rq->guess_path || rq->has_fold)) { cli_error(CMD, "--mode-index: with --guess FILE, not --fold"); return -1; }
+  if (!(rq->has_fold || rq->map || rq->has_mode) || !rq->param_name) { cli_error(CMD, "--fold (or --map) and --param are required"); return -1; }
   if (rq->map && (rq->has_fold || have_special)) { cli_error(CMD, "--map: every fold of the seed, not --fold or --from-special"); return -1; }
   if (!rq->has_from || !rq->has_to || rq->from == rq->to) {
     cli_error(CMD, "--from and --to are required and must differ");
@@ -160,7 +163,7 @@ static int parse(int argc, char **argv, request *rq)
     return -1;
   }
   const int change = rq->fold == FOLD_HOPF || rq->fold == FOLD_KREIN;
-  if (rq->has_max_step && !change && !rq->map) { cli_error(CMD, "--max-step: a stability boundary's, not a fold's"); return -1; }
+  if (rq->has_max_step && !change && !rq->map && !rq->has_mode) { cli_error(CMD, "--max-step: a stability boundary's, not a fold's"); return -1; }
   if (change && !have_special) {
     cli_error(CMD, "--fold %s: a stability change of a trace --stability, --from-special FILE --index K", fold_kinds[rq->fold]);
     return -1;
@@ -313,6 +316,21 @@ static int run_map(const request *rq)
   return rc;
 }
 
+/* --guess FILE --mode-index K: the boundary's start from that balloon's mode (the library's) */
+static int from_mode(request *rq)
+{
+  char err[512];
+  const char *why = "out of memory";
+  balloon_boundary_spec sp = {0};
+  balloon_solver *s = cli_common_solver(CMD, &rq->c);
+  int st = !s ? BALLOON_ENOMEM : balloon_record_read_guess(rq->guess_path, &rq->start_shot, err, sizeof err) != 0 ? -1
+           : balloon_boundary_spec_from_mode(s, &rq->start_shot, rq->mode_index, &sp, &why);
+  balloon_solver_free(s);
+  if (st) cli_error(CMD, "%s%s", st < 0 ? "--guess: " : "", st < 0 ? err : st == BALLOON_EINVAL || !s ? why : balloon_strerror(st));
+  special_omega = sp.omega, rq->fold = sp.krein ? FOLD_KREIN : FOLD_HOPF;
+  return st;
+}
+
 /* A Hopf point's stability boundary (--fold hopf), by the library: the exit status */
 static int run_boundary(const request *rq, double t0)
 {
@@ -364,7 +382,8 @@ static int run(int argc, char **argv)
   if (cli_output_dir(CMD, "--out", rq.out_dir, outputs) != 0) return EXIT_IO;
   if (cli_hold_dir(CMD, "--out", rq.out_dir) != 0) return EXIT_IO;   /* one run at a time there */
   const double t0 = cli_now();
-  if (rq.fold == FOLD_HOPF || rq.fold == FOLD_KREIN) return run_boundary(&rq, t0);
+  if (rq.has_mode && from_mode(&rq) != 0) return EXIT_USAGE;
+  if (rq.fold == FOLD_HOPF || rq.fold == FOLD_KREIN || rq.has_mode) return run_boundary(&rq, t0);
   if (rq.map) return run_map(&rq);
   balloon_folds_spec spec = balloon_folds_spec_default(rq.fold == FOLD_PE ? BALLOON_FOLD_IN_PE : BALLOON_FOLD_IN_DELTA0, rq.q,
                                                        rq.from, rq.to);

@@ -38,6 +38,27 @@ enum { KREIN_MODES = 12 };
 /* the eigenvalues ψ has refined in the current search, by the curve's coordinate */
 enum { SEEN = 64 };
 
+int balloon_boundary_spec_from_mode(balloon_solver *s, const balloon_shot *shot, int k, balloon_boundary_spec *spec,
+                                    const char **why)
+{
+  enum { MODES = 12 };
+  balloon_mode md[MODES];
+  balloon_spectrum_info in;
+  const balloon_stability_opts o = balloon_stability_resolved();
+  *why = NULL;
+  const int st = balloon_spectrum(s, shot, &o, md, MODES, &in);
+  if (st != BALLOON_OK) return st;
+  if (k < 0 || k >= in.count) *why = "mode index: past the balloon's leading modes (0 to 11)";
+  else if (md[k].im == 0.0) *why = "mode index: a real mode (its change of stability is a fold in delta0: --fold delta0)";
+  if (!*why) {
+    spec->shot = *shot;
+    spec->omega = fabs(md[k].im);
+    spec->krein = !(balloon_solver_model(s)->dn > 0.0);
+  }
+  balloon_modes_free(md, in.count);
+  return *why ? BALLOON_EINVAL : BALLOON_OK;
+}
+
 balloon_boundary_opts balloon_boundary_defaults(void)
 {
   return (balloon_boundary_opts){.max_steps = 400, .max_step = 0.1, .criticality = 1};
