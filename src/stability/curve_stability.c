@@ -735,13 +735,21 @@ enum { SPLIT_DEPTH = 2 };
 _Static_assert(BALLOON_STABILITY_ROW_CHANGES >= (1 << SPLIT_DEPTH) * TREE_CHANGES,
                "every leaf of the splits one tree of changes");
 
+/* B's mode k's mode in A: the one of its track (both tracked), else the nearest */
+static int same_mode(const spectrum *A, const spectrum *B, int k)
+{
+  for (int j = 0; A->id && B->id && B->id[k] && j < A->in.count; j++)
+    if (A->id[j] == B->id[k] && A->md[j].im >= 0.0) return j;
+  return nearest_upper(A->md, A->in.count, sigma_of(&B->md[k]));
+}
+
 /* could a mode of B have crossed the axis and come back since A? */
 static int may_hide_pair(const spectrum *A, const spectrum *B)
 {
   for (int k = 0; k < B->in.count; k++) {
     const balloon_mode *b = &B->md[k];
     if (b->im < 0.0 || !balloon_mode_resolved(b)) continue;
-    const int j = nearest_upper(A->md, A->in.count, sigma_of(b));
+    const int j = same_mode(A, B, k);
     if (j < 0 || !balloon_mode_resolved(&A->md[j])) continue;
     const double ra = A->md[j].re, rb = b->re;
     const double margin = fmax(A->md[j].error, b->error);
