@@ -368,7 +368,7 @@ PY
 # changes sign, a generalised Hopf point, checked by a trace at a gamma beside it
 "$balloon" trace --param delta0 --from -0.8 --to 0.26 --dn 1 --Lambda 2 --b 0.527 --stability --out "$tmp/gh" >"$tmp/ghout" 2>&1
 "$balloon" trace --param delta0 --from 0.15 --to 0.26 --gamma 46 --dn 1 --Lambda 2 --b 0.527 --stability --out "$tmp/gh46" >/dev/null 2>&1
-check "trace --stability gives each located Hopf point's criticality (the b = 0.527 curve's point at delta0 0.2098684 subcritical, l1 +0.00113), the summary says it; its boundary in gamma has a generalised Hopf point (special.json) near gamma 46.35, where the trace at gamma 46 has the tongue's two Hopf points of opposite criticality on either side of it in delta0, the boundary's l1 there as the trace's (to both errors); --criticality 0 leaves it out" \
+check "trace --stability gives each located Hopf point's criticality (the b = 0.527 curve's point at delta0 0.2098684 subcritical, l1 +0.00113), the summary says it; its boundary in gamma has a generalised Hopf point (special.json, located) near gamma 46.46, where the trace at gamma 46 has the tongue's two Hopf points of opposite criticality on either side of it in delta0, the boundary's l1 there as the trace's (to both errors); --criticality 0 leaves it out" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -382,7 +382,7 @@ r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/gh/special.json"
                     "--to", "50", "--out", f"{tmp}/ghb"], capture_output=True, text=True)
 assert "generalised Hopf" in r.stdout, (r.stdout, r.stderr)
 gh = [g for g in json.load(open(f"{tmp}/ghb/special.json")) if g["type"] == "generalised_hopf"]
-assert len(gh) == 1 and 45.5 < gh[0]["gamma"] < 46.6 and not gh[0]["located"], gh
+assert len(gh) == 1 and 46.3 < gh[0]["gamma"] < 46.6 and gh[0]["located"] and gh[0]["resolution"] < 1e-3, gh
 at46 = sorted((h for h in json.load(open(f"{tmp}/gh46/special.json")) if h.get("kind") == "hopf"
                and 0.2 < h["delta0"] < 0.24), key=lambda h: h["delta0"])
 assert [h["criticality"] for h in at46] == ["supercritical", "subcritical"], at46

@@ -82,12 +82,17 @@ typedef struct {
 /* A point of codimension two along the boundary: a generalised Hopf
  * point, where the first Lyapunov coefficient changes sign (between rows
  * row − 1 and row, supercritical on one side and subcritical on the
- * other; placed by linear interpolation of l1 there, not located:
- * resolution is that segment's length in Δ0). */
+ * other), located by regula falsi on l1 along the boundary between them
+ * (located: l1 there within its error of zero, resolution what that
+ * error is in Δ0 along l1's slope, at most the bracket's width; or the
+ * bracket below 1e-6 in Δ0, its width), else placed by
+ * linear interpolation of l1 (located 0, resolution the rows' distance
+ * in Δ0). */
 typedef struct {
   size_t row;
   double q, delta0, pe, omega;
   double resolution;
+  int located;
 } balloon_boundary_point;
 
 typedef enum {

@@ -68,6 +68,7 @@ typedef struct {
   int elements;             /* N of the first model (≥ 8) [80], checked against N/2 */
   int max_elements;         /* N doubled until the error is below tol |l1|, at most to this [2560] */
   double tol;               /* [1e-2] */
+  double atol;              /* or below this (near a generalised Hopf point, where l1 → 0) [0] */
 } balloon_criticality_opts;
 
 balloon_criticality_opts balloon_criticality_defaults(void);

@@ -761,10 +761,11 @@ static PyObject *py_boundary(PyObject *self, PyObject *args)
     }
     PyObject *a = rows ? array_of(rows, (npy_intp)n, 12) : PyErr_NoMemory();
     free(rows);
-    PyObject *gh = a ? PyList_New(0) : NULL;   /* the generalised Hopf points: (q, delta0, pe, omega, row, resolution) */
+    PyObject *gh = a ? PyList_New(0) : NULL;   /* generalised Hopf points: (q, delta0, pe, omega, row, resolution, located) */
     for (size_t k = 0; gh && k < balloon_boundary_points(b); k++) {
       const balloon_boundary_point *g = balloon_boundary_point_at(b, k);
-      PyObject *t = Py_BuildValue("(ddddnd)", g->q, g->delta0, g->pe, g->omega, (Py_ssize_t)g->row, g->resolution);
+      PyObject *t = Py_BuildValue("(ddddndO)", g->q, g->delta0, g->pe, g->omega, (Py_ssize_t)g->row, g->resolution,
+                                  g->located ? Py_True : Py_False);
       if (!t || PyList_Append(gh, t) != 0) Py_CLEAR(gh);
       Py_XDECREF(t);
     }

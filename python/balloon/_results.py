@@ -321,7 +321,7 @@ class BoundaryCurve:
     and lyapunov_error: each point's first Lyapunov coefficient, NaN where
     not computed or not smooth), .points (the generalised Hopf points,
     where lyapunov changes sign: dicts of the parameter, delta0, pe,
-    omega, row and resolution, interpolated), .end ("complete", "steps",
+    omega, row, resolution and located), .end ("complete", "steps",
     "lost", "failed", "back": turned back to the parameter's start), .why
     (how it ended, in words), .param."""
 
@@ -336,7 +336,7 @@ class BoundaryCurve:
         cols["lyapunov"] = np.ascontiguousarray(rows[:, 10])
         cols["lyapunov_error"] = np.ascontiguousarray(rows[:, 11])
         self.rows = Rows(cols)
-        self.points = [dict(zip((param, "delta0", "pe", "omega", "row", "resolution"), p)) for p in points]
+        self.points = [dict(zip((param, "delta0", "pe", "omega", "row", "resolution", "located"), p)) for p in points]
         self.end = self._ENDS.get(end, str(end))
         self.why = why
 

@@ -519,6 +519,63 @@ static int follow(balloon_boundary *b)
   return BALLOON_OK;
 }
 
+/* The criticality at the point p (the model at its q), l1 to atol at least */
+static int criticality_of(const balloon_boundary *b, const point *p, double atol, balloon_criticality *c)
+{
+  balloon_model m = b->started;
+  *balloon_param_slot(&m, b->spec.q) = p->q;
+  balloon_criticality_opts o = balloon_criticality_defaults();
+  o.atol = atol;
+  return balloon_criticality_at(&m, &p->shot, creal(p->sigma), cimag(p->sigma), &o, c);
+}
+
+/* The generalised Hopf point between rows a and r (l1 of opposite signs
+ * there), located by regula falsi (Illinois) on l1 along the boundary:
+ * each point put on at the length interpolated between theirs (the
+ * corrector at a held l0, which passes the boundary's turns in q), l1
+ * to a hundredth of the rows' smaller |l1| at least; located when l1 is
+ * within its error of zero there, or the bracket's width in Δ0 below
+ * 1e-6 */
+static void locate_gh(balloon_boundary *b, const balloon_boundary_row *a, const balloon_boundary_row *r,
+                      balloon_boundary_point *g)
+{
+  double t0 = 0.0, t1 = 1.0, f0 = a->criticality.lyapunov, f1 = r->criticality.lyapunov;
+  const double atol = 1e-2 * fmin(fabs(f0), fabs(f1));   /* (l1's scale there: not refined to the last N near 0) */
+  int side = 0;
+  for (int it = 0; it < 8; it++) {
+    const double t = t0 + f0 * (t1 - t0) / (f0 - f1);
+    const balloon_shot guess = {a->pe + t * (r->pe - a->pe), a->alpha + t * (r->alpha - a->alpha),
+                                a->beta + t * (r->beta - a->beta), a->l0 + t * (r->l0 - a->l0)};
+    point p;
+    double spread;
+    balloon_criticality c;
+    if (put_on(b, AT_L0, a->q + t * (r->q - a->q), &guess, I * (a->omega + t * (r->omega - a->omega)), &p, &spread) != 0 ||
+        criticality_of(b, &p, atol, &c) != BALLOON_OK || c.kind == BALLOON_CRITICALITY_NONSMOOTH)
+      return;   /* (stays interpolated) */
+    *g = (balloon_boundary_point){g->row, p.q, p.delta0, p.shot.pe, cimag(p.sigma), fabs(r->delta0 - a->delta0), 0};
+    if (fabs(c.lyapunov) <= c.error) {   /* within its error of zero: located to what l1 allows */
+      const double width = fabs(r->delta0 - a->delta0) * (t1 - t0), slope = fabs(f1 - f0) / width;
+      g->located = 1;
+      g->resolution = fmin(width, (fabs(c.lyapunov) + c.error) / slope);
+      return;
+    }
+    if ((c.lyapunov > 0.0) == (f0 > 0.0)) {
+      t0 = t, f0 = c.lyapunov;
+      if (side == -1) f1 *= 0.5;
+      side = -1;
+    } else {
+      t1 = t, f1 = c.lyapunov;
+      if (side == 1) f0 *= 0.5;
+      side = 1;
+    }
+    g->resolution = fabs(r->delta0 - a->delta0) * (t1 - t0);
+    if (g->resolution < 1e-6) {
+      g->located = 1;
+      return;
+    }
+  }
+}
+
 /* Each point's criticality (on threads), and the generalised Hopf points
  * between rows of opposite criticality */
 static int criticality_along(balloon_boundary *b)
@@ -557,7 +614,8 @@ static int criticality_along(balloon_boundary *b)
     const double f = a->criticality.lyapunov / (a->criticality.lyapunov - out[i].lyapunov);
     *g = (balloon_boundary_point){i, a->q + f * (r->q - a->q), a->delta0 + f * (r->delta0 - a->delta0),
                                   a->pe + f * (r->pe - a->pe), a->omega + f * (r->omega - a->omega),
-                                  fabs(r->delta0 - a->delta0)};
+                                  fabs(r->delta0 - a->delta0), 0};
+    locate_gh(b, a, r, g);
     b->points.n++;
   }
   free(m);

@@ -26,7 +26,7 @@ const char *balloon_criticality_name(balloon_criticality_kind k)
 
 balloon_criticality_opts balloon_criticality_defaults(void)
 {
-  balloon_criticality_opts o = {.elements = 80, .max_elements = 2560, .tol = 1e-2};
+  balloon_criticality_opts o = {.elements = 80, .max_elements = 2560, .tol = 1e-2, .atol = 0.0};
   return o;
 }
 
@@ -105,7 +105,8 @@ int balloon_criticality_at(const balloon_model *m, const balloon_shot *shot, dou
 {
   const balloon_criticality_opts opts = o ? *o : balloon_criticality_defaults();
   *out = (balloon_criticality){0};
-  if (opts.elements < 8 || opts.max_elements < opts.elements || !(opts.tol > 0.0)) return BALLOON_EINVAL;
+  if (opts.elements < 8 || opts.max_elements < opts.elements || !(opts.tol > 0.0) || !(opts.atol >= 0.0))
+    return BALLOON_EINVAL;
   balloon_motion_hopf fine, coarse;
   int N = opts.elements;
   int st = at_elements(m, shot, N / 2, re, im, &coarse);
@@ -130,7 +131,7 @@ int balloon_criticality_at(const balloon_model *m, const balloon_shot *shot, dou
     out->c1_re = fine.c1_re + (fine.c1_re - coarse.c1_re) / 3.0;
     out->error = fabs(change) + fine.c1_error / fine.im;
     if (!isfinite(out->error)) out->error = INFINITY;
-    if (out->error <= opts.tol * fabs(out->lyapunov) || 2 * N > opts.max_elements) break;
+    if (out->error <= fmax(opts.tol * fabs(out->lyapunov), opts.atol) || 2 * N > opts.max_elements) break;
     coarse = fine;
     N *= 2;
   }

@@ -651,7 +651,7 @@ json_t *balloon_record_boundary_specials(const balloon_boundary *b, const char *
     json_object_set_new(j, "pe", json_real(g->pe));
     json_object_set_new(j, "omega", json_real(g->omega));
     json_object_set_new(j, "row", json_integer((json_int_t)g->row));
-    json_object_set_new(j, "located", json_false());
+    json_object_set_new(j, "located", json_boolean(g->located));
     json_object_set_new(j, "resolution", json_real(g->resolution));
     json_array_append_new(list, j);
   }
