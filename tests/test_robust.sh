@@ -224,7 +224,7 @@ check "--index past the end names how many there are" grep -q 'has 3 special poi
 # a real stability change is a zero eigenvalue, so a fold in delta0: continued as one; a Hopf point
 # followed as its stability boundary, its end where a trace at that gamma locates the Hopf point
 "$balloon" trace --param delta0 --from -0.2 --to 0.0 --dn 1 --Lambda 2 --stability --out "$tmp/rt" >/dev/null 2>&1
-check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there); its region labels (stretches of one unstable count on one sheet of five sample curves) each agree with a spectrum at their middle balloon, three of them with balloon stability, and two sheets over one delta0 carry different counts; a Krein collision without drag followed in b ends where the trace at that b locates it" \
+check "folds --from-special with a real stability change: the same curve as from the fold in delta0 it sits on (to 1e-9); with a Hopf point its boundary in gamma (boundary.csv), ending where trace --stability at gamma 34 puts the Hopf point (delta0 within both errors, omega to 1e-6); followed down in gamma it turns back (near gamma 22.76) and returns to gamma 33 at the curve's other Hopf point (within both errors); in d_n the tongue closes near 1.49, and as d_n -> 0 the Hopf point ends on a stable drag-free balloon, omega its frequency; --map follows every fold and Hopf point of the seed from its own entry, its Hopf curves those of --from-special to the last digit, and marks the double Hopf point of Fig. 3's curve near gamma 38.35 (both pairs within 1e-4 of the axis there), which the one boundary locates (both within 1e-5); its region labels (stretches of one unstable count on one sheet of five sample curves) each agree with a spectrum at their middle balloon, three of them with balloon stability, and two sheets over one delta0 carry different counts; a Krein collision without drag followed in b ends where the trace at that b locates it" \
   python3 - "$balloon" "$tmp" <<'PY'
 import csv, json, subprocess, sys
 balloon, tmp = sys.argv[1], sys.argv[2]
@@ -311,6 +311,24 @@ st = json.loads(subprocess.run([balloon, "stability", "--pe", repr(p["pe"]), "--
 for w in (p["omega"], p["omega2"]):
     e = min(st["eigenvalues"], key=lambda e: abs(e["im"] - w))
     assert abs(e["im"] - w) < 1e-3 and abs(e["re"]) < 1e-4, (w, e)
+# the one boundary from the seed's Hopf point at delta0 0.2131628 to gamma 40: its double Hopf point located
+# (within the map's interpolation of the map's), both pairs on the axis there (balloon stability)
+seed40 = json.load(open(f"{tmp}/map40/special.json"))
+k = next(i for i, e in enumerate(seed40) if e.get("kind") == "hopf" and abs(e["delta0"] - 0.2131628) < 1e-6)
+r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/map40/special.json", "--index", str(k), "--param",
+                    "gamma", "--to", "40", "--out", f"{tmp}/bdh"], capture_output=True, text=True)
+bdh = [g for g in json.load(open(f"{tmp}/bdh/special.json")) if g["type"] == "double_hopf"]
+assert r.returncode == 0 and "double_hopf point at gamma = 38.3" in r.stdout and len(bdh) == 1 and bdh[0]["located"], (r.stdout, bdh)
+g = bdh[0]
+assert abs(g["gamma"] - p["gamma"]) < 0.05 and abs(g["delta0"] - p["delta0"]) < p["resolution"] and g["resolution"] < 1e-5, (g, p)
+st = json.loads(subprocess.run([balloon, "stability", "--pe", repr(g["pe"]), "--delta0-guess", repr(g["delta0"]), "--dn",
+                                "1", "--Lambda", "2", "--gamma", repr(g["gamma"]), "--count", "12"],
+                               capture_output=True, text=True, check=True).stdout)
+for w in (g["omega"], g["omega2"]):
+    e = min(st["eigenvalues"], key=lambda e: abs(e["im"] - w))
+    assert abs(e["im"] - w) < 1e-4 and abs(e["re"]) < 1e-5, (w, e, g)
+others = [int(x["others_unstable"]) for x in csv.DictReader(open(f"{tmp}/bdh/boundary.csv"))]
+assert others[0] == 3 and others[-1] == 1, others
 # its regions' labels: every one checked, and some by `balloon stability` here, at their middle balloon;
 # the plane is many-sheeted: at one (gamma, delta0) two sheets with different counts
 m40 = json.load(open(f"{tmp}/map40/run.json"))
@@ -380,7 +398,7 @@ assert e["criticality"] == "subcritical" and abs(e["lyapunov"] - 0.00113) < 2e-5
 assert "subcritical (l1 0.00113" in open(f"{tmp}/ghout").read()
 r = subprocess.run([balloon, "folds", "--from-special", f"{tmp}/gh/special.json", "--index", str(k), "--param", "gamma",
                     "--to", "50", "--out", f"{tmp}/ghb"], capture_output=True, text=True)
-assert "generalised Hopf" in r.stdout, (r.stdout, r.stderr)
+assert "generalised_hopf point at gamma = 46.4" in r.stdout, (r.stdout, r.stderr)
 gh = [g for g in json.load(open(f"{tmp}/ghb/special.json")) if g["type"] == "generalised_hopf"]
 assert len(gh) == 1 and 46.3 < gh[0]["gamma"] < 46.6 and gh[0]["located"] and gh[0]["resolution"] < 1e-3, gh
 at46 = sorted((h for h in json.load(open(f"{tmp}/gh46/special.json")) if h.get("kind") == "hopf"

@@ -63,6 +63,9 @@ typedef struct {
   int criticality;          /* a Hopf boundary: each point's first Lyapunov coefficient
                                (criticality.h), and where it changes sign, generalised Hopf
                                points [1] */
+  int others;               /* a Hopf boundary: each point's leading spectrum, its other growing
+                               modes counted, and where another mode crosses the axis, double
+                               Hopf and fold–Hopf points [1] */
 } balloon_boundary_opts;
 
 balloon_boundary_opts balloon_boundary_defaults(void);
@@ -77,22 +80,39 @@ typedef struct {
    * the status that stopped it (−1: not asked) */
   int criticality_status;
   balloon_criticality criticality;
+  /* with opts.others: the growing modes besides the crossing pair among the
+   * leading 12 (−1: no spectrum or one unresolved; −2: not asked); the
+   * boundary bounds a stable region only where it is 0 */
+  int others_unstable;
 } balloon_boundary_row;
 
-/* A point of codimension two along the boundary: a generalised Hopf
- * point, where the first Lyapunov coefficient changes sign (between rows
- * row − 1 and row, supercritical on one side and subcritical on the
- * other), located by regula falsi on l1 along the boundary between them
- * (located: l1 there within its error of zero, resolution what that
- * error is in Δ0 along l1's slope, at most the bracket's width; or the
- * bracket below 1e-6 in Δ0, its width), else placed by
- * linear interpolation of l1 (located 0, resolution the rows' distance
- * in Δ0). */
+/* A point of codimension two along the boundary, between rows row − 1
+ * and row: a generalised Hopf point, where the first Lyapunov coefficient
+ * changes sign (supercritical on one side and subcritical on the other),
+ * or another mode crossing the axis (the other growing modes' count
+ * changes there: a double Hopf point for a pair, a fold–Hopf point for a
+ * real mode), located by regula falsi on l1 or that mode's Re σ along
+ * the boundary between them (located: the value there within its error
+ * of zero, resolution what that error is in Δ0 along the value's slope,
+ * at most the bracket's width; or the bracket below 1e-6 in Δ0, its
+ * width), else placed by linear interpolation between the rows (located
+ * 0, resolution the rows' distance in Δ0). */
+typedef enum {
+  BALLOON_BOUNDARY_GENERALISED_HOPF,   /* l1 changes sign */
+  BALLOON_BOUNDARY_DOUBLE_HOPF,        /* another pair crosses the axis: two pairs on it (omega, omega2) */
+  BALLOON_BOUNDARY_FOLD_HOPF           /* a real mode crosses σ = 0 (a fold in Δ0): a zero eigenvalue and the pair */
+} balloon_boundary_point_kind;
+
+/* "generalised_hopf", "double_hopf", "fold_hopf" */
+const char *balloon_boundary_point_kind_name(balloon_boundary_point_kind k);
+
 typedef struct {
   size_t row;
   double q, delta0, pe, omega;
   double resolution;
   int located;
+  balloon_boundary_point_kind kind;
+  double omega2;            /* DOUBLE_HOPF: the other pair's frequency */
 } balloon_boundary_point;
 
 typedef enum {

@@ -718,9 +718,9 @@ static PyObject *py_folds(PyObject *self, PyObject *args)
   return out;
 }
 
-/* boundary(cfg, spec) -> (rows array (n × 12: q, delta0, pe, lambda_e, l0, alpha, beta, omega, error,
- * q_error, lyapunov, lyapunov_error), end, status, why, generalised Hopf points): a Hopf point's
- * stability boundary (balloon_boundary) */
+/* boundary(cfg, spec) -> (rows array (n × 13: q, delta0, pe, lambda_e, l0, alpha, beta, omega, error,
+ * q_error, lyapunov, lyapunov_error, others_unstable), end, status, why, points of codimension two): a
+ * Hopf point's stability boundary (balloon_boundary) */
 static PyObject *py_boundary(PyObject *self, PyObject *args)
 {
   (void)self;
@@ -750,22 +750,23 @@ static PyObject *py_boundary(PyObject *self, PyObject *args)
   if (n == 0) {
     raise_status(st != BALLOON_OK ? st : BALLOON_ENOTFOUND, balloon_boundary_why(b), NULL);
   } else {
-    double *rows = malloc(sizeof(double) * 12 * n);
+    double *rows = malloc(sizeof(double) * 13 * n);
     for (size_t i = 0; rows && i < n; i++) {
       const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
       const balloon_criticality *c = &r->criticality;
       const int has = r->criticality_status == BALLOON_OK && c->kind != BALLOON_CRITICALITY_NONSMOOTH;
-      const double v[12] = {r->q, r->delta0, r->pe, r->lambda_e, r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error,
-                            has ? c->lyapunov : NAN, has ? c->error : NAN};
-      memcpy(rows + 12 * i, v, sizeof v);
+      const double v[13] = {r->q, r->delta0, r->pe, r->lambda_e, r->l0, r->alpha, r->beta, r->omega, r->error, r->q_error,
+                            has ? c->lyapunov : NAN, has ? c->error : NAN,
+                            r->others_unstable >= -1 ? r->others_unstable : NAN};
+      memcpy(rows + 13 * i, v, sizeof v);
     }
-    PyObject *a = rows ? array_of(rows, (npy_intp)n, 12) : PyErr_NoMemory();
+    PyObject *a = rows ? array_of(rows, (npy_intp)n, 13) : PyErr_NoMemory();
     free(rows);
-    PyObject *gh = a ? PyList_New(0) : NULL;   /* generalised Hopf points: (q, delta0, pe, omega, row, resolution, located) */
+    PyObject *gh = a ? PyList_New(0) : NULL;   /* (q, delta0, pe, omega, row, resolution, located, type, omega2) */
     for (size_t k = 0; gh && k < balloon_boundary_points(b); k++) {
       const balloon_boundary_point *g = balloon_boundary_point_at(b, k);
-      PyObject *t = Py_BuildValue("(ddddndO)", g->q, g->delta0, g->pe, g->omega, (Py_ssize_t)g->row, g->resolution,
-                                  g->located ? Py_True : Py_False);
+      PyObject *t = Py_BuildValue("(ddddndOsd)", g->q, g->delta0, g->pe, g->omega, (Py_ssize_t)g->row, g->resolution,
+                                  g->located ? Py_True : Py_False, balloon_boundary_point_kind_name(g->kind), g->omega2);
       if (!t || PyList_Append(gh, t) != 0) Py_CLEAR(gh);
       Py_XDECREF(t);
     }

@@ -319,9 +319,11 @@ class BoundaryCurve:
     (boundary.csv's columns: the parameter by its name, delta0, pe,
     lambda_e, l0, alpha, beta, omega, error, PARAM_error, then lyapunov
     and lyapunov_error: each point's first Lyapunov coefficient, NaN where
-    not computed or not smooth), .points (the generalised Hopf points,
-    where lyapunov changes sign: dicts of the parameter, delta0, pe,
-    omega, row, resolution and located), .end ("complete", "steps",
+    not computed or not smooth; others_unstable: the growing modes
+    besides the crossing pair), .points (the points of codimension two:
+    dicts of type ("generalised_hopf", "double_hopf", "fold_hopf"), the
+    parameter, delta0, pe, omega, omega2, row, resolution and located),
+    .end ("complete", "steps",
     "lost", "failed", "back": turned back to the parameter's start), .why
     (how it ended, in words), .param."""
 
@@ -335,8 +337,10 @@ class BoundaryCurve:
         cols[f"{param}_error"] = np.ascontiguousarray(rows[:, 9])
         cols["lyapunov"] = np.ascontiguousarray(rows[:, 10])
         cols["lyapunov_error"] = np.ascontiguousarray(rows[:, 11])
+        cols["others_unstable"] = np.ascontiguousarray(rows[:, 12])
         self.rows = Rows(cols)
-        self.points = [dict(zip((param, "delta0", "pe", "omega", "row", "resolution", "located"), p)) for p in points]
+        self.points = [dict(zip((param, "delta0", "pe", "omega", "row", "resolution", "located", "type", "omega2"), p))
+                       for p in points]
         self.end = self._ENDS.get(end, str(end))
         self.why = why
 

@@ -367,7 +367,8 @@ static int run_boundary(const request *rq, double t0)
     printf("  %s delta0 = %.10g, pe = %.10g, omega = %.8g\n", k ? "last: " : "first:", r->delta0, r->pe, r->omega);
   }
   for (size_t k = 0; rc != EXIT_IO && k < balloon_boundary_points(b); k++)   /* (special.json has them) */
-    printf("  generalised Hopf (l1 changes sign) near %s = %.6g, delta0 = %.6g\n", rq->param_name, balloon_boundary_point_at(b, k)->q, balloon_boundary_point_at(b, k)->delta0);
+    printf("  %s point at %s = %.8g, delta0 = %.8g%s\n", balloon_boundary_point_kind_name(balloon_boundary_point_at(b, k)->kind), rq->param_name,
+           balloon_boundary_point_at(b, k)->q, balloon_boundary_point_at(b, k)->delta0, balloon_boundary_point_at(b, k)->located ? "" : " (interpolated)");
   balloon_boundary_free(b);
   return rc;
 }

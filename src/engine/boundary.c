@@ -61,7 +61,7 @@ int balloon_boundary_spec_from_mode(balloon_solver *s, const balloon_shot *shot,
 
 balloon_boundary_opts balloon_boundary_defaults(void)
 {
-  return (balloon_boundary_opts){.max_steps = 400, .max_step = 0.1, .criticality = 1};
+  return (balloon_boundary_opts){.max_steps = 400, .max_step = 0.1, .criticality = 1, .others = 1};
 }
 
 /* A point of the boundary: q, the balloon, the crossing eigenvalue */
@@ -371,7 +371,7 @@ static int keep(balloon_boundary *b, corrector c, const point *p, double spread)
   *r = (balloon_boundary_row){
     p->q, p->delta0, p->shot.pe, p->lambda_e, l0, p->shot.alpha, p->shot.beta, cimag(p->sigma),
     balloon_location_error(delta0_spread, b->rtol, p->delta0, 0),
-    c == AT_L0 ? balloon_location_error(spread, b->rtol, p->q, 0) : 0.0, -1, {0}};
+    c == AT_L0 ? balloon_location_error(spread, b->rtol, p->q, 0) : 0.0, -1, {0}, -2};
   b->rows.n++;
   b->last[0] = b->last[1];
   b->last[1] = *p;
@@ -529,46 +529,49 @@ static int criticality_of(const balloon_boundary *b, const point *p, double atol
   return balloon_criticality_at(&m, &p->shot, creal(p->sigma), cimag(p->sigma), &o, c);
 }
 
-/* The generalised Hopf point between rows a and r (l1 of opposite signs
- * there), located by regula falsi (Illinois) on l1 along the boundary:
+/* A test function along the boundary at its point p: its value and that
+ * value's error; 0, or −1 where it cannot be had */
+typedef int (*along_test)(balloon_boundary *b, const point *p, void *ctx, double *value, double *error);
+
+/* The zero of a test function between rows a and r (values f0, f1 of
+ * opposite signs there), by regula falsi (Illinois) along the boundary:
  * each point put on at the length interpolated between theirs (the
- * corrector at a held l0, which passes the boundary's turns in q), l1
- * to a hundredth of the rows' smaller |l1| at least; located when l1 is
- * within its error of zero there, or the bracket's width in Δ0 below
- * 1e-6 */
-static void locate_gh(balloon_boundary *b, const balloon_boundary_row *a, const balloon_boundary_row *r,
-                      balloon_boundary_point *g)
+ * corrector at a held l0, which passes the boundary's turns in q);
+ * located when the value is within its error of zero (resolution that
+ * error in Δ0 along its slope, at most the bracket's width) or the
+ * bracket is below 1e-6 in Δ0; g (interpolated) otherwise as it was */
+static void locate_along(balloon_boundary *b, const balloon_boundary_row *a, const balloon_boundary_row *r, double f0,
+                         double f1, along_test test, void *ctx, balloon_boundary_point *g)
 {
-  double t0 = 0.0, t1 = 1.0, f0 = a->criticality.lyapunov, f1 = r->criticality.lyapunov;
-  const double atol = 1e-2 * fmin(fabs(f0), fabs(f1));   /* (l1's scale there: not refined to the last N near 0) */
+  double t0 = 0.0, t1 = 1.0;
+  const double span = fabs(r->delta0 - a->delta0);
   int side = 0;
   for (int it = 0; it < 8; it++) {
     const double t = t0 + f0 * (t1 - t0) / (f0 - f1);
     const balloon_shot guess = {a->pe + t * (r->pe - a->pe), a->alpha + t * (r->alpha - a->alpha),
                                 a->beta + t * (r->beta - a->beta), a->l0 + t * (r->l0 - a->l0)};
     point p;
-    double spread;
-    balloon_criticality c;
+    double spread, f, err;
     if (put_on(b, AT_L0, a->q + t * (r->q - a->q), &guess, I * (a->omega + t * (r->omega - a->omega)), &p, &spread) != 0 ||
-        criticality_of(b, &p, atol, &c) != BALLOON_OK || c.kind == BALLOON_CRITICALITY_NONSMOOTH)
-      return;   /* (stays interpolated) */
-    *g = (balloon_boundary_point){g->row, p.q, p.delta0, p.shot.pe, cimag(p.sigma), fabs(r->delta0 - a->delta0), 0};
-    if (fabs(c.lyapunov) <= c.error) {   /* within its error of zero: located to what l1 allows */
-      const double width = fabs(r->delta0 - a->delta0) * (t1 - t0), slope = fabs(f1 - f0) / width;
+        test(b, &p, ctx, &f, &err) != 0)
+      return;   /* (stays as it was) */
+    g->q = p.q, g->delta0 = p.delta0, g->pe = p.shot.pe, g->omega = cimag(p.sigma);
+    if (fabs(f) <= err) {   /* within its error of zero: located to what that allows */
+      const double width = span * (t1 - t0), slope = fabs(f1 - f0) / width;
       g->located = 1;
-      g->resolution = fmin(width, (fabs(c.lyapunov) + c.error) / slope);
+      g->resolution = fmin(width, (fabs(f) + err) / slope);
       return;
     }
-    if ((c.lyapunov > 0.0) == (f0 > 0.0)) {
-      t0 = t, f0 = c.lyapunov;
+    if ((f > 0.0) == (f0 > 0.0)) {
+      t0 = t, f0 = f;
       if (side == -1) f1 *= 0.5;
       side = -1;
     } else {
-      t1 = t, f1 = c.lyapunov;
+      t1 = t, f1 = f;
       if (side == 1) f0 *= 0.5;
       side = 1;
     }
-    g->resolution = fabs(r->delta0 - a->delta0) * (t1 - t0);
+    g->resolution = span * (t1 - t0);
     if (g->resolution < 1e-6) {
       g->located = 1;
       return;
@@ -576,13 +579,24 @@ static void locate_gh(balloon_boundary *b, const balloon_boundary_row *a, const 
   }
 }
 
+/* l1 at p, to a hundredth of the rows' smaller |l1| at least (ctx: that atol) */
+static int lyapunov_test(balloon_boundary *b, const point *p, void *ctx, double *value, double *error)
+{
+  balloon_criticality c;
+  if (criticality_of(b, p, *(const double *)ctx, &c) != BALLOON_OK || c.kind == BALLOON_CRITICALITY_NONSMOOTH)
+    return -1;
+  *value = c.lyapunov;
+  *error = c.error;
+  return 0;
+}
+
 /* Each point's criticality (on threads), and the generalised Hopf points
  * between rows of opposite criticality */
 static int criticality_along(balloon_boundary *b)
 {
   const size_t n = b->rows.n;
-  balloon_model *m = malloc(sizeof *m * n);
-  balloon_shot *shots = malloc(sizeof *shots * n);
+  balloon_model *m = calloc(n, sizeof *m);
+  balloon_shot *shots = calloc(n, sizeof *shots);
   double *re = calloc(2 * n, sizeof(double));
   balloon_criticality *out = malloc(sizeof *out * n);
   int *st = malloc(sizeof(int) * n);
@@ -614,8 +628,9 @@ static int criticality_along(balloon_boundary *b)
     const double f = a->criticality.lyapunov / (a->criticality.lyapunov - out[i].lyapunov);
     *g = (balloon_boundary_point){i, a->q + f * (r->q - a->q), a->delta0 + f * (r->delta0 - a->delta0),
                                   a->pe + f * (r->pe - a->pe), a->omega + f * (r->omega - a->omega),
-                                  fabs(r->delta0 - a->delta0), 0};
-    locate_gh(b, a, r, g);
+                                  fabs(r->delta0 - a->delta0), 0, BALLOON_BOUNDARY_GENERALISED_HOPF, 0.0};
+    double atol = 1e-2 * fmin(fabs(a->criticality.lyapunov), fabs(out[i].lyapunov));
+    locate_along(b, a, r, a->criticality.lyapunov, out[i].lyapunov, lyapunov_test, &atol, g);
     b->points.n++;
   }
   free(m);
@@ -626,13 +641,141 @@ static int criticality_along(balloon_boundary *b)
   return rc;
 }
 
+/* ---- the other modes along a Hopf boundary: double Hopf and fold–Hopf points ---------- */
+
+enum { ALONG_MODES = 12 };
+
+typedef struct {
+  int count;
+  double complex sigma[ALONG_MODES];
+  double error[ALONG_MODES];
+} row_modes;
+
+/* σ is the crossing pair (or its conjugate) at frequency ω */
+static int is_pair(double complex z, double omega)
+{
+  return fabs(fabs(cimag(z)) - omega) < SAME_MODE * (1.0 + omega) && fabs(creal(z)) < SAME_MODE;
+}
+
+/* the leading modes at the boundary's point (q, shot; the pair at ω) into *out: the growing ones besides
+ * the pair, or −1 (no spectrum, or a mode unresolved) */
+static int others_at(balloon_solver *s, const balloon_boundary *b, double q, const balloon_shot *shot, double omega,
+                     row_modes *out)
+{
+  *balloon_param_slot(balloon_solver_model(s), b->spec.q) = q;
+  balloon_mode md[ALONG_MODES];
+  balloon_spectrum_info in;
+  const balloon_stability_opts o = balloon_stability_resolved();
+  out->count = 0;
+  if (balloon_spectrum(s, shot, &o, md, ALONG_MODES, &in) != BALLOON_OK) return -1;
+  int others = 0;
+  for (int k = 0; k < in.count; k++) {
+    out->sigma[k] = md[k].re + I * md[k].im;
+    out->error[k] = md[k].error;
+    if (!is_pair(out->sigma[k], omega) && md[k].re > fmax(o.unstable_tol, md[k].error)) others++;
+  }
+  out->count = in.count;
+  balloon_modes_free(md, in.count);
+  return in.unresolved ? -1 : others;
+}
+
+/* the mode of m nearest z in the upper half plane, not the pair */
+static int nearest_other(const row_modes *m, double complex z, double omega)
+{
+  int best = -1;
+  for (int k = 0; k < m->count; k++)
+    if (cimag(m->sigma[k]) >= 0.0 && !is_pair(m->sigma[k], omega) &&
+        (best < 0 || cabs(m->sigma[k] - z) < cabs(m->sigma[best] - z)))
+      best = k;
+  return best;
+}
+
+typedef struct {
+  balloon_solver *s;
+  double complex target;    /* the crossing mode, followed */
+} other_ctx;
+
+/* the crossing mode's Re σ at p (the mode nearest the last one found) */
+static int other_test(balloon_boundary *b, const point *p, void *ctx, double *value, double *error)
+{
+  other_ctx *c = ctx;
+  row_modes m;
+  others_at(c->s, b, p->q, &p->shot, cimag(p->sigma), &m);
+  const int k = nearest_other(&m, c->target, cimag(p->sigma));
+  if (k < 0 || cabs(m.sigma[k] - c->target) > SAME_MODE * (1.0 + cabs(c->target))) return -1;
+  c->target = m.sigma[k];
+  *value = creal(m.sigma[k]);
+  *error = fmax(m.error[k], 1e-12);
+  return 0;
+}
+
+/* between rows i − 1 and i, whose counts of other growing modes differ:
+ * the mode that crossed (its Re σ of opposite signs at the two, beyond
+ * their errors), located as a double Hopf point (a pair) or a fold–Hopf
+ * point (a real mode) */
+static int other_crossing(balloon_boundary *b, balloon_solver *s, size_t i, const row_modes *ma, const row_modes *mr)
+{
+  const balloon_boundary_row *a = balloon_boundary_row_at(b, i - 1), *r = balloon_boundary_row_at(b, i);
+  for (int k = 0; k < mr->count; k++) {
+    const double complex zr = mr->sigma[k];
+    if (cimag(zr) < 0.0 || is_pair(zr, r->omega)) continue;
+    const int j = nearest_other(ma, zr, a->omega);
+    if (j < 0) continue;
+    const double complex za = ma->sigma[j];
+    if ((creal(za) > 0.0) == (creal(zr) > 0.0) || fabs(creal(za)) <= ma->error[j] || fabs(creal(zr)) <= mr->error[k])
+      continue;
+    balloon_boundary_point *g = vec_push(&b->points);
+    if (!g) return BALLOON_ENOMEM;
+    const double f = creal(za) / (creal(za) - creal(zr));
+    const int pair = fabs(cimag(zr)) > 1e-6 && fabs(cimag(za)) > 1e-6;
+    *g = (balloon_boundary_point){i, a->q + f * (r->q - a->q), a->delta0 + f * (r->delta0 - a->delta0),
+                                  a->pe + f * (r->pe - a->pe), a->omega + f * (r->omega - a->omega),
+                                  fabs(r->delta0 - a->delta0), 0,
+                                  pair ? BALLOON_BOUNDARY_DOUBLE_HOPF : BALLOON_BOUNDARY_FOLD_HOPF, 0.0};
+    other_ctx c = {s, za + f * (zr - za)};
+    locate_along(b, a, r, creal(za), creal(zr), other_test, &c, g);
+    g->omega2 = pair ? fabs(cimag(c.target)) : 0.0;
+    b->points.n++;
+    return BALLOON_OK;
+  }
+  return BALLOON_OK;
+}
+
+/* every row's other growing modes, and where their count changes, the mode that crossed */
+static int others_along(balloon_boundary *b)
+{
+  balloon_solver *s = balloon_solver_clone(b->s);
+  row_modes *m = calloc(b->rows.n, sizeof *m);
+  int rc = s && m ? BALLOON_OK : BALLOON_ENOMEM;
+  for (size_t i = 0; rc == BALLOON_OK && i < b->rows.n; i++) {
+    balloon_boundary_row *r = (balloon_boundary_row *)b->rows.items + i;
+    r->others_unstable = others_at(s, b, r->q, &(balloon_shot){r->pe, r->alpha, r->beta, r->l0}, r->omega, &m[i]);
+    if (i > 0 && r->others_unstable >= 0 && r[-1].others_unstable >= 0 && r->others_unstable != r[-1].others_unstable)
+      rc = other_crossing(b, s, i, &m[i - 1], &m[i]);
+  }
+  free(m);
+  balloon_solver_free(s);
+  return rc;
+}
+
+const char *balloon_boundary_point_kind_name(balloon_boundary_point_kind k)
+{
+  return k == BALLOON_BOUNDARY_DOUBLE_HOPF ? "double_hopf" : k == BALLOON_BOUNDARY_FOLD_HOPF ? "fold_hopf"
+                                                                                          : "generalised_hopf";
+}
+
 int balloon_boundary_run(balloon_boundary *b)
 {
   b->points.n = 0;
-  const int rc = follow(b);
-  for (size_t i = 0; i < b->rows.n; i++) ((balloon_boundary_row *)b->rows.items)[i].criticality_status = -1;
-  if (rc != BALLOON_OK || !b->o.criticality || b->spec.krein || b->rows.n == 0) return rc;
-  return criticality_along(b);
+  int rc = follow(b);
+  for (size_t i = 0; i < b->rows.n; i++) {
+    ((balloon_boundary_row *)b->rows.items)[i].criticality_status = -1;
+    ((balloon_boundary_row *)b->rows.items)[i].others_unstable = -2;
+  }
+  if (rc != BALLOON_OK || b->spec.krein || b->rows.n == 0) return rc;
+  if (b->o.criticality) rc = criticality_along(b);
+  if (rc == BALLOON_OK && b->o.others) rc = others_along(b);
+  return rc;
 }
 
 size_t balloon_boundary_points(const balloon_boundary *b) { return b->points.n; }

@@ -624,12 +624,14 @@ int balloon_record_folds_csv(const balloon_folds *f, const char *param, FILE *fp
 
 int balloon_record_boundary_csv(const balloon_boundary *b, const char *param, FILE *fp)
 {
-  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error,%s_error,lyapunov,lyapunov_error,criticality\n", param,
-          param);
+  fprintf(fp, "%s,delta0,pe,lambda_e,l0,alpha,beta,omega,error,%s_error,others_unstable,lyapunov,lyapunov_error,"
+          "criticality\n", param, param);
   for (size_t i = 0; i < balloon_boundary_rows(b); i++) {
     const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
     fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e,%.3e", r->q, r->delta0, r->pe, r->lambda_e, r->l0,
             r->alpha, r->beta, r->omega, r->error, r->q_error);
+    if (r->others_unstable >= -1) fprintf(fp, ",%d", r->others_unstable);
+    else fputc(',', fp);   /* (not asked) */
     const balloon_criticality *c = &r->criticality;
     if (r->criticality_status < 0) fputs(",,,\n", fp);   /* not asked */
     else if (r->criticality_status != BALLOON_OK) fputs(",,,failed\n", fp);
@@ -645,11 +647,12 @@ json_t *balloon_record_boundary_specials(const balloon_boundary *b, const char *
   for (size_t i = 0; i < balloon_boundary_points(b); i++) {
     const balloon_boundary_point *g = balloon_boundary_point_at(b, i);
     json_t *j = json_object();
-    json_object_set_new(j, "type", json_string("generalised_hopf"));
+    json_object_set_new(j, "type", json_string(balloon_boundary_point_kind_name(g->kind)));
     json_object_set_new(j, param, json_real(g->q));
     json_object_set_new(j, "delta0", json_real(g->delta0));
     json_object_set_new(j, "pe", json_real(g->pe));
     json_object_set_new(j, "omega", json_real(g->omega));
+    if (g->kind == BALLOON_BOUNDARY_DOUBLE_HOPF) json_object_set_new(j, "omega2", json_real(g->omega2));
     json_object_set_new(j, "row", json_integer((json_int_t)g->row));
     json_object_set_new(j, "located", json_boolean(g->located));
     json_object_set_new(j, "resolution", json_real(g->resolution));

@@ -207,7 +207,7 @@ def test_hopf_boundary_equals_cli(exe, tmp_path):
             assert np.allclose(b.rows[name], csv[name], rtol=1e-3, atol=0), name
         else:
             assert np.array_equal(b.rows[name], csv[name]), name
-    assert b.end == "complete" and b.why == "" and len(b.rows) > 5 and b.points == []
+    assert b.end == "complete" and b.why == "" and len(b.rows) > 5 and b.points == [] and (b.rows["others_unstable"] == 0).all()
     with pytest.raises(ValueError, match="from_special"):
         balloon.folds(fold="hopf", param="gamma", span=(33, 34), dn=1)
 
