@@ -162,6 +162,7 @@ static void follow_boundary(const balloon_map *m, job *j)
   bo.max_steps = m->o.max_steps;
   bo.max_step = m->o.max_step;
   bo.criticality = 0;   /* (the seed's Hopf points have theirs; along every boundary it would double the map) */
+  bo.others = 0;        /* (the map finds its codimension-two points where the curves cross) */
   int st;
   balloon_boundary *b = balloon_boundary_create(m->s, &bs, &bo, &st, NULL);
   if (!b) {
