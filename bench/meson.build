@@ -15,6 +15,8 @@ bench_stability = executable('bench_stability', 'bench_stability.c', dependencie
 benchmark('stability', bench_stability, timeout: 600, verbose: true)
 bench_motion = executable('bench_motion', 'bench_motion.c', dependencies: [balloon_dep, m_dep])
 benchmark('motion', bench_motion, timeout: 600, verbose: true)
+bench_criticality = executable('bench_criticality', 'bench_criticality.c', dependencies: [balloon_dep, m_dep])
+benchmark('criticality', bench_criticality, timeout: 600, verbose: true)
 bench_find = executable('bench_find', 'bench_find.c', dependencies: [balloon_dep, m_dep])
 benchmark('find', bench_find, timeout: 600, verbose: true)
 # a solve from Python against the same in C (the Python module's cost)
