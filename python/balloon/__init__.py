@@ -496,7 +496,9 @@ def folds(model=None, **kw):
     found: from_special=PATH (its special.json) and index=K (the entry),
     the trace's model there (its run.json) under the keywords given, the
     fold's kind, and span=(None, to) from the fold's own value of param;
-    max_steps [400].  Returns a FoldCurve."""
+    max_steps [400].  Returns a FoldCurve.  With a Hopf or Krein entry, or
+    start (a balloon) and mode_index=K (its mode K, as stability lists
+    them), the stability boundary: a BoundaryCurve."""
     from_special, index = kw.pop("from_special", None), kw.pop("index", None)
     special = None
     if (from_special is None) != (index is None):
@@ -519,6 +521,19 @@ def folds(model=None, **kw):
         param_key = (kw.get("param") or "").replace("-", "_")
         if isinstance(span, (tuple, list)) and len(span) == 2 and span[0] is None and param_key in special:
             kw["span"] = (special[param_key], span[1])
+    mode_index = kw.pop("mode_index", None)
+    if mode_index is not None:   # a balloon's mode: its stability boundary (folds --guess FILE --mode-index K)
+        if special is not None or "fold" in kw:
+            raise ValueError("folds: mode_index=K goes with start= (a balloon), not with from_special or fold")
+        start = kw.pop("start", None)
+        if start is None:
+            raise ValueError("folds: mode_index=K needs start= (the balloon whose mode K is followed)")
+        probe = {k: v for k, v in kw.items() if k not in ("param", "span", "max_steps", "max_step")}
+        sol = _start_solution(start, model, dict(probe), "folds")
+        omega, krein = _balloon.spec_from_mode(_o.config(model, probe, "folds"), sol.shot,
+                                               _o.integer("mode_index", mode_index, 0, 11))
+        kw["fold"] = "krein" if krein else "hopf"
+        special = {"shot": sol.shot, "omega": omega}
     if kw.get("fold") in ("hopf", "krein"):
         return _boundary(model, special, kw)
     fold = _o.choice("fold", kw.pop("fold", None) or "", _FOLDS) if "fold" in kw else None

@@ -1213,6 +1213,29 @@ static PyObject *py_read_fold(PyObject *self, PyObject *args)
   return Py_BuildValue("((dddd)sNd)", fs.shot.pe, fs.shot.alpha, fs.shot.beta, fs.shot.l0, fs.fold, settings, fs.omega);
 }
 
+/* spec_from_mode(cfg, shot, k) -> (omega, krein): a boundary's start from a balloon's mode k
+ * (balloon_boundary_spec_from_mode) */
+static PyObject *py_spec_from_mode(PyObject *self, PyObject *args)
+{
+  (void)self;
+  PyObject *cfg, *shot_t;
+  int k;
+  if (!PyArg_ParseTuple(args, "O!Oi", &PyDict_Type, &cfg, &shot_t, &k)) return NULL;
+  balloon_shot shot;
+  if (get_shot(shot_t, &shot) != 0) return NULL;
+  balloon_solver *s = solver_of(cfg);
+  if (!s) return NULL;
+  balloon_boundary_spec sp = {0};
+  const char *why = NULL;
+  int st;
+  Py_BEGIN_ALLOW_THREADS
+  st = balloon_boundary_spec_from_mode(s, &shot, k, &sp, &why);
+  Py_END_ALLOW_THREADS
+  balloon_solver_free(s);
+  if (st != BALLOON_OK) return raise_status(st, why ? why : "the balloon's spectrum", NULL);
+  return Py_BuildValue("(di)", sp.omega, sp.krein);
+}
+
 /* shape_file(path) -> {"s": array, "dx": ..., ...} (the columns present) */
 static PyObject *py_shape_file(PyObject *self, PyObject *args)
 {
@@ -1274,6 +1297,7 @@ static PyMethodDef methods[] = {
   {"stability", py_stability, METH_VARARGS, "balloon_spectrum: (record, shapes)"},
   {"folds", py_folds, METH_VARARGS, "balloon_folds: (rows, end, status)"},
   {"boundary", py_boundary, METH_VARARGS, "balloon_boundary: (rows, end, status, why, points)"},
+  {"spec_from_mode", py_spec_from_mode, METH_VARARGS, "balloon_boundary_spec_from_mode: (omega, krein)"},
   {"map", py_map, METH_VARARGS, "balloon_map: (rows, run.json's text)"},
   {"settings", py_settings, METH_O, "balloon_settings: the model and accuracy by name, checked"},
   {"scene", py_scene, METH_VARARGS, "balloon_scene_load: the scene as a dict"},

@@ -210,6 +210,13 @@ def test_hopf_boundary_equals_cli(exe, tmp_path):
     assert b.end == "complete" and b.why == "" and len(b.rows) > 5 and b.points == [] and (b.rows["others_unstable"] == 0).all()
     with pytest.raises(ValueError, match="from_special"):
         balloon.folds(fold="hopf", param="gamma", span=(33, 34), dn=1)
+    # from a balloon and its mode (folds --guess FILE --mode-index K): the same boundary
+    g = balloon.solve(balloon.Model(**DRAG), pe=4.39, delta0_guess=-0.084)
+    bm = balloon.folds(balloon.Model(**DRAG), start=g, mode_index=1, param="gamma", span=(33, 34))
+    assert abs(bm.rows["delta0"][0] - b.rows["delta0"][0]) < bm.rows["error"][0] + b.rows["error"][0]
+    assert abs(bm.rows["delta0"][-1] - b.rows["delta0"][-1]) < bm.rows["error"][-1] + b.rows["error"][-1]
+    with pytest.raises(ValueError, match="mode_index"):
+        balloon.folds(balloon.Model(**DRAG), mode_index=1, param="gamma", span=(33, 34))
 
 
 # ---- errors --------------------------------------------------------------------
