@@ -88,9 +88,13 @@ typedef struct {
  * together (a cusp, where they meet and vanish: their last points).
  * resolution: the longer of the two segments in Δ0 (the interpolation's
  * scale; a cusp's, the distance between the two ends). */
-typedef enum { BALLOON_MAP_DOUBLE_HOPF, BALLOON_MAP_FOLD_HOPF, BALLOON_MAP_CUSP } balloon_map_point_kind;
+typedef enum {
+  BALLOON_MAP_DOUBLE_HOPF, BALLOON_MAP_FOLD_HOPF, BALLOON_MAP_CUSP,
+  BALLOON_MAP_GENERALISED_HOPF   /* on one Hopf boundary (curve = curve2), where its first Lyapunov
+                                    coefficient changes sign: located by the boundary (boundary.h) */
+} balloon_map_point_kind;
 
-/* "double-hopf", "fold-hopf", "cusp". */
+/* "double-hopf", "fold-hopf", "cusp", "generalised-hopf". */
 const char *balloon_map_point_kind_name(balloon_map_point_kind kind);
 
 typedef struct {
@@ -98,6 +102,7 @@ typedef struct {
   size_t curve, curve2;     /* the two curves */
   double q, delta0, pe, omega, omega2;
   double resolution;
+  int located;              /* (a generalised Hopf point's, as its boundary says) */
 } balloon_map_point;
 
 /* A region's label: a stretch of one sample curve (at q) on one sheet

@@ -390,7 +390,13 @@ static double scaled_delta0(double delta0) { return delta0 / 0.25; }
 static int accepted(const balloon_boundary *b, const point *n, const point *p1, double q, double delta0, double near)
 {
   const double omega = cimag(n->sigma), last = cimag(p1->sigma);
-  return fabs(omega - last) < 0.2 * last + 0.05 && omega > OMEGA_MIN &&
+  /* ahead of the last point, not back along the boundary (where the
+   * boundary ends on a fold in Δ0 a corrector may find the way it came) */
+  const point *p0 = &b->last[0];
+  const double ahead = b->npoints < 2 ? 1.0
+                       : scaled_q(b, n->q - p1->q) * scaled_q(b, p1->q - p0->q) +
+                           scaled_delta0(n->delta0 - p1->delta0) * scaled_delta0(p1->delta0 - p0->delta0);
+  return fabs(omega - last) < 0.2 * last + 0.05 && omega > OMEGA_MIN && ahead > 0.0 &&
          hypot(scaled_q(b, n->q - q), scaled_delta0(n->delta0 - delta0)) < near;
 }
 

@@ -39,6 +39,8 @@ typedef struct {
   balloon_map_row *rows;
   size_t n;
   int skipped;              /* the same curve as another's (a Hopf boundary's return) */
+  balloon_map_point *gh;    /* a Hopf boundary's generalised Hopf points (curve indices set later) */
+  size_t ngh;
 } job;
 
 struct balloon_map {
@@ -107,7 +109,10 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
 void balloon_map_free(balloon_map *m)
 {
   if (!m) return;
-  for (size_t j = 0; j < m->njobs; j++) free(m->jobs[j].rows);
+  for (size_t j = 0; j < m->njobs; j++) {
+    free(m->jobs[j].rows);
+    free(m->jobs[j].gh);
+  }
   free(m->jobs);
   free(m->curves);
   free(m->rows);
@@ -161,8 +166,8 @@ static void follow_boundary(const balloon_map *m, job *j)
   balloon_boundary_opts bo = balloon_boundary_defaults();
   bo.max_steps = m->o.max_steps;
   bo.max_step = m->o.max_step;
-  bo.criticality = 0;   /* (the seed's Hopf points have theirs; along every boundary it would double the map) */
-  bo.others = 0;        /* (the map finds its codimension-two points where the curves cross) */
+  bo.criticality = j->pub.kind == BALLOON_MAP_HOPF;   /* its generalised Hopf points, located */
+  bo.others = 0;        /* (the map finds its other codimension-two points where the curves cross) */
   int st;
   balloon_boundary *b = balloon_boundary_create(m->s, &bs, &bo, &st, NULL);
   if (!b) {
@@ -177,6 +182,14 @@ static void follow_boundary(const balloon_map *m, job *j)
     for (size_t i = 0; i < n; i++) {
       const balloon_boundary_row *r = balloon_boundary_row_at(b, i);
       j->rows[j->n++] = (balloon_map_row){0, r->q, r->delta0, r->pe, r->omega, r->error};
+    }
+  const size_t np = balloon_boundary_points(b);
+  if (np && (j->gh = malloc(np * sizeof *j->gh)))
+    for (size_t i = 0; i < np; i++) {
+      const balloon_boundary_point *g = balloon_boundary_point_at(b, i);
+      if (g->kind == BALLOON_BOUNDARY_GENERALISED_HOPF)
+        j->gh[j->ngh++] = (balloon_map_point){BALLOON_MAP_GENERALISED_HOPF, 0, 0, g->q, g->delta0, g->pe, g->omega,
+                                              0.0, g->resolution, g->located};
     }
   balloon_boundary_free(b);
 }
@@ -307,7 +320,8 @@ static void skip_returns(balloon_map *m)
 
 const char *balloon_map_point_kind_name(balloon_map_point_kind kind)
 {
-  return kind == BALLOON_MAP_DOUBLE_HOPF ? "double-hopf" : kind == BALLOON_MAP_FOLD_HOPF ? "fold-hopf" : "cusp";
+  static const char *const names[] = {"double-hopf", "fold-hopf", "cusp", "generalised-hopf"};
+  return names[kind];
 }
 
 static int add_point(balloon_map *m, const balloon_map_point *p)
@@ -358,7 +372,7 @@ static int find_crossings(balloon_map *m)
           const balloon_map_point p = {two ? BALLOON_MAP_DOUBLE_HOPF : BALLOON_MAP_FOLD_HOPF,
                                        a, b, lerp(a0->q, a1->q, s), lerp(a0->delta0, a1->delta0, s), 0.5 * (pa + pb), wa,
                                        two ? wb : 0.0,
-                                       fmax(fabs(a1->delta0 - a0->delta0), fabs(b1->delta0 - b0->delta0))};
+                                       fmax(fabs(a1->delta0 - a0->delta0), fabs(b1->delta0 - b0->delta0)), 0};
           if (add_point(m, &p) != BALLOON_OK) return BALLOON_ENOMEM;
         }
     }
@@ -382,7 +396,7 @@ static int find_cusps(balloon_map *m)
             fabs(ea->pe - eb->pe) < 1e-2 * ea->pe))
         continue;
       const balloon_map_point p = {BALLOON_MAP_CUSP, a, b, 0.5 * (ea->q + eb->q), 0.5 * (ea->delta0 + eb->delta0),
-                                   0.5 * (ea->pe + eb->pe), 0.0, 0.0, hypot(ea->q - eb->q, ea->delta0 - eb->delta0)};
+                                   0.5 * (ea->pe + eb->pe), 0.0, 0.0, hypot(ea->q - eb->q, ea->delta0 - eb->delta0), 0};
       if (add_point(m, &p) != BALLOON_OK) return BALLOON_ENOMEM;
     }
   return BALLOON_OK;
@@ -455,6 +469,11 @@ int balloon_map_run(balloon_map *m)
     for (size_t i = 0; i < jb->n; i++) {
       m->rows[m->nrows] = jb->rows[i];
       m->rows[m->nrows++].curve = m->ncurves;
+    }
+    for (size_t i = 0; i < jb->ngh; i++) {
+      balloon_map_point p = jb->gh[i];
+      p.curve = p.curve2 = m->ncurves;
+      if (add_point(m, &p) != BALLOON_OK) return BALLOON_ENOMEM;
     }
     m->curves[m->ncurves++] = jb->pub;
   }

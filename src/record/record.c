@@ -762,7 +762,7 @@ json_t *balloon_record_map_run(const balloon_map *m, const char *param, double r
     json_object_set_new(o, "pe", json_real(p->pe));
     if (p->kind != BALLOON_MAP_CUSP) json_object_set_new(o, "omega", json_real(p->omega));
     if (p->kind == BALLOON_MAP_DOUBLE_HOPF) json_object_set_new(o, "omega2", json_real(p->omega2));
-    json_object_set_new(o, "located", json_false());
+    json_object_set_new(o, "located", json_boolean(p->located));
     json_object_set_new(o, "resolution", json_real(p->resolution));
     json_array_append_new(points, o);
   }
