@@ -90,11 +90,17 @@ typedef struct {
 int balloon_criticality_at(const balloon_model *m, const balloon_shot *shot, double re, double im,
                            const balloon_criticality_opts *o, balloon_criticality *out);
 
-/* balloon_criticality_at for count points (model m[k], shot shots[k], the
- * pair re[k] ± i im[k]) on up to threads threads (0: the cores online,
- * at most 8), each one's status into st[k]. */
-void balloon_criticality_many(int count, const balloon_model *m, const balloon_shot *shots, const double *re,
-                              const double *im, const balloon_criticality_opts *o, int threads,
+/* A Hopf point as balloon_criticality_at takes it: the model, the
+ * balloon, the pair re ± i im. */
+typedef struct {
+  balloon_model model;
+  balloon_shot shot;
+  double re, im;
+} balloon_hopf_point;
+
+/* balloon_criticality_at for count points on up to threads threads (0:
+ * the cores online, at most 8), each one's status into st[k]. */
+void balloon_criticality_many(int count, const balloon_hopf_point *pts, const balloon_criticality_opts *o, int threads,
                               balloon_criticality *out, int *st);
 
 #ifdef __cplusplus

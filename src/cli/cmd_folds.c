@@ -366,9 +366,11 @@ static int run_boundary(const request *rq, double t0)
                    rq->param_name, rq->from, balloon_boundary_reached(b), whole ? "" : " (not to --to)", cli_now() - t0, rq->out_dir);
     printf("  %s delta0 = %.10g, pe = %.10g, omega = %.8g\n", k ? "last: " : "first:", r->delta0, r->pe, r->omega);
   }
-  for (size_t k = 0; rc != EXIT_IO && k < balloon_boundary_points(b); k++)   /* (special.json has them) */
-    printf("  %s point at %s = %.8g, delta0 = %.8g%s\n", balloon_boundary_point_kind_name(balloon_boundary_point_at(b, k)->kind), rq->param_name,
-           balloon_boundary_point_at(b, k)->q, balloon_boundary_point_at(b, k)->delta0, balloon_boundary_point_at(b, k)->located ? "" : " (interpolated)");
+  for (size_t k = 0; rc != EXIT_IO && k < balloon_boundary_points(b); k++) {   /* (special.json has them) */
+    const balloon_boundary_point *g = balloon_boundary_point_at(b, k);
+    printf("  %s point at %s = %.8g, delta0 = %.8g%s\n", balloon_boundary_point_kind_name(g->kind), rq->param_name, g->q,
+           g->delta0, g->located ? "" : " (interpolated)");
+  }
   balloon_boundary_free(b);
   return rc;
 }

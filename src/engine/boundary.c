@@ -525,11 +525,18 @@ static int follow(balloon_boundary *b)
   return BALLOON_OK;
 }
 
+/* the model at the boundary's q */
+static balloon_model model_at(const balloon_boundary *b, double q)
+{
+  balloon_model m = b->started;
+  *balloon_param_slot(&m, b->spec.q) = q;
+  return m;
+}
+
 /* The criticality at the point p (the model at its q), l1 to atol at least */
 static int criticality_of(const balloon_boundary *b, const point *p, double atol, balloon_criticality *c)
 {
-  balloon_model m = b->started;
-  *balloon_param_slot(&m, b->spec.q) = p->q;
+  const balloon_model m = model_at(b, p->q);
   balloon_criticality_opts o = balloon_criticality_defaults();
   o.atol = atol;
   return balloon_criticality_at(&m, &p->shot, creal(p->sigma), cimag(p->sigma), &o, c);
@@ -601,21 +608,16 @@ static int lyapunov_test(balloon_boundary *b, const point *p, void *ctx, double 
 static int criticality_along(balloon_boundary *b)
 {
   const size_t n = b->rows.n;
-  balloon_model *m = calloc(n, sizeof *m);
-  balloon_shot *shots = calloc(n, sizeof *shots);
-  double *re = calloc(2 * n, sizeof(double));
+  balloon_hopf_point *pts = calloc(n, sizeof *pts);
   balloon_criticality *out = malloc(sizeof *out * n);
   int *st = malloc(sizeof(int) * n);
-  int rc = m && shots && re && out && st ? BALLOON_OK : BALLOON_ENOMEM;
+  int rc = pts && out && st ? BALLOON_OK : BALLOON_ENOMEM;
   if (rc == BALLOON_OK) {
     for (size_t i = 0; i < n; i++) {
       const balloon_boundary_row *r = (const balloon_boundary_row *)b->rows.items + i;
-      m[i] = b->started;
-      *balloon_param_slot(&m[i], b->spec.q) = r->q;
-      shots[i] = (balloon_shot){r->pe, r->alpha, r->beta, r->l0};
-      re[n + i] = r->omega;
+      pts[i] = (balloon_hopf_point){model_at(b, r->q), {r->pe, r->alpha, r->beta, r->l0}, 0.0, r->omega};
     }
-    balloon_criticality_many((int)n, m, shots, re, re + n, NULL, 0, out, st);
+    balloon_criticality_many((int)n, pts, NULL, 0, out, st);
   }
   for (size_t i = 0; rc == BALLOON_OK && i < n; i++) {
     balloon_boundary_row *r = (balloon_boundary_row *)b->rows.items + i;
@@ -639,9 +641,7 @@ static int criticality_along(balloon_boundary *b)
     locate_along(b, a, r, a->criticality.lyapunov, out[i].lyapunov, lyapunov_test, &atol, g);
     b->points.n++;
   }
-  free(m);
-  free(shots);
-  free(re);
+  free(pts);
   free(out);
   free(st);
   return rc;

@@ -3,7 +3,6 @@
 #include "balloon/map.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +12,7 @@
 #include "balloon/folds.h"
 #include "balloon/status.h"
 #include "cores.h"
+#include "each.h"
 #include "clock.h"
 #include "vec.h"
 
@@ -49,8 +49,7 @@ struct balloon_map {
   balloon_solver *s;        /* the model at q = from */
   balloon_trace *seed;
   job *jobs;
-  size_t njobs, next;
-  pthread_mutex_t lock;
+  size_t njobs;
   balloon_map_curve *curves;
   size_t ncurves;
   balloon_map_row *rows;
@@ -97,7 +96,6 @@ balloon_map *balloon_map_create(const balloon_solver *s, const balloon_map_spec 
   m->o.threads = balloon_threads_or_cores(m->o.threads);
   m->points.size = sizeof(balloon_map_point);
   m->labels.size = sizeof(balloon_map_label);
-  pthread_mutex_init(&m->lock, NULL);
   if (balloon_model_continued(balloon_solver_model(m->s), spec->q, spec->seed, why) != BALLOON_OK) {
     balloon_map_free(m);
     return NULL;
@@ -123,7 +121,6 @@ void balloon_map_free(balloon_map *m)
   free(m->samples);
   balloon_trace_free(m->seed);
   balloon_solver_free(m->s);
-  pthread_mutex_destroy(&m->lock);
   free(m);
 }
 
@@ -192,6 +189,17 @@ static void follow_boundary(const balloon_map *m, job *j)
                                               0.0, g->resolution, g->located};
     }
   balloon_boundary_free(b);
+}
+
+/* the seed's p_e–Δ0 curve over its Δ0 range, from its first end (the seed and the samples) */
+static balloon_trace_spec seed_range(const balloon_map *m)
+{
+  balloon_trace_spec ts = {0};
+  ts.axis = BALLOON_TRACE_DELTA0;
+  ts.from = m->spec.delta0_from;
+  ts.to = m->spec.delta0_to;
+  ts.start = BALLOON_START_AT_FROM;
+  return ts;
 }
 
 /* ---- the regions' labels, from sample curves ---------------------------------------- */
@@ -264,11 +272,7 @@ static void trace_sample(const balloon_map *m, int k)
   info->status = s ? BALLOON_OK : BALLOON_ENOMEM;
   if (!s) return;
   *balloon_param_slot(balloon_solver_model(s), m->spec.q) = info->q;
-  balloon_trace_spec ts = {0};
-  ts.axis = BALLOON_TRACE_DELTA0;
-  ts.from = m->spec.delta0_from;
-  ts.to = m->spec.delta0_to;
-  ts.start = BALLOON_START_AT_FROM;
+  const balloon_trace_spec ts = seed_range(m);
   balloon_trace_opts to = balloon_trace_defaults();
   to.stability = 1;
   to.criticality = 0;
@@ -285,22 +289,17 @@ static void trace_sample(const balloon_map *m, int k)
   balloon_solver_free(s);
 }
 
-static void *worker(void *arg)
+/* work item k: the samples first (each is a whole trace), then the curves */
+static void work_on(void *ctx, int k)
 {
-  balloon_map *m = arg;
-  for (;;) {
-    pthread_mutex_lock(&m->lock);
-    const size_t k = m->next++;
-    pthread_mutex_unlock(&m->lock);
-    if (k >= m->njobs + (size_t)m->o.samples) return NULL;
-    if (k < (size_t)m->o.samples) {   /* (the samples first: each is a whole trace) */
-      trace_sample(m, (int)k);
-      continue;
-    }
-    job *j = &m->jobs[k - (size_t)m->o.samples];
-    if (balloon_map_boundary(j->pub.kind)) follow_boundary(m, j);
-    else follow_fold(m, j);
+  balloon_map *m = ctx;
+  if (k < m->o.samples) {
+    trace_sample(m, k);
+    return;
   }
+  job *j = &m->jobs[k - m->o.samples];
+  if (balloon_map_boundary(j->pub.kind)) follow_boundary(m, j);
+  else follow_fold(m, j);
 }
 
 /* A Hopf boundary that returned to q = seed at another Hopf point of the
@@ -406,11 +405,7 @@ int balloon_map_run(balloon_map *m)
 {
   const double t0 = balloon_now();
   /* the seed, with its stability */
-  balloon_trace_spec ts = {0};
-  ts.axis = BALLOON_TRACE_DELTA0;
-  ts.from = m->spec.delta0_from;
-  ts.to = m->spec.delta0_to;
-  ts.start = BALLOON_START_AT_FROM;
+  const balloon_trace_spec ts = seed_range(m);
   balloon_trace_opts to = balloon_trace_defaults();
   to.stability = 1;
   int st;
@@ -446,14 +441,7 @@ int balloon_map_run(balloon_map *m)
   if (!m->samples || !m->sample_labels) return BALLOON_ENOMEM;
   for (int k = 0; k < m->o.samples; k++) m->sample_labels[k].size = sizeof(balloon_map_label);
   /* followed on the threads */
-  const int work = (int)m->njobs + m->o.samples;
-  const int nt = m->o.threads < work ? m->o.threads : work;
-  pthread_t th[64];
-  int started = 0;
-  for (int k = 1; k < nt; k++)
-    if (pthread_create(&th[started], NULL, worker, m) == 0) started++;
-  worker(m);
-  for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
+  balloon_each((int)m->njobs + m->o.samples, m->o.threads, work_on, m);
   skip_returns(m);
   /* the curves and their rows, in the seed's order */
   size_t total = 0;

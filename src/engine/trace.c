@@ -662,35 +662,29 @@ static int hopf_criticality(balloon_trace *t)
 {
   const balloon_param q = t->spec.axis == BALLOON_TRACE_MODEL ? t->spec.q : BALLOON_NONE;
   const size_t n = t->specials.n;
-  balloon_model *m = malloc(sizeof *m * (n ? n : 1));
-  balloon_shot *shots = malloc(sizeof *shots * (n ? n : 1));
-  double *re = malloc(sizeof(double) * 2 * (n ? n : 1)), *im = re ? re + n : NULL;
+  balloon_hopf_point *pts = malloc(sizeof *pts * (n ? n : 1));
   size_t *which = malloc(sizeof(size_t) * (n ? n : 1));
   balloon_criticality *out = malloc(sizeof *out * (n ? n : 1));
   int *st = malloc(sizeof(int) * (n ? n : 1)), count = 0;
-  int rc = m && shots && re && which && out && st ? BALLOON_OK : BALLOON_ENOMEM;
+  const int rc = pts && which && out && st ? BALLOON_OK : BALLOON_ENOMEM;
   for (size_t i = 0; rc == BALLOON_OK && i < n; i++) {
     const balloon_trace_special *j = (const balloon_trace_special *)t->specials.items + i;
     if (j->type != BALLOON_SPECIAL_STABILITY_CHANGE || j->kind != BALLOON_CHANGE_HOPF || !j->located) continue;
-    m[count] = *balloon_curve_model(t->curve);
-    double *slot = q != BALLOON_NONE ? balloon_param_slot(&m[count], q) : NULL;
-    if (slot) *slot = j->q;
-    shots[count] = (balloon_shot){j->pe, j->alpha, j->beta, j->l0};
-    re[count] = j->growth_rate;
-    im[count] = j->frequency;
+    balloon_hopf_point *p = &pts[count];
+    *p = (balloon_hopf_point){*balloon_curve_model(t->curve), {j->pe, j->alpha, j->beta, j->l0}, j->growth_rate,
+                              j->frequency};
+    if (q != BALLOON_NONE) *balloon_param_slot(&p->model, q) = j->q;
     which[count++] = i;
   }
   if (rc == BALLOON_OK && count > 0) {
-    balloon_criticality_many(count, m, shots, re, im, NULL, t->o.threads, out, st);
+    balloon_criticality_many(count, pts, NULL, t->o.threads, out, st);
     for (int k = 0; k < count; k++) {
       balloon_trace_special *j = (balloon_trace_special *)t->specials.items + which[k];
       j->criticality_status = st[k];
       j->criticality = out[k];
     }
   }
-  free(m);
-  free(shots);
-  free(re);
+  free(pts);
   free(which);
   free(out);
   free(st);

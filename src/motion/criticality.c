@@ -5,11 +5,10 @@
 
 #include <complex.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 
 #include "balloon/status.h"
-#include "../common/cores.h"
+#include "each.h"
 #include "hopf_form.h"
 #include "motion_internal.h"
 
@@ -144,38 +143,22 @@ int balloon_criticality_at(const balloon_model *m, const balloon_shot *shot, dou
 /* ---- many points on threads ---------------------------------------------------- */
 
 typedef struct {
-  const balloon_model *m;
-  const balloon_shot *shots;
-  const double *re, *im;
+  const balloon_hopf_point *pts;
   const balloon_criticality_opts *o;
   balloon_criticality *out;
   int *st;
-  int count, next;
-  pthread_mutex_t lock;
 } many_job;
 
-static void *many_worker(void *arg)
+static void one_of_many(void *ctx, int k)
 {
-  many_job *j = arg;
-  for (;;) {
-    pthread_mutex_lock(&j->lock);
-    const int k = j->next++;
-    pthread_mutex_unlock(&j->lock);
-    if (k >= j->count) return NULL;
-    j->st[k] = balloon_criticality_at(&j->m[k], &j->shots[k], j->re[k], j->im[k], j->o, &j->out[k]);
-  }
+  const many_job *j = ctx;
+  const balloon_hopf_point *p = &j->pts[k];
+  j->st[k] = balloon_criticality_at(&p->model, &p->shot, p->re, p->im, j->o, &j->out[k]);
 }
 
-void balloon_criticality_many(int count, const balloon_model *m, const balloon_shot *shots, const double *re,
-                              const double *im, const balloon_criticality_opts *o, int threads,
+void balloon_criticality_many(int count, const balloon_hopf_point *pts, const balloon_criticality_opts *o, int threads,
                               balloon_criticality *out, int *st)
 {
-  many_job j = {m, shots, re, im, o, out, st, count, 0, PTHREAD_MUTEX_INITIALIZER};
-  int n = balloon_threads_or_cores(threads);
-  if (n > count) n = count;
-  pthread_t th[8];
-  int started = 0;
-  while (started < n - 1 && started < 8 && pthread_create(&th[started], NULL, many_worker, &j) == 0) started++;
-  many_worker(&j);
-  for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
+  many_job j = {pts, o, out, st};
+  balloon_each(count, threads, one_of_many, &j);
 }
